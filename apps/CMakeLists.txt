@@ -1,0 +1,9 @@
+add_executable(adrcert_cli adrcert_main.cc)
+set_target_properties(adrcert_cli PROPERTIES OUTPUT_NAME adrcert)
+target_link_libraries(adrcert_cli PRIVATE adrcert::adrcert CLI11::CLI11 adrcert_warnings)
+install(TARGETS adrcert_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(ADRCERT_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

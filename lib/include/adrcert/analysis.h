@@ -1,0 +1,44 @@
+#pragma once
+/// @file analysis.h
+/// The analyses behind `adrcert certify` and `adrcert bandwidth`: scenario → result structs.
+
+#include <optional>
+
+#include "adrcert/exact_stability.h"
+#include "adrcert/interval_search.h"
+#include "adrcert/paper_certificate.h"
+#include "adrcert/scenario.h"
+
+namespace adrcert {
+
+/// Everything `certify` reports at the scenario's (ω, κ).
+struct CertifyResult {
+  ScaledGains scaled;
+  PhysicalGains physical;
+  DisturbanceCompensation w_c = DisturbanceCompensation::kObserver;
+  ExactStability exact;
+  TimeConstantLimit T_limit;   ///< largest uniformly scaled T keeping the gains stable.
+  PaperCertificate paper;      ///< with the scenario's Q̄c, Q̄o; certificates assume w_c on.
+};
+
+CertifyResult Certify(const Scenario& scenario);
+
+struct BandwidthOptions {
+  LogScanOptions scan;          ///< ω range and tolerances (defaults 1e-4 … 1e6).
+  std::optional<double> kappa;  ///< overrides the scenario's κ (K̄ kept).
+  /// Empty when valid, else a message naming the field.
+  [[nodiscard]] std::string Validate() const;
+};
+
+struct BandwidthResult {
+  double kappa = 0.0;
+  Eigen::VectorXd T;         ///< the plant's T (for ω_max·T).
+  IntervalSet exact;         ///< ω with a stable loop (§3).
+  IntervalSet paper;         ///< ω where Q_Y1 ≻ 0 with the scenario's weights (§6).
+  bool certificate_applicable = true;  ///< false when B0 ≠ B or w_c is off.
+};
+
+/// @throws std::invalid_argument when the options are invalid.
+BandwidthResult Bandwidth(const Scenario& scenario, const BandwidthOptions& options);
+
+}  // namespace adrcert

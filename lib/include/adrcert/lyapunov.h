@@ -1,0 +1,28 @@
+#pragma once
+/// @file lyapunov.h
+/// Continuous Lyapunov equation  Hᵀ P + P H = −Q  (eq:general:Lyapunov equation in the
+/// corrected form of MATH.md §5; the paper prints P Hᵀ + H P = −Q).
+
+#include <Eigen/Core>
+
+namespace adrcert {
+
+struct LyapunovSolution {
+  Eigen::MatrixXd P;         ///< the symmetric solution.
+  double relative_residual;  ///< ‖HᵀP + PH + Q‖_F / ‖Q‖_F (0 when Q = 0).
+};
+
+/// Solves Hᵀ P + P H = −Q by the Bartels–Stewart algorithm (Bartels & Stewart, CACM 15(9),
+/// 1972; as in SLICOT SB03MD): real Schur form H = U S Uᵀ, then the quasi-triangular
+/// equation Sᵀ X + X S = −Uᵀ Q U by 1×1 / 2×2 blocks, P = U X Uᵀ. No eigendecomposition is
+/// used, so repeated eigenvalues (the bandwidth tuning's triple pole) are handled.
+///
+/// A unique solution exists iff λi(H) + λj(H) ≠ 0 for all eigenvalue pairs; when H is
+/// Hurwitz and Q ≻ 0, P ≻ 0.
+/// @throws std::invalid_argument if H is not square, Q is not of the same size, Q is not
+///         symmetric (to 1e-12 relative), an entry is not finite, or some |λi + λj| is
+///         below 1e3·ε·‖H‖_F (no unique solution at working precision).
+LyapunovSolution SolveContinuousLyapunov(const Eigen::Ref<const Eigen::MatrixXd>& H,
+                                         const Eigen::Ref<const Eigen::MatrixXd>& Q);
+
+}  // namespace adrcert

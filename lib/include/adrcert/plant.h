@@ -1,0 +1,37 @@
+#pragma once
+/// @file plant.h
+/// The cascade plant of MATH.md §1: x1' = x2, x2' = B u + h + q, u' = T⁻¹(v − u).
+
+#include <Eigen/Core>
+
+namespace adrcert {
+
+/// Largest accepted 2-norm condition number of B and B0. Above it, B⁻¹ (which the control
+/// law and every certificate use) is numerically meaningless.
+inline constexpr double kMaxInputMatrixCondition = 1e12;
+
+/// The linear part of the plant (eq:general:nominal system), (eq:general:input dynamics).
+struct Plant {
+  Eigen::MatrixXd B;        ///< n×n true input matrix, non-singular, may be coupled.
+  Eigen::MatrixXd B_model;  ///< n×n model gain B0 used by controller and observer (MATH.md §1).
+  Eigen::VectorXd T;        ///< diagonal of the input time-constant matrix T, all > 0 [s].
+
+  /// Number of axes n.
+  [[nodiscard]] int n() const { return static_cast<int>(B.rows()); }
+  /// True when B0 equals B exactly (the paper's case; §4–§7 assume it).
+  [[nodiscard]] bool model_matches() const { return B_model == B; }
+};
+
+/// A plant with B0 = B.
+Plant MakePlant(const Eigen::MatrixXd& B, const Eigen::VectorXd& T);
+
+/// Checks sizes (B, B0 square n×n, T of length n), finiteness, T > 0 and that B and B0 are
+/// non-singular with condition number ≤ kMaxInputMatrixCondition.
+/// @throws std::invalid_argument naming the field ("plant.B", "plant.B_model", "plant.T"),
+///         the offending value and what was expected.
+void ValidatePlant(const Plant& plant);
+
+/// 2-norm condition number σ_max/σ_min (infinity when singular).
+double ConditionNumber(const Eigen::MatrixXd& M);
+
+}  // namespace adrcert

@@ -1,0 +1,52 @@
+#include "adrcert/analysis.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "check.h"
+
+namespace adrcert {
+
+CertifyResult Certify(const Scenario& s) {
+  CertifyResult r;
+  r.scaled = s.scaled;
+  r.physical = s.physical;
+  r.w_c = s.compensation.w_c;
+  r.exact = AnalyzeExactStability(s.plant, s.physical, s.compensation.w_c);
+  r.T_limit = MaxStableTimeConstant(s.plant, s.physical, s.compensation.w_c);
+  if (s.compensation.w_c == DisturbanceCompensation::kObserver) {
+    r.paper = EvaluatePaperCertificate(s.plant, s.scaled, s.weights);
+  } else {
+    r.paper.Qc = s.weights.Qc;
+    r.paper.Qo = s.weights.Qo;  // status stays kNotApplicable: the theory assumes w_c = ẑ3
+  }
+  return r;
+}
+
+std::string BandwidthOptions::Validate() const {
+  if (std::string err = scan.Validate(); !err.empty()) return err;
+  if (kappa && (!(*kappa > 0.0) || !std::isfinite(*kappa)))
+    return "kappa = " + internal::Num(*kappa) + ": expected a positive finite number";
+  return {};
+}
+
+BandwidthResult Bandwidth(const Scenario& s, const BandwidthOptions& options) {
+  if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
+  ScaledGains g = s.scaled;
+  if (options.kappa) g.kappa = *options.kappa;
+  BandwidthResult r;
+  r.kappa = g.kappa;
+  r.T = s.plant.T;
+  r.exact = StableOmegaIntervals(s.plant, g, s.compensation.w_c, options.scan);
+  r.certificate_applicable = s.plant.model_matches() &&
+                             s.compensation.w_c == DisturbanceCompensation::kObserver;
+  if (r.certificate_applicable) {
+    r.paper = PaperCertificateOmegaIntervals(s.plant, g, s.weights, options.scan);
+  } else {
+    r.paper.range_lo = options.scan.lo;
+    r.paper.range_hi = options.scan.hi;
+  }
+  return r;
+}
+
+}  // namespace adrcert

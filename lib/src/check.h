@@ -1,0 +1,55 @@
+#pragma once
+// Internal helpers for argument validation messages (not installed).
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace adrcert::internal {
+
+/// A number as printed in messages: up to 10 significant digits.
+inline std::string Num(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+/// Throws std::invalid_argument("<field> = <value>: expected <expected>").
+[[noreturn]] inline void Fail(const std::string& field, const std::string& value,
+                              const std::string& expected) {
+  throw std::invalid_argument(field + " = " + value + ": expected " + expected);
+}
+
+inline std::string Size(Eigen::Index rows, Eigen::Index cols) {
+  return std::to_string(rows) + "x" + std::to_string(cols);
+}
+
+inline void CheckVectorSize(const Eigen::VectorXd& v, int n, const std::string& field) {
+  if (v.size() != n)
+    Fail(field, "a vector of length " + std::to_string(v.size()),
+         "length " + std::to_string(n) + " (one entry per axis)");
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      Fail(field + "[" + std::to_string(i) + "]", Num(v[i]), "a finite number");
+}
+
+inline void CheckMatrixSize(const Eigen::MatrixXd& M, int rows, int cols,
+                            const std::string& field) {
+  if (M.rows() != rows || M.cols() != cols)
+    Fail(field, "a " + Size(M.rows(), M.cols()) + " matrix",
+         "a " + Size(rows, cols) + " matrix");
+  for (Eigen::Index i = 0; i < M.rows(); ++i)
+    for (Eigen::Index j = 0; j < M.cols(); ++j)
+      if (!std::isfinite(M(i, j)))
+        Fail(field + "[" + std::to_string(i) + "][" + std::to_string(j) + "]", Num(M(i, j)),
+             "a finite number");
+}
+
+inline void CheckPositive(double x, const std::string& field) {
+  if (!(x > 0.0) || !std::isfinite(x)) Fail(field, Num(x), "a positive finite number");
+}
+
+}  // namespace adrcert::internal

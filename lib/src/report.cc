@@ -1,0 +1,262 @@
+#include "adrcert/report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace adrcert {
+
+namespace {
+using json = nlohmann::json;
+
+// NaN never leaves the library: a non-finite number becomes null.
+json Value(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+json Vec(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(Value(v[i]));
+  return a;
+}
+
+json Mat(const Eigen::MatrixXd& M) {
+  if (M.size() == 0) return nullptr;
+  json a = json::array();
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    json row = json::array();
+    for (Eigen::Index c = 0; c < M.cols(); ++c) row.push_back(Value(M(r, c)));
+    a.push_back(row);
+  }
+  return a;
+}
+
+json Intervals(const IntervalSet& set) {
+  json a = json::array();
+  for (const Interval& iv : set.intervals)
+    a.push_back(json::array({Value(iv.lo), iv.hi ? Value(*iv.hi) : json(nullptr)}));
+  return a;
+}
+
+
+json ScenarioJson(const Scenario& s, const ScaledGains& g) {
+  json j;
+  j["source"] = s.source;
+  j["n"] = s.n();
+  j["B"] = Mat(s.plant.B);
+  j["B_model"] = Mat(s.plant.B_model);
+  j["T"] = Vec(s.plant.T);
+  j["w_c"] = s.compensation.w_c == DisturbanceCompensation::kObserver;
+  j["gains_form"] = s.gains_form == GainsForm::kScaled ? "scaled" : "physical";
+  j["omega"] = Value(g.omega);
+  j["kappa"] = Value(g.kappa);
+  j["observer"] = json::array({Vec(g.k1), Vec(g.k2), Vec(g.k3)});
+  j["controller"] = json::array({Vec(g.kp), Vec(g.kd)});
+  const PhysicalGains p = ToPhysical(g);
+  j["physical"] = {{"Kp", Vec(p.Kp)}, {"Kd", Vec(p.Kd)}, {"K1", Vec(p.K1)},
+                   {"K2", Vec(p.K2)}, {"K3", Vec(p.K3)}};
+  return j;
+}
+
+const char* StatusName(PaperCertificate::Status s) {
+  switch (s) {
+    case PaperCertificate::Status::kCertified: return "certified";
+    case PaperCertificate::Status::kNotPositiveDefinite: return "not_positive_definite";
+    case PaperCertificate::Status::kVerificationFailed: return "verification_failed";
+    case PaperCertificate::Status::kNotApplicable: return "not_applicable";
+  }
+  return "unknown";
+}
+
+const char* LimitName(TimeConstantLimit::Status s) {
+  switch (s) {
+    case TimeConstantLimit::Status::kFound: return "found";
+    case TimeConstantLimit::Status::kStableThroughout: return "stable_throughout_range";
+    case TimeConstantLimit::Status::kUnstableAsTtoZero: return "unstable_as_T_to_0";
+  }
+  return "unknown";
+}
+
+std::string Fmt(double x, const char* f = "%.6g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
+std::string VecText(const Eigen::VectorXd& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (i) s += ", ";
+    s += Fmt(v[i]);
+  }
+  return s + "]";
+}
+
+std::string MatText(const Eigen::MatrixXd& M) {
+  std::string s = "[";
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    if (r) s += "; ";
+    for (Eigen::Index c = 0; c < M.cols(); ++c) {
+      if (c) s += " ";
+      s += Fmt(M(r, c));
+    }
+  }
+  return s + "]";
+}
+
+std::string IntervalsText(const IntervalSet& set) {
+  if (set.empty()) return "none in [" + Fmt(set.range_lo) + ", " + Fmt(set.range_hi) + "]";
+  std::string s;
+  for (const Interval& iv : set.intervals) {
+    if (!s.empty()) s += " U ";
+    s += iv.lo == 0.0 ? "(" : "[";
+    s += Fmt(iv.lo, "%.10g");
+    s += ", ";
+    s += iv.hi ? Fmt(*iv.hi, "%.10g") + "]" : std::string("beyond range)");
+    if (iv.lo_at_range_start) s += " (lower end = range start)";
+  }
+  return s;
+}
+
+std::string PlantLine(const Scenario& s, const ScaledGains& g) {
+  std::ostringstream o;
+  o << "plant:  n = " << s.n() << ", B = " << MatText(s.plant.B);
+  if (!s.plant.model_matches()) o << ", B_model = " << MatText(s.plant.B_model);
+  o << ", T = " << VecText(s.plant.T) << " s, w_c = "
+    << (s.compensation.w_c == DisturbanceCompensation::kObserver ? "z3 (ADRC)" : "off") << "\n";
+  o << "gains:  observer K1..K3 = " << VecText(g.k1) << " " << VecText(g.k2) << " "
+    << VecText(g.k3) << ", controller Kp, Kd = " << VecText(g.kp) << " " << VecText(g.kd)
+    << " (scaled), kappa = " << Fmt(g.kappa) << "\n";
+  return o.str();
+}
+}  // namespace
+
+std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
+  json j;
+  j["scenario"] = ScenarioJson(s, r.scaled);
+  json ex;
+  ex["stable"] = r.exact.stable;
+  ex["spectral_abscissa"] = Value(r.exact.spectral_abscissa);
+  json poles = json::array();
+  for (Eigen::Index i = 0; i < r.exact.poles.size(); ++i)
+    poles.push_back(json::array({Value(r.exact.poles[i].real()), Value(r.exact.poles[i].imag())}));
+  ex["poles"] = poles;
+  ex["T_max_status"] = LimitName(r.T_limit.status);
+  ex["T_max"] = r.T_limit.status == TimeConstantLimit::Status::kFound ? Vec(r.T_limit.T_max)
+                                                                       : json(nullptr);
+  j["exact"] = ex;
+
+  const PaperCertificate& p = r.paper;
+  json pc;
+  pc["status"] = StatusName(p.status);
+  pc["certified"] = p.certified;
+  pc["Qc"] = Mat(p.Qc);
+  pc["Qo"] = Mat(p.Qo);
+  const bool have = p.status != PaperCertificate::Status::kNotApplicable;
+  pc["QY1"] = have ? Mat(p.QY1) : json(nullptr);
+  pc["lambda_min"] = have ? Value(p.lambda_min) : json(nullptr);
+  pc["decay_margin"] = have ? Value(p.decay_margin) : json(nullptr);
+  pc["Pc"] = have ? Mat(p.lyapunov.Pc) : json(nullptr);
+  pc["Po"] = have ? Mat(p.lyapunov.Po) : json(nullptr);
+  pc["lyapunov_residual"] = have ? json{{"c", Value(p.lyapunov.residual_c)},
+                                        {"o", Value(p.lyapunov.residual_o)}}
+                                 : json(nullptr);
+  pc["identity_mismatch"] = have ? Value(p.identity_mismatch) : json(nullptr);
+  pc["pd_margin"] = Value(kDefaultPositiveDefiniteMargin);
+  pc["scaled_lambda_min"] = have ? Value(p.check.scaled_lambda_min) : json(nullptr);
+  pc["T_cert"] = have && p.T_scale ? Vec(p.T_cert) : json(nullptr);
+  j["paper_certificate"] = pc;
+  return j.dump(2);
+}
+
+std::string CertifyText(const Scenario& s, const CertifyResult& r) {
+  std::ostringstream o;
+  o << "adrcert certify: " << s.source << "\n" << PlantLine(s, r.scaled);
+  o << "point:  omega = " << Fmt(r.scaled.omega) << " rad/s, kappa = " << Fmt(r.scaled.kappa)
+    << "  (physical Kp " << VecText(r.physical.Kp) << ", Kd " << VecText(r.physical.Kd)
+    << ", K1 " << VecText(r.physical.K1) << ", K2 " << VecText(r.physical.K2) << ", K3 "
+    << VecText(r.physical.K3) << ")\n\n";
+  o << "exact closed loop (MATH.md §3)\n";
+  o << "  stable:             " << (r.exact.stable ? "yes" : "NO") << "\n";
+  o << "  spectral abscissa:  " << Fmt(r.exact.spectral_abscissa) << " 1/s\n";
+  o << "  largest T:          ";
+  switch (r.T_limit.status) {
+    case TimeConstantLimit::Status::kFound:
+      o << VecText(r.T_limit.T_max) << " s (these gains are stable for every T' = s*T, s <= "
+        << Fmt(r.T_limit.scale) << ")\n";
+      break;
+    case TimeConstantLimit::Status::kStableThroughout:
+      o << "no limit found (stable up to " << Fmt(r.T_limit.scale) << " x T)\n";
+      break;
+    case TimeConstantLimit::Status::kUnstableAsTtoZero:
+      o << "none (unstable even as T -> 0)\n";
+      break;
+  }
+  const PaperCertificate& p = r.paper;
+  o << "\npaper certificate Q_Y1 ≻ 0 (MATH.md §6)";
+  if (p.status == PaperCertificate::Status::kNotApplicable) {
+    o << "\n  not applicable: the certificate theory assumes w_c = z3 and B_model = B\n";
+    return o.str();
+  }
+  const bool identity = p.Qc.isIdentity(0.0) && p.Qo.isIdentity(0.0);
+  o << (identity ? ", Qc = Qo = I\n" : ", with the scenario's Qc, Qo\n");
+  o << "  certified:          " << (p.certified ? "yes" : "no") << " (" << StatusName(p.status)
+    << ")\n";
+  o << "  lambda_min(Q_Y1):   " << Fmt(p.lambda_min) << "\n";
+  o << "  decay margin mu:    " << Fmt(p.decay_margin)
+    << "  (lambda_min(Q_Y1, P); V' <= -omega*mu*V when positive)\n";
+  o << "  valid for T <=      "
+    << (p.T_scale ? VecText(p.T_cert) + " s" : std::string("no T (Q_Y1 fails even as T -> 0)"))
+    << "\n";
+  o << "  checks:             Lyapunov residuals " << Fmt(p.lyapunov.residual_c, "%.1e") << ", "
+    << Fmt(p.lyapunov.residual_o, "%.1e") << "; identity Q_Y1 = -(P A_s + A_s' P)/omega to "
+    << Fmt(p.identity_mismatch, "%.1e") << "\n";
+  return o.str();
+}
+
+std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
+  ScaledGains g = s.scaled;
+  g.kappa = r.kappa;
+  json j;
+  j["scenario"] = ScenarioJson(s, g);
+  j["kappa"] = Value(r.kappa);
+  j["omega_range"] = json::array({Value(r.exact.range_lo), Value(r.exact.range_hi)});
+  json ex;
+  ex["omega_intervals"] = Intervals(r.exact);
+  const auto sup = r.exact.sup();
+  ex["omega_max"] = sup ? Value(*sup) : json(nullptr);
+  ex["omega_max_times_T"] = sup ? Vec(*sup * r.T) : json(nullptr);
+  j["exact"] = ex;
+  json pc;
+  pc["applicable"] = r.certificate_applicable;
+  pc["omega_intervals"] = Intervals(r.paper);
+  pc["verification_failures"] = r.paper.verification_failures;
+  j["paper_certificate"] = pc;
+  return j.dump(2);
+}
+
+std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {
+  ScaledGains g = s.scaled;
+  g.kappa = r.kappa;
+  std::ostringstream o;
+  o << "adrcert bandwidth: " << s.source << "\n" << PlantLine(s, g);
+  o << "searched omega in [" << Fmt(r.exact.range_lo) << ", " << Fmt(r.exact.range_hi)
+    << "] rad/s\n\n";
+  o << "  exact stable set (MATH.md §3):        " << IntervalsText(r.exact) << "\n";
+  if (const auto sup = r.exact.sup())
+    o << "      omega_max = " << Fmt(*sup, "%.10g") << " rad/s, omega_max*T = "
+      << VecText(*sup * r.T) << "\n";
+  const bool identity = s.weights.Qc.isIdentity(0.0) && s.weights.Qo.isIdentity(0.0);
+  o << "  paper certificate Q_Y1 ≻ 0 (§6" << (identity ? ", Qc = Qo = I" : ", scenario Qc, Qo")
+    << "): ";
+  if (!r.certificate_applicable)
+    o << "not applicable (needs w_c = z3 and B_model = B)\n";
+  else
+    o << IntervalsText(r.paper) << "\n";
+  if (r.paper.verification_failures > 0)
+    o << "  warning: " << r.paper.verification_failures
+      << " certified interval(s) failed independent re-verification and were dropped\n";
+  return o.str();
+}
+
+}  // namespace adrcert
