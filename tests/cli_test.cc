@@ -1,0 +1,142 @@
+// End-to-end tests of build/bin/adrcert: exit codes, one-line errors, JSON keys.
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string Dir() { return ::testing::TempDir(); }
+
+std::string WriteFile(const std::string& name, const std::string& text) {
+  const std::string path = Dir() + "/adrcert_cli_" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+Result RunCli(const std::string& args) {
+  const std::string out = Dir() + "/adrcert_cli_stdout", err = Dir() + "/adrcert_cli_stderr";
+  const std::string cmd = std::string(ADRCERT_CLI_PATH) + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = Slurp(out);
+  r.err = Slurp(err);
+  return r;
+}
+
+int Lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+void ExpectBadInput(const std::string& args, const std::string& needle) {
+  const Result r = RunCli(args);
+  EXPECT_EQ(r.code, 2) << args << "\nstderr: " << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST(Cli, DefaultRunPrintsBandwidthTable) {
+  const Result r = RunCli("");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("exact stable set"), std::string::npos);
+  EXPECT_NE(r.out.find("(0, 336.12845"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("paper certificate"), std::string::npos);
+  EXPECT_TRUE(r.err.empty());
+}
+
+TEST(Cli, BandwidthJsonKeys) {
+  const Result r = RunCli("bandwidth --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);  // exactly one JSON object
+  ASSERT_TRUE(j.is_object());
+  ASSERT_EQ(j["exact"]["omega_intervals"].size(), 1u);
+  EXPECT_EQ(j["exact"]["omega_intervals"][0][0].get<double>(), 0.0);
+  EXPECT_NEAR(j["exact"]["omega_intervals"][0][1].get<double>() / 336.128452535848, 1.0, 1e-9);
+  EXPECT_TRUE(j["paper_certificate"]["omega_intervals"].is_array());
+  EXPECT_TRUE(j["paper_certificate"]["omega_intervals"].empty());
+  EXPECT_EQ(j["omega_range"][0].get<double>(), 1e-4);
+  EXPECT_EQ(j["omega_range"][1].get<double>(), 1e6);
+  EXPECT_FALSE(j.contains("optimized_certificate"));
+}
+
+TEST(Cli, BandwidthKappaOverrideAndRange) {
+  const std::string path = std::string(ADRCERT_SOURCE_DIR) + "/notebooks-data/scenarios/small_qc.json";
+  const Result r = RunCli("bandwidth " + path + " --json --kappa 1 --omega-min 1e-3 --omega-max 1e5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["kappa"].get<double>(), 1.0);
+  ASSERT_EQ(j["paper_certificate"]["omega_intervals"].size(), 1u);
+  const auto iv = j["paper_certificate"]["omega_intervals"][0];
+  EXPECT_GT(iv[0].get<double>(), 1e-3);
+  EXPECT_LT(iv[1].get<double>(), j["exact"]["omega_max"].get<double>());
+}
+
+TEST(Cli, CertifyJsonKeys) {
+  const std::string path = std::string(ADRCERT_SOURCE_DIR) + "/notebooks-data/scenarios/small_qc.json";
+  const Result r = RunCli("certify " + path + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["exact"]["stable"].get<bool>());
+  EXPECT_LT(j["exact"]["spectral_abscissa"].get<double>(), 0.0);
+  EXPECT_TRUE(j["paper_certificate"]["certified"].get<bool>());
+  EXPECT_GT(j["paper_certificate"]["lambda_min"].get<double>(), 0.0);
+  ASSERT_EQ(j["paper_certificate"]["QY1"].size(), 6u);
+  EXPECT_EQ(j["paper_certificate"]["QY1"][0].size(), 6u);
+  EXPECT_FALSE(j.contains("optimized_certificate"));
+}
+
+TEST(Cli, CertifyTextForPhysicalGains) {
+  const std::string path = std::string(ADRCERT_SOURCE_DIR) + "/notebooks-data/scenarios/table2_gains.json";
+  const Result r = RunCli("certify " + path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("exact closed loop"), std::string::npos);
+  EXPECT_NE(r.out.find("omega = 400"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos);
+}
+
+TEST(Cli, BadInputExitsTwoWithOneLine) {
+  ExpectBadInput("certify /nonexistent.json", "nonexistent");
+  ExpectBadInput("frobnicate", "frobnicate");
+  ExpectBadInput("bandwidth --kappa -1", "--kappa = -1");
+  ExpectBadInput("bandwidth --kappa abc", "kappa");
+  ExpectBadInput("bandwidth --omega-min 0", "--omega-min = 0");
+  ExpectBadInput("bandwidth --omega-min 10 --omega-max 1", "--omega-max = 1");
+  ExpectBadInput("bandwidth --points-per-decade 0", "--points-per-decade");
+  ExpectBadInput("certify --bogus", "bogus");
+  ExpectBadInput("certify " + WriteFile("bad.json", "{\"plant\": {\"B\": 1, \"T\": -1}, \"gains\": {\"omega\": 1, \"kappa\": 1}}"),
+                 "plant.T[0] = -1");
+  ExpectBadInput("certify " + WriteFile("malformed.json", "{\n\"plant\": }"), "line 2, column");
+  ExpectBadInput("bandwidth " + WriteFile("unknown.json", "{\"plant\": {\"B\": 1, \"T\": 1}, \"gains\": {\"omega\": 1, \"kappa\": 1}, \"x\": 1}"),
+                 "unknown key 'x'");
+  ExpectBadInput("certify --json " + WriteFile("singular.json", "{\"plant\": {\"B\": [[1, 2], [2, 4]], \"T\": 1}, \"gains\": {\"omega\": 1, \"kappa\": 1}}"),
+                 "plant.B");
+}
+
+TEST(Cli, HelpExitsZero) {
+  const Result r = RunCli("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("certify"), std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(adrcert_consumer LANGUAGES CXX)
+find_package(adrcert 0.1 REQUIRED)
+add_executable(consumer main.cc)
+target_link_libraries(consumer PRIVATE adrcert::adrcert)

@@ -1,0 +1,164 @@
+#include "adrcert/exact_stability.h"
+
+#include <complex>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "adrcert/spectral.h"
+#include "test_util.h"
+
+namespace adrcert {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+Plant PaperPlant(double T) { return MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, T)); }
+
+double OmegaMax(const Plant& plant, double kappa, DisturbanceCompensation wc) {
+  const IntervalSet set =
+      StableOmegaIntervals(plant, BandwidthGains(plant.n(), 1.0, kappa), wc, LogScanOptions{});
+  EXPECT_EQ(set.intervals.size(), 1u);
+  EXPECT_TRUE(set.sup().has_value());
+  EXPECT_EQ(set.intervals.front().lo, 0.0);
+  return set.sup().value_or(0.0);
+}
+
+// Reference values: the Routh–Hurwitz boundary Δ5(ω) = 0 of the closed-form characteristic
+// polynomial of the n = 1, B = B0 = 1 loop with K̄o = (3,3,1), K̄c = (1,2) (derived with
+// sympy from the §3 interconnection; roots bisected in 30-digit mpmath arithmetic):
+//   T p(s) = T s⁶ + (2Tκω + 3Tω + 1) s⁵ + (Tκ²ω² + 6Tκω² + 3Tω² + 2κω + 3ω) s⁴
+//          + (κ² + 6κ + 3) ω² s³ + (3κ² + 6κ + 1) ω³ s² + (3κ² + 2κ) ω⁴ s + κ² ω⁵  (w_c on).
+TEST(ExactStability, PaperPlantOmegaMaxMatchesRouthHurwitz) {
+  EXPECT_NEAR(OmegaMax(PaperPlant(0.1), 0.01, DisturbanceCompensation::kObserver) /
+                  336.128452535848088878889798791, 1.0, 1e-9);
+  EXPECT_NEAR(OmegaMax(PaperPlant(0.1), 0.01, DisturbanceCompensation::kOff) /
+                  1997.56519225987046850787409158, 1.0, 1e-9);
+  EXPECT_NEAR(OmegaMax(PaperPlant(1.0), 0.5, DisturbanceCompensation::kObserver) /
+                  0.999738556389860910140206925336, 1.0, 1e-9);
+  EXPECT_NEAR(OmegaMax(PaperPlant(1.0), 0.5, DisturbanceCompensation::kOff) /
+                  1.44413631092348409387530071361, 1.0, 1e-9);
+}
+
+TEST(ExactStability, HandCheckedCharacteristicPolynomial) {
+  // The eigenvalues of the §3 interconnection are the roots of the polynomial above.
+  const double T = 0.1, k = 0.01, w = 4.0;
+  const double c[7] = {T,
+                       2 * T * k * w + 3 * T * w + 1,
+                       T * k * k * w * w + 6 * T * k * w * w + 3 * T * w * w + 2 * k * w + 3 * w,
+                       (k * k + 6 * k + 3) * w * w,
+                       (3 * k * k + 6 * k + 1) * w * w * w,
+                       (3 * k * k + 2 * k) * std::pow(w, 4),
+                       k * k * std::pow(w, 5)};
+  const ExactStability ex = AnalyzeExactStability(
+      PaperPlant(T), ToPhysical(BandwidthGains(1, w, k)), DisturbanceCompensation::kObserver);
+  ASSERT_EQ(ex.poles.size(), 6);
+  for (Eigen::Index i = 0; i < 6; ++i) {
+    std::complex<double> p = 0.0;
+    double mag = 0.0;
+    for (int j = 0; j < 7; ++j) {
+      p = p * ex.poles[i] + c[j];
+      mag = mag * std::abs(ex.poles[i]) + std::abs(c[j]);
+    }
+    EXPECT_LE(std::abs(p), 1e-9 * mag) << ex.poles[i];
+  }
+  EXPECT_TRUE(ex.stable);  // ω = 4 < ω_max = 336.13 at κ = 0.01, T = 0.1
+  EXPECT_LT(ex.spectral_abscissa, 0.0);
+}
+
+TEST(ExactStability, OmegaMaxTimesTIsConstant) {
+  // MATH.md §3: for the paper plant the stable set is (0, ω_max) with ω_max ∝ 1/T.
+  const double ref = OmegaMax(PaperPlant(1.0), 0.01, DisturbanceCompensation::kObserver);
+  for (double T : {1e-3, 0.01, 0.1, 3.0, 30.0})
+    EXPECT_NEAR(OmegaMax(PaperPlant(T), 0.01, DisturbanceCompensation::kObserver) * T / ref, 1.0, 1e-8)
+        << "T = " << T;
+}
+
+TEST(ExactStability, IntervalEndsAreSignChangesOfTheSpectralAbscissa) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 12; ++trial) {
+    const int n = 1 + trial % 2;
+    const Plant plant = testing::RandomPlant(rng, n);
+    const ScaledGains g = testing::RandomScaledGains(rng, n);
+    const auto wc = DisturbanceCompensation::kObserver;
+    const IntervalSet set = StableOmegaIntervals(plant, g, wc, LogScanOptions{});
+    ASSERT_FALSE(set.empty()) << trial;
+    for (const Interval& iv : set.intervals) {
+      if (!iv.hi) continue;
+      ScaledGains a = g, b = g;
+      a.omega = *iv.hi * (1 - 1e-7);
+      b.omega = *iv.hi * (1 + 1e-7);
+      EXPECT_TRUE(AnalyzeExactStability(plant, ToPhysical(a), wc).stable) << trial;
+      EXPECT_FALSE(AnalyzeExactStability(plant, ToPhysical(b), wc).stable) << trial;
+    }
+  }
+}
+
+TEST(ExactStability, MaxStableTimeConstantMatchesOmegaMax) {
+  // By the time scaling, T_max at ω = 1 equals ω_max · T at T = 1.
+  const PhysicalGains g = ToPhysical(BandwidthGains(1, 1.0, 0.5));
+  const TimeConstantLimit lim = MaxStableTimeConstant(PaperPlant(1.0), g, DisturbanceCompensation::kObserver);
+  ASSERT_EQ(lim.status, TimeConstantLimit::Status::kFound);
+  EXPECT_NEAR(lim.T_max[0] / 0.999738556389860910140206925336, 1.0, 1e-9);
+  // Coupled two-axis plant: stable just below s_max, unstable just above.
+  std::mt19937 rng(8);
+  const Plant p2 = testing::RandomPlant(rng, 2);
+  const PhysicalGains g2 = ToPhysical(BandwidthGains(2, 20.0, 0.3));
+  const TimeConstantLimit l2 = MaxStableTimeConstant(p2, g2, DisturbanceCompensation::kObserver);
+  ASSERT_EQ(l2.status, TimeConstantLimit::Status::kFound);
+  Plant below = p2, above = p2;
+  below.T = l2.T_max * (1 - 1e-7);
+  above.T = l2.T_max * (1 + 1e-7);
+  EXPECT_TRUE(AnalyzeExactStability(below, g2, DisturbanceCompensation::kObserver).stable);
+  EXPECT_FALSE(AnalyzeExactStability(above, g2, DisturbanceCompensation::kObserver).stable);
+}
+
+TEST(ExactStability, ModelMismatchAndCompensationOff) {
+  // B0 = 3B (observer and law believe in a 3x stronger actuator): the reduced loop
+  // remains Hurwitz here, the interconnection handles it, and the stable set changes.
+  Plant p = PaperPlant(0.1);
+  const double nominal = OmegaMax(p, 0.01, DisturbanceCompensation::kObserver);
+  p.B_model(0, 0) = 3.0;
+  const IntervalSet mism = StableOmegaIntervals(p, BandwidthGains(1, 1.0, 0.01),
+                                                DisturbanceCompensation::kObserver, LogScanOptions{});
+  ASSERT_FALSE(mism.empty());
+  ASSERT_TRUE(mism.sup().has_value());
+  EXPECT_GT(std::abs(*mism.sup() / nominal - 1.0), 1e-3);
+  // Spectrum check at one point against an independent eigen-solve of the same matrix.
+  const PhysicalGains g = ToPhysical(BandwidthGains(1, 5.0, 0.01));
+  const MatrixXd M = InterconnectionMatrix(p, g, DisturbanceCompensation::kObserver);
+  EXPECT_NEAR(SpectralAbscissa(M), Eigen::EigenSolver<MatrixXd>(M).eigenvalues().real().maxCoeff(),
+              1e-9 * M.norm());
+}
+
+TEST(ExactStability, UnstableReducedLoopHasNoTLimit) {
+  // B0 = −B reverses the control action: unstable even for T → 0.
+  Plant p = PaperPlant(0.1);
+  p.B_model(0, 0) = -1.0;
+  const PhysicalGains g = ToPhysical(BandwidthGains(1, 1.0, 0.5));
+  EXPECT_FALSE(ReducedLoopIsHurwitz(p, g, DisturbanceCompensation::kObserver));
+  EXPECT_EQ(MaxStableTimeConstant(p, g, DisturbanceCompensation::kObserver).status,
+            TimeConstantLimit::Status::kUnstableAsTtoZero);
+  EXPECT_TRUE(StableOmegaIntervals(p, BandwidthGains(1, 1.0, 0.5), DisturbanceCompensation::kObserver,
+                                   LogScanOptions{})
+                  .empty());
+}
+
+TEST(Spectral, BalancingPreservesEigenvalues) {
+  // A badly scaled similarity D A D⁻¹ of a matrix with known eigenvalues −1, −2, −3.
+  MatrixXd A(3, 3);
+  A << -1, 1, 0, 0, -2, 1, 0, 0, -3;
+  const VectorXd d = (VectorXd(3) << 1e-6, 1.0, 1e6).finished();
+  const MatrixXd B = d.asDiagonal() * A * d.cwiseInverse().asDiagonal();
+  const MatrixXd Bb = Balance(B);
+  EXPECT_LT(Bb.cwiseAbs().maxCoeff(), 1e3);
+  const Eigen::VectorXcd ev = Eigenvalues(B);
+  const Eigen::VectorXcd ref = (Eigen::VectorXcd(3) << -1.0, -2.0, -3.0).finished();
+  EXPECT_LE(testing::SpectrumDistance(ev, ref), 1e-12);
+  EXPECT_NEAR(SpectralAbscissa(B), -1.0, 1e-12);
+  EXPECT_THROW(SpectralAbscissa(MatrixXd(2, 3)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace adrcert

@@ -1,0 +1,217 @@
+#include "adrcert/scenario.h"
+
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace adrcert {
+namespace {
+
+// The full example of INTERFACES.md "Scenario file".
+const char* kInterfacesExample = R"({
+  "plant":   { "B": [[1.0]], "T": [0.1], "B_model": [[1.0]] },
+  "gains":   { "omega": 4.0, "kappa": 0.01, "observer": [3, 3, 1], "controller": [1, 2] },
+  "certificate": { "Qc": "identity", "Qo": "identity" },
+  "compensation": { "w_c": true, "h_u": "none" },
+  "disturbance": { "friction": { "fc": [0.5], "ft": 1000 },
+                   "q": { "type": "sine", "amplitude": [0.1], "omega": [2.0] } },
+  "bounds": { "h1a": 0, "h1b": 0, "h2a": 0, "h2b": 0,
+              "qz1": 0, "qz2": 0, "qu": 0, "qt": 0 },
+  "trajectory": { "type": "sine", "amplitude": [1.0], "omega": [10.0] },
+  "simulation": { "t_final": 20.0, "mode": "continuous",
+                  "initial": { "x1": [0], "x2": [0], "u": [0], "z1": [0], "z2": [0], "z3": [0] } }
+})";
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseScenario(text, "s.json");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// One check per validation path: the message names the field (and the value).
+void ExpectError(const std::string& text, const std::string& needle) {
+  const std::string msg = ErrorOf(text);
+  ASSERT_FALSE(msg.empty()) << "accepted: " << text;
+  EXPECT_NE(msg.find(needle), std::string::npos) << "message: " << msg;
+  EXPECT_EQ(msg.rfind("s.json: ", 0), 0u) << msg;
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+}
+
+const std::string kPlant = R"("plant": {"B": 1, "T": 0.1})";
+const std::string kGains = R"("gains": {"omega": 1, "kappa": 0.01})";
+std::string With(const std::string& extra) { return "{" + kPlant + ", " + kGains + extra + "}"; }
+
+TEST(Scenario, ParsesTheInterfacesExample) {
+  const Scenario s = ParseScenario(kInterfacesExample, "example");
+  EXPECT_EQ(s.n(), 1);
+  EXPECT_EQ(s.gains_form, GainsForm::kScaled);
+  EXPECT_DOUBLE_EQ(s.scaled.omega, 4.0);
+  EXPECT_DOUBLE_EQ(s.scaled.kappa, 0.01);
+  EXPECT_DOUBLE_EQ(s.physical.K3[0], 64.0);          // K̄3 ω³ = 1·4³
+  EXPECT_DOUBLE_EQ(s.physical.Kp[0], 1.0 * 0.04 * 0.04);  // K̄p (κω)²
+  ASSERT_TRUE(s.disturbance.friction.has_value());
+  EXPECT_DOUBLE_EQ(s.disturbance.friction->ft, 1000.0);
+  ASSERT_TRUE(s.disturbance.q.has_value());
+  EXPECT_DOUBLE_EQ(s.disturbance.q->omega[0], 2.0);
+  EXPECT_DOUBLE_EQ(s.compensation.fc[0], 0.5);  // defaults to the friction model's
+  EXPECT_EQ(s.compensation.w_c, DisturbanceCompensation::kObserver);
+  EXPECT_TRUE(s.weights.Qc.isIdentity(0.0));
+  EXPECT_EQ(s.simulation.mode, SimulationSettings::Mode::kContinuous);
+}
+
+TEST(Scenario, DefaultsAndBroadcasting) {
+  const Scenario s = ParseScenario(R"({"plant": {"B": [[2, 0.1], [0, 3]], "T": 0.01},
+      "gains": {"omega": 10, "kappa": 0.5, "observer": [3, [3, 4], 1]}})");
+  EXPECT_EQ(s.n(), 2);
+  EXPECT_DOUBLE_EQ(s.plant.T[1], 0.01);
+  EXPECT_TRUE(s.plant.model_matches());
+  EXPECT_DOUBLE_EQ(s.scaled.k2[1], 4.0);
+  EXPECT_DOUBLE_EQ(s.scaled.kd[0], 2.0);  // default controller (1, 2)
+  EXPECT_EQ(s.weights.Qo.rows(), 6);
+  EXPECT_EQ(s.trajectory.amplitude.size(), 2);
+  EXPECT_DOUBLE_EQ(s.simulation.t_final, 20.0);
+  EXPECT_EQ(s.compensation.h_u, HuDesign::kNone);
+}
+
+TEST(Scenario, PhysicalGainsAndConversions) {
+  // Paper Table 2 (horizontal axis, vertical axis).
+  const Scenario s = ParseScenario(R"({"plant": {"B": [[0.2, 0], [0, 0.0333333333333]], "T": 0.001},
+      "gains": {"Kp": [225, 225], "Kd": [24, 24], "K1": [1200, 240], "K2": [5.7e5, 2.28e4],
+                "K3": [1e8, 0.8e6]}})");
+  EXPECT_EQ(s.gains_form, GainsForm::kPhysical);
+  // Default scaling ω = max K1/3 = 400, κ = (max Kd / 2)/ω = 0.03.
+  EXPECT_DOUBLE_EQ(s.scaled.omega, 400.0);
+  EXPECT_DOUBLE_EQ(s.scaled.kappa, 0.03);
+  EXPECT_DOUBLE_EQ(s.scaled.k1[0], 3.0);
+  EXPECT_DOUBLE_EQ(s.scaled.kd[0], 2.0);
+  const PhysicalGains back = ToPhysical(s.scaled);
+  EXPECT_NEAR(back.K3[0], 1e8, 1e-6);
+  EXPECT_NEAR(back.K2[1], 2.28e4, 1e-9);
+  EXPECT_NEAR(back.Kp[1], 225, 1e-12);
+  // An explicit scaling choice is honoured.
+  const Scenario t = ParseScenario(R"({"plant": {"B": 1, "T": 0.001},
+      "gains": {"Kp": 225, "Kd": 24, "K1": 1200, "K2": 5.7e5, "K3": 1e8, "omega": 100, "kappa": 0.5}})");
+  EXPECT_DOUBLE_EQ(t.scaled.omega, 100.0);
+  EXPECT_DOUBLE_EQ(t.scaled.k1[0], 12.0);
+  EXPECT_DOUBLE_EQ(t.scaled.kp[0], 225.0 / 2500.0);
+}
+
+TEST(Scenario, RoundTripScaledPhysical) {
+  ScaledGains g = BandwidthGains(2, 7.0, 0.2);
+  g.k2[1] = 4.5;
+  const ScaledGains h = ToScaled(ToPhysical(g), g.omega, g.kappa);
+  EXPECT_TRUE(h.k1.isApprox(g.k1, 1e-15));
+  EXPECT_TRUE(h.k2.isApprox(g.k2, 1e-15));
+  EXPECT_TRUE(h.k3.isApprox(g.k3, 1e-15));
+  EXPECT_TRUE(h.kp.isApprox(g.kp, 1e-15));
+  EXPECT_TRUE(h.kd.isApprox(g.kd, 1e-15));
+  const ScalingChoice c = DefaultScaling(ToPhysical(BandwidthGains(1, 7.0, 0.2)));
+  EXPECT_NEAR(c.omega, 7.0, 1e-14);
+  EXPECT_NEAR(c.kappa, 0.2, 1e-14);
+  EXPECT_THROW(ToScaled(ToPhysical(g), -1.0, 1.0), std::invalid_argument);
+}
+
+TEST(Scenario, MalformedJsonHasLineAndColumn) {
+  ExpectError("{\n  \"plant\": {\"B\": 1,, }\n}", "line 2, column");
+  ExpectError("", "malformed JSON");
+  ExpectError("[1, 2]", "expected a JSON object");
+}
+
+TEST(Scenario, UnknownKeys) {
+  ExpectError(With(R"(, "plnt": {})"), "unknown key 'plnt'");
+  ExpectError(R"({"plant": {"B": 1, "T": 0.1, "Tau": 1}, )" + kGains + "}", "unknown key 'plant.Tau'");
+  ExpectError(With(R"(, "simulation": {"initial": {"x3": [0]}})"), "unknown key 'simulation.initial.x3'");
+  ExpectError(With(R"(, "disturbance": {"friction": {"fc": 1, "fs": 2}})"),
+              "unknown key 'disturbance.friction.fs'");
+}
+
+TEST(Scenario, PlantValidation) {
+  ExpectError(R"({"plant": {"T": 0.1}, )" + kGains + "}", "plant.B = missing");
+  ExpectError(R"({"plant": {"B": 1}, )" + kGains + "}", "plant.T = missing");
+  ExpectError(R"({"plant": {"B": 1, "T": -0.1}, )" + kGains + "}", "plant.T[0] = -0.1");
+  ExpectError(R"({"plant": {"B": 1, "T": 0}, )" + kGains + "}", "plant.T[0] = 0");
+  ExpectError(R"({"plant": {"B": 0, "T": 0.1}, )" + kGains + "}", "plant.B = a singular matrix");
+  ExpectError(R"({"plant": {"B": [[1, 0], [0, 1e-13]], "T": 0.1}, )" + kGains + "}",
+              "condition number");
+  ExpectError(R"({"plant": {"B": [[1, 0], [0, 1]], "T": [0.1, 0.1, 0.1]}, )" + kGains + "}",
+              "plant.T = an array of length 3: expected length 2");
+  ExpectError(R"({"plant": {"B": [[1, 0], [0]], "T": 0.1}, )" + kGains + "}", "plant.B[1]");
+  ExpectError(R"({"plant": {"B": 1, "T": 0.1, "B_model": [[1, 0], [0, 1]]}, )" + kGains + "}",
+              "plant.B_model");
+  ExpectError(R"({"plant": {"B": 1, "T": 0.1, "B_model": 0}, )" + kGains + "}", "plant.B_model");
+  ExpectError(R"({"plant": {"B": "one", "T": 0.1}, )" + kGains + "}", "plant.B");
+  ExpectError(R"({"plant": {"B": 1, "T": true}, )" + kGains + "}", "plant.T");
+  ExpectError(R"({)" + kGains + "}", "plant = missing");
+}
+
+TEST(Scenario, GainsValidation) {
+  ExpectError("{" + kPlant + R"(, "gains": {"omega": 0, "kappa": 0.01}})", "gains.omega = 0");
+  ExpectError("{" + kPlant + R"(, "gains": {"omega": 1, "kappa": -2}})", "gains.kappa = -2");
+  ExpectError("{" + kPlant + R"(, "gains": {"kappa": 0.1}})", "gains.omega = missing");
+  ExpectError("{" + kPlant + R"(, "gains": {"omega": 1}})", "gains.kappa = missing");
+  // K̄1 K̄2 = 1 < K̄3 = 2: not Hurwitz (Routh).
+  ExpectError("{" + kPlant + R"(, "gains": {"omega": 1, "kappa": 1, "observer": [1, 1, 2]}})",
+              "K1*K2 > K3");
+  ExpectError("{" + kPlant + R"(, "gains": {"omega": 1, "kappa": 1, "observer": [3, -3, 1]}})",
+              "gains.observer[1][0] = -3");
+  ExpectError("{" + kPlant + R"(, "gains": {"omega": 1, "kappa": 1, "controller": [1, 0]}})",
+              "gains.controller[1][0] = 0");
+  ExpectError("{" + kPlant + R"(, "gains": {"omega": 1, "kappa": 1, "controller": [1]}})",
+              "gains.controller");
+  ExpectError("{" + kPlant + R"(, "gains": {"omega": 1, "kappa": 1, "observer": [3, [3, 3], 1]}})",
+              "gains.observer[1] = an array of length 2: expected length 1");
+  ExpectError("{" + kPlant + R"(, "gains": {"Kp": 1, "Kd": 2, "K1": 3, "K2": 3}})", "gains.K3 = missing");
+  ExpectError("{" + kPlant + R"(, "gains": {"Kp": 1, "Kd": 2, "K1": 3, "K2": 3, "K3": 10}})", "K1*K2 > K3");
+  ExpectError("{" + kPlant + R"(, "gains": {"Kp": -1, "Kd": 2, "K1": 3, "K2": 3, "K3": 1}})", "gains.Kp[0] = -1");
+  ExpectError("{" + kPlant +
+                  R"(, "gains": {"Kp": 1, "Kd": 2, "K1": 3, "K2": 3, "K3": 1, "observer": [3, 3, 1]}})",
+              "not both");
+  ExpectError("{" + kPlant + "}", "gains = missing");
+}
+
+TEST(Scenario, CertificateAndOtherSections) {
+  ExpectError(With(R"(, "certificate": {"Qc": "eye"})"), "certificate.Qc = \"eye\"");
+  ExpectError(With(R"(, "certificate": {"Qc": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]})"), "certificate.Qc");
+  ExpectError(With(R"(, "certificate": {"Qc": [[1, 2], [2, 1]]})"), "positive definite");
+  ExpectError(With(R"(, "certificate": {"Qo": [[1, 0.1, 0], [0, 1, 0], [0, 0, 1]]})"), "symmetric");
+  ExpectError(With(R"(, "compensation": {"h_u": "model"})"), "compensation.h_u = \"model\"");
+  ExpectError(With(R"(, "compensation": {"w_c": 1})"), "compensation.w_c = 1: expected true or false");
+  ExpectError(With(R"(, "compensation": {"h_u": "reference"})"), "compensation.ft");
+  ExpectError(With(R"(, "disturbance": {"friction": {"fc": -1}})"), "disturbance.friction.fc[0] = -1");
+  ExpectError(With(R"(, "disturbance": {"q": {"type": "square", "amplitude": 1}})"),
+              "disturbance.q.type = \"square\"");
+  ExpectError(With(R"(, "disturbance": {"q": {"amplitude": 1}})"), "disturbance.q.omega = missing");
+  ExpectError(With(R"(, "bounds": {"qt": -1})"), "bounds.qt = -1");
+  ExpectError(With(R"(, "trajectory": {"type": "constant", "amplitude": 1, "omega": 2})"),
+              "trajectory.omega");
+  ExpectError(With(R"(, "simulation": {"t_final": 0})"), "simulation.t_final = 0");
+  ExpectError(With(R"(, "simulation": {"mode": "discrete"})"), "simulation.mode = \"discrete\"");
+  ExpectError(With(R"(, "simulation": {"sample_rate": -5})"), "simulation.sample_rate = -5");
+  ExpectError(With(R"(, "description": 5)"), "description = 5");
+  // A valid custom weight and w_c off parse.
+  const Scenario s = ParseScenario(With(R"(, "certificate": {"Qc": [[2, 0.5], [0.5, 1]]},
+      "compensation": {"w_c": false, "h_u": "estimate", "fc": 0.2, "ft": 100})"));
+  EXPECT_DOUBLE_EQ(s.weights.Qc(0, 1), 0.5);
+  EXPECT_EQ(s.compensation.w_c, DisturbanceCompensation::kOff);
+  EXPECT_EQ(s.compensation.h_u, HuDesign::kEstimate);
+}
+
+TEST(Scenario, FilesAndShippedScenarios) {
+  EXPECT_THROW(LoadScenarioFile("/nonexistent/file.json"), std::invalid_argument);
+  for (const char* name : {"paper_plant.json", "table2_gains.json", "small_qc.json"}) {
+    const std::string path = std::string(ADRCERT_SOURCE_DIR) + "/notebooks-data/scenarios/" + name;
+    EXPECT_NO_THROW(LoadScenarioFile(path)) << path;
+  }
+  const Scenario d = DefaultScenario();
+  EXPECT_EQ(d.n(), 1);
+  EXPECT_DOUBLE_EQ(d.plant.T[0], 0.1);
+  EXPECT_DOUBLE_EQ(d.scaled.kappa, 0.01);
+}
+
+}  // namespace
+}  // namespace adrcert
