@@ -1,13 +1,12 @@
 // adrcert: command-line front end over the adrcert library (INTERFACES.md "Commands").
 // Exit codes: 0 done; 2 bad input (one line on stderr naming what is wrong).
 
+#include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
 #include <optional>
 #include <stdexcept>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "adrcert/analysis.h"
 #include "adrcert/report.h"
@@ -28,7 +27,8 @@ struct BandwidthFlags {
 };
 
 void AddBandwidthFlags(CLI::App* cmd, BandwidthFlags& f) {
-  cmd->add_option("--kappa", f.kappa, "relative controller bandwidth kappa (overrides the scenario)");
+  cmd->add_option("--kappa", f.kappa,
+                  "relative controller bandwidth kappa (overrides the scenario)");
   cmd->add_option("--omega-min", f.omega_min, "lower end of the searched omega range [rad/s]")
       ->capture_default_str();
   cmd->add_option("--omega-max", f.omega_max, "upper end of the searched omega range [rad/s]")
@@ -46,10 +46,14 @@ int RunBandwidth(const std::string& path, const BandwidthFlags& f, bool as_json)
   opt.scan.points_per_decade = f.points_per_decade;
   if (std::string err = opt.Validate(); !err.empty()) {
     // Name the CLI flag rather than the option struct field.
-    if (err.rfind("omega range lo", 0) == 0) err = "--omega-min" + err.substr(14);
-    else if (err.rfind("omega range hi", 0) == 0) err = "--omega-max" + err.substr(14);
-    else if (err.rfind("points_per_decade", 0) == 0) err = "--points-per-decade" + err.substr(17);
-    else if (err.rfind("kappa", 0) == 0) err = "--kappa" + err.substr(5);
+    if (err.rfind("omega range lo", 0) == 0)
+      err = "--omega-min" + err.substr(14);
+    else if (err.rfind("omega range hi", 0) == 0)
+      err = "--omega-max" + err.substr(14);
+    else if (err.rfind("points_per_decade", 0) == 0)
+      err = "--points-per-decade" + err.substr(17);
+    else if (err.rfind("kappa", 0) == 0)
+      err = "--kappa" + err.substr(5);
     throw std::invalid_argument(err);
   }
   const adrcert::BandwidthResult r = adrcert::Bandwidth(s, opt);
@@ -78,7 +82,8 @@ int main(int argc, char** argv) {
   std::string certify_path;
   bool certify_json = false;
   CLI::App* certify = app.add_subcommand(
-      "certify", "exact stability and the paper's Q_Y1 certificate at the scenario's (omega, kappa)");
+      "certify",
+      "exact stability and the paper's Q_Y1 certificate at the scenario's (omega, kappa)");
   certify->add_option("SCENARIO", certify_path, "scenario JSON file (default: built-in)")
       ->check(CLI::ExistingFile);
   certify->add_flag("--json", certify_json, "print one JSON object on stdout");

@@ -1,13 +1,13 @@
 // End-to-end tests of build/bin/adrcert: exit codes, one-line errors, JSON keys.
+#include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -23,16 +23,17 @@ std::string Slurp(const std::string& path) {
   return ss.str();
 }
 
-std::string Dir() { return ::testing::TempDir(); }
+// Per-process names: ctest runs the tests of this file in parallel processes.
+std::string Dir() { return ::testing::TempDir() + "/adrcert_cli_" + std::to_string(getpid()); }
 
 std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = Dir() + "/adrcert_cli_" + name;
+  const std::string path = Dir() + "_" + name;
   std::ofstream(path) << text;
   return path;
 }
 
 Result RunCli(const std::string& args) {
-  const std::string out = Dir() + "/adrcert_cli_stdout", err = Dir() + "/adrcert_cli_stderr";
+  const std::string out = Dir() + "_stdout", err = Dir() + "_stderr";
   const std::string cmd = std::string(ADRCERT_CLI_PATH) + " " + args + " >" + out + " 2>" + err;
   const int status = std::system(cmd.c_str());
   Result r;
@@ -81,8 +82,10 @@ TEST(Cli, BandwidthJsonKeys) {
 }
 
 TEST(Cli, BandwidthKappaOverrideAndRange) {
-  const std::string path = std::string(ADRCERT_SOURCE_DIR) + "/notebooks-data/scenarios/small_qc.json";
-  const Result r = RunCli("bandwidth " + path + " --json --kappa 1 --omega-min 1e-3 --omega-max 1e5");
+  const std::string path =
+      std::string(ADRCERT_SOURCE_DIR) + "/notebooks-data/scenarios/small_qc.json";
+  const Result r =
+      RunCli("bandwidth " + path + " --json --kappa 1 --omega-min 1e-3 --omega-max 1e5");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["kappa"].get<double>(), 1.0);
@@ -93,7 +96,8 @@ TEST(Cli, BandwidthKappaOverrideAndRange) {
 }
 
 TEST(Cli, CertifyJsonKeys) {
-  const std::string path = std::string(ADRCERT_SOURCE_DIR) + "/notebooks-data/scenarios/small_qc.json";
+  const std::string path =
+      std::string(ADRCERT_SOURCE_DIR) + "/notebooks-data/scenarios/small_qc.json";
   const Result r = RunCli("certify " + path + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -107,7 +111,8 @@ TEST(Cli, CertifyJsonKeys) {
 }
 
 TEST(Cli, CertifyTextForPhysicalGains) {
-  const std::string path = std::string(ADRCERT_SOURCE_DIR) + "/notebooks-data/scenarios/table2_gains.json";
+  const std::string path =
+      std::string(ADRCERT_SOURCE_DIR) + "/notebooks-data/scenarios/table2_gains.json";
   const Result r = RunCli("certify " + path);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("exact closed loop"), std::string::npos);
@@ -124,12 +129,19 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
   ExpectBadInput("bandwidth --omega-min 10 --omega-max 1", "--omega-max = 1");
   ExpectBadInput("bandwidth --points-per-decade 0", "--points-per-decade");
   ExpectBadInput("certify --bogus", "bogus");
-  ExpectBadInput("certify " + WriteFile("bad.json", "{\"plant\": {\"B\": 1, \"T\": -1}, \"gains\": {\"omega\": 1, \"kappa\": 1}}"),
-                 "plant.T[0] = -1");
+  ExpectBadInput(
+      "certify " +
+          WriteFile("bad.json",
+                    "{\"plant\": {\"B\": 1, \"T\": -1}, \"gains\": {\"omega\": 1, \"kappa\": 1}}"),
+      "plant.T[0] = -1");
   ExpectBadInput("certify " + WriteFile("malformed.json", "{\n\"plant\": }"), "line 2, column");
-  ExpectBadInput("bandwidth " + WriteFile("unknown.json", "{\"plant\": {\"B\": 1, \"T\": 1}, \"gains\": {\"omega\": 1, \"kappa\": 1}, \"x\": 1}"),
+  ExpectBadInput("bandwidth " + WriteFile("unknown.json",
+                                          "{\"plant\": {\"B\": 1, \"T\": 1}, \"gains\": "
+                                          "{\"omega\": 1, \"kappa\": 1}, \"x\": 1}"),
                  "unknown key 'x'");
-  ExpectBadInput("certify --json " + WriteFile("singular.json", "{\"plant\": {\"B\": [[1, 2], [2, 4]], \"T\": 1}, \"gains\": {\"omega\": 1, \"kappa\": 1}}"),
+  ExpectBadInput("certify --json " + WriteFile("singular.json",
+                                               "{\"plant\": {\"B\": [[1, 2], [2, 4]], \"T\": 1}, "
+                                               "\"gains\": {\"omega\": 1, \"kappa\": 1}}"),
                  "plant.B");
 }
 

@@ -1,9 +1,9 @@
 #include "adrcert/error_dynamics.h"
 
-#include <random>
+#include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <gtest/gtest.h>
+#include <random>
 
 #include "adrcert/interconnection.h"
 #include "adrcert/scaling.h"
@@ -95,8 +95,8 @@ TEST(ErrorDynamics, ScaledEqualsSimilarityTransform) {
     const ScaledGains g = testing::RandomScaledGains(rng, n);
     const MatrixXd As = ScaledErrorDynamicsMatrix(plant, g);
     const VectorXd s = ErrorScalingDiagonal(n, g.omega, g.kappa);
-    const MatrixXd ref = s.asDiagonal() * ErrorDynamicsMatrix(plant, ToPhysical(g)) *
-                         s.cwiseInverse().asDiagonal();
+    const MatrixXd ref =
+        s.asDiagonal() * ErrorDynamicsMatrix(plant, ToPhysical(g)) * s.cwiseInverse().asDiagonal();
     // Entry-wise relative comparison: the entries span ω⁻¹ … ω³.
     for (Eigen::Index i = 0; i < As.rows(); ++i)
       for (Eigen::Index j = 0; j < As.cols(); ++j)
@@ -142,8 +142,10 @@ TEST(ErrorDynamics, ReducedLoopIsTheSmallTLimit) {
   ScaledGains sg = testing::RandomScaledGains(rng, n);
   sg.omega = 1.0;
   const PhysicalGains g = ToPhysical(sg);
-  const Eigen::VectorXcd full = Eigenvalues(InterconnectionMatrix(plant, g, DisturbanceCompensation::kObserver));
-  const Eigen::VectorXcd red = Eigenvalues(ReducedInterconnectionMatrix(plant, g, DisturbanceCompensation::kObserver));
+  const Eigen::VectorXcd full =
+      Eigenvalues(InterconnectionMatrix(plant, g, DisturbanceCompensation::kObserver));
+  const Eigen::VectorXcd red =
+      Eigenvalues(ReducedInterconnectionMatrix(plant, g, DisturbanceCompensation::kObserver));
   int fast = 0;
   Eigen::VectorXcd slow(5 * n);
   for (Eigen::Index i = 0, k = 0; i < full.size(); ++i) {

@@ -1,9 +1,9 @@
 #include "adrcert/exact_stability.h"
 
+#include <gtest/gtest.h>
+
 #include <complex>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "adrcert/spectral.h"
 #include "test_util.h"
@@ -32,13 +32,17 @@ double OmegaMax(const Plant& plant, double kappa, DisturbanceCompensation wc) {
 //          + (κ² + 6κ + 3) ω² s³ + (3κ² + 6κ + 1) ω³ s² + (3κ² + 2κ) ω⁴ s + κ² ω⁵  (w_c on).
 TEST(ExactStability, PaperPlantOmegaMaxMatchesRouthHurwitz) {
   EXPECT_NEAR(OmegaMax(PaperPlant(0.1), 0.01, DisturbanceCompensation::kObserver) /
-                  336.128452535848088878889798791, 1.0, 1e-9);
+                  336.128452535848088878889798791,
+              1.0, 1e-9);
   EXPECT_NEAR(OmegaMax(PaperPlant(0.1), 0.01, DisturbanceCompensation::kOff) /
-                  1997.56519225987046850787409158, 1.0, 1e-9);
+                  1997.56519225987046850787409158,
+              1.0, 1e-9);
   EXPECT_NEAR(OmegaMax(PaperPlant(1.0), 0.5, DisturbanceCompensation::kObserver) /
-                  0.999738556389860910140206925336, 1.0, 1e-9);
+                  0.999738556389860910140206925336,
+              1.0, 1e-9);
   EXPECT_NEAR(OmegaMax(PaperPlant(1.0), 0.5, DisturbanceCompensation::kOff) /
-                  1.44413631092348409387530071361, 1.0, 1e-9);
+                  1.44413631092348409387530071361,
+              1.0, 1e-9);
 }
 
 TEST(ExactStability, HandCheckedCharacteristicPolynomial) {
@@ -71,7 +75,8 @@ TEST(ExactStability, OmegaMaxTimesTIsConstant) {
   // MATH.md §3: for the paper plant the stable set is (0, ω_max) with ω_max ∝ 1/T.
   const double ref = OmegaMax(PaperPlant(1.0), 0.01, DisturbanceCompensation::kObserver);
   for (double T : {1e-3, 0.01, 0.1, 3.0, 30.0})
-    EXPECT_NEAR(OmegaMax(PaperPlant(T), 0.01, DisturbanceCompensation::kObserver) * T / ref, 1.0, 1e-8)
+    EXPECT_NEAR(OmegaMax(PaperPlant(T), 0.01, DisturbanceCompensation::kObserver) * T / ref, 1.0,
+                1e-8)
         << "T = " << T;
 }
 
@@ -98,7 +103,8 @@ TEST(ExactStability, IntervalEndsAreSignChangesOfTheSpectralAbscissa) {
 TEST(ExactStability, MaxStableTimeConstantMatchesOmegaMax) {
   // By the time scaling, T_max at ω = 1 equals ω_max · T at T = 1.
   const PhysicalGains g = ToPhysical(BandwidthGains(1, 1.0, 0.5));
-  const TimeConstantLimit lim = MaxStableTimeConstant(PaperPlant(1.0), g, DisturbanceCompensation::kObserver);
+  const TimeConstantLimit lim =
+      MaxStableTimeConstant(PaperPlant(1.0), g, DisturbanceCompensation::kObserver);
   ASSERT_EQ(lim.status, TimeConstantLimit::Status::kFound);
   EXPECT_NEAR(lim.T_max[0] / 0.999738556389860910140206925336, 1.0, 1e-9);
   // Coupled two-axis plant: stable just below s_max, unstable just above.
@@ -120,8 +126,8 @@ TEST(ExactStability, ModelMismatchAndCompensationOff) {
   Plant p = PaperPlant(0.1);
   const double nominal = OmegaMax(p, 0.01, DisturbanceCompensation::kObserver);
   p.B_model(0, 0) = 3.0;
-  const IntervalSet mism = StableOmegaIntervals(p, BandwidthGains(1, 1.0, 0.01),
-                                                DisturbanceCompensation::kObserver, LogScanOptions{});
+  const IntervalSet mism = StableOmegaIntervals(
+      p, BandwidthGains(1, 1.0, 0.01), DisturbanceCompensation::kObserver, LogScanOptions{});
   ASSERT_FALSE(mism.empty());
   ASSERT_TRUE(mism.sup().has_value());
   EXPECT_GT(std::abs(*mism.sup() / nominal - 1.0), 1e-3);
@@ -140,8 +146,8 @@ TEST(ExactStability, UnstableReducedLoopHasNoTLimit) {
   EXPECT_FALSE(ReducedLoopIsHurwitz(p, g, DisturbanceCompensation::kObserver));
   EXPECT_EQ(MaxStableTimeConstant(p, g, DisturbanceCompensation::kObserver).status,
             TimeConstantLimit::Status::kUnstableAsTtoZero);
-  EXPECT_TRUE(StableOmegaIntervals(p, BandwidthGains(1, 1.0, 0.5), DisturbanceCompensation::kObserver,
-                                   LogScanOptions{})
+  EXPECT_TRUE(StableOmegaIntervals(p, BandwidthGains(1, 1.0, 0.5),
+                                   DisturbanceCompensation::kObserver, LogScanOptions{})
                   .empty());
 }
 

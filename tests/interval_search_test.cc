@@ -1,8 +1,8 @@
 #include "adrcert/interval_search.h"
 
-#include <stdexcept>
-
 #include <gtest/gtest.h>
+
+#include <stdexcept>
 
 namespace adrcert {
 namespace {

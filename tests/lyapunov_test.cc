@@ -1,11 +1,11 @@
 #include "adrcert/lyapunov.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
 #include <limits>
 #include <random>
 #include <stdexcept>
-
-#include <Eigen/Dense>
-#include <gtest/gtest.h>
 
 #include "adrcert/error_dynamics.h"
 #include "test_util.h"
@@ -55,8 +55,9 @@ TEST(Lyapunov, ControllerBlockClosedForm) {
 TEST(Lyapunov, TriplePoleBandwidthObserver) {
   // H̄o for K̄o = (3, 3, 1): a triple eigenvalue at −1 (defective), the bandwidth case.
   for (int n : {1, 2, 3}) {
-    const Eigen::MatrixXd H = Ho(Eigen::VectorXd::Constant(n, 3.0), Eigen::VectorXd::Constant(n, 3.0),
-                                 Eigen::VectorXd::Constant(n, 1.0));
+    const Eigen::MatrixXd H =
+        Ho(Eigen::VectorXd::Constant(n, 3.0), Eigen::VectorXd::Constant(n, 3.0),
+           Eigen::VectorXd::Constant(n, 1.0));
     const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(3 * n, 3 * n);
     const LyapunovSolution s = SolveContinuousLyapunov(H, Q);
     const Eigen::MatrixXd ref = KroneckerSolve(H, Q);
@@ -108,8 +109,9 @@ TEST(Lyapunov, RandomStableAgainstKronecker) {
 
 TEST(Lyapunov, ScaleInvariantResidual) {
   // Scaling H by 1e6 scales P by 1e-6; the relative residual stays at round-off level.
-  const Eigen::MatrixXd H0 = Ho(Eigen::VectorXd::Constant(1, 3.0), Eigen::VectorXd::Constant(1, 3.0),
-                                Eigen::VectorXd::Constant(1, 1.0));
+  const Eigen::MatrixXd H0 =
+      Ho(Eigen::VectorXd::Constant(1, 3.0), Eigen::VectorXd::Constant(1, 3.0),
+         Eigen::VectorXd::Constant(1, 1.0));
   const Eigen::MatrixXd Q = Eigen::Matrix3d::Identity();
   const LyapunovSolution a = SolveContinuousLyapunov(H0, Q);
   const LyapunovSolution b = SolveContinuousLyapunov(1e6 * H0, Q);
@@ -126,8 +128,9 @@ TEST(Lyapunov, RejectsNonUniqueAndBadInput) {
   Eigen::Matrix2d Hrot;
   Hrot << 0, 1, -1, 0;  // ±i: λ + conj(λ) = 0
   EXPECT_THROW(SolveContinuousLyapunov(Hrot, Eigen::Matrix2d::Identity()), std::invalid_argument);
-  EXPECT_THROW(SolveContinuousLyapunov(Eigen::MatrixXd::Identity(2, 3), Eigen::Matrix2d::Identity()),
-               std::invalid_argument);
+  EXPECT_THROW(
+      SolveContinuousLyapunov(Eigen::MatrixXd::Identity(2, 3), Eigen::Matrix2d::Identity()),
+      std::invalid_argument);
   EXPECT_THROW(SolveContinuousLyapunov(-Eigen::Matrix2d::Identity(), Eigen::Matrix3d::Identity()),
                std::invalid_argument);
   Eigen::Matrix2d Qn;

@@ -1,9 +1,9 @@
 #include "adrcert/paper_certificate.h"
 
-#include <random>
+#include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <gtest/gtest.h>
+#include <random>
 
 #include "adrcert/error_dynamics.h"
 #include "adrcert/exact_stability.h"
@@ -85,7 +85,8 @@ TEST(PaperCertificate, CertificateImpliesStabilityAndDecayRate) {
       EXPECT_GT(pc.decay_margin, 0.0);
       EXPECT_LT(alpha, 0.0) << "certified but unstable, trial " << trial;
       EXPECT_LE(alpha, -0.5 * g.omega * pc.decay_margin * (1 - 1e-6)) << "trial " << trial;
-      EXPECT_TRUE(AnalyzeExactStability(plant, ToPhysical(g), DisturbanceCompensation::kObserver).stable);
+      EXPECT_TRUE(
+          AnalyzeExactStability(plant, ToPhysical(g), DisturbanceCompensation::kObserver).stable);
       ASSERT_TRUE(pc.T_scale.has_value());
       EXPECT_GT(*pc.T_scale, 1.0);
     } else {
@@ -134,8 +135,8 @@ TEST(PaperCertificate, PaperPlantIdentityWeightsCertifyNothing) {
   // MATH.md §7: with Q̄c = Q̄o = I the condition certifies no ω for the paper's plant.
   const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
   for (double kappa : {0.01, 0.1, 1.0}) {
-    const IntervalSet set = PaperCertificateOmegaIntervals(
-        plant, BandwidthGains(1, 1.0, kappa), IdentityWeights(1), LogScanOptions{});
+    const IntervalSet set = PaperCertificateOmegaIntervals(plant, BandwidthGains(1, 1.0, kappa),
+                                                           IdentityWeights(1), LogScanOptions{});
     EXPECT_TRUE(set.empty()) << kappa;
   }
   // The structural reason: the upper-left [κQ̄c, X; Xᵀ, Q̄o] block alone is indefinite
@@ -165,7 +166,8 @@ TEST(PaperCertificate, IntervalsWithSmallQcAreCertifiedInside) {
   out.omega = iv.lo * (1 - 1e-6);
   EXPECT_FALSE(EvaluatePaperCertificate(plant, out, SmallQc(1)).certified);
   // The certified set lies inside the exact stable set (MATH.md §7 hierarchy).
-  const IntervalSet exact = StableOmegaIntervals(plant, g, DisturbanceCompensation::kObserver, LogScanOptions{});
+  const IntervalSet exact =
+      StableOmegaIntervals(plant, g, DisturbanceCompensation::kObserver, LogScanOptions{});
   ASSERT_EQ(exact.intervals.size(), 1u);
   EXPECT_LE(*iv.hi, *exact.sup());
 }
@@ -173,7 +175,8 @@ TEST(PaperCertificate, IntervalsWithSmallQcAreCertifiedInside) {
 TEST(PaperCertificate, NotApplicableWithModelMismatch) {
   Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 1e-3));
   plant.B_model(0, 0) = 1.1;
-  const PaperCertificate pc = EvaluatePaperCertificate(plant, BandwidthGains(1, 1.0, 1.0), SmallQc(1));
+  const PaperCertificate pc =
+      EvaluatePaperCertificate(plant, BandwidthGains(1, 1.0, 1.0), SmallQc(1));
   EXPECT_EQ(pc.status, PaperCertificate::Status::kNotApplicable);
   EXPECT_FALSE(pc.certified);
   EXPECT_TRUE(PaperCertificateOmegaIntervals(plant, BandwidthGains(1, 1.0, 1.0), SmallQc(1),

@@ -1,9 +1,9 @@
 #include "adrcert/positive_definite.h"
 
-#include <stdexcept>
+#include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <gtest/gtest.h>
+#include <stdexcept>
 
 namespace adrcert {
 namespace {

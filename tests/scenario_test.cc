@@ -1,10 +1,10 @@
 #include "adrcert/scenario.h"
 
+#include <gtest/gtest.h>
+
 #include <fstream>
 #include <stdexcept>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace adrcert {
 namespace {
@@ -52,7 +52,7 @@ TEST(Scenario, ParsesTheInterfacesExample) {
   EXPECT_EQ(s.gains_form, GainsForm::kScaled);
   EXPECT_DOUBLE_EQ(s.scaled.omega, 4.0);
   EXPECT_DOUBLE_EQ(s.scaled.kappa, 0.01);
-  EXPECT_DOUBLE_EQ(s.physical.K3[0], 64.0);          // K̄3 ω³ = 1·4³
+  EXPECT_DOUBLE_EQ(s.physical.K3[0], 64.0);               // K̄3 ω³ = 1·4³
   EXPECT_DOUBLE_EQ(s.physical.Kp[0], 1.0 * 0.04 * 0.04);  // K̄p (κω)²
   ASSERT_TRUE(s.disturbance.friction.has_value());
   EXPECT_DOUBLE_EQ(s.disturbance.friction->ft, 1000.0);
@@ -124,8 +124,10 @@ TEST(Scenario, MalformedJsonHasLineAndColumn) {
 
 TEST(Scenario, UnknownKeys) {
   ExpectError(With(R"(, "plnt": {})"), "unknown key 'plnt'");
-  ExpectError(R"({"plant": {"B": 1, "T": 0.1, "Tau": 1}, )" + kGains + "}", "unknown key 'plant.Tau'");
-  ExpectError(With(R"(, "simulation": {"initial": {"x3": [0]}})"), "unknown key 'simulation.initial.x3'");
+  ExpectError(R"({"plant": {"B": 1, "T": 0.1, "Tau": 1}, )" + kGains + "}",
+              "unknown key 'plant.Tau'");
+  ExpectError(With(R"(, "simulation": {"initial": {"x3": [0]}})"),
+              "unknown key 'simulation.initial.x3'");
   ExpectError(With(R"(, "disturbance": {"friction": {"fc": 1, "fs": 2}})"),
               "unknown key 'disturbance.friction.fs'");
 }
@@ -165,24 +167,31 @@ TEST(Scenario, GainsValidation) {
               "gains.controller");
   ExpectError("{" + kPlant + R"(, "gains": {"omega": 1, "kappa": 1, "observer": [3, [3, 3], 1]}})",
               "gains.observer[1] = an array of length 2: expected length 1");
-  ExpectError("{" + kPlant + R"(, "gains": {"Kp": 1, "Kd": 2, "K1": 3, "K2": 3}})", "gains.K3 = missing");
-  ExpectError("{" + kPlant + R"(, "gains": {"Kp": 1, "Kd": 2, "K1": 3, "K2": 3, "K3": 10}})", "K1*K2 > K3");
-  ExpectError("{" + kPlant + R"(, "gains": {"Kp": -1, "Kd": 2, "K1": 3, "K2": 3, "K3": 1}})", "gains.Kp[0] = -1");
-  ExpectError("{" + kPlant +
-                  R"(, "gains": {"Kp": 1, "Kd": 2, "K1": 3, "K2": 3, "K3": 1, "observer": [3, 3, 1]}})",
-              "not both");
+  ExpectError("{" + kPlant + R"(, "gains": {"Kp": 1, "Kd": 2, "K1": 3, "K2": 3}})",
+              "gains.K3 = missing");
+  ExpectError("{" + kPlant + R"(, "gains": {"Kp": 1, "Kd": 2, "K1": 3, "K2": 3, "K3": 10}})",
+              "K1*K2 > K3");
+  ExpectError("{" + kPlant + R"(, "gains": {"Kp": -1, "Kd": 2, "K1": 3, "K2": 3, "K3": 1}})",
+              "gains.Kp[0] = -1");
+  ExpectError(
+      "{" + kPlant +
+          R"(, "gains": {"Kp": 1, "Kd": 2, "K1": 3, "K2": 3, "K3": 1, "observer": [3, 3, 1]}})",
+      "not both");
   ExpectError("{" + kPlant + "}", "gains = missing");
 }
 
 TEST(Scenario, CertificateAndOtherSections) {
   ExpectError(With(R"(, "certificate": {"Qc": "eye"})"), "certificate.Qc = \"eye\"");
-  ExpectError(With(R"(, "certificate": {"Qc": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]})"), "certificate.Qc");
+  ExpectError(With(R"(, "certificate": {"Qc": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]})"),
+              "certificate.Qc");
   ExpectError(With(R"(, "certificate": {"Qc": [[1, 2], [2, 1]]})"), "positive definite");
   ExpectError(With(R"(, "certificate": {"Qo": [[1, 0.1, 0], [0, 1, 0], [0, 0, 1]]})"), "symmetric");
   ExpectError(With(R"(, "compensation": {"h_u": "model"})"), "compensation.h_u = \"model\"");
-  ExpectError(With(R"(, "compensation": {"w_c": 1})"), "compensation.w_c = 1: expected true or false");
+  ExpectError(With(R"(, "compensation": {"w_c": 1})"),
+              "compensation.w_c = 1: expected true or false");
   ExpectError(With(R"(, "compensation": {"h_u": "reference"})"), "compensation.ft");
-  ExpectError(With(R"(, "disturbance": {"friction": {"fc": -1}})"), "disturbance.friction.fc[0] = -1");
+  ExpectError(With(R"(, "disturbance": {"friction": {"fc": -1}})"),
+              "disturbance.friction.fc[0] = -1");
   ExpectError(With(R"(, "disturbance": {"q": {"type": "square", "amplitude": 1}})"),
               "disturbance.q.type = \"square\"");
   ExpectError(With(R"(, "disturbance": {"q": {"amplitude": 1}})"), "disturbance.q.omega = missing");

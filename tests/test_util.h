@@ -1,10 +1,9 @@
 #pragma once
 // Shared helpers for the test suites: seeded random models (fixed seeds only).
 
-#include <random>
-
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <random>
 
 #include "adrcert/gains.h"
 #include "adrcert/plant.h"
@@ -43,7 +42,11 @@ inline ScaledGains RandomScaledGains(std::mt19937& rng, int n) {
   ScaledGains g;
   g.omega = LogUniform(rng, 0.1, 100.0);
   g.kappa = LogUniform(rng, 0.01, 3.0);
-  g.k1.resize(n); g.k2.resize(n); g.k3.resize(n); g.kp.resize(n); g.kd.resize(n);
+  g.k1.resize(n);
+  g.k2.resize(n);
+  g.k3.resize(n);
+  g.kp.resize(n);
+  g.kd.resize(n);
   for (int i = 0; i < n; ++i) {
     // (s + a)(s² + 2ζ b s + b²)
     const double a = LogUniform(rng, 0.3, 3.0), b = LogUniform(rng, 0.3, 3.0);

@@ -38,8 +38,8 @@ BandwidthResult Bandwidth(const Scenario& s, const BandwidthOptions& options) {
   r.kappa = g.kappa;
   r.T = s.plant.T;
   r.exact = StableOmegaIntervals(s.plant, g, s.compensation.w_c, options.scan);
-  r.certificate_applicable = s.plant.model_matches() &&
-                             s.compensation.w_c == DisturbanceCompensation::kObserver;
+  r.certificate_applicable =
+      s.plant.model_matches() && s.compensation.w_c == DisturbanceCompensation::kObserver;
   if (r.certificate_applicable) {
     r.paper = PaperCertificateOmegaIntervals(s.plant, g, s.weights, options.scan);
   } else {

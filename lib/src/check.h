@@ -1,12 +1,11 @@
 #pragma once
 // Internal helpers for argument validation messages (not installed).
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
-
-#include <Eigen/Core>
 
 namespace adrcert::internal {
 
@@ -39,8 +38,7 @@ inline void CheckVectorSize(const Eigen::VectorXd& v, int n, const std::string& 
 inline void CheckMatrixSize(const Eigen::MatrixXd& M, int rows, int cols,
                             const std::string& field) {
   if (M.rows() != rows || M.cols() != cols)
-    Fail(field, "a " + Size(M.rows(), M.cols()) + " matrix",
-         "a " + Size(rows, cols) + " matrix");
+    Fail(field, "a " + Size(M.rows(), M.cols()) + " matrix", "a " + Size(rows, cols) + " matrix");
   for (Eigen::Index i = 0; i < M.rows(); ++i)
     for (Eigen::Index j = 0; j < M.cols(); ++j)
       if (!std::isfinite(M(i, j)))

@@ -56,9 +56,9 @@ std::string Axis(const char* field, const char* name, int i) {
 }
 
 // Routh–Hurwitz for s³ + a s² + b s + c and s² + d s + p, per axis.
-void CheckPolynomials(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
-                      const Eigen::VectorXd& c, const Eigen::VectorXd& p,
-                      const Eigen::VectorXd& d, const char* field, const char* names[5]) {
+void CheckPolynomials(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& c,
+                      const Eigen::VectorXd& p, const Eigen::VectorXd& d, const char* field,
+                      const char* names[5]) {
   for (int i = 0; i < a.size(); ++i) {
     const Eigen::Vector3d ob(a[i], b[i], c[i]);
     for (int k = 0; k < 3; ++k)
@@ -68,8 +68,13 @@ void CheckPolynomials(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
     if (!(a[i] * b[i] > c[i]))
       Fail(std::string(field) + "." + names[0] + "," + names[1] + "," + names[2] + "[" +
                std::to_string(i) + "]",
-           std::string("(").append(Num(a[i])).append(", ").append(Num(b[i])).append(", ")
-               .append(Num(c[i])).append(")"),
+           std::string("(")
+               .append(Num(a[i]))
+               .append(", ")
+               .append(Num(b[i]))
+               .append(", ")
+               .append(Num(c[i]))
+               .append(")"),
            "K1*K2 > K3 (Routh condition for a Hurwitz observer polynomial)");
     if (!(p[i] > 0.0))
       Fail(Axis(field, names[3], i), Num(p[i]),

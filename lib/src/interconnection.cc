@@ -20,8 +20,7 @@ MatrixXd ControlGain(const Plant& plant, const PhysicalGains& g, DisturbanceComp
   const int n = plant.n();
   const double c = wc == DisturbanceCompensation::kObserver ? 1.0 : 0.0;
   MatrixXd K(n, 3 * n);
-  K << -MatrixXd(g.Kp.asDiagonal()), -MatrixXd(g.Kd.asDiagonal()),
-      -c * MatrixXd::Identity(n, n);
+  K << -MatrixXd(g.Kp.asDiagonal()), -MatrixXd(g.Kd.asDiagonal()), -c * MatrixXd::Identity(n, n);
   return plant.B_model.inverse() * K;
 }
 
@@ -48,11 +47,11 @@ MatrixXd InterconnectionMatrix(const Plant& plant, const PhysicalGains& g,
   const MatrixXd F = ControlGain(plant, g, wc);
   const MatrixXd Tinv = plant.T.cwiseInverse().asDiagonal();
   MatrixXd M = MatrixXd::Zero(6 * n, 6 * n);
-  M.block(0, n, n, n).setIdentity();                 // x1' = x2
-  M.block(n, 2 * n, n, n) = plant.B;                 // x2' = B u
-  M.block(2 * n, 2 * n, n, n) = -Tinv;               // u' = T⁻¹(v − u)
+  M.block(0, n, n, n).setIdentity();    // x1' = x2
+  M.block(n, 2 * n, n, n) = plant.B;    // x2' = B u
+  M.block(2 * n, 2 * n, n, n) = -Tinv;  // u' = T⁻¹(v − u)
   M.block(2 * n, 3 * n, n, 3 * n) = Tinv * F;
-  FillObserver(g, n, 3 * n, 0, 3 * n, M);            // ẑ' (eq:general:observer)
+  FillObserver(g, n, 3 * n, 0, 3 * n, M);                // ẑ' (eq:general:observer)
   M.block(4 * n, 3 * n, n, 3 * n) += plant.B_model * F;  // + B0 v in ẑ2'
   return M;
 }

@@ -17,7 +17,8 @@ std::string LogScanOptions::Validate() const {
     return "points_per_decade = " + std::to_string(points_per_decade) +
            ": expected an integer in [1, 10000]";
   if (!(relative_tolerance >= 1e-15 && relative_tolerance < 0.1))
-    return "relative_tolerance = " + Num(relative_tolerance) + ": expected a number in [1e-15, 0.1)";
+    return "relative_tolerance = " + Num(relative_tolerance) +
+           ": expected a number in [1e-15, 0.1)";
   return {};
 }
 
@@ -29,8 +30,8 @@ std::optional<double> IntervalSet::sup() const {
 namespace {
 // Bisects in log space between a (pred = va) and b (pred = !va) until (b − a) ≤ tol·b;
 // returns the end of the final bracket where pred is true.
-double Boundary(const std::function<bool(double)>& pred, double a, double b, bool va,
-                double tol, int& evals) {
+double Boundary(const std::function<bool(double)>& pred, double a, double b, bool va, double tol,
+                int& evals) {
   while (b - a > tol * b) {
     const double m = std::sqrt(a * b);
     ++evals;
@@ -48,8 +49,7 @@ double BisectLog(const std::function<bool(double)>& pred, double lo, double hi, 
   return Boundary(pred, lo, hi, true, tol, evals);
 }
 
-IntervalSet FindIntervalsLog(const std::function<bool(double)>& pred,
-                             const LogScanOptions& opt) {
+IntervalSet FindIntervalsLog(const std::function<bool(double)>& pred, const LogScanOptions& opt) {
   if (const std::string err = opt.Validate(); !err.empty()) throw std::invalid_argument(err);
   IntervalSet out;
   out.range_lo = opt.lo;

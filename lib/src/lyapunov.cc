@@ -1,12 +1,11 @@
 #include "adrcert/lyapunov.h"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <cmath>
 #include <complex>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
 
 #include "check.h"
 
@@ -79,11 +78,11 @@ LyapunovSolution SolveContinuousLyapunov(const Eigen::Ref<const MatrixXd>& H,
   for (std::size_t i = 0; i < ev.size(); ++i)
     for (std::size_t j = i; j < ev.size(); ++j)
       if (std::abs(ev[i] + ev[j]) <= tol)
-        internal::Fail("H", "a matrix with eigenvalues " + internal::Num(ev[i].real()) +
-                                (ev[i].imag() >= 0 ? "+" : "") + internal::Num(ev[i].imag()) +
-                                "i and " + internal::Num(ev[j].real()) +
-                                (ev[j].imag() >= 0 ? "+" : "") + internal::Num(ev[j].imag()) +
-                                "i summing to ~0",
+        internal::Fail("H",
+                       "a matrix with eigenvalues " + internal::Num(ev[i].real()) +
+                           (ev[i].imag() >= 0 ? "+" : "") + internal::Num(ev[i].imag()) + "i and " +
+                           internal::Num(ev[j].real()) + (ev[j].imag() >= 0 ? "+" : "") +
+                           internal::Num(ev[j].imag()) + "i summing to ~0",
                        "lambda_i + lambda_j != 0 for all eigenvalue pairs (e.g. H Hurwitz)");
 
   // Step 2: Sᵀ X + X S = −C, C = Uᵀ Q U, solved block by block in lexicographic order of
@@ -96,8 +95,7 @@ LyapunovSolution SolveContinuousLyapunov(const Eigen::Ref<const MatrixXd>& H,
       const auto [cl, ql] = blocks[bl];
       // R = −C_kl − Σ_{i<k} S_ikᵀ X_il − Σ_{j<l} X_kj S_jl
       MatrixXd R = -C.block(rk, cl, pk, ql);
-      if (rk > 0)
-        R.noalias() -= S.block(0, rk, rk, pk).transpose() * X.block(0, cl, rk, ql);
+      if (rk > 0) R.noalias() -= S.block(0, rk, rk, pk).transpose() * X.block(0, cl, rk, ql);
       if (cl > 0) R.noalias() -= X.block(rk, 0, pk, cl) * S.block(0, cl, cl, ql);
       // S_kkᵀ Y + Y S_ll = R  ⇔  (I_q ⊗ S_kkᵀ + S_llᵀ ⊗ I_p) vec(Y) = vec(R).
       const Eigen::Index m = pk * ql;
@@ -109,8 +107,7 @@ LyapunovSolution SolveContinuousLyapunov(const Eigen::Ref<const MatrixXd>& H,
           for (Eigen::Index a2 = 0; a2 < pk; ++a2) K(row, b * pk + a2) += Skk(a2, a);
           for (Eigen::Index b2 = 0; b2 < ql; ++b2) K(row, b2 * pk + a) += Sll(b2, b);
         }
-      const Eigen::VectorXd y =
-          K.fullPivLu().solve(Eigen::Map<const Eigen::VectorXd>(R.data(), m));
+      const Eigen::VectorXd y = K.fullPivLu().solve(Eigen::Map<const Eigen::VectorXd>(R.data(), m));
       const Eigen::Map<const MatrixXd> Y(y.data(), pk, ql);
       X.block(rk, cl, pk, ql) = Y;
       X.block(cl, rk, ql, pk) = Y.transpose();

@@ -1,12 +1,11 @@
 #include "adrcert/paper_certificate.h"
 
-#include <algorithm>
-#include <cmath>
-#include <stdexcept>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
 
 #include "adrcert/error_dynamics.h"
 #include "adrcert/lyapunov.h"
@@ -26,8 +25,8 @@ void CheckWeight(const MatrixXd& Q, int size, const char* field) {
                    "a symmetric matrix");
   Eigen::LLT<MatrixXd> llt(Q);
   if (llt.info() != Eigen::Success)
-    internal::Fail(field, "a matrix with smallest eigenvalue " +
-                              internal::Num(SymmetricLambdaMin(Q)),
+    internal::Fail(field,
+                   "a matrix with smallest eigenvalue " + internal::Num(SymmetricLambdaMin(Q)),
                    "a positive definite matrix");
 }
 
@@ -60,11 +59,11 @@ QY1Parts BuildParts(const Plant& plant, const ScaledGains& g, const MatrixXd& Pc
   p.ma = MatrixXd::Zero(N, N);
   p.mb = MatrixXd::Zero(N, N);
   p.mt = MatrixXd::Zero(N, N);
-  p.q0.block(0, 0, 2 * n, 2 * n) = k * Qc;                        // κ Q̄c
-  const MatrixXd q12 = -(1.0 / k) * Pc * w1 * d3;                 // −κ⁻¹ P̄c W̄1 Δ3(κ)
+  p.q0.block(0, 0, 2 * n, 2 * n) = k * Qc;         // κ Q̄c
+  const MatrixXd q12 = -(1.0 / k) * Pc * w1 * d3;  // −κ⁻¹ P̄c W̄1 Δ3(κ)
   p.q0.block(0, 2 * n, 2 * n, 3 * n) = q12;
   p.q0.block(2 * n, 0, 3 * n, 2 * n) = q12.transpose();
-  p.q0.block(2 * n, 2 * n, 3 * n, 3 * n) = Qo;                    // Q̄o
+  p.q0.block(2 * n, 2 * n, 3 * n, 3 * n) = Qo;  // Q̄o
   // Q13 = −κ⁻¹ω⁻² P̄c C2 B − κ³ω² (B⁻¹ K̄c H̄c)ᵀ
   const MatrixXd a13 = -(1.0 / k) * Pc * C2(n) * B;
   const MatrixXd b13 = -(k * k * k) * (Binv * kc * hc).transpose();
@@ -116,8 +115,8 @@ MatrixXd QY1Matrix(const Plant& plant, const ScaledGains& gains, const MatrixXd&
 }
 
 // Q_Y1 = −(P A_s + A_sᵀ P)/ω, P = diag(P̄c, P̄o, I) — the identity of MATH.md §6.
-MatrixXd QY1FromScaledDynamics(const Plant& plant, const ScaledGains& gains,
-                               const MatrixXd& Pc, const MatrixXd& Po) {
+MatrixXd QY1FromScaledDynamics(const Plant& plant, const ScaledGains& gains, const MatrixXd& Pc,
+                               const MatrixXd& Po) {
   const int n = plant.n();
   const MatrixXd As = ScaledErrorDynamicsMatrix(plant, gains);
   MatrixXd P = MatrixXd::Zero(6 * n, 6 * n);
@@ -158,8 +157,8 @@ std::optional<double> CertifiedTimeConstantScale(const MatrixXd& QY1, const Plan
   if (llt.info() != Eigen::Success) return std::nullopt;
   const MatrixXd q = QY1.block(0, r, r, n);
   const Eigen::VectorXd dinv_sqrt = (omega * plant.T / 2.0).cwiseSqrt();
-  const MatrixXd G = dinv_sqrt.asDiagonal() * (q.transpose() * llt.solve(q)) *
-                     dinv_sqrt.asDiagonal();
+  const MatrixXd G =
+      dinv_sqrt.asDiagonal() * (q.transpose() * llt.solve(q)) * dinv_sqrt.asDiagonal();
   Eigen::SelfAdjointEigenSolver<MatrixXd> es(0.5 * (G + G.transpose()), Eigen::EigenvaluesOnly);
   const double lmax = es.eigenvalues()(n - 1);
   if (!(lmax > 0.0)) return std::nullopt;  // q = 0 cannot occur for Hurwitz K̄ and B ≠ 0
@@ -203,8 +202,7 @@ IntervalSet PaperCertificateOmegaIntervals(const Plant& plant, const ScaledGains
                                            const CertificateWeights& weights,
                                            const LogScanOptions& options) {
   if (!plant.model_matches()) {
-    if (const std::string err = options.Validate(); !err.empty())
-      throw std::invalid_argument(err);
+    if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
     IntervalSet empty;
     empty.range_lo = options.lo;
     empty.range_hi = options.hi;

@@ -1,9 +1,8 @@
 #include "adrcert/plant.h"
 
+#include <Eigen/SVD>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/SVD>
 
 #include "check.h"
 
@@ -27,8 +26,9 @@ static void CheckInputMatrix(const Eigen::MatrixXd& M, int n, const char* field)
   internal::CheckMatrixSize(M, n, n, field);
   const double cond = ConditionNumber(M);
   if (!(cond <= kMaxInputMatrixCondition))
-    Fail(field, std::isfinite(cond) ? "a matrix with condition number " + Num(cond)
-                                    : std::string("a singular matrix"),
+    Fail(field,
+         std::isfinite(cond) ? "a matrix with condition number " + Num(cond)
+                             : std::string("a singular matrix"),
          "a non-singular matrix with condition number <= " + Num(kMaxInputMatrixCondition));
 }
 

@@ -1,9 +1,8 @@
 #include "adrcert/positive_definite.h"
 
-#include <cmath>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <cmath>
 
 #include "check.h"
 

@@ -2,9 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 namespace adrcert {
 
@@ -38,7 +37,6 @@ json Intervals(const IntervalSet& set) {
   return a;
 }
 
-
 json ScenarioJson(const Scenario& s, const ScaledGains& g) {
   json j;
   j["source"] = s.source;
@@ -53,26 +51,36 @@ json ScenarioJson(const Scenario& s, const ScaledGains& g) {
   j["observer"] = json::array({Vec(g.k1), Vec(g.k2), Vec(g.k3)});
   j["controller"] = json::array({Vec(g.kp), Vec(g.kd)});
   const PhysicalGains p = ToPhysical(g);
-  j["physical"] = {{"Kp", Vec(p.Kp)}, {"Kd", Vec(p.Kd)}, {"K1", Vec(p.K1)},
-                   {"K2", Vec(p.K2)}, {"K3", Vec(p.K3)}};
+  j["physical"] = {{"Kp", Vec(p.Kp)},
+                   {"Kd", Vec(p.Kd)},
+                   {"K1", Vec(p.K1)},
+                   {"K2", Vec(p.K2)},
+                   {"K3", Vec(p.K3)}};
   return j;
 }
 
 const char* StatusName(PaperCertificate::Status s) {
   switch (s) {
-    case PaperCertificate::Status::kCertified: return "certified";
-    case PaperCertificate::Status::kNotPositiveDefinite: return "not_positive_definite";
-    case PaperCertificate::Status::kVerificationFailed: return "verification_failed";
-    case PaperCertificate::Status::kNotApplicable: return "not_applicable";
+    case PaperCertificate::Status::kCertified:
+      return "certified";
+    case PaperCertificate::Status::kNotPositiveDefinite:
+      return "not_positive_definite";
+    case PaperCertificate::Status::kVerificationFailed:
+      return "verification_failed";
+    case PaperCertificate::Status::kNotApplicable:
+      return "not_applicable";
   }
   return "unknown";
 }
 
 const char* LimitName(TimeConstantLimit::Status s) {
   switch (s) {
-    case TimeConstantLimit::Status::kFound: return "found";
-    case TimeConstantLimit::Status::kStableThroughout: return "stable_throughout_range";
-    case TimeConstantLimit::Status::kUnstableAsTtoZero: return "unstable_as_T_to_0";
+    case TimeConstantLimit::Status::kFound:
+      return "found";
+    case TimeConstantLimit::Status::kStableThroughout:
+      return "stable_throughout_range";
+    case TimeConstantLimit::Status::kUnstableAsTtoZero:
+      return "unstable_as_T_to_0";
   }
   return "unknown";
 }
@@ -124,8 +132,8 @@ std::string PlantLine(const Scenario& s, const ScaledGains& g) {
   if (!s.plant.model_matches()) o << ", B_model = " << MatText(s.plant.B_model);
   o << ", T = " << VecText(s.plant.T) << " s, w_c = "
     << (s.compensation.w_c == DisturbanceCompensation::kObserver ? "z3 (ADRC)" : "off") << "\n";
-  o << "gains:  observer K1..K3 = " << VecText(g.k1) << " " << VecText(g.k2) << " "
-    << VecText(g.k3) << ", controller Kp, Kd = " << VecText(g.kp) << " " << VecText(g.kd)
+  o << "gains:  observer K1..K3 = " << VecText(g.k1) << " " << VecText(g.k2) << " " << VecText(g.k3)
+    << ", controller Kp, Kd = " << VecText(g.kp) << " " << VecText(g.kd)
     << " (scaled), kappa = " << Fmt(g.kappa) << "\n";
   return o.str();
 }
@@ -142,8 +150,8 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
     poles.push_back(json::array({Value(r.exact.poles[i].real()), Value(r.exact.poles[i].imag())}));
   ex["poles"] = poles;
   ex["T_max_status"] = LimitName(r.T_limit.status);
-  ex["T_max"] = r.T_limit.status == TimeConstantLimit::Status::kFound ? Vec(r.T_limit.T_max)
-                                                                       : json(nullptr);
+  ex["T_max"] =
+      r.T_limit.status == TimeConstantLimit::Status::kFound ? Vec(r.T_limit.T_max) : json(nullptr);
   j["exact"] = ex;
 
   const PaperCertificate& p = r.paper;
@@ -158,9 +166,9 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
   pc["decay_margin"] = have ? Value(p.decay_margin) : json(nullptr);
   pc["Pc"] = have ? Mat(p.lyapunov.Pc) : json(nullptr);
   pc["Po"] = have ? Mat(p.lyapunov.Po) : json(nullptr);
-  pc["lyapunov_residual"] = have ? json{{"c", Value(p.lyapunov.residual_c)},
-                                        {"o", Value(p.lyapunov.residual_o)}}
-                                 : json(nullptr);
+  pc["lyapunov_residual"] =
+      have ? json{{"c", Value(p.lyapunov.residual_c)}, {"o", Value(p.lyapunov.residual_o)}}
+           : json(nullptr);
   pc["identity_mismatch"] = have ? Value(p.identity_mismatch) : json(nullptr);
   pc["pd_margin"] = Value(kDefaultPositiveDefiniteMargin);
   pc["scaled_lambda_min"] = have ? Value(p.check.scaled_lambda_min) : json(nullptr);
@@ -173,8 +181,8 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
   std::ostringstream o;
   o << "adrcert certify: " << s.source << "\n" << PlantLine(s, r.scaled);
   o << "point:  omega = " << Fmt(r.scaled.omega) << " rad/s, kappa = " << Fmt(r.scaled.kappa)
-    << "  (physical Kp " << VecText(r.physical.Kp) << ", Kd " << VecText(r.physical.Kd)
-    << ", K1 " << VecText(r.physical.K1) << ", K2 " << VecText(r.physical.K2) << ", K3 "
+    << "  (physical Kp " << VecText(r.physical.Kp) << ", Kd " << VecText(r.physical.Kd) << ", K1 "
+    << VecText(r.physical.K1) << ", K2 " << VecText(r.physical.K2) << ", K3 "
     << VecText(r.physical.K3) << ")\n\n";
   o << "exact closed loop (MATH.md §3)\n";
   o << "  stable:             " << (r.exact.stable ? "yes" : "NO") << "\n";
@@ -182,8 +190,8 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
   o << "  largest T:          ";
   switch (r.T_limit.status) {
     case TimeConstantLimit::Status::kFound:
-      o << VecText(r.T_limit.T_max) << " s (these gains are stable for every T' = s*T, s <= "
-        << Fmt(r.T_limit.scale) << ")\n";
+      o << VecText(r.T_limit.T_max)
+        << " s (these gains are stable for every T' = s*T, s <= " << Fmt(r.T_limit.scale) << ")\n";
       break;
     case TimeConstantLimit::Status::kStableThroughout:
       o << "no limit found (stable up to " << Fmt(r.T_limit.scale) << " x T)\n";
@@ -244,8 +252,8 @@ std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {
     << "] rad/s\n\n";
   o << "  exact stable set (MATH.md §3):        " << IntervalsText(r.exact) << "\n";
   if (const auto sup = r.exact.sup())
-    o << "      omega_max = " << Fmt(*sup, "%.10g") << " rad/s, omega_max*T = "
-      << VecText(*sup * r.T) << "\n";
+    o << "      omega_max = " << Fmt(*sup, "%.10g")
+      << " rad/s, omega_max*T = " << VecText(*sup * r.T) << "\n";
   const bool identity = s.weights.Qc.isIdentity(0.0) && s.weights.Qo.isIdentity(0.0);
   o << "  paper certificate Q_Y1 ≻ 0 (§6" << (identity ? ", Qc = Qo = I" : ", scenario Qc, Qo")
     << "): ";

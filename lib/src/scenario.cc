@@ -2,11 +2,10 @@
 
 #include <fstream>
 #include <initializer_list>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "check.h"
 
@@ -96,8 +95,8 @@ VectorXd AxisVector(const json& j, const std::string& path, int n) {
 // A matrix: an array of rows; a plain number is accepted for a 1x1 matrix.
 MatrixXd Matrix(const json& j, const std::string& path, int rows) {
   if (j.is_number() && rows == 1) return MatrixXd::Constant(1, 1, Number(j, path));
-  const std::string expected = "an array of " + std::to_string(rows) + " rows of " +
-                               std::to_string(rows) + " numbers";
+  const std::string expected =
+      "an array of " + std::to_string(rows) + " rows of " + std::to_string(rows) + " numbers";
   if (!j.is_array()) Fail(path, Show(j), expected);
   if (static_cast<int>(j.size()) != rows)
     Fail(path, "an array of " + std::to_string(j.size()) + " rows", expected);
@@ -131,7 +130,8 @@ void ParsePlant(const json& j, Scenario& s) {
 
 void ParseGains(const json& j, Scenario& s) {
   const int n = s.n();
-  CheckObject(j, "gains", {"omega", "kappa", "observer", "controller", "Kp", "Kd", "K1", "K2", "K3"});
+  CheckObject(j, "gains",
+              {"omega", "kappa", "observer", "controller", "Kp", "Kd", "K1", "K2", "K3"});
   const bool physical = j.contains("Kp") || j.contains("Kd") || j.contains("K1") ||
                         j.contains("K2") || j.contains("K3");
   if (physical) {
@@ -159,9 +159,10 @@ void ParseGains(const json& j, Scenario& s) {
     return;
   }
   if (!j.contains("omega")) Fail("gains.omega", "missing", "the observer bandwidth omega > 0");
-  if (!j.contains("kappa")) Fail("gains.kappa", "missing", "the relative controller bandwidth kappa > 0");
-  ScaledGains g = BandwidthGains(n, Positive(j["omega"], "gains.omega"),
-                                 Positive(j["kappa"], "gains.kappa"));
+  if (!j.contains("kappa"))
+    Fail("gains.kappa", "missing", "the relative controller bandwidth kappa > 0");
+  ScaledGains g =
+      BandwidthGains(n, Positive(j["omega"], "gains.omega"), Positive(j["kappa"], "gains.kappa"));
   if (j.contains("observer")) {
     const json& o = j["observer"];
     if (!o.is_array() || o.size() != 3)
@@ -205,7 +206,8 @@ AxisSignal Signal(const json& j, const std::string& path, int n) {
   const std::string type =
       j.contains("type") ? String(j["type"], Sub(path, "type"), {"sine", "constant"}) : "sine";
   sig.type = type == "sine" ? AxisSignal::Type::kSine : AxisSignal::Type::kConstant;
-  if (!j.contains("amplitude")) Fail(Sub(path, "amplitude"), "missing", "a number or per-axis array");
+  if (!j.contains("amplitude"))
+    Fail(Sub(path, "amplitude"), "missing", "a number or per-axis array");
   sig.amplitude = AxisVector(j["amplitude"], Sub(path, "amplitude"), n);
   if (sig.type == AxisSignal::Type::kSine) {
     if (!j.contains("omega"))
@@ -257,7 +259,8 @@ void ParseCompensation(const json& j, Scenario& s) {
     s.compensation.fc = AxisVector(j["fc"], "compensation.fc", n);
     for (int i = 0; i < n; ++i)
       if (!(s.compensation.fc[i] >= 0.0))
-        Fail("compensation.fc[" + std::to_string(i) + "]", Num(s.compensation.fc[i]), "a number >= 0");
+        Fail("compensation.fc[" + std::to_string(i) + "]", Num(s.compensation.fc[i]),
+             "a number >= 0");
   }
   if (j.contains("ft")) s.compensation.ft = Positive(j["ft"], "compensation.ft");
 }
@@ -265,10 +268,9 @@ void ParseCompensation(const json& j, Scenario& s) {
 void ParseBounds(const json& j, Scenario& s) {
   CheckObject(j, "bounds", {"h1a", "h1b", "h2a", "h2b", "qz1", "qz2", "qu", "qt"});
   DerivativeBounds& b = s.bounds;
-  const std::pair<const char*, double*> fields[] = {{"h1a", &b.h1a}, {"h1b", &b.h1b},
-                                                    {"h2a", &b.h2a}, {"h2b", &b.h2b},
-                                                    {"qz1", &b.qz1}, {"qz2", &b.qz2},
-                                                    {"qu", &b.qu},   {"qt", &b.qt}};
+  const std::pair<const char*, double*> fields[] = {
+      {"h1a", &b.h1a}, {"h1b", &b.h1b}, {"h2a", &b.h2a}, {"h2b", &b.h2b},
+      {"qz1", &b.qz1}, {"qz2", &b.qz2}, {"qu", &b.qu},   {"qt", &b.qt}};
   for (const auto& [key, dst] : fields)
     if (j.contains(key)) *dst = NonNegative(j[key], Sub("bounds", key));
 }
@@ -282,7 +284,8 @@ void ParseSimulation(const json& j, Scenario& s) {
     sim.mode = String(j["mode"], "simulation.mode", {"continuous", "sampled"}) == "continuous"
                    ? SimulationSettings::Mode::kContinuous
                    : SimulationSettings::Mode::kSampled;
-  if (j.contains("sample_rate")) sim.sample_rate = Positive(j["sample_rate"], "simulation.sample_rate");
+  if (j.contains("sample_rate"))
+    sim.sample_rate = Positive(j["sample_rate"], "simulation.sample_rate");
   if (j.contains("initial")) {
     const json& init = j["initial"];
     CheckObject(init, "simulation.initial", {"x1", "x2", "u", "z1", "z2", "z3"});
@@ -336,7 +339,8 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
     root = json::parse(text);
   } catch (const json::parse_error& e) {
     std::string msg = e.what();
-    if (const auto p = msg.find("] "); msg.rfind("[json.exception", 0) == 0 && p != std::string::npos)
+    if (const auto p = msg.find("] ");
+        msg.rfind("[json.exception", 0) == 0 && p != std::string::npos)
       msg = msg.substr(p + 2);
     throw std::invalid_argument(source + ": malformed JSON: " + msg);
   }

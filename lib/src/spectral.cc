@@ -1,8 +1,7 @@
 #include "adrcert/spectral.h"
 
-#include <cmath>
-
 #include <Eigen/Eigenvalues>
+#include <cmath>
 
 #include "check.h"
 

@@ -5,11 +5,11 @@
 #include "adrcert/exact_stability.h"
 
 int main() {
-  const adrcert::Plant plant = adrcert::MakePlant(Eigen::MatrixXd::Ones(1, 1),
-                                                  Eigen::VectorXd::Constant(1, 0.1));
+  const adrcert::Plant plant =
+      adrcert::MakePlant(Eigen::MatrixXd::Ones(1, 1), Eigen::VectorXd::Constant(1, 0.1));
   const adrcert::IntervalSet set = adrcert::StableOmegaIntervals(
-      plant, adrcert::BandwidthGains(1, 1.0, 0.01),
-      adrcert::DisturbanceCompensation::kObserver, adrcert::LogScanOptions{});
+      plant, adrcert::BandwidthGains(1, 1.0, 0.01), adrcert::DisturbanceCompensation::kObserver,
+      adrcert::LogScanOptions{});
   const auto sup = set.sup();
   // Routh–Hurwitz reference 336.128452535848 (see exact_stability_test.cc).
   if (!sup || std::abs(*sup / 336.128452535848 - 1.0) > 1e-8) {

@@ -17,8 +17,8 @@ struct CertifyResult {
   PhysicalGains physical;
   DisturbanceCompensation w_c = DisturbanceCompensation::kObserver;
   ExactStability exact;
-  TimeConstantLimit T_limit;   ///< largest uniformly scaled T keeping the gains stable.
-  PaperCertificate paper;      ///< with the scenario's Q̄c, Q̄o; certificates assume w_c on.
+  TimeConstantLimit T_limit;  ///< largest uniformly scaled T keeping the gains stable.
+  PaperCertificate paper;     ///< with the scenario's Q̄c, Q̄o; certificates assume w_c on.
 };
 
 CertifyResult Certify(const Scenario& scenario);
@@ -32,9 +32,9 @@ struct BandwidthOptions {
 
 struct BandwidthResult {
   double kappa = 0.0;
-  Eigen::VectorXd T;         ///< the plant's T (for ω_max·T).
-  IntervalSet exact;         ///< ω with a stable loop (§3).
-  IntervalSet paper;         ///< ω where Q_Y1 ≻ 0 with the scenario's weights (§6).
+  Eigen::VectorXd T;                   ///< the plant's T (for ω_max·T).
+  IntervalSet exact;                   ///< ω with a stable loop (§3).
+  IntervalSet paper;                   ///< ω where Q_Y1 ≻ 0 with the scenario's weights (§6).
   bool certificate_applicable = true;  ///< false when B0 ≠ B or w_c is off.
 };
 

@@ -15,8 +15,7 @@ namespace adrcert {
 /// Hc = [0 I; −Kp −Kd] (eq:general:Hc_def). kp, kd: per-axis diagonals.
 Eigen::MatrixXd Hc(const Eigen::VectorXd& kp, const Eigen::VectorXd& kd);
 /// Ho = [−K1 I 0; −K2 0 I; −K3 0 0] (eq:general:Ho_def).
-Eigen::MatrixXd Ho(const Eigen::VectorXd& k1, const Eigen::VectorXd& k2,
-                   const Eigen::VectorXd& k3);
+Eigen::MatrixXd Ho(const Eigen::VectorXd& k1, const Eigen::VectorXd& k2, const Eigen::VectorXd& k3);
 /// Kc = [Kp Kd] ∈ R^{n×2n}.
 Eigen::MatrixXd Kc(const Eigen::VectorXd& kp, const Eigen::VectorXd& kd);
 /// W1 = [0 0 0; −Kp −Kd −I] ∈ R^{2n×3n} (eq:general:Hc_def).

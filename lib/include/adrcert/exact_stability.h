@@ -43,8 +43,8 @@ struct TimeConstantLimit {
     kUnstableAsTtoZero  ///< the reduced loop (T → 0) is not Hurwitz: no stable T near 0.
   };
   Status status = Status::kUnstableAsTtoZero;
-  double scale = 0.0;        ///< s_max (kFound), or the top of the range (kStableThroughout).
-  Eigen::VectorXd T_max;     ///< s_max · T (diagonal), valid for kFound / kStableThroughout.
+  double scale = 0.0;     ///< s_max (kFound), or the top of the range (kStableThroughout).
+  Eigen::VectorXd T_max;  ///< s_max · T (diagonal), valid for kFound / kStableThroughout.
 };
 
 /// Searches s ∈ [1e-8, 1e8] (log scan, 20 points per decade, bisection to 1e-10).

@@ -11,8 +11,8 @@ namespace adrcert {
 /// Scaled (bandwidth) parametrization. Every vector has one entry per axis.
 /// Kp = K̄p(κω)², Kd = K̄d κω, K1 = K̄1 ω, K2 = K̄2 ω², K3 = K̄3 ω³ (eq:design:scaled_gains).
 struct ScaledGains {
-  double omega = 1.0;   ///< observer bandwidth ω > 0 [rad/s].
-  double kappa = 1.0;   ///< controller bandwidth relative to ω, κ > 0.
+  double omega = 1.0;          ///< observer bandwidth ω > 0 [rad/s].
+  double kappa = 1.0;          ///< controller bandwidth relative to ω, κ > 0.
   Eigen::VectorXd k1, k2, k3;  ///< K̄1, K̄2, K̄3 (observer polynomial s³+K̄1s²+K̄2s+K̄3).
   Eigen::VectorXd kp, kd;      ///< K̄p, K̄d (controller polynomial s²+K̄ds+K̄p).
 

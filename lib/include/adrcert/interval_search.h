@@ -11,10 +11,10 @@
 namespace adrcert {
 
 struct LogScanOptions {
-  double lo = 1e-4;              ///< lower end of the searched range, > 0.
-  double hi = 1e6;               ///< upper end, > lo.
-  int points_per_decade = 40;    ///< scan density; a sub-interval narrower than one scan
-                                 ///< step (a factor 10^(1/points_per_decade)) can be missed.
+  double lo = 1e-4;                   ///< lower end of the searched range, > 0.
+  double hi = 1e6;                    ///< upper end, > lo.
+  int points_per_decade = 40;         ///< scan density; a sub-interval narrower than one scan
+                                      ///< step (a factor 10^(1/points_per_decade)) can be missed.
   double relative_tolerance = 1e-10;  ///< bisection stops when (b − a) ≤ tol · b.
 
   /// Empty when valid, else a message naming the field, its value and the constraint.
@@ -25,14 +25,14 @@ struct LogScanOptions {
 /// at the first / last scan point, so the true interval may extend beyond the range.
 struct Interval {
   double lo = 0.0;
-  std::optional<double> hi;      ///< empty: predicate held at the top of the range.
+  std::optional<double> hi;  ///< empty: predicate held at the top of the range.
   bool lo_at_range_start = false;
 };
 
 struct IntervalSet {
   std::vector<Interval> intervals;
   double range_lo = 0.0, range_hi = 0.0;
-  int evaluations = 0;           ///< predicate calls made.
+  int evaluations = 0;  ///< predicate calls made.
   /// Certificate sets only: intervals dropped because the independent re-verification at
   /// an interior point disagreed (0 in a healthy run).
   int verification_failures = 0;

@@ -5,9 +5,8 @@
 /// (eq:general:stability:Y1), MATH.md §5–§6. Condition C1 is Q_Y1 ≻ 0.
 /// Assumes B0 = B (the theory of MATH.md §4–§7).
 
-#include <optional>
-
 #include <Eigen/Core>
+#include <optional>
 
 #include "adrcert/gains.h"
 #include "adrcert/interval_search.h"
@@ -36,8 +35,8 @@ ScaledLyapunovPair SolveScaledLyapunov(const ScaledGains& gains, const Certifica
 
 /// Q_Y1 from its block formula (eq:general:stability:Y1), MATH.md §6, for any symmetric
 /// P̄c, P̄o (Q̄ := −(H̄ᵀP̄ + P̄H̄)). gains.omega, gains.kappa are the point evaluated.
-Eigen::MatrixXd QY1Matrix(const Plant& plant, const ScaledGains& gains,
-                          const Eigen::MatrixXd& Pc, const Eigen::MatrixXd& Po);
+Eigen::MatrixXd QY1Matrix(const Plant& plant, const ScaledGains& gains, const Eigen::MatrixXd& Pc,
+                          const Eigen::MatrixXd& Po);
 
 /// The independent construction Q_Y1 = −(P A_s + A_sᵀ P)/ω with P = diag(P̄c, P̄o, I) and
 /// A_s from ScaledErrorDynamicsMatrix (the identity of MATH.md §6).
@@ -63,34 +62,34 @@ class QY1Family {
 /// The paper's certificate at one (ω, κ).
 struct PaperCertificate {
   enum class Status {
-    kCertified,          ///< Q_Y1 ≻ 0 by Cholesky with margin, confirmed on the
-                         ///< independent construction.
+    kCertified,            ///< Q_Y1 ≻ 0 by Cholesky with margin, confirmed on the
+                           ///< independent construction.
     kNotPositiveDefinite,  ///< Q_Y1 is not positive definite (with the margin).
     kVerificationFailed,   ///< the two constructions of Q_Y1 disagreed on definiteness.
     kNotApplicable         ///< B0 ≠ B or w_c off: the certificate theory does not cover it.
   };
   Status status = Status::kNotApplicable;
   bool certified = false;
-  ScaledLyapunovPair lyapunov;        ///< P̄c, P̄o and residuals.
-  Eigen::MatrixXd Qc, Qo;             ///< the weights used.
-  Eigen::MatrixXd QY1;                ///< Q_Y1 (block formula).
-  double lambda_min = 0.0;            ///< λ_min(Q_Y1).
+  ScaledLyapunovPair lyapunov;  ///< P̄c, P̄o and residuals.
+  Eigen::MatrixXd Qc, Qo;       ///< the weights used.
+  Eigen::MatrixXd QY1;          ///< Q_Y1 (block formula).
+  double lambda_min = 0.0;      ///< λ_min(Q_Y1).
   /// μ = λ_min(Q_Y1, P), P = diag(P̄c, P̄o, I): in the unperturbed case V' ≤ −ω μ V.
   double decay_margin = 0.0;
-  PositiveDefiniteCheck check;        ///< the Cholesky decision.
-  double identity_mismatch = 0.0;     ///< ‖Q_Y1(block) − Q_Y1(−(PA_s + A_sᵀP)/ω)‖/‖Q_Y1‖.
+  PositiveDefiniteCheck check;     ///< the Cholesky decision.
+  double identity_mismatch = 0.0;  ///< ‖Q_Y1(block) − Q_Y1(−(PA_s + A_sᵀP)/ω)‖/‖Q_Y1‖.
   /// The certificate stays valid for every T' = s·T with s ≤ T_scale (MATH.md §6, T enters
   /// only as 2ω⁻¹T⁻¹); empty when no s > 0 certifies. Closed form by a Schur complement.
   std::optional<double> T_scale;
-  Eigen::VectorXd T_cert;             ///< T_scale · T (when T_scale is set).
+  Eigen::VectorXd T_cert;  ///< T_scale · T (when T_scale is set).
 };
 
 PaperCertificate EvaluatePaperCertificate(const Plant& plant, const ScaledGains& gains,
                                           const CertificateWeights& weights);
 
 /// Largest s with Q_Y1(T' = s·T) ≻ 0 (margin-free Schur-complement formula), or empty.
-std::optional<double> CertifiedTimeConstantScale(const Eigen::MatrixXd& QY1,
-                                                 const Plant& plant, double omega);
+std::optional<double> CertifiedTimeConstantScale(const Eigen::MatrixXd& QY1, const Plant& plant,
+                                                 double omega);
 
 /// The ω where Q_Y1 ≻ 0 (Cholesky with margin) for fixed κ, K̄ and weights (gains.omega
 /// ignored); empty when B0 ≠ B.

@@ -26,8 +26,7 @@ struct PositiveDefiniteCheck {
 /// unit diagonal. Q is symmetrized as (Q + Qᵀ)/2 first.
 /// @throws std::invalid_argument if Q is not square or δ is not in [0, 1).
 PositiveDefiniteCheck CheckPositiveDefinite(const Eigen::Ref<const Eigen::MatrixXd>& Q,
-                                            double relative_margin =
-                                                kDefaultPositiveDefiniteMargin,
+                                            double relative_margin = kDefaultPositiveDefiniteMargin,
                                             bool compute_scaled_lambda_min = false);
 
 /// Smallest eigenvalue of a symmetric matrix (self-adjoint QR iteration).

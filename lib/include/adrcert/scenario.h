@@ -4,10 +4,9 @@
 /// bounds, trajectory and simulation settings, read from the JSON format of INTERFACES.md.
 /// Every field not given takes the default documented on it.
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "adrcert/gains.h"
 #include "adrcert/interconnection.h"
@@ -25,7 +24,7 @@ enum class HuDesign {
 
 struct Compensation {
   DisturbanceCompensation w_c = DisturbanceCompensation::kObserver;  ///< "w_c": true.
-  HuDesign h_u = HuDesign::kNone;                                   ///< "h_u": "none".
+  HuDesign h_u = HuDesign::kNone;                                    ///< "h_u": "none".
   Eigen::VectorXd fc;  ///< per axis; default: disturbance.friction.fc (else zeros).
   double ft = 0.0;     ///< default: disturbance.friction.ft (else 0).
 };
@@ -56,9 +55,9 @@ struct DerivativeBounds {
 
 struct SimulationSettings {
   enum class Mode { kContinuous, kSampled };
-  double t_final = 20.0;           ///< [s], > 0.
+  double t_final = 20.0;  ///< [s], > 0.
   Mode mode = Mode::kContinuous;
-  double sample_rate = 1e4;        ///< [Hz], > 0 (used in sampled mode).
+  double sample_rate = 1e4;  ///< [Hz], > 0 (used in sampled mode).
   /// Initial state per axis; all default to zeros.
   Eigen::VectorXd x1, x2, u, z1, z2, z3;
 };
@@ -70,14 +69,14 @@ struct Scenario {
   std::string source = "<built-in default>";  ///< file name, for messages and reports.
   Plant plant;
   GainsForm gains_form = GainsForm::kScaled;
-  ScaledGains scaled;       ///< always set (physical form: by DefaultScaling or the file's
-                            ///< "omega"/"kappa").
-  PhysicalGains physical;   ///< always set (= ToPhysical(scaled)).
+  ScaledGains scaled;      ///< always set (physical form: by DefaultScaling or the file's
+                           ///< "omega"/"kappa").
+  PhysicalGains physical;  ///< always set (= ToPhysical(scaled)).
   CertificateWeights weights;
   Compensation compensation;
   Disturbance disturbance;
   DerivativeBounds bounds;
-  AxisSignal trajectory;    ///< default: sine, amplitude 1, omega 10 (the paper's xd).
+  AxisSignal trajectory;  ///< default: sine, amplitude 1, omega 10 (the paper's xd).
   SimulationSettings simulation;
 
   [[nodiscard]] int n() const { return plant.n(); }

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# One-step set-up for a fresh Debian 12 machine (README "Set-up").
+#   bash scripts/bootstrap.sh run    install what is missing, build Release, run `adrcert`
+#   bash scripts/bootstrap.sh test   install what is missing, build Release, run all tests
+# Extra CMake arguments can be passed in ADRCERT_CMAKE_ARGS. Installing packages needs root
+# (or sudo); nothing is installed when everything is already there.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+mode="${1:-run}"
+case "$mode" in
+  run|test) ;;
+  *) echo "usage: bash scripts/bootstrap.sh run|test" >&2; exit 2 ;;
+esac
+
+packages=(cmake make g++ pkg-config
+          libeigen3-dev libnlopt-dev libnlopt-cxx-dev
+          libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "bootstrap: installing ${missing[*]}" >&2
+  if [ "$(id -u)" -eq 0 ]; then sudo=(); else sudo=(sudo); fi
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends \
+    "${missing[@]}" >/dev/null
+fi
+
+jobs="$(nproc 2>/dev/null || echo 2)"
+# shellcheck disable=SC2086
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${ADRCERT_CMAKE_ARGS:-} >/dev/null
+cmake --build build -j "$jobs"
+
+if [ "$mode" = run ]; then
+  exec build/bin/adrcert
+else
+  cd build && exec ctest --output-on-failure -j "$jobs"
+fi
