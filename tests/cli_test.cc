@@ -128,6 +128,7 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
   ExpectBadInput("bandwidth --omega-min 0", "--omega-min = 0");
   ExpectBadInput("bandwidth --omega-min 10 --omega-max 1", "--omega-max = 1");
   ExpectBadInput("bandwidth --points-per-decade 0", "--points-per-decade");
+  ExpectBadInput("bandwidth --omega-max 1e200", "--omega-max = 1e+200");
   ExpectBadInput("certify --bogus", "bogus");
   ExpectBadInput(
       "certify " +

@@ -63,17 +63,27 @@ CertificateWeights SmallQc(int n) {
   return {0.01 * MatrixXd::Identity(2 * n, 2 * n), MatrixXd::Identity(3 * n, 3 * n)};
 }
 
+// Random plants with fast lags and moderate (ω, κ), where the small-Q̄c certificate often
+// holds.
+struct Case {
+  Plant plant;
+  ScaledGains gains;
+};
+Case RandomCertifiableCase(std::mt19937& rng, int n) {
+  Case c{testing::RandomPlant(rng, n), testing::RandomScaledGains(rng, n)};
+  c.plant.T *= 1e-2;
+  c.gains.omega = testing::LogUniform(rng, 0.05, 5.0);
+  c.gains.kappa = testing::LogUniform(rng, 0.3, 3.0);
+  return c;
+}
+
 TEST(PaperCertificate, CertificateImpliesStabilityAndDecayRate) {
   // Lyapunov: Q_Y1 ≻ 0 ⇒ A_s Hurwitz, and V' ≤ −ωμV ⇒ every pole has Re λ ≤ −ωμ/2.
   std::mt19937 rng(77);
   int certified = 0;
   for (int trial = 0; trial < 400; ++trial) {
     const int n = 1 + trial % 2;
-    Plant plant = testing::RandomPlant(rng, n);
-    plant.T *= 1e-2;
-    ScaledGains g = testing::RandomScaledGains(rng, n);
-    g.omega = testing::LogUniform(rng, 0.05, 5.0);
-    g.kappa = testing::LogUniform(rng, 0.3, 3.0);
+    const auto [plant, g] = RandomCertifiableCase(rng, n);
     const CertificateWeights w = trial % 3 ? SmallQc(n) : RandomWeights(rng, n);
     const PaperCertificate pc = EvaluatePaperCertificate(plant, g, w);
     ASSERT_NE(pc.status, PaperCertificate::Status::kVerificationFailed);
@@ -103,11 +113,7 @@ TEST(PaperCertificate, TimeConstantMonotonicity) {
   int checked = 0;
   for (int trial = 0; trial < 200 && checked < 40; ++trial) {
     const int n = 1 + trial % 2;
-    Plant plant = testing::RandomPlant(rng, n);
-    plant.T *= 1e-2;
-    ScaledGains g = testing::RandomScaledGains(rng, n);
-    g.omega = testing::LogUniform(rng, 0.05, 5.0);
-    g.kappa = testing::LogUniform(rng, 0.3, 3.0);
+    const auto [plant, g] = RandomCertifiableCase(rng, n);
     const PaperCertificate pc = EvaluatePaperCertificate(plant, g, SmallQc(n));
     if (!pc.T_scale) continue;
     ++checked;

@@ -178,6 +178,10 @@ TEST(Scenario, GainsValidation) {
           R"(, "gains": {"Kp": 1, "Kd": 2, "K1": 3, "K2": 3, "K3": 1, "observer": [3, 3, 1]}})",
       "not both");
   ExpectError("{" + kPlant + "}", "gains = missing");
+  ExpectError("{" + kPlant + R"(, "gains": {"omega": 1e200, "kappa": 0.01}})",
+              "physical gain Kp[0] is a normal double in (1e-300, 1e300), got inf");
+  ExpectError("{" + kPlant + R"(, "gains": {"omega": 1e-200, "kappa": 0.01}})",
+              "physical gain Kp[0]");
 }
 
 TEST(Scenario, CertificateAndOtherSections) {

@@ -50,4 +50,11 @@ inline void CheckPositive(double x, const std::string& field) {
   if (!(x > 0.0) || !std::isfinite(x)) Fail(field, Num(x), "a positive finite number");
 }
 
+/// Gains given for gains_n axes must match a plant of plant_n axes.
+inline void CheckGainsMatchPlant(Eigen::Index gains_n, int plant_n) {
+  if (gains_n != plant_n)
+    Fail("gains", "gains for " + std::to_string(gains_n) + " axes",
+         "one gain per axis of the plant (" + std::to_string(plant_n) + ")");
+}
+
 }  // namespace adrcert::internal

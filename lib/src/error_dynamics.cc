@@ -13,11 +13,6 @@ using Eigen::VectorXd;
 
 MatrixXd Diag(const VectorXd& v) { return v.asDiagonal(); }
 
-void CheckSizes(const Plant& plant, int gains_n) {
-  if (gains_n != plant.n())
-    internal::Fail("gains", "gains for " + std::to_string(gains_n) + " axes",
-                   "one gain per axis of the plant (" + std::to_string(plant.n()) + ")");
-}
 }  // namespace
 
 // (eq:general:Hc_def)
@@ -84,7 +79,7 @@ MatrixXd C2(int n) {
 // MATH.md §2: (eq:general:regulator error dynamics), (eq:general:observator error
 // dynamics) and the ũ' row from the Appendix "Computation of v'".
 MatrixXd ErrorDynamicsMatrix(const Plant& plant, const PhysicalGains& g) {
-  CheckSizes(plant, g.n());
+  internal::CheckGainsMatchPlant(g.n(), plant.n());
   const int n = plant.n();
   const MatrixXd& B = plant.B;
   const MatrixXd Binv = B.inverse();
@@ -106,7 +101,7 @@ MatrixXd ErrorDynamicsMatrix(const Plant& plant, const PhysicalGains& g) {
 // (eq:general:observator auxiliary error dynamics), (eq:general:stability:control law
 // derivative).
 MatrixXd ScaledErrorDynamicsMatrix(const Plant& plant, const ScaledGains& g) {
-  CheckSizes(plant, g.n());
+  internal::CheckGainsMatchPlant(g.n(), plant.n());
   const int n = plant.n();
   const double w = g.omega, k = g.kappa;
   const MatrixXd& B = plant.B;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "check.h"
 
@@ -100,6 +101,22 @@ void ValidateGains(const ScaledGains& g, int n, const char* field) {
   const char* names[5] = {"observer[0]", "observer[1]", "observer[2]", "controller[0]",
                           "controller[1]"};
   CheckPolynomials(g.k1, g.k2, g.k3, g.kp, g.kd, field, names);
+  // ω and κ so extreme that K̄·ω³ or K̄p(κω)² overflow or underflow are rejected here rather
+  // than surfacing as non-finite matrices later.
+  const PhysicalGains p = ToPhysical(g);
+  const std::pair<const char*, const Eigen::VectorXd*> phys[] = {
+      {"Kp", &p.Kp}, {"Kd", &p.Kd}, {"K1", &p.K1}, {"K2", &p.K2}, {"K3", &p.K3}};
+  for (const auto& [name, v] : phys)
+    for (int i = 0; i < v->size(); ++i)
+      if (!std::isfinite((*v)[i]) || !((*v)[i] > 1e-300) || !((*v)[i] < 1e300))
+        Fail(f + ".omega, " + f + ".kappa",
+             std::string("(").append(Num(g.omega)).append(", ").append(Num(g.kappa)).append(")"),
+             std::string("values for which the physical gain ")
+                 .append(name)
+                 .append("[")
+                 .append(std::to_string(i))
+                 .append("] is a normal double in (1e-300, 1e300), got ")
+                 .append(Num((*v)[i])));
 }
 
 void ValidateGains(const PhysicalGains& g, int n, const char* field) {

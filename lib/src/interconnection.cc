@@ -9,12 +9,6 @@ namespace adrcert {
 namespace {
 using Eigen::MatrixXd;
 
-void CheckSizes(const Plant& plant, const PhysicalGains& g) {
-  if (g.n() != plant.n())
-    internal::Fail("gains", "gains for " + std::to_string(g.n()) + " axes",
-                   "one gain per axis of the plant (" + std::to_string(plant.n()) + ")");
-}
-
 // v = F ẑ with F = B0⁻¹[−Kp, −Kd, −c I] (eq:general:control law with xd = 0, h_u = 0).
 MatrixXd ControlGain(const Plant& plant, const PhysicalGains& g, DisturbanceCompensation wc) {
   const int n = plant.n();
@@ -42,7 +36,7 @@ void FillObserver(const PhysicalGains& g, int n, int row, int x1_col, int z_col,
 // MATH.md §3, s = [x1; x2; u; ẑ1; ẑ2; ẑ3].
 MatrixXd InterconnectionMatrix(const Plant& plant, const PhysicalGains& g,
                                DisturbanceCompensation wc) {
-  CheckSizes(plant, g);
+  internal::CheckGainsMatchPlant(g.n(), plant.n());
   const int n = plant.n();
   const MatrixXd F = ControlGain(plant, g, wc);
   const MatrixXd Tinv = plant.T.cwiseInverse().asDiagonal();
@@ -59,7 +53,7 @@ MatrixXd InterconnectionMatrix(const Plant& plant, const PhysicalGains& g,
 // The same loop with u ≡ v (T → 0), on [x1; x2; ẑ1; ẑ2; ẑ3].
 MatrixXd ReducedInterconnectionMatrix(const Plant& plant, const PhysicalGains& g,
                                       DisturbanceCompensation wc) {
-  CheckSizes(plant, g);
+  internal::CheckGainsMatchPlant(g.n(), plant.n());
   const int n = plant.n();
   const MatrixXd F = ControlGain(plant, g, wc);
   MatrixXd M = MatrixXd::Zero(5 * n, 5 * n);

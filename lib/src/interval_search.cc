@@ -9,10 +9,10 @@ namespace adrcert {
 
 std::string LogScanOptions::Validate() const {
   using internal::Num;
-  if (!(lo > 0.0) || !std::isfinite(lo))
-    return "omega range lo = " + Num(lo) + ": expected a positive finite number";
-  if (!(hi > lo) || !std::isfinite(hi))
-    return "omega range hi = " + Num(hi) + ": expected a finite number > lo (" + Num(lo) + ")";
+  if (!(lo >= 1e-30) || !(lo <= 1e30))
+    return "omega range lo = " + Num(lo) + ": expected a number in [1e-30, 1e30]";
+  if (!(hi > lo) || !(hi <= 1e30))
+    return "omega range hi = " + Num(hi) + ": expected a number > lo (" + Num(lo) + ") and <= 1e30";
   if (points_per_decade < 1 || points_per_decade > 10000)
     return "points_per_decade = " + std::to_string(points_per_decade) +
            ": expected an integer in [1, 10000]";

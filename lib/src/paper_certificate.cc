@@ -38,9 +38,7 @@ struct QY1Parts {
 QY1Parts BuildParts(const Plant& plant, const ScaledGains& g, const MatrixXd& Pc,
                     const MatrixXd& Po) {
   const int n = plant.n();
-  if (g.n() != n)
-    internal::Fail("gains", "gains for " + std::to_string(g.n()) + " axes",
-                   "one gain per axis of the plant (" + std::to_string(n) + ")");
+  internal::CheckGainsMatchPlant(g.n(), n);
   internal::CheckMatrixSize(Pc, 2 * n, 2 * n, "Pc");
   internal::CheckMatrixSize(Po, 3 * n, 3 * n, "Po");
   const double k = g.kappa;
