@@ -11,6 +11,7 @@ add_library(adrcert
   src/interval_search.cc
   src/exact_stability.cc
   src/paper_certificate.cc
+  src/certificate_search.cc
   src/scenario.cc
   src/analysis.cc
   src/report.cc

@@ -16,6 +16,7 @@ CertifyResult Certify(const Scenario& s) {
   r.T_limit = MaxStableTimeConstant(s.plant, s.physical, s.compensation.w_c);
   if (s.compensation.w_c == DisturbanceCompensation::kObserver) {
     r.paper = EvaluatePaperCertificate(s.plant, s.scaled, s.weights);
+    r.optimized = SearchCertificate(s.plant, s.scaled);
   } else {
     r.paper.Qc = s.weights.Qc;
     r.paper.Qo = s.weights.Qo;  // status stays kNotApplicable: the theory assumes w_c = ẑ3
@@ -25,6 +26,10 @@ CertifyResult Certify(const Scenario& s) {
 
 std::string BandwidthOptions::Validate() const {
   if (std::string err = scan.Validate(); !err.empty()) return err;
+  if (std::string err = search.Validate(); !err.empty()) return err;
+  if (optimized_points_per_decade < 1 || optimized_points_per_decade > 10000)
+    return "optimized_points_per_decade = " + std::to_string(optimized_points_per_decade) +
+           ": expected an integer in [1, 10000]";
   if (kappa && (!(*kappa > 0.0) || !std::isfinite(*kappa)))
     return "kappa = " + internal::Num(*kappa) + ": expected a positive finite number";
   return {};
@@ -42,9 +47,12 @@ BandwidthResult Bandwidth(const Scenario& s, const BandwidthOptions& options) {
       s.plant.model_matches() && s.compensation.w_c == DisturbanceCompensation::kObserver;
   if (r.certificate_applicable) {
     r.paper = PaperCertificateOmegaIntervals(s.plant, g, s.weights, options.scan);
+    LogScanOptions coarse = options.scan;
+    coarse.points_per_decade = options.optimized_points_per_decade;
+    r.optimized = OptimizedCertificateOmegaIntervals(s.plant, g, r.exact, coarse, options.search);
   } else {
-    r.paper.range_lo = options.scan.lo;
-    r.paper.range_hi = options.scan.hi;
+    r.paper.range_lo = r.optimized.range_lo = options.scan.lo;
+    r.paper.range_hi = r.optimized.range_hi = options.scan.hi;
   }
   return r;
 }

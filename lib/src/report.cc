@@ -73,6 +73,38 @@ const char* StatusName(PaperCertificate::Status s) {
   return "unknown";
 }
 
+const char* OptStatusName(OptimizedCertificate::Status s) {
+  switch (s) {
+    case OptimizedCertificate::Status::kCertified:
+      return "certified";
+    case OptimizedCertificate::Status::kNotFound:
+      return "not_found";
+    case OptimizedCertificate::Status::kVerificationFailed:
+      return "verification_failed";
+    case OptimizedCertificate::Status::kNotApplicable:
+      return "not_applicable";
+  }
+  return "unknown";
+}
+
+json OptimizedJson(const OptimizedCertificate& o) {
+  json j;
+  j["status"] = OptStatusName(o.status);
+  j["certified"] = o.certified;
+  j["margin"] = o.certified ? Value(o.margin) : json(nullptr);
+  j["lambda_min"] = o.certified ? Value(o.lambda_min) : json(nullptr);
+  j["Pc"] = o.certified ? Mat(o.Pc) : json(nullptr);
+  j["Po"] = o.certified ? Mat(o.Po) : json(nullptr);
+  j["QY1"] = o.certified ? Mat(o.QY1) : json(nullptr);
+  j["T_cert"] = o.certified && o.T_scale ? Vec(o.T_cert) : json(nullptr);
+  j["normalized_lambda_min"] = o.status == OptimizedCertificate::Status::kNotApplicable
+                                   ? json(nullptr)
+                                   : Value(o.normalized_lambda_min);
+  j["evaluations"] = o.evaluations;
+  j["solver_note"] = o.solver_note;
+  return j;
+}
+
 const char* LimitName(TimeConstantLimit::Status s) {
   switch (s) {
     case TimeConstantLimit::Status::kFound:
@@ -174,6 +206,7 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
   pc["scaled_lambda_min"] = have ? Value(p.check.scaled_lambda_min) : json(nullptr);
   pc["T_cert"] = have && p.T_scale ? Vec(p.T_cert) : json(nullptr);
   j["paper_certificate"] = pc;
+  j["optimized_certificate"] = OptimizedJson(r.optimized);
   return j.dump(2);
 }
 
@@ -219,6 +252,22 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
   o << "  checks:             Lyapunov residuals " << Fmt(p.lyapunov.residual_c, "%.1e") << ", "
     << Fmt(p.lyapunov.residual_o, "%.1e") << "; identity Q_Y1 = -(P A_s + A_s' P)/omega to "
     << Fmt(p.identity_mismatch, "%.1e") << "\n";
+  const OptimizedCertificate& q = r.optimized;
+  o << "\noptimized block-diagonal certificate (MATH.md §7: any Qc, Qo > 0)\n";
+  o << "  certified:          " << (q.certified ? "yes" : "no") << " (" << OptStatusName(q.status)
+    << ")\n";
+  if (q.certified) {
+    o << "  decay margin mu:    " << Fmt(q.margin)
+      << "  (V' <= -omega*mu*V; paper's: " << Fmt(p.decay_margin) << ")\n";
+    o << "  lambda_min(Q_Y1):   " << Fmt(q.lambda_min) << "\n";
+    o << "  Pc = " << MatText(q.Pc) << "\n  Po = " << MatText(q.Po)
+      << "\n  (u-weight 1; Qc = -(Hc'Pc + Pc Hc), Qo likewise)\n";
+    o << "  valid for T <=      "
+      << (q.T_scale ? VecText(q.T_cert) + " s" : std::string("(no T bound found)")) << "\n";
+  } else {
+    o << "  best normalized lambda_min: " << Fmt(q.normalized_lambda_min)
+      << " (<= 0: no block-diagonal certificate found at this omega)\n";
+  }
   return o.str();
 }
 
@@ -240,6 +289,13 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
   pc["omega_intervals"] = Intervals(r.paper);
   pc["verification_failures"] = r.paper.verification_failures;
   j["paper_certificate"] = pc;
+  json oc;
+  oc["omega_intervals"] = Intervals(r.optimized);
+  const auto osup = r.optimized.sup();
+  oc["omega_max"] = !r.optimized.empty() && osup ? Value(*osup) : json(nullptr);
+  oc["ratio_to_exact_omega_max"] =
+      !r.optimized.empty() && osup && sup ? Value(*osup / *sup) : json(nullptr);
+  j["optimized_certificate"] = oc;
   return j.dump(2);
 }
 
@@ -261,6 +317,17 @@ std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {
     o << "not applicable (needs w_c = z3 and B_model = B)\n";
   else
     o << IntervalsText(r.paper) << "\n";
+  o << "  optimized certificate (§7, any Qc, Qo): ";
+  if (!r.certificate_applicable) {
+    o << "not applicable\n";
+  } else {
+    o << IntervalsText(r.optimized) << "\n";
+    const auto osup = r.optimized.sup();
+    if (!r.optimized.empty() && osup && r.exact.sup())
+      o << "      certified omega_max = " << Fmt(*osup, "%.10g")
+        << " rad/s = " << Fmt(100.0 * *osup / *r.exact.sup(), "%.1f")
+        << " % of the exact omega_max\n";
+  }
   if (r.paper.verification_failures > 0)
     o << "  warning: " << r.paper.verification_failures
       << " certified interval(s) failed independent re-verification and were dropped\n";

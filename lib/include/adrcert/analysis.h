@@ -4,6 +4,7 @@
 
 #include <optional>
 
+#include "adrcert/certificate_search.h"
 #include "adrcert/exact_stability.h"
 #include "adrcert/interval_search.h"
 #include "adrcert/paper_certificate.h"
@@ -17,8 +18,9 @@ struct CertifyResult {
   PhysicalGains physical;
   DisturbanceCompensation w_c = DisturbanceCompensation::kObserver;
   ExactStability exact;
-  TimeConstantLimit T_limit;  ///< largest uniformly scaled T keeping the gains stable.
-  PaperCertificate paper;     ///< with the scenario's Q̄c, Q̄o; certificates assume w_c on.
+  TimeConstantLimit T_limit;       ///< largest uniformly scaled T keeping the gains stable.
+  PaperCertificate paper;          ///< with the scenario's Q̄c, Q̄o; certificates assume w_c on.
+  OptimizedCertificate optimized;  ///< the optimized block-diagonal certificate (MATH.md §7).
 };
 
 CertifyResult Certify(const Scenario& scenario);
@@ -26,15 +28,20 @@ CertifyResult Certify(const Scenario& scenario);
 struct BandwidthOptions {
   LogScanOptions scan;          ///< ω range and tolerances (defaults 1e-4 … 1e6).
   std::optional<double> kappa;  ///< overrides the scenario's κ (K̄ kept).
+  /// Scan density for the optimized-certificate set (searched only inside the exact set;
+  /// each point is a convex search, so the default is coarser than `scan`).
+  int optimized_points_per_decade = 10;
+  CertificateSearchOptions search;
   /// Empty when valid, else a message naming the field.
   [[nodiscard]] std::string Validate() const;
 };
 
 struct BandwidthResult {
   double kappa = 0.0;
-  Eigen::VectorXd T;                   ///< the plant's T (for ω_max·T).
-  IntervalSet exact;                   ///< ω with a stable loop (§3).
-  IntervalSet paper;                   ///< ω where Q_Y1 ≻ 0 with the scenario's weights (§6).
+  Eigen::VectorXd T;      ///< the plant's T (for ω_max·T).
+  IntervalSet exact;      ///< ω with a stable loop (§3).
+  IntervalSet paper;      ///< ω where Q_Y1 ≻ 0 with the scenario's weights (§6).
+  IntervalSet optimized;  ///< ω where an optimized block-diagonal certificate exists (§7).
   bool certificate_applicable = true;  ///< false when B0 ≠ B or w_c is off.
 };
 
