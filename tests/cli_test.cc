@@ -78,7 +78,14 @@ TEST(Cli, BandwidthJsonKeys) {
   EXPECT_TRUE(j["paper_certificate"]["omega_intervals"].empty());
   EXPECT_EQ(j["omega_range"][0].get<double>(), 1e-4);
   EXPECT_EQ(j["omega_range"][1].get<double>(), 1e6);
-  EXPECT_FALSE(j.contains("optimized_certificate"));
+  // The optimized certificate reaches (0, ω_c) with ω_c < ω_max (MATH.md §7 hierarchy).
+  const auto& oc = j["optimized_certificate"]["omega_intervals"];
+  ASSERT_EQ(oc.size(), 1u);
+  EXPECT_EQ(oc[0][0].get<double>(), 0.0);
+  EXPECT_GT(oc[0][1].get<double>(), 10.0);
+  EXPECT_LT(oc[0][1].get<double>(), j["exact"]["omega_max"].get<double>());
+  EXPECT_NEAR(j["optimized_certificate"]["ratio_to_exact_omega_max"].get<double>(),
+              oc[0][1].get<double>() / j["exact"]["omega_max"].get<double>(), 1e-12);
 }
 
 TEST(Cli, BandwidthKappaOverrideAndRange) {
@@ -107,7 +114,11 @@ TEST(Cli, CertifyJsonKeys) {
   EXPECT_GT(j["paper_certificate"]["lambda_min"].get<double>(), 0.0);
   ASSERT_EQ(j["paper_certificate"]["QY1"].size(), 6u);
   EXPECT_EQ(j["paper_certificate"]["QY1"][0].size(), 6u);
-  EXPECT_FALSE(j.contains("optimized_certificate"));
+  EXPECT_TRUE(j["optimized_certificate"]["certified"].get<bool>());
+  EXPECT_GE(j["optimized_certificate"]["margin"].get<double>(),
+            j["paper_certificate"]["decay_margin"].get<double>());
+  EXPECT_EQ(j["optimized_certificate"]["Pc"].size(), 2u);
+  EXPECT_EQ(j["optimized_certificate"]["Po"].size(), 3u);
 }
 
 TEST(Cli, CertifyTextForPhysicalGains) {
