@@ -20,6 +20,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
 
 add_library(adrcert_warnings INTERFACE)
 target_compile_options(adrcert_warnings INTERFACE -Wall -Wextra -Wpedantic

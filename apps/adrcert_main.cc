@@ -1,14 +1,21 @@
 // adrcert: command-line front end over the adrcert library (INTERFACES.md "Commands").
 // Exit codes: 0 done; 2 bad input (one line on stderr naming what is wrong).
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <exception>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "adrcert/analysis.h"
+#include "adrcert/region_map.h"
 #include "adrcert/report.h"
 #include "adrcert/scenario.h"
 
@@ -68,6 +75,71 @@ int RunCertify(const std::string& path, bool as_json) {
   return 0;
 }
 
+// "LO:HI:N" → a log grid; errors name the flag.
+adrcert::LogGrid ParseGrid(const std::string& text, const std::string& flag) {
+  adrcert::LogGrid g;
+  double lo = 0, hi = 0;
+  int count = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf:%lf:%d%c", &lo, &hi, &count, &tail) != 3)
+    throw std::invalid_argument(flag + " = " + text + ": expected LO:HI:N (e.g. 0.01:1000:64)");
+  g.lo = lo;
+  g.hi = hi;
+  g.count = count;
+  if (std::string err = g.Validate(flag); !err.empty()) throw std::invalid_argument(err);
+  return g;
+}
+
+std::pair<double, double> ParseRange(const std::string& text, const std::string& flag) {
+  double lo = 0, hi = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf:%lf%c", &lo, &hi, &tail) != 2 || !(lo > 0) || !(hi > lo) ||
+      !std::isfinite(hi))
+    throw std::invalid_argument(flag + " = " + text + ": expected LO:HI with 0 < LO < HI");
+  return {lo, hi};
+}
+
+struct RegionFlags {
+  std::string omega = "0.01:1000:64", kappa = "0.001:10:64", csv, kappa_search = "0.001:10";
+  int threads = 2;
+};
+
+int RunRegion(const std::string& path, const RegionFlags& f, bool as_json) {
+  const adrcert::Scenario s = Load(path);
+  adrcert::RegionOptions opt;
+  opt.omega = ParseGrid(f.omega, "--omega");
+  opt.kappa = ParseGrid(f.kappa, "--kappa");
+  opt.threads = f.threads;
+  if (f.threads < 1 || f.threads > 256)
+    throw std::invalid_argument("--threads = " + std::to_string(f.threads) +
+                                ": expected an integer in [1, 256]");
+  const auto [klo, khi] = ParseRange(f.kappa_search, "--kappa-search");
+  std::ofstream csv;
+  if (!f.csv.empty()) {
+    csv.open(f.csv);
+    if (!csv) throw std::invalid_argument("--csv = " + f.csv + ": cannot open for writing");
+  }
+  // Progress on stderr when it is a terminal and the run has lasted over a second.
+  const auto start = std::chrono::steady_clock::now();
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  bool drew = false;
+  opt.progress = [&](int done, int total) {
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!tty || secs < 1.0) return;
+    std::fprintf(stderr, "\rregion: %d/%d kappa rows, %.1f s", done, total, secs);
+    drew = true;
+  };
+  adrcert::RegionReport report;
+  report.map = adrcert::ComputeRegionMap(s, opt);
+  if (drew) std::fprintf(stderr, "\n");
+  report.best_kappa = adrcert::BestKappa(s, klo, khi);
+  report.omega_max_vs_T = adrcert::OmegaMaxVersusT(s, {0.01, 0.1, 1.0, 10.0, 100.0});
+  if (csv.is_open()) csv << adrcert::RegionCsv(report.map);
+  std::cout << (as_json ? adrcert::RegionJson(s, report) + "\n" : adrcert::RegionText(s, report));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -98,6 +170,25 @@ int main(int argc, char** argv) {
   bandwidth->add_flag("--json", bw_json, "print one JSON object on stdout");
   AddBandwidthFlags(bandwidth, bw_flags);
 
+  std::string region_path;
+  bool region_json = false;
+  RegionFlags region_flags;
+  CLI::App* region = app.add_subcommand(
+      "region", "map exact stability and both certificates over an (omega, kappa) grid");
+  region->add_option("SCENARIO", region_path, "scenario JSON file (default: built-in)")
+      ->check(CLI::ExistingFile);
+  region->add_flag("--json", region_json, "print one JSON object on stdout");
+  region->add_option("--omega", region_flags.omega, "log grid LO:HI:N of omega [rad/s]")
+      ->capture_default_str();
+  region->add_option("--kappa", region_flags.kappa, "log grid LO:HI:N of kappa")
+      ->capture_default_str();
+  region->add_option("--csv", region_flags.csv, "also write the grid as CSV to this file");
+  region->add_option("--threads", region_flags.threads, "worker threads")->capture_default_str();
+  region
+      ->add_option("--kappa-search", region_flags.kappa_search,
+                   "kappa range LO:HI for the search of the best certified omega_max")
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -114,6 +205,7 @@ int main(int argc, char** argv) {
   try {
     if (certify->parsed()) return RunCertify(certify_path, certify_json);
     if (bandwidth->parsed()) return RunBandwidth(bw_path, bw_flags, bw_json);
+    if (region->parsed()) return RunRegion(region_path, region_flags, region_json);
     return RunBandwidth("", BandwidthFlags{}, top_json);
   } catch (const std::invalid_argument& e) {
     std::cerr << "adrcert: error: " << e.what() << "\n";

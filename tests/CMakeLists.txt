@@ -9,6 +9,7 @@ add_executable(adrcert_tests
   positive_definite_test.cc
   scenario_test.cc
   certificate_search_test.cc
+  region_map_test.cc
   cli_test.cc
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main

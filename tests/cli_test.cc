@@ -157,6 +157,33 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
                  "plant.B");
 }
 
+TEST(Cli, RegionCsvAndJson) {
+  const std::string csv = Dir() + "_region.csv";
+  const Result r = RunCli(
+      "region --omega 0.1:100:5 --kappa 0.01:1:3 --kappa-search 0.01:0.1 --json --csv " + csv);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["omega"].size(), 5u);
+  ASSERT_EQ(j["kappa"].size(), 3u);
+  ASSERT_EQ(j["exact"]["spectral_abscissa"].size(), 3u);
+  EXPECT_EQ(j["optimized_certificate"]["margin"][0].size(), 5u);
+  EXPECT_TRUE(j["best_kappa"]["found"].get<bool>());
+  EXPECT_EQ(j["omega_max_vs_T"].size(), 5u);
+  const std::string text = Slurp(csv);
+  EXPECT_EQ(Lines(text), 16);  // header + 15 points
+  EXPECT_EQ(text.rfind("omega,kappa,spectral_abscissa,", 0), 0u);
+  EXPECT_EQ(text.find("nan"), std::string::npos);
+}
+
+TEST(Cli, RegionBadInput) {
+  ExpectBadInput("region --omega 1:2", "--omega = 1:2: expected LO:HI:N");
+  ExpectBadInput("region --omega 0:2:3", "--omega lo = 0");
+  ExpectBadInput("region --kappa 1:10:0", "--kappa count = 0");
+  ExpectBadInput("region --threads 0", "--threads = 0");
+  ExpectBadInput("region --kappa-search 2:1", "--kappa-search = 2:1");
+  ExpectBadInput("region --omega 0.1:1:2 --kappa 0.1:1:2 --csv /nonexistent/dir/x.csv", "--csv");
+}
+
 TEST(Cli, HelpExitsZero) {
   const Result r = RunCli("--help");
   EXPECT_EQ(r.code, 0);

@@ -1,5 +1,6 @@
 #include "adrcert/analysis.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -49,6 +50,7 @@ BandwidthResult Bandwidth(const Scenario& s, const BandwidthOptions& options) {
     r.paper = PaperCertificateOmegaIntervals(s.plant, g, s.weights, options.scan);
     LogScanOptions coarse = options.scan;
     coarse.points_per_decade = options.optimized_points_per_decade;
+    coarse.relative_tolerance = std::max(options.scan.relative_tolerance, 1e-8);
     r.optimized = OptimizedCertificateOmegaIntervals(s.plant, g, r.exact, coarse, options.search);
   } else {
     r.paper.range_lo = r.optimized.range_lo = options.scan.lo;

@@ -29,7 +29,8 @@ struct BandwidthOptions {
   LogScanOptions scan;          ///< ω range and tolerances (defaults 1e-4 … 1e6).
   std::optional<double> kappa;  ///< overrides the scenario's κ (K̄ kept).
   /// Scan density for the optimized-certificate set (searched only inside the exact set;
-  /// each point is a convex search, so the default is coarser than `scan`).
+  /// each point is a convex search, so the default is coarser than `scan`); its ends are
+  /// bisected to max(scan.relative_tolerance, 1e-8).
   int optimized_points_per_decade = 10;
   CertificateSearchOptions search;
   /// Empty when valid, else a message naming the field.

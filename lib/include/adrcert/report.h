@@ -6,6 +6,7 @@
 #include <string>
 
 #include "adrcert/analysis.h"
+#include "adrcert/region_map.h"
 
 namespace adrcert {
 
@@ -18,5 +19,19 @@ std::string CertifyText(const Scenario& scenario, const CertifyResult& result);
 /// paper_certificate.omega_intervals, omega_range).
 std::string BandwidthJson(const Scenario& scenario, const BandwidthResult& result);
 std::string BandwidthText(const Scenario& scenario, const BandwidthResult& result);
+
+/// `region`: the (ω, κ) map with, per point, the exact spectral abscissa, the paper's
+/// λ_min(Q_Y1) and the optimized margin, plus the best-κ search and the ω_max-vs-T table.
+struct RegionReport {
+  RegionMap map;
+  KappaSearch best_kappa;
+  std::vector<TScalingRow> omega_max_vs_T;
+};
+std::string RegionJson(const Scenario& scenario, const RegionReport& report);
+std::string RegionText(const Scenario& scenario, const RegionReport& report);
+/// One header line, then one line per grid point: omega,kappa,spectral_abscissa,
+/// exact_stable,paper_lambda_min,paper_certified,optimized_margin,optimized_certified
+/// (empty fields where a value does not apply).
+std::string RegionCsv(const RegionMap& map);
 
 }  // namespace adrcert

@@ -1,0 +1,80 @@
+// Benchmarks of the certificate search (issue: certificate search). Release build:
+//   build/bin/adrcert_search_bench --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
+
+#include "adrcert/analysis.h"
+#include "adrcert/certificate_search.h"
+#include "adrcert/region_map.h"
+
+namespace {
+
+adrcert::Plant PaperPlant() {
+  return adrcert::MakePlant(Eigen::MatrixXd::Ones(1, 1), Eigen::VectorXd::Constant(1, 0.1));
+}
+
+adrcert::Plant TelescopePlant() {
+  Eigen::MatrixXd B(2, 2);
+  B << 0.2, 0.0, 0.0, 1.0 / 30.0;
+  return adrcert::MakePlant(B, Eigen::VectorXd::Constant(2, 5e-4));
+}
+
+adrcert::ScaledGains TelescopeGains() {
+  adrcert::PhysicalGains pg;
+  pg.Kp = Eigen::Vector2d(225, 225);
+  pg.Kd = Eigen::Vector2d(24, 24);
+  pg.K1 = Eigen::Vector2d(1.2e3, 2.4e2);
+  pg.K2 = Eigen::Vector2d(5.7e5, 2.28e4);
+  pg.K3 = Eigen::Vector2d(1e8, 0.8e6);
+  return adrcert::ToScaled(pg, 400.0, 0.03);
+}
+
+// Full margin search at one point, cold (a fresh searcher: NLopt cold start included).
+void BM_SearchCold_n1(benchmark::State& state) {
+  const adrcert::Plant p = PaperPlant();
+  const adrcert::ScaledGains g = adrcert::BandwidthGains(1, 10.0, 0.01);
+  for (auto _ : state) benchmark::DoNotOptimize(adrcert::SearchCertificate(p, g).margin);
+}
+BENCHMARK(BM_SearchCold_n1)->Unit(benchmark::kMillisecond);
+
+void BM_SearchCold_n2(benchmark::State& state) {
+  const adrcert::Plant p = TelescopePlant();
+  const adrcert::ScaledGains g = TelescopeGains();
+  for (auto _ : state) benchmark::DoNotOptimize(adrcert::SearchCertificate(p, g).margin);
+}
+BENCHMARK(BM_SearchCold_n2)->Unit(benchmark::kMillisecond);
+
+// Existence decision per point along a scan (warm-started from the previous point).
+void BM_ExistsWarm_n1(benchmark::State& state) {
+  const adrcert::Plant p = PaperPlant();
+  adrcert::CertificateSearcher s(p, adrcert::BandwidthGains(1, 1.0, 0.01));
+  double w = 0.01;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(s.Exists(w));
+    w = w < 20.0 ? w * 1.05 : 0.01;
+  }
+}
+BENCHMARK(BM_ExistsWarm_n1)->Unit(benchmark::kMicrosecond);
+
+// The three ω sets of `adrcert bandwidth` on the default scenario (library part).
+void BM_BandwidthDefault(benchmark::State& state) {
+  const adrcert::Scenario s = adrcert::DefaultScenario();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(adrcert::Bandwidth(s, adrcert::BandwidthOptions{}).optimized.sup());
+}
+BENCHMARK(BM_BandwidthDefault)->Unit(benchmark::kMillisecond);
+
+void BM_RegionMap64(benchmark::State& state) {
+  const adrcert::Scenario s = adrcert::DefaultScenario();
+  adrcert::RegionOptions o;
+  o.omega = {1e-2, 1e3, 64};
+  o.kappa = {1e-3, 10.0, 64};
+  for (auto _ : state) benchmark::DoNotOptimize(adrcert::ComputeRegionMap(s, o).points.size());
+}
+BENCHMARK(BM_RegionMap64)->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,91 @@
+#include "adrcert/region_map.h"
+
+#include <gtest/gtest.h>
+
+namespace adrcert {
+namespace {
+
+TEST(RegionMap, HierarchyHoldsAtEveryPointAndThreadsAgree) {
+  // {paper} ⊆ {optimized} ⊆ {exact} pointwise (MATH.md §7); 1 and 2 threads give the same
+  // map (each κ row is independent).
+  Scenario s = ParseScenario(R"({"plant": {"B": 1, "T": 0.001}, "gains": {"omega": 1, "kappa": 1},
+      "certificate": {"Qc": [[0.01, 0], [0, 0.01]], "Qo": "identity"}})");
+  RegionOptions o;
+  o.omega = {1e-2, 1e4, 12};
+  o.kappa = {0.1, 10.0, 5};
+  o.threads = 1;
+  const RegionMap a = ComputeRegionMap(s, o);
+  o.threads = 2;
+  int calls = 0;
+  o.progress = [&](int done, int total) {
+    ++calls;
+    EXPECT_LE(done, total);
+  };
+  const RegionMap b = ComputeRegionMap(s, o);
+  EXPECT_EQ(calls, 5);
+  ASSERT_EQ(a.points.size(), 60u);
+  int paper = 0, opt = 0, stable = 0;
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    const RegionPoint& p = a.points[i];
+    EXPECT_EQ(p.optimized_certified, b.points[i].optimized_certified);
+    EXPECT_EQ(p.spectral_abscissa, b.points[i].spectral_abscissa);
+    if (p.paper_certified) {
+      EXPECT_TRUE(p.optimized_certified) << p.omega << " " << p.kappa;
+    }
+    if (p.optimized_certified) {
+      EXPECT_TRUE(p.exact_stable) << p.omega << " " << p.kappa;
+    }
+    paper += p.paper_certified;
+    opt += p.optimized_certified;
+    stable += p.exact_stable;
+  }
+  EXPECT_GT(paper, 0);
+  EXPECT_GT(opt, paper);
+  EXPECT_GT(stable, opt);
+}
+
+TEST(RegionMap, CertifiedOmegaMaxScalesWithOneOverT) {
+  // MATH.md §3 time scaling carries over to the block-diagonal certificate: A_s(ω, T) is a
+  // block-diagonal similarity of ω·A_s(1, ωT), so certified ω_max · T is constant too.
+  const Scenario s = DefaultScenario();
+  const std::vector<TScalingRow> rows = OmegaMaxVersusT(s, {0.1, 1.0, 10.0});
+  ASSERT_EQ(rows.size(), 3u);
+  for (const TScalingRow& r : rows) {
+    ASSERT_TRUE(r.certified_omega_max && r.exact_omega_max);
+    EXPECT_NEAR(*r.certified_omega_max * r.T[0] / (*rows[1].certified_omega_max * rows[1].T[0]),
+                1.0, 1e-5);
+    EXPECT_NEAR(*r.exact_omega_max * r.T[0] / (*rows[1].exact_omega_max * rows[1].T[0]), 1.0, 1e-8);
+    EXPECT_LT(*r.certified_omega_max, *r.exact_omega_max);
+  }
+}
+
+TEST(RegionMap, BestKappaBeatsTheScanPoints) {
+  const Scenario s = DefaultScenario();
+  const KappaSearch k = BestKappa(s, 0.01, 1.0);
+  ASSERT_TRUE(k.found);
+  EXPECT_GE(k.kappa, 0.01);
+  EXPECT_LE(k.kappa, 1.0);
+  for (double kappa : {0.01, 0.1, 1.0})
+    EXPECT_GE(k.certified_omega_max, CertifiedOmegaMax(s, kappa).value_or(0.0) * (1 - 1e-6));
+  EXPECT_THROW(BestKappa(s, 1.0, 0.5), std::invalid_argument);
+}
+
+TEST(RegionMap, GridValidation) {
+  LogGrid g{0.0, 1.0, 4};
+  EXPECT_NE(g.Validate("--omega").find("--omega lo = 0"), std::string::npos);
+  g = {1.0, 0.5, 4};
+  EXPECT_NE(g.Validate("--kappa").find("--kappa hi = 0.5"), std::string::npos);
+  g = {1.0, 2.0, 0};
+  EXPECT_NE(g.Validate("--omega").find("count = 0"), std::string::npos);
+  g = {1.0, 1.0, 3};
+  EXPECT_FALSE(g.Validate("--omega").empty());
+  g = {1.0, 100.0, 3};
+  EXPECT_TRUE(g.Validate("--omega").empty());
+  EXPECT_NEAR(g.Points()[1], 10.0, 1e-12);
+  RegionOptions o;
+  o.threads = 0;
+  EXPECT_THROW(ComputeRegionMap(DefaultScenario(), o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace adrcert
