@@ -15,7 +15,8 @@ esac
 
 packages=(cmake make g++ pkg-config
           libeigen3-dev libnlopt-dev libnlopt-cxx-dev
-          libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev)
+          libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
+          libsdp-dev liblapack-dev libblas-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

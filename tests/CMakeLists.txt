@@ -1,5 +1,11 @@
 include(GoogleTest)
 
+# CSDP (Debian libsdp-dev) is the independent SDP solver the certificate search is
+# cross-checked against; it is a test-only dependency.
+find_library(CSDP_LIBRARY NAMES sdp REQUIRED)
+find_path(CSDP_INCLUDE_DIR NAMES csdp/declarations.h REQUIRED)
+find_package(LAPACK REQUIRED)
+
 add_executable(adrcert_tests
   lyapunov_test.cc
   error_dynamics_test.cc
@@ -10,10 +16,12 @@ add_executable(adrcert_tests
   scenario_test.cc
   certificate_search_test.cc
   region_map_test.cc
+  csdp_crosscheck_test.cc
   cli_test.cc
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main
-  nlohmann_json::nlohmann_json adrcert_warnings)
+  nlohmann_json::nlohmann_json adrcert_warnings ${CSDP_LIBRARY} LAPACK::LAPACK)
+target_include_directories(adrcert_tests PRIVATE ${CSDP_INCLUDE_DIR})
 target_compile_definitions(adrcert_tests PRIVATE
   ADRCERT_CLI_PATH="$<TARGET_FILE:adrcert_cli>"
   ADRCERT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
