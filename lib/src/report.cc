@@ -132,13 +132,13 @@ std::string VecText(const Eigen::VectorXd& v) {
   return s + "]";
 }
 
-std::string MatText(const Eigen::MatrixXd& M) {
+std::string MatText(const Eigen::MatrixXd& M, const char* fmt = "%.6g") {
   std::string s = "[";
   for (Eigen::Index r = 0; r < M.rows(); ++r) {
     if (r) s += "; ";
     for (Eigen::Index c = 0; c < M.cols(); ++c) {
       if (c) s += " ";
-      s += Fmt(M(r, c));
+      s += Fmt(M(r, c), fmt);
     }
   }
   return s + "]";
@@ -260,8 +260,8 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
     o << "  decay margin mu:    " << Fmt(q.margin)
       << "  (V' <= -omega*mu*V; paper's: " << Fmt(p.decay_margin) << ")\n";
     o << "  lambda_min(Q_Y1):   " << Fmt(q.lambda_min) << "\n";
-    o << "  Pc = " << MatText(q.Pc) << "\n  Po = " << MatText(q.Po)
-      << "\n  (u-weight 1; Qc = -(Hc'Pc + Pc Hc), Qo likewise)\n";
+    o << "  Pc = " << MatText(q.Pc, "%.12g") << "\n  Po = " << MatText(q.Po, "%.12g")
+      << "\n  (u-weight 1; Qc = -(Hc'Pc + Pc Hc), Qo likewise; full precision in --json)\n";
     o << "  valid for T <=      "
       << (q.T_scale ? VecText(q.T_cert) + " s" : std::string("(no T bound found)")) << "\n";
   } else {
