@@ -197,10 +197,13 @@ TEST(CertificateSearch, NotApplicableWithModelMismatch) {
 TEST(CertificateSearch, OptionsValidation) {
   CertificateSearchOptions o;
   EXPECT_TRUE(o.Validate().empty());
-  o.max_evaluations_per_stage = 1;
-  EXPECT_NE(o.Validate().find("max_evaluations_per_stage = 1"), std::string::npos);
+  o.max_newton_steps = 1;
+  EXPECT_NE(o.Validate().find("max_newton_steps = 1"), std::string::npos);
   const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
   EXPECT_THROW(CertificateSearcher(plant, BandwidthGains(1, 1.0, 0.01), o), std::invalid_argument);
+  o = CertificateSearchOptions{};
+  o.max_center_iterations = 0;
+  EXPECT_NE(o.Validate().find("max_center_iterations = 0"), std::string::npos);
   o = CertificateSearchOptions{};
   o.margin_tolerance = 0.0;
   EXPECT_FALSE(o.Validate().empty());

@@ -30,12 +30,12 @@ MatrixXd BlockDiag(const MatrixXd& Pc, const MatrixXd& Po, double gamma, int n) 
 }  // namespace
 
 std::string CertificateSearchOptions::Validate() const {
-  if (max_evaluations_per_stage < 10 || max_evaluations_per_stage > 1000000)
-    return "max_evaluations_per_stage = " + std::to_string(max_evaluations_per_stage) +
+  if (max_center_iterations < 1 || max_center_iterations > 1000000)
+    return "max_center_iterations = " + std::to_string(max_center_iterations) +
+           ": expected an integer in [1, 1000000]";
+  if (max_newton_steps < 10 || max_newton_steps > 1000000)
+    return "max_newton_steps = " + std::to_string(max_newton_steps) +
            ": expected an integer in [10, 1000000]";
-  if (max_margin_iterations < 0 || max_margin_iterations > 1000)
-    return "max_margin_iterations = " + std::to_string(max_margin_iterations) +
-           ": expected an integer in [0, 1000]";
   if (!(margin_tolerance > 0.0 && margin_tolerance < 1.0))
     return "margin_tolerance = " + internal::Num(margin_tolerance) +
            ": expected a number in (0, 1)";
@@ -45,10 +45,11 @@ std::string CertificateSearchOptions::Validate() const {
 // The convex search (MATH.md §7) as a generalized eigenvalue problem over block-diagonal
 // P: maximize μ = λ_min(Q(P), P) (Q(P) = −(P A_s + A_sᵀ P)/ω is affine in P), by the method
 // of centers with damped-Newton analytic centers of log det(Q̂ − cP̂) + log det P̂, in
-// coordinates P = F⁻¹P̂F⁻¹, Q = F⁻¹Q̂F⁻¹ that put the current point's diagonal at one, with
-// tr P̂ = N eliminated through γ̂. A certificate exists iff max μ > 0.
-// Newton steps per analytic center: the centers need not be exact, feasibility (and so
-// μ(P) > c) is kept by the line search.
+// coordinates P = F⁻¹P̂F⁻¹, Q = F⁻¹Q̂F⁻¹ that put the current point's Q diagonal at one,
+// with a weighted trace of P̂ fixed (eliminating γ̂). A certificate exists iff max μ > 0.
+
+// Newton steps allowed per analytic center (it is usually reached in far fewer; the line
+// search keeps Q − cP ≻ 0, so μ(P) > c holds at every iterate).
 constexpr int kNewtonStepsPerCenter = 50;
 
 struct CertificateSearcher::Impl {
@@ -198,7 +199,7 @@ struct CertificateSearcher::Impl {
     return *a + *b;
   }
 
-  // Analytic center of {Q̂ − cP̂ ≻ 0, P̂ ≻ 0, tr P̂ = N} by damped Newton from a strictly
+  // Analytic center of {Q̂ − cP̂ ≻ 0, P̂ ≻ 0, Σ w_i P̂_ii = N} by damped Newton from a strictly
   // feasible y (updated in place). Returns false if y is not strictly feasible.
   bool Center(VectorXd& y, double c, int& evaluations, int max_steps) {
     std::vector<MatrixXd> WL(m), VP(m);
@@ -243,7 +244,7 @@ struct CertificateSearcher::Impl {
   }
 
   // Phase one with the reference normalization: maximize s subject to
-  // Q̂(y) − s R ⪰ 0, P̂(y) ⪰ 0, tr P̂ = N, with R = P̂(y0) fixed. This is a convex SDP whose
+  // Q̂(y) − s R ⪰ 0, P̂(y) ⪰ 0, Σ w_i P̂_ii = N, with R = P̂(y0) fixed. This is a convex SDP whose
   // optimum s* is positive iff a certificate exists, and s = μ(P0) at the start, so s* is
   // on the scale of the margin (not of ‖Q‖). Barrier path-following (Boyd & Vandenberghe
   // §11.3): maximize s + β[log det(Q̂ − sR) + log det P̂], β ← β/10; at a central point
@@ -268,7 +269,7 @@ struct CertificateSearcher::Impl {
     int steps = 0;
     for (double beta = scale / (2.0 * N); beta * 2 * N > 1e-9 * scale; beta *= 0.1) {
       double decrement = 1.0;
-      for (int it = 0; it < 50 && steps < options.max_evaluations_per_stage; ++it, ++steps) {
+      for (int it = 0; it < 50 && steps < options.max_newton_steps; ++it, ++steps) {
         const MatrixXd Ph = PHat(y);
         MatrixXd W, V;
         if (!LogDet(QHat(y) - s * R, &W) || !LogDet(Ph, &V)) return 0;
@@ -312,7 +313,7 @@ struct CertificateSearcher::Impl {
       }
       // Near-central point: s* ≤ s + 2Nβ (duality gap of the central path).
       if (decrement < 1e-2 && s + 2.0 * N * beta < 0.0) return -1;
-      if (steps >= options.max_evaluations_per_stage) return 0;
+      if (steps >= options.max_newton_steps) return 0;
     }
     return s > 0.0 && Verify(ToP(y), nullptr, nullptr, nullptr) ? +1 : -1;
   }
@@ -332,7 +333,7 @@ struct CertificateSearcher::Impl {
 
   // Method of centers for the generalized eigenvalue problem max μ(P) over block-diagonal
   // P ≻ 0 (Boyd, El Ghaoui, Feron & Balakrishnan, LMIs in System and Control Theory, 1994,
-  // §2.4): c_k < μ(P_k); P_{k+1} = analytic center of {Q − c_k P ≻ 0, P ≻ 0, tr P̂ = N};
+  // §2.4): c_k < μ(P_k); P_{k+1} = analytic center of {Q − c_k P ≻ 0, P ≻ 0, Σ w_i P̂_ii = N};
   // c_{k+1} = c_k + θ(μ(P_{k+1}) − c_k). The analytic center needs no normalization of the
   // margin, so the wide scale spread of Q (ω⁻² … ω², 1/(ωT)) does not hurt it. With
   // `stop_at_certificate` it returns at the first verified certificate.
@@ -350,7 +351,7 @@ struct CertificateSearcher::Impl {
     const double theta = 0.9;
     double c = out.mu - std::max(1e-3 * std::abs(out.mu), 1e-12);
     out.note = "iteration limit";
-    for (int it = 0; it < options.max_evaluations_per_stage; ++it) {
+    for (int it = 0; it < options.max_center_iterations; ++it) {
       if (!Center(y, c, out.evaluations, kNewtonStepsPerCenter)) {
         out.note = "lost feasibility";
         break;

@@ -97,9 +97,6 @@ json OptimizedJson(const OptimizedCertificate& o) {
   j["Po"] = o.certified ? Mat(o.Po) : json(nullptr);
   j["QY1"] = o.certified ? Mat(o.QY1) : json(nullptr);
   j["T_cert"] = o.certified && o.T_scale ? Vec(o.T_cert) : json(nullptr);
-  j["normalized_lambda_min"] = o.status == OptimizedCertificate::Status::kNotApplicable
-                                   ? json(nullptr)
-                                   : Value(o.normalized_lambda_min);
   j["evaluations"] = o.evaluations;
   j["solver_note"] = o.solver_note;
   return j;
@@ -265,7 +262,7 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
     o << "  valid for T <=      "
       << (q.T_scale ? VecText(q.T_cert) + " s" : std::string("(no T bound found)")) << "\n";
   } else {
-    o << "  best normalized lambda_min: " << Fmt(q.normalized_lambda_min)
+    o << "  best decay margin:  " << Fmt(q.margin)
       << " (<= 0: no block-diagonal certificate found at this omega)\n";
   }
   return o.str();

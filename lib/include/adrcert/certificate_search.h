@@ -4,18 +4,21 @@
 /// V = ½ ζ̄ᵀ diag(P̄c, P̄o, γI) ζ̄ over all P̄c, P̄o, γ (the Proposition's "if there exist
 /// Q_o, Q_c"), so that Q(P) = −(P A_s + A_sᵀ P)/ω ≻ 0.
 ///
-/// Q(P) is affine in P, so λ_min(Q(P)) is concave and the search is a convex problem: a
-/// local optimum is global. The search runs in balanced coordinates (a diagonal congruence
-/// that keeps the block structure, P = F⁻¹P̂F⁻¹, Q = F⁻¹Q̂F⁻¹), with tr P̂ = 1 eliminated,
-/// and maximizes the smooth concave soft-min −(1/t) log Σ exp(−t λ_i) ≤ λ_min by NLopt's
-/// L-BFGS with the exact gradient (eigenvector outer products), sharpening t in stages.
-/// The decay margin μ = λ_min(Q, P) (V' ≤ −ωμV) is then maximized by Dinkelbach's
-/// iteration for this generalized eigenvalue problem: c ← μ(P), P ← argmax λ_min(Q(P) − cP).
-/// Every answer is re-verified: P is rescaled to γ = 1 (the paper's V), Q_Y1 is recomputed
-/// from the block formula of (eq:general:stability:Y1) with the printed P̄c, P̄o and tested by
-/// Cholesky with margin, and on the independent construction −(P A_s + A_sᵀ P)/ω.
+/// Q(P) is affine in P, so the search is a convex problem. What is maximized is the decay
+/// margin μ(P) = λ_min(Q(P), P) (V' ≤ −ωμV in the unperturbed case): scale-free (invariant
+/// under P → sP and under the block-diagonal congruences that relate different scalings),
+/// quasi-concave, and positive iff a certificate exists. It is solved as a generalized
+/// eigenvalue problem by the method of centers (Boyd, El Ghaoui, Feron & Balakrishnan,
+/// "Linear Matrix Inequalities in System and Control Theory", SIAM 1994, §2.4) with
+/// damped-Newton analytic centers of log det(Q − cP) + log det P; existence alone (ω scans)
+/// by a phase-one SDP solved by barrier path-following with a duality-gap test. Both run
+/// in diagonally rescaled coordinates that keep the block structure. A cold start is found
+/// with NLopt (Subplex over the two block weights of the paper's Q̄ = I certificate, so the
+/// start is never worse than the paper's). Every answer is re-verified: P is rescaled to
+/// γ = 1 (the paper's V), Q_Y1 is recomputed from the block formula of
+/// (eq:general:stability:Y1) with the reported P̄c, P̄o and tested by Cholesky with margin,
+/// and on the independent construction −(P A_s + A_sᵀ P)/ω.
 
-#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,11 +31,11 @@
 namespace adrcert {
 
 struct CertificateSearchOptions {
-  /// NLopt evaluations allowed per concave solve (one sharpness stage).
-  int max_evaluations_per_stage = 400;
-  /// Dinkelbach iterations for the decay margin (0: stop at the first certificate found).
-  int max_margin_iterations = 12;
-  /// Dinkelbach stops when the margin improves by less than this, relative.
+  /// Outer iterations of the method of centers (margin search).
+  int max_center_iterations = 400;
+  /// Newton steps allowed to the phase-one solver of the existence test.
+  int max_newton_steps = 400;
+  /// The method of centers stops when μ(P_center) − c ≤ tol·|μ|.
   double margin_tolerance = 1e-5;
   /// Empty when valid, else a message naming the field, its value and the constraint.
   [[nodiscard]] std::string Validate() const;
@@ -43,8 +46,8 @@ struct OptimizedCertificate {
   enum class Status {
     kCertified,           ///< Q_Y1 ≻ 0 (Cholesky with margin) for the reported P̄c, P̄o,
                           ///< confirmed on the independent construction.
-    kNotFound,            ///< the search's best point has λ_min(Q(P)) ≤ 0: no certificate
-                          ///< found (the convex optimum is ≤ 0 up to solver accuracy).
+    kNotFound,            ///< the best margin found is ≤ 0: no certificate found (the
+                          ///< optimum is ≤ 0 up to solver accuracy).
     kVerificationFailed,  ///< the search claimed a certificate that the recomputation
                           ///< rejected (reported, never certified).
     kNotApplicable        ///< B0 ≠ B (or w_c off): the certificate theory does not apply.
@@ -54,15 +57,14 @@ struct OptimizedCertificate {
   Eigen::MatrixXd Pc, Po;   ///< scaled so that the ũ weight γ = 1 (the paper's V).
   Eigen::MatrixXd QY1;      ///< Q_Y1 recomputed from Pc, Po by the block formula.
   double lambda_min = 0.0;  ///< λ_min(Q_Y1) for the reported Pc, Po.
-  double margin = 0.0;      ///< μ = λ_min(Q_Y1, diag(P̄c, P̄o, I)); V' ≤ −ωμV.
-  /// The search objective at its best point: max λ_min(Q̂(P̂)) over tr P̂ = 1 in the
-  /// balanced coordinates, divided by ‖Q̂‖₂; positive iff a certificate was found.
-  double normalized_lambda_min = 0.0;
+  /// μ = λ_min(Q_Y1, diag(P̄c, P̄o, I)); V' ≤ −ωμV. Also set when not certified: the best
+  /// (non-positive) margin found.
+  double margin = 0.0;
   PositiveDefiniteCheck check;    ///< the Cholesky decision on QY1.
   std::optional<double> T_scale;  ///< valid for all T' = s·T, s ≤ T_scale (MATH.md §6).
   Eigen::VectorXd T_cert;         ///< T_scale · T.
-  int evaluations = 0;            ///< objective evaluations used.
-  std::string solver_note;        ///< how NLopt stopped in the last solve (for reports).
+  int evaluations = 0;            ///< Newton steps used.
+  std::string solver_note;        ///< how the search stopped (for reports).
 };
 
 /// Warm-startable searcher for one plant and fixed κ, K̄ (the scans' inner loop).
