@@ -21,6 +21,7 @@ find_package(NLopt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)
 
 add_library(adrcert_warnings INTERFACE)
 target_compile_options(adrcert_warnings INTERFACE -Wall -Wextra -Wpedantic

@@ -140,6 +140,21 @@ int RunRegion(const std::string& path, const RegionFlags& f, bool as_json) {
   return 0;
 }
 
+int RunSimulate(const std::string& path, const std::string& csv_path, bool as_json) {
+  const adrcert::Scenario s = Load(path);
+  adrcert::SimulationRequest req = adrcert::MakeSimulationRequest(s);
+  req.record = !csv_path.empty();
+  std::ofstream csv;
+  if (req.record) {
+    csv.open(csv_path);
+    if (!csv) throw std::invalid_argument("--csv = " + csv_path + ": cannot open for writing");
+  }
+  const adrcert::SimulationResult r = adrcert::Simulate(req);
+  if (req.record) csv << adrcert::SimulateCsv(r);
+  std::cout << (as_json ? adrcert::SimulateJson(s, r) + "\n" : adrcert::SimulateText(s, r));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -189,6 +204,17 @@ int main(int argc, char** argv) {
                    "kappa range LO:HI for the search of the best certified omega_max")
       ->capture_default_str();
 
+  std::string sim_path, sim_csv;
+  bool sim_json = false;
+  CLI::App* simulate = app.add_subcommand(
+      "simulate", "simulate the full nonlinear loop (continuous or sampled, per the scenario)");
+  simulate->add_option("SCENARIO", sim_path, "scenario JSON file (default: built-in)")
+      ->check(CLI::ExistingFile);
+  simulate->add_flag("--json", sim_json, "print one JSON object on stdout");
+  simulate->add_option("--csv", sim_csv,
+                       "write the time series (t, xd, x1, x2, u, v, z1..z3, e1, e2 per axis) "
+                       "at simulation.output_rate");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -206,6 +232,7 @@ int main(int argc, char** argv) {
     if (certify->parsed()) return RunCertify(certify_path, certify_json);
     if (bandwidth->parsed()) return RunBandwidth(bw_path, bw_flags, bw_json);
     if (region->parsed()) return RunRegion(region_path, region_flags, region_json);
+    if (simulate->parsed()) return RunSimulate(sim_path, sim_csv, sim_json);
     return RunBandwidth("", BandwidthFlags{}, top_json);
   } catch (const std::invalid_argument& e) {
     std::cerr << "adrcert: error: " << e.what() << "\n";

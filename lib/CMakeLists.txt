@@ -13,6 +13,9 @@ add_library(adrcert
   src/paper_certificate.cc
   src/certificate_search.cc
   src/region_map.cc
+  src/trajectory.cc
+  src/loop_model.cc
+  src/simulation.cc
   src/scenario.cc
   src/analysis.cc
   src/report.cc
@@ -24,7 +27,7 @@ target_include_directories(adrcert PUBLIC
 target_compile_features(adrcert PUBLIC cxx_std_20)
 target_link_libraries(adrcert
   PUBLIC Eigen3::Eigen
-  PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json Threads::Threads $<BUILD_INTERFACE:adrcert_warnings>)
+  PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json Threads::Threads Boost::headers $<BUILD_INTERFACE:adrcert_warnings>)
 
 include(CMakePackageConfigHelpers)
 install(TARGETS adrcert EXPORT adrcertTargets

@@ -17,6 +17,8 @@ add_executable(adrcert_tests
   certificate_search_test.cc
   region_map_test.cc
   csdp_crosscheck_test.cc
+  trajectory_test.cc
+  simulation_test.cc
   cli_test.cc
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main

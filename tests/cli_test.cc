@@ -184,6 +184,57 @@ TEST(Cli, RegionBadInput) {
   ExpectBadInput("region --omega 0.1:1:2 --kappa 0.1:1:2 --csv /nonexistent/dir/x.csv", "--csv");
 }
 
+TEST(Cli, SimulateJsonAndCsv) {
+  const std::string path =
+      std::string(ADRCERT_SOURCE_DIR) + "/notebooks-data/scenarios/paper_sim/T0.1_w1_wcon.json";
+  const std::string csv = Dir() + "_sim.csv";
+  const Result r = RunCli("simulate " + path + " --json --csv " + csv);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "ok");
+  for (const char* k : {"ISE", "ISC", "max_abs_e1", "tail_max_abs_e1"}) {
+    ASSERT_EQ(j[k].size(), 1u) << k;
+    EXPECT_GT(j[k][0].get<double>(), 0.0) << k;
+  }
+  EXPECT_GT(j["tail_max_zeta_bar"].get<double>(), 0.0);
+  EXPECT_LE(j["tail_max_abs_e1"][0].get<double>(), j["max_abs_e1"][0].get<double>());
+  const std::string text = Slurp(csv);
+  EXPECT_EQ(text.rfind("t,xd[0],x1[0],x2[0],u[0],v[0],z1[0],z2[0],z3[0],e1[0],e2[0]\n", 0), 0u);
+  EXPECT_EQ(Lines(text), 1 + 4001);  // 20 s at 200 Hz, both ends
+}
+
+TEST(Cli, SimulateReportsDivergence) {
+  const std::string path = WriteFile(
+      "unstable.json",
+      R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 400, "kappa": 0.01}, "simulation": {"t_final": 5}})");
+  const Result r = RunCli("simulate " + path + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "diverged");
+  EXPECT_TRUE(j["ISE"].is_null());
+  EXPECT_TRUE(j["tail_max_zeta_bar"].is_null());
+  EXPECT_GT(j["t_end"].get<double>(), 0.0);
+  const std::string sampled =
+      WriteFile("unstable_sampled.json",
+                R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 4000, "kappa": 0.01},
+          "simulation": {"t_final": 5, "mode": "sampled", "sample_rate": 100000}})");
+  const Result rs = RunCli("simulate " + sampled + " --json");
+  ASSERT_EQ(rs.code, 0) << rs.err;
+  const auto js = nlohmann::json::parse(rs.out);
+  EXPECT_EQ(js["status"], "diverged");
+  EXPECT_LT(js["t_end"].get<double>(), 5.0);
+}
+
+TEST(Cli, SimulateBadInput) {
+  ExpectBadInput(
+      "simulate " +
+          WriteFile(
+              "bad_sim.json",
+              R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 1, "kappa": 1}, "simulation": {"substeps": 0}})"),
+      "simulation.substeps");
+  ExpectBadInput("simulate --csv /nonexistent/dir/x.csv", "--csv");
+}
+
 TEST(Cli, HelpExitsZero) {
   const Result r = RunCli("--help");
   EXPECT_EQ(r.code, 0);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -57,7 +58,7 @@ TEST(Scenario, ParsesTheInterfacesExample) {
   ASSERT_TRUE(s.disturbance.friction.has_value());
   EXPECT_DOUBLE_EQ(s.disturbance.friction->ft, 1000.0);
   ASSERT_TRUE(s.disturbance.q.has_value());
-  EXPECT_DOUBLE_EQ(s.disturbance.q->omega[0], 2.0);
+  EXPECT_DOUBLE_EQ(s.disturbance.q->components.at(0).omega[0], 2.0);
   EXPECT_DOUBLE_EQ(s.compensation.fc[0], 0.5);  // defaults to the friction model's
   EXPECT_EQ(s.compensation.w_c, DisturbanceCompensation::kObserver);
   EXPECT_TRUE(s.weights.Qc.isIdentity(0.0));
@@ -73,7 +74,8 @@ TEST(Scenario, DefaultsAndBroadcasting) {
   EXPECT_DOUBLE_EQ(s.scaled.k2[1], 4.0);
   EXPECT_DOUBLE_EQ(s.scaled.kd[0], 2.0);  // default controller (1, 2)
   EXPECT_EQ(s.weights.Qo.rows(), 6);
-  EXPECT_EQ(s.trajectory.amplitude.size(), 2);
+  EXPECT_EQ(s.trajectory.n(), 2);
+  EXPECT_DOUBLE_EQ(s.trajectory.axes()[1].omega, 10.0);
   EXPECT_DOUBLE_EQ(s.simulation.t_final, 20.0);
   EXPECT_EQ(s.compensation.h_u, HuDesign::kNone);
 }
@@ -206,16 +208,63 @@ TEST(Scenario, CertificateAndOtherSections) {
   ExpectError(With(R"(, "simulation": {"mode": "discrete"})"), "simulation.mode = \"discrete\"");
   ExpectError(With(R"(, "simulation": {"sample_rate": -5})"), "simulation.sample_rate = -5");
   ExpectError(With(R"(, "description": 5)"), "description = 5");
+  ExpectError(With(R"(, "simulation": {"observer": "tustin"})"),
+              "simulation.observer = \"tustin\"");
+  ExpectError(With(R"(, "simulation": {"encoder_bits": 0})"), "simulation.encoder_bits = 0");
+  ExpectError(With(R"(, "simulation": {"encoder_bits": 1.5})"), "simulation.encoder_bits = 1.5");
+  ExpectError(With(R"(, "simulation": {"rtol": 0.5})"), "simulation.rtol = 0.5");
+  ExpectError(With(R"(, "simulation": {"noise_std": -1})"), "simulation.noise_std = -1");
+  ExpectError(With(R"(, "simulation": {"delay": "yes"})"), "simulation.delay");
+  ExpectError(With(R"(, "simulation": {"output_rate": 0})"), "simulation.output_rate = 0");
+  ExpectError(With(R"(, "simulation": {"seed": -3})"), "simulation.seed = -3");
+  ExpectError(With(R"(, "trajectory": {"type": "rest_to_rest", "to": 1})"),
+              "trajectory.duration = missing");
+  ExpectError(With(R"(, "trajectory": {"type": "rest_to_rest", "to": 1, "duration": 0})"),
+              "trajectory.duration[0] = 0");
+  ExpectError(
+      With(R"(, "trajectory": {"type": "rest_to_rest", "to": 1, "duration": 1, "omega": 2})"),
+      "trajectory.omega");
+  ExpectError(With(R"(, "disturbance": {"q": {"type": "sum"}})"),
+              "disturbance.q.components = missing");
+  ExpectError(With(R"(, "disturbance": {"q": {"type": "sum", "components": [{"amplitude": 1}]}})"),
+              "disturbance.q.components[0].omega = missing");
+  ExpectError(
+      With(
+          R"(, "disturbance": {"q": {"type": "sum", "components": [{"amplitude": 1, "omega": 1, "x": 0}]}})"),
+      "unknown key 'disturbance.q.components[0].x'");
   // A valid custom weight and w_c off parse.
   const Scenario s = ParseScenario(With(R"(, "certificate": {"Qc": [[2, 0.5], [0.5, 1]]},
       "compensation": {"w_c": false, "h_u": "estimate", "fc": 0.2, "ft": 100})"));
   EXPECT_DOUBLE_EQ(s.weights.Qc(0, 1), 0.5);
   EXPECT_EQ(s.compensation.w_c, DisturbanceCompensation::kOff);
   EXPECT_EQ(s.compensation.h_u, HuDesign::kEstimate);
+  // The simulation's own fields, a rest-to-rest move and a sum-of-sines q.
+  const Scenario t = ParseScenario(With(R"(, "simulation": {"mode": "sampled", "observer": "euler",
+      "delay": true, "encoder_bits": 32, "noise_std": 1e-6, "seed": 7, "substeps": 2},
+      "trajectory": {"type": "rest_to_rest", "from": 0, "to": 0.5, "start": 1, "duration": 2},
+      "disturbance": {"q": {"type": "sum", "components": [{"amplitude": 0.1, "omega": 2},
+                                                          {"amplitude": 0.2, "omega": 5, "phase": 1}]}})"));
+  EXPECT_EQ(t.simulation.observer, SimulationSettings::Discretization::kForwardEuler);
+  EXPECT_TRUE(t.simulation.delay);
+  EXPECT_EQ(t.simulation.encoder_bits, 32);
+  EXPECT_EQ(t.simulation.seed, 7u);
+  EXPECT_EQ(t.trajectory.axes()[0].type, AxisTrajectory::Type::kRestToRest);
+  ASSERT_EQ(t.disturbance.q->components.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.disturbance.q->RateBound()[0], 0.1 * 2 + 0.2 * 5);
+  EXPECT_DOUBLE_EQ(t.disturbance.q->AmplitudeBound()[0], 0.3);
 }
 
 TEST(Scenario, FilesAndShippedScenarios) {
   EXPECT_THROW(LoadScenarioFile("/nonexistent/file.json"), std::invalid_argument);
+  // Every shipped scenario parses (paper simulation study, telescope, examples).
+  int files = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(
+           std::string(ADRCERT_SOURCE_DIR) + "/notebooks-data/scenarios"))
+    if (e.path().extension() == ".json") {
+      EXPECT_NO_THROW(LoadScenarioFile(e.path().string())) << e.path();
+      ++files;
+    }
+  EXPECT_GE(files, 21);
   for (const char* name : {"paper_plant.json", "table2_gains.json", "small_qc.json"}) {
     const std::string path = std::string(ADRCERT_SOURCE_DIR) + "/notebooks-data/scenarios/" + name;
     EXPECT_NO_THROW(LoadScenarioFile(path)) << path;

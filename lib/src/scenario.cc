@@ -200,29 +200,116 @@ void ParseCertificate(const json& j, Scenario& s) {
   ValidateWeights(s.weights, n);
 }
 
-AxisSignal Signal(const json& j, const std::string& path, int n) {
-  CheckObject(j, path, {"type", "amplitude", "omega"});
-  AxisSignal sig;
-  const std::string type =
-      j.contains("type") ? String(j["type"], Sub(path, "type"), {"sine", "constant"}) : "sine";
-  sig.type = type == "sine" ? AxisSignal::Type::kSine : AxisSignal::Type::kConstant;
-  if (!j.contains("amplitude"))
-    Fail(Sub(path, "amplitude"), "missing", "a number or per-axis array");
-  sig.amplitude = AxisVector(j["amplitude"], Sub(path, "amplitude"), n);
-  if (sig.type == AxisSignal::Type::kSine) {
-    if (!j.contains("omega"))
-      Fail(Sub(path, "omega"), "missing", "the angular frequency [rad/s] (number or per axis)");
-    sig.omega = AxisVector(j["omega"], Sub(path, "omega"), n);
-    for (int i = 0; i < n; ++i)
-      if (!(sig.omega[i] >= 0.0))
-        Fail(Sub(path, "omega") + "[" + std::to_string(i) + "]", Num(sig.omega[i]),
-             "a frequency >= 0 [rad/s]");
-  } else {
+VectorXd NonNegativeVector(const json& j, const std::string& path, int n) {
+  VectorXd v = AxisVector(j, path, n);
+  for (int i = 0; i < n; ++i)
+    if (!(v[i] >= 0.0)) Fail(path + "[" + std::to_string(i) + "]", Num(v[i]), "a number >= 0");
+  return v;
+}
+
+VectorXd Required(const json& j, const std::string& path, const char* key, int n,
+                  const char* what) {
+  if (!j.contains(key)) Fail(Sub(path, key), "missing", what);
+  return AxisVector(j[key], Sub(path, key), n);
+}
+
+SineComponent Component(const json& j, const std::string& path, int n, bool constant) {
+  SineComponent c;
+  c.amplitude = Required(j, path, "amplitude", n, "a number or per-axis array");
+  if (constant) {
     if (j.contains("omega"))
       Fail(Sub(path, "omega"), Show(j["omega"]), "no omega for type \"constant\"");
-    sig.omega = VectorXd::Zero(n);
+    if (j.contains("phase"))
+      Fail(Sub(path, "phase"), Show(j["phase"]), "no phase for type \"constant\"");
+    c.omega = VectorXd::Zero(n);
+    c.phase = VectorXd::Constant(n, std::acos(0.0));  // sin(π/2) = 1
+  } else {
+    c.omega = NonNegativeVector(j.contains("omega") ? j["omega"] : json(), Sub(path, "omega"), n);
+    c.phase =
+        j.contains("phase") ? AxisVector(j["phase"], Sub(path, "phase"), n) : VectorXd::Zero(n);
   }
-  return sig;
+  return c;
+}
+
+DisturbanceSignal QSignal(const json& j, const std::string& path, int n) {
+  CheckObject(j, path, {"type", "amplitude", "omega", "phase", "components"});
+  const std::string type = j.contains("type")
+                               ? String(j["type"], Sub(path, "type"), {"sine", "constant", "sum"})
+                               : "sine";
+  DisturbanceSignal q;
+  if (type == "sum") {
+    for (const char* k : {"amplitude", "omega", "phase"})
+      if (j.contains(k))
+        Fail(Sub(path, k), Show(j[k]),
+             std::string("no top-level ").append(k).append(" for type \"sum\" (use components)"));
+    if (!j.contains("components") || !j["components"].is_array() || j["components"].empty())
+      Fail(Sub(path, "components"), j.contains("components") ? Show(j["components"]) : "missing",
+           "a non-empty array of {amplitude, omega, phase}");
+    for (std::size_t c = 0; c < j["components"].size(); ++c) {
+      const std::string cp = Sub(path, "components") + "[" + std::to_string(c) + "]";
+      CheckObject(j["components"][c], cp, {"amplitude", "omega", "phase"});
+      if (!j["components"][c].contains("omega"))
+        Fail(Sub(cp, "omega"), "missing", "the angular frequency [rad/s]");
+      q.components.push_back(Component(j["components"][c], cp, n, false));
+    }
+    return q;
+  }
+  if (j.contains("components"))
+    Fail(Sub(path, "components"), Show(j["components"]), "components only for type \"sum\"");
+  if (type == "sine" && !j.contains("omega"))
+    Fail(Sub(path, "omega"), "missing", "the angular frequency [rad/s] (number or per axis)");
+  q.components.push_back(Component(j, path, n, type == "constant"));
+  return q;
+}
+
+Trajectory ParseTrajectory(const json& j, int n) {
+  const std::string path = "trajectory";
+  CheckObject(j, path, {"type", "amplitude", "omega", "from", "to", "start", "duration"});
+  const std::string type = j.contains("type") ? String(j["type"], Sub(path, "type"),
+                                                       {"sine", "constant", "rest_to_rest"})
+                                              : "sine";
+  std::vector<AxisTrajectory> axes(n);
+  auto forbid = [&](std::initializer_list<const char*> keys) {
+    for (const char* k : keys)
+      if (j.contains(k))
+        Fail(Sub(path, k), Show(j[k]),
+             std::string("no ").append(k).append(" for type \"").append(type).append("\""));
+  };
+  if (type == "rest_to_rest") {
+    forbid({"amplitude", "omega"});
+    const VectorXd from =
+        j.contains("from") ? AxisVector(j["from"], "trajectory.from", n) : VectorXd::Zero(n);
+    const VectorXd to = Required(j, path, "to", n, "the target position per axis");
+    const VectorXd start =
+        j.contains("start") ? AxisVector(j["start"], "trajectory.start", n) : VectorXd::Zero(n);
+    const VectorXd dur = Required(j, path, "duration", n, "the move duration per axis [s]");
+    for (int i = 0; i < n; ++i) {
+      axes[i].type = AxisTrajectory::Type::kRestToRest;
+      axes[i].from = from[i];
+      axes[i].to = to[i];
+      axes[i].start = start[i];
+      axes[i].duration = dur[i];
+    }
+  } else {
+    forbid({"from", "to", "start", "duration"});
+    const VectorXd amp = Required(j, path, "amplitude", n, "a number or per-axis array");
+    VectorXd om = VectorXd::Zero(n);
+    if (type == "sine") {
+      om = NonNegativeVector(j.contains("omega") ? j["omega"] : json(), "trajectory.omega", n);
+      if (!j.contains("omega"))
+        Fail("trajectory.omega", "missing", "the angular frequency [rad/s]");
+    } else {
+      forbid({"omega"});
+    }
+    for (int i = 0; i < n; ++i) {
+      axes[i].type = type == "sine" ? AxisTrajectory::Type::kSine : AxisTrajectory::Type::kConstant;
+      axes[i].amplitude = amp[i];
+      axes[i].omega = om[i];
+    }
+  }
+  Trajectory t(axes);
+  ValidateTrajectory(t, n);
+  return t;
 }
 
 void ParseDisturbance(const json& j, Scenario& s) {
@@ -240,7 +327,7 @@ void ParseDisturbance(const json& j, Scenario& s) {
     if (f.contains("ft")) fr.ft = Positive(f["ft"], "disturbance.friction.ft");
     s.disturbance.friction = fr;
   }
-  if (j.contains("q")) s.disturbance.q = Signal(j["q"], "disturbance.q", n);
+  if (j.contains("q")) s.disturbance.q = QSignal(j["q"], "disturbance.q", n);
 }
 
 void ParseCompensation(const json& j, Scenario& s) {
@@ -276,7 +363,10 @@ void ParseBounds(const json& j, Scenario& s) {
 }
 
 void ParseSimulation(const json& j, Scenario& s) {
-  CheckObject(j, "simulation", {"t_final", "mode", "sample_rate", "initial"});
+  CheckObject(
+      j, "simulation",
+      {"t_final", "mode", "rtol", "atol", "sample_rate", "observer", "delay", "encoder_bits",
+       "noise_std", "seed", "substeps", "output_rate", "divergence_threshold", "initial"});
   const int n = s.n();
   SimulationSettings& sim = s.simulation;
   if (j.contains("t_final")) sim.t_final = Positive(j["t_final"], "simulation.t_final");
@@ -286,6 +376,36 @@ void ParseSimulation(const json& j, Scenario& s) {
                    : SimulationSettings::Mode::kSampled;
   if (j.contains("sample_rate"))
     sim.sample_rate = Positive(j["sample_rate"], "simulation.sample_rate");
+  if (j.contains("rtol")) {
+    sim.rtol = Positive(j["rtol"], "simulation.rtol");
+    if (!(sim.rtol <= 0.1)) Fail("simulation.rtol", Num(sim.rtol), "a tolerance in (0, 0.1]");
+  }
+  if (j.contains("atol")) sim.atol = Positive(j["atol"], "simulation.atol");
+  if (j.contains("observer"))
+    sim.observer = String(j["observer"], "simulation.observer", {"zoh", "euler"}) == "zoh"
+                       ? SimulationSettings::Discretization::kZeroOrderHold
+                       : SimulationSettings::Discretization::kForwardEuler;
+  if (j.contains("delay")) sim.delay = Bool(j["delay"], "simulation.delay");
+  auto integer = [&](const char* key, long long lo, long long hi) {
+    const json& v = j[key];
+    const std::string path = Sub("simulation", key);
+    const std::string range =
+        "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (!v.is_number_integer()) Fail(path, Show(v), range);
+    const long long x = v.get<long long>();
+    if (x < lo || x > hi) Fail(path, Show(v), range);
+    return x;
+  };
+  if (j.contains("encoder_bits"))
+    sim.encoder_bits = static_cast<int>(integer("encoder_bits", 1, 62));
+  if (j.contains("seed")) sim.seed = static_cast<unsigned>(integer("seed", 0, 4294967295LL));
+  if (j.contains("substeps")) sim.substeps = static_cast<int>(integer("substeps", 1, 1000));
+  if (j.contains("noise_std")) sim.noise_std = NonNegative(j["noise_std"], "simulation.noise_std");
+  if (j.contains("output_rate"))
+    sim.output_rate = Positive(j["output_rate"], "simulation.output_rate");
+  if (j.contains("divergence_threshold"))
+    sim.divergence_threshold =
+        Positive(j["divergence_threshold"], "simulation.divergence_threshold");
   if (j.contains("initial")) {
     const json& init = j["initial"];
     CheckObject(init, "simulation.initial", {"x1", "x2", "u", "z1", "z2", "z3"});
@@ -300,9 +420,7 @@ void ParseSimulation(const json& j, Scenario& s) {
 void SetDefaults(Scenario& s) {
   const int n = s.n();
   s.weights = IdentityWeights(n);
-  s.trajectory.type = AxisSignal::Type::kSine;
-  s.trajectory.amplitude = VectorXd::Ones(n);
-  s.trajectory.omega = VectorXd::Constant(n, 10.0);
+  s.trajectory = Trajectory(std::vector<AxisTrajectory>(n));  // sin(10 t) per axis
   for (VectorXd* v : {&s.simulation.x1, &s.simulation.x2, &s.simulation.u, &s.simulation.z1,
                       &s.simulation.z2, &s.simulation.z3})
     *v = VectorXd::Zero(n);
@@ -322,6 +440,21 @@ void ResolveCompensationDefaults(const json& root, Scenario& s) {
          "not \"none\"");
 }
 }  // namespace
+
+Eigen::VectorXd DisturbanceSignal::AmplitudeBound() const {
+  Eigen::VectorXd b =
+      Eigen::VectorXd::Zero(components.empty() ? 0 : components[0].amplitude.size());
+  for (const SineComponent& c : components) b += c.amplitude.cwiseAbs();
+  return b;
+}
+
+Eigen::VectorXd DisturbanceSignal::RateBound() const {
+  Eigen::VectorXd b =
+      Eigen::VectorXd::Zero(components.empty() ? 0 : components[0].amplitude.size());
+  for (const SineComponent& c : components)
+    b += c.amplitude.cwiseAbs().cwiseProduct(c.omega.cwiseAbs());
+  return b;
+}
 
 Scenario DefaultScenario() {
   Scenario s;
@@ -362,7 +495,7 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
     if (root.contains("compensation")) ParseCompensation(root["compensation"], s);
     ResolveCompensationDefaults(root, s);
     if (root.contains("bounds")) ParseBounds(root["bounds"], s);
-    if (root.contains("trajectory")) s.trajectory = Signal(root["trajectory"], "trajectory", s.n());
+    if (root.contains("trajectory")) s.trajectory = ParseTrajectory(root["trajectory"], s.n());
     if (root.contains("simulation")) ParseSimulation(root["simulation"], s);
     return s;
   } catch (const std::invalid_argument& e) {

@@ -7,6 +7,7 @@
 
 #include "adrcert/analysis.h"
 #include "adrcert/region_map.h"
+#include "adrcert/simulation.h"
 
 namespace adrcert {
 
@@ -33,5 +34,12 @@ std::string RegionText(const Scenario& scenario, const RegionReport& report);
 /// exact_stable,paper_lambda_min,paper_certified,optimized_margin,optimized_certified
 /// (empty fields where a value does not apply).
 std::string RegionCsv(const RegionMap& map);
+
+/// `simulate --json` keys of INTERFACES.md (status, t_end, ISE, ISC, max_abs_e1,
+/// tail_max_abs_e1, tail_max_zeta_bar; metrics null when diverged) plus mode and steps.
+std::string SimulateJson(const Scenario& scenario, const SimulationResult& result);
+std::string SimulateText(const Scenario& scenario, const SimulationResult& result);
+/// The recorded time series: a header `t,<columns>` then one line per row.
+std::string SimulateCsv(const SimulationResult& result);
 
 }  // namespace adrcert

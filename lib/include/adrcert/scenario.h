@@ -7,11 +7,14 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "adrcert/gains.h"
 #include "adrcert/interconnection.h"
+#include "adrcert/loop_model.h"
 #include "adrcert/paper_certificate.h"
 #include "adrcert/plant.h"
+#include "adrcert/trajectory.h"
 
 namespace adrcert {
 
@@ -29,12 +32,13 @@ struct Compensation {
   double ft = 0.0;     ///< default: disturbance.friction.ft (else 0).
 };
 
-/// A per-axis signal a·sin(ω t) ("sine") or a ("constant").
-struct AxisSignal {
-  enum class Type { kSine, kConstant };
-  Type type = Type::kSine;
-  Eigen::VectorXd amplitude;  ///< per axis.
-  Eigen::VectorXd omega;      ///< per axis [rad/s]; zeros for "constant".
+/// The additive disturbance q(t) = Σ_j a_j ⊙ sin(ω_j t + φ_j): "sine" (one component,
+/// optional "phase"), "constant" (ω = 0, φ = π/2) or "sum" ("components": [...]).
+struct DisturbanceSignal {
+  std::vector<SineComponent> components;
+  /// |q| and |q'| bounds per axis: Σ_j |a_j| and Σ_j |a_j| ω_j.
+  [[nodiscard]] Eigen::VectorXd AmplitudeBound() const;
+  [[nodiscard]] Eigen::VectorXd RateBound() const;
 };
 
 struct Friction {
@@ -43,8 +47,8 @@ struct Friction {
 };
 
 struct Disturbance {
-  std::optional<Friction> friction;  ///< h(x2) = fc·tanh(ft·x2) acting on the plant.
-  std::optional<AxisSignal> q;       ///< additive q(t).
+  std::optional<Friction> friction;    ///< h(x2) = fc·tanh(ft·x2) acting on the plant.
+  std::optional<DisturbanceSignal> q;  ///< additive q(t).
 };
 
 /// Derivative bounds of MATH.md §8 (the paper's Assumptions 2–3); all ≥ 0, default 0.
@@ -55,10 +59,25 @@ struct DerivativeBounds {
 
 struct SimulationSettings {
   enum class Mode { kContinuous, kSampled };
-  double t_final = 20.0;  ///< [s], > 0.
-  Mode mode = Mode::kContinuous;
-  double sample_rate = 1e4;  ///< [Hz], > 0 (used in sampled mode).
-  /// Initial state per axis; all default to zeros.
+  enum class Discretization { kZeroOrderHold, kForwardEuler };
+  double t_final = 20.0;          ///< "t_final" [s], > 0.
+  Mode mode = Mode::kContinuous;  ///< "mode": "continuous" or "sampled".
+  double rtol = 1e-8;        ///< "rtol": continuous mode's relative error tolerance, in (0, 0.1].
+  double atol = 1e-10;       ///< "atol": its absolute tolerance, > 0.
+  double sample_rate = 1e4;  ///< "sample_rate" [Hz], > 0 (sampled mode).
+  /// "observer": "zoh" (exact zero-order-hold discretization) or "euler" (forward Euler).
+  Discretization observer = Discretization::kZeroOrderHold;
+  bool delay = false;          ///< "delay": one-sample computation delay of v.
+  int encoder_bits = 0;        ///< "encoder_bits": quantize x1 to 2π/2^bits; 0 = none.
+  double noise_std = 0.0;      ///< "noise_std": Gaussian measurement noise on x1 [rad].
+  unsigned seed = 1;           ///< "seed" of the noise generator.
+  int substeps = 1;            ///< "substeps": RK4 steps of the plant per sample.
+  double output_rate = 100.0;  ///< "output_rate" [Hz] of the CSV time series.
+  /// "divergence_threshold": the run is "diverged" once an entry of the bandwidth-normalized
+  /// state [x1, x2/ω, ‖B‖u/ω², ẑ1, ẑ2/ω, ẑ3/ω²] exceeds this times max(1, x_b0, |x1(0)|,
+  /// |ẑ1(0)|), or any entry is not finite.
+  double divergence_threshold = 1e8;
+  /// "initial": state per axis; all default to zeros.
   Eigen::VectorXd x1, x2, u, z1, z2, z3;
 };
 
@@ -76,7 +95,7 @@ struct Scenario {
   Compensation compensation;
   Disturbance disturbance;
   DerivativeBounds bounds;
-  AxisSignal trajectory;  ///< default: sine, amplitude 1, omega 10 (the paper's xd).
+  Trajectory trajectory;  ///< default: sine, amplitude 1, omega 10 (the paper's xd).
   SimulationSettings simulation;
 
   [[nodiscard]] int n() const { return plant.n(); }
