@@ -153,6 +153,39 @@ TEST(Simulation, AgreesWithAnIndependentHighAccuracyIntegration) {
   EXPECT_NEAR(ra.tail_max_zeta_bar / rb.tail_max_zeta_bar, 1.0, 1e-3);
 }
 
+TEST(Simulation, SmallErrorsAreIntegratedAccurately) {
+  // Telescope-scale errors (1e-6 rad): ISE must not be swamped by the absolute tolerance.
+  // Reference: trapezoid over a finely recorded e1 of an rkf78 run at rtol 1e-12.
+  Scenario s = Nonlinear();
+  std::vector<AxisTrajectory> axes = s.trajectory.axes();
+  for (AxisTrajectory& a : axes) a.amplitude *= 1e-3;
+  s.trajectory = Trajectory(axes);
+  s.disturbance.q->components[0].amplitude *= 1e-3;
+  s.disturbance.friction->fc *= 1e-3;
+  s.compensation.fc *= 1e-3;
+  s.simulation.t_final = 4.0;
+  const SimulationResult a = Simulate(MakeSimulationRequest(s));
+  SimulationRequest b = MakeSimulationRequest(s);
+  b.integrator = ContinuousIntegrator::kRkf78;
+  b.settings.rtol = 1e-12;
+  b.settings.atol = 1e-16;
+  b.settings.output_rate = 20000.0;
+  b.record = true;
+  const SimulationResult rb = Simulate(b);
+  ASSERT_EQ(a.status, SimulationResult::Status::kOk);
+  ASSERT_EQ(rb.status, SimulationResult::Status::kOk);
+  for (int i = 0; i < 2; ++i) {
+    double trap = 0.0;
+    for (std::size_t k = 1; k < rb.rows.size(); ++k) {
+      const double e0 = rb.rows[k - 1][10 * i + 8], e1 = rb.rows[k][10 * i + 8];
+      trap += 0.5 * (rb.times[k] - rb.times[k - 1]) * (e0 * e0 + e1 * e1);
+    }
+    EXPECT_LT(a.max_abs_e1[i], 1e-4);
+    EXPECT_NEAR(a.ISE[i] / trap, 1.0, 1e-3) << i;
+    EXPECT_NEAR(a.ISE[i] / rb.ISE[i], 1.0, 2e-4) << i;
+  }
+}
+
 TEST(Simulation, ErrorShrinksAtTheIntegratorsOrder) {
   const Scenario s = Nonlinear();
   SimulationRequest ref = MakeSimulationRequest(s);

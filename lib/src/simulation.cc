@@ -176,6 +176,22 @@ void Evaluate(const Loop& L, const double* x1, const double* x2, const double* u
   }
 }
 
+// ∫ f over a uniform grid with spacing dt: composite Simpson on an even number of
+// intervals, the last interval by the 3-point end correction when the count is odd.
+double Simpson(const std::vector<double>& f, double dt) {
+  const std::size_t m = f.size();
+  if (m < 2) return 0.0;
+  if (m == 2) return 0.5 * dt * (f[0] + f[1]);
+  const std::size_t intervals = m - 1;
+  const std::size_t even = intervals % 2 == 0 ? intervals : intervals - 1;
+  double sum = 0.0;
+  for (std::size_t k = 0; k + 2 <= even; k += 2) sum += f[k] + 4.0 * f[k + 1] + f[k + 2];
+  sum *= dt / 3.0;
+  if (even != intervals)  // last interval: ∫ over [m−2, m−1] of the parabola through the last 3
+    sum += dt * (-f[m - 3] + 8.0 * f[m - 2] + 5.0 * f[m - 1]) / 12.0;
+  return sum;
+}
+
 std::vector<std::string> Columns(int n) {
   static const char* names[10] = {"xd", "x1", "x2", "u", "v", "z1", "z2", "z3", "e1", "e2"};
   std::vector<std::string> c;
@@ -197,7 +213,7 @@ State InitialState(const SimulationRequest& req, int blocks) {
 // ---- continuous mode --------------------------------------------------------------------
 struct ContinuousSystem {
   const Loop* L;
-  // s = [x1 x2 u z1 z2 z3 ise isc] (8n).
+  // s = [x1 x2 u z1 z2 z3] (6n).
   void operator()(const State& s, State& ds, double t) const {
     const Loop& l = *L;
     const int n = l.n;
@@ -217,9 +233,6 @@ struct ContinuousSystem {
       ds[3 * n + i] = l.K1[i] * innov + z2[i];
       ds[4 * n + i] = l.K2[i] * innov + z3[i] + l.hu[i] + l.tmp[i];
       ds[5 * n + i] = l.K3[i] * innov;
-      const double e1 = l.d0[i] - x1[i];
-      ds[6 * n + i] = e1 * e1;          // ISE integrand
-      ds[7 * n + i] = l.v[i] * l.v[i];  // ISC integrand
     }
   }
 };
@@ -362,9 +375,12 @@ SimulationResult Simulate(const SimulationRequest& req) {
       dt = std::max(dt, set.t_final / 2e6);
       const int per_out = std::max(1, static_cast<int>(std::ceil(dt_out / dt)));
       dt = dt_out / per_out;
-      State x = InitialState(req, 8);
+      State x = InitialState(req, 6);
       ContinuousSystem sys{&L};
       long long k = 0;
+      // ISE and ISC by Simpson's rule on the evaluation grid (not as ODE states, whose
+      // absolute tolerance would swamp integrals of small errors).
+      std::vector<std::vector<double>> e1sq(n), vsq(n);
       auto observe = [&](const State& s, double t) {
         CheckFinite(s.data(), s.size(), n, block_scale, m.threshold, t);
         const double *x1 = &s[0], *x2 = &s[n], *u = &s[2 * n], *z1 = &s[3 * n], *z2 = &s[4 * n],
@@ -375,6 +391,11 @@ SimulationResult Simulate(const SimulationRequest& req) {
         L.Disturbances(x1, x2, u, t);
         Evaluate(L, x1, x2, u, z1, z2, z3, L.v.data(), t, m,
                  rec && k % per_out == 0 ? rec : nullptr);
+        for (int i = 0; i < n; ++i) {
+          const double e1 = L.d0[i] - x1[i];
+          e1sq[i].push_back(e1 * e1);
+          vsq[i].push_back(L.v[i] * L.v[i]);
+        }
         ++k;
         res.t_end = t;
       };
@@ -389,8 +410,12 @@ SimulationResult Simulate(const SimulationRequest& req) {
         steps = odeint::integrate_const(stepper, sys, x, 0.0, set.t_final, dt, observe);
       }
       res.steps = static_cast<int>(std::min<std::size_t>(steps, std::numeric_limits<int>::max()));
-      res.ISE = Eigen::Map<const Eigen::VectorXd>(&x[6 * n], n);
-      res.ISC = Eigen::Map<const Eigen::VectorXd>(&x[7 * n], n);
+      res.ISE.resize(n);
+      res.ISC.resize(n);
+      for (int i = 0; i < n; ++i) {
+        res.ISE[i] = Simpson(e1sq[i], dt);
+        res.ISC[i] = Simpson(vsq[i], dt);
+      }
     } else {
       const double h = 1.0 / set.sample_rate;
       const long long samples = static_cast<long long>(std::llround(set.t_final * set.sample_rate));
