@@ -140,8 +140,15 @@ int RunRegion(const std::string& path, const RegionFlags& f, bool as_json) {
   return 0;
 }
 
-int RunSimulate(const std::string& path, const std::string& csv_path, bool as_json) {
-  const adrcert::Scenario s = Load(path);
+int RunSimulate(const std::string& path, const std::string& csv_path,
+                std::optional<double> output_rate, bool as_json) {
+  adrcert::Scenario s = Load(path);
+  if (output_rate) {
+    if (!(*output_rate > 0.0) || !std::isfinite(*output_rate))
+      throw std::invalid_argument("--output-rate = " + std::to_string(*output_rate) +
+                                  ": expected a positive rate [Hz]");
+    s.simulation.output_rate = *output_rate;
+  }
   adrcert::SimulationRequest req = adrcert::MakeSimulationRequest(s);
   req.record = !csv_path.empty();
   std::ofstream csv;
@@ -206,6 +213,7 @@ int main(int argc, char** argv) {
 
   std::string sim_path, sim_csv;
   bool sim_json = false;
+  std::optional<double> sim_rate;
   CLI::App* simulate = app.add_subcommand(
       "simulate", "simulate the full nonlinear loop (continuous or sampled, per the scenario)");
   simulate->add_option("SCENARIO", sim_path, "scenario JSON file (default: built-in)")
@@ -214,6 +222,8 @@ int main(int argc, char** argv) {
   simulate->add_option("--csv", sim_csv,
                        "write the time series (t, xd, x1, x2, u, v, z1..z3, e1, e2 per axis) "
                        "at simulation.output_rate");
+  simulate->add_option("--output-rate", sim_rate,
+                       "CSV rate [Hz] (overrides simulation.output_rate, default 100)");
 
   try {
     app.parse(argc, argv);
@@ -232,7 +242,7 @@ int main(int argc, char** argv) {
     if (certify->parsed()) return RunCertify(certify_path, certify_json);
     if (bandwidth->parsed()) return RunBandwidth(bw_path, bw_flags, bw_json);
     if (region->parsed()) return RunRegion(region_path, region_flags, region_json);
-    if (simulate->parsed()) return RunSimulate(sim_path, sim_csv, sim_json);
+    if (simulate->parsed()) return RunSimulate(sim_path, sim_csv, sim_rate, sim_json);
     return RunBandwidth("", BandwidthFlags{}, top_json);
   } catch (const std::invalid_argument& e) {
     std::cerr << "adrcert: error: " << e.what() << "\n";

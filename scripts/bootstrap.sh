@@ -15,7 +15,7 @@ esac
 
 packages=(cmake make g++ pkg-config
           libeigen3-dev libnlopt-dev libnlopt-cxx-dev
-          libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
+          libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libboost-dev
           libsdp-dev liblapack-dev libblas-dev)
 missing=()
 for p in "${packages[@]}"; do

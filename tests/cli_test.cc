@@ -233,6 +233,11 @@ TEST(Cli, SimulateBadInput) {
               R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 1, "kappa": 1}, "simulation": {"substeps": 0}})"),
       "simulation.substeps");
   ExpectBadInput("simulate --csv /nonexistent/dir/x.csv", "--csv");
+  ExpectBadInput("simulate --output-rate 0", "--output-rate");
+  const std::string csv = Dir() + "_rate.csv";
+  const Result r = RunCli("simulate --output-rate 10 --csv " + csv);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(Lines(Slurp(csv)), 1 + 201);  // default 20 s at 10 Hz
 }
 
 TEST(Cli, HelpExitsZero) {
