@@ -162,6 +162,24 @@ int RunSimulate(const std::string& path, const std::string& csv_path,
   return 0;
 }
 
+int RunCrosscheck(const std::string& path, bool worst_case, bool as_json) {
+  const adrcert::Scenario s = Load(path);
+  const adrcert::CrosscheckResult r = adrcert::Crosscheck(s, worst_case);
+  std::cout << (as_json ? adrcert::CrosscheckJson(s, r) + "\n" : adrcert::CrosscheckText(s, r));
+  return 0;
+}
+
+int RunTune(const std::string& path, const std::string& bound, bool as_json) {
+  const adrcert::Scenario s = Load(path);
+  if (bound != "tight" && bound != "lyapunov")
+    throw std::invalid_argument("--bound = " + bound + ": expected tight or lyapunov");
+  const auto obj =
+      bound == "tight" ? adrcert::TuneObjective::kTight : adrcert::TuneObjective::kLyapunov;
+  const adrcert::TuneResult r = adrcert::Tune(s, obj);
+  std::cout << (as_json ? adrcert::TuneJson(s, r, obj) + "\n" : adrcert::TuneText(s, r, obj));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -225,6 +243,26 @@ int main(int argc, char** argv) {
   simulate->add_option("--output-rate", sim_rate,
                        "CSV rate [Hz] (overrides simulation.output_rate, default 100)");
 
+  std::string cc_path;
+  bool cc_json = false, cc_worst = false;
+  CLI::App* crosscheck = app.add_subcommand(
+      "crosscheck", "predicted bounds (Lyapunov, tight L1) against a simulation of the scenario");
+  crosscheck->add_option("SCENARIO", cc_path, "scenario JSON file (default: built-in)")
+      ->check(CLI::ExistingFile);
+  crosscheck->add_flag("--json", cc_json, "print one JSON object on stdout");
+  crosscheck->add_flag(
+      "--worst-case", cc_worst,
+      "also drive the linear loop with the bang-bang input attaining the L1 bound");
+
+  std::string tune_path, tune_bound = "tight";
+  bool tune_json = false;
+  CLI::App* tune = app.add_subcommand(
+      "tune", "the certified (omega, kappa) minimizing a bound on the tracking error");
+  tune->add_option("SCENARIO", tune_path, "scenario JSON file (default: built-in)")
+      ->check(CLI::ExistingFile);
+  tune->add_flag("--json", tune_json, "print one JSON object on stdout");
+  tune->add_option("--bound", tune_bound, "tight or lyapunov")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -243,6 +281,8 @@ int main(int argc, char** argv) {
     if (bandwidth->parsed()) return RunBandwidth(bw_path, bw_flags, bw_json);
     if (region->parsed()) return RunRegion(region_path, region_flags, region_json);
     if (simulate->parsed()) return RunSimulate(sim_path, sim_csv, sim_rate, sim_json);
+    if (crosscheck->parsed()) return RunCrosscheck(cc_path, cc_worst, cc_json);
+    if (tune->parsed()) return RunTune(tune_path, tune_bound, tune_json);
     return RunBandwidth("", BandwidthFlags{}, top_json);
   } catch (const std::invalid_argument& e) {
     std::cerr << "adrcert: error: " << e.what() << "\n";

@@ -16,6 +16,9 @@ add_library(adrcert
   src/trajectory.cc
   src/loop_model.cc
   src/simulation.cc
+  src/lyapunov_bounds.cc
+  src/peak_bound.cc
+  src/crosscheck.cc
   src/scenario.cc
   src/analysis.cc
   src/report.cc

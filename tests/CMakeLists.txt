@@ -19,6 +19,7 @@ add_executable(adrcert_tests
   csdp_crosscheck_test.cc
   trajectory_test.cc
   simulation_test.cc
+  bounds_test.cc
   cli_test.cc
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main

@@ -240,6 +240,47 @@ TEST(Cli, SimulateBadInput) {
   EXPECT_EQ(Lines(Slurp(csv)), 1 + 201);  // default 20 s at 10 Hz
 }
 
+TEST(Cli, CrosscheckJson) {
+  const std::string path =
+      WriteFile("cc.json",
+                R"({"plant": {"B": 1, "T": 0.01}, "gains": {"omega": 10, "kappa": 0.5},
+          "disturbance": {"q": {"type": "sine", "amplitude": 0.5, "omega": 2}},
+          "trajectory": {"type": "sine", "amplitude": 0.1, "omega": 1}, "simulation": {"t_final": 40}})");
+  const Result r = RunCli("crosscheck " + path + " --json --worst-case");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["sound"].get<bool>());
+  const double peak = j["predicted"]["peak_e1"][0].get<double>();
+  const double tail = j["simulated"]["tail_max_abs_e1"][0].get<double>();
+  EXPECT_GE(peak, tail);
+  EXPECT_GE(j["predicted"]["ultimate_e1"][0].get<double>(), peak);
+  EXPECT_GE(j["predicted"]["ultimate_zeta"].get<double>(),
+            j["simulated"]["tail_max_zeta_bar"].get<double>());
+  EXPECT_NEAR(j["ratios"]["peak_e1"][0].get<double>(), peak / tail, 1e-12 * peak / tail);
+  EXPECT_GE(j["worst_case"]["fraction_of_peak_bound"][0].get<double>(), 0.95);
+  const Result c = RunCli("certify " + path + " --json");
+  ASSERT_EQ(c.code, 0) << c.err;
+  const auto cj = nlohmann::json::parse(c.out);
+  EXPECT_GT(cj["bounds"]["Lambda_V"].get<double>(), 0.0);
+  EXPECT_GT(cj["bounds"]["Gamma_V"].get<double>(), 0.0);
+  EXPECT_GT(cj["bounds"]["ultimate_zeta"].get<double>(), 0.0);
+  EXPECT_EQ(cj["bounds"]["ultimate_e1"].size(), 1u);
+}
+
+TEST(Cli, TuneJsonAndBadInput) {
+  const std::string path =
+      WriteFile("tune.json",
+                R"({"plant": {"B": 1, "T": 0.01}, "gains": {"omega": 5, "kappa": 0.5},
+          "disturbance": {"q": {"type": "sine", "amplitude": 0.5, "omega": 2}},
+          "trajectory": {"type": "sine", "amplitude": 0.1, "omega": 1}})");
+  const Result r = RunCli("tune " + path + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["found"].get<bool>());
+  EXPECT_LE(j["e1_bound"].get<double>(), j["start_e1_bound"].get<double>());
+  ExpectBadInput("tune --bound loose", "--bound = loose");
+}
+
 TEST(Cli, HelpExitsZero) {
   const Result r = RunCli("--help");
   EXPECT_EQ(r.code, 0);

@@ -5,3 +5,5 @@ target_link_libraries(adrcert_search_bench PRIVATE adrcert::adrcert benchmark::b
 add_executable(adrcert_sim_bench sim_bench.cc)
 target_link_libraries(adrcert_sim_bench PRIVATE adrcert::adrcert benchmark::benchmark adrcert_warnings)
 target_compile_definitions(adrcert_sim_bench PRIVATE ADRCERT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(adrcert_bounds_bench bounds_bench.cc)
+target_link_libraries(adrcert_bounds_bench PRIVATE adrcert::adrcert benchmark::benchmark adrcert_warnings)

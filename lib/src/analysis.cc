@@ -18,6 +18,7 @@ CertifyResult Certify(const Scenario& s) {
   if (s.compensation.w_c == DisturbanceCompensation::kObserver) {
     r.paper = EvaluatePaperCertificate(s.plant, s.scaled, s.weights);
     r.optimized = SearchCertificate(s.plant, s.scaled);
+    r.bounds = ComputeCertifiedBounds(s);
   } else {
     r.paper.Qc = s.weights.Qc;
     r.paper.Qo = s.weights.Qo;  // status stays kNotApplicable: the theory assumes w_c = ẑ3

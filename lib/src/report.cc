@@ -102,6 +102,43 @@ json OptimizedJson(const OptimizedCertificate& o) {
   return j;
 }
 
+json BoundsJson(const CertifiedBounds& b) {
+  json j;
+  const bool v = b.margin_bounds.valid;
+  j["Lambda_V"] = v ? Value(b.margin_bounds.Lambda_V) : json(nullptr);
+  j["Gamma_V"] = v ? Value(b.margin_bounds.Gamma_V) : json(nullptr);
+  j["ultimate_zeta"] = b.ultimate_zeta ? Value(*b.ultimate_zeta) : json(nullptr);
+  j["paper_ultimate_zeta"] = b.paper_ultimate_zeta ? Value(*b.paper_ultimate_zeta) : json(nullptr);
+  j["ultimate_e1"] = b.ultimate_e1 ? Vec(*b.ultimate_e1) : json(nullptr);
+  j["margin_certificate"] = {
+      {"valid", v},
+      {"ultimate_zeta", v ? Value(b.margin_bounds.ultimate_zeta) : json(nullptr)},
+      {"ultimate_e1", v ? Vec(b.margin_bounds.ultimate_e1) : json(nullptr)}};
+  const bool t = b.tuned.found;
+  j["bound_tuned_certificate"] = {
+      {"found", t},
+      {"Pc", t ? Mat(b.tuned.Pc) : json(nullptr)},
+      {"Po", t ? Mat(b.tuned.Po) : json(nullptr)},
+      {"Lambda_V", t ? Value(b.tuned.bounds.Lambda_V) : json(nullptr)},
+      {"Gamma_V", t ? Value(b.tuned.bounds.Gamma_V) : json(nullptr)},
+      {"ultimate_zeta", t ? Value(b.tuned.bounds.ultimate_zeta) : json(nullptr)},
+      {"ultimate_e1", t ? Vec(b.tuned.bounds.ultimate_e1) : json(nullptr)}};
+  const DerivativeBounds& d = b.inputs.d;
+  j["inputs"] = {{"source", b.inputs.source},
+                 {"h1a", d.h1a},
+                 {"h1b", d.h1b},
+                 {"h2a", d.h2a},
+                 {"h2b", d.h2b},
+                 {"qz1", d.qz1},
+                 {"qz2", d.qz2},
+                 {"qu", d.qu},
+                 {"qt", d.qt},
+                 {"xb1", b.inputs.xb1},
+                 {"xb2", b.inputs.xb2},
+                 {"xb3", b.inputs.xb3}};
+  return j;
+}
+
 const char* LimitName(TimeConstantLimit::Status s) {
   switch (s) {
     case TimeConstantLimit::Status::kFound:
@@ -204,6 +241,7 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
   pc["T_cert"] = have && p.T_scale ? Vec(p.T_cert) : json(nullptr);
   j["paper_certificate"] = pc;
   j["optimized_certificate"] = OptimizedJson(r.optimized);
+  j["bounds"] = BoundsJson(r.bounds);
   return j.dump(2);
 }
 
@@ -498,6 +536,133 @@ std::string SimulateCsv(const SimulationResult& r) {
     out += "\n";
   }
   return out;
+}
+
+std::string CrosscheckJson(const Scenario& s, const CrosscheckResult& r) {
+  json j;
+  const bool ok = r.simulated.status == SimulationResult::Status::kOk;
+  const bool peak = r.peak.status != PeakBound::Status::kNotApplicable;
+  json pr;
+  pr["ultimate_zeta"] = r.lyapunov.ultimate_zeta ? Value(*r.lyapunov.ultimate_zeta) : json(nullptr);
+  pr["paper_ultimate_zeta"] =
+      r.lyapunov.paper_ultimate_zeta ? Value(*r.lyapunov.paper_ultimate_zeta) : json(nullptr);
+  pr["ultimate_e1"] = r.lyapunov.ultimate_e1 ? Vec(*r.lyapunov.ultimate_e1) : json(nullptr);
+  pr["peak_e1"] = peak ? Vec(r.peak.peak_e1) : json(nullptr);
+  pr["peak_status"] = r.peak.status == PeakBound::Status::kExact       ? "exact"
+                      : r.peak.status == PeakBound::Status::kSmallGain ? "small_gain"
+                                                                       : "not_applicable";
+  pr["peak_note"] = r.peak.note;
+  j["predicted"] = pr;
+  json sim;
+  sim["status"] = ok ? "ok" : "diverged";
+  sim["tail_max_zeta_bar"] = ok ? Value(r.simulated.tail_max_zeta_bar) : json(nullptr);
+  sim["tail_max_abs_e1"] = ok ? Vec(r.simulated.tail_max_abs_e1) : json(nullptr);
+  j["simulated"] = sim;
+  json ratio;
+  auto vec_ratio = [&](const Eigen::VectorXd& p, const Eigen::VectorXd& q) {
+    json a = json::array();
+    for (Eigen::Index i = 0; i < p.size(); ++i)
+      a.push_back(q[i] > 0 ? Value(p[i] / q[i]) : json(nullptr));
+    return a;
+  };
+  ratio["ultimate_zeta"] = ok && r.lyapunov.ultimate_zeta && r.simulated.tail_max_zeta_bar > 0
+                               ? Value(*r.lyapunov.ultimate_zeta / r.simulated.tail_max_zeta_bar)
+                               : json(nullptr);
+  ratio["ultimate_e1"] = ok && r.lyapunov.ultimate_e1
+                             ? vec_ratio(*r.lyapunov.ultimate_e1, r.simulated.tail_max_abs_e1)
+                             : json(nullptr);
+  ratio["peak_e1"] =
+      ok && peak ? vec_ratio(r.peak.peak_e1, r.simulated.tail_max_abs_e1) : json(nullptr);
+  j["ratios"] = ratio;
+  j["sound"] = r.sound;
+  if (r.worst_case_e1) {
+    j["worst_case"] = {{"peak_e1", Vec(*r.worst_case_e1)},
+                       {"fraction_of_peak_bound",
+                        peak ? vec_ratio(*r.worst_case_e1, r.peak.peak_e1) : json(nullptr)}};
+  }
+  j["scenario"] = ScenarioJson(s, s.scaled);
+  return j.dump(2);
+}
+
+std::string CrosscheckText(const Scenario& s, const CrosscheckResult& r) {
+  std::ostringstream o;
+  o << "adrcert crosscheck: " << s.source << "\n" << PlantLine(s, s.scaled);
+  o << "point:  omega = " << Fmt(s.scaled.omega) << ", kappa = " << Fmt(s.scaled.kappa)
+    << "; derivative bounds from the " << r.lyapunov.inputs.source << "\n\n";
+  const bool ok = r.simulated.status == SimulationResult::Status::kOk;
+  o << "simulated (" << (ok ? "ok" : "DIVERGED")
+    << "): tail max |e1| = " << (ok ? VecText(r.simulated.tail_max_abs_e1) : std::string("-"))
+    << ", tail max |zeta_bar| = " << (ok ? Fmt(r.simulated.tail_max_zeta_bar) : std::string("-"))
+    << "\n\n";
+  auto line = [&](const std::string& name, const std::optional<Eigen::VectorXd>& pred,
+                  const Eigen::VectorXd& sim) {
+    o << "  " << name;
+    if (!pred) {
+      o << "no bound\n";
+      return;
+    }
+    o << VecText(*pred);
+    if (ok) {
+      Eigen::VectorXd ratio = pred->cwiseQuotient(sim.cwiseMax(1e-300));
+      o << "   (bound / simulated = " << VecText(ratio) << ")";
+    }
+    o << "\n";
+  };
+  o << "predicted limsup |e1| per axis:\n";
+  line("tight peak bound (L1 norm):    ",
+       r.peak.status != PeakBound::Status::kNotApplicable
+           ? std::optional<Eigen::VectorXd>(r.peak.peak_e1)
+           : std::nullopt,
+       r.simulated.tail_max_abs_e1);
+  o << "      [" << r.peak.note << "]\n";
+  line("Lyapunov bound (sound, §8):    ", r.lyapunov.ultimate_e1, r.simulated.tail_max_abs_e1);
+  o << "predicted limsup |zeta_bar|:\n";
+  if (r.lyapunov.ultimate_zeta) {
+    o << "  Lyapunov, sound:               " << Fmt(*r.lyapunov.ultimate_zeta);
+    if (ok && r.simulated.tail_max_zeta_bar > 0)
+      o << "   (bound / simulated = "
+        << Fmt(*r.lyapunov.ultimate_zeta / r.simulated.tail_max_zeta_bar) << ")";
+    o << "\n  the paper's Gamma_V/Lambda_V:  " << Fmt(*r.lyapunov.paper_ultimate_zeta)
+      << "   (drops the shape of V; not a bound on its own)\n";
+  } else {
+    o << "  Lyapunov: no bound (no certificate, or Lambda_V <= 0)\n";
+  }
+  if (r.worst_case_e1)
+    o << "\nworst-case input (bang-bang, sign of the impulse response): e1 = "
+      << VecText(*r.worst_case_e1) << "\n";
+  o << "\nsound: " << (r.sound ? "yes" : "NO") << " (every bound >= its simulated value)\n";
+  return o.str();
+}
+
+std::string TuneJson(const Scenario& s, const TuneResult& r, TuneObjective obj) {
+  json j;
+  j["objective"] = obj == TuneObjective::kTight ? "tight" : "lyapunov";
+  j["found"] = r.found;
+  j["omega"] = r.found ? Value(r.omega) : json(nullptr);
+  j["kappa"] = r.found ? Value(r.kappa) : json(nullptr);
+  j["e1_bound"] = r.found ? Value(r.bound) : json(nullptr);
+  j["start_e1_bound"] = r.start_bound > 0 ? Value(r.start_bound) : json(nullptr);
+  j["evaluations"] = r.evaluations;
+  j["note"] = r.note;
+  j["scenario"] = ScenarioJson(s, s.scaled);
+  return j.dump(2);
+}
+
+std::string TuneText(const Scenario& s, const TuneResult& r, TuneObjective obj) {
+  std::ostringstream o;
+  o << "adrcert tune: " << s.source << "\n" << PlantLine(s, s.scaled);
+  o << "objective: minimize the " << (obj == TuneObjective::kTight ? "tight (L1)" : "Lyapunov")
+    << " bound on limsup |e1| (max over axes), subject to an optimized certificate existing\n";
+  o << "start:     omega = " << Fmt(s.scaled.omega) << ", kappa = " << Fmt(s.scaled.kappa)
+    << ": bound " << (r.start_bound > 0 ? Fmt(r.start_bound) : std::string("none (not certified)"))
+    << "\n";
+  if (!r.found) {
+    o << "result:    " << r.note << "\n";
+    return o.str();
+  }
+  o << "best:      omega = " << Fmt(r.omega) << ", kappa = " << Fmt(r.kappa) << ": bound "
+    << Fmt(r.bound) << "\n  [" << r.note << ", " << r.evaluations << " evaluations]\n";
+  return o.str();
 }
 
 }  // namespace adrcert

@@ -494,7 +494,10 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
     if (root.contains("disturbance")) ParseDisturbance(root["disturbance"], s);
     if (root.contains("compensation")) ParseCompensation(root["compensation"], s);
     ResolveCompensationDefaults(root, s);
-    if (root.contains("bounds")) ParseBounds(root["bounds"], s);
+    if (root.contains("bounds")) {
+      ParseBounds(root["bounds"], s);
+      s.bounds_given = true;
+    }
     if (root.contains("trajectory")) s.trajectory = ParseTrajectory(root["trajectory"], s.n());
     if (root.contains("simulation")) ParseSimulation(root["simulation"], s);
     return s;

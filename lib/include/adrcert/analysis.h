@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "adrcert/certificate_search.h"
+#include "adrcert/crosscheck.h"
 #include "adrcert/exact_stability.h"
 #include "adrcert/interval_search.h"
 #include "adrcert/paper_certificate.h"
@@ -21,6 +22,7 @@ struct CertifyResult {
   TimeConstantLimit T_limit;       ///< largest uniformly scaled T keeping the gains stable.
   PaperCertificate paper;          ///< with the scenario's Q̄c, Q̄o; certificates assume w_c on.
   OptimizedCertificate optimized;  ///< the optimized block-diagonal certificate (MATH.md §7).
+  CertifiedBounds bounds;  ///< MATH.md §8 for the optimized certificate (and a bound-tuned one).
 };
 
 CertifyResult Certify(const Scenario& scenario);

@@ -6,13 +6,14 @@
 #include <string>
 
 #include "adrcert/analysis.h"
+#include "adrcert/crosscheck.h"
 #include "adrcert/region_map.h"
 #include "adrcert/simulation.h"
 
 namespace adrcert {
 
 /// One JSON object with the `certify --json` keys of INTERFACES.md (exact.*,
-/// paper_certificate.*) plus documented extras.
+/// paper_certificate.*, optimized_certificate.*, bounds.*) plus documented extras.
 std::string CertifyJson(const Scenario& scenario, const CertifyResult& result);
 std::string CertifyText(const Scenario& scenario, const CertifyResult& result);
 
@@ -41,5 +42,12 @@ std::string SimulateJson(const Scenario& scenario, const SimulationResult& resul
 std::string SimulateText(const Scenario& scenario, const SimulationResult& result);
 /// The recorded time series: a header `t,<columns>` then one line per row.
 std::string SimulateCsv(const SimulationResult& result);
+
+/// `crosscheck --json`: predicted.{ultimate_zeta, ultimate_e1, peak_e1, …},
+/// simulated.{tail_max_zeta_bar, tail_max_abs_e1, …}, ratios, sound, worst_case.
+std::string CrosscheckJson(const Scenario& scenario, const CrosscheckResult& result);
+std::string CrosscheckText(const Scenario& scenario, const CrosscheckResult& result);
+std::string TuneJson(const Scenario& scenario, const TuneResult& result, TuneObjective objective);
+std::string TuneText(const Scenario& scenario, const TuneResult& result, TuneObjective objective);
 
 }  // namespace adrcert

@@ -95,7 +95,8 @@ struct Scenario {
   Compensation compensation;
   Disturbance disturbance;
   DerivativeBounds bounds;
-  Trajectory trajectory;  ///< default: sine, amplitude 1, omega 10 (the paper's xd).
+  bool bounds_given = false;  ///< the file had a "bounds" object (else derived from models).
+  Trajectory trajectory;      ///< default: sine, amplitude 1, omega 10 (the paper's xd).
   SimulationSettings simulation;
 
   [[nodiscard]] int n() const { return plant.n(); }

@@ -1,0 +1,71 @@
+#pragma once
+/// @file lyapunov_bounds.h
+/// The perturbation bounds Λ_V, Γ_V of MATH.md §8 (the re-derivation of the paper's
+/// (eq:general:stability:Lyapunov negative definiteness), (eq:general:stability:Lyapunov
+/// perturbation)) and the ultimate bounds on ‖ζ̄‖ and |e1| that follow, for a certificate
+/// P = diag(P̄c, P̄o, γI).
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+
+#include "adrcert/gains.h"
+#include "adrcert/plant.h"
+#include "adrcert/scenario.h"
+
+namespace adrcert {
+
+/// The input bounds of MATH.md §8: derivative bounds and the trajectory's x_b1..x_b3.
+struct BoundInputs {
+  DerivativeBounds d;
+  double xb1 = 0.0, xb2 = 0.0, xb3 = 0.0;
+  /// Per-axis sup bounds for the tight (L1) bound: |xd'''_i| ≤ xd3[i] and, for exogenous
+  /// disturbances, |z3'_i| ≤ z3rate[i].
+  Eigen::VectorXd xd3, z3rate;
+  /// True when z3' is exogenous (h ≡ 0 in the loop's dynamics and q = q(t)): the tight
+  /// bound then applies without the small-gain step.
+  bool exogenous = true;
+  std::string source;  ///< "scenario" or "models" (how the derivative bounds were set).
+};
+
+/// From the scenario's `bounds` when given, else from its models (MATH.md §8): the
+/// friction fc·tanh(ft·b) has ∂/∂b ≤ fc·ft; the compensation model is h1 (estimate) or
+/// h2 (reference); plant friction not matched by the model (a different fc, or h_u none)
+/// goes to q with qz2 = |fc_plant − fc_model|·ft; a sine q gives qt = ‖(Σ|a|ω)_i‖.
+BoundInputs DeriveBoundInputs(const Scenario& scenario);
+
+/// Λ_V, Γ_V and the ultimate bounds for one certificate.
+struct LyapunovBounds {
+  double lambda_min_QY1 = 0.0;
+  double Lambda_V = 0.0;             ///< ½ω λ_min(Q_Y1) − a.
+  double Gamma_V = 0.0;              ///< b.
+  bool valid = false;                ///< Λ_V > 0 (else no bound).
+  double paper_ultimate_zeta = 0.0;  ///< Γ_V/Λ_V, the paper's (eq:control:conclusion).
+  double ultimate_zeta = 0.0;        ///< √(λmax(P)/λmin(P))·Γ_V/Λ_V (sound).
+  Eigen::VectorXd ultimate_e1;       ///< r√λmax(P)·√((P⁻¹)_ii), per axis.
+  double a = 0.0, b = 0.0;           ///< the two coefficients of MATH.md §8.
+};
+
+/// For P = diag(P̄c, P̄o, γI) at the gains' (ω, κ). γ = 1 is the paper's V.
+/// @throws std::invalid_argument on size mismatch.
+LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& gains,
+                                     const Eigen::MatrixXd& Pc, const Eigen::MatrixXd& Po,
+                                     double gamma, const BoundInputs& inputs);
+
+/// A certificate chosen to minimize the sound e1 bound (max over axes) instead of
+/// maximizing the margin: NLopt Subplex over Cholesky factors of P̄c, P̄o (γ = 1; the
+/// bound is invariant to scaling P) from a starting certificate.
+struct BoundTunedCertificate {
+  bool found = false;  ///< a P with Λ_V > 0 and a verified Q_Y1 ≻ 0.
+  Eigen::MatrixXd Pc, Po;
+  LyapunovBounds bounds;
+  int evaluations = 0;
+  std::string note;
+};
+BoundTunedCertificate TuneCertificateForBound(const Plant& plant, const ScaledGains& gains,
+                                              const Eigen::MatrixXd& Pc0,
+                                              const Eigen::MatrixXd& Po0,
+                                              const BoundInputs& inputs);
+
+}  // namespace adrcert

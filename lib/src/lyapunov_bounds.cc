@@ -1,0 +1,204 @@
+#include "adrcert/lyapunov_bounds.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+
+#include "adrcert/error_dynamics.h"
+#include "adrcert/positive_definite.h"
+#include "adrcert/scaling.h"
+#include "check.h"
+
+namespace adrcert {
+
+namespace {
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+double Norm2(const MatrixXd& M) {
+  if (M.size() == 0) return 0.0;
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es(M * M.transpose(), Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(es.eigenvalues().maxCoeff(), 0.0));
+}
+
+// The fc·ft slope of a friction model, per axis maximum.
+double Slope(const VectorXd& fc, double ft) {
+  return fc.size() ? fc.cwiseAbs().maxCoeff() * ft : 0.0;
+}
+}  // namespace
+
+BoundInputs DeriveBoundInputs(const Scenario& s) {
+  BoundInputs in;
+  const int n = s.n();
+  const auto tb = s.trajectory.Bounds();
+  in.xb1 = tb[1];
+  in.xb2 = tb[2];
+  in.xb3 = tb[3];
+  in.xd3.resize(n);
+  for (int i = 0; i < n; ++i) in.xd3[i] = Trajectory({s.trajectory.axes()[i]}).Bounds()[3];
+  if (s.bounds_given) {
+    in.d = s.bounds;
+    in.source = "scenario";
+    in.z3rate = VectorXd::Constant(n, s.bounds.qt);
+  } else {
+    in.source = "models";
+    DerivativeBounds& d = in.d;
+    const bool has_friction = s.disturbance.friction.has_value();
+    const VectorXd fcp = has_friction ? s.disturbance.friction->fc : VectorXd::Zero(n);
+    const double ftp = has_friction ? s.disturbance.friction->ft : 0.0;
+    const double model_slope = Slope(s.compensation.fc, s.compensation.ft);
+    if (s.compensation.h_u == HuDesign::kReference) d.h2b = model_slope;
+    if (s.compensation.h_u == HuDesign::kEstimate) d.h1b = model_slope;
+    // Plant friction not represented by the known-dynamics model acts as part of q.
+    if (has_friction) {
+      if (s.compensation.h_u == HuDesign::kNone)
+        d.qz2 += Slope(fcp, ftp);
+      else if (ftp == s.compensation.ft)
+        d.qz2 += Slope(fcp - s.compensation.fc, ftp);
+      else
+        d.qz2 += Slope(fcp, ftp) + model_slope;
+    }
+    in.z3rate = VectorXd::Zero(n);
+    if (s.disturbance.q) {
+      in.z3rate = s.disturbance.q->RateBound();
+      d.qt = in.z3rate.norm();
+    }
+  }
+  const DerivativeBounds& d = in.d;
+  in.exogenous =
+      d.h1a == 0 && d.h1b == 0 && d.h2a == 0 && d.h2b == 0 && d.qz1 == 0 && d.qz2 == 0 && d.qu == 0;
+  return in;
+}
+
+// MATH.md §8.
+LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& g, const MatrixXd& Pc,
+                                     const MatrixXd& Po, double gamma, const BoundInputs& in) {
+  const int n = plant.n(), N = 6 * n;
+  internal::CheckGainsMatchPlant(g.n(), n);
+  internal::CheckMatrixSize(Pc, 2 * n, 2 * n, "Pc");
+  internal::CheckMatrixSize(Po, 3 * n, 3 * n, "Po");
+  const double w = g.omega;
+  const PhysicalGains p = ToPhysical(g);
+  const MatrixXd I = MatrixXd::Identity(n, n), Z = MatrixXd::Zero(n, n);
+  auto D = [](const VectorXd& v) { return MatrixXd(v.asDiagonal()); };
+  // Signal derivatives as exact linear maps of ζ = [e1 e2 z̃1 z̃2 z̃3 ũ] (MATH.md §8).
+  MatrixXd Lx1(n, N), Lx2(n, N), Lz1(n, N), Lz2(n, N), Lu(n, N);
+  Lx1 << Z, -I, Z, Z, Z, Z;
+  Lx2 << D(p.Kp), D(p.Kd), D(p.Kp), D(p.Kd), I, -plant.B;
+  Lz1 << Z, -I, D(p.K1), -I, Z, Z;
+  Lz2 << D(p.Kp), D(p.Kd), D(p.Kp + p.K2), D(p.Kd), Z, Z;
+  Lu << Z, Z, Z, Z, Z, D(plant.T.cwiseInverse());
+  const VectorXd Sinv = ErrorScalingDiagonal(n, w, g.kappa).cwiseInverse();
+  auto scaled = [&](const MatrixXd& L) { return Norm2(L * Sinv.asDiagonal()); };
+  const double nx1 = scaled(Lx1), nx2 = scaled(Lx2), nz1 = scaled(Lz1), nz2 = scaled(Lz2),
+               nu = scaled(Lu);
+  const DerivativeBounds& d = in.d;
+  const double ha = d.h1a + d.h2a, hb = d.h1b + d.h2b;
+  const double lin_hu = d.h1a * nz1 + d.h1b * nz2, const_hu = ha * in.xb1 + hb * in.xb2;
+  const double lin_h = ha * nx1 + hb * nx2, const_h = ha * in.xb1 + hb * in.xb2;
+  const double lin_q = d.qz1 * nx1 + d.qz2 * nx2 + d.qu * nu;
+  const double const_q = d.qz1 * in.xb1 + d.qz2 * in.xb2 + d.qt;
+  const double poc1 = Norm2(Po * C1(n));
+  const double binv = Norm2(plant.B.inverse());
+  LyapunovBounds out;
+  out.a = poc1 / (w * w) * (lin_q + lin_h + lin_hu) + gamma * binv * lin_hu;
+  out.b = poc1 / (w * w) * (const_q + const_h + const_hu) + gamma * binv * (in.xb3 + const_hu);
+  MatrixXd P = MatrixXd::Zero(N, N);
+  P.block(0, 0, 2 * n, 2 * n) = Pc;
+  P.block(2 * n, 2 * n, 3 * n, 3 * n) = Po;
+  P.block(5 * n, 5 * n, n, n) = gamma * I;
+  const MatrixXd As = ScaledErrorDynamicsMatrix(plant, g);
+  const MatrixXd Q = -(P * As + As.transpose() * P) / w;  // Q_Y1 for this P (MATH.md §6)
+  out.lambda_min_QY1 = SymmetricLambdaMin(0.5 * (Q + Q.transpose()));
+  out.Lambda_V = 0.5 * w * out.lambda_min_QY1 - out.a;
+  out.Gamma_V = out.b;
+  Eigen::SelfAdjointEigenSolver<MatrixXd> ep(0.5 * (P + P.transpose()), Eigen::EigenvaluesOnly);
+  const double pmin = ep.eigenvalues()(0), pmax = ep.eigenvalues()(N - 1);
+  out.valid = out.Lambda_V > 0.0 && pmin > 0.0 && std::isfinite(out.Gamma_V);
+  if (!out.valid) return out;
+  const double r = out.Gamma_V / out.Lambda_V;
+  out.paper_ultimate_zeta = r;
+  out.ultimate_zeta = std::sqrt(pmax / pmin) * r;
+  const MatrixXd Pinv = P.inverse();
+  out.ultimate_e1.resize(n);
+  for (int i = 0; i < n; ++i) out.ultimate_e1[i] = r * std::sqrt(pmax * Pinv(i, i));
+  return out;
+}
+
+BoundTunedCertificate TuneCertificateForBound(const Plant& plant, const ScaledGains& g,
+                                              const MatrixXd& Pc0, const MatrixXd& Po0,
+                                              const BoundInputs& in) {
+  const int n = plant.n();
+  BoundTunedCertificate out;
+  const int nc = 2 * n, no = 3 * n;
+  const int mc = nc * (nc + 1) / 2, mo = no * (no + 1) / 2;
+  auto unpack = [&](const double* x, MatrixXd& Pc, MatrixXd& Po) {
+    MatrixXd Lc = MatrixXd::Zero(nc, nc), Lo = MatrixXd::Zero(no, no);
+    int k = 0;
+    for (int i = 0; i < nc; ++i)
+      for (int j = 0; j <= i; ++j) Lc(i, j) = x[k++];
+    for (int i = 0; i < no; ++i)
+      for (int j = 0; j <= i; ++j) Lo(i, j) = x[k++];
+    Pc = Lc * Lc.transpose();
+    Po = Lo * Lo.transpose();
+  };
+  std::vector<double> x;
+  {
+    const MatrixXd Lc = Eigen::LLT<MatrixXd>(Pc0).matrixL(),
+                   Lo = Eigen::LLT<MatrixXd>(Po0).matrixL();
+    for (int i = 0; i < nc; ++i)
+      for (int j = 0; j <= i; ++j) x.push_back(Lc(i, j));
+    for (int i = 0; i < no; ++i)
+      for (int j = 0; j <= i; ++j) x.push_back(Lo(i, j));
+  }
+  struct Data {
+    decltype(unpack)* unpack_fn;
+    const Plant* plant;
+    const ScaledGains* g;
+    const BoundInputs* in;
+    int evals = 0;
+  } data{&unpack, &plant, &g, &in};
+  auto objective = [](unsigned, const double* z, double*, void* vd) -> double {
+    Data& D = *static_cast<Data*>(vd);
+    ++D.evals;
+    MatrixXd Pc, Po;
+    (*D.unpack_fn)(z, Pc, Po);
+    const LyapunovBounds b = ComputeLyapunovBounds(*D.plant, *D.g, Pc, Po, 1.0, *D.in);
+    if (!b.valid) return 1e300;
+    return b.ultimate_e1.maxCoeff();
+  };
+  nlopt::opt o(nlopt::LN_SBPLX, static_cast<unsigned>(mc + mo));
+  o.set_min_objective(objective, &data);
+  o.set_maxeval(400 * (mc + mo));
+  o.set_xtol_rel(1e-6);
+  std::vector<double> step(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    step[i] = 0.1 * std::max(std::abs(x[i]), 1e-3 * std::abs(x[0]) + 1e-300);
+  o.set_initial_step(step);
+  double best = 0.0;
+  try {
+    const nlopt::result r = o.optimize(x, best);
+    out.note = r == nlopt::MAXEVAL_REACHED ? "NLopt Subplex: evaluation limit"
+                                           : "NLopt Subplex: converged";
+  } catch (const std::exception& e) {
+    out.note = std::string("NLopt Subplex stopped (") + e.what() + "); best point kept";
+  }
+  out.evaluations = data.evals;
+  unpack(x.data(), out.Pc, out.Po);
+  out.bounds = ComputeLyapunovBounds(plant, g, out.Pc, out.Po, 1.0, in);
+  // Re-verify: the certificate behind a bound must be a certificate.
+  MatrixXd P = MatrixXd::Zero(6 * n, 6 * n);
+  P.block(0, 0, nc, nc) = out.Pc;
+  P.block(nc, nc, no, no) = out.Po;
+  P.block(5 * n, 5 * n, n, n).setIdentity();
+  const MatrixXd As = ScaledErrorDynamicsMatrix(plant, g);
+  out.found = out.bounds.valid &&
+              CheckPositiveDefinite(-(P * As + As.transpose() * P) / g.omega).positive_definite;
+  return out;
+}
+
+}  // namespace adrcert

@@ -1,0 +1,192 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "adrcert/certificate_search.h"
+#include "adrcert/crosscheck.h"
+#include "adrcert/error_dynamics.h"
+#include "adrcert/exact_stability.h"
+#include "adrcert/lyapunov_bounds.h"
+#include "adrcert/peak_bound.h"
+#include "adrcert/simulation.h"
+#include "adrcert/spectral.h"
+#include "test_util.h"
+
+namespace adrcert {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// A random certified scenario with an exogenous sine q(t) and a sine reference, run long
+// enough (40 slowest time constants) for the tail to be the steady state.
+std::optional<Scenario> RandomCertified(std::mt19937& rng, int n) {
+  for (int attempt = 0; attempt < 50; ++attempt) {
+    Scenario s = DefaultScenario();
+    s.plant = testing::RandomPlant(rng, n);
+    s.scaled = testing::RandomScaledGains(rng, n);
+    s.scaled.kappa = testing::LogUniform(rng, 0.2, 1.0);
+    s.scaled.omega = testing::LogUniform(rng, 0.05, 0.5) / s.plant.T.maxCoeff();
+    s.physical = ToPhysical(s.scaled);
+    s.weights = IdentityWeights(n);
+    s.compensation.fc = VectorXd::Zero(n);
+    s.simulation = SimulationSettings{};
+    for (VectorXd* v : {&s.simulation.x1, &s.simulation.x2, &s.simulation.u, &s.simulation.z1,
+                        &s.simulation.z2, &s.simulation.z3})
+      *v = VectorXd::Zero(n);
+    std::vector<AxisTrajectory> axes(n);
+    SineComponent q{VectorXd(n), VectorXd(n), VectorXd::Zero(n)};
+    for (int i = 0; i < n; ++i) {
+      axes[i].amplitude = testing::LogUniform(rng, 0.01, 1.0);
+      axes[i].omega = testing::LogUniform(rng, 0.1, 1.0) * s.scaled.kappa * s.scaled.omega;
+      q.amplitude[i] = testing::LogUniform(rng, 0.01, 1.0);
+      q.omega[i] = testing::LogUniform(rng, 0.1, 3.0) * s.scaled.kappa * s.scaled.omega;
+    }
+    s.trajectory = Trajectory(axes);
+    s.disturbance.q = DisturbanceSignal{{q}};
+    if (!CertificateSearcher(s.plant, s.scaled).Exists(s.scaled.omega)) continue;
+    const double alpha = SpectralAbscissa(ErrorDynamicsMatrix(s.plant, s.physical));
+    s.simulation.t_final = 40.0 / std::abs(alpha);
+    return s;
+  }
+  return std::nullopt;
+}
+
+TEST(Bounds, PredictionsHoldOverRandomCertifiedScenarios) {
+  // ≥ 200 certified scenarios: the simulated tail never exceeds any prediction; for n = 1
+  // the Lyapunov e1 bound never beats the tight one (same input class); the bang-bang
+  // input reaches ≥ 95 % of the tight bound.
+  std::mt19937 rng(555);
+  int checked = 0;
+  for (int trial = 0; trial < 230; ++trial) {
+    const int n = trial < 210 ? 1 : 2;
+    const std::optional<Scenario> sc = RandomCertified(rng, n);
+    if (!sc) continue;
+    const Scenario& s = *sc;
+    const CertifiedBounds cb = ComputeCertifiedBounds(s, /*tune_for_bound=*/n == 1);
+    const PeakBound pb = ComputePeakBound(s.plant, s.scaled, cb.inputs);
+    const SimulationResult sim = Simulate(MakeSimulationRequest(s));
+    ASSERT_EQ(sim.status, SimulationResult::Status::kOk) << trial;
+    ASSERT_EQ(pb.status, PeakBound::Status::kExact) << trial;
+    ++checked;
+    for (int i = 0; i < n; ++i) {
+      EXPECT_GE(pb.peak_e1[i] * (1 + 1e-6), sim.tail_max_abs_e1[i]) << "trial " << trial;
+      if (cb.ultimate_e1) {
+        EXPECT_GE((*cb.ultimate_e1)[i], sim.tail_max_abs_e1[i]) << "trial " << trial;
+        if (n == 1) {
+          EXPECT_GE((*cb.ultimate_e1)[i], pb.peak_e1[i] * (1 - 1e-6)) << "trial " << trial;
+        }
+      }
+    }
+    if (cb.ultimate_zeta) {
+      EXPECT_GE(*cb.ultimate_zeta, sim.tail_max_zeta_bar) << "trial " << trial;
+    }
+    if (trial % 20 == 0) {
+      VectorXd wbar(2 * n);
+      wbar << cb.inputs.xd3, cb.inputs.z3rate;
+      for (int i = 0; i < n; ++i)
+        EXPECT_GE(WorstCasePeak(s.plant, s.physical, pb.l1, wbar, i), 0.95 * pb.peak_e1[i])
+            << trial;
+    }
+  }
+  EXPECT_GE(checked, 200);
+}
+
+TEST(Bounds, OnlyTheReferenceTermRemainsWithZeroDerivativeBounds) {
+  // MATH.md §8: with every derivative bound 0 except x_b3, a = 0 and Γ_V = γ‖B⁻¹‖x_b3.
+  Scenario s = ParseScenario(R"({"plant": {"B": [[2, 0.3], [0.1, 0.5]], "T": [0.01, 0.02]},
+      "gains": {"omega": 5, "kappa": 0.5}, "bounds": {"qt": 0},
+      "trajectory": {"type": "sine", "amplitude": [0.3, 0.2], "omega": [2, 3]}})");
+  const BoundInputs in = DeriveBoundInputs(s);
+  EXPECT_EQ(in.source, "scenario");
+  EXPECT_TRUE(in.exogenous);
+  const OptimizedCertificate oc = SearchCertificate(s.plant, s.scaled);
+  ASSERT_TRUE(oc.certified);
+  for (double gamma : {1.0, 2.5}) {
+    const LyapunovBounds b = ComputeLyapunovBounds(s.plant, s.scaled, oc.Pc, oc.Po, gamma, in);
+    EXPECT_EQ(b.a, 0.0);
+    const double binv = Eigen::JacobiSVD<MatrixXd>(s.plant.B.inverse()).singularValues()(0);
+    const double xb3 = std::hypot(0.3 * 8.0, 0.2 * 27.0);  // ‖(a_i ω_i³)‖₂
+    EXPECT_NEAR(b.Gamma_V, gamma * binv * xb3, 1e-12 * b.Gamma_V);
+  }
+}
+
+TEST(Bounds, ModelDerivedInputs) {
+  // Friction fc·tanh(ft·x2): ∂/∂x2 ≤ fc·ft; a reference h_u with the same ft leaves
+  // |fc_plant − fc_model|·ft in q; a sine q gives qt = ‖a ω‖.
+  const Scenario s =
+      ParseScenario(R"({"plant": {"B": 1, "T": 0.01}, "gains": {"omega": 5, "kappa": 0.5},
+      "disturbance": {"friction": {"fc": 0.5, "ft": 1000}, "q": {"type": "sine", "amplitude": 0.2, "omega": 3}},
+      "compensation": {"h_u": "reference", "fc": 0.4}})");
+  const BoundInputs in = DeriveBoundInputs(s);
+  EXPECT_EQ(in.source, "models");
+  EXPECT_NEAR(in.d.h2b, 400.0, 1e-12);
+  EXPECT_NEAR(in.d.qz2, 100.0, 1e-9);
+  EXPECT_NEAR(in.d.qt, 0.6, 1e-15);
+  EXPECT_FALSE(in.exogenous);
+  EXPECT_NEAR(in.xb3, 1000.0, 1e-9);  // sin(10 t) default: 10³
+}
+
+TEST(Bounds, ImpulseL1AgainstMatrixExponentialQuadrature) {
+  // Independent L1 norm: y(t) = e^{At}G on a fine uniform grid by repeated multiplication
+  // with e^{A h}, trapezoid of |y| (reference accurate to ~1e-5 here).
+  const Plant plant = MakePlant(MatrixXd::Constant(1, 1, 2.0), VectorXd::Constant(1, 0.05));
+  const PhysicalGains g = ToPhysical(BandwidthGains(1, 4.0, 0.5));
+  const ImpulseL1 l1 = ComputeImpulseL1(plant, g);
+  ASSERT_TRUE(l1.stable);
+  const MatrixXd A = ErrorDynamicsMatrix(plant, g);
+  const MatrixXd G = PeakInputMatrix(plant);
+  const double h = 2e-4, T = l1.horizon;
+  const MatrixXd E = (A * h).exp();
+  MatrixXd X = G;
+  Eigen::VectorXd acc = Eigen::VectorXd::Zero(2), prev = X.row(0).cwiseAbs().transpose();
+  for (double t = h; t <= T; t += h) {
+    X = E * X;
+    const VectorXd cur = X.row(0).cwiseAbs().transpose();
+    acc += 0.5 * h * (prev + cur);
+    prev = cur;
+  }
+  for (int j = 0; j < 2; ++j) EXPECT_NEAR(l1.norms(0, j) / acc[j], 1.0, 1e-4) << j;
+}
+
+TEST(Bounds, StateDependentTermsUseSmallGain) {
+  // A small estimate-based h_u: the peak bound closes by small gain and still holds.
+  Scenario s = ParseScenario(R"({"plant": {"B": 1, "T": 0.01}, "gains": {"omega": 10, "kappa": 0.5},
+      "compensation": {"h_u": "estimate", "fc": 0.001, "ft": 1},
+      "disturbance": {"friction": {"fc": 0.001, "ft": 1}},
+      "trajectory": {"type": "sine", "amplitude": 0.1, "omega": 1}, "simulation": {"t_final": 40}})");
+  const CertifiedBounds cb = ComputeCertifiedBounds(s, false);
+  const PeakBound pb = ComputePeakBound(s.plant, s.scaled, cb.inputs);
+  ASSERT_EQ(pb.status, PeakBound::Status::kSmallGain) << pb.note;
+  EXPECT_LT(pb.loop_gain, 1.0);
+  const SimulationResult r = Simulate(MakeSimulationRequest(s));
+  EXPECT_GE(pb.peak_e1[0], r.tail_max_abs_e1[0]);
+  // A large one does not close.
+  s.compensation.fc[0] = 50.0;
+  s.compensation.ft = 100.0;
+  const PeakBound big = ComputePeakBound(s.plant, s.scaled, DeriveBoundInputs(s));
+  EXPECT_EQ(big.status, PeakBound::Status::kNotApplicable);
+}
+
+TEST(Bounds, TuneImprovesOnTheStart) {
+  Scenario s = ParseScenario(R"({"plant": {"B": 1, "T": 0.01}, "gains": {"omega": 5, "kappa": 0.5},
+      "disturbance": {"q": {"type": "sine", "amplitude": 0.5, "omega": 2}},
+      "trajectory": {"type": "sine", "amplitude": 0.1, "omega": 1}})");
+  const TuneResult t = Tune(s, TuneObjective::kTight);
+  ASSERT_TRUE(t.found);
+  ASSERT_GT(t.start_bound, 0.0);
+  EXPECT_LE(t.bound, t.start_bound);
+  // The reported optimum is certified and its bound recomputes.
+  s.scaled.omega = t.omega;
+  s.scaled.kappa = t.kappa;
+  s.physical = ToPhysical(s.scaled);
+  EXPECT_TRUE(SearchCertificate(s.plant, s.scaled).certified);
+  EXPECT_NEAR(
+      ComputePeakBound(s.plant, s.scaled, DeriveBoundInputs(s)).peak_e1.maxCoeff() / t.bound, 1.0,
+      1e-9);
+}
+
+}  // namespace
+}  // namespace adrcert
