@@ -5,6 +5,8 @@
 #include <limits>
 #include <nlopt.hpp>
 
+#include "adrcert/exact_stability.h"
+
 namespace adrcert {
 
 using Eigen::VectorXd;
@@ -37,6 +39,10 @@ CrosscheckResult Crosscheck(const Scenario& s, bool worst_case) {
   out.lyapunov = ComputeCertifiedBounds(s);
   out.peak = ComputePeakBound(s.plant, s.scaled, out.lyapunov.inputs);
   out.simulated = Simulate(MakeSimulationRequest(s));
+  {
+    const double alpha = AnalyzeExactStability(s.plant, s.physical, s.compensation.w_c).spectral_abscissa;
+    out.transient_factor = std::exp(std::min(alpha * 0.75 * s.simulation.t_final, 700.0));
+  }
   if (worst_case && out.peak.l1.stable) {
     const int n = s.n();
     VectorXd wbar(2 * n);

@@ -557,6 +557,7 @@ std::string CrosscheckJson(const Scenario& s, const CrosscheckResult& r) {
   sim["status"] = ok ? "ok" : "diverged";
   sim["tail_max_zeta_bar"] = ok ? Value(r.simulated.tail_max_zeta_bar) : json(nullptr);
   sim["tail_max_abs_e1"] = ok ? Vec(r.simulated.tail_max_abs_e1) : json(nullptr);
+  sim["transient_factor"] = Value(r.transient_factor);
   j["simulated"] = sim;
   json ratio;
   auto vec_ratio = [&](const Eigen::VectorXd& p, const Eigen::VectorXd& q) {
@@ -593,7 +594,12 @@ std::string CrosscheckText(const Scenario& s, const CrosscheckResult& r) {
   o << "simulated (" << (ok ? "ok" : "DIVERGED")
     << "): tail max |e1| = " << (ok ? VecText(r.simulated.tail_max_abs_e1) : std::string("-"))
     << ", tail max |zeta_bar| = " << (ok ? Fmt(r.simulated.tail_max_zeta_bar) : std::string("-"))
-    << "\n\n";
+    << "\n";
+  if (r.transient_factor > 1e-3)
+    o << "  note: the slowest mode has decayed only to " << Fmt(r.transient_factor)
+      << " of its initial size when the tail starts: the tail is not yet the steady state the\n"
+         "  limsup bounds describe (lengthen simulation.t_final)\n";
+  o << "\n";
   auto line = [&](const std::string& name, const std::optional<Eigen::VectorXd>& pred,
                   const Eigen::VectorXd& sim) {
     o << "  " << name;

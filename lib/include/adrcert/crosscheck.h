@@ -33,6 +33,10 @@ struct CrosscheckResult {
   PeakBound peak;
   SimulationResult simulated;
   std::optional<Eigen::VectorXd> worst_case_e1;  ///< bang-bang input response (if asked).
+  /// exp(α · 0.75 t_final), α the exact spectral abscissa: how much of an initial
+  /// transient can remain at the start of the simulated tail (the predictions are limsup
+  /// bounds; a factor near 1 means the tail is not yet the steady state).
+  double transient_factor = 0.0;
   bool sound = false;  ///< every non-null prediction ≥ its simulated value (and the run ok).
 };
 CrosscheckResult Crosscheck(const Scenario& scenario, bool worst_case);
