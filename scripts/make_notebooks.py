@@ -1,0 +1,212 @@
+#!/usr/bin/env python3
+"""Writes the four notebooks of notebooks-data/ (run from the repository root).
+
+The notebooks are generated so that their code stays reviewable as plain Python here.
+"""
+import os
+
+import nbformat as nbf
+
+HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "notebooks-data")
+
+
+def notebook(name, cells):
+    nb = nbf.v4.new_notebook()
+    nb["cells"] = [nbf.v4.new_markdown_cell(c[1]) if c[0] == "md" else nbf.v4.new_code_cell(c[1])
+                   for c in cells]
+    nb["metadata"]["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    nbf.write(nb, os.path.join(HERE, name))
+
+
+SETUP = ("code", "from adrcert_nb import *\nimport numpy as np\nprint('quick mode' if QUICK else 'full mode')")
+
+notebook("paper_simulation.ipynb", [
+    ("md", "# The paper's simulation study (Section 3, Figures 1–4)\n\n"
+           "Plant `x1'' = u`, `u' = (v − u)/T`, Table 1 gains (K̄o = (3,3,1), K̄c = (1,2)), "
+           "κ = 0.01 as printed, `xd = sin(10 t)`. Grid: T ∈ {0.1, 1} s × ω ∈ {0.1, 1, 4} × "
+           "w_c on/off. e1 solid, e2 dashed; ISE and ISC in each title. All numbers from "
+           "`adrcert simulate` and `adrcert bandwidth`."),
+    SETUP,
+    ("code", """t_final = 4.0 if QUICK else 20.0
+rows = []
+fig, axes = plt.subplots(6, 2, figsize=(12, 16), sharex=True)
+for col, wc in enumerate(("on", "off")):
+    for r, (T, w) in enumerate([(T, w) for T in (0.1, 1) for w in (0.1, 1, 4)]):
+        m, ts = simulate(f"{SCENARIOS}/paper_sim/T{T:g}_w{w:g}_wc{wc}.json", **{"simulation.t_final": t_final})
+        ax = axes[r, col]
+        if m["status"] == "ok":
+            ax.plot(ts["t"], ts["e1[0]"], "-", label="e1")
+            ax.plot(ts["t"], ts["e2[0]"], "--", label="e2")
+            ax.set_title(f"T={T:g} s, ω={w:g}, w_c {wc}: ISE={m['ISE'][0]:.3g}, ISC={m['ISC'][0]:.3g}", fontsize=9)
+        else:
+            ax.set_title(f"T={T:g} s, ω={w:g}, w_c {wc}: DIVERGED at t={m['t_end']:.3g} s", fontsize=9)
+        ax.set_ylabel("error [rad], [rad/s]")
+        rows.append(dict(T=T, omega=w, w_c=wc, status=m["status"], ISE=(m["ISE"] or [None])[0],
+                         ISC=(m["ISC"] or [None])[0], max_abs_e1=(m["max_abs_e1"] or [None])[0]))
+for ax in axes[-1]:
+    ax.set_xlabel("t [s]")
+axes[0, 0].legend()
+save(fig, "paper_simulation_grid.png")
+pd.DataFrame(rows)"""),
+    ("md", "## Which of the paper's claims hold at the printed κ = 0.01\n\n"
+           "The exact stable ω set (MATH.md §3) for each T and w_c mode:"),
+    ("code", """claims = []
+for T in (0.1, 1.0):
+    for wc in (True, False):
+        p = scenario(f"{SCENARIOS}/paper_plant.json", **{"plant.T": T, "compensation.w_c": wc})
+        b = run("bandwidth", p)
+        iv = b["exact"]["omega_intervals"]
+        claims.append(dict(T=T, w_c="on" if wc else "off", stable_set=iv, omega_max=b["exact"]["omega_max"]))
+claims = pd.DataFrame(claims)
+claims"""),
+    ("code", """on = claims[claims.w_c == "on"].set_index("T").omega_max
+off = claims[claims.w_c == "off"].set_index("T").omega_max
+print(f"1. An upper bound on ω that falls with T: omega_max(T=0.1) = {on[0.1]:.4g}, omega_max(T=1) = {on[1.0]:.4g} "
+      f"-> HOLDS (omega_max*T = {on[0.1]*0.1:.4g} and {on[1.0]*1.0:.4g}).")
+lo = [iv[0][0] for iv in claims.stable_set]
+print(f"2. No lower bound on ω: every stable set starts at {set(lo)} -> HOLDS.")
+print(f"3. Removing z3 can restore stability: w_c off gives omega_max = {off[0.1]:.4g} (T=0.1) and {off[1.0]:.4g} (T=1), "
+      f"above the w_c-on values, so ω in ({on[0.1]:.4g}, {off[0.1]:.4g}) at T=0.1 is stable only without z3 -> HOLDS in principle, "
+      f"but NOT at the printed ω ∈ {{0.1, 1, 4}}: all twelve printed runs are stable (table above).")"""),
+    ("md", "At which κ does the printed ω = 4 become unstable with w_c on but stable with w_c off "
+           "(the paper's qualitative picture at T = 1 s)? A scan of κ with the exact ω_max:"),
+    ("code", """kappas = np.logspace(-2, 1, 7 if QUICK else 25)
+scan = []
+for k in kappas:
+    row = dict(kappa=k)
+    for wc in (True, False):
+        p = scenario(f"{SCENARIOS}/paper_plant.json", **{"plant.T": 1.0, "compensation.w_c": wc})
+        row["on" if wc else "off"] = run("bandwidth", p, "--kappa", f"{k:.6g}")["exact"]["omega_max"]
+    scan.append(row)
+scan = pd.DataFrame(scan)
+hit = scan[(scan.on < 4) & (scan.off > 4)]
+print("κ where ω = 4 (T = 1 s) is unstable with z3 and stable without:",
+      "none in the scan" if hit.empty else f"{hit.kappa.min():.3g} … {hit.kappa.max():.3g}")
+fig, ax = plt.subplots(figsize=(6, 4))
+ax.loglog(scan.kappa, scan.on, "o-", label="w_c = z3")
+ax.loglog(scan.kappa, scan.off, "s--", label="w_c off")
+ax.axhline(4, color="k", lw=0.8, label="ω = 4 (printed)")
+ax.set_xlabel("κ"); ax.set_ylabel("exact ω_max [rad/s]"); ax.set_title("T = 1 s: exact ω_max vs κ"); ax.legend()
+save(fig, "paper_omega_max_vs_kappa.png")
+scan"""),
+])
+
+notebook("feasible_bandwidth.ipynb", [
+    ("md", "# Feasible observer bandwidth: exact, optimized certificate, paper certificate\n\n"
+           "`adrcert region` over log (ω, κ) grids for the paper plant at T = 0.1 s and T = 1 s, "
+           "and `omega_max_vs_T` for the certified vs exact ω_max."),
+    SETUP,
+    ("code", """N = 12 if QUICK else 48
+maps = {}
+for T in (0.1, 1.0):
+    p = scenario(f"{SCENARIOS}/paper_plant.json", **{"plant.T": T})
+    maps[T] = run("region", p, "--omega", f"0.01:1000:{N}", "--kappa", f"0.001:10:{N}", "--kappa-search", "0.001:10")
+fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
+for ax, (T, m) in zip(axes, maps.items()):
+    W, K = np.meshgrid(m["omega"], m["kappa"])
+    alpha = np.array(m["exact"]["spectral_abscissa"], dtype=float)
+    mu = np.array([[np.nan if v is None else v for v in row] for row in m["optimized_certificate"]["margin"]])
+    lam = np.array([[np.nan if v is None else v for v in row] for row in m["paper_certificate"]["lambda_min"]])
+    ax.contourf(W, K, (alpha < 0).astype(float), levels=[0.5, 1.5], colors=["#c6dbef"])
+    ax.contourf(W, K, np.nan_to_num(mu, nan=-1) > 0, levels=[0.5, 1.5], colors=["#6baed6"])
+    if np.nanmax(lam) > 0:
+        ax.contourf(W, K, np.nan_to_num(lam, nan=-1) > 0, levels=[0.5, 1.5], colors=["#08519c"])
+    ax.contour(W, K, alpha, levels=[0], colors="k", linewidths=1)
+    ax.set_xscale("log"); ax.set_yscale("log")
+    ax.set_xlabel("ω [rad/s]"); ax.set_title(f"T = {T:g} s")
+    stable = int((alpha < 0).sum()); opt = int((np.nan_to_num(mu, nan=-1) > 0).sum()); pap = int((np.nan_to_num(lam, nan=-1) > 0).sum())
+    print(f"T = {T:g}: {alpha.size} points, exactly stable {stable}, optimized certificate {opt}, paper certificate {pap}")
+axes[0].set_ylabel("κ")
+from matplotlib.patches import Patch
+axes[1].legend(handles=[Patch(color="#c6dbef", label="exactly stable"), Patch(color="#6baed6", label="optimized certificate"),
+                        Patch(color="#08519c", label="paper certificate (Q̄ = I)")], loc="lower left")
+save(fig, "region_maps.png")"""),
+    ("code", """for T, m in maps.items():
+    b = m["best_kappa"]
+    print(f"T = {T:g}: κ maximizing the certified ω_max = {b['kappa']:.4g}, certified ω_max = {b['certified_omega_max']:.4g} rad/s, "
+          f"exact ω_max there = {b['exact_omega_max']} ({b['note']})")
+rows = pd.DataFrame(maps[0.1]["omega_max_vs_T"])
+rows["T"] = [t[0] for t in rows["T"]]
+fig, ax = plt.subplots(figsize=(6, 4))
+ax.loglog(rows["T"], rows["exact_omega_max"], "o-", label="exact ω_max")
+ax.loglog(rows["T"], rows["certified_omega_max"], "s--", label="certified ω_max (optimized)")
+ax.set_xlabel("T [s]"); ax.set_ylabel("ω_max [rad/s]"); ax.set_title("κ = 0.01: ω_max vs actuator lag T"); ax.legend()
+save(fig, "omega_max_vs_T.png")
+rows["ratio"] = rows["certified_omega_max"] / rows["exact_omega_max"]
+rows"""),
+])
+
+notebook("telescope.ipynb", [
+    ("md", "# The two-axis telescope mount (Section 4)\n\n"
+           "B = diag(1/5, 1/30), Table 2 gains, friction fc·tanh(10³·x2), the three h_u designs, "
+           "references of period 30 s with peak velocity 50 v_s and 500 v_s, 10 kHz sampled loop with "
+           "a ZOH observer and 32-bit encoders. **Assumed** (not in the paper): current-loop lag "
+           "T = 0.5 ms, and plant friction equal to the experiment's h_u level."),
+    SETUP,
+    ("code", """t_final = 3.0 if QUICK else 30.0
+rows = []
+fig, axes = plt.subplots(2, 2, figsize=(12, 7), sharex=True)
+for r, label in enumerate(("50vs", "500vs")):
+    for hu in ("none", "reference", "estimate"):
+        m, ts = simulate(f"{SCENARIOS}/telescope/{label}_hu_{hu}.json", **{"simulation.t_final": t_final})
+        for axis in (0, 1):
+            axes[r, axis].plot(ts["t"], ts[f"e1[{axis}]"] * ARCSEC, label=f"h_u = {hu}")
+        rows.append(dict(reference=label, h_u=hu, status=m["status"],
+                         ISE_horizontal=m["ISE"][0], ISE_vertical=m["ISE"][1],
+                         max_e1_arcsec_h=m["max_abs_e1"][0] * ARCSEC, max_e1_arcsec_v=m["max_abs_e1"][1] * ARCSEC))
+for r, label in enumerate(("50 v_s", "500 v_s")):
+    for axis, name in enumerate(("horizontal", "vertical")):
+        axes[r, axis].set_title(f"{name} axis, peak velocity {label}")
+        axes[r, axis].set_ylabel("e1 [arcsec]")
+for ax in axes[-1]:
+    ax.set_xlabel("t [s]")
+axes[0, 0].legend()
+save(fig, "telescope_errors.png")
+pd.DataFrame(rows)"""),
+    ("code", """c = run("certify", f"{SCENARIOS}/telescope/50vs_hu_reference.json")
+print("exact: stable =", c["exact"]["stable"], ", spectral abscissa =", c["exact"]["spectral_abscissa"],
+      "1/s, largest uniformly scaled T =", c["exact"]["T_max"])
+print("paper certificate (Q̄ = I):", c["paper_certificate"]["status"], ", λ_min(Q_Y1) =", c["paper_certificate"]["lambda_min"])
+o = c["optimized_certificate"]
+print("optimized certificate:", o["status"], ", decay margin μ =", o["margin"], ", valid for T ≤", o["T_cert"])
+b = c["bounds"]
+print("derivative bounds from the", b["inputs"]["source"] + ": h2b =", b["inputs"]["h2b"], ", qz2 =", b["inputs"]["qz2"])
+if b["Lambda_V"] is None:
+    print("Lyapunov bounds: none — Λ_V ≤ 0: the friction slope fc·ft = 500 is far too steep for the §8 bound")
+else:
+    print("Λ_V =", b["Lambda_V"], ", Γ_V =", b["Gamma_V"], ", sound limsup |e1| [arcsec] =", [x * ARCSEC for x in b["ultimate_e1"]])
+cc = run("crosscheck", scenario(f"{SCENARIOS}/telescope/50vs_hu_reference.json", **{"simulation.t_final": t_final}))
+print("tight peak bound:", cc["predicted"]["peak_status"], "-", cc["predicted"]["peak_note"])"""),
+])
+
+notebook("bounds.ipynb", [
+    ("md", "# Predicted vs simulated tracking error over ω\n\n"
+           "For a well-damped plant (B = 1, T = 10 ms, κ = 0.5, q(t) = 0.5 sin(2t), xd = 0.1 sin t) "
+           "`adrcert crosscheck` gives, per ω: the tight L1 peak bound, the sound Lyapunov bound "
+           "(MATH.md §8) and the simulated steady-state error. Log scale: the bounds differ by orders of magnitude."),
+    SETUP,
+    ("code", """base = scenario(f"{SCENARIOS}/paper_plant.json", **{"plant.T": 0.01, "gains.kappa": 0.5,
+    "disturbance": {"q": {"type": "sine", "amplitude": 0.5, "omega": 2.0}},
+    "trajectory": {"type": "sine", "amplitude": 0.1, "omega": 1.0}, "simulation.t_final": 40.0})
+omegas = np.logspace(0, 1.9, 4 if QUICK else 14)  # the loop is stable up to ω ≈ 100 here
+rows = []
+for w in omegas:
+    p = scenario(base, **{"gains.omega": float(w)})
+    c = run("crosscheck", p)
+    pr, si = c["predicted"], c["simulated"]
+    rows.append(dict(omega=w, tight=(pr["peak_e1"] or [np.nan])[0], lyapunov=(pr["ultimate_e1"] or [np.nan])[0],
+                     simulated=(si["tail_max_abs_e1"] or [np.nan])[0], sound=c["sound"]))
+rows = pd.DataFrame(rows)
+fig, ax = plt.subplots(figsize=(7, 4.5))
+ax.loglog(rows.omega, rows.lyapunov, "^-", label="Lyapunov bound (sound, §8)")
+ax.loglog(rows.omega, rows.tight, "o-", label="tight L1 peak bound")
+ax.loglog(rows.omega, rows.simulated, "s--", label="simulated, last 25 % of the run")
+ax.set_xlabel("ω [rad/s]"); ax.set_ylabel("limsup |e1| [rad]"); ax.legend(); ax.set_title("bounds vs simulation (κ = 0.5, T = 10 ms)")
+save(fig, "bounds_vs_omega.png")
+rows["tight/simulated"] = rows.tight / rows.simulated
+rows["lyapunov/simulated"] = rows.lyapunov / rows.simulated
+print("every bound above the simulated steady state (sound) at every ω:", bool(rows.sound.all()))
+print("tight / simulated from", f"{rows['tight/simulated'].min():.3g}", "to", f"{rows['tight/simulated'].max():.3g};",
+      "Lyapunov / simulated from", f"{rows['lyapunov/simulated'].min():.3g}", "to", f"{rows['lyapunov/simulated'].max():.3g}")
+rows"""),
+])

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Re-runs every notebook in notebooks-data/ headlessly; the figures go to
+# notebooks-data/figures/ (README "What it finds").
+#   bash scripts/run_notebooks.sh           full grids: writes the committed figures and
+#                                           stores the executed notebooks (with their
+#                                           printed numbers) in place
+#   bash scripts/run_notebooks.sh --quick   small grids and short runs, figures to a scratch
+#                                           directory (CI's check that no notebook raises)
+# Installs what is missing (Debian's python3-matplotlib, python3-pandas, jupyter-nbconvert,
+# python3-ipykernel) and builds build/bin/adrcert if needed.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+quick=0
+[ "${1:-}" = "--quick" ] && quick=1
+
+packages=(python3-matplotlib python3-pandas python3-nbformat python3-nbclient jupyter-nbconvert python3-ipykernel)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "run_notebooks: installing ${missing[*]}" >&2
+  if [ "$(id -u)" -eq 0 ]; then sudo=(); else sudo=(sudo); fi
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends \
+    "${missing[@]}" >/dev/null
+fi
+if [ ! -x build/bin/adrcert ]; then
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build build -j "$(nproc 2>/dev/null || echo 2)" --target adrcert_cli
+fi
+
+out="$(mktemp -d)"
+if [ "$quick" = 1 ]; then
+  export ADRCERT_QUICK=1
+  export ADRCERT_FIGURES_DIR="$out/figures"
+fi
+dest="$out"
+[ "$quick" = 1 ] || dest=notebooks-data
+for nb in paper_simulation feasible_bandwidth telescope bounds; do
+  echo "notebook: $nb" >&2
+  /usr/bin/python3 -m jupyter nbconvert --to notebook --execute --output-dir "$dest" \
+    --ExecutePreprocessor.timeout=1800 "notebooks-data/$nb.ipynb" >/dev/null 2>"$out/$nb.log" || {
+    cat "$out/$nb.log" >&2
+    echo "notebook $nb failed" >&2
+    exit 1
+  }
+done
+echo "notebooks: all 4 ran; executed notebooks in $dest" >&2
