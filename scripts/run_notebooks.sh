@@ -27,7 +27,8 @@ if ((${#missing[@]})); then
     "${missing[@]}" >/dev/null
 fi
 if [ ! -x build/bin/adrcert ]; then
-  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+  # shellcheck disable=SC2086
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${ADRCERT_CMAKE_ARGS:-} >/dev/null
   cmake --build build -j "$(nproc 2>/dev/null || echo 2)" --target adrcert_cli
 fi
 
