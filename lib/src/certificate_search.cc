@@ -12,6 +12,7 @@
 #include "adrcert/error_dynamics.h"
 #include "adrcert/paper_certificate.h"
 #include "check.h"
+#include "nlopt_run.h"
 
 namespace adrcert {
 
@@ -409,11 +410,7 @@ struct CertificateSearcher::Impl {
     o.set_initial_step(std::vector<double>{4.0, 4.0});
     std::vector<double> z{0.0, 0.0};
     double best = 0.0;
-    try {
-      o.optimize(z, best);
-    } catch (const std::exception&) {
-      // NLopt keeps z at the best point found on roundoff or forced stops.
-    }
+    internal::RunNlopt(o, z, best, "NLopt Subplex");
     return BlockDiag(Pc, std::exp(z[0]) * Po, std::exp(z[1]), n);
   }
 

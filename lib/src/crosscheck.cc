@@ -6,6 +6,7 @@
 #include <nlopt.hpp>
 
 #include "adrcert/exact_stability.h"
+#include "nlopt_run.h"
 
 namespace adrcert {
 
@@ -40,7 +41,8 @@ CrosscheckResult Crosscheck(const Scenario& s, bool worst_case) {
   out.peak = ComputePeakBound(s.plant, s.scaled, out.lyapunov.inputs);
   out.simulated = Simulate(MakeSimulationRequest(s));
   {
-    const double alpha = AnalyzeExactStability(s.plant, s.physical, s.compensation.w_c).spectral_abscissa;
+    const double alpha =
+        AnalyzeExactStability(s.plant, s.physical, s.compensation.w_c).spectral_abscissa;
     out.transient_factor = std::exp(std::min(alpha * 0.75 * s.simulation.t_final, 700.0));
   }
   if (worst_case && out.peak.l1.stable) {
@@ -138,13 +140,7 @@ TuneResult Tune(const Scenario& s, TuneObjective obj) {
   const std::vector<double> ub{std::log(w0 * 30.0), std::log(3.0)};
   std::vector<double> z{std::clamp(bz, lb[0], ub[0]), std::clamp(bk, lb[1], ub[1])};
   double v = best;
-  try {
-    const nlopt::result r = o.optimize(z, v);
-    out.note = r == nlopt::MAXEVAL_REACHED ? "NLopt Subplex: evaluation limit"
-                                           : "NLopt Subplex: converged";
-  } catch (const std::exception& e) {
-    out.note = std::string("NLopt Subplex stopped (") + e.what() + "); best point kept";
-  }
+  out.note = internal::RunNlopt(o, z, v, "NLopt Subplex");
   if (v < best) {
     best = v;
     bz = z[0];

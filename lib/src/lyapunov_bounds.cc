@@ -12,6 +12,7 @@
 #include "adrcert/positive_definite.h"
 #include "adrcert/scaling.h"
 #include "check.h"
+#include "nlopt_run.h"
 
 namespace adrcert {
 
@@ -30,6 +31,21 @@ double Slope(const VectorXd& fc, double ft) {
   return fc.size() ? fc.cwiseAbs().maxCoeff() * ft : 0.0;
 }
 }  // namespace
+
+// MATH.md §8 (x2' from the e2 row of the error dynamics, ẑ2' with v substituted).
+SignalDerivativeMaps DerivativeMaps(const Plant& plant, const PhysicalGains& p) {
+  const int n = plant.n(), N = 6 * n;
+  const MatrixXd I = MatrixXd::Identity(n, n), Z = MatrixXd::Zero(n, n);
+  auto D = [](const VectorXd& v) { return MatrixXd(v.asDiagonal()); };
+  SignalDerivativeMaps L{MatrixXd(n, N), MatrixXd(n, N), MatrixXd(n, N), MatrixXd(n, N),
+                         MatrixXd(n, N)};
+  L.x1 << Z, -I, Z, Z, Z, Z;
+  L.x2 << D(p.Kp), D(p.Kd), D(p.Kp), D(p.Kd), I, -plant.B;
+  L.z1 << Z, -I, D(p.K1), -I, Z, Z;
+  L.z2 << D(p.Kp), D(p.Kd), D(p.Kp + p.K2), D(p.Kd), Z, Z;
+  L.u << Z, Z, Z, Z, Z, D(plant.T.cwiseInverse());
+  return L;
+}
 
 BoundInputs DeriveBoundInputs(const Scenario& s) {
   BoundInputs in;
@@ -83,19 +99,11 @@ LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& g, c
   internal::CheckMatrixSize(Po, 3 * n, 3 * n, "Po");
   const double w = g.omega;
   const PhysicalGains p = ToPhysical(g);
-  const MatrixXd I = MatrixXd::Identity(n, n), Z = MatrixXd::Zero(n, n);
-  auto D = [](const VectorXd& v) { return MatrixXd(v.asDiagonal()); };
-  // Signal derivatives as exact linear maps of ζ = [e1 e2 z̃1 z̃2 z̃3 ũ] (MATH.md §8).
-  MatrixXd Lx1(n, N), Lx2(n, N), Lz1(n, N), Lz2(n, N), Lu(n, N);
-  Lx1 << Z, -I, Z, Z, Z, Z;
-  Lx2 << D(p.Kp), D(p.Kd), D(p.Kp), D(p.Kd), I, -plant.B;
-  Lz1 << Z, -I, D(p.K1), -I, Z, Z;
-  Lz2 << D(p.Kp), D(p.Kd), D(p.Kp + p.K2), D(p.Kd), Z, Z;
-  Lu << Z, Z, Z, Z, Z, D(plant.T.cwiseInverse());
+  const SignalDerivativeMaps L = DerivativeMaps(plant, p);
   const VectorXd Sinv = ErrorScalingDiagonal(n, w, g.kappa).cwiseInverse();
   auto scaled = [&](const MatrixXd& L) { return Norm2(L * Sinv.asDiagonal()); };
-  const double nx1 = scaled(Lx1), nx2 = scaled(Lx2), nz1 = scaled(Lz1), nz2 = scaled(Lz2),
-               nu = scaled(Lu);
+  const double nx1 = scaled(L.x1), nx2 = scaled(L.x2), nz1 = scaled(L.z1), nz2 = scaled(L.z2),
+               nu = scaled(L.u);
   const DerivativeBounds& d = in.d;
   const double ha = d.h1a + d.h2a, hb = d.h1b + d.h2b;
   const double lin_hu = d.h1a * nz1 + d.h1b * nz2, const_hu = ha * in.xb1 + hb * in.xb2;
@@ -110,7 +118,7 @@ LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& g, c
   MatrixXd P = MatrixXd::Zero(N, N);
   P.block(0, 0, 2 * n, 2 * n) = Pc;
   P.block(2 * n, 2 * n, 3 * n, 3 * n) = Po;
-  P.block(5 * n, 5 * n, n, n) = gamma * I;
+  P.block(5 * n, 5 * n, n, n) = gamma * MatrixXd::Identity(n, n);
   const MatrixXd As = ScaledErrorDynamicsMatrix(plant, g);
   const MatrixXd Q = -(P * As + As.transpose() * P) / w;  // Q_Y1 for this P (MATH.md §6)
   out.lambda_min_QY1 = SymmetricLambdaMin(0.5 * (Q + Q.transpose()));
@@ -180,13 +188,7 @@ BoundTunedCertificate TuneCertificateForBound(const Plant& plant, const ScaledGa
     step[i] = 0.1 * std::max(std::abs(x[i]), 1e-3 * std::abs(x[0]) + 1e-300);
   o.set_initial_step(step);
   double best = 0.0;
-  try {
-    const nlopt::result r = o.optimize(x, best);
-    out.note = r == nlopt::MAXEVAL_REACHED ? "NLopt Subplex: evaluation limit"
-                                           : "NLopt Subplex: converged";
-  } catch (const std::exception& e) {
-    out.note = std::string("NLopt Subplex stopped (") + e.what() + "); best point kept";
-  }
+  out.note = internal::RunNlopt(o, x, best, "NLopt Subplex");
   out.evaluations = data.evals;
   unpack(x.data(), out.Pc, out.Po);
   out.bounds = ComputeLyapunovBounds(plant, g, out.Pc, out.Po, 1.0, in);

@@ -125,20 +125,13 @@ PeakBound ComputePeakBound(const Plant& plant, const ScaledGains& g, const Bound
   }
   // Small gain: |w_j| ≤ w̄_j + λ_j ‖ζ‖∞ with λ from the state-dependent parts of MATH.md §8
   // in unscaled coordinates (‖L ζ‖₂ ≤ ‖L‖₂ √N ‖ζ‖∞).
-  const MatrixXd I = MatrixXd::Identity(n, n), Z = MatrixXd::Zero(n, n);
-  auto D = [](const VectorXd& v) { return MatrixXd(v.asDiagonal()); };
-  MatrixXd Lx1(n, N), Lx2(n, N), Lz1(n, N), Lz2(n, N), Lu(n, N);
-  Lx1 << Z, -I, Z, Z, Z, Z;
-  Lx2 << D(p.Kp), D(p.Kd), D(p.Kp), D(p.Kd), I, -plant.B;
-  Lz1 << Z, -I, D(p.K1), -I, Z, Z;
-  Lz2 << D(p.Kp), D(p.Kd), D(p.Kp + p.K2), D(p.Kd), Z, Z;
-  Lu << Z, Z, Z, Z, Z, D(plant.T.cwiseInverse());
+  const SignalDerivativeMaps L = DerivativeMaps(plant, p);
   auto nrm = [](const MatrixXd& M) { return Eigen::JacobiSVD<MatrixXd>(M).singularValues()(0); };
   const DerivativeBounds& d = in.d;
   const double ha = d.h1a + d.h2a, hb = d.h1b + d.h2b;
-  const double lin_hu = d.h1a * nrm(Lz1) + d.h1b * nrm(Lz2);
-  const double lin_z3 =
-      d.qz1 * nrm(Lx1) + d.qz2 * nrm(Lx2) + d.qu * nrm(Lu) + ha * nrm(Lx1) + hb * nrm(Lx2) + lin_hu;
+  const double lin_hu = d.h1a * nrm(L.z1) + d.h1b * nrm(L.z2);
+  const double lin_z3 = d.qz1 * nrm(L.x1) + d.qz2 * nrm(L.x2) + d.qu * nrm(L.u) + ha * nrm(L.x1) +
+                        hb * nrm(L.x2) + lin_hu;
   const double const_hu = ha * in.xb1 + hb * in.xb2;
   const double const_z3 = d.qz1 * in.xb1 + d.qz2 * in.xb2 + d.qt + 2 * const_hu;
   const double sq = std::sqrt(static_cast<double>(N));

@@ -12,6 +12,7 @@
 #include "adrcert/paper_certificate.h"
 #include "adrcert/spectral.h"
 #include "check.h"
+#include "nlopt_run.h"
 
 namespace adrcert {
 
@@ -164,13 +165,7 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi) {
     o.set_initial_step((std::log(hi) - std::log(lo)) / 16.0);
     std::vector<double> z{best_z};
     double v = best_v;
-    try {
-      const nlopt::result r = o.optimize(z, v);
-      out.note = r == nlopt::MAXEVAL_REACHED ? "NLopt Subplex: evaluation limit"
-                                             : "NLopt Subplex: converged";
-    } catch (const std::exception& e) {
-      out.note = std::string("NLopt Subplex stopped (") + e.what() + "); best point kept";
-    }
+    out.note = internal::RunNlopt(o, z, v, "NLopt Subplex");
     if (v > best_v) {
       best_v = v;
       best_z = z[0];

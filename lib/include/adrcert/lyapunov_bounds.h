@@ -35,6 +35,14 @@ struct BoundInputs {
 /// goes to q with qz2 = |fc_plant − fc_model|·ft; a sine q gives qt = ‖(Σ|a|ω)_i‖.
 BoundInputs DeriveBoundInputs(const Scenario& scenario);
 
+/// The signal derivatives as exact linear maps of the unscaled ζ = [e1 e2 z̃1 z̃2 z̃3 ũ]
+/// (MATH.md §8): x1' = xd' + Lx1 ζ, x2' = xd'' + Lx2 ζ, ẑ1' = xd' + Lz1 ζ,
+/// ẑ2' = xd'' + Lz2 ζ, u' = Lu ζ (each n × 6n).
+struct SignalDerivativeMaps {
+  Eigen::MatrixXd x1, x2, z1, z2, u;
+};
+SignalDerivativeMaps DerivativeMaps(const Plant& plant, const PhysicalGains& gains);
+
 /// Λ_V, Γ_V and the ultimate bounds for one certificate.
 struct LyapunovBounds {
   double lambda_min_QY1 = 0.0;
