@@ -17,17 +17,9 @@ packages=(cmake make g++ pkg-config
           libeigen3-dev libnlopt-dev libnlopt-cxx-dev
           libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libboost-dev
           libsdp-dev liblapack-dev libblas-dev)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  echo "bootstrap: installing ${missing[*]}" >&2
-  if [ "$(id -u)" -eq 0 ]; then sudo=(); else sudo=(sudo); fi
-  "${sudo[@]}" apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends \
-    "${missing[@]}" >/dev/null
-fi
+# shellcheck source=scripts/ensure_packages.sh
+source scripts/ensure_packages.sh
+ensure_packages "${packages[@]}"
 
 jobs="$(nproc 2>/dev/null || echo 2)"
 # shellcheck disable=SC2086

@@ -15,17 +15,9 @@ quick=0
 [ "${1:-}" = "--quick" ] && quick=1
 
 packages=(python3-matplotlib python3-pandas python3-nbformat python3-nbclient jupyter-nbconvert python3-ipykernel)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  echo "run_notebooks: installing ${missing[*]}" >&2
-  if [ "$(id -u)" -eq 0 ]; then sudo=(); else sudo=(sudo); fi
-  "${sudo[@]}" apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends \
-    "${missing[@]}" >/dev/null
-fi
+# shellcheck source=scripts/ensure_packages.sh
+source scripts/ensure_packages.sh
+ensure_packages "${packages[@]}"
 if [ ! -x build/bin/adrcert ]; then
   # shellcheck disable=SC2086
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${ADRCERT_CMAKE_ARGS:-} >/dev/null
