@@ -367,11 +367,11 @@ SimulationResult Simulate(const SimulationRequest& req) {
 
   try {
     if (set.mode == SimulationSettings::Mode::kContinuous) {
-      // Evaluation grid: ≥ 2e4 points, and 10 per fastest time scale (observer 1/ω, lag T,
+      // Evaluation grid: ≥ 2e4 points, and 20 per fastest time scale (observer 1/(3ω), lag T,
       // reference frequency), with the output times on it.
       double fastest = std::max(req.gains.omega * 3.0, req.plant.T.cwiseInverse().maxCoeff());
       for (const AxisTrajectory& a : req.trajectory.axes()) fastest = std::max(fastest, a.omega);
-      double dt = std::min(set.t_final / 2e4, 0.1 / fastest);
+      double dt = std::min(set.t_final / 2e4, 0.05 / fastest);
       dt = std::max(dt, set.t_final / 2e6);
       const int per_out = std::max(1, static_cast<int>(std::ceil(dt_out / dt)));
       dt = dt_out / per_out;
