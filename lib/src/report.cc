@@ -303,6 +303,21 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
     o << "  best decay margin:  " << Fmt(q.margin)
       << " (<= 0: no block-diagonal certificate found at this omega)\n";
   }
+  const CertifiedBounds& b = r.bounds;
+  o << "\nperturbation bounds (MATH.md §8; derivative bounds from the " << b.inputs.source << ")\n";
+  if (b.margin_bounds.valid) {
+    o << "  Lambda_V, Gamma_V:  " << Fmt(b.margin_bounds.Lambda_V) << ", "
+      << Fmt(b.margin_bounds.Gamma_V) << "  (margin-optimal certificate)\n";
+  } else {
+    o << "  Lambda_V, Gamma_V:  no bound (" << (q.certified ? "Lambda_V <= 0" : "no certificate")
+      << ")\n";
+  }
+  if (b.ultimate_e1) {
+    o << "  limsup |e1| <=      " << VecText(*b.ultimate_e1) << "\n";
+    o << "  limsup |zeta_bar| <= " << Fmt(*b.ultimate_zeta) << "  (the paper's Gamma_V/Lambda_V: "
+      << Fmt(*b.paper_ultimate_zeta) << ")\n";
+    o << "  (the tight L1 bound and a simulation: adrcert crosscheck)\n";
+  }
   return o.str();
 }
 
