@@ -180,6 +180,20 @@ int RunTune(const std::string& path, const std::string& bound, bool as_json) {
   return 0;
 }
 
+// The part every subcommand shares: an optional SCENARIO path and --json.
+struct CommandArgs {
+  std::string path;
+  bool json = false;
+};
+
+CLI::App* AddCommand(CLI::App& app, const char* name, const char* description, CommandArgs& a) {
+  CLI::App* cmd = app.add_subcommand(name, description);
+  cmd->add_option("SCENARIO", a.path, "scenario JSON file (default: built-in)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--json", a.json, "print one JSON object on stdout");
+  return cmd;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -191,33 +205,24 @@ int main(int argc, char** argv) {
   bool top_json = false;
   app.add_flag("--json", top_json, "print one JSON object (default run)");
 
-  std::string certify_path;
-  bool certify_json = false;
-  CLI::App* certify = app.add_subcommand(
-      "certify",
-      "exact stability and the paper's Q_Y1 certificate at the scenario's (omega, kappa)");
-  certify->add_option("SCENARIO", certify_path, "scenario JSON file (default: built-in)")
-      ->check(CLI::ExistingFile);
-  certify->add_flag("--json", certify_json, "print one JSON object on stdout");
+  CommandArgs certify_args;
+  CLI::App* certify = AddCommand(
+      app, "certify",
+      "exact stability, both certificates and the error bounds at the scenario's (omega, kappa)",
+      certify_args);
 
-  std::string bw_path;
-  bool bw_json = false;
   BandwidthFlags bw_flags;
-  CLI::App* bandwidth = app.add_subcommand(
-      "bandwidth", "stable and certified observer bandwidths omega for the scenario's kappa");
-  bandwidth->add_option("SCENARIO", bw_path, "scenario JSON file (default: built-in)")
-      ->check(CLI::ExistingFile);
-  bandwidth->add_flag("--json", bw_json, "print one JSON object on stdout");
+  CommandArgs bandwidth_args;
+  CLI::App* bandwidth = AddCommand(
+      app, "bandwidth", "stable and certified observer bandwidths omega for the scenario's kappa",
+      bandwidth_args);
   AddBandwidthFlags(bandwidth, bw_flags);
 
-  std::string region_path;
-  bool region_json = false;
   RegionFlags region_flags;
-  CLI::App* region = app.add_subcommand(
-      "region", "map exact stability and both certificates over an (omega, kappa) grid");
-  region->add_option("SCENARIO", region_path, "scenario JSON file (default: built-in)")
-      ->check(CLI::ExistingFile);
-  region->add_flag("--json", region_json, "print one JSON object on stdout");
+  CommandArgs region_args;
+  CLI::App* region = AddCommand(
+      app, "region", "map exact stability and both certificates over an (omega, kappa) grid",
+      region_args);
   region->add_option("--omega", region_flags.omega, "log grid LO:HI:N of omega [rad/s]")
       ->capture_default_str();
   region->add_option("--kappa", region_flags.kappa, "log grid LO:HI:N of kappa")
@@ -229,38 +234,33 @@ int main(int argc, char** argv) {
                    "kappa range LO:HI for the search of the best certified omega_max")
       ->capture_default_str();
 
-  std::string sim_path, sim_csv;
-  bool sim_json = false;
+  std::string sim_csv;
   std::optional<double> sim_rate;
-  CLI::App* simulate = app.add_subcommand(
-      "simulate", "simulate the full nonlinear loop (continuous or sampled, per the scenario)");
-  simulate->add_option("SCENARIO", sim_path, "scenario JSON file (default: built-in)")
-      ->check(CLI::ExistingFile);
-  simulate->add_flag("--json", sim_json, "print one JSON object on stdout");
+  CommandArgs simulate_args;
+  CLI::App* simulate = AddCommand(
+      app, "simulate", "simulate the full nonlinear loop (continuous or sampled, per the scenario)",
+      simulate_args);
   simulate->add_option("--csv", sim_csv,
                        "write the time series (t, xd, x1, x2, u, v, z1..z3, e1, e2 per axis) "
                        "at simulation.output_rate");
   simulate->add_option("--output-rate", sim_rate,
                        "CSV rate [Hz] (overrides simulation.output_rate, default 100)");
 
-  std::string cc_path;
-  bool cc_json = false, cc_worst = false;
-  CLI::App* crosscheck = app.add_subcommand(
-      "crosscheck", "predicted bounds (Lyapunov, tight L1) against a simulation of the scenario");
-  crosscheck->add_option("SCENARIO", cc_path, "scenario JSON file (default: built-in)")
-      ->check(CLI::ExistingFile);
-  crosscheck->add_flag("--json", cc_json, "print one JSON object on stdout");
+  bool cc_worst = false;
+  CommandArgs crosscheck_args;
+  CLI::App* crosscheck =
+      AddCommand(app, "crosscheck",
+                 "predicted bounds (Lyapunov, tight L1) against a simulation of the scenario",
+                 crosscheck_args);
   crosscheck->add_flag(
       "--worst-case", cc_worst,
       "also drive the linear loop with the bang-bang input attaining the L1 bound");
 
-  std::string tune_path, tune_bound = "tight";
-  bool tune_json = false;
-  CLI::App* tune = app.add_subcommand(
-      "tune", "the certified (omega, kappa) minimizing a bound on the tracking error");
-  tune->add_option("SCENARIO", tune_path, "scenario JSON file (default: built-in)")
-      ->check(CLI::ExistingFile);
-  tune->add_flag("--json", tune_json, "print one JSON object on stdout");
+  std::string tune_bound = "tight";
+  CommandArgs tune_args;
+  CLI::App* tune = AddCommand(
+      app, "tune", "the certified (omega, kappa) minimizing a bound on the tracking error",
+      tune_args);
   tune->add_option("--bound", tune_bound, "tight or lyapunov")->capture_default_str();
 
   try {
@@ -277,12 +277,15 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (certify->parsed()) return RunCertify(certify_path, certify_json);
-    if (bandwidth->parsed()) return RunBandwidth(bw_path, bw_flags, bw_json);
-    if (region->parsed()) return RunRegion(region_path, region_flags, region_json);
-    if (simulate->parsed()) return RunSimulate(sim_path, sim_csv, sim_rate, sim_json);
-    if (crosscheck->parsed()) return RunCrosscheck(cc_path, cc_worst, cc_json);
-    if (tune->parsed()) return RunTune(tune_path, tune_bound, tune_json);
+    if (certify->parsed()) return RunCertify(certify_args.path, certify_args.json);
+    if (bandwidth->parsed())
+      return RunBandwidth(bandwidth_args.path, bw_flags, bandwidth_args.json);
+    if (region->parsed()) return RunRegion(region_args.path, region_flags, region_args.json);
+    if (simulate->parsed())
+      return RunSimulate(simulate_args.path, sim_csv, sim_rate, simulate_args.json);
+    if (crosscheck->parsed())
+      return RunCrosscheck(crosscheck_args.path, cc_worst, crosscheck_args.json);
+    if (tune->parsed()) return RunTune(tune_args.path, tune_bound, tune_args.json);
     return RunBandwidth("", BandwidthFlags{}, top_json);
   } catch (const std::invalid_argument& e) {
     std::cerr << "adrcert: error: " << e.what() << "\n";

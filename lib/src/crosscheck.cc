@@ -96,13 +96,15 @@ TuneResult Tune(const Scenario& s, TuneObjective obj) {
   const double w0 = s.scaled.omega;
   const double start = BoundAt(s, w0, s.scaled.kappa, obj);
   out.start_bound = std::isfinite(start) ? start : 0.0;
-  // Coarse grid over ω ∈ [w0/30, 30 w0], κ ∈ [1e-2, 3].
+  // The searched box in (log ω, log κ): ω ∈ [w0/30, 30 w0], κ ∈ [1e-2, 3]; a 7×4 grid first.
+  const std::vector<double> lb{std::log(w0 / 30.0), std::log(1e-2)};
+  const std::vector<double> ub{std::log(w0 * 30.0), std::log(3.0)};
   double best = std::isfinite(start) ? start : std::numeric_limits<double>::infinity();
   double bz = std::log(w0), bk = std::log(s.scaled.kappa);
   for (int i = 0; i <= 6; ++i)
     for (int k = 0; k <= 3; ++k) {
-      const double zw = std::log(w0) + std::log(30.0) * (i / 3.0 - 1.0);
-      const double zk = std::log(1e-2) + std::log(300.0) * k / 3.0;
+      const double zw = lb[0] + (ub[0] - lb[0]) * i / 6.0;
+      const double zk = lb[1] + (ub[1] - lb[1]) * k / 3.0;
       const double v = BoundAt(s, std::exp(zw), std::exp(zk), obj);
       ++out.evaluations;
       if (v < best) {
@@ -121,10 +123,8 @@ TuneResult Tune(const Scenario& s, TuneObjective obj) {
     int* evals;
   } data{&s, obj, &out.evaluations};
   nlopt::opt o(nlopt::LN_SBPLX, 2);
-  o.set_lower_bounds(std::vector<double>{std::log(w0 / 30.0), std::log(1e-2)});
-  o.set_upper_bounds(std::vector<double>{std::log(w0 * 30.0), std::log(3.0)});
-  // (the start is clamped into these bounds below: grid points computed through exp/log
-  // can sit an ulp outside)
+  o.set_lower_bounds(lb);
+  o.set_upper_bounds(ub);
   o.set_min_objective(
       [](unsigned, const double* z, double*, void* d) {
         Data& D = *static_cast<Data*>(d);
@@ -136,8 +136,7 @@ TuneResult Tune(const Scenario& s, TuneObjective obj) {
   o.set_maxeval(obj == TuneObjective::kTight ? 60 : 40);
   o.set_xtol_rel(1e-4);
   o.set_initial_step(std::vector<double>{0.5, 0.5});
-  const std::vector<double> lb{std::log(w0 / 30.0), std::log(1e-2)};
-  const std::vector<double> ub{std::log(w0 * 30.0), std::log(3.0)};
+  // Clamped: a grid point computed in floating point can sit an ulp outside the box.
   std::vector<double> z{std::clamp(bz, lb[0], ub[0]), std::clamp(bk, lb[1], ub[1])};
   double v = best;
   out.note = internal::RunNlopt(o, z, v, "NLopt Subplex");
