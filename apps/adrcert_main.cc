@@ -13,15 +13,55 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
-#include "adrcert/analysis.h"
-#include "adrcert/region_map.h"
-#include "adrcert/report.h"
-#include "adrcert/scenario.h"
+#include "adrcert/io/report.h"
+#include "adrcert/io/scenario_json.h"
+#include "adrcert/version.h"
+#include "adrcert/workflows/bandwidth.h"
+#include "adrcert/workflows/certify.h"
+#include "adrcert/workflows/region.h"
+#include "adrcert/workflows/scenario_models.h"
+#include "adrcert/workflows/tune.h"
 
 namespace {
 
 constexpr int kExitBadInput = 2;
+
+// The one table from library option fields (as the library's messages name them) to the
+// CLI flags that set them. A message "<field> = …" or "<field>.<sub> = …" is reported
+// under the flag.
+struct FieldFlag {
+  const char* field;
+  const char* flag;
+};
+constexpr FieldFlag kFieldFlags[] = {
+    // BandwidthOptions
+    {"scan.lo", "--omega-min"},
+    {"scan.hi", "--omega-max"},
+    {"scan.points_per_decade", "--points-per-decade"},
+    {"kappa", "--kappa"},
+    // RegionOptions
+    {"omega", "--omega"},
+    {"threads", "--threads"},
+    {"kappa_search", "--kappa-search"},
+};
+
+// Rewrites the leading library field of a validation message as its CLI flag.
+std::string AsFlagMessage(const std::string& message) {
+  for (const FieldFlag& f : kFieldFlags) {
+    const std::string field = f.field;
+    if (message.rfind(field, 0) != 0 || message.size() == field.size()) continue;
+    const char next = message[field.size()];
+    if (next == ' ') return f.flag + message.substr(field.size());
+    if (next == '.') return std::string(f.flag) + " " + message.substr(field.size() + 1);
+  }
+  return message;
+}
+
+void ThrowIfInvalid(const std::string& err) {
+  if (!err.empty()) throw std::invalid_argument(AsFlagMessage(err));
+}
 
 adrcert::Scenario Load(const std::string& path) {
   return path.empty() ? adrcert::DefaultScenario() : adrcert::LoadScenarioFile(path);
@@ -51,18 +91,7 @@ int RunBandwidth(const std::string& path, const BandwidthFlags& f, bool as_json)
   opt.scan.lo = f.omega_min;
   opt.scan.hi = f.omega_max;
   opt.scan.points_per_decade = f.points_per_decade;
-  if (std::string err = opt.Validate(); !err.empty()) {
-    // Name the CLI flag rather than the option struct field.
-    if (err.rfind("omega range lo", 0) == 0)
-      err = "--omega-min" + err.substr(14);
-    else if (err.rfind("omega range hi", 0) == 0)
-      err = "--omega-max" + err.substr(14);
-    else if (err.rfind("points_per_decade", 0) == 0)
-      err = "--points-per-decade" + err.substr(17);
-    else if (err.rfind("kappa", 0) == 0)
-      err = "--kappa" + err.substr(5);
-    throw std::invalid_argument(err);
-  }
+  ThrowIfInvalid(opt.Validate());
   const adrcert::BandwidthResult r = adrcert::Bandwidth(s, opt);
   std::cout << (as_json ? adrcert::BandwidthJson(s, r) + "\n" : adrcert::BandwidthText(s, r));
   return 0;
@@ -86,15 +115,13 @@ adrcert::LogGrid ParseGrid(const std::string& text, const std::string& flag) {
   g.lo = lo;
   g.hi = hi;
   g.count = count;
-  if (std::string err = g.Validate(flag); !err.empty()) throw std::invalid_argument(err);
   return g;
 }
 
 std::pair<double, double> ParseRange(const std::string& text, const std::string& flag) {
   double lo = 0, hi = 0;
   char tail = 0;
-  if (std::sscanf(text.c_str(), "%lf:%lf%c", &lo, &hi, &tail) != 2 || !(lo > 0) || !(hi > lo) ||
-      !std::isfinite(hi))
+  if (std::sscanf(text.c_str(), "%lf:%lf%c", &lo, &hi, &tail) != 2)
     throw std::invalid_argument(flag + " = " + text + ": expected LO:HI with 0 < LO < HI");
   return {lo, hi};
 }
@@ -110,10 +137,8 @@ int RunRegion(const std::string& path, const RegionFlags& f, bool as_json) {
   opt.omega = ParseGrid(f.omega, "--omega");
   opt.kappa = ParseGrid(f.kappa, "--kappa");
   opt.threads = f.threads;
-  if (f.threads < 1 || f.threads > 256)
-    throw std::invalid_argument("--threads = " + std::to_string(f.threads) +
-                                ": expected an integer in [1, 256]");
-  const auto [klo, khi] = ParseRange(f.kappa_search, "--kappa-search");
+  std::tie(opt.kappa_search_lo, opt.kappa_search_hi) = ParseRange(f.kappa_search, "--kappa-search");
+  ThrowIfInvalid(opt.Validate());
   std::ofstream csv;
   if (!f.csv.empty()) {
     csv.open(f.csv);
@@ -130,11 +155,8 @@ int RunRegion(const std::string& path, const RegionFlags& f, bool as_json) {
     std::fprintf(stderr, "\rregion: %d/%d kappa rows, %.1f s", done, total, secs);
     drew = true;
   };
-  adrcert::RegionReport report;
-  report.map = adrcert::ComputeRegionMap(s, opt);
+  const adrcert::RegionReport report = adrcert::Region(s, opt);
   if (drew) std::fprintf(stderr, "\n");
-  report.best_kappa = adrcert::BestKappa(s, klo, khi);
-  report.omega_max_vs_T = adrcert::OmegaMaxVersusT(s, {0.01, 0.1, 1.0, 10.0, 100.0});
   if (csv.is_open()) csv << adrcert::RegionCsv(report.map);
   std::cout << (as_json ? adrcert::RegionJson(s, report) + "\n" : adrcert::RegionText(s, report));
   return 0;
@@ -201,7 +223,7 @@ int main(int argc, char** argv) {
       "adrcert: certify ADRC loops (extended state observer + PD law) on plants with "
       "first-order input lag u' = (v - u)/T.\nWithout a subcommand: `bandwidth` on the "
       "built-in default scenario (the paper's simulation plant)."};
-  app.set_version_flag("--version", "adrcert 0.1.0");
+  app.set_version_flag("--version", std::string("adrcert ") + adrcert::kVersion);
   bool top_json = false;
   app.add_flag("--json", top_json, "print one JSON object (default run)");
 

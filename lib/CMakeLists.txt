@@ -1,32 +1,76 @@
 include(GNUInstallDirs)
+
+# Each dependency is found where it is used: the library needs Eigen (public), NLopt,
+# nlohmann_json, Boost (Odeint) and Threads (private).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(NLopt REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in
+               ${CMAKE_CURRENT_BINARY_DIR}/include/adrcert/version.h @ONLY)
+
 add_library(adrcert
-  src/plant.cc
-  src/gains.cc
-  src/scaling.cc
-  src/error_dynamics.cc
-  src/interconnection.cc
-  src/lyapunov.cc
-  src/positive_definite.cc
-  src/spectral.cc
-  src/interval_search.cc
-  src/exact_stability.cc
-  src/paper_certificate.cc
-  src/certificate_search.cc
-  src/region_map.cc
-  src/trajectory.cc
-  src/loop_model.cc
-  src/simulation.cc
-  src/lyapunov_bounds.cc
-  src/peak_bound.cc
-  src/crosscheck.cc
-  src/scenario.cc
-  src/analysis.cc
-  src/report.cc
+  # model: plant, gains, disturbance and compensation models, certificate weights
+  src/model/plant.cc
+  src/model/gains.cc
+  src/model/scaling.cc
+  src/model/trajectory.cc
+  src/model/loop_model.cc
+  src/model/compensation.cc
+  src/model/disturbance.cc
+  src/model/certificate_weights.cc
+  src/model/fields.cc
+  src/model/scenario.cc
+  # numerics: Lyapunov, spectra, definiteness, interval search, Newton steps
+  src/numerics/lyapunov.cc
+  src/numerics/positive_definite.cc
+  src/numerics/spectral.cc
+  src/numerics/interval_search.cc
+  src/numerics/damped_newton.cc
+  # analysis: exact stability, certificates, bounds
+  src/analysis/error_dynamics.cc
+  src/analysis/interconnection.cc
+  src/analysis/exact_stability.cc
+  src/analysis/certificate.cc
+  src/analysis/paper_certificate.cc
+  src/analysis/block_lmi.cc
+  src/analysis/certificate_search.cc
+  src/analysis/lyapunov_bounds.cc
+  src/analysis/peak_bound.cc
+  # simulation
+  src/simulation/simulation.cc
+  src/simulation/continuous.cc
+  src/simulation/sampled.cc
+  # workflows: whole-scenario functions
+  src/workflows/scenario_models.cc
+  src/workflows/certify.cc
+  src/workflows/bandwidth.cc
+  src/workflows/region.cc
+  src/workflows/crosscheck.cc
+  src/workflows/tune.cc
+  # io: scenario JSON, reports
+  src/io/json_fields.cc
+  src/io/scenario_json.cc
+  src/io/report_common.cc
+  src/io/certify_report.cc
+  src/io/bandwidth_report.cc
+  src/io/region_report.cc
+  src/io/simulate_report.cc
+  src/io/crosscheck_report.cc
+  src/io/tune_report.cc
 )
 add_library(adrcert::adrcert ALIAS adrcert)
-target_include_directories(adrcert PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(adrcert PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+target_include_directories(adrcert
+  PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(adrcert PUBLIC cxx_std_20)
 target_link_libraries(adrcert
   PUBLIC Eigen3::Eigen
@@ -38,6 +82,8 @@ install(TARGETS adrcert EXPORT adrcertTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/adrcert DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/adrcert/version.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/adrcert)
 install(EXPORT adrcertTargets NAMESPACE adrcert::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/adrcert)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/adrcertConfig.cmake.in

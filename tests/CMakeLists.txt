@@ -1,3 +1,5 @@
+find_package(GTest REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
 include(GoogleTest)
 
 # CSDP (Debian libsdp-dev) is the independent SDP solver the certificate search is
@@ -21,6 +23,8 @@ add_executable(adrcert_tests
   simulation_test.cc
   bounds_test.cc
   cli_test.cc
+  certificate_test.cc
+  umbrella_test.cc
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main
   nlohmann_json::nlohmann_json adrcert_warnings ${CSDP_LIBRARY} LAPACK::LAPACK)
@@ -38,3 +42,22 @@ add_test(NAME consumer_find_package
     -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-check
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+
+# The long random sweeps carry the label "slow" (each runs for seconds in Release and
+# tens of seconds under sanitizers): a quick loop runs `ctest -LE slow`; CI runs all.
+# The labels are set after gtest_discover_tests' own include file has defined the tests.
+set(ADRCERT_SLOW_TESTS
+  Bounds.PredictionsHoldOverRandomCertifiedScenarios
+  CertificateSearch.NeverCertifiesAnUnstableLoop)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/slow_labels.cmake
+  "set_tests_properties(${ADRCERT_SLOW_TESTS} PROPERTIES LABELS slow)\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/slow_labels.cmake)
+
+# A library-only build needs neither CLI11, Google Benchmark, GoogleTest nor CSDP:
+# configure the project with those packages disabled.
+add_test(NAME library_only_configure
+  COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR} -B ${CMAKE_CURRENT_BINARY_DIR}/library-only
+    -DADRCERT_BUILD_CLI=OFF -DADRCERT_BUILD_TESTS=OFF -DADRCERT_BUILD_BENCHMARKS=OFF
+    -DCMAKE_DISABLE_FIND_PACKAGE_CLI11=ON -DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON
+    -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON -DCMAKE_DISABLE_FIND_PACKAGE_LAPACK=ON)

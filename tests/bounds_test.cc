@@ -4,14 +4,17 @@
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "adrcert/certificate_search.h"
-#include "adrcert/crosscheck.h"
-#include "adrcert/error_dynamics.h"
-#include "adrcert/exact_stability.h"
-#include "adrcert/lyapunov_bounds.h"
-#include "adrcert/peak_bound.h"
-#include "adrcert/simulation.h"
-#include "adrcert/spectral.h"
+#include "adrcert/analysis/certificate_search.h"
+#include "adrcert/analysis/error_dynamics.h"
+#include "adrcert/analysis/exact_stability.h"
+#include "adrcert/analysis/lyapunov_bounds.h"
+#include "adrcert/analysis/peak_bound.h"
+#include "adrcert/io/scenario_json.h"
+#include "adrcert/numerics/spectral.h"
+#include "adrcert/simulation/simulation.h"
+#include "adrcert/workflows/crosscheck.h"
+#include "adrcert/workflows/scenario_models.h"
+#include "adrcert/workflows/tune.h"
 #include "test_util.h"
 
 namespace adrcert {
@@ -26,10 +29,9 @@ std::optional<Scenario> RandomCertified(std::mt19937& rng, int n) {
   for (int attempt = 0; attempt < 50; ++attempt) {
     Scenario s = DefaultScenario();
     s.plant = testing::RandomPlant(rng, n);
-    s.scaled = testing::RandomScaledGains(rng, n);
-    s.scaled.kappa = testing::LogUniform(rng, 0.2, 1.0);
-    s.scaled.omega = testing::LogUniform(rng, 0.05, 0.5) / s.plant.T.maxCoeff();
-    s.physical = ToPhysical(s.scaled);
+    s.gains = testing::RandomScaledGains(rng, n);
+    s.gains.kappa = testing::LogUniform(rng, 0.2, 1.0);
+    s.gains.omega = testing::LogUniform(rng, 0.05, 0.5) / s.plant.T.maxCoeff();
     s.weights = IdentityWeights(n);
     s.compensation.fc = VectorXd::Zero(n);
     s.simulation = SimulationSettings{};
@@ -40,14 +42,15 @@ std::optional<Scenario> RandomCertified(std::mt19937& rng, int n) {
     SineComponent q{VectorXd(n), VectorXd(n), VectorXd::Zero(n)};
     for (int i = 0; i < n; ++i) {
       axes[i].amplitude = testing::LogUniform(rng, 0.01, 1.0);
-      axes[i].omega = testing::LogUniform(rng, 0.1, 1.0) * s.scaled.kappa * s.scaled.omega;
+      axes[i].omega = testing::LogUniform(rng, 0.1, 1.0) * s.gains.kappa * s.gains.omega;
       q.amplitude[i] = testing::LogUniform(rng, 0.01, 1.0);
-      q.omega[i] = testing::LogUniform(rng, 0.1, 3.0) * s.scaled.kappa * s.scaled.omega;
+      q.omega[i] = testing::LogUniform(rng, 0.1, 3.0) * s.gains.kappa * s.gains.omega;
     }
     s.trajectory = Trajectory(axes);
     s.disturbance.q = DisturbanceSignal{{q}};
-    if (!CertificateSearcher(s.plant, s.scaled).Exists(s.scaled.omega)) continue;
-    const double alpha = SpectralAbscissa(ErrorDynamicsMatrix(s.plant, s.physical));
+    if (CertificateSearcher(s.plant, s.gains).Exists(s.gains.omega) != Feasibility::kCertified)
+      continue;
+    const double alpha = SpectralAbscissa(ErrorDynamicsMatrix(s.plant, s.physical()));
     s.simulation.t_final = 40.0 / std::abs(alpha);
     return s;
   }
@@ -66,7 +69,7 @@ TEST(Bounds, PredictionsHoldOverRandomCertifiedScenarios) {
     if (!sc) continue;
     const Scenario& s = *sc;
     const CertifiedBounds cb = ComputeCertifiedBounds(s, /*tune_for_bound=*/n == 1);
-    const PeakBound pb = ComputePeakBound(s.plant, s.scaled, cb.inputs);
+    const PeakBound pb = ComputePeakBound(s.plant, s.gains, cb.inputs);
     const SimulationResult sim = Simulate(MakeSimulationRequest(s));
     ASSERT_EQ(sim.status, SimulationResult::Status::kOk) << trial;
     ASSERT_EQ(pb.status, PeakBound::Status::kExact) << trial;
@@ -87,7 +90,7 @@ TEST(Bounds, PredictionsHoldOverRandomCertifiedScenarios) {
       VectorXd wbar(2 * n);
       wbar << cb.inputs.xd3, cb.inputs.z3rate;
       for (int i = 0; i < n; ++i)
-        EXPECT_GE(WorstCasePeak(s.plant, s.physical, pb.l1, wbar, i), 0.95 * pb.peak_e1[i])
+        EXPECT_GE(WorstCasePeak(s.plant, s.physical(), pb.l1, wbar, i), 0.95 * pb.peak_e1[i])
             << trial;
     }
   }
@@ -102,10 +105,10 @@ TEST(Bounds, OnlyTheReferenceTermRemainsWithZeroDerivativeBounds) {
   const BoundInputs in = DeriveBoundInputs(s);
   EXPECT_EQ(in.source, "scenario");
   EXPECT_TRUE(in.exogenous);
-  const OptimizedCertificate oc = SearchCertificate(s.plant, s.scaled);
-  ASSERT_TRUE(oc.certified);
+  const OptimizedCertificate oc = SearchCertificate(s.plant, s.gains);
+  ASSERT_TRUE(oc.certified());
   for (double gamma : {1.0, 2.5}) {
-    const LyapunovBounds b = ComputeLyapunovBounds(s.plant, s.scaled, oc.Pc, oc.Po, gamma, in);
+    const LyapunovBounds b = ComputeLyapunovBounds(s.plant, s.gains, oc.Pc, oc.Po, gamma, in);
     EXPECT_EQ(b.a, 0.0);
     const double binv = Eigen::JacobiSVD<MatrixXd>(s.plant.B.inverse()).singularValues()(0);
     const double xb3 = std::hypot(0.3 * 8.0, 0.2 * 27.0);  // ‖(a_i ω_i³)‖₂
@@ -158,7 +161,7 @@ TEST(Bounds, StateDependentTermsUseSmallGain) {
       "disturbance": {"friction": {"fc": 0.001, "ft": 1}},
       "trajectory": {"type": "sine", "amplitude": 0.1, "omega": 1}, "simulation": {"t_final": 40}})");
   const CertifiedBounds cb = ComputeCertifiedBounds(s, false);
-  const PeakBound pb = ComputePeakBound(s.plant, s.scaled, cb.inputs);
+  const PeakBound pb = ComputePeakBound(s.plant, s.gains, cb.inputs);
   ASSERT_EQ(pb.status, PeakBound::Status::kSmallGain) << pb.note;
   EXPECT_LT(pb.loop_gain, 1.0);
   const SimulationResult r = Simulate(MakeSimulationRequest(s));
@@ -166,7 +169,7 @@ TEST(Bounds, StateDependentTermsUseSmallGain) {
   // A large one does not close.
   s.compensation.fc[0] = 50.0;
   s.compensation.ft = 100.0;
-  const PeakBound big = ComputePeakBound(s.plant, s.scaled, DeriveBoundInputs(s));
+  const PeakBound big = ComputePeakBound(s.plant, s.gains, DeriveBoundInputs(s));
   EXPECT_EQ(big.status, PeakBound::Status::kNotApplicable);
 }
 
@@ -179,13 +182,11 @@ TEST(Bounds, TuneImprovesOnTheStart) {
   ASSERT_GT(t.start_bound, 0.0);
   EXPECT_LE(t.bound, t.start_bound);
   // The reported optimum is certified and its bound recomputes.
-  s.scaled.omega = t.omega;
-  s.scaled.kappa = t.kappa;
-  s.physical = ToPhysical(s.scaled);
-  EXPECT_TRUE(SearchCertificate(s.plant, s.scaled).certified);
-  EXPECT_NEAR(
-      ComputePeakBound(s.plant, s.scaled, DeriveBoundInputs(s)).peak_e1.maxCoeff() / t.bound, 1.0,
-      1e-9);
+  s.gains.omega = t.omega;
+  s.gains.kappa = t.kappa;
+  EXPECT_TRUE(SearchCertificate(s.plant, s.gains).certified());
+  EXPECT_NEAR(ComputePeakBound(s.plant, s.gains, DeriveBoundInputs(s)).peak_e1.maxCoeff() / t.bound,
+              1.0, 1e-9);
 }
 
 }  // namespace

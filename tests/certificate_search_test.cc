@@ -1,14 +1,15 @@
-#include "adrcert/certificate_search.h"
+#include "adrcert/analysis/certificate_search.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <random>
 
-#include "adrcert/error_dynamics.h"
-#include "adrcert/exact_stability.h"
-#include "adrcert/paper_certificate.h"
-#include "adrcert/spectral.h"
+#include "adrcert/analysis/certificate.h"
+#include "adrcert/analysis/error_dynamics.h"
+#include "adrcert/analysis/exact_stability.h"
+#include "adrcert/analysis/paper_certificate.h"
+#include "adrcert/numerics/spectral.h"
 #include "test_util.h"
 
 namespace adrcert {
@@ -17,18 +18,10 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-MatrixXd BlockP(const MatrixXd& Pc, const MatrixXd& Po, int n) {
-  MatrixXd P = MatrixXd::Zero(6 * n, 6 * n);
-  P.block(0, 0, 2 * n, 2 * n) = Pc;
-  P.block(2 * n, 2 * n, 3 * n, 3 * n) = Po;
-  P.block(5 * n, 5 * n, n, n).setIdentity();
-  return P;
-}
-
 // Margin μ = λ_min(Q_Y1, P) recomputed from the printed P̄c, P̄o only (block formula).
 double IndependentMargin(const Plant& plant, const ScaledGains& g, const MatrixXd& Pc,
                          const MatrixXd& Po) {
-  return GeneralizedLambdaMin(QY1Matrix(plant, g, Pc, Po), BlockP(Pc, Po, plant.n()));
+  return GeneralizedLambdaMin(QY1Matrix(plant, g, Pc, Po), testing::BlockP(Pc, Po));
 }
 
 struct Case {
@@ -54,7 +47,7 @@ TEST(CertificateSearch, NeverCertifiesAnUnstableLoop) {
     const Case c = RandomCase(rng, n);
     const double alpha = SpectralAbscissa(ScaledErrorDynamicsMatrix(c.plant, c.gains));
     CertificateSearcher searcher(c.plant, c.gains);
-    const bool exists = searcher.Exists(c.gains.omega);
+    const bool exists = searcher.Exists(c.gains.omega) == Feasibility::kCertified;
     unstable += alpha >= 0.0;
     certified += exists;
     if (alpha >= 0.0) {
@@ -64,9 +57,9 @@ TEST(CertificateSearch, NeverCertifiesAnUnstableLoop) {
       const OptimizedCertificate oc = searcher.Optimize(c.gains.omega);
       ASSERT_NE(oc.status, OptimizedCertificate::Status::kVerificationFailed) << trial;
       if (alpha >= 0.0) {
-        EXPECT_FALSE(oc.certified) << "trial " << trial;
+        EXPECT_FALSE(oc.certified()) << "trial " << trial;
       }
-      if (oc.certified) {
+      if (oc.certified()) {
         EXPECT_LE(oc.margin, -2.0 * alpha / c.gains.omega * (1 + 1e-9)) << "trial " << trial;
         EXPECT_NEAR(IndependentMargin(c.plant, c.gains, oc.Pc, oc.Po), oc.margin,
                     1e-8 * std::abs(oc.margin));
@@ -89,8 +82,8 @@ TEST(CertificateSearch, NeverBelowThePaperIdentityMargin) {
     const PaperCertificate paper = EvaluatePaperCertificate(c.plant, c.gains, IdentityWeights(n));
     const OptimizedCertificate oc = SearchCertificate(c.plant, c.gains);
     EXPECT_GE(oc.margin, paper.decay_margin - 1e-9 * std::abs(paper.decay_margin)) << trial;
-    if (paper.certified) {
-      EXPECT_TRUE(oc.certified) << trial;
+    if (paper.certified()) {
+      EXPECT_TRUE(oc.certified()) << trial;
     }
   }
 }
@@ -103,7 +96,7 @@ TEST(CertificateSearch, OptimumIsStationary) {
     const int n = 1 + trial % 2;
     const Case c = RandomCase(rng, n);
     const OptimizedCertificate oc = SearchCertificate(c.plant, c.gains);
-    if (!oc.certified) continue;
+    if (!oc.certified()) continue;
     ++checked;
     const double mu = IndependentMargin(c.plant, c.gains, oc.Pc, oc.Po);
     for (int d = 0; d < 50; ++d) {
@@ -146,8 +139,8 @@ TEST(CertificateSearch, PaperPlantHierarchy) {
   ScaledGains in = g, out = g;
   in.omega = *opt.sup() * (1 - 1e-3);
   out.omega = *opt.sup() * (1 + 1e-3);
-  EXPECT_TRUE(SearchCertificate(plant, in).certified);
-  EXPECT_FALSE(SearchCertificate(plant, out).certified);
+  EXPECT_TRUE(SearchCertificate(plant, in).certified());
+  EXPECT_FALSE(SearchCertificate(plant, out).certified());
 }
 
 TEST(CertificateSearch, SmallOmegaTLimitReachesTheControllerDecayRate) {
@@ -156,7 +149,7 @@ TEST(CertificateSearch, SmallOmegaTLimitReachesTheControllerDecayRate) {
   const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
   const double kappa = 0.01;
   const OptimizedCertificate oc = SearchCertificate(plant, BandwidthGains(1, 1e-3, kappa));
-  ASSERT_TRUE(oc.certified);
+  ASSERT_TRUE(oc.certified());
   EXPECT_LE(oc.margin, 2 * kappa * (1 + 1e-6));
   EXPECT_GE(oc.margin, 0.95 * 2 * kappa);
 }
@@ -177,13 +170,28 @@ TEST(CertificateSearch, PhysicalGainsIndependentOfScalingChoice) {
   const OptimizedCertificate a = SearchCertificate(plant, ToScaled(pg, 400.0, 0.03));
   const OptimizedCertificate b = SearchCertificate(plant, ToScaled(pg, 80.0, 0.15));
   const OptimizedCertificate c = SearchCertificate(plant, ToScaled(pg, 1000.0, 0.012));
-  ASSERT_TRUE(a.certified);
-  EXPECT_TRUE(b.certified);
-  EXPECT_TRUE(c.certified);
+  ASSERT_TRUE(a.certified());
+  EXPECT_TRUE(b.certified());
+  EXPECT_TRUE(c.certified());
   EXPECT_NEAR(80.0 * b.margin / (400.0 * a.margin), 1.0, 2e-3);
   EXPECT_NEAR(1000.0 * c.margin / (400.0 * a.margin), 1.0, 2e-3);
-  // The same T bound, a physical quantity too.
-  ASSERT_TRUE(a.T_scale && b.T_scale);
+  // The T bound of each certificate, in seconds, is sound and tight for that certificate:
+  // its P̄c, P̄o still certify at 0.9999·T_cert and no longer at 1.001·T_cert. It is not
+  // the same across the scalings (1.69, 1.45, 1.72 here): the margin optimum is flat in
+  // directions that move T_cert, and the search returns one of the maximizers.
+  const std::pair<const OptimizedCertificate*, ScaledGains> found[] = {
+      {&a, ToScaled(pg, 400.0, 0.03)},
+      {&b, ToScaled(pg, 80.0, 0.15)},
+      {&c, ToScaled(pg, 1000.0, 0.012)}};
+  for (const auto& [oc, g] : found) {
+    ASSERT_TRUE(oc->T_scale);
+    EXPECT_GT(*oc->T_scale, 1.0);  // Table 2 gains tolerate more lag than the assumed 0.5 ms
+    Plant p = plant;
+    p.T = plant.T * (*oc->T_scale * (1 - 1e-4));
+    EXPECT_TRUE(VerifyCertificate(p, g, oc->Pc, oc->Po).certified()) << g.omega;
+    p.T = plant.T * (*oc->T_scale * (1 + 1e-3));
+    EXPECT_FALSE(VerifyCertificate(p, g, oc->Pc, oc->Po).certified()) << g.omega;
+  }
 }
 
 TEST(CertificateSearch, NotApplicableWithModelMismatch) {
@@ -191,7 +199,7 @@ TEST(CertificateSearch, NotApplicableWithModelMismatch) {
   plant.B_model(0, 0) = 1.2;
   const OptimizedCertificate oc = SearchCertificate(plant, BandwidthGains(1, 1.0, 0.01));
   EXPECT_EQ(oc.status, OptimizedCertificate::Status::kNotApplicable);
-  EXPECT_FALSE(oc.certified);
+  EXPECT_FALSE(oc.certified());
 }
 
 TEST(CertificateSearch, OptionsValidation) {

@@ -13,9 +13,9 @@ extern "C" {
 #include <csdp/declarations.h>
 }
 
-#include "adrcert/certificate_search.h"
-#include "adrcert/error_dynamics.h"
-#include "adrcert/exact_stability.h"
+#include "adrcert/analysis/certificate_search.h"
+#include "adrcert/analysis/error_dynamics.h"
+#include "adrcert/analysis/exact_stability.h"
 #include "test_util.h"
 
 namespace adrcert {

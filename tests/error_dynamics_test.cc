@@ -1,13 +1,13 @@
-#include "adrcert/error_dynamics.h"
+#include "adrcert/analysis/error_dynamics.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <random>
 
-#include "adrcert/interconnection.h"
-#include "adrcert/scaling.h"
-#include "adrcert/spectral.h"
+#include "adrcert/analysis/interconnection.h"
+#include "adrcert/model/scaling.h"
+#include "adrcert/numerics/spectral.h"
 #include "test_util.h"
 
 namespace adrcert {

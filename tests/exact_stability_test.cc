@@ -1,11 +1,11 @@
-#include "adrcert/exact_stability.h"
+#include "adrcert/analysis/exact_stability.h"
 
 #include <gtest/gtest.h>
 
 #include <complex>
 #include <random>
 
-#include "adrcert/spectral.h"
+#include "adrcert/numerics/spectral.h"
 #include "test_util.h"
 
 namespace adrcert {

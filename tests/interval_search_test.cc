@@ -1,4 +1,4 @@
-#include "adrcert/interval_search.h"
+#include "adrcert/numerics/interval_search.h"
 
 #include <gtest/gtest.h>
 

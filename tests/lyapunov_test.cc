@@ -1,4 +1,4 @@
-#include "adrcert/lyapunov.h"
+#include "adrcert/numerics/lyapunov.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "adrcert/error_dynamics.h"
+#include "adrcert/analysis/error_dynamics.h"
 #include "test_util.h"
 
 namespace adrcert {

@@ -1,13 +1,13 @@
-#include "adrcert/paper_certificate.h"
+#include "adrcert/analysis/paper_certificate.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <random>
 
-#include "adrcert/error_dynamics.h"
-#include "adrcert/exact_stability.h"
-#include "adrcert/spectral.h"
+#include "adrcert/analysis/error_dynamics.h"
+#include "adrcert/analysis/exact_stability.h"
+#include "adrcert/numerics/spectral.h"
 #include "test_util.h"
 
 namespace adrcert {
@@ -89,7 +89,7 @@ TEST(PaperCertificate, CertificateImpliesStabilityAndDecayRate) {
     ASSERT_NE(pc.status, PaperCertificate::Status::kVerificationFailed);
     EXPECT_LE(pc.identity_mismatch, 1e-12);
     const double alpha = SpectralAbscissa(ScaledErrorDynamicsMatrix(plant, g));
-    if (pc.certified) {
+    if (pc.certified()) {
       ++certified;
       EXPECT_GT(pc.lambda_min, 0.0);
       EXPECT_GT(pc.decay_margin, 0.0);
@@ -130,7 +130,7 @@ TEST(PaperCertificate, TimeConstantMonotonicity) {
     EXPECT_FALSE(CheckPositiveDefinite(QY1Matrix(p, g, pc.lyapunov.Pc, pc.lyapunov.Po), 0.0)
                      .positive_definite)
         << "trial " << trial;
-    if (pc.certified) {
+    if (pc.certified()) {
       EXPECT_GT(s_max, 1.0);
     }
   }
@@ -164,13 +164,13 @@ TEST(PaperCertificate, IntervalsWithSmallQcAreCertifiedInside) {
   for (double f : {1.0 + 1e-6, 2.0, 5.0}) {
     ScaledGains gi = g;
     gi.omega = std::min(iv.lo * f, *iv.hi);
-    EXPECT_TRUE(EvaluatePaperCertificate(plant, gi, SmallQc(1)).certified) << gi.omega;
+    EXPECT_TRUE(EvaluatePaperCertificate(plant, gi, SmallQc(1)).certified()) << gi.omega;
   }
   ScaledGains out = g;
   out.omega = *iv.hi * (1 + 1e-6);
-  EXPECT_FALSE(EvaluatePaperCertificate(plant, out, SmallQc(1)).certified);
+  EXPECT_FALSE(EvaluatePaperCertificate(plant, out, SmallQc(1)).certified());
   out.omega = iv.lo * (1 - 1e-6);
-  EXPECT_FALSE(EvaluatePaperCertificate(plant, out, SmallQc(1)).certified);
+  EXPECT_FALSE(EvaluatePaperCertificate(plant, out, SmallQc(1)).certified());
   // The certified set lies inside the exact stable set (MATH.md §7 hierarchy).
   const IntervalSet exact =
       StableOmegaIntervals(plant, g, DisturbanceCompensation::kObserver, LogScanOptions{});
@@ -184,7 +184,7 @@ TEST(PaperCertificate, NotApplicableWithModelMismatch) {
   const PaperCertificate pc =
       EvaluatePaperCertificate(plant, BandwidthGains(1, 1.0, 1.0), SmallQc(1));
   EXPECT_EQ(pc.status, PaperCertificate::Status::kNotApplicable);
-  EXPECT_FALSE(pc.certified);
+  EXPECT_FALSE(pc.certified());
   EXPECT_TRUE(PaperCertificateOmegaIntervals(plant, BandwidthGains(1, 1.0, 1.0), SmallQc(1),
                                              LogScanOptions{})
                   .empty());

@@ -1,4 +1,4 @@
-#include "adrcert/positive_definite.h"
+#include "adrcert/numerics/positive_definite.h"
 
 #include <gtest/gtest.h>
 

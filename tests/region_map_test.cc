@@ -1,6 +1,7 @@
-#include "adrcert/region_map.h"
-
 #include <gtest/gtest.h>
+
+#include "adrcert/io/scenario_json.h"
+#include "adrcert/workflows/region.h"
 
 namespace adrcert {
 namespace {
@@ -71,20 +72,33 @@ TEST(RegionMap, BestKappaBeatsTheScanPoints) {
 }
 
 TEST(RegionMap, GridValidation) {
+  // Messages name the library's fields (the CLI maps them to its flags).
   LogGrid g{0.0, 1.0, 4};
-  EXPECT_NE(g.Validate("--omega").find("--omega lo = 0"), std::string::npos);
+  EXPECT_NE(g.Validate("omega").find("omega.lo = 0"), std::string::npos);
   g = {1.0, 0.5, 4};
-  EXPECT_NE(g.Validate("--kappa").find("--kappa hi = 0.5"), std::string::npos);
+  EXPECT_NE(g.Validate("kappa").find("kappa.hi = 0.5"), std::string::npos);
   g = {1.0, 2.0, 0};
-  EXPECT_NE(g.Validate("--omega").find("count = 0"), std::string::npos);
+  EXPECT_NE(g.Validate("omega").find("omega.count = 0"), std::string::npos);
   g = {1.0, 1.0, 3};
-  EXPECT_FALSE(g.Validate("--omega").empty());
-  g = {1.0, 100.0, 3};
-  EXPECT_TRUE(g.Validate("--omega").empty());
-  EXPECT_NEAR(g.Points()[1], 10.0, 1e-12);
+  EXPECT_FALSE(g.Validate("omega").empty());
   RegionOptions o;
+  EXPECT_TRUE(o.Validate().empty());
+  o.kappa_search_lo = 2.0;
+  o.kappa_search_hi = 1.0;
+  EXPECT_EQ(o.Validate().rfind("kappa_search = 2:1", 0), 0u) << o.Validate();
+  o = RegionOptions{};
+  o.T_factors = {1.0, -2.0};
+  EXPECT_EQ(o.Validate().rfind("T_factors = -2", 0), 0u) << o.Validate();
+  o = RegionOptions{};
+  o.threads = 0;
+  EXPECT_EQ(o.Validate().rfind("threads = 0", 0), 0u) << o.Validate();
+  g = {1.0, 100.0, 3};
+  EXPECT_TRUE(g.Validate("omega").empty());
+  EXPECT_NEAR(g.Points()[1], 10.0, 1e-12);
+  o = RegionOptions{};
   o.threads = 0;
   EXPECT_THROW(ComputeRegionMap(DefaultScenario(), o), std::invalid_argument);
+  EXPECT_THROW(Region(DefaultScenario(), o), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,11 +1,15 @@
-#include "adrcert/scenario.h"
+#include "adrcert/model/scenario.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+
+#include "adrcert/io/report.h"
+#include "adrcert/io/scenario_json.h"
 
 namespace adrcert {
 namespace {
@@ -51,10 +55,10 @@ TEST(Scenario, ParsesTheInterfacesExample) {
   const Scenario s = ParseScenario(kInterfacesExample, "example");
   EXPECT_EQ(s.n(), 1);
   EXPECT_EQ(s.gains_form, GainsForm::kScaled);
-  EXPECT_DOUBLE_EQ(s.scaled.omega, 4.0);
-  EXPECT_DOUBLE_EQ(s.scaled.kappa, 0.01);
-  EXPECT_DOUBLE_EQ(s.physical.K3[0], 64.0);               // K̄3 ω³ = 1·4³
-  EXPECT_DOUBLE_EQ(s.physical.Kp[0], 1.0 * 0.04 * 0.04);  // K̄p (κω)²
+  EXPECT_DOUBLE_EQ(s.gains.omega, 4.0);
+  EXPECT_DOUBLE_EQ(s.gains.kappa, 0.01);
+  EXPECT_DOUBLE_EQ(s.physical().K3[0], 64.0);               // K̄3 ω³ = 1·4³
+  EXPECT_DOUBLE_EQ(s.physical().Kp[0], 1.0 * 0.04 * 0.04);  // K̄p (κω)²
   ASSERT_TRUE(s.disturbance.friction.has_value());
   EXPECT_DOUBLE_EQ(s.disturbance.friction->ft, 1000.0);
   ASSERT_TRUE(s.disturbance.q.has_value());
@@ -71,8 +75,8 @@ TEST(Scenario, DefaultsAndBroadcasting) {
   EXPECT_EQ(s.n(), 2);
   EXPECT_DOUBLE_EQ(s.plant.T[1], 0.01);
   EXPECT_TRUE(s.plant.model_matches());
-  EXPECT_DOUBLE_EQ(s.scaled.k2[1], 4.0);
-  EXPECT_DOUBLE_EQ(s.scaled.kd[0], 2.0);  // default controller (1, 2)
+  EXPECT_DOUBLE_EQ(s.gains.k2[1], 4.0);
+  EXPECT_DOUBLE_EQ(s.gains.kd[0], 2.0);  // default controller (1, 2)
   EXPECT_EQ(s.weights.Qo.rows(), 6);
   EXPECT_EQ(s.trajectory.n(), 2);
   EXPECT_DOUBLE_EQ(s.trajectory.axes()[1].omega, 10.0);
@@ -87,20 +91,20 @@ TEST(Scenario, PhysicalGainsAndConversions) {
                 "K3": [1e8, 0.8e6]}})");
   EXPECT_EQ(s.gains_form, GainsForm::kPhysical);
   // Default scaling ω = max K1/3 = 400, κ = (max Kd / 2)/ω = 0.03.
-  EXPECT_DOUBLE_EQ(s.scaled.omega, 400.0);
-  EXPECT_DOUBLE_EQ(s.scaled.kappa, 0.03);
-  EXPECT_DOUBLE_EQ(s.scaled.k1[0], 3.0);
-  EXPECT_DOUBLE_EQ(s.scaled.kd[0], 2.0);
-  const PhysicalGains back = ToPhysical(s.scaled);
+  EXPECT_DOUBLE_EQ(s.gains.omega, 400.0);
+  EXPECT_DOUBLE_EQ(s.gains.kappa, 0.03);
+  EXPECT_DOUBLE_EQ(s.gains.k1[0], 3.0);
+  EXPECT_DOUBLE_EQ(s.gains.kd[0], 2.0);
+  const PhysicalGains back = ToPhysical(s.gains);
   EXPECT_NEAR(back.K3[0], 1e8, 1e-6);
   EXPECT_NEAR(back.K2[1], 2.28e4, 1e-9);
   EXPECT_NEAR(back.Kp[1], 225, 1e-12);
   // An explicit scaling choice is honoured.
   const Scenario t = ParseScenario(R"({"plant": {"B": 1, "T": 0.001},
       "gains": {"Kp": 225, "Kd": 24, "K1": 1200, "K2": 5.7e5, "K3": 1e8, "omega": 100, "kappa": 0.5}})");
-  EXPECT_DOUBLE_EQ(t.scaled.omega, 100.0);
-  EXPECT_DOUBLE_EQ(t.scaled.k1[0], 12.0);
-  EXPECT_DOUBLE_EQ(t.scaled.kp[0], 225.0 / 2500.0);
+  EXPECT_DOUBLE_EQ(t.gains.omega, 100.0);
+  EXPECT_DOUBLE_EQ(t.gains.k1[0], 12.0);
+  EXPECT_DOUBLE_EQ(t.gains.kp[0], 225.0 / 2500.0);
 }
 
 TEST(Scenario, RoundTripScaledPhysical) {
@@ -197,7 +201,9 @@ TEST(Scenario, CertificateAndOtherSections) {
               "compensation.w_c = 1: expected true or false");
   ExpectError(With(R"(, "compensation": {"h_u": "reference"})"), "compensation.ft");
   ExpectError(With(R"(, "disturbance": {"friction": {"fc": -1}})"),
-              "disturbance.friction.fc[0] = -1");
+              "disturbance.friction.fc = -1: expected a number >= 0");
+  ExpectError(With(R"(, "disturbance": {"friction": {"fc": [-1]}})"),
+              "disturbance.friction.fc[0] = -1: expected a number >= 0");
   ExpectError(With(R"(, "disturbance": {"q": {"type": "square", "amplitude": 1}})"),
               "disturbance.q.type = \"square\"");
   ExpectError(With(R"(, "disturbance": {"q": {"amplitude": 1}})"), "disturbance.q.omega = missing");
@@ -210,7 +216,7 @@ TEST(Scenario, CertificateAndOtherSections) {
   ExpectError(With(R"(, "description": 5)"), "description = 5");
   ExpectError(With(R"(, "simulation": {"observer": "tustin"})"),
               "simulation.observer = \"tustin\"");
-  ExpectError(With(R"(, "simulation": {"encoder_bits": 0})"), "simulation.encoder_bits = 0");
+  ExpectError(With(R"(, "simulation": {"encoder_bits": 63})"), "simulation.encoder_bits = 63");
   ExpectError(With(R"(, "simulation": {"encoder_bits": 1.5})"), "simulation.encoder_bits = 1.5");
   ExpectError(With(R"(, "simulation": {"rtol": 0.5})"), "simulation.rtol = 0.5");
   ExpectError(With(R"(, "simulation": {"noise_std": -1})"), "simulation.noise_std = -1");
@@ -272,7 +278,52 @@ TEST(Scenario, FilesAndShippedScenarios) {
   const Scenario d = DefaultScenario();
   EXPECT_EQ(d.n(), 1);
   EXPECT_DOUBLE_EQ(d.plant.T[0], 0.1);
-  EXPECT_DOUBLE_EQ(d.scaled.kappa, 0.01);
+  EXPECT_DOUBLE_EQ(d.gains.kappa, 0.01);
+}
+
+// One field list (SimulationSettings::Serialize) drives both the reader and the report's
+// writer: what `simulate --json` echoes as "settings" reads back to the same settings.
+TEST(Scenario, SimulationSettingsRoundTripThroughTheFieldList) {
+  Scenario s = ParseScenario(R"({"plant": {"B": [[1, 0.2], [0, 2]], "T": [0.1, 0.2]},
+      "gains": {"omega": 5, "kappa": 0.1},
+      "simulation": {"t_final": 3.5, "mode": "sampled", "rtol": 1e-6, "atol": 1e-9,
+        "sample_rate": 2000, "observer": "euler", "delay": true, "encoder_bits": 20,
+        "noise_std": 1e-7, "seed": 42, "substeps": 3, "output_rate": 50,
+        "divergence_threshold": 1e6, "initial": {"x1": [0.1, -0.2], "z3": 2}}})");
+  const nlohmann::json out = nlohmann::json::parse(SimulateJson(s, SimulationResult{}));
+  ASSERT_TRUE(out.contains("settings"));
+  nlohmann::json file = {{"plant", {{"B", {{1, 0.2}, {0, 2}}}, {"T", {0.1, 0.2}}}},
+                         {"gains", {{"omega", 5}, {"kappa", 0.1}}},
+                         {"simulation", out["settings"]}};
+  const Scenario t = ParseScenario(file.dump());
+  const SimulationSettings &a = s.simulation, &b = t.simulation;
+  EXPECT_EQ(a.t_final, b.t_final);
+  EXPECT_EQ(a.mode, b.mode);
+  EXPECT_EQ(a.rtol, b.rtol);
+  EXPECT_EQ(a.atol, b.atol);
+  EXPECT_EQ(a.sample_rate, b.sample_rate);
+  EXPECT_EQ(a.observer, b.observer);
+  EXPECT_EQ(a.delay, b.delay);
+  EXPECT_EQ(a.encoder_bits, b.encoder_bits);
+  EXPECT_EQ(a.noise_std, b.noise_std);
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.substeps, b.substeps);
+  EXPECT_EQ(a.output_rate, b.output_rate);
+  EXPECT_EQ(a.divergence_threshold, b.divergence_threshold);
+  for (const auto& [x, y] : {std::pair{&a.x1, &b.x1},
+                             {&a.x2, &b.x2},
+                             {&a.u, &b.u},
+                             {&a.z1, &b.z1},
+                             {&a.z2, &b.z2},
+                             {&a.z3, &b.z3}})
+    EXPECT_EQ(*x, *y);
+  EXPECT_EQ(b.x1, (Eigen::VectorXd(2) << 0.1, -0.2).finished());
+  EXPECT_EQ(b.z3, Eigen::VectorXd::Constant(2, 2.0));
+  // encoder_bits 0 means "no quantization" and is accepted from a file too.
+  EXPECT_EQ(ParseScenario(R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 1, "kappa": 0.1},
+      "simulation": {"encoder_bits": 0}})")
+                .simulation.encoder_bits,
+            0);
 }
 
 }  // namespace

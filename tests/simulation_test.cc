@@ -1,14 +1,18 @@
-#include "adrcert/simulation.h"
+#include "adrcert/simulation/simulation.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
+#include <functional>
 #include <random>
 
-#include "adrcert/exact_stability.h"
-#include "adrcert/paper_certificate.h"
-#include "adrcert/scaling.h"
-#include "adrcert/spectral.h"
+#include "adrcert/analysis/exact_stability.h"
+#include "adrcert/analysis/paper_certificate.h"
+#include "adrcert/io/scenario_json.h"
+#include "adrcert/model/scaling.h"
+#include "adrcert/numerics/spectral.h"
+#include "adrcert/workflows/scenario_models.h"
 #include "test_util.h"
 
 namespace adrcert {
@@ -65,10 +69,7 @@ TEST(Simulation, LyapunovDerivativeAlongTrajectoriesEqualsQY1Form) {
     const SimulationResult r = Simulate(req);
     ASSERT_EQ(r.status, SimulationResult::Status::kOk) << r.message << " at " << r.t_end;
     const ScaledLyapunovPair lp = SolveScaledLyapunov(g, IdentityWeights(n));
-    MatrixXd P = MatrixXd::Zero(6 * n, 6 * n);
-    P.block(0, 0, 2 * n, 2 * n) = lp.Pc;
-    P.block(2 * n, 2 * n, 3 * n, 3 * n) = lp.Po;
-    P.block(5 * n, 5 * n, n, n).setIdentity();
+    const MatrixXd P = testing::BlockP(lp.Pc, lp.Po);
     const MatrixXd Q = QY1Matrix(plant, g, lp.Pc, lp.Po);
     const VectorXd S = ErrorScalingDiagonal(n, g.omega, g.kappa);
     const double dt = r.times[1] - r.times[0];
@@ -257,7 +258,7 @@ TEST(Simulation, ConstantDisturbanceSteadyState) {
         "trajectory": {"type": "constant", "amplitude": 0}, "simulation": {"t_final": 30}})");
     const SimulationResult r = Simulate(MakeSimulationRequest(s));
     ASSERT_EQ(r.status, SimulationResult::Status::kOk);
-    const MatrixXd M = InterconnectionMatrix(s.plant, s.physical, s.compensation.w_c);
+    const MatrixXd M = InterconnectionMatrix(s.plant, s.physical(), s.compensation.w_c);
     VectorXd b = VectorXd::Zero(6);
     b[1] = 0.5;
     const VectorXd ss = -M.fullPivLu().solve(b);
@@ -325,8 +326,44 @@ TEST(Simulation, SettingsValidation) {
   r = MakeSimulationRequest(Nonlinear());
   r.trajectory = Zero(1);
   EXPECT_THROW(Simulate(r), std::invalid_argument);
-  EXPECT_NE(ValidateSimulationSettings(SimulationSettings{}, 1), "x");
   EXPECT_TRUE(ValidateSimulationSettings(SimulationSettings{}, 1).empty());
+  // Every declared rule of SimulationSettings::Serialize, and the two joint limits: the
+  // message starts with the field and its value.
+  const std::vector<std::pair<std::function<void(SimulationSettings&)>, std::string>> cases = {
+      {[](SimulationSettings& x) { x.t_final = 0.0; },
+       "simulation.t_final = 0: expected a positive"},
+      {[](SimulationSettings& x) { x.t_final = std::nan(""); }, "simulation.t_final = nan"},
+      {[](SimulationSettings& x) { x.rtol = 0.5; },
+       "simulation.rtol = 0.5: expected a number in (0, 0.1]"},
+      {[](SimulationSettings& x) { x.atol = 0.0; }, "simulation.atol = 0"},
+      {[](SimulationSettings& x) { x.sample_rate = -1.0; }, "simulation.sample_rate = -1"},
+      {[](SimulationSettings& x) { x.encoder_bits = 63; },
+       "simulation.encoder_bits = 63: expected an integer in [0, 62]"},
+      {[](SimulationSettings& x) { x.noise_std = -1.0; }, "simulation.noise_std = -1"},
+      {[](SimulationSettings& x) { x.substeps = 0; }, "simulation.substeps = 0"},
+      {[](SimulationSettings& x) { x.output_rate = 0.0; }, "simulation.output_rate = 0"},
+      {[](SimulationSettings& x) { x.divergence_threshold = 0.0; },
+       "simulation.divergence_threshold = 0"},
+      {[](SimulationSettings& x) { x.mode = static_cast<SimulationSettings::Mode>(7); },
+       "simulation.mode = 7"},
+      {[](SimulationSettings& x) { x.x1 = VectorXd::Zero(3); },
+       "simulation.initial.x1: expected 1 entries"},
+      {[](SimulationSettings& x) { x.z3 = VectorXd::Constant(1, INFINITY); },
+       "simulation.initial.z3[0] = inf"},
+      {[](SimulationSettings& x) {
+         x.mode = SimulationSettings::Mode::kSampled;
+         x.sample_rate = 1e9;
+       },
+       "simulation.sample_rate = 1000000000: expected at most 1e9 samples"},
+      {[](SimulationSettings& x) { x.output_rate = 1e6; },
+       "simulation.output_rate = 1000000: expected at most 1e7 output rows"},
+  };
+  for (const auto& [set, expected] : cases) {
+    SimulationSettings x;
+    set(x);
+    EXPECT_EQ(ValidateSimulationSettings(x, 1).rfind(expected, 0), 0u)
+        << ValidateSimulationSettings(x, 1) << " / expected " << expected;
+  }
 }
 
 }  // namespace

@@ -5,10 +5,24 @@
 #include <Eigen/Eigenvalues>
 #include <random>
 
-#include "adrcert/gains.h"
-#include "adrcert/plant.h"
+#include "adrcert/model/gains.h"
+#include "adrcert/model/plant.h"
 
 namespace adrcert::testing {
+
+/// P = diag(P̄c, P̄o, γI) assembled entry by entry (independent of the library's
+/// CompositeP, which certificate_test.cc compares with it).
+inline Eigen::MatrixXd BlockP(const Eigen::MatrixXd& Pc, const Eigen::MatrixXd& Po,
+                              double gamma = 1.0) {
+  const Eigen::Index n = Pc.rows() / 2;
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(6 * n, 6 * n);
+  for (Eigen::Index i = 0; i < 2 * n; ++i)
+    for (Eigen::Index j = 0; j < 2 * n; ++j) P(i, j) = Pc(i, j);
+  for (Eigen::Index i = 0; i < 3 * n; ++i)
+    for (Eigen::Index j = 0; j < 3 * n; ++j) P(2 * n + i, 2 * n + j) = Po(i, j);
+  for (Eigen::Index i = 5 * n; i < 6 * n; ++i) P(i, i) = gamma;
+  return P;
+}
 
 inline double Uniform(std::mt19937& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);

@@ -1,8 +1,8 @@
-#include "adrcert/trajectory.h"
+#include "adrcert/model/trajectory.h"
 
 #include <gtest/gtest.h>
 
-#include "adrcert/loop_model.h"
+#include "adrcert/model/loop_model.h"
 
 namespace adrcert {
 namespace {

@@ -3,10 +3,12 @@
 //   --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include "adrcert/certificate_search.h"
-#include "adrcert/crosscheck.h"
-#include "adrcert/lyapunov_bounds.h"
-#include "adrcert/peak_bound.h"
+#include "adrcert/analysis/certificate_search.h"
+#include "adrcert/analysis/lyapunov_bounds.h"
+#include "adrcert/analysis/peak_bound.h"
+#include "adrcert/io/scenario_json.h"
+#include "adrcert/workflows/crosscheck.h"
+#include "adrcert/workflows/scenario_models.h"
 
 namespace {
 
@@ -21,10 +23,10 @@ adrcert::Scenario Case() {
 void BM_LyapunovBoundsPoint(benchmark::State& state) {
   const adrcert::Scenario s = Case();
   const adrcert::BoundInputs in = adrcert::DeriveBoundInputs(s);
-  const adrcert::OptimizedCertificate oc = adrcert::SearchCertificate(s.plant, s.scaled);
+  const adrcert::OptimizedCertificate oc = adrcert::SearchCertificate(s.plant, s.gains);
   for (auto _ : state)
     benchmark::DoNotOptimize(
-        adrcert::ComputeLyapunovBounds(s.plant, s.scaled, oc.Pc, oc.Po, 1.0, in).Gamma_V);
+        adrcert::ComputeLyapunovBounds(s.plant, s.gains, oc.Pc, oc.Po, 1.0, in).Gamma_V);
 }
 BENCHMARK(BM_LyapunovBoundsPoint)->Unit(benchmark::kMicrosecond);
 
@@ -32,7 +34,7 @@ void BM_TightBound(benchmark::State& state) {
   const adrcert::Scenario s = Case();
   const adrcert::BoundInputs in = adrcert::DeriveBoundInputs(s);
   for (auto _ : state)
-    benchmark::DoNotOptimize(adrcert::ComputePeakBound(s.plant, s.scaled, in).peak_e1[0]);
+    benchmark::DoNotOptimize(adrcert::ComputePeakBound(s.plant, s.gains, in).peak_e1[0]);
 }
 BENCHMARK(BM_TightBound)->Unit(benchmark::kMillisecond);
 

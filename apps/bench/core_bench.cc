@@ -5,12 +5,12 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 
-#include "adrcert/exact_stability.h"
-#include "adrcert/interconnection.h"
-#include "adrcert/lyapunov.h"
-#include "adrcert/paper_certificate.h"
-#include "adrcert/positive_definite.h"
-#include "adrcert/spectral.h"
+#include "adrcert/analysis/exact_stability.h"
+#include "adrcert/analysis/interconnection.h"
+#include "adrcert/analysis/paper_certificate.h"
+#include "adrcert/numerics/lyapunov.h"
+#include "adrcert/numerics/positive_definite.h"
+#include "adrcert/numerics/spectral.h"
 
 namespace {
 

@@ -5,9 +5,10 @@
 
 #include <Eigen/Core>
 
-#include "adrcert/analysis.h"
-#include "adrcert/certificate_search.h"
-#include "adrcert/region_map.h"
+#include "adrcert/analysis/certificate_search.h"
+#include "adrcert/workflows/bandwidth.h"
+#include "adrcert/workflows/certify.h"
+#include "adrcert/workflows/region.h"
 
 namespace {
 

@@ -2,7 +2,9 @@
 //   build/bin/adrcert_sim_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include "adrcert/simulation.h"
+#include "adrcert/io/scenario_json.h"
+#include "adrcert/simulation/simulation.h"
+#include "adrcert/workflows/scenario_models.h"
 
 #ifndef ADRCERT_SOURCE_DIR
 #define ADRCERT_SOURCE_DIR "."

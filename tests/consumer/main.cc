@@ -1,8 +1,8 @@
 // Downstream use of the installed library: the paper plant's exact ω_max at κ = 0.01.
+#include <adrcert/adrcert.h>
+
 #include <cmath>
 #include <cstdio>
-
-#include "adrcert/exact_stability.h"
 
 int main() {
   const adrcert::Plant plant =

@@ -1,0 +1,121 @@
+#pragma once
+/// @file certificate_search.h
+/// The optimized block-diagonal certificate of MATH.md §7: search
+/// V = ½ ζ̄ᵀ diag(P̄c, P̄o, γI) ζ̄ over all P̄c, P̄o, γ (the Proposition's "if there exist
+/// Q_o, Q_c"), so that Q(P) = −(P A_s + A_sᵀ P)/ω ≻ 0.
+///
+/// Q(P) is affine in P, so the search is a convex problem. What is maximized is the decay
+/// margin μ(P) = λ_min(Q(P), P) (V' ≤ −ωμV in the unperturbed case): scale-free (invariant
+/// under P → sP and under the block-diagonal congruences that relate different scalings),
+/// quasi-concave, and positive iff a certificate exists. It is solved as a generalized
+/// eigenvalue problem by the method of centers (Boyd, El Ghaoui, Feron & Balakrishnan,
+/// "Linear Matrix Inequalities in System and Control Theory", SIAM 1994, §2.4) with
+/// damped-Newton analytic centers of log det(Q − cP) + log det P; existence alone (ω scans)
+/// by a phase-one SDP solved by barrier path-following with a duality-gap test. Both run
+/// in diagonally rescaled coordinates that keep the block structure. A cold start is found
+/// with NLopt (Subplex over the two block weights of the paper's Q̄ = I certificate, so the
+/// start is never worse than the paper's). Every answer is re-verified: P is rescaled to
+/// γ = 1 (the paper's V), Q_Y1 is recomputed from the block formula of
+/// (eq:general:stability:Y1) with the reported P̄c, P̄o and tested by Cholesky with margin,
+/// and on the independent construction −(P A_s + A_sᵀ P)/ω.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "adrcert/model/gains.h"
+#include "adrcert/model/plant.h"
+#include "adrcert/numerics/interval_search.h"
+#include "adrcert/numerics/positive_definite.h"
+
+namespace adrcert {
+
+struct CertificateSearchOptions {
+  /// Outer iterations of the method of centers (margin search).
+  int max_center_iterations = 400;
+  /// Newton steps allowed to the phase-one solver of the existence test.
+  int max_newton_steps = 400;
+  /// The method of centers stops when μ(P_center) − c ≤ tol·|μ|.
+  double margin_tolerance = 1e-5;
+  /// Empty when valid, else a message naming the field, its value and the constraint.
+  [[nodiscard]] std::string Validate() const;
+};
+
+/// The answer to "does a certificate exist at this ω?".
+enum class Feasibility {
+  kCertified,   ///< a P̄c, P̄o was found and passed VerifyCertificate (certificate.h).
+  kInfeasible,  ///< phase one proved max μ < 0 up to its centering accuracy: at a
+                ///< near-central point (λ² < 1e-2) the duality-gap bound s + 2Nβ < 0.
+  kUndecided,   ///< neither within the Newton-step budget (max_newton_steps), or the
+                ///< iterate left the domain: reported as "not certified", never as "no".
+};
+/// "certified", "infeasible", "undecided".
+std::string_view ToString(Feasibility f);
+
+/// The optimized certificate at one (ω, κ).
+struct OptimizedCertificate {
+  enum class Status {
+    kCertified,           ///< Q_Y1 ≻ 0 (Cholesky with margin) for the reported P̄c, P̄o,
+                          ///< confirmed on the independent construction.
+    kNotFound,            ///< the best margin found is ≤ 0: no certificate found (the
+                          ///< optimum is ≤ 0 up to solver accuracy).
+    kVerificationFailed,  ///< the search claimed a certificate that the recomputation
+                          ///< rejected (reported, never certified).
+    kNotApplicable        ///< B0 ≠ B (or w_c off): the certificate theory does not apply.
+  };
+  Status status = Status::kNotApplicable;
+  [[nodiscard]] bool certified() const { return status == Status::kCertified; }
+  Eigen::MatrixXd Pc, Po;   ///< scaled so that the ũ weight γ = 1 (the paper's V).
+  Eigen::MatrixXd QY1;      ///< Q_Y1 recomputed from Pc, Po by the block formula.
+  double lambda_min = 0.0;  ///< λ_min(Q_Y1) for the reported Pc, Po.
+  /// μ = λ_min(Q_Y1, diag(P̄c, P̄o, I)); V' ≤ −ωμV. Also set when not certified: the best
+  /// (non-positive) margin found.
+  double margin = 0.0;
+  PositiveDefiniteCheck check;    ///< the Cholesky decision on QY1.
+  std::optional<double> T_scale;  ///< valid for all T' = s·T, s ≤ T_scale (MATH.md §6).
+  Eigen::VectorXd T_cert;         ///< T_scale · T.
+  int evaluations = 0;            ///< Newton steps used.
+  std::string solver_note;        ///< how the search stopped (for reports).
+};
+/// "certified", "not_found", "verification_failed", "not_applicable".
+std::string_view ToString(OptimizedCertificate::Status s);
+
+/// Warm-startable searcher for one plant and fixed κ, K̄ (the scans' inner loop).
+class CertificateSearcher {
+ public:
+  /// @throws std::invalid_argument when the options are invalid or sizes mismatch.
+  CertificateSearcher(const Plant& plant, const ScaledGains& gains,
+                      const CertificateSearchOptions& options = {});
+  ~CertificateSearcher();
+  CertificateSearcher(const CertificateSearcher&) = delete;
+  CertificateSearcher& operator=(const CertificateSearcher&) = delete;
+
+  /// Whether a block-diagonal certificate exists at ω (phase one only: stops at the first
+  /// verified certificate). Warm-starts from the last point found.
+  Feasibility Exists(double omega);
+  /// The certificate at ω with the decay margin maximized.
+  OptimizedCertificate Optimize(double omega);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// One-shot: the optimized certificate at gains.omega.
+OptimizedCertificate SearchCertificate(const Plant& plant, const ScaledGains& gains,
+                                       const CertificateSearchOptions& options = {});
+
+/// The ω where a block-diagonal certificate exists, for fixed κ, K̄ (gains.omega ignored).
+/// An undecided point counts as not certified (the set stays sound) and is counted in the
+/// result's `undecided`. Only ω inside `exact` (the exact stable set, a superset) are searched,
+/// with the scan density of `scan` and bisection to its tolerance. An interval that reaches the
+/// start of a stable interval that itself starts at 0 is reported from 0: as ωT → 0 the (e, z̃) part
+/// of A_s is block triangular with Hurwitz diagonal blocks, which a block-diagonal P always
+/// certifies (MATH.md §3 time scaling). Empty when B0 ≠ B.
+IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledGains& gains,
+                                               const IntervalSet& exact, const LogScanOptions& scan,
+                                               const CertificateSearchOptions& options = {});
+
+}  // namespace adrcert

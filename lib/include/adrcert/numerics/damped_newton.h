@@ -1,0 +1,39 @@
+#pragma once
+/// @file damped_newton.h
+/// One damped Newton step with backtracking for maximizing a concave (barrier) function,
+/// the inner loop of both the analytic centering and the phase-one path-following of the
+/// certificate search (Boyd & Vandenberghe, Convex Optimization, 2004, §9.5 and §11.3).
+
+#include <Eigen/Core>
+#include <functional>
+#include <optional>
+#include <string_view>
+
+namespace adrcert {
+
+struct NewtonStep {
+  enum class Status {
+    kMoved,  ///< x ← x + tΔ with φ(x + tΔ) ≥ φ(x) + ¼·t·gᵀΔ (Armijo), Δ = H⁻¹g.
+    kStationary,       ///< λ² = gᵀΔ/scale ≤ 1e-14 (or not a number): no step taken.
+    kSingularHessian,  ///< the LDLᵀ solve of HΔ = g failed or gave a non-finite Δ:
+                       ///< no step taken, decrement NaN. (Eigen's LDLᵀ solves a singular
+                       ///< but finite H in the pseudo-inverse sense; H = 0 gives Δ = 0,
+                       ///< kStationary.)
+    kNoAscent,         ///< 60 halvings of t from t₀ found no Armijo point: no step taken.
+  };
+  Status status = Status::kStationary;
+  double decrement = 0.0;  ///< λ² = gᵀH⁻¹g / scale (the Newton decrement, squared);
+                           ///< NaN for kSingularHessian.
+};
+std::string_view ToString(NewtonStep::Status s);
+
+/// For φ concave with gradient g and H = −∇²φ ≻ 0 at x, φ(x) = phi_x: the Newton
+/// direction Δ = H⁻¹g, the damped length t₀ = 1/(1 + λ) when λ² > ¼ (else 1), then
+/// backtracking t ← t/2 until the Armijo test holds. `phi` returns empty outside the
+/// domain. `scale` divides the decrement (a barrier weight β: λ² of the problem φ/β).
+NewtonStep DampedNewtonStep(Eigen::VectorXd& x, double phi_x, const Eigen::VectorXd& g,
+                            const Eigen::MatrixXd& H,
+                            const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi,
+                            double scale = 1.0);
+
+}  // namespace adrcert

@@ -1,0 +1,80 @@
+#pragma once
+/// @file simulation.h
+/// The full nonlinear cascade loop of MATH.md §1 — plant, input lag, extended state
+/// observer with model gain B0, control law with w_c = ẑ3 or off, compensation h_u — in
+/// continuous time (Boost.Odeint, adaptive Dormand–Prince 5(4) with dense output, or
+/// Runge–Kutta–Fehlberg 7(8)) or as firmware runs it (controller and observer at a sample
+/// rate, observer discretized by exact zero-order hold or forward Euler, plant integrated
+/// between samples by Odeint's RK4 with the held v; optional one-sample delay, encoder
+/// quantization and seeded Gaussian measurement noise).
+
+#include <Eigen/Core>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "adrcert/analysis/interconnection.h"
+#include "adrcert/model/gains.h"
+#include "adrcert/model/loop_model.h"
+#include "adrcert/model/plant.h"
+#include "adrcert/model/trajectory.h"
+#include "adrcert/simulation/simulation_settings.h"
+
+namespace adrcert {
+
+/// Which Odeint stepper the continuous mode uses.
+enum class ContinuousIntegrator {
+  kDopri5,  ///< runge_kutta_dopri5, controlled, dense output (default).
+  kRkf78,   ///< runge_kutta_fehlberg78, controlled (an independent check).
+};
+
+struct SimulationResult {
+  enum class Status {
+    kOk,                ///< ran to t_final.
+    kDiverged,          ///< a state entry became non-finite or exceeded divergence_threshold at
+                        ///< t_end; in continuous mode also when the loop's linear part is exactly
+                        ///< unstable (α > 0, MATH.md §3), since with bounded h, h_u, q the state
+                        ///< then grows like exp(αt) (t_end = t_final).
+    kIntegratorFailed,  ///< Odeint gave up (step size underflow, no progress) at t_end;
+                        ///< `message` has its reason. Metrics are not set.
+  };
+  Status status = Status::kOk;
+  double t_end = 0.0;
+  std::string message;  ///< why it diverged (empty when ok).
+  // Metrics (per axis, valid when status is kOk):
+  Eigen::VectorXd ISE;              ///< ∫ e1² dt over the run.
+  Eigen::VectorXd ISC;              ///< ∫ v² dt over the run.
+  Eigen::VectorXd max_abs_e1;       ///< max |e1| over the run.
+  Eigen::VectorXd tail_max_abs_e1;  ///< max |e1| over the last 25 % of the run.
+  double tail_max_zeta_bar = 0.0;  ///< max ‖ζ̄‖ over the last 25 %, ζ̄ = S[e; z − ẑ; v − u]
+                                   ///< with the true total disturbance z3 = q + h − h_u.
+  int steps = 0;  ///< integrator steps (continuous) or samples (sampled).
+  /// Time series at the output rate when requested: times, and one row per time with
+  /// columns `columns` (per axis i: xd, x1, x2, u, v, z1, z2, z3, e1, e2).
+  std::vector<double> times;
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+};
+
+struct SimulationRequest {
+  Plant plant;
+  ScaledGains gains;  ///< physical gains follow from it; ω, κ also scale ζ̄.
+  DisturbanceCompensation w_c = DisturbanceCompensation::kObserver;
+  LoopModel model;
+  Trajectory trajectory;
+  SimulationSettings settings;
+  ContinuousIntegrator integrator = ContinuousIntegrator::kDopri5;
+  bool record = false;  ///< fill times/rows at settings.output_rate.
+};
+
+/// "ok", "integrator_failed", "diverged".
+std::string_view ToString(SimulationResult::Status s);
+
+/// Runs the simulation. Divergence is a status, not an exception.
+/// @throws std::invalid_argument when sizes disagree or the settings are invalid.
+SimulationResult Simulate(const SimulationRequest& request);
+
+/// Checks the settings; empty when valid, else the message naming the field.
+std::string ValidateSimulationSettings(const SimulationSettings& s, int n);
+
+}  // namespace adrcert

@@ -1,0 +1,39 @@
+#pragma once
+/// @file bandwidth.h
+/// `adrcert bandwidth`: the observer bandwidths ω that are exactly stable, and those the
+/// paper's and the optimized certificates cover, for the scenario's κ.
+
+#include <optional>
+#include <string>
+
+#include "adrcert/analysis/certificate_search.h"
+#include "adrcert/model/scenario.h"
+#include "adrcert/numerics/interval_search.h"
+
+namespace adrcert {
+
+struct BandwidthOptions {
+  LogScanOptions scan;          ///< ω range and tolerances (defaults 1e-4 … 1e6).
+  std::optional<double> kappa;  ///< overrides the scenario's κ (K̄ kept).
+  /// Scan density for the optimized-certificate set (searched only inside the exact set;
+  /// each point is a convex search, so the default is coarser than `scan`); its ends are
+  /// bisected to max(scan.relative_tolerance, 1e-8).
+  int optimized_points_per_decade = 10;
+  CertificateSearchOptions search;
+  /// Empty when valid, else a message naming the field.
+  [[nodiscard]] std::string Validate() const;
+};
+
+struct BandwidthResult {
+  double kappa = 0.0;
+  Eigen::VectorXd T;      ///< the plant's T (for ω_max·T).
+  IntervalSet exact;      ///< ω with a stable loop (§3).
+  IntervalSet paper;      ///< ω where Q_Y1 ≻ 0 with the scenario's weights (§6).
+  IntervalSet optimized;  ///< ω where an optimized block-diagonal certificate exists (§7).
+  bool certificate_applicable = true;  ///< false when B0 ≠ B or w_c is off.
+};
+
+/// @throws std::invalid_argument when the options are invalid.
+BandwidthResult Bandwidth(const Scenario& scenario, const BandwidthOptions& options);
+
+}  // namespace adrcert

@@ -1,0 +1,27 @@
+#pragma once
+/// @file certify.h
+/// `adrcert certify`: everything known at the scenario's (ω, κ).
+
+#include <optional>
+
+#include "adrcert/analysis/certificate_search.h"
+#include "adrcert/analysis/exact_stability.h"
+#include "adrcert/analysis/paper_certificate.h"
+#include "adrcert/model/scenario.h"
+#include "adrcert/workflows/crosscheck.h"
+
+namespace adrcert {
+
+/// Everything `certify` reports at the scenario's (ω, κ).
+struct CertifyResult {
+  ExactStability exact;
+  TimeConstantLimit T_limit;       ///< largest uniformly scaled T keeping the gains stable.
+  PaperCertificate paper;          ///< with the scenario's Q̄c, Q̄o; certificates assume w_c on.
+  OptimizedCertificate optimized;  ///< the optimized block-diagonal certificate (MATH.md §7).
+  CertifiedBounds bounds;          ///< MATH.md §8 for `optimized` (and a bound-tuned one).
+};
+
+/// The certificate is searched once and passed on to the bounds.
+CertifyResult Certify(const Scenario& scenario);
+
+}  // namespace adrcert

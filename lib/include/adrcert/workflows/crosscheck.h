@@ -1,0 +1,51 @@
+#pragma once
+/// @file crosscheck.h
+/// Predicted vs simulated (`adrcert crosscheck`): the certified bounds of MATH.md §8 for a
+/// scenario, and their comparison with a simulation of the full loop.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+#include "adrcert/analysis/bound_inputs.h"
+#include "adrcert/analysis/certificate_search.h"
+#include "adrcert/analysis/lyapunov_bounds.h"
+#include "adrcert/analysis/peak_bound.h"
+#include "adrcert/model/scenario.h"
+#include "adrcert/simulation/simulation.h"
+
+namespace adrcert {
+
+/// The Lyapunov bounds of the scenario's certificates: for the margin-optimal certificate
+/// (MATH.md §7) and for the one tuned to minimize the sound e1 bound.
+struct CertifiedBounds {
+  BoundInputs inputs;
+  OptimizedCertificate certificate;  ///< margin-optimal (status kNotApplicable: no theory).
+  LyapunovBounds margin_bounds;      ///< §8 for `certificate` (valid = Λ_V > 0).
+  BoundTunedCertificate tuned;       ///< §8 minimized over P.
+  /// The best of the two, per quantity (each is a valid bound): empty where none.
+  std::optional<double> ultimate_zeta, paper_ultimate_zeta;
+  std::optional<Eigen::VectorXd> ultimate_e1;
+};
+/// Searches the margin-optimal certificate (SearchCertificate), then as below.
+CertifiedBounds ComputeCertifiedBounds(const Scenario& scenario, bool tune_for_bound = true);
+/// The bounds for a certificate already found at the scenario's (ω, κ) (Certify passes its
+/// own on; it is not searched again). `tune_for_bound` adds the bound-tuned certificate.
+CertifiedBounds ComputeCertifiedBounds(const Scenario& scenario,
+                                       const OptimizedCertificate& certificate,
+                                       bool tune_for_bound = true);
+
+struct CrosscheckResult {
+  CertifiedBounds lyapunov;
+  PeakBound peak;
+  SimulationResult simulated;
+  std::optional<Eigen::VectorXd> worst_case_e1;  ///< bang-bang input response (if asked).
+  /// exp(α · 0.75 t_final), α the exact spectral abscissa: how much of an initial
+  /// transient can remain at the start of the simulated tail (the predictions are limsup
+  /// bounds; a factor near 1 means the tail is not yet the steady state).
+  double transient_factor = 0.0;
+  bool sound = false;  ///< every non-null prediction ≥ its simulated value (and the run ok).
+};
+CrosscheckResult Crosscheck(const Scenario& scenario, bool worst_case);
+
+}  // namespace adrcert

@@ -1,0 +1,104 @@
+#pragma once
+/// @file region.h
+/// Maps over (ω, κ) and T: where the loop is stable, where the paper's certificate holds,
+/// where an optimized certificate exists (MATH.md §3, §6, §7), the κ that maximizes the
+/// certified bandwidth, and the certified ω_max as a function of T.
+
+#include <Eigen/Core>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "adrcert/model/scenario.h"
+
+namespace adrcert {
+
+/// A log-spaced grid lo·(hi/lo)^(k/(count−1)), k = 0 … count−1 (count = 1: just lo).
+struct LogGrid {
+  double lo = 1.0, hi = 1.0;
+  int count = 1;
+  /// Empty when valid, else a message naming `name`, its value and the constraint.
+  [[nodiscard]] std::string Validate(const std::string& name) const;
+  [[nodiscard]] std::vector<double> Points() const;
+};
+
+struct RegionOptions {
+  LogGrid omega{1e-2, 1e3, 64};
+  LogGrid kappa{1e-3, 10.0, 64};
+  int threads = 2;  ///< worker threads (one κ row at a time each), ≥ 1.
+  /// Called after each completed κ row with (rows done, rows total), from a worker thread
+  /// under a lock. The library never prints; the CLI draws a progress line from this.
+  std::function<void(int, int)> progress;
+  /// κ range of the best-κ search (BestKappa), 0 < lo < hi.
+  double kappa_search_lo = 1e-3, kappa_search_hi = 10.0;
+  /// Factors of T for the ω_max-vs-T table (OmegaMaxVersusT), each > 0.
+  std::vector<double> T_factors{0.01, 0.1, 1.0, 10.0, 100.0};
+  /// Empty when valid, else "<field> = <value>: expected …" with the field names above
+  /// (grids as "omega.lo", "kappa.count", …).
+  [[nodiscard]] std::string Validate() const;
+};
+
+/// One grid point.
+struct RegionPoint {
+  double omega = 0.0, kappa = 0.0;
+  double spectral_abscissa = 0.0;  ///< α of the closed loop (§3).
+  bool exact_stable = false;
+  std::optional<double> paper_lambda_min;  ///< λ_min(Q_Y1) with the scenario's weights;
+                                           ///< empty when not applicable (B0 ≠ B, w_c off).
+  bool paper_certified = false;
+  /// The optimized decay margin max μ (§7); positive iff certified. Empty when not
+  /// applicable, or when the loop is exactly unstable (then no certificate can exist, by
+  /// Lyapunov's theorem, and the search is skipped).
+  std::optional<double> optimized_margin;
+  bool optimized_certified = false;
+};
+
+struct RegionMap {
+  std::vector<double> omega, kappa;  ///< the grids.
+  std::vector<RegionPoint> points;   ///< row-major: index = i_kappa · |omega| + i_omega.
+};
+
+/// @throws std::invalid_argument when the options are invalid.
+RegionMap ComputeRegionMap(const Scenario& scenario, const RegionOptions& options);
+
+/// The certified ω_max (sup of the optimized-certificate ω set, MATH.md §7) for the
+/// scenario's K̄ at a given κ; empty when no ω is certified.
+std::optional<double> CertifiedOmegaMax(const Scenario& scenario, double kappa);
+
+struct KappaSearch {
+  bool found = false;  ///< some κ in the range certifies some ω.
+  double kappa = 0.0;  ///< the best κ found.
+  double certified_omega_max = 0.0;
+  double exact_omega_max = 0.0;  ///< exact ω_max at that κ (0 when unbounded/none).
+  int evaluations = 0;
+  std::string note;  ///< how the NLopt search stopped.
+};
+
+/// Maximizes CertifiedOmegaMax over log κ ∈ [log lo, log hi]: a coarse scan (9 points)
+/// then NLopt's bounded local Subplex polish from the best scan point.
+/// @throws std::invalid_argument when the range is invalid.
+KappaSearch BestKappa(const Scenario& scenario, double kappa_lo, double kappa_hi);
+
+/// Exact and certified ω_max for T scaled by each factor (scenario's κ and K̄).
+struct TScalingRow {
+  double factor = 1.0;
+  Eigen::VectorXd T;
+  std::optional<double> exact_omega_max, certified_omega_max;
+};
+std::vector<TScalingRow> OmegaMaxVersusT(const Scenario& scenario,
+                                         const std::vector<double>& factors);
+
+/// What `adrcert region` reports: the map, the best-κ search and the ω_max-vs-T table.
+struct RegionReport {
+  RegionMap map;
+  KappaSearch best_kappa;
+  std::vector<TScalingRow> omega_max_vs_T;
+};
+
+/// The whole `region` workflow: ComputeRegionMap over the grids, BestKappa over
+/// [kappa_search_lo, kappa_search_hi], OmegaMaxVersusT at T_factors.
+/// @throws std::invalid_argument when the options are invalid.
+RegionReport Region(const Scenario& scenario, const RegionOptions& options);
+
+}  // namespace adrcert

@@ -1,0 +1,26 @@
+#pragma once
+/// @file scenario_models.h
+/// A Scenario taken apart into what the analyses and the simulator consume: the loop's
+/// nonlinear models, the simulation request and the inputs of the perturbation bounds.
+
+#include "adrcert/analysis/bound_inputs.h"
+#include "adrcert/model/loop_model.h"
+#include "adrcert/model/scenario.h"
+#include "adrcert/simulation/simulation.h"
+
+namespace adrcert {
+
+/// The scenario's models: disturbance.friction as h(x2); compensation.h_u as h1 (estimate,
+/// from ẑ2) or h2 (reference, from xd'), with the compensation's fc, ft; disturbance.q.
+LoopModel MakeLoopModel(const Scenario& scenario);
+
+/// The request for a scenario (its plant, gains, models, trajectory and settings).
+SimulationRequest MakeSimulationRequest(const Scenario& scenario);
+
+/// From the scenario's `bounds` when given, else from its models (MATH.md §8): the
+/// friction fc·tanh(ft·b) has ∂/∂b ≤ fc·ft; the compensation model is h1 (estimate) or
+/// h2 (reference); plant friction not matched by the model (a different fc, or h_u none)
+/// goes to q with qz2 = |fc_plant − fc_model|·ft; a sine q gives qt = ‖(Σ|a|ω)_i‖.
+BoundInputs DeriveBoundInputs(const Scenario& scenario);
+
+}  // namespace adrcert

@@ -1,0 +1,32 @@
+#pragma once
+/// @file tune.h
+/// `adrcert tune`: the certified (ω, κ) that minimizes a bound on the tracking error
+/// (MATH.md §8).
+
+#include <string>
+#include <string_view>
+
+#include "adrcert/model/scenario.h"
+
+namespace adrcert {
+
+/// `tune`: minimize the chosen certified e1 bound over (ω, κ) subject to a certificate
+/// existing (MATH.md §7), by NLopt Subplex over log ω ∈ [ω0/30, 30ω0], log κ ∈ [0.01, 3]
+/// from the best point of a 7×4 grid (ω0 the scenario's ω).
+enum class TuneObjective {
+  kTight,     ///< the tight L1 peak bound (peak_bound.h).
+  kLyapunov,  ///< the sound Lyapunov bound on limsup |e1| (lyapunov_bounds.h).
+};
+/// "tight" / "lyapunov".
+std::string_view ToString(TuneObjective objective);
+struct TuneResult {
+  bool found = false;
+  double omega = 0.0, kappa = 0.0;
+  double bound = 0.0;        ///< max over axes of the chosen e1 bound at the optimum.
+  double start_bound = 0.0;  ///< the same at the scenario's own (ω, κ) (0 if none).
+  int evaluations = 0;
+  std::string note;
+};
+TuneResult Tune(const Scenario& scenario, TuneObjective objective);
+
+}  // namespace adrcert

@@ -1,0 +1,428 @@
+#include "adrcert/analysis/certificate_search.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+#include <stdexcept>
+#include <utility>
+
+#include "adrcert/analysis/certificate.h"
+#include "adrcert/analysis/error_dynamics.h"
+#include "adrcert/analysis/paper_certificate.h"
+#include "adrcert/model/fields.h"
+#include "adrcert/numerics/damped_newton.h"
+#include "block_lmi.h"
+#include "check.h"
+#include "nlopt_run.h"
+
+namespace adrcert {
+
+namespace {
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using internal::LogDetPositiveDefinite;
+}  // namespace
+
+std::string_view ToString(Feasibility f) {
+  // In declaration order: kCertified, kInfeasible, kUndecided.
+  return NameByIndex(f, {"certified", "infeasible", "undecided"});
+}
+
+std::string_view ToString(OptimizedCertificate::Status s) {
+  // In declaration order: kCertified, kNotFound, kVerificationFailed, kNotApplicable.
+  return NameByIndex(s, {"certified", "not_found", "verification_failed", "not_applicable"});
+}
+
+std::string CertificateSearchOptions::Validate() const {
+  if (max_center_iterations < 1 || max_center_iterations > 1000000)
+    return "max_center_iterations = " + std::to_string(max_center_iterations) +
+           ": expected an integer in [1, 1000000]";
+  if (max_newton_steps < 10 || max_newton_steps > 1000000)
+    return "max_newton_steps = " + std::to_string(max_newton_steps) +
+           ": expected an integer in [10, 1000000]";
+  if (!(margin_tolerance > 0.0 && margin_tolerance < 1.0))
+    return "margin_tolerance = " + internal::Num(margin_tolerance) +
+           ": expected a number in (0, 1)";
+  return {};
+}
+
+// The convex search (MATH.md §7) as a generalized eigenvalue problem over block-diagonal
+// P: maximize μ = λ_min(Q(P), P) (Q(P) = −(P A_s + A_sᵀ P)/ω is affine in P), by the method
+// of centers with damped-Newton analytic centers of log det(Q̂ − cP̂) + log det P̂, in the
+// coordinates of internal::BlockLmi. A certificate exists iff max μ > 0.
+
+// Newton steps allowed per analytic center (it is usually reached in far fewer; the line
+// search keeps Q − cP ≻ 0, so μ(P) > c holds at every iterate).
+constexpr int kNewtonStepsPerCenter = 50;
+
+struct CertificateSearcher::Impl {
+  Plant plant;
+  ScaledGains gains;
+  CertificateSearchOptions options;
+  int n, N, m;
+  internal::BlockLmi lmi;
+  std::optional<MatrixXd> warm;  // last certified P (γ = 1), original coordinates
+  MatrixXd paper_P;              // the paper's P (Q̄ = I, γ = 1), the cold start
+  double omega = 0.0;
+
+  Impl(const Plant& p, const ScaledGains& g, const CertificateSearchOptions& o)
+      : plant(p), gains(g), options(o), n(p.n()), N(6 * p.n()), lmi(p.n()) {
+    internal::CheckGainsMatchPlant(g.n(), n);
+    m = lmi.variables();
+    const ScaledLyapunovPair lp = SolveScaledLyapunov(gains, IdentityWeights(n));
+    paper_P = CompositeP(lp.Pc, lp.Po, 1.0);
+  }
+
+  void Setup(double w) {
+    omega = w;
+    ScaledGains g = gains;
+    g.omega = w;
+    lmi.SetDynamics(ScaledErrorDynamicsMatrix(plant, g), w);
+  }
+
+  // Verification of a candidate: rescale to γ = 1, symmetrize, VerifyCertificate.
+  bool Verify(const MatrixXd& P, MatrixXd* Pc, MatrixXd* Po, MatrixXd* Q) const {
+    const double gamma = P(5 * n, 5 * n);
+    if (!(gamma > 0.0) || !std::isfinite(gamma)) return false;
+    MatrixXd pc = P.block(0, 0, 2 * n, 2 * n) / gamma;
+    MatrixXd po = P.block(2 * n, 2 * n, 3 * n, 3 * n) / gamma;
+    pc = 0.5 * (pc + pc.transpose()).eval();
+    po = 0.5 * (po + po.transpose()).eval();
+    ScaledGains g = gains;
+    g.omega = omega;
+    const CertificateVerification v = VerifyCertificate(plant, g, pc, po);
+    if (!v.certified()) return false;
+    if (Pc) *Pc = pc;
+    if (Po) *Po = po;
+    if (Q) *Q = v.QY1;
+    return true;
+  }
+
+  // ψ(y) = log det(Q̂ − cP̂) + log det P̂, the analytic-center barrier; empty outside.
+  std::optional<double> Psi(const VectorXd& y, double c) const {
+    const MatrixXd Ph = lmi.PHat(y);
+    const auto a = LogDetPositiveDefinite(lmi.QHat(y) - c * Ph, nullptr);
+    if (!a) return std::nullopt;
+    const auto b = LogDetPositiveDefinite(Ph, nullptr);
+    if (!b) return std::nullopt;
+    return *a + *b;
+  }
+
+  // Analytic center of {Q̂ − cP̂ ≻ 0, P̂ ≻ 0, Σ w_i P̂_ii = N} by damped Newton from a strictly
+  // feasible y (updated in place). Returns false if y is not strictly feasible.
+  bool Center(VectorXd& y, double c, int& evaluations, int max_steps) {
+    const auto& Qk = lmi.Qk();
+    const auto& Pk = lmi.Pk();
+    std::vector<MatrixXd> WL(m), VP(m);
+    VectorXd g(m);
+    MatrixXd H(m, m);
+    const auto psi = [&](const VectorXd& yy) { return Psi(yy, c); };
+    for (int it = 0; it < max_steps; ++it) {
+      const MatrixXd Ph = lmi.PHat(y);
+      MatrixXd W, V;
+      const auto a = LogDetPositiveDefinite(lmi.QHat(y) - c * Ph, &W);
+      const auto b = LogDetPositiveDefinite(Ph, &V);
+      if (!a || !b) return false;
+      ++evaluations;
+      for (int k = 0; k < m; ++k) {
+        WL[k].noalias() = W * (Qk[k] - c * Pk[k]);
+        VP[k].noalias() = V * Pk[k];
+        g[k] = WL[k].trace() + VP[k].trace();
+      }
+      for (int k = 0; k < m; ++k)
+        for (int l = k; l < m; ++l)
+          H(k, l) = H(l, k) = (WL[k].cwiseProduct(WL[l].transpose())).sum() +
+                              (VP[k].cwiseProduct(VP[l].transpose())).sum();  // −∇²ψ
+      const NewtonStep step = DampedNewtonStep(y, *a + *b, g, H, psi);
+      if (step.status != NewtonStep::Status::kMoved || step.decrement < 1e-12) return true;
+    }
+    return true;
+  }
+
+  // Phase one with the reference normalization: maximize s subject to
+  // Q̂(y) − s R ⪰ 0, P̂(y) ⪰ 0, Σ w_i P̂_ii = N, with R = P̂(y0) fixed. This is a convex SDP whose
+  // optimum s* is positive iff a certificate exists, and s = μ(P0) at the start, so s* is
+  // on the scale of the margin (not of ‖Q‖). Barrier path-following (Boyd & Vandenberghe
+  // §11.3): maximize s + β[log det(Q̂ − sR) + log det P̂], β ← β/10; at a central point
+  // s* − s ≤ 2Nβ.
+  Feasibility PhaseOne(VectorXd& y, double mu_ref, int& evaluations) {
+    const auto& Qk = lmi.Qk();
+    const auto& Pk = lmi.Pk();
+    const MatrixXd R = lmi.PHat(y);
+    const int dim = m + 1;
+    // x = [y; s].
+    VectorXd x(dim);
+    x << y, mu_ref - std::max(0.5 * std::abs(mu_ref), 1e-12);
+    const double scale = std::max(std::abs(mu_ref), 1e-12);
+    std::vector<MatrixXd> WL(m), VP(m);
+    VectorXd g(dim);
+    MatrixXd H(dim, dim);
+    auto phi = [&](const VectorXd& xx, double beta) -> std::optional<double> {
+      const VectorXd yy = xx.head(m);
+      const MatrixXd Ph = lmi.PHat(yy);
+      const auto a = LogDetPositiveDefinite(lmi.QHat(yy) - xx[m] * R, nullptr);
+      if (!a) return std::nullopt;
+      const auto b = LogDetPositiveDefinite(Ph, nullptr);
+      if (!b) return std::nullopt;
+      return xx[m] + beta * (*a + *b);
+    };
+    auto certified_at = [&](const VectorXd& xx) {
+      return xx[m] > 0.0 && Verify(lmi.ToP(xx.head(m)), nullptr, nullptr, nullptr);
+    };
+    int steps = 0;
+    for (double beta = scale / (2.0 * N); beta * 2 * N > 1e-9 * scale; beta *= 0.1) {
+      double decrement = 1.0;
+      for (int it = 0; it < 50 && steps < options.max_newton_steps; ++it, ++steps) {
+        const VectorXd yy = x.head(m);
+        const double s = x[m];
+        const MatrixXd Ph = lmi.PHat(yy);
+        MatrixXd W, V;
+        if (!LogDetPositiveDefinite(lmi.QHat(yy) - s * R, &W) || !LogDetPositiveDefinite(Ph, &V)) {
+          y = yy;
+          return Feasibility::kUndecided;
+        }
+        ++evaluations;
+        const MatrixXd WR = W * R;
+        for (int k = 0; k < m; ++k) {
+          WL[k].noalias() = W * Qk[k];
+          VP[k].noalias() = V * Pk[k];
+          g[k] = beta * (WL[k].trace() + VP[k].trace());
+        }
+        g[m] = 1.0 - beta * WR.trace();
+        for (int k = 0; k < m; ++k) {
+          for (int l = k; l < m; ++l)
+            H(k, l) = H(l, k) = beta * ((WL[k].cwiseProduct(WL[l].transpose())).sum() +
+                                        (VP[k].cwiseProduct(VP[l].transpose())).sum());
+          H(k, m) = H(m, k) = -beta * (WL[k].cwiseProduct(WR.transpose())).sum();
+        }
+        H(m, m) = beta * (WR.cwiseProduct(WR.transpose())).sum();  // H = −∇²
+        const auto phi_beta = [&](const VectorXd& xx) { return phi(xx, beta); };
+        const NewtonStep step = DampedNewtonStep(x, *phi(x, beta), g, H, phi_beta, beta);
+        // λ² of the barrier-scaled problem (NaN for a singular Hessian: then no
+        // infeasibility claim is made below).
+        decrement = step.decrement;
+        if (step.status != NewtonStep::Status::kMoved) break;
+        if (certified_at(x)) {
+          y = x.head(m);
+          return Feasibility::kCertified;
+        }
+        if (decrement < 1e-8) break;
+      }
+      // Near-central point: s* ≤ s + 2Nβ (duality gap of the central path).
+      if (decrement < 1e-2 && x[m] + 2.0 * N * beta < 0.0) {
+        y = x.head(m);
+        return Feasibility::kInfeasible;
+      }
+      if (steps >= options.max_newton_steps) {
+        y = x.head(m);
+        return Feasibility::kUndecided;
+      }
+    }
+    y = x.head(m);
+    return certified_at(x) ? Feasibility::kCertified : Feasibility::kInfeasible;
+  }
+
+  struct Search {
+    MatrixXd P;       // best P found (γ arbitrary), original coordinates
+    double mu = 0.0;  // its margin
+    int evaluations = 0;
+    std::string note;
+    bool certified_early = false;
+  };
+
+  // Method of centers for the generalized eigenvalue problem max μ(P) over block-diagonal
+  // P ≻ 0 (Boyd, El Ghaoui, Feron & Balakrishnan, LMIs in System and Control Theory, 1994,
+  // §2.4): c_k < μ(P_k); P_{k+1} = analytic center of {Q − c_k P ≻ 0, P ≻ 0, Σ w_i P̂_ii = N};
+  // c_{k+1} = c_k + θ(μ(P_{k+1}) − c_k). The analytic center needs no normalization of the
+  // margin, so the wide scale spread of Q (ω⁻² … ω², 1/(ωT)) does not hurt it. With
+  // `stop_at_certificate` it returns at the first verified certificate.
+  Search Centers(const MatrixXd& P0, bool stop_at_certificate) {
+    Search out;
+    out.P = P0;
+    out.mu = lmi.MarginOf(P0);
+    if (stop_at_certificate && Verify(P0, nullptr, nullptr, nullptr)) {
+      out.certified_early = true;
+      out.note = "warm start certifies";
+      return out;
+    }
+    lmi.Recenter(P0);
+    VectorXd y = lmi.ToY(P0);
+    const double theta = 0.9;
+    double c = out.mu - std::max(1e-3 * std::abs(out.mu), 1e-12);
+    out.note = "iteration limit";
+    for (int it = 0; it < options.max_center_iterations; ++it) {
+      if (!Center(y, c, out.evaluations, kNewtonStepsPerCenter)) {
+        out.note = "lost feasibility";
+        break;
+      }
+      const MatrixXd P1 = lmi.ToP(y);
+      const double mu1 = lmi.MarginOf(P1);
+      if (!(mu1 > c)) {  // the center must satisfy Q − cP ≻ 0: round-off has won
+        out.note = "stopped: round-off limits the margin";
+        break;
+      }
+      if (mu1 > out.mu) {
+        out.P = P1;
+        out.mu = mu1;
+        if (stop_at_certificate && mu1 > 0.0 && Verify(P1, nullptr, nullptr, nullptr)) {
+          out.certified_early = true;
+          out.note = "certificate found";
+          return out;
+        }
+      }
+      if (mu1 - c <= options.margin_tolerance * std::max(std::abs(mu1), 1e-300)) {
+        out.note = "converged";
+        break;
+      }
+      c += theta * (mu1 - c);
+      if (it % 8 == 7) {  // re-balance the coordinates around the current center
+        lmi.Recenter(out.P);
+        y = lmi.ToY(out.P);
+      }
+    }
+    return out;
+  }
+
+  // Cold start: P = diag(P̄c, β P̄o, γ I) from the paper's Lyapunov solutions, with (β, γ)
+  // maximizing μ by NLopt's Subplex over log β, log γ ∈ [−60, 60]. The paper's own point
+  // (β = γ = 1) is the first evaluated, so the start is never worse than it.
+  MatrixXd ColdStart() const {
+    const MatrixXd Pc = paper_P.block(0, 0, 2 * n, 2 * n);
+    const MatrixXd Po = paper_P.block(2 * n, 2 * n, 3 * n, 3 * n);
+    struct Data {
+      const Impl* self;
+      const MatrixXd *Pc, *Po;
+    } data{this, &Pc, &Po};
+    auto objective = [](unsigned, const double* z, double*, void* d) -> double {
+      const Data& D = *static_cast<const Data*>(d);
+      const MatrixXd P = CompositeP(*D.Pc, std::exp(z[0]) * *D.Po, std::exp(z[1]));
+      const double mu = D.self->lmi.MarginOf(P);
+      return std::isfinite(mu) ? mu : -1e300;
+    };
+    nlopt::opt o(nlopt::LN_SBPLX, 2);
+    o.set_lower_bounds(std::vector<double>{-60.0, -60.0});
+    o.set_upper_bounds(std::vector<double>{60.0, 60.0});
+    o.set_max_objective(objective, &data);
+    o.set_maxeval(300);
+    o.set_xtol_abs(1e-3);
+    o.set_initial_step(std::vector<double>{4.0, 4.0});
+    std::vector<double> z{0.0, 0.0};
+    double best = 0.0;
+    internal::RunNlopt(o, z, best, "NLopt Subplex");
+    return CompositeP(Pc, std::exp(z[0]) * Po, std::exp(z[1]));
+  }
+
+  MatrixXd StartPoint() const { return warm ? *warm : ColdStart(); }
+};
+
+CertificateSearcher::CertificateSearcher(const Plant& plant, const ScaledGains& gains,
+                                         const CertificateSearchOptions& options) {
+  if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
+  impl_ = std::make_unique<Impl>(plant, gains, options);
+}
+
+CertificateSearcher::~CertificateSearcher() = default;
+
+Feasibility CertificateSearcher::Exists(double omega) {
+  internal::CheckPositive(omega, "omega");
+  Impl& s = *impl_;
+  if (!s.plant.model_matches()) return Feasibility::kInfeasible;
+  s.Setup(omega);
+  const MatrixXd P0 = s.StartPoint();
+  MatrixXd Pc, Po;
+  if (!s.Verify(P0, &Pc, &Po, nullptr)) {
+    s.lmi.Recenter(P0);
+    VectorXd y = s.lmi.ToY(P0);
+    int evaluations = 0;
+    const Feasibility f = s.PhaseOne(y, s.lmi.MarginOf(P0), evaluations);
+    if (f != Feasibility::kCertified) return f;
+    if (!s.Verify(s.lmi.ToP(y), &Pc, &Po, nullptr)) return Feasibility::kUndecided;
+  }
+  s.warm = CompositeP(Pc, Po, 1.0);
+  return Feasibility::kCertified;
+}
+
+OptimizedCertificate CertificateSearcher::Optimize(double omega) {
+  internal::CheckPositive(omega, "omega");
+  Impl& s = *impl_;
+  OptimizedCertificate out;
+  if (!s.plant.model_matches()) return out;
+  s.Setup(omega);
+  const Impl::Search r = s.Centers(s.StartPoint(), false);
+  out.evaluations = r.evaluations;
+  out.solver_note = r.note;
+  out.margin = r.mu;
+  MatrixXd Pc, Po, Q;
+  if (!(r.mu > 0.0)) {
+    out.status = OptimizedCertificate::Status::kNotFound;
+    return out;
+  }
+  if (!s.Verify(r.P, &Pc, &Po, &Q)) {
+    out.status = OptimizedCertificate::Status::kVerificationFailed;
+    return out;
+  }
+  s.warm = CompositeP(Pc, Po, 1.0);
+  out.status = OptimizedCertificate::Status::kCertified;
+  out.Pc = Pc;
+  out.Po = Po;
+  out.QY1 = Q;
+  out.margin = GeneralizedLambdaMin(Q, CompositeP(Pc, Po, 1.0));
+  out.lambda_min = SymmetricLambdaMin(Q);
+  out.check = CheckPositiveDefinite(Q, kDefaultPositiveDefiniteMargin, true);
+  out.T_scale = CertifiedTimeConstantScale(Q, s.plant, omega);
+  if (out.T_scale) out.T_cert = *out.T_scale * s.plant.T;
+  return out;
+}
+
+OptimizedCertificate SearchCertificate(const Plant& plant, const ScaledGains& gains,
+                                       const CertificateSearchOptions& options) {
+  CertificateSearcher searcher(plant, gains, options);
+  return searcher.Optimize(gains.omega);
+}
+
+IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledGains& gains,
+                                               const IntervalSet& exact, const LogScanOptions& scan,
+                                               const CertificateSearchOptions& options) {
+  if (const std::string err = scan.Validate(); !err.empty()) throw std::invalid_argument(err);
+  IntervalSet out;
+  out.range_lo = scan.lo;
+  out.range_hi = scan.hi;
+  if (!plant.model_matches()) return out;
+  CertificateSearcher searcher(plant, gains, options);
+  for (const Interval& ev : exact.intervals) {
+    LogScanOptions sub = scan;
+    sub.lo = std::max(ev.lo, scan.lo);
+    sub.hi = ev.hi ? *ev.hi : scan.hi;
+    if (!(sub.hi > sub.lo)) continue;
+    int undecided = 0;
+    IntervalSet part = FindIntervalsLog(
+        [&](double w) {
+          const Feasibility f = searcher.Exists(w);
+          undecided += f == Feasibility::kUndecided;
+          return f == Feasibility::kCertified;
+        },
+        sub);
+    out.evaluations += part.evaluations;
+    out.undecided += undecided;
+    for (Interval iv : part.intervals) {
+      if (iv.lo_at_range_start) {
+        iv.lo_at_range_start = false;
+        if (ev.lo == 0.0) {
+          iv.lo = 0.0;  // ωT → 0 limit: always certifiable (see header)
+        } else if (ev.lo > scan.lo) {
+          // starts at the exact set's boundary (found by bisection there)
+        } else {
+          iv.lo_at_range_start = true;
+        }
+      }
+      if (!iv.hi && ev.hi) iv.hi = ev.hi;  // cannot exceed the exact stable set
+      out.intervals.push_back(iv);
+    }
+  }
+  return out;
+}
+
+}  // namespace adrcert

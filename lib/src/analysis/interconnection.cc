@@ -1,0 +1,67 @@
+#include "adrcert/analysis/interconnection.h"
+
+#include <Eigen/LU>
+
+#include "check.h"
+
+namespace adrcert {
+
+namespace {
+using Eigen::MatrixXd;
+
+// v = F ẑ with F = B0⁻¹[−Kp, −Kd, −c I] (eq:general:control law with xd = 0, h_u = 0).
+MatrixXd ControlGain(const Plant& plant, const PhysicalGains& g, DisturbanceCompensation wc) {
+  const int n = plant.n();
+  const double c = wc == DisturbanceCompensation::kObserver ? 1.0 : 0.0;
+  MatrixXd K(n, 3 * n);
+  K << -MatrixXd(g.Kp.asDiagonal()), -MatrixXd(g.Kd.asDiagonal()), -c * MatrixXd::Identity(n, n);
+  return plant.B_model.inverse() * K;
+}
+
+// Observer rows (eq:general:observer) for ẑ' given x1 in column block x1_col and ẑ in
+// columns z_col; the B0 v term is added by the caller.
+void FillObserver(const PhysicalGains& g, int n, int row, int x1_col, int z_col, MatrixXd& M) {
+  const MatrixXd K1 = g.K1.asDiagonal(), K2 = g.K2.asDiagonal(), K3 = g.K3.asDiagonal();
+  M.block(row, x1_col, n, n) = K1;
+  M.block(row + n, x1_col, n, n) = K2;
+  M.block(row + 2 * n, x1_col, n, n) = K3;
+  M.block(row, z_col, n, n) = -K1;
+  M.block(row + n, z_col, n, n) = -K2;
+  M.block(row + 2 * n, z_col, n, n) = -K3;
+  M.block(row, z_col + n, n, n) += MatrixXd::Identity(n, n);
+  M.block(row + n, z_col + 2 * n, n, n) += MatrixXd::Identity(n, n);
+}
+}  // namespace
+
+// MATH.md §3, s = [x1; x2; u; ẑ1; ẑ2; ẑ3].
+MatrixXd InterconnectionMatrix(const Plant& plant, const PhysicalGains& g,
+                               DisturbanceCompensation wc) {
+  internal::CheckGainsMatchPlant(g.n(), plant.n());
+  const int n = plant.n();
+  const MatrixXd F = ControlGain(plant, g, wc);
+  const MatrixXd Tinv = plant.T.cwiseInverse().asDiagonal();
+  MatrixXd M = MatrixXd::Zero(6 * n, 6 * n);
+  M.block(0, n, n, n).setIdentity();    // x1' = x2
+  M.block(n, 2 * n, n, n) = plant.B;    // x2' = B u
+  M.block(2 * n, 2 * n, n, n) = -Tinv;  // u' = T⁻¹(v − u)
+  M.block(2 * n, 3 * n, n, 3 * n) = Tinv * F;
+  FillObserver(g, n, 3 * n, 0, 3 * n, M);                // ẑ' (eq:general:observer)
+  M.block(4 * n, 3 * n, n, 3 * n) += plant.B_model * F;  // + B0 v in ẑ2'
+  return M;
+}
+
+// The same loop with u ≡ v (T → 0), on [x1; x2; ẑ1; ẑ2; ẑ3].
+MatrixXd ReducedInterconnectionMatrix(const Plant& plant, const PhysicalGains& g,
+                                      DisturbanceCompensation wc) {
+  internal::CheckGainsMatchPlant(g.n(), plant.n());
+  const int n = plant.n();
+  const MatrixXd F = ControlGain(plant, g, wc);
+  MatrixXd M = MatrixXd::Zero(5 * n, 5 * n);
+  M.block(0, n, n, n).setIdentity();
+  M.block(n, 2 * n, n, 3 * n) = plant.B * F;
+  FillObserver(g, n, 2 * n, 0, 2 * n, M);
+  M.block(3 * n, 2 * n, n, 3 * n) += plant.B_model * F;
+  return M;
+}
+
+}  // namespace adrcert

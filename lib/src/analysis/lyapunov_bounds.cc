@@ -1,0 +1,151 @@
+#include "adrcert/analysis/lyapunov_bounds.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+
+#include "adrcert/analysis/certificate.h"
+#include "adrcert/analysis/error_dynamics.h"
+#include "adrcert/model/scaling.h"
+#include "adrcert/numerics/positive_definite.h"
+#include "check.h"
+#include "nlopt_run.h"
+
+namespace adrcert {
+
+namespace {
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+double Norm2(const MatrixXd& M) {
+  if (M.size() == 0) return 0.0;
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es(M * M.transpose(), Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(es.eigenvalues().maxCoeff(), 0.0));
+}
+
+}  // namespace
+
+// MATH.md §8 (x2' from the e2 row of the error dynamics, ẑ2' with v substituted).
+SignalDerivativeMaps DerivativeMaps(const Plant& plant, const PhysicalGains& p) {
+  const int n = plant.n(), N = 6 * n;
+  const MatrixXd I = MatrixXd::Identity(n, n), Z = MatrixXd::Zero(n, n);
+  auto D = [](const VectorXd& v) { return MatrixXd(v.asDiagonal()); };
+  SignalDerivativeMaps L{MatrixXd(n, N), MatrixXd(n, N), MatrixXd(n, N), MatrixXd(n, N),
+                         MatrixXd(n, N)};
+  L.x1 << Z, -I, Z, Z, Z, Z;
+  L.x2 << D(p.Kp), D(p.Kd), D(p.Kp), D(p.Kd), I, -plant.B;
+  L.z1 << Z, -I, D(p.K1), -I, Z, Z;
+  L.z2 << D(p.Kp), D(p.Kd), D(p.Kp + p.K2), D(p.Kd), Z, Z;
+  L.u << Z, Z, Z, Z, Z, D(plant.T.cwiseInverse());
+  return L;
+}
+
+// MATH.md §8.
+LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& g, const MatrixXd& Pc,
+                                     const MatrixXd& Po, double gamma, const BoundInputs& in) {
+  const int n = plant.n(), N = 6 * n;
+  internal::CheckGainsMatchPlant(g.n(), n);
+  internal::CheckMatrixSize(Pc, 2 * n, 2 * n, "Pc");
+  internal::CheckMatrixSize(Po, 3 * n, 3 * n, "Po");
+  const double w = g.omega;
+  const PhysicalGains p = ToPhysical(g);
+  const SignalDerivativeMaps L = DerivativeMaps(plant, p);
+  const VectorXd Sinv = ErrorScalingDiagonal(n, w, g.kappa).cwiseInverse();
+  auto scaled = [&](const MatrixXd& L) { return Norm2(L * Sinv.asDiagonal()); };
+  const double nx1 = scaled(L.x1), nx2 = scaled(L.x2), nz1 = scaled(L.z1), nz2 = scaled(L.z2),
+               nu = scaled(L.u);
+  const DerivativeBounds& d = in.d;
+  const double ha = d.h1a + d.h2a, hb = d.h1b + d.h2b;
+  const double lin_hu = d.h1a * nz1 + d.h1b * nz2, const_hu = ha * in.xb1 + hb * in.xb2;
+  const double lin_h = ha * nx1 + hb * nx2, const_h = ha * in.xb1 + hb * in.xb2;
+  const double lin_q = d.qz1 * nx1 + d.qz2 * nx2 + d.qu * nu;
+  const double const_q = d.qz1 * in.xb1 + d.qz2 * in.xb2 + d.qt;
+  const double poc1 = Norm2(Po * C1(n));
+  const double binv = Norm2(plant.B.inverse());
+  LyapunovBounds out;
+  out.a = poc1 / (w * w) * (lin_q + lin_h + lin_hu) + gamma * binv * lin_hu;
+  out.b = poc1 / (w * w) * (const_q + const_h + const_hu) + gamma * binv * (in.xb3 + const_hu);
+  const MatrixXd P = CompositeP(Pc, Po, gamma);
+  // Q_Y1 for this P (MATH.md §6).
+  const MatrixXd Q = LyapunovDecreaseMatrix(P, ScaledErrorDynamicsMatrix(plant, g), w);
+  out.lambda_min_QY1 = SymmetricLambdaMin(0.5 * (Q + Q.transpose()));
+  out.Lambda_V = 0.5 * w * out.lambda_min_QY1 - out.a;
+  out.Gamma_V = out.b;
+  Eigen::SelfAdjointEigenSolver<MatrixXd> ep(0.5 * (P + P.transpose()), Eigen::EigenvaluesOnly);
+  const double pmin = ep.eigenvalues()(0), pmax = ep.eigenvalues()(N - 1);
+  out.valid = out.Lambda_V > 0.0 && pmin > 0.0 && std::isfinite(out.Gamma_V);
+  if (!out.valid) return out;
+  const double r = out.Gamma_V / out.Lambda_V;
+  out.paper_ultimate_zeta = r;
+  out.ultimate_zeta = std::sqrt(pmax / pmin) * r;
+  const MatrixXd Pinv = P.inverse();
+  out.ultimate_e1.resize(n);
+  for (int i = 0; i < n; ++i) out.ultimate_e1[i] = r * std::sqrt(pmax * Pinv(i, i));
+  return out;
+}
+
+BoundTunedCertificate TuneCertificateForBound(const Plant& plant, const ScaledGains& g,
+                                              const MatrixXd& Pc0, const MatrixXd& Po0,
+                                              const BoundInputs& in) {
+  const int n = plant.n();
+  BoundTunedCertificate out;
+  const int nc = 2 * n, no = 3 * n;
+  const int mc = nc * (nc + 1) / 2, mo = no * (no + 1) / 2;
+  auto unpack = [&](const double* x, MatrixXd& Pc, MatrixXd& Po) {
+    MatrixXd Lc = MatrixXd::Zero(nc, nc), Lo = MatrixXd::Zero(no, no);
+    int k = 0;
+    for (int i = 0; i < nc; ++i)
+      for (int j = 0; j <= i; ++j) Lc(i, j) = x[k++];
+    for (int i = 0; i < no; ++i)
+      for (int j = 0; j <= i; ++j) Lo(i, j) = x[k++];
+    Pc = Lc * Lc.transpose();
+    Po = Lo * Lo.transpose();
+  };
+  std::vector<double> x;
+  {
+    const MatrixXd Lc = Eigen::LLT<MatrixXd>(Pc0).matrixL(),
+                   Lo = Eigen::LLT<MatrixXd>(Po0).matrixL();
+    for (int i = 0; i < nc; ++i)
+      for (int j = 0; j <= i; ++j) x.push_back(Lc(i, j));
+    for (int i = 0; i < no; ++i)
+      for (int j = 0; j <= i; ++j) x.push_back(Lo(i, j));
+  }
+  struct Data {
+    decltype(unpack)* unpack_fn;
+    const Plant* plant;
+    const ScaledGains* g;
+    const BoundInputs* in;
+    int evals = 0;
+  } data{&unpack, &plant, &g, &in};
+  auto objective = [](unsigned, const double* z, double*, void* vd) -> double {
+    Data& D = *static_cast<Data*>(vd);
+    ++D.evals;
+    MatrixXd Pc, Po;
+    (*D.unpack_fn)(z, Pc, Po);
+    const LyapunovBounds b = ComputeLyapunovBounds(*D.plant, *D.g, Pc, Po, 1.0, *D.in);
+    if (!b.valid) return 1e300;
+    return b.ultimate_e1.maxCoeff();
+  };
+  nlopt::opt o(nlopt::LN_SBPLX, static_cast<unsigned>(mc + mo));
+  o.set_min_objective(objective, &data);
+  o.set_maxeval(400 * (mc + mo));
+  o.set_xtol_rel(1e-6);
+  std::vector<double> step(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    step[i] = 0.1 * std::max(std::abs(x[i]), 1e-3 * std::abs(x[0]) + 1e-300);
+  o.set_initial_step(step);
+  double best = 0.0;
+  out.note = internal::RunNlopt(o, x, best, "NLopt Subplex");
+  out.evaluations = data.evals;
+  unpack(x.data(), out.Pc, out.Po);
+  out.bounds = ComputeLyapunovBounds(plant, g, out.Pc, out.Po, 1.0, in);
+  // Re-verify: the certificate behind a bound must be a certificate.
+  out.found = out.bounds.valid && VerifyCertificate(plant, g, out.Pc, out.Po).certified();
+  return out;
+}
+
+}  // namespace adrcert

@@ -1,0 +1,130 @@
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "report_common.h"
+
+namespace adrcert {
+
+using namespace internal;  // the shared report helpers (report_common.h)
+
+std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
+  json j;
+  j["scenario"] = ScenarioJson(s, s.gains);
+  json ex;
+  ex["stable"] = r.exact.stable;
+  ex["spectral_abscissa"] = JsonNumber(r.exact.spectral_abscissa);
+  json poles = json::array();
+  for (Eigen::Index i = 0; i < r.exact.poles.size(); ++i)
+    poles.push_back(
+        json::array({JsonNumber(r.exact.poles[i].real()), JsonNumber(r.exact.poles[i].imag())}));
+  ex["poles"] = poles;
+  ex["T_max_status"] = ToString(r.T_limit.status);
+  ex["T_max"] = r.T_limit.status == TimeConstantLimit::Status::kFound ? JsonVector(r.T_limit.T_max)
+                                                                      : json(nullptr);
+  j["exact"] = ex;
+
+  const PaperCertificate& p = r.paper;
+  json pc;
+  pc["status"] = ToString(p.status);
+  pc["certified"] = p.certified();
+  pc["Qc"] = JsonMatrix(p.Qc);
+  pc["Qo"] = JsonMatrix(p.Qo);
+  const bool have = p.status != PaperCertificate::Status::kNotApplicable;
+  pc["QY1"] = have ? JsonMatrix(p.QY1) : json(nullptr);
+  pc["lambda_min"] = have ? JsonNumber(p.lambda_min) : json(nullptr);
+  pc["decay_margin"] = have ? JsonNumber(p.decay_margin) : json(nullptr);
+  pc["Pc"] = have ? JsonMatrix(p.lyapunov.Pc) : json(nullptr);
+  pc["Po"] = have ? JsonMatrix(p.lyapunov.Po) : json(nullptr);
+  pc["lyapunov_residual"] = have ? json{{"c", JsonNumber(p.lyapunov.residual_c)},
+                                        {"o", JsonNumber(p.lyapunov.residual_o)}}
+                                 : json(nullptr);
+  pc["identity_mismatch"] = have ? JsonNumber(p.identity_mismatch) : json(nullptr);
+  pc["pd_margin"] = JsonNumber(kDefaultPositiveDefiniteMargin);
+  pc["scaled_lambda_min"] = have ? JsonNumber(p.check.scaled_lambda_min) : json(nullptr);
+  pc["T_cert"] = have && p.T_scale ? JsonVector(p.T_cert) : json(nullptr);
+  j["paper_certificate"] = pc;
+  j["optimized_certificate"] = OptimizedJson(r.optimized);
+  j["bounds"] = BoundsJson(r.bounds);
+  return j.dump(2);
+}
+
+std::string CertifyText(const Scenario& s, const CertifyResult& r) {
+  const PhysicalGains physical = s.physical();
+  std::ostringstream o;
+  o << "adrcert certify: " << s.source << "\n" << PlantLine(s, s.gains);
+  o << "point:  omega = " << Fmt(s.gains.omega) << " rad/s, kappa = " << Fmt(s.gains.kappa)
+    << "  (physical Kp " << VecText(physical.Kp) << ", Kd " << VecText(physical.Kd) << ", K1 "
+    << VecText(physical.K1) << ", K2 " << VecText(physical.K2) << ", K3 " << VecText(physical.K3)
+    << ")\n\n";
+  o << "exact closed loop (MATH.md §3)\n";
+  o << "  stable:             " << (r.exact.stable ? "yes" : "NO") << "\n";
+  o << "  spectral abscissa:  " << Fmt(r.exact.spectral_abscissa) << " 1/s\n";
+  o << "  largest T:          ";
+  switch (r.T_limit.status) {
+    case TimeConstantLimit::Status::kFound:
+      o << VecText(r.T_limit.T_max)
+        << " s (these gains are stable for every T' = s*T, s <= " << Fmt(r.T_limit.scale) << ")\n";
+      break;
+    case TimeConstantLimit::Status::kStableThroughout:
+      o << "no limit found (stable up to " << Fmt(r.T_limit.scale) << " x T)\n";
+      break;
+    case TimeConstantLimit::Status::kUnstableAsTtoZero:
+      o << "none (unstable even as T -> 0)\n";
+      break;
+  }
+  const PaperCertificate& p = r.paper;
+  o << "\npaper certificate Q_Y1 ≻ 0 (MATH.md §6)";
+  if (p.status == PaperCertificate::Status::kNotApplicable) {
+    o << "\n  not applicable: the certificate theory assumes w_c = z3 and B_model = B\n";
+    return o.str();
+  }
+  const bool identity = p.Qc.isIdentity(0.0) && p.Qo.isIdentity(0.0);
+  o << (identity ? ", Qc = Qo = I\n" : ", with the scenario's Qc, Qo\n");
+  o << "  certified:          " << (p.certified() ? "yes" : "no") << " (" << ToString(p.status)
+    << ")\n";
+  o << "  lambda_min(Q_Y1):   " << Fmt(p.lambda_min) << "\n";
+  o << "  decay margin mu:    " << Fmt(p.decay_margin)
+    << "  (lambda_min(Q_Y1, P); V' <= -omega*mu*V when positive)\n";
+  o << "  valid for T <=      "
+    << (p.T_scale ? VecText(p.T_cert) + " s" : std::string("no T (Q_Y1 fails even as T -> 0)"))
+    << "\n";
+  o << "  checks:             Lyapunov residuals " << Fmt(p.lyapunov.residual_c, "%.1e") << ", "
+    << Fmt(p.lyapunov.residual_o, "%.1e") << "; identity Q_Y1 = -(P A_s + A_s' P)/omega to "
+    << Fmt(p.identity_mismatch, "%.1e") << "\n";
+  const OptimizedCertificate& q = r.optimized;
+  o << "\noptimized block-diagonal certificate (MATH.md §7: any Qc, Qo > 0)\n";
+  o << "  certified:          " << (q.certified() ? "yes" : "no") << " (" << ToString(q.status)
+    << ")\n";
+  if (q.certified()) {
+    o << "  decay margin mu:    " << Fmt(q.margin)
+      << "  (V' <= -omega*mu*V; paper's: " << Fmt(p.decay_margin) << ")\n";
+    o << "  lambda_min(Q_Y1):   " << Fmt(q.lambda_min) << "\n";
+    o << "  Pc = " << MatText(q.Pc, "%.12g") << "\n  Po = " << MatText(q.Po, "%.12g")
+      << "\n  (u-weight 1; Qc = -(Hc'Pc + Pc Hc), Qo likewise; full precision in the JSON "
+         "report)\n";
+    o << "  valid for T <=      "
+      << (q.T_scale ? VecText(q.T_cert) + " s" : std::string("(no T bound found)")) << "\n";
+  } else {
+    o << "  best decay margin:  " << Fmt(q.margin)
+      << " (<= 0: no block-diagonal certificate found at this omega)\n";
+  }
+  const CertifiedBounds& b = r.bounds;
+  o << "\nperturbation bounds (MATH.md §8; derivative bounds from the " << b.inputs.source << ")\n";
+  if (b.margin_bounds.valid) {
+    o << "  Lambda_V, Gamma_V:  " << Fmt(b.margin_bounds.Lambda_V) << ", "
+      << Fmt(b.margin_bounds.Gamma_V) << "  (margin-optimal certificate)\n";
+  } else {
+    o << "  Lambda_V, Gamma_V:  no bound (" << (q.certified() ? "Lambda_V <= 0" : "no certificate")
+      << ")\n";
+  }
+  if (b.ultimate_e1) {
+    o << "  limsup |e1| <=      " << VecText(*b.ultimate_e1) << "\n";
+    o << "  limsup |zeta_bar| <= " << Fmt(*b.ultimate_zeta)
+      << "  (the paper's Gamma_V/Lambda_V: " << Fmt(*b.paper_ultimate_zeta) << ")\n";
+    o << "  (the tight L1 bound and a simulation: adrcert crosscheck)\n";
+  }
+  return o.str();
+}
+
+}  // namespace adrcert

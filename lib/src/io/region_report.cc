@@ -1,0 +1,120 @@
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "report_common.h"
+
+namespace adrcert {
+
+using namespace internal;  // the shared report helpers (report_common.h)
+
+namespace {
+
+std::string CsvNum(const std::optional<double>& x) {
+  if (!x || !std::isfinite(*x)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", *x);
+  return buf;
+}
+}  // namespace
+
+std::string RegionCsv(const RegionMap& map) {
+  std::string out =
+      "omega,kappa,spectral_abscissa,exact_stable,paper_lambda_min,paper_certified,"
+      "optimized_margin,optimized_certified\n";
+  for (const RegionPoint& p : map.points) {
+    out += CsvNum(p.omega) + "," + CsvNum(p.kappa) + "," + CsvNum(p.spectral_abscissa) + "," +
+           (p.exact_stable ? "1" : "0") + "," + CsvNum(p.paper_lambda_min) + "," +
+           (p.paper_certified ? "1" : "0") + "," + CsvNum(p.optimized_margin) + "," +
+           (p.optimized_certified ? "1" : "0") + "\n";
+  }
+  return out;
+}
+
+std::string RegionJson(const Scenario& s, const RegionReport& r) {
+  json j;
+  j["scenario"] = ScenarioJson(s, s.gains);
+  j["omega"] = json::array();
+  for (double w : r.map.omega) j["omega"].push_back(JsonNumber(w));
+  j["kappa"] = json::array();
+  for (double k : r.map.kappa) j["kappa"].push_back(JsonNumber(k));
+  // Per-field 2-D arrays, rows over κ, columns over ω.
+  json alpha = json::array(), lam = json::array(), mu = json::array();
+  const std::size_t nw = r.map.omega.size();
+  for (std::size_t ik = 0; ik < r.map.kappa.size(); ++ik) {
+    json a = json::array(), l = json::array(), m = json::array();
+    for (std::size_t iw = 0; iw < nw; ++iw) {
+      const RegionPoint& p = r.map.points[ik * nw + iw];
+      a.push_back(JsonNumber(p.spectral_abscissa));
+      l.push_back(Optional(p.paper_lambda_min));
+      m.push_back(Optional(p.optimized_margin));
+    }
+    alpha.push_back(a);
+    lam.push_back(l);
+    mu.push_back(m);
+  }
+  j["exact"]["spectral_abscissa"] = alpha;
+  j["paper_certificate"]["lambda_min"] = lam;
+  j["optimized_certificate"]["margin"] = mu;
+  json bk;
+  bk["found"] = r.best_kappa.found;
+  bk["kappa"] = r.best_kappa.found ? JsonNumber(r.best_kappa.kappa) : json(nullptr);
+  bk["certified_omega_max"] =
+      r.best_kappa.found ? JsonNumber(r.best_kappa.certified_omega_max) : json(nullptr);
+  bk["exact_omega_max"] = r.best_kappa.found && r.best_kappa.exact_omega_max > 0
+                              ? JsonNumber(r.best_kappa.exact_omega_max)
+                              : json(nullptr);
+  bk["evaluations"] = r.best_kappa.evaluations;
+  bk["note"] = r.best_kappa.note;
+  j["best_kappa"] = bk;
+  json rows = json::array();
+  for (const TScalingRow& t : r.omega_max_vs_T)
+    rows.push_back({{"T_factor", JsonNumber(t.factor)},
+                    {"T", JsonVector(t.T)},
+                    {"exact_omega_max", Optional(t.exact_omega_max)},
+                    {"certified_omega_max", Optional(t.certified_omega_max)}});
+  j["omega_max_vs_T"] = rows;
+  return j.dump(2);
+}
+
+std::string RegionText(const Scenario& s, const RegionReport& r) {
+  std::ostringstream o;
+  o << "adrcert region: " << s.source << "\n" << PlantLine(s, s.gains);
+  int stable = 0, paper = 0, opt = 0;
+  for (const RegionPoint& p : r.map.points) {
+    stable += p.exact_stable;
+    paper += p.paper_certified;
+    opt += p.optimized_certified;
+  }
+  o << "grid: " << r.map.omega.size() << " omega in [" << Fmt(r.map.omega.front()) << ", "
+    << Fmt(r.map.omega.back()) << "] x " << r.map.kappa.size() << " kappa in ["
+    << Fmt(r.map.kappa.front()) << ", " << Fmt(r.map.kappa.back()) << "] (log-spaced)\n";
+  o << "points: " << r.map.points.size() << "; exactly stable " << stable
+    << "; optimized certificate " << opt << "; paper certificate " << paper << "\n\n";
+  if (r.best_kappa.found) {
+    o << "kappa maximizing the certified omega_max: kappa = " << Fmt(r.best_kappa.kappa)
+      << ", certified omega_max = " << Fmt(r.best_kappa.certified_omega_max) << " rad/s";
+    if (r.best_kappa.exact_omega_max > 0)
+      o << " (exact " << Fmt(r.best_kappa.exact_omega_max) << ", ratio "
+        << Fmt(r.best_kappa.certified_omega_max / r.best_kappa.exact_omega_max, "%.3f") << ")";
+    o << "\n  [" << r.best_kappa.note << ", " << r.best_kappa.evaluations << " evaluations]\n\n";
+  } else {
+    o << "kappa search: " << r.best_kappa.note << "\n\n";
+  }
+  o << "omega_max versus T (kappa = " << Fmt(s.gains.kappa) << ")\n";
+  o << "  T factor   T [s]            exact omega_max   certified omega_max   ratio\n";
+  for (const TScalingRow& t : r.omega_max_vs_T) {
+    char line[200];
+    const std::string ex = t.exact_omega_max ? Fmt(*t.exact_omega_max) : "unbounded";
+    const std::string ce = t.certified_omega_max ? Fmt(*t.certified_omega_max) : "none";
+    const std::string ra = t.exact_omega_max && t.certified_omega_max
+                               ? Fmt(*t.certified_omega_max / *t.exact_omega_max, "%.3f")
+                               : "-";
+    std::snprintf(line, sizeof line, "  %-9s  %-15s  %-16s  %-20s  %s\n", Fmt(t.factor).c_str(),
+                  VecText(t.T).c_str(), ex.c_str(), ce.c_str(), ra.c_str());
+    o << line;
+  }
+  return o.str();
+}
+
+}  // namespace adrcert

@@ -1,0 +1,137 @@
+#include "report_common.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace adrcert::internal {
+
+json Intervals(const IntervalSet& set) {
+  json a = json::array();
+  for (const Interval& iv : set.intervals)
+    a.push_back(json::array({JsonNumber(iv.lo), iv.hi ? JsonNumber(*iv.hi) : json(nullptr)}));
+  return a;
+}
+
+json ScenarioJson(const Scenario& s, const ScaledGains& g) {
+  json j;
+  j["source"] = s.source;
+  j["n"] = s.n();
+  j["B"] = JsonMatrix(s.plant.B);
+  j["B_model"] = JsonMatrix(s.plant.B_model);
+  j["T"] = JsonVector(s.plant.T);
+  j["w_c"] = s.compensation.w_c == DisturbanceCompensation::kObserver;
+  j["gains_form"] = ToString(s.gains_form);
+  j["omega"] = JsonNumber(g.omega);
+  j["kappa"] = JsonNumber(g.kappa);
+  j["observer"] = json::array({JsonVector(g.k1), JsonVector(g.k2), JsonVector(g.k3)});
+  j["controller"] = json::array({JsonVector(g.kp), JsonVector(g.kd)});
+  const PhysicalGains p = ToPhysical(g);
+  j["physical"] = {{"Kp", JsonVector(p.Kp)},
+                   {"Kd", JsonVector(p.Kd)},
+                   {"K1", JsonVector(p.K1)},
+                   {"K2", JsonVector(p.K2)},
+                   {"K3", JsonVector(p.K3)}};
+  return j;
+}
+
+json OptimizedJson(const OptimizedCertificate& o) {
+  json j;
+  j["status"] = ToString(o.status);
+  j["certified"] = o.certified();
+  j["margin"] = o.certified() ? JsonNumber(o.margin) : json(nullptr);
+  j["lambda_min"] = o.certified() ? JsonNumber(o.lambda_min) : json(nullptr);
+  j["Pc"] = o.certified() ? JsonMatrix(o.Pc) : json(nullptr);
+  j["Po"] = o.certified() ? JsonMatrix(o.Po) : json(nullptr);
+  j["QY1"] = o.certified() ? JsonMatrix(o.QY1) : json(nullptr);
+  j["T_cert"] = o.certified() && o.T_scale ? JsonVector(o.T_cert) : json(nullptr);
+  j["evaluations"] = o.evaluations;
+  j["solver_note"] = o.solver_note;
+  return j;
+}
+
+json BoundsJson(const CertifiedBounds& b) {
+  json j;
+  const bool v = b.margin_bounds.valid;
+  j["Lambda_V"] = v ? JsonNumber(b.margin_bounds.Lambda_V) : json(nullptr);
+  j["Gamma_V"] = v ? JsonNumber(b.margin_bounds.Gamma_V) : json(nullptr);
+  j["ultimate_zeta"] = b.ultimate_zeta ? JsonNumber(*b.ultimate_zeta) : json(nullptr);
+  j["paper_ultimate_zeta"] =
+      b.paper_ultimate_zeta ? JsonNumber(*b.paper_ultimate_zeta) : json(nullptr);
+  j["ultimate_e1"] = b.ultimate_e1 ? JsonVector(*b.ultimate_e1) : json(nullptr);
+  j["margin_certificate"] = {
+      {"valid", v},
+      {"ultimate_zeta", v ? JsonNumber(b.margin_bounds.ultimate_zeta) : json(nullptr)},
+      {"ultimate_e1", v ? JsonVector(b.margin_bounds.ultimate_e1) : json(nullptr)}};
+  const bool t = b.tuned.found;
+  j["bound_tuned_certificate"] = {
+      {"found", t},
+      {"Pc", t ? JsonMatrix(b.tuned.Pc) : json(nullptr)},
+      {"Po", t ? JsonMatrix(b.tuned.Po) : json(nullptr)},
+      {"Lambda_V", t ? JsonNumber(b.tuned.bounds.Lambda_V) : json(nullptr)},
+      {"Gamma_V", t ? JsonNumber(b.tuned.bounds.Gamma_V) : json(nullptr)},
+      {"ultimate_zeta", t ? JsonNumber(b.tuned.bounds.ultimate_zeta) : json(nullptr)},
+      {"ultimate_e1", t ? JsonVector(b.tuned.bounds.ultimate_e1) : json(nullptr)}};
+  // The derivative bounds by their declared field list (derivative_bounds.h).
+  json in = JsonFieldWriter::Write(b.inputs.d);
+  in["source"] = b.inputs.source;
+  in["xb1"] = b.inputs.xb1;
+  in["xb2"] = b.inputs.xb2;
+  in["xb3"] = b.inputs.xb3;
+  j["inputs"] = in;
+  return j;
+}
+
+std::string Fmt(double x, const char* f) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
+std::string VecText(const Eigen::VectorXd& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (i) s += ", ";
+    s += Fmt(v[i]);
+  }
+  return s + "]";
+}
+
+std::string MatText(const Eigen::MatrixXd& M, const char* fmt) {
+  std::string s = "[";
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    if (r) s += "; ";
+    for (Eigen::Index c = 0; c < M.cols(); ++c) {
+      if (c) s += " ";
+      s += Fmt(M(r, c), fmt);
+    }
+  }
+  return s + "]";
+}
+
+std::string IntervalsText(const IntervalSet& set) {
+  if (set.empty()) return "none in [" + Fmt(set.range_lo) + ", " + Fmt(set.range_hi) + "]";
+  std::string s;
+  for (const Interval& iv : set.intervals) {
+    if (!s.empty()) s += " U ";
+    s += iv.lo == 0.0 ? "(" : "[";
+    s += Fmt(iv.lo, "%.10g");
+    s += ", ";
+    s += iv.hi ? Fmt(*iv.hi, "%.10g") + "]" : std::string("beyond range)");
+    if (iv.lo_at_range_start) s += " (lower end = range start)";
+  }
+  return s;
+}
+
+std::string PlantLine(const Scenario& s, const ScaledGains& g) {
+  std::ostringstream o;
+  o << "plant:  n = " << s.n() << ", B = " << MatText(s.plant.B);
+  if (!s.plant.model_matches()) o << ", B_model = " << MatText(s.plant.B_model);
+  o << ", T = " << VecText(s.plant.T) << " s, w_c = "
+    << (s.compensation.w_c == DisturbanceCompensation::kObserver ? "z3 (ADRC)" : "off") << "\n";
+  o << "gains:  observer K1..K3 = " << VecText(g.k1) << " " << VecText(g.k2) << " " << VecText(g.k3)
+    << ", controller Kp, Kd = " << VecText(g.kp) << " " << VecText(g.kd)
+    << " (scaled), kappa = " << Fmt(g.kappa) << "\n";
+  return o.str();
+}
+}  // namespace adrcert::internal

@@ -1,0 +1,25 @@
+#pragma once
+// Internal: what the report writers of every command share (io/report.h). Not installed.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+#include "adrcert/io/report.h"
+#include "json_fields.h"
+
+namespace adrcert::internal {
+
+json Intervals(const IntervalSet& set);
+/// The scenario as every JSON report echoes it, with the gains `g` evaluated.
+json ScenarioJson(const Scenario& s, const ScaledGains& g);
+json OptimizedJson(const OptimizedCertificate& o);
+json BoundsJson(const CertifiedBounds& b);
+inline json Optional(const std::optional<double>& x) { return x ? JsonNumber(*x) : json(nullptr); }
+std::string Fmt(double x, const char* f = "%.6g");
+std::string VecText(const Eigen::VectorXd& v);
+std::string MatText(const Eigen::MatrixXd& M, const char* fmt = "%.6g");
+std::string IntervalsText(const IntervalSet& set);
+std::string PlantLine(const Scenario& s, const ScaledGains& g);
+
+}  // namespace adrcert::internal

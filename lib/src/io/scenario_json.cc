@@ -1,0 +1,339 @@
+#include "adrcert/io/scenario_json.h"
+
+#include <fstream>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "json_fields.h"
+
+namespace adrcert {
+
+namespace {
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using internal::CheckObject;
+using internal::Fail;
+using internal::json;
+using internal::Num;
+using internal::Show;
+using internal::Sub;
+
+double Positive(const json& j, const std::string& path) {
+  return internal::ReadNumber(j, path, NumberRule::Positive());
+}
+bool Bool(const json& j, const std::string& path) { return internal::ReadBool(j, path); }
+std::string String(const json& j, const std::string& path,
+                   std::initializer_list<const char*> choices) {
+  return internal::ReadChoice(j, path, std::vector<std::string>(choices.begin(), choices.end()));
+}
+VectorXd AxisVector(const json& j, const std::string& path, int n) {
+  return internal::ReadAxisVector(j, path, n);
+}
+VectorXd NonNegativeVector(const json& j, const std::string& path, int n) {
+  return internal::ReadAxisVector(j, path, n, NumberRule::NonNegative());
+}
+MatrixXd Matrix(const json& j, const std::string& path, int rows) {
+  return internal::ReadMatrix(j, path, rows);
+}
+
+int AxisCount(const json& B) {
+  if (B.is_number()) return 1;
+  if (B.is_array() && !B.empty()) return static_cast<int>(B.size());
+  Fail("plant.B", Show(B), "a number (n = 1) or a non-empty square matrix (array of rows)");
+}
+
+void ParsePlant(const json& j, Plant& plant) {
+  CheckObject(j, "plant", {"B", "T", "B_model"});
+  if (!j.contains("B")) Fail("plant.B", "missing", "the n x n input matrix");
+  if (!j.contains("T")) Fail("plant.T", "missing", "the input time constants (per axis) [s]");
+  const int n = AxisCount(j["B"]);
+  plant.B = Matrix(j["B"], "plant.B", n);
+  plant.B_model = j.contains("B_model") ? Matrix(j["B_model"], "plant.B_model", n) : plant.B;
+  plant.T = AxisVector(j["T"], "plant.T", n);
+  ValidatePlant(plant);
+}
+
+void ParseGains(const json& j, Scenario& s) {
+  const int n = s.n();
+  CheckObject(j, "gains",
+              {"omega", "kappa", "observer", "controller", "Kp", "Kd", "K1", "K2", "K3"});
+  const bool physical = j.contains("Kp") || j.contains("Kd") || j.contains("K1") ||
+                        j.contains("K2") || j.contains("K3");
+  if (physical) {
+    for (const char* k : {"observer", "controller"})
+      if (j.contains(k))
+        Fail(Sub("gains", k), "given together with physical gains",
+             "either the scaled form (omega, kappa, observer, controller) or the physical "
+             "form (Kp, Kd, K1, K2, K3), not both");
+    for (const char* k : {"Kp", "Kd", "K1", "K2", "K3"})
+      if (!j.contains(k))
+        Fail(Sub("gains", k), "missing", "all of Kp, Kd, K1, K2, K3 in the physical form");
+    PhysicalGains p;
+    p.Kp = AxisVector(j["Kp"], "gains.Kp", n);
+    p.Kd = AxisVector(j["Kd"], "gains.Kd", n);
+    p.K1 = AxisVector(j["K1"], "gains.K1", n);
+    p.K2 = AxisVector(j["K2"], "gains.K2", n);
+    p.K3 = AxisVector(j["K3"], "gains.K3", n);
+    ValidateGains(p, n, "gains");
+    ScalingChoice choice = DefaultScaling(p);
+    if (j.contains("omega")) choice.omega = Positive(j["omega"], "gains.omega");
+    if (j.contains("kappa")) choice.kappa = Positive(j["kappa"], "gains.kappa");
+    s.gains_form = GainsForm::kPhysical;
+    s.gains = ToScaled(p, choice.omega, choice.kappa);
+    return;
+  }
+  if (!j.contains("omega")) Fail("gains.omega", "missing", "the observer bandwidth omega > 0");
+  if (!j.contains("kappa"))
+    Fail("gains.kappa", "missing", "the relative controller bandwidth kappa > 0");
+  ScaledGains g =
+      BandwidthGains(n, Positive(j["omega"], "gains.omega"), Positive(j["kappa"], "gains.kappa"));
+  // "observer": [K1, K2, K3], "controller": [Kp, Kd]; each entry a number or per axis.
+  auto gain_list = [&](const char* key, std::initializer_list<Eigen::VectorXd*> dst,
+                       const char* what) {
+    if (!j.contains(key)) return;
+    const json& a = j[key];
+    const std::string path = Sub("gains", key);
+    if (!a.is_array() || a.size() != dst.size()) Fail(path, Show(a), what);
+    std::size_t k = 0;
+    for (Eigen::VectorXd* v : dst) {
+      *v = AxisVector(a[k], path + "[" + std::to_string(k) + "]", n);
+      ++k;
+    }
+  };
+  gain_list("observer", {&g.k1, &g.k2, &g.k3},
+            "an array of the three scaled observer gains [K1, K2, K3]");
+  gain_list("controller", {&g.kp, &g.kd}, "an array of the two scaled controller gains [Kp, Kd]");
+  ValidateGains(g, n, "gains");
+  s.gains_form = GainsForm::kScaled;
+  s.gains = g;
+}
+
+MatrixXd Weight(const json& j, const std::string& path, int size) {
+  if (j.is_string()) {
+    String(j, path, {"identity"});
+    return MatrixXd::Identity(size, size);
+  }
+  return Matrix(j, path, size);
+}
+
+void ParseCertificate(const json& j, Scenario& s) {
+  CheckObject(j, "certificate", {"Qc", "Qo"});
+  const int n = s.n();
+  if (j.contains("Qc")) s.weights.Qc = Weight(j["Qc"], "certificate.Qc", 2 * n);
+  if (j.contains("Qo")) s.weights.Qo = Weight(j["Qo"], "certificate.Qo", 3 * n);
+  ValidateWeights(s.weights, n);
+}
+
+VectorXd Required(const json& j, const std::string& path, const char* key, int n,
+                  const char* what) {
+  if (!j.contains(key)) Fail(Sub(path, key), "missing", what);
+  return AxisVector(j[key], Sub(path, key), n);
+}
+
+SineComponent Component(const json& j, const std::string& path, int n, bool constant) {
+  SineComponent c;
+  c.amplitude = Required(j, path, "amplitude", n, "a number or per-axis array");
+  if (constant) {
+    if (j.contains("omega"))
+      Fail(Sub(path, "omega"), Show(j["omega"]), "no omega for type \"constant\"");
+    if (j.contains("phase"))
+      Fail(Sub(path, "phase"), Show(j["phase"]), "no phase for type \"constant\"");
+    c.omega = VectorXd::Zero(n);
+    c.phase = VectorXd::Constant(n, std::acos(0.0));  // sin(π/2) = 1
+  } else {
+    c.omega = NonNegativeVector(j.contains("omega") ? j["omega"] : json(), Sub(path, "omega"), n);
+    c.phase =
+        j.contains("phase") ? AxisVector(j["phase"], Sub(path, "phase"), n) : VectorXd::Zero(n);
+  }
+  return c;
+}
+
+DisturbanceSignal QSignal(const json& j, const std::string& path, int n) {
+  CheckObject(j, path, {"type", "amplitude", "omega", "phase", "components"});
+  const std::string type = j.contains("type")
+                               ? String(j["type"], Sub(path, "type"), {"sine", "constant", "sum"})
+                               : "sine";
+  DisturbanceSignal q;
+  if (type == "sum") {
+    for (const char* k : {"amplitude", "omega", "phase"})
+      if (j.contains(k))
+        Fail(Sub(path, k), Show(j[k]),
+             std::string("no top-level ").append(k).append(" for type \"sum\" (use components)"));
+    if (!j.contains("components") || !j["components"].is_array() || j["components"].empty())
+      Fail(Sub(path, "components"), j.contains("components") ? Show(j["components"]) : "missing",
+           "a non-empty array of {amplitude, omega, phase}");
+    for (std::size_t c = 0; c < j["components"].size(); ++c) {
+      const std::string cp = Sub(path, "components") + "[" + std::to_string(c) + "]";
+      CheckObject(j["components"][c], cp, {"amplitude", "omega", "phase"});
+      if (!j["components"][c].contains("omega"))
+        Fail(Sub(cp, "omega"), "missing", "the angular frequency [rad/s]");
+      q.components.push_back(Component(j["components"][c], cp, n, false));
+    }
+    return q;
+  }
+  if (j.contains("components"))
+    Fail(Sub(path, "components"), Show(j["components"]), "components only for type \"sum\"");
+  if (type == "sine" && !j.contains("omega"))
+    Fail(Sub(path, "omega"), "missing", "the angular frequency [rad/s] (number or per axis)");
+  q.components.push_back(Component(j, path, n, type == "constant"));
+  return q;
+}
+
+Trajectory ParseTrajectory(const json& j, int n) {
+  const std::string path = "trajectory";
+  CheckObject(j, path, {"type", "amplitude", "omega", "from", "to", "start", "duration"});
+  const std::string type = j.contains("type") ? String(j["type"], Sub(path, "type"),
+                                                       {"sine", "constant", "rest_to_rest"})
+                                              : "sine";
+  std::vector<AxisTrajectory> axes(n);
+  auto forbid = [&](std::initializer_list<const char*> keys) {
+    for (const char* k : keys)
+      if (j.contains(k))
+        Fail(Sub(path, k), Show(j[k]),
+             std::string("no ").append(k).append(" for type \"").append(type).append("\""));
+  };
+  if (type == "rest_to_rest") {
+    forbid({"amplitude", "omega"});
+    const VectorXd from =
+        j.contains("from") ? AxisVector(j["from"], "trajectory.from", n) : VectorXd::Zero(n);
+    const VectorXd to = Required(j, path, "to", n, "the target position per axis");
+    const VectorXd start =
+        j.contains("start") ? AxisVector(j["start"], "trajectory.start", n) : VectorXd::Zero(n);
+    const VectorXd dur = Required(j, path, "duration", n, "the move duration per axis [s]");
+    for (int i = 0; i < n; ++i) {
+      axes[i].type = AxisTrajectory::Type::kRestToRest;
+      axes[i].from = from[i];
+      axes[i].to = to[i];
+      axes[i].start = start[i];
+      axes[i].duration = dur[i];
+    }
+  } else {
+    forbid({"from", "to", "start", "duration"});
+    const VectorXd amp = Required(j, path, "amplitude", n, "a number or per-axis array");
+    VectorXd om = VectorXd::Zero(n);
+    if (type == "sine") {
+      om = NonNegativeVector(j.contains("omega") ? j["omega"] : json(), "trajectory.omega", n);
+      if (!j.contains("omega"))
+        Fail("trajectory.omega", "missing", "the angular frequency [rad/s]");
+    } else {
+      forbid({"omega"});
+    }
+    for (int i = 0; i < n; ++i) {
+      axes[i].type = type == "sine" ? AxisTrajectory::Type::kSine : AxisTrajectory::Type::kConstant;
+      axes[i].amplitude = amp[i];
+      axes[i].omega = om[i];
+    }
+  }
+  Trajectory t(axes);
+  ValidateTrajectory(t, n);
+  return t;
+}
+
+void ParseDisturbance(const json& j, Scenario& s) {
+  CheckObject(j, "disturbance", {"friction", "q"});
+  const int n = s.n();
+  if (j.contains("friction")) {
+    const json& f = j["friction"];
+    CheckObject(f, "disturbance.friction", {"fc", "ft"});
+    Friction fr;
+    if (!f.contains("fc")) Fail("disturbance.friction.fc", "missing", "the Coulomb level per axis");
+    fr.fc = NonNegativeVector(f["fc"], "disturbance.friction.fc", n);
+    if (f.contains("ft")) fr.ft = Positive(f["ft"], "disturbance.friction.ft");
+    s.disturbance.friction = fr;
+  }
+  if (j.contains("q")) s.disturbance.q = QSignal(j["q"], "disturbance.q", n);
+}
+
+void ParseCompensation(const json& j, Scenario& s) {
+  CheckObject(j, "compensation", {"w_c", "h_u", "fc", "ft"});
+  const int n = s.n();
+  if (j.contains("w_c"))
+    s.compensation.w_c = Bool(j["w_c"], "compensation.w_c") ? DisturbanceCompensation::kObserver
+                                                            : DisturbanceCompensation::kOff;
+  if (j.contains("h_u")) {
+    const std::string hu = String(j["h_u"], "compensation.h_u", {"none", "reference", "estimate"});
+    s.compensation.h_u = hu == "none"        ? HuDesign::kNone
+                         : hu == "reference" ? HuDesign::kReference
+                                             : HuDesign::kEstimate;
+  }
+  if (j.contains("fc")) {
+    s.compensation.fc = NonNegativeVector(j["fc"], "compensation.fc", n);
+  }
+  if (j.contains("ft")) s.compensation.ft = Positive(j["ft"], "compensation.ft");
+}
+
+// The field lists of DerivativeBounds and SimulationSettings (model/fields.h).
+void ParseBounds(const json& j, Scenario& s) {
+  internal::JsonFieldReader::Read(j, "bounds", s.n(), &s.bounds);
+}
+
+void ParseSimulation(const json& j, Scenario& s) {
+  internal::JsonFieldReader::Read(j, "simulation", s.n(), &s.simulation);
+}
+
+// compensation.fc / ft default to those of disturbance.friction.
+void ResolveCompensationDefaults(const json& root, Scenario& s) {
+  const json* c = root.contains("compensation") ? &root["compensation"] : nullptr;
+  if (s.disturbance.friction) {
+    if (!c || !c->contains("fc")) s.compensation.fc = s.disturbance.friction->fc;
+    if (!c || !c->contains("ft")) s.compensation.ft = s.disturbance.friction->ft;
+  }
+  if (s.compensation.h_u != HuDesign::kNone && !(s.compensation.ft > 0.0))
+    Fail("compensation.ft", Num(s.compensation.ft),
+         "a positive steepness (give compensation.ft or disturbance.friction.ft) when h_u is "
+         "not \"none\"");
+}
+}  // namespace
+
+Scenario ParseScenario(const std::string& text, const std::string& source) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string msg = e.what();
+    if (const auto p = msg.find("] ");
+        msg.rfind("[json.exception", 0) == 0 && p != std::string::npos)
+      msg = msg.substr(p + 2);
+    throw std::invalid_argument(source + ": malformed JSON: " + msg);
+  }
+  try {
+    CheckObject(root, "",
+                {"description", "plant", "gains", "certificate", "compensation", "disturbance",
+                 "bounds", "trajectory", "simulation"});
+    if (root.contains("description") && !root["description"].is_string())
+      Fail("description", Show(root["description"]), "a string");
+    if (!root.contains("plant")) Fail("plant", "missing", "an object with B and T");
+    if (!root.contains("gains")) Fail("gains", "missing", "the scaled or physical gains");
+    Plant plant;
+    ParsePlant(root["plant"], plant);
+    Scenario s = ScenarioWithDefaults(plant);
+    s.source = source;
+    ParseGains(root["gains"], s);
+    if (root.contains("certificate")) ParseCertificate(root["certificate"], s);
+    if (root.contains("disturbance")) ParseDisturbance(root["disturbance"], s);
+    if (root.contains("compensation")) ParseCompensation(root["compensation"], s);
+    ResolveCompensationDefaults(root, s);
+    if (root.contains("bounds")) {
+      ParseBounds(root["bounds"], s);
+      s.bounds_given = true;
+    }
+    if (root.contains("trajectory")) s.trajectory = ParseTrajectory(root["trajectory"], s.n());
+    if (root.contains("simulation")) ParseSimulation(root["simulation"], s);
+    return s;
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
+}
+
+Scenario LoadScenarioFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot open scenario file for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ParseScenario(ss.str(), path);
+}
+
+}  // namespace adrcert

@@ -1,0 +1,16 @@
+#include "adrcert/model/compensation.h"
+
+#include "adrcert/model/fields.h"
+
+namespace adrcert {
+
+std::string_view ToString(DisturbanceCompensation wc) {
+  return wc == DisturbanceCompensation::kObserver ? "observer" : "off";
+}
+
+std::string_view ToString(HuDesign h) {
+  // In declaration order: kNone, kReference, kEstimate.
+  return NameByIndex(h, {"none", "reference", "estimate"});
+}
+
+}  // namespace adrcert

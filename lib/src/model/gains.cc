@@ -1,0 +1,133 @@
+#include "adrcert/model/gains.h"
+
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "check.h"
+
+namespace adrcert {
+
+using internal::Fail;
+using internal::Num;
+
+ScaledGains BandwidthGains(int n, double omega, double kappa) {
+  ScaledGains g;
+  g.omega = omega;
+  g.kappa = kappa;
+  g.k1 = Eigen::VectorXd::Constant(n, 3.0);
+  g.k2 = Eigen::VectorXd::Constant(n, 3.0);
+  g.k3 = Eigen::VectorXd::Constant(n, 1.0);
+  g.kp = Eigen::VectorXd::Constant(n, 1.0);
+  g.kd = Eigen::VectorXd::Constant(n, 2.0);
+  return g;
+}
+
+// (eq:design:scaled_gains), MATH.md §4.
+PhysicalGains ToPhysical(const ScaledGains& g) {
+  const double w = g.omega, cw = g.kappa * g.omega;
+  return {g.kp * (cw * cw), g.kd * cw, g.k1 * w, g.k2 * (w * w), g.k3 * (w * w * w)};
+}
+
+ScaledGains ToScaled(const PhysicalGains& g, double omega, double kappa) {
+  internal::CheckPositive(omega, "gains.omega");
+  internal::CheckPositive(kappa, "gains.kappa");
+  const double w = omega, cw = kappa * omega;
+  ScaledGains s;
+  s.omega = omega;
+  s.kappa = kappa;
+  s.k1 = g.K1 / w;
+  s.k2 = g.K2 / (w * w);
+  s.k3 = g.K3 / (w * w * w);
+  s.kp = g.Kp / (cw * cw);
+  s.kd = g.Kd / cw;
+  return s;
+}
+
+ScalingChoice DefaultScaling(const PhysicalGains& g) {
+  const double omega = g.K1.maxCoeff() / 3.0;
+  const double kappa = (g.Kd.maxCoeff() / 2.0) / omega;
+  return {omega, kappa};
+}
+
+namespace {
+
+std::string Axis(const char* field, const char* name, int i) {
+  return std::string(field) + "." + name + "[" + std::to_string(i) + "]";
+}
+
+// Routh–Hurwitz for s³ + a s² + b s + c and s² + d s + p, per axis.
+void CheckPolynomials(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& c,
+                      const Eigen::VectorXd& p, const Eigen::VectorXd& d, const char* field,
+                      const char* names[5]) {
+  for (int i = 0; i < a.size(); ++i) {
+    const Eigen::Vector3d ob(a[i], b[i], c[i]);
+    for (int k = 0; k < 3; ++k)
+      if (!(ob[k] > 0.0))
+        Fail(Axis(field, names[k], i), Num(ob[k]),
+             "a positive gain (the observer polynomial must be Hurwitz)");
+    if (!(a[i] * b[i] > c[i]))
+      Fail(std::string(field) + "." + names[0] + "," + names[1] + "," + names[2] + "[" +
+               std::to_string(i) + "]",
+           std::string("(")
+               .append(Num(a[i]))
+               .append(", ")
+               .append(Num(b[i]))
+               .append(", ")
+               .append(Num(c[i]))
+               .append(")"),
+           "K1*K2 > K3 (Routh condition for a Hurwitz observer polynomial)");
+    if (!(p[i] > 0.0))
+      Fail(Axis(field, names[3], i), Num(p[i]),
+           "a positive gain (the controller polynomial must be Hurwitz)");
+    if (!(d[i] > 0.0))
+      Fail(Axis(field, names[4], i), Num(d[i]),
+           "a positive gain (the controller polynomial must be Hurwitz)");
+  }
+}
+
+}  // namespace
+
+void ValidateGains(const ScaledGains& g, int n, const char* field) {
+  const std::string f(field);
+  internal::CheckPositive(g.omega, f + ".omega");
+  internal::CheckPositive(g.kappa, f + ".kappa");
+  internal::CheckVectorSize(g.k1, n, f + ".observer[0]");
+  internal::CheckVectorSize(g.k2, n, f + ".observer[1]");
+  internal::CheckVectorSize(g.k3, n, f + ".observer[2]");
+  internal::CheckVectorSize(g.kp, n, f + ".controller[0]");
+  internal::CheckVectorSize(g.kd, n, f + ".controller[1]");
+  // Scaled gains are indexed as observer[k] / controller[k]; axis i in brackets after.
+  const char* names[5] = {"observer[0]", "observer[1]", "observer[2]", "controller[0]",
+                          "controller[1]"};
+  CheckPolynomials(g.k1, g.k2, g.k3, g.kp, g.kd, field, names);
+  // ω and κ so extreme that K̄·ω³ or K̄p(κω)² overflow or underflow are rejected here rather
+  // than surfacing as non-finite matrices later.
+  const PhysicalGains p = ToPhysical(g);
+  const std::pair<const char*, const Eigen::VectorXd*> phys[] = {
+      {"Kp", &p.Kp}, {"Kd", &p.Kd}, {"K1", &p.K1}, {"K2", &p.K2}, {"K3", &p.K3}};
+  for (const auto& [name, v] : phys)
+    for (int i = 0; i < v->size(); ++i)
+      if (!std::isfinite((*v)[i]) || !((*v)[i] > 1e-300) || !((*v)[i] < 1e300))
+        Fail(f + ".omega, " + f + ".kappa",
+             std::string("(").append(Num(g.omega)).append(", ").append(Num(g.kappa)).append(")"),
+             std::string("values for which the physical gain ")
+                 .append(name)
+                 .append("[")
+                 .append(std::to_string(i))
+                 .append("] is a normal double in (1e-300, 1e300), got ")
+                 .append(Num((*v)[i])));
+}
+
+void ValidateGains(const PhysicalGains& g, int n, const char* field) {
+  const std::string f(field);
+  internal::CheckVectorSize(g.Kp, n, f + ".Kp");
+  internal::CheckVectorSize(g.Kd, n, f + ".Kd");
+  internal::CheckVectorSize(g.K1, n, f + ".K1");
+  internal::CheckVectorSize(g.K2, n, f + ".K2");
+  internal::CheckVectorSize(g.K3, n, f + ".K3");
+  const char* names[5] = {"K1", "K2", "K3", "Kp", "Kd"};
+  CheckPolynomials(g.K1, g.K2, g.K3, g.Kp, g.Kd, field, names);
+}
+
+}  // namespace adrcert

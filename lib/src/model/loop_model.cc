@@ -1,0 +1,46 @@
+#include "adrcert/model/loop_model.h"
+
+#include <cmath>
+
+namespace adrcert {
+
+StateFunction FrictionFunction(const Eigen::VectorXd& fc, double ft) {
+  StateFunction f;
+  const int n = static_cast<int>(fc.size());
+  f.value = [fc, ft, n](const double*, const double* b, double* out) {
+    for (int i = 0; i < n; ++i) out[i] = fc[i] * std::tanh(ft * b[i]);
+  };
+  f.jacobian = [fc, ft, n](const double*, const double* b, Eigen::MatrixXd& da,
+                           Eigen::MatrixXd& db) {
+    da = Eigen::MatrixXd::Zero(n, n);
+    db = Eigen::MatrixXd::Zero(n, n);
+    for (int i = 0; i < n; ++i) {
+      const double th = std::tanh(ft * b[i]);
+      db(i, i) = fc[i] * ft * (1.0 - th * th);
+    }
+  };
+  return f;
+}
+
+DisturbanceFunction SumOfSines(std::vector<SineComponent> comps) {
+  DisturbanceFunction q;
+  if (comps.empty()) return q;
+  const int n = static_cast<int>(comps.front().amplitude.size());
+  q.value = [comps, n](const double*, const double*, const double*, double t, double* out) {
+    for (int i = 0; i < n; ++i) out[i] = 0.0;
+    for (const SineComponent& c : comps)
+      for (int i = 0; i < n; ++i) out[i] += c.amplitude[i] * std::sin(c.omega[i] * t + c.phase[i]);
+  };
+  q.jacobian = [comps, n](const double*, const double*, const double*, double t,
+                          Eigen::MatrixXd& dx1, Eigen::MatrixXd& dx2, Eigen::MatrixXd& du,
+                          Eigen::VectorXd& dt) {
+    dx1 = dx2 = du = Eigen::MatrixXd::Zero(n, n);
+    dt = Eigen::VectorXd::Zero(n);
+    for (const SineComponent& c : comps)
+      for (int i = 0; i < n; ++i)
+        dt[i] += c.amplitude[i] * c.omega[i] * std::cos(c.omega[i] * t + c.phase[i]);
+  };
+  return q;
+}
+
+}  // namespace adrcert

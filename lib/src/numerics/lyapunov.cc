@@ -1,0 +1,125 @@
+#include "adrcert/numerics/lyapunov.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <vector>
+
+#include "check.h"
+
+namespace adrcert {
+
+namespace {
+using Eigen::MatrixXd;
+
+struct Block {
+  Eigen::Index start, size;
+};
+
+// Diagonal blocks of a real quasi-upper-triangular Schur factor.
+std::vector<Block> SchurBlocks(const MatrixXd& S) {
+  std::vector<Block> blocks;
+  const Eigen::Index N = S.rows();
+  for (Eigen::Index i = 0; i < N;) {
+    const bool pair = i + 1 < N && S(i + 1, i) != 0.0;
+    blocks.push_back({i, pair ? 2 : 1});
+    i += pair ? 2 : 1;
+  }
+  return blocks;
+}
+
+std::vector<std::complex<double>> BlockEigenvalues(const MatrixXd& S,
+                                                   const std::vector<Block>& blocks) {
+  std::vector<std::complex<double>> ev;
+  for (const Block& b : blocks) {
+    if (b.size == 1) {
+      ev.emplace_back(S(b.start, b.start), 0.0);
+    } else {
+      const double a = S(b.start, b.start), bb = S(b.start, b.start + 1);
+      const double c = S(b.start + 1, b.start), d = S(b.start + 1, b.start + 1);
+      const double tr = 0.5 * (a + d), det = a * d - bb * c;
+      const std::complex<double> disc = std::sqrt(std::complex<double>(tr * tr - det));
+      ev.push_back(tr + disc);
+      ev.push_back(tr - disc);
+    }
+  }
+  return ev;
+}
+}  // namespace
+
+LyapunovSolution SolveContinuousLyapunov(const Eigen::Ref<const MatrixXd>& H,
+                                         const Eigen::Ref<const MatrixXd>& Q) {
+  const Eigen::Index N = H.rows();
+  if (H.cols() != N || N == 0)
+    internal::Fail("H", "a " + internal::Size(H.rows(), H.cols()) + " matrix",
+                   "a non-empty square matrix");
+  if (Q.rows() != N || Q.cols() != N)
+    internal::Fail("Q", "a " + internal::Size(Q.rows(), Q.cols()) + " matrix",
+                   "a " + internal::Size(N, N) + " matrix (the size of H)");
+  if (!H.allFinite()) internal::Fail("H", "a matrix with non-finite entries", "finite entries");
+  if (!Q.allFinite()) internal::Fail("Q", "a matrix with non-finite entries", "finite entries");
+  const double qnorm = Q.norm();
+  const double asym = (Q - Q.transpose()).norm();
+  if (asym > 1e-12 * qnorm)
+    internal::Fail("Q", "a matrix with ||Q - Q^T|| / ||Q|| = " + internal::Num(asym / qnorm),
+                   "a symmetric matrix");
+
+  // Real Schur form H = U S Uᵀ (Bartels & Stewart 1972, step 1; SLICOT SB03MD).
+  Eigen::RealSchur<MatrixXd> schur(H);
+  const MatrixXd& S = schur.matrixT();
+  const MatrixXd& U = schur.matrixU();
+  const std::vector<Block> blocks = SchurBlocks(S);
+
+  // Unique solvability: λi + λj ≠ 0 for all pairs, judged relative to ‖H‖.
+  const auto ev = BlockEigenvalues(S, blocks);
+  const double tol = 1e3 * std::numeric_limits<double>::epsilon() * H.norm();
+  for (std::size_t i = 0; i < ev.size(); ++i)
+    for (std::size_t j = i; j < ev.size(); ++j)
+      if (std::abs(ev[i] + ev[j]) <= tol)
+        internal::Fail("H",
+                       "a matrix with eigenvalues " + internal::Num(ev[i].real()) +
+                           (ev[i].imag() >= 0 ? "+" : "") + internal::Num(ev[i].imag()) + "i and " +
+                           internal::Num(ev[j].real()) + (ev[j].imag() >= 0 ? "+" : "") +
+                           internal::Num(ev[j].imag()) + "i summing to ~0",
+                       "lambda_i + lambda_j != 0 for all eigenvalue pairs (e.g. H Hurwitz)");
+
+  // Step 2: Sᵀ X + X S = −C, C = Uᵀ Q U, solved block by block in lexicographic order of
+  // (k, l ≥ k); X is symmetric, so X_lk = X_klᵀ is filled as we go.
+  const MatrixXd C = U.transpose() * Q * U;
+  MatrixXd X = MatrixXd::Zero(N, N);
+  for (std::size_t bk = 0; bk < blocks.size(); ++bk) {
+    const auto [rk, pk] = blocks[bk];
+    for (std::size_t bl = bk; bl < blocks.size(); ++bl) {
+      const auto [cl, ql] = blocks[bl];
+      // R = −C_kl − Σ_{i<k} S_ikᵀ X_il − Σ_{j<l} X_kj S_jl
+      MatrixXd R = -C.block(rk, cl, pk, ql);
+      if (rk > 0) R.noalias() -= S.block(0, rk, rk, pk).transpose() * X.block(0, cl, rk, ql);
+      if (cl > 0) R.noalias() -= X.block(rk, 0, pk, cl) * S.block(0, cl, cl, ql);
+      // S_kkᵀ Y + Y S_ll = R  ⇔  (I_q ⊗ S_kkᵀ + S_llᵀ ⊗ I_p) vec(Y) = vec(R).
+      const Eigen::Index m = pk * ql;
+      MatrixXd K = MatrixXd::Zero(m, m);
+      const MatrixXd Skk = S.block(rk, rk, pk, pk), Sll = S.block(cl, cl, ql, ql);
+      for (Eigen::Index b = 0; b < ql; ++b)
+        for (Eigen::Index a = 0; a < pk; ++a) {
+          const Eigen::Index row = b * pk + a;
+          for (Eigen::Index a2 = 0; a2 < pk; ++a2) K(row, b * pk + a2) += Skk(a2, a);
+          for (Eigen::Index b2 = 0; b2 < ql; ++b2) K(row, b2 * pk + a) += Sll(b2, b);
+        }
+      const Eigen::VectorXd y = K.fullPivLu().solve(Eigen::Map<const Eigen::VectorXd>(R.data(), m));
+      const Eigen::Map<const MatrixXd> Y(y.data(), pk, ql);
+      X.block(rk, cl, pk, ql) = Y;
+      X.block(cl, rk, ql, pk) = Y.transpose();
+    }
+  }
+
+  LyapunovSolution sol;
+  sol.P = U * X * U.transpose();
+  sol.P = 0.5 * (sol.P + sol.P.transpose()).eval();
+  const MatrixXd res = H.transpose() * sol.P + sol.P * H + Q;
+  sol.relative_residual = qnorm > 0.0 ? res.norm() / qnorm : res.norm();
+  return sol;
+}
+
+}  // namespace adrcert

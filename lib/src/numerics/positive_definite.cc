@@ -1,0 +1,55 @@
+#include "adrcert/numerics/positive_definite.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "check.h"
+
+namespace adrcert {
+
+PositiveDefiniteCheck CheckPositiveDefinite(const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                                            double relative_margin,
+                                            bool compute_scaled_lambda_min) {
+  if (Q.rows() != Q.cols() || Q.rows() == 0)
+    internal::Fail("Q", "a " + internal::Size(Q.rows(), Q.cols()) + " matrix",
+                   "a non-empty square matrix");
+  if (!(relative_margin >= 0.0 && relative_margin < 1.0))
+    internal::Fail("relative_margin", internal::Num(relative_margin), "a number in [0, 1)");
+  PositiveDefiniteCheck out;
+  out.margin = relative_margin;
+  const Eigen::Index N = Q.rows();
+  Eigen::VectorXd d(N);
+  for (Eigen::Index i = 0; i < N; ++i) {
+    if (!(Q(i, i) > 0.0) || !std::isfinite(Q(i, i))) return out;  // not PD
+    d[i] = 1.0 / std::sqrt(Q(i, i));
+  }
+  Eigen::MatrixXd S = d.asDiagonal() * (0.5 * (Q + Q.transpose())) * d.asDiagonal();
+  if (!S.allFinite()) return out;
+  if (compute_scaled_lambda_min) out.scaled_lambda_min = SymmetricLambdaMin(S);
+  S.diagonal().array() -= relative_margin;
+  Eigen::LLT<Eigen::MatrixXd> llt(S);
+  out.positive_definite = llt.info() == Eigen::Success;
+  return out;
+}
+
+double SymmetricLambdaMin(const Eigen::Ref<const Eigen::MatrixXd>& Q) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Q, Eigen::EigenvaluesOnly);
+  return es.eigenvalues()(0);
+}
+
+double GeneralizedLambdaMin(const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                            const Eigen::Ref<const Eigen::MatrixXd>& P) {
+  if (Q.rows() != Q.cols() || P.rows() != Q.rows() || P.cols() != Q.cols())
+    internal::Fail("P", "a " + internal::Size(P.rows(), P.cols()) + " matrix",
+                   "the size of Q (" + internal::Size(Q.rows(), Q.cols()) + ")");
+  Eigen::LLT<Eigen::MatrixXd> llt(P);
+  if (llt.info() != Eigen::Success)
+    internal::Fail("P", "a matrix that is not positive definite", "a positive definite matrix");
+  const Eigen::MatrixXd L = llt.matrixL();
+  Eigen::MatrixXd M = L.triangularView<Eigen::Lower>().solve(Q);
+  M = L.triangularView<Eigen::Lower>().solve(M.transpose()).transpose().eval();
+  return SymmetricLambdaMin(0.5 * (M + M.transpose()));
+}
+
+}  // namespace adrcert

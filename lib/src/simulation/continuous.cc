@@ -1,0 +1,96 @@
+// The continuous-time runner of the simulator (simulation.h).
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <limits>
+
+#include "loop.h"
+
+namespace adrcert::internal {
+
+namespace odeint = boost::numeric::odeint;
+
+namespace {
+// ---- continuous mode --------------------------------------------------------------------
+struct ContinuousSystem {
+  const Loop* L;
+  // s = [x1 x2 u z1 z2 z3] (6n).
+  void operator()(const State& s, State& ds, double t) const {
+    const Loop& l = *L;
+    const int n = l.n;
+    const double *x1 = &s[0], *x2 = &s[n], *u = &s[2 * n], *z1 = &s[3 * n], *z2 = &s[4 * n],
+                 *z3 = &s[5 * n];
+    l.Reference(t);
+    l.Compensation(z1, z2);
+    l.Law(z1, z2, z3, l.v.data());
+    l.Disturbances(x1, x2, u, t);
+    l.MatVec(l.B, u, &ds[n]);
+    l.MatVec(l.B0, l.v.data(), l.tmp.data());
+    for (int i = 0; i < n; ++i) {
+      ds[i] = x2[i];                                // x1' = x2
+      ds[n + i] += l.hp[i] + l.qv[i];               // x2' = B u + h + q
+      ds[2 * n + i] = l.Tinv[i] * (l.v[i] - u[i]);  // u' = T⁻¹(v − u)
+      const double innov = x1[i] - z1[i];           // (eq:general:observer)
+      ds[3 * n + i] = l.K1[i] * innov + z2[i];
+      ds[4 * n + i] = l.K2[i] * innov + z3[i] + l.hu[i] + l.tmp[i];
+      ds[5 * n + i] = l.K3[i] * innov;
+    }
+  }
+};
+
+}  // namespace
+
+void RunContinuous(const RunContext& c, SimulationResult& res) {
+  const auto& [req, L, m, rec, block_scale, dt_out] = c;
+  const SimulationSettings& set = req.settings;
+  const int n = L.n;
+  // Evaluation grid: ≥ 2e4 points, and 20 per fastest time scale (observer 1/(3ω), lag T,
+  // reference frequency), with the output times on it.
+  double fastest = std::max(req.gains.omega * 3.0, req.plant.T.cwiseInverse().maxCoeff());
+  for (const AxisTrajectory& a : req.trajectory.axes()) fastest = std::max(fastest, a.omega);
+  double dt = std::min(set.t_final / 2e4, 0.05 / fastest);
+  dt = std::max(dt, set.t_final / 2e6);
+  const int per_out = std::max(1, static_cast<int>(std::ceil(dt_out / dt)));
+  dt = dt_out / per_out;
+  State x = InitialState(req, 6);
+  ContinuousSystem sys{&L};
+  long long k = 0;
+  // ISE and ISC by Simpson's rule on the evaluation grid (not as ODE states, whose
+  // absolute tolerance would swamp integrals of small errors).
+  std::vector<std::vector<double>> e1sq(n), vsq(n);
+  auto observe = [&](const State& s, double t) {
+    CheckFinite(s.data(), s.size(), n, block_scale, m.threshold, t);
+    const double *x1 = &s[0], *x2 = &s[n], *u = &s[2 * n], *z1 = &s[3 * n], *z2 = &s[4 * n],
+                 *z3 = &s[5 * n];
+    L.Reference(t);
+    L.Compensation(z1, z2);
+    L.Law(z1, z2, z3, L.v.data());
+    L.Disturbances(x1, x2, u, t);
+    Evaluate(L, x1, x2, u, z1, z2, z3, L.v.data(), t, m, rec && k % per_out == 0 ? rec : nullptr);
+    for (int i = 0; i < n; ++i) {
+      const double e1 = L.d0[i] - x1[i];
+      e1sq[i].push_back(e1 * e1);
+      vsq[i].push_back(L.v[i] * L.v[i]);
+    }
+    ++k;
+    res.t_end = t;
+  };
+  std::size_t steps = 0;
+  if (req.integrator == ContinuousIntegrator::kDopri5) {
+    auto stepper =
+        odeint::make_dense_output(set.atol, set.rtol, odeint::runge_kutta_dopri5<State>());
+    steps = odeint::integrate_const(stepper, sys, x, 0.0, set.t_final, dt, observe);
+  } else {
+    auto stepper =
+        odeint::make_controlled(set.atol, set.rtol, odeint::runge_kutta_fehlberg78<State>());
+    steps = odeint::integrate_const(stepper, sys, x, 0.0, set.t_final, dt, observe);
+  }
+  res.steps = static_cast<int>(std::min<std::size_t>(steps, std::numeric_limits<int>::max()));
+  res.ISE.resize(n);
+  res.ISC.resize(n);
+  for (int i = 0; i < n; ++i) {
+    res.ISE[i] = Simpson(e1sq[i], dt);
+    res.ISC[i] = Simpson(vsq[i], dt);
+  }
+}
+
+}  // namespace adrcert::internal

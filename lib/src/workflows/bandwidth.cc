@@ -1,0 +1,47 @@
+#include "adrcert/workflows/bandwidth.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "adrcert/analysis/exact_stability.h"
+#include "adrcert/analysis/paper_certificate.h"
+#include "check.h"
+
+namespace adrcert {
+
+std::string BandwidthOptions::Validate() const {
+  if (std::string err = scan.Validate(); !err.empty()) return "scan." + err;
+  if (std::string err = search.Validate(); !err.empty()) return "search." + err;
+  if (optimized_points_per_decade < 1 || optimized_points_per_decade > 10000)
+    return "optimized_points_per_decade = " + std::to_string(optimized_points_per_decade) +
+           ": expected an integer in [1, 10000]";
+  if (kappa && (!(*kappa > 0.0) || !std::isfinite(*kappa)))
+    return "kappa = " + internal::Num(*kappa) + ": expected a positive finite number";
+  return {};
+}
+
+BandwidthResult Bandwidth(const Scenario& s, const BandwidthOptions& options) {
+  if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
+  ScaledGains g = s.gains;
+  if (options.kappa) g.kappa = *options.kappa;
+  BandwidthResult r;
+  r.kappa = g.kappa;
+  r.T = s.plant.T;
+  r.exact = StableOmegaIntervals(s.plant, g, s.compensation.w_c, options.scan);
+  r.certificate_applicable =
+      s.plant.model_matches() && s.compensation.w_c == DisturbanceCompensation::kObserver;
+  if (r.certificate_applicable) {
+    r.paper = PaperCertificateOmegaIntervals(s.plant, g, s.weights, options.scan);
+    LogScanOptions coarse = options.scan;
+    coarse.points_per_decade = options.optimized_points_per_decade;
+    coarse.relative_tolerance = std::max(options.scan.relative_tolerance, 1e-8);
+    r.optimized = OptimizedCertificateOmegaIntervals(s.plant, g, r.exact, coarse, options.search);
+  } else {
+    r.paper.range_lo = r.optimized.range_lo = options.scan.lo;
+    r.paper.range_hi = r.optimized.range_hi = options.scan.hi;
+  }
+  return r;
+}
+
+}  // namespace adrcert

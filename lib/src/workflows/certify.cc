@@ -1,0 +1,23 @@
+#include "adrcert/workflows/certify.h"
+
+#include "adrcert/analysis/exact_stability.h"
+
+namespace adrcert {
+
+CertifyResult Certify(const Scenario& s) {
+  CertifyResult r;
+  const PhysicalGains physical = s.physical();
+  r.exact = AnalyzeExactStability(s.plant, physical, s.compensation.w_c);
+  r.T_limit = MaxStableTimeConstant(s.plant, physical, s.compensation.w_c);
+  if (s.compensation.w_c == DisturbanceCompensation::kObserver) {
+    r.paper = EvaluatePaperCertificate(s.plant, s.gains, s.weights);
+    r.optimized = SearchCertificate(s.plant, s.gains);
+    r.bounds = ComputeCertifiedBounds(s, r.optimized);
+  } else {
+    r.paper.Qc = s.weights.Qc;
+    r.paper.Qo = s.weights.Qo;  // status stays kNotApplicable: the theory assumes w_c = ẑ3
+  }
+  return r;
+}
+
+}  // namespace adrcert

@@ -1,0 +1,215 @@
+#include "adrcert/workflows/region.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <nlopt.hpp>
+#include <stdexcept>
+#include <thread>
+
+#include "adrcert/analysis/certificate_search.h"
+#include "adrcert/analysis/exact_stability.h"
+#include "adrcert/analysis/paper_certificate.h"
+#include "adrcert/numerics/spectral.h"
+#include "check.h"
+#include "nlopt_run.h"
+
+namespace adrcert {
+
+std::string LogGrid::Validate(const std::string& name) const {
+  using internal::Num;
+  if (!(lo >= 1e-30 && lo <= 1e30))
+    return name + ".lo = " + Num(lo) + ": expected a number in [1e-30, 1e30]";
+  if (!(hi >= lo && hi <= 1e30))
+    return name + ".hi = " + Num(hi) + ": expected a number >= lo (" + Num(lo) + ") and <= 1e30";
+  if (count < 1 || count > 4096)
+    return name + ".count = " + std::to_string(count) + ": expected an integer in [1, 4096]";
+  if (count > 1 && !(hi > lo))
+    return name + ".hi = " + Num(hi) + ": expected hi > lo when count > 1";
+  return {};
+}
+
+std::vector<double> LogGrid::Points() const {
+  std::vector<double> p(count);
+  for (int k = 0; k < count; ++k)
+    p[k] = count == 1 ? lo : lo * std::pow(hi / lo, static_cast<double>(k) / (count - 1));
+  return p;
+}
+
+std::string RegionOptions::Validate() const {
+  using internal::Num;
+  if (std::string e = omega.Validate("omega"); !e.empty()) return e;
+  if (std::string e = kappa.Validate("kappa"); !e.empty()) return e;
+  if (threads < 1 || threads > 256)
+    return "threads = " + std::to_string(threads) + ": expected an integer in [1, 256]";
+  if (!(kappa_search_lo > 0.0) || !(kappa_search_hi > kappa_search_lo) ||
+      !std::isfinite(kappa_search_hi))
+    return "kappa_search = " + Num(kappa_search_lo) + ":" + Num(kappa_search_hi) +
+           ": expected LO:HI with 0 < LO < HI";
+  for (double f : T_factors)
+    if (!(f > 0.0) || !std::isfinite(f))
+      return "T_factors = " + Num(f) + ": expected positive finite factors";
+  return {};
+}
+
+RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
+  if (const std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  RegionMap map;
+  map.omega = options.omega.Points();
+  map.kappa = options.kappa.Points();
+  const int nw = static_cast<int>(map.omega.size()), nk = static_cast<int>(map.kappa.size());
+  map.points.resize(static_cast<std::size_t>(nw) * nk);
+  const bool applicable =
+      s.plant.model_matches() && s.compensation.w_c == DisturbanceCompensation::kObserver;
+  std::mutex mutex;
+  int rows_done = 0;
+  auto row = [&](int ik) {
+    ScaledGains g = s.gains;
+    g.kappa = map.kappa[ik];
+    std::optional<QY1Family> family;
+    std::optional<CertificateSearcher> searcher;
+    if (applicable) {
+      const ScaledLyapunovPair lp = SolveScaledLyapunov(g, s.weights);
+      family.emplace(s.plant, g, lp.Pc, lp.Po);
+      searcher.emplace(s.plant, g);
+    }
+    for (int iw = 0; iw < nw; ++iw) {
+      RegionPoint& p = map.points[static_cast<std::size_t>(ik) * nw + iw];
+      p.omega = g.omega = map.omega[iw];
+      p.kappa = g.kappa;
+      p.spectral_abscissa =
+          SpectralAbscissa(InterconnectionMatrix(s.plant, ToPhysical(g), s.compensation.w_c));
+      p.exact_stable = p.spectral_abscissa < 0.0;
+      if (!applicable) continue;
+      const Eigen::MatrixXd Q = family->Evaluate(p.omega);
+      p.paper_lambda_min = SymmetricLambdaMin(Q);
+      p.paper_certified = CheckPositiveDefinite(Q).positive_definite;
+      if (!p.exact_stable) continue;  // no certificate can exist (Lyapunov)
+      const OptimizedCertificate oc = searcher->Optimize(p.omega);
+      p.optimized_margin = oc.margin;
+      p.optimized_certified = oc.certified();
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    ++rows_done;
+    if (options.progress) options.progress(rows_done, nk);
+  };
+  const int threads = std::min(options.threads, nk);
+  std::vector<std::thread> pool;
+  std::vector<std::exception_ptr> errors(threads);
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      try {
+        for (int ik = t; ik < nk; ik += threads) row(ik);
+      } catch (...) {
+        errors[t] = std::current_exception();
+      }
+    });
+  for (std::thread& th : pool) th.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  return map;
+}
+
+namespace {
+// Exact and certified ω_max for a scenario at κ (default scan, 8 points per decade and
+// 1e-6 relative bisection for the certificate set).
+std::pair<std::optional<double>, std::optional<double>> OmegaMaxPair(const Scenario& s,
+                                                                     double kappa) {
+  ScaledGains g = s.gains;
+  g.kappa = kappa;
+  const LogScanOptions scan;
+  const IntervalSet exact = StableOmegaIntervals(s.plant, g, s.compensation.w_c, scan);
+  std::optional<double> ex = exact.empty() ? std::nullopt : exact.sup();
+  if (!s.plant.model_matches() || s.compensation.w_c != DisturbanceCompensation::kObserver)
+    return {ex, std::nullopt};
+  LogScanOptions coarse = scan;
+  coarse.points_per_decade = 8;
+  coarse.relative_tolerance = 1e-6;
+  const IntervalSet opt = OptimizedCertificateOmegaIntervals(s.plant, g, exact, coarse);
+  std::optional<double> cert;
+  if (!opt.empty()) cert = opt.sup() ? opt.sup() : std::optional<double>(scan.hi);
+  return {ex, cert};
+}
+}  // namespace
+
+std::optional<double> CertifiedOmegaMax(const Scenario& s, double kappa) {
+  internal::CheckPositive(kappa, "kappa");
+  return OmegaMaxPair(s, kappa).second;
+}
+
+KappaSearch BestKappa(const Scenario& s, double lo, double hi) {
+  internal::CheckPositive(lo, "kappa range lo");
+  if (!(hi > lo) || !std::isfinite(hi))
+    internal::Fail("kappa range hi", internal::Num(hi),
+                   "a finite number > lo (" + internal::Num(lo) + ")");
+  KappaSearch out;
+  auto value = [&](double log_kappa) {
+    ++out.evaluations;
+    return CertifiedOmegaMax(s, std::exp(log_kappa)).value_or(0.0);
+  };
+  // Coarse scan: the certified ω_max need not be unimodal in κ.
+  double best_z = std::log(lo), best_v = -1.0;
+  for (int k = 0; k < 9; ++k) {
+    const double z = std::log(lo) + (std::log(hi) - std::log(lo)) * k / 8.0;
+    const double v = value(z);
+    if (v > best_v) {
+      best_v = v;
+      best_z = z;
+    }
+  }
+  if (best_v > 0.0) {
+    struct Data {
+      decltype(value)* f;
+    } data{&value};
+    nlopt::opt o(nlopt::LN_SBPLX, 1);
+    o.set_lower_bounds(std::log(lo));
+    o.set_upper_bounds(std::log(hi));
+    o.set_max_objective([](unsigned, const double* z, double*,
+                           void* d) { return (*static_cast<Data*>(d)->f)(z[0]); },
+                        &data);
+    o.set_xtol_rel(1e-4);
+    o.set_xtol_abs(1e-3);
+    o.set_maxeval(30);
+    o.set_initial_step((std::log(hi) - std::log(lo)) / 16.0);
+    std::vector<double> z{best_z};
+    double v = best_v;
+    out.note = internal::RunNlopt(o, z, v, "NLopt Subplex");
+    if (v > best_v) {
+      best_v = v;
+      best_z = z[0];
+    }
+  } else {
+    out.note = "no kappa in the range certifies any omega";
+  }
+  out.found = best_v > 0.0;
+  out.kappa = std::exp(best_z);
+  if (out.found && (out.kappa <= lo * (1 + 1e-3) || out.kappa >= hi * (1 - 1e-3)))
+    out.note += "; the best kappa is at an end of the searched range";
+  const auto pair = OmegaMaxPair(s, out.kappa);
+  out.certified_omega_max = pair.second.value_or(0.0);
+  out.exact_omega_max = pair.first.value_or(0.0);
+  return out;
+}
+
+RegionReport Region(const Scenario& s, const RegionOptions& options) {
+  if (const std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  RegionReport report;
+  report.map = ComputeRegionMap(s, options);
+  report.best_kappa = BestKappa(s, options.kappa_search_lo, options.kappa_search_hi);
+  report.omega_max_vs_T = OmegaMaxVersusT(s, options.T_factors);
+  return report;
+}
+
+std::vector<TScalingRow> OmegaMaxVersusT(const Scenario& s, const std::vector<double>& factors) {
+  std::vector<TScalingRow> rows;
+  for (double f : factors) {
+    internal::CheckPositive(f, "T factor");
+    Scenario t = s;
+    t.plant.T = f * s.plant.T;
+    const auto pair = OmegaMaxPair(t, s.gains.kappa);
+    rows.push_back({f, t.plant.T, pair.first, pair.second});
+  }
+  return rows;
+}
+
+}  // namespace adrcert

@@ -1,0 +1,86 @@
+#include "adrcert/workflows/scenario_models.h"
+
+namespace adrcert {
+
+namespace {
+using Eigen::VectorXd;
+
+// The fc·ft slope of a friction model, per axis maximum.
+double Slope(const VectorXd& fc, double ft) {
+  return fc.size() ? fc.cwiseAbs().maxCoeff() * ft : 0.0;
+}
+}  // namespace
+
+LoopModel MakeLoopModel(const Scenario& s) {
+  LoopModel m;
+  if (s.disturbance.friction)
+    m.h = FrictionFunction(s.disturbance.friction->fc, s.disturbance.friction->ft);
+  switch (s.compensation.h_u) {
+    case HuDesign::kNone:
+      break;
+    case HuDesign::kReference:
+      m.h2 = FrictionFunction(s.compensation.fc, s.compensation.ft);
+      break;
+    case HuDesign::kEstimate:
+      m.h1 = FrictionFunction(s.compensation.fc, s.compensation.ft);
+      break;
+  }
+  if (s.disturbance.q) m.q = SumOfSines(s.disturbance.q->components);
+  return m;
+}
+
+SimulationRequest MakeSimulationRequest(const Scenario& s) {
+  SimulationRequest r;
+  r.plant = s.plant;
+  r.gains = s.gains;
+  r.w_c = s.compensation.w_c;
+  r.model = MakeLoopModel(s);
+  r.trajectory = s.trajectory;
+  r.settings = s.simulation;
+  return r;
+}
+
+BoundInputs DeriveBoundInputs(const Scenario& s) {
+  BoundInputs in;
+  const int n = s.n();
+  const auto tb = s.trajectory.Bounds();
+  in.xb1 = tb[1];
+  in.xb2 = tb[2];
+  in.xb3 = tb[3];
+  in.xd3.resize(n);
+  for (int i = 0; i < n; ++i) in.xd3[i] = Trajectory({s.trajectory.axes()[i]}).Bounds()[3];
+  if (s.bounds_given) {
+    in.d = s.bounds;
+    in.source = "scenario";
+    in.z3rate = VectorXd::Constant(n, s.bounds.qt);
+  } else {
+    in.source = "models";
+    DerivativeBounds& d = in.d;
+    const bool has_friction = s.disturbance.friction.has_value();
+    const VectorXd fcp = has_friction ? s.disturbance.friction->fc : VectorXd::Zero(n);
+    const double ftp = has_friction ? s.disturbance.friction->ft : 0.0;
+    const double model_slope = Slope(s.compensation.fc, s.compensation.ft);
+    if (s.compensation.h_u == HuDesign::kReference) d.h2b = model_slope;
+    if (s.compensation.h_u == HuDesign::kEstimate) d.h1b = model_slope;
+    // Plant friction not represented by the known-dynamics model acts as part of q.
+    if (has_friction) {
+      if (s.compensation.h_u == HuDesign::kNone)
+        d.qz2 += Slope(fcp, ftp);
+      else if (ftp == s.compensation.ft)
+        d.qz2 += Slope(fcp - s.compensation.fc, ftp);
+      else
+        d.qz2 += Slope(fcp, ftp) + model_slope;
+    }
+    in.z3rate = VectorXd::Zero(n);
+    if (s.disturbance.q) {
+      in.z3rate = s.disturbance.q->RateBound();
+      d.qt = in.z3rate.norm();
+    }
+  }
+  const DerivativeBounds& d = in.d;
+  in.exogenous =
+      d.h1a == 0 && d.h1b == 0 && d.h2a == 0 && d.h2b == 0 && d.qz1 == 0 && d.qz2 == 0 && d.qu == 0;
+  return in;
+}
+
+}  // namespace adrcert

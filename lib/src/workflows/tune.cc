@@ -1,0 +1,105 @@
+#include "adrcert/workflows/tune.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+#include <vector>
+
+#include "adrcert/analysis/certificate_search.h"
+#include "adrcert/analysis/peak_bound.h"
+#include "adrcert/workflows/crosscheck.h"
+#include "adrcert/workflows/scenario_models.h"
+#include "nlopt_run.h"
+
+namespace adrcert {
+
+std::string_view ToString(TuneObjective objective) {
+  return objective == TuneObjective::kTight ? "tight" : "lyapunov";
+}
+
+namespace {
+double BoundAt(const Scenario& base, double omega, double kappa, TuneObjective obj) {
+  Scenario s = base;
+  s.gains.omega = omega;
+  s.gains.kappa = kappa;
+  CertificateSearcher searcher(s.plant, s.gains);
+  if (searcher.Exists(omega) != Feasibility::kCertified)
+    return std::numeric_limits<double>::infinity();
+  const BoundInputs in = DeriveBoundInputs(s);
+  if (obj == TuneObjective::kTight) {
+    const PeakBound pb = ComputePeakBound(s.plant, s.gains, in);
+    return pb.status == PeakBound::Status::kNotApplicable ? std::numeric_limits<double>::infinity()
+                                                          : pb.peak_e1.maxCoeff();
+  }
+  const CertifiedBounds cb = ComputeCertifiedBounds(s, /*tune_for_bound=*/false);
+  return cb.ultimate_e1 ? cb.ultimate_e1->maxCoeff() : std::numeric_limits<double>::infinity();
+}
+}  // namespace
+
+TuneResult Tune(const Scenario& s, TuneObjective obj) {
+  TuneResult out;
+  if (s.compensation.w_c != DisturbanceCompensation::kObserver || !s.plant.model_matches()) {
+    out.note = "the certificate theory needs w_c = z3 and B_model = B";
+    return out;
+  }
+  const double w0 = s.gains.omega;
+  const double start = BoundAt(s, w0, s.gains.kappa, obj);
+  out.start_bound = std::isfinite(start) ? start : 0.0;
+  // The searched box in (log ω, log κ): ω ∈ [w0/30, 30 w0], κ ∈ [1e-2, 3]; a 7×4 grid first.
+  const std::vector<double> lb{std::log(w0 / 30.0), std::log(1e-2)};
+  const std::vector<double> ub{std::log(w0 * 30.0), std::log(3.0)};
+  double best = std::isfinite(start) ? start : std::numeric_limits<double>::infinity();
+  double bz = std::log(w0), bk = std::log(s.gains.kappa);
+  for (int i = 0; i <= 6; ++i)
+    for (int k = 0; k <= 3; ++k) {
+      const double zw = lb[0] + (ub[0] - lb[0]) * i / 6.0;
+      const double zk = lb[1] + (ub[1] - lb[1]) * k / 3.0;
+      const double v = BoundAt(s, std::exp(zw), std::exp(zk), obj);
+      ++out.evaluations;
+      if (v < best) {
+        best = v;
+        bz = zw;
+        bk = zk;
+      }
+    }
+  if (!std::isfinite(best)) {
+    out.note = "no certified (omega, kappa) in the searched box";
+    return out;
+  }
+  struct Data {
+    const Scenario* s;
+    TuneObjective obj;
+    int* evals;
+  } data{&s, obj, &out.evaluations};
+  nlopt::opt o(nlopt::LN_SBPLX, 2);
+  o.set_lower_bounds(lb);
+  o.set_upper_bounds(ub);
+  o.set_min_objective(
+      [](unsigned, const double* z, double*, void* d) {
+        Data& D = *static_cast<Data*>(d);
+        ++*D.evals;
+        const double v = BoundAt(*D.s, std::exp(z[0]), std::exp(z[1]), D.obj);
+        return std::isfinite(v) ? v : 1e300;
+      },
+      &data);
+  o.set_maxeval(obj == TuneObjective::kTight ? 60 : 40);
+  o.set_xtol_rel(1e-4);
+  o.set_initial_step(std::vector<double>{0.5, 0.5});
+  // Clamped: a grid point computed in floating point can sit an ulp outside the box.
+  std::vector<double> z{std::clamp(bz, lb[0], ub[0]), std::clamp(bk, lb[1], ub[1])};
+  double v = best;
+  out.note = internal::RunNlopt(o, z, v, "NLopt Subplex");
+  if (v < best) {
+    best = v;
+    bz = z[0];
+    bk = z[1];
+  }
+  out.found = true;
+  out.omega = std::exp(bz);
+  out.kappa = std::exp(bk);
+  out.bound = best;
+  return out;
+}
+
+}  // namespace adrcert

@@ -1,0 +1,124 @@
+#include "adrcert/analysis/certificate.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+
+#include "adrcert/analysis/certificate_search.h"
+#include "adrcert/analysis/error_dynamics.h"
+#include "adrcert/analysis/paper_certificate.h"
+#include "adrcert/numerics/damped_newton.h"
+#include "test_util.h"
+
+namespace adrcert {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+TEST(Certificate, CompositePMatchesEntrywiseAssembly) {
+  std::mt19937 rng(11);
+  for (int n = 1; n <= 3; ++n) {
+    const MatrixXd Pc = MatrixXd::Random(2 * n, 2 * n), Po = MatrixXd::Random(3 * n, 3 * n);
+    const double gamma = testing::LogUniform(rng, 1e-3, 1e3);
+    EXPECT_EQ(CompositeP(Pc, Po, gamma), testing::BlockP(Pc, Po, gamma)) << n;
+  }
+}
+
+TEST(Certificate, DecreaseMatrixIsQY1OfTheBlockFormula) {
+  // The identity of MATH.md §6, Q_Y1 = −(P A_s + A_sᵀ P)/ω with P = diag(P̄c, P̄o, I), for
+  // arbitrary symmetric P̄c, P̄o: the block formula and the product agree to round-off.
+  std::mt19937 rng(12);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 1 + trial % 3;
+    const Plant plant = MakePlant(testing::RandomB(rng, n),
+                                  VectorXd::Constant(n, testing::LogUniform(rng, 1e-3, 1.0)));
+    ScaledGains g = BandwidthGains(n, testing::LogUniform(rng, 0.1, 100.0),
+                                   testing::LogUniform(rng, 0.01, 2.0));
+    MatrixXd Pc = MatrixXd::Random(2 * n, 2 * n), Po = MatrixXd::Random(3 * n, 3 * n);
+    Pc = (Pc + Pc.transpose()).eval();
+    Po = (Po + Po.transpose()).eval();
+    const MatrixXd a = QY1Matrix(plant, g, Pc, Po);
+    const MatrixXd b =
+        LyapunovDecreaseMatrix(CompositeP(Pc, Po), ScaledErrorDynamicsMatrix(plant, g), g.omega);
+    EXPECT_LE((a - b).norm(), 1e-10 * a.norm()) << trial;
+  }
+}
+
+TEST(Certificate, VerifyAcceptsFoundCertificatesAndRejectsTheRest) {
+  const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  ScaledGains g = BandwidthGains(1, 10.0, 0.01);
+  const OptimizedCertificate oc = SearchCertificate(plant, g);
+  ASSERT_TRUE(oc.certified());
+  const CertificateVerification v = VerifyCertificate(plant, g, oc.Pc, oc.Po, true);
+  EXPECT_TRUE(v.certified()) << ToString(v.status);
+  EXPECT_TRUE(v.independent_positive_definite);
+  EXPECT_LE(v.identity_mismatch, 1e-10);
+  EXPECT_GT(v.check.scaled_lambda_min, 0.0);
+  // The paper's Q̄ = I certificate certifies nothing on this plant (README, MATH.md §6).
+  const ScaledLyapunovPair lp = SolveScaledLyapunov(g, IdentityWeights(1));
+  const CertificateVerification w = VerifyCertificate(plant, g, lp.Pc, lp.Po);
+  EXPECT_EQ(w.status, CertificateVerification::Status::kNotPositiveDefinite);
+  EXPECT_FALSE(w.certified());
+  // The same P̄c, P̄o far beyond the exact ω_max (336 rad/s): no certificate.
+  g.omega = 1e4;
+  EXPECT_FALSE(VerifyCertificate(plant, g, oc.Pc, oc.Po).certified());
+  EXPECT_EQ(ToString(CertificateVerification::Status::kConstructionsDisagree),
+            "constructions_disagree");
+}
+
+TEST(Certificate, ExistsSaysInfeasibleBeyondTheExactSetAndCertifiedInside) {
+  const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  CertificateSearcher s(plant, BandwidthGains(1, 1.0, 0.01));
+  EXPECT_EQ(s.Exists(10.0), Feasibility::kCertified);
+  // ω = 1000 > ω_max = 336.13 (exact_stability_test.cc): A_s is not Hurwitz, so no
+  // certificate exists and phase one must prove it rather than give up.
+  EXPECT_EQ(s.Exists(1000.0), Feasibility::kInfeasible);
+  EXPECT_EQ(ToString(Feasibility::kUndecided), "undecided");
+}
+
+TEST(DampedNewton, MaximizesALogBarrier) {
+  // φ(x) = Σ log x_i + log(1 − Σ x_i): maximizer x_i = 1/(d + 1) (analytic center of the
+  // simplex), reached from any interior point.
+  const int d = 3;
+  auto phi = [&](const VectorXd& x) -> std::optional<double> {
+    const double rest = 1.0 - x.sum();
+    if ((x.array() <= 0.0).any() || !(rest > 0.0)) return std::nullopt;
+    return x.array().log().sum() + std::log(rest);
+  };
+  VectorXd x = VectorXd::Constant(d, 0.01);
+  x[0] = 0.9;
+  NewtonStep step;
+  int it = 0;
+  for (; it < 100; ++it) {
+    const double rest = 1.0 - x.sum();
+    const VectorXd g = x.cwiseInverse() - VectorXd::Constant(d, 1.0 / rest);
+    const MatrixXd H = MatrixXd(x.array().square().inverse().matrix().asDiagonal()) +
+                       MatrixXd::Constant(d, d, 1.0 / (rest * rest));
+    step = DampedNewtonStep(x, *phi(x), g, H, phi);
+    if (step.status != NewtonStep::Status::kMoved) break;
+  }
+  EXPECT_EQ(step.status, NewtonStep::Status::kStationary) << ToString(step.status);
+  EXPECT_LT(it, 40);
+  for (int i = 0; i < d; ++i) EXPECT_NEAR(x[i], 1.0 / (d + 1), 1e-7);
+  // A zero Hessian is solved in the pseudo-inverse sense (Δ = 0): stationary, no step.
+  const VectorXd x0 = x;
+  step = DampedNewtonStep(x, *phi(x), VectorXd::Ones(d), MatrixXd::Zero(d, d), phi);
+  EXPECT_EQ(step.status, NewtonStep::Status::kStationary);
+  EXPECT_EQ(x, x0);
+  // A non-finite gradient gives no usable direction: no step, decrement NaN.
+  VectorXd bad = VectorXd::Ones(d);
+  bad[0] = std::nan("");
+  step = DampedNewtonStep(x, *phi(x), bad, MatrixXd::Identity(d, d), phi);
+  EXPECT_EQ(step.status, NewtonStep::Status::kSingularHessian);
+  EXPECT_TRUE(std::isnan(step.decrement));
+  EXPECT_EQ(x, x0);
+  // An ascent direction that leaves the domain at every step length: no step.
+  step = DampedNewtonStep(x, 1e300, VectorXd::Ones(d), MatrixXd::Identity(d, d), phi);
+  EXPECT_EQ(step.status, NewtonStep::Status::kNoAscent);
+  EXPECT_EQ(x, x0);
+}
+
+}  // namespace
+}  // namespace adrcert
