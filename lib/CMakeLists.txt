@@ -29,6 +29,7 @@ add_library(adrcert
   src/numerics/spectral.cc
   src/numerics/interval_search.cc
   src/numerics/damped_newton.cc
+  src/numerics/verified.cc
   # analysis: exact stability, certificates, bounds
   src/analysis/error_dynamics.cc
   src/analysis/interconnection.cc

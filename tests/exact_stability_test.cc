@@ -101,17 +101,24 @@ TEST(ExactStability, IntervalEndsAreSignChangesOfTheSpectralAbscissa) {
 }
 
 TEST(ExactStability, MaxStableTimeConstantMatchesOmegaMax) {
-  // By the time scaling, T_max at ω = 1 equals ω_max · T at T = 1.
-  const PhysicalGains g = ToPhysical(BandwidthGains(1, 1.0, 0.5));
+  // By the time scaling, T_max at ω = 1 equals ω_max · T at T = 1 (the scenario's own
+  // T = 0.5 s lies in the stable interval; T = 1 s would not).
+  const ScaledGains g = BandwidthGains(1, 1.0, 0.5);
   const TimeConstantLimit lim =
-      MaxStableTimeConstant(PaperPlant(1.0), g, DisturbanceCompensation::kObserver);
+      MaxStableTimeConstant(PaperPlant(0.5), g, DisturbanceCompensation::kObserver);
   ASSERT_EQ(lim.status, TimeConstantLimit::Status::kFound);
+  ASSERT_FALSE(lim.intervals.empty());
+  EXPECT_EQ(lim.intervals.intervals.front().lo, 0.0);  // the reduced loop is Hurwitz
+  EXPECT_TRUE(lim.intervals.intervals.front().verified);
+  EXPECT_EQ(MaxStableTimeConstant(PaperPlant(1.0), g, DisturbanceCompensation::kObserver).status,
+            TimeConstantLimit::Status::kScenarioUnstable);
   EXPECT_NEAR(lim.T_max[0] / 0.999738556389860910140206925336, 1.0, 1e-9);
   // Coupled two-axis plant: stable just below s_max, unstable just above.
   std::mt19937 rng(8);
   const Plant p2 = testing::RandomPlant(rng, 2);
-  const PhysicalGains g2 = ToPhysical(BandwidthGains(2, 20.0, 0.3));
-  const TimeConstantLimit l2 = MaxStableTimeConstant(p2, g2, DisturbanceCompensation::kObserver);
+  const ScaledGains sg2 = BandwidthGains(2, 20.0, 0.3);
+  const PhysicalGains g2 = ToPhysical(sg2);
+  const TimeConstantLimit l2 = MaxStableTimeConstant(p2, sg2, DisturbanceCompensation::kObserver);
   ASSERT_EQ(l2.status, TimeConstantLimit::Status::kFound);
   Plant below = p2, above = p2;
   below.T = l2.T_max * (1 - 1e-7);
@@ -144,8 +151,12 @@ TEST(ExactStability, UnstableReducedLoopHasNoTLimit) {
   p.B_model(0, 0) = -1.0;
   const PhysicalGains g = ToPhysical(BandwidthGains(1, 1.0, 0.5));
   EXPECT_FALSE(ReducedLoopIsHurwitz(p, g, DisturbanceCompensation::kObserver));
-  EXPECT_EQ(MaxStableTimeConstant(p, g, DisturbanceCompensation::kObserver).status,
-            TimeConstantLimit::Status::kUnstableAsTtoZero);
+  const TimeConstantLimit lim =
+      MaxStableTimeConstant(p, BandwidthGains(1, 1.0, 0.5), DisturbanceCompensation::kObserver);
+  EXPECT_EQ(lim.status, TimeConstantLimit::Status::kScenarioUnstable);
+  EXPECT_TRUE(lim.intervals.empty());
+  EXPECT_EQ(AnalyzeExactStability(p, g, DisturbanceCompensation::kObserver).verdict,
+            HurwitzVerdict::Decision::kUnstable);
   EXPECT_TRUE(StableOmegaIntervals(p, BandwidthGains(1, 1.0, 0.5),
                                    DisturbanceCompensation::kObserver, LogScanOptions{})
                   .empty());

@@ -48,7 +48,9 @@ TEST(Umbrella, StatusNames) {
   using TL = TimeConstantLimit::Status;
   EXPECT_EQ(ToString(TL::kFound), "found");
   EXPECT_EQ(ToString(TL::kStableThroughout), "stable_throughout_range");
-  EXPECT_EQ(ToString(TL::kUnstableAsTtoZero), "unstable_as_T_to_0");
+  EXPECT_EQ(ToString(TL::kScenarioUnstable), "scenario_T_unstable");
+  EXPECT_EQ(ToString(TL::kUndecided), "undecided");
+  EXPECT_EQ(ToString(HurwitzVerdict::Decision::kUndecided), "undecided");
   EXPECT_EQ(ToString(PeakBound::Status::kExact), "exact");
   EXPECT_EQ(ToString(PeakBound::Status::kSmallGain), "small_gain");
   EXPECT_EQ(ToString(PeakBound::Status::kNotApplicable), "not_applicable");

@@ -30,6 +30,7 @@
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
+#include "adrcert/numerics/verified.h"
 #include "adrcert/simulation/simulation.h"
 #include "adrcert/simulation/simulation_settings.h"
 #include "adrcert/version.h"

@@ -1,35 +1,46 @@
 #include "adrcert/analysis/exact_stability.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
 #include "adrcert/model/fields.h"
 #include "adrcert/numerics/spectral.h"
+#include "adrcert/numerics/verified.h"
 
 namespace adrcert {
+
+namespace {
+Verified AsVerified(const HurwitzVerdict& v) {
+  return v.stable() ? Verified::kYes : v.unstable() ? Verified::kNo : Verified::kUndecided;
+}
+}  // namespace
 
 ExactStability AnalyzeExactStability(const Plant& plant, const PhysicalGains& gains,
                                      DisturbanceCompensation wc) {
   ExactStability out;
-  out.poles = Eigenvalues(InterconnectionMatrix(plant, gains, wc));
+  const Eigen::MatrixXd M = InterconnectionMatrix(plant, gains, wc);
+  out.poles = Eigenvalues(M);
   out.spectral_abscissa = out.poles.real().maxCoeff();
-  out.stable = out.spectral_abscissa < 0.0;
+  out.verdict = VerifyHurwitz(M).decision;
+  out.stable = out.verdict == HurwitzVerdict::Decision::kStable;
   return out;
 }
 
 bool ReducedLoopIsHurwitz(const Plant& plant, const PhysicalGains& gains,
                           DisturbanceCompensation wc) {
-  return SpectralAbscissa(ReducedInterconnectionMatrix(plant, gains, wc)) < 0.0;
+  return VerifyHurwitz(ReducedInterconnectionMatrix(plant, gains, wc)).stable();
 }
 
 IntervalSet StableOmegaIntervals(const Plant& plant, const ScaledGains& gains,
                                  DisturbanceCompensation wc, const LogScanOptions& options) {
   ScaledGains g = gains;
-  auto stable = [&](double omega) {
+  auto matrix = [&](double omega) {
     g.omega = omega;
-    return SpectralAbscissa(InterconnectionMatrix(plant, ToPhysical(g), wc)) < 0.0;
+    return InterconnectionMatrix(plant, ToPhysical(g), wc);
   };
-  IntervalSet set = FindIntervalsLog(stable, options);
+  IntervalSet set = FindIntervalsLog(
+      [&](double omega) { return SpectralAbscissa(matrix(omega)) < 0.0; }, options);
   if (!set.empty() && set.intervals.front().lo_at_range_start) {
     g.omega = 1.0;
     if (ReducedLoopIsHurwitz(plant, ToPhysical(g), wc)) {
@@ -38,40 +49,61 @@ IntervalSet StableOmegaIntervals(const Plant& plant, const ScaledGains& gains,
       set.intervals.front().lo_at_range_start = false;
     }
   }
+  VerifyIntervals(
+      set, [&](double omega) { return AsVerified(VerifyHurwitz(matrix(omega))); },
+      options.relative_tolerance);
   return set;
 }
 
-TimeConstantLimit MaxStableTimeConstant(const Plant& plant, const PhysicalGains& gains,
+TimeConstantLimit MaxStableTimeConstant(const Plant& plant, const ScaledGains& gains,
                                         DisturbanceCompensation wc) {
   TimeConstantLimit out;
-  if (!ReducedLoopIsHurwitz(plant, gains, wc)) return out;
+  // M(1, s·ωT): the loop at unit bandwidth with the lag scaled by s·ω (MATH.md §3).
+  ScaledGains g1 = gains;
+  g1.omega = 1.0;
+  const PhysicalGains p1 = ToPhysical(g1);
+  const double w = gains.omega;
   Plant p = plant;
-  auto stable = [&](double s) {
-    p.T = s * plant.T;
-    return SpectralAbscissa(InterconnectionMatrix(p, gains, wc)) < 0.0;
+  auto matrix = [&](double s) {
+    p.T = (s * w) * plant.T;
+    return InterconnectionMatrix(p, p1, wc);
   };
+  const double x_ref = w * plant.T.maxCoeff();  // ω·max T at s = 1
   LogScanOptions opt;
-  opt.lo = 1e-8;
-  opt.hi = 1e8;
+  opt.lo = std::min(1e-6 / x_ref, 0.5);  // s = 1 always inside the range
+  opt.hi = std::max(1e8 / x_ref, 2.0);
   opt.points_per_decade = 20;
   opt.relative_tolerance = 1e-10;
-  const IntervalSet set = FindIntervalsLog(stable, opt);
-  if (set.empty() || !set.intervals.front().lo_at_range_start) return out;
-  const Interval& first = set.intervals.front();
-  if (first.hi) {
-    out.status = TimeConstantLimit::Status::kFound;
-    out.scale = *first.hi;
-  } else {
-    out.status = TimeConstantLimit::Status::kStableThroughout;
-    out.scale = opt.hi;
+  IntervalSet set =
+      FindIntervalsLog([&](double s) { return SpectralAbscissa(matrix(s)) < 0.0; }, opt);
+  if (!set.empty() && set.intervals.front().lo_at_range_start &&
+      ReducedLoopIsHurwitz(plant, p1, wc)) {
+    set.intervals.front().lo = 0.0;  // ωT → 0: the reduced loop decides
+    set.intervals.front().lo_at_range_start = false;
   }
-  out.T_max = out.scale * plant.T;
+  VerifyIntervals(
+      set, [&](double s) { return AsVerified(VerifyHurwitz(matrix(s))); }, opt.relative_tolerance);
+  out.intervals = set;
+  for (const Interval& iv : set.intervals) {
+    if (!(iv.lo <= 1.0 && (!iv.hi || *iv.hi >= 1.0))) continue;
+    if (!iv.hi) {
+      out.status = TimeConstantLimit::Status::kStableThroughout;
+      out.scale = opt.hi;
+    } else if (iv.verified) {
+      out.status = TimeConstantLimit::Status::kFound;
+      out.scale = *iv.hi;
+    } else {
+      out.status = TimeConstantLimit::Status::kUndecided;
+      out.scale = *iv.hi;
+    }
+    out.T_max = out.scale * plant.T;
+  }
   return out;
 }
 
 std::string_view ToString(TimeConstantLimit::Status s) {
-  // In declaration order: kFound, kStableThroughout, kUnstableAsTtoZero.
-  return NameByIndex(s, {"found", "stable_throughout_range", "unstable_as_T_to_0"});
+  // In declaration order: kFound, kStableThroughout, kScenarioUnstable, kUndecided.
+  return NameByIndex(s, {"found", "stable_throughout_range", "scenario_T_unstable", "undecided"});
 }
 
 }  // namespace adrcert

@@ -17,6 +17,8 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
   j["omega_range"] = json::array({JsonNumber(r.exact.range_lo), JsonNumber(r.exact.range_hi)});
   json ex;
   ex["omega_intervals"] = Intervals(r.exact);
+  IntervalFlags(r.exact, ex);
+  ex["decided_by"] = kHurwitzMethod;
   const auto sup = r.exact.sup();
   ex["omega_max"] = sup ? JsonNumber(*sup) : json(nullptr);
   ex["omega_max_times_T"] = sup ? JsonVector(*sup * r.T) : json(nullptr);
@@ -24,10 +26,12 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
   json pc;
   pc["applicable"] = r.certificate_applicable;
   pc["omega_intervals"] = Intervals(r.paper);
+  IntervalFlags(r.paper, pc);
   pc["verification_failures"] = r.paper.verification_failures;
   j["paper_certificate"] = pc;
   json oc;
   oc["omega_intervals"] = Intervals(r.optimized);
+  IntervalFlags(r.optimized, oc);
   const auto osup = r.optimized.sup();
   oc["omega_max"] = !r.optimized.empty() && osup ? JsonNumber(*osup) : json(nullptr);
   oc["ratio_to_exact_omega_max"] =

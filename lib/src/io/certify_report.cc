@@ -12,7 +12,11 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
   json j;
   j["scenario"] = ScenarioJson(s, s.gains);
   json ex;
-  ex["stable"] = r.exact.stable;
+  // Proved either way, else null ("undecided").
+  ex["stable"] = r.exact.verdict == HurwitzVerdict::Decision::kUndecided ? json(nullptr)
+                                                                         : json(r.exact.stable);
+  ex["verdict"] = ToString(r.exact.verdict);
+  ex["decided_by"] = kHurwitzMethod;
   ex["spectral_abscissa"] = JsonNumber(r.exact.spectral_abscissa);
   json poles = json::array();
   for (Eigen::Index i = 0; i < r.exact.poles.size(); ++i)
@@ -22,6 +26,13 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
   ex["T_max_status"] = ToString(r.T_limit.status);
   ex["T_max"] = r.T_limit.status == TimeConstantLimit::Status::kFound ? JsonVector(r.T_limit.T_max)
                                                                       : json(nullptr);
+  // The stable set of uniformly scaled lags T' = s·T: as scale factors s and as the
+  // largest lag max_i T'_i in seconds.
+  ex["T_scale_intervals"] = Intervals(r.T_limit.intervals);
+  ex["T_intervals"] = Intervals(r.T_limit.intervals, s.plant.T.maxCoeff());
+  json tf;
+  IntervalFlags(r.T_limit.intervals, tf);
+  ex["T_intervals_flags"] = tf;
   j["exact"] = ex;
 
   const PaperCertificate& p = r.paper;
@@ -58,19 +69,29 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
     << VecText(physical.K1) << ", K2 " << VecText(physical.K2) << ", K3 " << VecText(physical.K3)
     << ")\n\n";
   o << "exact closed loop (MATH.md §3)\n";
-  o << "  stable:             " << (r.exact.stable ? "yes" : "NO") << "\n";
-  o << "  spectral abscissa:  " << Fmt(r.exact.spectral_abscissa) << " 1/s\n";
+  o << "  stable:             "
+    << (r.exact.verdict == HurwitzVerdict::Decision::kStable     ? "yes"
+        : r.exact.verdict == HurwitzVerdict::Decision::kUnstable ? "NO"
+                                                                 : "UNDECIDED")
+    << " (proved by Lyapunov inertia)\n";
+  o << "  spectral abscissa:  " << Fmt(r.exact.spectral_abscissa) << " 1/s (estimate)\n";
+  o << "  stable lags:        T' = s*T for s in " << IntervalsText(r.T_limit.intervals) << "\n";
   o << "  largest T:          ";
   switch (r.T_limit.status) {
     case TimeConstantLimit::Status::kFound:
       o << VecText(r.T_limit.T_max)
-        << " s (these gains are stable for every T' = s*T, s <= " << Fmt(r.T_limit.scale) << ")\n";
+        << " s (the stable interval containing the scenario's T ends at s = "
+        << Fmt(r.T_limit.scale) << ")\n";
       break;
     case TimeConstantLimit::Status::kStableThroughout:
       o << "no limit found (stable up to " << Fmt(r.T_limit.scale) << " x T)\n";
       break;
-    case TimeConstantLimit::Status::kUnstableAsTtoZero:
-      o << "none (unstable even as T -> 0)\n";
+    case TimeConstantLimit::Status::kScenarioUnstable:
+      o << "none (the scenario's T is not in a stable interval)\n";
+      break;
+    case TimeConstantLimit::Status::kUndecided:
+      o << "undecided (the interval's end could not be bracketed by proofs; near s = "
+        << Fmt(r.T_limit.scale) << ")\n";
       break;
   }
   const PaperCertificate& p = r.paper;

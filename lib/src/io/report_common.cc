@@ -6,11 +6,27 @@
 
 namespace adrcert::internal {
 
-json Intervals(const IntervalSet& set) {
+// No interval is reported open to infinity (hi = null): stability or a certificate for
+// ω → ∞ is never proved, so an interval that holds at the top of the searched range ends
+// there and the set says open_at_range_end (IntervalFlags).
+json Intervals(const IntervalSet& set, double scale) {
   json a = json::array();
   for (const Interval& iv : set.intervals)
-    a.push_back(json::array({JsonNumber(iv.lo), iv.hi ? JsonNumber(*iv.hi) : json(nullptr)}));
+    a.push_back(
+        json::array({JsonNumber(scale * iv.lo), JsonNumber(scale * iv.hi.value_or(set.range_hi))}));
   return a;
+}
+
+void IntervalFlags(const IntervalSet& set, json& j) {
+  j["open_at_range_end"] = !set.intervals.empty() && !set.intervals.back().hi;
+  json v = json::array(), w = json::array();
+  for (const Interval& iv : set.intervals) {
+    v.push_back(iv.verified);
+    w.push_back(JsonNumber(iv.bracket));
+  }
+  j["ends_verified"] = v;
+  j["end_brackets"] = w;  // relative width of each interval's widest end bracket
+  j["undecided"] = set.undecided;
 }
 
 json ScenarioJson(const Scenario& s, const ScaledGains& g) {

@@ -10,7 +10,10 @@
 
 namespace adrcert::internal {
 
-json Intervals(const IntervalSet& set);
+/// [[lo, hi], ...] (times `scale`); an interval open at the range end ends at range_hi.
+json Intervals(const IntervalSet& set, double scale = 1.0);
+/// open_at_range_end, ends_verified (per interval) and undecided of a set, into j.
+void IntervalFlags(const IntervalSet& set, json& j);
 /// The scenario as every JSON report echoes it, with the gains `g` evaluated.
 json ScenarioJson(const Scenario& s, const ScaledGains& g);
 json OptimizedJson(const OptimizedCertificate& o);

@@ -1,5 +1,6 @@
 #include "adrcert/numerics/interval_search.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -89,6 +90,104 @@ IntervalSet FindIntervalsLog(const std::function<bool(double)>& pred, const LogS
     out.intervals.push_back(iv);  // hi empty: still true at the top of the range
   }
   return out;
+}
+
+namespace {
+// Brackets the end `e` of an interval whose inside lies towards `inside` (a verified-true
+// interior point): returns the verified-true end point, and whether a verified-false point
+// lies within tol of it outside. `outward` is +1 for an upper end, −1 for a lower end.
+struct EndBracket {
+  double end;
+  bool bracketed;      // a verified-false point outside was found
+  double width = 0.0;  // relative width of the final bracket
+};
+EndBracket BracketEnd(const std::function<Verified(double)>& verify, double e, double inside,
+                      int outward, double tol, double limit, int& evals) {
+  const double step = 1.0 + tol;
+  double a = e;  // inside candidate
+  double grow = step;
+  Verified va = verify(a);
+  ++evals;
+  while (va != Verified::kYes) {  // move inward, never past the interior point
+    a = outward > 0 ? std::max(a / grow, inside) : std::min(a * grow, inside);
+    grow *= grow;
+    va = verify(a);
+    ++evals;
+    if (a == inside) break;
+  }
+  if (va != Verified::kYes) return {e, false};
+  double b = outward > 0 ? e * step : e / step;  // outside candidate
+  grow = step;
+  Verified vb = verify(b);
+  ++evals;
+  for (int k = 0; vb != Verified::kNo && k < 30; ++k) {
+    grow *= grow;
+    const double nb = outward > 0 ? std::min(e * grow, limit) : std::max(e / grow, limit);
+    if (nb == b) break;
+    b = nb;
+    vb = verify(b);
+    ++evals;
+  }
+  if (vb != Verified::kNo) return {a, false};
+  // Bisection in log space between a (true) and b (false) with the verified predicate,
+  // until the tolerance or an undecided midpoint (the proofs' resolution) stops it.
+  while (std::abs(b - a) > tol * std::max(a, b)) {
+    const double m = std::sqrt(a * b);
+    const Verified vm = verify(m);
+    ++evals;
+    if (vm == Verified::kYes)
+      a = m;
+    else if (vm == Verified::kNo)
+      b = m;
+    else
+      break;
+  }
+  return {a, true, std::abs(b - a) / std::max(a, b)};
+}
+}  // namespace
+
+void VerifyIntervals(IntervalSet& set, const std::function<Verified(double)>& verify, double tol) {
+  std::vector<Interval> kept;
+  for (std::size_t k = 0; k < set.intervals.size(); ++k) {
+    Interval iv = set.intervals[k];
+    const double lo_eff = std::max(iv.lo, set.range_lo);
+    const double hi_eff = iv.hi ? *iv.hi : set.range_hi;
+    const double mid = std::sqrt(lo_eff * hi_eff);
+    const Verified vm = verify(mid);
+    ++set.evaluations;
+    if (vm == Verified::kNo) continue;  // a phantom of the fast predicate
+    if (vm == Verified::kUndecided) {
+      ++set.undecided;
+      continue;
+    }
+    bool ok = true;
+    // Neighbouring intervals bound how far an outside point may move.
+    const double below = k > 0 && set.intervals[k - 1].hi ? *set.intervals[k - 1].hi : set.range_lo;
+    const double above = k + 1 < set.intervals.size() ? set.intervals[k + 1].lo : set.range_hi;
+    if (iv.hi) {
+      const EndBracket e = BracketEnd(verify, *iv.hi, mid, +1, tol,
+                                      std::max(above, *iv.hi * (1.0 + tol)), set.evaluations);
+      iv.hi = e.end;
+      ok = ok && e.bracketed;
+      iv.bracket = std::max(iv.bracket, e.width);
+    } else {
+      ok = ok && verify(set.range_hi) == Verified::kYes;
+      ++set.evaluations;
+    }
+    if (iv.lo > 0.0 && !iv.lo_at_range_start) {
+      const EndBracket e = BracketEnd(verify, iv.lo, mid, -1, tol,
+                                      std::min(below, iv.lo / (1.0 + tol)), set.evaluations);
+      iv.lo = e.end;
+      ok = ok && e.bracketed;
+      iv.bracket = std::max(iv.bracket, e.width);
+    } else {
+      ok = ok && verify(set.range_lo) == Verified::kYes;
+      ++set.evaluations;
+    }
+    iv.verified = ok;
+    kept.push_back(iv);
+  }
+  set.intervals = std::move(kept);
 }
 
 }  // namespace adrcert

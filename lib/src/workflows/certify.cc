@@ -8,7 +8,7 @@ CertifyResult Certify(const Scenario& s) {
   CertifyResult r;
   const PhysicalGains physical = s.physical();
   r.exact = AnalyzeExactStability(s.plant, physical, s.compensation.w_c);
-  r.T_limit = MaxStableTimeConstant(s.plant, physical, s.compensation.w_c);
+  r.T_limit = MaxStableTimeConstant(s.plant, s.gains, s.compensation.w_c);
   if (s.compensation.w_c == DisturbanceCompensation::kObserver) {
     r.paper = EvaluatePaperCertificate(s.plant, s.gains, s.weights);
     r.optimized = SearchCertificate(s.plant, s.gains);

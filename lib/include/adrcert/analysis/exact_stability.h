@@ -10,49 +10,67 @@
 #include "adrcert/model/gains.h"
 #include "adrcert/model/plant.h"
 #include "adrcert/numerics/interval_search.h"
+#include "adrcert/numerics/verified.h"
 
 namespace adrcert {
 
 struct ExactStability {
-  bool stable = false;             ///< α < 0.
-  double spectral_abscissa = 0.0;  ///< α = max Re λ of InterconnectionMatrix.
-  Eigen::VectorXcd poles;          ///< all 6n closed-loop eigenvalues.
+  /// Proved by VerifyHurwitz (numerics/verified.h, method kHurwitzMethod) for the closed-loop
+  /// matrix as assembled in double precision; kUndecided when neither proof succeeds.
+  HurwitzVerdict::Decision verdict = HurwitzVerdict::Decision::kUndecided;
+  bool stable = false;             ///< verdict == kStable (a proof, never a guess).
+  double spectral_abscissa = 0.0;  ///< α = max Re λ from the balanced double eigenvalues
+                                   ///< (an estimate; the verdict does not rest on its sign).
+  Eigen::VectorXcd poles;          ///< all 6n closed-loop eigenvalues (estimates).
 };
 
-/// Closed-loop poles of InterconnectionMatrix(plant, gains, wc).
+/// Closed-loop poles of InterconnectionMatrix(plant, gains, wc) and the verified verdict.
 ExactStability AnalyzeExactStability(const Plant& plant, const PhysicalGains& gains,
                                      DisturbanceCompensation wc);
 
-/// Whether ReducedInterconnectionMatrix (T → 0) is Hurwitz.
+/// Whether ReducedInterconnectionMatrix (T → 0) is proved Hurwitz.
 bool ReducedLoopIsHurwitz(const Plant& plant, const PhysicalGains& gains,
                           DisturbanceCompensation wc);
 
 /// The ω with a stable closed loop for fixed scaled gains K̄, κ (gains.omega is ignored),
-/// plant B, B0, T: log scan over options, bisection of every sign change of α(ω).
-/// An interval whose first scan point is stable starts at 0 (lo = 0) when the reduced loop
-/// is Hurwitz: by the time scaling of MATH.md §3 small ω is the singular-perturbation limit
-/// ωT → 0. Otherwise it starts at options.lo with lo_at_range_start set.
+/// plant B, B0, T: log scan of α(ω) in double precision over options, bisection of every
+/// sign change, then VerifyIntervals with VerifyHurwitz: phantom intervals are dropped and
+/// every end is bracketed by a proved-stable point inside and a proved-unstable point
+/// outside at options.relative_tolerance (Interval::verified). An interval whose first
+/// scan point is stable starts at 0 (lo = 0) when the reduced loop is proved Hurwitz: by the
+/// time scaling of MATH.md §3 small ω is the singular-perturbation limit ωT → 0. Otherwise
+/// it starts at options.lo with lo_at_range_start set. An interval still stable at
+/// options.hi has hi empty: stability for ω → ∞ is not proved (reports print the range end
+/// with open_at_range_end).
 /// @throws std::invalid_argument on invalid options or size mismatch.
 IntervalSet StableOmegaIntervals(const Plant& plant, const ScaledGains& gains,
                                  DisturbanceCompensation wc, const LogScanOptions& options);
 
-/// The largest uniform scaling of the plant's T that keeps given gains stable.
+/// The uniform scalings s of the plant's T (T' = s·T) that keep given gains stable.
 struct TimeConstantLimit {
   enum class Status {
-    kFound,             ///< stable for every s·T with 0 < s ≤ scale, unstable just above.
-    kStableThroughout,  ///< stable over the whole searched range of s (no limit found).
-    kUnstableAsTtoZero  ///< the reduced loop (T → 0) is not Hurwitz: no stable T near 0.
+    kFound,             ///< the scenario's T (s = 1) is proved stable and the interval
+                        ///< containing it ends at `scale` (proved unstable just above).
+    kStableThroughout,  ///< s = 1 lies in an interval still stable at the top of the range.
+    kScenarioUnstable,  ///< s = 1 is in no stable interval (T_max is null).
+    kUndecided,         ///< s = 1 lies in a stable interval whose upper end could not be
+                        ///< bracketed by proofs.
   };
-  Status status = Status::kUnstableAsTtoZero;
+  Status status = Status::kScenarioUnstable;
   double scale = 0.0;     ///< s_max (kFound), or the top of the range (kStableThroughout).
-  Eigen::VectorXd T_max;  ///< s_max · T (diagonal), valid for kFound / kStableThroughout.
+  Eigen::VectorXd T_max;  ///< s_max · T (diagonal), for kFound / kStableThroughout.
+  /// Every stable interval of s (verified ends); lo = 0 when the reduced loop is proved
+  /// Hurwitz and the scan's first point is stable (singular-perturbation limit ωT → 0).
+  IntervalSet intervals;
 };
 
-/// "found", "stable_throughout_range", "unstable_as_T_to_0".
+/// "found", "stable_throughout_range", "scenario_T_unstable", "undecided".
 std::string_view ToString(TimeConstantLimit::Status s);
 
-/// Searches s ∈ [1e-8, 1e8] (log scan, 20 points per decade, bisection to 1e-10).
-TimeConstantLimit MaxStableTimeConstant(const Plant& plant, const PhysicalGains& gains,
+/// Stability depends on T only through ωT (spec M(ω, T) = ω·spec M(1, ωT), MATH.md §3), so
+/// the scan runs on M(1, s·ωT) with s·ω·max T from 1e-6 to 1e8 (20 points per decade,
+/// bisection to 1e-10, verified ends): far from the round-off of a lag pole 1/T ≫ ω.
+TimeConstantLimit MaxStableTimeConstant(const Plant& plant, const ScaledGains& gains,
                                         DisturbanceCompensation wc);
 
 }  // namespace adrcert

@@ -27,7 +27,17 @@ struct Interval {
   double lo = 0.0;
   std::optional<double> hi;  ///< empty: predicate held at the top of the range.
   bool lo_at_range_start = false;
+  /// Set by VerifyIntervals: every finite end is bracketed by a point verified true inside
+  /// (the reported end) and a point verified false outside; range ends (and a lo = 0
+  /// limit) are verified true at the range end.
+  bool verified = false;
+  /// The widest of those brackets, relative ((b − a)/b): the tolerance, or wider where the
+  /// verified predicate stops deciding closer to the boundary.
+  double bracket = 0.0;
 };
+
+/// A decision that may be a proof either way, or not.
+enum class Verified { kYes, kNo, kUndecided };
 
 struct IntervalSet {
   std::vector<Interval> intervals;
@@ -51,6 +61,18 @@ struct IntervalSet {
 /// @throws std::invalid_argument when the options are invalid.
 IntervalSet FindIntervalsLog(const std::function<bool(double)>& pred,
                              const LogScanOptions& options);
+
+/// Re-decides the intervals of `set` (found with a fast predicate) with a verified one:
+/// an interval whose interior point (geometric mean of its ends) is verified false is
+/// dropped as a phantom, one whose interior point is undecided is dropped and counted in
+/// set.undecided. Each finite end e is then bracketed: its inside point is moved inward and
+/// its outside point (e·(1 ± tol)) outward by growing factors until verified true and
+/// verified false, and the bracket is bisected with the verified predicate to (b − a) ≤ tol·b
+/// (an undecided midpoint stops it, and Interval::bracket says how wide it stayed). The
+/// reported end is the verified-true side. Interval::verified says whether every end of that
+/// interval was bracketed.
+void VerifyIntervals(IntervalSet& set, const std::function<Verified(double)>& verify,
+                     double relative_tolerance);
 
 /// Largest x in [lo, hi] with pred(x) true given pred(lo) true and pred(hi) false,
 /// by bisection in log space to relative tolerance tol.

@@ -1,0 +1,57 @@
+#pragma once
+/// @file verified.h
+/// Decisions that account for every rounding error of the double-precision computation
+/// behind them, so that "yes" and "no" are proofs about the given floating-point matrix and
+/// everything else is "undecided".
+///
+/// Positive definiteness: Cholesky of D A D − cI in floating point, D a power-of-2 diagonal
+/// scaling (exact), c a shift that exceeds the factorization's backward error
+/// (Demmel 1989; Higham, "Accuracy and Stability of Numerical Algorithms", 2002, Thm 10.3:
+/// LLᵀ = Ã + ΔA, |ΔA| ≤ γ_{N+1}|L||Lᵀ|) and the rounding of the shift — the sufficient test of
+/// Rump, "Verification of positive definiteness", BIT 46 (2006). Success proves A ≻ 0.
+///
+/// Hurwitz stability: by the inertia theorem of Ostrowski & Schneider (1962), if
+/// MᵀP + PM ≺ 0 for a symmetric P then M has no eigenvalue on the imaginary axis and as many
+/// eigenvalues in the open right half-plane as P has negative eigenvalues. P solves the
+/// Lyapunov equation MᵀP + PM = −I of the balanced M (Bartels–Stewart); the inequality is
+/// verified with an entrywise bound on the rounding of the product, then P ≻ 0 proves M
+/// Hurwitz, and a vector x with xᵀPx < 0 (with its rounding bound) proves M unstable.
+
+#include <Eigen/Core>
+#include <string_view>
+
+namespace adrcert {
+
+/// Whether A − E ≻ 0 is proved for every symmetric E with |E| ≤ F entrywise (A symmetric,
+/// F ≥ 0 the uncertainty of A's entries; empty F: A exactly as given). False means "not
+/// proved", not "indefinite".
+/// @throws std::invalid_argument if A is not square and symmetric or F has another size.
+bool VerifiedPositiveDefinite(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                              const Eigen::Ref<const Eigen::MatrixXd>& F = Eigen::MatrixXd());
+
+/// A Hurwitz decision for a real square matrix.
+struct HurwitzVerdict {
+  enum class Decision {
+    kStable,     ///< proved: MᵀP + PM ≺ 0 and P ≻ 0 (every eigenvalue has Re < 0).
+    kUnstable,   ///< proved: MᵀP + PM ≺ 0 and xᵀPx < 0 for some x (an eigenvalue has Re > 0).
+    kUndecided,  ///< neither could be proved in double precision (an eigenvalue on or within
+                 ///< rounding of the imaginary axis, or a Lyapunov equation without a usable
+                 ///< solution).
+  };
+  Decision decision = Decision::kUndecided;
+  [[nodiscard]] bool stable() const { return decision == Decision::kStable; }
+  [[nodiscard]] bool unstable() const { return decision == Decision::kUnstable; }
+};
+/// "stable", "unstable", "undecided".
+std::string_view ToString(HurwitzVerdict::Decision d);
+
+/// The name of the method behind VerifyHurwitz's decisions (reported in JSON).
+inline constexpr std::string_view kHurwitzMethod = "lyapunov_inertia";
+
+/// Proves M Hurwitz or not Hurwitz, or says undecided. Cost: one balancing, one Lyapunov
+/// solve, three N×N products, two Cholesky factorizations (and one symmetric eigensolve when
+/// unstable).
+/// @throws std::invalid_argument if M is not square or not finite.
+HurwitzVerdict VerifyHurwitz(const Eigen::Ref<const Eigen::MatrixXd>& M);
+
+}  // namespace adrcert

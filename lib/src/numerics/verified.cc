@@ -1,0 +1,181 @@
+#include "adrcert/numerics/verified.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "adrcert/model/fields.h"
+#include "adrcert/numerics/lyapunov.h"
+#include "adrcert/numerics/spectral.h"
+#include "check.h"
+
+namespace adrcert {
+
+namespace {
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+constexpr double kUnit = std::numeric_limits<double>::epsilon() / 2;  // u = 2⁻⁵³
+
+// γ_k = k u / (1 − k u) (Higham 2002, §3.4), doubled for the rounding of its own use.
+double Gamma(double k) { return 2.0 * k * kUnit / (1.0 - k * kUnit); }
+
+// Σ a_k b_k by Ogita, Rump & Oishi's Dot2 ("Accurate sum and dot product", SIAM J. Sci.
+// Comput. 26, 2005, Alg. 5.3): error-free products (FMA) and sums, so the result is as if
+// computed in twice the working precision: |res − Σ| ≤ u|res| + γ_n² Σ|a_k b_k| (Prop. 5.5).
+double Dot2(const double* a, const double* b, int n, int stride_a, int stride_b) {
+  double p = 0.0, s = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double x = a[k * stride_a], y = b[k * stride_b];
+    const double h = x * y;
+    const double r = std::fma(x, y, -h);  // x·y = h + r exactly
+    const double q = p + h;               // TwoSum(p, h) = (q, z)
+    const double z = (p - (q - (q - p))) + (h - (q - p));
+    p = q;
+    s += z + r;
+  }
+  return p + s;
+}
+
+// R = −(MᵀP + PM) entry by entry with Dot2 over the 2N terms of P(i,:)M(:,j) + P(j,:)M(:,i),
+// and F, an entrywise bound on |R_exact − R|: u|R| + γ_{2N}²(|P||M| + (|P||M|)ᵀ).
+void DecreaseMatrix(const MatrixXd& P, const MatrixXd& M, MatrixXd& R, MatrixXd& F) {
+  const int N = static_cast<int>(P.rows());
+  R.resize(N, N);
+  std::vector<double> a(2 * N), b(2 * N);
+  for (int i = 0; i < N; ++i)
+    for (int j = i; j < N; ++j) {
+      for (int k = 0; k < N; ++k) {
+        a[k] = P(i, k);
+        b[k] = M(k, j);
+        a[N + k] = P(j, k);
+        b[N + k] = M(k, i);
+      }
+      R(i, j) = R(j, i) = -Dot2(a.data(), b.data(), 2 * N, 1, 1);
+    }
+  const MatrixXd G = P.cwiseAbs() * M.cwiseAbs();
+  const double g2 = Gamma(2.0 * N + 2.0);
+  F = (g2 * g2 * (1.0 + Gamma(N + 2.0))) * (G + G.transpose()) + Gamma(1.0) * R.cwiseAbs();
+}
+
+// The power of two nearest to 1/√a (a > 0): D A D has diagonal in [1/2, 2), exactly.
+double PowerOfTwoScale(double a) { return std::ldexp(1.0, -std::ilogb(a) / 2); }
+}  // namespace
+
+std::string_view ToString(HurwitzVerdict::Decision d) {
+  // In declaration order: kStable, kUnstable, kUndecided.
+  return NameByIndex(d, {"stable", "unstable", "undecided"});
+}
+
+bool VerifiedPositiveDefinite(const Eigen::Ref<const MatrixXd>& A,
+                              const Eigen::Ref<const MatrixXd>& F) {
+  const Eigen::Index N = A.rows();
+  if (A.cols() != N || N == 0)
+    internal::Fail("A", "a " + internal::Size(A.rows(), A.cols()) + " matrix",
+                   "a non-empty square matrix");
+  if (F.size() != 0 && (F.rows() != N || F.cols() != N))
+    internal::Fail("F", "a " + internal::Size(F.rows(), F.cols()) + " matrix",
+                   "the size of A (" + internal::Size(N, N) + ")");
+  if (!A.allFinite() || (F.size() != 0 && !F.allFinite())) return false;
+  if (A != A.transpose())
+    internal::Fail("A", "a matrix that is not exactly symmetric", "a symmetric matrix");
+  VectorXd d(N);
+  for (Eigen::Index i = 0; i < N; ++i) {
+    if (!(A(i, i) > 0.0)) return false;
+    d[i] = PowerOfTwoScale(A(i, i));
+  }
+  MatrixXd S = d.asDiagonal() * A * d.asDiagonal();  // exact: powers of two
+  // The uncertainty after scaling, as a 2-norm bound: ‖D F D‖₂ ≤ ‖D F D‖_F.
+  double e = 0.0;
+  if (F.size() != 0) {
+    e = (d.asDiagonal() * F * d.asDiagonal()).norm();
+    e *= 1.0 + Gamma(static_cast<double>(N * N + 2));
+  }
+  // The factorization runs in extended precision (x86-64 long double, u = 2⁻⁶⁴; the
+  // conversion of S is exact), so the shift, and with it the smallest eigenvalue that can
+  // be proved positive, is 2¹¹ times smaller than in double.
+  using Ld = long double;
+  using MatrixLd = Eigen::Matrix<Ld, Eigen::Dynamic, Eigen::Dynamic>;
+  constexpr Ld kUnitLd = std::numeric_limits<Ld>::epsilon() / 2;
+  const Ld n = static_cast<Ld>(N);
+  const auto gamma_ld = [&](Ld k) { return 2 * k * kUnitLd / (1 - k * kUnitLd); };
+  // Shift: a multiple of the backward error bound γ_{N+1}‖L‖_F² ≈ γ_{N+1} tr(S), plus e and
+  // an absolute term for gradual underflow.
+  const Ld trace = static_cast<Ld>(S.trace());
+  const Ld tiny = n * n * static_cast<Ld>(std::numeric_limits<double>::min());
+  const Ld c = 2 * gamma_ld(n + 1) * trace +
+               2 * kUnitLd * static_cast<Ld>(S.diagonal().maxCoeff()) +
+               static_cast<Ld>(e) * (1 + 4 * kUnitLd) + tiny;
+  MatrixLd T = S.cast<Ld>();
+  T.diagonal().array() -= c;
+  Eigen::LLT<MatrixLd> llt(T);
+  if (llt.info() != Eigen::Success) return false;
+  const MatrixLd L = llt.matrixL();
+  for (Eigen::Index i = 0; i < N; ++i)
+    if (!(L(i, i) > 0) || !std::isfinite(static_cast<double>(L(i, i)))) return false;
+  // S = LLᵀ − ΔA + cI − δ (δ: rounding of s_ii − c), so S − E ≻ 0 whenever
+  // c > γ_{N+1}‖L‖_F² + max|δ_ii| + e. Check it with the ‖L‖_F² actually obtained.
+  const Ld lf2 = L.squaredNorm() * (1 + gamma_ld(n * n + 1));
+  Ld delta = 0;
+  for (Eigen::Index i = 0; i < N; ++i)
+    delta = std::max(delta, kUnitLd * std::abs(static_cast<Ld>(S(i, i)) - c));
+  return c > gamma_ld(n + 1) * lf2 + delta + static_cast<Ld>(e) + tiny;
+}
+
+HurwitzVerdict VerifyHurwitz(const Eigen::Ref<const MatrixXd>& M) {
+  if (M.rows() != M.cols() || M.rows() == 0)
+    internal::Fail("M", "a " + internal::Size(M.rows(), M.cols()) + " matrix",
+                   "a non-empty square matrix");
+  if (!M.allFinite()) internal::Fail("M", "a matrix with non-finite entries", "finite entries");
+  HurwitzVerdict out;
+  const Eigen::Index N = M.rows();
+  const double n = static_cast<double>(N);
+  const MatrixXd Mb = Balance(M);  // D⁻¹MD with D powers of two: exactly similar to M
+  MatrixXd P;
+  const MatrixXd I = MatrixXd::Identity(N, N);
+  try {
+    P = SolveContinuousLyapunov(Mb, I).P;
+  } catch (const std::invalid_argument&) {
+    return out;  // λi + λj ≈ 0 for some pair: no unique solution at working precision
+  }
+  // Up to three steps of iterative refinement (residual in twice the working precision)
+  // when the Lyapunov inequality is not yet proved: near the imaginary axis P is large and
+  // one Bartels–Stewart solve leaves a residual of order ε‖M‖‖P‖.
+  MatrixXd R, F;
+  bool proved = false;
+  for (int refine = 0; refine <= 3; ++refine) {
+    if (!P.allFinite()) return out;
+    // Exactly symmetric P (the inertia theorem needs a symmetric P; any such P will do).
+    for (Eigen::Index i = 0; i < N; ++i)
+      for (Eigen::Index j = i + 1; j < N; ++j) P(i, j) = P(j, i) = 0.5 * (P(i, j) + P(j, i));
+    DecreaseMatrix(P, Mb, R, F);
+    if (VerifiedPositiveDefinite(R, F)) {
+      proved = true;
+      break;
+    }
+    if (refine == 3) break;
+    try {
+      P += SolveContinuousLyapunov(Mb, I - R).P;  // MᵀΔ + ΔM = −(I − R)
+    } catch (const std::invalid_argument&) {
+      return out;
+    }
+  }
+  if (!proved) return out;  // MᵀP + PM ≺ 0 not proved
+  if (VerifiedPositiveDefinite(P)) {
+    out.decision = HurwitzVerdict::Decision::kStable;
+    return out;
+  }
+  // A direction of negative curvature of P, with the rounding of xᵀPx bounded by
+  // γ_{N+1}|x|ᵀ|P||x|.
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es(P);
+  const VectorXd x = es.eigenvectors().col(0);
+  const double v = x.dot(P * x);
+  const double bound = Gamma(n + 2.0) * x.cwiseAbs().dot(P.cwiseAbs() * x.cwiseAbs()) * 2.0;
+  if (v + bound < 0.0) out.decision = HurwitzVerdict::Decision::kUnstable;
+  return out;
+}
+
+}  // namespace adrcert
