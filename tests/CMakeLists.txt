@@ -25,6 +25,7 @@ add_executable(adrcert_tests
   cli_test.cc
   certificate_test.cc
   umbrella_test.cc
+  verified_stability_test.cc
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main
   nlohmann_json::nlohmann_json adrcert_warnings ${CSDP_LIBRARY} LAPACK::LAPACK)

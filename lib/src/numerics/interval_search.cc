@@ -98,8 +98,9 @@ namespace {
 // lies within tol of it outside. `outward` is +1 for an upper end, −1 for a lower end.
 struct EndBracket {
   double end;
-  bool bracketed;      // a verified-false point outside was found
-  double width = 0.0;  // relative width of the final bracket
+  bool bracketed;        // a verified-false point outside was found
+  double width = 0.0;    // relative width of the final bracket
+  double outside = 0.0;  // that verified-false point
 };
 EndBracket BracketEnd(const std::function<Verified(double)>& verify, double e, double inside,
                       int outward, double tol, double limit, int& evals) {
@@ -142,7 +143,7 @@ EndBracket BracketEnd(const std::function<Verified(double)>& verify, double e, d
     else
       break;
   }
-  return {a, true, std::abs(b - a) / std::max(a, b)};
+  return {a, true, std::abs(b - a) / std::max(a, b), b};
 }
 }  // namespace
 
@@ -170,6 +171,7 @@ void VerifyIntervals(IntervalSet& set, const std::function<Verified(double)>& ve
       iv.hi = e.end;
       ok = ok && e.bracketed;
       iv.bracket = std::max(iv.bracket, e.width);
+      if (e.bracketed) iv.hi_outside = e.outside;
     } else {
       ok = ok && verify(set.range_hi) == Verified::kYes;
       ++set.evaluations;
@@ -180,6 +182,7 @@ void VerifyIntervals(IntervalSet& set, const std::function<Verified(double)>& ve
       iv.lo = e.end;
       ok = ok && e.bracketed;
       iv.bracket = std::max(iv.bracket, e.width);
+      if (e.bracketed) iv.lo_outside = e.outside;
     } else {
       ok = ok && verify(set.range_lo) == Verified::kYes;
       ++set.evaluations;

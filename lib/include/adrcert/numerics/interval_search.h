@@ -34,6 +34,8 @@ struct Interval {
   /// The widest of those brackets, relative ((b − a)/b): the tolerance, or wider where the
   /// verified predicate stops deciding closer to the boundary.
   double bracket = 0.0;
+  /// The verified-false points outside each finite end (set with `verified`).
+  std::optional<double> lo_outside, hi_outside;
 };
 
 /// A decision that may be a proof either way, or not.
