@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "adrcert/io/report.h"
 #include "adrcert/io/scenario_json.h"
@@ -59,6 +60,12 @@ std::string AsFlagMessage(const std::string& message) {
   return message;
 }
 
+// Numerical warnings (inputs the verdicts may not resolve) go to stderr, one line each, so
+// that --json output stays one object on stdout.
+void PrintWarnings(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) std::cerr << "adrcert: warning: " << w << "\n";
+}
+
 void ThrowIfInvalid(const std::string& err) {
   if (!err.empty()) throw std::invalid_argument(AsFlagMessage(err));
 }
@@ -93,6 +100,7 @@ int RunBandwidth(const std::string& path, const BandwidthFlags& f, bool as_json)
   opt.scan.points_per_decade = f.points_per_decade;
   ThrowIfInvalid(opt.Validate());
   const adrcert::BandwidthResult r = adrcert::Bandwidth(s, opt);
+  PrintWarnings(r.warnings);
   std::cout << (as_json ? adrcert::BandwidthJson(s, r) + "\n" : adrcert::BandwidthText(s, r));
   return 0;
 }
@@ -100,6 +108,7 @@ int RunBandwidth(const std::string& path, const BandwidthFlags& f, bool as_json)
 int RunCertify(const std::string& path, bool as_json) {
   const adrcert::Scenario s = Load(path);
   const adrcert::CertifyResult r = adrcert::Certify(s);
+  PrintWarnings(r.warnings);
   std::cout << (as_json ? adrcert::CertifyJson(s, r) + "\n" : adrcert::CertifyText(s, r));
   return 0;
 }
@@ -187,6 +196,7 @@ int RunSimulate(const std::string& path, const std::string& csv_path,
 int RunCrosscheck(const std::string& path, bool worst_case, bool as_json) {
   const adrcert::Scenario s = Load(path);
   const adrcert::CrosscheckResult r = adrcert::Crosscheck(s, worst_case);
+  PrintWarnings(r.warnings);
   std::cout << (as_json ? adrcert::CrosscheckJson(s, r) + "\n" : adrcert::CrosscheckText(s, r));
   return 0;
 }

@@ -72,7 +72,7 @@ TEST(Bounds, PredictionsHoldOverRandomCertifiedScenarios) {
     const PeakBound pb = ComputePeakBound(s.plant, s.gains, cb.inputs);
     const SimulationResult sim = Simulate(MakeSimulationRequest(s));
     ASSERT_EQ(sim.status, SimulationResult::Status::kOk) << trial;
-    ASSERT_EQ(pb.status, PeakBound::Status::kExact) << trial;
+    ASSERT_EQ(pb.status, PeakBound::Status::kExact) << trial << ": " << pb.note;
     ++checked;
     for (int i = 0; i < n; ++i) {
       EXPECT_GE(pb.peak_e1[i] * (1 + 1e-6), sim.tail_max_abs_e1[i]) << "trial " << trial;
@@ -187,6 +187,32 @@ TEST(Bounds, TuneImprovesOnTheStart) {
   EXPECT_TRUE(SearchCertificate(s.plant, s.gains).certified());
   EXPECT_NEAR(ComputePeakBound(s.plant, s.gains, DeriveBoundInputs(s)).peak_e1.maxCoeff() / t.bound,
               1.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace adrcert
+
+namespace adrcert {
+namespace {
+
+// The stiff path of the L1 norms (exact exponential steps) against Dormand–Prince on a loop
+// where both are affordable (fastest/slowest decay ≈ 1e4), and on a stiff loop (T = 1e-5 s,
+// ω = 0.3: ratio ≈ 1e7) where only the exponential path reaches its horizon.
+TEST(PeakBound, ExponentialL1AgreesWithDopri5AndHandlesStiffLoops) {
+  const Plant plant = MakePlant(Eigen::MatrixXd::Ones(1, 1), Eigen::VectorXd::Constant(1, 1e-3));
+  const PhysicalGains g = ToPhysical(BandwidthGains(1, 1.0, 0.1));
+  const ImpulseL1 a = ComputeImpulseL1(plant, g, L1Method::kDopri5);
+  const ImpulseL1 b = ComputeImpulseL1(plant, g, L1Method::kExponential);
+  ASSERT_TRUE(a.converged && b.converged);
+  EXPECT_EQ(b.method, "exponential");
+  for (int k = 0; k < a.norms.rows(); ++k)
+    for (int j = 0; j < a.norms.cols(); ++j)
+      EXPECT_NEAR(b.norms(k, j), a.norms(k, j), 1e-5 * a.norms.col(j).maxCoeff()) << k << j;
+  const Plant stiff = MakePlant(Eigen::MatrixXd::Ones(1, 1), Eigen::VectorXd::Constant(1, 1e-5));
+  const ImpulseL1 c = ComputeImpulseL1(stiff, ToPhysical(BandwidthGains(1, 0.3, 0.1)));
+  EXPECT_TRUE(c.converged);
+  EXPECT_EQ(c.method, "exponential");
+  EXPECT_LT(c.steps, 100000);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/interconnection.h"
 #include "adrcert/analysis/lyapunov_bounds.h"
+#include "adrcert/analysis/numerical_warnings.h"
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/analysis/peak_bound.h"
 #include "adrcert/io/report.h"

@@ -12,6 +12,7 @@
 #include "adrcert/analysis/error_dynamics.h"
 #include "adrcert/model/scaling.h"
 #include "adrcert/numerics/positive_definite.h"
+#include "adrcert/numerics/verified.h"
 #include "check.h"
 #include "nlopt_run.h"
 
@@ -46,7 +47,8 @@ SignalDerivativeMaps DerivativeMaps(const Plant& plant, const PhysicalGains& p) 
 
 // MATH.md §8.
 LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& g, const MatrixXd& Pc,
-                                     const MatrixXd& Po, double gamma, const BoundInputs& in) {
+                                     const MatrixXd& Po, double gamma, const BoundInputs& in,
+                                     BoundRigor rigor) {
   const int n = plant.n(), N = 6 * n;
   internal::CheckGainsMatchPlant(g.n(), n);
   internal::CheckMatrixSize(Pc, 2 * n, 2 * n, "Pc");
@@ -71,20 +73,57 @@ LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& g, c
   out.b = poc1 / (w * w) * (const_q + const_h + const_hu) + gamma * binv * (in.xb3 + const_hu);
   const MatrixXd P = CompositeP(Pc, Po, gamma);
   // Q_Y1 for this P (MATH.md §6).
-  const MatrixXd Q = LyapunovDecreaseMatrix(P, ScaledErrorDynamicsMatrix(plant, g), w);
-  out.lambda_min_QY1 = SymmetricLambdaMin(0.5 * (Q + Q.transpose()));
+  const MatrixXd As = ScaledErrorDynamicsMatrix(plant, g);
+  MatrixXd Q = LyapunovDecreaseMatrix(P, As, w);
+  Q = (0.5 * (Q + Q.transpose())).eval();
+  out.lambda_min_QY1_estimate = SymmetricLambdaMin(Q);
+  Eigen::SelfAdjointEigenSolver<MatrixXd> ep(0.5 * (P + P.transpose()), Eigen::EigenvaluesOnly);
+  double pmin = ep.eigenvalues()(0), pmax = ep.eigenvalues()(N - 1);
+  if (rigor == BoundRigor::kVerified) {
+    // λ_min(Q_Y1), λ_min(P) from below and λ_max(P) from above, each proved with the
+    // rounding of its own computation: |fl(PA_s) − PA_s| ≤ γ_N|P||A_s| (numerics/verified.h).
+    constexpr double u = 1.1102230246251565e-16;
+    const double gN = 2.0 * (N + 2) * u;
+    const MatrixXd Gp = P.cwiseAbs() * As.cwiseAbs();
+    const MatrixXd F = (gN * (Gp + Gp.transpose()) / w + 4.0 * u * Q.cwiseAbs()) * (1.0 + gN);
+    const std::optional<double> qlo = VerifiedPositiveLambdaMin(Q, F);
+    MatrixXd Ps = P;
+    for (int i = 0; i < N; ++i)
+      for (int j = i + 1; j < N; ++j) Ps(i, j) = Ps(j, i) = 0.5 * (P(i, j) + P(j, i));
+    const std::optional<double> plo = VerifiedPositiveLambdaMin(Ps);
+    out.lambda_min_QY1 = qlo.value_or(0.0);
+    pmin = plo.value_or(0.0);
+    pmax = VerifiedLambdaMaxUpperBound(Ps);
+    if (!qlo || !plo) return out;  // valid = false: no proved positive λ_min
+  } else {
+    out.lambda_min_QY1 = out.lambda_min_QY1_estimate;
+  }
   out.Lambda_V = 0.5 * w * out.lambda_min_QY1 - out.a;
   out.Gamma_V = out.b;
-  Eigen::SelfAdjointEigenSolver<MatrixXd> ep(0.5 * (P + P.transpose()), Eigen::EigenvaluesOnly);
-  const double pmin = ep.eigenvalues()(0), pmax = ep.eigenvalues()(N - 1);
-  out.valid = out.Lambda_V > 0.0 && pmin > 0.0 && std::isfinite(out.Gamma_V);
+  out.valid = out.Lambda_V > 0.0 && pmin > 0.0 && std::isfinite(pmax) && std::isfinite(out.Gamma_V);
   if (!out.valid) return out;
   const double r = out.Gamma_V / out.Lambda_V;
   out.paper_ultimate_zeta = r;
   out.ultimate_zeta = std::sqrt(pmax / pmin) * r;
-  const MatrixXd Pinv = P.inverse();
+  // (P⁻¹)_ii = d_i²((DPD)⁻¹)_ii with D = diag(P)^{-1/2}: computed by Cholesky of DPD, whose
+  // relative error is ≲ N·cond(DPD)·u; inflated by ten times that (no bound when it
+  // exceeds 1e-3).
+  const Eigen::VectorXd dsc = P.diagonal().cwiseSqrt().cwiseInverse();
+  const MatrixXd Pd = dsc.asDiagonal() * P * dsc.asDiagonal();
+  Eigen::SelfAdjointEigenSolver<MatrixXd> ed(0.5 * (Pd + Pd.transpose()), Eigen::EigenvaluesOnly);
+  const double cond_d = ed.eigenvalues()(N - 1) / ed.eigenvalues()(0);
+  const double inflate = 10.0 * N * cond_d * 1.1102230246251565e-16;
+  if (rigor == BoundRigor::kVerified && !(inflate < 1e-3 && cond_d > 0.0)) {
+    out.valid = false;
+    return out;
+  }
+  const MatrixXd Pdinv =
+      Eigen::LLT<MatrixXd>(0.5 * (Pd + Pd.transpose())).solve(MatrixXd::Identity(N, N));
+  Eigen::VectorXd Pinv_diag(N);
+  for (int i = 0; i < N; ++i) Pinv_diag[i] = dsc[i] * dsc[i] * Pdinv(i, i);
   out.ultimate_e1.resize(n);
-  for (int i = 0; i < n; ++i) out.ultimate_e1[i] = r * std::sqrt(pmax * Pinv(i, i));
+  for (int i = 0; i < n; ++i)
+    out.ultimate_e1[i] = r * std::sqrt(pmax * Pinv_diag[i] * (1.0 + inflate));
   return out;
 }
 
@@ -126,7 +165,8 @@ BoundTunedCertificate TuneCertificateForBound(const Plant& plant, const ScaledGa
     ++D.evals;
     MatrixXd Pc, Po;
     (*D.unpack_fn)(z, Pc, Po);
-    const LyapunovBounds b = ComputeLyapunovBounds(*D.plant, *D.g, Pc, Po, 1.0, *D.in);
+    const LyapunovBounds b =
+        ComputeLyapunovBounds(*D.plant, *D.g, Pc, Po, 1.0, *D.in, BoundRigor::kEstimate);
     if (!b.valid) return 1e300;
     return b.ultimate_e1.maxCoeff();
   };

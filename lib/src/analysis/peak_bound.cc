@@ -7,11 +7,14 @@
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <stdexcept>
+#include <unsupported/Eigen/MatrixFunctions>
+#include <utility>
 
 #include "adrcert/analysis/error_dynamics.h"
 #include "adrcert/model/fields.h"
 #include "adrcert/model/scaling.h"
 #include "adrcert/numerics/spectral.h"
+#include "adrcert/numerics/verified.h"
 #include "check.h"
 
 namespace adrcert {
@@ -29,53 +32,28 @@ MatrixXd PeakInputMatrix(const Plant& plant) {
   return G;
 }
 
-ImpulseL1 ComputeImpulseL1(const Plant& plant, const PhysicalGains& gains) {
-  const int n = plant.n(), N = 6 * n, m = 2 * n;
-  ImpulseL1 out;
-  const MatrixXd A = ErrorDynamicsMatrix(plant, gains);
-  const double alpha = SpectralAbscissa(A);
-  out.stable = alpha < 0.0;
-  out.crossings.assign(n * m, {});
-  out.initial_sign.assign(n, std::vector<double>(m, 0.0));
-  if (!out.stable) return out;
-  const MatrixXd G = PeakInputMatrix(plant);
-  // State: X (N×m, column-major) then s (N×m).
-  State x(2 * N * m, 0.0);
-  for (int j = 0; j < m; ++j)
-    for (int k = 0; k < N; ++k) x[j * N + k] = G(k, j);
-  auto sys = [&](const State& s, State& ds, double) {
-    for (int j = 0; j < m; ++j) {
-      const Eigen::Map<const VectorXd> col(&s[j * N], N);
-      Eigen::Map<VectorXd> dcol(&ds[j * N], N);
-      dcol.noalias() = A * col;
-      for (int k = 0; k < N; ++k) ds[N * m + j * N + k] = std::abs(s[j * N + k]);
-    }
-  };
-  // Initial signs of the e1 responses: g_ij(0+) ≈ (A G)_ij t + … ; take the first nonzero
-  // Taylor term.
-  {
-    MatrixXd M = G;
-    for (int order = 0; order < 8; ++order) {
-      for (int i = 0; i < n; ++i)
-        for (int j = 0; j < m; ++j)
-          if (out.initial_sign[i][j] == 0.0 && M(i, j) != 0.0)
-            out.initial_sign[i][j] = M(i, j) > 0 ? 1 : -1;
-      M = A * M;
-    }
-  }
-  auto stepper = odeint::make_dense_output(1e-14, 1e-10, odeint::runge_kutta_dopri5<State>());
-  stepper.initialize(x, 0.0, 1e-3 / (SpectralAbscissa(-A) + 1e-300));
-  double peak = 0.0;
-  for (int j = 0; j < m; ++j) peak = std::max(peak, G.col(j).norm());
+namespace {
+// The integration of X' = AX, s' = |X| of ComputeImpulseL1 with any Odeint dense-output
+// stepper (explicit Dormand–Prince, or Rosenbrock for stiff loops): records the e1 sign
+// changes and stops once ‖X‖ has decayed below 1e-12 of its peak, at 200/|α|, or after
+// kMaxSteps steps (then `converged` is false).
+constexpr int kMaxL1Steps = 4000000;
+
+template <class Stepper, class System, class StateT>
+void IntegrateL1(Stepper& stepper, const System& sys, StateT x, int n, int N, int m, double alpha,
+                 double dt0, double peak, ImpulseL1& out) {
+  stepper.initialize(x, 0.0, dt0);
   const double t_max = 200.0 / std::abs(alpha);
   std::vector<double> prev(n * m, 0.0);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < m; ++j) prev[i * m + j] = out.initial_sign[i][j];
-  State tmp(x.size());
+  StateT tmp = x;
+  out.converged = false;
   while (stepper.current_time() < t_max) {
+    if (out.steps >= kMaxL1Steps) return;
     const auto [t0, t1] = stepper.do_step(sys);
     ++out.steps;
-    const State& cur = stepper.current_state();
+    const StateT& cur = stepper.current_state();
     double norm2 = 0.0;
     for (int k = 0; k < N * m; ++k) norm2 += cur[k] * cur[k];
     peak = std::max(peak, std::sqrt(norm2));
@@ -101,11 +79,131 @@ ImpulseL1 ComputeImpulseL1(const Plant& plant, const PhysicalGains& gains) {
       }
     if (std::sqrt(norm2) < 1e-12 * peak && stepper.current_time() > 5.0 / std::abs(alpha)) break;
   }
+  out.converged = true;
   out.horizon = stepper.current_time();
-  const State& fin = stepper.current_state();
+  const StateT& fin = stepper.current_state();
   out.norms.resize(N, m);
   for (int j = 0; j < m; ++j)
     for (int k = 0; k < N; ++k) out.norms(k, j) = fin[N * m + j * N + k];
+}
+}  // namespace
+
+// Stiff A (a lag pole 1/T far faster than the slowest mode): an explicit stepper would need
+// ~fastest/|α| steps. X is propagated exactly, X(t + h) = e^{Ah}X(t) (Padé exponential), on
+// a grid that starts at h = 0.005/max|λ| and doubles every 64 steps (e^{2Ah} = (e^{Ah})²)
+// up to 0.05/ρ_s, ρ_s the largest |λ| among the modes at least 100× slower than the
+// fastest: the fast modes have decayed by e^{−64} before the step outgrows them. |X| is
+// integrated by Simpson's rule with the midpoint e^{Ah/2}X; sign changes of the e1
+// responses are located by linear interpolation.
+void ExponentialL1(const MatrixXd& A, const MatrixXd& G, int n, double alpha, double fastest,
+                   double peak, ImpulseL1& out) {
+  const int N = static_cast<int>(A.rows()), m = static_cast<int>(G.cols());
+  const Eigen::VectorXcd ev = Eigenvalues(A);
+  double rho_max = 0.0, rho_s = std::abs(alpha);
+  for (Eigen::Index k = 0; k < ev.size(); ++k) {
+    rho_max = std::max(rho_max, std::abs(ev[k]));
+    if (-ev[k].real() <= 1e-2 * fastest) rho_s = std::max(rho_s, std::abs(ev[k]));
+  }
+  double h = 0.005 / rho_max;
+  const double h_max = std::max(h, 0.05 / rho_s);
+  MatrixXd E_half = (A * (0.5 * h)).exp(), E = E_half * E_half;
+  MatrixXd X = G, S = MatrixXd::Zero(N, m);
+  std::vector<double> prev(n * m, 0.0);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) prev[i * m + j] = out.initial_sign[i][j];
+  const double t_max = 200.0 / std::abs(alpha);
+  double t = 0.0;
+  out.converged = false;
+  for (int level_steps = 0; t < t_max; ++level_steps) {
+    if (out.steps >= kMaxL1Steps) return;
+    const MatrixXd Xm = E_half * X, X1 = E * X;
+    S += (h / 6.0) * (X.cwiseAbs() + 4.0 * Xm.cwiseAbs() + X1.cwiseAbs());
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < m; ++j) {
+        const double v = X1(i, j);
+        const double sgn = v > 0 ? 1.0 : (v < 0 ? -1.0 : prev[i * m + j]);
+        if (sgn != prev[i * m + j] && prev[i * m + j] != 0.0) {
+          const double v0 = X(i, j);
+          const double frac = v0 != v ? v0 / (v0 - v) : 0.5;
+          out.crossings[i * m + j].push_back(t + std::clamp(frac, 0.0, 1.0) * h);
+        }
+        if (sgn != 0.0) prev[i * m + j] = sgn;
+      }
+    X = X1;
+    t += h;
+    ++out.steps;
+    const double norm = X.norm();
+    peak = std::max(peak, norm);
+    if (norm < 1e-12 * peak && t > 5.0 / std::abs(alpha)) break;
+    if (level_steps >= 64 && 2.0 * h <= h_max) {  // next level: double the step
+      E_half = E;
+      E = E * E;
+      h *= 2.0;
+      level_steps = 0;
+    }
+  }
+  out.converged = true;
+  out.horizon = t;
+  out.norms = S;
+}
+
+ImpulseL1 ComputeImpulseL1(const Plant& plant, const PhysicalGains& gains, L1Method method) {
+  const int n = plant.n(), N = 6 * n, m = 2 * n;
+  ImpulseL1 out;
+  const MatrixXd A = ErrorDynamicsMatrix(plant, gains);
+  const double alpha = SpectralAbscissa(A);
+  // The L1 norms are finite only for a Hurwitz A: proved, not read off the sign of α.
+  out.stable = alpha < 0.0 && VerifyHurwitz(A).stable();
+  out.crossings.assign(n * m, {});
+  out.initial_sign.assign(n, std::vector<double>(m, 0.0));
+  if (!out.stable) return out;
+  const MatrixXd G = PeakInputMatrix(plant);
+  // Initial signs of the e1 responses: g_ij(0+) ≈ (A G)_ij t + … ; take the first nonzero
+  // Taylor term.
+  {
+    MatrixXd M = G;
+    for (int order = 0; order < 8; ++order) {
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < m; ++j)
+          if (out.initial_sign[i][j] == 0.0 && M(i, j) != 0.0)
+            out.initial_sign[i][j] = M(i, j) > 0 ? 1 : -1;
+      M = A * M;
+    }
+  }
+  double peak = 0.0;
+  for (int j = 0; j < m; ++j) peak = std::max(peak, G.col(j).norm());
+  const double fastest = SpectralAbscissa(-A);  // −min Re λ: the fastest decay rate
+  const double dt0 = 1e-3 / (fastest + 1e-300);
+  // State: X (N×m, column-major) then s (N×m).
+  const int dim = 2 * N * m;
+  // Stiff loops (a lag pole 1/T far faster than the slowest mode) take an explicit
+  // stepper ~ (fastest/|α|) steps; the linearly implicit Rosenbrock 4 method does not.
+  const bool stiff = fastest > 1e4 * std::abs(alpha);
+  if (method == L1Method::kExponential || (method == L1Method::kAuto && stiff)) {
+    ExponentialL1(A, G, n, alpha, fastest, peak, out);
+    out.method = "exponential";
+    return out;
+  }
+  State x(dim, 0.0);
+  for (int j = 0; j < m; ++j)
+    for (int k = 0; k < N; ++k) x[j * N + k] = G(k, j);
+  auto sys = [&](const State& s, State& ds, double) {
+    for (int j = 0; j < m; ++j) {
+      const Eigen::Map<const VectorXd> col(&s[j * N], N);
+      Eigen::Map<VectorXd> dcol(&ds[j * N], N);
+      dcol.noalias() = A * col;
+      for (int k = 0; k < N; ++k) ds[N * m + j * N + k] = std::abs(s[j * N + k]);
+    }
+  };
+  auto stepper = odeint::make_dense_output(1e-14, 1e-10, odeint::runge_kutta_dopri5<State>());
+  IntegrateL1(stepper, sys, x, n, N, m, alpha, dt0, peak, out);
+  out.method = "dopri5";
+  if (!out.converged && method == L1Method::kAuto) {  // too many explicit steps: go exact
+    out.steps = 0;
+    out.crossings.assign(n * m, {});
+    ExponentialL1(A, G, n, alpha, fastest, peak, out);
+    out.method = "exponential";
+  }
   return out;
 }
 
@@ -118,9 +216,18 @@ PeakBound ComputePeakBound(const Plant& plant, const ScaledGains& g, const Bound
   const int n = plant.n(), N = 6 * n;
   PeakBound out;
   const PhysicalGains p = ToPhysical(g);
+  if (!plant.model_matches()) {
+    out.note = "not applicable: the error dynamics of MATH.md §2 assume B_model = B";
+    return out;
+  }
   out.l1 = ComputeImpulseL1(plant, p);
   if (!out.l1.stable) {
-    out.note = "the loop is unstable: no finite peak bound";
+    out.note = "the error dynamics are not proved stable: no finite peak bound";
+    return out;
+  }
+  if (!out.l1.converged) {
+    out.note = "the L1 integration did not reach its horizon within " +
+               std::to_string(out.l1.steps) + " steps: no bound";
     return out;
   }
   const VectorXd wexo = (VectorXd(2 * n) << in.xd3, in.z3rate).finished();

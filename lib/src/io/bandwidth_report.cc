@@ -37,6 +37,7 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
   oc["ratio_to_exact_omega_max"] =
       !r.optimized.empty() && osup && sup ? JsonNumber(*osup / *sup) : json(nullptr);
   j["optimized_certificate"] = oc;
+  j["warnings"] = r.warnings;
   return j.dump(2);
 }
 

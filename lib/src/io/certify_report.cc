@@ -57,6 +57,7 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
   j["paper_certificate"] = pc;
   j["optimized_certificate"] = OptimizedJson(r.optimized);
   j["bounds"] = BoundsJson(r.bounds);
+  j["warnings"] = r.warnings;
   return j.dump(2);
 }
 

@@ -46,6 +46,7 @@ std::string CrosscheckJson(const Scenario& s, const CrosscheckResult& r) {
       ok && peak ? vec_ratio(r.peak.peak_e1, r.simulated.tail_max_abs_e1) : json(nullptr);
   j["ratios"] = ratio;
   j["sound"] = r.sound;
+  j["warnings"] = r.warnings;
   if (r.worst_case_e1) {
     j["worst_case"] = {{"peak_e1", JsonVector(*r.worst_case_e1)},
                        {"fraction_of_peak_bound",

@@ -125,6 +125,42 @@ bool VerifiedPositiveDefinite(const Eigen::Ref<const MatrixXd>& A,
   return c > gamma_ld(n + 1) * lf2 + delta + static_cast<Ld>(e) + tiny;
 }
 
+std::optional<double> VerifiedPositiveLambdaMin(const Eigen::Ref<const MatrixXd>& A,
+                                                const Eigen::Ref<const MatrixXd>& F) {
+  const Eigen::Index N = A.rows();
+  if (A.cols() != N || N == 0 || !A.allFinite()) return std::nullopt;
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es(A, Eigen::EigenvaluesOnly);
+  const double lam = es.eigenvalues()(0);
+  const double scale = A.cwiseAbs().maxCoeff();
+  const double unc = F.size() ? F.norm() : 0.0;
+  // Eigen's symmetric QR is backward stable: |λ̂ − λ| ≲ N u ‖A‖; start below that.
+  for (double factor : {1e-4, 1e-3, 1e-2, 0.1, 1.0, 10.0, 1000.0}) {
+    const double c = lam - factor * (unc + 4.0 * N * kUnit * scale);
+    if (!(c > 0.0)) return std::nullopt;
+    MatrixXd B = A;
+    B.diagonal().array() -= c;
+    MatrixXd G = F.size() ? MatrixXd(F) : MatrixXd::Zero(N, N);
+    for (Eigen::Index i = 0; i < N; ++i) G(i, i) += Gamma(1.0) * std::abs(B(i, i));
+    if (VerifiedPositiveDefinite(B, G)) return c;
+  }
+  return std::nullopt;
+}
+
+double VerifiedLambdaMaxUpperBound(const Eigen::Ref<const MatrixXd>& A) {
+  const Eigen::Index N = A.rows();
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es(A, Eigen::EigenvaluesOnly);
+  const double scale = A.cwiseAbs().maxCoeff();
+  double c = es.eigenvalues()(N - 1) + 4.0 * N * kUnit * scale;
+  for (int k = 0; k < 60; ++k, c += std::max(std::abs(c), scale) * 1e-12 * std::ldexp(1.0, k)) {
+    MatrixXd B = -A;
+    B.diagonal().array() += c;
+    MatrixXd G = MatrixXd::Zero(N, N);
+    for (Eigen::Index i = 0; i < N; ++i) G(i, i) = Gamma(1.0) * std::abs(B(i, i));
+    if (VerifiedPositiveDefinite(B, G)) return c;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
 HurwitzVerdict VerifyHurwitz(const Eigen::Ref<const MatrixXd>& M) {
   if (M.rows() != M.cols() || M.rows() == 0)
     internal::Fail("M", "a " + internal::Size(M.rows(), M.cols()) + " matrix",

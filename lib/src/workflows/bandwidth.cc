@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "adrcert/analysis/exact_stability.h"
+#include "adrcert/analysis/numerical_warnings.h"
 #include "adrcert/analysis/paper_certificate.h"
 #include "check.h"
 
@@ -26,6 +27,7 @@ BandwidthResult Bandwidth(const Scenario& s, const BandwidthOptions& options) {
   ScaledGains g = s.gains;
   if (options.kappa) g.kappa = *options.kappa;
   BandwidthResult r;
+  r.warnings = NumericalWarnings(s.plant, g);
   r.kappa = g.kappa;
   r.T = s.plant.T;
   r.exact = StableOmegaIntervals(s.plant, g, s.compensation.w_c, options.scan);

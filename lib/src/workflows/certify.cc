@@ -1,11 +1,13 @@
 #include "adrcert/workflows/certify.h"
 
 #include "adrcert/analysis/exact_stability.h"
+#include "adrcert/analysis/numerical_warnings.h"
 
 namespace adrcert {
 
 CertifyResult Certify(const Scenario& s) {
   CertifyResult r;
+  r.warnings = NumericalWarnings(s.plant, s.gains);
   const PhysicalGains physical = s.physical();
   r.exact = AnalyzeExactStability(s.plant, physical, s.compensation.w_c);
   r.T_limit = MaxStableTimeConstant(s.plant, s.gains, s.compensation.w_c);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "adrcert/analysis/exact_stability.h"
+#include "adrcert/analysis/numerical_warnings.h"
 #include "adrcert/workflows/scenario_models.h"
 
 namespace adrcert {
@@ -46,8 +47,15 @@ CertifiedBounds ComputeCertifiedBounds(const Scenario& s, const OptimizedCertifi
 
 CrosscheckResult Crosscheck(const Scenario& s, bool worst_case) {
   CrosscheckResult out;
+  out.warnings = NumericalWarnings(s.plant, s.gains);
   out.lyapunov = ComputeCertifiedBounds(s);
-  out.peak = ComputePeakBound(s.plant, s.gains, out.lyapunov.inputs);
+  if (TheoryApplies(s)) {
+    out.peak = ComputePeakBound(s.plant, s.gains, out.lyapunov.inputs);
+  } else {
+    out.peak.note =
+        "not applicable: the tight bound's error dynamics (MATH.md §2) assume w_c = z3 and "
+        "B_model = B";
+  }
   out.simulated = Simulate(MakeSimulationRequest(s));
   {
     const double alpha =

@@ -26,21 +26,32 @@ SignalDerivativeMaps DerivativeMaps(const Plant& plant, const PhysicalGains& gai
 
 /// Λ_V, Γ_V and the ultimate bounds for one certificate.
 struct LyapunovBounds {
+  /// The λ_min(Q_Y1) the bound uses: a proved lower bound (kVerified) or the estimate.
   double lambda_min_QY1 = 0.0;
-  double Lambda_V = 0.0;             ///< ½ω λ_min(Q_Y1) − a.
-  double Gamma_V = 0.0;              ///< b.
-  bool valid = false;                ///< Λ_V > 0 (else no bound).
-  double paper_ultimate_zeta = 0.0;  ///< Γ_V/Λ_V, the paper's (eq:control:conclusion).
-  double ultimate_zeta = 0.0;        ///< √(λmax(P)/λmin(P))·Γ_V/Λ_V (sound).
-  Eigen::VectorXd ultimate_e1;       ///< r√λmax(P)·√((P⁻¹)_ii), per axis.
-  double a = 0.0, b = 0.0;           ///< the two coefficients of MATH.md §8.
+  double lambda_min_QY1_estimate = 0.0;  ///< the double-precision eigenvalue.
+  double Lambda_V = 0.0;                 ///< ½ω λ_min(Q_Y1) − a.
+  double Gamma_V = 0.0;                  ///< b.
+  bool valid = false;                    ///< Λ_V > 0 (else no bound).
+  double paper_ultimate_zeta = 0.0;      ///< Γ_V/Λ_V, the paper's (eq:control:conclusion).
+  double ultimate_zeta = 0.0;            ///< √(λmax(P)/λmin(P))·Γ_V/Λ_V (sound).
+  Eigen::VectorXd ultimate_e1;           ///< r√λmax(P)·√((P⁻¹)_ii), per axis.
+  double a = 0.0, b = 0.0;               ///< the two coefficients of MATH.md §8.
+};
+
+/// How the eigenvalues behind a bound are obtained.
+enum class BoundRigor {
+  kVerified,  ///< λ_min(Q_Y1), λ_min(P) proved from below, λ_max(P) from above, with the
+              ///< rounding of their computation (numerics/verified.h); invalid (no bound)
+              ///< where no positive λ_min(Q_Y1) can be proved. Every reported bound.
+  kEstimate,  ///< double-precision eigenvalues: only inside searches, never reported.
 };
 
 /// For P = diag(P̄c, P̄o, γI) at the gains' (ω, κ). γ = 1 is the paper's V.
 /// @throws std::invalid_argument on size mismatch.
 LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& gains,
                                      const Eigen::MatrixXd& Pc, const Eigen::MatrixXd& Po,
-                                     double gamma, const BoundInputs& inputs);
+                                     double gamma, const BoundInputs& inputs,
+                                     BoundRigor rigor = BoundRigor::kVerified);
 
 /// A certificate chosen to minimize the sound e1 bound (max over axes) instead of
 /// maximizing the margin: NLopt Subplex over Cholesky factors of P̄c, P̄o (γ = 1; the

@@ -23,7 +23,12 @@ namespace adrcert {
 /// until ‖X(t)‖ has decayed below 1e-12 of its peak: relative accuracy ~1e-7 on the
 /// integrals, the tail beyond the horizon below 1e-10 of the total.
 struct ImpulseL1 {
-  bool stable = false;    ///< A Hurwitz (else the norms are infinite and not computed).
+  bool stable = false;  ///< A proved Hurwitz (VerifyHurwitz; else the norms are not computed).
+  /// The integration reached its horizon (false after 4e6 steps: norms not set).
+  bool converged = false;
+  /// "dopri5", or "exponential" (exact e^{Ah} steps on a doubling grid, Simpson on |X|)
+  /// for stiff A (fastest decay rate > 1e4·|α|) or when Dormand–Prince needs over 4e6 steps.
+  std::string method;
   Eigen::MatrixXd norms;  ///< 6n × 2n.
   double horizon = 0.0;   ///< integration end time [s].
   int steps = 0;
@@ -35,7 +40,10 @@ struct ImpulseL1 {
 
 /// A of MATH.md §2 and the input matrix G (ũ rows: B⁻¹ for xd''', z̃3 rows: I for z3').
 Eigen::MatrixXd PeakInputMatrix(const Plant& plant);
-ImpulseL1 ComputeImpulseL1(const Plant& plant, const PhysicalGains& gains);
+/// kAuto: "exponential" when stiff (fastest decay rate > 1e4·|α|), else "dopri5".
+enum class L1Method { kAuto, kDopri5, kExponential };
+ImpulseL1 ComputeImpulseL1(const Plant& plant, const PhysicalGains& gains,
+                           L1Method method = L1Method::kAuto);
 
 struct PeakBound {
   enum class Status {

@@ -10,6 +10,9 @@ namespace adrcert {
 /// law and every certificate use) is numerically meaningless.
 inline constexpr double kMaxInputMatrixCondition = 1e12;
 
+/// Relative tolerance of Plant::model_matches: 8 units in the last place (8ε).
+inline constexpr double kModelMatchTolerance = 8.0 * 2.220446049250313e-16;
+
 /// The linear part of the plant (eq:general:nominal system), (eq:general:input dynamics).
 struct Plant {
   Eigen::MatrixXd B;        ///< n×n true input matrix, non-singular, may be coupled.
@@ -18,8 +21,13 @@ struct Plant {
 
   /// Number of axes n.
   [[nodiscard]] int n() const { return static_cast<int>(B.rows()); }
-  /// True when B0 equals B exactly (the paper's case; §4–§7 assume it).
-  [[nodiscard]] bool model_matches() const { return B_model == B; }
+  /// True when B0 equals B up to representation: ‖B0 − B‖_F ≤ kModelMatchTolerance·‖B‖_F
+  /// (the paper's case; §4–§7 assume it). A file's B_model that differs from B only in the
+  /// last bits of its decimal digits counts as equal.
+  [[nodiscard]] bool model_matches() const {
+    return B_model.rows() == B.rows() && B_model.cols() == B.cols() &&
+           (B_model - B).norm() <= kModelMatchTolerance * B.norm();
+  }
 };
 
 /// A plant with B0 = B.

@@ -18,6 +18,7 @@
 /// Hurwitz, and a vector x with xᵀPx < 0 (with its rounding bound) proves M unstable.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string_view>
 
 namespace adrcert {
@@ -28,6 +29,17 @@ namespace adrcert {
 /// @throws std::invalid_argument if A is not square and symmetric or F has another size.
 bool VerifiedPositiveDefinite(const Eigen::Ref<const Eigen::MatrixXd>& A,
                               const Eigen::Ref<const Eigen::MatrixXd>& F = Eigen::MatrixXd());
+
+/// A proved lower bound c on λ_min(A − E) for every symmetric |E| ≤ F (A symmetric): the
+/// double estimate λ̂ lowered by the uncertainty and rounding until (A − cI) is proved
+/// positive definite; empty when no c > 0 can be proved (then λ_min may be ≤ 0 or lost in
+/// round-off).
+/// @throws std::invalid_argument on the conditions of VerifiedPositiveDefinite.
+std::optional<double> VerifiedPositiveLambdaMin(
+    const Eigen::Ref<const Eigen::MatrixXd>& A,
+    const Eigen::Ref<const Eigen::MatrixXd>& F = Eigen::MatrixXd());
+/// A proved upper bound on λ_max(A) for symmetric A (exactly as given).
+double VerifiedLambdaMaxUpperBound(const Eigen::Ref<const Eigen::MatrixXd>& A);
 
 /// A Hurwitz decision for a real square matrix.
 struct HurwitzVerdict {

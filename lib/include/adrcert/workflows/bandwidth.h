@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/model/scenario.h"
@@ -31,6 +32,7 @@ struct BandwidthResult {
   IntervalSet paper;      ///< ω where Q_Y1 ≻ 0 with the scenario's weights (§6).
   IntervalSet optimized;  ///< ω where an optimized block-diagonal certificate exists (§7).
   bool certificate_applicable = true;  ///< false when B0 ≠ B or w_c is off.
+  std::vector<std::string> warnings;   ///< NumericalWarnings of the plant and gains.
 };
 
 /// @throws std::invalid_argument when the options are invalid.

@@ -3,6 +3,8 @@
 /// `adrcert certify`: everything known at the scenario's (ω, κ).
 
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/exact_stability.h"
@@ -19,6 +21,7 @@ struct CertifyResult {
   PaperCertificate paper;          ///< with the scenario's Q̄c, Q̄o; certificates assume w_c on.
   OptimizedCertificate optimized;  ///< the optimized block-diagonal certificate (MATH.md §7).
   CertifiedBounds bounds;          ///< MATH.md §8 for `optimized` (and a bound-tuned one).
+  std::vector<std::string> warnings;  ///< NumericalWarnings of the plant and gains.
 };
 
 /// The certificate is searched once and passed on to the bounds.

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "adrcert/analysis/bound_inputs.h"
 #include "adrcert/analysis/certificate_search.h"
@@ -45,6 +46,7 @@ struct CrosscheckResult {
   /// bounds; a factor near 1 means the tail is not yet the steady state).
   double transient_factor = 0.0;
   bool sound = false;  ///< every non-null prediction ≥ its simulated value (and the run ok).
+  std::vector<std::string> warnings;  ///< NumericalWarnings of the plant and gains.
 };
 CrosscheckResult Crosscheck(const Scenario& scenario, bool worst_case);
 
