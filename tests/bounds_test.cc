@@ -217,3 +217,38 @@ TEST(PeakBound, ExponentialL1AgreesWithDopri5AndHandlesStiffLoops) {
 
 }  // namespace
 }  // namespace adrcert
+
+namespace adrcert {
+namespace {
+
+// A Lyapunov bound needs a λ_min(Q_Y1) proved positive: for the paper plant at ω = 0.1
+// (T = 0.1 s) the double estimate is ~1e-17 of ‖Q_Y1‖, i.e. round-off, and no bound is
+// reported (it used to be Λ_V ≈ 2e-15 and ultimate bounds of 1e24).
+TEST(Bounds, NoLyapunovBoundFromRoundOff) {
+  const Scenario s = LoadScenarioFile(std::string(ADRCERT_SOURCE_DIR) +
+                                      "/notebooks-data/scenarios/paper_sim/T0.1_w0.1_wcon.json");
+  const CertifiedBounds cb = ComputeCertifiedBounds(s, /*tune_for_bound=*/true);
+  ASSERT_TRUE(cb.certificate.certified());
+  EXPECT_FALSE(cb.margin_bounds.valid);
+  EXPECT_FALSE(cb.tuned.found);
+  EXPECT_FALSE(cb.ultimate_e1.has_value());
+  EXPECT_FALSE(cb.ultimate_zeta.has_value());
+}
+
+// Outside its theory (w_c off) the tight bound is not applicable, with the reason.
+TEST(Bounds, TightBoundNotApplicableWithCompensationOff) {
+  Scenario s = DefaultScenario();
+  s.compensation.w_c = DisturbanceCompensation::kOff;
+  s.simulation.t_final = 2.0;
+  const CrosscheckResult r = Crosscheck(s, false);
+  EXPECT_EQ(r.peak.status, PeakBound::Status::kNotApplicable);
+  EXPECT_NE(r.peak.note.find("w_c = z3 and B_model = B"), std::string::npos) << r.peak.note;
+  Plant p = DefaultScenario().plant;
+  p.B_model(0, 0) = 1.5;
+  const PeakBound pb = ComputePeakBound(p, DefaultScenario().gains, BoundInputs{});
+  EXPECT_EQ(pb.status, PeakBound::Status::kNotApplicable);
+  EXPECT_NE(pb.note.find("B_model = B"), std::string::npos) << pb.note;
+}
+
+}  // namespace
+}  // namespace adrcert

@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <complex>
+#include <limits>
+#include <string>
+#include <vector>
 #include <random>
 
+#include "adrcert/analysis/numerical_warnings.h"
 #include "adrcert/numerics/spectral.h"
 #include "test_util.h"
 
@@ -175,6 +179,44 @@ TEST(Spectral, BalancingPreservesEigenvalues) {
   EXPECT_LE(testing::SpectrumDistance(ev, ref), 1e-12);
   EXPECT_NEAR(SpectralAbscissa(B), -1.0, 1e-12);
   EXPECT_THROW(SpectralAbscissa(MatrixXd(2, 3)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace adrcert
+
+namespace adrcert {
+namespace {
+
+TEST(NumericalWarnings, NameTheFieldAndTheValue) {
+  const Plant p = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  EXPECT_TRUE(NumericalWarnings(p, BandwidthGains(1, 1.0, 0.1)).empty());
+  ScaledGains g = BandwidthGains(1, 1.0, 0.1);
+  g.k3[0] = 9.0 / (1.0 + 1e-9);  // K̄1K̄2 − K̄3 ≈ 1e-9 K̄1K̄2
+  std::vector<std::string> w = NumericalWarnings(p, g);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].rfind("gains.observer[0]: Hurwitz margin", 0), 0u) << w[0];
+  g = BandwidthGains(1, 1.0, 0.1);
+  g.kd[0] = 1e-8;
+  w = NumericalWarnings(p, g);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].rfind("gains.controller[0]: damping", 0), 0u) << w[0];
+  MatrixXd B(2, 2);
+  B << 1, 0, 0, 1e-8;
+  Plant q = MakePlant(B, VectorXd::Constant(2, 0.1));
+  w = NumericalWarnings(q, BandwidthGains(2, 1.0, 0.1));
+  ASSERT_EQ(w.size(), 1u);  // B_model = B: reported once
+  EXPECT_EQ(w[0].rfind("plant.B: condition number 100000000", 0), 0u) << w[0];
+  q.B_model = MatrixXd::Identity(2, 2);
+  EXPECT_EQ(NumericalWarnings(q, BandwidthGains(2, 1.0, 0.1)).size(), 1u);
+}
+
+TEST(Plant, ModelMatchesUpToRepresentation) {
+  Plant p = MakePlant(MatrixXd::Constant(1, 1, 0.3), VectorXd::Constant(1, 0.1));
+  EXPECT_TRUE(p.model_matches());
+  p.B_model(0, 0) = 0.3 * (1.0 + 4.0 * std::numeric_limits<double>::epsilon());
+  EXPECT_TRUE(p.model_matches());  // within 8ε: the same matrix up to its decimal digits
+  p.B_model(0, 0) = 0.3 * (1.0 + 1e-12);
+  EXPECT_FALSE(p.model_matches());
 }
 
 }  // namespace

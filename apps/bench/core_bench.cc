@@ -11,6 +11,7 @@
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
+#include "adrcert/numerics/verified.h"
 
 namespace {
 
@@ -36,6 +37,20 @@ void BM_QY1Point(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_QY1Point)->Arg(1)->Arg(2);
+
+// The verified Hurwitz decision (Lyapunov inertia) of one closed-loop matrix, at a point
+// well inside the stable set (ω = 4) and near its edge (ω = 0.99999·ω_max = 336.125),
+// where iterative refinement is needed. Target (issue 14): ≤ 50 µs for one axis.
+void BM_VerifyHurwitz(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const double omega = state.range(1) == 0 ? 4.0 : 336.128452535848 * (1 - 1e-5);
+  const adrcert::Plant plant = BenchPlant(n);
+  const Eigen::MatrixXd M = adrcert::InterconnectionMatrix(
+      plant, adrcert::ToPhysical(adrcert::BandwidthGains(n, omega, 0.01)),
+      adrcert::DisturbanceCompensation::kObserver);
+  for (auto _ : state) benchmark::DoNotOptimize(adrcert::VerifyHurwitz(M).decision);
+}
+BENCHMARK(BM_VerifyHurwitz)->Args({1, 0})->Args({1, 1})->Args({2, 0});
 
 // Full Q_Y1 from scratch (block formula, including κ-dependent blocks) + Cholesky.
 void BM_QY1FromScratch(benchmark::State& state) {
