@@ -216,3 +216,33 @@ TEST(VerifyHurwitz, IntervalEndsBracketTheTruth) {
 
 }  // namespace
 }  // namespace adrcert
+
+namespace adrcert {
+namespace {
+
+// The T set in the hard class of tiny ωT with κ ≥ 1: the scenario's own T is stable, the
+// interval containing it is found, and its proved ends agree with the 50-digit decision.
+TEST(VerifyHurwitz, TimeConstantIntervalsAtTinyOmegaT) {
+  std::mt19937 rng(99);
+  int found = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    Case c = MakeCase(rng, 0);
+    const TimeConstantLimit lim = MaxStableTimeConstant(c.plant, c.gains, c.wc);
+    const PhysicalGains pg = ToPhysical(c.gains);
+    ASSERT_TRUE(VerifyHurwitz(InterconnectionMatrix(c.plant, pg, c.wc)).stable()) << trial;
+    ASSERT_NE(lim.status, TimeConstantLimit::Status::kScenarioUnstable) << trial;
+    for (const Interval& iv : lim.intervals.intervals) {
+      if (!iv.verified || !iv.hi) continue;
+      Plant p = c.plant;
+      p.T = *iv.hi * c.plant.T;
+      EXPECT_NE(Decide50(InterconnectionMatrix(p, pg, c.wc)), Routh::kUnstable) << trial;
+      p.T = *iv.hi_outside * c.plant.T;
+      EXPECT_NE(Decide50(InterconnectionMatrix(p, pg, c.wc)), Routh::kStable) << trial;
+      ++found;
+    }
+  }
+  ::testing::Test::RecordProperty("T_ends", found);
+}
+
+}  // namespace
+}  // namespace adrcert
