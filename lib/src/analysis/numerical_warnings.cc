@@ -10,7 +10,9 @@ std::vector<std::string> NumericalWarnings(const Plant& plant, const ScaledGains
   using internal::Num;
   std::vector<std::string> out;
   for (int i = 0; i < g.n(); ++i) {
-    const std::string axis = "[" + std::to_string(i) + "]";
+    std::string axis = "[";  // built in steps: GCC 12 warns falsely on "[" + to_string(i)
+    axis += std::to_string(i);
+    axis += ']';
     const double ko = g.k1[i] * g.k2[i];
     const double mo = (ko - g.k3[i]) / ko;
     if (mo < kHurwitzMarginWarning)
