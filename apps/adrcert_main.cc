@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -65,6 +66,49 @@ std::string AsFlagMessage(const std::string& message) {
 void PrintWarnings(const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings) std::cerr << "adrcert: warning: " << w << "\n";
 }
+
+// A failed write of a result (full disk, closed pipe): reported, exit code 1.
+struct WriteError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// An output file for --csv: checked for writability before the run (a bad path is bad
+// input); written at the end to "<path>.partial" and renamed into place, so that a failed
+// run or write never leaves a truncated file that looks complete. Device files
+// (/dev/stdout, /dev/full) are written in place.
+class OutputFile {
+ public:
+  OutputFile(const std::string& path, const char* flag) : path_(path) {
+    if (path.empty()) return;
+    std::error_code ec;
+    direct_ = std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec);
+    tmp_ = direct_ ? path : path + ".partial";
+    out_.open(tmp_, std::ios::binary | std::ios::trunc);
+    if (!out_)
+      throw std::invalid_argument(std::string(flag) + " = " + path + ": cannot open for writing");
+  }
+  ~OutputFile() {
+    if (out_.is_open()) out_.close();
+    if (!committed_ && !direct_ && !tmp_.empty()) std::remove(tmp_.c_str());
+  }
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  [[nodiscard]] bool enabled() const { return !path_.empty(); }
+  void Write(const std::string& text) {
+    out_ << text;
+    out_.flush();
+    if (!out_) throw WriteError("writing " + path_ + " failed (disk full or not writable)");
+    out_.close();
+    if (!direct_ && std::rename(tmp_.c_str(), path_.c_str()) != 0)
+      throw WriteError("renaming " + tmp_ + " to " + path_ + " failed");
+    committed_ = true;
+  }
+
+ private:
+  std::string path_, tmp_;
+  std::ofstream out_;
+  bool direct_ = false, committed_ = false;
+};
 
 void ThrowIfInvalid(const std::string& err) {
   if (!err.empty()) throw std::invalid_argument(AsFlagMessage(err));
@@ -148,11 +192,7 @@ int RunRegion(const std::string& path, const RegionFlags& f, bool as_json) {
   opt.threads = f.threads;
   std::tie(opt.kappa_search_lo, opt.kappa_search_hi) = ParseRange(f.kappa_search, "--kappa-search");
   ThrowIfInvalid(opt.Validate());
-  std::ofstream csv;
-  if (!f.csv.empty()) {
-    csv.open(f.csv);
-    if (!csv) throw std::invalid_argument("--csv = " + f.csv + ": cannot open for writing");
-  }
+  OutputFile csv(f.csv, "--csv");
   // Progress on stderr when it is a terminal and the run has lasted over a second.
   const auto start = std::chrono::steady_clock::now();
   const bool tty = isatty(STDERR_FILENO) != 0;
@@ -166,7 +206,7 @@ int RunRegion(const std::string& path, const RegionFlags& f, bool as_json) {
   };
   const adrcert::RegionReport report = adrcert::Region(s, opt);
   if (drew) std::fprintf(stderr, "\n");
-  if (csv.is_open()) csv << adrcert::RegionCsv(report.map);
+  if (csv.enabled()) csv.Write(adrcert::RegionCsv(report.map));
   std::cout << (as_json ? adrcert::RegionJson(s, report) + "\n" : adrcert::RegionText(s, report));
   return 0;
 }
@@ -182,13 +222,9 @@ int RunSimulate(const std::string& path, const std::string& csv_path,
   }
   adrcert::SimulationRequest req = adrcert::MakeSimulationRequest(s);
   req.record = !csv_path.empty();
-  std::ofstream csv;
-  if (req.record) {
-    csv.open(csv_path);
-    if (!csv) throw std::invalid_argument("--csv = " + csv_path + ": cannot open for writing");
-  }
+  OutputFile csv(csv_path, "--csv");
   const adrcert::SimulationResult r = adrcert::Simulate(req);
-  if (req.record) csv << adrcert::SimulateCsv(r);
+  if (csv.enabled()) csv.Write(adrcert::SimulateCsv(r));
   std::cout << (as_json ? adrcert::SimulateJson(s, r) + "\n" : adrcert::SimulateText(s, r));
   return 0;
 }
@@ -308,17 +344,28 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
-  try {
-    if (certify->parsed()) return RunCertify(certify_args.path, certify_args.json);
+  auto run = [&]() -> int {
+    if (certify->parsed()) return RunCertify(certify_args.path, certify_args.json || top_json);
     if (bandwidth->parsed())
-      return RunBandwidth(bandwidth_args.path, bw_flags, bandwidth_args.json);
-    if (region->parsed()) return RunRegion(region_args.path, region_flags, region_args.json);
+      return RunBandwidth(bandwidth_args.path, bw_flags, bandwidth_args.json || top_json);
+    if (region->parsed())
+      return RunRegion(region_args.path, region_flags, region_args.json || top_json);
     if (simulate->parsed())
-      return RunSimulate(simulate_args.path, sim_csv, sim_rate, simulate_args.json);
+      return RunSimulate(simulate_args.path, sim_csv, sim_rate, simulate_args.json || top_json);
     if (crosscheck->parsed())
-      return RunCrosscheck(crosscheck_args.path, cc_worst, crosscheck_args.json);
-    if (tune->parsed()) return RunTune(tune_args.path, tune_bound, tune_args.json);
+      return RunCrosscheck(crosscheck_args.path, cc_worst, crosscheck_args.json || top_json);
+    if (tune->parsed()) return RunTune(tune_args.path, tune_bound, tune_args.json || top_json);
     return RunBandwidth("", BandwidthFlags{}, top_json);
+  };
+  try {
+    const int rc = run();
+    // Every result ends on stdout: a failed write (full device, closed pipe) is an error.
+    std::cout.flush();
+    if (!std::cout) throw WriteError("writing the result to standard output failed");
+    return rc;
+  } catch (const WriteError& e) {
+    std::cerr << "adrcert: error: " << e.what() << "\n";
+    return 1;
   } catch (const std::invalid_argument& e) {
     std::cerr << "adrcert: error: " << e.what() << "\n";
     return kExitBadInput;

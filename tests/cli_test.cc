@@ -3,7 +3,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -285,6 +287,32 @@ TEST(Cli, HelpExitsZero) {
   const Result r = RunCli("--help");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("certify"), std::string::npos);
+}
+
+// Failed writes are errors (exit 1, one line), and no partial CSV is left behind.
+TEST(Cli, WriteFailuresAreReported) {
+  const std::string err = Dir() + "_full_stderr";
+  int status =
+      std::system((std::string(ADRCERT_CLI_PATH) + " bandwidth >/dev/full 2>" + err).c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 1);
+  EXPECT_NE(Slurp(err).find("writing the result to standard output failed"), std::string::npos)
+      << Slurp(err);
+  const Result r = RunCli("simulate --csv /dev/full");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("writing /dev/full failed"), std::string::npos) << r.err;
+  // A run that fails after the CSV was opened (1e7 output rows: refused by validation)
+  // leaves neither the file nor its ".partial".
+  const std::string csv = Dir() + "_failed.csv";
+  std::remove(csv.c_str());
+  const Result f = RunCli("simulate --output-rate 1e6 --csv " + csv);
+  EXPECT_EQ(f.code, 2) << f.err;
+  EXPECT_FALSE(std::filesystem::exists(csv));
+  EXPECT_FALSE(std::filesystem::exists(csv + ".partial"));
+  // A successful run writes the whole file under its name, nothing else.
+  const Result ok = RunCli("simulate --csv " + csv);
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_TRUE(std::filesystem::exists(csv));
+  EXPECT_FALSE(std::filesystem::exists(csv + ".partial"));
 }
 
 }  // namespace

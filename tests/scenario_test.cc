@@ -326,5 +326,38 @@ TEST(Scenario, SimulationSettingsRoundTripThroughTheFieldList) {
             0);
 }
 
+// Parsing limits (issue: hostile input): refused before parsing, exit 2 in the CLI.
+TEST(Scenario, ParsingLimits) {
+  auto message = [](const std::string& text) {
+    try {
+      ParseScenario(text, "s.json");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string ok = R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 1, "kappa": 0.1}})";
+  EXPECT_EQ(message(ok), "accepted");
+  // 1e5 levels of nesting crashed the process (stack overflow); refused by the pre-scan.
+  const std::string deep =
+      R"({"plant": {"B": )" + std::string(100000, '[') + std::string(100000, ']') + "}}";
+  EXPECT_EQ(message(deep).rfind("s.json: JSON nested deeper than 64 levels at line 1", 0), 0u)
+      << message(deep);
+  // Brackets inside strings are not nesting.
+  EXPECT_EQ(message(R"({"description": ")" + std::string(1000, '[') +
+                    R"(", "plant": {"B": 1, "T": 0.1}, "gains": {"omega": 1, "kappa": 0.1}})"),
+            "accepted");
+  EXPECT_EQ(message(std::string(kMaxScenarioBytes + 1, ' ')).rfind("s.json: 1048577 bytes", 0), 0u);
+  EXPECT_EQ(
+      message(R"({"plant": {"B": 1, "T": 0.1, "T": -1}, "gains": {"omega": 1, "kappa": 0.1}})"),
+      "s.json: duplicate key 'plant.T': expected each key once per object");
+  EXPECT_EQ(message(R"({"plant": {"B": 1, "T": 1e400}, "gains": {"omega": 1, "kappa": 0.1}})")
+                .rfind("s.json: plant.T: number overflow parsing '1e400'", 0),
+            0u);
+  EXPECT_EQ(message("81e810").rfind("s.json: <top level>: number overflow", 0), 0u);
+  // A file that never ends is read only up to the limit.
+  EXPECT_THROW(LoadScenarioFile("/dev/zero"), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace adrcert

@@ -355,6 +355,11 @@ TEST(Simulation, SettingsValidation) {
          x.sample_rate = 1e9;
        },
        "simulation.sample_rate = 1000000000: expected at most 1e9 samples"},
+      {[](SimulationSettings& x) {
+         x.mode = SimulationSettings::Mode::kSampled;
+         x.sample_rate = 1e-12;
+       },
+       "simulation.sample_rate = 1e-12: expected at least 10 samples over t_final"},
       {[](SimulationSettings& x) { x.output_rate = 1e6; },
        "simulation.output_rate = 1000000: expected at most 1e7 output rows"},
   };
@@ -364,6 +369,21 @@ TEST(Simulation, SettingsValidation) {
     EXPECT_EQ(ValidateSimulationSettings(x, 1).rfind(expected, 0), 0u)
         << ValidateSimulationSettings(x, 1) << " / expected " << expected;
   }
+}
+
+// The output rate never changes the metrics: an output interval far beyond the run (it
+// overflowed the step count: "ok, 0 steps" with max|e1| = 0) records t = 0 only.
+TEST(Simulation, OutputRateDoesNotChangeTheMetrics) {
+  SimulationRequest r = MakeSimulationRequest(Nonlinear());
+  r.record = true;
+  const SimulationResult a = Simulate(r);
+  r.settings.output_rate = 1e-7;
+  const SimulationResult b = Simulate(r);
+  ASSERT_EQ(b.status, SimulationResult::Status::kOk);
+  EXPECT_GT(b.steps, 0);
+  EXPECT_EQ(b.times.size(), 1u);
+  EXPECT_NEAR(b.max_abs_e1[0], a.max_abs_e1[0], 1e-6 * a.max_abs_e1[0]);
+  EXPECT_NEAR(b.ISE[0], a.ISE[0], 1e-4 * a.ISE[0]);
 }
 
 }  // namespace

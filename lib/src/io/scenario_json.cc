@@ -288,16 +288,95 @@ void ResolveCompensationDefaults(const json& root, Scenario& s) {
 }
 }  // namespace
 
+namespace {
+// nlohmann's message without its "[json.exception.…] " prefix.
+std::string JsonMessage(const std::exception& e) {
+  std::string msg = e.what();
+  if (const auto p = msg.find("] "); msg.rfind("[json.exception", 0) == 0 && p != std::string::npos)
+    msg = msg.substr(p + 2);
+  return msg;
+}
+
+// Refuses nesting deeper than kMaxScenarioDepth before the parser builds (and would later
+// recursively destroy) a deep tree: brackets are counted outside strings.
+void CheckDepth(const std::string& text, const std::string& source) {
+  int depth = 0, line = 1;
+  bool in_string = false, escaped = false;
+  for (const char ch : text) {
+    if (ch == '\n') ++line;
+    if (in_string) {
+      if (escaped)
+        escaped = false;
+      else if (ch == '\\')
+        escaped = true;
+      else if (ch == '"')
+        in_string = false;
+      continue;
+    }
+    if (ch == '"') {
+      in_string = true;
+    } else if (ch == '[' || ch == '{') {
+      if (++depth > kMaxScenarioDepth)
+        throw std::invalid_argument(source + ": JSON nested deeper than " +
+                                    std::to_string(kMaxScenarioDepth) + " levels at line " +
+                                    std::to_string(line) + ": expected a scenario object");
+    } else if (ch == ']' || ch == '}') {
+      --depth;
+    }
+  }
+}
+}  // namespace
+
 Scenario ParseScenario(const std::string& text, const std::string& source) {
+  if (text.size() > kMaxScenarioBytes)
+    throw std::invalid_argument(source + ": " + std::to_string(text.size()) +
+                                " bytes: expected a scenario of at most " +
+                                std::to_string(kMaxScenarioBytes) + " bytes");
+  CheckDepth(text, source);
   json root;
+  // The keys of the objects being parsed (duplicates are an error) and the path to the
+  // value being read (named when a number is out of range).
+  std::vector<std::vector<std::string>> keys;
+  std::vector<std::string> path;
+  auto where = [&] {
+    std::string p;
+    for (const std::string& k : path) p += (p.empty() ? "" : ".") + k;
+    return p.empty() ? std::string("<top level>") : p;
+  };
+  const json::parser_callback_t check = [&](int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        keys.emplace_back();
+        path.emplace_back();
+        break;
+      case json::parse_event_t::object_end:
+        keys.pop_back();
+        path.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        const std::string k = parsed.get<std::string>();
+        for (const std::string& seen : keys.back())
+          if (seen == k) {
+            path.back() = k;
+            throw std::invalid_argument(source + ": duplicate key '" + where() +
+                                        "': expected each key once per object");
+          }
+        keys.back().push_back(k);
+        path.back() = k;
+        break;
+      }
+      default:
+        break;
+    }
+    return true;
+  };
   try {
-    root = json::parse(text);
+    root = json::parse(text, check);
   } catch (const json::parse_error& e) {
-    std::string msg = e.what();
-    if (const auto p = msg.find("] ");
-        msg.rfind("[json.exception", 0) == 0 && p != std::string::npos)
-      msg = msg.substr(p + 2);
-    throw std::invalid_argument(source + ": malformed JSON: " + msg);
+    throw std::invalid_argument(source + ": malformed JSON: " + JsonMessage(e));
+  } catch (const json::out_of_range& e) {  // e.g. 1e400: beyond the double range
+    throw std::invalid_argument(source + ": " + where() + ": " + JsonMessage(e) +
+                                ": expected a number within the double range (|x| < 1.8e308)");
   }
   try {
     CheckObject(root, "",
@@ -331,9 +410,14 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
 Scenario LoadScenarioFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot open scenario file for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseScenario(ss.str(), path);
+  // Read at most one byte more than the limit (a device like /dev/zero never ends).
+  std::string text(kMaxScenarioBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxScenarioBytes)
+    throw std::invalid_argument(path + ": larger than " + std::to_string(kMaxScenarioBytes) +
+                                " bytes: expected a scenario file of at most that size");
+  return ParseScenario(text, path);
 }
 
 }  // namespace adrcert

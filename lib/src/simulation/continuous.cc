@@ -49,8 +49,15 @@ void RunContinuous(const RunContext& c, SimulationResult& res) {
   for (const AxisTrajectory& a : req.trajectory.axes()) fastest = std::max(fastest, a.omega);
   double dt = std::min(set.t_final / 2e4, 0.05 / fastest);
   dt = std::max(dt, set.t_final / 2e6);
-  const int per_out = std::max(1, static_cast<int>(std::ceil(dt_out / dt)));
-  dt = dt_out / per_out;
+  // Output times on the grid: dt is shortened to dt_out/k. An output interval beyond 2e6
+  // grid steps (longer than the run) leaves the grid alone and records t = 0 only, so the
+  // output rate never changes the metrics (and never overflows the step count).
+  const double ratio = std::ceil(dt_out / dt);
+  long long per_out = std::numeric_limits<long long>::max();
+  if (ratio <= 2e6) {
+    per_out = std::max(1LL, static_cast<long long>(ratio));
+    dt = dt_out / static_cast<double>(per_out);
+  }
   State x = InitialState(req, 6);
   ContinuousSystem sys{&L};
   long long k = 0;

@@ -24,6 +24,9 @@ std::string ValidateSimulationSettings(const SimulationSettings& s, int n) {
   using internal::Num;
   // Each field against its declared rule (simulation_settings.h), then the joint limits.
   if (std::string e = internal::FieldValidator::Check(s, "simulation", n); !e.empty()) return e;
+  if (s.mode == SimulationSettings::Mode::kSampled && !(s.t_final * s.sample_rate >= 10.0))
+    return "simulation.sample_rate = " + Num(s.sample_rate) +
+           ": expected at least 10 samples over t_final (" + Num(s.t_final) + " s)";
   if (s.mode == SimulationSettings::Mode::kSampled && s.t_final * s.sample_rate > 1e9)
     return "simulation.sample_rate = " + Num(s.sample_rate) +
            ": expected at most 1e9 samples over t_final";
