@@ -25,6 +25,7 @@
 #include "adrcert/workflows/region.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/tune.h"
+#include "adrcert/workflows/work_budget.h"
 
 namespace {
 
@@ -220,6 +221,7 @@ int RunSimulate(const std::string& path, const std::string& csv_path,
                                   ": expected a positive rate [Hz]");
     s.simulation.output_rate = *output_rate;
   }
+  adrcert::CheckAxisBudget(s, adrcert::kMaxAxesSimulation, "simulate");
   adrcert::SimulationRequest req = adrcert::MakeSimulationRequest(s);
   req.record = !csv_path.empty();
   OutputFile csv(csv_path, "--csv");

@@ -47,6 +47,7 @@ add_library(adrcert
   src/simulation/sampled.cc
   # workflows: whole-scenario functions
   src/workflows/scenario_models.cc
+  src/workflows/work_budget.cc
   src/workflows/certify.cc
   src/workflows/bandwidth.cc
   src/workflows/region.cc

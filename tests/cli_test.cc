@@ -315,4 +315,23 @@ TEST(Cli, WriteFailuresAreReported) {
   EXPECT_FALSE(std::filesystem::exists(csv + ".partial"));
 }
 
+// Work budgets: the certificate commands refuse n > 4 axes at once (n = 5 took ~90 s).
+TEST(Cli, AxisBudget) {
+  std::string B = "[", T = "[";
+  for (int i = 0; i < 5; ++i) {
+    B += std::string(i ? ", " : "") + "[";
+    for (int j = 0; j < 5; ++j) B += std::string(j ? ", " : "") + (i == j ? "1" : "0");
+    B += "]";
+    T += std::string(i ? ", " : "") + "0.1";
+  }
+  const std::string path =
+      WriteFile("five.json", R"({"plant": {"B": )" + B + "], \"T\": " + T +
+                                 R"(]}, "gains": {"omega": 1, "kappa": 0.1}})");
+  for (const char* cmd : {"certify", "bandwidth", "crosscheck", "tune", "region"})
+    ExpectBadInput(std::string(cmd) + " " + path,
+                   std::string("plant.B = a 5x5 matrix: expected at most 4 axes for ") + cmd);
+  const Result r = RunCli("simulate " + path + " --json");
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
 }  // namespace

@@ -41,3 +41,4 @@
 #include "adrcert/workflows/region.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/tune.h"
+#include "adrcert/workflows/work_budget.h"

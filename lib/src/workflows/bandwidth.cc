@@ -7,6 +7,7 @@
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/numerical_warnings.h"
 #include "adrcert/analysis/paper_certificate.h"
+#include "adrcert/workflows/work_budget.h"
 #include "check.h"
 
 namespace adrcert {
@@ -23,6 +24,7 @@ std::string BandwidthOptions::Validate() const {
 }
 
 BandwidthResult Bandwidth(const Scenario& s, const BandwidthOptions& options) {
+  CheckAxisBudget(s, kMaxAxesCertificate, "bandwidth");
   if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
   ScaledGains g = s.gains;
   if (options.kappa) g.kappa = *options.kappa;

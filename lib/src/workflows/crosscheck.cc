@@ -6,6 +6,7 @@
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/numerical_warnings.h"
 #include "adrcert/workflows/scenario_models.h"
+#include "adrcert/workflows/work_budget.h"
 
 namespace adrcert {
 
@@ -46,6 +47,7 @@ CertifiedBounds ComputeCertifiedBounds(const Scenario& s, const OptimizedCertifi
 }
 
 CrosscheckResult Crosscheck(const Scenario& s, bool worst_case) {
+  CheckAxisBudget(s, kMaxAxesCertificate, "crosscheck");
   CrosscheckResult out;
   out.warnings = NumericalWarnings(s.plant, s.gains);
   out.lyapunov = ComputeCertifiedBounds(s);

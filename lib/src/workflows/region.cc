@@ -11,6 +11,7 @@
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/numerics/spectral.h"
+#include "adrcert/workflows/work_budget.h"
 #include "check.h"
 #include "nlopt_run.h"
 
@@ -53,6 +54,7 @@ std::string RegionOptions::Validate() const {
 }
 
 RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
+  CheckAxisBudget(s, kMaxAxesCertificate, "region");
   if (const std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
   RegionMap map;
   map.omega = options.omega.Points();
@@ -192,6 +194,7 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi) {
 }
 
 RegionReport Region(const Scenario& s, const RegionOptions& options) {
+  CheckAxisBudget(s, kMaxAxesCertificate, "region");
   if (const std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
   RegionReport report;
   report.map = ComputeRegionMap(s, options);

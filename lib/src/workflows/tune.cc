@@ -10,6 +10,7 @@
 #include "adrcert/analysis/peak_bound.h"
 #include "adrcert/workflows/crosscheck.h"
 #include "adrcert/workflows/scenario_models.h"
+#include "adrcert/workflows/work_budget.h"
 #include "nlopt_run.h"
 
 namespace adrcert {
@@ -38,6 +39,7 @@ double BoundAt(const Scenario& base, double omega, double kappa, TuneObjective o
 }  // namespace
 
 TuneResult Tune(const Scenario& s, TuneObjective obj) {
+  CheckAxisBudget(s, kMaxAxesCertificate, "tune");
   TuneResult out;
   if (s.compensation.w_c != DisturbanceCompensation::kObserver || !s.plant.model_matches()) {
     out.note = "the certificate theory needs w_c = z3 and B_model = B";

@@ -1,0 +1,25 @@
+#pragma once
+/// @file work_budget.h
+/// The largest problems each workflow accepts, with the reason: the work and memory of the
+/// certificate search grow like n⁶ and n⁴ in the number of axes n (its Newton Hessian is
+/// dense over the m = 13n² + n entries of P̄c, P̄o, each a 6n×6n matrix), those of the exact
+/// analysis and the simulator like n³.
+
+#include <string_view>
+
+#include "adrcert/model/scenario.h"
+
+namespace adrcert {
+
+/// certify, bandwidth, region, crosscheck and tune (they search certificates): n ≤ 4
+/// (n = 4 takes seconds per ω point and ~8 s for `bandwidth`; n = 5 took ~90 s for
+/// `certify`).
+inline constexpr int kMaxAxesCertificate = 4;
+/// simulate (and the exact analysis alone): n ≤ 32 (the closed loop is 6n×6n).
+inline constexpr int kMaxAxesSimulation = 32;
+
+/// @throws std::invalid_argument naming plant.B, the axis count and the command's limit
+///         when scenario.n() exceeds `max_axes`.
+void CheckAxisBudget(const Scenario& scenario, int max_axes, std::string_view command);
+
+}  // namespace adrcert
