@@ -26,6 +26,21 @@ inline std::string Size(Eigen::Index rows, Eigen::Index cols) {
   return std::to_string(rows) + "x" + std::to_string(cols);
 }
 
+/// Throws "<field> = a RxC matrix: expected a non-empty square matrix" unless M is square.
+template <class M>
+void CheckSquare(const M& m, const std::string& field) {
+  if (m.rows() != m.cols() || m.rows() == 0)
+    Fail(field, "a " + Size(m.rows(), m.cols()) + " matrix", "a non-empty square matrix");
+}
+
+/// Throws "<field> = a RxC matrix: expected a NxN matrix (the size of <of>)".
+template <class M>
+void CheckSizeOf(const M& m, Eigen::Index n, const std::string& field, const std::string& of) {
+  if (m.rows() != n || m.cols() != n)
+    Fail(field, "a " + Size(m.rows(), m.cols()) + " matrix",
+         "a " + Size(n, n) + " matrix (the size of " + of + ")");
+}
+
 inline void CheckVectorSize(const Eigen::VectorXd& v, int n, const std::string& field) {
   if (v.size() != n)
     Fail(field, "a vector of length " + std::to_string(v.size()),

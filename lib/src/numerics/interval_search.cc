@@ -165,28 +165,26 @@ void VerifyIntervals(IntervalSet& set, const std::function<Verified(double)>& ve
     // Neighbouring intervals bound how far an outside point may move.
     const double below = k > 0 && set.intervals[k - 1].hi ? *set.intervals[k - 1].hi : set.range_lo;
     const double above = k + 1 < set.intervals.size() ? set.intervals[k + 1].lo : set.range_hi;
-    if (iv.hi) {
-      const EndBracket e = BracketEnd(verify, *iv.hi, mid, +1, tol,
-                                      std::max(above, *iv.hi * (1.0 + tol)), set.evaluations);
-      iv.hi = e.end;
-      ok = ok && e.bracketed;
-      iv.bracket = std::max(iv.bracket, e.width);
-      if (e.bracketed) iv.hi_outside = e.outside;
-    } else {
-      ok = ok && verify(set.range_hi) == Verified::kYes;
+    // Brackets one end (outward +1: upper, −1: lower); a range end is verified at itself.
+    auto end = [&](double e, int outward, double limit, std::optional<double>& outside) {
+      const EndBracket r = BracketEnd(verify, e, mid, outward, tol, limit, set.evaluations);
+      ok = ok && r.bracketed;
+      iv.bracket = std::max(iv.bracket, r.width);
+      if (r.bracketed) outside = r.outside;
+      return r.end;
+    };
+    auto range_end = [&](double x) {
+      ok = ok && verify(x) == Verified::kYes;
       ++set.evaluations;
-    }
-    if (iv.lo > 0.0 && !iv.lo_at_range_start) {
-      const EndBracket e = BracketEnd(verify, iv.lo, mid, -1, tol,
-                                      std::min(below, iv.lo / (1.0 + tol)), set.evaluations);
-      iv.lo = e.end;
-      ok = ok && e.bracketed;
-      iv.bracket = std::max(iv.bracket, e.width);
-      if (e.bracketed) iv.lo_outside = e.outside;
-    } else {
-      ok = ok && verify(set.range_lo) == Verified::kYes;
-      ++set.evaluations;
-    }
+    };
+    if (iv.hi)
+      iv.hi = end(*iv.hi, +1, std::max(above, *iv.hi * (1.0 + tol)), iv.hi_outside);
+    else
+      range_end(set.range_hi);
+    if (iv.lo > 0.0 && !iv.lo_at_range_start)
+      iv.lo = end(iv.lo, -1, std::min(below, iv.lo / (1.0 + tol)), iv.lo_outside);
+    else
+      range_end(set.range_lo);
     iv.verified = ok;
     kept.push_back(iv);
   }

@@ -52,12 +52,8 @@ std::vector<std::complex<double>> BlockEigenvalues(const MatrixXd& S,
 LyapunovSolution SolveContinuousLyapunov(const Eigen::Ref<const MatrixXd>& H,
                                          const Eigen::Ref<const MatrixXd>& Q) {
   const Eigen::Index N = H.rows();
-  if (H.cols() != N || N == 0)
-    internal::Fail("H", "a " + internal::Size(H.rows(), H.cols()) + " matrix",
-                   "a non-empty square matrix");
-  if (Q.rows() != N || Q.cols() != N)
-    internal::Fail("Q", "a " + internal::Size(Q.rows(), Q.cols()) + " matrix",
-                   "a " + internal::Size(N, N) + " matrix (the size of H)");
+  internal::CheckSquare(H, "H");
+  internal::CheckSizeOf(Q, N, "Q", "H");
   if (!H.allFinite()) internal::Fail("H", "a matrix with non-finite entries", "finite entries");
   if (!Q.allFinite()) internal::Fail("Q", "a matrix with non-finite entries", "finite entries");
   const double qnorm = Q.norm();

@@ -73,12 +73,8 @@ std::string_view ToString(HurwitzVerdict::Decision d) {
 bool VerifiedPositiveDefinite(const Eigen::Ref<const MatrixXd>& A,
                               const Eigen::Ref<const MatrixXd>& F) {
   const Eigen::Index N = A.rows();
-  if (A.cols() != N || N == 0)
-    internal::Fail("A", "a " + internal::Size(A.rows(), A.cols()) + " matrix",
-                   "a non-empty square matrix");
-  if (F.size() != 0 && (F.rows() != N || F.cols() != N))
-    internal::Fail("F", "a " + internal::Size(F.rows(), F.cols()) + " matrix",
-                   "the size of A (" + internal::Size(N, N) + ")");
+  internal::CheckSquare(A, "A");
+  if (F.size() != 0) internal::CheckSizeOf(F, N, "F", "A");
   if (!A.allFinite() || (F.size() != 0 && !F.allFinite())) return false;
   if (A != A.transpose())
     internal::Fail("A", "a matrix that is not exactly symmetric", "a symmetric matrix");
@@ -162,9 +158,7 @@ double VerifiedLambdaMaxUpperBound(const Eigen::Ref<const MatrixXd>& A) {
 }
 
 HurwitzVerdict VerifyHurwitz(const Eigen::Ref<const MatrixXd>& M) {
-  if (M.rows() != M.cols() || M.rows() == 0)
-    internal::Fail("M", "a " + internal::Size(M.rows(), M.cols()) + " matrix",
-                   "a non-empty square matrix");
+  internal::CheckSquare(M, "M");
   if (!M.allFinite()) internal::Fail("M", "a matrix with non-finite entries", "finite entries");
   HurwitzVerdict out;
   const Eigen::Index N = M.rows();
