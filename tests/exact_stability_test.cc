@@ -4,9 +4,9 @@
 
 #include <complex>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
-#include <random>
 
 #include "adrcert/analysis/numerical_warnings.h"
 #include "adrcert/numerics/spectral.h"
@@ -71,7 +71,7 @@ TEST(ExactStability, HandCheckedCharacteristicPolynomial) {
     }
     EXPECT_LE(std::abs(p), 1e-9 * mag) << ex.poles[i];
   }
-  EXPECT_TRUE(ex.stable);  // ω = 4 < ω_max = 336.13 at κ = 0.01, T = 0.1
+  EXPECT_TRUE(ex.stable());  // ω = 4 < ω_max = 336.13 at κ = 0.01, T = 0.1
   EXPECT_LT(ex.spectral_abscissa, 0.0);
 }
 
@@ -98,8 +98,8 @@ TEST(ExactStability, IntervalEndsAreSignChangesOfTheSpectralAbscissa) {
       ScaledGains a = g, b = g;
       a.omega = *iv.hi * (1 - 1e-7);
       b.omega = *iv.hi * (1 + 1e-7);
-      EXPECT_TRUE(AnalyzeExactStability(plant, ToPhysical(a), wc).stable) << trial;
-      EXPECT_FALSE(AnalyzeExactStability(plant, ToPhysical(b), wc).stable) << trial;
+      EXPECT_TRUE(AnalyzeExactStability(plant, ToPhysical(a), wc).stable()) << trial;
+      EXPECT_FALSE(AnalyzeExactStability(plant, ToPhysical(b), wc).stable()) << trial;
     }
   }
 }
@@ -127,8 +127,8 @@ TEST(ExactStability, MaxStableTimeConstantMatchesOmegaMax) {
   Plant below = p2, above = p2;
   below.T = l2.T_max * (1 - 1e-7);
   above.T = l2.T_max * (1 + 1e-7);
-  EXPECT_TRUE(AnalyzeExactStability(below, g2, DisturbanceCompensation::kObserver).stable);
-  EXPECT_FALSE(AnalyzeExactStability(above, g2, DisturbanceCompensation::kObserver).stable);
+  EXPECT_TRUE(AnalyzeExactStability(below, g2, DisturbanceCompensation::kObserver).stable());
+  EXPECT_FALSE(AnalyzeExactStability(above, g2, DisturbanceCompensation::kObserver).stable());
 }
 
 TEST(ExactStability, ModelMismatchAndCompensationOff) {

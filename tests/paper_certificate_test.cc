@@ -96,7 +96,7 @@ TEST(PaperCertificate, CertificateImpliesStabilityAndDecayRate) {
       EXPECT_LT(alpha, 0.0) << "certified but unstable, trial " << trial;
       EXPECT_LE(alpha, -0.5 * g.omega * pc.decay_margin * (1 - 1e-6)) << "trial " << trial;
       EXPECT_TRUE(
-          AnalyzeExactStability(plant, ToPhysical(g), DisturbanceCompensation::kObserver).stable);
+          AnalyzeExactStability(plant, ToPhysical(g), DisturbanceCompensation::kObserver).stable());
       ASSERT_TRUE(pc.T_scale.has_value());
       EXPECT_GT(*pc.T_scale, 1.0);
     } else {

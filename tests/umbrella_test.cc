@@ -14,7 +14,7 @@ TEST(Umbrella, VersionAndOneCallPerLayer) {
   const Scenario s = DefaultScenario();                               // model
   EXPECT_EQ(s.physical().K1[0], 3.0);                                 // K1 = K̄1 ω, ω = 1
   EXPECT_GT(SpectralAbscissa(Eigen::MatrixXd::Identity(2, 2)), 0.0);  // numerics
-  EXPECT_TRUE(AnalyzeExactStability(s.plant, s.physical(), s.compensation.w_c).stable);
+  EXPECT_TRUE(AnalyzeExactStability(s.plant, s.physical(), s.compensation.w_c).stable());
   EXPECT_FALSE(ParseScenario(R"({"plant": {"B": 1, "T": 0.1},
                                   "gains": {"omega": 1, "kappa": 0.01}})")
                    .source.empty());                          // io

@@ -47,7 +47,8 @@ TEST(VerifiedPositiveDefinite, DecidesAtTheRoundingLevel) {
   // Badly scaled but positive definite: the power-of-two scaling handles it.
   VectorXd d(4);
   d << 1e-150, 1.0, 1e100, 1e150;
-  MatrixXd S = testing::RandomSpd(*new std::mt19937(3), 4);
+  std::mt19937 rng(3);
+  const MatrixXd S = testing::RandomSpd(rng, 4);
   const MatrixXd T = d.asDiagonal() * S * d.asDiagonal();
   EXPECT_TRUE(VerifiedPositiveDefinite(0.5 * (T + T.transpose())));
   // An uncertainty as large as the smallest eigenvalue defeats the proof.

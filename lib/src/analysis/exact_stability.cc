@@ -14,6 +14,25 @@ namespace {
 Verified AsVerified(const HurwitzVerdict& v) {
   return v.stable() ? Verified::kYes : v.unstable() ? Verified::kNo : Verified::kUndecided;
 }
+
+// The stable set of a one-parameter family of closed-loop matrices: a double-precision scan
+// of the spectral abscissa, the lo = 0 limit when the first scan point is stable and the
+// reduced loop is proved Hurwitz (singular perturbation ωT → 0, MATH.md §3), then every
+// interval re-decided and its ends bracketed by VerifyHurwitz.
+template <class MatrixAt>
+IntervalSet VerifiedStableSet(const MatrixAt& matrix, const LogScanOptions& options,
+                              bool reduced_loop_hurwitz) {
+  IntervalSet set =
+      FindIntervalsLog([&](double x) { return SpectralAbscissa(matrix(x)) < 0.0; }, options);
+  if (!set.empty() && set.intervals.front().lo_at_range_start && reduced_loop_hurwitz) {
+    set.intervals.front().lo = 0.0;
+    set.intervals.front().lo_at_range_start = false;
+  }
+  VerifyIntervals(
+      set, [&](double x) { return AsVerified(VerifyHurwitz(matrix(x))); },
+      options.relative_tolerance);
+  return set;
+}
 }  // namespace
 
 ExactStability AnalyzeExactStability(const Plant& plant, const PhysicalGains& gains,
@@ -23,7 +42,6 @@ ExactStability AnalyzeExactStability(const Plant& plant, const PhysicalGains& ga
   out.poles = Eigenvalues(M);
   out.spectral_abscissa = out.poles.real().maxCoeff();
   out.verdict = VerifyHurwitz(M).decision;
-  out.stable = out.verdict == HurwitzVerdict::Decision::kStable;
   return out;
 }
 
@@ -39,20 +57,9 @@ IntervalSet StableOmegaIntervals(const Plant& plant, const ScaledGains& gains,
     g.omega = omega;
     return InterconnectionMatrix(plant, ToPhysical(g), wc);
   };
-  IntervalSet set = FindIntervalsLog(
-      [&](double omega) { return SpectralAbscissa(matrix(omega)) < 0.0; }, options);
-  if (!set.empty() && set.intervals.front().lo_at_range_start) {
-    g.omega = 1.0;
-    if (ReducedLoopIsHurwitz(plant, ToPhysical(g), wc)) {
-      // Singular-perturbation limit ωT → 0 (MATH.md §3 time scaling): the set reaches 0.
-      set.intervals.front().lo = 0.0;
-      set.intervals.front().lo_at_range_start = false;
-    }
-  }
-  VerifyIntervals(
-      set, [&](double omega) { return AsVerified(VerifyHurwitz(matrix(omega))); },
-      options.relative_tolerance);
-  return set;
+  ScaledGains g1 = gains;
+  g1.omega = 1.0;
+  return VerifiedStableSet(matrix, options, ReducedLoopIsHurwitz(plant, ToPhysical(g1), wc));
 }
 
 TimeConstantLimit MaxStableTimeConstant(const Plant& plant, const ScaledGains& gains,
@@ -74,15 +81,7 @@ TimeConstantLimit MaxStableTimeConstant(const Plant& plant, const ScaledGains& g
   opt.hi = std::max(1e8 / x_ref, 2.0);
   opt.points_per_decade = 20;
   opt.relative_tolerance = 1e-10;
-  IntervalSet set =
-      FindIntervalsLog([&](double s) { return SpectralAbscissa(matrix(s)) < 0.0; }, opt);
-  if (!set.empty() && set.intervals.front().lo_at_range_start &&
-      ReducedLoopIsHurwitz(plant, p1, wc)) {
-    set.intervals.front().lo = 0.0;  // ωT → 0: the reduced loop decides
-    set.intervals.front().lo_at_range_start = false;
-  }
-  VerifyIntervals(
-      set, [&](double s) { return AsVerified(VerifyHurwitz(matrix(s))); }, opt.relative_tolerance);
+  const IntervalSet set = VerifiedStableSet(matrix, opt, ReducedLoopIsHurwitz(plant, p1, wc));
   out.intervals = set;
   for (const Interval& iv : set.intervals) {
     if (!(iv.lo <= 1.0 && (!iv.hi || *iv.hi >= 1.0))) continue;

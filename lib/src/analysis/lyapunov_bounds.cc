@@ -82,8 +82,8 @@ LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& g, c
   if (rigor == BoundRigor::kVerified) {
     // λ_min(Q_Y1), λ_min(P) from below and λ_max(P) from above, each proved with the
     // rounding of its own computation: |fl(PA_s) − PA_s| ≤ γ_N|P||A_s| (numerics/verified.h).
-    constexpr double u = 1.1102230246251565e-16;
-    const double gN = 2.0 * (N + 2) * u;
+    constexpr double u = kUnitRoundoff;
+    const double gN = RoundingGamma(N + 2);
     const MatrixXd Gp = P.cwiseAbs() * As.cwiseAbs();
     const MatrixXd F = (gN * (Gp + Gp.transpose()) / w + 4.0 * u * Q.cwiseAbs()) * (1.0 + gN);
     const std::optional<double> qlo = VerifiedPositiveLambdaMin(Q, F);
@@ -112,7 +112,7 @@ LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& g, c
   const MatrixXd Pd = dsc.asDiagonal() * P * dsc.asDiagonal();
   Eigen::SelfAdjointEigenSolver<MatrixXd> ed(0.5 * (Pd + Pd.transpose()), Eigen::EigenvaluesOnly);
   const double cond_d = ed.eigenvalues()(N - 1) / ed.eigenvalues()(0);
-  const double inflate = 10.0 * N * cond_d * 1.1102230246251565e-16;
+  const double inflate = 10.0 * N * cond_d * kUnitRoundoff;
   if (rigor == BoundRigor::kVerified && !(inflate < 1e-3 && cond_d > 0.0)) {
     out.valid = false;
     return out;

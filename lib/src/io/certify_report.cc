@@ -14,7 +14,7 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
   json ex;
   // Proved either way, else null ("undecided").
   ex["stable"] = r.exact.verdict == HurwitzVerdict::Decision::kUndecided ? json(nullptr)
-                                                                         : json(r.exact.stable);
+                                                                         : json(r.exact.stable());
   ex["verdict"] = ToString(r.exact.verdict);
   ex["decided_by"] = kHurwitzMethod;
   ex["spectral_abscissa"] = JsonNumber(r.exact.spectral_abscissa);

@@ -18,10 +18,8 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-constexpr double kUnit = std::numeric_limits<double>::epsilon() / 2;  // u = 2⁻⁵³
-
-// γ_k = k u / (1 − k u) (Higham 2002, §3.4), doubled for the rounding of its own use.
-double Gamma(double k) { return 2.0 * k * kUnit / (1.0 - k * kUnit); }
+constexpr double kUnit = kUnitRoundoff;
+constexpr double Gamma(double k) { return RoundingGamma(k); }
 
 // Σ a_k b_k by Ogita, Rump & Oishi's Dot2 ("Accurate sum and dot product", SIAM J. Sci.
 // Comput. 26, 2005, Alg. 5.3): error-free products (FMA) and sums, so the result is as if

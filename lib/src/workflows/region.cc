@@ -194,8 +194,7 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi) {
 }
 
 RegionReport Region(const Scenario& s, const RegionOptions& options) {
-  CheckAxisBudget(s, kMaxAxesCertificate, "region");
-  if (const std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  // ComputeRegionMap validates the options and the axis budget first.
   RegionReport report;
   report.map = ComputeRegionMap(s, options);
   report.best_kappa = BestKappa(s, options.kappa_search_lo, options.kappa_search_hi);

@@ -18,10 +18,11 @@ struct ExactStability {
   /// Proved by VerifyHurwitz (numerics/verified.h, method kHurwitzMethod) for the closed-loop
   /// matrix as assembled in double precision; kUndecided when neither proof succeeds.
   HurwitzVerdict::Decision verdict = HurwitzVerdict::Decision::kUndecided;
-  bool stable = false;             ///< verdict == kStable (a proof, never a guess).
   double spectral_abscissa = 0.0;  ///< α = max Re λ from the balanced double eigenvalues
                                    ///< (an estimate; the verdict does not rest on its sign).
   Eigen::VectorXcd poles;          ///< all 6n closed-loop eigenvalues (estimates).
+  /// verdict == kStable (a proof, never a guess).
+  [[nodiscard]] bool stable() const { return verdict == HurwitzVerdict::Decision::kStable; }
 };
 
 /// Closed-loop poles of InterconnectionMatrix(plant, gains, wc) and the verified verdict.

@@ -23,6 +23,14 @@
 
 namespace adrcert {
 
+/// The unit roundoff u = 2⁻⁵³ of double precision.
+inline constexpr double kUnitRoundoff = 1.1102230246251565e-16;
+/// γ_k = k u / (1 − k u) (Higham 2002, §3.4), doubled for the rounding of its own use: the
+/// factor bounding the relative error of a k-term dot product.
+constexpr double RoundingGamma(double k) {
+  return 2.0 * k * kUnitRoundoff / (1.0 - k * kUnitRoundoff);
+}
+
 /// Whether A − E ≻ 0 is proved for every symmetric E with |E| ≤ F entrywise (A symmetric,
 /// F ≥ 0 the uncertainty of A's entries; empty F: A exactly as given). False means "not
 /// proved", not "indefinite".
