@@ -19,6 +19,7 @@
 
 #include "adrcert/io/report.h"
 #include "adrcert/io/scenario_json.h"
+#include "adrcert/model/valid_ranges.h"
 #include "adrcert/version.h"
 #include "adrcert/workflows/bandwidth.h"
 #include "adrcert/workflows/certify.h"
@@ -95,8 +96,17 @@ class OutputFile {
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
   [[nodiscard]] bool enabled() const { return !path_.empty(); }
-  void Write(const std::string& text) {
+  // Appends (buffered); a failed write is reported at once.
+  void Append(const std::string& text) {
     out_ << text;
+    if (!out_) throw WriteError("writing " + path_ + " failed (disk full or not writable)");
+  }
+  void Write(const std::string& text) {
+    Append(text);
+    Commit();
+  }
+  // Flushes, closes and moves the file into place.
+  void Commit() {
     out_.flush();
     if (!out_) throw WriteError("writing " + path_ + " failed (disk full or not writable)");
     out_.close();
@@ -110,6 +120,63 @@ class OutputFile {
   std::ofstream out_;
   bool direct_ = false, committed_ = false;
 };
+
+// A number as the messages print it (10 significant digits).
+std::string Num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+// What every long run shares: a --max-seconds budget, and a progress line on stderr when
+// it is a terminal, the run has lasted over a second and --quiet is not given.
+struct RunFlags {
+  std::optional<double> max_seconds;
+  bool quiet = false;
+};
+
+class ProgressLine {
+ public:
+  ProgressLine(const char* what, const char* unit, bool quiet)
+      : what_(what), unit_(unit), enabled_(!quiet && isatty(STDERR_FILENO) != 0) {}
+  ~ProgressLine() {
+    if (drew_) std::fputc('\n', stderr);
+  }
+  ProgressLine(const ProgressLine&) = delete;
+  ProgressLine& operator=(const ProgressLine&) = delete;
+  // A RunControl for the library: the budget, and this line as its progress callback.
+  adrcert::RunControl Control(const RunFlags& f) {
+    adrcert::RunControl c;
+    if (f.max_seconds) {
+      if (!(*f.max_seconds > 0.0) || !std::isfinite(*f.max_seconds))
+        throw std::invalid_argument("--max-seconds = " + Num(*f.max_seconds) +
+                                    ": expected a positive number of seconds");
+      c.max_seconds = *f.max_seconds;
+    }
+    if (enabled_) c.progress = [this](double done, double total) { Draw(done, total); };
+    return c;
+  }
+
+ private:
+  void Draw(double done, double total) {
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (secs < 1.0) return;
+    std::fprintf(stderr, "\r%s: %.0f %% (%s of %s %s), %.1f s   ", what_,
+                 total > 0 ? 100.0 * done / total : 0.0, Num(done).c_str(), Num(total).c_str(),
+                 unit_, secs);
+    drew_ = true;
+  }
+  const char *what_, *unit_;
+  bool enabled_, drew_ = false;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+void AddRunFlags(CLI::App* cmd, RunFlags& f) {
+  cmd->add_option("--max-seconds", f.max_seconds,
+                  "wall-clock budget [s]: stop cleanly with status time_limit and the partial "
+                  "result");
+}
 
 void ThrowIfInvalid(const std::string& err) {
   if (!err.empty()) throw std::invalid_argument(AsFlagMessage(err));
@@ -185,7 +252,7 @@ struct RegionFlags {
   int threads = 2;
 };
 
-int RunRegion(const std::string& path, const RegionFlags& f, bool as_json) {
+int RunRegion(const std::string& path, const RegionFlags& f, const RunFlags& run, bool as_json) {
   const adrcert::Scenario s = Load(path);
   adrcert::RegionOptions opt;
   opt.omega = ParseGrid(f.omega, "--omega");
@@ -194,58 +261,69 @@ int RunRegion(const std::string& path, const RegionFlags& f, bool as_json) {
   std::tie(opt.kappa_search_lo, opt.kappa_search_hi) = ParseRange(f.kappa_search, "--kappa-search");
   ThrowIfInvalid(opt.Validate());
   OutputFile csv(f.csv, "--csv");
-  // Progress on stderr when it is a terminal and the run has lasted over a second.
-  const auto start = std::chrono::steady_clock::now();
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  bool drew = false;
-  opt.progress = [&](int done, int total) {
-    const double secs =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!tty || secs < 1.0) return;
-    std::fprintf(stderr, "\rregion: %d/%d kappa rows, %.1f s", done, total, secs);
-    drew = true;
-  };
-  const adrcert::RegionReport report = adrcert::Region(s, opt);
-  if (drew) std::fprintf(stderr, "\n");
+  adrcert::RegionReport report;
+  {
+    ProgressLine progress("region", "kappa rows", run.quiet);
+    opt.control = progress.Control(run);
+    report = adrcert::Region(s, opt);
+  }
   if (csv.enabled()) csv.Write(adrcert::RegionCsv(report.map));
   std::cout << (as_json ? adrcert::RegionJson(s, report) + "\n" : adrcert::RegionText(s, report));
   return 0;
 }
 
 int RunSimulate(const std::string& path, const std::string& csv_path,
-                std::optional<double> output_rate, bool as_json) {
+                std::optional<double> output_rate, const RunFlags& run, bool as_json) {
   adrcert::Scenario s = Load(path);
   if (output_rate) {
-    if (!(*output_rate > 0.0) || !std::isfinite(*output_rate))
-      throw std::invalid_argument("--output-rate = " + std::to_string(*output_rate) +
-                                  ": expected a positive rate [Hz]");
+    if (!adrcert::ranges::kOutputRate.Accepts(*output_rate))
+      throw std::invalid_argument("--output-rate = " + Num(*output_rate) + ": expected " +
+                                  adrcert::ranges::kOutputRate.Expected());
     s.simulation.output_rate = *output_rate;
   }
   adrcert::CheckAxisBudget(s, adrcert::kMaxAxesSimulation, "simulate");
   adrcert::SimulationRequest req = adrcert::MakeSimulationRequest(s);
-  req.record = !csv_path.empty();
   OutputFile csv(csv_path, "--csv");
-  const adrcert::SimulationResult r = adrcert::Simulate(req);
-  if (csv.enabled()) csv.Write(adrcert::SimulateCsv(r));
+  if (csv.enabled()) {  // streamed: rows go to the file as they are computed
+    csv.Append(adrcert::SimulateCsvHeader(adrcert::SimulationColumns(s.n())));
+    req.row_sink = [&csv](double t, const std::vector<double>& row) {
+      csv.Append(adrcert::SimulateCsvRow(t, row));
+    };
+  }
+  adrcert::SimulationResult r;
+  {
+    ProgressLine progress("simulate", "s simulated", run.quiet);
+    req.control = progress.Control(run);
+    r = adrcert::Simulate(req);
+  }
+  if (csv.enabled()) csv.Commit();
   std::cout << (as_json ? adrcert::SimulateJson(s, r) + "\n" : adrcert::SimulateText(s, r));
   return 0;
 }
 
-int RunCrosscheck(const std::string& path, bool worst_case, bool as_json) {
+int RunCrosscheck(const std::string& path, bool worst_case, const RunFlags& run, bool as_json) {
   const adrcert::Scenario s = Load(path);
-  const adrcert::CrosscheckResult r = adrcert::Crosscheck(s, worst_case);
+  adrcert::CrosscheckResult r;
+  {
+    ProgressLine progress("crosscheck simulation", "s simulated", run.quiet);
+    r = adrcert::Crosscheck(s, worst_case, progress.Control(run));
+  }
   PrintWarnings(r.warnings);
   std::cout << (as_json ? adrcert::CrosscheckJson(s, r) + "\n" : adrcert::CrosscheckText(s, r));
   return 0;
 }
 
-int RunTune(const std::string& path, const std::string& bound, bool as_json) {
+int RunTune(const std::string& path, const std::string& bound, const RunFlags& run, bool as_json) {
   const adrcert::Scenario s = Load(path);
   if (bound != "tight" && bound != "lyapunov")
     throw std::invalid_argument("--bound = " + bound + ": expected tight or lyapunov");
   const auto obj =
       bound == "tight" ? adrcert::TuneObjective::kTight : adrcert::TuneObjective::kLyapunov;
-  const adrcert::TuneResult r = adrcert::Tune(s, obj);
+  adrcert::TuneResult r;
+  {
+    ProgressLine progress("tune", "evaluations", run.quiet);
+    r = adrcert::Tune(s, obj, progress.Control(run));
+  }
   std::cout << (as_json ? adrcert::TuneJson(s, r, obj) + "\n" : adrcert::TuneText(s, r, obj));
   return 0;
 }
@@ -254,6 +332,7 @@ int RunTune(const std::string& path, const std::string& bound, bool as_json) {
 struct CommandArgs {
   std::string path;
   bool json = false;
+  RunFlags run;
 };
 
 CLI::App* AddCommand(CLI::App& app, const char* name, const char* description, CommandArgs& a) {
@@ -261,6 +340,7 @@ CLI::App* AddCommand(CLI::App& app, const char* name, const char* description, C
   cmd->add_option("SCENARIO", a.path, "scenario JSON file (default: built-in)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", a.json, "print one JSON object on stdout");
+  cmd->add_flag("--quiet", a.run.quiet, "no progress line on stderr");
   return cmd;
 }
 
@@ -299,6 +379,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   region->add_option("--csv", region_flags.csv, "also write the grid as CSV to this file");
   region->add_option("--threads", region_flags.threads, "worker threads")->capture_default_str();
+  AddRunFlags(region, region_args.run);
   region
       ->add_option("--kappa-search", region_flags.kappa_search,
                    "kappa range LO:HI for the search of the best certified omega_max")
@@ -315,6 +396,7 @@ int main(int argc, char** argv) {
                        "at simulation.output_rate");
   simulate->add_option("--output-rate", sim_rate,
                        "CSV rate [Hz] (overrides simulation.output_rate, default 100)");
+  AddRunFlags(simulate, simulate_args.run);
 
   bool cc_worst = false;
   CommandArgs crosscheck_args;
@@ -325,6 +407,7 @@ int main(int argc, char** argv) {
   crosscheck->add_flag(
       "--worst-case", cc_worst,
       "also drive the linear loop with the bang-bang input attaining the L1 bound");
+  AddRunFlags(crosscheck, crosscheck_args.run);
 
   std::string tune_bound = "tight";
   CommandArgs tune_args;
@@ -332,6 +415,7 @@ int main(int argc, char** argv) {
       app, "tune", "the certified (omega, kappa) minimizing a bound on the tracking error",
       tune_args);
   tune->add_option("--bound", tune_bound, "tight or lyapunov")->capture_default_str();
+  AddRunFlags(tune, tune_args.run);
 
   try {
     app.parse(argc, argv);
@@ -351,12 +435,16 @@ int main(int argc, char** argv) {
     if (bandwidth->parsed())
       return RunBandwidth(bandwidth_args.path, bw_flags, bandwidth_args.json || top_json);
     if (region->parsed())
-      return RunRegion(region_args.path, region_flags, region_args.json || top_json);
+      return RunRegion(region_args.path, region_flags, region_args.run,
+                       region_args.json || top_json);
     if (simulate->parsed())
-      return RunSimulate(simulate_args.path, sim_csv, sim_rate, simulate_args.json || top_json);
+      return RunSimulate(simulate_args.path, sim_csv, sim_rate, simulate_args.run,
+                         simulate_args.json || top_json);
     if (crosscheck->parsed())
-      return RunCrosscheck(crosscheck_args.path, cc_worst, crosscheck_args.json || top_json);
-    if (tune->parsed()) return RunTune(tune_args.path, tune_bound, tune_args.json || top_json);
+      return RunCrosscheck(crosscheck_args.path, cc_worst, crosscheck_args.run,
+                           crosscheck_args.json || top_json);
+    if (tune->parsed())
+      return RunTune(tune_args.path, tune_bound, tune_args.run, tune_args.json || top_json);
     return RunBandwidth("", BandwidthFlags{}, top_json);
   };
   try {

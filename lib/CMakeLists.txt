@@ -30,6 +30,7 @@ add_library(adrcert
   src/numerics/interval_search.cc
   src/numerics/damped_newton.cc
   src/numerics/verified.cc
+  src/numerics/run_control.cc
   # analysis: exact stability, certificates, bounds
   src/analysis/error_dynamics.cc
   src/analysis/interconnection.cc

@@ -26,6 +26,7 @@ add_executable(adrcert_tests
   certificate_test.cc
   umbrella_test.cc
   verified_stability_test.cc
+  run_control_test.cc
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main
   nlohmann_json::nlohmann_json adrcert_warnings ${CSDP_LIBRARY} LAPACK::LAPACK)

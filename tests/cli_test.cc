@@ -142,12 +142,17 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
   ExpectBadInput("bandwidth --omega-min 10 --omega-max 1", "--omega-max = 1");
   ExpectBadInput("bandwidth --points-per-decade 0", "--points-per-decade");
   ExpectBadInput("bandwidth --omega-max 1e200", "--omega-max = 1e+200");
+  // --kappa has the range of gains.kappa in a file (model/valid_ranges.h).
+  ExpectBadInput("bandwidth --kappa 1e-140",
+                 "--kappa = 1e-140: expected a number in [1e-06, 1000]");
+  ExpectBadInput("bandwidth --kappa 1e9", "--kappa = 1000000000: expected a number in [1e-06");
+  ExpectBadInput("simulate --output-rate 1e-7", "--output-rate = 1e-07: expected a number in");
   ExpectBadInput("certify --bogus", "bogus");
   ExpectBadInput(
       "certify " +
           WriteFile("bad.json",
                     "{\"plant\": {\"B\": 1, \"T\": -1}, \"gains\": {\"omega\": 1, \"kappa\": 1}}"),
-      "plant.T[0] = -1");
+      "plant.T = -1: expected a number in [1e-09, 10000] [s]");
   ExpectBadInput("certify " + WriteFile("malformed.json", "{\n\"plant\": }"), "line 2, column");
   ExpectBadInput("bandwidth " + WriteFile("unknown.json",
                                           "{\"plant\": {\"B\": 1, \"T\": 1}, \"gains\": "

@@ -18,12 +18,17 @@ TEST(RegionMap, HierarchyHoldsAtEveryPointAndThreadsAgree) {
   const RegionMap a = ComputeRegionMap(s, o);
   o.threads = 2;
   int calls = 0;
-  o.progress = [&](int done, int total) {
+  double last = 0.0;
+  o.control.progress = [&](double done, double total) {
     ++calls;
     EXPECT_LE(done, total);
+    last = done;
   };
   const RegionMap b = ComputeRegionMap(s, o);
-  EXPECT_EQ(calls, 5);
+  EXPECT_GE(calls, 1);  // throttled to 10 per second, the last row always reported
+  EXPECT_EQ(last, 5.0);
+  EXPECT_EQ(b.rows_done, 5);
+  EXPECT_EQ(b.status, RunStatus::kComplete);
   ASSERT_EQ(a.points.size(), 60u);
   int paper = 0, opt = 0, stable = 0;
   for (std::size_t i = 0; i < a.points.size(); ++i) {
@@ -81,21 +86,36 @@ TEST(RegionMap, GridValidation) {
   EXPECT_NE(g.Validate("omega").find("omega.count = 0"), std::string::npos);
   g = {1.0, 1.0, 3};
   EXPECT_FALSE(g.Validate("omega").empty());
-  RegionOptions o;
-  EXPECT_TRUE(o.Validate().empty());
-  o.kappa_search_lo = 2.0;
-  o.kappa_search_hi = 1.0;
-  EXPECT_EQ(o.Validate().rfind("kappa_search = 2:1", 0), 0u) << o.Validate();
-  o = RegionOptions{};
-  o.T_factors = {1.0, -2.0};
-  EXPECT_EQ(o.Validate().rfind("T_factors = -2", 0), 0u) << o.Validate();
-  o = RegionOptions{};
-  o.threads = 0;
-  EXPECT_EQ(o.Validate().rfind("threads = 0", 0), 0u) << o.Validate();
+  // One fresh options object per case (copy-assigning one with a std::function member
+  // trips a GCC 12 -Wmaybe-uninitialized false positive).
+  auto check = [](auto set, const char* expected) {
+    RegionOptions o;
+    set(o);
+    EXPECT_EQ(o.Validate().rfind(expected, 0), 0u) << o.Validate();
+  };
+  const RegionOptions defaults;
+  EXPECT_TRUE(defaults.Validate().empty());
+  check(
+      [](RegionOptions& o) {
+        o.kappa_search_lo = 2.0;
+        o.kappa_search_hi = 1.0;
+      },
+      "kappa_search = 2:1");
+  check([](RegionOptions& o) { o.T_factors = {1.0, -2.0}; }, "T_factors = -2");
+  check([](RegionOptions& o) { o.threads = 0; }, "threads = 0");
+  // The grids and the κ search lie in the valid ω and κ ranges (model/valid_ranges.h).
+  check(
+      [](RegionOptions& o) {
+        o.omega = {1e-9, 1.0, 4};
+      },
+      "omega.lo = 1e-09: expected a number in [1e-06");
+  check([](RegionOptions& o) { o.kappa = {1e-3, 1e4, 4}; }, "kappa.hi = 10000");
+  check([](RegionOptions& o) { o.kappa_search_hi = 1e5; }, "kappa_search.hi = 100000");
+  check([](RegionOptions& o) { o.control.max_seconds = 0.0; }, "max_seconds = 0");
   g = {1.0, 100.0, 3};
   EXPECT_TRUE(g.Validate("omega").empty());
   EXPECT_NEAR(g.Points()[1], 10.0, 1e-12);
-  o = RegionOptions{};
+  RegionOptions o;
   o.threads = 0;
   EXPECT_THROW(ComputeRegionMap(DefaultScenario(), o), std::invalid_argument);
   EXPECT_THROW(Region(DefaultScenario(), o), std::invalid_argument);

@@ -141,9 +141,11 @@ TEST(Scenario, UnknownKeys) {
 TEST(Scenario, PlantValidation) {
   ExpectError(R"({"plant": {"T": 0.1}, )" + kGains + "}", "plant.B = missing");
   ExpectError(R"({"plant": {"B": 1}, )" + kGains + "}", "plant.T = missing");
-  ExpectError(R"({"plant": {"B": 1, "T": -0.1}, )" + kGains + "}", "plant.T[0] = -0.1");
-  ExpectError(R"({"plant": {"B": 1, "T": 0}, )" + kGains + "}", "plant.T[0] = 0");
-  ExpectError(R"({"plant": {"B": 0, "T": 0.1}, )" + kGains + "}", "plant.B = a singular matrix");
+  ExpectError(R"({"plant": {"B": 1, "T": -0.1}, )" + kGains + "}",
+              "plant.T = -0.1: expected a number in [1e-09, 10000] [s]");
+  ExpectError(R"({"plant": {"B": 1, "T": 0}, )" + kGains + "}",
+              "plant.T = 0: expected a number in [1e-09");
+  ExpectError(R"({"plant": {"B": 0, "T": 0.1}, )" + kGains + "}", "plant.B = a matrix of norm 0");
   ExpectError(R"({"plant": {"B": [[1, 0], [0, 1e-13]], "T": 0.1}, )" + kGains + "}",
               "condition number");
   ExpectError(R"({"plant": {"B": [[1, 0], [0, 1]], "T": [0.1, 0.1, 0.1]}, )" + kGains + "}",
@@ -185,9 +187,9 @@ TEST(Scenario, GainsValidation) {
       "not both");
   ExpectError("{" + kPlant + "}", "gains = missing");
   ExpectError("{" + kPlant + R"(, "gains": {"omega": 1e200, "kappa": 0.01}})",
-              "physical gain Kp[0] is a normal double in (1e-300, 1e300), got inf");
+              "gains.omega = 1e+200: expected a number in [1e-06, 1000000000] [rad/s]");
   ExpectError("{" + kPlant + R"(, "gains": {"omega": 1e-200, "kappa": 0.01}})",
-              "physical gain Kp[0]");
+              "gains.omega = 1e-200");
 }
 
 TEST(Scenario, CertificateAndOtherSections) {
@@ -201,9 +203,9 @@ TEST(Scenario, CertificateAndOtherSections) {
               "compensation.w_c = 1: expected true or false");
   ExpectError(With(R"(, "compensation": {"h_u": "reference"})"), "compensation.ft");
   ExpectError(With(R"(, "disturbance": {"friction": {"fc": -1}})"),
-              "disturbance.friction.fc = -1: expected a number >= 0");
+              "disturbance.friction.fc = -1: expected a number in [0, 1e+15]");
   ExpectError(With(R"(, "disturbance": {"friction": {"fc": [-1]}})"),
-              "disturbance.friction.fc[0] = -1: expected a number >= 0");
+              "disturbance.friction.fc[0] = -1: expected a number in [0, 1e+15]");
   ExpectError(With(R"(, "disturbance": {"q": {"type": "square", "amplitude": 1}})"),
               "disturbance.q.type = \"square\"");
   ExpectError(With(R"(, "disturbance": {"q": {"amplitude": 1}})"), "disturbance.q.omega = missing");

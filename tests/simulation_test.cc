@@ -331,10 +331,10 @@ TEST(Simulation, SettingsValidation) {
   // message starts with the field and its value.
   const std::vector<std::pair<std::function<void(SimulationSettings&)>, std::string>> cases = {
       {[](SimulationSettings& x) { x.t_final = 0.0; },
-       "simulation.t_final = 0: expected a positive"},
+       "simulation.t_final = 0: expected a number in [1e-06, 1000000] [s]"},
       {[](SimulationSettings& x) { x.t_final = std::nan(""); }, "simulation.t_final = nan"},
       {[](SimulationSettings& x) { x.rtol = 0.5; },
-       "simulation.rtol = 0.5: expected a number in (0, 0.1]"},
+       "simulation.rtol = 0.5: expected a number in [1e-13, 0.1]"},
       {[](SimulationSettings& x) { x.atol = 0.0; }, "simulation.atol = 0"},
       {[](SimulationSettings& x) { x.sample_rate = -1.0; }, "simulation.sample_rate = -1"},
       {[](SimulationSettings& x) { x.encoder_bits = 63; },
@@ -350,18 +350,15 @@ TEST(Simulation, SettingsValidation) {
        "simulation.initial.x1: expected 1 entries"},
       {[](SimulationSettings& x) { x.z3 = VectorXd::Constant(1, INFINITY); },
        "simulation.initial.z3[0] = inf"},
+      {[](SimulationSettings& x) { x.sample_rate = 1e9; },
+       "simulation.sample_rate = 1000000000: expected a number in [0.001, 100000000] [Hz]"},
       {[](SimulationSettings& x) {
          x.mode = SimulationSettings::Mode::kSampled;
-         x.sample_rate = 1e9;
+         x.sample_rate = 0.1;
        },
-       "simulation.sample_rate = 1000000000: expected at most 1e9 samples"},
-      {[](SimulationSettings& x) {
-         x.mode = SimulationSettings::Mode::kSampled;
-         x.sample_rate = 1e-12;
-       },
-       "simulation.sample_rate = 1e-12: expected at least 10 samples over t_final"},
-      {[](SimulationSettings& x) { x.output_rate = 1e6; },
-       "simulation.output_rate = 1000000: expected at most 1e7 output rows"},
+       "simulation.sample_rate = 0.1: expected at least 10 samples over t_final"},
+      {[](SimulationSettings& x) { x.rtol = 1e-300; }, "simulation.rtol = 1e-300"},
+      {[](SimulationSettings& x) { x.t_final = 1e9; }, "simulation.t_final = 1000000000"},
   };
   for (const auto& [set, expected] : cases) {
     SimulationSettings x;
@@ -371,13 +368,48 @@ TEST(Simulation, SettingsValidation) {
   }
 }
 
+TEST(Simulation, WorkLimits) {
+  // The work of one run is bounded (model/valid_ranges.h), with the fields named.
+  SimulationRequest r = MakeSimulationRequest(Nonlinear());
+  EXPECT_EQ(SimulationWorkError(r), "");
+  r.settings.mode = SimulationSettings::Mode::kSampled;
+  r.settings.sample_rate = 5e7;
+  EXPECT_EQ(SimulationWorkError(r).rfind("simulation.t_final, sample_rate, substeps = (8 s, "
+                                         "50000000 Hz, 1): expected t_final * sample_rate * "
+                                         "substeps <= 200000000 plant steps",
+                                         0),
+            0u)
+      << SimulationWorkError(r);
+  EXPECT_THROW(Simulate(r), std::invalid_argument);
+  r.settings.sample_rate = 1e4;
+  r.settings.substeps = 1000;
+  r.settings.t_final = 1000;
+  EXPECT_NE(SimulationWorkError(r).find("plant steps"), std::string::npos);
+  r = MakeSimulationRequest(Nonlinear());
+  r.settings.t_final = 1e6;  // × 500 1/s (1/T) = 5e8 > 1e8
+  EXPECT_EQ(
+      SimulationWorkError(r).rfind("simulation.t_final = 1000000: expected t_final * 500 1/s", 0),
+      0u)
+      << SimulationWorkError(r);
+  // Rows matter only when they are kept or streamed.
+  r = MakeSimulationRequest(Nonlinear());
+  r.settings.output_rate = 1e7;
+  EXPECT_EQ(SimulationWorkError(r), "");
+  r.record = true;
+  EXPECT_EQ(SimulationWorkError(r).rfind("simulation.t_final, output_rate = (8 s, 10000000 Hz): "
+                                         "expected t_final * output_rate <= 10000000 output rows",
+                                         0),
+            0u)
+      << SimulationWorkError(r);
+}
+
 // The output rate never changes the metrics: an output interval far beyond the run (it
 // overflowed the step count: "ok, 0 steps" with max|e1| = 0) records t = 0 only.
 TEST(Simulation, OutputRateDoesNotChangeTheMetrics) {
   SimulationRequest r = MakeSimulationRequest(Nonlinear());
   r.record = true;
   const SimulationResult a = Simulate(r);
-  r.settings.output_rate = 1e-7;
+  r.settings.output_rate = 1e-6;  // the smallest valid rate: one interval of 1e6 s
   const SimulationResult b = Simulate(r);
   ASSERT_EQ(b.status, SimulationResult::Status::kOk);
   EXPECT_GT(b.steps, 0);

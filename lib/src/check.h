@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "adrcert/model/fields.h"
+
 namespace adrcert::internal {
 
 /// A number as printed in messages: up to 10 significant digits.
@@ -59,6 +61,24 @@ inline void CheckMatrixSize(const Eigen::MatrixXd& M, int rows, int cols,
       if (!std::isfinite(M(i, j)))
         Fail(field + "[" + std::to_string(i) + "][" + std::to_string(j) + "]", Num(M(i, j)),
              "a finite number");
+}
+
+/// Throws "<field> = <x>: expected <rule>" unless rule accepts x.
+inline void CheckRange(double x, const std::string& field, NumberRule rule) {
+  if (!rule.Accepts(x)) Fail(field, Num(x), rule.Expected());
+}
+
+/// CheckRange for every entry, named "<field>[i]".
+inline void CheckVectorRange(const Eigen::VectorXd& v, const std::string& field, NumberRule rule) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    CheckRange(v[i], field + "[" + std::to_string(i) + "]", rule);
+}
+
+/// CheckRange for every entry, named "<field>[i][j]".
+inline void CheckMatrixRange(const Eigen::MatrixXd& M, const std::string& field, NumberRule rule) {
+  for (Eigen::Index i = 0; i < M.rows(); ++i)
+    for (Eigen::Index j = 0; j < M.cols(); ++j)
+      CheckRange(M(i, j), field + "[" + std::to_string(i) + "][" + std::to_string(j) + "]", rule);
 }
 
 inline void CheckPositive(double x, const std::string& field) {

@@ -14,8 +14,9 @@ inline std::string RunNlopt(nlopt::opt& o, std::vector<double>& x, double& value
                             const char* label) {
   try {
     const nlopt::result r = o.optimize(x, value);
-    return std::string(label) +
-           (r == nlopt::MAXEVAL_REACHED ? ": evaluation limit" : ": converged");
+    return std::string(label) + (r == nlopt::MAXEVAL_REACHED   ? ": evaluation limit"
+                                 : r == nlopt::MAXTIME_REACHED ? ": time limit"
+                                                               : ": converged");
   } catch (const std::exception& e) {
     return std::string(label) + " stopped (" + e.what() + "); best point kept";
   }

@@ -136,13 +136,20 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
   if (b.margin_bounds.valid) {
     o << "  Lambda_V, Gamma_V:  " << Fmt(b.margin_bounds.Lambda_V) << ", "
       << Fmt(b.margin_bounds.Gamma_V) << "  (margin-optimal certificate)\n";
+  } else if (!q.certified()) {
+    o << "  no bound (no certificate at this omega)\n";
   } else {
-    o << "  Lambda_V, Gamma_V:  no bound (" << (q.certified() ? "Lambda_V <= 0" : "no certificate")
-      << ")\n";
+    o << "  margin-optimal certificate: Lambda_V = " << Fmt(b.margin_bounds.Lambda_V)
+      << " <= 0 (Gamma_V = " << Fmt(b.margin_bounds.Gamma_V) << "): no bound from it\n";
   }
+  if (b.ultimate_e1 && !b.margin_bounds.valid && b.tuned.found)
+    o << "  bound-tuned certificate: Lambda_V, Gamma_V = " << Fmt(b.tuned.bounds.Lambda_V) << ", "
+      << Fmt(b.tuned.bounds.Gamma_V) << " (P chosen to minimize the bound)\n";
+  if (!b.ultimate_e1 && q.certified())
+    o << "  no bound from either certificate (Lambda_V <= 0 for both)\n";
   if (b.ultimate_e1) {
-    o << "  limsup |e1| <=      " << VecText(*b.ultimate_e1) << "\n";
-    o << "  limsup |zeta_bar| <= " << Fmt(*b.ultimate_zeta)
+    o << "  limsup |e1| <=      " << VecText(*b.ultimate_e1) << "  [x1 unit]\n";
+    o << "  limsup |zeta_bar| <= " << Fmt(*b.ultimate_zeta) << " [x1 unit]"
       << "  (the paper's Gamma_V/Lambda_V: " << Fmt(*b.paper_ultimate_zeta) << ")\n";
     o << "  (the tight L1 bound and a simulation: adrcert crosscheck)\n";
   }

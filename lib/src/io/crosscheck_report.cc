@@ -62,10 +62,16 @@ std::string CrosscheckText(const Scenario& s, const CrosscheckResult& r) {
   o << "point:  omega = " << Fmt(s.gains.omega) << ", kappa = " << Fmt(s.gains.kappa)
     << "; derivative bounds from the " << r.lyapunov.inputs.source << "\n\n";
   const bool ok = r.simulated.status == SimulationResult::Status::kOk;
-  o << "simulated (" << (ok ? "ok" : "DIVERGED")
+  const char* state = ok ? "ok"
+                      : r.simulated.status == SimulationResult::Status::kTimeLimit
+                          ? "STOPPED at the time limit, not compared"
+                      : r.simulated.status == SimulationResult::Status::kDiverged
+                          ? "DIVERGED"
+                          : "INTEGRATOR FAILED";
+  o << "simulated (" << state
     << "): tail max |e1| = " << (ok ? VecText(r.simulated.tail_max_abs_e1) : std::string("-"))
     << ", tail max |zeta_bar| = " << (ok ? Fmt(r.simulated.tail_max_zeta_bar) : std::string("-"))
-    << "\n";
+    << "  [x1 unit]\n";
   if (r.transient_factor > 1e-3)
     o << "  note: the slowest mode has decayed only to " << Fmt(r.transient_factor)
       << " of its initial size when the tail starts: the tail is not yet the steady state the\n"
@@ -85,7 +91,7 @@ std::string CrosscheckText(const Scenario& s, const CrosscheckResult& r) {
     }
     o << "\n";
   };
-  o << "predicted limsup |e1| per axis:\n";
+  o << "predicted limsup |e1| per axis [x1 unit]:\n";
   line("tight peak bound (L1 norm):    ",
        r.peak.status != PeakBound::Status::kNotApplicable
            ? std::optional<Eigen::VectorXd>(r.peak.peak_e1)
@@ -93,7 +99,7 @@ std::string CrosscheckText(const Scenario& s, const CrosscheckResult& r) {
        r.simulated.tail_max_abs_e1);
   o << "      [" << r.peak.note << "]\n";
   line("Lyapunov bound (sound, §8):    ", r.lyapunov.ultimate_e1, r.simulated.tail_max_abs_e1);
-  o << "predicted limsup |zeta_bar|:\n";
+  o << "predicted limsup |zeta_bar| [x1 unit]:\n";
   if (r.lyapunov.ultimate_zeta) {
     o << "  Lyapunov, sound:               " << Fmt(*r.lyapunov.ultimate_zeta);
     if (ok && r.simulated.tail_max_zeta_bar > 0)
@@ -107,7 +113,12 @@ std::string CrosscheckText(const Scenario& s, const CrosscheckResult& r) {
   if (r.worst_case_e1)
     o << "\nworst-case input (bang-bang, sign of the impulse response): e1 = "
       << VecText(*r.worst_case_e1) << "\n";
-  o << "\nsound: " << (r.sound ? "yes" : "NO") << " (every bound >= its simulated value)\n";
+  if (r.sound)
+    o << "\nsound: yes (every bound >= its simulated value)\n";
+  else if (!ok)
+    o << "\nsound: not checked (the simulation did not run to t_final)\n";
+  else
+    o << "\nsound: NO (some bound is below its simulated value: a bound failed)\n";
   return o.str();
 }
 

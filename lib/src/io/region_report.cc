@@ -23,6 +23,7 @@ std::string RegionCsv(const RegionMap& map) {
       "omega,kappa,spectral_abscissa,exact_stable,paper_lambda_min,paper_certified,"
       "optimized_margin,optimized_certified\n";
   for (const RegionPoint& p : map.points) {
+    if (!p.computed) continue;  // κ rows cut by a time limit
     out += CsvNum(p.omega) + "," + CsvNum(p.kappa) + "," + CsvNum(p.spectral_abscissa) + "," +
            (p.exact_stable ? "1" : "0") + "," + CsvNum(p.paper_lambda_min) + "," +
            (p.paper_certified ? "1" : "0") + "," + CsvNum(p.optimized_margin) + "," +
@@ -33,6 +34,8 @@ std::string RegionCsv(const RegionMap& map) {
 
 std::string RegionJson(const Scenario& s, const RegionReport& r) {
   json j;
+  j["status"] = ToString(r.status);
+  j["rows_done"] = r.map.rows_done;
   j["scenario"] = ScenarioJson(s, s.gains);
   j["omega"] = json::array();
   for (double w : r.map.omega) j["omega"].push_back(JsonNumber(w));
@@ -45,6 +48,12 @@ std::string RegionJson(const Scenario& s, const RegionReport& r) {
     json a = json::array(), l = json::array(), m = json::array();
     for (std::size_t iw = 0; iw < nw; ++iw) {
       const RegionPoint& p = r.map.points[ik * nw + iw];
+      if (!p.computed) {  // not computed before the time limit
+        a.push_back(nullptr);
+        l.push_back(nullptr);
+        m.push_back(nullptr);
+        continue;
+      }
       a.push_back(JsonNumber(p.spectral_abscissa));
       l.push_back(Optional(p.paper_lambda_min));
       m.push_back(Optional(p.optimized_margin));
@@ -80,8 +89,9 @@ std::string RegionJson(const Scenario& s, const RegionReport& r) {
 std::string RegionText(const Scenario& s, const RegionReport& r) {
   std::ostringstream o;
   o << "adrcert region: " << s.source << "\n" << PlantLine(s, s.gains);
-  int stable = 0, paper = 0, opt = 0;
+  int stable = 0, paper = 0, opt = 0, computed = 0;
   for (const RegionPoint& p : r.map.points) {
+    computed += p.computed;
     stable += p.exact_stable;
     paper += p.paper_certified;
     opt += p.optimized_certified;
@@ -89,7 +99,13 @@ std::string RegionText(const Scenario& s, const RegionReport& r) {
   o << "grid: " << r.map.omega.size() << " omega in [" << Fmt(r.map.omega.front()) << ", "
     << Fmt(r.map.omega.back()) << "] x " << r.map.kappa.size() << " kappa in ["
     << Fmt(r.map.kappa.front()) << ", " << Fmt(r.map.kappa.back()) << "] (log-spaced)\n";
-  o << "points: " << r.map.points.size() << "; exactly stable " << stable
+  if (r.status == RunStatus::kTimeLimit)
+    o << "STOPPED at the time limit: " << r.map.rows_done << " of " << r.map.kappa.size()
+      << " kappa rows computed" << (r.omega_max_vs_T.empty() ? "; omega_max-vs-T not run" : "")
+      << "\n";
+  o << "points: " << computed;
+  if (computed != static_cast<int>(r.map.points.size())) o << " of " << r.map.points.size();
+  o << "; exactly stable " << stable
     << "; optimized certificate " << opt << "; paper certificate " << paper << "\n\n";
   if (r.best_kappa.found) {
     o << "kappa maximizing the certified omega_max: kappa = " << Fmt(r.best_kappa.kappa)

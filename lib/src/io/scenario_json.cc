@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "adrcert/model/valid_ranges.h"
+#include "adrcert/workflows/scenario_models.h"
 #include "json_fields.h"
 
 namespace adrcert {
@@ -21,19 +23,14 @@ using internal::Num;
 using internal::Show;
 using internal::Sub;
 
-double Positive(const json& j, const std::string& path) {
-  return internal::ReadNumber(j, path, NumberRule::Positive());
-}
 bool Bool(const json& j, const std::string& path) { return internal::ReadBool(j, path); }
 std::string String(const json& j, const std::string& path,
                    std::initializer_list<const char*> choices) {
   return internal::ReadChoice(j, path, std::vector<std::string>(choices.begin(), choices.end()));
 }
-VectorXd AxisVector(const json& j, const std::string& path, int n) {
-  return internal::ReadAxisVector(j, path, n);
-}
-VectorXd NonNegativeVector(const json& j, const std::string& path, int n) {
-  return internal::ReadAxisVector(j, path, n, NumberRule::NonNegative());
+VectorXd AxisVector(const json& j, const std::string& path, int n,
+                    NumberRule rule = NumberRule::Finite()) {
+  return internal::ReadAxisVector(j, path, n, rule);
 }
 MatrixXd Matrix(const json& j, const std::string& path, int rows) {
   return internal::ReadMatrix(j, path, rows);
@@ -52,7 +49,7 @@ void ParsePlant(const json& j, Plant& plant) {
   const int n = AxisCount(j["B"]);
   plant.B = Matrix(j["B"], "plant.B", n);
   plant.B_model = j.contains("B_model") ? Matrix(j["B_model"], "plant.B_model", n) : plant.B;
-  plant.T = AxisVector(j["T"], "plant.T", n);
+  plant.T = AxisVector(j["T"], "plant.T", n, ranges::kTimeConstant);
   ValidatePlant(plant);
 }
 
@@ -79,17 +76,38 @@ void ParseGains(const json& j, Scenario& s) {
     p.K3 = AxisVector(j["K3"], "gains.K3", n);
     ValidateGains(p, n, "gains");
     ScalingChoice choice = DefaultScaling(p);
-    if (j.contains("omega")) choice.omega = Positive(j["omega"], "gains.omega");
-    if (j.contains("kappa")) choice.kappa = Positive(j["kappa"], "gains.kappa");
+    if (j.contains("omega"))
+      choice.omega = internal::ReadNumber(j["omega"], "gains.omega", ranges::kOmega);
+    else if (!ranges::kOmega.Accepts(choice.omega))
+      Fail("gains.K1", "max " + Num(3.0 * choice.omega),
+           "max(K1)/3 (the default omega) " + ranges::kOmega.Range() + ", or give gains.omega");
+    if (j.contains("kappa"))
+      choice.kappa = internal::ReadNumber(j["kappa"], "gains.kappa", ranges::kKappa);
+    else if (!ranges::kKappa.Accepts(choice.kappa))
+      Fail("gains.Kd", "max " + Num(2.0 * choice.kappa * choice.omega),
+           "max(Kd)/2/omega (the default kappa) " + ranges::kKappa.Range() +
+               ", or give gains.kappa");
     s.gains_form = GainsForm::kPhysical;
     s.gains = ToScaled(p, choice.omega, choice.kappa);
+    // The scaled form must lie in its range; the message names the physical field.
+    const char* names[] = {"K1", "K2", "K3", "Kp", "Kd"};
+    const char* divisor[] = {"omega", "omega^2", "omega^3", "(kappa*omega)^2", "kappa*omega"};
+    const VectorXd* given[] = {&p.K1, &p.K2, &p.K3, &p.Kp, &p.Kd};
+    const VectorXd* scaled[] = {&s.gains.k1, &s.gains.k2, &s.gains.k3, &s.gains.kp, &s.gains.kd};
+    for (int k = 0; k < 5; ++k)
+      for (int i = 0; i < n; ++i)
+        if (const double x = (*scaled[k])[i]; !ranges::kScaledGain.Accepts(x))
+          Fail(Sub("gains", names[k]) + "[" + std::to_string(i) + "]", Num((*given[k])[i]),
+               std::string("a gain whose scaled form ") + names[k] + "/" + divisor[k] +
+                   " (omega = " + Num(choice.omega) + ", kappa = " + Num(choice.kappa) + ") is " +
+                   ranges::kScaledGain.Range() + ", got " + Num(x));
     return;
   }
   if (!j.contains("omega")) Fail("gains.omega", "missing", "the observer bandwidth omega > 0");
   if (!j.contains("kappa"))
     Fail("gains.kappa", "missing", "the relative controller bandwidth kappa > 0");
-  ScaledGains g =
-      BandwidthGains(n, Positive(j["omega"], "gains.omega"), Positive(j["kappa"], "gains.kappa"));
+  ScaledGains g = BandwidthGains(n, internal::ReadNumber(j["omega"], "gains.omega", ranges::kOmega),
+                                 internal::ReadNumber(j["kappa"], "gains.kappa", ranges::kKappa));
   // "observer": [K1, K2, K3], "controller": [Kp, Kd]; each entry a number or per axis.
   auto gain_list = [&](const char* key, std::initializer_list<Eigen::VectorXd*> dst,
                        const char* what) {
@@ -127,15 +145,15 @@ void ParseCertificate(const json& j, Scenario& s) {
   ValidateWeights(s.weights, n);
 }
 
-VectorXd Required(const json& j, const std::string& path, const char* key, int n,
-                  const char* what) {
+VectorXd Required(const json& j, const std::string& path, const char* key, int n, const char* what,
+                  NumberRule rule = NumberRule::Finite()) {
   if (!j.contains(key)) Fail(Sub(path, key), "missing", what);
-  return AxisVector(j[key], Sub(path, key), n);
+  return AxisVector(j[key], Sub(path, key), n, rule);
 }
 
 SineComponent Component(const json& j, const std::string& path, int n, bool constant) {
   SineComponent c;
-  c.amplitude = Required(j, path, "amplitude", n, "a number or per-axis array");
+  c.amplitude = Required(j, path, "amplitude", n, "a number or per-axis array", ranges::kAmplitude);
   if (constant) {
     if (j.contains("omega"))
       Fail(Sub(path, "omega"), Show(j["omega"]), "no omega for type \"constant\"");
@@ -144,9 +162,10 @@ SineComponent Component(const json& j, const std::string& path, int n, bool cons
     c.omega = VectorXd::Zero(n);
     c.phase = VectorXd::Constant(n, std::acos(0.0));  // sin(π/2) = 1
   } else {
-    c.omega = NonNegativeVector(j.contains("omega") ? j["omega"] : json(), Sub(path, "omega"), n);
-    c.phase =
-        j.contains("phase") ? AxisVector(j["phase"], Sub(path, "phase"), n) : VectorXd::Zero(n);
+    c.omega = AxisVector(j.contains("omega") ? j["omega"] : json(), Sub(path, "omega"), n,
+                         ranges::kFrequency);
+    c.phase = j.contains("phase") ? AxisVector(j["phase"], Sub(path, "phase"), n, ranges::kPhase)
+                                  : VectorXd::Zero(n);
   }
   return c;
 }
@@ -215,7 +234,8 @@ Trajectory ParseTrajectory(const json& j, int n) {
     const VectorXd amp = Required(j, path, "amplitude", n, "a number or per-axis array");
     VectorXd om = VectorXd::Zero(n);
     if (type == "sine") {
-      om = NonNegativeVector(j.contains("omega") ? j["omega"] : json(), "trajectory.omega", n);
+      om = AxisVector(j.contains("omega") ? j["omega"] : json(), "trajectory.omega", n,
+                      ranges::kFrequency);
       if (!j.contains("omega"))
         Fail("trajectory.omega", "missing", "the angular frequency [rad/s]");
     } else {
@@ -240,8 +260,9 @@ void ParseDisturbance(const json& j, Scenario& s) {
     CheckObject(f, "disturbance.friction", {"fc", "ft"});
     Friction fr;
     if (!f.contains("fc")) Fail("disturbance.friction.fc", "missing", "the Coulomb level per axis");
-    fr.fc = NonNegativeVector(f["fc"], "disturbance.friction.fc", n);
-    if (f.contains("ft")) fr.ft = Positive(f["ft"], "disturbance.friction.ft");
+    fr.fc = AxisVector(f["fc"], "disturbance.friction.fc", n, ranges::kLevel);
+    if (f.contains("ft"))
+      fr.ft = internal::ReadNumber(f["ft"], "disturbance.friction.ft", ranges::kSteepness);
     s.disturbance.friction = fr;
   }
   if (j.contains("q")) s.disturbance.q = QSignal(j["q"], "disturbance.q", n);
@@ -260,9 +281,10 @@ void ParseCompensation(const json& j, Scenario& s) {
                                              : HuDesign::kEstimate;
   }
   if (j.contains("fc")) {
-    s.compensation.fc = NonNegativeVector(j["fc"], "compensation.fc", n);
+    s.compensation.fc = AxisVector(j["fc"], "compensation.fc", n, ranges::kLevel);
   }
-  if (j.contains("ft")) s.compensation.ft = Positive(j["ft"], "compensation.ft");
+  if (j.contains("ft"))
+    s.compensation.ft = internal::ReadNumber(j["ft"], "compensation.ft", ranges::kSteepness);
 }
 
 // The field lists of DerivativeBounds and SimulationSettings (model/fields.h).
@@ -401,6 +423,7 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
     }
     if (root.contains("trajectory")) s.trajectory = ParseTrajectory(root["trajectory"], s.n());
     if (root.contains("simulation")) ParseSimulation(root["simulation"], s);
+    ValidateScenario(s);  // the joint limits (work of a run); fields are checked as read
     return s;
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(source + ": " + e.what());

@@ -11,6 +11,7 @@ using namespace internal;  // the shared report helpers (report_common.h)
 std::string TuneJson(const Scenario& s, const TuneResult& r, TuneObjective obj) {
   json j;
   j["objective"] = obj == TuneObjective::kTight ? "tight" : "lyapunov";
+  j["status"] = ToString(r.status);
   j["found"] = r.found;
   j["omega"] = r.found ? JsonNumber(r.omega) : json(nullptr);
   j["kappa"] = r.found ? JsonNumber(r.kappa) : json(nullptr);
@@ -26,10 +27,13 @@ std::string TuneText(const Scenario& s, const TuneResult& r, TuneObjective obj) 
   std::ostringstream o;
   o << "adrcert tune: " << s.source << "\n" << PlantLine(s, s.gains);
   o << "objective: minimize the " << (obj == TuneObjective::kTight ? "tight (L1)" : "Lyapunov")
-    << " bound on limsup |e1| (max over axes), subject to an optimized certificate existing\n";
+    << " bound on limsup |e1| [x1 unit] (max over axes), subject to an optimized certificate "
+       "existing\n";
   o << "start:     omega = " << Fmt(s.gains.omega) << ", kappa = " << Fmt(s.gains.kappa)
     << ": bound " << (r.start_bound > 0 ? Fmt(r.start_bound) : std::string("none (not certified)"))
     << "\n";
+  if (r.status == RunStatus::kTimeLimit)
+    o << "STOPPED at the time limit: the best point found so far\n";
   if (!r.found) {
     o << "result:    " << r.note << "\n";
     return o.str();

@@ -2,6 +2,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "adrcert/model/plant.h"
+#include "adrcert/model/valid_ranges.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "check.h"
 
@@ -12,6 +14,7 @@ using Eigen::MatrixXd;
 
 void CheckWeight(const MatrixXd& Q, int size, const char* field) {
   internal::CheckMatrixSize(Q, size, size, field);
+  internal::CheckMatrixRange(Q, field, ranges::kWeightEntry);
   const double asym = (Q - Q.transpose()).norm();
   if (asym > 1e-12 * Q.norm())
     internal::Fail(field, "a matrix with ||Q - Q^T|| / ||Q|| = " + internal::Num(asym / Q.norm()),
@@ -21,6 +24,9 @@ void CheckWeight(const MatrixXd& Q, int size, const char* field) {
     internal::Fail(field,
                    "a matrix with smallest eigenvalue " + internal::Num(SymmetricLambdaMin(Q)),
                    "a positive definite matrix");
+  if (const double cond = ConditionNumber(Q); !(cond <= ranges::kMaxWeightCondition))
+    internal::Fail(field, "a matrix with condition number " + internal::Num(cond),
+                   "condition number <= " + internal::Num(ranges::kMaxWeightCondition));
 }
 
 }  // namespace

@@ -14,8 +14,17 @@ std::string NumberRule::Expected() const {
       return "a number >= 0";
     case Kind::kOpenClosed:
       return "a number in (" + internal::Num(lo) + ", " + internal::Num(hi) + "]";
+    case Kind::kClosed:
+    case Kind::kMagnitude:
+      return "a number " + Range();
   }
   return "a number";
+}
+
+std::string NumberRule::Range() const {
+  const std::string u = *unit ? std::string(" ") + unit : std::string();
+  if (kind == Kind::kMagnitude) return "with |x| <= " + internal::Num(hi) + u;
+  return "in [" + internal::Num(lo) + ", " + internal::Num(hi) + "]" + u;
 }
 
 }  // namespace adrcert

@@ -4,6 +4,7 @@
 #include <string>
 #include <utility>
 
+#include "adrcert/model/valid_ranges.h"
 #include "check.h"
 
 namespace adrcert {
@@ -90,33 +91,18 @@ void CheckPolynomials(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const 
 
 void ValidateGains(const ScaledGains& g, int n, const char* field) {
   const std::string f(field);
-  internal::CheckPositive(g.omega, f + ".omega");
-  internal::CheckPositive(g.kappa, f + ".kappa");
-  internal::CheckVectorSize(g.k1, n, f + ".observer[0]");
-  internal::CheckVectorSize(g.k2, n, f + ".observer[1]");
-  internal::CheckVectorSize(g.k3, n, f + ".observer[2]");
-  internal::CheckVectorSize(g.kp, n, f + ".controller[0]");
-  internal::CheckVectorSize(g.kd, n, f + ".controller[1]");
+  internal::CheckRange(g.omega, f + ".omega", ranges::kOmega);
+  internal::CheckRange(g.kappa, f + ".kappa", ranges::kKappa);
   // Scaled gains are indexed as observer[k] / controller[k]; axis i in brackets after.
   const char* names[5] = {"observer[0]", "observer[1]", "observer[2]", "controller[0]",
                           "controller[1]"};
+  const Eigen::VectorXd* v[5] = {&g.k1, &g.k2, &g.k3, &g.kp, &g.kd};
+  for (int k = 0; k < 5; ++k) internal::CheckVectorSize(*v[k], n, f + "." + names[k]);
   CheckPolynomials(g.k1, g.k2, g.k3, g.kp, g.kd, field, names);
-  // ω and κ so extreme that K̄·ω³ or K̄p(κω)² overflow or underflow are rejected here rather
-  // than surfacing as non-finite matrices later.
-  const PhysicalGains p = ToPhysical(g);
-  const std::pair<const char*, const Eigen::VectorXd*> phys[] = {
-      {"Kp", &p.Kp}, {"Kd", &p.Kd}, {"K1", &p.K1}, {"K2", &p.K2}, {"K3", &p.K3}};
-  for (const auto& [name, v] : phys)
-    for (int i = 0; i < v->size(); ++i)
-      if (!std::isfinite((*v)[i]) || !((*v)[i] > 1e-300) || !((*v)[i] < 1e300))
-        Fail(f + ".omega, " + f + ".kappa",
-             std::string("(").append(Num(g.omega)).append(", ").append(Num(g.kappa)).append(")"),
-             std::string("values for which the physical gain ")
-                 .append(name)
-                 .append("[")
-                 .append(std::to_string(i))
-                 .append("] is a normal double in (1e-300, 1e300), got ")
-                 .append(Num((*v)[i])));
+  // With ω, κ and K̄ in their ranges the physical gains K̄3 ω³, K̄p (κω)² are normal
+  // doubles far from overflow (model/valid_ranges.h).
+  for (int k = 0; k < 5; ++k)
+    internal::CheckVectorRange(*v[k], f + "." + names[k], ranges::kScaledGain);
 }
 
 void ValidateGains(const PhysicalGains& g, int n, const char* field) {
@@ -128,6 +114,9 @@ void ValidateGains(const PhysicalGains& g, int n, const char* field) {
   internal::CheckVectorSize(g.K3, n, f + ".K3");
   const char* names[5] = {"K1", "K2", "K3", "Kp", "Kd"};
   CheckPolynomials(g.K1, g.K2, g.K3, g.Kp, g.Kd, field, names);
+  const Eigen::VectorXd* v[5] = {&g.K1, &g.K2, &g.K3, &g.Kp, &g.Kd};
+  for (int k = 0; k < 5; ++k)
+    internal::CheckVectorRange(*v[k], f + "." + names[k], ranges::kPhysicalGain);
 }
 
 }  // namespace adrcert

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "adrcert/model/valid_ranges.h"
 #include "check.h"
 
 namespace adrcert {
@@ -24,6 +25,12 @@ double ConditionNumber(const Eigen::MatrixXd& M) {
 
 static void CheckInputMatrix(const Eigen::MatrixXd& M, int n, const char* field) {
   internal::CheckMatrixSize(M, n, n, field);
+  internal::CheckMatrixRange(M, field, ranges::kInputMatrixEntry);
+  const double norm =
+      M.norm() == 0.0 ? 0.0 : Eigen::JacobiSVD<Eigen::MatrixXd>(M).singularValues()(0);
+  if (!(norm >= ranges::kMinInputMatrixNorm))
+    Fail(field, "a matrix of norm " + Num(norm),
+         "a matrix of 2-norm >= " + Num(ranges::kMinInputMatrixNorm) + " (valid range)");
   const double cond = ConditionNumber(M);
   if (!(cond <= kMaxInputMatrixCondition))
     Fail(field,
@@ -40,10 +47,7 @@ void ValidatePlant(const Plant& plant) {
   CheckInputMatrix(plant.B, n, "plant.B");
   CheckInputMatrix(plant.B_model, n, "plant.B_model");
   internal::CheckVectorSize(plant.T, n, "plant.T");
-  for (int i = 0; i < n; ++i)
-    if (!(plant.T[i] > 0.0))
-      Fail("plant.T[" + std::to_string(i) + "]", Num(plant.T[i]),
-           "a positive time constant in seconds");
+  internal::CheckVectorRange(plant.T, "plant.T", ranges::kTimeConstant);
 }
 
 }  // namespace adrcert

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "adrcert/model/valid_ranges.h"
 #include "check.h"
 
 namespace adrcert {
@@ -144,13 +145,23 @@ void ValidateTrajectory(const Trajectory& tr, int n, const char* field) {
                    "one per axis of the plant (" + std::to_string(n) + ")");
   for (int i = 0; i < n; ++i) {
     const AxisTrajectory& a = tr.axes()[i];
-    const std::string ax = std::string("[").append(std::to_string(i)).append("]");
-    for (double v : {a.amplitude, a.omega, a.from, a.to, a.start, a.duration})
-      if (!std::isfinite(v)) internal::Fail(f + ax, internal::Num(v), "finite parameters");
-    if (a.type == AxisTrajectory::Type::kSine && !(a.omega >= 0.0))
-      internal::Fail(f + ".omega" + ax, internal::Num(a.omega), "a frequency >= 0 [rad/s]");
-    if (a.type == AxisTrajectory::Type::kRestToRest && !(a.duration > 0.0))
-      internal::Fail(f + ".duration" + ax, internal::Num(a.duration), "a positive duration [s]");
+    auto check = [&](double x, const char* name, NumberRule rule) {
+      internal::CheckRange(x, f + "." + name + "[" + std::to_string(i) + "]", rule);
+    };
+    switch (a.type) {
+      case AxisTrajectory::Type::kSine:
+        check(a.omega, "omega", ranges::kFrequency);
+        [[fallthrough]];
+      case AxisTrajectory::Type::kConstant:
+        check(a.amplitude, "amplitude", ranges::kAmplitude);
+        break;
+      case AxisTrajectory::Type::kRestToRest:
+        check(a.from, "from", ranges::kAmplitude);
+        check(a.to, "to", ranges::kAmplitude);
+        check(a.start, "start", ranges::kStartTime);
+        check(a.duration, "duration", ranges::kDuration);
+        break;
+    }
   }
 }
 

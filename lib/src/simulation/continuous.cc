@@ -40,7 +40,7 @@ struct ContinuousSystem {
 }  // namespace
 
 void RunContinuous(const RunContext& c, SimulationResult& res) {
-  const auto& [req, L, m, rec, block_scale, dt_out] = c;
+  const auto& [req, L, m, rec, block_scale, dt_out, deadline] = c;
   const SimulationSettings& set = req.settings;
   const int n = L.n;
   // Evaluation grid: ≥ 2e4 points, and 20 per fastest time scale (observer 1/(3ω), lag T,
@@ -78,18 +78,23 @@ void RunContinuous(const RunContext& c, SimulationResult& res) {
       e1sq[i].push_back(e1 * e1);
       vsq[i].push_back(L.v[i] * L.v[i]);
     }
-    ++k;
     res.t_end = t;
+    if (DeadlinePassed(c, k++, t)) throw TimeLimitReached{t};
   };
   std::size_t steps = 0;
-  if (req.integrator == ContinuousIntegrator::kDopri5) {
-    auto stepper =
-        odeint::make_dense_output(set.atol, set.rtol, odeint::runge_kutta_dopri5<State>());
-    steps = odeint::integrate_const(stepper, sys, x, 0.0, set.t_final, dt, observe);
-  } else {
-    auto stepper =
-        odeint::make_controlled(set.atol, set.rtol, odeint::runge_kutta_fehlberg78<State>());
-    steps = odeint::integrate_const(stepper, sys, x, 0.0, set.t_final, dt, observe);
+  try {
+    if (req.integrator == ContinuousIntegrator::kDopri5) {
+      auto stepper =
+          odeint::make_dense_output(set.atol, set.rtol, odeint::runge_kutta_dopri5<State>());
+      steps = odeint::integrate_const(stepper, sys, x, 0.0, set.t_final, dt, observe);
+    } else {
+      auto stepper =
+          odeint::make_controlled(set.atol, set.rtol, odeint::runge_kutta_fehlberg78<State>());
+      steps = odeint::integrate_const(stepper, sys, x, 0.0, set.t_final, dt, observe);
+    }
+  } catch (const TimeLimitReached&) {  // metrics over the grid points reached
+    res.status = SimulationResult::Status::kTimeLimit;
+    steps = 0;  // odeint does not report its count when stopped
   }
   res.steps = static_cast<int>(std::min<std::size_t>(steps, std::numeric_limits<int>::max()));
   res.ISE.resize(n);

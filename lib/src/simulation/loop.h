@@ -8,6 +8,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -108,6 +109,27 @@ inline Loop MakeLoop(const SimulationRequest& req) {
   return L;
 }
 
+// Where output rows go: stored in a result, or handed to the request's sink.
+struct Recorder {
+  SimulationResult* res;  // null when streaming
+  const std::function<void(double, const std::vector<double>&)>* sink;
+  std::vector<double> row;  // work
+  void Add(double t) {
+    if (res) {
+      res->times.push_back(t);
+      res->rows.push_back(row);
+    } else {
+      (*sink)(t, row);
+    }
+  }
+};
+
+// Thrown by a runner's observer when the run's deadline has passed (caught by the runner,
+// which then finishes its metrics over [0, t]).
+struct TimeLimitReached {
+  double t;
+};
+
 // Metrics accumulated at evaluation points.
 struct Metrics {
   Eigen::VectorXd max_e1, tail_e1;
@@ -141,7 +163,7 @@ inline void CheckFinite(const double* s, std::size_t count, int n, const double 
 // Needs L.Reference(t) and L.Compensation done, and L.hp, L.qv at the point.
 inline void Evaluate(const Loop& L, const double* x1, const double* x2, const double* u,
                      const double* z1, const double* z2, const double* z3, const double* v,
-                     double t, Metrics& m, SimulationResult* rec) {
+                     double t, Metrics& m, Recorder* rec) {
   const int n = L.n;
   for (int i = 0; i < n; ++i) {
     const double e1 = L.d0[i] - x1[i];
@@ -162,15 +184,14 @@ inline void Evaluate(const Loop& L, const double* x1, const double* x2, const do
     m.tail_zeta = std::max(m.tail_zeta, std::sqrt(s2));
   }
   if (rec) {
-    rec->times.push_back(t);
-    std::vector<double> row;
-    row.reserve(10 * n);
+    std::vector<double>& row = rec->row;
+    row.clear();
     for (int i = 0; i < n; ++i) {
       const double vals[10] = {L.d0[i], x1[i], x2[i],           u[i],           v[i], z1[i],
                                z2[i],   z3[i], L.d0[i] - x1[i], L.d1[i] - x2[i]};
       row.insert(row.end(), vals, vals + 10);
     }
-    rec->rows.push_back(std::move(row));
+    rec->Add(t);
   }
 }
 
@@ -190,14 +211,6 @@ inline double Simpson(const std::vector<double>& f, double dt) {
   return sum;
 }
 
-inline std::vector<std::string> Columns(int n) {
-  static const char* names[10] = {"xd", "x1", "x2", "u", "v", "z1", "z2", "z3", "e1", "e2"};
-  std::vector<std::string> c;
-  for (int i = 0; i < n; ++i)
-    for (const char* nm : names) c.push_back(std::string(nm) + "[" + std::to_string(i) + "]");
-  return c;
-}
-
 inline State InitialState(const SimulationRequest& req, int blocks) {
   const int n = req.plant.n();
   const SimulationSettings& s = req.settings;
@@ -214,10 +227,20 @@ struct RunContext {
   const SimulationRequest& req;
   const Loop& L;
   Metrics& m;
-  SimulationResult* rec;  ///< where rows are recorded (null: not recorded).
+  Recorder* rec;  ///< where rows are recorded (null: not recorded).
   const double* block_scale;
   double dt_out;
+  Deadline* deadline;  ///< checked every kDeadlineStride evaluation points or samples.
 };
+
+inline constexpr long long kDeadlineStride = 256;
+
+// Every kDeadlineStride calls: progress, and true once the deadline has passed.
+inline bool DeadlinePassed(const RunContext& c, long long k, double t) {
+  if (k % kDeadlineStride != 0) return false;
+  c.deadline->Report(t, c.req.settings.t_final);
+  return c.deadline->Passed();
+}
 
 /// Continuous mode: controller and observer in continuous time, adaptive Odeint stepper.
 /// Fills ISE, ISC, steps, t_end. @throws Diverged; Odeint's errors propagate.

@@ -70,7 +70,7 @@ DiscreteObserver Discretize(double k1, double k2, double k3, double h,
 }  // namespace
 
 void RunSampled(const RunContext& c, SimulationResult& res) {
-  const auto& [req, L, m, rec, block_scale, dt_out] = c;
+  const auto& [req, L, m, rec, block_scale, dt_out, deadline] = c;
   const SimulationSettings& set = req.settings;
   const int n = L.n;
   const double h = 1.0 / set.sample_rate;
@@ -117,6 +117,10 @@ void RunSampled(const RunContext& c, SimulationResult& res) {
     Evaluate(L, &p[0], &p[n], &p[2 * n], z1, z2, z3, v.data(), t, m, record ? rec : nullptr);
     res.t_end = t;
     if (k == samples) break;
+    if (DeadlinePassed(c, k, t)) {
+      res.status = SimulationResult::Status::kTimeLimit;
+      break;
+    }
     // Observer update with the applied v (eq:general:observer, discretized).
     L.MatVec(L.B0, v.data(), w.data());
     for (int i = 0; i < n; ++i) w[i] += L.hu[i];
@@ -132,7 +136,8 @@ void RunSampled(const RunContext& c, SimulationResult& res) {
     for (int s = 0; s < set.substeps; ++s, tt += hs) rk.do_step(plant, p, tt, hs);
     for (int i = 0; i < n; ++i) isc[i] += v[i] * v[i] * h;
   }
-  res.steps = static_cast<int>(std::min<long long>(samples, std::numeric_limits<int>::max()));
+  const long long done = std::llround(res.t_end * set.sample_rate);  // samples taken
+  res.steps = static_cast<int>(std::min<long long>(done, std::numeric_limits<int>::max()));
   res.ISE = Eigen::Map<const Eigen::VectorXd>(&p[3 * n], n);
   res.ISC = Eigen::Map<const Eigen::VectorXd>(isc.data(), n);
 }

@@ -4,6 +4,7 @@
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "adrcert/analysis/interconnection.h"
@@ -17,7 +18,15 @@ namespace adrcert {
 
 std::string_view ToString(SimulationResult::Status s) {
   // In declaration order: kOk, kDiverged, kIntegratorFailed.
-  return NameByIndex(s, {"ok", "diverged", "integrator_failed"});
+  return NameByIndex(s, {"ok", "diverged", "integrator_failed", "time_limit"});
+}
+
+std::vector<std::string> SimulationColumns(int n) {
+  static const char* names[10] = {"xd", "x1", "x2", "u", "v", "z1", "z2", "z3", "e1", "e2"};
+  std::vector<std::string> c;
+  for (int i = 0; i < n; ++i)
+    for (const char* nm : names) c.push_back(std::string(nm) + "[" + std::to_string(i) + "]");
+  return c;
 }
 
 std::string ValidateSimulationSettings(const SimulationSettings& s, int n) {
@@ -27,11 +36,32 @@ std::string ValidateSimulationSettings(const SimulationSettings& s, int n) {
   if (s.mode == SimulationSettings::Mode::kSampled && !(s.t_final * s.sample_rate >= 10.0))
     return "simulation.sample_rate = " + Num(s.sample_rate) +
            ": expected at least 10 samples over t_final (" + Num(s.t_final) + " s)";
-  if (s.mode == SimulationSettings::Mode::kSampled && s.t_final * s.sample_rate > 1e9)
-    return "simulation.sample_rate = " + Num(s.sample_rate) +
-           ": expected at most 1e9 samples over t_final";
-  if (s.t_final * s.output_rate > 1e7)
-    return "simulation.output_rate = " + Num(s.output_rate) + ": expected at most 1e7 output rows";
+  return {};
+}
+
+std::string SimulationWorkError(const SimulationRequest& req) {
+  using internal::Num;
+  const SimulationSettings& s = req.settings;
+  if (s.mode == SimulationSettings::Mode::kSampled) {
+    if (const double steps = s.t_final * s.sample_rate * s.substeps;
+        steps > ranges::kMaxSampledSteps)
+      return "simulation.t_final, sample_rate, substeps = (" + Num(s.t_final) + " s, " +
+             Num(s.sample_rate) + " Hz, " + std::to_string(s.substeps) +
+             "): expected t_final * sample_rate * substeps <= " + Num(ranges::kMaxSampledSteps) +
+             " plant steps (got " + Num(steps) + ")";
+  } else {
+    double fastest = std::max(3.0 * req.gains.omega, req.plant.T.cwiseInverse().maxCoeff());
+    for (const AxisTrajectory& a : req.trajectory.axes()) fastest = std::max(fastest, a.omega);
+    if (s.t_final * fastest > ranges::kMaxContinuousTimeScales)
+      return "simulation.t_final = " + Num(s.t_final) + ": expected t_final * " + Num(fastest) +
+             " 1/s (the loop's fastest rate: 3 omega, 1/T, the reference frequency) <= " +
+             Num(ranges::kMaxContinuousTimeScales) +
+             " in continuous mode (the integrator's work); shorten t_final or use mode sampled";
+  }
+  if ((req.record || req.row_sink) && s.t_final * s.output_rate > ranges::kMaxOutputRows)
+    return "simulation.t_final, output_rate = (" + Num(s.t_final) + " s, " + Num(s.output_rate) +
+           " Hz): expected t_final * output_rate <= " + Num(ranges::kMaxOutputRows) +
+           " output rows";
   return {};
 }
 
@@ -42,11 +72,15 @@ SimulationResult Simulate(const SimulationRequest& req) {
   ValidateTrajectory(req.trajectory, n);
   if (const std::string e = ValidateSimulationSettings(req.settings, n); !e.empty())
     throw std::invalid_argument(e);
+  if (const std::string e = SimulationWorkError(req); !e.empty()) throw std::invalid_argument(e);
+  if (const std::string e = req.control.Validate(); !e.empty()) throw std::invalid_argument(e);
   const SimulationSettings& set = req.settings;
   const internal::Loop L = internal::MakeLoop(req);
   SimulationResult res;
-  res.columns = internal::Columns(n);
-  SimulationResult* rec = req.record ? &res : nullptr;
+  res.columns = SimulationColumns(n);
+  internal::Recorder recorder{req.row_sink ? nullptr : &res, &req.row_sink, {}};
+  internal::Recorder* rec = req.record || req.row_sink ? &recorder : nullptr;
+  Deadline deadline(req.control);
   internal::Metrics m;
   // Threshold relative to the problem's own size: reference, initial state, and 1.
   const double size =
@@ -58,7 +92,7 @@ SimulationResult Simulate(const SimulationRequest& req) {
   const double block_scale[6] = {1.0, 1.0 / w, bnorm / (w * w), 1.0, 1.0 / w, 1.0 / (w * w)};
   const double dt_out = 1.0 / set.output_rate;
 
-  const internal::RunContext ctx{req, L, m, rec, block_scale, dt_out};
+  const internal::RunContext ctx{req, L, m, rec, block_scale, dt_out, &deadline};
   try {
     if (set.mode == SimulationSettings::Mode::kContinuous)
       internal::RunContinuous(ctx, res);
@@ -77,7 +111,8 @@ SimulationResult Simulate(const SimulationRequest& req) {
   // Continuous mode: with h, h_u, q bounded (the scenario's models are), an exactly
   // unstable linear part (MATH.md §3) makes the state grow like exp(αt) whatever the run
   // length; such a run is reported as diverged even if it has not yet reached the threshold.
-  if (set.mode == SimulationSettings::Mode::kContinuous) {
+  if (set.mode == SimulationSettings::Mode::kContinuous &&
+      res.status == SimulationResult::Status::kOk) {
     const double alpha =
         SpectralAbscissa(InterconnectionMatrix(req.plant, ToPhysical(req.gains), req.w_c));
     if (alpha > 0.0) {
@@ -90,6 +125,12 @@ SimulationResult Simulate(const SimulationRequest& req) {
   res.max_abs_e1 = m.max_e1;
   res.tail_max_abs_e1 = m.tail_e1;
   res.tail_max_zeta_bar = m.tail_zeta;
+  if (res.status == SimulationResult::Status::kTimeLimit && res.t_end < m.tail_start) {
+    // Stopped before the last 25 %: the tail metrics do not exist (NaN, null in JSON).
+    res.tail_max_abs_e1.setConstant(std::numeric_limits<double>::quiet_NaN());
+    res.tail_max_zeta_bar = std::numeric_limits<double>::quiet_NaN();
+  }
+  deadline.Report(res.t_end, set.t_final);
   if (!res.ISE.allFinite() || !res.ISC.allFinite()) {
     res.status = SimulationResult::Status::kDiverged;
     res.message = "an integral became non-finite";

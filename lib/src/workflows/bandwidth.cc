@@ -7,6 +7,8 @@
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/numerical_warnings.h"
 #include "adrcert/analysis/paper_certificate.h"
+#include "adrcert/model/valid_ranges.h"
+#include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/work_budget.h"
 #include "check.h"
 
@@ -14,17 +16,23 @@ namespace adrcert {
 
 std::string BandwidthOptions::Validate() const {
   if (std::string err = scan.Validate(); !err.empty()) return "scan." + err;
+  // The searched ω lie in the valid ω range (model/valid_ranges.h), as a scenario's ω does.
+  if (!ranges::kOmega.Accepts(scan.lo))
+    return "scan.lo = " + internal::Num(scan.lo) + ": expected " + ranges::kOmega.Expected();
+  if (!ranges::kOmega.Accepts(scan.hi))
+    return "scan.hi = " + internal::Num(scan.hi) + ": expected " + ranges::kOmega.Expected();
   if (std::string err = search.Validate(); !err.empty()) return "search." + err;
   if (optimized_points_per_decade < 1 || optimized_points_per_decade > 10000)
     return "optimized_points_per_decade = " + std::to_string(optimized_points_per_decade) +
            ": expected an integer in [1, 10000]";
-  if (kappa && (!(*kappa > 0.0) || !std::isfinite(*kappa)))
-    return "kappa = " + internal::Num(*kappa) + ": expected a positive finite number";
+  if (kappa && !ranges::kKappa.Accepts(*kappa))  // the scenario file's range for gains.kappa
+    return "kappa = " + internal::Num(*kappa) + ": expected " + ranges::kKappa.Expected();
   return {};
 }
 
 BandwidthResult Bandwidth(const Scenario& s, const BandwidthOptions& options) {
   CheckAxisBudget(s, kMaxAxesCertificate, "bandwidth");
+  ValidateScenario(s);
   if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
   ScaledGains g = s.gains;
   if (options.kappa) g.kappa = *options.kappa;

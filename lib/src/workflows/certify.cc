@@ -2,12 +2,14 @@
 
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/numerical_warnings.h"
+#include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/work_budget.h"
 
 namespace adrcert {
 
 CertifyResult Certify(const Scenario& s) {
   CheckAxisBudget(s, kMaxAxesCertificate, "certify");
+  ValidateScenario(s);
   CertifyResult r;
   r.warnings = NumericalWarnings(s.plant, s.gains);
   const PhysicalGains physical = s.physical();

@@ -46,8 +46,9 @@ CertifiedBounds ComputeCertifiedBounds(const Scenario& s, const OptimizedCertifi
   return out;
 }
 
-CrosscheckResult Crosscheck(const Scenario& s, bool worst_case) {
+CrosscheckResult Crosscheck(const Scenario& s, bool worst_case, const RunControl& control) {
   CheckAxisBudget(s, kMaxAxesCertificate, "crosscheck");
+  ValidateScenario(s);
   CrosscheckResult out;
   out.warnings = NumericalWarnings(s.plant, s.gains);
   out.lyapunov = ComputeCertifiedBounds(s);
@@ -58,7 +59,9 @@ CrosscheckResult Crosscheck(const Scenario& s, bool worst_case) {
         "not applicable: the tight bound's error dynamics (MATH.md §2) assume w_c = z3 and "
         "B_model = B";
   }
-  out.simulated = Simulate(MakeSimulationRequest(s));
+  SimulationRequest request = MakeSimulationRequest(s);
+  request.control = control;
+  out.simulated = Simulate(request);
   {
     const double alpha =
         AnalyzeExactStability(s.plant, s.physical(), s.compensation.w_c).spectral_abscissa;

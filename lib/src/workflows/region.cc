@@ -6,11 +6,14 @@
 #include <nlopt.hpp>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/paper_certificate.h"
+#include "adrcert/model/valid_ranges.h"
 #include "adrcert/numerics/spectral.h"
+#include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/work_budget.h"
 #include "check.h"
 #include "nlopt_run.h"
@@ -41,6 +44,17 @@ std::string RegionOptions::Validate() const {
   using internal::Num;
   if (std::string e = omega.Validate("omega"); !e.empty()) return e;
   if (std::string e = kappa.Validate("kappa"); !e.empty()) return e;
+  // Grids within the valid ω and κ ranges (model/valid_ranges.h).
+  const std::tuple<const char*, double, NumberRule> ends[] = {
+      {"omega.lo", omega.lo, ranges::kOmega},
+      {"omega.hi", omega.hi, ranges::kOmega},
+      {"kappa.lo", kappa.lo, ranges::kKappa},
+      {"kappa.hi", kappa.hi, ranges::kKappa},
+      {"kappa_search.lo", kappa_search_lo, ranges::kKappa},
+      {"kappa_search.hi", kappa_search_hi, ranges::kKappa}};
+  for (const auto& [name, x, rule] : ends)
+    if (!rule.Accepts(x))
+      return std::string(name) + " = " + Num(x) + ": expected " + rule.Expected();
   if (threads < 1 || threads > 256)
     return "threads = " + std::to_string(threads) + ": expected an integer in [1, 256]";
   if (!(kappa_search_lo > 0.0) || !(kappa_search_hi > kappa_search_lo) ||
@@ -50,11 +64,12 @@ std::string RegionOptions::Validate() const {
   for (double f : T_factors)
     if (!(f > 0.0) || !std::isfinite(f))
       return "T_factors = " + Num(f) + ": expected positive finite factors";
-  return {};
+  return control.Validate();
 }
 
 RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
   CheckAxisBudget(s, kMaxAxesCertificate, "region");
+  ValidateScenario(s);
   if (const std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
   RegionMap map;
   map.omega = options.omega.Points();
@@ -64,8 +79,15 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
   const bool applicable =
       s.plant.model_matches() && s.compensation.w_c == DisturbanceCompensation::kObserver;
   std::mutex mutex;
-  int rows_done = 0;
+  Deadline deadline(options.control);
   auto row = [&](int ik) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (deadline.Passed()) {
+        map.status = RunStatus::kTimeLimit;
+        return;
+      }
+    }
     ScaledGains g = s.gains;
     g.kappa = map.kappa[ik];
     std::optional<QY1Family> family;
@@ -77,6 +99,7 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
     }
     for (int iw = 0; iw < nw; ++iw) {
       RegionPoint& p = map.points[static_cast<std::size_t>(ik) * nw + iw];
+      p.computed = true;
       p.omega = g.omega = map.omega[iw];
       p.kappa = g.kappa;
       p.spectral_abscissa =
@@ -92,8 +115,8 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
       p.optimized_certified = oc.certified();
     }
     std::lock_guard<std::mutex> lock(mutex);
-    ++rows_done;
-    if (options.progress) options.progress(rows_done, nk);
+    ++map.rows_done;
+    deadline.Report(map.rows_done, nk);
   };
   const int threads = std::min(options.threads, nk);
   std::vector<std::thread> pool;
@@ -139,11 +162,14 @@ std::optional<double> CertifiedOmegaMax(const Scenario& s, double kappa) {
   return OmegaMaxPair(s, kappa).second;
 }
 
-KappaSearch BestKappa(const Scenario& s, double lo, double hi) {
+KappaSearch BestKappa(const Scenario& s, double lo, double hi, double max_seconds) {
   internal::CheckPositive(lo, "kappa range lo");
   if (!(hi > lo) || !std::isfinite(hi))
     internal::Fail("kappa range hi", internal::Num(hi),
                    "a finite number > lo (" + internal::Num(lo) + ")");
+  const RunControl budget{max_seconds, {}};
+  if (const std::string e = budget.Validate(); !e.empty()) throw std::invalid_argument(e);
+  const Deadline deadline(budget);
   KappaSearch out;
   auto value = [&](double log_kappa) {
     ++out.evaluations;
@@ -151,7 +177,12 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi) {
   };
   // Coarse scan: the certified ω_max need not be unimodal in κ.
   double best_z = std::log(lo), best_v = -1.0;
+  bool cut = false;
   for (int k = 0; k < 9; ++k) {
+    if (k > 0 && deadline.Passed()) {
+      cut = true;
+      break;
+    }
     const double z = std::log(lo) + (std::log(hi) - std::log(lo)) * k / 8.0;
     const double v = value(z);
     if (v > best_v) {
@@ -159,7 +190,7 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi) {
       best_z = z;
     }
   }
-  if (best_v > 0.0) {
+  if (best_v > 0.0 && !cut && !deadline.Passed()) {
     struct Data {
       decltype(value)* f;
     } data{&value};
@@ -173,6 +204,7 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi) {
     o.set_xtol_abs(1e-3);
     o.set_maxeval(30);
     o.set_initial_step((std::log(hi) - std::log(lo)) / 16.0);
+    if (std::isfinite(max_seconds)) o.set_maxtime(std::max(1e-3, deadline.Remaining()));
     std::vector<double> z{best_z};
     double v = best_v;
     out.note = internal::RunNlopt(o, z, v, "NLopt Subplex");
@@ -180,9 +212,13 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi) {
       best_v = v;
       best_z = z[0];
     }
+  } else if (best_v > 0.0) {
+    out.note = "scan stopped at the time limit, no polish";
   } else {
-    out.note = "no kappa in the range certifies any omega";
+    out.note = cut ? "no kappa certified before the time limit"
+                   : "no kappa in the range certifies any omega";
   }
+  if (std::isfinite(max_seconds) && deadline.Passed()) out.time_limited = true;
   out.found = best_v > 0.0;
   out.kappa = std::exp(best_z);
   if (out.found && (out.kappa <= lo * (1 + 1e-3) || out.kappa >= hi * (1 - 1e-3)))
@@ -195,9 +231,21 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi) {
 
 RegionReport Region(const Scenario& s, const RegionOptions& options) {
   // ComputeRegionMap validates the options and the axis budget first.
+  const Deadline deadline(options.control);
   RegionReport report;
   report.map = ComputeRegionMap(s, options);
-  report.best_kappa = BestKappa(s, options.kappa_search_lo, options.kappa_search_hi);
+  report.status = report.map.status;
+  if (deadline.Passed()) {
+    report.status = RunStatus::kTimeLimit;
+    report.best_kappa.note = "not run: time limit reached";
+    return report;
+  }
+  report.best_kappa = BestKappa(s, options.kappa_search_lo, options.kappa_search_hi,
+                                std::max(1e-3, deadline.Remaining()));
+  if (report.best_kappa.time_limited || deadline.Passed()) {
+    report.status = RunStatus::kTimeLimit;
+    return report;  // the T table is not computed
+  }
   report.omega_max_vs_T = OmegaMaxVersusT(s, options.T_factors);
   return report;
 }

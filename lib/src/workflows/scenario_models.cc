@@ -1,6 +1,52 @@
 #include "adrcert/workflows/scenario_models.h"
 
+#include <stdexcept>
+#include <string>
+
+#include "adrcert/model/valid_ranges.h"
+#include "check.h"
+#include "model/field_validator.h"
+
 namespace adrcert {
+
+void ValidateScenario(const Scenario& s) {
+  using internal::CheckRange;
+  using internal::CheckVectorRange;
+  using internal::CheckVectorSize;
+  ValidatePlant(s.plant);
+  const int n = s.n();
+  ValidateGains(s.gains, n, "gains");
+  ValidateWeights(s.weights, n);
+  ValidateTrajectory(s.trajectory, n);
+  if (const auto& f = s.disturbance.friction) {
+    CheckVectorSize(f->fc, n, "disturbance.friction.fc");
+    CheckVectorRange(f->fc, "disturbance.friction.fc", ranges::kLevel);
+    CheckRange(f->ft, "disturbance.friction.ft", ranges::kSteepness);
+  }
+  if (const auto& q = s.disturbance.q) {
+    if (q->components.empty())
+      internal::Fail("disturbance.q.components", "empty", "at least one component");
+    for (std::size_t c = 0; c < q->components.size(); ++c) {
+      const std::string p = "disturbance.q.components[" + std::to_string(c) + "]";
+      const SineComponent& k = q->components[c];
+      CheckVectorSize(k.amplitude, n, p + ".amplitude");
+      CheckVectorSize(k.omega, n, p + ".omega");
+      CheckVectorSize(k.phase, n, p + ".phase");
+      CheckVectorRange(k.amplitude, p + ".amplitude", ranges::kAmplitude);
+      CheckVectorRange(k.omega, p + ".omega", ranges::kFrequency);
+      // "constant" is stored with φ = π/2 (sin = 1), inside kPhase.
+      CheckVectorRange(k.phase, p + ".phase", ranges::kPhase);
+    }
+  }
+  CheckVectorSize(s.compensation.fc, n, "compensation.fc");
+  CheckVectorRange(s.compensation.fc, "compensation.fc", ranges::kLevel);
+  if (s.compensation.h_u != HuDesign::kNone)
+    CheckRange(s.compensation.ft, "compensation.ft", ranges::kSteepness);
+  if (std::string e = internal::FieldValidator::Check(s.bounds, "bounds", n); !e.empty())
+    throw std::invalid_argument(e);
+  if (std::string e = ValidateSimulationSettings(s.simulation, n); !e.empty())
+    throw std::invalid_argument(e);
+}
 
 namespace {
 using Eigen::VectorXd;
@@ -30,6 +76,7 @@ LoopModel MakeLoopModel(const Scenario& s) {
 }
 
 SimulationRequest MakeSimulationRequest(const Scenario& s) {
+  ValidateScenario(s);
   SimulationRequest r;
   r.plant = s.plant;
   r.gains = s.gains;

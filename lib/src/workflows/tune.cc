@@ -38,8 +38,13 @@ double BoundAt(const Scenario& base, double omega, double kappa, TuneObjective o
 }
 }  // namespace
 
-TuneResult Tune(const Scenario& s, TuneObjective obj) {
+TuneResult Tune(const Scenario& s, TuneObjective obj, const RunControl& control) {
   CheckAxisBudget(s, kMaxAxesCertificate, "tune");
+  ValidateScenario(s);
+  if (const std::string e = control.Validate(); !e.empty()) throw std::invalid_argument(e);
+  Deadline deadline(control);
+  const int max_eval = obj == TuneObjective::kTight ? 60 : 40;
+  const double total = 1 + 28 + max_eval;  // start, grid, polish
   TuneResult out;
   if (s.compensation.w_c != DisturbanceCompensation::kObserver || !s.plant.model_matches()) {
     out.note = "the certificate theory needs w_c = z3 and B_model = B";
@@ -53,8 +58,13 @@ TuneResult Tune(const Scenario& s, TuneObjective obj) {
   const std::vector<double> ub{std::log(w0 * 30.0), std::log(3.0)};
   double best = std::isfinite(start) ? start : std::numeric_limits<double>::infinity();
   double bz = std::log(w0), bk = std::log(s.gains.kappa);
-  for (int i = 0; i <= 6; ++i)
+  for (int i = 0; i <= 6 && out.status == RunStatus::kComplete; ++i)
     for (int k = 0; k <= 3; ++k) {
+      deadline.Report(1 + out.evaluations, total);
+      if (deadline.Passed()) {
+        out.status = RunStatus::kTimeLimit;
+        break;
+      }
       const double zw = lb[0] + (ub[0] - lb[0]) * i / 6.0;
       const double zk = lb[1] + (ub[1] - lb[1]) * k / 3.0;
       const double v = BoundAt(s, std::exp(zw), std::exp(zk), obj);
@@ -66,14 +76,18 @@ TuneResult Tune(const Scenario& s, TuneObjective obj) {
       }
     }
   if (!std::isfinite(best)) {
-    out.note = "no certified (omega, kappa) in the searched box";
+    out.note = out.status == RunStatus::kTimeLimit
+                   ? "no certified (omega, kappa) found before the time limit"
+                   : "no certified (omega, kappa) in the searched box";
     return out;
   }
   struct Data {
     const Scenario* s;
     TuneObjective obj;
     int* evals;
-  } data{&s, obj, &out.evaluations};
+    Deadline* deadline;
+    double total;
+  } data{&s, obj, &out.evaluations, &deadline, total};
   nlopt::opt o(nlopt::LN_SBPLX, 2);
   o.set_lower_bounds(lb);
   o.set_upper_bounds(ub);
@@ -81,17 +95,23 @@ TuneResult Tune(const Scenario& s, TuneObjective obj) {
       [](unsigned, const double* z, double*, void* d) {
         Data& D = *static_cast<Data*>(d);
         ++*D.evals;
+        D.deadline->Report(1 + *D.evals, D.total);
         const double v = BoundAt(*D.s, std::exp(z[0]), std::exp(z[1]), D.obj);
         return std::isfinite(v) ? v : 1e300;
       },
       &data);
-  o.set_maxeval(obj == TuneObjective::kTight ? 60 : 40);
+  o.set_maxeval(max_eval);
+  if (std::isfinite(control.max_seconds)) o.set_maxtime(std::max(1e-3, deadline.Remaining()));
   o.set_xtol_rel(1e-4);
   o.set_initial_step(std::vector<double>{0.5, 0.5});
   // Clamped: a grid point computed in floating point can sit an ulp outside the box.
   std::vector<double> z{std::clamp(bz, lb[0], ub[0]), std::clamp(bk, lb[1], ub[1])};
   double v = best;
-  out.note = internal::RunNlopt(o, z, v, "NLopt Subplex");
+  if (out.status == RunStatus::kTimeLimit)
+    out.note = "grid cut at the time limit; no polish";
+  else
+    out.note = internal::RunNlopt(o, z, v, "NLopt Subplex");
+  if (std::isfinite(control.max_seconds) && deadline.Passed()) out.status = RunStatus::kTimeLimit;
   if (v < best) {
     best = v;
     bz = z[0];

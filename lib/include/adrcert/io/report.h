@@ -4,6 +4,7 @@
 /// prints; these return strings.
 
 #include <string>
+#include <vector>
 
 #include "adrcert/model/scenario.h"
 #include "adrcert/simulation/simulation.h"
@@ -35,11 +36,17 @@ std::string RegionText(const Scenario& scenario, const RegionReport& report);
 std::string RegionCsv(const RegionMap& map);
 
 /// `simulate --json` keys of INTERFACES.md (status, t_end, ISE, ISC, max_abs_e1,
-/// tail_max_abs_e1, tail_max_zeta_bar; metrics null when diverged) plus mode and steps.
+/// tail_max_abs_e1, tail_max_zeta_bar; metrics null when diverged or failed; after a time
+/// limit (status "time_limit") over [0, t_end], the tail ones null before the last 25 %)
+/// plus mode and steps.
 std::string SimulateJson(const Scenario& scenario, const SimulationResult& result);
 std::string SimulateText(const Scenario& scenario, const SimulationResult& result);
 /// The recorded time series: a header `t,<columns>` then one line per row.
 std::string SimulateCsv(const SimulationResult& result);
+/// The same in pieces, for streaming (SimulationRequest::row_sink): the header line, and
+/// one row's line.
+std::string SimulateCsvHeader(const std::vector<std::string>& columns);
+std::string SimulateCsvRow(double t, const std::vector<double>& row);
 
 /// `crosscheck --json`: predicted.{ultimate_zeta, ultimate_e1, peak_e1, …},
 /// simulated.{tail_max_zeta_bar, tail_max_abs_e1, …}, ratios, sound, worst_case.

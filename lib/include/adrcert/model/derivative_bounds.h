@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "adrcert/model/fields.h"
+#include "adrcert/model/valid_ranges.h"
 
 namespace adrcert {
 
@@ -15,7 +16,7 @@ struct DerivativeBounds {
   double h1a = 0, h1b = 0, h2a = 0, h2b = 0;
   double qz1 = 0, qz2 = 0, qu = 0, qt = 0;
 
-  /// The field list (model/fields.h): every bound is a number ≥ 0.
+  /// The field list (model/fields.h): every bound in [0, 1e30] (ranges::kDerivativeBound).
   template <class Archive>
   void Serialize(Archive* a) {
     using D = DerivativeBounds;
@@ -23,7 +24,7 @@ struct DerivativeBounds {
         {"h1a", &D::h1a}, {"h1b", &D::h1b}, {"h2a", &D::h2a}, {"h2b", &D::h2b},
         {"qz1", &D::qz1}, {"qz2", &D::qz2}, {"qu", &D::qu},   {"qt", &D::qt}};
     for (const auto& [name, member] : kFields)
-      a->Visit(name, &(this->*member), NumberRule::NonNegative());
+      a->Visit(name, &(this->*member), ranges::kDerivativeBound);
   }
 };
 

@@ -30,15 +30,24 @@ struct NumberRule {
     kPositive,     ///< finite and > 0.
     kNonNegative,  ///< finite and ≥ 0.
     kOpenClosed,   ///< finite, lo < x ≤ hi.
+    kClosed,       ///< finite, lo ≤ x ≤ hi.
+    kMagnitude,    ///< finite, |x| ≤ hi.
   };
   Kind kind = Kind::kFinite;
   double lo = 0.0, hi = 0.0;
+  const char* unit = "";  ///< appended to the message, e.g. "[s]".
 
   static constexpr NumberRule Finite() { return {Kind::kFinite, 0.0, 0.0}; }
   static constexpr NumberRule Positive() { return {Kind::kPositive, 0.0, 0.0}; }
   static constexpr NumberRule NonNegative() { return {Kind::kNonNegative, 0.0, 0.0}; }
   static constexpr NumberRule OpenClosed(double lo, double hi) {
     return {Kind::kOpenClosed, lo, hi};
+  }
+  static constexpr NumberRule Closed(double lo, double hi, const char* unit = "") {
+    return {Kind::kClosed, lo, hi, unit};
+  }
+  static constexpr NumberRule Magnitude(double hi, const char* unit = "") {
+    return {Kind::kMagnitude, -hi, hi, unit};
   }
 
   [[nodiscard]] bool Accepts(double x) const {
@@ -52,11 +61,17 @@ struct NumberRule {
         return x >= 0.0;
       case Kind::kOpenClosed:
         return x > lo && x <= hi;
+      case Kind::kClosed:
+        return x >= lo && x <= hi;
+      case Kind::kMagnitude:
+        return x >= -hi && x <= hi;
     }
     return false;
   }
   /// The text after "expected " in a message.
   [[nodiscard]] std::string Expected() const;
+  /// For the bounded kinds, the range alone: "in [lo, hi] unit" or "with |x| <= hi unit".
+  [[nodiscard]] std::string Range() const;
 };
 
 /// Integers lo ≤ x ≤ hi.

@@ -49,8 +49,9 @@ ScalingChoice DefaultScaling(const PhysicalGains& g);
 
 /// Checks sizes (all vectors of length n), finiteness, ω, κ > 0 and that every axis's
 /// observer polynomial s³ + K̄1 s² + K̄2 s + K̄3 and controller polynomial s² + K̄d s + K̄p
-/// is Hurwitz (Routh: all coefficients > 0 and K̄1 K̄2 > K̄3). For scaled gains, also that
-/// every physical gain K̄·ω^k, K̄·(κω)^k is a normal double in (1e-300, 1e300).
+/// is Hurwitz (Routh: all coefficients > 0 and K̄1 K̄2 > K̄3); then the valid ranges of
+/// model/valid_ranges.h: ω in kOmega, κ in kKappa, scaled gains in kScaledGain (so every
+/// physical gain is a normal double far from overflow), physical gains in kPhysicalGain.
 /// @param field prefix used in messages, e.g. "gains".
 /// @throws std::invalid_argument naming the field, the value and what was expected.
 void ValidateGains(const ScaledGains& g, int n, const char* field = "gains");

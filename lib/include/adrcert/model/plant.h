@@ -6,9 +6,11 @@
 
 namespace adrcert {
 
-/// Largest accepted 2-norm condition number of B and B0. Above it, B⁻¹ (which the control
-/// law and every certificate use) is numerically meaningless.
-inline constexpr double kMaxInputMatrixCondition = 1e12;
+/// Largest accepted 2-norm condition number of B and B0. The control law and every
+/// certificate carry B⁻¹, and the certificates' blocks scale with it: at cond(B) = 1e10 a
+/// certificate found at one ω no longer verifies in the ω scan (certify and bandwidth then
+/// disagree), while up to 1e8 the answers agree with the well-conditioned plant's.
+inline constexpr double kMaxInputMatrixCondition = 1e8;
 
 /// Relative tolerance of Plant::model_matches: 8 units in the last place (8ε).
 inline constexpr double kModelMatchTolerance = 8.0 * 2.220446049250313e-16;
@@ -33,8 +35,10 @@ struct Plant {
 /// A plant with B0 = B.
 Plant MakePlant(const Eigen::MatrixXd& B, const Eigen::VectorXd& T);
 
-/// Checks sizes (B, B0 square n×n, T of length n), finiteness, T > 0 and that B and B0 are
-/// non-singular with condition number ≤ kMaxInputMatrixCondition.
+/// Checks sizes (B, B0 square n×n, T of length n), the valid ranges (model/valid_ranges.h:
+/// T in kTimeConstant, entries of B and B0 in kInputMatrixEntry with ‖·‖₂ ≥
+/// kMinInputMatrixNorm) and that B and B0 are non-singular with condition number ≤
+/// kMaxInputMatrixCondition.
 /// @throws std::invalid_argument naming the field ("plant.B", "plant.B_model", "plant.T"),
 ///         the offending value and what was expected.
 void ValidatePlant(const Plant& plant);

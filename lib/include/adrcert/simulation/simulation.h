@@ -9,6 +9,7 @@
 /// quantization and seeded Gaussian measurement noise).
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "adrcert/model/loop_model.h"
 #include "adrcert/model/plant.h"
 #include "adrcert/model/trajectory.h"
+#include "adrcert/numerics/run_control.h"
 #include "adrcert/simulation/simulation_settings.h"
 
 namespace adrcert {
@@ -37,6 +39,8 @@ struct SimulationResult {
                         ///< then grows like exp(αt) (t_end = t_final).
     kIntegratorFailed,  ///< Odeint gave up (step size underflow, no progress) at t_end;
                         ///< `message` has its reason. Metrics are not set.
+    kTimeLimit,         ///< stopped at control.max_seconds at t_end < t_final; the metrics
+                        ///< cover [0, t_end] (the tail ones only if t_end reached the tail).
   };
   Status status = Status::kOk;
   double t_end = 0.0;
@@ -48,7 +52,7 @@ struct SimulationResult {
   Eigen::VectorXd tail_max_abs_e1;  ///< max |e1| over the last 25 % of the run.
   double tail_max_zeta_bar = 0.0;  ///< max ‖ζ̄‖ over the last 25 %, ζ̄ = S[e; z − ẑ; v − u]
                                    ///< with the true total disturbance z3 = q + h − h_u.
-  int steps = 0;  ///< integrator steps (continuous) or samples (sampled).
+  int steps = 0;  ///< integrator steps (continuous; 0 after a time limit) or samples taken.
   /// Time series at the output rate when requested: times, and one row per time with
   /// columns `columns` (per axis i: xd, x1, x2, u, v, z1, z2, z3, e1, e2).
   std::vector<double> times;
@@ -65,16 +69,34 @@ struct SimulationRequest {
   SimulationSettings settings;
   ContinuousIntegrator integrator = ContinuousIntegrator::kDopri5;
   bool record = false;  ///< fill times/rows at settings.output_rate.
+  /// When set, each output row (time, then the `columns` values) goes here as it is
+  /// computed instead of into times/rows, so that long series need no memory (the CLI
+  /// streams its CSV this way). Called on the simulating thread.
+  std::function<void(double t, const std::vector<double>& row)> row_sink;
+  /// Wall-clock budget and progress (progress in simulated seconds of t_final). Past the
+  /// budget the run stops at the next sample or evaluation point with status kTimeLimit.
+  RunControl control;
 };
 
-/// "ok", "integrator_failed", "diverged".
+/// "ok", "diverged", "integrator_failed", "time_limit".
 std::string_view ToString(SimulationResult::Status s);
+
+/// The names of a row's columns for n axes: per axis i, xd[i], x1[i], x2[i], u[i], v[i],
+/// z1[i], z2[i], z3[i], e1[i], e2[i].
+std::vector<std::string> SimulationColumns(int n);
 
 /// Runs the simulation. Divergence is a status, not an exception.
 /// @throws std::invalid_argument when sizes disagree or the settings are invalid.
 SimulationResult Simulate(const SimulationRequest& request);
 
-/// Checks the settings; empty when valid, else the message naming the field.
+/// Checks the settings against their rules (simulation_settings.h, model/valid_ranges.h);
+/// empty when valid, else the message naming the field.
 std::string ValidateSimulationSettings(const SimulationSettings& s, int n);
+
+/// The work limits of one run (model/valid_ranges.h): sampled mode t_final · sample_rate ·
+/// substeps ≤ kMaxSampledSteps; continuous mode t_final · (fastest rate) ≤
+/// kMaxContinuousTimeScales; with recorded or streamed rows t_final · output_rate ≤
+/// kMaxOutputRows. Empty when within them, else the message naming the fields.
+std::string SimulationWorkError(const SimulationRequest& request);
 
 }  // namespace adrcert

@@ -48,6 +48,9 @@ struct CrosscheckResult {
   bool sound = false;  ///< every non-null prediction ≥ its simulated value (and the run ok).
   std::vector<std::string> warnings;  ///< NumericalWarnings of the plant and gains.
 };
-CrosscheckResult Crosscheck(const Scenario& scenario, bool worst_case);
+/// @param control the simulation's budget and progress (SimulationRequest::control); a run
+///        stopped at its time limit is not compared (sound = false, status "time_limit").
+CrosscheckResult Crosscheck(const Scenario& scenario, bool worst_case,
+                            const RunControl& control = {});
 
 }  // namespace adrcert

@@ -6,11 +6,13 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "adrcert/model/scenario.h"
+#include "adrcert/numerics/run_control.h"
 
 namespace adrcert {
 
@@ -27,9 +29,11 @@ struct RegionOptions {
   LogGrid omega{1e-2, 1e3, 64};
   LogGrid kappa{1e-3, 10.0, 64};
   int threads = 2;  ///< worker threads (one κ row at a time each), ≥ 1.
-  /// Called after each completed κ row with (rows done, rows total), from a worker thread
-  /// under a lock. The library never prints; the CLI draws a progress line from this.
-  std::function<void(int, int)> progress;
+  /// Budget and progress: progress(rows done, rows total) after completed κ rows, from a
+  /// worker thread under a lock (the library never prints; the CLI draws the line). Past
+  /// max_seconds no further κ row starts (rows under way finish), the best-κ search and
+  /// the T table are skipped or cut short, and the status says "time_limit".
+  RunControl control;
   /// κ range of the best-κ search (BestKappa), 0 < lo < hi.
   double kappa_search_lo = 1e-3, kappa_search_hi = 10.0;
   /// Factors of T for the ω_max-vs-T table (OmegaMaxVersusT), each > 0.
@@ -52,11 +56,15 @@ struct RegionPoint {
   /// Lyapunov's theorem, and the search is skipped).
   std::optional<double> optimized_margin;
   bool optimized_certified = false;
+  /// False for the points of κ rows not computed before a time limit (all else unset).
+  bool computed = false;
 };
 
 struct RegionMap {
-  std::vector<double> omega, kappa;  ///< the grids.
-  std::vector<RegionPoint> points;   ///< row-major: index = i_kappa · |omega| + i_omega.
+  std::vector<double> omega, kappa;         ///< the grids.
+  std::vector<RegionPoint> points;          ///< row-major: index = i_kappa · |omega| + i_omega.
+  RunStatus status = RunStatus::kComplete;  ///< kTimeLimit: some κ rows were not computed.
+  int rows_done = 0;                        ///< κ rows computed.
 };
 
 /// @throws std::invalid_argument when the options are invalid.
@@ -72,13 +80,16 @@ struct KappaSearch {
   double certified_omega_max = 0.0;
   double exact_omega_max = 0.0;  ///< exact ω_max at that κ (0 when unbounded/none).
   int evaluations = 0;
-  std::string note;  ///< how the NLopt search stopped.
+  std::string note;           ///< how the NLopt search stopped.
+  bool time_limited = false;  ///< the budget ended the search.
 };
 
 /// Maximizes CertifiedOmegaMax over log κ ∈ [log lo, log hi]: a coarse scan (9 points)
-/// then NLopt's bounded local Subplex polish from the best scan point.
+/// then NLopt's bounded local Subplex polish from the best scan point; within max_seconds
+/// (the scan stops and the polish is cut at the budget; `note` says so).
 /// @throws std::invalid_argument when the range is invalid.
-KappaSearch BestKappa(const Scenario& scenario, double kappa_lo, double kappa_hi);
+KappaSearch BestKappa(const Scenario& scenario, double kappa_lo, double kappa_hi,
+                      double max_seconds = std::numeric_limits<double>::infinity());
 
 /// Exact and certified ω_max for T scaled by each factor (scenario's κ and K̄).
 struct TScalingRow {
@@ -91,6 +102,7 @@ std::vector<TScalingRow> OmegaMaxVersusT(const Scenario& scenario,
 
 /// What `adrcert region` reports: the map, the best-κ search and the ω_max-vs-T table.
 struct RegionReport {
+  RunStatus status = RunStatus::kComplete;  ///< kTimeLimit when any part was cut short.
   RegionMap map;
   KappaSearch best_kappa;
   std::vector<TScalingRow> omega_max_vs_T;

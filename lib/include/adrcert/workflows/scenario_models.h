@@ -10,6 +10,13 @@
 
 namespace adrcert {
 
+/// Checks every field of a scenario built in code against the rules the scenario reader
+/// applies (sizes, model/valid_ranges.h, Hurwitz gains, positive definite weights, the
+/// simulation's work limits). The workflows call it first.
+/// @throws std::invalid_argument naming the field ("plant.T[0]", "disturbance.q…"), the
+///         value and the valid range.
+void ValidateScenario(const Scenario& scenario);
+
 /// The scenario's models: disturbance.friction as h(x2); compensation.h_u as h1 (estimate,
 /// from ẑ2) or h2 (reference, from xd'), with the compensation's fc, ft; disturbance.q.
 LoopModel MakeLoopModel(const Scenario& scenario);

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "adrcert/model/scenario.h"
+#include "adrcert/numerics/run_control.h"
 
 namespace adrcert {
 
@@ -26,7 +27,9 @@ struct TuneResult {
   double start_bound = 0.0;  ///< the same at the scenario's own (ω, κ) (0 if none).
   int evaluations = 0;
   std::string note;
+  RunStatus status = RunStatus::kComplete;  ///< kTimeLimit: the best point found in time.
 };
-TuneResult Tune(const Scenario& scenario, TuneObjective objective);
+/// @param control budget and progress (progress in evaluations of about 90).
+TuneResult Tune(const Scenario& scenario, TuneObjective objective, const RunControl& control = {});
 
 }  // namespace adrcert

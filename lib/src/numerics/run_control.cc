@@ -1,0 +1,48 @@
+#include "adrcert/numerics/run_control.h"
+
+#include <cmath>
+
+#include "adrcert/model/fields.h"
+#include "check.h"
+
+namespace adrcert {
+
+std::string_view ToString(RunStatus s) {
+  // In declaration order: kComplete, kTimeLimit.
+  return NameByIndex(s, {"complete", "time_limit"});
+}
+
+std::string RunControl::Validate() const {
+  if (!(max_seconds > 0.0))  // NaN, 0 and negative budgets; +infinity means none
+    return "max_seconds = " + internal::Num(max_seconds) +
+           ": expected a positive number of seconds";
+  return {};
+}
+
+Deadline::Deadline(const RunControl& control)
+    : control_(&control),
+      start_(Clock::now()),
+      last_report_(start_),
+      bounded_(std::isfinite(control.max_seconds)) {}
+
+bool Deadline::Passed() const {
+  return bounded_ &&
+         std::chrono::duration<double>(Clock::now() - start_).count() >= control_->max_seconds;
+}
+
+double Deadline::Remaining() const {
+  if (!bounded_) return std::numeric_limits<double>::infinity();
+  const double left =
+      control_->max_seconds - std::chrono::duration<double>(Clock::now() - start_).count();
+  return left > 0.0 ? left : 0.0;
+}
+
+void Deadline::Report(double done, double total) {
+  if (!control_->progress) return;
+  const Clock::time_point now = Clock::now();
+  if (done < total && now - last_report_ < std::chrono::milliseconds(100)) return;
+  last_report_ = now;
+  control_->progress(done, total);
+}
+
+}  // namespace adrcert
