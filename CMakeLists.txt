@@ -15,6 +15,29 @@ option(ADRCERT_BUILD_CLI "Build the adrcert command-line program (needs CLI11)" 
 option(ADRCERT_BUILD_TESTS "Build the GoogleTest suites (needs GTest, CSDP)" ${PROJECT_IS_TOP_LEVEL})
 option(ADRCERT_BUILD_BENCHMARKS "Build the Google Benchmark programs (apps/bench)" ${PROJECT_IS_TOP_LEVEL})
 option(ADRCERT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(ADRCERT_SANITIZE
+  "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer, float-cast-overflow included (GCC leaves it out of 'undefined'); any finding aborts"
+  OFF)
+option(ADRCERT_BUILD_FUZZ
+  "Build the libFuzzer target tests/fuzz (clang only; the library with ASan, UBSan and coverage)"
+  OFF)
+if(ADRCERT_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ADRCERT_BUILD_FUZZ needs clang (libFuzzer): configure with "
+                        "CMAKE_CXX_COMPILER=clang++-16")
+  endif()
+  string(APPEND CMAKE_CXX_FLAGS
+    " -fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer")
+  string(APPEND CMAKE_EXE_LINKER_FLAGS " -fsanitize=address,undefined")
+  string(APPEND CMAKE_SHARED_LINKER_FLAGS " -fsanitize=address,undefined")
+endif()
+if(ADRCERT_SANITIZE)
+  set(ADRCERT_SANITIZER_FLAGS
+    "-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer")
+  string(APPEND CMAKE_CXX_FLAGS " ${ADRCERT_SANITIZER_FLAGS}")
+  string(APPEND CMAKE_EXE_LINKER_FLAGS " ${ADRCERT_SANITIZER_FLAGS}")
+  string(APPEND CMAKE_SHARED_LINKER_FLAGS " ${ADRCERT_SANITIZER_FLAGS}")
+endif()
 
 if(PROJECT_IS_TOP_LEVEL)
   set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
@@ -27,6 +50,10 @@ target_compile_options(adrcert_warnings INTERFACE -Wall -Wextra -Wpedantic
 add_subdirectory(lib)
 if(ADRCERT_BUILD_CLI OR ADRCERT_BUILD_BENCHMARKS OR ADRCERT_BUILD_TESTS)
   add_subdirectory(apps)
+endif()
+
+if(ADRCERT_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(ADRCERT_BUILD_TESTS)

@@ -2,6 +2,7 @@
 # One-step set-up for a fresh Debian 12 machine (README "Set-up").
 #   bash scripts/bootstrap.sh run    install what is missing, build Release, run `adrcert`
 #   bash scripts/bootstrap.sh test   install what is missing, build Release, run all tests
+#   bash scripts/bootstrap.sh deps   only install what is missing
 # Extra CMake arguments can be passed in ADRCERT_CMAKE_ARGS. Installing packages needs root
 # (or sudo); nothing is installed when everything is already there.
 set -euo pipefail
@@ -9,8 +10,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 mode="${1:-run}"
 case "$mode" in
-  run|test) ;;
-  *) echo "usage: bash scripts/bootstrap.sh run|test" >&2; exit 2 ;;
+  run|test|deps) ;;
+  *) echo "usage: bash scripts/bootstrap.sh run|test|deps" >&2; exit 2 ;;
 esac
 
 packages=(cmake make g++ pkg-config
@@ -20,6 +21,7 @@ packages=(cmake make g++ pkg-config
 # shellcheck source=scripts/ensure_packages.sh
 source scripts/ensure_packages.sh
 ensure_packages "${packages[@]}"
+[ "$mode" = deps ] && exit 0
 
 jobs="$(nproc 2>/dev/null || echo 2)"
 # shellcheck disable=SC2086

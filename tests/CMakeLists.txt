@@ -27,6 +27,7 @@ add_executable(adrcert_tests
   umbrella_test.cc
   verified_stability_test.cc
   run_control_test.cc
+  hostile_input_test.cc
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main
   nlohmann_json::nlohmann_json adrcert_warnings ${CSDP_LIBRARY} LAPACK::LAPACK)
@@ -43,6 +44,10 @@ add_test(NAME consumer_find_package
     -DADRCERT_BINARY_DIR=${PROJECT_BINARY_DIR}
     -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-check
+    # The consumer is built as this build is (compiler, sanitizer flags), or it cannot link.
+    -DCONSUMER_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+    "-DCONSUMER_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
+    "-DCONSUMER_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 
 # The long random sweeps carry the label "slow" (each runs for seconds in Release and

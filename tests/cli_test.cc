@@ -28,6 +28,20 @@ std::string Slurp(const std::string& path) {
 // Per-process names: ctest runs the tests of this file in parallel processes.
 std::string Dir() { return ::testing::TempDir() + "/adrcert_cli_" + std::to_string(getpid()); }
 
+// Removes this process's scratch files when its tests end.
+class RemoveScratchFiles : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    const std::filesystem::path dir = ::testing::TempDir();
+    const std::string prefix = "adrcert_cli_" + std::to_string(getpid()) + "_";
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+      if (e.path().filename().string().rfind(prefix, 0) == 0) std::filesystem::remove(e.path(), ec);
+  }
+};
+::testing::Environment* const kScratch =
+    ::testing::AddGlobalTestEnvironment(new RemoveScratchFiles);
+
 std::string WriteFile(const std::string& name, const std::string& text) {
   const std::string path = Dir() + "_" + name;
   std::ofstream(path) << text;

@@ -87,8 +87,7 @@ double CsdpMaxS(const MatrixXd& A, int n) {
     const int blk = i < 2 * n ? 2 : 3;
     const int off = i < 2 * n ? 0 : 2 * n;
     const double tr = i == j ? 1.0 : 0.0;
-    add_block(v + 1, 4, {{2, 2, tr}, {3, 3, -tr}});
-    if (tr == 0.0) constraints[v + 1].blocks = nullptr;  // no diagonal-block entries
+    if (tr != 0.0) add_block(v + 1, 4, {{2, 2, tr}, {3, 3, -tr}});  // trace rows: diagonal only
     MatrixXd Eb = MatrixXd::Zero(sizes[blk], sizes[blk]);
     Eb(i - off, j - off) = Eb(j - off, i - off) = 1.0;
     add_block(v + 1, blk, upper(Eb));

@@ -125,7 +125,7 @@ TEST(Scenario, RoundTripScaledPhysical) {
 TEST(Scenario, MalformedJsonHasLineAndColumn) {
   ExpectError("{\n  \"plant\": {\"B\": 1,, }\n}", "line 2, column");
   ExpectError("", "malformed JSON");
-  ExpectError("[1, 2]", "expected a JSON object");
+  ExpectError("[1, 2]", "<top level> = [1,2]: expected a JSON object");
 }
 
 TEST(Scenario, UnknownKeys) {

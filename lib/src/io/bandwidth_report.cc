@@ -38,7 +38,7 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
       !r.optimized.empty() && osup && sup ? JsonNumber(*osup / *sup) : json(nullptr);
   j["optimized_certificate"] = oc;
   j["warnings"] = r.warnings;
-  return j.dump(2);
+  return Dump(j);
 }
 
 std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {

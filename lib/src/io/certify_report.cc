@@ -58,7 +58,7 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
   j["optimized_certificate"] = OptimizedJson(r.optimized);
   j["bounds"] = BoundsJson(r.bounds);
   j["warnings"] = r.warnings;
-  return j.dump(2);
+  return Dump(j);
 }
 
 std::string CertifyText(const Scenario& s, const CertifyResult& r) {

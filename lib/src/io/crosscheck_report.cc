@@ -53,7 +53,7 @@ std::string CrosscheckJson(const Scenario& s, const CrosscheckResult& r) {
                         peak ? vec_ratio(*r.worst_case_e1, r.peak.peak_e1) : json(nullptr)}};
   }
   j["scenario"] = ScenarioJson(s, s.gains);
-  return j.dump(2);
+  return Dump(j);
 }
 
 std::string CrosscheckText(const Scenario& s, const CrosscheckResult& r) {

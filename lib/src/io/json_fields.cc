@@ -5,7 +5,7 @@
 namespace adrcert::internal {
 
 std::string Show(const json& j) {
-  std::string s = j.dump();
+  std::string s = j.dump(-1, ' ', false, json::error_handler_t::replace);
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;
 }
@@ -23,7 +23,9 @@ std::string Join(const std::vector<std::string>& keys) {
 }  // namespace
 
 void CheckObject(const json& j, const std::string& path, const std::vector<std::string>& allowed) {
-  if (!j.is_object()) Fail(path, Show(j), "a JSON object with keys from {" + Join(allowed) + "}");
+  if (!j.is_object())  // the file's top level has no path: it is named as such
+    Fail(path.empty() ? "<top level>" : path, Show(j),
+         "a JSON object with keys from {" + Join(allowed) + "}");
   for (auto it = j.begin(); it != j.end(); ++it) {
     bool ok = false;
     for (const std::string& k : allowed) ok = ok || it.key() == k;

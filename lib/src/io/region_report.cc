@@ -83,7 +83,7 @@ std::string RegionJson(const Scenario& s, const RegionReport& r) {
                     {"exact_omega_max", Optional(t.exact_omega_max)},
                     {"certified_omega_max", Optional(t.certified_omega_max)}});
   j["omega_max_vs_T"] = rows;
-  return j.dump(2);
+  return Dump(j);
 }
 
 std::string RegionText(const Scenario& s, const RegionReport& r) {
@@ -105,8 +105,8 @@ std::string RegionText(const Scenario& s, const RegionReport& r) {
       << "\n";
   o << "points: " << computed;
   if (computed != static_cast<int>(r.map.points.size())) o << " of " << r.map.points.size();
-  o << "; exactly stable " << stable
-    << "; optimized certificate " << opt << "; paper certificate " << paper << "\n\n";
+  o << "; exactly stable " << stable << "; optimized certificate " << opt << "; paper certificate "
+    << paper << "\n\n";
   if (r.best_kappa.found) {
     o << "kappa maximizing the certified omega_max: kappa = " << Fmt(r.best_kappa.kappa)
       << ", certified omega_max = " << Fmt(r.best_kappa.certified_omega_max) << " rad/s";

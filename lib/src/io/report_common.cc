@@ -113,13 +113,18 @@ std::string VecText(const Eigen::VectorXd& v) {
   return s + "]";
 }
 
+std::string Dump(const json& j) { return j.dump(2, ' ', false, json::error_handler_t::replace); }
+
 std::string MatText(const Eigen::MatrixXd& M, const char* fmt) {
+  // Entries below 64 ε · max|M| are round-off of a zero (e.g. -5e-162 beside entries of
+  // order 1): printed as 0. The JSON reports keep every entry at full precision.
+  const double floor = M.size() ? 64.0 * 2.220446049250313e-16 * M.cwiseAbs().maxCoeff() : 0.0;
   std::string s = "[";
   for (Eigen::Index r = 0; r < M.rows(); ++r) {
     if (r) s += "; ";
     for (Eigen::Index c = 0; c < M.cols(); ++c) {
       if (c) s += " ";
-      s += Fmt(M(r, c), fmt);
+      s += std::abs(M(r, c)) < floor ? std::string("0") : Fmt(M(r, c), fmt);
     }
   }
   return s + "]";

@@ -22,6 +22,9 @@ inline json Optional(const std::optional<double>& x) { return x ? JsonNumber(*x)
 std::string Fmt(double x, const char* f = "%.6g");
 std::string VecText(const Eigen::VectorXd& v);
 std::string MatText(const Eigen::MatrixXd& M, const char* fmt = "%.6g");
+/// A report object as printed: indented by 2; bytes that are not UTF-8 (a file name in
+/// another encoding) replaced by U+FFFD, so that the output is always valid JSON.
+std::string Dump(const json& j);
 std::string IntervalsText(const IntervalSet& set);
 std::string PlantLine(const Scenario& s, const ScaledGains& g);
 

@@ -26,7 +26,7 @@ std::string SimulateJson(const Scenario& s, const SimulationResult& r) {
   j["scenario"] = ScenarioJson(s, s.gains);
   // The settings run, by their declared field list: a valid `simulation` object.
   j["settings"] = JsonFieldWriter::Write(s.simulation);
-  return j.dump(2);
+  return Dump(j);
 }
 
 std::string SimulateText(const Scenario& s, const SimulationResult& r) {

@@ -20,7 +20,7 @@ std::string TuneJson(const Scenario& s, const TuneResult& r, TuneObjective obj) 
   j["evaluations"] = r.evaluations;
   j["note"] = r.note;
   j["scenario"] = ScenarioJson(s, s.gains);
-  return j.dump(2);
+  return Dump(j);
 }
 
 std::string TuneText(const Scenario& s, const TuneResult& r, TuneObjective obj) {

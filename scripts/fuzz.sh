@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Fuzzes the scenario reader (tests/fuzz/scenario_fuzz.cc) with clang's libFuzzer.
+#   bash scripts/fuzz.sh [SECONDS]    default 60; installs clang-16 and libfuzzer-16-dev
+# Builds into build-fuzz/ (the library with ASan, UBSan and coverage instrumentation),
+# seeds the corpus with notebooks-data/scenarios/, uses the schema dictionary, and fails
+# (exit ≠ 0) on any crash, uncaught exception, timeout (10 s per input), leak or input
+# needing more than 2 GB. Findings are written to build-fuzz/findings/.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+seconds="${1:-60}"
+case "$seconds" in ''|*[!0-9]*) echo "usage: bash scripts/fuzz.sh [SECONDS]" >&2; exit 2 ;; esac
+# shellcheck source=scripts/ensure_packages.sh
+source scripts/ensure_packages.sh
+ensure_packages clang-16 libfuzzer-16-dev cmake make libeigen3-dev libnlopt-dev \
+  libnlopt-cxx-dev nlohmann-json3-dev libboost-dev liblapack-dev libblas-dev
+
+jobs="$(nproc 2>/dev/null || echo 2)"
+cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_COMPILER=clang++-16 -DADRCERT_BUILD_FUZZ=ON \
+  -DADRCERT_BUILD_CLI=OFF -DADRCERT_BUILD_TESTS=OFF -DADRCERT_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build build-fuzz -j "$jobs" --target adrcert_scenario_fuzz
+
+# The corpus grows in build-fuzz/corpus; the shipped scenarios are the seeds.
+mkdir -p build-fuzz/corpus build-fuzz/findings
+find notebooks-data/scenarios -name '*.json' -exec cp {} build-fuzz/corpus/ \;
+build-fuzz/tests/fuzz/adrcert_scenario_fuzz build-fuzz/corpus \
+  -dict=tests/fuzz/scenario.dict -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  -max_len=8192 -artifact_prefix=build-fuzz/findings/ -print_final_stats=1
