@@ -35,6 +35,7 @@ add_library(adrcert
   src/analysis/error_dynamics.cc
   src/analysis/interconnection.cc
   src/analysis/exact_stability.cc
+  src/analysis/sampled_loop.cc
   src/analysis/numerical_warnings.cc
   src/analysis/certificate.cc
   src/analysis/paper_certificate.cc

@@ -23,6 +23,6 @@ cmake --build build-fuzz -j "$jobs" --target adrcert_scenario_fuzz
 # The corpus grows in build-fuzz/corpus; the shipped scenarios are the seeds.
 mkdir -p build-fuzz/corpus build-fuzz/findings
 find notebooks-data/scenarios -name '*.json' -exec cp {} build-fuzz/corpus/ \;
-build-fuzz/tests/fuzz/adrcert_scenario_fuzz build-fuzz/corpus \
+build-fuzz/bin/adrcert_scenario_fuzz build-fuzz/corpus \
   -dict=tests/fuzz/scenario.dict -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
   -max_len=8192 -artifact_prefix=build-fuzz/findings/ -print_final_stats=1

@@ -28,6 +28,7 @@ add_executable(adrcert_tests
   verified_stability_test.cc
   run_control_test.cc
   hostile_input_test.cc
+  sampled_loop_test.cc
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main
   nlohmann_json::nlohmann_json adrcert_warnings ${CSDP_LIBRARY} LAPACK::LAPACK)

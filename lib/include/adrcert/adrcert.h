@@ -8,6 +8,7 @@
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/error_dynamics.h"
 #include "adrcert/analysis/exact_stability.h"
+#include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/analysis/interconnection.h"
 #include "adrcert/analysis/lyapunov_bounds.h"
 #include "adrcert/analysis/numerical_warnings.h"

@@ -118,4 +118,32 @@ LyapunovSolution SolveContinuousLyapunov(const Eigen::Ref<const MatrixXd>& H,
   return sol;
 }
 
+LyapunovSolution SolveDiscreteLyapunov(const Eigen::Ref<const MatrixXd>& A,
+                                       const Eigen::Ref<const MatrixXd>& Q) {
+  const Eigen::Index N = A.rows();
+  internal::CheckSquare(A, "A");
+  internal::CheckSizeOf(Q, N, "Q", "A");
+  if (!A.allFinite()) internal::Fail("A", "a matrix with non-finite entries", "finite entries");
+  const MatrixXd I = MatrixXd::Identity(N, N);
+  const Eigen::PartialPivLU<MatrixXd> lu(A + I);
+  // Singular A + I (an eigenvalue at −1) to working precision: no Cayley transform.
+  const double rcond = lu.rcond();
+  if (!(rcond > 1e3 * std::numeric_limits<double>::epsilon()))
+    internal::Fail(
+        "A",
+        "a matrix with A + I singular to working precision (rcond " + internal::Num(rcond) + ")",
+        "no eigenvalue at -1");
+  // Hᵀ = (A + I)⁻ᵀ (A − I)ᵀ and X = (A + I)⁻¹: solves, no explicit inverse of A + I formed
+  // beyond X.
+  const MatrixXd X = lu.solve(I);
+  const MatrixXd H = (A - I) * X;
+  MatrixXd Qc = 2.0 * X.transpose() * Q * X;
+  Qc = (0.5 * (Qc + Qc.transpose())).eval();  // eval: Qc aliases its transpose
+  LyapunovSolution out = SolveContinuousLyapunov(H, Qc);
+  const double qnorm = Q.norm();
+  out.relative_residual =
+      qnorm > 0.0 ? (A.transpose() * out.P * A - out.P + Q).norm() / qnorm : 0.0;
+  return out;
+}
+
 }  // namespace adrcert

@@ -155,43 +155,55 @@ double VerifiedLambdaMaxUpperBound(const Eigen::Ref<const MatrixXd>& A) {
   return std::numeric_limits<double>::infinity();
 }
 
-HurwitzVerdict VerifyHurwitz(const Eigen::Ref<const MatrixXd>& M) {
-  internal::CheckSquare(M, "M");
-  if (!M.allFinite()) internal::Fail("M", "a matrix with non-finite entries", "finite entries");
+namespace {
+// R = P − AᵀPA (symmetrized) and F, an entrywise bound on |R_exact − R|: two products of
+// N-term dot products, γ_N(2 + γ_N)|A|ᵀ|P||A|, and the final subtraction, u|R|.
+void SteinDecreaseMatrix(const MatrixXd& P, const MatrixXd& A, MatrixXd& R, MatrixXd& F) {
+  const double g = Gamma(static_cast<double>(A.rows()) + 2.0);
+  R = P - A.transpose() * (P * A);
+  R = (0.5 * (R + R.transpose())).eval();  // eval: R aliases its transpose
+  const MatrixXd G = A.cwiseAbs().transpose() * (P.cwiseAbs() * A.cwiseAbs());
+  F = (g * (2.0 + g)) * 0.5 * (G + G.transpose()) + Gamma(1.0) * R.cwiseAbs();
+}
+
+// The inertia argument behind VerifyHurwitz and VerifySchur. `solve(Q)` solves the
+// (continuous or discrete) Lyapunov equation with right side Q; `decrease(P, R, F)` forms
+// its decrease matrix R (= I for the exact solution) with the rounding bound F. With R ≻ 0
+// proved, P ≻ 0 proves stability and xᵀPx < 0 instability (Ostrowski & Schneider 1962 for
+// MᵀP + PM; for P − AᵀPA the discrete inertia theorem, Wimmer 1974).
+template <class Solve, class Decrease>
+HurwitzVerdict VerifyByInertia(Eigen::Index N, const Solve& solve, const Decrease& decrease) {
   HurwitzVerdict out;
-  const Eigen::Index N = M.rows();
   const double n = static_cast<double>(N);
-  const MatrixXd Mb = Balance(M);  // D⁻¹MD with D powers of two: exactly similar to M
-  MatrixXd P;
   const MatrixXd I = MatrixXd::Identity(N, N);
+  MatrixXd P;
   try {
-    P = SolveContinuousLyapunov(Mb, I).P;
+    P = solve(I);
   } catch (const std::invalid_argument&) {
-    return out;  // λi + λj ≈ 0 for some pair: no unique solution at working precision
+    return out;  // no unique solution at working precision (an eigenvalue on the boundary)
   }
-  // Up to three steps of iterative refinement (residual in twice the working precision)
-  // when the Lyapunov inequality is not yet proved: near the imaginary axis P is large and
-  // one Bartels–Stewart solve leaves a residual of order ε‖M‖‖P‖.
+  // Up to three steps of iterative refinement when the inequality is not yet proved: near
+  // the stability boundary P is large and one solve leaves a residual of order ε‖M‖‖P‖.
   MatrixXd R, F;
   bool proved = false;
   for (int refine = 0; refine <= 3; ++refine) {
     if (!P.allFinite()) return out;
-    // Exactly symmetric P (the inertia theorem needs a symmetric P; any such P will do).
+    // Exactly symmetric P (the inertia theorems need a symmetric P; any such P will do).
     for (Eigen::Index i = 0; i < N; ++i)
       for (Eigen::Index j = i + 1; j < N; ++j) P(i, j) = P(j, i) = 0.5 * (P(i, j) + P(j, i));
-    DecreaseMatrix(P, Mb, R, F);
+    decrease(P, R, F);
     if (VerifiedPositiveDefinite(R, F)) {
       proved = true;
       break;
     }
     if (refine == 3) break;
     try {
-      P += SolveContinuousLyapunov(Mb, I - R).P;  // MᵀΔ + ΔM = −(I − R)
+      P += solve(I - R);  // the correction Δ with decrease(Δ) = I − R
     } catch (const std::invalid_argument&) {
       return out;
     }
   }
-  if (!proved) return out;  // MᵀP + PM ≺ 0 not proved
+  if (!proved) return out;
   if (VerifiedPositiveDefinite(P)) {
     out.decision = HurwitzVerdict::Decision::kStable;
     return out;
@@ -204,6 +216,34 @@ HurwitzVerdict VerifyHurwitz(const Eigen::Ref<const MatrixXd>& M) {
   const double bound = Gamma(n + 2.0) * x.cwiseAbs().dot(P.cwiseAbs() * x.cwiseAbs()) * 2.0;
   if (v + bound < 0.0) out.decision = HurwitzVerdict::Decision::kUnstable;
   return out;
+}
+}  // namespace
+
+HurwitzVerdict VerifyHurwitz(const Eigen::Ref<const MatrixXd>& M) {
+  internal::CheckSquare(M, "M");
+  if (!M.allFinite()) internal::Fail("M", "a matrix with non-finite entries", "finite entries");
+  const MatrixXd Mb = Balance(M);  // D⁻¹MD with D powers of two: exactly similar to M
+  return VerifyByInertia(
+      Mb.rows(), [&](const MatrixXd& Q) { return SolveContinuousLyapunov(Mb, Q).P; },
+      [&](const MatrixXd& P, MatrixXd& R, MatrixXd& F) { DecreaseMatrix(P, Mb, R, F); });
+}
+
+std::optional<double> VerifiedSteinDecreaseLambdaMin(const Eigen::Ref<const MatrixXd>& P,
+                                                     const Eigen::Ref<const MatrixXd>& A) {
+  internal::CheckSquare(A, "A");
+  internal::CheckSizeOf(P, A.rows(), "P", "A");
+  MatrixXd R, F;
+  SteinDecreaseMatrix(P, A, R, F);
+  return VerifiedPositiveLambdaMin(R, F);
+}
+
+HurwitzVerdict VerifySchur(const Eigen::Ref<const MatrixXd>& A) {
+  internal::CheckSquare(A, "A");
+  if (!A.allFinite()) internal::Fail("A", "a matrix with non-finite entries", "finite entries");
+  const MatrixXd Ab = Balance(A);  // exactly similar: the same eigenvalues
+  return VerifyByInertia(
+      Ab.rows(), [&](const MatrixXd& Q) { return SolveDiscreteLyapunov(Ab, Q).P; },
+      [&](const MatrixXd& P, MatrixXd& R, MatrixXd& F) { SteinDecreaseMatrix(P, Ab, R, F); });
 }
 
 }  // namespace adrcert

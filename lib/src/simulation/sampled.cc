@@ -5,6 +5,7 @@
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "adrcert/analysis/sampled_loop.h"
 #include "loop.h"
 
 namespace adrcert::internal {
@@ -37,36 +38,6 @@ struct PlantSystem {
   }
 };
 
-// Per-axis discrete observer ẑ⁺ = Φ ẑ + Γy y + Γw w, w = B0 v + h_u.
-struct DiscreteObserver {
-  Eigen::Matrix3d Phi;
-  Eigen::Vector3d Gy, Gw;
-};
-
-DiscreteObserver Discretize(double k1, double k2, double k3, double h,
-                            SimulationSettings::Discretization d) {
-  Eigen::Matrix3d Ao;
-  Ao << -k1, 1, 0, -k2, 0, 1, -k3, 0, 0;
-  const Eigen::Vector3d Ly(k1, k2, k3), Ew(0, 1, 0);
-  DiscreteObserver o;
-  if (d == SimulationSettings::Discretization::kForwardEuler) {
-    o.Phi = Eigen::Matrix3d::Identity() + h * Ao;
-    o.Gy = h * Ly;
-    o.Gw = h * Ew;
-  } else {
-    // Exact zero-order hold: exp([Ao Ly Ew; 0 0 0]·h) (Van Loan's block form).
-    Eigen::Matrix<double, 5, 5> M = Eigen::Matrix<double, 5, 5>::Zero();
-    M.block<3, 3>(0, 0) = Ao;
-    M.col(3).head<3>() = Ly;
-    M.col(4).head<3>() = Ew;
-    const Eigen::Matrix<double, 5, 5> E = (M * h).exp();
-    o.Phi = E.block<3, 3>(0, 0);
-    o.Gy = E.col(3).head<3>();
-    o.Gw = E.col(4).head<3>();
-  }
-  return o;
-}
-
 }  // namespace
 
 void RunSampled(const RunContext& c, SimulationResult& res) {
@@ -75,8 +46,9 @@ void RunSampled(const RunContext& c, SimulationResult& res) {
   const int n = L.n;
   const double h = 1.0 / set.sample_rate;
   const long long samples = static_cast<long long>(std::llround(set.t_final * set.sample_rate));
-  std::vector<DiscreteObserver> obs;
-  for (int i = 0; i < n; ++i) obs.push_back(Discretize(L.K1[i], L.K2[i], L.K3[i], h, set.observer));
+  std::vector<DiscreteObserver> obs;  // the analysis's discretization (sampled_loop.h)
+  for (int i = 0; i < n; ++i)
+    obs.push_back(DiscretizeObserver(L.K1[i], L.K2[i], L.K3[i], h, set.observer));
   const State init = InitialState(req, 6);
   State p(4 * n, 0.0);  // x1 x2 u ise
   std::copy(init.begin(), init.begin() + 3 * n, p.begin());

@@ -25,4 +25,16 @@ struct LyapunovSolution {
 LyapunovSolution SolveContinuousLyapunov(const Eigen::Ref<const Eigen::MatrixXd>& H,
                                          const Eigen::Ref<const Eigen::MatrixXd>& Q);
 
+/// Solves the Stein (discrete Lyapunov) equation Aᵀ P A − P = −Q through the Cayley
+/// transform H = (A − I)(A + I)⁻¹, which maps the open unit disc onto the open left
+/// half-plane: Aᵀ P A − P = −Q ⟺ Hᵀ P + P H = −2 (A + I)⁻ᵀ Q (A + I)⁻¹ (substitute
+/// A = (I + H)(I − H)⁻¹ and I − H = 2(A + I)⁻¹), solved by SolveContinuousLyapunov.
+/// `relative_residual` is ‖AᵀPA − P + Q‖_F / ‖Q‖_F of the original equation. When A is
+/// Schur stable (every |λ| < 1) and Q ≻ 0, P ≻ 0.
+/// @throws std::invalid_argument if A is not square, Q not of its size or symmetric, an
+///         entry is not finite, A + I is singular to working precision (an eigenvalue at −1),
+///         or λi λj ≈ 1 for some pair (no unique solution).
+LyapunovSolution SolveDiscreteLyapunov(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                       const Eigen::Ref<const Eigen::MatrixXd>& Q);
+
 }  // namespace adrcert

@@ -74,4 +74,19 @@ inline constexpr std::string_view kHurwitzMethod = "lyapunov_inertia";
 /// @throws std::invalid_argument if M is not square or not finite.
 HurwitzVerdict VerifyHurwitz(const Eigen::Ref<const Eigen::MatrixXd>& M);
 
+/// A proved lower bound c > 0 on λ_min(P − AᵀPA) (P symmetric, A square of its size), the
+/// rounding of the products accounted for; empty when no c > 0 can be proved.
+/// @throws std::invalid_argument on inconsistent sizes or a non-symmetric P.
+std::optional<double> VerifiedSteinDecreaseLambdaMin(const Eigen::Ref<const Eigen::MatrixXd>& P,
+                                                     const Eigen::Ref<const Eigen::MatrixXd>& A);
+
+/// Proves A Schur stable (every |λ| < 1) or not, or says undecided — the discrete-time
+/// counterpart (Wimmer, "On the Ostrowski–Schneider inertia theorem", J. Math. Anal. Appl.
+/// 1974): if P − AᵀPA ≻ 0 for a symmetric P, A has no eigenvalue on the unit circle and as
+/// many outside it as P has negative eigenvalues. P solves AᵀPA − P = −I for the balanced A
+/// (SolveDiscreteLyapunov), refined as in VerifyHurwitz; the decisions are reported as
+/// HurwitzVerdict's (kStable: ρ(A) < 1 proved; kUnstable: ρ(A) > 1 proved).
+/// @throws std::invalid_argument if A is not square or not finite.
+HurwitzVerdict VerifySchur(const Eigen::Ref<const Eigen::MatrixXd>& A);
+
 }  // namespace adrcert

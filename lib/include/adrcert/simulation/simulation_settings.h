@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 
+#include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/model/fields.h"
 #include "adrcert/model/valid_ranges.h"
 
@@ -12,7 +13,8 @@ namespace adrcert {
 
 struct SimulationSettings {
   enum class Mode { kContinuous, kSampled };
-  enum class Discretization { kZeroOrderHold, kForwardEuler };
+  /// The observer's discretization: the analysis's (analysis/sampled_loop.h, MATH.md §10).
+  using Discretization = ObserverDiscretization;
   static constexpr std::array<EnumName<Mode>, 2> kModeNames{
       {{Mode::kContinuous, "continuous"}, {Mode::kSampled, "sampled"}}};
   static constexpr std::array<EnumName<Discretization>, 2> kDiscretizationNames{
