@@ -5,8 +5,10 @@ Environment:
   ADRCERT_QUICK=1          small grids and short runs (CI's smoke variant)
   ADRCERT_FIGURES_DIR=DIR  where PNGs go (default notebooks-data/figures)
 """
+import atexit
 import json
 import os
+import shutil
 import subprocess
 import tempfile
 
@@ -24,6 +26,7 @@ QUICK = os.environ.get("ADRCERT_QUICK", "") not in ("", "0")
 FIGURES = os.environ.get("ADRCERT_FIGURES_DIR", os.path.join(HERE, "figures"))
 os.makedirs(FIGURES, exist_ok=True)
 WORK = tempfile.mkdtemp(prefix="adrcert_nb_")
+atexit.register(shutil.rmtree, WORK, ignore_errors=True)  # the scratch scenario copies
 ARCSEC = 180.0 / 3.141592653589793 * 3600.0
 
 

@@ -31,7 +31,7 @@ if [ "$quick" = 1 ]; then
 fi
 dest="$out"
 [ "$quick" = 1 ] || dest=notebooks-data
-for nb in paper_simulation feasible_bandwidth telescope bounds; do
+for nb in paper_simulation feasible_bandwidth telescope bounds sampled_loop; do
   echo "notebook: $nb" >&2
   /usr/bin/python3 -m jupyter nbconvert --to notebook --execute --output-dir "$dest" \
     --ExecutePreprocessor.timeout=1800 "notebooks-data/$nb.ipynb" >/dev/null 2>"$out/$nb.log" || {
@@ -40,4 +40,4 @@ for nb in paper_simulation feasible_bandwidth telescope bounds; do
     exit 1
   }
 done
-echo "notebooks: all 4 ran; executed notebooks in $dest" >&2
+echo "notebooks: all 5 ran; executed notebooks in $dest" >&2

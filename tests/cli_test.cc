@@ -354,3 +354,36 @@ TEST(Cli, AxisBudget) {
 }
 
 }  // namespace
+
+namespace {
+TEST(Cli, SampledLoopKeysInSampledModeOnly) {
+  // INTERFACES.md: certify --json sampled.{stable, spectral_radius} and bandwidth --json
+  // sampled.omega_intervals are present when simulation.mode is "sampled", absent otherwise.
+  const std::string base = R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 4, "kappa": 0.1})";
+  const std::string sampled =
+      WriteFile("sampled.json", base + R"(, "simulation": {"mode": "sampled", "sample_rate": 100}})");
+  const std::string continuous = WriteFile("continuous.json", base + "}");
+  Result r = RunCli("certify --json " + sampled);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["sampled"]["stable"], true);
+  EXPECT_EQ(j["sampled"]["verdict"], "stable");
+  EXPECT_LT(j["sampled"]["spectral_radius"].get<double>(), 1.0);
+  EXPECT_EQ(j["sampled"]["max_sample_period_status"], "found");
+  // The scenario's period (0.01 s) lies below the largest stable period.
+  EXPECT_GT(j["sampled"]["max_sample_period"].get<double>(), 0.01);
+  EXPECT_EQ(j["sampled"]["stein_certificate"]["certified"], true);
+  r = RunCli("bandwidth --json " + sampled);
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["sampled"]["omega_intervals"].is_array());
+  // Sampling only removes stable ω here: the sampled ω_max is below the continuous one.
+  EXPECT_LT(j["sampled"]["omega_max"].get<double>(), j["exact"]["omega_max"].get<double>());
+  EXPECT_NE(RunCli("bandwidth " + sampled).out.find("sampled stable set"), std::string::npos);
+  for (const char* cmd : {"certify --json ", "bandwidth --json "}) {
+    r = RunCli(cmd + continuous);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_FALSE(nlohmann::json::parse(r.out).contains("sampled")) << cmd;
+  }
+}
+}  // namespace

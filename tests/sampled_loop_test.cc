@@ -13,6 +13,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "adrcert/analysis/interconnection.h"
+#include "adrcert/numerics/interval_search.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/verified.h"
@@ -177,7 +178,8 @@ double SampledOmegaMax(const Plant& p, double h, ObserverDiscretization obs, boo
 TEST(SampledLoop, OmegaMaxTendsToTheContinuousOneAsTheSamplePeriodShrinks) {
   // Paper plant B = 1, T = 0.1 s, κ = 0.1: continuous ω_max = 36.2656436 rad/s (bandwidth,
   // MATH.md §3). Over three rates the sampled ω_max approaches it monotonically, from
-  // below (sampling and the hold only add phase lag), with or without the delay.
+  // below for this κ, with or without the delay (not in general: for κ = 0.01 near ωh ≈ 0.5
+  // the sampled loop is stable beyond the continuous ω_max; see sampled_loop.ipynb).
   const Plant p = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
   const double continuous = 36.2656436;
   for (const bool delay : {false, true}) {
@@ -261,6 +263,60 @@ TEST(SampledLoop, SimulatorRunsTheSameMapSampleBySample) {
       }
       EXPECT_LT(worst, 1e-8 * scale) << "delay " << delay << " observer " << static_cast<int>(obs);
     }
+}
+
+// The simulator's sampled mode (full loop with a sine reference) stays bounded just below
+// the computed sampled ω_max and diverges just above it.
+void ExpectSimulatorBracketsOmegaMax(const Plant& plant, double kappa, double rate,
+                                     ObserverDiscretization obs, bool delay) {
+  const int n = plant.n();
+  ScaledGains g = BandwidthGains(n, 1.0, kappa);
+  LogScanOptions scan;
+  scan.lo = 1e-2;
+  scan.hi = 1e5;
+  const SampledLoop loop{1.0 / rate, obs, delay};
+  const IntervalSet set =
+      SampledStableOmegaIntervals(plant, g, DisturbanceCompensation::kObserver, loop, scan);
+  ASSERT_FALSE(set.empty());
+  ASSERT_TRUE(set.intervals.back().verified);
+  const double wmax = *set.sup();
+  for (const double f : {0.97, 1.03}) {
+    g.omega = f * wmax;
+    const double rho =
+        AnalyzeSampledStability(plant, ToPhysical(g), DisturbanceCompensation::kObserver, loop)
+            .spectral_radius;
+    SimulationRequest r;
+    r.plant = plant;
+    r.gains = g;
+    r.trajectory = Trajectory(std::vector<AxisTrajectory>(n));  // sin(10 t)
+    SimulationSettings& s = r.settings;
+    s.mode = SimulationSettings::Mode::kSampled;
+    s.sample_rate = rate;
+    s.observer = obs;
+    s.delay = delay;
+    s.substeps = 20;
+    // Long enough for the unstable mode to grow by e^40 (beyond any threshold).
+    s.t_final = std::min(2e8 / rate, 40.0 / std::abs(std::log(rho)) / rate);
+    for (VectorXd* v : {&s.x1, &s.x2, &s.u, &s.z1, &s.z2, &s.z3}) *v = VectorXd::Zero(n);
+    const SimulationResult sim = Simulate(r);
+    if (f < 1.0) {
+      EXPECT_EQ(sim.status, SimulationResult::Status::kOk)
+          << "omega " << g.omega << " rho " << rho << ": " << sim.message;
+    } else {
+      EXPECT_EQ(sim.status, SimulationResult::Status::kDiverged)
+          << "omega " << g.omega << " rho " << rho;
+    }
+  }
+}
+
+TEST(SampledLoop, SimulatorIsBoundedBelowAndDivergesAboveTheSampledOmegaMax) {
+  const Plant paper = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  ExpectSimulatorBracketsOmegaMax(paper, 0.1, 100.0, ObserverDiscretization::kZeroOrderHold, false);
+  ExpectSimulatorBracketsOmegaMax(paper, 0.1, 50.0, ObserverDiscretization::kZeroOrderHold, true);
+  Plant coupled = CoupledPlant();
+  coupled.B_model = coupled.B;
+  ExpectSimulatorBracketsOmegaMax(coupled, 0.2, 2000.0, ObserverDiscretization::kForwardEuler,
+                                  true);
 }
 
 TEST(SteinCertificate, CertifiesAStableLoopWithItsDecay) {

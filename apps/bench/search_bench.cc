@@ -67,6 +67,17 @@ void BM_BandwidthDefault(benchmark::State& state) {
 }
 BENCHMARK(BM_BandwidthDefault)->Unit(benchmark::kMillisecond);
 
+// The same with the scenario sampled at 1 kHz (ZOH observer): the sampled ω set of
+// MATH.md §10 on top (issue target: at most 2x BM_BandwidthDefault).
+void BM_BandwidthDefaultSampled(benchmark::State& state) {
+  adrcert::Scenario s = adrcert::DefaultScenario();
+  s.simulation.mode = adrcert::SimulationSettings::Mode::kSampled;
+  s.simulation.sample_rate = 1e3;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(adrcert::Bandwidth(s, adrcert::BandwidthOptions{}).sampled->sup());
+}
+BENCHMARK(BM_BandwidthDefaultSampled)->Unit(benchmark::kMillisecond);
+
 void BM_RegionMap64(benchmark::State& state) {
   const adrcert::Scenario s = adrcert::DefaultScenario();
   adrcert::RegionOptions o;

@@ -11,10 +11,6 @@
 namespace adrcert {
 
 namespace {
-Verified AsVerified(const HurwitzVerdict& v) {
-  return v.stable() ? Verified::kYes : v.unstable() ? Verified::kNo : Verified::kUndecided;
-}
-
 // The stable set of a one-parameter family of closed-loop matrices: a double-precision scan
 // of the spectral abscissa, the lo = 0 limit when the first scan point is stable and the
 // reduced loop is proved Hurwitz (singular perturbation ωT → 0, MATH.md §3), then every

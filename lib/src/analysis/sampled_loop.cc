@@ -1,10 +1,13 @@
 #include "adrcert/analysis/sampled_loop.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "adrcert/model/fields.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/spectral.h"
 #include "check.h"
@@ -99,23 +102,102 @@ SampledStability AnalyzeSampledStability(const Plant& plant, const PhysicalGains
   return out;
 }
 
+namespace {
+// The stable set of a one-parameter family of one-step maps: a scan of ρ, then every
+// interval re-decided and its ends bracketed by VerifySchur.
+template <class MatrixAt>
+IntervalSet VerifiedSchurSet(const MatrixAt& matrix, const LogScanOptions& options) {
+  IntervalSet set = FindIntervalsLog(
+      [&](double x) { return Eigenvalues(matrix(x)).cwiseAbs().maxCoeff() < 1.0; }, options);
+  VerifyIntervals(
+      set, [&](double x) { return AsVerified(VerifySchur(matrix(x))); },
+      options.relative_tolerance);
+  return set;
+}
+}  // namespace
+
+IntervalSet SampledStableOmegaIntervals(const Plant& plant, const ScaledGains& gains,
+                                        DisturbanceCompensation wc, const SampledLoop& loop,
+                                        const LogScanOptions& options) {
+  if (const std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  ScaledGains g = gains;
+  // Below ωh ≈ 1e-6 the observer's eigenvalues e^(−λωh) lie within rounding of 1 and no
+  // verdict is possible: the scan starts at max(lo, kMinOmegaPeriod/h).
+  LogScanOptions scan = options;
+  scan.lo = std::min(std::max(options.lo, kMinOmegaPeriod / loop.period), options.hi / 2);
+  return VerifiedSchurSet(
+      [&](double w) {
+        g.omega = w;
+        return SampledLoopMatrix(plant, ToPhysical(g), wc, loop);
+      },
+      scan);
+}
+
+std::string_view ToString(SamplePeriodLimit::Status s) {
+  // In declaration order: kFound, kStableThroughout, kUnstableAtSmallest, kUndecided.
+  return NameByIndex(
+      s, {"found", "stable_throughout_range", "unstable_at_smallest_period", "undecided"});
+}
+
+SamplePeriodLimit MaxStableSamplePeriod(const Plant& plant, const PhysicalGains& gains,
+                                        DisturbanceCompensation wc, ObserverDiscretization observer,
+                                        bool delay) {
+  SamplePeriodLimit out;
+  const double rate = std::max(gains.K1.maxCoeff(), plant.T.cwiseInverse().maxCoeff());
+  LogScanOptions scan;
+  scan.lo = out.range_lo = 1e-4 / rate;
+  scan.hi = out.range_hi = 1e2 / rate;
+  scan.relative_tolerance = 1e-8;
+  out.intervals = VerifiedSchurSet(
+      [&](double h) {
+        return SampledLoopMatrix(plant, gains, wc, SampledLoop{h, observer, delay});
+      },
+      scan);
+  if (out.intervals.empty() || !out.intervals.intervals.front().lo_at_range_start) {
+    out.status = SamplePeriodLimit::Status::kUnstableAtSmallest;
+    return out;
+  }
+  const Interval& first = out.intervals.intervals.front();
+  if (!first.hi) {
+    out.status = SamplePeriodLimit::Status::kStableThroughout;
+    out.period = scan.hi;
+    return out;
+  }
+  out.period = *first.hi;
+  out.status =
+      first.verified ? SamplePeriodLimit::Status::kFound : SamplePeriodLimit::Status::kUndecided;
+  return out;
+}
+
 SteinCertificate SolveSteinCertificate(const Eigen::Ref<const MatrixXd>& Ad) {
   internal::CheckSquare(Ad, "Ad");
   SteinCertificate out;
   const Eigen::Index N = Ad.rows();
+  // In balanced coordinates Ab = D⁻¹ A_d D (D powers of 2, exact): the states' scales span
+  // decades (x1 … ẑ3 ~ ω² x1), and Q = I there weighs them alike. V = ξᵀPξ with
+  // P = D⁻¹ P_b D⁻¹ in the original coordinates; V's decay is the same in both.
+  Eigen::VectorXd d;
+  const MatrixXd Ab = Balance(Ad, &d);
+  MatrixXd Pb;
   try {
-    const LyapunovSolution s = SolveDiscreteLyapunov(Ad, MatrixXd::Identity(N, N));
-    out.P = 0.5 * (s.P + s.P.transpose());
-    out.relative_residual = s.relative_residual;
+    const LyapunovSolution s = SolveDiscreteLyapunov(Ab, MatrixXd::Identity(N, N));
+    Pb = 0.5 * (s.P + s.P.transpose());
   } catch (const std::invalid_argument&) {
     return out;  // an eigenvalue on or near the unit circle: no usable solution
   }
-  if (!out.P.allFinite() || !VerifiedPositiveDefinite(out.P)) return out;
-  const std::optional<double> c = VerifiedSteinDecreaseLambdaMin(out.P, Ad);
+  if (!Pb.allFinite()) return out;
+  const Eigen::VectorXd dinv = d.cwiseInverse();
+  out.P = dinv.asDiagonal() * Pb * dinv.asDiagonal();
+  out.relative_residual =
+      (Ad.transpose() * out.P * Ad - out.P + MatrixXd(dinv.cwiseAbs2().asDiagonal())).norm() /
+      dinv.cwiseAbs2().norm();
+  if (!VerifiedPositiveDefinite(Pb)) return out;
+  const std::optional<double> c = VerifiedSteinDecreaseLambdaMin(Pb, Ab);
   if (!c) return out;
-  const double lmax = VerifiedLambdaMaxUpperBound(out.P);
+  const double lmax = VerifiedLambdaMaxUpperBound(Pb);
   out.certified = true;
-  out.decay_per_sample = std::sqrt(std::max(0.0, 1.0 - *c / lmax));
+  out.margin = std::min(1.0, *c / lmax);
+  out.decay_per_sample = std::sqrt(1.0 - out.margin);
   return out;
 }
 

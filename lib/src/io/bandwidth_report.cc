@@ -8,6 +8,14 @@ namespace adrcert {
 
 using namespace internal;  // the shared report helpers (report_common.h)
 
+namespace {
+// The upper end of the sampled set's first interval when it starts at the range start.
+std::optional<double> SampledOmegaMax(const IntervalSet& set) {
+  if (set.empty() || !set.intervals.front().lo_at_range_start) return std::nullopt;
+  return set.intervals.front().hi;
+}
+}  // namespace
+
 std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
   ScaledGains g = s.gains;
   g.kappa = r.kappa;
@@ -38,6 +46,21 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
       !r.optimized.empty() && osup && sup ? JsonNumber(*osup / *sup) : json(nullptr);
   j["optimized_certificate"] = oc;
   j["warnings"] = r.warnings;
+  if (r.sampled) {  // MATH.md §10, present in sampled mode (INTERFACES.md)
+    json sm;
+    sm["omega_intervals"] = Intervals(*r.sampled);
+    IntervalFlags(*r.sampled, sm);
+    sm["decided_by"] = "stein_inertia";
+    // ω_max: the end of the stable interval reached from small ω (higher intervals, where
+    // ωh is large, are listed in omega_intervals but are not a bandwidth one can tune up to).
+    const auto ssup = SampledOmegaMax(*r.sampled);
+    sm["omega_max"] = ssup ? JsonNumber(*ssup) : json(nullptr);
+    sm["ratio_to_exact_omega_max"] = ssup && sup ? JsonNumber(*ssup / *sup) : json(nullptr);
+    sm["sample_period"] = JsonNumber(r.sampled_loop->period);
+    sm["observer"] = NameOf(r.sampled_loop->observer, SimulationSettings::kDiscretizationNames);
+    sm["delay"] = r.sampled_loop->delay;
+    j["sampled"] = sm;
+  }
   return Dump(j);
 }
 
@@ -52,6 +75,18 @@ std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {
   if (const auto sup = r.exact.sup())
     o << "      omega_max = " << Fmt(*sup, "%.10g")
       << " rad/s, omega_max*T = " << VecText(*sup * r.T) << "\n";
+  if (r.sampled) {
+    o << "  sampled stable set (§10, " << Fmt(1.0 / r.sampled_loop->period) << " Hz, "
+      << NameOf(r.sampled_loop->observer, SimulationSettings::kDiscretizationNames)
+      << (r.sampled_loop->delay ? ", delay" : "") << "): " << IntervalsText(*r.sampled) << "\n";
+    if (const auto ssup = SampledOmegaMax(*r.sampled)) {
+      o << "      sampled omega_max = " << Fmt(*ssup, "%.10g")
+        << " rad/s (end of the stable interval from small omega)";
+      if (const auto sup = r.exact.sup())
+        o << " = " << Fmt(100.0 * *ssup / *sup, "%.1f") << " % of the continuous omega_max";
+      o << "\n";
+    }
+  }
   const bool identity = s.weights.Qc.isIdentity(0.0) && s.weights.Qo.isIdentity(0.0);
   o << "  paper certificate Q_Y1 ≻ 0 (§6" << (identity ? ", Qc = Qo = I" : ", scenario Qc, Qo")
     << "): ";

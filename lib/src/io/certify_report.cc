@@ -58,6 +58,34 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
   j["optimized_certificate"] = OptimizedJson(r.optimized);
   j["bounds"] = BoundsJson(r.bounds);
   j["warnings"] = r.warnings;
+  if (r.sampled) {  // MATH.md §10, present in sampled mode (INTERFACES.md)
+    const SampledCertify& sc = *r.sampled;
+    json sm;
+    sm["stable"] = sc.stability.verdict == HurwitzVerdict::Decision::kUndecided
+                       ? json(nullptr)
+                       : json(sc.stability.stable());
+    sm["verdict"] = ToString(sc.stability.verdict);
+    sm["decided_by"] = "stein_inertia";
+    sm["spectral_radius"] = JsonNumber(sc.stability.spectral_radius);
+    sm["sample_period"] = JsonNumber(sc.loop.period);
+    sm["observer"] = NameOf(sc.loop.observer, SimulationSettings::kDiscretizationNames);
+    sm["delay"] = sc.loop.delay;
+    sm["max_sample_period"] =
+        sc.period_limit.status == SamplePeriodLimit::Status::kUnstableAtSmallest
+            ? json(nullptr)
+            : JsonNumber(sc.period_limit.period);
+    sm["max_sample_period_status"] = ToString(sc.period_limit.status);
+    sm["sample_period_intervals"] = Intervals(sc.period_limit.intervals);
+    json st;
+    st["certified"] = sc.stein.certified;
+    st["decay_per_sample"] =
+        sc.stein.certified ? JsonNumber(sc.stein.decay_per_sample) : json(nullptr);
+    st["margin"] = sc.stein.certified ? JsonNumber(sc.stein.margin) : json(nullptr);
+    st["relative_residual"] = JsonNumber(sc.stein.relative_residual);
+    st["P"] = sc.stein.certified ? JsonMatrix(sc.stein.P) : json(nullptr);
+    sm["stein_certificate"] = st;
+    j["sampled"] = sm;
+  }
   return Dump(j);
 }
 
@@ -94,6 +122,45 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
       o << "undecided (the interval's end could not be bracketed by proofs; near s = "
         << Fmt(r.T_limit.scale) << ")\n";
       break;
+  }
+  if (r.sampled) {
+    const SampledCertify& sc = *r.sampled;
+    o << "\nsampled loop (MATH.md §10): h = " << Fmt(sc.loop.period) << " s ("
+      << Fmt(1.0 / sc.loop.period) << " Hz), observer "
+      << NameOf(sc.loop.observer, SimulationSettings::kDiscretizationNames)
+      << (sc.loop.delay ? ", one-sample delay" : "") << "\n";
+    o << "  stable:             "
+      << (sc.stability.verdict == HurwitzVerdict::Decision::kStable     ? "yes"
+          : sc.stability.verdict == HurwitzVerdict::Decision::kUnstable ? "NO"
+                                                                        : "UNDECIDED")
+      << " (proved by the discrete inertia theorem; continuous: " << ToString(r.exact.verdict)
+      << ")\n";
+    o << "  spectral radius:    " << Fmt(sc.stability.spectral_radius)
+      << " (estimate; per sample)\n";
+    o << "  largest period:     ";
+    switch (sc.period_limit.status) {
+      case SamplePeriodLimit::Status::kFound:
+        o << Fmt(sc.period_limit.period) << " s (" << Fmt(1.0 / sc.period_limit.period)
+          << " Hz; margin " << Fmt(sc.period_limit.period / sc.loop.period, "%.3g")
+          << " x the scenario's period)\n";
+        break;
+      case SamplePeriodLimit::Status::kStableThroughout:
+        o << "no limit found up to " << Fmt(sc.period_limit.period) << " s\n";
+        break;
+      case SamplePeriodLimit::Status::kUnstableAtSmallest:
+        o << "none (unstable already at h = " << Fmt(sc.period_limit.range_lo) << " s)\n";
+        break;
+      case SamplePeriodLimit::Status::kUndecided:
+        o << "undecided near " << Fmt(sc.period_limit.period) << " s\n";
+        break;
+    }
+    o << "  Stein certificate:  ";
+    if (sc.stein.certified)
+      o << "certified, V(k+1) <= (1 - " << Fmt(sc.stein.margin) << ") V(k): sqrt V decays at >= "
+        << Fmt(-0.5 * std::log1p(-std::min(sc.stein.margin, 1.0 - 1e-16)) / sc.loop.period)
+        << " 1/s\n";
+    else
+      o << "none (P or P - Ad'P Ad not proved positive definite)\n";
   }
   const PaperCertificate& p = r.paper;
   o << "\npaper certificate Q_Y1 ≻ 0 (MATH.md §6)";

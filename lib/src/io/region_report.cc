@@ -21,13 +21,14 @@ std::string CsvNum(const std::optional<double>& x) {
 std::string RegionCsv(const RegionMap& map) {
   std::string out =
       "omega,kappa,spectral_abscissa,exact_stable,paper_lambda_min,paper_certified,"
-      "optimized_margin,optimized_certified\n";
+      "optimized_margin,optimized_certified,sampled_spectral_radius,sampled_stable\n";
   for (const RegionPoint& p : map.points) {
     if (!p.computed) continue;  // κ rows cut by a time limit
     out += CsvNum(p.omega) + "," + CsvNum(p.kappa) + "," + CsvNum(p.spectral_abscissa) + "," +
            (p.exact_stable ? "1" : "0") + "," + CsvNum(p.paper_lambda_min) + "," +
            (p.paper_certified ? "1" : "0") + "," + CsvNum(p.optimized_margin) + "," +
-           (p.optimized_certified ? "1" : "0") + "\n";
+           (p.optimized_certified ? "1" : "0") + "," + CsvNum(p.sampled_spectral_radius) + "," +
+           (p.sampled_spectral_radius ? (p.sampled_stable ? "1" : "0") : "") + "\n";
   }
   return out;
 }
@@ -42,29 +43,34 @@ std::string RegionJson(const Scenario& s, const RegionReport& r) {
   j["kappa"] = json::array();
   for (double k : r.map.kappa) j["kappa"].push_back(JsonNumber(k));
   // Per-field 2-D arrays, rows over κ, columns over ω.
-  json alpha = json::array(), lam = json::array(), mu = json::array();
+  json alpha = json::array(), lam = json::array(), mu = json::array(), rho = json::array();
   const std::size_t nw = r.map.omega.size();
   for (std::size_t ik = 0; ik < r.map.kappa.size(); ++ik) {
-    json a = json::array(), l = json::array(), m = json::array();
+    json a = json::array(), l = json::array(), m = json::array(), ro = json::array();
     for (std::size_t iw = 0; iw < nw; ++iw) {
       const RegionPoint& p = r.map.points[ik * nw + iw];
       if (!p.computed) {  // not computed before the time limit
         a.push_back(nullptr);
         l.push_back(nullptr);
         m.push_back(nullptr);
+        ro.push_back(nullptr);
         continue;
       }
+      ro.push_back(Optional(p.sampled_spectral_radius));
       a.push_back(JsonNumber(p.spectral_abscissa));
       l.push_back(Optional(p.paper_lambda_min));
       m.push_back(Optional(p.optimized_margin));
     }
     alpha.push_back(a);
+    rho.push_back(ro);
     lam.push_back(l);
     mu.push_back(m);
   }
   j["exact"]["spectral_abscissa"] = alpha;
   j["paper_certificate"]["lambda_min"] = lam;
   j["optimized_certificate"]["margin"] = mu;
+  if (!r.map.points.empty() && r.map.points.front().sampled_spectral_radius)
+    j["sampled"]["spectral_radius"] = rho;  // MATH.md §10, in sampled mode
   json bk;
   bk["found"] = r.best_kappa.found;
   bk["kappa"] = r.best_kappa.found ? JsonNumber(r.best_kappa.kappa) : json(nullptr);
@@ -89,12 +95,13 @@ std::string RegionJson(const Scenario& s, const RegionReport& r) {
 std::string RegionText(const Scenario& s, const RegionReport& r) {
   std::ostringstream o;
   o << "adrcert region: " << s.source << "\n" << PlantLine(s, s.gains);
-  int stable = 0, paper = 0, opt = 0, computed = 0;
+  int stable = 0, paper = 0, opt = 0, computed = 0, sampled = 0;
   for (const RegionPoint& p : r.map.points) {
     computed += p.computed;
     stable += p.exact_stable;
     paper += p.paper_certified;
     opt += p.optimized_certified;
+    sampled += p.sampled_stable;
   }
   o << "grid: " << r.map.omega.size() << " omega in [" << Fmt(r.map.omega.front()) << ", "
     << Fmt(r.map.omega.back()) << "] x " << r.map.kappa.size() << " kappa in ["
@@ -105,6 +112,9 @@ std::string RegionText(const Scenario& s, const RegionReport& r) {
       << "\n";
   o << "points: " << computed;
   if (computed != static_cast<int>(r.map.points.size())) o << " of " << r.map.points.size();
+  if (!r.map.points.empty() && r.map.points.front().sampled_spectral_radius)
+    o << "; sampled loop stable " << sampled << " (rho(A_d) < 1 at "
+      << Fmt(s.simulation.sample_rate) << " Hz)";
   o << "; exactly stable " << stable << "; optimized certificate " << opt << "; paper certificate "
     << paper << "\n\n";
   if (r.best_kappa.found) {

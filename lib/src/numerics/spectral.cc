@@ -18,8 +18,14 @@ void CheckSquareFinite(const Eigen::Ref<const Eigen::MatrixXd>& A) {
 
 // Parlett & Reinsch (1969) balancing with radix 2, as in LAPACK DGEBAL ('S', no permutation).
 Eigen::MatrixXd Balance(const Eigen::Ref<const Eigen::MatrixXd>& A) {
+  Eigen::VectorXd d;
+  return Balance(A, &d);
+}
+
+Eigen::MatrixXd Balance(const Eigen::Ref<const Eigen::MatrixXd>& A, Eigen::VectorXd* d) {
   Eigen::MatrixXd B = A;
   const Eigen::Index N = B.rows();
+  *d = Eigen::VectorXd::Ones(N);
   constexpr double kRadix = 2.0, kRadix2 = 4.0;
   for (int sweep = 0; sweep < 100; ++sweep) {
     bool converged = true;
@@ -42,6 +48,7 @@ Eigen::MatrixXd Balance(const Eigen::Ref<const Eigen::MatrixXd>& A) {
         converged = false;
         B.row(i) /= f;
         B.col(i) *= f;
+        (*d)[i] *= f;
       }
     }
     if (converged) break;

@@ -41,6 +41,9 @@ BandwidthResult Bandwidth(const Scenario& s, const BandwidthOptions& options) {
   r.kappa = g.kappa;
   r.T = s.plant.T;
   r.exact = StableOmegaIntervals(s.plant, g, s.compensation.w_c, options.scan);
+  if ((r.sampled_loop = SampledLoopOf(s)))
+    r.sampled =
+        SampledStableOmegaIntervals(s.plant, g, s.compensation.w_c, *r.sampled_loop, options.scan);
   r.certificate_applicable =
       s.plant.model_matches() && s.compensation.w_c == DisturbanceCompensation::kObserver;
   if (r.certificate_applicable) {

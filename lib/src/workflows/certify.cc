@@ -23,6 +23,16 @@ CertifyResult Certify(const Scenario& s) {
     r.paper.Qc = s.weights.Qc;
     r.paper.Qo = s.weights.Qo;  // status stays kNotApplicable: the theory assumes w_c = ẑ3
   }
+  if (const std::optional<SampledLoop> loop = SampledLoopOf(s)) {
+    SampledCertify sc;
+    sc.loop = *loop;
+    sc.stability = AnalyzeSampledStability(s.plant, physical, s.compensation.w_c, *loop);
+    sc.period_limit =
+        MaxStableSamplePeriod(s.plant, physical, s.compensation.w_c, loop->observer, loop->delay);
+    sc.stein =
+        SolveSteinCertificate(SampledLoopMatrix(s.plant, physical, s.compensation.w_c, *loop));
+    r.sampled = sc;
+  }
   return r;
 }
 

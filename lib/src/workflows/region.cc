@@ -11,6 +11,7 @@
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/paper_certificate.h"
+#include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/model/valid_ranges.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/workflows/scenario_models.h"
@@ -78,6 +79,7 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
   map.points.resize(static_cast<std::size_t>(nw) * nk);
   const bool applicable =
       s.plant.model_matches() && s.compensation.w_c == DisturbanceCompensation::kObserver;
+  const std::optional<SampledLoop> sampled = SampledLoopOf(s);
   std::mutex mutex;
   Deadline deadline(options.control);
   auto row = [&](int ik) {
@@ -105,6 +107,13 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
       p.spectral_abscissa =
           SpectralAbscissa(InterconnectionMatrix(s.plant, ToPhysical(g), s.compensation.w_c));
       p.exact_stable = p.spectral_abscissa < 0.0;
+      if (sampled) {
+        p.sampled_spectral_radius =
+            Eigenvalues(SampledLoopMatrix(s.plant, ToPhysical(g), s.compensation.w_c, *sampled))
+                .cwiseAbs()
+                .maxCoeff();
+        p.sampled_stable = *p.sampled_spectral_radius < 1.0;
+      }
       if (!applicable) continue;
       const Eigen::MatrixXd Q = family->Evaluate(p.omega);
       p.paper_lambda_min = SymmetricLambdaMin(Q);

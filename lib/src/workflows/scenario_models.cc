@@ -57,6 +57,11 @@ double Slope(const VectorXd& fc, double ft) {
 }
 }  // namespace
 
+std::optional<SampledLoop> SampledLoopOf(const Scenario& s) {
+  if (s.simulation.mode != SimulationSettings::Mode::kSampled) return std::nullopt;
+  return SampledLoop{1.0 / s.simulation.sample_rate, s.simulation.observer, s.simulation.delay};
+}
+
 LoopModel MakeLoopModel(const Scenario& s) {
   LoopModel m;
   if (s.disturbance.friction)

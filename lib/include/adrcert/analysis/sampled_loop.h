@@ -10,10 +10,12 @@
 /// [… ; v_prev] (7n with the delay): the sampled loop is exactly stable iff ρ(A_d) < 1.
 
 #include <Eigen/Core>
+#include <string_view>
 
 #include "adrcert/model/compensation.h"
 #include "adrcert/model/gains.h"
 #include "adrcert/model/plant.h"
+#include "adrcert/numerics/interval_search.h"
 #include "adrcert/numerics/verified.h"
 
 namespace adrcert {
@@ -56,6 +58,42 @@ struct SampledStability {
 SampledStability AnalyzeSampledStability(const Plant& plant, const PhysicalGains& gains,
                                          DisturbanceCompensation wc, const SampledLoop& loop);
 
+/// The smallest ωh the sampled ω scan starts at.
+inline constexpr double kMinOmegaPeriod = 1e-6;
+
+/// The ω where the sampled loop is stable, for the gains' κ and K̄ at a fixed period: a log
+/// scan of ρ(A_d) (options.points_per_decade; an interval narrower than one scan step can
+/// be missed, as for the continuous set) with each change bisected to
+/// options.relative_tolerance, then every interval re-decided and its ends bracketed by
+/// VerifySchur. The scan starts at max(options.lo, kMinOmegaPeriod / h): below ωh ≈ 1e-6
+/// the observer's eigenvalues lie within rounding of 1 and nothing can be proved. No
+/// interval is extended to ω → 0 (lo is that start when the first point is stable).
+IntervalSet SampledStableOmegaIntervals(const Plant& plant, const ScaledGains& gains,
+                                        DisturbanceCompensation wc, const SampledLoop& loop,
+                                        const LogScanOptions& options);
+
+/// The largest sample period h_max such that the loop is stable for every h in
+/// [range_lo, h_max] (the scan below), ZOH or Euler observer, with or without the delay.
+struct SamplePeriodLimit {
+  enum class Status {
+    kFound,               ///< h_max proved: stable at h_max, unstable within the bracket above.
+    kStableThroughout,    ///< stable up to range_hi (no limit found in the scanned range).
+    kUnstableAtSmallest,  ///< unstable already at range_lo (the continuous loop is unstable).
+    kUndecided,           ///< the verdicts near the limit could not be proved.
+  };
+  Status status = Status::kUndecided;
+  double period = 0.0;    ///< h_max [s] (range_hi when stable throughout; 0 when none).
+  IntervalSet intervals;  ///< every stable h interval in the scanned range.
+  double range_lo = 0.0, range_hi = 0.0;
+};
+/// "found", "stable_throughout_range", "unstable_at_smallest_period", "undecided".
+std::string_view ToString(SamplePeriodLimit::Status s);
+/// Scans h over [1e-4, 1e2]/r, r = max(K1, 1/min T) the loop's fastest rate, 40 points per
+/// decade, ends bisected to 1e-8 relative and proved by VerifySchur.
+SamplePeriodLimit MaxStableSamplePeriod(const Plant& plant, const PhysicalGains& gains,
+                                        DisturbanceCompensation wc, ObserverDiscretization observer,
+                                        bool delay);
+
 /// A discrete Lyapunov certificate V(ξ) = ξᵀPξ of the sampled loop: P solves
 /// A_dᵀPA_d − P = −I (SolveDiscreteLyapunov); certified when P ≻ 0 and P − A_dᵀPA_d ⪰ c I
 /// with c > 0 are proved (verified.h), and then V(ξ_{k+1}) ≤ ρ_V² V(ξ_k) with
@@ -64,6 +102,8 @@ struct SteinCertificate {
   bool certified = false;
   Eigen::MatrixXd P;
   double decay_per_sample = 1.0;  ///< ρ_V < 1 when certified (1 otherwise).
+  /// c / λ_max(P): V(ξ_{k+1}) ≤ (1 − margin) V(ξ_k), accurate where ρ_V rounds to 1.
+  double margin = 0.0;
   double relative_residual = 0.0;
 };
 SteinCertificate SolveSteinCertificate(const Eigen::Ref<const Eigen::MatrixXd>& Ad);

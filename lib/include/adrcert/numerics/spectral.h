@@ -11,6 +11,8 @@ namespace adrcert {
 /// eigenvalues are unchanged, but their computed values are far more accurate for the
 /// closed-loop matrices here whose entries range from 1/T to ω³.
 Eigen::MatrixXd Balance(const Eigen::Ref<const Eigen::MatrixXd>& A);
+/// The same, also returning the diagonal of D (powers of 2: D⁻¹AD is exact).
+Eigen::MatrixXd Balance(const Eigen::Ref<const Eigen::MatrixXd>& A, Eigen::VectorXd* d);
 
 /// All eigenvalues of A (balanced, then Eigen's real Schur QR).
 /// @throws std::invalid_argument if A is not square or not finite.

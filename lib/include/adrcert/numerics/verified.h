@@ -21,6 +21,8 @@
 #include <optional>
 #include <string_view>
 
+#include "adrcert/numerics/interval_search.h"
+
 namespace adrcert {
 
 /// The unit roundoff u = 2⁻⁵³ of double precision.
@@ -64,6 +66,11 @@ struct HurwitzVerdict {
 };
 /// "stable", "unstable", "undecided".
 std::string_view ToString(HurwitzVerdict::Decision d);
+
+/// The verdict as an interval search's verified predicate (interval_search.h).
+inline Verified AsVerified(const HurwitzVerdict& v) {
+  return v.stable() ? Verified::kYes : v.unstable() ? Verified::kNo : Verified::kUndecided;
+}
 
 /// The name of the method behind VerifyHurwitz's decisions (reported in JSON).
 inline constexpr std::string_view kHurwitzMethod = "lyapunov_inertia";

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "adrcert/analysis/certificate_search.h"
+#include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/model/scenario.h"
 #include "adrcert/numerics/interval_search.h"
 
@@ -32,7 +33,11 @@ struct BandwidthResult {
   IntervalSet paper;      ///< ω where Q_Y1 ≻ 0 with the scenario's weights (§6).
   IntervalSet optimized;  ///< ω where an optimized block-diagonal certificate exists (§7).
   bool certificate_applicable = true;  ///< false when B0 ≠ B or w_c is off.
-  std::vector<std::string> warnings;   ///< NumericalWarnings of the plant and gains.
+  /// When simulation.mode is "sampled": the ω where the sampled loop (§10) is stable, at
+  /// the scenario's period, observer and delay (same scan options as `exact`).
+  std::optional<IntervalSet> sampled;
+  std::optional<SampledLoop> sampled_loop;
+  std::vector<std::string> warnings;  ///< NumericalWarnings of the plant and gains.
 };
 
 /// @throws std::invalid_argument when the options are invalid.

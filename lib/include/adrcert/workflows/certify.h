@@ -9,10 +9,19 @@
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/paper_certificate.h"
+#include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/model/scenario.h"
 #include "adrcert/workflows/crosscheck.h"
 
 namespace adrcert {
+
+/// The sampled loop at the scenario's gains (MATH.md §10).
+struct SampledCertify {
+  SampledLoop loop;
+  SampledStability stability;      ///< ρ(A_d) and the proved verdict.
+  SamplePeriodLimit period_limit;  ///< the largest period keeping these gains stable.
+  SteinCertificate stein;  ///< A_dᵀPA_d − P = −I, verified, with its decay per sample.
+};
 
 /// Everything `certify` reports at the scenario's (ω, κ).
 struct CertifyResult {
@@ -21,7 +30,8 @@ struct CertifyResult {
   PaperCertificate paper;          ///< with the scenario's Q̄c, Q̄o; certificates assume w_c on.
   OptimizedCertificate optimized;  ///< the optimized block-diagonal certificate (MATH.md §7).
   CertifiedBounds bounds;          ///< MATH.md §8 for `optimized` (and a bound-tuned one).
-  std::vector<std::string> warnings;  ///< NumericalWarnings of the plant and gains.
+  std::vector<std::string> warnings;      ///< NumericalWarnings of the plant and gains.
+  std::optional<SampledCertify> sampled;  ///< when simulation.mode is "sampled".
 };
 
 /// The certificate is searched once and passed on to the bounds.

@@ -58,6 +58,10 @@ struct RegionPoint {
   bool optimized_certified = false;
   /// False for the points of κ rows not computed before a time limit (all else unset).
   bool computed = false;
+  /// In sampled mode (simulation.mode "sampled"): ρ(A_d) of the sampled loop (MATH.md §10,
+  /// a double-precision estimate like spectral_abscissa) and whether it is < 1.
+  std::optional<double> sampled_spectral_radius;
+  bool sampled_stable = false;
 };
 
 struct RegionMap {

@@ -3,7 +3,10 @@
 /// A Scenario taken apart into what the analyses and the simulator consume: the loop's
 /// nonlinear models, the simulation request and the inputs of the perturbation bounds.
 
+#include <optional>
+
 #include "adrcert/analysis/bound_inputs.h"
+#include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/model/loop_model.h"
 #include "adrcert/model/scenario.h"
 #include "adrcert/simulation/simulation.h"
@@ -16,6 +19,10 @@ namespace adrcert {
 /// @throws std::invalid_argument naming the field ("plant.T[0]", "disturbance.q…"), the
 ///         value and the valid range.
 void ValidateScenario(const Scenario& scenario);
+
+/// The scenario's sampled loop (MATH.md §10) when `simulation.mode` is "sampled": period
+/// 1/sample_rate, its observer discretization and delay; empty in continuous mode.
+std::optional<SampledLoop> SampledLoopOf(const Scenario& scenario);
 
 /// The scenario's models: disturbance.friction as h(x2); compensation.h_u as h1 (estimate,
 /// from ẑ2) or h2 (reference, from xd'), with the compensation's fc, ft; disturbance.q.
