@@ -15,7 +15,7 @@ ensure_packages clang-16 libfuzzer-16-dev cmake make libeigen3-dev libnlopt-dev 
   libnlopt-cxx-dev nlohmann-json3-dev libboost-dev liblapack-dev libblas-dev
 
 jobs="$(nproc 2>/dev/null || echo 2)"
-cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" \
   -DCMAKE_CXX_COMPILER=clang++-16 -DADRCERT_BUILD_FUZZ=ON \
   -DADRCERT_BUILD_CLI=OFF -DADRCERT_BUILD_TESTS=OFF -DADRCERT_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-fuzz -j "$jobs" --target adrcert_scenario_fuzz
