@@ -45,8 +45,7 @@ void RunContinuous(const RunContext& c, SimulationResult& res) {
   const int n = L.n;
   // Evaluation grid: ≥ 2e4 points, and 20 per fastest time scale (observer 1/(3ω), lag T,
   // reference frequency), with the output times on it.
-  double fastest = std::max(req.gains.omega * 3.0, req.plant.T.cwiseInverse().maxCoeff());
-  for (const AxisTrajectory& a : req.trajectory.axes()) fastest = std::max(fastest, a.omega);
+  const double fastest = FastestRate(req);
   double dt = std::min(set.t_final / 2e4, 0.05 / fastest);
   dt = std::max(dt, set.t_final / 2e6);
   // Output times on the grid: dt is shortened to dt_out/k. An output interval beyond 2e6

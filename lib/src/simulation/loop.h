@@ -211,6 +211,14 @@ inline double Simpson(const std::vector<double>& f, double dt) {
   return sum;
 }
 
+// The loop's fastest rate [1/s]: the observer (3ω), the lag (1/T), the reference frequency.
+// It sets the continuous mode's evaluation grid and bounds its work.
+inline double FastestRate(const SimulationRequest& req) {
+  double fastest = std::max(3.0 * req.gains.omega, req.plant.T.cwiseInverse().maxCoeff());
+  for (const AxisTrajectory& a : req.trajectory.axes()) fastest = std::max(fastest, a.omega);
+  return fastest;
+}
+
 inline State InitialState(const SimulationRequest& req, int blocks) {
   const int n = req.plant.n();
   const SimulationSettings& s = req.settings;

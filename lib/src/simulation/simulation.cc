@@ -50,8 +50,7 @@ std::string SimulationWorkError(const SimulationRequest& req) {
              "): expected t_final * sample_rate * substeps <= " + Num(ranges::kMaxSampledSteps) +
              " plant steps (got " + Num(steps) + ")";
   } else {
-    double fastest = std::max(3.0 * req.gains.omega, req.plant.T.cwiseInverse().maxCoeff());
-    for (const AxisTrajectory& a : req.trajectory.axes()) fastest = std::max(fastest, a.omega);
+    const double fastest = internal::FastestRate(req);
     if (s.t_final * fastest > ranges::kMaxContinuousTimeScales)
       return "simulation.t_final = " + Num(s.t_final) + ": expected t_final * " + Num(fastest) +
              " 1/s (the loop's fastest rate: 3 omega, 1/T, the reference frequency) <= " +

@@ -227,7 +227,7 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi, double max_second
     out.note = cut ? "no kappa certified before the time limit"
                    : "no kappa in the range certifies any omega";
   }
-  if (std::isfinite(max_seconds) && deadline.Passed()) out.time_limited = true;
+  out.time_limited = deadline.Passed();  // never true without a budget
   out.found = best_v > 0.0;
   out.kappa = std::exp(best_z);
   if (out.found && (out.kappa <= lo * (1 + 1e-3) || out.kappa >= hi * (1 - 1e-3)))

@@ -111,7 +111,7 @@ TuneResult Tune(const Scenario& s, TuneObjective obj, const RunControl& control)
     out.note = "grid cut at the time limit; no polish";
   else
     out.note = internal::RunNlopt(o, z, v, "NLopt Subplex");
-  if (std::isfinite(control.max_seconds) && deadline.Passed()) out.status = RunStatus::kTimeLimit;
+  if (deadline.Passed()) out.status = RunStatus::kTimeLimit;  // never without a budget
   if (v < best) {
     best = v;
     bz = z[0];
