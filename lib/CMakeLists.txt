@@ -31,6 +31,7 @@ add_library(adrcert
   src/numerics/damped_newton.cc
   src/numerics/verified.cc
   src/numerics/run_control.cc
+  src/numerics/lmi_barrier.cc
   # analysis: exact stability, certificates, bounds
   src/analysis/error_dynamics.cc
   src/analysis/interconnection.cc
@@ -43,6 +44,7 @@ add_library(adrcert
   src/analysis/certificate_search.cc
   src/analysis/lyapunov_bounds.cc
   src/analysis/peak_bound.cc
+  src/analysis/value_bound.cc
   # simulation
   src/simulation/simulation.cc
   src/simulation/continuous.cc

@@ -29,6 +29,7 @@ add_executable(adrcert_tests
   run_control_test.cc
   hostile_input_test.cc
   sampled_loop_test.cc
+  value_bound_test.cc
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main
   nlohmann_json::nlohmann_json adrcert_warnings ${CSDP_LIBRARY} LAPACK::LAPACK)
@@ -56,7 +57,8 @@ add_test(NAME consumer_find_package
 # The labels are set after gtest_discover_tests' own include file has defined the tests.
 set(ADRCERT_SLOW_TESTS
   Bounds.PredictionsHoldOverRandomCertifiedScenarios
-  CertificateSearch.NeverCertifiesAnUnstableLoop)
+  CertificateSearch.NeverCertifiesAnUnstableLoop
+  ValueBound.SoundOverRandomFrictionScenarios)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/slow_labels.cmake
   "set_tests_properties(${ADRCERT_SLOW_TESTS} PROPERTIES LABELS slow)\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES

@@ -235,14 +235,20 @@ TEST(Bounds, NoLyapunovBoundFromRoundOff) {
   EXPECT_FALSE(cb.ultimate_zeta.has_value());
 }
 
-// Outside its theory (w_c off) the tight bound is not applicable, with the reason.
+// Outside its theory (w_c off) the derivative route is not applicable, with the reason;
+// the value route of MATH.md §12 covers it and is sound against the simulation.
 TEST(Bounds, TightBoundNotApplicableWithCompensationOff) {
   Scenario s = DefaultScenario();
   s.compensation.w_c = DisturbanceCompensation::kOff;
   s.simulation.t_final = 2.0;
   const CrosscheckResult r = Crosscheck(s, false);
-  EXPECT_EQ(r.peak.status, PeakBound::Status::kNotApplicable);
-  EXPECT_NE(r.peak.note.find("w_c = z3 and B_model = B"), std::string::npos) << r.peak.note;
+  EXPECT_EQ(r.derivative_peak.status, PeakBound::Status::kNotApplicable);
+  EXPECT_NE(r.derivative_peak.note.find("w_c = z3 and B_model = B"), std::string::npos)
+      << r.derivative_peak.note;
+  if (r.value.stable) {
+    EXPECT_EQ(r.peak.status, PeakBound::Status::kValueBounded);
+    EXPECT_EQ(r.peak.routes.front(), "value");
+  }
   Plant p = DefaultScenario().plant;
   p.B_model(0, 0) = 1.5;
   const PeakBound pb = ComputePeakBound(p, DefaultScenario().gains, BoundInputs{});

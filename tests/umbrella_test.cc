@@ -54,6 +54,11 @@ TEST(Umbrella, StatusNames) {
   EXPECT_EQ(ToString(PeakBound::Status::kExact), "exact");
   EXPECT_EQ(ToString(PeakBound::Status::kSmallGain), "small_gain");
   EXPECT_EQ(ToString(PeakBound::Status::kNotApplicable), "not_applicable");
+  EXPECT_EQ(ToString(PeakBound::Status::kValueBounded), "value_bounded");
+  EXPECT_EQ(ToString(EllipsoidBound::Status::kVerified), "verified");
+  EXPECT_EQ(ToString(EllipsoidBound::Status::kNotFound), "not_found");
+  EXPECT_EQ(ToString(EllipsoidBound::Status::kUnverified), "unverified");
+  EXPECT_EQ(ToString(EllipsoidBound::Status::kNotApplicable), "not_applicable");
   EXPECT_EQ(ToString(NewtonStep::Status::kNoAscent), "no_ascent");
   EXPECT_EQ(ToString(CertificateVerification::Status::kBlocksNotPositiveDefinite),
             "blocks_not_positive_definite");

@@ -148,16 +148,21 @@ void ExponentialL1(const MatrixXd& A, const MatrixXd& G, int n, double alpha, do
 }
 
 ImpulseL1 ComputeImpulseL1(const Plant& plant, const PhysicalGains& gains, L1Method method) {
-  const int n = plant.n(), N = 6 * n, m = 2 * n;
+  return ComputeImpulseL1(ErrorDynamicsMatrix(plant, gains), PeakInputMatrix(plant), plant.n(),
+                          method);
+}
+
+ImpulseL1 ComputeImpulseL1(const MatrixXd& A, const MatrixXd& G, int n, L1Method method) {
+  const int N = static_cast<int>(A.rows()), m = static_cast<int>(G.cols());
+  if (A.cols() != N || G.rows() != N || n < 1 || n > N)
+    throw std::invalid_argument("ComputeImpulseL1: A must be square, G have A's rows, n <= rows");
   ImpulseL1 out;
-  const MatrixXd A = ErrorDynamicsMatrix(plant, gains);
   const double alpha = SpectralAbscissa(A);
   // The L1 norms are finite only for a Hurwitz A: proved, not read off the sign of α.
   out.stable = alpha < 0.0 && VerifyHurwitz(A).stable();
   out.crossings.assign(n * m, {});
   out.initial_sign.assign(n, std::vector<double>(m, 0.0));
   if (!out.stable) return out;
-  const MatrixXd G = PeakInputMatrix(plant);
   // Initial signs of the e1 responses: g_ij(0+) ≈ (A G)_ij t + … ; take the first nonzero
   // Taylor term.
   {
@@ -208,8 +213,8 @@ ImpulseL1 ComputeImpulseL1(const Plant& plant, const PhysicalGains& gains, L1Met
 }
 
 std::string_view ToString(PeakBound::Status s) {
-  // In declaration order: kExact, kSmallGain, kNotApplicable.
-  return NameByIndex(s, {"exact", "small_gain", "not_applicable"});
+  // In declaration order: kExact, kSmallGain, kNotApplicable, kValueBounded.
+  return NameByIndex(s, {"exact", "small_gain", "not_applicable", "value_bounded"});
 }
 
 PeakBound ComputePeakBound(const Plant& plant, const ScaledGains& g, const BoundInputs& in) {
@@ -274,10 +279,15 @@ PeakBound ComputePeakBound(const Plant& plant, const ScaledGains& g, const Bound
 
 double WorstCasePeak(const Plant& plant, const PhysicalGains& gains, const ImpulseL1& l1,
                      const VectorXd& wbar, int axis) {
-  const int n = plant.n(), N = 6 * n, m = 2 * n;
+  return WorstCasePeak(ErrorDynamicsMatrix(plant, gains), PeakInputMatrix(plant), l1, wbar, axis);
+}
+
+double WorstCasePeak(const MatrixXd& A, const MatrixXd& G, const ImpulseL1& l1,
+                     const VectorXd& wbar, int axis) {
+  const int N = static_cast<int>(A.rows()), m = static_cast<int>(G.cols());
   if (!l1.stable) throw std::invalid_argument("WorstCasePeak: the loop is unstable");
-  const MatrixXd A = ErrorDynamicsMatrix(plant, gains);
-  const MatrixXd G = PeakInputMatrix(plant);
+  if (wbar.size() != m || axis < 0 || axis >= static_cast<int>(l1.initial_sign.size()))
+    throw std::invalid_argument("WorstCasePeak: input bounds or axis out of range");
   const double T = l1.horizon;
   // w_j(t) = w̄_j sign(g_ij(T − t)): switching times T − crossings, in increasing order.
   std::vector<double> switches{0.0, T};

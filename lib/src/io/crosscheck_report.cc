@@ -21,6 +21,23 @@ std::string CrosscheckJson(const Scenario& s, const CrosscheckResult& r) {
   pr["peak_e1"] = peak ? JsonVector(r.peak.peak_e1) : json(nullptr);
   pr["peak_status"] = ToString(r.peak.status);
   pr["peak_note"] = r.peak.note;
+  pr["peak_routes"] = peak ? json(r.peak.routes) : json(nullptr);
+  {
+    // The routes of the tight bound one by one (MATH.md §8, §12).
+    json routes;
+    const bool d = r.derivative_peak.status != PeakBound::Status::kNotApplicable;
+    routes["derivative_e1"] = d ? JsonVector(r.derivative_peak.peak_e1) : json(nullptr);
+    routes["value_e1"] = r.value.value_e1.size() ? JsonVector(r.value.value_e1) : json(nullptr);
+    routes["value_reference_route"] =
+        r.value.value_e1.size() ? json(r.value.reference_route) : json(nullptr);
+    const bool sp = r.value.split.status == EllipsoidBound::Status::kVerified;
+    routes["delta_split"] = {{"status", ToString(r.value.split.status)},
+                             {"peak_e1", sp ? JsonVector(r.value.split.peak_e1) : json(nullptr)},
+                             {"decay_rate", sp ? JsonVector(r.value.split.alpha) : json(nullptr)},
+                             {"vertices", r.value.split.vertices},
+                             {"note", r.value.split.note}};
+    pr["peak_routes_detail"] = routes;
+  }
   j["predicted"] = pr;
   json sim;
   sim["status"] = ToString(r.simulated.status);
@@ -48,9 +65,11 @@ std::string CrosscheckJson(const Scenario& s, const CrosscheckResult& r) {
   j["sound"] = r.sound;
   j["warnings"] = r.warnings;
   if (r.worst_case_e1) {
-    j["worst_case"] = {{"peak_e1", JsonVector(*r.worst_case_e1)},
-                       {"fraction_of_peak_bound",
-                        peak ? vec_ratio(*r.worst_case_e1, r.peak.peak_e1) : json(nullptr)}};
+    const bool d = r.derivative_peak.status != PeakBound::Status::kNotApplicable;
+    j["worst_case"] = {
+        {"peak_e1", JsonVector(*r.worst_case_e1)},
+        {"fraction_of_peak_bound",
+         d ? vec_ratio(*r.worst_case_e1, r.derivative_peak.peak_e1) : json(nullptr)}};
   }
   j["scenario"] = ScenarioJson(s, s.gains);
   return Dump(j);
@@ -92,7 +111,7 @@ std::string CrosscheckText(const Scenario& s, const CrosscheckResult& r) {
     o << "\n";
   };
   o << "predicted limsup |e1| per axis [x1 unit]:\n";
-  line("tight peak bound (L1 norm):    ",
+  line("tight peak bound (L1/ellipse): ",
        r.peak.status != PeakBound::Status::kNotApplicable
            ? std::optional<Eigen::VectorXd>(r.peak.peak_e1)
            : std::nullopt,

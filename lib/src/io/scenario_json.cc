@@ -257,12 +257,14 @@ void ParseDisturbance(const json& j, Scenario& s) {
   const int n = s.n();
   if (j.contains("friction")) {
     const json& f = j["friction"];
-    CheckObject(f, "disturbance.friction", {"fc", "ft"});
+    CheckObject(f, "disturbance.friction", {"fc", "ft", "paper_sign"});
     Friction fr;
     if (!f.contains("fc")) Fail("disturbance.friction.fc", "missing", "the Coulomb level per axis");
     fr.fc = AxisVector(f["fc"], "disturbance.friction.fc", n, ranges::kLevel);
     if (f.contains("ft"))
       fr.ft = internal::ReadNumber(f["ft"], "disturbance.friction.ft", ranges::kSteepness);
+    if (f.contains("paper_sign") && Bool(f["paper_sign"], "disturbance.friction.paper_sign"))
+      fr.sign = FrictionSign::kPaperPrinted;
     s.disturbance.friction = fr;
   }
   if (j.contains("q")) s.disturbance.q = QSignal(j["q"], "disturbance.q", n);

@@ -13,8 +13,12 @@ namespace {
 // ---- continuous mode --------------------------------------------------------------------
 struct ContinuousSystem {
   const Loop* L;
+  const RunContext* ctx;
+  long long* evaluations;  // the budget is also checked here: a stiff loop can take
+                           // millions of steps between two grid points
   // s = [x1 x2 u z1 z2 z3] (6n).
   void operator()(const State& s, State& ds, double t) const {
+    if (DeadlinePassed(*ctx, (*evaluations)++, t)) throw TimeLimitReached{t};
     const Loop& l = *L;
     const int n = l.n;
     const double *x1 = &s[0], *x2 = &s[n], *u = &s[2 * n], *z1 = &s[3 * n], *z2 = &s[4 * n],
@@ -58,8 +62,8 @@ void RunContinuous(const RunContext& c, SimulationResult& res) {
     dt = dt_out / static_cast<double>(per_out);
   }
   State x = InitialState(req, 6);
-  ContinuousSystem sys{&L};
-  long long k = 0;
+  long long k = 0, evaluations = 1;
+  ContinuousSystem sys{&L, &c, &evaluations};
   // ISE and ISC by Simpson's rule on the evaluation grid (not as ODE states, whose
   // absolute tolerance would swamp integrals of small errors).
   std::vector<std::vector<double>> e1sq(n), vsq(n);

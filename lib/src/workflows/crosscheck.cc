@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/numerical_warnings.h"
@@ -15,6 +17,55 @@ using Eigen::VectorXd;
 namespace {
 bool TheoryApplies(const Scenario& s) {
   return s.compensation.w_c == DisturbanceCompensation::kObserver && s.plant.model_matches();
+}
+
+// Per axis the smallest valid bound of the three routes; the note says which.
+PeakBound CombinePeakBounds(const PeakBound& derivative, const ValueBoundedPeak& value, int n) {
+  PeakBound out;
+  out.l1 = value.l1;
+  out.loop_gain = derivative.loop_gain;
+  const bool has_derivative = derivative.status != PeakBound::Status::kNotApplicable;
+  const bool has_value = value.value_e1.size() == n;
+  const bool has_split =
+      value.split.status == EllipsoidBound::Status::kVerified && value.split.peak_e1.size() == n;
+  if (!has_derivative && !has_value) {
+    out.note = "the exogenous-input loop is not proved stable: no bound";
+    return out;
+  }
+  out.peak_e1.resize(n);
+  out.routes.assign(static_cast<std::size_t>(n), "");
+  for (int i = 0; i < n; ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    std::string route;
+    auto take = [&](bool ok, double v, const char* name) {
+      if (ok && v < best) {
+        best = v;
+        route = name;
+      }
+    };
+    take(has_derivative, has_derivative ? derivative.peak_e1[i] : 0.0, "derivative");
+    take(has_value, has_value ? value.value_e1[i] : 0.0, "value");
+    take(has_split, has_split ? value.split.peak_e1[i] : 0.0, "delta_split");
+    out.peak_e1[i] = best;
+    out.routes[static_cast<std::size_t>(i)] = route;
+  }
+  const bool only_derivative = std::all_of(out.routes.begin(), out.routes.end(),
+                                           [](const std::string& r) { return r == "derivative"; });
+  out.status = only_derivative ? derivative.status : PeakBound::Status::kValueBounded;
+  std::string note = "per axis the smallest of: derivative route (" + derivative.note +
+                     "); value route (sup bounds of h + q, h_u and xd'' or xd(3) through the "
+                     "exogenous-input loop, MATH.md §12); delta-split (" +
+                     std::string(ToString(value.split.status)) +
+                     (value.split.note.empty() ? "" : ": " + value.split.note) + "). Used:";
+  for (int i = 0; i < n; ++i) {
+    const std::string& r = out.routes[static_cast<std::size_t>(i)];
+    note += " axis " + std::to_string(i) + " " + r;
+    if (r == "value" && static_cast<int>(value.reference_route.size()) == n)
+      note += " (reference by " + value.reference_route[static_cast<std::size_t>(i)] + " route)";
+    note += i + 1 < n ? "," : ".";
+  }
+  out.note = note;
+  return out;
 }
 }  // namespace
 
@@ -50,15 +101,29 @@ CrosscheckResult Crosscheck(const Scenario& s, bool worst_case, const RunControl
   CheckAxisBudget(s, kMaxAxesCertificate, "crosscheck");
   ValidateScenario(s);
   CrosscheckResult out;
+  const int n = s.n();
   out.warnings = NumericalWarnings(s.plant, s.gains);
   out.lyapunov = ComputeCertifiedBounds(s);
-  if (TheoryApplies(s)) {
-    out.peak = ComputePeakBound(s.plant, s.gains, out.lyapunov.inputs);
+  if (s.simulation.mode == SimulationSettings::Mode::kSampled) {
+    out.derivative_peak.note = out.peak.note =
+        "not applicable: the tight bounds are for the continuous loop; the sampled loop's "
+        "(MATH.md §10) is not implemented";
   } else {
-    out.peak.note =
-        "not applicable: the tight bound's error dynamics (MATH.md §2) assume w_c = z3 and "
-        "B_model = B";
+    if (TheoryApplies(s)) {
+      out.derivative_peak = ComputePeakBound(s.plant, s.gains, out.lyapunov.inputs);
+    } else {
+      out.derivative_peak.note =
+          "not applicable: its error dynamics (MATH.md §2) assume w_c = z3 and B_model = B";
+    }
+    ValueBoundInputs vin = DeriveValueBoundInputs(s);
+    if (out.derivative_peak.l1.stable && out.derivative_peak.l1.converged) {
+      vin.reference_l1 = out.derivative_peak.l1.norms.topLeftCorner(n, n);
+      vin.xd3 = out.lyapunov.inputs.xd3;
+    }
+    out.value = ComputeValueBoundedPeak(s.plant, s.physical(), s.compensation.w_c, vin);
+    out.peak = CombinePeakBounds(out.derivative_peak, out.value, n);
   }
+
   SimulationRequest request = MakeSimulationRequest(s);
   request.control = control;
   out.simulated = Simulate(request);
@@ -67,12 +132,12 @@ CrosscheckResult Crosscheck(const Scenario& s, bool worst_case, const RunControl
         AnalyzeExactStability(s.plant, s.physical(), s.compensation.w_c).spectral_abscissa;
     out.transient_factor = std::exp(std::min(alpha * 0.75 * s.simulation.t_final, 700.0));
   }
-  if (worst_case && out.peak.l1.stable) {
-    const int n = s.n();
+  if (worst_case && out.derivative_peak.l1.stable && out.derivative_peak.l1.converged) {
     VectorXd wbar(2 * n);
     wbar << out.lyapunov.inputs.xd3, out.lyapunov.inputs.z3rate;
     VectorXd wc(n);
-    for (int i = 0; i < n; ++i) wc[i] = WorstCasePeak(s.plant, s.physical(), out.peak.l1, wbar, i);
+    for (int i = 0; i < n; ++i)
+      wc[i] = WorstCasePeak(s.plant, s.physical(), out.derivative_peak.l1, wbar, i);
     out.worst_case_e1 = wc;
   }
   const SimulationResult& r = out.simulated;

@@ -64,16 +64,19 @@ std::optional<SampledLoop> SampledLoopOf(const Scenario& s) {
 
 LoopModel MakeLoopModel(const Scenario& s) {
   LoopModel m;
+  // The compensation mirrors the plant's friction model, sign included (MATH.md §9).
+  const FrictionSign sign =
+      s.disturbance.friction ? s.disturbance.friction->sign : FrictionSign::kOpposesMotion;
   if (s.disturbance.friction)
-    m.h = FrictionFunction(s.disturbance.friction->fc, s.disturbance.friction->ft);
+    m.h = FrictionFunction(s.disturbance.friction->fc, s.disturbance.friction->ft, sign);
   switch (s.compensation.h_u) {
     case HuDesign::kNone:
       break;
     case HuDesign::kReference:
-      m.h2 = FrictionFunction(s.compensation.fc, s.compensation.ft);
+      m.h2 = FrictionFunction(s.compensation.fc, s.compensation.ft, sign);
       break;
     case HuDesign::kEstimate:
-      m.h1 = FrictionFunction(s.compensation.fc, s.compensation.ft);
+      m.h1 = FrictionFunction(s.compensation.fc, s.compensation.ft, sign);
       break;
   }
   if (s.disturbance.q) m.q = SumOfSines(s.disturbance.q->components);
@@ -132,6 +135,28 @@ BoundInputs DeriveBoundInputs(const Scenario& s) {
   const DerivativeBounds& d = in.d;
   in.exogenous =
       d.h1a == 0 && d.h1b == 0 && d.h2a == 0 && d.h2b == 0 && d.qz1 == 0 && d.qz2 == 0 && d.qu == 0;
+  return in;
+}
+
+ValueBoundInputs DeriveValueBoundInputs(const Scenario& s) {
+  ValueBoundInputs in;
+  const int n = s.n();
+  in.feedforward.resize(n);
+  for (int i = 0; i < n; ++i) in.feedforward[i] = Trajectory({s.trajectory.axes()[i]}).Bounds()[2];
+  const VectorXd q = s.disturbance.q ? s.disturbance.q->AmplitudeBound() : VectorXd::Zero(n);
+  const std::optional<Friction>& f = s.disturbance.friction;
+  const VectorXd fc = f ? f->fc : VectorXd::Zero(n);
+  in.plant = fc + q;
+  in.compensation =
+      s.compensation.h_u == HuDesign::kNone ? VectorXd::Zero(n) : VectorXd(s.compensation.fc);
+  if (f && f->sign == FrictionSign::kOpposesMotion && f->fc.maxCoeff() > 0.0) {
+    in.slope = f->fc * f->ft;
+    const bool mirror = s.compensation.h_u == HuDesign::kReference && s.compensation.ft == f->ft &&
+                        s.compensation.fc == f->fc;
+    in.split_feedforward = mirror ? VectorXd(in.feedforward + fc) : in.feedforward;
+    in.split_plant = mirror ? q : in.plant;
+    in.split_compensation = mirror ? VectorXd::Zero(n) : in.compensation;
+  }
   return in;
 }
 

@@ -18,7 +18,7 @@
 
 namespace adrcert {
 
-/// L1 norms ∫₀^∞ |e_kᵀ e^{At} G e_j| dt for all 6n outputs k and 2n inputs j, computed by
+/// L1 norms ∫₀^∞ |e_kᵀ e^{At} G e_j| dt for all outputs k and inputs j, computed by
 /// integrating X' = AX, s' = |X| with Odeint's adaptive Dormand–Prince 5(4) (rtol 1e-10)
 /// until ‖X(t)‖ has decayed below 1e-12 of its peak: relative accuracy ~1e-7 on the
 /// integrals, the tail beyond the horizon below 1e-10 of the total.
@@ -29,7 +29,7 @@ struct ImpulseL1 {
   /// "dopri5", or "exponential" (exact e^{Ah} steps on a doubling grid, Simpson on |X|)
   /// for stiff A (fastest decay rate > 1e4·|α|) or when Dormand–Prince needs over 4e6 steps.
   std::string method;
-  Eigen::MatrixXd norms;  ///< 6n × 2n.
+  Eigen::MatrixXd norms;  ///< outputs × inputs (6n × 2n for the error dynamics of §2).
   double horizon = 0.0;   ///< integration end time [s].
   int steps = 0;
   /// Sign changes of the impulse responses of the e1 outputs (axis i, input j), for the
@@ -44,20 +44,31 @@ Eigen::MatrixXd PeakInputMatrix(const Plant& plant);
 enum class L1Method { kAuto, kDopri5, kExponential };
 ImpulseL1 ComputeImpulseL1(const Plant& plant, const PhysicalGains& gains,
                            L1Method method = L1Method::kAuto);
+/// The same for any x' = Ax + Gw: norms is rows(A) × cols(G); the first n outputs are the
+/// "e1" rows whose sign changes are recorded (for the worst-case input).
+/// @throws std::invalid_argument on inconsistent sizes.
+ImpulseL1 ComputeImpulseL1(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, int n,
+                           L1Method method = L1Method::kAuto);
 
 struct PeakBound {
   enum class Status {
     kExact,          ///< exogenous inputs (h ≡ 0, q = q(t)): the bound is tight.
     kSmallGain,      ///< state-dependent terms, closed by a small-gain step (gain < 1).
     kNotApplicable,  ///< unstable loop, or small-gain loop gain ≥ 1.
+    /// The minimum over the routes of MATH.md §12 (value-bounded inputs, δ-split) and the
+    /// above; `routes` names the one each axis took.
+    kValueBounded,
   };
   Status status = Status::kNotApplicable;
   Eigen::VectorXd peak_e1;  ///< per axis (when applicable).
   double loop_gain = 0.0;   ///< small-gain loop gain (0 for exogenous inputs).
+  /// Per axis, the route of the reported bound: "derivative" (this file's), "value" or
+  /// "delta_split" (value_bound.h). Empty when not applicable.
+  std::vector<std::string> routes;
   std::string note;
   ImpulseL1 l1;
 };
-/// "exact", "small_gain", "not_applicable".
+/// "exact", "small_gain", "not_applicable", "value_bounded".
 std::string_view ToString(PeakBound::Status s);
 
 /// The tight peak bound on |e1_i| (limsup over t) for the bounds `in` (per-axis xd3,
@@ -68,6 +79,9 @@ PeakBound ComputePeakBound(const Plant& plant, const ScaledGains& gains, const B
 /// sign(g_ij(T − t)) on [0, T], T = the L1 horizon, and returns e1_i(T) (an independent
 /// Odeint integration; equals the tight bound up to the tail beyond T).
 double WorstCasePeak(const Plant& plant, const PhysicalGains& gains, const ImpulseL1& l1,
+                     const Eigen::VectorXd& input_bounds, int axis);
+/// The same for any x' = Ax + Gw and its ImpulseL1 (output `axis` among its first n rows).
+double WorstCasePeak(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const ImpulseL1& l1,
                      const Eigen::VectorXd& input_bounds, int axis);
 
 }  // namespace adrcert

@@ -20,13 +20,18 @@ struct DisturbanceSignal {
   [[nodiscard]] Eigen::VectorXd RateBound() const;
 };
 
+/// Coulomb friction h(x2) = −fc·tanh(ft·x2) (MATH.md §9): it opposes motion, |h| ≤ fc, and
+/// its slope lies in [−fc·ft, 0].
 struct Friction {
   Eigen::VectorXd fc;  ///< Coulomb level per axis, ≥ 0.
   double ft = 1e3;     ///< steepness, > 0 (paper: 1e3).
+  /// "paper_sign": true flips the plant's friction and every compensation model h_u to the
+  /// paper's printed +fc·tanh (anti-friction); for reproducing the paper's plant only.
+  FrictionSign sign = FrictionSign::kOpposesMotion;
 };
 
 struct Disturbance {
-  std::optional<Friction> friction;    ///< h(x2) = fc·tanh(ft·x2) acting on the plant.
+  std::optional<Friction> friction;    ///< h(x2) = −fc·tanh(ft·x2) acting on the plant.
   std::optional<DisturbanceSignal> q;  ///< additive q(t).
 };
 

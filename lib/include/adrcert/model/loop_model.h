@@ -40,9 +40,17 @@ struct LoopModel {
   DisturbanceFunction q;  ///< unknown disturbance; empty: 0.
 };
 
-/// The friction model fc·tanh(ft·b) of the paper (Section 4), as a function of its second
-/// argument, per axis.
-StateFunction FrictionFunction(const Eigen::VectorXd& fc, double ft);
+/// Which way the Coulomb friction model of MATH.md §9 points.
+enum class FrictionSign {
+  kOpposesMotion,  ///< −fc·tanh(ft·b): friction, the physical model (the default).
+  kPaperPrinted,   ///< +fc·tanh(ft·b): the paper's printed sign (pushes along the motion, an
+                   ///< anti-damping of slope fc·ft); only to reproduce the paper's plant.
+};
+
+/// The Coulomb friction model ∓fc·tanh(ft·b) of MATH.md §9 as a function of its second
+/// argument, per axis (fc ≥ 0 the Coulomb level, ft > 0 the steepness).
+StateFunction FrictionFunction(const Eigen::VectorXd& fc, double ft,
+                               FrictionSign sign = FrictionSign::kOpposesMotion);
 
 /// q(t) = Σ_j a_j ⊙ sin(ω_j t + φ_j) (per axis, element-wise); a constant is ω = 0, φ = π/2.
 struct SineComponent {

@@ -12,6 +12,7 @@
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/lyapunov_bounds.h"
 #include "adrcert/analysis/peak_bound.h"
+#include "adrcert/analysis/value_bound.h"
 #include "adrcert/model/scenario.h"
 #include "adrcert/simulation/simulation.h"
 
@@ -38,9 +39,15 @@ CertifiedBounds ComputeCertifiedBounds(const Scenario& scenario,
 
 struct CrosscheckResult {
   CertifiedBounds lyapunov;
+  /// The tight bound reported: per axis the smallest valid one of the derivative route
+  /// (MATH.md §8, `derivative_peak`), the value route and the δ-split (§12, `value`);
+  /// `peak.routes` names each axis's. Continuous loops only (null for sampled scenarios).
   PeakBound peak;
+  PeakBound derivative_peak;
+  ValueBoundedPeak value;
   SimulationResult simulated;
-  std::optional<Eigen::VectorXd> worst_case_e1;  ///< bang-bang input response (if asked).
+  /// Bang-bang input response of the derivative route (if asked and applicable).
+  std::optional<Eigen::VectorXd> worst_case_e1;
   /// exp(α · 0.75 t_final), α the exact spectral abscissa: how much of an initial
   /// transient can remain at the start of the simulated tail (the predictions are limsup
   /// bounds; a factor near 1 means the tail is not yet the steady state).

@@ -7,6 +7,7 @@
 
 #include "adrcert/analysis/bound_inputs.h"
 #include "adrcert/analysis/sampled_loop.h"
+#include "adrcert/analysis/value_bound.h"
 #include "adrcert/model/loop_model.h"
 #include "adrcert/model/scenario.h"
 #include "adrcert/simulation/simulation.h"
@@ -32,9 +33,16 @@ LoopModel MakeLoopModel(const Scenario& scenario);
 SimulationRequest MakeSimulationRequest(const Scenario& scenario);
 
 /// From the scenario's `bounds` when given, else from its models (MATH.md §8): the
-/// friction fc·tanh(ft·b) has ∂/∂b ≤ fc·ft; the compensation model is h1 (estimate) or
+/// friction −fc·tanh(ft·b) has |∂/∂b| ≤ fc·ft; the compensation model is h1 (estimate) or
 /// h2 (reference); plant friction not matched by the model (a different fc, or h_u none)
 /// goes to q with qz2 = |fc_plant − fc_model|·ft; a sine q gives qt = ‖(Σ|a|ω)_i‖.
 BoundInputs DeriveBoundInputs(const Scenario& scenario);
+
+/// The value bounds of MATH.md §12 from the scenario's models: |xd''_i| from the
+/// trajectory, |h + q| ≤ fc + Σ|a| (friction level plus q's amplitude), |h_u| ≤ the
+/// compensation's fc; the δ-split slopes fc·ft when the plant's friction opposes motion,
+/// with h(xd') merged into the feedforward channel when h_u is "reference" with the plant's
+/// own fc and ft. The derivative-route reference norms are left to the caller.
+ValueBoundInputs DeriveValueBoundInputs(const Scenario& scenario);
 
 }  // namespace adrcert
