@@ -138,13 +138,35 @@ rows"""),
 
 notebook("telescope.ipynb", [
     ("md", "# The two-axis telescope mount (Section 4)\n\n"
-           "B = diag(1/5, 1/30), Table 2 gains, friction fc·tanh(10³·x2), the three h_u designs, "
+           "B = diag(1/5, 1/30), Table 2 gains, Coulomb friction h(x2) = −fc·tanh(10³·x2), the three h_u designs, "
            "references of period 30 s with peak velocity 50 v_s and 500 v_s, 10 kHz sampled loop with "
            "a ZOH observer and 32-bit encoders. **Assumed** (not in the paper): current-loop lag "
-           "T = 0.5 ms, and plant friction equal to the experiment's h_u level."),
+           "T = 0.5 ms, and plant friction equal to the experiment's h_u level.\n\n"
+           "**The friction sign.** The paper prints h(x2) = +fc·tanh(ft·x2) with fc > 0 \"the Coulomb friction "
+           "coefficient\". That force points *along* the velocity: near x2 = 0 it is an anti-damping of slope "
+           "fc·ft (500 for fc = 0.5), which no mount has. Friction opposes motion, h(x2) = −fc·tanh(ft·x2), and each "
+           "compensation mirrors it (h_u = −fc·tanh(ft·xd') or −fc·tanh(ft·ẑ2)) so that the law's −h_u cancels h "
+           "(MATH.md §9). adrcert uses the physical sign; `\"paper_sign\": true` in `disturbance.friction` "
+           "reproduces the printed one. The first cell shows both on the same experiment."),
     SETUP,
     ("code", """t_final = 3.0 if QUICK else 30.0
-rows = []
+sign_rows = []
+fig, axes = plt.subplots(1, 2, figsize=(12, 3.8), sharex=True)
+for paper in (False, True):
+    p = scenario(f"{SCENARIOS}/telescope/50vs_hu_none.json",
+                 **{"simulation.t_final": t_final, "disturbance.friction.paper_sign": paper})
+    m, ts = simulate(p)
+    name = "printed sign +fc·tanh (anti-friction)" if paper else "physical sign −fc·tanh"
+    for axis in (0, 1):
+        axes[axis].plot(ts["t"], ts[f"e1[{axis}]"] * ARCSEC, label=name)
+    sign_rows.append(dict(friction=name, status=m["status"],
+                          max_e1_arcsec_h=m["max_abs_e1"][0] * ARCSEC, max_e1_arcsec_v=m["max_abs_e1"][1] * ARCSEC))
+for axis, nm in enumerate(("horizontal", "vertical")):
+    axes[axis].set_title(f"{nm} axis, 50 v_s, h_u = none"); axes[axis].set_xlabel("t [s]"); axes[axis].set_ylabel("e1 [arcsec]")
+axes[0].legend()
+save(fig, "telescope_friction_sign.png")
+pd.DataFrame(sign_rows)"""),
+    ("code", """rows = []
 fig, axes = plt.subplots(2, 2, figsize=(12, 7), sharex=True)
 for r, label in enumerate(("50vs", "500vs")):
     for hu in ("none", "reference", "estimate"):
@@ -163,6 +185,31 @@ for ax in axes[-1]:
 axes[0, 0].legend()
 save(fig, "telescope_errors.png")
 pd.DataFrame(rows)"""),
+    ("md", "## Measurement noise: does the estimate-based h_u fail?\n\n"
+           "The paper concludes that h_u from ẑ2 \"is unable to provide any acceptable tracking quality due to "
+           "inherent noise\" while the reference-based h_u helps. A 32-bit absolute encoder has a step of "
+           "2π/2³² rad = 0.0003″, far below its real noise: we add Gaussian noise of σ = 0.05″ (2.4e-7 rad) to "
+           "every sample, the order of the interpolation noise of high-end absolute encoders on telescope mounts "
+           "(an assumption; the paper gives no figure), then 0.5″ and 5″ for worse sensors. The printed ratios answer the question."),
+    ("code", """noise_rows = []
+for sigma_arcsec in (0.0, 0.05, 0.5, 5.0):
+    for label in ("50vs", "500vs"):
+        for hu in ("none", "reference", "estimate"):
+            m, _ = simulate(f"{SCENARIOS}/telescope/{label}_hu_{hu}.json",
+                            **{"simulation.t_final": t_final, "simulation.noise_std": sigma_arcsec / ARCSEC, "simulation.seed": 7})
+            noise_rows.append(dict(noise_arcsec=sigma_arcsec, reference=label, h_u=hu, status=m["status"],
+                                   tail_e1_arcsec_h=m["tail_max_abs_e1"][0] * ARCSEC,
+                                   tail_e1_arcsec_v=m["tail_max_abs_e1"][1] * ARCSEC,
+                                   ISE_h=m["ISE"][0], ISE_v=m["ISE"][1]))
+noise = pd.DataFrame(noise_rows)
+for sigma_arcsec in (0.05, 0.5, 5.0):
+    for label in ("50vs", "500vs"):
+        sub = noise[(noise.noise_arcsec == sigma_arcsec) & (noise.reference == label)].set_index("h_u")
+        for axis, col in (("horizontal", "tail_e1_arcsec_h"), ("vertical", "tail_e1_arcsec_v")):
+            est, ref, non = sub.loc["estimate", col], sub.loc["reference", col], sub.loc["none", col]
+            print(f"σ = {sigma_arcsec}″, {label}, {axis}: tail max |e1| none {non:.3g}″, reference {ref:.3g}″, "
+                  f"estimate {est:.3g}″ -> estimate/reference = {est / ref:.3g}")
+noise"""),
     ("code", """c = run("certify", f"{SCENARIOS}/telescope/50vs_hu_reference.json")
 print("exact: stable =", c["exact"]["stable"], ", spectral abscissa =", c["exact"]["spectral_abscissa"],
       "1/s, largest uniformly scaled T =", c["exact"]["T_max"])
@@ -172,11 +219,10 @@ print("optimized certificate:", o["status"], ", decay margin μ =", o["margin"],
 b = c["bounds"]
 print("derivative bounds from the", b["inputs"]["source"] + ": h2b =", b["inputs"]["h2b"], ", qz2 =", b["inputs"]["qz2"])
 if b["Lambda_V"] is None:
-    print("Lyapunov bounds: none — Λ_V ≤ 0: the friction slope fc·ft = 500 is far too steep for the §8 bound")
+    print("Lyapunov bounds (§8): none — Λ_V ≤ 0: the friction slope fc·ft = 500 is far too steep for them;"
+          " the value-bounded tight bounds of §12 are in bounds.ipynb")
 else:
-    print("Λ_V =", b["Lambda_V"], ", Γ_V =", b["Gamma_V"], ", sound limsup |e1| [arcsec] =", [x * ARCSEC for x in b["ultimate_e1"]])
-cc = run("crosscheck", scenario(f"{SCENARIOS}/telescope/50vs_hu_reference.json", **{"simulation.t_final": t_final}))
-print("tight peak bound:", cc["predicted"]["peak_status"], "-", cc["predicted"]["peak_note"])"""),
+    print("Λ_V =", b["Lambda_V"], ", Γ_V =", b["Gamma_V"], ", sound limsup |e1| [arcsec] =", [x * ARCSEC for x in b["ultimate_e1"]])"""),
 ])
 
 notebook("bounds.ipynb", [
@@ -209,4 +255,34 @@ print("every bound above the simulated steady state (sound) at every ω:", bool(
 print("tight / simulated from", f"{rows['tight/simulated'].min():.3g}", "to", f"{rows['tight/simulated'].max():.3g};",
       "Lyapunov / simulated from", f"{rows['lyapunov/simulated'].min():.3g}", "to", f"{rows['lyapunov/simulated'].max():.3g}")
 rows"""),
+    ("md", "## The telescope axes: value-bounded tight bounds (MATH.md §12)\n\n"
+           "Friction is state dependent and steep (slope fc·ft up to 500), so the derivative route of §8 fails "
+           "(small-gain loop gain ~1e4). |h| ≤ fc whatever its slope: `crosscheck` takes, per axis, the smallest "
+           "of the derivative route, the value route (sup bounds of h + q, h_u, xd'' or xd''' through the "
+           "exogenous-input loop) and the δ-split (h(x2) = h(xd') + δ e2, δ ∈ [0, fc·ft], one invariant ellipsoid "
+           "at both slope vertices). The bounds are for the continuous loop, so the scenarios run in continuous "
+           "mode here (the sampled loop's bound is not implemented: `peak_e1` is null for sampled scenarios)."),
+    ("code", """tele = []
+t_tel = 6.0 if QUICK else 30.0
+for label in ("50vs", "500vs"):
+    for hu in ("none", "reference", "estimate"):
+        c = run("crosscheck", scenario(f"{SCENARIOS}/telescope/{label}_hu_{hu}.json",
+                                       **{"simulation.mode": "continuous", "simulation.t_final": t_tel}))
+        pr, si = c["predicted"], c["simulated"]
+        for axis, name in enumerate(("horizontal", "vertical")):
+            tele.append(dict(reference=label, h_u=hu, axis=name, route=pr["peak_routes"][axis],
+                             bound_arcsec=pr["peak_e1"][axis] * ARCSEC,
+                             simulated_arcsec=si["tail_max_abs_e1"][axis] * ARCSEC,
+                             ratio=pr["peak_e1"][axis] / si["tail_max_abs_e1"][axis], sound=c["sound"]))
+tele = pd.DataFrame(tele)
+fig, ax = plt.subplots(figsize=(10, 4))
+x = np.arange(len(tele))
+ax.bar(x - 0.2, tele.bound_arcsec, 0.4, label="tight bound (per-axis best route)")
+ax.bar(x + 0.2, tele.simulated_arcsec, 0.4, label="simulated tail max |e1|")
+ax.set_yscale("log"); ax.set_ylabel("|e1| [arcsec]")
+ax.set_xticks(x); ax.set_xticklabels([f"{r.reference} {r.h_u}\\n{r.axis[:4]}" for r in tele.itertuples()], fontsize=7)
+ax.legend(); ax.set_title("telescope axes (continuous loop, T = 0.5 ms assumed)")
+save(fig, "telescope_bounds.png")
+print("sound on every telescope case:", bool(tele.sound.all()))
+tele""")
 ])

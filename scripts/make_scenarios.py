@@ -34,7 +34,8 @@ for T in (0.1, 1.0):
                 "simulation": {"t_final": 20.0, "mode": "continuous", "output_rate": 200.0},
             })
 
-# Section 4 telescope mount: Table 2 gains, friction fc*tanh(ft*x2), three h_u designs,
+# Section 4 telescope mount: Table 2 gains, friction -fc*tanh(ft*x2) (opposing motion; the paper
+# prints +fc*tanh, MATH.md §9), three h_u designs,
 # sine references of period 30 s with peak velocity 50 v_s and 500 v_s, 10 kHz, 32-bit encoders.
 VS = 7.268e-5
 W = 2 * math.pi / 30.0

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -279,6 +280,22 @@ TEST(Cli, CrosscheckJson) {
             j["simulated"]["tail_max_zeta_bar"].get<double>());
   EXPECT_NEAR(j["ratios"]["peak_e1"][0].get<double>(), peak / tail, 1e-12 * peak / tail);
   EXPECT_GE(j["worst_case"]["fraction_of_peak_bound"][0].get<double>(), 0.95);
+  // The reported bound is the smallest of its routes (MATH.md §8, §12), named per axis.
+  const auto& d = j["predicted"]["peak_routes_detail"];
+  double best = d["value_e1"][0].get<double>();
+  if (!d["derivative_e1"].is_null()) best = std::min(best, d["derivative_e1"][0].get<double>());
+  EXPECT_EQ(peak, best);
+  ASSERT_EQ(j["predicted"]["peak_routes"].size(), 1u);
+  EXPECT_EQ(d["delta_split"]["status"], "not_applicable");  // no friction here
+  // For a sampled scenario the (continuous-loop) tight bounds are not reported.
+  const std::string sampled = WriteFile(
+      "cc_sampled.json", R"({"plant": {"B": 1, "T": 0.01}, "gains": {"omega": 10, "kappa": 0.5},
+          "simulation": {"t_final": 2, "mode": "sampled", "sample_rate": 1000}})");
+  const Result rs = RunCli("crosscheck " + sampled + " --json");
+  ASSERT_EQ(rs.code, 0) << rs.err;
+  const auto js = nlohmann::json::parse(rs.out);
+  EXPECT_TRUE(js["predicted"]["peak_e1"].is_null());
+  EXPECT_EQ(js["predicted"]["peak_status"], "not_applicable");
   const Result c = RunCli("certify " + path + " --json");
   ASSERT_EQ(c.code, 0) << c.err;
   const auto cj = nlohmann::json::parse(c.out);
@@ -360,8 +377,8 @@ TEST(Cli, SampledLoopKeysInSampledModeOnly) {
   // INTERFACES.md: certify --json sampled.{stable, spectral_radius} and bandwidth --json
   // sampled.omega_intervals are present when simulation.mode is "sampled", absent otherwise.
   const std::string base = R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 4, "kappa": 0.1})";
-  const std::string sampled =
-      WriteFile("sampled.json", base + R"(, "simulation": {"mode": "sampled", "sample_rate": 100}})");
+  const std::string sampled = WriteFile(
+      "sampled.json", base + R"(, "simulation": {"mode": "sampled", "sample_rate": 100}})");
   const std::string continuous = WriteFile("continuous.json", base + "}");
   Result r = RunCli("certify --json " + sampled);
   ASSERT_EQ(r.code, 0) << r.err;

@@ -3,9 +3,12 @@
 //   --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <string>
+
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/lyapunov_bounds.h"
 #include "adrcert/analysis/peak_bound.h"
+#include "adrcert/analysis/value_bound.h"
 #include "adrcert/io/scenario_json.h"
 #include "adrcert/workflows/crosscheck.h"
 #include "adrcert/workflows/scenario_models.h"
@@ -37,6 +40,40 @@ void BM_TightBound(benchmark::State& state) {
     benchmark::DoNotOptimize(adrcert::ComputePeakBound(s.plant, s.gains, in).peak_e1[0]);
 }
 BENCHMARK(BM_TightBound)->Unit(benchmark::kMillisecond);
+
+// The vertical telescope axis (MATH.md §9: B = 1/30, Table 2 gains, T = 0.5 ms assumed,
+// fc = 0.15, ft = 1e3, 500 v_s reference) as one axis.
+adrcert::Scenario VerticalAxis(const char* hu) {
+  return adrcert::ParseScenario(std::string(R"({"plant": {"B": 0.0333333333333333, "T": 0.0005},
+      "gains": {"Kp": 225, "Kd": 24, "K1": 240, "K2": 22800, "K3": 800000},
+      "compensation": {"h_u": ")") +
+                                hu + R"("},
+      "disturbance": {"friction": {"fc": 0.15, "ft": 1000}},
+      "trajectory": {"type": "sine", "amplitude": 0.17351071895878434, "omega": 0.20943951023931953}})");
+}
+
+// Issue 9's target (≤ 5 ms): the value-bounded L1 bound of one telescope axis.
+void BM_ValueBoundTelescopeAxis(benchmark::State& state) {
+  adrcert::Scenario s = VerticalAxis("none");
+  adrcert::ValueBoundInputs in = adrcert::DeriveValueBoundInputs(s);
+  in.slope.resize(0);  // the value route alone
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        adrcert::ComputeValueBoundedPeak(s.plant, s.physical(), s.compensation.w_c, in)
+            .value_e1[0]);
+}
+BENCHMARK(BM_ValueBoundTelescopeAxis)->Unit(benchmark::kMillisecond);
+
+// The value route plus the δ-split's invariant-ellipsoid LMI (reference compensation).
+void BM_DeltaSplitTelescopeAxis(benchmark::State& state) {
+  adrcert::Scenario s = VerticalAxis("reference");
+  const adrcert::ValueBoundInputs in = adrcert::DeriveValueBoundInputs(s);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        adrcert::ComputeValueBoundedPeak(s.plant, s.physical(), s.compensation.w_c, in)
+            .split.status);
+}
+BENCHMARK(BM_DeltaSplitTelescopeAxis)->Unit(benchmark::kMillisecond);
 
 void BM_CrosscheckPaperPlant(benchmark::State& state) {
   const adrcert::Scenario s = adrcert::DefaultScenario();
