@@ -45,6 +45,7 @@ add_library(adrcert
   src/analysis/lyapunov_bounds.cc
   src/analysis/peak_bound.cc
   src/analysis/value_bound.cc
+  src/analysis/sampled_value_bound.cc
   # simulation
   src/simulation/simulation.cc
   src/simulation/continuous.cc

@@ -260,28 +260,29 @@ rows"""),
            "(small-gain loop gain ~1e4). |h| ≤ fc whatever its slope: `crosscheck` takes, per axis, the smallest "
            "of the derivative route, the value route (sup bounds of h + q, h_u, xd'' or xd''' through the "
            "exogenous-input loop) and the δ-split (h(x2) = h(xd') + δ e2, δ ∈ [0, fc·ft], one invariant ellipsoid "
-           "at both slope vertices). The bounds are for the continuous loop, so the scenarios run in continuous "
-           "mode here (the sampled loop's bound is not implemented: `peak_e1` is null for sampled scenarios)."),
+           "at both slope vertices). Continuous loop first, then the shipped 10 kHz sampled loop (its own "
+           "value route, `sampled_value`)."),
     ("code", """tele = []
 t_tel = 6.0 if QUICK else 30.0
 for label in ("50vs", "500vs"):
     for hu in ("none", "reference", "estimate"):
-        c = run("crosscheck", scenario(f"{SCENARIOS}/telescope/{label}_hu_{hu}.json",
-                                       **{"simulation.mode": "continuous", "simulation.t_final": t_tel}))
-        pr, si = c["predicted"], c["simulated"]
-        for axis, name in enumerate(("horizontal", "vertical")):
-            tele.append(dict(reference=label, h_u=hu, axis=name, route=pr["peak_routes"][axis],
-                             bound_arcsec=pr["peak_e1"][axis] * ARCSEC,
-                             simulated_arcsec=si["tail_max_abs_e1"][axis] * ARCSEC,
-                             ratio=pr["peak_e1"][axis] / si["tail_max_abs_e1"][axis], sound=c["sound"]))
+        for mode in ("continuous", "sampled"):
+            c = run("crosscheck", scenario(f"{SCENARIOS}/telescope/{label}_hu_{hu}.json",
+                                           **{"simulation.mode": mode, "simulation.t_final": t_tel}))
+            pr, si = c["predicted"], c["simulated"]
+            for axis, name in enumerate(("horizontal", "vertical")):
+                tele.append(dict(mode=mode, reference=label, h_u=hu, axis=name, route=pr["peak_routes"][axis],
+                                 bound_arcsec=pr["peak_e1"][axis] * ARCSEC,
+                                 simulated_arcsec=si["tail_max_abs_e1"][axis] * ARCSEC,
+                                 ratio=pr["peak_e1"][axis] / si["tail_max_abs_e1"][axis], sound=c["sound"]))
 tele = pd.DataFrame(tele)
 fig, ax = plt.subplots(figsize=(10, 4))
 x = np.arange(len(tele))
 ax.bar(x - 0.2, tele.bound_arcsec, 0.4, label="tight bound (per-axis best route)")
 ax.bar(x + 0.2, tele.simulated_arcsec, 0.4, label="simulated tail max |e1|")
 ax.set_yscale("log"); ax.set_ylabel("|e1| [arcsec]")
-ax.set_xticks(x); ax.set_xticklabels([f"{r.reference} {r.h_u}\\n{r.axis[:4]}" for r in tele.itertuples()], fontsize=7)
-ax.legend(); ax.set_title("telescope axes (continuous loop, T = 0.5 ms assumed)")
+ax.set_xticks(x); ax.set_xticklabels([f"{r.reference} {r.h_u}\\n{r.axis[:4]} {r.mode[:4]}" for r in tele.itertuples()], fontsize=6, rotation=90)
+ax.legend(); ax.set_title("telescope axes, continuous and 10 kHz sampled (T = 0.5 ms assumed)")
 save(fig, "telescope_bounds.png")
 print("sound on every telescope case:", bool(tele.sound.all()))
 tele""")

@@ -287,15 +287,20 @@ TEST(Cli, CrosscheckJson) {
   EXPECT_EQ(peak, best);
   ASSERT_EQ(j["predicted"]["peak_routes"].size(), 1u);
   EXPECT_EQ(d["delta_split"]["status"], "not_applicable");  // no friction here
-  // For a sampled scenario the (continuous-loop) tight bounds are not reported.
+  // A sampled scenario gets the sampled loop's value route (MATH.md §10, §12).
   const std::string sampled = WriteFile(
       "cc_sampled.json", R"({"plant": {"B": 1, "T": 0.01}, "gains": {"omega": 10, "kappa": 0.5},
-          "simulation": {"t_final": 2, "mode": "sampled", "sample_rate": 1000}})");
+          "disturbance": {"friction": {"fc": 0.2, "ft": 100}},
+          "trajectory": {"type": "sine", "amplitude": 0.1, "omega": 1},
+          "simulation": {"t_final": 20, "mode": "sampled", "sample_rate": 1000}})");
   const Result rs = RunCli("crosscheck " + sampled + " --json");
   ASSERT_EQ(rs.code, 0) << rs.err;
   const auto js = nlohmann::json::parse(rs.out);
-  EXPECT_TRUE(js["predicted"]["peak_e1"].is_null());
-  EXPECT_EQ(js["predicted"]["peak_status"], "not_applicable");
+  EXPECT_EQ(js["predicted"]["peak_status"], "value_bounded");
+  EXPECT_EQ(js["predicted"]["peak_routes"][0], "sampled_value");
+  EXPECT_GE(js["predicted"]["peak_e1"][0].get<double>(),
+            js["simulated"]["tail_max_abs_e1"][0].get<double>());
+  EXPECT_TRUE(js["sound"].get<bool>());
   const Result c = RunCli("certify " + path + " --json");
   ASSERT_EQ(c.code, 0) << c.err;
   const auto cj = nlohmann::json::parse(c.out);

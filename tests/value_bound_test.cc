@@ -17,6 +17,7 @@
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/workflows/crosscheck.h"
 #include "adrcert/workflows/scenario_models.h"
+#include "friction_scenarios.h"
 #include "test_util.h"
 
 namespace adrcert {
@@ -172,44 +173,10 @@ TEST(ValueBound, SoundOverRandomFrictionScenarios) {
   std::mt19937 rng(2026);
   int checked = 0, split_used = 0, value_used = 0;
   for (int trial = 0; checked < 100 && trial < 400; ++trial) {
-    const int n = 1 + trial % 2;
-    Scenario s = DefaultScenario();
-    s.plant = testing::RandomPlant(rng, n);
-    s.plant.T = VectorXd::Constant(n, testing::LogUniform(rng, 1e-3, 2e-2));
-    s.gains = BandwidthGains(n, testing::LogUniform(rng, 0.02, 0.1) / s.plant.T[0],
-                             testing::LogUniform(rng, 0.3, 1.0));
-    s.weights = IdentityWeights(n);
-    s.simulation = SimulationSettings{};
-    for (VectorXd* v : {&s.simulation.x1, &s.simulation.x2, &s.simulation.u, &s.simulation.z1,
-                        &s.simulation.z2, &s.simulation.z3})
-      *v = VectorXd::Zero(n);
-    Friction f;
-    f.fc = VectorXd(n);
-    for (int i = 0; i < n; ++i) f.fc[i] = testing::LogUniform(rng, 1e-3, 1.0);
-    f.ft = testing::LogUniform(rng, 1.0, 1e3);
-    s.disturbance.friction = f;
-    const int hu = trial % 3;
-    s.compensation.h_u = hu == 0   ? HuDesign::kNone
-                         : hu == 1 ? HuDesign::kReference
-                                   : HuDesign::kEstimate;
-    s.compensation.fc = f.fc;
-    s.compensation.ft = f.ft;
-    std::vector<AxisTrajectory> axes(n);
-    SineComponent q{VectorXd(n), VectorXd(n), VectorXd::Zero(n)};
-    const double wcl = s.gains.kappa * s.gains.omega;
-    for (int i = 0; i < n; ++i) {
-      axes[i].amplitude = testing::LogUniform(rng, 0.01, 1.0);
-      axes[i].omega = testing::LogUniform(rng, 0.02, trial % 4 < 2 ? 0.2 : 2.0) * wcl;
-      q.amplitude[i] = testing::LogUniform(rng, 1e-3, 0.3);
-      q.omega[i] = testing::LogUniform(rng, 0.1, 3.0) * wcl;
-    }
-    s.trajectory = Trajectory(axes);
-    s.disturbance.q = DisturbanceSignal{{q}};
-    const double alpha =
-        AnalyzeExactStability(s.plant, s.physical(), s.compensation.w_c).spectral_abscissa;
-    if (!(alpha < 0.0)) continue;
-    s.simulation.t_final = std::min(30.0 / std::abs(alpha), 60.0);
-    s.simulation.output_rate = 1.0 / s.simulation.t_final;
+    std::optional<Scenario> drawn = testing::RandomFrictionScenario(rng, trial);
+    if (!drawn) continue;
+    Scenario& s = *drawn;
+    const int n = s.n();
     const CrosscheckResult r = Crosscheck(s, false);
     if (r.simulated.status != SimulationResult::Status::kOk || r.transient_factor > 1e-3) continue;
     if (r.peak.status == PeakBound::Status::kNotApplicable) continue;

@@ -8,6 +8,7 @@
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/lyapunov_bounds.h"
 #include "adrcert/analysis/peak_bound.h"
+#include "adrcert/analysis/sampled_value_bound.h"
 #include "adrcert/analysis/value_bound.h"
 #include "adrcert/io/scenario_json.h"
 #include "adrcert/workflows/crosscheck.h"
@@ -74,6 +75,24 @@ void BM_DeltaSplitTelescopeAxis(benchmark::State& state) {
             .split.status);
 }
 BENCHMARK(BM_DeltaSplitTelescopeAxis)->Unit(benchmark::kMillisecond);
+
+// The sampled loop's value route (10 kHz, ZOH observer) for the same axis.
+void BM_SampledValueBoundTelescopeAxis(benchmark::State& state) {
+  const adrcert::Scenario s = VerticalAxis("none");
+  const adrcert::ValueBoundInputs v = adrcert::DeriveValueBoundInputs(s);
+  adrcert::SampledValueInputs in;
+  in.xd1 = Eigen::VectorXd::Constant(1, 0.17351071895878434 * 0.20943951023931953);
+  in.xd2 = v.feedforward;
+  in.xd3 = v.feedforward_rate;
+  in.plant = v.plant;
+  in.compensation = in.compensation_rate = Eigen::VectorXd::Zero(1);
+  const adrcert::SampledLoop loop{1e-4, adrcert::ObserverDiscretization::kZeroOrderHold, false};
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        adrcert::ComputeSampledValueBound(s.plant, s.physical(), s.compensation.w_c, loop, in)
+            .peak_e1[0]);
+}
+BENCHMARK(BM_SampledValueBoundTelescopeAxis)->Unit(benchmark::kMillisecond);
 
 void BM_CrosscheckPaperPlant(benchmark::State& state) {
   const adrcert::Scenario s = adrcert::DefaultScenario();

@@ -9,6 +9,7 @@
 #include "adrcert/analysis/error_dynamics.h"
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/sampled_loop.h"
+#include "adrcert/analysis/sampled_value_bound.h"
 #include "adrcert/analysis/interconnection.h"
 #include "adrcert/analysis/lyapunov_bounds.h"
 #include "adrcert/analysis/numerical_warnings.h"

@@ -334,16 +334,47 @@ ValueBoundedPeak ComputeValueBoundedPeak(const Plant& plant, const PhysicalGains
   sized(in.feedforward, "feedforward");
   sized(in.plant, "plant");
   sized(in.compensation, "compensation");
+  const bool has_ff_rate = in.feedforward_rate.size() == n;
+  const bool has_hu_rate = in.compensation_rate.size() == n;
+  if (has_ff_rate) sized(in.feedforward_rate, "feedforward_rate");
+  if (has_hu_rate) sized(in.compensation_rate, "compensation_rate");
   ValueBoundedPeak out;
   const ExogenousLoop L = MakeExogenousLoop(plant, gains, wc);
-  out.l1 = ComputeImpulseL1(L.A, L.G, n);
+  // Step route of a channel with a rate bound: y = s_∞ w − ∫ (s(τ) − s_∞) w'(t − τ) dτ with
+  // s(t) − s_∞ = C e^{At} A⁻¹ b, so |y| ≤ |C A⁻¹ b| w̄ + ‖C e^{At} A⁻¹ b‖₁ ẇ̄ (limsup).
+  // The columns A⁻¹G are integrated with G.
+  const Eigen::PartialPivLU<MatrixXd> lu(L.A);
+  const MatrixXd AiG = lu.solve(L.G);
+  MatrixXd Gall(L.G.rows(), 6 * n);
+  Gall << L.G, AiG;
+  out.l1 = ComputeImpulseL1(L.A, Gall, n);
   out.stable = out.l1.stable;
   if (!out.stable || !out.l1.converged) return out;
   const MatrixXd& g = out.l1.norms;
   out.value_e1.resize(n);
   out.reference_route.assign(static_cast<std::size_t>(n), "value");
+  // Σ_j min(value_j, step_j) over the n columns of channel block `c`.
+  auto channel = [&](int i, int c, const VectorXd& wbar, const VectorXd* rate, bool* used_step) {
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const int col = c * n + j;
+      double v = g(i, col) * wbar[j];
+      if (rate && wbar[j] > 0.0) {
+        const double step = std::abs(AiG(i, col)) * wbar[j] + g(i, 3 * n + col) * (*rate)[j];
+        if (step < v) {
+          v = step;
+          if (used_step) *used_step = true;
+        }
+      }
+      sum += v;
+    }
+    return sum;
+  };
   for (int i = 0; i < n; ++i) {
-    double ref = g.row(i).segment(0, n).dot(in.feedforward);
+    bool step_used = false;
+    double ref =
+        channel(i, 0, in.feedforward, has_ff_rate ? &in.feedforward_rate : nullptr, &step_used);
+    if (step_used) out.reference_route[static_cast<std::size_t>(i)] = "step";
     if (in.reference_l1.rows() == n && in.xd3.size() == n) {
       const double deriv = in.reference_l1.row(i).dot(in.xd3);
       if (deriv < ref) {
@@ -351,8 +382,9 @@ ValueBoundedPeak ComputeValueBoundedPeak(const Plant& plant, const PhysicalGains
         out.reference_route[static_cast<std::size_t>(i)] = "derivative";
       }
     }
-    out.value_e1[i] = ref + g.row(i).segment(n, n).dot(in.plant) +
-                      g.row(i).segment(2 * n, n).dot(in.compensation);
+    out.value_e1[i] =
+        ref + channel(i, 1, in.plant, nullptr, nullptr) +
+        channel(i, 2, in.compensation, has_hu_rate ? &in.compensation_rate : nullptr, nullptr);
   }
   if (in.slope.size() == n && in.slope.maxCoeff() > 0.0) {
     sized(in.split_feedforward, "split_feedforward");

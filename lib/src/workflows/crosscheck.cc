@@ -7,6 +7,7 @@
 
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/numerical_warnings.h"
+#include "adrcert/analysis/sampled_value_bound.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/work_budget.h"
 
@@ -67,6 +68,45 @@ PeakBound CombinePeakBounds(const PeakBound& derivative, const ValueBoundedPeak&
   out.note = note;
   return out;
 }
+// The sampled loop's value-bounded bound (sampled_value_bound.h); measurement noise is
+// Gaussian, so no sup bound exists with it.
+PeakBound SampledPeak(const Scenario& s) {
+  PeakBound out;
+  if (s.simulation.noise_std > 0.0) {
+    out.note = "not applicable: simulation.noise_std > 0 (Gaussian noise has no sup bound)";
+    return out;
+  }
+  const int n = s.n();
+  const ValueBoundInputs v = DeriveValueBoundInputs(s);
+  SampledValueInputs in;
+  in.xd1.resize(n);
+  in.xd2 = v.feedforward;
+  in.xd3.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const auto b = Trajectory({s.trajectory.axes()[i]}).Bounds();
+    in.xd1[i] = b[1];
+    in.xd3[i] = b[3];
+  }
+  in.plant = v.plant;
+  in.compensation = v.compensation;
+  in.compensation_rate = Eigen::VectorXd::Zero(n);
+  if (s.compensation.h_u == HuDesign::kReference)  // |d/dt fc tanh(ft xd')| <= fc ft |xd''|
+    in.compensation_rate = s.compensation.fc.cwiseProduct(in.xd2) * s.compensation.ft;
+  if (s.simulation.encoder_bits > 0)
+    in.encoder_step = 2.0 * M_PI / std::ldexp(1.0, s.simulation.encoder_bits);
+  const SampledLoop loop = *SampledLoopOf(s);
+  const SampledValueBound b =
+      ComputeSampledValueBound(s.plant, s.physical(), s.compensation.w_c, loop, in);
+  out.note = b.note;
+  if (!b.stable || !b.converged) return out;
+  out.status = PeakBound::Status::kValueBounded;
+  out.peak_e1 = b.peak_e1;
+  out.routes.assign(static_cast<std::size_t>(n), "sampled_value");
+  out.note = "value route for the sampled loop: " + b.note +
+             " (sup bounds of h + q, h_u, the reference's first three derivatives and the "
+             "encoder rounding)";
+  return out;
+}
 }  // namespace
 
 CertifiedBounds ComputeCertifiedBounds(const Scenario& s, bool tune_for_bound) {
@@ -105,9 +145,9 @@ CrosscheckResult Crosscheck(const Scenario& s, bool worst_case, const RunControl
   out.warnings = NumericalWarnings(s.plant, s.gains);
   out.lyapunov = ComputeCertifiedBounds(s);
   if (s.simulation.mode == SimulationSettings::Mode::kSampled) {
-    out.derivative_peak.note = out.peak.note =
-        "not applicable: the tight bounds are for the continuous loop; the sampled loop's "
-        "(MATH.md §10) is not implemented";
+    out.derivative_peak.note =
+        "not applicable: the derivative route is for the continuous loop (MATH.md §8)";
+    out.peak = SampledPeak(s);
   } else {
     if (TheoryApplies(s)) {
       out.derivative_peak = ComputePeakBound(s.plant, s.gains, out.lyapunov.inputs);

@@ -149,6 +149,12 @@ ValueBoundInputs DeriveValueBoundInputs(const Scenario& s) {
   in.plant = fc + q;
   in.compensation =
       s.compensation.h_u == HuDesign::kNone ? VectorXd::Zero(n) : VectorXd(s.compensation.fc);
+  in.feedforward_rate.resize(n);
+  for (int i = 0; i < n; ++i)
+    in.feedforward_rate[i] = Trajectory({s.trajectory.axes()[i]}).Bounds()[3];
+  // |d/dt fc·tanh(ft·xd')| ≤ fc·ft·|xd''| for the reference-based h_u.
+  if (s.compensation.h_u == HuDesign::kReference)
+    in.compensation_rate = s.compensation.fc.cwiseProduct(in.feedforward) * s.compensation.ft;
   if (f && f->sign == FrictionSign::kOpposesMotion && f->fc.maxCoeff() > 0.0) {
     in.slope = f->fc * f->ft;
     const bool mirror = s.compensation.h_u == HuDesign::kReference && s.compensation.ft == f->ft &&

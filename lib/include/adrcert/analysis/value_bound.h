@@ -49,6 +49,9 @@ struct ValueBoundInputs {
   Eigen::VectorXd feedforward;   ///< |xd''_i|.
   Eigen::VectorXd plant;         ///< |h_i + q_i| (fc_i + q̄_i).
   Eigen::VectorXd compensation;  ///< |h_u,i|.
+  /// Rate bounds for the step route (|C A⁻¹b|·w̄ + ‖C e^{At}A⁻¹b‖₁·ẇ̄, taken per column where
+  /// smaller); empty: none. |xd'''| for the feedforward, fc·ft·|xd''| for h_u = "reference".
+  Eigen::VectorXd feedforward_rate, compensation_rate;
   /// Derivative route for the reference (MATH.md §8; valid for w_c = ẑ3, B0 = B): the
   /// L1 norms n × n of the error dynamics from xd'''_j to e1_i and |xd'''_j|. Empty: none.
   Eigen::MatrixXd reference_l1;
@@ -80,9 +83,10 @@ std::string_view ToString(EllipsoidBound::Status s);
 
 struct ValueBoundedPeak {
   bool stable = false;       ///< the exogenous loop proved Hurwitz (else nothing is set).
-  ImpulseL1 l1;              ///< of (A, G): norms 6n × 3n.
+  ImpulseL1 l1;              ///< of (A, [G, A⁻¹G]): norms 6n × 6n.
   Eigen::VectorXd value_e1;  ///< Σ_j ‖g‖₁‖w_j‖∞ per axis, reference by the smaller route.
-  /// Per axis: "value" (xd'' bound) or "derivative" (xd''' bound) for the reference part.
+  /// Per axis: "value" (xd'' bound), "step" (xd'' and xd''' through the step response) or
+  /// "derivative" (xd''' through the error dynamics of §8) for the reference part.
   std::vector<std::string> reference_route;
   EllipsoidBound split;  ///< the δ-split (kNotApplicable without friction slopes).
 };

@@ -41,7 +41,8 @@ struct CrosscheckResult {
   CertifiedBounds lyapunov;
   /// The tight bound reported: per axis the smallest valid one of the derivative route
   /// (MATH.md §8, `derivative_peak`), the value route and the δ-split (§12, `value`);
-  /// `peak.routes` names each axis's. Continuous loops only (null for sampled scenarios).
+  /// `peak.routes` names each axis's. For a sampled scenario: the sampled loop's value route
+  /// (sampled_value_bound.h; null with measurement noise, which has no sup bound).
   PeakBound peak;
   PeakBound derivative_peak;
   ValueBoundedPeak value;
