@@ -216,6 +216,11 @@ std::vector<Row> Rows() {
       {"csv_streams", "simulate --max-seconds 2 --output-rate 500000 --csv /dev/null {file}",
        With(R"("simulation": {"t_final": 20})"), 0, "status:"},
       {"crosscheck_budget", "crosscheck --max-seconds 1 {file}", With(sim), 0, "not checked"},
+      // A slow loop sampled fast: the sampled bound's l1 sums stop at their work cap.
+      {"sampled_bound_work_cap", "crosscheck --json {file}",
+       R"({"plant": {"B": 1, "T": 0.01}, "gains": {"omega": 1, "kappa": 0.05},
+           "simulation": {"t_final": 1, "mode": "sampled", "sample_rate": 1e6}})",
+       0, "\"peak_e1\": null"},
       {"region_budget", "region --json --max-seconds 1 --omega 0.01:1000:256 --kappa 0.001:10:256",
        "", 0, "\"status\": \"time_limit\""},
       {"tune_budget", "tune --json --max-seconds 0.5", "", 0, "\"status\""},

@@ -23,6 +23,8 @@ constexpr std::array<double, 6> kWeights = {0.085662246189585173, 0.180380786524
                                             0.23395696728634552,  0.23395696728634552,
                                             0.18038078652406930,  0.085662246189585173};
 constexpr long kMaxSamples = 4000000;
+// Work cap of the ℓ1 sums (multiply-adds, ~0.5 s): beyond, no bound (not converged).
+constexpr double kMaxWork = 1e9;
 
 }  // namespace
 
@@ -178,7 +180,9 @@ SampledValueBound ComputeSampledValueBound(const Plant& plant, const PhysicalGai
     MatrixXd acc = MatrixXd::Zero(R, m_all);
     double peak = X.cwiseAbs().maxCoeff();
     out.converged = false;
-    for (long k = 0; k < kMaxSamples; ++k) {
+    const long max_samples = std::min<long>(
+        kMaxSamples, static_cast<long>(kMaxWork / (static_cast<double>(N + R) * N * m_all)));
+    for (long k = 0; k < max_samples; ++k) {
       acc += (C * X).cwiseAbs();
       X = A * X;
       const double now = X.cwiseAbs().maxCoeff();
@@ -190,7 +194,8 @@ SampledValueBound ComputeSampledValueBound(const Plant& plant, const PhysicalGai
       }
     }
     if (!out.converged) {
-      out.note = "the l1 sums did not decay within " + std::to_string(kMaxSamples) + " samples";
+      out.note = "the l1 sums did not decay within " + std::to_string(max_samples) +
+                 " samples (the loop's slowest mode is too slow for its sample rate): no bound";
       return out;
     }
     for (int k = 0; k < m; ++k) {
