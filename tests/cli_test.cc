@@ -321,6 +321,18 @@ TEST(Cli, TuneJsonAndBadInput) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["found"].get<bool>());
   EXPECT_LE(j["e1_bound"].get<double>(), j["start_e1_bound"].get<double>());
+  // Steep friction: the derivative route fails (small gain), the value route of MATH.md §12
+  // gives tune a finite objective.
+  const std::string friction =
+      WriteFile("tune_friction.json",
+                R"({"plant": {"B": 1, "T": 0.01}, "gains": {"omega": 5, "kappa": 0.5},
+          "disturbance": {"friction": {"fc": 0.3, "ft": 1000}},
+          "trajectory": {"type": "sine", "amplitude": 0.1, "omega": 1}})");
+  const Result rf = RunCli("tune " + friction + " --json");
+  ASSERT_EQ(rf.code, 0) << rf.err;
+  const auto jf = nlohmann::json::parse(rf.out);
+  EXPECT_TRUE(jf["found"].get<bool>());
+  EXPECT_GT(jf["e1_bound"].get<double>(), 0.0);
   ExpectBadInput("tune --bound loose", "--bound = loose");
 }
 

@@ -137,6 +137,33 @@ CertifiedBounds ComputeCertifiedBounds(const Scenario& s, const OptimizedCertifi
   return out;
 }
 
+TightPeakBound ComputeTightPeakBound(const Scenario& s, const BoundInputs& inputs,
+                                     bool delta_split) {
+  TightPeakBound out;
+  const int n = s.n();
+  if (s.simulation.mode == SimulationSettings::Mode::kSampled) {
+    out.derivative.note =
+        "not applicable: the derivative route is for the continuous loop (MATH.md §8)";
+    out.peak = SampledPeak(s);
+    return out;
+  }
+  if (TheoryApplies(s)) {
+    out.derivative = ComputePeakBound(s.plant, s.gains, inputs);
+  } else {
+    out.derivative.note =
+        "not applicable: its error dynamics (MATH.md §2) assume w_c = z3 and B_model = B";
+  }
+  ValueBoundInputs vin = DeriveValueBoundInputs(s);
+  if (!delta_split) vin.slope.resize(0);
+  if (out.derivative.l1.stable && out.derivative.l1.converged) {
+    vin.reference_l1 = out.derivative.l1.norms.topLeftCorner(n, n);
+    vin.xd3 = inputs.xd3;
+  }
+  out.value = ComputeValueBoundedPeak(s.plant, s.physical(), s.compensation.w_c, vin);
+  out.peak = CombinePeakBounds(out.derivative, out.value, n);
+  return out;
+}
+
 CrosscheckResult Crosscheck(const Scenario& s, bool worst_case, const RunControl& control) {
   CheckAxisBudget(s, kMaxAxesCertificate, "crosscheck");
   ValidateScenario(s);
@@ -144,24 +171,11 @@ CrosscheckResult Crosscheck(const Scenario& s, bool worst_case, const RunControl
   const int n = s.n();
   out.warnings = NumericalWarnings(s.plant, s.gains);
   out.lyapunov = ComputeCertifiedBounds(s);
-  if (s.simulation.mode == SimulationSettings::Mode::kSampled) {
-    out.derivative_peak.note =
-        "not applicable: the derivative route is for the continuous loop (MATH.md §8)";
-    out.peak = SampledPeak(s);
-  } else {
-    if (TheoryApplies(s)) {
-      out.derivative_peak = ComputePeakBound(s.plant, s.gains, out.lyapunov.inputs);
-    } else {
-      out.derivative_peak.note =
-          "not applicable: its error dynamics (MATH.md §2) assume w_c = z3 and B_model = B";
-    }
-    ValueBoundInputs vin = DeriveValueBoundInputs(s);
-    if (out.derivative_peak.l1.stable && out.derivative_peak.l1.converged) {
-      vin.reference_l1 = out.derivative_peak.l1.norms.topLeftCorner(n, n);
-      vin.xd3 = out.lyapunov.inputs.xd3;
-    }
-    out.value = ComputeValueBoundedPeak(s.plant, s.physical(), s.compensation.w_c, vin);
-    out.peak = CombinePeakBounds(out.derivative_peak, out.value, n);
+  {
+    TightPeakBound t = ComputeTightPeakBound(s, out.lyapunov.inputs);
+    out.peak = std::move(t.peak);
+    out.derivative_peak = std::move(t.derivative);
+    out.value = std::move(t.value);
   }
 
   SimulationRequest request = MakeSimulationRequest(s);

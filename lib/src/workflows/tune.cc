@@ -29,7 +29,8 @@ double BoundAt(const Scenario& base, double omega, double kappa, TuneObjective o
     return std::numeric_limits<double>::infinity();
   const BoundInputs in = DeriveBoundInputs(s);
   if (obj == TuneObjective::kTight) {
-    const PeakBound pb = ComputePeakBound(s.plant, s.gains, in);
+    // crosscheck's tight bound without the δ-split's LMI (too slow for ~90 evaluations).
+    const PeakBound pb = ComputeTightPeakBound(s, in, /*delta_split=*/false).peak;
     return pb.status == PeakBound::Status::kNotApplicable ? std::numeric_limits<double>::infinity()
                                                           : pb.peak_e1.maxCoeff();
   }

@@ -37,6 +37,18 @@ CertifiedBounds ComputeCertifiedBounds(const Scenario& scenario,
                                        const OptimizedCertificate& certificate,
                                        bool tune_for_bound = true);
 
+/// The tight bound of a scenario (what `crosscheck` reports as predicted.peak_e1): for a
+/// continuous loop per axis the smallest of the derivative route (MATH.md §8, from `inputs`),
+/// the value route and, with `delta_split`, the δ-split (§12); for a sampled one its value
+/// route (sampled_value_bound.h).
+struct TightPeakBound {
+  PeakBound peak;
+  PeakBound derivative;
+  ValueBoundedPeak value;
+};
+TightPeakBound ComputeTightPeakBound(const Scenario& scenario, const BoundInputs& inputs,
+                                     bool delta_split = true);
+
 struct CrosscheckResult {
   CertifiedBounds lyapunov;
   /// The tight bound reported: per axis the smallest valid one of the derivative route

@@ -15,7 +15,7 @@ namespace adrcert {
 /// existing (MATH.md §7), by NLopt Subplex over log ω ∈ [ω0/30, 30ω0], log κ ∈ [0.01, 3]
 /// from the best point of a 7×4 grid (ω0 the scenario's ω).
 enum class TuneObjective {
-  kTight,     ///< the tight L1 peak bound (peak_bound.h).
+  kTight,     ///< crosscheck's tight bound (ComputeTightPeakBound, without the δ-split).
   kLyapunov,  ///< the sound Lyapunov bound on limsup |e1| (lyapunov_bounds.h).
 };
 /// "tight" / "lyapunov".
