@@ -413,9 +413,13 @@ ValueBoundedPeak ComputeValueBoundedPeak(const Plant& plant, const PhysicalGains
       return V;
     };
     if (diagonal && n > 1) {
-      out.split.status = EllipsoidBound::Status::kVerified;
-      out.split.peak_e1 = VectorXd::Zero(n);
+      // Per axis; an axis without a verified ellipsoid gets +inf (JSON null) and the others
+      // keep theirs. Status: verified when at least one axis is.
+      out.split.peak_e1 = VectorXd::Constant(n, std::numeric_limits<double>::infinity());
       out.split.alpha = VectorXd::Zero(n);
+      std::string failed;
+      EllipsoidBound::Status failure = EllipsoidBound::Status::kNotFound;
+      int verified = 0;
       for (int i = 0; i < n; ++i) {
         std::vector<int> idx;
         for (int b = 0; b < 6; ++b) idx.push_back(b * n + i);
@@ -431,17 +435,20 @@ ValueBoundedPeak ComputeValueBoundedPeak(const Plant& plant, const PhysicalGains
         out.split.vertices += bi.vertices;
         out.split.newton_steps += bi.newton_steps;
         if (bi.status != EllipsoidBound::Status::kVerified) {
-          out.split.status = bi.status;
-          out.split.note = "axis " + std::to_string(i) + ": " + bi.note;
-          out.split.peak_e1.resize(0);
-          break;
+          failure = bi.status;
+          failed += "; axis " + std::to_string(i) + ": " + bi.note;
+          continue;
         }
+        ++verified;
         out.split.peak_e1[i] = bi.peak_e1[0];
         out.split.alpha[i] = bi.alpha[0];
-        out.split.note = "invariant ellipsoid per axis (decoupled axes), " +
-                         std::to_string(out.split.vertices) +
-                         " slope vertices, verified by Cholesky";
       }
+      out.split.status = verified > 0 ? EllipsoidBound::Status::kVerified : failure;
+      out.split.note = "invariant ellipsoid per axis (decoupled axes), " +
+                       std::to_string(out.split.vertices) + " slope vertices, " +
+                       std::to_string(verified) + " of " + std::to_string(n) +
+                       " axes verified by Cholesky" + failed;
+      if (verified == 0) out.split.peak_e1.resize(0);
     } else if (n == 1) {
       out.split =
           EllipsoidPeakBound(vertices_of(L.A, {1}, in.slope), L.G, wbar, MatrixXd::Identity(1, 6));

@@ -46,7 +46,8 @@ PeakBound CombinePeakBounds(const PeakBound& derivative, const ValueBoundedPeak&
     };
     take(has_derivative, has_derivative ? derivative.peak_e1[i] : 0.0, "derivative");
     take(has_value, has_value ? value.value_e1[i] : 0.0, "value");
-    take(has_split, has_split ? value.split.peak_e1[i] : 0.0, "delta_split");
+    take(has_split && std::isfinite(value.split.peak_e1[i]),
+         has_split ? value.split.peak_e1[i] : 0.0, "delta_split");
     out.peak_e1[i] = best;
     out.routes[static_cast<std::size_t>(i)] = route;
   }

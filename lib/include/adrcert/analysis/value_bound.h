@@ -72,8 +72,9 @@ struct EllipsoidBound {
     kNotApplicable,
   };
   Status status = Status::kNotApplicable;
-  Eigen::VectorXd peak_e1;  ///< per axis (kVerified only).
-  Eigen::VectorXd alpha;    ///< per axis: the decay rate α of the ellipsoid used [1/s].
+  /// Per axis (kVerified only); +inf for an axis of decoupled axes whose own LMI failed.
+  Eigen::VectorXd peak_e1;
+  Eigen::VectorXd alpha;  ///< per axis: the decay rate α of the ellipsoid used [1/s].
   int vertices = 0;
   int newton_steps = 0;
   std::string note;
