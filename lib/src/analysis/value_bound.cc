@@ -375,8 +375,8 @@ ValueBoundedPeak ComputeValueBoundedPeak(const Plant& plant, const PhysicalGains
     double ref =
         channel(i, 0, in.feedforward, has_ff_rate ? &in.feedforward_rate : nullptr, &step_used);
     if (step_used) out.reference_route[static_cast<std::size_t>(i)] = "step";
-    if (in.reference_l1.rows() == n && in.xd3.size() == n) {
-      const double deriv = in.reference_l1.row(i).dot(in.xd3);
+    if (in.reference_l1.rows() == n && has_ff_rate) {
+      const double deriv = in.reference_l1.row(i).dot(in.feedforward_rate);
       if (deriv < ref) {
         ref = deriv;
         out.reference_route[static_cast<std::size_t>(i)] = "derivative";

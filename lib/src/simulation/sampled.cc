@@ -54,8 +54,7 @@ void RunSampled(const RunContext& c, SimulationResult& res) {
   std::copy(init.begin(), init.begin() + 3 * n, p.begin());
   std::vector<double> z(init.begin() + 3 * n, init.end());  // ẑ1 ẑ2 ẑ3
   std::vector<double> v(n, 0.0), v_prev(n, 0.0), w(n), y(n), isc(n, 0.0);
-  const double quantum =
-      set.encoder_bits > 0 ? 2.0 * M_PI / std::ldexp(1.0, set.encoder_bits) : 0.0;
+  const double quantum = set.encoder_step();
   std::mt19937 rng(set.seed);
   std::normal_distribution<double> noise(0.0, 1.0);
   odeint::runge_kutta4<State> rk;

@@ -78,26 +78,8 @@ PeakBound SampledPeak(const Scenario& s) {
     return out;
   }
   const int n = s.n();
-  const ValueBoundInputs v = DeriveValueBoundInputs(s);
-  SampledValueInputs in;
-  in.xd1.resize(n);
-  in.xd2 = v.feedforward;
-  in.xd3.resize(n);
-  for (int i = 0; i < n; ++i) {
-    const auto b = Trajectory({s.trajectory.axes()[i]}).Bounds();
-    in.xd1[i] = b[1];
-    in.xd3[i] = b[3];
-  }
-  in.plant = v.plant;
-  in.compensation = v.compensation;
-  in.compensation_rate = Eigen::VectorXd::Zero(n);
-  if (s.compensation.h_u == HuDesign::kReference)  // |d/dt fc tanh(ft xd')| <= fc ft |xd''|
-    in.compensation_rate = s.compensation.fc.cwiseProduct(in.xd2) * s.compensation.ft;
-  if (s.simulation.encoder_bits > 0)
-    in.encoder_step = 2.0 * M_PI / std::ldexp(1.0, s.simulation.encoder_bits);
-  const SampledLoop loop = *SampledLoopOf(s);
-  const SampledValueBound b =
-      ComputeSampledValueBound(s.plant, s.physical(), s.compensation.w_c, loop, in);
+  const SampledValueBound b = ComputeSampledValueBound(
+      s.plant, s.physical(), s.compensation.w_c, *SampledLoopOf(s), DeriveSampledValueInputs(s));
   out.note = b.note;
   if (!b.stable || !b.converged) return out;
   out.status = PeakBound::Status::kValueBounded;
@@ -158,7 +140,6 @@ TightPeakBound ComputeTightPeakBound(const Scenario& s, const BoundInputs& input
   if (!delta_split) vin.slope.resize(0);
   if (out.derivative.l1.stable && out.derivative.l1.converged) {
     vin.reference_l1 = out.derivative.l1.norms.topLeftCorner(n, n);
-    vin.xd3 = inputs.xd3;
   }
   out.value = ComputeValueBoundedPeak(s.plant, s.physical(), s.compensation.w_c, vin);
   out.peak = CombinePeakBounds(out.derivative, out.value, n);

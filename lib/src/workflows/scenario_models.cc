@@ -51,6 +51,14 @@ void ValidateScenario(const Scenario& s) {
 namespace {
 using Eigen::VectorXd;
 
+// |xd^(k)| per axis (Trajectory::Bounds of each axis alone).
+VectorXd AxisBounds(const Scenario& s, int k) {
+  VectorXd b(s.n());
+  for (int i = 0; i < s.n(); ++i)
+    b[i] = Trajectory({s.trajectory.axes()[i]}).Bounds()[static_cast<std::size_t>(k)];
+  return b;
+}
+
 // The fc·ft slope of a friction model, per axis maximum.
 double Slope(const VectorXd& fc, double ft) {
   return fc.size() ? fc.cwiseAbs().maxCoeff() * ft : 0.0;
@@ -102,8 +110,7 @@ BoundInputs DeriveBoundInputs(const Scenario& s) {
   in.xb1 = tb[1];
   in.xb2 = tb[2];
   in.xb3 = tb[3];
-  in.xd3.resize(n);
-  for (int i = 0; i < n; ++i) in.xd3[i] = Trajectory({s.trajectory.axes()[i]}).Bounds()[3];
+  in.xd3 = AxisBounds(s, 3);
   if (s.bounds_given) {
     in.d = s.bounds;
     in.source = "scenario";
@@ -141,17 +148,14 @@ BoundInputs DeriveBoundInputs(const Scenario& s) {
 ValueBoundInputs DeriveValueBoundInputs(const Scenario& s) {
   ValueBoundInputs in;
   const int n = s.n();
-  in.feedforward.resize(n);
-  for (int i = 0; i < n; ++i) in.feedforward[i] = Trajectory({s.trajectory.axes()[i]}).Bounds()[2];
+  in.feedforward = AxisBounds(s, 2);
   const VectorXd q = s.disturbance.q ? s.disturbance.q->AmplitudeBound() : VectorXd::Zero(n);
   const std::optional<Friction>& f = s.disturbance.friction;
   const VectorXd fc = f ? f->fc : VectorXd::Zero(n);
   in.plant = fc + q;
   in.compensation =
       s.compensation.h_u == HuDesign::kNone ? VectorXd::Zero(n) : VectorXd(s.compensation.fc);
-  in.feedforward_rate.resize(n);
-  for (int i = 0; i < n; ++i)
-    in.feedforward_rate[i] = Trajectory({s.trajectory.axes()[i]}).Bounds()[3];
+  in.feedforward_rate = AxisBounds(s, 3);
   // |d/dt fc·tanh(ft·xd')| ≤ fc·ft·|xd''| for the reference-based h_u.
   if (s.compensation.h_u == HuDesign::kReference)
     in.compensation_rate = s.compensation.fc.cwiseProduct(in.feedforward) * s.compensation.ft;
@@ -163,6 +167,20 @@ ValueBoundInputs DeriveValueBoundInputs(const Scenario& s) {
     in.split_plant = mirror ? q : in.plant;
     in.split_compensation = mirror ? VectorXd::Zero(n) : in.compensation;
   }
+  return in;
+}
+
+SampledValueInputs DeriveSampledValueInputs(const Scenario& s) {
+  const ValueBoundInputs v = DeriveValueBoundInputs(s);
+  SampledValueInputs in;
+  in.xd1 = AxisBounds(s, 1);
+  in.xd2 = v.feedforward;
+  in.xd3 = v.feedforward_rate;
+  in.plant = v.plant;
+  in.compensation = v.compensation;
+  in.compensation_rate =
+      v.compensation_rate.size() ? v.compensation_rate : VectorXd(VectorXd::Zero(s.n()));
+  in.encoder_step = s.simulation.encoder_step();
   return in;
 }
 

@@ -53,9 +53,9 @@ struct ValueBoundInputs {
   /// smaller); empty: none. |xd'''| for the feedforward, fc·ft·|xd''| for h_u = "reference".
   Eigen::VectorXd feedforward_rate, compensation_rate;
   /// Derivative route for the reference (MATH.md §8; valid for w_c = ẑ3, B0 = B): the
-  /// L1 norms n × n of the error dynamics from xd'''_j to e1_i and |xd'''_j|. Empty: none.
+  /// L1 norms n × n of the error dynamics from xd'''_j to e1_i, times |xd'''_j| =
+  /// feedforward_rate. Empty: none.
   Eigen::MatrixXd reference_l1;
-  Eigen::VectorXd xd3;
   /// δ-split (plant friction h = −fc·tanh(ft·x2)): slope bounds fc_i·ft per axis (empty:
   /// no split) and the channel bounds after the split: h(xd') merged into the feedforward
   /// channel when h_u is the plant's own friction at xd' (h_u = h(xd') exactly).

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 
 #include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/model/fields.h"
@@ -33,6 +34,10 @@ struct SimulationSettings {
   /// measurement of x1 is rounded to a multiple of 2π/2^bits; 0 (default) = no quantization;
   /// 1 … 62.
   int encoder_bits = 0;
+  /// The quantization step 2π/2^bits [rad] (0 without quantization).
+  [[nodiscard]] double encoder_step() const {
+    return encoder_bits > 0 ? 2.0 * M_PI / std::ldexp(1.0, encoder_bits) : 0.0;
+  }
   double noise_std = 0.0;      ///< "noise_std": Gaussian noise on the measured x1 [rad], ≥ 0.
   unsigned seed = 1;           ///< "seed" of the noise generator, 0 … 2^32 − 1.
   int substeps = 1;            ///< "substeps": RK4 steps of the plant per sample, 1 … 1000.

@@ -7,6 +7,7 @@
 
 #include "adrcert/analysis/bound_inputs.h"
 #include "adrcert/analysis/sampled_loop.h"
+#include "adrcert/analysis/sampled_value_bound.h"
 #include "adrcert/analysis/value_bound.h"
 #include "adrcert/model/loop_model.h"
 #include "adrcert/model/scenario.h"
@@ -44,5 +45,9 @@ BoundInputs DeriveBoundInputs(const Scenario& scenario);
 /// with h(xd') merged into the feedforward channel when h_u is "reference" with the plant's
 /// own fc and ft. The derivative-route reference norms are left to the caller.
 ValueBoundInputs DeriveValueBoundInputs(const Scenario& scenario);
+
+/// The same bounds for the sampled loop (sampled_value_bound.h): those of
+/// DeriveValueBoundInputs, |xd'| from the trajectory and the encoder's step.
+SampledValueInputs DeriveSampledValueInputs(const Scenario& scenario);
 
 }  // namespace adrcert
