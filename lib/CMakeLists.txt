@@ -7,6 +7,9 @@ find_package(NLopt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+# DSDP (Debian libdsdp-dev) solves the robust certificate's SDP (analysis/robust_certificate.h).
+find_path(DSDP_INCLUDE_DIR dsdp5.h PATH_SUFFIXES dsdp REQUIRED)
+find_library(DSDP_LIBRARY dsdp REQUIRED)
 
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in
                ${CMAKE_CURRENT_BINARY_DIR}/include/adrcert/version.h @ONLY)
@@ -23,6 +26,7 @@ add_library(adrcert
   src/model/certificate_weights.cc
   src/model/fields.cc
   src/model/scenario.cc
+  src/model/uncertainty.cc
   # numerics: Lyapunov, spectra, definiteness, interval search, Newton steps
   src/numerics/lyapunov.cc
   src/numerics/positive_definite.cc
@@ -31,10 +35,15 @@ add_library(adrcert
   src/numerics/damped_newton.cc
   src/numerics/verified.cc
   src/numerics/run_control.cc
+  src/numerics/dsdp_lmi.cc
   src/numerics/lmi_barrier.cc
   # analysis: exact stability, certificates, bounds
   src/analysis/error_dynamics.cc
   src/analysis/interconnection.cc
+  src/analysis/robust_certificate.cc
+  src/analysis/robust_coordinates.cc
+  src/analysis/robust_exact.cc
+  src/analysis/robust_loop.cc
   src/analysis/exact_stability.cc
   src/analysis/sampled_loop.cc
   src/analysis/numerical_warnings.cc
@@ -78,11 +87,12 @@ target_include_directories(adrcert
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${DSDP_INCLUDE_DIR})
 target_compile_features(adrcert PUBLIC cxx_std_20)
 target_link_libraries(adrcert
   PUBLIC Eigen3::Eigen
-  PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json Threads::Threads Boost::headers $<BUILD_INTERFACE:adrcert_warnings>)
+  PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json Threads::Threads Boost::headers ${DSDP_LIBRARY}
+          $<BUILD_INTERFACE:adrcert_warnings>)
 
 include(CMakePackageConfigHelpers)
 install(TARGETS adrcert EXPORT adrcertTargets

@@ -17,7 +17,7 @@ esac
 packages=(cmake make g++ pkg-config
           libeigen3-dev libnlopt-dev libnlopt-cxx-dev
           libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libboost-dev
-          libsdp-dev liblapack-dev libblas-dev)
+          libsdp-dev libdsdp-dev liblapack-dev libblas-dev)
 # shellcheck source=scripts/ensure_packages.sh
 source scripts/ensure_packages.sh
 ensure_packages "${packages[@]}"

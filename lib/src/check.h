@@ -18,6 +18,16 @@ inline std::string Num(double x) {
   return buf;
 }
 
+/// "[lo, hi]" as printed in messages.
+inline std::string PairText(double lo, double hi) {
+  std::string s = "[";
+  s += Num(lo);
+  s += ", ";
+  s += Num(hi);
+  s += "]";
+  return s;
+}
+
 /// Throws std::invalid_argument("<field> = <value>: expected <expected>").
 [[noreturn]] inline void Fail(const std::string& field, const std::string& value,
                               const std::string& expected) {

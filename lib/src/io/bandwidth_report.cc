@@ -61,6 +61,25 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
     sm["delay"] = r.sampled_loop->delay;
     j["sampled"] = sm;
   }
+  // MATH.md §11 (INTERFACES.md robust.exact / robust.certified)
+  json rb, re, rc;
+  rb["box_source"] = r.robust_from_uncertainty ? "uncertainty" : "default";
+  re["omega_intervals"] = Intervals(r.robust_exact);
+  IntervalFlags(r.robust_exact, re);
+  re["decided_by"] = "corners_and_local_search";
+  const auto rsup = r.robust_exact.sup();
+  re["omega_max"] = !r.robust_exact.empty() && rsup ? JsonNumber(*rsup) : json(nullptr);
+  re["ratio_to_exact_omega_max"] =
+      !r.robust_exact.empty() && rsup && sup ? JsonNumber(*rsup / *sup) : json(nullptr);
+  rc["omega_intervals"] = Intervals(r.robust_certified);
+  IntervalFlags(r.robust_certified, rc);
+  const auto csup = r.robust_certified.sup();
+  rc["omega_max"] = !r.robust_certified.empty() && csup ? JsonNumber(*csup) : json(nullptr);
+  rc["ratio_to_robust_exact_omega_max"] =
+      !r.robust_certified.empty() && csup && rsup ? JsonNumber(*csup / *rsup) : json(nullptr);
+  rb["exact"] = re;
+  rb["certified"] = rc;
+  j["robust"] = rb;
   return Dump(j);
 }
 
@@ -105,6 +124,19 @@ std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {
         << " rad/s = " << Fmt(100.0 * *osup / *r.exact.sup(), "%.1f")
         << " % of the exact omega_max\n";
   }
+  o << "  robust exact set (§11, every fixed point of the box): " << IntervalsText(r.robust_exact)
+    << "\n";
+  o << "  robust certified set (§11, one V for the whole box):  "
+    << IntervalsText(r.robust_certified) << "\n";
+  if (const auto csup = r.robust_certified.sup(); csup && !r.robust_certified.empty()) {
+    o << "      robust certified omega_max = " << Fmt(*csup, "%.10g") << " rad/s";
+    if (const auto rsup = r.robust_exact.sup(); rsup && !r.robust_exact.empty())
+      o << " = " << Fmt(100.0 * *csup / *rsup, "%.1f") << " % of the robust exact omega_max";
+    o << "\n";
+  }
+  o << "      (box: "
+    << (r.robust_from_uncertainty ? "the scenario's uncertainty" : "B as given, every lag up to T")
+    << "; certify shows its vertices and worst point)\n";
   if (r.paper.verification_failures > 0)
     o << "  warning: " << r.paper.verification_failures
       << " certified interval(s) failed independent re-verification and were dropped\n";

@@ -8,6 +8,101 @@ namespace adrcert {
 
 using namespace internal;  // the shared report helpers (report_common.h)
 
+namespace {
+std::string CertificateText(const CertifyResult& r);  // paper, optimized, bounds (below)
+
+json RobustJson(const RobustCertify& rc) {
+  json j;
+  j["box"] = RobustBoxJson(rc.box, rc.from_uncertainty);
+  const RobustExactResult& e = rc.exact;
+  json ex;
+  const bool decided = e.stable || e.spectral_abscissa >= 0.0 ||
+                       e.worst_verdict == HurwitzVerdict::Decision::kUnstable;
+  ex["stable"] = decided ? json(e.stable) : json(nullptr);
+  ex["decided_by"] = "corners_and_local_search";
+  ex["worst_point"] = RobustPointJson(e.worst);
+  ex["worst_location"] = e.worst_location;
+  ex["worst_verdict"] = ToString(e.worst_verdict);
+  ex["spectral_abscissa"] = JsonNumber(e.spectral_abscissa);
+  ex["parameters"] = e.parameters;
+  ex["evaluations"] = e.evaluations;
+  j["exact"] = ex;
+  const RobustCertificate& c = rc.certified;
+  json ce;
+  ce["certified"] = c.certified();
+  ce["status"] = ToString(c.status);
+  ce["decay_rate"] = c.certified() ? JsonNumber(c.decay_rate) : json(nullptr);
+  ce["decay_upper_bound"] = JsonNumber(c.decay_upper_bound);
+  ce["P"] = c.certified() ? JsonMatrix(c.P) : json(nullptr);
+  ce["coordinates"] = "x1, x2, z1_hat, z2_hat, z3_hat, u_tilde (each per axis)";
+  ce["u_decoupled"] = c.u_decoupled;
+  ce["valid_for_T_up_to"] = c.u_decoupled ? JsonVector(rc.box.T_hi) : json(nullptr);
+  ce["axes_decoupled"] = c.axes_decoupled;
+  json v = json::array();
+  for (const RobustVertex& x : c.vertices) {
+    json p = RobustPointJson(x.point);
+    p["axis"] = x.axis < 0 ? json("all") : json(x.axis);
+    v.push_back(p);
+  }
+  ce["vertices"] = v;
+  ce["margin"] = c.certified() ? JsonNumber(c.margin) : json(nullptr);
+  ce["pd_margin"] = JsonNumber(kDefaultPositiveDefiniteMargin);
+  ce["solver"] = "barrier";
+  ce["iterations"] = c.iterations;
+  ce["note"] = c.note;
+  j["certified"] = ce;
+  return j;
+}
+
+std::string RobustText(const CertifyResult& r) {
+  const RobustCertify& rc = r.robust;
+  std::ostringstream o;
+  o << "\nrobust (MATH.md §11): " << RobustBoxText(rc.box, rc.from_uncertainty) << "\n";
+  const RobustExactResult& e = rc.exact;
+  o << "  exact, fixed parameters: "
+    << (e.stable                     ? "stable"
+        : e.spectral_abscissa >= 0.0 ? "NOT stable"
+                                     : "undecided")
+    << " (worst point at a " << e.worst_location << ": " << Describe(e.worst, rc.box)
+    << "; spectral abscissa " << Fmt(e.spectral_abscissa) << " 1/s)\n";
+  const RobustCertificate& c = rc.certified;
+  o << "  certified, time-varying: ";
+  if (c.certified())
+    o << "yes, decay rate " << Fmt(c.decay_rate) << " 1/s (at most " << Fmt(c.decay_upper_bound)
+      << " for any common V); " << c.note << "\n";
+  else
+    o << "no (" << ToString(c.status) << ": " << c.note << ")\n";
+  return o.str();
+}
+
+std::string SideBySide(const CertifyResult& r) {
+  auto yes = [](bool b) { return b ? "yes" : "no"; };
+  std::ostringstream o;
+  o << "\nside by side at this (omega, kappa)\n";
+  o << "  nominal exact stable:      "
+    << (r.exact.stable()                                         ? "yes"
+        : r.exact.verdict == HurwitzVerdict::Decision::kUnstable ? "no"
+                                                                 : "undecided")
+    << "\n";
+  o << "  robust exact stable:       "
+    << (r.robust.exact.stable                     ? "yes"
+        : r.robust.exact.spectral_abscissa >= 0.0 ? "no"
+                                                  : "undecided")
+    << "\n";
+  o << "  paper certificate:         "
+    << (r.paper.status == PaperCertificate::Status::kNotApplicable ? "not applicable"
+                                                                   : yes(r.paper.certified()))
+    << "\n";
+  o << "  optimized certificate:     "
+    << (r.optimized.status == OptimizedCertificate::Status::kNotApplicable
+            ? "not applicable"
+            : yes(r.optimized.certified()))
+    << "\n";
+  o << "  robust certificate:        " << ToString(r.robust.certified.status) << "\n";
+  return o.str();
+}
+}  // namespace
+
 std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
   json j;
   j["scenario"] = ScenarioJson(s, s.gains);
@@ -86,6 +181,7 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
     sm["stein_certificate"] = st;
     j["sampled"] = sm;
   }
+  j["robust"] = RobustJson(r.robust);
   return Dump(j);
 }
 
@@ -162,6 +258,15 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
     else
       o << "none (P or P - Ad'P Ad not proved positive definite)\n";
   }
+  o << RobustText(r);
+  o << CertificateText(r);
+  o << SideBySide(r);
+  return o.str();
+}
+
+namespace {
+std::string CertificateText(const CertifyResult& r) {
+  std::ostringstream o;
   const PaperCertificate& p = r.paper;
   o << "\npaper certificate Q_Y1 ≻ 0 (MATH.md §6)";
   if (p.status == PaperCertificate::Status::kNotApplicable) {
@@ -222,5 +327,6 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
   }
   return o.str();
 }
+}  // namespace
 
 }  // namespace adrcert

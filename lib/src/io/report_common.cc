@@ -29,6 +29,72 @@ void IntervalFlags(const IntervalSet& set, json& j) {
   j["undecided"] = set.undecided;
 }
 
+namespace {
+json Pairs(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < lo.size(); ++i)
+    a.push_back(json::array({JsonNumber(lo[i]), JsonNumber(hi[i])}));
+  return a;
+}
+std::string PairsText(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+  std::string t;
+  for (Eigen::Index i = 0; i < lo.size(); ++i) {
+    if (i) t += ", ";
+    if (lo[i] == hi[i]) {
+      t += Fmt(lo[i]);
+    } else {
+      t += '[';
+      t += Fmt(lo[i]);
+      t += ", ";
+      t += Fmt(hi[i]);
+      t += ']';
+    }
+  }
+  if (lo.size() > 1) {
+    t.insert(t.begin(), '(');
+    t += ')';
+  }
+  return t;
+}
+}  // namespace
+
+json RobustBoxJson(const RobustBox& box, bool from_uncertainty) {
+  json j;
+  j["source"] = from_uncertainty ? "uncertainty" : "default";
+  j["B_reference"] = JsonMatrix(box.B_ref);  // B = diag(s)·B_reference
+  j["B_scale"] = Pairs(box.s_lo, box.s_hi);
+  j["B_scale_common"] = box.s_common;
+  j["T"] = Pairs(box.T_lo, box.T_hi);
+  j["friction_slope"] = Pairs(box.friction_lo, box.friction_hi);
+  j["compensation_slope"] = Pairs(box.compensation_lo, box.compensation_hi);
+  return j;
+}
+
+json RobustPointJson(const RobustPoint& p) {
+  json j;
+  j["s"] = JsonVector(p.s);
+  j["T"] = JsonVector(p.tau.cwiseInverse());
+  j["friction_slope"] = JsonVector(p.friction);
+  j["compensation_secant"] = JsonVector(p.secant);
+  j["compensation_slope"] = JsonVector(p.slope);
+  return j;
+}
+
+std::string RobustBoxText(const RobustBox& box, bool from_uncertainty) {
+  std::string t = "s ";
+  t += PairsText(box.s_lo, box.s_hi);
+  if (!box.s_common) t += " per axis";
+  t += ", T ";
+  t += PairsText(box.T_lo, box.T_hi);
+  t += " s";
+  if ((box.friction_lo.array() != 0.0).any() || (box.friction_hi.array() != 0.0).any())
+    t += ", friction slope " + PairsText(box.friction_lo, box.friction_hi);
+  if ((box.compensation_lo.array() != 0.0).any() || (box.compensation_hi.array() != 0.0).any())
+    t += ", compensation slope " + PairsText(box.compensation_lo, box.compensation_hi);
+  return t + (from_uncertainty ? " (scenario's uncertainty)"
+                               : " (default: B as given, every lag up to T)");
+}
+
 json ScenarioJson(const Scenario& s, const ScaledGains& g) {
   json j;
   j["source"] = s.source;
@@ -36,6 +102,13 @@ json ScenarioJson(const Scenario& s, const ScaledGains& g) {
   j["B"] = JsonMatrix(s.plant.B);
   j["B_model"] = JsonMatrix(s.plant.B_model);
   j["T"] = JsonVector(s.plant.T);
+  if (s.uncertainty) {
+    json u;
+    const Uncertainty& x = *s.uncertainty;
+    u["B_scale"] = x.has_B_scale() ? Pairs(x.B_scale_lo, x.B_scale_hi) : json(nullptr);
+    u["T"] = x.has_T() ? Pairs(x.T_lo, x.T_hi) : json(nullptr);
+    j["uncertainty"] = u;
+  }
   j["w_c"] = s.compensation.w_c == DisturbanceCompensation::kObserver;
   j["gains_form"] = ToString(s.gains_form);
   j["omega"] = JsonNumber(g.omega);

@@ -18,6 +18,12 @@ void IntervalFlags(const IntervalSet& set, json& j);
 json ScenarioJson(const Scenario& s, const ScaledGains& g);
 json OptimizedJson(const OptimizedCertificate& o);
 json BoundsJson(const CertifiedBounds& b);
+/// The robust box (MATH.md §11) as [lo, hi] pairs per axis, and where it came from.
+json RobustBoxJson(const RobustBox& box, bool from_uncertainty);
+/// One point of the box: s, T (0 for the T → 0 limit), friction and compensation slopes.
+json RobustPointJson(const RobustPoint& p);
+/// "B scale [..], T in [..] s, friction slope [..]" for text reports.
+std::string RobustBoxText(const RobustBox& box, bool from_uncertainty);
 inline json Optional(const std::optional<double>& x) { return x ? JsonNumber(*x) : json(nullptr); }
 std::string Fmt(double x, const char* f = "%.6g");
 std::string VecText(const Eigen::VectorXd& v);

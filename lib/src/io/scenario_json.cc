@@ -53,6 +53,54 @@ void ParsePlant(const json& j, Plant& plant) {
   ValidatePlant(plant);
 }
 
+// [lo, hi] or one pair per axis ([[lo, hi], ...]); `per_axis_only`: a single pair is
+// repeated for every axis.
+void ReadPairs(const json& j, const std::string& path, int n, bool per_axis_only,
+               Eigen::VectorXd* lo, Eigen::VectorXd* hi, NumberRule rule) {
+  const char* what = "[lo, hi] or one [lo, hi] pair per axis";
+  auto pair = [&](const json& p, const std::string& at, double* a, double* b) {
+    if (!p.is_array() || p.size() != 2) Fail(at, Show(p), what);
+    *a = internal::ReadNumber(p[0], at + "[0]", rule);
+    *b = internal::ReadNumber(p[1], at + "[1]", rule);
+    if (!(*a <= *b)) Fail(at, Show(p), "[lo, hi] with lo <= hi");
+  };
+  if (!j.is_array() || j.empty()) Fail(path, Show(j), what);
+  if (!j[0].is_array()) {
+    double a = 0.0, b = 0.0;
+    pair(j, path, &a, &b);
+    const int m = per_axis_only ? n : 1;
+    *lo = Eigen::VectorXd::Constant(m, a);
+    *hi = Eigen::VectorXd::Constant(m, b);
+    return;
+  }
+  if (static_cast<int>(j.size()) != n)
+    Fail(path, Show(j), "one [lo, hi] pair per axis (" + std::to_string(n) + ")");
+  lo->resize(n);
+  hi->resize(n);
+  for (int i = 0; i < n; ++i)
+    pair(j[static_cast<std::size_t>(i)], path + "[" + std::to_string(i) + "]", &(*lo)[i],
+         &(*hi)[i]);
+}
+
+Uncertainty ParseUncertainty(const json& j, const Scenario& s) {
+  CheckObject(j, "uncertainty", {"B_scale", "T"});
+  Uncertainty u;
+  if (j.contains("B_scale"))
+    ReadPairs(j["B_scale"], "uncertainty.B_scale", s.n(), false, &u.B_scale_lo, &u.B_scale_hi,
+              ranges::kBScale);
+  if (j.contains("T")) {
+    ReadPairs(j["T"], "uncertainty.T", s.n(), true, &u.T_lo, &u.T_hi,
+              NumberRule::Closed(0.0, ranges::kTimeConstant.hi, "[s]"));
+    for (int i = 0; i < s.n(); ++i)
+      if (u.T_hi[i] < ranges::kTimeConstant.lo ||
+          (u.T_lo[i] > 0.0 && u.T_lo[i] < ranges::kTimeConstant.lo))
+        Fail("uncertainty.T", internal::PairText(u.T_lo[i], u.T_hi[i]),
+             "hi " + ranges::kTimeConstant.Range() + " and lo 0 or in that range");
+  }
+  ValidateUncertainty(u, s.plant);
+  return u;
+}
+
 void ParseGains(const json& j, Scenario& s) {
   const int n = s.n();
   CheckObject(j, "gains",
@@ -405,7 +453,7 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
   try {
     CheckObject(root, "",
                 {"description", "plant", "gains", "certificate", "compensation", "disturbance",
-                 "bounds", "trajectory", "simulation"});
+                 "bounds", "trajectory", "simulation", "uncertainty"});
     if (root.contains("description") && !root["description"].is_string())
       Fail("description", Show(root["description"]), "a string");
     if (!root.contains("plant")) Fail("plant", "missing", "an object with B and T");
@@ -425,6 +473,7 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
     }
     if (root.contains("trajectory")) s.trajectory = ParseTrajectory(root["trajectory"], s.n());
     if (root.contains("simulation")) ParseSimulation(root["simulation"], s);
+    if (root.contains("uncertainty")) s.uncertainty = ParseUncertainty(root["uncertainty"], s);
     ValidateScenario(s);  // the joint limits (work of a run); fields are checked as read
     return s;
   } catch (const std::invalid_argument& e) {

@@ -119,4 +119,12 @@ void ValidateGains(const PhysicalGains& g, int n, const char* field) {
     internal::CheckVectorRange(*v[k], f + "." + names[k], ranges::kPhysicalGain);
 }
 
+PhysicalGains AxisGains(const PhysicalGains& g, int i) {
+  PhysicalGains a;
+  for (auto [dst, src] : {std::pair{&a.Kp, &g.Kp}, std::pair{&a.Kd, &g.Kd}, std::pair{&a.K1, &g.K1},
+                          std::pair{&a.K2, &g.K2}, std::pair{&a.K3, &g.K3}})
+    *dst = Eigen::VectorXd::Constant(1, (*src)[i]);
+  return a;
+}
+
 }  // namespace adrcert

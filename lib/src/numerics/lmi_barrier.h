@@ -7,13 +7,28 @@
 // caller re-verifies, never a certificate by itself. Not installed.
 
 #include <Eigen/Core>
+#include <functional>
+#include <limits>
 #include <vector>
 
 namespace adrcert::internal {
 
+/// coef·(z_x z_yᵀ + z_y z_xᵀ) for columns x, y of AffineLmiBlock::Z.
+struct LowRankTerm {
+  int x = 0, y = 0;
+  double coef = 1.0;
+};
+
 struct AffineLmiBlock {
   Eigen::MatrixXd F0;               ///< constant term (symmetric).
   std::vector<Eigen::MatrixXd> Fk;  ///< one symmetric matrix per variable (same size as F0).
+  /// Optional low-rank form of the Fk, used for the Newton derivatives when set (one term
+  /// list per variable): Fk = Σ_terms coef·(z_x z_yᵀ + z_y z_xᵀ). With W = L⁻¹Fk L⁻ᵀ the
+  /// gradient and Hessian entries come from the Gram matrix of L⁻¹Z: tr W = 2Σ coef·ẑ_x·ẑ_y,
+  /// ⟨W_k, W_l⟩ = 2ΣΣ c c'[(ẑ_x·ẑ_x')(ẑ_y·ẑ_y') + (ẑ_x·ẑ_y')(ẑ_y·ẑ_x')] — O(N²r + r²N)
+  /// per block instead of O(K N³) (Lyapunov-type blocks have r = 2N).
+  Eigen::MatrixXd Z;
+  std::vector<std::vector<LowRankTerm>> terms;
 };
 
 struct LmiProblem {
@@ -27,14 +42,29 @@ struct LmiSolution {
   Eigen::VectorXd y;
   double objective = 0.0;
   int newton_steps = 0;
+  /// Phase one only (y0 infeasible): its last s (F_b(y) + sI ≻ 0) and, when its path
+  /// following converged at a near-central point (last Newton decrement λ² < 1e-3) without
+  /// reaching s < 0, the lower bound s − 2m/t on its optimum (m the total block size; the
+  /// central-path gap m/t, doubled for the inexact centering): > 0 means no strictly
+  /// feasible y exists, up to that centering accuracy.
+  double phase_one_s = 0.0;
+  bool stopped = false;  ///< `stop` accepted an iterate.
+  /// When converged: 2m/t, a bound on cᵀy − min (the central-path gap, doubled for the
+  /// inexact centering); +∞ otherwise.
+  double gap_bound = std::numeric_limits<double>::infinity();
+  bool phase_one_converged = false;
+  double phase_one_lower_bound = 0.0;
 };
 
 /// Starts at y0 when it is strictly feasible, else runs phase one (F_b(y) + sI ≻ 0,
 /// minimize s, stopped as soon as s < 0). `relative_gap`: stop when the barrier's duality
-/// gap is below relative_gap·max(|cᵀy|, objective_floor).
+/// gap is below relative_gap·max(|cᵀy|, objective_floor). c = 0 is a feasibility problem:
+/// the first strictly feasible y is returned. `stop` (optional) ends the path following at
+/// the first iterate it accepts (LmiSolution::stopped).
 LmiSolution SolveLmi(const LmiProblem& problem, const Eigen::VectorXd& y0,
                      double relative_gap = 1e-7, double objective_floor = 0.0,
-                     int max_newton_steps = 400);
+                     int max_newton_steps = 400,
+                     const std::function<bool(const Eigen::VectorXd&)>& stop = {});
 
 /// Cholesky-based test F_b(y) ≻ 0 for every block (symmetrized).
 bool LmiStrictlyFeasible(const LmiProblem& problem, const Eigen::VectorXd& y);

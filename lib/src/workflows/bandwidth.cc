@@ -7,6 +7,8 @@
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/numerical_warnings.h"
 #include "adrcert/analysis/paper_certificate.h"
+#include "adrcert/analysis/robust_certificate.h"
+#include "adrcert/analysis/robust_exact.h"
 #include "adrcert/model/valid_ranges.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/work_budget.h"
@@ -56,6 +58,12 @@ BandwidthResult Bandwidth(const Scenario& s, const BandwidthOptions& options) {
     r.paper.range_lo = r.optimized.range_lo = options.scan.lo;
     r.paper.range_hi = r.optimized.range_hi = options.scan.hi;
   }
+  const RobustBox box = RobustBoxOf(s);
+  r.robust_from_uncertainty = s.uncertainty.has_value();
+  r.robust_exact = RobustExactOmegaIntervals(box, g, options.scan);
+  LogScanOptions coarse = options.scan;
+  coarse.points_per_decade = options.optimized_points_per_decade;
+  r.robust_certified = RobustCertifiedOmegaIntervals(box, g, r.robust_exact, coarse);
   return r;
 }
 

@@ -33,6 +33,10 @@ CertifyResult Certify(const Scenario& s) {
         SolveSteinCertificate(SampledLoopMatrix(s.plant, physical, s.compensation.w_c, *loop));
     r.sampled = sc;
   }
+  r.robust.box = RobustBoxOf(s);
+  r.robust.from_uncertainty = s.uncertainty.has_value();
+  r.robust.exact = AnalyzeRobustExact(r.robust.box, physical);
+  r.robust.certified = SearchRobustCertificate(r.robust.box, physical);
   return r;
 }
 

@@ -46,6 +46,7 @@ void ValidateScenario(const Scenario& s) {
     throw std::invalid_argument(e);
   if (std::string e = ValidateSimulationSettings(s.simulation, n); !e.empty())
     throw std::invalid_argument(e);
+  if (s.uncertainty) ValidateUncertainty(*s.uncertainty, s.plant);
 }
 
 namespace {
@@ -182,6 +183,47 @@ SampledValueInputs DeriveSampledValueInputs(const Scenario& s) {
       v.compensation_rate.size() ? v.compensation_rate : VectorXd(VectorXd::Zero(s.n()));
   in.encoder_step = s.simulation.encoder_step();
   return in;
+}
+
+RobustBox RobustBoxOf(const Scenario& s) {
+  const int n = s.n();
+  RobustBox b;
+  b.B_model = s.plant.B_model;
+  b.w_c = s.compensation.w_c;
+  const std::optional<Uncertainty>& u = s.uncertainty;
+  if (u && u->has_B_scale()) {
+    b.B_ref = s.plant.B_model;
+    b.s_common = u->B_scale_lo.size() == 1;
+    b.s_lo = b.s_common ? VectorXd::Constant(n, u->B_scale_lo[0]) : u->B_scale_lo;
+    b.s_hi = b.s_common ? VectorXd::Constant(n, u->B_scale_hi[0]) : u->B_scale_hi;
+  } else {
+    b.B_ref = s.plant.B;
+    b.s_lo = b.s_hi = VectorXd::Ones(n);
+  }
+  if (u && u->has_T()) {
+    b.T_lo = u->T_lo;
+    b.T_hi = u->T_hi;
+  } else {
+    b.T_lo = u ? s.plant.T : VectorXd::Zero(n);
+    b.T_hi = s.plant.T;
+  }
+  b.friction_lo = b.friction_hi = b.compensation_lo = b.compensation_hi = VectorXd::Zero(n);
+  FrictionSign sign = FrictionSign::kOpposesMotion;
+  if (const auto& f = s.disturbance.friction) {
+    sign = f->sign;
+    const VectorXd slope = f->fc * f->ft;
+    (sign == FrictionSign::kOpposesMotion ? b.friction_hi : b.friction_lo) =
+        sign == FrictionSign::kOpposesMotion ? slope : VectorXd(-slope);
+  }
+  if (s.compensation.h_u == HuDesign::kEstimate) {
+    // −h_u(ẑ2) = ±fc·tanh(ft·ẑ2): slope in [0, fc·ft] (friction's sign), mirrored otherwise.
+    const VectorXd slope = s.compensation.fc * s.compensation.ft;
+    if (sign == FrictionSign::kOpposesMotion)
+      b.compensation_hi = slope;
+    else
+      b.compensation_lo = -slope;
+  }
+  return b;
 }
 
 }  // namespace adrcert

@@ -32,6 +32,9 @@ ScaledGains BandwidthGains(int n, double omega, double kappa);
 /// Physical gains from scaled ones (eq:design:scaled_gains).
 PhysicalGains ToPhysical(const ScaledGains& g);
 
+/// The gains of axis i alone (n = 1).
+PhysicalGains AxisGains(const PhysicalGains& g, int i);
+
 /// Scaled gains from physical ones for a chosen (ω, κ). Any ω, κ > 0 give an exact
 /// representation of the same loop; only the scaled coordinates (and so the paper's
 /// Q̄ = I certificate and the printed bounds) depend on the choice.

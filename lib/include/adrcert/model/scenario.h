@@ -7,6 +7,7 @@
 /// a Scenario (workflows/ take it apart).
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 
 #include "adrcert/model/certificate_weights.h"
@@ -16,6 +17,7 @@
 #include "adrcert/model/gains.h"
 #include "adrcert/model/plant.h"
 #include "adrcert/model/trajectory.h"
+#include "adrcert/model/uncertainty.h"
 #include "adrcert/simulation/simulation_settings.h"
 
 namespace adrcert {
@@ -40,6 +42,9 @@ struct Scenario {
   bool bounds_given = false;  ///< the file had a "bounds" object (else derived from models).
   Trajectory trajectory;      ///< default: sine, amplitude 1, omega 10 (the paper's xd).
   SimulationSettings simulation;
+  /// The `uncertainty` field (MATH.md §11); absent: the robust analyses cover B as given and
+  /// every lag in [0, T] (the paper's T-monotone claim).
+  std::optional<Uncertainty> uncertainty;
 
   [[nodiscard]] int n() const { return plant.n(); }
   /// Kp, Kd, K1..K3 (eq:design:scaled_gains).

@@ -16,6 +16,10 @@ namespace adrcert::ranges {
 /// this keeps ωT in [1e-15, 1e13] and 1/T, T·ω³ representable.
 inline constexpr NumberRule kTimeConstant = NumberRule::Closed(1e-9, 1e4, "[s]");
 
+/// uncertainty.B_scale: the true gain s·B0 within three decades of the model (s > 0: an
+/// input gain of unknown sign is not a control problem these certificates address).
+inline constexpr NumberRule kBScale = NumberRule::Closed(1e-3, 1e3);
+
 /// gains.omega [rad/s] (and every ω a command searches): ω³ and the Lyapunov solves'
 /// ω⁶-sized entries stay below 1e60.
 inline constexpr NumberRule kOmega = NumberRule::Closed(1e-6, 1e9, "[rad/s]");

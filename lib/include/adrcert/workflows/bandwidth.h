@@ -37,6 +37,11 @@ struct BandwidthResult {
   /// the scenario's period, observer and delay (same scan options as `exact`).
   std::optional<IntervalSet> sampled;
   std::optional<SampledLoop> sampled_loop;
+  /// MATH.md §11 over RobustBoxOf(scenario): ω stable for every fixed point of the box, and
+  /// ω with one quadratic V for the whole box (searched inside robust_exact, at
+  /// optimized_points_per_decade, ends bisected to max(scan tolerance, 1e-6)).
+  IntervalSet robust_exact, robust_certified;
+  bool robust_from_uncertainty = false;
   std::vector<std::string> warnings;  ///< NumericalWarnings of the plant and gains.
 };
 

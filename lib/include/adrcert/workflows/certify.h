@@ -9,6 +9,8 @@
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/paper_certificate.h"
+#include "adrcert/analysis/robust_certificate.h"
+#include "adrcert/analysis/robust_exact.h"
 #include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/model/scenario.h"
 #include "adrcert/workflows/crosscheck.h"
@@ -23,6 +25,14 @@ struct SampledCertify {
   SteinCertificate stein;  ///< A_dᵀPA_d − P = −I, verified, with its decay per sample.
 };
 
+/// The robust analyses at the scenario's gains (MATH.md §11).
+struct RobustCertify {
+  RobustBox box;                  ///< RobustBoxOf(scenario).
+  bool from_uncertainty = false;  ///< the scenario had an `uncertainty` field.
+  RobustExactResult exact;        ///< every fixed point of the box stable; its worst point.
+  RobustCertificate certified;    ///< one quadratic V for every vertex, decay maximized.
+};
+
 /// Everything `certify` reports at the scenario's (ω, κ).
 struct CertifyResult {
   ExactStability exact;
@@ -32,6 +42,7 @@ struct CertifyResult {
   CertifiedBounds bounds;          ///< MATH.md §8 for `optimized` (and a bound-tuned one).
   std::vector<std::string> warnings;      ///< NumericalWarnings of the plant and gains.
   std::optional<SampledCertify> sampled;  ///< when simulation.mode is "sampled".
+  RobustCertify robust;                   ///< always (the default box without `uncertainty`).
 };
 
 /// The certificate is searched once and passed on to the bounds.

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "adrcert/analysis/bound_inputs.h"
+#include "adrcert/analysis/robust_loop.h"
 #include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/analysis/sampled_value_bound.h"
 #include "adrcert/analysis/value_bound.h"
@@ -49,5 +50,13 @@ ValueBoundInputs DeriveValueBoundInputs(const Scenario& scenario);
 /// The same bounds for the sampled loop (sampled_value_bound.h): those of
 /// DeriveValueBoundInputs, |xd'| from the trajectory and the encoder's step.
 SampledValueInputs DeriveSampledValueInputs(const Scenario& scenario);
+
+/// The parameter box of the robust analyses (MATH.md §11). With `uncertainty.B_scale`:
+/// B = diag(s)·B_model for s in it (one common s for a single pair); without: the plant's
+/// B (s ≡ 1). With `uncertainty.T`: that range; with an `uncertainty` field but no T: the
+/// plant's T; without the field: every lag in [0, T] (the paper's T-monotone claim). A
+/// plant friction gives the slope range [0, fc·ft] (printed sign: [−fc·ft, 0]); h_u
+/// "estimate" gives the compensation's [0, fc_u·ft_u] likewise; w_c from the compensation.
+RobustBox RobustBoxOf(const Scenario& scenario);
 
 }  // namespace adrcert

@@ -1,0 +1,90 @@
+#pragma once
+/// @file robust_certificate.h
+/// The certified robust set (MATH.md §11): one quadratic V = ξᵀPξ for every vertex of the
+/// box, A(θ_i)ᵀP + PA(θ_i) + 2αP ≺ 0, in the coordinates of robust_loop.h. The loop matrix
+/// is multi-affine in the parameters, so the vertex conditions hold on the whole box and
+/// for parameters that vary in time arbitrarily inside it (gain s(t), lag T(t), friction and
+/// compensation slopes: an LTV sector, circle-criterion type): V' ≤ −2αV and
+/// ‖ξ(t)‖ ≤ √cond(P)·e^{−αt}‖ξ(0)‖.
+///
+/// When the lag range reaches T_lo = 0 the vertex set in T⁻¹ is a ray; P is then
+/// ũ-decoupled, P = blkdiag(P5, D) with D diagonal positive, so that −T⁻¹ enters the
+/// ũ block as −2T⁻¹D ≼ 0 and only the vertex T⁻¹ = 1/T_hi is needed (this is the paper's
+/// T-monotone claim). Otherwise P is full and both τ vertices are used.
+///
+/// The SDP — at a fixed α, maximize t with −(A_iᵀP + PA_i) − 2αP ⪰ tI, P ⪰ tI, P ⪯ I —
+/// is solved by DSDP (Debian libdsdp-dev; numerics/dsdp_lmi.h) in balanced, time-
+/// normalized coordinates (D_b⁻¹A D_b/σ, D_b from balancing the centre of the box, σ its
+/// spectral radius): existence at α = 0, then bisection on α (upper bound
+/// −max_i α(A(θ_i)): no common V decays faster than its slowest vertex). The solver's answer is
+/// never trusted: P is mapped back to ξ and certified only when P ≻ 0 and every vertex block
+/// −(A_iᵀP + PA_i) − 2αP pass CheckPositiveDefinite with the stated margin.
+
+#include <Eigen/Core>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "adrcert/analysis/robust_loop.h"
+#include "adrcert/model/gains.h"
+#include "adrcert/numerics/interval_search.h"
+#include "adrcert/numerics/positive_definite.h"
+
+namespace adrcert {
+
+struct RobustCertificateOptions {
+  bool maximize_decay = true;     ///< false: existence only (the ω scans).
+  double decay_tolerance = 0.02;  ///< bisection on α stops at (hi − lo) ≤ tol·hi.
+  /// The SDP solver: the project's barrier method (numerics/lmi_barrier.h, the default) or
+  /// Debian's DSDP 5.8 (numerics/dsdp_lmi.h), kept as an independent cross-check.
+  enum class Solver { kBarrier, kDsdp };
+  Solver solver = Solver::kBarrier;
+  int max_iterations = 300;  ///< Newton steps (barrier) or DSDP iterations per SDP solve.
+  int max_vertices = 1024;   ///< larger boxes are reported undecided.
+  double margin = kDefaultPositiveDefiniteMargin;  ///< CheckPositiveDefinite's δ.
+  /// Empty when valid, else a message naming the field.
+  [[nodiscard]] std::string Validate() const;
+};
+
+struct RobustVertex {
+  int axis = -1;      ///< −1: the whole loop; ≥ 0: a vertex of that axis alone (decoupled).
+  RobustPoint point;  ///< of length 1 when axis ≥ 0.
+};
+
+struct RobustCertificate {
+  enum class Status {
+    kCertified,  ///< P and every vertex block verified (Cholesky with margin).
+    kNotFound,   ///< DSDP converged with a largest margin t* ≤ 0 at α = 0 (no common
+                 ///< quadratic V, up to solver accuracy), or a vertex is not Hurwitz.
+    kUndecided,  ///< the solver stalled, the verification failed, or the box was too large.
+  };
+  Status status = Status::kUndecided;
+  [[nodiscard]] bool certified() const { return status == Status::kCertified; }
+  double decay_rate = 0.0;         ///< verified α [1/s] (V' ≤ −2αV); 0 unless certified.
+  double decay_upper_bound = 0.0;  ///< −max_i α(A(θ_i)) [1/s]: no common V does better.
+  Eigen::MatrixXd P;               ///< in ξ = [x1 x2 ẑ1 ẑ2 ẑ3 ũ], λ_max(P) = 1.
+  bool u_decoupled = false;        ///< P = blkdiag(P5, diagonal): valid for every T ≤ T_hi.
+  bool axes_decoupled = false;     ///< solved per axis (B_ref, B_model diagonal).
+  std::vector<RobustVertex> vertices;
+  /// Smallest Jacobi-scaled λ_min over P and the vertex blocks at decay_rate.
+  double margin = 0.0;
+  int iterations = 0;  ///< DSDP iterations, all solves.
+  std::string note;    ///< how it ended (for reports).
+};
+/// "certified", "not_found", "undecided".
+std::string_view ToString(RobustCertificate::Status s);
+
+/// The common-V certificate at the given gains.
+/// @throws std::invalid_argument on an invalid box, gains or options.
+RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGains& gains,
+                                          const RobustCertificateOptions& options = {});
+
+/// The ω (fixed K̄, κ) with a verified common V (existence), searched inside `within` (the
+/// robust exact set, a superset) at `scan`'s density, ends bisected to
+/// max(scan.relative_tolerance, 1e-6). Undecided points count as not certified
+/// (IntervalSet::undecided).
+IntervalSet RobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
+                                          const IntervalSet& within, const LogScanOptions& scan,
+                                          const RobustCertificateOptions& options = {});
+
+}  // namespace adrcert

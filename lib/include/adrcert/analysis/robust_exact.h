@@ -1,0 +1,61 @@
+#pragma once
+/// @file robust_exact.h
+/// The exact robust set for time-invariant parameters (MATH.md §11): the gains for which
+/// every fixed point of the box — plant gain s, lag T (down to T → 0 when T_lo = 0, the
+/// loop with u ≡ v) and frozen friction and compensation slopes — gives a Hurwitz loop.
+///
+/// Stability changes only where an eigenvalue crosses the imaginary axis (det A(θ) = 0 or
+/// det(A(θ) ⊕ A(θ)) = 0), so the box is robustly stable iff the spectral abscissa
+/// α(θ) = max Re λ(A(θ)) stays negative on it, and the robust edge in ω is where
+/// max_θ α(θ) crosses 0 — at a corner of the box, or at a stationary point of α on an edge,
+/// face or in the interior. The worst point is found by evaluating every corner, then
+/// maximizing α from the worst corners and the centre by coordinate ascent (a 5-point grid
+/// and golden section along each coordinate, repeated until no coordinate improves). At
+/// the worst point the loop is checked by VerifyHurwitz (a proof for that point). The
+/// corners are exact; the edge/face/interior maximization is a local search (cross-checked
+/// against dense sampling in tests/robust_test.cc), so `stable` means "every corner
+/// stable and no unstable point found by the search", with the worst point proved.
+
+#include <Eigen/Core>
+#include <string>
+
+#include "adrcert/analysis/robust_loop.h"
+#include "adrcert/model/gains.h"
+#include "adrcert/numerics/interval_search.h"
+#include "adrcert/numerics/verified.h"
+
+namespace adrcert {
+
+struct RobustExactOptions {
+  int sweeps = 3;         ///< coordinate-ascent sweeps per start (0: corners only).
+  int golden_steps = 14;  ///< golden-section steps per coordinate line.
+  /// Empty when valid, else a message naming the field.
+  [[nodiscard]] std::string Validate() const;
+};
+
+struct RobustExactResult {
+  /// Every corner and every point the search visited has α < 0, and the worst point is
+  /// proved Hurwitz (worst_verdict).
+  bool stable = false;
+  double spectral_abscissa = 0.0;  ///< α at the worst point found (estimate).
+  RobustPoint worst;               ///< the worst point (tau = ∞ on an axis: the T → 0 limit).
+  std::string worst_location;      ///< "corner", "edge", "face", "interior" or "nominal".
+  HurwitzVerdict::Decision worst_verdict = HurwitzVerdict::Decision::kUndecided;
+  int parameters = 0;   ///< dimension of the box (coordinates with lo < hi).
+  int evaluations = 0;  ///< eigenvalue computations.
+};
+
+/// The worst point of the box at the given gains. Splits into axes when box.decoupled().
+/// @throws std::invalid_argument on an invalid box, gains or options.
+RobustExactResult AnalyzeRobustExact(const RobustBox& box, const PhysicalGains& gains,
+                                     const RobustExactOptions& options = {});
+
+/// The ω (for fixed K̄, κ; gains.omega ignored) where the whole box is stable: log scan of
+/// max_θ α(ω, θ) (corners and the local search at every point) and bisection of every sign
+/// change to options.relative_tolerance; ends are bracketed by the search, not by proofs
+/// (Interval::verified stays false).
+IntervalSet RobustExactOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
+                                      const LogScanOptions& scan,
+                                      const RobustExactOptions& options = {});
+
+}  // namespace adrcert

@@ -1,0 +1,447 @@
+#include "adrcert/analysis/robust_certificate.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include "../numerics/dsdp_lmi.h"
+#include "../numerics/lmi_barrier.h"
+#include "adrcert/numerics/lyapunov.h"
+#include "adrcert/numerics/spectral.h"
+#include "check.h"
+#include "robust_coordinates.h"
+
+namespace adrcert {
+
+namespace {
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using internal::AffineLmiBlock;
+using internal::LmiProblem;
+
+// The symmetric basis of the admissible P: full, or blkdiag(full 5n, diagonal n).
+struct Basis {
+  int N = 0;
+  std::vector<std::pair<int, int>> entries;  // (i, j), i ≤ j
+  Basis(int N_, bool u_decoupled, int n) : N(N_) {
+    const int full = u_decoupled ? N - n : N;
+    for (int j = 0; j < full; ++j)
+      for (int i = 0; i <= j; ++i) entries.emplace_back(i, j);
+    for (int j = full; j < N; ++j) entries.emplace_back(j, j);
+  }
+  [[nodiscard]] int size() const { return static_cast<int>(entries.size()); }
+  [[nodiscard]] MatrixXd E(int k) const {
+    MatrixXd M = MatrixXd::Zero(N, N);
+    const auto [i, j] = entries[static_cast<std::size_t>(k)];
+    M(i, j) = 1.0;
+    M(j, i) = 1.0;
+    return M;
+  }
+  [[nodiscard]] MatrixXd P(const VectorXd& y) const {
+    MatrixXd M = MatrixXd::Zero(N, N);
+    for (int k = 0; k < size(); ++k) {
+      const auto [i, j] = entries[static_cast<std::size_t>(k)];
+      M(i, j) = y[k];
+      M(j, i) = y[k];
+    }
+    return M;
+  }
+  [[nodiscard]] VectorXd Y(const MatrixXd& P) const {
+    VectorXd y(size());
+    for (int k = 0; k < size(); ++k) {
+      const auto [i, j] = entries[static_cast<std::size_t>(k)];
+      y[k] = 0.5 * (P(i, j) + P(j, i));
+    }
+    return y;
+  }
+};
+
+// At a fixed α: maximize t subject to −(A_iᵀP + PA_i) − 2αP ⪰ tI (every vertex) and
+// I ⪯ P ⪯ cI (c = kMaxCondition). Variables y = (entries of P, t); a certificate at α
+// with cond(P) ≤ c exists iff t* > 0.
+constexpr double kMaxCondition = 1e6;
+
+LmiProblem MarginProblem(const std::vector<MatrixXd>& A, const Basis& basis, double alpha) {
+  LmiProblem p;
+  const int K = basis.size(), N = basis.N;
+  const MatrixXd I = MatrixXd::Identity(N, N);
+  std::vector<MatrixXd> E(static_cast<std::size_t>(K));
+  for (int k = 0; k < K; ++k) E[static_cast<std::size_t>(k)] = basis.E(k);
+  // Low-rank form (lmi_barrier.h): with M = −(A + αI) the block is MᵀP + PM − tI, and
+  // MᵀE_ab + E_abM = m_a e_bᵀ + e_b m_aᵀ + m_b e_aᵀ + e_a m_bᵀ (m_a = Mᵀe_a), Z = [Mᵀ I].
+  auto identity_terms = [&](int offset, double coef) {
+    std::vector<std::vector<internal::LowRankTerm>> terms;
+    for (const auto& [a, b] : basis.entries)
+      terms.push_back({{offset + a, offset + b, a == b ? 0.5 * coef : coef}});
+    return terms;
+  };
+  for (const MatrixXd& Ai : A) {
+    AffineLmiBlock b;
+    b.F0 = MatrixXd::Zero(N, N);
+    for (const MatrixXd& Ek : E)
+      b.Fk.push_back(-(Ai.transpose() * Ek + Ek * Ai) - 2.0 * alpha * Ek);
+    b.Fk.push_back(-I);  // −tI
+    const MatrixXd M = -(Ai + alpha * I);
+    b.Z.resize(N, 2 * N);
+    b.Z << M.transpose(), I;
+    for (const auto& [a, c] : basis.entries) {
+      if (a == c)
+        b.terms.push_back({{a, N + a, 1.0}});
+      else
+        b.terms.push_back({{a, N + c, 1.0}, {c, N + a, 1.0}});
+    }
+    std::vector<internal::LowRankTerm> t_terms;
+    for (int i = 0; i < N; ++i) t_terms.push_back({N + i, N + i, -0.5});
+    b.terms.push_back(std::move(t_terms));
+    p.blocks.push_back(std::move(b));
+  }
+  AffineLmiBlock lower, upper;
+  lower.F0 = -I;
+  upper.F0 = kMaxCondition * I;
+  for (const MatrixXd& Ek : E) {
+    lower.Fk.push_back(Ek);
+    upper.Fk.push_back(-Ek);
+  }
+  lower.Fk.push_back(MatrixXd::Zero(N, N));
+  upper.Fk.push_back(MatrixXd::Zero(N, N));
+  lower.Z = upper.Z = I;
+  lower.terms = identity_terms(0, 1.0);
+  upper.terms = identity_terms(0, -1.0);
+  lower.terms.emplace_back();
+  upper.terms.emplace_back();
+  p.blocks.push_back(std::move(lower));
+  p.blocks.push_back(std::move(upper));
+  p.c = VectorXd::Zero(K + 1);
+  p.c[K] = 1.0;
+  return p;
+}
+
+// min_i λ_min(−(A_iᵀP + PA_i), 2P): the decay P proves (−inf when P is not ≻ 0).
+double DecayOf(const std::vector<MatrixXd>& A, const MatrixXd& P) {
+  Eigen::LLT<MatrixXd> llt(P);
+  if (llt.info() != Eigen::Success) return -std::numeric_limits<double>::infinity();
+  double d = std::numeric_limits<double>::infinity();
+  for (const MatrixXd& Ai : A)
+    d = std::min(d, 0.5 * GeneralizedLambdaMin(-(Ai.transpose() * P + P * Ai), P));
+  return d;
+}
+
+struct Solved {
+  RobustCertificate::Status status = RobustCertificate::Status::kUndecided;
+  double decay = 0.0, upper = 0.0, margin = 0.0;
+  MatrixXd P;
+  int steps = 0;
+  std::string note;
+};
+
+// The independent check in ξ: P ≻ 0 and every −(AᵀP + PA) − 2αP ≻ 0 by Cholesky with margin.
+bool Verify(const std::vector<MatrixXd>& A, const MatrixXd& P, double alpha, double margin,
+            double* worst) {
+  PositiveDefiniteCheck c = CheckPositiveDefinite(P, margin, true);
+  if (!c.positive_definite) return false;
+  double w = c.scaled_lambda_min;
+  for (const MatrixXd& Ai : A) {
+    c = CheckPositiveDefinite(-(Ai.transpose() * P + P * Ai) - 2.0 * alpha * P, margin, true);
+    if (!c.positive_definite) return false;
+    w = std::min(w, c.scaled_lambda_min);
+  }
+  *worst = w;
+  return true;
+}
+
+Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCertificateOptions& o,
+                std::vector<RobustPoint>* vertices) {
+  Solved out;
+  const internal::RobustCoordinates coords(box, internal::RobustCoordinates::Mode::kVertices);
+  if (coords.size() > 30 || (1L << coords.size()) > o.max_vertices) {
+    out.note = "the box has 2^" + std::to_string(coords.size()) + " vertices (more than " +
+               std::to_string(o.max_vertices) + "): not attempted";
+    return out;
+  }
+  *vertices = coords.Vertices();
+  const int n = box.n(), N = 6 * n;
+  std::vector<MatrixXd> A;
+  for (const RobustPoint& v : *vertices) A.push_back(RobustLoopMatrix(box, gains, v));
+  // Balance the centre (the mean of the vertex matrices: the matrix is multi-affine).
+  MatrixXd centre = MatrixXd::Zero(N, N);
+  for (const MatrixXd& Ai : A) centre += Ai / static_cast<double>(A.size());
+  VectorXd d;
+  const MatrixXd centre_b = Balance(centre, &d);
+  const double sigma =
+      std::max(centre_b.eigenvalues().cwiseAbs().maxCoeff(), 1e-300 + 1e-12 * centre_b.norm());
+  std::vector<MatrixXd> At;
+  double worst_vertex = -std::numeric_limits<double>::infinity();
+  for (const MatrixXd& Ai : A) {
+    At.push_back(d.cwiseInverse().asDiagonal() * Ai * d.asDiagonal() / sigma);
+    worst_vertex = std::max(worst_vertex, SpectralAbscissa(At.back()));
+  }
+  out.upper = -worst_vertex * sigma;
+  if (!(worst_vertex < 0.0)) {
+    out.status = RobustCertificate::Status::kNotFound;
+    out.note = "a vertex of the box is not Hurwitz";
+    return out;
+  }
+  const bool u_dec = box.lag_reaches_zero();
+  const Basis basis(N, u_dec, n);
+  const int K = basis.size();
+  // Congruence by the centre's Lyapunov solution P0 = LLᵀ (block-diagonal part when
+  // ũ-decoupled): in η = Lᵀξ̃ the centre is certified by P̂ = I, so the search starts well
+  // conditioned however far apart the loop's time scales are.
+  MatrixXd L = MatrixXd::Identity(N, N);
+  try {
+    MatrixXd P0 = SolveContinuousLyapunov(centre_b / sigma, MatrixXd::Identity(N, N)).P;
+    if (u_dec) {
+      const MatrixXd keep = basis.P(basis.Y(P0));  // zero the entries outside the structure
+      P0 = keep;
+    }
+    Eigen::LLT<MatrixXd> llt(P0);
+    if (llt.info() == Eigen::Success && P0.allFinite()) L = llt.matrixL();
+  } catch (const std::invalid_argument&) {
+    // the centre has no unique Lyapunov solution: stay in the balanced coordinates
+  }
+  const MatrixXd Linv_t =
+      L.transpose().triangularView<Eigen::Upper>().solve(MatrixXd::Identity(N, N));  // L⁻ᵀ
+  for (MatrixXd& Ai : At) Ai = (L.transpose() * Ai * Linv_t).eval();
+  struct Attempt {
+    bool converged = false;  // the solver's optimum is known (t + gap bounds t*)
+    double t = -std::numeric_limits<double>::infinity();
+    double t_upper = std::numeric_limits<double>::infinity();  // t* ≤ t_upper
+    MatrixXd P;
+  };
+  std::string reason;
+  VectorXd warm;  // the last strictly feasible P̂ (barrier warm start)
+  auto sdp = [&](double alpha) {
+    Attempt a;
+    const LmiProblem prob = MarginProblem(At, basis, alpha);
+    if (o.solver == RobustCertificateOptions::Solver::kDsdp) {
+      const internal::DsdpSolution r = internal::MaximizeLmiDsdp(prob, 1e-7, o.max_iterations);
+      out.steps += r.iterations;
+      reason = r.reason;
+      a.converged = r.converged;
+      if (r.y.size() == K + 1) {
+        a.t = r.y[K];
+        a.P = basis.P(r.y.head(K));
+        if (r.converged) a.t_upper = a.t + 1e-7 * std::max(1.0, std::abs(a.t));
+      }
+      return a;
+    }
+    // Barrier: minimize −t from a strictly feasible start (P̂ = 2I or the last P found
+    // inside I ≺ P̂ ≺ cI, t below every vertex block).
+    internal::LmiProblem minp = prob;
+    minp.c = -prob.c;
+    VectorXd y0 = basis.Y(2.0 * MatrixXd::Identity(N, N));
+    if (warm.size() == K) {
+      const MatrixXd Pw = basis.P(warm);
+      const auto ev =
+          Eigen::SelfAdjointEigenSolver<MatrixXd>(Pw, Eigen::EigenvaluesOnly).eigenvalues();
+      if (ev.minCoeff() > 1.0 && ev.maxCoeff() < kMaxCondition) y0 = warm;
+    }
+    y0.conservativeResize(K + 1);
+    double lmin = std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b + 2 < prob.blocks.size(); ++b) {
+      MatrixXd F = prob.blocks[b].F0;
+      for (int k = 0; k < K; ++k) F += y0[k] * prob.blocks[b].Fk[static_cast<std::size_t>(k)];
+      lmin = std::min(lmin, Eigen::SelfAdjointEigenSolver<MatrixXd>(F, Eigen::EigenvaluesOnly)
+                                .eigenvalues()
+                                .minCoeff());
+    }
+    y0[K] = lmin - 1e-2 * std::abs(lmin) - 1e-6;
+    const internal::LmiSolution r = internal::SolveLmi(
+        minp, y0, 1e-3, 1e-6, o.max_iterations, [K](const VectorXd& y) { return y[K] > 0.0; });
+    out.steps += r.newton_steps;
+    if (r.y.size() == K + 1 && r.y[K] > 0.0) warm = r.y.head(K);
+    reason = r.stopped ? "feasible" : r.converged ? "converged" : "iteration limit";
+    a.converged = r.converged;
+    if (r.y.size() == K + 1) {
+      a.t = r.y[K];
+      a.P = basis.P(r.y.head(K));
+      if (r.converged) a.t_upper = a.t + r.gap_bound;
+    }
+    return a;
+  };
+  // Existence: the largest margin at α = 0.
+  const Attempt a0 = sdp(0.0);
+  if (!(a0.t > 0.0)) {
+    const bool none = a0.converged && a0.t_upper < 0.0;
+    out.status =
+        none ? RobustCertificate::Status::kNotFound : RobustCertificate::Status::kUndecided;
+    out.note = none ? "no common quadratic V (the SDP's largest margin is below " +
+                          internal::Num(a0.t_upper) + " < 0)"
+                    : "the SDP solver did not decide (" + reason + ", margin " +
+                          internal::Num(a0.t) + "): undecided";
+    return out;
+  }
+  MatrixXd Pt = a0.P;
+  double lo = std::max(0.0, DecayOf(At, Pt)), hi = -worst_vertex;
+  if (o.maximize_decay) {
+    for (int it = 0; it < 30 && hi - lo > o.decay_tolerance * hi; ++it) {
+      const double mid = lo + 0.5 * (hi - lo);
+      const Attempt a = sdp(mid);
+      if (a.t > 0.0) {
+        const double got = DecayOf(At, a.P);
+        if (got > lo) {
+          lo = got;
+          Pt = a.P;
+        } else {
+          lo = mid;  // feasible at mid, yet this P decays slower: keep the better one
+        }
+      } else {
+        hi = mid;
+      }
+    }
+  }
+  // Back to ξ: P̃ = L P̂ Lᵀ, P = D_b⁻¹ P̃ D_b⁻¹, normalized λ_max = 1; α in 1/s.
+  const MatrixXd Pb = L * Pt * L.transpose();
+  MatrixXd P = d.cwiseInverse().asDiagonal() * Pb * d.cwiseInverse().asDiagonal();
+  P = 0.5 * (P + P.transpose()).eval();
+  P /= Eigen::SelfAdjointEigenSolver<MatrixXd>(P, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  const double found = DecayOf(At, Pt) * sigma;
+  // Verify at a decay a little below the one found (round-off in the mapping back); at
+  // worst at α = 0 (existence alone).
+  double alpha = found > 0.0 ? found * (1.0 - 1e-2) : 0.0;
+  double worst = 0.0;
+  bool ok = false;
+  for (int k = 0; k < 5 && !ok; ++k) {
+    ok = Verify(A, P, alpha, o.margin, &worst);
+    if (!ok) alpha = k < 3 ? 0.5 * alpha : 0.0;
+  }
+  if (!ok) {
+    out.note = "the SDP's P failed the independent verification (Cholesky with margin " +
+               internal::Num(o.margin) + "): undecided";
+    return out;
+  }
+  out.status = RobustCertificate::Status::kCertified;
+  out.decay = alpha;
+  out.margin = worst;
+  out.P = P;
+  out.note = "common quadratic V over " + std::to_string(A.size()) + " vertices" +
+             (u_dec ? " (u-decoupled: every T <= T_hi)" : "");
+  return out;
+}
+
+}  // namespace
+
+std::string_view ToString(RobustCertificate::Status s) {
+  switch (s) {
+    case RobustCertificate::Status::kCertified:
+      return "certified";
+    case RobustCertificate::Status::kNotFound:
+      return "not_found";
+    case RobustCertificate::Status::kUndecided:
+      break;
+  }
+  return "undecided";
+}
+
+std::string RobustCertificateOptions::Validate() const {
+  using internal::Num;
+  if (!(decay_tolerance > 0.0 && decay_tolerance < 1.0))
+    return "robust.decay_tolerance = " + Num(decay_tolerance) + ": expected a number in (0, 1)";
+  if (max_iterations < 1 || max_iterations > 100000)
+    return "robust.max_iterations = " + std::to_string(max_iterations) +
+           ": expected an integer in [1, 100000]";
+  if (max_vertices < 1 || max_vertices > (1 << 20))
+    return "robust.max_vertices = " + std::to_string(max_vertices) +
+           ": expected an integer in [1, 1048576]";
+  if (!(margin >= 0.0 && margin < 1.0))
+    return "robust.margin = " + Num(margin) + ": expected a number in [0, 1)";
+  return {};
+}
+
+RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGains& gains,
+                                          const RobustCertificateOptions& options) {
+  ValidateRobustBox(box);
+  internal::CheckGainsMatchPlant(gains.n(), box.n());
+  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  RobustCertificate r;
+  r.u_decoupled = box.lag_reaches_zero();
+  const int n = box.n();
+  if (!box.decoupled() || n == 1) {
+    std::vector<RobustPoint> v;
+    Solved s = SolveOne(box, gains, options, &v);
+    r.status = s.status;
+    r.decay_rate = s.decay;
+    r.decay_upper_bound = s.upper;
+    r.P = std::move(s.P);
+    r.margin = s.margin;
+    r.iterations = s.steps;
+    r.note = std::move(s.note);
+    for (RobustPoint& p : v) r.vertices.push_back({-1, std::move(p)});
+    return r;
+  }
+  // Independent axes: P = the per-axis P's on the interleaved coordinates c·n + i.
+  r.axes_decoupled = true;
+  r.P = MatrixXd::Zero(6 * n, 6 * n);
+  r.status = RobustCertificate::Status::kCertified;
+  r.decay_rate = std::numeric_limits<double>::infinity();
+  r.decay_upper_bound = std::numeric_limits<double>::infinity();
+  r.margin = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    std::vector<RobustPoint> v;
+    Solved s = SolveOne(box.Axis(i), AxisGains(gains, i), options, &v);
+    r.iterations += s.steps;
+    for (RobustPoint& p : v) r.vertices.push_back({i, std::move(p)});
+    r.decay_upper_bound = std::min(r.decay_upper_bound, s.upper);
+    if (s.status != RobustCertificate::Status::kCertified) {
+      // The worst status wins: not_found on any axis decides; else undecided.
+      if (r.status != RobustCertificate::Status::kNotFound) r.status = s.status;
+      r.note +=
+          (r.note.empty() ? "" : "; ") + std::string("axis ") + std::to_string(i) + ": " + s.note;
+      continue;
+    }
+    r.decay_rate = std::min(r.decay_rate, s.decay);
+    r.margin = std::min(r.margin, s.margin);
+    for (int a = 0; a < 6; ++a)
+      for (int b = 0; b < 6; ++b) r.P(a * n + i, b * n + i) = s.P(a, b);
+  }
+  if (!r.certified()) {
+    r.decay_rate = 0.0;
+    r.margin = 0.0;
+    r.P.resize(0, 0);
+  } else {
+    r.note = "per axis (decoupled B): " + std::to_string(r.vertices.size()) + " vertices" +
+             (r.u_decoupled ? " (u-decoupled: every T <= T_hi)" : "");
+  }
+  return r;
+}
+
+IntervalSet RobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
+                                          const IntervalSet& within, const LogScanOptions& scan,
+                                          const RobustCertificateOptions& options) {
+  if (std::string e = scan.Validate(); !e.empty()) throw std::invalid_argument(e);
+  RobustCertificateOptions o = options;
+  o.maximize_decay = false;
+  IntervalSet out;
+  out.range_lo = scan.lo;
+  out.range_hi = scan.hi;
+  ScaledGains g = gains;
+  LogScanOptions sub = scan;
+  sub.relative_tolerance = std::max(scan.relative_tolerance, 1e-6);
+  for (const Interval& ev : within.intervals) {
+    sub.lo = std::max(ev.lo, scan.lo);
+    sub.hi = ev.hi ? *ev.hi : scan.hi;
+    if (!(sub.hi > sub.lo)) continue;
+    int undecided = 0;
+    IntervalSet part = FindIntervalsLog(
+        [&](double w) {
+          g.omega = w;
+          const RobustCertificate c = SearchRobustCertificate(box, ToPhysical(g), o);
+          undecided += c.status == RobustCertificate::Status::kUndecided;
+          return c.certified();
+        },
+        sub);
+    out.evaluations += part.evaluations;
+    out.undecided += undecided;
+    for (Interval iv : part.intervals) {
+      if (iv.lo_at_range_start && ev.lo > scan.lo) iv.lo_at_range_start = false;
+      if (!iv.hi && ev.hi) iv.hi = ev.hi;
+      out.intervals.push_back(iv);
+    }
+  }
+  return out;
+}
+
+}  // namespace adrcert

@@ -1,0 +1,112 @@
+#include "robust_coordinates.h"
+
+#include <cmath>
+#include <limits>
+
+namespace adrcert::internal {
+
+using Eigen::VectorXd;
+
+RobustCoordinates::RobustCoordinates(const RobustBox& box, Mode mode) : box_(box), mode_(mode) {
+  const int n = box.n();
+  if (box.s_common) {
+    if (box.s_lo[0] < box.s_hi[0]) coords_.push_back({Kind::kScale, -1, box.s_lo[0], box.s_hi[0]});
+  } else {
+    for (int i = 0; i < n; ++i)
+      if (box.s_lo[i] < box.s_hi[i]) coords_.push_back({Kind::kScale, i, box.s_lo[i], box.s_hi[i]});
+  }
+  for (int i = 0; i < n; ++i) {
+    const double lo = box.T_lo[i], hi = box.T_hi[i];
+    if (mode == Mode::kFrozen) {
+      if (lo < hi) {
+        Coordinate c{Kind::kLag, i, lo > 0.0 ? lo : kVanishingLagRatio * hi, hi, true, lo == 0.0};
+        coords_.push_back(c);
+      }
+    } else if (lo > 0.0 && lo < hi) {
+      coords_.push_back({Kind::kLag, i, 1.0 / hi, 1.0 / lo});  // τ vertices
+    }
+  }
+  for (int i = 0; i < n; ++i)
+    if (box.friction_lo[i] < box.friction_hi[i])
+      coords_.push_back({Kind::kFriction, i, box.friction_lo[i], box.friction_hi[i]});
+  for (int i = 0; i < n; ++i)
+    if (box.compensation_lo[i] < box.compensation_hi[i]) {
+      coords_.push_back({mode == Mode::kFrozen ? Kind::kSlope : Kind::kSecant, i,
+                         box.compensation_lo[i], box.compensation_hi[i]});
+      if (mode == Mode::kVertices)
+        coords_.push_back({Kind::kSlope, i, box.compensation_lo[i], box.compensation_hi[i]});
+    }
+}
+
+RobustPoint RobustCoordinates::Base() const {
+  RobustPoint p;
+  p.s = box_.s_lo;
+  p.tau = box_.T_hi.cwiseInverse();
+  p.friction = box_.friction_lo;
+  p.secant = box_.compensation_lo;
+  p.slope = box_.compensation_lo;
+  return p;
+}
+
+void RobustCoordinates::Apply(const Coordinate& c, double u, RobustPoint& p) const {
+  double x = c.log ? c.lo * std::pow(c.hi / c.lo, u) : c.lo + u * (c.hi - c.lo);
+  if (u <= 0.0) x = c.lo;
+  if (u >= 1.0) x = c.hi;
+  switch (c.kind) {
+    case Kind::kScale:
+      if (c.axis < 0)
+        p.s.setConstant(x);
+      else
+        p.s[c.axis] = x;
+      break;
+    case Kind::kLag:
+      p.tau[c.axis] = mode_ == Mode::kFrozen ? 1.0 / x : x;
+      break;
+    case Kind::kFriction:
+      p.friction[c.axis] = x;
+      break;
+    case Kind::kSecant:
+      p.secant[c.axis] = x;
+      break;
+    case Kind::kSlope:
+      p.slope[c.axis] = x;
+      if (mode_ == Mode::kFrozen) p.secant[c.axis] = x;
+      break;
+  }
+}
+
+VectorXd RobustCoordinates::Corner(long c) const {
+  VectorXd u(size());
+  for (int k = 0; k < size(); ++k) u[k] = (c >> k) & 1L ? 1.0 : 0.0;
+  return u;
+}
+
+RobustPoint RobustCoordinates::Frozen(const VectorXd& u) const {
+  RobustPoint p = Base();
+  for (int k = 0; k < size(); ++k) Apply(coords_[static_cast<std::size_t>(k)], u[k], p);
+  return p;
+}
+
+bool RobustCoordinates::AtVanishingLag(const VectorXd& u) const {
+  for (int k = 0; k < size(); ++k)
+    if (coords_[static_cast<std::size_t>(k)].vanishing && u[k] <= 0.0) return true;
+  return false;
+}
+
+VectorXd RobustCoordinates::WithVanishingLag(const VectorXd& u, VectorXd tau) const {
+  for (int k = 0; k < size(); ++k) {
+    const Coordinate& c = coords_[static_cast<std::size_t>(k)];
+    if (c.vanishing && u[k] <= 0.0) tau[c.axis] = std::numeric_limits<double>::infinity();
+  }
+  return tau;
+}
+
+std::vector<RobustPoint> RobustCoordinates::Vertices() const {
+  std::vector<RobustPoint> v;
+  const long count = 1L << size();
+  v.reserve(static_cast<std::size_t>(count));
+  for (long c = 0; c < count; ++c) v.push_back(Frozen(Corner(c)));
+  return v;
+}
+
+}  // namespace adrcert::internal

@@ -1,0 +1,274 @@
+#include "adrcert/analysis/robust_exact.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "adrcert/numerics/spectral.h"
+#include "check.h"
+#include "robust_coordinates.h"
+
+namespace adrcert {
+
+namespace {
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using internal::RobustCoordinates;
+
+constexpr double kInvPhi = 0.6180339887498949;
+
+// α at the unit point u, with the T → 0 limit (reduced loop) where a vanishing lag sits at 0.
+struct Evaluator {
+  const RobustBox& box;
+  const PhysicalGains& gains;
+  const RobustCoordinates& coords;
+  int evaluations = 0;
+  double operator()(const VectorXd& u) {
+    ++evaluations;
+    const RobustPoint th = coords.Frozen(u);
+    double a = SpectralAbscissa(RobustLoopMatrix(box, gains, th));
+    if (coords.AtVanishingLag(u)) {
+      ++evaluations;
+      a = std::max(a, SpectralAbscissa(RobustReducedLoopMatrix(box, gains, th)));
+    }
+    return a;
+  }
+};
+
+// Maximizes f along coordinate k from u (5-point grid, then golden section on the bracket).
+double LineMax(Evaluator& f, VectorXd& u, double fu, int k, int golden_steps) {
+  double best_x = u[k], best = fu;
+  VectorXd v = u;
+  const double grid[5] = {0.0, 0.25, 0.5, 0.75, 1.0};
+  double vals[5];
+  int jbest = 0;
+  for (int j = 0; j < 5; ++j) {
+    v[k] = grid[j];
+    vals[j] = (grid[j] == u[k]) ? fu : f(v);
+    if (j == 0 || vals[j] > vals[jbest]) jbest = j;
+  }
+  if (vals[jbest] > best) {
+    best = vals[jbest];
+    best_x = grid[jbest];
+  }
+  double a = grid[std::max(jbest - 1, 0)], b = grid[std::min(jbest + 1, 4)];
+  double x1 = b - kInvPhi * (b - a), x2 = a + kInvPhi * (b - a);
+  v[k] = x1;
+  double f1 = f(v);
+  v[k] = x2;
+  double f2 = f(v);
+  for (int it = 0; it < golden_steps; ++it) {
+    if (f1 > best) best = f1, best_x = x1;
+    if (f2 > best) best = f2, best_x = x2;
+    if (f1 >= f2) {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - kInvPhi * (b - a);
+      v[k] = x1;
+      f1 = f(v);
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + kInvPhi * (b - a);
+      v[k] = x2;
+      f2 = f(v);
+    }
+  }
+  if (f1 > best) best = f1, best_x = x1;
+  if (f2 > best) best = f2, best_x = x2;
+  u[k] = best_x;
+  return best;
+}
+
+const char* Location(const VectorXd& u) {
+  int free = 0;
+  for (Eigen::Index k = 0; k < u.size(); ++k)
+    if (u[k] > 0.0 && u[k] < 1.0) ++free;
+  if (u.size() == 0) return "nominal";
+  if (free == 0) return "corner";
+  if (free == 1) return "edge";
+  if (free == static_cast<int>(u.size())) return "interior";
+  return "face";
+}
+
+// kFull: corners, search, proof. kDecide: the same search, stopping at the first unstable
+// corner, no proof. kQuick: corners and one sweep from the worst corner (the scan's predicate).
+enum class Depth { kFull, kDecide, kQuick };
+
+RobustExactResult AnalyzeOne(const RobustBox& box, const PhysicalGains& gains,
+                             const RobustExactOptions& o, Depth depth = Depth::kFull) {
+  const bool decide_only = depth != Depth::kFull;
+  const RobustCoordinates coords(box, RobustCoordinates::Mode::kFrozen);
+  const int p = coords.size();
+  Evaluator f{box, gains, coords};
+  RobustExactResult r;
+  r.parameters = p;
+  // Corners, then coordinate ascent from the two worst corners and the centre.
+  struct Start {
+    VectorXd u;
+    double value;
+  };
+  std::vector<Start> corners;
+  const long count = 1L << p;
+  corners.reserve(static_cast<std::size_t>(count));
+  for (long c = 0; c < count; ++c) {
+    VectorXd u = coords.Corner(c);
+    const double a = f(u);
+    corners.push_back({u, a});
+    if (decide_only && !(a < 0.0)) {
+      r.spectral_abscissa = a;
+      r.evaluations = f.evaluations;
+      return r;
+    }
+  }
+  std::sort(corners.begin(), corners.end(),
+            [](const Start& x, const Start& y) { return x.value > y.value; });
+  Start best = corners.front();
+  if (p > 0 && o.sweeps > 0) {
+    std::vector<Start> starts = {corners[0]};
+    if (depth != Depth::kQuick) {
+      if (corners.size() > 1) starts.push_back(corners[1]);
+      VectorXd centre = VectorXd::Constant(p, 0.5);
+      starts.push_back({centre, f(centre)});
+    }
+    const int sweeps = depth == Depth::kQuick ? 1 : o.sweeps;
+    for (Start s : starts) {
+      for (int sweep = 0; sweep < sweeps; ++sweep) {
+        const double before = s.value;
+        for (int k = 0; k < p; ++k) s.value = LineMax(f, s.u, s.value, k, o.golden_steps);
+        if (!(s.value > before + 1e-12 * std::abs(before))) break;
+      }
+      if (s.value > best.value) best = s;
+    }
+  }
+  r.spectral_abscissa = best.value;
+  r.evaluations = f.evaluations;
+  if (decide_only) return r;
+  r.worst = coords.Frozen(best.u);
+  r.worst_location = Location(best.u);
+  // The worst point proved (the reduced loop as well at a vanishing lag).
+  HurwitzVerdict v = VerifyHurwitz(RobustLoopMatrix(box, gains, r.worst));
+  if (coords.AtVanishingLag(best.u) && v.stable()) {
+    v = VerifyHurwitz(RobustReducedLoopMatrix(box, gains, r.worst));
+    if (v.stable()) r.worst.tau = coords.WithVanishingLag(best.u, r.worst.tau);
+  } else if (coords.AtVanishingLag(best.u)) {
+    r.worst.tau = coords.WithVanishingLag(best.u, r.worst.tau);
+  }
+  r.worst_verdict = v.decision;
+  r.stable = best.value < 0.0 && v.stable();
+  return r;
+}
+
+}  // namespace
+
+std::string RobustExactOptions::Validate() const {
+  if (sweeps < 0 || sweeps > 100)
+    return "robust.sweeps = " + std::to_string(sweeps) + ": expected an integer in [0, 100]";
+  if (golden_steps < 0 || golden_steps > 100)
+    return "robust.golden_steps = " + std::to_string(golden_steps) +
+           ": expected an integer in [0, 100]";
+  return {};
+}
+
+RobustExactResult AnalyzeRobustExact(const RobustBox& box, const PhysicalGains& gains,
+                                     const RobustExactOptions& options) {
+  ValidateRobustBox(box);
+  internal::CheckGainsMatchPlant(gains.n(), box.n());
+  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (!box.decoupled() || box.n() == 1) return AnalyzeOne(box, gains, options);
+  // Independent axes: the worst axis decides; the worst point collects every axis's.
+  const int n = box.n();
+  RobustExactResult out;
+  out.stable = true;
+  out.spectral_abscissa = -std::numeric_limits<double>::infinity();
+  out.worst.s = out.worst.tau = out.worst.friction = out.worst.secant = out.worst.slope =
+      VectorXd::Zero(n);
+  out.worst_verdict = HurwitzVerdict::Decision::kStable;
+  for (int i = 0; i < n; ++i) {
+    const RobustExactResult a = AnalyzeOne(box.Axis(i), AxisGains(gains, i), options);
+    out.worst.s[i] = a.worst.s[0];
+    out.worst.tau[i] = a.worst.tau[0];
+    out.worst.friction[i] = a.worst.friction[0];
+    out.worst.secant[i] = a.worst.secant[0];
+    out.worst.slope[i] = a.worst.slope[0];
+    out.parameters += a.parameters;
+    out.evaluations += a.evaluations;
+    out.stable = out.stable && a.stable;
+    if (a.spectral_abscissa > out.spectral_abscissa) {
+      out.spectral_abscissa = a.spectral_abscissa;
+      out.worst_location = a.worst_location;
+      out.worst_verdict = a.worst_verdict;
+    }
+  }
+  return out;
+}
+
+IntervalSet RobustExactOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
+                                      const LogScanOptions& scan,
+                                      const RobustExactOptions& options) {
+  ValidateRobustBox(box);
+  if (std::string e = scan.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  const int n = box.n();
+  const bool split = box.decoupled() && n > 1;
+  std::vector<RobustBox> axes;
+  if (split)
+    for (int i = 0; i < n; ++i) axes.push_back(box.Axis(i));
+  ScaledGains g = gains;
+  auto stable = [&](double omega, Depth depth) {
+    g.omega = omega;
+    const PhysicalGains p = ToPhysical(g);
+    if (!split) return AnalyzeOne(box, p, options, depth).spectral_abscissa < 0.0;
+    for (int i = 0; i < n; ++i)
+      if (!(AnalyzeOne(axes[static_cast<std::size_t>(i)], AxisGains(p, i), options, depth)
+                .spectral_abscissa < 0.0))
+        return false;
+    return true;
+  };
+  // Scan with the quick search, then move every end inward with the full search until it
+  // holds there (an interior worst point the quick search missed lowers the end).
+  IntervalSet set = FindIntervalsLog([&](double w) { return stable(w, Depth::kQuick); }, scan);
+  const double step = std::pow(10.0, 1.0 / scan.points_per_decade);
+  auto full = [&](double w) { return stable(w, Depth::kDecide); };
+  std::vector<Interval> kept;
+  for (Interval iv : set.intervals) {
+    const double top = iv.hi ? *iv.hi : scan.hi;
+    double a = iv.lo_at_range_start || iv.lo == 0.0 ? std::max(iv.lo, scan.lo) : iv.lo;
+    double b = top;
+    // Inward from the upper end: find a full-stable point, bisect the bracket.
+    if (!full(b)) {
+      double x = b;
+      bool found = false;
+      while (x / step >= a) {
+        x /= step;
+        if (full(x)) {
+          found = true;
+          break;
+        }
+      }
+      if (!found) continue;  // the quick search's interval holds no fully stable point
+      b = BisectLog(full, x, b, scan.relative_tolerance);
+      iv.hi = b;
+    }
+    if (!full(a)) {
+      double x = a;  // unstable at x0 = a, stable at the first grid point x above it
+      while (!full(x) && x * step <= b) x *= step;
+      double out_pt = x / step, in_pt = x;
+      while (in_pt - out_pt > scan.relative_tolerance * in_pt) {
+        const double mid = std::sqrt(in_pt * out_pt);
+        (full(mid) ? in_pt : out_pt) = mid;
+      }
+      iv.lo = in_pt;
+      iv.lo_at_range_start = false;
+    }
+    kept.push_back(iv);
+  }
+  set.intervals = std::move(kept);
+  return set;
+}
+
+}  // namespace adrcert
