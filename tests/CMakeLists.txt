@@ -31,6 +31,7 @@ add_executable(adrcert_tests
   sampled_loop_test.cc
   value_bound_test.cc
   sampled_value_bound_test.cc
+  robust_test.cc
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main
   nlohmann_json::nlohmann_json adrcert_warnings ${CSDP_LIBRARY} LAPACK::LAPACK)
@@ -60,7 +61,11 @@ set(ADRCERT_SLOW_TESTS
   Bounds.PredictionsHoldOverRandomCertifiedScenarios
   CertificateSearch.NeverCertifiesAnUnstableLoop
   ValueBound.SoundOverRandomFrictionScenarios
-  SampledValueBound.SoundOverRandomSampledScenarios)
+  SampledValueBound.SoundOverRandomSampledScenarios
+  RobustCertificate.NeverCertifiesAFalseBox
+  RobustExact.EdgesMatchDenseSampling
+  RobustCertificate.BarrierAndDsdpAgree
+  RobustCertificate.ContainsTheOptimizedBlockDiagonalSet)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/slow_labels.cmake
   "set_tests_properties(${ADRCERT_SLOW_TESTS} PROPERTIES LABELS slow)\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES

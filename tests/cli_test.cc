@@ -103,6 +103,17 @@ TEST(Cli, BandwidthJsonKeys) {
   EXPECT_LT(oc[0][1].get<double>(), j["exact"]["omega_max"].get<double>());
   EXPECT_NEAR(j["optimized_certificate"]["ratio_to_exact_omega_max"].get<double>(),
               oc[0][1].get<double>() / j["exact"]["omega_max"].get<double>(), 1e-12);
+  // Robust sets over the default box (B as given, T ∈ [0, T]; MATH.md §11): the exact one
+  // reaches the nominal ω_max, the certified one 24.9 rad/s (MATH.md's reference figure),
+  // above the block-diagonal certificate's end.
+  EXPECT_EQ(j["robust"]["box_source"], "default");
+  const auto& re = j["robust"]["exact"]["omega_intervals"];
+  ASSERT_EQ(re.size(), 1u);
+  EXPECT_NEAR(re[0][1].get<double>() / 336.128452535848, 1.0, 1e-8);
+  const auto& rc = j["robust"]["certified"]["omega_intervals"];
+  ASSERT_EQ(rc.size(), 1u);
+  EXPECT_NEAR(rc[0][1].get<double>(), 24.9, 0.05);
+  EXPECT_GE(rc[0][1].get<double>(), oc[0][1].get<double>());
 }
 
 TEST(Cli, BandwidthKappaOverrideAndRange) {
@@ -136,6 +147,43 @@ TEST(Cli, CertifyJsonKeys) {
             j["paper_certificate"]["decay_margin"].get<double>());
   EXPECT_EQ(j["optimized_certificate"]["Pc"].size(), 2u);
   EXPECT_EQ(j["optimized_certificate"]["Po"].size(), 3u);
+  // robust.* (INTERFACES.md): the default box, stable and certified here.
+  EXPECT_TRUE(j["robust"]["exact"]["stable"].get<bool>());
+  EXPECT_TRUE(j["robust"]["certified"]["certified"].get<bool>());
+  EXPECT_GT(j["robust"]["certified"]["decay_rate"].get<double>(), 0.0);
+  EXPECT_LE(j["robust"]["certified"]["decay_rate"].get<double>(),
+            j["robust"]["certified"]["decay_upper_bound"].get<double>());
+  EXPECT_EQ(j["robust"]["certified"]["P"].size(), 6u);
+  EXPECT_TRUE(j["robust"]["certified"]["u_decoupled"].get<bool>());
+  EXPECT_EQ(j["robust"]["certified"]["vertices"].size(), 1u);
+}
+
+TEST(Cli, CertifyRobustWithUncertainty) {
+  const std::string path = WriteFile("robust_box.json", R"({
+      "plant": {"B": 2, "B_model": 1.8, "T": 0.01},
+      "gains": {"omega": 20, "kappa": 0.2},
+      "uncertainty": {"B_scale": [0.8, 1.3], "T": [0.002, 0.012]},
+      "disturbance": {"friction": {"fc": 0.01, "ft": 100}}})");
+  const Result r = RunCli("certify " + path + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& rb = j["robust"];
+  EXPECT_EQ(rb["box"]["source"], "uncertainty");
+  EXPECT_EQ(rb["box"]["B_reference"][0][0].get<double>(), 1.8);
+  ASSERT_TRUE(rb["exact"]["stable"].is_boolean());
+  ASSERT_TRUE(rb["certified"]["certified"].is_boolean());
+  // 2 (s) x 2 (T) x 2 (friction slope) vertices, full P (T_lo > 0).
+  EXPECT_EQ(rb["certified"]["vertices"].size(), 8u);
+  EXPECT_FALSE(rb["certified"]["u_decoupled"].get<bool>());
+  if (rb["certified"]["certified"].get<bool>()) {
+    EXPECT_TRUE(rb["exact"]["stable"].get<bool>());
+  }
+  const Result t = RunCli("certify " + path);
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("robust (MATH.md §11)"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("side by side"), std::string::npos) << t.out;
+  EXPECT_EQ(t.out.find("nan"), std::string::npos);
+  std::remove(path.c_str());
 }
 
 TEST(Cli, CertifyTextForPhysicalGains) {

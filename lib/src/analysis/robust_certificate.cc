@@ -63,6 +63,9 @@ struct Basis {
 // I ⪯ P ⪯ cI (c = kMaxCondition). Variables y = (entries of P, t); a certificate at α
 // with cond(P) ≤ c exists iff t* > 0.
 constexpr double kMaxCondition = 1e6;
+// Work of one Newton step (Σ over vertex blocks of the Hessian and Gram products) beyond
+// which the SDP is not attempted (≈ 0.1 s per step).
+constexpr double kMaxNewtonWork = 2e8;
 
 LmiProblem MarginProblem(const std::vector<MatrixXd>& A, const Basis& basis, double alpha) {
   LmiProblem p;
@@ -161,8 +164,18 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
                std::to_string(o.max_vertices) + "): not attempted";
     return out;
   }
-  *vertices = coords.Vertices();
   const int n = box.n(), N = 6 * n;
+  {
+    const double K = Basis(N, box.lag_reaches_zero(), n).size() + 1.0;
+    const double work = std::ldexp(8.0 * K * K + 8.0 * N * N * N, coords.size());
+    if (work > kMaxNewtonWork) {
+      out.note = "the SDP (" + std::to_string(1L << coords.size()) + " vertex blocks of size " +
+                 std::to_string(N) + ", " + std::to_string(static_cast<long>(K)) +
+                 " variables) is beyond the work limit: not attempted";
+      return out;
+    }
+  }
+  *vertices = coords.Vertices();
   std::vector<MatrixXd> A;
   for (const RobustPoint& v : *vertices) A.push_back(RobustLoopMatrix(box, gains, v));
   // Balance the centre (the mean of the vertex matrices: the matrix is multi-affine).
@@ -317,7 +330,8 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
   out.decay = alpha;
   out.margin = worst;
   out.P = P;
-  out.note = "common quadratic V over " + std::to_string(A.size()) + " vertices" +
+  out.note = "common quadratic V over " + std::to_string(A.size()) +
+             (A.size() == 1 ? " vertex" : " vertices") +
              (u_dec ? " (u-decoupled: every T <= T_hi)" : "");
   return out;
 }

@@ -18,6 +18,8 @@ using Eigen::VectorXd;
 using internal::RobustCoordinates;
 
 constexpr double kInvPhi = 0.6180339887498949;
+// Corner eigenvalue work (2^p · (6n)³) beyond which the box is not searched (~seconds).
+constexpr double kMaxExactWork = 2e9;
 
 // α at the unit point u, with the T → 0 limit (reduced loop) where a vanishing lag sits at 0.
 struct Evaluator {
@@ -107,6 +109,15 @@ RobustExactResult AnalyzeOne(const RobustBox& box, const PhysicalGains& gains,
   Evaluator f{box, gains, coords};
   RobustExactResult r;
   r.parameters = p;
+  const double N = 6.0 * box.n();
+  if (p > 30 || std::ldexp(N * N * N, p) > kMaxExactWork) {
+    r.spectral_abscissa = std::numeric_limits<double>::infinity();  // decides "not stable"
+    r.worst = coords.Frozen(VectorXd::Zero(p));
+    r.worst_location = "not searched";
+    r.note = "the box has 2^" + std::to_string(p) + " corners of a " + std::to_string(6 * box.n()) +
+             "-state loop: beyond the work limit, undecided";
+    return r;
+  }
   // Corners, then coordinate ascent from the two worst corners and the centre.
   struct Start {
     VectorXd u;

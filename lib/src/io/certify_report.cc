@@ -18,7 +18,7 @@ json RobustJson(const RobustCertify& rc) {
   json ex;
   const bool decided = e.stable || e.spectral_abscissa >= 0.0 ||
                        e.worst_verdict == HurwitzVerdict::Decision::kUnstable;
-  ex["stable"] = decided ? json(e.stable) : json(nullptr);
+  ex["stable"] = decided && e.note.empty() ? json(e.stable) : json(nullptr);
   ex["decided_by"] = "corners_and_local_search";
   ex["worst_point"] = RobustPointJson(e.worst);
   ex["worst_location"] = e.worst_location;
@@ -26,6 +26,7 @@ json RobustJson(const RobustCertify& rc) {
   ex["spectral_abscissa"] = JsonNumber(e.spectral_abscissa);
   ex["parameters"] = e.parameters;
   ex["evaluations"] = e.evaluations;
+  ex["note"] = e.note;
   j["exact"] = ex;
   const RobustCertificate& c = rc.certified;
   json ce;
@@ -59,6 +60,7 @@ std::string RobustText(const CertifyResult& r) {
   std::ostringstream o;
   o << "\nrobust (MATH.md §11): " << RobustBoxText(rc.box, rc.from_uncertainty) << "\n";
   const RobustExactResult& e = rc.exact;
+  if (!e.note.empty()) o << "  exact: " << e.note << "\n";
   o << "  exact, fixed parameters: "
     << (e.stable                     ? "stable"
         : e.spectral_abscissa >= 0.0 ? "NOT stable"

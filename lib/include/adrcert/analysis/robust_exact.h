@@ -43,6 +43,9 @@ struct RobustExactResult {
   HurwitzVerdict::Decision worst_verdict = HurwitzVerdict::Decision::kUndecided;
   int parameters = 0;   ///< dimension of the box (coordinates with lo < hi).
   int evaluations = 0;  ///< eigenvalue computations.
+  /// Empty, or why the box was not searched (2^p corners of a 6n-state loop beyond ~2e9
+  /// operations: then stable = false, worst_verdict undecided and the reports say so).
+  std::string note;
 };
 
 /// The worst point of the box at the given gains. Splits into axes when box.decoupled().
