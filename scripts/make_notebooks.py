@@ -1,16 +1,23 @@
 #!/usr/bin/env python3
-"""Writes the four notebooks of notebooks-data/ (run from the repository root).
+"""Writes the notebooks of notebooks-data/ except sampled_loop.ipynb (run from the repository root).
 
 The notebooks are generated so that their code stays reviewable as plain Python here.
 """
 import os
+import sys
 
 import nbformat as nbf
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "notebooks-data")
 
 
+# `python3 scripts/make_notebooks.py [NAME.ipynb ...]` writes only the named notebooks.
+ONLY = set(sys.argv[1:])
+
+
 def notebook(name, cells):
+    if ONLY and name not in ONLY:
+        return
     nb = nbf.v4.new_notebook()
     nb["cells"] = [nbf.v4.new_markdown_cell(c[1]) if c[0] == "md" else nbf.v4.new_code_cell(c[1])
                    for c in cells]
@@ -286,4 +293,98 @@ ax.legend(); ax.set_title("telescope axes, continuous and 10 kHz sampled (T = 0.
 save(fig, "telescope_bounds.png")
 print("sound on every telescope case:", bool(tele.sound.all()))
 tele""")
+])
+
+notebook("robust.ipynb", [
+    ("md", "# Robust certification (MATH.md §11): uncertain gain and lag, friction as a slope\n\n"
+           "The box: the true gain `B = s·B_model` for `s` in `uncertainty.B_scale`, the lag `T` in "
+           "`uncertainty.T` (lower end may be 0), friction slopes `[0, fc·ft]`. Two answers per ω: "
+           "**robust exact** — every *fixed* point of the box gives a Hurwitz loop (corners exactly, "
+           "edges/faces/interior by a local search for the worst point) — and **robust certified** — one "
+           "quadratic `V` for every vertex, valid for parameters that vary in time inside the box (an SDP "
+           "solved by the project's barrier method, every `P` re-verified by Cholesky at every vertex). "
+           "Without an `uncertainty` field the box is the paper's claim: `B` as given, every lag in "
+           "`[0, T]`. All numbers from `adrcert bandwidth --json` and `adrcert certify --json`."),
+    SETUP,
+    ("md", "## ω_max against the width of the box (paper plant, B = 1, T = 0.1 s, κ = 0.1)\n\n"
+           "Width w: gain box `s ∈ [1/(1+w), 1+w]`, lag box `T ∈ [0.1/(1+w), 0.1(1+w)]` s, and both. "
+           "The nominal exact ω_max (36.27 rad/s) and the optimized block-diagonal certificate's end "
+           "(MATH.md §7, nominal B and every T ≤ its T_cert) are drawn for reference."),
+    ("code", """base = f"{SCENARIOS}/paper_plant.json"
+widths = [0.0, 0.3] if QUICK else [0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.75, 1.0]
+opts = ("--kappa", "0.1", "--omega-min", "1e-2", "--omega-max", "1e4")
+nominal = run("bandwidth", base, *opts)
+rows = []
+for w in widths:
+    for kind in ("gain", "lag", "both"):
+        u = {}
+        if kind in ("gain", "both"):
+            u["B_scale"] = [1 / (1 + w), 1 + w]
+        u["T"] = [0.1 / (1 + w), 0.1 * (1 + w)] if kind in ("lag", "both") else [0.1, 0.1]
+        b = run("bandwidth", scenario(base, uncertainty=u), *opts)
+        rows.append(dict(width=w, box=kind, robust_exact=b["robust"]["exact"]["omega_max"],
+                         robust_certified=b["robust"]["certified"]["omega_max"]))
+rows = pd.DataFrame(rows)
+rows["certified/exact"] = rows.robust_certified / rows.robust_exact
+fig, ax = plt.subplots(figsize=(8, 4.5))
+for kind, style in (("gain", "o"), ("lag", "s"), ("both", "^")):
+    r = rows[rows.box == kind]
+    ax.plot(r.width, r.robust_exact, style + "-", label=f"robust exact, {kind} box")
+    ax.plot(r.width, r.robust_certified, style + "--", label=f"robust certified, {kind} box")
+ax.axhline(nominal["exact"]["omega_max"], color="k", lw=0.8, label="nominal exact")
+ax.axhline(nominal["optimized_certificate"]["omega_max"], color="gray", ls=":", label="optimized block-diagonal (nominal)")
+ax.set_yscale("log"); ax.set_xlabel("box width w"); ax.set_ylabel("ω_max [rad/s]")
+ax.legend(fontsize=7); ax.set_title("paper plant, κ = 0.1")
+save(fig, "robust_omega_max.png")
+d = run("bandwidth", base, *opts)
+print("default box (B as given, T in [0, 0.1]): robust exact", d["robust"]["exact"]["omega_max"],
+      "robust certified", d["robust"]["certified"]["omega_max"],
+      "optimized", d["optimized_certificate"]["omega_max"], "nominal exact", d["exact"]["omega_max"])
+rows"""),
+    ("md", "## The Table-2 axes with friction (telescope, T = 0.5 ms assumed)\n\n"
+           "`certify` on the six telescope scenarios (continuous mode), the default box (B as given, "
+           "T ∈ [0, 0.5 ms]) and a gain box `s ∈ [0.8, 1.25]`. The plant friction's slope `[0, fc·ft]` "
+           "(500 or 150) enters both analyses; the estimate-based compensation adds its own slope, "
+           "treated independently of the plant's (the box contains pairs the real loop never has, "
+           "ẑ2 ≠ x2 far apart: a conservative over-approximation)."),
+    ("code", """tele = []
+for label in ("50vs", "500vs"):
+    for hu in ("none", "reference", "estimate"):
+        for box in ("default", "s in [0.8, 1.25]"):
+            changes = {"simulation.mode": "continuous"}
+            if box != "default":
+                changes["uncertainty"] = {"B_scale": [0.8, 1.25], "T": [0.0, 0.0005]}
+            c = run("certify", scenario(f"{SCENARIOS}/telescope/{label}_hu_{hu}.json", **changes))
+            r = c["robust"]
+            tele.append(dict(reference=label, h_u=hu, box=box, nominal_exact=c["exact"]["stable"],
+                             robust_exact=r["exact"]["stable"], worst=r["exact"]["worst_location"],
+                             robust_certified=r["certified"]["certified"],
+                             decay_rate=r["certified"]["decay_rate"],
+                             decay_upper_bound=r["certified"]["decay_upper_bound"],
+                             optimized=c["optimized_certificate"]["certified"]))
+tele = pd.DataFrame(tele)
+tele"""),
+    ("md", "## What share of the exact set each certificate reaches\n\n"
+           "Paper plant, default box, κ from 0.01 to 1: nominal exact, robust exact, paper (Q̄ = I), "
+           "optimized block-diagonal and robust certified ω_max. MATH.md §11's reference figures: the "
+           "robust V reaches 24.9 / 16.3 / 5.29 rad/s at κ = 0.01 / 0.1 / 1."),
+    ("code", """share = []
+kappas = [0.01, 1.0] if QUICK else [0.01, 0.03, 0.1, 0.3, 1.0]
+for k in kappas:
+    b = run("bandwidth", base, "--kappa", str(k), "--omega-min", "1e-2", "--omega-max", "1e4")
+    ex = b["exact"]["omega_max"]
+    share.append(dict(kappa=k, exact=ex, robust_exact=b["robust"]["exact"]["omega_max"],
+                      paper=(b["paper_certificate"]["omega_intervals"] or [[None, None]])[-1][1],
+                      optimized=b["optimized_certificate"]["omega_max"],
+                      robust_certified=b["robust"]["certified"]["omega_max"]))
+share = pd.DataFrame(share)
+for col in ("paper", "optimized", "robust_certified"):
+    share[col + "/exact"] = share[col].astype(float) / share.exact
+fig, ax = plt.subplots(figsize=(7, 4))
+for col in ("exact", "robust_exact", "optimized", "robust_certified"):
+    ax.plot(share.kappa, share[col].astype(float), "o-", label=col)
+ax.set_xscale("log"); ax.set_yscale("log"); ax.set_xlabel("κ"); ax.set_ylabel("ω_max [rad/s]")
+ax.legend(); ax.set_title("paper plant, default box (B as given, T ∈ [0, T])")
+save(fig, "robust_share.png")
+share"""),
 ])

@@ -31,7 +31,7 @@ if [ "$quick" = 1 ]; then
 fi
 dest="$out"
 [ "$quick" = 1 ] || dest=notebooks-data
-for nb in paper_simulation feasible_bandwidth telescope bounds sampled_loop; do
+for nb in paper_simulation feasible_bandwidth telescope bounds sampled_loop robust; do
   echo "notebook: $nb" >&2
   /usr/bin/python3 -m jupyter nbconvert --to notebook --execute --output-dir "$dest" \
     --ExecutePreprocessor.timeout=1800 "notebooks-data/$nb.ipynb" >/dev/null 2>"$out/$nb.log" || {

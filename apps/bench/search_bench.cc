@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "adrcert/analysis/certificate_search.h"
+#include "adrcert/analysis/robust_certificate.h"
 #include "adrcert/workflows/bandwidth.h"
 #include "adrcert/workflows/certify.h"
 #include "adrcert/workflows/region.h"
@@ -77,6 +78,48 @@ void BM_BandwidthDefaultSampled(benchmark::State& state) {
     benchmark::DoNotOptimize(adrcert::Bandwidth(s, adrcert::BandwidthOptions{}).sampled->sup());
 }
 BENCHMARK(BM_BandwidthDefaultSampled)->Unit(benchmark::kMillisecond);
+
+// MATH.md §11 (issue: robust certification, target ≤ 20 ms): the common-V certificate with
+// the decay rate maximized for one axis, a 2×2 box (s ∈ [0.8, 1.25], T ∈ [0.05, 0.1] s) and
+// friction (slope ∈ [0, 0.5]): 8 vertices; the paper plant's gains at ω = 4, κ = 0.1.
+adrcert::RobustBox PaperBox() {
+  adrcert::RobustBox b;
+  b.B_ref = b.B_model = Eigen::MatrixXd::Ones(1, 1);
+  b.s_lo = Eigen::VectorXd::Constant(1, 0.8);
+  b.s_hi = Eigen::VectorXd::Constant(1, 1.25);
+  b.T_lo = Eigen::VectorXd::Constant(1, 0.05);
+  b.T_hi = Eigen::VectorXd::Constant(1, 0.1);
+  b.friction_lo = b.compensation_lo = b.compensation_hi = Eigen::VectorXd::Zero(1);
+  b.friction_hi = Eigen::VectorXd::Constant(1, 0.5);
+  return b;
+}
+
+void BM_RobustCertificateAxis(benchmark::State& state) {
+  const adrcert::RobustBox b = PaperBox();
+  const adrcert::PhysicalGains g = adrcert::ToPhysical(adrcert::BandwidthGains(1, 4.0, 0.1));
+  for (auto _ : state) benchmark::DoNotOptimize(adrcert::SearchRobustCertificate(b, g).decay_rate);
+}
+BENCHMARK(BM_RobustCertificateAxis)->Unit(benchmark::kMillisecond);
+
+// `bandwidth` on the default scenario with that box and friction (target ≤ 200 ms; the
+// default box of BM_BandwidthDefault, T ∈ [0, T], is included there).
+void BM_BandwidthRobustBox(benchmark::State& state) {
+  adrcert::Scenario s = adrcert::DefaultScenario();
+  adrcert::Uncertainty u;
+  u.B_scale_lo = Eigen::VectorXd::Constant(1, 0.8);
+  u.B_scale_hi = Eigen::VectorXd::Constant(1, 1.25);
+  u.T_lo = Eigen::VectorXd::Constant(1, 0.05);
+  u.T_hi = Eigen::VectorXd::Constant(1, 0.1);
+  s.uncertainty = u;
+  adrcert::Friction f;
+  f.fc = Eigen::VectorXd::Constant(1, 5e-4);
+  f.ft = 1e3;
+  s.disturbance.friction = f;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        adrcert::Bandwidth(s, adrcert::BandwidthOptions{}).robust_certified.sup());
+}
+BENCHMARK(BM_BandwidthRobustBox)->Unit(benchmark::kMillisecond);
 
 void BM_RegionMap64(benchmark::State& state) {
   const adrcert::Scenario s = adrcert::DefaultScenario();

@@ -262,8 +262,11 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
                                 .minCoeff());
     }
     y0[K] = lmin - 1e-2 * std::abs(lmin) - 1e-6;
+    // Only the sign of t* matters: stop at t > 0, or once the gap bound 2m/t_b is below
+    // |t|/2 (relative gap 1/4), which proves t* ≤ t + |t|/2 < 0 for t < 0.
     const internal::LmiSolution r = internal::SolveLmi(
-        minp, y0, 1e-3, 1e-6, o.max_iterations, [K](const VectorXd& y) { return y[K] > 0.0; });
+        minp, y0, 0.25, 1e-9, o.max_iterations, [K](const VectorXd& y) { return y[K] > 0.0; },
+        /*centering_decrement=*/1e-4);
     out.steps += r.newton_steps;
     if (r.y.size() == K + 1 && r.y[K] > 0.0) warm = r.y.head(K);
     reason = r.stopped ? "feasible" : r.converged ? "converged" : "iteration limit";

@@ -93,7 +93,7 @@ int TotalSize(const LmiProblem& p) {
 // Path following from a strictly feasible y. `stop` ends it early (phase one: s < 0).
 template <class Gap, class Stop>
 double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, int max_steps,
-                  int& steps, bool& converged, Stop stop) {
+                  int& steps, bool& converged, Stop stop, double centering_decrement = 1e-9) {
   const double total = TotalSize(p);
   converged = false;
   VectorXd g;
@@ -116,7 +116,7 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
       if (stop(y)) return t;
       centered = s.status == NewtonStep::Status::kStationary ||
                  (s.status == NewtonStep::Status::kMoved && s.decrement < 1e-3);
-      if (s.status != NewtonStep::Status::kMoved || s.decrement < 1e-9) break;
+      if (s.status != NewtonStep::Status::kMoved || s.decrement < centering_decrement) break;
     }
     if (centered && total / t < gap_target(y)) {
       converged = true;
@@ -135,7 +135,7 @@ bool LmiStrictlyFeasible(const LmiProblem& p, const VectorXd& y) {
 
 LmiSolution SolveLmi(const LmiProblem& p, const VectorXd& y0, double relative_gap,
                      double objective_floor, int max_newton_steps,
-                     const std::function<bool(const VectorXd&)>& stop) {
+                     const std::function<bool(const VectorXd&)>& stop, double centering_decrement) {
   LmiSolution out;
   const Eigen::Index K = p.c.size();
   VectorXd y = y0;
@@ -200,7 +200,8 @@ LmiSolution SolveLmi(const LmiProblem& p, const VectorXd& y0, double relative_ga
       [&](const VectorXd& x) {
         stopped = stop && stop(x);
         return stopped;
-      });
+      },
+      centering_decrement);
   out.stopped = stopped;
   if (out.converged) out.gap_bound = 2.0 * TotalSize(p) / t_end;
   out.y = y;

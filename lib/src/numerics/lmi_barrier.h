@@ -60,11 +60,14 @@ struct LmiSolution {
 /// minimize s, stopped as soon as s < 0). `relative_gap`: stop when the barrier's duality
 /// gap is below relative_gap·max(|cᵀy|, objective_floor). c = 0 is a feasibility problem:
 /// the first strictly feasible y is returned. `stop` (optional) ends the path following at
-/// the first iterate it accepts (LmiSolution::stopped).
+/// the first iterate it accepts (LmiSolution::stopped). `centering_decrement`: each
+/// centering ends at Newton decrement λ² below it (a point counts as central, for the gap
+/// bounds, at λ² < 1e-3; a looser value saves Newton steps when only a sign is wanted).
 LmiSolution SolveLmi(const LmiProblem& problem, const Eigen::VectorXd& y0,
                      double relative_gap = 1e-7, double objective_floor = 0.0,
                      int max_newton_steps = 400,
-                     const std::function<bool(const Eigen::VectorXd&)>& stop = {});
+                     const std::function<bool(const Eigen::VectorXd&)>& stop = {},
+                     double centering_decrement = 1e-9);
 
 /// Cholesky-based test F_b(y) ≻ 0 for every block (symmetrized).
 bool LmiStrictlyFeasible(const LmiProblem& problem, const Eigen::VectorXd& y);
