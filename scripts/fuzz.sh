@@ -12,7 +12,7 @@ case "$seconds" in ''|*[!0-9]*) echo "usage: bash scripts/fuzz.sh [SECONDS]" >&2
 # shellcheck source=scripts/ensure_packages.sh
 source scripts/ensure_packages.sh
 ensure_packages clang-16 libfuzzer-16-dev cmake make libeigen3-dev libnlopt-dev \
-  libnlopt-cxx-dev nlohmann-json3-dev libboost-dev liblapack-dev libblas-dev
+  libnlopt-cxx-dev nlohmann-json3-dev libboost-dev libdsdp-dev liblapack-dev libblas-dev
 
 jobs="$(nproc 2>/dev/null || echo 2)"
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" \

@@ -19,6 +19,7 @@ packages=(python3-matplotlib python3-pandas python3-nbformat python3-nbclient ju
 source scripts/ensure_packages.sh
 ensure_packages "${packages[@]}"
 if [ ! -x build/bin/adrcert ]; then
+  bash scripts/bootstrap.sh deps  # the library's own packages (a fresh machine has none)
   # shellcheck disable=SC2086
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${ADRCERT_CMAKE_ARGS:-} >/dev/null
   cmake --build build -j "$(nproc 2>/dev/null || echo 2)" --target adrcert_cli
