@@ -63,6 +63,7 @@ set(ADRCERT_SLOW_TESTS
   ValueBound.SoundOverRandomFrictionScenarios
   SampledValueBound.SoundOverRandomSampledScenarios
   RobustCertificate.NeverCertifiesAFalseBox
+  RobustCertificate.ParameterDependentRowIsSound
   RobustExact.EdgesMatchDenseSampling
   RobustCertificate.BarrierAndDsdpAgree
   RobustCertificate.ContainsTheOptimizedBlockDiagonalSet)

@@ -293,6 +293,101 @@ TEST(RobustCertificate, NeverCertifiesAFalseBox) {
   EXPECT_LT(undecided, 100);
 }
 
+// The parameter-dependent row, V = ξᵀ(P0 + P1/T)ξ for a constant lag: on 250 random boxes
+// with 0 < T_lo < T_hi, every certificate holds at 7 lags of the range (eigenvalues on the
+// s grid and at the slope vertices) and its decrease holds at random lags with random
+// time-varying gain and slopes; P1 has the structure the multi-convexity argument needs;
+// it never says not_found where the common V is certified (its family contains P1 = 0).
+TEST(RobustCertificate, ParameterDependentRowIsSound) {
+  std::mt19937 rng(1107);
+  int certified = 0, beyond_common = 0;
+  for (int trial = 0; trial < 250; ++trial) {
+    Case c = RandomCase(rng, 2 * trial);  // even trials: T_lo > 0
+    RobustBox& b = c.box;
+    if (!(b.T_lo.array() < b.T_hi.array()).all() || (b.n() > 1 && !b.decoupled())) continue;
+    const PhysicalGains pg = ToPhysical(c.gains);
+    RobustCertificateOptions o;
+    o.maximize_decay = trial % 4 == 0;
+    o.parameter_dependent = true;
+    const RobustCertificate r = SearchRobustCertificate(b, pg, o);
+    o.parameter_dependent = false;
+    const RobustCertificate common = SearchRobustCertificate(b, pg, o);
+    if (common.certified()) {
+      EXPECT_NE(r.status, RobustCertificate::Status::kNotFound) << "trial " << trial;
+    }
+    if (!r.certified()) continue;
+    ++certified;
+    beyond_common += !common.certified();
+    const int n = b.n(), N = 6 * n;
+    for (int i = 0; i < n; ++i) {  // no ũ coupling in P1, P1(ũ,ũ) ≤ 0
+      EXPECT_TRUE(r.P1.row(5 * n + i).head(5 * n).isZero(0.0));
+      EXPECT_LE(r.P1(5 * n + i, 5 * n + i), 0.0);
+    }
+    for (int k = 0; k < 7; ++k) {
+      RobustBox fixed = b;
+      for (int i = 0; i < n; ++i)
+        fixed.T_lo[i] = fixed.T_hi[i] = b.T_lo[i] * std::pow(b.T_hi[i] / b.T_lo[i], k / 6.0);
+      std::string where;
+      ASSERT_TRUE(EveryGridPointDecaysAtLeast(fixed, pg, r.decay_rate, &where))
+          << "trial " << trial << ": " << where;
+    }
+    for (int k = 0; k < 20; ++k) {
+      RobustPoint p;
+      p.s = p.tau = p.friction = p.secant = p.slope = VectorXd(n);
+      for (int i = 0; i < n; ++i) {
+        p.s[i] = Uniform(rng, b.s_lo[0], b.s_hi[0]);
+        p.tau[i] = 1.0 / Uniform(rng, b.T_lo[i], b.T_hi[i]);
+        p.friction[i] = Uniform(rng, b.friction_lo[i], b.friction_hi[i]);
+        p.secant[i] = Uniform(rng, b.compensation_lo[i], b.compensation_hi[i]);
+        p.slope[i] = Uniform(rng, b.compensation_lo[i], b.compensation_hi[i]);
+      }
+      if (b.s_common) p.s.setConstant(p.s[0]);
+      // P(τ) = P0 + P1·diag(τ per axis) on the interleaved coordinates c·n + i.
+      VectorXd tau_full(N);
+      for (int a = 0; a < 6; ++a)
+        for (int i = 0; i < n; ++i) tau_full[a * n + i] = p.tau[i];
+      MatrixXd P = r.P;
+      for (int x = 0; x < N; ++x)
+        for (int y = 0; y < N; ++y) P(x, y) += tau_full[x] * r.P1(x, y);  // per-axis blocks
+      const MatrixXd A = RobustLoopMatrix(b, pg, p);
+      const MatrixXd M = -(A.transpose() * P + P * A) - 2.0 * r.decay_rate * P;
+      const double lmin = Eigen::SelfAdjointEigenSolver<MatrixXd>(0.5 * (M + M.transpose()))
+                              .eigenvalues()
+                              .minCoeff();
+      ASSERT_GE(lmin, -1e-9 * M.norm()) << "trial " << trial;
+    }
+  }
+  if (std::getenv("ADRCERT_ROBUST_STATS"))
+    std::fprintf(stderr, "pd certified %d, beyond the common V %d\n", certified, beyond_common);
+  EXPECT_GT(certified, 100);
+  EXPECT_GE(beyond_common, 1);
+}
+
+// A lag-only box on the paper plant: the V affine in 1/T reaches the exact robust ω_max,
+// which the common V does not (figures from robust.ipynb's lag boxes at κ = 0.1).
+TEST(RobustCertificate, ParameterDependentRowClosesTheLagGap) {
+  const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  RobustBox box = NominalBox(plant, DisturbanceCompensation::kObserver);
+  box.T_lo[0] = 0.1 / 1.3;
+  box.T_hi[0] = 0.13;
+  const ScaledGains g = BandwidthGains(1, 1.0, 0.1);
+  LogScanOptions scan;
+  scan.lo = 1e-2;
+  scan.hi = 1e4;
+  const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan);
+  LogScanOptions coarse = scan;
+  coarse.points_per_decade = 10;
+  RobustCertificateOptions o;
+  const IntervalSet common = RobustCertifiedOmegaIntervals(box, g, ex, coarse, o);
+  o.parameter_dependent = true;
+  const IntervalSet pd = RobustCertifiedOmegaIntervals(box, g, ex, coarse, o);
+  ASSERT_TRUE(ex.sup() && common.sup() && pd.sup());
+  EXPECT_NEAR(*ex.sup(), 27.8966, 1e-3);
+  EXPECT_NEAR(*common.sup(), 22.066, 1e-2);
+  EXPECT_NEAR(*pd.sup(), *ex.sup(), 1e-4 * *ex.sup());
+  EXPECT_LE(*pd.sup(), *ex.sup());
+}
+
 // The exact robust edge against dense sampling: the edge from a 7-point-per-coordinate
 // grid of the box (bisected to 1e-10) never lies below ours by more than 1e-6 (our search
 // covers the grid's corners and refines beyond them), and equals ours to 1e-6 when the

@@ -1,7 +1,7 @@
 // libFuzzer target over the scenario reader and what follows it for a scenario that
-// parses: the library's own validation, the models, the derived bound inputs, the robust box and the exact
-// stability verdict (cheap for the small n a fuzzer reaches). The contract under test: any
-// byte string either gives a Scenario or std::invalid_argument — never a crash, another
+// parses: the library's own validation, the models, the derived bound inputs, the robust box and
+// the exact stability verdict (cheap for the small n a fuzzer reaches). The contract under test:
+// any byte string either gives a Scenario or std::invalid_argument — never a crash, another
 // exception, a hang, unbounded memory or undefined behaviour (built with ASan and UBSan).
 // Run: bash scripts/fuzz.sh [seconds] (README "Fuzzing").
 
@@ -31,7 +31,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   (void)adrcert::NumericalWarnings(s.plant, s.gains);
   // The robust box (MATH.md §11) is well formed for every accepted scenario.
   adrcert::ValidateRobustBox(adrcert::RobustBoxOf(s));
-  if (s.n() <= 2)
-    (void)adrcert::AnalyzeExactStability(s.plant, s.physical(), s.compensation.w_c);
+  if (s.n() <= 2) (void)adrcert::AnalyzeExactStability(s.plant, s.physical(), s.compensation.w_c);
   return 0;
 }

@@ -67,87 +67,126 @@ constexpr double kMaxCondition = 1e6;
 // which the SDP is not attempted (≈ 0.1 s per step).
 constexpr double kMaxNewtonWork = 2e8;
 
-LmiProblem MarginProblem(const std::vector<MatrixXd>& A, const Basis& basis, double alpha) {
+// The general form: P(τ) = P0 + τ·P1 (basis1 empty: P = P0), vertex i at τ_i; the
+// normalization I ⪯ P(τ) ⪯ cI at every distinct τ_i, and −P1(ũ,ũ) ≥ 0 when P1 is used
+// (lag_entry: index of that entry in basis1). Variables y = (P0 entries, P1 entries, t).
+LmiProblem MarginProblem(const std::vector<MatrixXd>& A, const std::vector<double>& tau,
+                         const Basis& basis, const Basis* basis1, int lag_entry, double alpha) {
   LmiProblem p;
-  const int K = basis.size(), N = basis.N;
+  const int K0 = basis.size(), K1 = basis1 ? basis1->size() : 0, K = K0 + K1, N = basis.N;
   const MatrixXd I = MatrixXd::Identity(N, N);
-  std::vector<MatrixXd> E(static_cast<std::size_t>(K));
-  for (int k = 0; k < K; ++k) E[static_cast<std::size_t>(k)] = basis.E(k);
+  // Each variable: its basis matrix and whether it multiplies τ.
+  std::vector<MatrixXd> E;
+  std::vector<std::pair<int, int>> entries;
+  for (int k = 0; k < K0; ++k) {
+    E.push_back(basis.E(k));
+    entries.push_back(basis.entries[static_cast<std::size_t>(k)]);
+  }
+  for (int k = 0; k < K1; ++k) {
+    E.push_back(basis1->E(k));
+    entries.push_back(basis1->entries[static_cast<std::size_t>(k)]);
+  }
+  auto scale = [&](int k, double t) { return k < K0 ? 1.0 : t; };
   // Low-rank form (lmi_barrier.h): with M = −(A + αI) the block is MᵀP + PM − tI, and
   // MᵀE_ab + E_abM = m_a e_bᵀ + e_b m_aᵀ + m_b e_aᵀ + e_a m_bᵀ (m_a = Mᵀe_a), Z = [Mᵀ I].
-  auto identity_terms = [&](int offset, double coef) {
-    std::vector<std::vector<internal::LowRankTerm>> terms;
-    for (const auto& [a, b] : basis.entries)
-      terms.push_back({{offset + a, offset + b, a == b ? 0.5 * coef : coef}});
-    return terms;
-  };
-  for (const MatrixXd& Ai : A) {
+  for (std::size_t v = 0; v < A.size(); ++v) {
+    const MatrixXd& Ai = A[v];
+    const double ti = tau.empty() ? 0.0 : tau[v];
     AffineLmiBlock b;
     b.F0 = MatrixXd::Zero(N, N);
-    for (const MatrixXd& Ek : E)
-      b.Fk.push_back(-(Ai.transpose() * Ek + Ek * Ai) - 2.0 * alpha * Ek);
+    for (int k = 0; k < K; ++k) {
+      const MatrixXd& Ek = E[static_cast<std::size_t>(k)];
+      b.Fk.push_back(scale(k, ti) * (-(Ai.transpose() * Ek + Ek * Ai) - 2.0 * alpha * Ek));
+    }
     b.Fk.push_back(-I);  // −tI
     const MatrixXd M = -(Ai + alpha * I);
     b.Z.resize(N, 2 * N);
     b.Z << M.transpose(), I;
-    for (const auto& [a, c] : basis.entries) {
+    for (int k = 0; k < K; ++k) {
+      const auto [a, c] = entries[static_cast<std::size_t>(k)];
+      const double w = scale(k, ti);
       if (a == c)
-        b.terms.push_back({{a, N + a, 1.0}});
+        b.terms.push_back({{a, N + a, w}});
       else
-        b.terms.push_back({{a, N + c, 1.0}, {c, N + a, 1.0}});
+        b.terms.push_back({{a, N + c, w}, {c, N + a, w}});
     }
     std::vector<internal::LowRankTerm> t_terms;
     for (int i = 0; i < N; ++i) t_terms.push_back({N + i, N + i, -0.5});
     b.terms.push_back(std::move(t_terms));
     p.blocks.push_back(std::move(b));
   }
-  AffineLmiBlock lower, upper;
-  lower.F0 = -I;
-  upper.F0 = kMaxCondition * I;
-  for (const MatrixXd& Ek : E) {
-    lower.Fk.push_back(Ek);
-    upper.Fk.push_back(-Ek);
+  std::vector<double> levels = {0.0};
+  if (K1 > 0) {
+    levels.assign(tau.begin(), tau.end());
+    std::sort(levels.begin(), levels.end());
+    levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
   }
-  lower.Fk.push_back(MatrixXd::Zero(N, N));
-  upper.Fk.push_back(MatrixXd::Zero(N, N));
-  lower.Z = upper.Z = I;
-  lower.terms = identity_terms(0, 1.0);
-  upper.terms = identity_terms(0, -1.0);
-  lower.terms.emplace_back();
-  upper.terms.emplace_back();
-  p.blocks.push_back(std::move(lower));
-  p.blocks.push_back(std::move(upper));
+  for (const double tl : levels) {
+    AffineLmiBlock lower, upper;
+    lower.F0 = -I;
+    upper.F0 = kMaxCondition * I;
+    lower.Z = upper.Z = I;
+    for (int k = 0; k < K; ++k) {
+      const MatrixXd& Ek = E[static_cast<std::size_t>(k)];
+      const double w = scale(k, tl);
+      lower.Fk.push_back(w * Ek);
+      upper.Fk.push_back(-w * Ek);
+      const auto [a, c] = entries[static_cast<std::size_t>(k)];
+      lower.terms.push_back({{a, c, a == c ? 0.5 * w : w}});
+      upper.terms.push_back({{a, c, a == c ? -0.5 * w : -w}});
+    }
+    lower.Fk.push_back(MatrixXd::Zero(N, N));
+    upper.Fk.push_back(MatrixXd::Zero(N, N));
+    lower.terms.emplace_back();
+    upper.terms.emplace_back();
+    p.blocks.push_back(std::move(lower));
+    p.blocks.push_back(std::move(upper));
+  }
+  if (K1 > 0) {  // multi-convexity in τ: P1(ũ,ũ) ≤ 0
+    AffineLmiBlock r;
+    r.F0 = MatrixXd::Zero(1, 1);
+    r.Fk.assign(static_cast<std::size_t>(K + 1), MatrixXd::Zero(1, 1));
+    r.Fk[static_cast<std::size_t>(K0 + lag_entry)](0, 0) = -1.0;
+    p.blocks.push_back(std::move(r));
+  }
   p.c = VectorXd::Zero(K + 1);
   p.c[K] = 1.0;
   return p;
 }
 
-// min_i λ_min(−(A_iᵀP + PA_i), 2P): the decay P proves (−inf when P is not ≻ 0).
-double DecayOf(const std::vector<MatrixXd>& A, const MatrixXd& P) {
-  Eigen::LLT<MatrixXd> llt(P);
-  if (llt.info() != Eigen::Success) return -std::numeric_limits<double>::infinity();
+// min_i λ_min(−(A_iᵀP_i + P_iA_i), 2P_i), P_i = P0 + τ_i P1 (P1 empty: P0): the decay the
+// certificate proves (−inf when some P_i is not ≻ 0).
+double DecayOf(const std::vector<MatrixXd>& A, const MatrixXd& P0, const MatrixXd& P1 = {},
+               const std::vector<double>& tau = {}) {
   double d = std::numeric_limits<double>::infinity();
-  for (const MatrixXd& Ai : A)
-    d = std::min(d, 0.5 * GeneralizedLambdaMin(-(Ai.transpose() * P + P * Ai), P));
+  for (std::size_t i = 0; i < A.size(); ++i) {
+    const MatrixXd P = P1.size() ? MatrixXd(P0 + tau[i] * P1) : P0;
+    Eigen::LLT<MatrixXd> llt(P);
+    if (llt.info() != Eigen::Success) return -std::numeric_limits<double>::infinity();
+    d = std::min(d, 0.5 * GeneralizedLambdaMin(-(A[i].transpose() * P + P * A[i]), P));
+  }
   return d;
 }
 
 struct Solved {
   RobustCertificate::Status status = RobustCertificate::Status::kUndecided;
   double decay = 0.0, upper = 0.0, margin = 0.0;
-  MatrixXd P;
+  MatrixXd P, P1;
   int steps = 0;
   std::string note;
 };
 
-// The independent check in ξ: P ≻ 0 and every −(AᵀP + PA) − 2αP ≻ 0 by Cholesky with margin.
-bool Verify(const std::vector<MatrixXd>& A, const MatrixXd& P, double alpha, double margin,
-            double* worst) {
-  PositiveDefiniteCheck c = CheckPositiveDefinite(P, margin, true);
-  if (!c.positive_definite) return false;
-  double w = c.scaled_lambda_min;
-  for (const MatrixXd& Ai : A) {
-    c = CheckPositiveDefinite(-(Ai.transpose() * P + P * Ai) - 2.0 * alpha * P, margin, true);
+// The independent check in ξ: every P_i = P0 + τ_i P1 ≻ 0 and −(A_iᵀP_i + P_iA_i) − 2αP_i ≻ 0
+// by Cholesky with margin (P1 empty: one P).
+bool Verify(const std::vector<MatrixXd>& A, const MatrixXd& P0, const MatrixXd& P1,
+            const std::vector<double>& tau, double alpha, double margin, double* worst) {
+  double w = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < A.size(); ++i) {
+    const MatrixXd P = P1.size() ? MatrixXd(P0 + tau[i] * P1) : P0;
+    PositiveDefiniteCheck c = CheckPositiveDefinite(P, margin, true);
+    if (!c.positive_definite) return false;
+    w = std::min(w, c.scaled_lambda_min);
+    c = CheckPositiveDefinite(-(A[i].transpose() * P + P * A[i]) - 2.0 * alpha * P, margin, true);
     if (!c.positive_definite) return false;
     w = std::min(w, c.scaled_lambda_min);
   }
@@ -155,8 +194,9 @@ bool Verify(const std::vector<MatrixXd>& A, const MatrixXd& P, double alpha, dou
   return true;
 }
 
+// `pd`: P(τ) = P0 + τP1 for a time-invariant lag (n = 1, T_lo > 0; multi-convex in τ).
 Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCertificateOptions& o,
-                std::vector<RobustPoint>* vertices) {
+                std::vector<RobustPoint>* vertices, bool pd = false) {
   Solved out;
   const internal::RobustCoordinates coords(box, internal::RobustCoordinates::Mode::kVertices);
   if (coords.size() > 30 || (1L << coords.size()) > o.max_vertices) {
@@ -199,15 +239,21 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
   }
   const bool u_dec = box.lag_reaches_zero();
   const Basis basis(N, u_dec, n);
-  const int K = basis.size();
+  // P1 of the parameter-dependent V: the 5n block and the ũ diagonal (ũ coupling zero, so
+  // the τ² term of A(τ)ᵀP(τ) + P(τ)A(τ) is −2P1(ũ,ũ)·e_ũe_ũᵀ ⪰ 0 once P1(ũ,ũ) ≤ 0).
+  const Basis basis1(N, true, n);
+  const int K0 = basis.size(), K1 = pd ? basis1.size() : 0, K = K0 + K1;
+  std::vector<double> tau_t;  // τ/σ per vertex (the time-normalized lag)
+  if (pd)
+    for (const RobustPoint& v : *vertices) tau_t.push_back(v.tau[0] / sigma);
   // Congruence by the centre's Lyapunov solution P0 = LLᵀ (block-diagonal part when
   // ũ-decoupled): in η = Lᵀξ̃ the centre is certified by P̂ = I, so the search starts well
   // conditioned however far apart the loop's time scales are.
   MatrixXd L = MatrixXd::Identity(N, N);
   try {
     MatrixXd P0 = SolveContinuousLyapunov(centre_b / sigma, MatrixXd::Identity(N, N)).P;
-    if (u_dec) {
-      const MatrixXd keep = basis.P(basis.Y(P0));  // zero the entries outside the structure
+    if (u_dec || pd) {  // block-diagonal congruence: keeps ũ (and τ's place) separate
+      const MatrixXd keep = basis1.P(basis1.Y(P0));  // zero the entries outside the structure
       P0 = keep;
     }
     Eigen::LLT<MatrixXd> llt(P0);
@@ -222,13 +268,17 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
     bool converged = false;  // the solver's optimum is known (t + gap bounds t*)
     double t = -std::numeric_limits<double>::infinity();
     double t_upper = std::numeric_limits<double>::infinity();  // t* ≤ t_upper
-    MatrixXd P;
+    MatrixXd P, P1;
+  };
+  auto split = [&](const VectorXd& y, Attempt& a) {
+    a.P = basis.P(y.head(K0));
+    if (pd) a.P1 = basis1.P(y.segment(K0, K1));
   };
   std::string reason;
   VectorXd warm;  // the last strictly feasible P̂ (barrier warm start)
   auto sdp = [&](double alpha) {
     Attempt a;
-    const LmiProblem prob = MarginProblem(At, basis, alpha);
+    const LmiProblem prob = MarginProblem(At, tau_t, basis, pd ? &basis1 : nullptr, K1 - 1, alpha);
     if (o.solver == RobustCertificateOptions::Solver::kDsdp) {
       const internal::DsdpSolution r = internal::MaximizeLmiDsdp(prob, 1e-7, o.max_iterations);
       out.steps += r.iterations;
@@ -236,7 +286,7 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
       a.converged = r.converged;
       if (r.y.size() == K + 1) {
         a.t = r.y[K];
-        a.P = basis.P(r.y.head(K));
+        split(r.y, a);
         if (r.converged) a.t_upper = a.t + 1e-7 * std::max(1.0, std::abs(a.t));
       }
       return a;
@@ -245,16 +295,24 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
     // inside I ≺ P̂ ≺ cI, t below every vertex block).
     internal::LmiProblem minp = prob;
     minp.c = -prob.c;
-    VectorXd y0 = basis.Y(2.0 * MatrixXd::Identity(N, N));
-    if (warm.size() == K) {
-      const MatrixXd Pw = basis.P(warm);
-      const auto ev =
-          Eigen::SelfAdjointEigenSolver<MatrixXd>(Pw, Eigen::EigenvaluesOnly).eigenvalues();
-      if (ev.minCoeff() > 1.0 && ev.maxCoeff() < kMaxCondition) y0 = warm;
+    VectorXd y0(K + 1);
+    y0.head(K0) = basis.Y(2.0 * MatrixXd::Identity(N, N));
+    if (pd) {  // P1 = −(0.5/τ_max)e_ũe_ũᵀ: strictly inside P1(ũ,ũ) < 0 and I ≺ P(τ) ≺ cI
+      MatrixXd P1 = MatrixXd::Zero(N, N);
+      P1(N - 1, N - 1) = -0.5 / *std::max_element(tau_t.begin(), tau_t.end());
+      y0.segment(K0, K1) = basis1.Y(P1);
     }
-    y0.conservativeResize(K + 1);
+    if (warm.size() == K) {
+      bool inside = true;
+      for (std::size_t b = A.size(); b < prob.blocks.size(); ++b) {
+        MatrixXd F = prob.blocks[b].F0;
+        for (int k = 0; k < K; ++k) F += warm[k] * prob.blocks[b].Fk[static_cast<std::size_t>(k)];
+        inside = inside && Eigen::LLT<MatrixXd>(0.5 * (F + F.transpose())).info() == Eigen::Success;
+      }
+      if (inside) y0.head(K) = warm;
+    }
     double lmin = std::numeric_limits<double>::infinity();
-    for (std::size_t b = 0; b + 2 < prob.blocks.size(); ++b) {
+    for (std::size_t b = 0; b < A.size(); ++b) {
       MatrixXd F = prob.blocks[b].F0;
       for (int k = 0; k < K; ++k) F += y0[k] * prob.blocks[b].Fk[static_cast<std::size_t>(k)];
       lmin = std::min(lmin, Eigen::SelfAdjointEigenSolver<MatrixXd>(F, Eigen::EigenvaluesOnly)
@@ -273,7 +331,7 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
     a.converged = r.converged;
     if (r.y.size() == K + 1) {
       a.t = r.y[K];
-      a.P = basis.P(r.y.head(K));
+      split(r.y, a);
       if (r.converged) a.t_upper = a.t + r.gap_bound;
     }
     return a;
@@ -290,17 +348,18 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
                           internal::Num(a0.t) + "): undecided";
     return out;
   }
-  MatrixXd Pt = a0.P;
-  double lo = std::max(0.0, DecayOf(At, Pt)), hi = -worst_vertex;
+  MatrixXd Pt = a0.P, P1t = a0.P1;
+  double lo = std::max(0.0, DecayOf(At, Pt, P1t, tau_t)), hi = -worst_vertex;
   if (o.maximize_decay) {
     for (int it = 0; it < 30 && hi - lo > o.decay_tolerance * hi; ++it) {
       const double mid = lo + 0.5 * (hi - lo);
       const Attempt a = sdp(mid);
       if (a.t > 0.0) {
-        const double got = DecayOf(At, a.P);
+        const double got = DecayOf(At, a.P, a.P1, tau_t);
         if (got > lo) {
           lo = got;
           Pt = a.P;
+          P1t = a.P1;
         } else {
           lo = mid;  // feasible at mid, yet this P decays slower: keep the better one
         }
@@ -309,19 +368,37 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
       }
     }
   }
-  // Back to ξ: P̃ = L P̂ Lᵀ, P = D_b⁻¹ P̃ D_b⁻¹, normalized λ_max = 1; α in 1/s.
-  const MatrixXd Pb = L * Pt * L.transpose();
-  MatrixXd P = d.cwiseInverse().asDiagonal() * Pb * d.cwiseInverse().asDiagonal();
-  P = 0.5 * (P + P.transpose()).eval();
-  P /= Eigen::SelfAdjointEigenSolver<MatrixXd>(P, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
-  const double found = DecayOf(At, Pt) * sigma;
+  // Back to ξ: P̃ = L P̂ Lᵀ, P = D_b⁻¹ P̃ D_b⁻¹ (P1 per unit τ: ·1/σ), normalized so that
+  // λ_max(P) = 1 (common V) or λ_max(P0) = 1; α in 1/s.
+  auto back = [&](const MatrixXd& M) {
+    MatrixXd X =
+        d.cwiseInverse().asDiagonal() * (L * M * L.transpose()) * d.cwiseInverse().asDiagonal();
+    return MatrixXd(0.5 * (X + X.transpose()));
+  };
+  MatrixXd P = back(Pt), P1;
+  const double scale_P =
+      Eigen::SelfAdjointEigenSolver<MatrixXd>(P, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  P /= scale_P;
+  std::vector<double> tau_s;  // τ in 1/s per vertex
+  if (pd) {
+    P1 = back(P1t) / (sigma * scale_P);
+    for (double t : tau_t) tau_s.push_back(t * sigma);
+    // The structure the multi-convexity argument needs, exactly: no ũ coupling, P1(ũ,ũ) ≤ 0.
+    P1.row(N - 1).head(N - 1).setZero();
+    P1.col(N - 1).head(N - 1).setZero();
+    if (!(P1(N - 1, N - 1) <= 0.0)) {
+      out.note = "the SDP's P1 has P1(u,u) > 0: undecided";
+      return out;
+    }
+  }
+  const double found = DecayOf(At, Pt, P1t, tau_t) * sigma;
   // Verify at a decay a little below the one found (round-off in the mapping back); at
   // worst at α = 0 (existence alone).
   double alpha = found > 0.0 ? found * (1.0 - 1e-2) : 0.0;
   double worst = 0.0;
   bool ok = false;
   for (int k = 0; k < 5 && !ok; ++k) {
-    ok = Verify(A, P, alpha, o.margin, &worst);
+    ok = Verify(A, P, P1, tau_s, alpha, o.margin, &worst);
     if (!ok) alpha = k < 3 ? 0.5 * alpha : 0.0;
   }
   if (!ok) {
@@ -333,8 +410,9 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
   out.decay = alpha;
   out.margin = worst;
   out.P = P;
-  out.note = "common quadratic V over " + std::to_string(A.size()) +
-             (A.size() == 1 ? " vertex" : " vertices") +
+  out.P1 = P1;
+  out.note = (pd ? "V = x'(P0 + P1/T)x over " : "common quadratic V over ") +
+             std::to_string(A.size()) + (A.size() == 1 ? " vertex" : " vertices") +
              (u_dec ? " (u-decoupled: every T <= T_hi)" : "");
   return out;
 }
@@ -347,6 +425,8 @@ std::string_view ToString(RobustCertificate::Status s) {
       return "certified";
     case RobustCertificate::Status::kNotFound:
       return "not_found";
+    case RobustCertificate::Status::kNotApplicable:
+      return "not_applicable";
     case RobustCertificate::Status::kUndecided:
       break;
   }
@@ -376,13 +456,31 @@ RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGa
   RobustCertificate r;
   r.u_decoupled = box.lag_reaches_zero();
   const int n = box.n();
+  const bool pd = options.parameter_dependent;
+  r.parameter_dependent = pd;
+  if (pd) {
+    std::string why;
+    if (n > 1 && !box.decoupled()) why = "coupled axes (one lag per solve needed)";
+    for (int i = 0; i < n && why.empty(); ++i)
+      if (!(box.T_lo[i] > 0.0 && box.T_lo[i] < box.T_hi[i]))
+        why = "the lag range of axis " + std::to_string(i) +
+              " is not [T_lo, T_hi] with 0 < T_lo < T_hi";
+    if (!why.empty()) {
+      r.status = RobustCertificate::Status::kNotApplicable;
+      r.u_decoupled = false;
+      r.note = "parameter-dependent V not applicable: " + why;
+      return r;
+    }
+    r.u_decoupled = false;
+  }
   if (!box.decoupled() || n == 1) {
     std::vector<RobustPoint> v;
-    Solved s = SolveOne(box, gains, options, &v);
+    Solved s = SolveOne(box, gains, options, &v, pd);
     r.status = s.status;
     r.decay_rate = s.decay;
     r.decay_upper_bound = s.upper;
     r.P = std::move(s.P);
+    r.P1 = std::move(s.P1);
     r.margin = s.margin;
     r.iterations = s.steps;
     r.note = std::move(s.note);
@@ -398,7 +496,7 @@ RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGa
   r.margin = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) {
     std::vector<RobustPoint> v;
-    Solved s = SolveOne(box.Axis(i), AxisGains(gains, i), options, &v);
+    Solved s = SolveOne(box.Axis(i), AxisGains(gains, i), options, &v, pd);
     r.iterations += s.steps;
     for (RobustPoint& p : v) r.vertices.push_back({i, std::move(p)});
     r.decay_upper_bound = std::min(r.decay_upper_bound, s.upper);
@@ -411,13 +509,18 @@ RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGa
     }
     r.decay_rate = std::min(r.decay_rate, s.decay);
     r.margin = std::min(r.margin, s.margin);
+    if (pd && r.P1.size() == 0) r.P1 = MatrixXd::Zero(6 * n, 6 * n);
     for (int a = 0; a < 6; ++a)
-      for (int b = 0; b < 6; ++b) r.P(a * n + i, b * n + i) = s.P(a, b);
+      for (int b = 0; b < 6; ++b) {
+        r.P(a * n + i, b * n + i) = s.P(a, b);
+        if (pd) r.P1(a * n + i, b * n + i) = s.P1(a, b);
+      }
   }
   if (!r.certified()) {
     r.decay_rate = 0.0;
     r.margin = 0.0;
     r.P.resize(0, 0);
+    r.P1.resize(0, 0);
   } else {
     r.note = "per axis (decoupled B): " + std::to_string(r.vertices.size()) + " vertices" +
              (r.u_decoupled ? " (u-decoupled: every T <= T_hi)" : "");

@@ -79,6 +79,15 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
       !r.robust_certified.empty() && csup && rsup ? JsonNumber(*csup / *rsup) : json(nullptr);
   rb["exact"] = re;
   rb["certified"] = rc;
+  json rp;
+  rp["applicable"] = r.robust_parameter_dependent_applicable;
+  rp["omega_intervals"] = Intervals(r.robust_parameter_dependent);
+  IntervalFlags(r.robust_parameter_dependent, rp);
+  const auto psup = r.robust_parameter_dependent.sup();
+  rp["omega_max"] =
+      !r.robust_parameter_dependent.empty() && psup ? JsonNumber(*psup) : json(nullptr);
+  rp["assumptions"] = "time-invariant lag; V = x'(P0 + P1/T)x";
+  rb["parameter_dependent"] = rp;
   j["robust"] = rb;
   return Dump(j);
 }
@@ -134,6 +143,9 @@ std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {
       o << " = " << Fmt(100.0 * *csup / *rsup, "%.1f") << " % of the robust exact omega_max";
     o << "\n";
   }
+  if (r.robust_parameter_dependent_applicable)
+    o << "  robust, constant T (V affine in 1/T):               "
+      << IntervalsText(r.robust_parameter_dependent) << "\n";
   o << "      (box: "
     << (r.robust_from_uncertainty ? "the scenario's uncertainty" : "B as given, every lag up to T")
     << "; certify shows its vertices and worst point)\n";

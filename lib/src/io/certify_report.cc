@@ -52,6 +52,18 @@ json RobustJson(const RobustCertify& rc) {
   ce["iterations"] = c.iterations;
   ce["note"] = c.note;
   j["certified"] = ce;
+  const RobustCertificate& q = rc.parameter_dependent;
+  json pdj;
+  pdj["status"] = ToString(q.status);
+  pdj["certified"] = q.certified();
+  pdj["decay_rate"] = q.certified() ? JsonNumber(q.decay_rate) : json(nullptr);
+  pdj["P0"] = q.certified() ? JsonMatrix(q.P) : json(nullptr);
+  pdj["P1"] = q.certified() ? JsonMatrix(q.P1) : json(nullptr);
+  pdj["assumptions"] =
+      "time-invariant lag T in [T_lo, T_hi], 0 < T_lo < T_hi; V = x'(P0 + P1/T)x; gain and "
+      "slopes may vary in time";
+  pdj["note"] = q.note;
+  j["parameter_dependent"] = pdj;
   return j;
 }
 
@@ -74,6 +86,14 @@ std::string RobustText(const CertifyResult& r) {
       << " for any common V); " << c.note << "\n";
   else
     o << "no (" << ToString(c.status) << ": " << c.note << ")\n";
+  const RobustCertificate& q = rc.parameter_dependent;
+  o << "  certified, constant T:   ";
+  if (q.certified())
+    o << "yes, decay rate " << Fmt(q.decay_rate) << " 1/s; " << q.note
+      << " (assumes T constant; gain and slopes may vary)\n";
+  else
+    o << (q.status == RobustCertificate::Status::kNotApplicable ? "" : "no (") << q.note
+      << (q.status == RobustCertificate::Status::kNotApplicable ? "" : ")") << "\n";
   return o.str();
 }
 
@@ -101,6 +121,7 @@ std::string SideBySide(const CertifyResult& r) {
             : yes(r.optimized.certified()))
     << "\n";
   o << "  robust certificate:        " << ToString(r.robust.certified.status) << "\n";
+  o << "  robust, constant T:        " << ToString(r.robust.parameter_dependent.status) << "\n";
   return o.str();
 }
 }  // namespace

@@ -37,6 +37,9 @@ CertifyResult Certify(const Scenario& s) {
   r.robust.from_uncertainty = s.uncertainty.has_value();
   r.robust.exact = AnalyzeRobustExact(r.robust.box, physical);
   r.robust.certified = SearchRobustCertificate(r.robust.box, physical);
+  RobustCertificateOptions pd;
+  pd.parameter_dependent = true;
+  r.robust.parameter_dependent = SearchRobustCertificate(r.robust.box, physical, pd);
   return r;
 }
 

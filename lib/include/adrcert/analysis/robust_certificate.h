@@ -33,7 +33,13 @@
 namespace adrcert {
 
 struct RobustCertificateOptions {
-  bool maximize_decay = true;     ///< false: existence only (the ω scans).
+  bool maximize_decay = true;  ///< false: existence only (the ω scans).
+  /// The further row: V = ξᵀ(P0 + T⁻¹P1)ξ, affine in T⁻¹ (Gahinet, Apkarian & Chilali, IEEE
+  /// TAC 41(3), 1996). Needs a time-invariant lag T ∈ [T_lo, T_hi] with 0 < T_lo < T_hi, and
+  /// one axis per solve (n = 1 or decoupled axes); s and the slopes may still vary in time.
+  /// P1 has no ũ coupling and P1(ũ,ũ) ≤ 0, which makes A(τ)ᵀP(τ) + P(τ)A(τ) convex in
+  /// τ = T⁻¹ (its τ² term is −2P1(ũ,ũ)e_ũe_ũᵀ ⪰ 0), so the two τ vertices suffice.
+  bool parameter_dependent = false;
   double decay_tolerance = 0.02;  ///< bisection on α stops at (hi − lo) ≤ tol·hi.
   /// The SDP solver: the project's barrier method (numerics/lmi_barrier.h, the default) or
   /// Debian's DSDP 5.8 (numerics/dsdp_lmi.h), kept as an independent cross-check.
@@ -53,25 +59,29 @@ struct RobustVertex {
 
 struct RobustCertificate {
   enum class Status {
-    kCertified,  ///< P and every vertex block verified (Cholesky with margin).
-    kNotFound,   ///< DSDP converged with a largest margin t* ≤ 0 at α = 0 (no common
-                 ///< quadratic V, up to solver accuracy), or a vertex is not Hurwitz.
-    kUndecided,  ///< the solver stalled, the verification failed, or the box was too large.
+    kCertified,      ///< P and every vertex block verified (Cholesky with margin).
+    kNotFound,       ///< DSDP converged with a largest margin t* ≤ 0 at α = 0 (no common
+                     ///< quadratic V, up to solver accuracy), or a vertex is not Hurwitz.
+    kUndecided,      ///< the solver stalled, the verification failed, or the box was too large.
+    kNotApplicable,  ///< parameter_dependent asked where its assumptions fail (see note).
   };
   Status status = Status::kUndecided;
   [[nodiscard]] bool certified() const { return status == Status::kCertified; }
   double decay_rate = 0.0;         ///< verified α [1/s] (V' ≤ −2αV); 0 unless certified.
   double decay_upper_bound = 0.0;  ///< −max_i α(A(θ_i)) [1/s]: no common V does better.
-  Eigen::MatrixXd P;               ///< in ξ = [x1 x2 ẑ1 ẑ2 ẑ3 ũ], λ_max(P) = 1.
-  bool u_decoupled = false;        ///< P = blkdiag(P5, diagonal): valid for every T ≤ T_hi.
-  bool axes_decoupled = false;     ///< solved per axis (B_ref, B_model diagonal).
+  Eigen::MatrixXd P;               ///< in ξ = [x1 x2 ẑ1 ẑ2 ẑ3 ũ], λ_max(P) = 1 (P0 when
+                                   ///< parameter-dependent).
+  Eigen::MatrixXd P1;  ///< parameter-dependent only: V = ξᵀ(P + P1/T)ξ [s⁻¹·P1].
+  bool parameter_dependent = false;
+  bool u_decoupled = false;     ///< P = blkdiag(P5, diagonal): valid for every T ≤ T_hi.
+  bool axes_decoupled = false;  ///< solved per axis (B_ref, B_model diagonal).
   std::vector<RobustVertex> vertices;
   /// Smallest Jacobi-scaled λ_min over P and the vertex blocks at decay_rate.
   double margin = 0.0;
   int iterations = 0;  ///< DSDP iterations, all solves.
   std::string note;    ///< how it ended (for reports).
 };
-/// "certified", "not_found", "undecided".
+/// "certified", "not_found", "undecided", "not_applicable".
 std::string_view ToString(RobustCertificate::Status s);
 
 /// The common-V certificate at the given gains.

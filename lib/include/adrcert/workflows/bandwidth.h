@@ -41,6 +41,10 @@ struct BandwidthResult {
   /// ω with one quadratic V for the whole box (searched inside robust_exact, at
   /// optimized_points_per_decade, ends bisected to max(scan tolerance, 1e-6)).
   IntervalSet robust_exact, robust_certified;
+  /// ω with a V = ξᵀ(P0 + P1/T)ξ (time-invariant lag; only when 0 < T_lo < T_hi on every
+  /// axis and the axes are decoupled or n = 1: robust_parameter_dependent_applicable).
+  IntervalSet robust_parameter_dependent;
+  bool robust_parameter_dependent_applicable = false;
   bool robust_from_uncertainty = false;
   std::vector<std::string> warnings;  ///< NumericalWarnings of the plant and gains.
 };

@@ -31,6 +31,8 @@ struct RobustCertify {
   bool from_uncertainty = false;  ///< the scenario had an `uncertainty` field.
   RobustExactResult exact;        ///< every fixed point of the box stable; its worst point.
   RobustCertificate certified;    ///< one quadratic V for every vertex, decay maximized.
+  /// V = ξᵀ(P0 + P1/T)ξ for a time-invariant lag (not_applicable unless 0 < T_lo < T_hi).
+  RobustCertificate parameter_dependent;
 };
 
 /// Everything `certify` reports at the scenario's (ω, κ).
