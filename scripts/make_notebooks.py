@@ -309,7 +309,8 @@ notebook("robust.ipynb", [
     ("md", "## ω_max against the width of the box (paper plant, B = 1, T = 0.1 s, κ = 0.1)\n\n"
            "Width w: gain box `s ∈ [1/(1+w), 1+w]`, lag box `T ∈ [0.1/(1+w), 0.1(1+w)]` s, and both. "
            "The nominal exact ω_max (36.27 rad/s) and the optimized block-diagonal certificate's end "
-           "(MATH.md §7, nominal B and every T ≤ its T_cert) are drawn for reference."),
+           "(MATH.md §7, nominal B and every T ≤ its T_cert) are drawn for reference. Dotted: the further "
+           "row `V = ξᵀ(P0 + P1/T)ξ`, valid for a lag that is constant (not time-varying) in its range."),
     ("code", """base = f"{SCENARIOS}/paper_plant.json"
 widths = [0.0, 0.3] if QUICK else [0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.75, 1.0]
 opts = ("--kappa", "0.1", "--omega-min", "1e-2", "--omega-max", "1e4")
@@ -322,15 +323,20 @@ for w in widths:
             u["B_scale"] = [1 / (1 + w), 1 + w]
         u["T"] = [0.1 / (1 + w), 0.1 * (1 + w)] if kind in ("lag", "both") else [0.1, 0.1]
         b = run("bandwidth", scenario(base, uncertainty=u), *opts)
+        pdr = b["robust"]["parameter_dependent"]
         rows.append(dict(width=w, box=kind, robust_exact=b["robust"]["exact"]["omega_max"],
-                         robust_certified=b["robust"]["certified"]["omega_max"]))
+                         robust_certified=b["robust"]["certified"]["omega_max"],
+                         constant_T=pdr["omega_max"] if pdr["applicable"] else None))
 rows = pd.DataFrame(rows)
 rows["certified/exact"] = rows.robust_certified / rows.robust_exact
+rows["constant_T/exact"] = rows.constant_T.astype(float) / rows.robust_exact
 fig, ax = plt.subplots(figsize=(8, 4.5))
 for kind, style in (("gain", "o"), ("lag", "s"), ("both", "^")):
     r = rows[rows.box == kind]
     ax.plot(r.width, r.robust_exact, style + "-", label=f"robust exact, {kind} box")
     ax.plot(r.width, r.robust_certified, style + "--", label=f"robust certified, {kind} box")
+    if kind != "gain":
+        ax.plot(r.width, r.constant_T.astype(float), style + ":", label=f"V affine in 1/T (constant T), {kind} box")
 ax.axhline(nominal["exact"]["omega_max"], color="k", lw=0.8, label="nominal exact")
 ax.axhline(nominal["optimized_certificate"]["omega_max"], color="gray", ls=":", label="optimized block-diagonal (nominal)")
 ax.set_yscale("log"); ax.set_xlabel("box width w"); ax.set_ylabel("ω_max [rad/s]")
