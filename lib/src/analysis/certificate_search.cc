@@ -392,37 +392,21 @@ IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledG
   out.range_hi = scan.hi;
   if (!plant.model_matches()) return out;
   CertificateSearcher searcher(plant, gains, options);
-  for (const Interval& ev : exact.intervals) {
-    LogScanOptions sub = scan;
-    sub.lo = std::max(ev.lo, scan.lo);
-    sub.hi = ev.hi ? *ev.hi : scan.hi;
-    if (!(sub.hi > sub.lo)) continue;
-    int undecided = 0;
-    IntervalSet part = FindIntervalsLog(
-        [&](double w) {
-          const Feasibility f = searcher.Exists(w);
-          undecided += f == Feasibility::kUndecided;
-          return f == Feasibility::kCertified;
-        },
-        sub);
-    out.evaluations += part.evaluations;
-    out.undecided += undecided;
-    for (Interval iv : part.intervals) {
-      if (iv.lo_at_range_start) {
-        iv.lo_at_range_start = false;
-        if (ev.lo == 0.0) {
-          iv.lo = 0.0;  // ωT → 0 limit: always certifiable (see header)
-        } else if (ev.lo > scan.lo) {
-          // starts at the exact set's boundary (found by bisection there)
-        } else {
-          iv.lo_at_range_start = true;
+  return FindIntervalsWithin(
+      exact, scan,
+      [&](double w) {
+        const Feasibility f = searcher.Exists(w);
+        return f == Feasibility::kCertified   ? Verified::kYes
+               : f == Feasibility::kUndecided ? Verified::kUndecided
+                                              : Verified::kNo;
+      },
+      [&](const Interval& ev, Interval& iv) {
+        // ωT → 0 limit: always certifiable (see header)
+        if (iv.lo_at_range_start && ev.lo == 0.0) {
+          iv.lo_at_range_start = false;
+          iv.lo = 0.0;
         }
-      }
-      if (!iv.hi && ev.hi) iv.hi = ev.hi;  // cannot exceed the exact stable set
-      out.intervals.push_back(iv);
-    }
-  }
-  return out;
+      });
 }
 
 }  // namespace adrcert

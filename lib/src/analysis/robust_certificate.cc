@@ -534,34 +534,16 @@ IntervalSet RobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGain
   if (std::string e = scan.Validate(); !e.empty()) throw std::invalid_argument(e);
   RobustCertificateOptions o = options;
   o.maximize_decay = false;
-  IntervalSet out;
-  out.range_lo = scan.lo;
-  out.range_hi = scan.hi;
   ScaledGains g = gains;
   LogScanOptions sub = scan;
   sub.relative_tolerance = std::max(scan.relative_tolerance, 1e-6);
-  for (const Interval& ev : within.intervals) {
-    sub.lo = std::max(ev.lo, scan.lo);
-    sub.hi = ev.hi ? *ev.hi : scan.hi;
-    if (!(sub.hi > sub.lo)) continue;
-    int undecided = 0;
-    IntervalSet part = FindIntervalsLog(
-        [&](double w) {
-          g.omega = w;
-          const RobustCertificate c = SearchRobustCertificate(box, ToPhysical(g), o);
-          undecided += c.status == RobustCertificate::Status::kUndecided;
-          return c.certified();
-        },
-        sub);
-    out.evaluations += part.evaluations;
-    out.undecided += undecided;
-    for (Interval iv : part.intervals) {
-      if (iv.lo_at_range_start && ev.lo > scan.lo) iv.lo_at_range_start = false;
-      if (!iv.hi && ev.hi) iv.hi = ev.hi;
-      out.intervals.push_back(iv);
-    }
-  }
-  return out;
+  return FindIntervalsWithin(within, sub, [&](double w) {
+    g.omega = w;
+    const RobustCertificate c = SearchRobustCertificate(box, ToPhysical(g), o);
+    return c.certified()                                       ? Verified::kYes
+           : c.status == RobustCertificate::Status::kUndecided ? Verified::kUndecided
+                                                               : Verified::kNo;
+  });
 }
 
 }  // namespace adrcert

@@ -191,4 +191,36 @@ void VerifyIntervals(IntervalSet& set, const std::function<Verified(double)>& ve
   set.intervals = std::move(kept);
 }
 
+IntervalSet FindIntervalsWithin(const IntervalSet& within, const LogScanOptions& scan,
+                                const std::function<Verified(double)>& pred,
+                                const std::function<void(const Interval&, Interval&)>& adjust) {
+  if (const std::string err = scan.Validate(); !err.empty()) throw std::invalid_argument(err);
+  IntervalSet out;
+  out.range_lo = scan.lo;
+  out.range_hi = scan.hi;
+  for (const Interval& ev : within.intervals) {
+    LogScanOptions sub = scan;
+    sub.lo = std::max(ev.lo, scan.lo);
+    sub.hi = ev.hi ? *ev.hi : scan.hi;
+    if (!(sub.hi > sub.lo)) continue;
+    int undecided = 0;
+    IntervalSet part = FindIntervalsLog(
+        [&](double x) {
+          const Verified v = pred(x);
+          undecided += v == Verified::kUndecided;
+          return v == Verified::kYes;
+        },
+        sub);
+    out.evaluations += part.evaluations;
+    out.undecided += undecided;
+    for (Interval iv : part.intervals) {
+      if (iv.lo_at_range_start && ev.lo > scan.lo) iv.lo_at_range_start = false;
+      if (!iv.hi && ev.hi) iv.hi = ev.hi;
+      if (adjust) adjust(ev, iv);
+      out.intervals.push_back(iv);
+    }
+  }
+  return out;
+}
+
 }  // namespace adrcert

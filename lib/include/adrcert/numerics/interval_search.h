@@ -76,6 +76,18 @@ IntervalSet FindIntervalsLog(const std::function<bool(double)>& pred,
 void VerifyIntervals(IntervalSet& set, const std::function<Verified(double)>& verify,
                      double relative_tolerance);
 
+/// The set {x : pred(x)} searched only inside the intervals of `within` (a superset, e.g.
+/// the exact stable set for a certificate's set): FindIntervalsLog on each
+/// [max(lo, scan.lo), hi or scan.hi]. A found interval that reaches the end of its superset
+/// interval ends there (it cannot exceed it); one that starts at the start of a superset
+/// interval beginning inside the range is not flagged lo_at_range_start (it starts at that
+/// boundary); `adjust(superset, found)`, when given, then edits each found interval.
+/// Undecided predicate values count as false and are added to the result's `undecided`.
+/// @throws std::invalid_argument when the options are invalid.
+IntervalSet FindIntervalsWithin(const IntervalSet& within, const LogScanOptions& scan,
+                                const std::function<Verified(double)>& pred,
+                                const std::function<void(const Interval&, Interval&)>& adjust = {});
+
 /// Largest x in [lo, hi] with pred(x) true given pred(lo) true and pred(hi) false,
 /// by bisection in log space to relative tolerance tol.
 double BisectLog(const std::function<bool(double)>& pred, double lo, double hi, double tol);
