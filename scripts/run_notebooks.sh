@@ -32,7 +32,8 @@ if [ "$quick" = 1 ]; then
 fi
 dest="$out"
 [ "$quick" = 1 ] || dest=notebooks-data
-for nb in paper_simulation feasible_bandwidth telescope bounds sampled_loop robust; do
+notebooks=(paper_simulation feasible_bandwidth telescope bounds sampled_loop robust)
+for nb in "${notebooks[@]}"; do
   echo "notebook: $nb" >&2
   /usr/bin/python3 -m jupyter nbconvert --to notebook --execute --output-dir "$dest" \
     --ExecutePreprocessor.timeout=1800 "notebooks-data/$nb.ipynb" >/dev/null 2>"$out/$nb.log" || {
@@ -41,4 +42,4 @@ for nb in paper_simulation feasible_bandwidth telescope bounds sampled_loop robu
     exit 1
   }
 done
-echo "notebooks: all 5 ran; executed notebooks in $dest" >&2
+echo "notebooks: all ${#notebooks[@]} ran; executed notebooks in $dest" >&2

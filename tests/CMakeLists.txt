@@ -64,6 +64,8 @@ set(ADRCERT_SLOW_TESTS
   SampledValueBound.SoundOverRandomSampledScenarios
   RobustCertificate.NeverCertifiesAFalseBox
   RobustCertificate.ParameterDependentRowIsSound
+  RobustCertificate.ReferenceFiguresOfTheWrittenTheory
+  RobustCertificate.ParameterDependentRowClosesTheLagGap
   RobustExact.EdgesMatchDenseSampling
   RobustCertificate.BarrierAndDsdpAgree
   RobustCertificate.ContainsTheOptimizedBlockDiagonalSet)

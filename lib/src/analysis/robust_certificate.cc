@@ -530,7 +530,8 @@ RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGa
 
 IntervalSet RobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
                                           const IntervalSet& within, const LogScanOptions& scan,
-                                          const RobustCertificateOptions& options) {
+                                          const RobustCertificateOptions& options,
+                                          const IntervalSet* certified_already) {
   if (std::string e = scan.Validate(); !e.empty()) throw std::invalid_argument(e);
   RobustCertificateOptions o = options;
   o.maximize_decay = false;
@@ -538,6 +539,9 @@ IntervalSet RobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGain
   LogScanOptions sub = scan;
   sub.relative_tolerance = std::max(scan.relative_tolerance, 1e-6);
   return FindIntervalsWithin(within, sub, [&](double w) {
+    if (certified_already)
+      for (const Interval& iv : certified_already->intervals)
+        if (w >= iv.lo && w <= iv.hi.value_or(certified_already->range_hi)) return Verified::kYes;
     g.omega = w;
     const RobustCertificate c = SearchRobustCertificate(box, ToPhysical(g), o);
     return c.certified()                                       ? Verified::kYes

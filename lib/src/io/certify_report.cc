@@ -11,14 +11,25 @@ using namespace internal;  // the shared report helpers (report_common.h)
 namespace {
 std::string CertificateText(const CertifyResult& r);  // paper, optimized, bounds (below)
 
+// The exact robust verdict as reported: decided when stable, or when a point of the box is
+// not stable (α ≥ 0 or proved unstable); undecided when the box was not searched.
+enum class RobustVerdict { kStable, kUnstable, kUndecided };
+RobustVerdict VerdictOf(const RobustExactResult& e) {
+  if (!e.note.empty()) return RobustVerdict::kUndecided;
+  if (e.stable) return RobustVerdict::kStable;
+  if (e.spectral_abscissa >= 0.0 || e.worst_verdict == HurwitzVerdict::Decision::kUnstable)
+    return RobustVerdict::kUnstable;
+  return RobustVerdict::kUndecided;
+}
+
 json RobustJson(const RobustCertify& rc) {
   json j;
   j["box"] = RobustBoxJson(rc.box, rc.from_uncertainty);
   const RobustExactResult& e = rc.exact;
   json ex;
-  const bool decided = e.stable || e.spectral_abscissa >= 0.0 ||
-                       e.worst_verdict == HurwitzVerdict::Decision::kUnstable;
-  ex["stable"] = decided && e.note.empty() ? json(e.stable) : json(nullptr);
+  const RobustVerdict verdict = VerdictOf(e);
+  ex["stable"] = verdict == RobustVerdict::kUndecided ? json(nullptr)
+                                                      : json(verdict == RobustVerdict::kStable);
   ex["decided_by"] = "corners_and_local_search";
   ex["worst_point"] = RobustPointJson(e.worst);
   ex["worst_location"] = e.worst_location;
@@ -73,12 +84,15 @@ std::string RobustText(const CertifyResult& r) {
   o << "\nrobust (MATH.md §11): " << RobustBoxText(rc.box, rc.from_uncertainty) << "\n";
   const RobustExactResult& e = rc.exact;
   if (!e.note.empty()) o << "  exact: " << e.note << "\n";
+  const RobustVerdict verdict = VerdictOf(e);
   o << "  exact, fixed parameters: "
-    << (e.stable                     ? "stable"
-        : e.spectral_abscissa >= 0.0 ? "NOT stable"
-                                     : "undecided")
-    << " (worst point at a " << e.worst_location << ": " << Describe(e.worst, rc.box)
-    << "; spectral abscissa " << Fmt(e.spectral_abscissa) << " 1/s)\n";
+    << (verdict == RobustVerdict::kStable     ? "stable"
+        : verdict == RobustVerdict::kUnstable ? "NOT stable"
+                                              : "undecided");
+  if (e.note.empty())
+    o << " (worst point at a " << e.worst_location << ": " << Describe(e.worst, rc.box)
+      << "; spectral abscissa " << Fmt(e.spectral_abscissa) << " 1/s)";
+  o << "\n";
   const RobustCertificate& c = rc.certified;
   o << "  certified, time-varying: ";
   if (c.certified())
@@ -106,10 +120,11 @@ std::string SideBySide(const CertifyResult& r) {
         : r.exact.verdict == HurwitzVerdict::Decision::kUnstable ? "no"
                                                                  : "undecided")
     << "\n";
+  const RobustVerdict rv = VerdictOf(r.robust.exact);
   o << "  robust exact stable:       "
-    << (r.robust.exact.stable                     ? "yes"
-        : r.robust.exact.spectral_abscissa >= 0.0 ? "no"
-                                                  : "undecided")
+    << (rv == RobustVerdict::kStable     ? "yes"
+        : rv == RobustVerdict::kUnstable ? "no"
+                                         : "undecided")
     << "\n";
   o << "  paper certificate:         "
     << (r.paper.status == PaperCertificate::Status::kNotApplicable ? "not applicable"

@@ -72,7 +72,8 @@ BandwidthResult Bandwidth(const Scenario& s, const BandwidthOptions& options) {
   if (pd) {
     RobustCertificateOptions o;
     o.parameter_dependent = true;
-    r.robust_parameter_dependent = RobustCertifiedOmegaIntervals(box, g, r.robust_exact, coarse, o);
+    r.robust_parameter_dependent =
+        RobustCertifiedOmegaIntervals(box, g, r.robust_exact, coarse, o, &r.robust_certified);
   }
   return r;
 }

@@ -93,8 +93,12 @@ RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGa
 /// robust exact set, a superset) at `scan`'s density, ends bisected to
 /// max(scan.relative_tolerance, 1e-6). Undecided points count as not certified
 /// (IntervalSet::undecided).
+/// `certified_already` (optional): ω inside one of its intervals count as certified without
+/// a solve — for the parameter-dependent row, the common-V set (a common V is the
+/// parameter-dependent V with P1 = 0, already verified).
 IntervalSet RobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
                                           const IntervalSet& within, const LogScanOptions& scan,
-                                          const RobustCertificateOptions& options = {});
+                                          const RobustCertificateOptions& options = {},
+                                          const IntervalSet* certified_already = nullptr);
 
 }  // namespace adrcert
