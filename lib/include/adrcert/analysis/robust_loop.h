@@ -14,7 +14,11 @@
 /// (c = 1 for w_c = ẑ3, 0 for w_c off; h_u cancels in ẑ2'). The friction enters
 /// incrementally, h(x2) − h(xd') = −Δ_f(t)(x2 − xd') with Δ_f(t) ∈ [0, fc·ft] (the
 /// paper's printed sign: [−fc·ft, 0]); the estimate compensation −h_u(ẑ2) has secant Δ_h and
-/// slope Δ_h' in the same range. A reference-based h_u is exogenous (no parameter). The
+/// slope Δ_h' in the same range (this representation is exact for the loop's own trajectory
+/// to the origin — v' = B0⁻¹(… + φ'(ẑ2)ẑ2') — so with h_u "estimate" the certificates cover
+/// stability of the unforced loop, not the incremental stability between two trajectories
+/// that tracking needs; the plant friction and a reference-based h_u are covered both ways).
+/// A reference-based h_u is exogenous (no parameter). The
 /// matrix is multi-affine in (s, T⁻¹, Δ_f, Δ_h, Δ_h'), so its values over the box lie in the
 /// convex hull of its vertex values.
 
