@@ -42,15 +42,14 @@ RobustBox NominalBox(const Plant& p, DisturbanceCompensation wc) {
   return b;
 }
 
-RobustPoint PointAt(const RobustBox& b, const VectorXd& s, const VectorXd& T, const VectorXd& f,
-                    const VectorXd& sec, const VectorXd& slope) {
+RobustPoint PointAt(const VectorXd& s, const VectorXd& T, const VectorXd& f, const VectorXd& sec,
+                    const VectorXd& slope) {
   RobustPoint p;
   p.s = s;
   p.tau = T.cwiseInverse();
   p.friction = f;
   p.secant = sec;
   p.slope = slope;
-  (void)b;
   return p;
 }
 
@@ -74,7 +73,7 @@ TEST(RobustLoop, SpectrumMatchesTheInterconnection) {
       dc[i] = trial % 5 < 2 ? LogUniform(rng, 1e-2, 1.0) * plant.B_model(i, i) * pg.Kd[i] : 0.0;
     }
     const MatrixXd R =
-        RobustLoopMatrix(box, pg, PointAt(box, VectorXd::Ones(n), plant.T, delta, dc, dc));
+        RobustLoopMatrix(box, pg, PointAt(VectorXd::Ones(n), plant.T, delta, dc, dc));
     MatrixXd M = InterconnectionMatrix(plant, pg, wc);
     // s = [x1 x2 u ẑ1 ẑ2 ẑ3]
     for (int i = 0; i < n; ++i) M(n + i, n + i) -= delta[i];
@@ -99,7 +98,7 @@ TEST(RobustLoop, ReducedLoopIsTheLagFreeLimit) {
     const RobustBox box = NominalBox(plant, DisturbanceCompensation::kObserver);
     const MatrixXd R =
         RobustReducedLoopMatrix(box, pg,
-                                PointAt(box, VectorXd::Ones(n), plant.T, VectorXd::Zero(n),
+                                PointAt(VectorXd::Ones(n), plant.T, VectorXd::Zero(n),
                                         VectorXd::Zero(n), VectorXd::Zero(n)));
     const MatrixXd M = ReducedInterconnectionMatrix(plant, pg, DisturbanceCompensation::kObserver);
     EXPECT_LT((R - M).norm(), 1e-12 * M.norm()) << trial;

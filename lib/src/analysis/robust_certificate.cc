@@ -448,6 +448,17 @@ std::string RobustCertificateOptions::Validate() const {
   return {};
 }
 
+bool ParameterDependentApplies(const RobustBox& box, std::string* why) {
+  std::string reason;
+  if (box.n() > 1 && !box.decoupled()) reason = "coupled axes (one lag per solve needed)";
+  for (int i = 0; i < box.n() && reason.empty(); ++i)
+    if (!(box.T_lo[i] > 0.0 && box.T_lo[i] < box.T_hi[i]))
+      reason = "the lag range of axis " + std::to_string(i) +
+               " is not [T_lo, T_hi] with 0 < T_lo < T_hi";
+  if (why) *why = reason;
+  return reason.empty();
+}
+
 RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGains& gains,
                                           const RobustCertificateOptions& options) {
   ValidateRobustBox(box);
@@ -460,12 +471,7 @@ RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGa
   r.parameter_dependent = pd;
   if (pd) {
     std::string why;
-    if (n > 1 && !box.decoupled()) why = "coupled axes (one lag per solve needed)";
-    for (int i = 0; i < n && why.empty(); ++i)
-      if (!(box.T_lo[i] > 0.0 && box.T_lo[i] < box.T_hi[i]))
-        why = "the lag range of axis " + std::to_string(i) +
-              " is not [T_lo, T_hi] with 0 < T_lo < T_hi";
-    if (!why.empty()) {
+    if (!ParameterDependentApplies(box, &why)) {
       r.status = RobustCertificate::Status::kNotApplicable;
       r.u_decoupled = false;
       r.note = "parameter-dependent V not applicable: " + why;

@@ -175,12 +175,9 @@ LmiSolution SolveLmi(const LmiProblem& p, const VectorXd& y0, double relative_ga
     VectorXd ys(K + 1);
     ys << y, s0;
     bool conv = false;
-    const double t_end = PathFollow(
+    PathFollow(
         p1, ys, TotalSize(p1) / s0, [](const VectorXd&) { return 1e-9; }, max_newton_steps,
         out.newton_steps, conv, [&](const VectorXd& x) { return x[K] < 0.0; });
-    out.phase_one_s = ys[K];
-    out.phase_one_converged = conv && !(ys[K] < 0.0);
-    if (out.phase_one_converged) out.phase_one_lower_bound = ys[K] - 2.0 * TotalSize(p1) / t_end;
     if (!(ys[K] < 0.0)) return out;  // no strictly feasible point found
     y = ys.head(K);
     if (!LmiStrictlyFeasible(p, y)) return out;

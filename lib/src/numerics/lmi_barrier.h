@@ -42,18 +42,10 @@ struct LmiSolution {
   Eigen::VectorXd y;
   double objective = 0.0;
   int newton_steps = 0;
-  /// Phase one only (y0 infeasible): its last s (F_b(y) + sI ≻ 0) and, when its path
-  /// following converged at a near-central point (last Newton decrement λ² < 1e-3) without
-  /// reaching s < 0, the lower bound s − 2m/t on its optimum (m the total block size; the
-  /// central-path gap m/t, doubled for the inexact centering): > 0 means no strictly
-  /// feasible y exists, up to that centering accuracy.
-  double phase_one_s = 0.0;
   bool stopped = false;  ///< `stop` accepted an iterate.
   /// When converged: 2m/t, a bound on cᵀy − min (the central-path gap, doubled for the
   /// inexact centering); +∞ otherwise.
   double gap_bound = std::numeric_limits<double>::infinity();
-  bool phase_one_converged = false;
-  double phase_one_lower_bound = 0.0;
 };
 
 /// Starts at y0 when it is strictly feasible, else runs phase one (F_b(y) + sI ≻ 0,

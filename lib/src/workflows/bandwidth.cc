@@ -66,10 +66,8 @@ BandwidthResult Bandwidth(const Scenario& s, const BandwidthOptions& options) {
   r.robust_certified = RobustCertifiedOmegaIntervals(box, g, r.robust_exact, coarse);
   r.robust_parameter_dependent.range_lo = options.scan.lo;
   r.robust_parameter_dependent.range_hi = options.scan.hi;
-  bool pd = box.n() == 1 || box.decoupled();
-  for (int i = 0; i < box.n(); ++i) pd = pd && box.T_lo[i] > 0.0 && box.T_lo[i] < box.T_hi[i];
-  r.robust_parameter_dependent_applicable = pd;
-  if (pd) {
+  r.robust_parameter_dependent_applicable = ParameterDependentApplies(box);
+  if (r.robust_parameter_dependent_applicable) {
     RobustCertificateOptions o;
     o.parameter_dependent = true;
     r.robust_parameter_dependent =

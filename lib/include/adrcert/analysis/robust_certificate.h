@@ -60,8 +60,9 @@ struct RobustVertex {
 struct RobustCertificate {
   enum class Status {
     kCertified,      ///< P and every vertex block verified (Cholesky with margin).
-    kNotFound,       ///< DSDP converged with a largest margin t* ≤ 0 at α = 0 (no common
-                     ///< quadratic V, up to solver accuracy), or a vertex is not Hurwitz.
+    kNotFound,       ///< the solver proved the largest margin t* < 0 at α = 0 (barrier: by
+                     ///< its central-path gap bound; DSDP: converged), i.e. no quadratic V
+                     ///< up to solver accuracy; or a vertex is not Hurwitz.
     kUndecided,      ///< the solver stalled, the verification failed, or the box was too large.
     kNotApplicable,  ///< parameter_dependent asked where its assumptions fail (see note).
   };
@@ -83,6 +84,10 @@ struct RobustCertificate {
 };
 /// "certified", "not_found", "undecided", "not_applicable".
 std::string_view ToString(RobustCertificate::Status s);
+
+/// Whether the parameter-dependent row applies to the box (one lag per solve: n = 1 or
+/// decoupled axes; 0 < T_lo < T_hi on every axis); else `why` says what fails.
+bool ParameterDependentApplies(const RobustBox& box, std::string* why = nullptr);
 
 /// The common-V certificate at the given gains.
 /// @throws std::invalid_argument on an invalid box, gains or options.
