@@ -14,6 +14,9 @@ endif()
 option(ADRCERT_BUILD_CLI "Build the adrcert command-line program (needs CLI11)" ${PROJECT_IS_TOP_LEVEL})
 option(ADRCERT_BUILD_TESTS "Build the GoogleTest suites (needs GTest, CSDP)" ${PROJECT_IS_TOP_LEVEL})
 option(ADRCERT_BUILD_BENCHMARKS "Build the Google Benchmark programs (apps/bench)" ${PROJECT_IS_TOP_LEVEL})
+option(ADRCERT_BUILD_PYTHON
+  "Build the Python module build/python/adrcert*.so (needs pybind11, python3-dev, numpy)"
+  ${PROJECT_IS_TOP_LEVEL})
 option(ADRCERT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(ADRCERT_SANITIZE
   "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer, float-cast-overflow included (GCC leaves it out of 'undefined'); any finding aborts"
@@ -48,7 +51,10 @@ target_compile_options(adrcert_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${ADRCERT_WARNINGS_AS_ERRORS}>:-Werror>)
 
 add_subdirectory(lib)
-if(ADRCERT_BUILD_CLI OR ADRCERT_BUILD_BENCHMARKS OR ADRCERT_BUILD_TESTS)
+if(ADRCERT_SANITIZE OR ADRCERT_BUILD_FUZZ)
+  set(ADRCERT_BUILD_PYTHON OFF)
+endif()
+if(ADRCERT_BUILD_CLI OR ADRCERT_BUILD_BENCHMARKS OR ADRCERT_BUILD_TESTS OR ADRCERT_BUILD_PYTHON)
   add_subdirectory(apps)
 endif()
 

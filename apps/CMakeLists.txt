@@ -10,3 +10,9 @@ if(ADRCERT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# The Python module (build/python/adrcert*.so); not under the sanitizers (the interpreter
+# would need the runtime preloaded) or the fuzz build.
+if(ADRCERT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -17,7 +17,8 @@ esac
 packages=(cmake make g++ pkg-config
           libeigen3-dev libnlopt-dev libnlopt-cxx-dev
           libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libboost-dev
-          libsdp-dev libdsdp-dev liblapack-dev libblas-dev)
+          libsdp-dev libdsdp-dev liblapack-dev libblas-dev
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed python3-tqdm)
 # shellcheck source=scripts/ensure_packages.sh
 source scripts/ensure_packages.sh
 ensure_packages "${packages[@]}"

@@ -79,5 +79,25 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
 add_test(NAME library_only_configure
   COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR} -B ${CMAKE_CURRENT_BINARY_DIR}/library-only
     -DADRCERT_BUILD_CLI=OFF -DADRCERT_BUILD_TESTS=OFF -DADRCERT_BUILD_BENCHMARKS=OFF
+    -DADRCERT_BUILD_PYTHON=OFF -DCMAKE_DISABLE_FIND_PACKAGE_pybind11=ON
     -DCMAKE_DISABLE_FIND_PACKAGE_CLI11=ON -DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON
     -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON -DCMAKE_DISABLE_FIND_PACKAGE_LAPACK=ON)
+
+# The Python module's tests (pytest, tests/python): the module against the CLI, its
+# validation and shapes; the parallel ones (a 2-worker dask LocalCluster, two threads) run
+# alone, since they use both cores.
+if(TARGET adrcert_python)
+  set(ADRCERT_PYTEST_ENV
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+    "PYTHONDONTWRITEBYTECODE=1"
+    "ADRCERT_CLI=$<TARGET_FILE:adrcert_cli>"
+    "ADRCERT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  foreach(suite module parallel)
+    add_test(NAME python_${suite}
+      COMMAND ${ADRCERT_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+              ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_${suite} PROPERTIES ENVIRONMENT "${ADRCERT_PYTEST_ENV}")
+  endforeach()
+  set_tests_properties(python_parallel PROPERTIES RUN_SERIAL TRUE)
+endif()

@@ -188,6 +188,22 @@ std::string VecText(const Eigen::VectorXd& v) {
 
 std::string Dump(const json& j) { return j.dump(2, ' ', false, json::error_handler_t::replace); }
 
+}  // namespace adrcert::internal
+
+namespace adrcert {
+
+std::string ScenarioEchoJson(const Scenario& s) {
+  return internal::Dump(internal::ScenarioJson(s, s.gains));
+}
+
+std::string OptimizedCertificateJson(const OptimizedCertificate& c) {
+  return internal::Dump(internal::OptimizedJson(c));
+}
+
+}  // namespace adrcert
+
+namespace adrcert::internal {
+
 std::string MatText(const Eigen::MatrixXd& M, const char* fmt) {
   // Entries below 64 ε · max|M| are round-off of a zero (e.g. -5e-162 beside entries of
   // order 1): printed as 0. The JSON reports keep every entry at full precision.

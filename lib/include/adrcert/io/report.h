@@ -16,6 +16,13 @@
 
 namespace adrcert {
 
+/// The scenario as every JSON report echoes it under "scenario" (its gains at its own ω, κ;
+/// the Python module's `adrcert.scenario`).
+std::string ScenarioEchoJson(const Scenario& scenario);
+/// One optimized certificate (SearchCertificate) as `certify --json` reports it under
+/// "optimized_certificate" (the Python module's `adrcert.search_certificate`).
+std::string OptimizedCertificateJson(const OptimizedCertificate& certificate);
+
 /// One JSON object with the `certify --json` keys of INTERFACES.md (exact.*,
 /// paper_certificate.*, optimized_certificate.*, bounds.*) plus documented extras.
 std::string CertifyJson(const Scenario& scenario, const CertifyResult& result);

@@ -1,0 +1,71 @@
+"""Parallel use: a 2-worker dask LocalCluster sweep equals the serial one, and two threads
+run two solves in about the time of one (the GIL is released). Run alone by ctest
+(RUN_SERIAL), since they measure or use both cores."""
+import json
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import adrcert
+from conftest import PAPER, plain
+
+
+def grid():
+    """A small 3-D design grid: T x kappa x B_scale box."""
+    out = []
+    for T in (0.05, 0.1):
+        for kappa in (0.03, 0.3):
+            for w in (0.0, 0.2):
+                s = json.loads(json.dumps(PAPER))
+                s["plant"]["T"] = T
+                s["gains"]["kappa"] = kappa
+                if w:
+                    s["uncertainty"] = {"B_scale": [1 - w, 1 + w]}
+                out.append(s)
+    return out
+
+
+def test_local_cluster_sweep_equals_serial():
+    distributed = pytest.importorskip("distributed")
+    scenarios = grid()
+    serial = adrcert.sweep(scenarios, progress=False)
+    assert [r["scenario"]["kappa"] for r in serial] == [s["gains"]["kappa"] for s in scenarios]
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        for chunk in (None, 1, 5):
+            got = adrcert.sweep(scenarios, client=client, chunk_size=chunk, progress=False)
+            assert plain(got) == plain(serial)
+        # Options reach every task; errors in a task come back as the same ValueError.
+        got = adrcert.sweep(scenarios[:3], "bandwidth", client=client, kappa=0.2, progress=False)
+        assert [r["scenario"]["kappa"] for r in got] == [0.2] * 3
+        with pytest.raises(ValueError, match="kappa = -1: expected"):
+            adrcert.sweep(scenarios[:2], client=client, kappa=-1, progress=False)
+    # An empty sweep is an empty list.
+    assert adrcert.sweep([], progress=False) == []
+
+
+def test_two_threads_run_two_solves_in_parallel():
+    s = json.loads(json.dumps(PAPER))
+    s["uncertainty"] = {"B_scale": [0.8, 1.25], "T": [0.05, 0.1]}
+
+    def one():
+        adrcert.bandwidth(s)
+
+    one()  # warm
+
+    def timed(threads):
+        t0 = time.perf_counter()
+        ts = [threading.Thread(target=one) for _ in range(threads)]
+        for t in ts:
+            t.start()
+        for t in ts:
+            t.join()
+        return time.perf_counter() - t0
+
+    single = np.median([timed(1) for _ in range(3)])
+    double = np.median([timed(2) for _ in range(3)])
+    # Serialized by the GIL, two would take 2x one; in parallel on two cores about 1x.
+    assert double < 1.6 * single, (single, double)
