@@ -32,7 +32,7 @@ notebook("paper_simulation.ipynb", [
            "Plant `x1'' = u`, `u' = (v − u)/T`, Table 1 gains (K̄o = (3,3,1), K̄c = (1,2)), "
            "κ = 0.01 as printed, `xd = sin(10 t)`. Grid: T ∈ {0.1, 1} s × ω ∈ {0.1, 1, 4} × "
            "w_c on/off. e1 solid, e2 dashed; ISE and ISC in each title. All numbers from "
-           "`adrcert simulate` and `adrcert bandwidth`."),
+           "`adrcert.simulate` and `adrcert.bandwidth` (the Python module)."),
     SETUP,
     ("code", """t_final = 4.0 if QUICK else 20.0
 rows = []
@@ -61,7 +61,7 @@ pd.DataFrame(rows)"""),
 for T in (0.1, 1.0):
     for wc in (True, False):
         p = scenario(f"{SCENARIOS}/paper_plant.json", **{"plant.T": T, "compensation.w_c": wc})
-        b = run("bandwidth", p)
+        b = adrcert.bandwidth(p)
         iv = b["exact"]["omega_intervals"]
         claims.append(dict(T=T, w_c="on" if wc else "off", stable_set=iv, omega_max=b["exact"]["omega_max"]))
 claims = pd.DataFrame(claims)
@@ -83,7 +83,7 @@ for k in kappas:
     row = dict(kappa=k)
     for wc in (True, False):
         p = scenario(f"{SCENARIOS}/paper_plant.json", **{"plant.T": 1.0, "compensation.w_c": wc})
-        row["on" if wc else "off"] = run("bandwidth", p, "--kappa", f"{k:.6g}")["exact"]["omega_max"]
+        row["on" if wc else "off"] = adrcert.bandwidth(p, kappa=k)["exact"]["omega_max"]
     scan.append(row)
 scan = pd.DataFrame(scan)
 hit = scan[(scan.on < 4) & (scan.off > 4)]
@@ -100,20 +100,20 @@ scan"""),
 
 notebook("feasible_bandwidth.ipynb", [
     ("md", "# Feasible observer bandwidth: exact, optimized certificate, paper certificate\n\n"
-           "`adrcert region` over log (ω, κ) grids for the paper plant at T = 0.1 s and T = 1 s, "
+           "`adrcert.region` over log (ω, κ) grids for the paper plant at T = 0.1 s and T = 1 s, "
            "and `omega_max_vs_T` for the certified vs exact ω_max."),
     SETUP,
     ("code", """N = 12 if QUICK else 48
 maps = {}
 for T in (0.1, 1.0):
     p = scenario(f"{SCENARIOS}/paper_plant.json", **{"plant.T": T})
-    maps[T] = run("region", p, "--omega", f"0.01:1000:{N}", "--kappa", f"0.001:10:{N}", "--kappa-search", "0.001:10")
+    maps[T] = adrcert.region(p, omega=(0.01, 1000, N), kappa=(0.001, 10, N), kappa_search=(0.001, 10))
 fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
 for ax, (T, m) in zip(axes, maps.items()):
     W, K = np.meshgrid(m["omega"], m["kappa"])
-    alpha = np.array(m["exact"]["spectral_abscissa"], dtype=float)
-    mu = np.array([[np.nan if v is None else v for v in row] for row in m["optimized_certificate"]["margin"]])
-    lam = np.array([[np.nan if v is None else v for v in row] for row in m["paper_certificate"]["lambda_min"]])
+    alpha = m["exact"]["spectral_abscissa"]  # numpy grids [kappa, omega], NaN where not applicable
+    mu = m["optimized_certificate"]["margin"]
+    lam = m["paper_certificate"]["lambda_min"]
     ax.contourf(W, K, (alpha < 0).astype(float), levels=[0.5, 1.5], colors=["#c6dbef"])
     ax.contourf(W, K, np.nan_to_num(mu, nan=-1) > 0, levels=[0.5, 1.5], colors=["#6baed6"])
     if np.nanmax(lam) > 0:
@@ -217,7 +217,7 @@ for sigma_arcsec in (0.05, 0.5, 5.0):
             print(f"σ = {sigma_arcsec}″, {label}, {axis}: tail max |e1| none {non:.3g}″, reference {ref:.3g}″, "
                   f"estimate {est:.3g}″ -> estimate/reference = {est / ref:.3g}")
 noise"""),
-    ("code", """c = run("certify", f"{SCENARIOS}/telescope/50vs_hu_reference.json")
+    ("code", """c = adrcert.certify(f"{SCENARIOS}/telescope/50vs_hu_reference.json")
 print("exact: stable =", c["exact"]["stable"], ", spectral abscissa =", c["exact"]["spectral_abscissa"],
       "1/s, largest uniformly scaled T =", c["exact"]["T_max"])
 print("paper certificate (Q̄ = I):", c["paper_certificate"]["status"], ", λ_min(Q_Y1) =", c["paper_certificate"]["lambda_min"])
@@ -235,7 +235,7 @@ else:
 notebook("bounds.ipynb", [
     ("md", "# Predicted vs simulated tracking error over ω\n\n"
            "For a well-damped plant (B = 1, T = 10 ms, κ = 0.5, q(t) = 0.5 sin(2t), xd = 0.1 sin t) "
-           "`adrcert crosscheck` gives, per ω: the tight L1 peak bound, the sound Lyapunov bound "
+           "`adrcert.crosscheck` gives, per ω: the tight L1 peak bound, the sound Lyapunov bound "
            "(MATH.md §8) and the simulated steady-state error. Log scale: the bounds differ by orders of magnitude."),
     SETUP,
     ("code", """base = scenario(f"{SCENARIOS}/paper_plant.json", **{"plant.T": 0.01, "gains.kappa": 0.5,
@@ -245,7 +245,7 @@ omegas = np.logspace(0, 1.9, 4 if QUICK else 14)  # the loop is stable up to ω 
 rows = []
 for w in omegas:
     p = scenario(base, **{"gains.omega": float(w)})
-    c = run("crosscheck", p)
+    c = adrcert.crosscheck(p)
     pr, si = c["predicted"], c["simulated"]
     rows.append(dict(omega=w, tight=(pr["peak_e1"] or [np.nan])[0], lyapunov=(pr["ultimate_e1"] or [np.nan])[0],
                      simulated=(si["tail_max_abs_e1"] or [np.nan])[0], sound=c["sound"]))
@@ -274,7 +274,7 @@ t_tel = 6.0 if QUICK else 30.0
 for label in ("50vs", "500vs"):
     for hu in ("none", "reference", "estimate"):
         for mode in ("continuous", "sampled"):
-            c = run("crosscheck", scenario(f"{SCENARIOS}/telescope/{label}_hu_{hu}.json",
+            c = adrcert.crosscheck(scenario(f"{SCENARIOS}/telescope/{label}_hu_{hu}.json",
                                            **{"simulation.mode": mode, "simulation.t_final": t_tel}))
             pr, si = c["predicted"], c["simulated"]
             for axis, name in enumerate(("horizontal", "vertical")):
@@ -304,7 +304,7 @@ notebook("robust.ipynb", [
            "quadratic `V` for every vertex, valid for parameters that vary in time inside the box (an SDP "
            "solved by the project's barrier method, every `P` re-verified by Cholesky at every vertex). "
            "Without an `uncertainty` field the box is the paper's claim: `B` as given, every lag in "
-           "`[0, T]`. All numbers from `adrcert bandwidth --json` and `adrcert certify --json`."),
+           "`[0, T]`. All numbers from `adrcert.bandwidth` and `adrcert.certify` (the module; the same keys as the CLI's `--json`)."),
     SETUP,
     ("md", "## ω_max against the width of the box (paper plant, B = 1, T = 0.1 s, κ = 0.1)\n\n"
            "Width w: gain box `s ∈ [1/(1+w), 1+w]`, lag box `T ∈ [0.1/(1+w), 0.1(1+w)]` s, and both. "
@@ -313,8 +313,8 @@ notebook("robust.ipynb", [
            "row `V = ξᵀ(P0 + P1/T)ξ`, valid for a lag that is constant (not time-varying) in its range."),
     ("code", """base = f"{SCENARIOS}/paper_plant.json"
 widths = [0.0, 0.3] if QUICK else [0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.75, 1.0]
-opts = ("--kappa", "0.1", "--omega-min", "1e-2", "--omega-max", "1e4")
-nominal = run("bandwidth", base, *opts)
+opts = dict(kappa=0.1, omega_min=1e-2, omega_max=1e4)
+nominal = adrcert.bandwidth(base, **opts)
 rows = []
 for w in widths:
     for kind in ("gain", "lag", "both"):
@@ -322,7 +322,7 @@ for w in widths:
         if kind in ("gain", "both"):
             u["B_scale"] = [1 / (1 + w), 1 + w]
         u["T"] = [0.1 / (1 + w), 0.1 * (1 + w)] if kind in ("lag", "both") else [0.1, 0.1]
-        b = run("bandwidth", scenario(base, uncertainty=u), *opts)
+        b = adrcert.bandwidth(scenario(base, uncertainty=u), **opts)
         pdr = b["robust"]["parameter_dependent"]
         rows.append(dict(width=w, box=kind, robust_exact=b["robust"]["exact"]["omega_max"],
                          robust_certified=b["robust"]["certified"]["omega_max"],
@@ -342,7 +342,7 @@ ax.axhline(nominal["optimized_certificate"]["omega_max"], color="gray", ls=":", 
 ax.set_yscale("log"); ax.set_xlabel("box width w"); ax.set_ylabel("ω_max [rad/s]")
 ax.legend(fontsize=7); ax.set_title("paper plant, κ = 0.1")
 save(fig, "robust_omega_max.png")
-d = run("bandwidth", base, *opts)
+d = adrcert.bandwidth(base, **opts)
 print("default box (B as given, T in [0, 0.1]): robust exact", d["robust"]["exact"]["omega_max"],
       "robust certified", d["robust"]["certified"]["omega_max"],
       "optimized", d["optimized_certificate"]["omega_max"], "nominal exact", d["exact"]["omega_max"])
@@ -360,7 +360,7 @@ for label in ("50vs", "500vs"):
             changes = {"simulation.mode": "continuous"}
             if box != "default":
                 changes["uncertainty"] = {"B_scale": [0.8, 1.25], "T": [0.0, 0.0005]}
-            c = run("certify", scenario(f"{SCENARIOS}/telescope/{label}_hu_{hu}.json", **changes))
+            c = adrcert.certify(scenario(f"{SCENARIOS}/telescope/{label}_hu_{hu}.json", **changes))
             r = c["robust"]
             tele.append(dict(reference=label, h_u=hu, box=box, nominal_exact=c["exact"]["stable"],
                              robust_exact=r["exact"]["stable"], worst=r["exact"]["worst_location"],
@@ -377,7 +377,7 @@ tele"""),
     ("code", """share = []
 kappas = [0.01, 1.0] if QUICK else [0.01, 0.03, 0.1, 0.3, 1.0]
 for k in kappas:
-    b = run("bandwidth", base, "--kappa", str(k), "--omega-min", "1e-2", "--omega-max", "1e4")
+    b = adrcert.bandwidth(base, kappa=k, omega_min=1e-2, omega_max=1e4)
     ex = b["exact"]["omega_max"]
     share.append(dict(kappa=k, exact=ex, robust_exact=b["robust"]["exact"]["omega_max"],
                       paper=(b["paper_certificate"]["omega_intervals"] or [[None, None]])[-1][1],
@@ -393,4 +393,53 @@ ax.set_xscale("log"); ax.set_yscale("log"); ax.set_xlabel("κ"); ax.set_ylabel("
 ax.legend(); ax.set_title("paper plant, default box (B as given, T ∈ [0, T])")
 save(fig, "robust_share.png")
 share"""),
+])
+
+notebook("sweep.ipynb", [
+    ("md", "# A design sweep on dask.distributed\n\n"
+           "`adrcert.sweep` runs one command over many scenarios: here `bandwidth` over a 3-D grid of the "
+           "lag T, the relative controller bandwidth κ and the width of a gain box `B_scale = [1/(1+w), 1+w]` "
+           "(paper plant, MATH.md §11), on a `LocalCluster` of two worker processes. The same code runs on a "
+           "real cluster with `Client(\"scheduler:8786\")`; without a client it runs serially, with the same "
+           "results in the same order."),
+    SETUP,
+    ("code", """import itertools, time
+from distributed import Client, LocalCluster
+
+Ts = [0.01, 0.1] if QUICK else [0.003, 0.01, 0.03, 0.1, 0.3]
+kappas = [0.03, 0.3] if QUICK else [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0]
+widths = [0.0, 0.3] if QUICK else [0.0, 0.1, 0.3, 0.6]
+base = scenario(f"{SCENARIOS}/paper_plant.json")
+grid = list(itertools.product(Ts, kappas, widths))
+scenarios = [scenario(base, **{"plant.T": T, "gains.kappa": k,
+                               "uncertainty": {"B_scale": [1 / (1 + w), 1 + w]}})
+             for T, k, w in grid]
+with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster, Client(cluster) as client:
+    t0 = time.perf_counter()
+    results = adrcert.sweep(scenarios, "bandwidth", client=client, omega_min=1e-2, omega_max=1e5, progress=False)
+    wall = time.perf_counter() - t0
+print(f"{len(scenarios)} bandwidth jobs on 2 workers in {wall:.1f} s ({len(scenarios) / wall:.1f} per second)")
+rows = pd.DataFrame([dict(T=T, kappa=k, width=w,
+                          exact=r["exact"]["omega_max"],
+                          robust_exact=r["robust"]["exact"]["omega_max"],
+                          robust_certified=r["robust"]["certified"]["omega_max"])
+                     for (T, k, w), r in zip(grid, results)])
+rows["robust_certified_times_T"] = rows.robust_certified.astype(float) * rows["T"]
+rows.head(12)"""),
+    ("md", "Only ωT matters for stability and for the certificate (MATH.md §3, §6): ω_max·T is one curve per "
+           "box width, whatever T. The plot shows the robust certified ω_max·T against κ, one line per T; the "
+           "printed spread across T is the certified edge's resolution (points where the SDP solver decides "
+           "neither way count as not certified, so each edge is found slightly inside the true one)."),
+    ("code", """fig, axes = plt.subplots(1, len(widths), figsize=(4 * len(widths), 3.8), sharey=True)
+for ax, w in zip(np.atleast_1d(axes), widths):
+    for T in Ts:
+        r = rows[(rows.width == w) & (rows["T"] == T)]
+        ax.plot(r.kappa, r.robust_certified_times_T, "o-", label=f"T = {T:g} s")
+    ax.set_xscale("log"); ax.set_yscale("log"); ax.set_xlabel("κ")
+    ax.set_title(f"B_scale in [1/{1 + w:g}, {1 + w:g}]")
+np.atleast_1d(axes)[0].set_ylabel("robust certified ω_max · T")
+np.atleast_1d(axes)[0].legend(fontsize=8)
+save(fig, "sweep_omega_T.png")
+spread = rows.groupby(["kappa", "width"]).robust_certified_times_T.agg(lambda x: x.max() / x.min() - 1)
+print("largest relative spread of omega_max*T across T:", f"{spread.max():.2e}")"""),
 ])

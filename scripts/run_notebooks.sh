@@ -7,7 +7,8 @@
 #   bash scripts/run_notebooks.sh --quick   small grids and short runs, figures to a scratch
 #                                           directory (CI's check that no notebook raises)
 # Installs what is missing (Debian's python3-matplotlib, python3-pandas, jupyter-nbconvert,
-# python3-ipykernel) and builds build/bin/adrcert if needed.
+# python3-ipykernel; the module's pybind11, numpy, dask.distributed through bootstrap.sh deps)
+# and builds build/bin/adrcert and the module build/python/adrcert*.so if needed.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -18,11 +19,11 @@ packages=(python3-matplotlib python3-pandas python3-nbformat python3-nbclient ju
 # shellcheck source=scripts/ensure_packages.sh
 source scripts/ensure_packages.sh
 ensure_packages "${packages[@]}"
-if [ ! -x build/bin/adrcert ]; then
-  bash scripts/bootstrap.sh deps  # the library's own packages (a fresh machine has none)
+bash scripts/bootstrap.sh deps  # the library's and the module's packages (a fresh machine has none)
+if [ ! -x build/bin/adrcert ] || ! compgen -G "build/python/adrcert*.so" >/dev/null; then
   # shellcheck disable=SC2086
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${ADRCERT_CMAKE_ARGS:-} >/dev/null
-  cmake --build build -j "$(nproc 2>/dev/null || echo 2)" --target adrcert_cli
+  cmake --build build -j "$(nproc 2>/dev/null || echo 2)" --target adrcert_cli adrcert_python
 fi
 
 out="$(mktemp -d)"
@@ -32,7 +33,7 @@ if [ "$quick" = 1 ]; then
 fi
 dest="$out"
 [ "$quick" = 1 ] || dest=notebooks-data
-notebooks=(paper_simulation feasible_bandwidth telescope bounds sampled_loop robust)
+notebooks=(paper_simulation feasible_bandwidth telescope bounds sampled_loop robust sweep)
 for nb in "${notebooks[@]}"; do
   echo "notebook: $nb" >&2
   /usr/bin/python3 -m jupyter nbconvert --to notebook --execute --output-dir "$dest" \
