@@ -58,16 +58,20 @@ def main():
         s["plant"]["T"] = [0.05 + 0.1 * (i % 6) / 5]
         s["gains"]["kappa"] = 0.01 * 100 ** ((i // 6) / max(1, (a.sweep_size - 1) // 6))
         scenarios.append(s)
-    reps = max(3, a.repetitions // 7)
-    serial = timed(lambda: adrcert.sweep(scenarios, progress=False), reps)
-    report(f"sweep of {len(scenarios)} bandwidth jobs, serial", serial, 1.0, "s")
+    reps = max(3, a.repetitions // 4)
     from distributed import Client, LocalCluster
+    serial, dist = [], []
     with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster, \
             Client(cluster) as client:
-        adrcert.sweep(scenarios[:4], client=client, progress=False)  # workers import the module
-        dist = timed(lambda: adrcert.sweep(scenarios, client=client, progress=False), reps)
+        adrcert.sweep(scenarios[:8], client=client, chunk_size=1, progress=False)  # both import it
+        # Alternated, so that a drift of the machine's speed affects both alike.
+        for _ in range(reps):
+            serial += timed(lambda: adrcert.sweep(scenarios, progress=False), 1)
+            dist += timed(lambda: adrcert.sweep(scenarios, client=client, progress=False), 1)
+    report(f"sweep of {len(scenarios)} bandwidth jobs, serial", serial, 1.0, "s")
     report(f"sweep of {len(scenarios)} bandwidth jobs, 2 workers", dist, 1.0, "s")
-    print(f"speed-up 2 workers / serial: {statistics.median(serial) / statistics.median(dist):.2f}x")
+    print(f"speed-up 2 workers / serial (medians): "
+          f"{statistics.median(serial) / statistics.median(dist):.2f}x")
 
 
 if __name__ == "__main__":

@@ -34,8 +34,9 @@ def sweep(scenarios, command="bandwidth", client=None, chunk_size=None, progress
     Without `client` the sweep runs here, one scenario after another. With a
     dask.distributed Client (LocalCluster, or Client("scheduler:8786") for a real cluster)
     the scenarios go out in chunks of `chunk_size` (default: about four chunks per worker
-    thread, so each task does real work) and the results come back in input order, identical
-    to the serial ones. Scenarios given as paths must be readable where the workers run;
+    thread, so each task does real work; chunk k takes every m-th scenario from k, which
+    spreads a grid's expensive corner over the tasks) and the results come back in input
+    order, identical to the serial ones. Scenarios given as paths must be readable where the workers run;
     dicts travel with the task.
 
     Every scenario is validated here before any work starts: a bad one raises ValueError
@@ -72,13 +73,21 @@ def sweep(scenarios, command="bandwidth", client=None, chunk_size=None, progress
             return results
         from distributed import as_completed
 
-        chunks = [scenarios[i:i + chunk_size] for i in range(0, len(scenarios), chunk_size)]
-        futures = [client.submit(_sweep_chunk, command, c, options, pure=False) for c in chunks]
-        size = {f.key: len(c) for f, c in zip(futures, chunks)}
+        # Interleaved chunks (chunk k holds scenarios k, k + m, k + 2m, ...): in a grid the
+        # cost follows the position, so this spreads the expensive ones over the tasks.
+        m = -(-len(scenarios) // chunk_size)
+        index = [list(range(k, len(scenarios), m)) for k in range(m)]
+        futures = [client.submit(_sweep_chunk, command, [scenarios[i] for i in idx], options,
+                                 pure=False) for idx in index]
+        size = {f.key: len(idx) for f, idx in zip(futures, index)}
         for f in as_completed(futures):
             if bar is not None:
                 bar.update(size[f.key])
-        return [r for chunk in client.gather(futures) for r in chunk]
+        results = [None] * len(scenarios)
+        for idx, chunk in zip(index, client.gather(futures)):
+            for i, r in zip(idx, chunk):
+                results[i] = r
+        return results
     finally:
         if bar is not None:
             bar.close()
