@@ -51,6 +51,7 @@ add_library(adrcert
   src/analysis/paper_certificate.cc
   src/analysis/block_lmi.cc
   src/analysis/certificate_search.cc
+  src/analysis/certified_edge.cc
   src/analysis/lyapunov_bounds.cc
   src/analysis/peak_bound.cc
   src/analysis/value_bound.cc

@@ -17,6 +17,7 @@ add_executable(adrcert_tests
   positive_definite_test.cc
   scenario_test.cc
   certificate_search_test.cc
+  certified_edge_test.cc
   region_map_test.cc
   csdp_crosscheck_test.cc
   trajectory_test.cc
@@ -60,6 +61,7 @@ add_test(NAME consumer_find_package
 set(ADRCERT_SLOW_TESTS
   Bounds.PredictionsHoldOverRandomCertifiedScenarios
   CertificateSearch.NeverCertifiesAnUnstableLoop
+  CertifiedEdge.AgreesWithTheBisectionOnRandomPlants
   ValueBound.SoundOverRandomFrictionScenarios
   SampledValueBound.SoundOverRandomSampledScenarios
   RobustCertificate.NeverCertifiesAFalseBox

@@ -60,6 +60,37 @@ void BM_ExistsWarm_n1(benchmark::State& state) {
 }
 BENCHMARK(BM_ExistsWarm_n1)->Unit(benchmark::kMicrosecond);
 
+// The optimized certificate's ω set of the default plant (κ = 0.01): one SDP (issue 13)
+// against the scan-and-bisection it replaced (kept as the test oracle), at bandwidth's
+// settings (8 points per decade, tolerance 1e-8).
+template <bool kBisection>
+void OptimizedSet(benchmark::State& state, int n) {
+  const adrcert::Plant p =
+      adrcert::MakePlant(Eigen::MatrixXd::Identity(n, n) + 0.2 * Eigen::MatrixXd::Ones(n, n) -
+                             0.2 * Eigen::MatrixXd::Identity(n, n),
+                         Eigen::VectorXd::Constant(n, 0.1));
+  const adrcert::ScaledGains g = adrcert::BandwidthGains(n, 1.0, 0.01);
+  adrcert::LogScanOptions scan;
+  const adrcert::IntervalSet exact =
+      adrcert::StableOmegaIntervals(p, g, adrcert::DisturbanceCompensation::kObserver, scan);
+  scan.points_per_decade = 8;
+  scan.relative_tolerance = 1e-8;
+  for (auto _ : state) {
+    const adrcert::IntervalSet set =
+        kBisection ? adrcert::OptimizedCertificateOmegaIntervalsByBisection(p, g, exact, scan)
+                   : adrcert::OptimizedCertificateOmegaIntervals(p, g, exact, scan);
+    benchmark::DoNotOptimize(set.sup());
+  }
+}
+void BM_OptimizedSetOneSdp_n1(benchmark::State& state) { OptimizedSet<false>(state, 1); }
+void BM_OptimizedSetBisection_n1(benchmark::State& state) { OptimizedSet<true>(state, 1); }
+void BM_OptimizedSetOneSdp_n2(benchmark::State& state) { OptimizedSet<false>(state, 2); }
+void BM_OptimizedSetBisection_n2(benchmark::State& state) { OptimizedSet<true>(state, 2); }
+BENCHMARK(BM_OptimizedSetOneSdp_n1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OptimizedSetBisection_n1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OptimizedSetOneSdp_n2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OptimizedSetBisection_n2)->Unit(benchmark::kMillisecond);
+
 // The three ω sets of `adrcert bandwidth` on the default scenario (library part).
 void BM_BandwidthDefault(benchmark::State& state) {
   const adrcert::Scenario s = adrcert::DefaultScenario();

@@ -387,6 +387,41 @@ IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledG
                                                const IntervalSet& exact, const LogScanOptions& scan,
                                                const CertificateSearchOptions& options) {
   if (const std::string err = scan.Validate(); !err.empty()) throw std::invalid_argument(err);
+  if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
+  IntervalSet out;
+  out.range_lo = scan.lo;
+  out.range_hi = scan.hi;
+  if (!plant.model_matches()) return out;
+  const std::optional<double> top = exact.sup();
+  const CertifiedEdge e = OptimizedCertifiedEdge(plant, gains, scan.hi, top.value_or(0.0));
+  out.evaluations = 1;
+  // Where the barrier stopped short of its gap target, the existence test just above the
+  // end decides whether it is the edge; if a certificate exists there, the scan-and-
+  // bisection answers instead.
+  bool at_edge = e.status != CertifiedEdge::Status::kFound || e.converged || e.reaches_range_end;
+  if (!at_edge) {
+    CertificateSearcher searcher(plant, gains, options);
+    ++out.evaluations;
+    at_edge = searcher.Exists(e.omega * (1.0 + 1e-7)) != Feasibility::kCertified;
+  }
+  if (!at_edge || e.status == CertifiedEdge::Status::kUndecided)
+    return OptimizedCertificateOmegaIntervalsByBisection(plant, gains, exact, scan, options);
+  if (e.status != CertifiedEdge::Status::kFound) return out;
+  // Every ω in (0, ω_c] is certified by the same P (certified_edge.cc), the ωT → 0 limit
+  // included.
+  Interval iv;
+  iv.lo = 0.0;
+  if (!e.reaches_range_end) iv.hi = e.omega;
+  out.intervals.push_back(iv);
+  return out;
+}
+
+IntervalSet OptimizedCertificateOmegaIntervalsByBisection(const Plant& plant,
+                                                          const ScaledGains& gains,
+                                                          const IntervalSet& exact,
+                                                          const LogScanOptions& scan,
+                                                          const CertificateSearchOptions& options) {
+  if (const std::string err = scan.Validate(); !err.empty()) throw std::invalid_argument(err);
   IntervalSet out;
   out.range_lo = scan.lo;
   out.range_hi = scan.hi;

@@ -19,6 +19,7 @@
 /// (eq:general:stability:Y1) with the reported P̄c, P̄o and tested by Cholesky with margin,
 /// and on the independent construction −(P A_s + A_sᵀ P)/ω.
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -107,15 +108,54 @@ class CertificateSearcher {
 OptimizedCertificate SearchCertificate(const Plant& plant, const ScaledGains& gains,
                                        const CertificateSearchOptions& options = {});
 
-/// The ω where a block-diagonal certificate exists, for fixed κ, K̄ (gains.omega ignored).
-/// An undecided point counts as not certified (the set stays sound) and is counted in the
-/// result's `undecided`. Only ω inside `exact` (the exact stable set, a superset) are searched,
-/// with the scan density of `scan` and bisection to its tolerance. An interval that reaches the
-/// start of a stable interval that itself starts at 0 is reported from 0: as ωT → 0 the (e, z̃) part
-/// of A_s is block triangular with Hurwitz diagonal blocks, which a block-diagonal P always
-/// certifies (MATH.md §3 time scaling). Empty when B0 ≠ B.
+/// The upper end of the ω set with a block-diagonal certificate (fixed κ, K̄, B, T), from
+/// one SDP: only ωT matters and the lag enters through a positive semidefinite term, so the
+/// set is the interval (0, ω_c) and ω_c = 1/λ* for one linear SDP in (P̄c, P̄o, λ = 1/ω)
+/// (the argument is written out in analysis/certified_edge.cc).
+struct CertifiedEdge {
+  enum class Status {
+    kFound,          ///< `omega` carries a verified certificate (Pc, Po): so does every
+                     ///< ω ≤ omega (the same P in the ω-free coordinates).
+    kEmpty,          ///< the SDP is infeasible for every ω ≤ omega_hi (solver accuracy).
+    kUndecided,      ///< the solver stopped without a point that passed the verification.
+    kNotApplicable,  ///< B0 ≠ B: the certificate theory does not apply.
+  };
+  Status status = Status::kNotApplicable;
+  double omega = 0.0;              ///< the verified end (kFound).
+  bool reaches_range_end = false;  ///< the SDP's optimum is at omega_hi (the set may go on).
+  /// The barrier reached its duality-gap target (1e-8 relative on 1/ω); when false the end
+  /// is still a verified certificate, but it is not proved to lie at the edge.
+  bool converged = false;
+  Eigen::MatrixXd Pc, Po;  ///< the certificate at `omega` (γ = 1).
+  int newton_steps = 0;
+};
+/// "found", "empty", "undecided", "not_applicable".
+std::string_view ToString(CertifiedEdge::Status s);
+
+/// ω_c for the plant and gains (gains.omega ignored), searched up to omega_hi; omega_ref
+/// (> 0, e.g. the exact set's upper end) sets the SDP's scaling only.
+/// @throws std::invalid_argument on size mismatch or omega_hi ≤ 0.
+CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gains, double omega_hi,
+                                     double omega_ref = 0.0);
+
+/// The ω where a block-diagonal certificate exists, for fixed κ, K̄ (gains.omega ignored):
+/// the interval (0, ω_c] of OptimizedCertifiedEdge (one SDP; its end verified), open at
+/// scan.hi when ω_c reaches it; empty when none exists or the solver is undecided (then
+/// counted in `undecided`). `exact` (the exact stable set) only sets the SDP's scaling; the
+/// certified set lies inside it by Lyapunov's theorem. Empty when B0 ≠ B.
 IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledGains& gains,
                                                const IntervalSet& exact, const LogScanOptions& scan,
                                                const CertificateSearchOptions& options = {});
+
+/// The same set by the earlier method, kept as the test oracle of the one-SDP edge: a scan
+/// with the existence test (CertificateSearcher::Exists) inside `exact`, bisected to
+/// scan.relative_tolerance. An undecided point counts as not certified (the set stays
+/// sound) and is counted in `undecided`. An interval that reaches the start of a stable
+/// interval that itself starts at 0 is reported from 0: as ωT → 0 the (e, z̃) part of A_s is
+/// block triangular with Hurwitz diagonal blocks, which a block-diagonal P always
+/// certifies (MATH.md §3 time scaling).
+IntervalSet OptimizedCertificateOmegaIntervalsByBisection(
+    const Plant& plant, const ScaledGains& gains, const IntervalSet& exact,
+    const LogScanOptions& scan, const CertificateSearchOptions& options = {});
 
 }  // namespace adrcert

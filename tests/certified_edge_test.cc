@@ -1,0 +1,127 @@
+// The optimized certificate's ω set from one SDP (analysis/certified_edge.cc) against the
+// scan-and-bisection oracle, and the ωT argument it rests on checked by the independent
+// verification.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+
+#include "adrcert/analysis/certificate.h"
+#include "adrcert/analysis/certificate_search.h"
+#include "adrcert/analysis/exact_stability.h"
+#include "test_util.h"
+
+namespace adrcert {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+struct Edges {
+  double sdp = 0.0, bisection = 0.0;
+};
+
+Edges BothEdges(const Plant& plant, const ScaledGains& g) {
+  LogScanOptions scan;
+  const IntervalSet exact =
+      StableOmegaIntervals(plant, g, DisturbanceCompensation::kObserver, scan);
+  const IntervalSet one = OptimizedCertificateOmegaIntervals(plant, g, exact, scan);
+  scan.points_per_decade = 10;
+  const IntervalSet bis = OptimizedCertificateOmegaIntervalsByBisection(plant, g, exact, scan);
+  Edges e;
+  if (one.sup()) e.sdp = *one.sup();
+  if (bis.sup()) e.bisection = *bis.sup();
+  return e;
+}
+
+TEST(CertifiedEdge, PaperPlantReferenceValues) {
+  // Paper plant (MATH.md §9: B = 1, T = 0.1 s, Table 1 gains): the optimized block-diagonal
+  // edges that the bisection gives (robust_test's hierarchy quotes 24.752, 14.928, 1.230).
+  const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  const double expected[] = {24.7516976844, 14.927760944, 1.22989472467};
+  const double kappas[] = {0.01, 0.1, 1.0};
+  for (int i = 0; i < 3; ++i) {
+    const Edges e = BothEdges(plant, BandwidthGains(1, 1.0, kappas[i]));
+    EXPECT_NEAR(e.sdp / expected[i], 1.0, 1e-7) << kappas[i];
+    EXPECT_NEAR(e.sdp / e.bisection, 1.0, 1e-7) << kappas[i];
+  }
+}
+
+TEST(CertifiedEdge, AgreesWithTheBisectionOnRandomPlants) {
+  // n = 1 and 2, coupled B over four decades of scale, T over two decades, κ over two:
+  // the one-SDP edge equals the bisection's to 1e-7 relative (issue 13's requirement).
+  std::mt19937 rng(1313);
+  int compared = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const int n = 1 + trial % 2;
+    const Plant plant = testing::RandomPlant(rng, n);
+    ScaledGains g = BandwidthGains(n, 1.0, testing::LogUniform(rng, 0.03, 3.0));
+    const Edges e = BothEdges(plant, g);
+    if (e.bisection == 0.0) {
+      EXPECT_EQ(e.sdp, 0.0) << trial;
+      continue;
+    }
+    EXPECT_NEAR(e.sdp / e.bisection, 1.0, 1e-7) << trial;
+    ++compared;
+  }
+  EXPECT_GE(compared, 20);
+}
+
+TEST(CertifiedEdge, OneCertificateCoversEveryOmegaBelowTheEdge) {
+  // The ωT argument: the end's certificate, carried to ω < ω_c as P(ω) = P(ω_c)·(ω/ω_c)⁴
+  // (the same P̂ in the ω-free coordinates), passes the independent re-verification at
+  // every ω down to 1e-6·ω_c, and above the edge the existence test finds none.
+  std::mt19937 rng(77);
+  for (int trial = 0; trial < 10; ++trial) {
+    const int n = 1 + trial % 2;
+    const Plant plant = testing::RandomPlant(rng, n);
+    const ScaledGains g = BandwidthGains(n, 1.0, testing::LogUniform(rng, 0.03, 3.0));
+    const CertifiedEdge e = OptimizedCertifiedEdge(plant, g, 1e6);
+    ASSERT_EQ(e.status, CertifiedEdge::Status::kFound) << trial;
+    for (double f : {1.0, 0.999, 0.9, 0.5, 0.1, 1e-2, 1e-4, 1e-6}) {
+      ScaledGains at = g;
+      at.omega = f * e.omega;
+      const double s = f * f * f * f;
+      EXPECT_TRUE(VerifyCertificate(plant, at, e.Pc * s, e.Po * s).certified())
+          << trial << " at " << f << " omega_c";
+    }
+    CertificateSearcher searcher(plant, g);
+    EXPECT_NE(searcher.Exists(e.omega * (1 + 1e-5)), Feasibility::kCertified) << trial;
+  }
+}
+
+TEST(CertifiedEdge, ScalingReferenceDoesNotChangeTheEdge) {
+  // ω0 only scales the SDP: the edge is the same from three references.
+  const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  const ScaledGains g = BandwidthGains(1, 1.0, 0.1);
+  const double a = OptimizedCertifiedEdge(plant, g, 1e6).omega;
+  EXPECT_NEAR(OptimizedCertifiedEdge(plant, g, 1e6, 36.27).omega / a, 1.0, 1e-7);
+  EXPECT_NEAR(OptimizedCertifiedEdge(plant, g, 1e6, 1000.0).omega / a, 1.0, 1e-7);
+}
+
+TEST(CertifiedEdge, RangeEndAndApplicability) {
+  const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  const ScaledGains g = BandwidthGains(1, 1.0, 0.1);
+  // Searched only up to 5 rad/s (below ω_c ≈ 14.93): the set reaches the range end.
+  const CertifiedEdge low = OptimizedCertifiedEdge(plant, g, 5.0);
+  ASSERT_EQ(low.status, CertifiedEdge::Status::kFound);
+  EXPECT_TRUE(low.reaches_range_end);
+  EXPECT_NEAR(low.omega, 5.0, 1e-6);
+  LogScanOptions scan;
+  scan.hi = 5.0;
+  const IntervalSet exact =
+      StableOmegaIntervals(plant, g, DisturbanceCompensation::kObserver, scan);
+  const IntervalSet set = OptimizedCertificateOmegaIntervals(plant, g, exact, scan);
+  ASSERT_EQ(set.intervals.size(), 1u);
+  EXPECT_FALSE(set.intervals[0].hi.has_value());  // open at the range end
+  // B0 ≠ B: not applicable, and the set is empty.
+  Plant mismatch = plant;
+  mismatch.B_model(0, 0) = 1.5;
+  EXPECT_EQ(OptimizedCertifiedEdge(mismatch, g, 1e6).status, CertifiedEdge::Status::kNotApplicable);
+  EXPECT_TRUE(OptimizedCertificateOmegaIntervals(mismatch, g, exact, scan).empty());
+  EXPECT_THROW(OptimizedCertifiedEdge(plant, g, 0.0), std::invalid_argument);
+  EXPECT_EQ(ToString(CertifiedEdge::Status::kFound), "found");
+}
+
+}  // namespace
+}  // namespace adrcert
