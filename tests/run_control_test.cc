@@ -90,7 +90,9 @@ TEST(RunControl, StreamedRowsEqualRecordedRows) {
   EXPECT_EQ(rec.columns, SimulationColumns(1));
 }
 
-TEST(RunControl, RegionStopsBeforeNewRowsAtTheBudget) {
+TEST(RunControl, RegionStopsWithinARowAtTheBudget) {
+  // Past the budget no row starts and the row under way stops before its next point: with
+  // one thread the computed points are the finished rows and a prefix of the next one.
   Scenario s =
       ParseScenario(R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 1, "kappa": 0.1}})");
   RegionOptions o;
@@ -103,7 +105,10 @@ TEST(RunControl, RegionStopsBeforeNewRowsAtTheBudget) {
   EXPECT_LT(r.map.rows_done, 64);
   int computed = 0;
   for (const RegionPoint& p : r.map.points) computed += p.computed;
-  EXPECT_EQ(computed, r.map.rows_done * 64);
+  EXPECT_GE(computed, r.map.rows_done * 64);
+  EXPECT_LT(computed, (r.map.rows_done + 1) * 64);
+  for (int i = 0; i < computed; ++i)
+    EXPECT_TRUE(r.map.points[static_cast<std::size_t>(i)].computed);
   EXPECT_TRUE(r.omega_max_vs_T.empty());
 }
 

@@ -23,7 +23,7 @@ std::string RegionCsv(const RegionMap& map) {
       "omega,kappa,spectral_abscissa,exact_stable,paper_lambda_min,paper_certified,"
       "optimized_margin,optimized_certified,sampled_spectral_radius,sampled_stable\n";
   for (const RegionPoint& p : map.points) {
-    if (!p.computed) continue;  // κ rows cut by a time limit
+    if (!p.computed) continue;  // points cut by a time limit
     out += CsvNum(p.omega) + "," + CsvNum(p.kappa) + "," + CsvNum(p.spectral_abscissa) + "," +
            (p.exact_stable ? "1" : "0") + "," + CsvNum(p.paper_lambda_min) + "," +
            (p.paper_certified ? "1" : "0") + "," + CsvNum(p.optimized_margin) + "," +

@@ -100,6 +100,11 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
       searcher.emplace(s.plant, g);
     }
     for (int iw = 0; iw < nw; ++iw) {
+      if (deadline.Passed()) {  // a row under way stops too: its remaining points stay unset
+        std::lock_guard<std::mutex> lock(mutex);
+        map.status = RunStatus::kTimeLimit;
+        return;
+      }
       RegionPoint& p = map.points[static_cast<std::size_t>(ik) * nw + iw];
       p.computed = true;
       p.omega = g.omega = map.omega[iw];

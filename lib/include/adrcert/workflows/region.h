@@ -31,7 +31,8 @@ struct RegionOptions {
   int threads = 2;  ///< worker threads (one κ row at a time each), ≥ 1.
   /// Budget and progress: progress(rows done, rows total) after completed κ rows, from a
   /// worker thread under a lock (the library never prints; the CLI draws the line). Past
-  /// max_seconds no further κ row starts (rows under way finish), the best-κ search and
+  /// max_seconds no κ row starts and rows under way stop before their next point (those
+  /// points stay unset: RegionPoint::computed), the best-κ search and
   /// the T table are skipped or cut short, and the status says "time_limit".
   RunControl control;
   /// κ range of the best-κ search (BestKappa), 0 < lo < hi.
@@ -56,7 +57,7 @@ struct RegionPoint {
   /// Lyapunov's theorem, and the search is skipped).
   std::optional<double> optimized_margin;
   bool optimized_certified = false;
-  /// False for the points of κ rows not computed before a time limit (all else unset).
+  /// False for the points not computed before a time limit (all else unset).
   bool computed = false;
   /// In sampled mode (simulation.mode "sampled"): ρ(A_d) of the sampled loop (MATH.md §10,
   /// a double-precision estimate like spectral_abscissa) and whether it is < 1.
