@@ -49,7 +49,7 @@ std::string Num(double x) {
 // A scenario argument: a mapping (the JSON format as Python values), a path (str or
 // os.PathLike) to a scenario file, or None for the built-in default (the CLI's without a
 // SCENARIO). Either way the library's reader checks every field.
-adrcert::Scenario ToScenario(py::handle scenario) {
+adrcert::Scenario ToScenario(const py::object& scenario) {
   if (scenario.is_none()) return adrcert::DefaultScenario();
   const py::module_ os = py::module_::import("os");
   if (py::isinstance<py::str>(scenario) || py::isinstance(scenario, os.attr("PathLike"))) {
@@ -197,7 +197,7 @@ py::object Report(const std::string& text, std::initializer_list<const char*> ve
 // ---------------------------------------------------------------------------------------
 // Commands
 
-py::object Certify(py::handle scenario) {
+py::object Certify(const py::object& scenario) {
   const adrcert::Scenario s = ToScenario(scenario);
   std::string text;
   std::vector<std::string> warnings;
@@ -211,7 +211,7 @@ py::object Certify(py::handle scenario) {
   return Report(text);
 }
 
-py::object Bandwidth(py::handle scenario, std::optional<double> kappa, double omega_min,
+py::object Bandwidth(const py::object& scenario, std::optional<double> kappa, double omega_min,
                      double omega_max, int points_per_decade) {
   const adrcert::Scenario s = ToScenario(scenario);
   adrcert::BandwidthOptions opt;
@@ -238,7 +238,7 @@ adrcert::LogGrid ToGrid(const std::tuple<double, double, int>& t) {
   return g;
 }
 
-py::object Region(py::handle scenario, const std::tuple<double, double, int>& omega,
+py::object Region(const py::object& scenario, const std::tuple<double, double, int>& omega,
                   const std::tuple<double, double, int>& kappa,
                   const std::tuple<double, double>& kappa_search, int threads,
                   std::optional<double> max_seconds) {
@@ -258,7 +258,7 @@ py::object Region(py::handle scenario, const std::tuple<double, double, int>& om
   return Report(text, {"omega", "kappa"});
 }
 
-py::object Simulate(py::handle scenario, bool record, std::optional<double> output_rate,
+py::object Simulate(const py::object& scenario, bool record, std::optional<double> output_rate,
                     std::optional<double> max_seconds) {
   adrcert::Scenario s = ToScenario(scenario);
   if (output_rate) {
@@ -297,7 +297,8 @@ py::object Simulate(py::handle scenario, bool record, std::optional<double> outp
   return out;
 }
 
-py::object Crosscheck(py::handle scenario, bool worst_case, std::optional<double> max_seconds) {
+py::object Crosscheck(const py::object& scenario, bool worst_case,
+                      std::optional<double> max_seconds) {
   const adrcert::Scenario s = ToScenario(scenario);
   const adrcert::RunControl control = Control(max_seconds);
   std::string text;
@@ -312,7 +313,8 @@ py::object Crosscheck(py::handle scenario, bool worst_case, std::optional<double
   return Report(text);
 }
 
-py::object Tune(py::handle scenario, const std::string& bound, std::optional<double> max_seconds) {
+py::object Tune(const py::object& scenario, const std::string& bound,
+                std::optional<double> max_seconds) {
   const adrcert::Scenario s = ToScenario(scenario);
   if (bound != "tight" && bound != "lyapunov")
     throw std::invalid_argument("bound = " + bound + ": expected tight or lyapunov");
@@ -327,7 +329,7 @@ py::object Tune(py::handle scenario, const std::string& bound, std::optional<dou
   return Report(text);
 }
 
-py::object ScenarioEcho(py::handle scenario) {
+py::object ScenarioEcho(const py::object& scenario) {
   const adrcert::Scenario s = ToScenario(scenario);
   adrcert::ValidateScenario(s);
   return Report(adrcert::ScenarioEchoJson(s));
@@ -338,7 +340,8 @@ py::object ScenarioEcho(py::handle scenario) {
 
 // One of the Lyapunov solvers on numpy arrays (the matrix named `name`, and Q).
 template <class Solver>
-py::array_t<double> SolveLyapunov(Solver solve, py::handle M, const char* name, py::handle Q) {
+py::array_t<double> SolveLyapunov(Solver solve, py::handle M, const char* name,
+                                  const py::object& Q) {
   const MatrixXd m = ToSquare(M, name), q = ToSquare(Q, "Q");
   adrcert::LyapunovSolution sol;
   {
@@ -348,27 +351,27 @@ py::array_t<double> SolveLyapunov(Solver solve, py::handle M, const char* name, 
   return ToNumpy(sol.P);
 }
 
-py::array_t<double> Lyapunov(py::handle H, py::handle Q) {
+py::array_t<double> Lyapunov(const py::object& H, const py::object& Q) {
   return SolveLyapunov(&adrcert::SolveContinuousLyapunov, H, "H", Q);
 }
 
-py::array_t<double> DiscreteLyapunov(py::handle A, py::handle Q) {
+py::array_t<double> DiscreteLyapunov(const py::object& A, const py::object& Q) {
   return SolveLyapunov(&adrcert::SolveDiscreteLyapunov, A, "A", Q);
 }
 
-double SpectralAbscissa(py::handle A) {
+double SpectralAbscissa(const py::object& A) {
   const MatrixXd a = ToSquare(A, "A");
   py::gil_scoped_release nogil;
   return adrcert::SpectralAbscissa(a);
 }
 
-std::string VerifyHurwitz(py::handle A) {
+std::string VerifyHurwitz(const py::object& A) {
   const MatrixXd a = ToSquare(A, "A");
   py::gil_scoped_release nogil;
   return std::string(adrcert::ToString(adrcert::VerifyHurwitz(a).decision));
 }
 
-adrcert::Scenario ScenarioAt(py::handle scenario, std::optional<double> omega,
+adrcert::Scenario ScenarioAt(const py::object& scenario, std::optional<double> omega,
                              std::optional<double> kappa) {
   adrcert::Scenario s = ToScenario(scenario);
   OverrideGains(&s, omega, kappa);
@@ -376,26 +379,26 @@ adrcert::Scenario ScenarioAt(py::handle scenario, std::optional<double> omega,
   return s;
 }
 
-py::array_t<double> LoopMatrix(py::handle scenario, std::optional<double> omega,
+py::array_t<double> LoopMatrix(const py::object& scenario, std::optional<double> omega,
                                std::optional<double> kappa) {
   const adrcert::Scenario s = ScenarioAt(scenario, omega, kappa);
   return ToNumpy(adrcert::InterconnectionMatrix(s.plant, s.physical(), s.compensation.w_c));
 }
 
-py::tuple ErrorDynamics(py::handle scenario, std::optional<double> omega,
+py::tuple ErrorDynamics(const py::object& scenario, std::optional<double> omega,
                         std::optional<double> kappa) {
   const adrcert::Scenario s = ScenarioAt(scenario, omega, kappa);
   return py::make_tuple(ToNumpy(adrcert::ErrorDynamicsMatrix(s.plant, s.physical())),
                         ToNumpy(adrcert::PeakInputMatrix(s.plant)));
 }
 
-py::tuple ScaledLyapunov(py::handle scenario) {
+py::tuple ScaledLyapunov(const py::object& scenario) {
   const adrcert::Scenario s = ToScenario(scenario);
   const adrcert::ScaledLyapunovPair p = adrcert::SolveScaledLyapunov(s.gains, s.weights);
   return py::make_tuple(ToNumpy(p.Pc), ToNumpy(p.Po));
 }
 
-py::array_t<double> QY1(py::handle scenario, py::handle Pc, py::handle Po,
+py::array_t<double> QY1(const py::object& scenario, const py::object& Pc, const py::object& Po,
                         std::optional<double> omega, std::optional<double> kappa) {
   const adrcert::Scenario s = ScenarioAt(scenario, omega, kappa);
   const int n = s.n();
@@ -425,7 +428,7 @@ py::array_t<double> QY1(py::handle scenario, py::handle Pc, py::handle Po,
   return ToNumpy(adrcert::QY1Matrix(s.plant, s.gains, pc, po));
 }
 
-py::object SearchCertificateAt(py::handle scenario, std::optional<double> omega,
+py::object SearchCertificateAt(const py::object& scenario, std::optional<double> omega,
                                std::optional<double> kappa) {
   const adrcert::Scenario s = ScenarioAt(scenario, omega, kappa);
   adrcert::CheckAxisBudget(s, adrcert::kMaxAxesCertificate, "search_certificate");
@@ -437,7 +440,8 @@ py::object SearchCertificateAt(py::handle scenario, std::optional<double> omega,
   return Report(text);
 }
 
-py::dict TightBound(py::handle A, py::handle G, py::handle input_bounds, std::optional<int> n) {
+py::dict TightBound(const py::object& A, const py::object& G, const py::object& input_bounds,
+                    std::optional<int> n) {
   const MatrixXd a = ToSquare(A, "A"), g = ToMatrix(G, "G");
   const VectorXd w = ToVector(input_bounds, "input_bounds");
   if (g.rows() != a.rows())
@@ -480,7 +484,8 @@ first-order input lag u' = (v - u)/T.
 
 Commands (the CLI's subcommands). `scenario` is a dict in the scenario JSON format (numpy
 arrays and scalars allowed wherever a JSON array or number goes), a path to a scenario
-file, or None (default) for the built-in default scenario (the paper's simulation plant). Each returns a dict with exactly the keys and numbers of the CLI's `--json` output;
+file, or None (default) for the built-in default scenario (the paper's simulation plant).
+Each returns a dict with exactly the keys and numbers of the CLI's `--json` output;
 matrices (arrays of number rows) come as 2-D float64 numpy arrays (null entries as NaN),
 region's grids and axes too; the [lo, hi] interval lists stay lists (an open end is None).
 Bad input raises ValueError with the CLI's message; numerical warnings are issued as
