@@ -55,7 +55,9 @@ TEST(CertifiedEdge, AgreesWithTheBisectionOnRandomPlants) {
   for (int trial = 0; trial < 24; ++trial) {
     const int n = 1 + trial % 2;
     const Plant plant = testing::RandomPlant(rng, n);
-    ScaledGains g = BandwidthGains(n, 1.0, testing::LogUniform(rng, 0.03, 3.0));
+    // Half with the bandwidth tuning, half with random Hurwitz K̄ (some near the boundary).
+    ScaledGains g = trial % 4 < 2 ? BandwidthGains(n, 1.0, testing::LogUniform(rng, 0.03, 3.0))
+                                  : testing::RandomScaledGains(rng, n);
     const Edges e = BothEdges(plant, g);
     if (e.bisection == 0.0) {
       EXPECT_EQ(e.sdp, 0.0) << trial;
@@ -88,6 +90,31 @@ TEST(CertifiedEdge, OneCertificateCoversEveryOmegaBelowTheEdge) {
     CertificateSearcher searcher(plant, g);
     EXPECT_NE(searcher.Exists(e.omega * (1 + 1e-5)), Feasibility::kCertified) << trial;
   }
+}
+
+TEST(CertifiedEdge, NearTheHurwitzBoundaryTheSetIsStillTheBisections) {
+  // Observer K̄ = (3, 3, 8.99), 0.1 % inside the Hurwitz boundary K̄1K̄2 > K̄3: the barrier
+  // stops far inside the edge while claiming its gap (ill-conditioned Newton systems); the
+  // existence test above the end catches it and the set is the bisection's.
+  const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  ScaledGains g = BandwidthGains(1, 1.0, 0.1);
+  g.k3[0] = 8.99;
+  const Edges e = BothEdges(plant, g);
+  ASSERT_GT(e.bisection, 0.0);
+  EXPECT_NEAR(e.sdp / e.bisection, 1.0, 1e-7);
+}
+
+TEST(CertifiedEdge, AnEdgeBelowTheSearchedRangeIsNotReported) {
+  // κ = 100: ω_c ≈ 1.24e-5 rad/s, below the default range's 1e-4 (the scan reports nothing
+  // there either); the edge itself is found and verified.
+  const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  const ScaledGains g = BandwidthGains(1, 1.0, 100.0);
+  const CertifiedEdge e = OptimizedCertifiedEdge(plant, g, 1e6);
+  ASSERT_EQ(e.status, CertifiedEdge::Status::kFound);
+  EXPECT_LT(e.omega, 1e-4);
+  const Edges both = BothEdges(plant, g);
+  EXPECT_EQ(both.sdp, 0.0);
+  EXPECT_EQ(both.bisection, 0.0);
 }
 
 TEST(CertifiedEdge, ScalingReferenceDoesNotChangeTheEdge) {

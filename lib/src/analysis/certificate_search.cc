@@ -395,10 +395,11 @@ IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledG
   const std::optional<double> top = exact.sup();
   const CertifiedEdge e = OptimizedCertifiedEdge(plant, gains, scan.hi, top.value_or(0.0));
   out.evaluations = 1;
-  // Where the barrier stopped short of its gap target, the existence test just above the
-  // end decides whether it is the edge; if a certificate exists there, the scan-and-
-  // bisection answers instead.
-  bool at_edge = e.status != CertifiedEdge::Status::kFound || e.converged || e.reaches_range_end;
+  // The existence test just above the end decides whether it is the edge (the barrier's own
+  // convergence test is not trusted alone: on ill-conditioned problems, e.g. gains near the
+  // Hurwitz boundary, it can stop at a point far inside); if a certificate exists there,
+  // the scan-and-bisection answers instead.
+  bool at_edge = e.status != CertifiedEdge::Status::kFound || e.reaches_range_end;
   if (!at_edge) {
     CertificateSearcher searcher(plant, gains, options);
     ++out.evaluations;
@@ -406,7 +407,8 @@ IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledG
   }
   if (!at_edge || e.status == CertifiedEdge::Status::kUndecided)
     return OptimizedCertificateOmegaIntervalsByBisection(plant, gains, exact, scan, options);
-  if (e.status != CertifiedEdge::Status::kFound) return out;
+  // Below the searched range nothing is reported (as the scan would not).
+  if (e.status != CertifiedEdge::Status::kFound || e.omega < scan.lo) return out;
   // Every ω in (0, ω_c] is certified by the same P (certified_edge.cc), the ωT → 0 limit
   // included.
   Interval iv;
