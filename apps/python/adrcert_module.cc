@@ -37,12 +37,6 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
-
 // ---------------------------------------------------------------------------------------
 // Arguments
 
@@ -56,30 +50,37 @@ adrcert::Scenario ToScenario(const py::object& scenario) {
     const std::string path = py::str(os.attr("fspath")(scenario)).cast<std::string>();
     return adrcert::LoadScenarioFile(path);
   }
-  if (PyDict_Check(scenario.ptr()) ||
-      py::isinstance(scenario, py::module_::import("collections.abc").attr("Mapping")))
-    return adrcert::ParseScenario(ToJson(scenario, "").dump(), "scenario");
+  if (IsMapping(scenario)) return adrcert::ParseScenario(ToJson(scenario, "").dump(), "scenario");
   throw std::invalid_argument("scenario = " + py::repr(scenario).cast<std::string>().substr(0, 60) +
                               ": expected a dict (the scenario JSON) or a path to a scenario file");
 }
 
-// A float64 matrix from any array-like (numpy array of any numeric dtype, nested lists);
-// `name` is the argument's name in messages.
-MatrixXd ToMatrix(py::handle value, const char* name) {
-  py::array_t<double, py::array::c_style | py::array::forcecast> a;
+// Any array-like (numpy array of any numeric dtype, nested lists) as a C-ordered float64
+// array of `ndim` dimensions; `name` is the argument's name in messages.
+py::array_t<double, py::array::c_style | py::array::forcecast> FloatArray(py::handle value,
+                                                                          const char* name,
+                                                                          int ndim) {
+  using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  Array a;
   try {
-    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+    a = Array::ensure(value);
   } catch (const py::error_already_set&) {
   }
   if (!a) {
     PyErr_Clear();
     throw std::invalid_argument(std::string(name) + " = " +
                                 py::repr(value).cast<std::string>().substr(0, 60) +
-                                ": expected a 2-D array of numbers");
+                                ": expected a " + std::to_string(ndim) + "-D array of numbers");
   }
-  if (a.ndim() != 2)
-    throw std::invalid_argument(std::string(name) + ": expected a 2-D array, got " +
-                                std::to_string(a.ndim()) + " dimension(s)");
+  if (a.ndim() != ndim)
+    throw std::invalid_argument(std::string(name) + ": expected a " + std::to_string(ndim) +
+                                "-D array, got " + std::to_string(a.ndim()) + " dimension(s)");
+  return a;
+}
+
+// A float64 matrix with finite entries.
+MatrixXd ToMatrix(py::handle value, const char* name) {
+  const auto a = FloatArray(value, name, 2);
   const auto rows = a.shape(0), cols = a.shape(1);
   MatrixXd M(rows, cols);
   const auto v = a.unchecked<2>();
@@ -103,17 +104,7 @@ MatrixXd ToSquare(py::handle value, const char* name) {
 }
 
 VectorXd ToVector(py::handle value, const char* name) {
-  py::array_t<double, py::array::c_style | py::array::forcecast> a;
-  try {
-    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
-  } catch (const py::error_already_set&) {
-  }
-  if (!a || a.ndim() != 1) {
-    PyErr_Clear();
-    throw std::invalid_argument(std::string(name) + " = " +
-                                py::repr(value).cast<std::string>().substr(0, 60) +
-                                ": expected a 1-D array of numbers");
-  }
+  const auto a = FloatArray(value, name, 1);
   VectorXd x(a.shape(0));
   for (py::ssize_t i = 0; i < a.shape(0); ++i) {
     if (!std::isfinite(a.at(i)))

@@ -25,12 +25,6 @@ std::string Key(const std::string& path, const std::string& key) {
 
 std::string Where(const std::string& path) { return path.empty() ? "scenario" : path; }
 
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
-
 json ToJsonAt(py::handle h, const std::string& path, int depth) {
   if (depth > adrcert::kMaxScenarioDepth)
     throw std::invalid_argument(Where(path) + ": nested deeper than " +
@@ -58,8 +52,14 @@ json ToJsonAt(py::handle h, const std::string& path, int depth) {
     return d;
   }
   if (PyUnicode_Check(h.ptr())) return h.cast<std::string>();
-  if (PyDict_Check(h.ptr()) ||
-      py::isinstance(h, py::module_::import("collections.abc").attr("Mapping"))) {
+  if (PyList_Check(h.ptr()) || PyTuple_Check(h.ptr())) {
+    json out = json::array();
+    const py::sequence seq = py::reinterpret_borrow<py::sequence>(h);
+    for (std::size_t i = 0; i < seq.size(); ++i)
+      out.push_back(ToJsonAt(seq[i], Item(path, i), depth + 1));
+    return out;
+  }
+  if (IsMapping(h)) {  // after the list test: a Mapping check imports collections.abc
     json out = json::object();
     for (const auto item : h.attr("items")()) {
       const py::tuple kv = py::reinterpret_borrow<py::tuple>(item);
@@ -69,13 +69,6 @@ json ToJsonAt(py::handle h, const std::string& path, int depth) {
       const std::string key = kv[0].cast<std::string>();
       out[key] = ToJsonAt(kv[1], Key(path, key), depth + 1);
     }
-    return out;
-  }
-  if (PyList_Check(h.ptr()) || PyTuple_Check(h.ptr())) {
-    json out = json::array();
-    const py::sequence seq = py::reinterpret_borrow<py::sequence>(h);
-    for (std::size_t i = 0; i < seq.size(); ++i)
-      out.push_back(ToJsonAt(seq[i], Item(path, i), depth + 1));
     return out;
   }
   // numpy arrays and scalars (and anything else with tolist(), e.g. array.array).
@@ -175,6 +168,17 @@ py::object Convert(const json& j, std::string_view key, bool top,
 }
 
 }  // namespace
+
+std::string Num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+bool IsMapping(py::handle value) {
+  return PyDict_Check(value.ptr()) ||
+         py::isinstance(value, py::module_::import("collections.abc").attr("Mapping"));
+}
 
 json ToJson(py::handle value, const std::string& path) { return ToJsonAt(value, path, 0); }
 

@@ -14,6 +14,12 @@ namespace adrcert_python {
 namespace py = pybind11;
 using json = nlohmann::json;
 
+/// A number as the messages print it (10 significant digits, as the CLI's).
+std::string Num(double x);
+
+/// A dict or any collections.abc.Mapping.
+bool IsMapping(py::handle value);
+
 /// A Python value as JSON. Dicts (mappings with str keys), lists, tuples, numpy arrays and
 /// scalars, numbers, strings, bools and None. `path` names the value in messages
 /// ("plant.T[0]").
