@@ -41,6 +41,7 @@ add_library(adrcert
   src/analysis/error_dynamics.cc
   src/analysis/interconnection.cc
   src/analysis/robust_certificate.cc
+  src/analysis/robust_certified_edge.cc
   src/analysis/robust_coordinates.cc
   src/analysis/robust_exact.cc
   src/analysis/robust_loop.cc

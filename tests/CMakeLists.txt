@@ -18,6 +18,7 @@ add_executable(adrcert_tests
   scenario_test.cc
   certificate_search_test.cc
   certified_edge_test.cc
+  robust_edge_test.cc
   region_map_test.cc
   csdp_crosscheck_test.cc
   trajectory_test.cc

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -534,10 +535,86 @@ RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGa
   return r;
 }
 
+namespace {
+
+// RobustCertifiedOmegaIntervals where RobustOneSdpApplies: std::nullopt when the SDP is empty
+// or undecided (the scan answers then).
+std::optional<IntervalSet> ByOneSdp(const RobustBox& box, const ScaledGains& gains,
+                                    const IntervalSet& within, const LogScanOptions& scan,
+                                    const RobustCertificateOptions& options) {
+  RobustCertificateOptions o = options;
+  o.maximize_decay = false;
+  ScaledGains g = gains;
+  const std::optional<double> top = within.sup();
+  const RobustEdge e = RobustCertifiedEdge(box, gains, scan.hi, top.value_or(0.0), options.margin);
+  if (e.status == RobustEdge::Status::kFound) {
+    // The set is (0, ω_c) (robust_certified_edge.cc) and e.omega is verified inside it.
+    // The existence test closes the SDP's last gap: up from e.omega by growing steps
+    // (1e-6, 1e-5, … relative) while it certifies, then bisection to the scan's tolerance.
+    // An undecided point counts as not certified, as in the scan.
+    IntervalSet out;
+    out.range_lo = within.range_lo;
+    out.range_hi = within.range_hi;
+    out.evaluations = 1;
+    const double tol = std::max(scan.relative_tolerance, 1e-6);
+    const double cap = top.value_or(scan.hi);
+    auto exists = [&](double w) {
+      ++out.evaluations;
+      g.omega = w;
+      const RobustCertificate c = SearchRobustCertificate(box, ToPhysical(g), o);
+      out.undecided += c.status == RobustCertificate::Status::kUndecided;
+      return c.certified();
+    };
+    double lo = std::min(e.omega, cap);
+    bool open = e.reaches_range_end && !top;  // certified up to scan.hi, exact set open
+    if (!open && !e.reaches_range_end) {
+      double step = tol, hi = 0.0;
+      while (lo < cap) {
+        const double x = std::min(lo * (1.0 + step), cap);
+        if (!exists(x)) {
+          hi = x;
+          break;
+        }
+        lo = x;
+        step *= 10.0;
+      }
+      if (hi > 0.0) lo = BisectLog(exists, lo, hi, tol);
+    }
+    // (0, lo] ∩ within: certified implies every vertex Hurwitz, so this lies in `within`.
+    for (const Interval& iv : within.intervals) {
+      if (iv.lo > lo && !open) break;
+      Interval c;
+      c.lo = iv.lo;
+      c.lo_at_range_start = iv.lo_at_range_start;
+      if (open)
+        c.hi = iv.hi;
+      else
+        c.hi = iv.hi ? std::min(*iv.hi, lo) : lo;
+      out.intervals.push_back(c);
+    }
+    return out;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 IntervalSet RobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
                                           const IntervalSet& within, const LogScanOptions& scan,
                                           const RobustCertificateOptions& options,
                                           const IntervalSet* certified_already) {
+  if (std::string e = scan.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (!options.parameter_dependent && certified_already == nullptr && RobustOneSdpApplies(box))
+    if (std::optional<IntervalSet> r = ByOneSdp(box, gains, within, scan, options)) return *r;
+  return RobustCertifiedOmegaIntervalsByScan(box, gains, within, scan, options, certified_already);
+}
+
+IntervalSet RobustCertifiedOmegaIntervalsByScan(const RobustBox& box, const ScaledGains& gains,
+                                                const IntervalSet& within,
+                                                const LogScanOptions& scan,
+                                                const RobustCertificateOptions& options,
+                                                const IntervalSet* certified_already) {
   if (std::string e = scan.Validate(); !e.empty()) throw std::invalid_argument(e);
   RobustCertificateOptions o = options;
   o.maximize_decay = false;

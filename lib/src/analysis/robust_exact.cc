@@ -282,4 +282,30 @@ IntervalSet RobustExactOmegaIntervals(const RobustBox& box, const ScaledGains& g
   return set;
 }
 
+std::optional<IntervalSet> RobustExactFromNominal(const RobustBox& box, const Plant& plant,
+                                                  DisturbanceCompensation w_c,
+                                                  const IntervalSet& nominal,
+                                                  const LogScanOptions& scan) {
+  ValidateRobustBox(box);
+  if (std::string e = scan.Validate(); !e.empty()) throw std::invalid_argument(e);
+  const int n = box.n();
+  if (plant.n() != n || box.w_c != w_c || (n > 1 && !box.decoupled())) return std::nullopt;
+  const bool nominal_box = (box.s_lo.array() == 1.0).all() && (box.s_hi.array() == 1.0).all() &&
+                           box.B_ref == plant.B && box.B_model == plant.B_model &&
+                           (box.T_lo.array() == 0.0).all() && box.T_hi == plant.T &&
+                           box.friction_lo.isZero(0.0) && box.friction_hi.isZero(0.0) &&
+                           box.compensation_lo.isZero(0.0) && box.compensation_hi.isZero(0.0);
+  if (!nominal_box || nominal.empty() || nominal.intervals.front().lo != 0.0) return std::nullopt;
+  IntervalSet out;
+  out.range_lo = scan.lo;
+  out.range_hi = scan.hi;
+  Interval iv = nominal.intervals.front();
+  if (iv.hi && *iv.hi < scan.lo) return out;
+  iv.lo = scan.lo;
+  iv.lo_at_range_start = true;
+  iv.lo_outside.reset();
+  out.intervals.push_back(iv);
+  return out;
+}
+
 }  // namespace adrcert

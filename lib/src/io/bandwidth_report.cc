@@ -66,7 +66,7 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
   rb["box_source"] = r.robust_from_uncertainty ? "uncertainty" : "default";
   re["omega_intervals"] = Intervals(r.robust_exact);
   IntervalFlags(r.robust_exact, re);
-  re["decided_by"] = "corners_and_local_search";
+  re["decided_by"] = r.robust_exact_by_scaling ? "omega_T_scaling" : "corners_and_local_search";
   const auto rsup = r.robust_exact.sup();
   re["omega_max"] = !r.robust_exact.empty() && rsup ? JsonNumber(*rsup) : json(nullptr);
   re["ratio_to_exact_omega_max"] =

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/numerical_warnings.h"
@@ -60,7 +61,13 @@ BandwidthResult Bandwidth(const Scenario& s, const BandwidthOptions& options) {
   }
   const RobustBox box = RobustBoxOf(s);
   r.robust_from_uncertainty = s.uncertainty.has_value();
-  r.robust_exact = RobustExactOmegaIntervals(box, g, options.scan);
+  if (auto by_scaling =
+          RobustExactFromNominal(box, s.plant, s.compensation.w_c, r.exact, options.scan)) {
+    r.robust_exact = std::move(*by_scaling);
+    r.robust_exact_by_scaling = true;
+  } else {
+    r.robust_exact = RobustExactOmegaIntervals(box, g, options.scan);
+  }
   LogScanOptions coarse = options.scan;
   coarse.points_per_decade = options.optimized_points_per_decade;
   r.robust_certified = RobustCertifiedOmegaIntervals(box, g, r.robust_exact, coarse);

@@ -94,8 +94,47 @@ bool ParameterDependentApplies(const RobustBox& box, std::string* why = nullptr)
 RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGains& gains,
                                           const RobustCertificateOptions& options = {});
 
-/// The ω (fixed K̄, κ) with a verified common V (existence), searched inside `within` (the
-/// robust exact set, a superset) at `scan`'s density, ends bisected to
+/// Whether the certified robust set is one interval (0, ω_c] from one SDP per axis
+/// (RobustCertifiedEdge): every T_lo = 0, no friction or compensation slope, n = 1 or
+/// decoupled axes; else `why` says what fails.
+/// @throws std::invalid_argument on an invalid box.
+bool RobustOneSdpApplies(const RobustBox& box, std::string* why = nullptr);
+
+/// The upper end of the ω set with a common ũ-decoupled V (fixed κ, K̄; the box of
+/// RobustOneSdpApplies). Only ωT matters and the lag enters through a positive semidefinite
+/// term, so the set is (0, ω_c) with ω_c = 1/λ* of one linear SDP in (P5, λ = 1/ω) per axis
+/// (the argument is written out in analysis/robust_certified_edge.cc).
+struct RobustEdge {
+  enum class Status {
+    kFound,          ///< `omega` carries a verified certificate P: so does every ω ≤ omega.
+    kEmpty,          ///< the SDP is infeasible for every ω ≤ omega_hi (solver accuracy).
+    kUndecided,      ///< the solver stopped without a point that passed the verification.
+    kNotApplicable,  ///< the box is not one of RobustOneSdpApplies.
+  };
+  Status status = Status::kNotApplicable;
+  double omega = 0.0;              ///< the verified end (kFound).
+  bool reaches_range_end = false;  ///< the SDP's optimum is at omega_hi (the set may go on).
+  bool converged = false;          ///< every axis' barrier reached its duality-gap target.
+  Eigen::MatrixXd P;               ///< the certificate in ξ at `omega` (kFound).
+  double margin = 0.0;             ///< smallest Jacobi-scaled λ_min of P and the vertex blocks.
+  int newton_steps = 0;
+};
+/// "found", "empty", "undecided", "not_applicable".
+std::string_view ToString(RobustEdge::Status s);
+
+/// ω_c for the box and gains (gains.omega ignored), searched up to omega_hi; omega_ref (> 0,
+/// e.g. the robust exact set's upper end) sets the SDP's scaling only; `margin` is
+/// CheckPositiveDefinite's δ in the verification.
+/// @throws std::invalid_argument on an invalid box, size mismatch or omega_hi ≤ 0.
+RobustEdge RobustCertifiedEdge(const RobustBox& box, const ScaledGains& gains, double omega_hi,
+                               double omega_ref = 0.0,
+                               double margin = kDefaultPositiveDefiniteMargin);
+
+/// The ω (fixed K̄, κ) with a verified common V (existence) inside `within` (the robust
+/// exact set, a superset). Where RobustOneSdpApplies (and not parameter-dependent): the
+/// interval (0, ω_c] of RobustCertifiedEdge clipped to `within`, after the existence test at
+/// ω_c(1 + 1e-6) has found no certificate; otherwise (or where that test finds one, or the
+/// SDP is empty or undecided) a scan at `scan`'s density, ends bisected to
 /// max(scan.relative_tolerance, 1e-6). Undecided points count as not certified
 /// (IntervalSet::undecided).
 /// `certified_already` (optional): ω inside one of its intervals count as certified without
@@ -105,5 +144,12 @@ IntervalSet RobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGain
                                           const IntervalSet& within, const LogScanOptions& scan,
                                           const RobustCertificateOptions& options = {},
                                           const IntervalSet* certified_already = nullptr);
+
+/// The same set by the scan alone (the test oracle of the one-SDP path).
+IntervalSet RobustCertifiedOmegaIntervalsByScan(const RobustBox& box, const ScaledGains& gains,
+                                                const IntervalSet& within,
+                                                const LogScanOptions& scan,
+                                                const RobustCertificateOptions& options = {},
+                                                const IntervalSet* certified_already = nullptr);
 
 }  // namespace adrcert

@@ -17,10 +17,12 @@
 /// stable and no unstable point found by the search", with the worst point proved.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 
 #include "adrcert/analysis/robust_loop.h"
 #include "adrcert/model/gains.h"
+#include "adrcert/model/plant.h"
 #include "adrcert/numerics/interval_search.h"
 #include "adrcert/numerics/verified.h"
 
@@ -60,5 +62,21 @@ RobustExactResult AnalyzeRobustExact(const RobustBox& box, const PhysicalGains& 
 IntervalSet RobustExactOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
                                       const LogScanOptions& scan,
                                       const RobustExactOptions& options = {});
+
+/// The same set read off the nominal exact set where the ωT scaling decides it: the box is
+/// the nominal plant with the lag T' ∈ [0, T] on every axis and nothing else uncertain
+/// (s = 1, B_ref = B, B_model = B0, T_hi = T, no slope, same w_c), with n = 1 or decoupled
+/// axes. The loop matrix is then ω·S⁻¹(Â − (ωT')⁻¹E)S (MATH.md §4, robust_certified_edge.cc),
+/// so its stability depends on ω and T' only through ωT': the box is stable at ω iff the
+/// nominal loop is stable at every ω' = ωT'/T ≤ ω, i.e. ω lies in the nominal set's first
+/// interval when that interval starts at 0 (the reduced loop proved Hurwitz, the ωT → 0
+/// limit; per axis for decoupled axes, whose nominal set is the intersection). The interval
+/// is reported from scan.lo, as the scan would, with the nominal end and its verification
+/// (a proof here, not a search). std::nullopt where the conditions fail (or the nominal set
+/// does not start at 0): use RobustExactOmegaIntervals.
+std::optional<IntervalSet> RobustExactFromNominal(const RobustBox& box, const Plant& plant,
+                                                  DisturbanceCompensation w_c,
+                                                  const IntervalSet& nominal,
+                                                  const LogScanOptions& scan);
 
 }  // namespace adrcert

@@ -38,14 +38,18 @@ struct BandwidthResult {
   std::optional<IntervalSet> sampled;
   std::optional<SampledLoop> sampled_loop;
   /// MATH.md §11 over RobustBoxOf(scenario): ω stable for every fixed point of the box, and
-  /// ω with one quadratic V for the whole box (searched inside robust_exact, at
-  /// optimized_points_per_decade, ends bisected to max(scan tolerance, 1e-6)).
+  /// ω with one quadratic V for the whole box (inside robust_exact: one SDP and the
+  /// existence test where RobustOneSdpApplies, else a scan at optimized_points_per_decade;
+  /// ends to max(scan tolerance, 1e-6)).
   IntervalSet robust_exact, robust_certified;
   /// ω with a V = ξᵀ(P0 + P1/T)ξ (time-invariant lag; only when 0 < T_lo < T_hi on every
   /// axis and the axes are decoupled or n = 1: robust_parameter_dependent_applicable).
   IntervalSet robust_parameter_dependent;
   bool robust_parameter_dependent_applicable = false;
   bool robust_from_uncertainty = false;
+  /// robust_exact read off `exact` by the ωT scaling (RobustExactFromNominal: the default
+  /// box T ∈ [0, T] of n = 1 or decoupled axes) rather than searched.
+  bool robust_exact_by_scaling = false;
   std::vector<std::string> warnings;  ///< NumericalWarnings of the plant and gains.
 };
 

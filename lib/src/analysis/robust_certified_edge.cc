@@ -1,0 +1,323 @@
+// The certified robust ω set from one SDP per axis (robust_certificate.h, RobustCertifiedEdge).
+//
+// Why one SDP suffices where it applies (MATH.md §11; the nominal argument is in
+// certified_edge.cc). Take one axis, no friction or compensation slope and T_lo = 0, so that
+// the vertices of the box differ only in the plant gain s and all carry τ = 1/T_hi
+// (robust_coordinates.h). In ξ = [x1 x2 ẑ1 ẑ2 ẑ3 ũ] the physical gains are K1 = k1ω,
+// K2 = k2ω², K3 = k3ω³, Kp = kp(κω)², Kd = kd·κω, and with S(ω) = diag(1, ω⁻¹, 1, ω⁻¹, ω⁻², ω⁻²)
+// every entry of S A_v S⁻¹ carries exactly one factor ω except the lag's −τ on the ũ
+// diagonal:
+//   A_v(ω) = ω·S⁻¹(Â_v − ω⁻¹τ E)S,   E = e_ũe_ũᵀ,   Â_v independent of ω
+// (x1' = x2, x2' = sB(v − ũ) with v ~ Kp ẑ1/B0, ũ' = −B0⁻¹(Kp ẑ1' + Kd ẑ2' + ẑ3') − τũ, each
+// term scaling as the S-weights say; the test checks Â_v at two ω). The certificate of
+// robust_certificate.h with T_lo = 0 is ũ-decoupled, P = blkdiag(P5, d), d > 0. In x̂ = Sξ,
+// P̂ = S⁻¹PS⁻¹ has the same structure, and A_vᵀP + PA_v ≺ 0 iff
+//   G_v(P̂) + 2ω⁻¹τ d E ≻ 0,   G_v(P̂) = −(P̂Â_v + Â_vᵀP̂),
+// using P̂E = dE. The condition is homogeneous in P̂: fix d = 1. It is then affine in
+// (P5, λ = ω⁻¹) and the λ-term is ⪰ 0, so a certificate at λ is one at every λ' ≥ λ (the same
+// P̂): the certified set is (0, ω_c), ω_c = 1/λ*, λ* = inf λ over one linear SDP in (P5, λ) —
+// with one block per s-vertex. Independent axes (diagonal B_ref, B_model) are independent
+// loops: the set is the intersection, (0, min_i ω_c,i). It does not hold for a friction or
+// compensation slope (units 1/s, not scaled by ω), for T_lo > 0 (P is full and the τ-term
+// −τ(EP + PE) is indefinite) or for coupled axes with a lag each (one d per axis: λ·d is
+// bilinear); those sets keep the scan.
+//
+// The SDP is solved by the barrier method of numerics/lmi_barrier.h in balanced coordinates
+// with λ = ρ/ω0 (ω0 a reference ω, so that ρ is of order one), from a strictly feasible start
+// where one exists (P5 from the Lyapunov equation of the centre's lag-free block, scaled to
+// minimize the ρ it needs, ρ from the Schur complement of the ũ entry; else its phase one).
+// Unlike the nominal SDP, this one is degenerate at its optimum: P5 tends to a nearly
+// singular matrix (eigenvalues 1e-8 of its largest on the paper plant) and the LMI loses rank
+// two, so the barrier stalls about 1e-6 short of λ* (200 Newton steps: more do not help) (neither
+// it nor DSDP reaches a 1e-8 gap; bounding cond(P) moves the optimum by far more). The end is
+// therefore a verified lower bracket of ω_c, which RobustCertifiedOmegaIntervals closes with the
+// existence test. It is a candidate until verified: P is mapped back to ξ at the reported ω and
+// every vertex block is re-verified by CheckPositiveDefinite with the margin (backing off by
+// growing factors where it is too close to call), so the reported end is a verified certificate
+// and, by the argument above, so is every smaller ω.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "../numerics/lmi_barrier.h"
+#include "adrcert/analysis/robust_certificate.h"
+#include "adrcert/numerics/lyapunov.h"
+#include "adrcert/numerics/positive_definite.h"
+#include "adrcert/numerics/spectral.h"
+#include "check.h"
+#include "robust_coordinates.h"
+
+namespace adrcert {
+
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+constexpr int kN = 6;   // one axis: ξ = [x1 x2 ẑ1 ẑ2 ẑ3 ũ]
+constexpr int kU = 5;   // the ũ index
+constexpr int kM = 15;  // upper triangle of P5
+// S(ω) of the comment above: ξ̂ = S ξ.
+VectorXd OmegaWeights(double omega) {
+  VectorXd w(kN);
+  w << 1.0, 1.0 / omega, 1.0, 1.0 / omega, 1.0 / (omega * omega), 1.0 / (omega * omega);
+  return w;
+}
+
+struct AxisEdge {
+  RobustEdge::Status status = RobustEdge::Status::kUndecided;
+  double rho = 0.0;
+  bool converged = false;
+  MatrixXd Phat;  // P̂ in ξ̂ (P̂(ũ, ũ) > 0)
+  int steps = 0;
+};
+
+// One axis: the vertex matrices Â_v (ω-free, ũ diagonal without the lag) and τ.
+AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0, double rho_min) {
+  AxisEdge out;
+  const double eps = 3.0 * kDefaultPositiveDefiniteMargin;
+  MatrixXd centre = MatrixXd::Zero(kN, kN);
+  for (const MatrixXd& A : Ahat) centre += A / static_cast<double>(Ahat.size());
+  centre(kU, kU) -= tau / omega0;  // balance the loop at ω0, lag included
+  VectorXd d;
+  Balance(centre, &d);  // D⁻¹ centre D: coordinates y = D⁻¹ x̂
+  VectorXd c = d.cwiseInverse();
+  std::vector<std::pair<int, int>> vars;
+  for (int i = 0; i < kU; ++i)
+    for (int j = i; j < kU; ++j) vars.emplace_back(i, j);
+
+  // In y = C x̂ (C = diag(c)): A_y = C Â C⁻¹, P_y = C⁻¹P̂C⁻¹ with P_y(ũ, ũ) = 1.
+  auto Build = [&](const VectorXd& cs) {
+    internal::LmiProblem prob;
+    prob.c = VectorXd::Zero(kM + 1);
+    prob.c[kM] = 1.0;
+    auto with_margin = [eps](MatrixXd F) {
+      F -= eps * MatrixXd(F.diagonal().asDiagonal());
+      return F;
+    };
+    for (const MatrixXd& Av : Ahat) {
+      const MatrixXd A = cs.asDiagonal() * Av * cs.cwiseInverse().asDiagonal();
+      internal::AffineLmiBlock b;
+      MatrixXd J = MatrixXd::Zero(kN, kN);
+      J(kU, kU) = 1.0;
+      b.F0 = with_margin(-(J * A + A.transpose() * J));
+      for (const auto& [i, j] : vars) {
+        MatrixXd B = MatrixXd::Zero(kN, kN);
+        B(i, j) = B(j, i) = 1.0;
+        b.Fk.push_back(with_margin(-(B * A + A.transpose() * B)));
+      }
+      MatrixXd L = MatrixXd::Zero(kN, kN);
+      L(kU, kU) = 2.0 * tau / omega0;  // 2ρ(τ/ω0)·d·E (d = 1; E and C commute)
+      b.Fk.push_back(with_margin(L));
+      prob.blocks.push_back(std::move(b));
+    }
+    internal::AffineLmiBlock p5;  // P5 ≻ 0 with the margin
+    p5.F0 = MatrixXd::Zero(kU, kU);
+    for (const auto& [i, j] : vars) {
+      MatrixXd B = MatrixXd::Zero(kU, kU);
+      B(i, j) = B(j, i) = 1.0;
+      p5.Fk.push_back(with_margin(B));
+    }
+    p5.Fk.push_back(MatrixXd::Zero(kU, kU));
+    prob.blocks.push_back(std::move(p5));
+    internal::AffineLmiBlock lower;  // ρ > ρ_min: no claim beyond the range
+    lower.F0 = MatrixXd::Constant(1, 1, -rho_min);
+    lower.Fk.assign(kM + 1, MatrixXd::Zero(1, 1));
+    lower.Fk[kM](0, 0) = 1.0;
+    prob.blocks.push_back(std::move(lower));
+    return prob;
+  };
+  auto ToY = [&](const MatrixXd& P5, double rho) {
+    VectorXd y(kM + 1);
+    for (int k = 0; k < kM; ++k) y[k] = P5(vars[k].first, vars[k].second);
+    y[kM] = rho;
+    return y;
+  };
+
+  // Start: P5 from the Lyapunov equation of the balanced centre's lag-free block, ρ from the
+  // Schur complement of the ũ entry over the vertices (phase one where that fails).
+  MatrixXd P5 = MatrixXd::Identity(kU, kU);
+  double rho = std::max(1.0, 2.0 * rho_min);
+  {
+    const MatrixXd Ac = c.asDiagonal() * centre * c.cwiseInverse().asDiagonal();
+    try {
+      const MatrixXd X =
+          SolveContinuousLyapunov(Ac.topLeftCorner(kU, kU), MatrixXd::Identity(kU, kU)).P;
+      if (X.allFinite() && Eigen::LLT<MatrixXd>(X).info() == Eigen::Success) P5 = X;
+    } catch (const std::invalid_argument&) {
+      // no unique Lyapunov solution: start from I (phase one decides)
+    }
+    // Unit diagonal in the start: y = C x̂ with C_i = c_i/√(P5_ii) on the P5 block.
+    for (int i = 0; i < kU; ++i) {
+      const double s = std::sqrt(P5(i, i));
+      c[i] *= s;
+      for (int j = 0; j < kU; ++j) {
+        P5(i, j) /= s;
+        P5(j, i) /= s;
+      }
+    }
+    // The ρ that β·P5 needs (∞ where the lag-free block is not ≻ 0): the Schur complement of
+    // the ũ entry, F_ũũ − f ᵀG⁻¹f ≥ 0 at every vertex; β is chosen to minimize it.
+    const internal::LmiProblem prob = Build(c);
+    auto need_of = [&](double beta) {
+      double need = 0.0;
+      const VectorXd y = ToY(beta * P5, 0.0);
+      for (std::size_t v = 0; v < Ahat.size(); ++v) {
+        const auto& b = prob.blocks[v];
+        MatrixXd F = b.F0;
+        for (int k = 0; k < kM; ++k) F += y[k] * b.Fk[k];
+        Eigen::LLT<MatrixXd> llt(F.topLeftCorner(kU, kU));
+        if (llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+        const double schur =
+            F(kU, kU) - F.row(kU).head(kU).dot(llt.solve(F.col(kU).head(kU)).col(0));
+        need = std::max(need, -schur / b.Fk[kM](kU, kU));
+      }
+      return need;
+    };
+    double best = std::numeric_limits<double>::infinity(), beta = 1.0;
+    for (int k = -60; k <= 60; ++k) {
+      const double b = std::ldexp(1.0, k), need = need_of(b);
+      if (need < best) best = need, beta = b;
+    }
+    if (std::isfinite(best)) {
+      P5 *= beta;
+      rho = std::max({2.0 * best, best + 1.0, 2.0 * rho_min});
+    }
+  }
+  const internal::LmiSolution sol =
+      internal::SolveLmi(Build(c), ToY(P5, rho), 1e-8, /*objective_floor=*/rho_min,
+                         /*max_newton_steps=*/200, {}, /*centering_decrement=*/1e-6);
+  out.steps = sol.newton_steps;
+  if (!sol.feasible) {
+    out.status = sol.converged ? RobustEdge::Status::kEmpty : RobustEdge::Status::kUndecided;
+    return out;
+  }
+  out.status = RobustEdge::Status::kFound;
+  out.converged = sol.converged;
+  out.rho = sol.y[kM];
+  MatrixXd Py = MatrixXd::Zero(kN, kN);
+  for (int k = 0; k < kM; ++k)
+    Py(vars[k].first, vars[k].second) = Py(vars[k].second, vars[k].first) = sol.y[k];
+  Py(kU, kU) = 1.0;
+  out.Phat = c.asDiagonal() * Py * c.asDiagonal();  // P̂ = C P_y C
+  return out;
+}
+
+// Every vertex block of axis box `b` at ω verified with P = S(ω)P̂S(ω) (Cholesky with margin).
+bool VerifyAxis(const RobustBox& b, const PhysicalGains& p, const MatrixXd& Phat, double omega,
+                double margin, double* worst) {
+  const VectorXd w = OmegaWeights(omega);
+  const MatrixXd P = w.asDiagonal() * Phat * w.asDiagonal();
+  PositiveDefiniteCheck pc = CheckPositiveDefinite(P, margin, true);
+  if (!pc.positive_definite) return false;
+  double m = pc.scaled_lambda_min;
+  const internal::RobustCoordinates coords(b, internal::RobustCoordinates::Mode::kVertices);
+  for (const RobustPoint& v : coords.Vertices()) {
+    const MatrixXd A = RobustLoopMatrix(b, p, v);
+    pc = CheckPositiveDefinite(-(A.transpose() * P + P * A), margin, true);
+    if (!pc.positive_definite) return false;
+    m = std::min(m, pc.scaled_lambda_min);
+  }
+  *worst = std::min(*worst, m);
+  return true;
+}
+
+}  // namespace
+
+bool RobustOneSdpApplies(const RobustBox& box, std::string* why) {
+  ValidateRobustBox(box);
+  std::string reason;
+  if (box.n() > 1 && !box.decoupled()) reason = "coupled axes (one lag weight per axis)";
+  for (int i = 0; i < box.n() && reason.empty(); ++i) {
+    if (box.T_lo[i] != 0.0)
+      reason = "axis " + std::to_string(i) + " has T_lo > 0 (the certificate is not u-decoupled)";
+    else if (box.friction_lo[i] != 0.0 || box.friction_hi[i] != 0.0 ||
+             box.compensation_lo[i] != 0.0 || box.compensation_hi[i] != 0.0)
+      reason = "axis " + std::to_string(i) + " has a friction or compensation slope";
+  }
+  if (why) *why = reason;
+  return reason.empty();
+}
+
+std::string_view ToString(RobustEdge::Status s) {
+  return NameByIndex(s, {"found", "empty", "undecided", "not_applicable"});
+}
+
+RobustEdge RobustCertifiedEdge(const RobustBox& box, const ScaledGains& gains, double omega_hi,
+                               double omega_ref, double margin) {
+  ValidateRobustBox(box);
+  internal::CheckGainsMatchPlant(gains.n(), box.n());
+  internal::CheckPositive(omega_hi, "omega_hi");
+  RobustEdge out;
+  if (!RobustOneSdpApplies(box)) return out;  // kNotApplicable
+  const int n = box.n();
+  const double omega0 = omega_ref > 0.0 && std::isfinite(omega_ref)
+                            ? std::min(omega_ref, omega_hi)
+                            : std::min(1.0 / box.T_hi.maxCoeff(), omega_hi);
+  const double rho_min = omega0 / omega_hi;
+  ScaledGains g0 = gains;
+  g0.omega = omega0;
+  const PhysicalGains p0 = ToPhysical(g0);
+  std::vector<RobustBox> axes;
+  std::vector<MatrixXd> Phat(static_cast<std::size_t>(n));
+  double rho = rho_min;
+  bool converged = true;
+  for (int i = 0; i < n; ++i) {
+    axes.push_back(n == 1 ? box : box.Axis(i));
+    const RobustBox& b = axes.back();
+    const PhysicalGains pi = n == 1 ? p0 : AxisGains(p0, i);
+    const double tau = 1.0 / b.T_hi[0];
+    const VectorXd w = OmegaWeights(omega0);
+    std::vector<MatrixXd> Ahat;
+    const internal::RobustCoordinates coords(b, internal::RobustCoordinates::Mode::kVertices);
+    for (const RobustPoint& v : coords.Vertices()) {
+      MatrixXd A = w.asDiagonal() * RobustLoopMatrix(b, pi, v) * w.cwiseInverse().asDiagonal();
+      A /= omega0;
+      A(kU, kU) += v.tau[0] / omega0;
+      Ahat.push_back(std::move(A));
+    }
+    const AxisEdge e = SolveAxis(Ahat, tau, omega0, rho_min);
+    out.newton_steps += e.steps;
+    if (e.status != RobustEdge::Status::kFound) {
+      out.status = e.status;
+      return out;
+    }
+    converged = converged && e.converged;
+    rho = std::max(rho, e.rho);
+    Phat[static_cast<std::size_t>(i)] = e.Phat;
+  }
+  out.converged = converged;
+  for (double backoff = 0.0; backoff <= 1e-2; backoff = backoff == 0.0 ? 1e-12 : backoff * 10.0) {
+    const double w = omega0 / (rho * (1.0 + backoff));
+    ScaledGains g = gains;
+    g.omega = w;
+    const PhysicalGains p = ToPhysical(g);
+    double worst = std::numeric_limits<double>::infinity();
+    bool ok = true;
+    for (int i = 0; i < n && ok; ++i)
+      ok = VerifyAxis(axes[static_cast<std::size_t>(i)], n == 1 ? p : AxisGains(p, i),
+                      Phat[static_cast<std::size_t>(i)], w, margin, &worst);
+    if (!ok) continue;
+    out.status = RobustEdge::Status::kFound;
+    out.omega = w;
+    out.margin = worst;
+    out.reaches_range_end = rho <= rho_min * (1.0 + 1e-9);
+    out.P = MatrixXd::Zero(6 * n, 6 * n);  // the axes' P on the interleaved coordinates c·n + i
+    const VectorXd sw = OmegaWeights(w);
+    for (int i = 0; i < n; ++i) {
+      const MatrixXd Pi = sw.asDiagonal() * Phat[static_cast<std::size_t>(i)] * sw.asDiagonal();
+      for (int a = 0; a < kN; ++a)
+        for (int b = 0; b < kN; ++b) out.P(a * n + i, b * n + i) = Pi(a, b);
+    }
+    return out;
+  }
+  out.status = RobustEdge::Status::kUndecided;
+  return out;
+}
+
+}  // namespace adrcert

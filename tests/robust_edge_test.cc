@@ -1,0 +1,282 @@
+// The robust sets where the ωT scaling decides them (issue 13): the certified set from one SDP
+// and the existence test (analysis/robust_certified_edge.cc) against the scan, the robust
+// exact set read off the nominal one (RobustExactFromNominal) against the corner-and-search
+// scan, and the scaling identity both rest on.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "adrcert/analysis/exact_stability.h"
+#include "adrcert/analysis/robust_certificate.h"
+#include "adrcert/analysis/robust_exact.h"
+#include "adrcert/numerics/positive_definite.h"
+#include "test_util.h"
+
+namespace adrcert {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using testing::LogUniform;
+using testing::Uniform;
+
+RobustBox LagBox(const MatrixXd& B, const MatrixXd& B0, const VectorXd& T) {
+  const int n = static_cast<int>(B.rows());
+  RobustBox b;
+  b.B_ref = B;
+  b.B_model = B0;
+  b.s_lo = b.s_hi = VectorXd::Ones(n);
+  b.T_lo = VectorXd::Zero(n);
+  b.T_hi = T;
+  b.friction_lo = b.friction_hi = b.compensation_lo = b.compensation_hi = VectorXd::Zero(n);
+  return b;
+}
+
+// A slope-free box with T_lo = 0: n = 1 (B_model ≠ B_ref on some) or two decoupled axes,
+// an s range on most.
+struct Case {
+  RobustBox box;
+  ScaledGains gains;
+};
+Case RandomSlopeFreeCase(std::mt19937& rng, int trial) {
+  const int n = trial % 3 == 2 ? 2 : 1;
+  MatrixXd B = testing::RandomB(rng, n);
+  if (n == 2) B = MatrixXd(B.diagonal().asDiagonal());
+  MatrixXd B0 = B;
+  if (trial % 4 == 1) B0 *= Uniform(rng, 0.85, 1.15);
+  VectorXd T(n);
+  for (int i = 0; i < n; ++i) T[i] = LogUniform(rng, 1e-3, 1.0);
+  Case c{LagBox(B, B0, T), {}};
+  const double w = trial % 5 == 0 ? 0.0 : Uniform(rng, 0.0, 0.3);
+  c.box.s_common = trial % 2 == 0;
+  c.box.s_lo = VectorXd::Constant(n, 1.0 - w);
+  c.box.s_hi = VectorXd::Constant(n, 1.0 + w);
+  c.gains = trial % 2 ? BandwidthGains(n, 1.0, LogUniform(rng, 0.01, 1.0))
+                      : testing::RandomScaledGains(rng, n);
+  return c;
+}
+
+LogScanOptions ScanFor(const RobustBox& b) {
+  LogScanOptions scan;
+  scan.lo = 1e-3 / b.T_hi.maxCoeff();
+  scan.hi = 1e3 / b.T_hi.maxCoeff();
+  scan.points_per_decade = 10;
+  return scan;
+}
+
+// S(ω) of robust_certified_edge.cc per axis: ξ̂ = Sξ.
+VectorXd Weights(int n, double omega) {
+  VectorXd w(6 * n);
+  const double p[6] = {1.0,         1.0 / omega,           1.0,
+                       1.0 / omega, 1.0 / (omega * omega), 1.0 / (omega * omega)};
+  for (int a = 0; a < 6; ++a) w.segment(a * n, n).setConstant(p[a]);
+  return w;
+}
+
+// The identity the one-SDP argument rests on: S A(ω) S⁻¹/ω + ω⁻¹τE does not depend on ω
+// (slope-free vertices; B_model ≠ B_ref and coupled B included).
+TEST(RobustEdge, LoopIsOmegaTimesAnOmegaFreeMatrixPlusTheLag) {
+  std::mt19937 rng(1301);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int n = 1 + trial % 2;
+    const MatrixXd B = testing::RandomB(rng, n);
+    RobustBox box = LagBox(B, B * Uniform(rng, 0.8, 1.2), VectorXd::Constant(n, 0.05));
+    const ScaledGains g0 = testing::RandomScaledGains(rng, n);
+    RobustPoint p;
+    p.s = VectorXd::Constant(n, Uniform(rng, 0.5, 2.0));
+    p.tau = VectorXd::Constant(n, LogUniform(rng, 0.1, 100.0));
+    p.friction = p.secant = p.slope = VectorXd::Zero(n);
+    auto omega_free = [&](double w) {
+      ScaledGains g = g0;
+      g.omega = w;
+      const VectorXd s = Weights(n, w);
+      MatrixXd A = s.asDiagonal() * RobustLoopMatrix(box, ToPhysical(g), p) *
+                   s.cwiseInverse().asDiagonal() / w;
+      for (int i = 0; i < n; ++i) A(5 * n + i, 5 * n + i) += p.tau[i] / w;
+      return A;
+    };
+    const MatrixXd a = omega_free(0.7), b = omega_free(230.0);
+    EXPECT_LE((a - b).norm(), 1e-11 * a.norm()) << trial;
+  }
+}
+
+// Paper plant, default box (T' ∈ [0, 0.1 s]): the robust certified edges of MATH.md §11's
+// reference figures (24.9, 16.3, 5.29 rad/s; robust_test's ReferenceFigures) equal the scan's
+// to its 1e-6 tolerance, with far fewer existence tests.
+TEST(RobustEdge, PaperPlantAgreesWithTheScan) {
+  const RobustBox box =
+      LagBox(MatrixXd::Ones(1, 1), MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  const double kappas[] = {0.01, 0.1, 1.0}, cert[] = {24.9, 16.3, 5.29};
+  for (int k = 0; k < 3; ++k) {
+    const ScaledGains g = BandwidthGains(1, 1.0, kappas[k]);
+    LogScanOptions scan;
+    const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan);
+    scan.points_per_decade = 10;
+    const IntervalSet one = RobustCertifiedOmegaIntervals(box, g, ex, scan);
+    const IntervalSet by_scan = RobustCertifiedOmegaIntervalsByScan(box, g, ex, scan);
+    ASSERT_TRUE(one.sup() && by_scan.sup()) << kappas[k];
+    EXPECT_NEAR(*one.sup() / *by_scan.sup(), 1.0, 3e-6) << kappas[k];
+    EXPECT_NEAR(*one.sup(), cert[k], 5e-3 * cert[k]) << kappas[k];
+    EXPECT_LT(one.evaluations, by_scan.evaluations / 4) << kappas[k];
+    ASSERT_EQ(one.intervals.size(), 1u);
+    EXPECT_EQ(one.intervals[0].lo, by_scan.intervals[0].lo);
+  }
+}
+
+TEST(RobustEdge, AgreesWithTheScanOnRandomBoxes) {
+  std::mt19937 rng(1302);
+  int compared = 0;
+  for (int trial = 0; trial < 18; ++trial) {
+    const Case c = RandomSlopeFreeCase(rng, trial);
+    ASSERT_TRUE(RobustOneSdpApplies(c.box)) << trial;
+    const LogScanOptions scan = ScanFor(c.box);
+    const IntervalSet ex = RobustExactOmegaIntervals(c.box, c.gains, scan);
+    const IntervalSet one = RobustCertifiedOmegaIntervals(c.box, c.gains, ex, scan);
+    const IntervalSet by_scan = RobustCertifiedOmegaIntervalsByScan(c.box, c.gains, ex, scan);
+    ASSERT_EQ(one.empty(), by_scan.empty()) << trial;
+    if (one.empty()) continue;
+    EXPECT_LT(one.evaluations, by_scan.evaluations) << trial;  // the one-SDP path answered
+    ASSERT_EQ(one.sup().has_value(), by_scan.sup().has_value()) << trial;
+    if (one.sup()) {
+      EXPECT_NEAR(*one.sup() / *by_scan.sup(), 1.0, 5e-6) << trial;
+    }
+    ++compared;
+  }
+  EXPECT_GE(compared, 10);
+}
+
+// The edge's P, carried to ω = f·ω_c in the ω-free coordinates, passes the independent
+// verification at every vertex for f from 1 down to 1e-6 (the interval claim), and no
+// certificate exists at ω_c(1 + 1e-4).
+TEST(RobustEdge, OneCertificateCoversEverySmallerOmega) {
+  std::mt19937 rng(1303);
+  int checked = 0;
+  for (int trial = 0; trial < 9; ++trial) {
+    const Case c = RandomSlopeFreeCase(rng, trial);
+    const RobustEdge e = RobustCertifiedEdge(c.box, c.gains, ScanFor(c.box).hi);
+    if (e.status != RobustEdge::Status::kFound || e.reaches_range_end) continue;
+    const int n = c.box.n();
+    const VectorXd s_c = Weights(n, e.omega);
+    const MatrixXd Phat = s_c.cwiseInverse().asDiagonal() * e.P * s_c.cwiseInverse().asDiagonal();
+    for (double f : {1.0, 0.3, 1e-2, 1e-4, 1e-6}) {
+      ScaledGains g = c.gains;
+      g.omega = f * e.omega;
+      const VectorXd s = Weights(n, g.omega);
+      const MatrixXd P = s.asDiagonal() * Phat * s.asDiagonal();
+      EXPECT_TRUE(CheckPositiveDefinite(P).positive_definite) << trial << " f " << f;
+      for (double sv : {c.box.s_lo[0], c.box.s_hi[0]}) {
+        RobustPoint p;
+        p.s = VectorXd::Constant(n, sv);
+        p.tau = c.box.T_hi.cwiseInverse();
+        p.friction = p.secant = p.slope = VectorXd::Zero(n);
+        const MatrixXd A = RobustLoopMatrix(c.box, ToPhysical(g), p);
+        EXPECT_TRUE(CheckPositiveDefinite(-(A.transpose() * P + P * A)).positive_definite)
+            << trial << " f " << f << " s " << sv;
+      }
+    }
+    ScaledGains above = c.gains;
+    above.omega = e.omega * (1.0 + 1e-4);
+    RobustCertificateOptions o;
+    o.maximize_decay = false;
+    EXPECT_FALSE(SearchRobustCertificate(c.box, ToPhysical(above), o).certified()) << trial;
+    ++checked;
+  }
+  EXPECT_GE(checked, 5);
+}
+
+TEST(RobustEdge, AppliesOnlyWhereTheScalingHolds) {
+  const RobustBox base =
+      LagBox(MatrixXd::Identity(2, 2), MatrixXd::Identity(2, 2), VectorXd::Constant(2, 0.1));
+  std::string why;
+  EXPECT_TRUE(RobustOneSdpApplies(base, &why)) << why;
+  RobustBox b = base;
+  b.B_ref(0, 1) = 0.2;
+  EXPECT_FALSE(RobustOneSdpApplies(b, &why));
+  EXPECT_NE(why.find("coupled"), std::string::npos) << why;
+  b = base;
+  b.T_lo[1] = 0.05;
+  EXPECT_FALSE(RobustOneSdpApplies(b, &why));
+  EXPECT_NE(why.find("axis 1 has T_lo > 0"), std::string::npos) << why;
+  b = base;
+  b.friction_hi[0] = 0.3;
+  EXPECT_FALSE(RobustOneSdpApplies(b, &why));
+  EXPECT_NE(why.find("axis 0 has a friction or compensation slope"), std::string::npos) << why;
+  const ScaledGains g = BandwidthGains(2, 1.0, 0.1);
+  EXPECT_EQ(RobustCertifiedEdge(b, g, 1e3).status, RobustEdge::Status::kNotApplicable);
+  EXPECT_THROW(RobustCertifiedEdge(base, g, -1.0), std::invalid_argument);
+  b = base;
+  b.T_lo.resize(1);  // sizes checked before any entry is read
+  EXPECT_THROW(RobustOneSdpApplies(b), std::invalid_argument);
+  EXPECT_THROW(RobustCertifiedOmegaIntervals(b, g, IntervalSet{}, LogScanOptions{}),
+               std::invalid_argument);
+  EXPECT_THROW(RobustCertifiedEdge(base, BandwidthGains(1, 1.0, 0.1), 1e3), std::invalid_argument);
+}
+
+// The robust exact set of the default box read off the nominal set equals the corner-and-
+// search scan (n = 1 with B_model ≠ B, decoupled n = 2), and is refused wherever the box
+// is more than the nominal lag range.
+TEST(RobustExactFromNominal, EqualsTheSearchedSet) {
+  std::mt19937 rng(1304);
+  int compared = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const int n = 1 + trial % 2;
+    Plant plant = testing::RandomPlant(rng, n);
+    if (n == 2) plant = MakePlant(MatrixXd(plant.B.diagonal().asDiagonal()), plant.T);
+    if (trial % 3 == 1) plant.B_model = plant.B * Uniform(rng, 0.85, 1.15);
+    const ScaledGains g = trial % 2 ? BandwidthGains(n, 1.0, LogUniform(rng, 0.01, 1.0))
+                                    : testing::RandomScaledGains(rng, n);
+    const RobustBox box = LagBox(plant.B, plant.B_model, plant.T);
+    LogScanOptions scan = ScanFor(box);
+    scan.points_per_decade = 20;
+    const IntervalSet nominal =
+        StableOmegaIntervals(plant, g, DisturbanceCompensation::kObserver, scan);
+    const auto derived =
+        RobustExactFromNominal(box, plant, DisturbanceCompensation::kObserver, nominal, scan);
+    if (nominal.empty() || nominal.intervals.front().lo != 0.0) {
+      EXPECT_FALSE(derived.has_value()) << trial;
+      continue;
+    }
+    ASSERT_TRUE(derived.has_value()) << trial;
+    const IntervalSet searched = RobustExactOmegaIntervals(box, g, scan);
+    ASSERT_FALSE(searched.empty()) << trial;
+    ASSERT_EQ(derived->intervals.size(), 1u);
+    EXPECT_EQ(derived->intervals[0].lo, searched.intervals[0].lo) << trial;
+    ASSERT_EQ(derived->sup().has_value(), searched.sup().has_value()) << trial;
+    if (derived->sup()) {
+      EXPECT_NEAR(*derived->sup() / *searched.sup(), 1.0, 1e-8) << trial;
+    }
+    ++compared;
+  }
+  EXPECT_GE(compared, 8);
+
+  const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  const ScaledGains g = BandwidthGains(1, 1.0, 0.1);
+  const LogScanOptions scan;
+  const IntervalSet nominal =
+      StableOmegaIntervals(plant, g, DisturbanceCompensation::kObserver, scan);
+  const RobustBox box = LagBox(plant.B, plant.B_model, plant.T);
+  EXPECT_TRUE(
+      RobustExactFromNominal(box, plant, DisturbanceCompensation::kObserver, nominal, scan));
+  auto refused = [&](const RobustBox& b, DisturbanceCompensation wc) {
+    return !RobustExactFromNominal(b, plant, wc, nominal, scan).has_value();
+  };
+  RobustBox b = box;
+  b.s_hi[0] = 1.2;
+  EXPECT_TRUE(refused(b, DisturbanceCompensation::kObserver));
+  b = box;
+  b.T_lo[0] = 0.05;
+  EXPECT_TRUE(refused(b, DisturbanceCompensation::kObserver));
+  b = box;
+  b.T_hi[0] = 0.2;
+  EXPECT_TRUE(refused(b, DisturbanceCompensation::kObserver));
+  b = box;
+  b.friction_hi[0] = 1.0;
+  EXPECT_TRUE(refused(b, DisturbanceCompensation::kObserver));
+  EXPECT_TRUE(refused(box, DisturbanceCompensation::kOff));
+}
+
+}  // namespace
+}  // namespace adrcert
