@@ -222,6 +222,38 @@ TEST(Simulation, ErrorShrinksAtTheIntegratorsOrder) {
   EXPECT_LT(e1 / e2, 48.0);
 }
 
+// The sampled runner's two state layouts and two ways of evaluating xd at the RK4 stage
+// times (one axis: a fixed-size state and the sine rotated from the sample's own xd, xd';
+// otherwise a vector state and Trajectory::Position, once per distinct time) give the same
+// run: axis 0 of a decoupled two-axis loop whose second axis moves rest-to-rest (which turns
+// the rotation off) equals the one-axis run, its state bit for bit and its ISE to rounding.
+TEST(Simulation, SampledStagePositionsMatchDirectEvaluation) {
+  const std::string common = R"("gains": {"omega": 10, "kappa": 0.5},
+      "simulation": {"mode": "sampled", "sample_rate": 1000, "substeps": 3, "t_final": 2},)";
+  SimulationRequest one = MakeSimulationRequest(
+      ParseScenario(R"({"plant": {"B": 2, "T": 0.01}, )" + common +
+                    R"( "trajectory": {"type": "sine", "amplitude": 0.3, "omega": 2}})"));
+  SimulationRequest two = MakeSimulationRequest(ParseScenario(
+      R"({"plant": {"B": [[2, 0], [0, 1]], "T": [0.01, 0.02]}, )" + common +
+      R"( "trajectory": {"type": "sine", "amplitude": [0.3, 0.2], "omega": [2, 3]}})"));
+  AxisTrajectory sine, move;
+  sine.amplitude = 0.3;
+  sine.omega = 2.0;
+  move.type = AxisTrajectory::Type::kRestToRest;
+  move.from = 0.0;
+  move.to = 0.4;
+  move.start = 0.2;
+  move.duration = 1.0;
+  two.trajectory = Trajectory({sine, move});
+  const SimulationResult a = Simulate(one), b = Simulate(two);
+  ASSERT_EQ(a.status, SimulationResult::Status::kOk);
+  ASSERT_EQ(b.status, SimulationResult::Status::kOk);
+  EXPECT_EQ(a.max_abs_e1[0], b.max_abs_e1[0]);
+  EXPECT_EQ(a.ISC[0], b.ISC[0]);
+  EXPECT_NE(a.ISE[0], 0.0);
+  EXPECT_NEAR(a.ISE[0] / b.ISE[0], 1.0, 1e-12);
+}
+
 TEST(Simulation, SampledConvergesToContinuous) {
   const Scenario s = Nonlinear();
   SimulationRequest c = MakeSimulationRequest(s);

@@ -65,16 +65,11 @@ struct Loop {
       r[i] = Kp[i] * (d0[i] - z1[i]) + Kd[i] * (d1[i] - z2[i]) - hu[i] + d2[i] - c * z3[i];
     MatVec(B0inv, r.data(), out);
   }
-  // Plant's h and q at (x1, x2, u, t) into hp, qv.
+  // Plant's h and q at (x1, x2, u, t) into hp, qv (an absent term stays the zeros MakeLoop
+  // wrote: nothing else writes hp or qv).
   void Disturbances(const double* x1, const double* x2, const double* u, double t) const {
-    if (model->h)
-      model->h.value(x1, x2, hp.data());
-    else
-      std::fill(hp.begin(), hp.end(), 0.0);
-    if (model->q)
-      model->q.value(x1, x2, u, t, qv.data());
-    else
-      std::fill(qv.begin(), qv.end(), 0.0);
+    if (model->h) model->h.value(x1, x2, hp.data());
+    if (model->q) model->q.value(x1, x2, u, t, qv.data());
   }
 };
 
