@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <random>
 #include <string>
@@ -185,6 +186,51 @@ TEST(RobustEdge, OneCertificateCoversEverySmallerOmega) {
     ++checked;
   }
   EXPECT_GE(checked, 5);
+}
+
+// w_c off (paper plant, T' ∈ [0, 0.1 s], κ = 0.01): the certificate needs cond(P) beyond the
+// capped SDP's 1e6, which finds none from ω ≈ 15 on (the earlier scan stopped at 15.43 rad/s);
+// the one-SDP edge lies at ≈ 408.8 rad/s. SearchRobustCertificate takes the edge's P below it
+// (verified again, with a decay rate), and the edge's P is a true certificate there: checked
+// here in long double.
+TEST(RobustEdge, CertifyTakesTheEdgeWhereTheCappedSdpFindsNone) {
+  RobustBox box = LagBox(MatrixXd::Ones(1, 1), MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  box.w_c = DisturbanceCompensation::kOff;
+  const ScaledGains g = BandwidthGains(1, 1.0, 0.01);
+  const RobustEdge e = RobustCertifiedEdge(box, g, 1e6);
+  ASSERT_EQ(e.status, RobustEdge::Status::kFound);
+  EXPECT_NEAR(e.omega, 408.78, 0.05);
+  for (double f : {0.05, 0.5, 0.999}) {
+    ScaledGains at = g;
+    at.omega = f * e.omega;
+    const RobustCertificate c = SearchRobustCertificate(box, ToPhysical(at));
+    ASSERT_TRUE(c.certified()) << f << ": " << c.note;
+    EXPECT_GE(c.decay_rate, 0.0);
+    RobustPoint p;
+    p.s = VectorXd::Ones(1);
+    p.tau = box.T_hi.cwiseInverse();
+    p.friction = p.secant = p.slope = VectorXd::Zero(1);
+    using ML = Eigen::Matrix<long double, -1, -1>;
+    const ML A = RobustLoopMatrix(box, ToPhysical(at), p).cast<long double>();
+    const ML P = c.P.cast<long double>();
+    const ML M = -(A.transpose() * P + P * A) - 2.0L * c.decay_rate * P;
+    const Eigen::Matrix<long double, -1, 1> d = M.diagonal().cwiseSqrt().cwiseInverse();
+    const ML Ms = d.asDiagonal() * M * d.asDiagonal();
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<ML>(Ms).eigenvalues().minCoeff(), 1e-10L) << f;
+  }
+  ScaledGains above = g;
+  above.omega = 1.01 * e.omega;
+  const RobustCertificate c = SearchRobustCertificate(box, ToPhysical(above));
+  EXPECT_EQ(c.status, RobustCertificate::Status::kNotFound) << c.note;
+  // The bandwidth set follows: (scan.lo, ω_c], its end the SDP's verified point (the capped
+  // existence test cannot close the last gap here): within 1e-4 of the edge found from
+  // another reference ω.
+  LogScanOptions scan;
+  const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan);
+  scan.points_per_decade = 10;
+  const IntervalSet rc = RobustCertifiedOmegaIntervals(box, g, ex, scan);
+  ASSERT_TRUE(rc.sup());
+  EXPECT_NEAR(*rc.sup() / e.omega, 1.0, 2e-4);
 }
 
 TEST(RobustEdge, AppliesOnlyWhereTheScalingHolds) {

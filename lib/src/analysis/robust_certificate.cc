@@ -343,7 +343,8 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
     const bool none = a0.converged && a0.t_upper < 0.0;
     out.status =
         none ? RobustCertificate::Status::kNotFound : RobustCertificate::Status::kUndecided;
-    out.note = none ? "no common quadratic V (the SDP's largest margin is below " +
+    out.note = none ? "no common quadratic V with cond(P) <= 1e6 in the solver's coordinates "
+                      "(the SDP's largest margin is below " +
                           internal::Num(a0.t_upper) + " < 0)"
                     : "the SDP solver did not decide (" + reason + ", margin " +
                           internal::Num(a0.t) + "): undecided";
@@ -460,8 +461,11 @@ bool ParameterDependentApplies(const RobustBox& box, std::string* why) {
   return reason.empty();
 }
 
-RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGains& gains,
-                                          const RobustCertificateOptions& options) {
+namespace {
+
+// The search of the header without the one-SDP second look (the SDP per call).
+RobustCertificate SearchCapped(const RobustBox& box, const PhysicalGains& gains,
+                               const RobustCertificateOptions& options) {
   ValidateRobustBox(box);
   internal::CheckGainsMatchPlant(gains.n(), box.n());
   if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
@@ -535,6 +539,56 @@ RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGa
   return r;
 }
 
+// The SDP above bounds cond(P) by kMaxCondition in its coordinates, which can miss a
+// common V: on the boxes of RobustOneSdpApplies the certified set is (0, ω_c) with ω_c from
+// one SDP per axis (robust_certified_edge.cc), so gains whose ω (in any scaling) lies below
+// the edge are certified by the edge's P carried to them — verified here again, with its
+// decay rate.
+void SecondLook(const RobustBox& box, const PhysicalGains& gains, const RobustCertificateOptions& o,
+                RobustCertificate& r) {
+  const ScalingChoice sc = DefaultScaling(gains);
+  const ScaledGains g = ToScaled(gains, sc.omega, sc.kappa);
+  const RobustEdge e = RobustCertifiedEdge(box, g, sc.omega * 1e6, sc.omega, o.margin);
+  if (e.status != RobustEdge::Status::kFound || !(sc.omega <= e.omega)) return;
+  const internal::RobustCoordinates coords(box, internal::RobustCoordinates::Mode::kVertices);
+  std::vector<RobustPoint> vertices = coords.Vertices();
+  std::vector<MatrixXd> A;
+  for (const RobustPoint& v : vertices) A.push_back(RobustLoopMatrix(box, gains, v));
+  MatrixXd P = RobustEdgeCertificateAt(e, sc.omega);
+  P /= Eigen::SelfAdjointEigenSolver<MatrixXd>(P, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  const double found = DecayOf(A, P);
+  double alpha = o.maximize_decay && found > 0.0 ? found * (1.0 - 1e-2) : 0.0, worst = 0.0;
+  bool ok = false;
+  for (int k = 0; k < 5 && !ok; ++k) {
+    ok = Verify(A, P, MatrixXd(), {}, alpha, o.margin, &worst);
+    if (!ok) alpha = k < 3 ? 0.5 * alpha : 0.0;
+  }
+  if (!ok) return;
+  r.status = RobustCertificate::Status::kCertified;
+  r.decay_rate = alpha;
+  r.P = std::move(P);
+  r.P1.resize(0, 0);
+  r.margin = worst;
+  r.u_decoupled = true;
+  r.vertices.clear();
+  for (RobustPoint& v : vertices) r.vertices.push_back({-1, std::move(v)});
+  r.note = "common quadratic V over " + std::to_string(A.size()) +
+           (A.size() == 1 ? " vertex" : " vertices") +
+           " (u-decoupled: every T <= T_hi), from the box's one-SDP edge omega_c = " +
+           internal::Num(e.omega / sc.omega) + " x the gains' omega";
+}
+
+}  // namespace
+
+RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGains& gains,
+                                          const RobustCertificateOptions& options) {
+  RobustCertificate r = SearchCapped(box, gains, options);
+  if (!r.certified() && r.status != RobustCertificate::Status::kNotApplicable &&
+      !options.parameter_dependent && RobustOneSdpApplies(box))
+    SecondLook(box, gains, options, r);
+  return r;
+}
+
 namespace {
 
 // RobustCertifiedOmegaIntervals where RobustOneSdpApplies: std::nullopt when the SDP is empty
@@ -561,7 +615,7 @@ std::optional<IntervalSet> ByOneSdp(const RobustBox& box, const ScaledGains& gai
     auto exists = [&](double w) {
       ++out.evaluations;
       g.omega = w;
-      const RobustCertificate c = SearchRobustCertificate(box, ToPhysical(g), o);
+      const RobustCertificate c = SearchCapped(box, ToPhysical(g), o);
       out.undecided += c.status == RobustCertificate::Status::kUndecided;
       return c.certified();
     };
@@ -626,7 +680,7 @@ IntervalSet RobustCertifiedOmegaIntervalsByScan(const RobustBox& box, const Scal
       for (const Interval& iv : certified_already->intervals)
         if (w >= iv.lo && w <= iv.hi.value_or(certified_already->range_hi)) return Verified::kYes;
     g.omega = w;
-    const RobustCertificate c = SearchRobustCertificate(box, ToPhysical(g), o);
+    const RobustCertificate c = SearchCapped(box, ToPhysical(g), o);
     return c.certified()                                       ? Verified::kYes
            : c.status == RobustCertificate::Status::kUndecided ? Verified::kUndecided
                                                                : Verified::kNo;

@@ -42,6 +42,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "../numerics/lmi_barrier.h"
@@ -318,6 +319,19 @@ RobustEdge RobustCertifiedEdge(const RobustBox& box, const ScaledGains& gains, d
   }
   out.status = RobustEdge::Status::kUndecided;
   return out;
+}
+
+MatrixXd RobustEdgeCertificateAt(const RobustEdge& e, double omega) {
+  internal::CheckPositive(omega, "omega");
+  if (e.status != RobustEdge::Status::kFound)
+    throw std::invalid_argument("RobustEdgeCertificateAt: the edge has no certificate (status " +
+                                std::string(ToString(e.status)) + ")");
+  const int n = static_cast<int>(e.P.rows()) / kN;
+  // P(ω) = S(ω)S(ω_c)⁻¹ P(ω_c) S(ω_c)⁻¹S(ω), per axis on the interleaved coordinates.
+  VectorXd r(kN * n);
+  const VectorXd a = OmegaWeights(omega), b = OmegaWeights(e.omega);
+  for (int c = 0; c < kN; ++c) r.segment(c * n, n).setConstant(a[c] / b[c]);
+  return r.asDiagonal() * e.P * r.asDiagonal();
 }
 
 }  // namespace adrcert

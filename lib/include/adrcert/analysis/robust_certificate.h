@@ -62,7 +62,9 @@ struct RobustCertificate {
     kCertified,      ///< P and every vertex block verified (Cholesky with margin).
     kNotFound,       ///< the solver proved the largest margin t* < 0 at α = 0 (barrier: by
                      ///< its central-path gap bound; DSDP: converged), i.e. no quadratic V
-                     ///< up to solver accuracy; or a vertex is not Hurwitz.
+                     ///< with cond(P) ≤ 1e6 in its coordinates up to solver accuracy (and,
+                     ///< on the boxes of RobustOneSdpApplies, the gains lie above the one-SDP
+                     ///< edge); or a vertex is not Hurwitz.
     kUndecided,      ///< the solver stalled, the verification failed, or the box was too large.
     kNotApplicable,  ///< parameter_dependent asked where its assumptions fail (see note).
   };
@@ -89,7 +91,10 @@ std::string_view ToString(RobustCertificate::Status s);
 /// decoupled axes; 0 < T_lo < T_hi on every axis); else `why` says what fails.
 bool ParameterDependentApplies(const RobustBox& box, std::string* why = nullptr);
 
-/// The common-V certificate at the given gains.
+/// The common-V certificate at the given gains. The SDP bounds cond(P) by 1e6 in its own
+/// coordinates; where it finds none on a box of RobustOneSdpApplies (and not
+/// parameter-dependent), the gains are certified when they lie below the box's one-SDP edge
+/// (RobustCertifiedEdge, with the edge's P carried to them and verified again).
 /// @throws std::invalid_argument on an invalid box, gains or options.
 RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGains& gains,
                                           const RobustCertificateOptions& options = {});
@@ -130,11 +135,19 @@ RobustEdge RobustCertifiedEdge(const RobustBox& box, const ScaledGains& gains, d
                                double omega_ref = 0.0,
                                double margin = kDefaultPositiveDefiniteMargin);
 
+/// The edge's certificate carried to another ω of the same gains (the same P̂ in the ω-free
+/// coordinates of robust_certified_edge.cc): a common V there when omega ≤ e.omega.
+/// @throws std::invalid_argument when e has no certificate or omega ≤ 0.
+Eigen::MatrixXd RobustEdgeCertificateAt(const RobustEdge& e, double omega);
+
 /// The ω (fixed K̄, κ) with a verified common V (existence) inside `within` (the robust
 /// exact set, a superset). Where RobustOneSdpApplies (and not parameter-dependent): the
-/// interval (0, ω_c] of RobustCertifiedEdge clipped to `within`, after the existence test at
-/// ω_c(1 + 1e-6) has found no certificate; otherwise (or where that test finds one, or the
-/// SDP is empty or undecided) a scan at `scan`'s density, ends bisected to
+/// interval (0, ω_c] of RobustCertifiedEdge clipped to `within`, its end moved up by the
+/// capped existence test (steps 1e-6, 1e-5, … relative, then bisection to
+/// max(scan.relative_tolerance, 1e-6)) where that test still certifies; where the
+/// certificate needs cond(P) beyond the test's cap (e.g. w_c off) the end is the SDP's own
+/// verified point, which the barrier leaves up to ~1e-4 short of the edge. Otherwise, or
+/// where the SDP is empty or undecided: a scan at `scan`'s density, ends bisected to
 /// max(scan.relative_tolerance, 1e-6). Undecided points count as not certified
 /// (IntervalSet::undecided).
 /// `certified_already` (optional): ω inside one of its intervals count as certified without
