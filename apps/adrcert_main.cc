@@ -250,6 +250,7 @@ std::pair<double, double> ParseRange(const std::string& text, const std::string&
 struct RegionFlags {
   std::string omega = "0.01:1000:64", kappa = "0.001:10:64", csv, kappa_search = "0.001:10";
   int threads = 2;
+  bool no_margins = false;
 };
 
 int RunRegion(const std::string& path, const RegionFlags& f, const RunFlags& run, bool as_json) {
@@ -258,6 +259,7 @@ int RunRegion(const std::string& path, const RegionFlags& f, const RunFlags& run
   opt.omega = ParseGrid(f.omega, "--omega");
   opt.kappa = ParseGrid(f.kappa, "--kappa");
   opt.threads = f.threads;
+  opt.margins = !f.no_margins;
   std::tie(opt.kappa_search_lo, opt.kappa_search_hi) = ParseRange(f.kappa_search, "--kappa-search");
   ThrowIfInvalid(opt.Validate());
   OutputFile csv(f.csv, "--csv");
@@ -379,6 +381,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   region->add_option("--csv", region_flags.csv, "also write the grid as CSV to this file");
   region->add_option("--threads", region_flags.threads, "worker threads")->capture_default_str();
+  region->add_flag("--no-margins", region_flags.no_margins,
+                   "skip the per-point optimized margins (the certified map stays; ~25x faster)");
   AddRunFlags(region, region_args.run);
   region
       ->add_option("--kappa-search", region_flags.kappa_search,

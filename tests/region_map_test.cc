@@ -50,6 +50,33 @@ TEST(RegionMap, HierarchyHoldsAtEveryPointAndThreadsAgree) {
   EXPECT_GT(stable, opt);
 }
 
+// The certified map comes from one SDP per κ row (the bandwidth set); the per-point margin
+// optimization is an independent construction: its sign agrees at every point, and without
+// margins the map is the same with the margins empty.
+TEST(RegionMap, OneSdpPerRowAgreesWithThePointMargins) {
+  const Scenario s = DefaultScenario();
+  RegionOptions o;
+  o.omega = {0.1, 1e3, 29};
+  o.kappa = {1e-3, 3.0, 7};
+  const RegionMap with = ComputeRegionMap(s, o);
+  o.margins = false;
+  const RegionMap without = ComputeRegionMap(s, o);
+  ASSERT_EQ(with.points.size(), without.points.size());
+  int certified = 0, margins = 0;
+  for (std::size_t i = 0; i < with.points.size(); ++i) {
+    const RegionPoint &a = with.points[i], &b = without.points[i];
+    EXPECT_EQ(a.optimized_certified, b.optimized_certified) << a.omega << " " << a.kappa;
+    EXPECT_FALSE(b.optimized_margin.has_value());
+    if (a.optimized_margin) {
+      ++margins;
+      EXPECT_EQ(*a.optimized_margin > 0.0, a.optimized_certified) << a.omega << " " << a.kappa;
+    }
+    certified += a.optimized_certified;
+  }
+  EXPECT_GT(certified, 20);
+  EXPECT_GT(margins, certified);
+}
+
 TEST(RegionMap, CertifiedOmegaMaxScalesWithOneOverT) {
   // MATH.md §3 time scaling carries over to the block-diagonal certificate: A_s(ω, T) is a
   // block-diagonal similarity of ω·A_s(1, ωT), so certified ω_max · T is constant too.

@@ -161,6 +161,17 @@ void BM_RegionMap64(benchmark::State& state) {
 }
 BENCHMARK(BM_RegionMap64)->Unit(benchmark::kSecond)->Iterations(1);
 
+// The certified map alone (one SDP per κ row, no per-point margins): issue 13's ≤ 1 s.
+void BM_RegionMap64NoMargins(benchmark::State& state) {
+  const adrcert::Scenario s = adrcert::DefaultScenario();
+  adrcert::RegionOptions o;
+  o.omega = {1e-2, 1e3, 64};
+  o.kappa = {1e-3, 10.0, 64};
+  o.margins = false;
+  for (auto _ : state) benchmark::DoNotOptimize(adrcert::ComputeRegionMap(s, o).points.size());
+}
+BENCHMARK(BM_RegionMap64NoMargins)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 }  // namespace
 
 BENCHMARK_MAIN();

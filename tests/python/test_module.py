@@ -42,6 +42,11 @@ def test_options_match_the_cli_flags():
     got = adrcert.region(path, omega=(0.1, 100, 5), kappa=(0.01, 1, 4), kappa_search=(0.01, 1),
                          threads=1)
     assert plain(got) == expected
+    rc, expected, _ = cli("region", path, "--omega", "0.1:100:5", "--kappa", "0.01:1:4",
+                          "--no-margins")
+    assert rc == 0
+    got = adrcert.region(path, omega=(0.1, 100, 5), kappa=(0.01, 1, 4), margins=False)
+    assert plain(got) == expected
     rc, expected, _ = cli("tune", path, "--bound", "lyapunov")
     assert rc == 0
     assert plain(adrcert.tune(path, bound="lyapunov")) == expected
@@ -222,6 +227,15 @@ def test_region_grids(paper):
     # Where the loop is unstable no certificate exists: the margin is NaN (null in JSON).
     unstable = r["exact"]["spectral_abscissa"] > 0
     assert unstable.any() and np.isnan(r["optimized_certificate"]["margin"][unstable]).all()
+    # The certified map (one SDP per kappa row) with and without the per-point margins.
+    certified = np.array(r["optimized_certificate"]["certified"], dtype=bool)
+    assert certified.shape == (3, 7) and certified.any()
+    assert not (certified & unstable).any()
+    margin = r["optimized_certificate"]["margin"]
+    assert (certified == (np.nan_to_num(margin, nan=-1.0) > 0)).all()
+    lean = adrcert.region(paper, omega=(0.1, 1000, 7), kappa=(0.01, 1, 3), margins=False)
+    assert (np.array(lean["optimized_certificate"]["certified"], dtype=bool) == certified).all()
+    assert np.isnan(np.array(lean["optimized_certificate"]["margin"], dtype=float)).all()
 
 
 # ----------------------------------------------------------------------------------------

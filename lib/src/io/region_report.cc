@@ -43,10 +43,12 @@ std::string RegionJson(const Scenario& s, const RegionReport& r) {
   j["kappa"] = json::array();
   for (double k : r.map.kappa) j["kappa"].push_back(JsonNumber(k));
   // Per-field 2-D arrays, rows over κ, columns over ω.
-  json alpha = json::array(), lam = json::array(), mu = json::array(), rho = json::array();
+  json alpha = json::array(), lam = json::array(), mu = json::array(), rho = json::array(),
+       cert = json::array();
   const std::size_t nw = r.map.omega.size();
   for (std::size_t ik = 0; ik < r.map.kappa.size(); ++ik) {
-    json a = json::array(), l = json::array(), m = json::array(), ro = json::array();
+    json a = json::array(), l = json::array(), m = json::array(), ro = json::array(),
+         c = json::array();
     for (std::size_t iw = 0; iw < nw; ++iw) {
       const RegionPoint& p = r.map.points[ik * nw + iw];
       if (!p.computed) {  // not computed before the time limit
@@ -54,8 +56,10 @@ std::string RegionJson(const Scenario& s, const RegionReport& r) {
         l.push_back(nullptr);
         m.push_back(nullptr);
         ro.push_back(nullptr);
+        c.push_back(nullptr);
         continue;
       }
+      c.push_back(p.optimized_certified);
       ro.push_back(Optional(p.sampled_spectral_radius));
       a.push_back(JsonNumber(p.spectral_abscissa));
       l.push_back(Optional(p.paper_lambda_min));
@@ -65,10 +69,12 @@ std::string RegionJson(const Scenario& s, const RegionReport& r) {
     rho.push_back(ro);
     lam.push_back(l);
     mu.push_back(m);
+    cert.push_back(c);
   }
   j["exact"]["spectral_abscissa"] = alpha;
   j["paper_certificate"]["lambda_min"] = lam;
   j["optimized_certificate"]["margin"] = mu;
+  j["optimized_certificate"]["certified"] = cert;  // one SDP per κ row (margins or not)
   if (!r.map.points.empty() && r.map.points.front().sampled_spectral_radius)
     j["sampled"]["spectral_radius"] = rho;  // MATH.md §10, in sampled mode
   json bk;

@@ -94,11 +94,23 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
     g.kappa = map.kappa[ik];
     std::optional<QY1Family> family;
     std::optional<CertificateSearcher> searcher;
+    IntervalSet certified;  // the row's optimized set: (0, ω_c] from one SDP
     if (applicable) {
       const ScaledLyapunovPair lp = SolveScaledLyapunov(g, s.weights);
       family.emplace(s.plant, g, lp.Pc, lp.Po);
-      searcher.emplace(s.plant, g);
+      if (options.margins) searcher.emplace(s.plant, g);
+      LogScanOptions scan;
+      scan.lo = map.omega.front() / 1.01;
+      scan.hi = map.omega.back() * 1.01;
+      scan.relative_tolerance = 1e-8;
+      const IntervalSet exact = StableOmegaIntervals(s.plant, g, s.compensation.w_c, scan);
+      certified = OptimizedCertificateOmegaIntervals(s.plant, g, exact, scan);
     }
+    auto in_certified = [&](double w) {
+      for (const Interval& iv : certified.intervals)
+        if (w >= iv.lo && (!iv.hi || w <= *iv.hi)) return true;
+      return false;
+    };
     for (int iw = 0; iw < nw; ++iw) {
       if (deadline.Passed()) {  // a row under way stops too: its remaining points stay unset
         std::lock_guard<std::mutex> lock(mutex);
@@ -124,9 +136,8 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
       p.paper_lambda_min = SymmetricLambdaMin(Q);
       p.paper_certified = CheckPositiveDefinite(Q).positive_definite;
       if (!p.exact_stable) continue;  // no certificate can exist (Lyapunov)
-      const OptimizedCertificate oc = searcher->Optimize(p.omega);
-      p.optimized_margin = oc.margin;
-      p.optimized_certified = oc.certified();
+      p.optimized_certified = in_certified(p.omega);
+      if (searcher) p.optimized_margin = searcher->Optimize(p.omega).margin;
     }
     std::lock_guard<std::mutex> lock(mutex);
     ++map.rows_done;

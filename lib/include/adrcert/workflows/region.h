@@ -37,6 +37,10 @@ struct RegionOptions {
   RunControl control;
   /// κ range of the best-κ search (BestKappa), 0 < lo < hi.
   double kappa_search_lo = 1e-3, kappa_search_hi = 10.0;
+  /// Per-point optimized decay margins (RegionPoint::optimized_margin, the §7 margin
+  /// maximization: ~99 % of a map's time). The certified map itself comes from one SDP per
+  /// κ row either way (OptimizedCertificateOmegaIntervals); false leaves the margins empty.
+  bool margins = true;
   /// Factors of T for the ω_max-vs-T table (OmegaMaxVersusT), each > 0.
   std::vector<double> T_factors{0.01, 0.1, 1.0, 10.0, 100.0};
   /// Empty when valid, else "<field> = <value>: expected …" with the field names above
@@ -52,10 +56,13 @@ struct RegionPoint {
   std::optional<double> paper_lambda_min;  ///< λ_min(Q_Y1) with the scenario's weights;
                                            ///< empty when not applicable (B0 ≠ B, w_c off).
   bool paper_certified = false;
-  /// The optimized decay margin max μ (§7); positive iff certified. Empty when not
-  /// applicable, or when the loop is exactly unstable (then no certificate can exist, by
-  /// Lyapunov's theorem, and the search is skipped).
+  /// The optimized decay margin max μ (§7); positive where certified (up to the solvers'
+  /// accuracy at the edge of the set). Empty when not applicable, when margins were not
+  /// asked (RegionOptions::margins), or when the loop is exactly unstable (then no
+  /// certificate can exist, by Lyapunov's theorem, and the search is skipped).
   std::optional<double> optimized_margin;
+  /// ω lies in the κ row's optimized certificate set (one SDP, its end verified: MATH.md §7,
+  /// OptimizedCertificateOmegaIntervals), the set `bandwidth` reports.
   bool optimized_certified = false;
   /// False for the points not computed before a time limit (all else unset).
   bool computed = false;
