@@ -18,6 +18,9 @@ option(ADRCERT_BUILD_PYTHON
   "Build the Python module build/python/adrcert*.so (needs pybind11, python3-dev, numpy)"
   ${PROJECT_IS_TOP_LEVEL})
 option(ADRCERT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(ADRCERT_STATIC_RUNTIME
+  "Link the adrcert program with the static libstdc++ and libgcc (GCC; ~1.5 ms less start-up; off under the sanitizers)"
+  ON)
 option(ADRCERT_SANITIZE
   "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer, float-cast-overflow included (GCC leaves it out of 'undefined'); any finding aborts"
   OFF)
