@@ -149,6 +149,35 @@ TEST(RobustEdge, AgreesWithTheScanOnRandomBoxes) {
   EXPECT_GE(compared, 10);
 }
 
+// Coupled axes (one lag weight per axis: no single SDP) keep the interval property: the
+// bisection with the existence test equals the scan, with fewer tests.
+TEST(RobustEdge, CoupledAxesBisectTheInterval) {
+  std::mt19937 rng(1305);
+  int compared = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    const MatrixXd B = testing::RandomB(rng, 2);
+    ASSERT_FALSE(LagBox(B, B, VectorXd::Ones(2)).decoupled());
+    RobustBox box = LagBox(B, B, VectorXd::Constant(2, LogUniform(rng, 1e-3, 1.0)));
+    box.T_hi[1] *= Uniform(rng, 0.5, 2.0);
+    if (trial % 2) {
+      box.s_lo.setConstant(0.8);
+      box.s_hi.setConstant(1.2);
+    }
+    const ScaledGains g = BandwidthGains(2, 1.0, LogUniform(rng, 0.01, 1.0));
+    const LogScanOptions scan = ScanFor(box);
+    const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan);
+    const IntervalSet bis = RobustCertifiedOmegaIntervals(box, g, ex, scan);
+    const IntervalSet by_scan = RobustCertifiedOmegaIntervalsByScan(box, g, ex, scan);
+    ASSERT_EQ(bis.empty(), by_scan.empty()) << trial;
+    if (bis.empty()) continue;
+    EXPECT_LT(bis.evaluations, by_scan.evaluations) << trial;
+    ASSERT_TRUE(bis.sup() && by_scan.sup()) << trial;
+    EXPECT_NEAR(*bis.sup() / *by_scan.sup(), 1.0, 5e-6) << trial;
+    ++compared;
+  }
+  EXPECT_GE(compared, 3);
+}
+
 // The edge's P, carried to ω = f·ω_c in the ω-free coordinates, passes the independent
 // verification at every vertex for f from 1 down to 1e-6 (the interval claim), and no
 // certificate exists at ω_c(1 + 1e-4).

@@ -591,14 +591,46 @@ RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGa
 
 namespace {
 
+// The existence test of the scans (the capped SDP, SearchCapped) at ω for fixed K̄, κ,
+// counted in `out`.
+struct CappedExistence {
+  const RobustBox& box;
+  const ScaledGains& gains;
+  const RobustCertificateOptions& options;
+  IntervalSet& out;
+  bool operator()(double w) const {
+    ++out.evaluations;
+    RobustCertificateOptions o = options;
+    o.maximize_decay = false;
+    ScaledGains g = gains;
+    g.omega = w;
+    const RobustCertificate c = SearchCapped(box, ToPhysical(g), o);
+    out.undecided += c.status == RobustCertificate::Status::kUndecided;
+    return c.certified();
+  }
+};
+
+// (0, end] ∩ within into out (open: the whole of within): certified implies every vertex
+// Hurwitz, so the certified set lies in `within` anyway.
+void AppendUpTo(const IntervalSet& within, double end, bool open, IntervalSet& out) {
+  for (const Interval& iv : within.intervals) {
+    if (iv.lo > end && !open) break;
+    Interval c;
+    c.lo = iv.lo;
+    c.lo_at_range_start = iv.lo_at_range_start;
+    if (open)
+      c.hi = iv.hi;
+    else
+      c.hi = iv.hi ? std::min(*iv.hi, end) : end;
+    out.intervals.push_back(c);
+  }
+}
+
 // RobustCertifiedOmegaIntervals where RobustOneSdpApplies: std::nullopt when the SDP is empty
 // or undecided (the scan answers then).
 std::optional<IntervalSet> ByOneSdp(const RobustBox& box, const ScaledGains& gains,
                                     const IntervalSet& within, const LogScanOptions& scan,
                                     const RobustCertificateOptions& options) {
-  RobustCertificateOptions o = options;
-  o.maximize_decay = false;
-  ScaledGains g = gains;
   const std::optional<double> top = within.sup();
   const RobustEdge e = RobustCertifiedEdge(box, gains, scan.hi, top.value_or(0.0), options.margin);
   if (e.status == RobustEdge::Status::kFound) {
@@ -612,13 +644,7 @@ std::optional<IntervalSet> ByOneSdp(const RobustBox& box, const ScaledGains& gai
     out.evaluations = 1;
     const double tol = std::max(scan.relative_tolerance, 1e-6);
     const double cap = top.value_or(scan.hi);
-    auto exists = [&](double w) {
-      ++out.evaluations;
-      g.omega = w;
-      const RobustCertificate c = SearchCapped(box, ToPhysical(g), o);
-      out.undecided += c.status == RobustCertificate::Status::kUndecided;
-      return c.certified();
-    };
+    const CappedExistence exists{box, gains, options, out};
     double lo = std::min(e.omega, cap);
     bool open = e.reaches_range_end && !top;  // certified up to scan.hi, exact set open
     if (!open && !e.reaches_range_end) {
@@ -634,21 +660,46 @@ std::optional<IntervalSet> ByOneSdp(const RobustBox& box, const ScaledGains& gai
       }
       if (hi > 0.0) lo = BisectLog(exists, lo, hi, tol);
     }
-    // (0, lo] ∩ within: certified implies every vertex Hurwitz, so this lies in `within`.
-    for (const Interval& iv : within.intervals) {
-      if (iv.lo > lo && !open) break;
-      Interval c;
-      c.lo = iv.lo;
-      c.lo_at_range_start = iv.lo_at_range_start;
-      if (open)
-        c.hi = iv.hi;
-      else
-        c.hi = iv.hi ? std::min(*iv.hi, lo) : lo;
-      out.intervals.push_back(c);
-    }
+    AppendUpTo(within, lo, open, out);
     return out;
   }
   return std::nullopt;
+}
+
+// Every T_lo = 0 and no slope, coupled axes allowed: the ũ-decoupled certificate carries
+// over to every smaller ω (the lag term 2ω⁻¹Σ τ_i d_i E_ii of robust_certified_edge.cc is
+// ⪰ 0 for any diagonal D), so the set is (0, ω_c) — but λ·D is bilinear with more than one
+// lag weight, so ω_c comes from bisection with the existence test rather than one SDP.
+bool SetIsInterval(const RobustBox& box) {
+  return (box.T_lo.array() == 0.0).all() && box.friction_lo.isZero(0.0) &&
+         box.friction_hi.isZero(0.0) && box.compensation_lo.isZero(0.0) &&
+         box.compensation_hi.isZero(0.0);
+}
+
+// RobustCertifiedOmegaIntervals on such a box: (0, ω_c] ∩ within, ω_c bisected in log ω
+// between the first point of `within` and its top (2 + ~log2(ln(top/lo)/tol) tests).
+IntervalSet ByBisection(const RobustBox& box, const ScaledGains& gains, const IntervalSet& within,
+                        const LogScanOptions& scan, const RobustCertificateOptions& options) {
+  IntervalSet out;
+  out.range_lo = within.range_lo;
+  out.range_hi = within.range_hi;
+  if (within.empty()) return out;
+  const CappedExistence exists{box, gains, options, out};
+  const std::optional<double> top = within.sup();
+  const double a = std::max(scan.lo, within.intervals.front().lo);
+  const double b = top.value_or(scan.hi);
+  double end = 0.0;
+  bool open = false;
+  if (exists(b)) {
+    end = b;
+    open = !top;
+  } else if (a < b && exists(a)) {
+    end = BisectLog(exists, a, b, std::max(scan.relative_tolerance, 1e-6));
+  } else {
+    return out;
+  }
+  AppendUpTo(within, end, open, out);
+  return out;
 }
 
 }  // namespace
@@ -659,8 +710,11 @@ IntervalSet RobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGain
                                           const IntervalSet* certified_already) {
   if (std::string e = scan.Validate(); !e.empty()) throw std::invalid_argument(e);
   if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
-  if (!options.parameter_dependent && certified_already == nullptr && RobustOneSdpApplies(box))
-    if (std::optional<IntervalSet> r = ByOneSdp(box, gains, within, scan, options)) return *r;
+  if (!options.parameter_dependent && certified_already == nullptr) {
+    if (RobustOneSdpApplies(box))
+      if (std::optional<IntervalSet> r = ByOneSdp(box, gains, within, scan, options)) return *r;
+    if (SetIsInterval(box)) return ByBisection(box, gains, within, scan, options);
+  }
   return RobustCertifiedOmegaIntervalsByScan(box, gains, within, scan, options, certified_already);
 }
 
