@@ -63,6 +63,8 @@ set(ADRCERT_SLOW_TESTS
   Bounds.PredictionsHoldOverRandomCertifiedScenarios
   CertificateSearch.NeverCertifiesAnUnstableLoop
   CertifiedEdge.AgreesWithTheBisectionOnRandomPlants
+  CertifiedEdge.AnEndShortOfTheEdgeMovesUpToIt
+  RobustEdge.CoupledAxesBisectTheInterval
   ValueBound.SoundOverRandomFrictionScenarios
   SampledValueBound.SoundOverRandomSampledScenarios
   RobustCertificate.NeverCertifiesAFalseBox

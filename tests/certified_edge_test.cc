@@ -95,13 +95,37 @@ TEST(CertifiedEdge, OneCertificateCoversEveryOmegaBelowTheEdge) {
 TEST(CertifiedEdge, NearTheHurwitzBoundaryTheSetIsStillTheBisections) {
   // Observer K̄ = (3, 3, 8.99), 0.1 % inside the Hurwitz boundary K̄1K̄2 > K̄3: the barrier
   // stops far inside the edge while claiming its gap (ill-conditioned Newton systems); the
-  // existence test above the end catches it and the set is the bisection's.
+  // existence test above the end catches it, the end moves up to the edge and the set is the
+  // bisection's.
   const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
   ScaledGains g = BandwidthGains(1, 1.0, 0.1);
   g.k3[0] = 8.99;
   const Edges e = BothEdges(plant, g);
   ASSERT_GT(e.bisection, 0.0);
   EXPECT_NEAR(e.sdp / e.bisection, 1.0, 1e-7);
+}
+
+TEST(CertifiedEdge, AnEndShortOfTheEdgeMovesUpToIt) {
+  // Four coupled axes: the barrier's 300 steps end ~1e-7 inside the edge; the reported end
+  // is certified and the existence test finds none 1e-6 above it.
+  MatrixXd B(4, 4);
+  B << 1.0, 0.2, 0.0, 0.1, 0.2, 1.5, 0.1, 0.0, 0.0, 0.1, 0.8, 0.2, 0.1, 0.0, 0.2, 1.2;
+  const Plant plant = MakePlant(B, VectorXd::Constant(4, 0.1));
+  const ScaledGains g = BandwidthGains(4, 1.0, 0.1);
+  LogScanOptions scan;
+  scan.relative_tolerance = 1e-8;
+  const IntervalSet exact =
+      StableOmegaIntervals(plant, g, DisturbanceCompensation::kObserver, scan);
+  const IntervalSet set = OptimizedCertificateOmegaIntervals(plant, g, exact, scan);
+  ASSERT_TRUE(set.sup());
+  const CertifiedEdge raw = OptimizedCertifiedEdge(plant, g, scan.hi, *exact.sup());
+  ASSERT_EQ(raw.status, CertifiedEdge::Status::kFound);
+  EXPECT_GE(*set.sup(), raw.omega);
+  CertificateSearcher searcher(plant, g);
+  EXPECT_EQ(searcher.Exists(*set.sup()), Feasibility::kCertified);
+  EXPECT_NE(searcher.Exists(*set.sup() * (1.0 + 1e-6)), Feasibility::kCertified);
+  // The one-axis edge of the same gains (B0 = B: the axes decouple in modal coordinates).
+  EXPECT_NEAR(*set.sup() / 14.927760742, 1.0, 1e-7);
 }
 
 TEST(CertifiedEdge, AnEdgeBelowTheSearchedRangeIsNotReported) {

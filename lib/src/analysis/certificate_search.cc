@@ -399,21 +399,41 @@ IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledG
   // convergence test is not trusted alone: on ill-conditioned problems, e.g. gains near the
   // Hurwitz boundary, it can stop at a point far inside); if a certificate exists there,
   // the scan-and-bisection answers instead.
-  bool at_edge = e.status != CertifiedEdge::Status::kFound || e.reaches_range_end;
-  if (!at_edge) {
-    CertificateSearcher searcher(plant, gains, options);
-    ++out.evaluations;
-    at_edge = searcher.Exists(e.omega * (1.0 + 1e-7)) != Feasibility::kCertified;
-  }
-  if (!at_edge || e.status == CertifiedEdge::Status::kUndecided)
+  // Where it certifies (the barrier stopped short, e.g. n = 4 within its step budget), the
+  // end moves up by growing steps (1e-7, 1e-6, … relative) and is bisected to the scan's
+  // tolerance: the set is an interval, so this is its edge.
+  if (e.status == CertifiedEdge::Status::kUndecided)
     return OptimizedCertificateOmegaIntervalsByBisection(plant, gains, exact, scan, options);
+  double end = e.omega;
+  if (e.status == CertifiedEdge::Status::kFound && !e.reaches_range_end) {
+    CertificateSearcher searcher(plant, gains, options);
+    auto exists = [&](double w) {
+      ++out.evaluations;
+      const Feasibility f = searcher.Exists(w);
+      out.undecided += f == Feasibility::kUndecided;
+      return f == Feasibility::kCertified;
+    };
+    const double cap = top.value_or(scan.hi);
+    double step = 1e-7, hi = 0.0;
+    while (end < cap) {
+      const double x = std::min(end * (1.0 + step), cap);
+      if (!exists(x)) {
+        hi = x;
+        break;
+      }
+      end = x;
+      step *= 10.0;
+    }
+    if (hi > 0.0 && hi > end * (1.0 + 1e-7))
+      end = BisectLog(exists, end, hi, std::max(scan.relative_tolerance, 1e-9));
+  }
   // Below the searched range nothing is reported (as the scan would not).
-  if (e.status != CertifiedEdge::Status::kFound || e.omega < scan.lo) return out;
+  if (e.status != CertifiedEdge::Status::kFound || end < scan.lo) return out;
   // Every ω in (0, ω_c] is certified by the same P (certified_edge.cc), the ωT → 0 limit
   // included.
   Interval iv;
   iv.lo = 0.0;
-  if (!e.reaches_range_end) iv.hi = e.omega;
+  if (!e.reaches_range_end) iv.hi = end;
   out.intervals.push_back(iv);
   return out;
 }

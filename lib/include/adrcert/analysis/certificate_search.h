@@ -141,8 +141,10 @@ CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gain
 /// The ω where a block-diagonal certificate exists, for fixed κ, K̄ (gains.omega ignored):
 /// the interval (0, ω_c] of OptimizedCertifiedEdge (one SDP; its end verified), open at
 /// scan.hi when ω_c reaches it, empty when ω_c < scan.lo or none exists. The existence
-/// test at ω_c(1 + 1e-7) must not find a certificate; where it does, or where the SDP is
-/// undecided, the set is that of OptimizedCertificateOmegaIntervalsByBisection. `exact` (the exact
+/// test at ω_c(1 + 1e-7) must not find a certificate; where it does (the barrier stopped
+/// short), the end moves up by growing steps while it certifies and is bisected to
+/// max(scan.relative_tolerance, 1e-9) — the set is an interval. Where the SDP is undecided
+/// the set is that of OptimizedCertificateOmegaIntervalsByBisection. `exact` (the exact
 /// stable set) only sets the SDP's scaling; the certified set lies inside it by Lyapunov's theorem.
 /// Empty when B0 ≠ B.
 IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledGains& gains,
