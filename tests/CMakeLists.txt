@@ -65,6 +65,7 @@ set(ADRCERT_SLOW_TESTS
   CertifiedEdge.AgreesWithTheBisectionOnRandomPlants
   CertifiedEdge.AnEndShortOfTheEdgeMovesUpToIt
   RobustEdge.CoupledAxesBisectTheInterval
+  RobustEdge.AgreesWithTheScanOnRandomBoxes
   ValueBound.SoundOverRandomFrictionScenarios
   SampledValueBound.SoundOverRandomSampledScenarios
   RobustCertificate.NeverCertifiesAFalseBox
