@@ -178,6 +178,26 @@ TEST(RobustEdge, CoupledAxesBisectTheInterval) {
   EXPECT_GE(compared, 3);
 }
 
+// κ = 1e-4 (the end of the valid range), ω from 1e-6: the SDP is undecided, the robust exact
+// set splits into slivers below 7e-3 rad/s and the capped existence test misses certificates
+// at small ω, so the bisection cannot start; the scan answers (found while hardening: the
+// bisection alone reported an empty set).
+TEST(RobustEdge, WhereTheBisectionCannotStartTheScanAnswers) {
+  const RobustBox box =
+      LagBox(MatrixXd::Ones(1, 1), MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  const ScaledGains g = BandwidthGains(1, 1.0, 1e-4);
+  LogScanOptions scan;
+  scan.lo = 1e-6;
+  scan.hi = 1e9;
+  const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan);
+  scan.points_per_decade = 10;
+  const IntervalSet got = RobustCertifiedOmegaIntervals(box, g, ex, scan);
+  const IntervalSet by_scan = RobustCertifiedOmegaIntervalsByScan(box, g, ex, scan);
+  ASSERT_TRUE(got.sup() && by_scan.sup());
+  EXPECT_EQ(*got.sup(), *by_scan.sup());
+  EXPECT_NEAR(*got.sup(), 1.44, 0.01);
+}
+
 // The edge's P, carried to ω = f·ω_c in the ω-free coordinates, passes the independent
 // verification at every vertex for f from 1 down to 1e-6 (the interval claim), and no
 // certificate exists at ω_c(1 + 1e-4).

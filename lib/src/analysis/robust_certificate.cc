@@ -678,8 +678,12 @@ bool SetIsInterval(const RobustBox& box) {
 
 // RobustCertifiedOmegaIntervals on such a box: (0, ω_c] ∩ within, ω_c bisected in log ω
 // between the first point of `within` and its top (2 + ~log2(ln(top/lo)/tol) tests).
-IntervalSet ByBisection(const RobustBox& box, const ScaledGains& gains, const IntervalSet& within,
-                        const LogScanOptions& scan, const RobustCertificateOptions& options) {
+// std::nullopt when the test does not certify that first point: the capped SDP can miss a
+// certificate at small ω (e.g. κ = 1e-4, where `within` also splits into slivers), and the
+// scan then looks for certified points above it.
+std::optional<IntervalSet> ByBisection(const RobustBox& box, const ScaledGains& gains,
+                                       const IntervalSet& within, const LogScanOptions& scan,
+                                       const RobustCertificateOptions& options) {
   IntervalSet out;
   out.range_lo = within.range_lo;
   out.range_hi = within.range_hi;
@@ -696,7 +700,7 @@ IntervalSet ByBisection(const RobustBox& box, const ScaledGains& gains, const In
   } else if (a < b && exists(a)) {
     end = BisectLog(exists, a, b, std::max(scan.relative_tolerance, 1e-6));
   } else {
-    return out;
+    return std::nullopt;
   }
   AppendUpTo(within, end, open, out);
   return out;
@@ -713,7 +717,8 @@ IntervalSet RobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGain
   if (!options.parameter_dependent && certified_already == nullptr) {
     if (RobustOneSdpApplies(box))
       if (std::optional<IntervalSet> r = ByOneSdp(box, gains, within, scan, options)) return *r;
-    if (SetIsInterval(box)) return ByBisection(box, gains, within, scan, options);
+    if (SetIsInterval(box))
+      if (std::optional<IntervalSet> r = ByBisection(box, gains, within, scan, options)) return *r;
   }
   return RobustCertifiedOmegaIntervalsByScan(box, gains, within, scan, options, certified_already);
 }

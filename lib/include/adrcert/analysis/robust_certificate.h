@@ -149,12 +149,12 @@ Eigen::MatrixXd RobustEdgeCertificateAt(const RobustEdge& e, double omega);
 /// verified point, which the barrier leaves up to ~1e-4 short of the edge. Where every
 /// T_lo = 0 and there is no slope but the axes are coupled (or the SDP is empty or
 /// undecided), the set is still (0, ω_c) (the lag term is ⪰ 0 for any diagonal ũ block) and
-/// ω_c is bisected with the existence test over `within`. Otherwise: a scan at `scan`'s
-/// density. Ends to max(scan.relative_tolerance, 1e-6); undecided points count as not
-/// certified (IntervalSet::undecided).
-/// `certified_already` (optional): ω inside one of its intervals count as certified without
-/// a solve — for the parameter-dependent row, the common-V set (a common V is the
-/// parameter-dependent V with P1 = 0, already verified).
+/// ω_c is bisected with the existence test over `within` (where that test certifies the
+/// first point of `within`: the capped SDP can miss certificates at small ω). Otherwise: a
+/// scan at `scan`'s density. Ends to max(scan.relative_tolerance, 1e-6); undecided points count as
+/// not certified (IntervalSet::undecided). `certified_already` (optional): ω inside one of its
+/// intervals count as certified without a solve — for the parameter-dependent row, the common-V set
+/// (a common V is the parameter-dependent V with P1 = 0, already verified).
 IntervalSet RobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
                                           const IntervalSet& within, const LogScanOptions& scan,
                                           const RobustCertificateOptions& options = {},
