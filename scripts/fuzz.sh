@@ -11,7 +11,9 @@ seconds="${1:-60}"
 case "$seconds" in ''|*[!0-9]*) echo "usage: bash scripts/fuzz.sh [SECONDS]" >&2; exit 2 ;; esac
 # shellcheck source=scripts/ensure_packages.sh
 source scripts/ensure_packages.sh
-ensure_packages clang-16 libfuzzer-16-dev cmake make libeigen3-dev libnlopt-dev \
+# libclang-rt-16-dev: the ASan/UBSan runtimes (only recommended by clang-16, so a minimal
+# install lacks them and the link fails with "cannot find libclang_rt.asan").
+ensure_packages clang-16 libfuzzer-16-dev libclang-rt-16-dev cmake make libeigen3-dev libnlopt-dev \
   libnlopt-cxx-dev nlohmann-json3-dev libboost-dev libdsdp-dev liblapack-dev libblas-dev
 
 jobs="$(nproc 2>/dev/null || echo 2)"
