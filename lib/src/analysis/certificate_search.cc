@@ -413,19 +413,8 @@ IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledG
       out.undecided += f == Feasibility::kUndecided;
       return f == Feasibility::kCertified;
     };
-    const double cap = top.value_or(scan.hi);
-    double step = 1e-7, hi = 0.0;
-    while (end < cap) {
-      const double x = std::min(end * (1.0 + step), cap);
-      if (!exists(x)) {
-        hi = x;
-        break;
-      }
-      end = x;
-      step *= 10.0;
-    }
-    if (hi > 0.0 && hi > end * (1.0 + 1e-7))
-      end = BisectLog(exists, end, hi, std::max(scan.relative_tolerance, 1e-9));
+    end = ExtendUpLog(exists, end, top.value_or(scan.hi), 1e-7,
+                      std::max(scan.relative_tolerance, 1e-9));
   }
   // Below the searched range nothing is reported (as the scan would not).
   if (e.status != CertifiedEdge::Status::kFound || end < scan.lo) return out;

@@ -647,19 +647,7 @@ std::optional<IntervalSet> ByOneSdp(const RobustBox& box, const ScaledGains& gai
     const CappedExistence exists{box, gains, options, out};
     double lo = std::min(e.omega, cap);
     bool open = e.reaches_range_end && !top;  // certified up to scan.hi, exact set open
-    if (!open && !e.reaches_range_end) {
-      double step = tol, hi = 0.0;
-      while (lo < cap) {
-        const double x = std::min(lo * (1.0 + step), cap);
-        if (!exists(x)) {
-          hi = x;
-          break;
-        }
-        lo = x;
-        step *= 10.0;
-      }
-      if (hi > 0.0) lo = BisectLog(exists, lo, hi, tol);
-    }
+    if (!open && !e.reaches_range_end) lo = ExtendUpLog(exists, lo, cap, tol, tol);
     AppendUpTo(within, lo, open, out);
     return out;
   }

@@ -50,6 +50,22 @@ double BisectLog(const std::function<bool(double)>& pred, double lo, double hi, 
   return Boundary(pred, lo, hi, true, tol, evals);
 }
 
+double ExtendUpLog(const std::function<bool(double)>& pred, double lo, double cap,
+                   double first_step, double tol) {
+  double step = first_step, hi = 0.0;
+  while (lo < cap) {
+    const double x = std::min(lo * (1.0 + step), cap);
+    if (!pred(x)) {
+      hi = x;
+      break;
+    }
+    lo = x;
+    step *= 10.0;
+  }
+  if (hi > 0.0 && hi > lo * (1.0 + first_step)) lo = BisectLog(pred, lo, hi, tol);
+  return lo;
+}
+
 IntervalSet FindIntervalsLog(const std::function<bool(double)>& pred, const LogScanOptions& opt) {
   if (const std::string err = opt.Validate(); !err.empty()) throw std::invalid_argument(err);
   IntervalSet out;

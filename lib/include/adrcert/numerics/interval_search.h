@@ -92,4 +92,11 @@ IntervalSet FindIntervalsWithin(const IntervalSet& within, const LogScanOptions&
 /// by bisection in log space to relative tolerance tol.
 double BisectLog(const std::function<bool(double)>& pred, double lo, double hi, double tol);
 
+/// The end of a set known to be an interval (0, e] from a point lo inside it: steps up by
+/// factors 1 + first_step·10^k (capped at cap) while pred holds, then bisects the last
+/// bracket in log space to tol when it is wider than the first step. Returns the last point
+/// where pred held (lo when the first step already fails).
+double ExtendUpLog(const std::function<bool(double)>& pred, double lo, double cap,
+                   double first_step, double tol);
+
 }  // namespace adrcert
