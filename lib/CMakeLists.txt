@@ -37,6 +37,7 @@ add_library(adrcert
   src/numerics/run_control.cc
   src/numerics/dsdp_lmi.cc
   src/numerics/lmi_barrier.cc
+  src/numerics/kyp.cc
   # analysis: exact stability, certificates, bounds
   src/analysis/error_dynamics.cc
   src/analysis/interconnection.cc

@@ -19,6 +19,7 @@ add_executable(adrcert_tests
   certificate_search_test.cc
   certified_edge_test.cc
   robust_edge_test.cc
+  kyp_test.cc
   region_map_test.cc
   csdp_crosscheck_test.cc
   trajectory_test.cc
@@ -37,7 +38,8 @@ add_executable(adrcert_tests
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main
   nlohmann_json::nlohmann_json adrcert_warnings ${CSDP_LIBRARY} LAPACK::LAPACK)
-target_include_directories(adrcert_tests PRIVATE ${CSDP_INCLUDE_DIR})
+# lib/src: kyp_test.cc reads an internal header (numerics/kyp.h).
+target_include_directories(adrcert_tests PRIVATE ${CSDP_INCLUDE_DIR} ${PROJECT_SOURCE_DIR}/lib/src)
 target_compile_definitions(adrcert_tests PRIVATE
   ADRCERT_CLI_PATH="$<TARGET_FILE:adrcert_cli>"
   ADRCERT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

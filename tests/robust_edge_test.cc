@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/robust_certificate.h"
@@ -280,6 +281,68 @@ TEST(RobustEdge, CertifyTakesTheEdgeWhereTheCappedSdpFindsNone) {
   const IntervalSet rc = RobustCertifiedOmegaIntervals(box, g, ex, scan);
   ASSERT_TRUE(rc.sup());
   EXPECT_NEAR(*rc.sup() / e.omega, 1.0, 2e-4);
+}
+
+// One vertex per axis (no s range): λ* from the KYP frequency condition. The verified end and
+// the witness bound omega_upper bracket ω_c (to 1e-6 on most: then the bandwidth set needs no
+// existence test; else the test closes the gap inside the bracket); the plain SDP's verified
+// end (another construction) is never above omega_upper, and the capped existence test finds
+// no certificate just above it. Paper plant (κ = 0.01, 0.1, 1; w_c off), random n = 1 (B_model ≠
+// B_ref on some) and decoupled n = 2.
+TEST(RobustEdge, FrequencyConditionBracketsTheEdge) {
+  std::vector<Case> cases;
+  const RobustBox paper =
+      LagBox(MatrixXd::Ones(1, 1), MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  for (double k : {0.01, 0.1, 1.0}) cases.push_back({paper, BandwidthGains(1, 1.0, k)});
+  cases.push_back(cases.front());
+  cases.back().box.w_c = DisturbanceCompensation::kOff;
+  std::mt19937 rng(1306);
+  for (int trial = 0; trial < 10; ++trial) {
+    Case c = RandomSlopeFreeCase(rng, trial);
+    const double s = Uniform(rng, 0.7, 1.4);
+    c.box.s_lo.setConstant(s);
+    c.box.s_hi.setConstant(s);
+    cases.push_back(c);
+  }
+  int closed = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Case& c = cases[i];
+    const double hi = ScanFor(c.box).hi;
+    const RobustEdge e = RobustCertifiedEdge(c.box, c.gains, hi, hi);  // as the set calls it
+    ASSERT_EQ(e.status, RobustEdge::Status::kFound) << i;
+    EXPECT_EQ(e.frequency_axes, c.box.n()) << i;
+    if (e.reaches_range_end) continue;
+    ASSERT_TRUE(std::isfinite(e.omega_upper)) << i;
+    EXPECT_LE(e.omega, e.omega_upper) << i;
+    EXPECT_LE(e.omega_upper, e.omega * (1.0 + 1e-5)) << i;
+    const RobustEdge sdp = RobustCertifiedEdge(
+        c.box, c.gains, hi, 0.0, kDefaultPositiveDefiniteMargin, RobustEdgeMethod::kSdp);
+    ASSERT_EQ(sdp.status, RobustEdge::Status::kFound) << i;
+    EXPECT_EQ(sdp.frequency_axes, 0) << i;
+    EXPECT_LE(sdp.omega, e.omega_upper * (1.0 + 1e-12)) << i;
+    EXPECT_GE(sdp.omega, e.omega_upper * (1.0 - 1e-4)) << i;
+    ScaledGains above = c.gains;
+    above.omega = e.omega_upper * (1.0 + 1e-6);
+    RobustCertificateOptions o;
+    o.maximize_decay = false;
+    EXPECT_FALSE(SearchRobustCertificate(c.box, ToPhysical(above), o).certified()) << i;
+    LogScanOptions scan = ScanFor(c.box);
+    IntervalSet within;
+    within.range_lo = scan.lo;
+    within.range_hi = scan.hi;
+    within.intervals.push_back(Interval{});  // (0, hi]: everything stable
+    within.intervals.back().hi = hi;
+    const IntervalSet set = RobustCertifiedOmegaIntervals(c.box, c.gains, within, scan);
+    ASSERT_TRUE(set.sup()) << i;
+    EXPECT_GE(*set.sup(), e.omega) << i;
+    EXPECT_LE(*set.sup(), e.omega_upper) << i;
+    if (e.omega_upper <= e.omega * (1.0 + 1e-6)) {  // closed: the edge alone, no existence test
+      EXPECT_EQ(*set.sup(), e.omega) << i;
+      EXPECT_EQ(set.evaluations, 1) << i;
+      ++closed;
+    }
+  }
+  EXPECT_GE(closed, 10);
 }
 
 TEST(RobustEdge, AppliesOnlyWhereTheScalingHolds) {

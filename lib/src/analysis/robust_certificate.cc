@@ -647,7 +647,10 @@ std::optional<IntervalSet> ByOneSdp(const RobustBox& box, const ScaledGains& gai
     const CappedExistence exists{box, gains, options, out};
     double lo = std::min(e.omega, cap);
     bool open = e.reaches_range_end && !top;  // certified up to scan.hi, exact set open
-    if (!open && !e.reaches_range_end) lo = ExtendUpLog(exists, lo, cap, tol, tol);
+    // The KYP witness bounds ω_c from above: no test is needed when it is within tol.
+    const bool closed = e.omega_upper <= lo * (1.0 + tol);
+    if (!open && !e.reaches_range_end && !closed)
+      lo = ExtendUpLog(exists, lo, std::min(cap, e.omega_upper), tol, tol);
     AppendUpTo(within, lo, open, out);
     return out;
   }

@@ -35,6 +35,26 @@
 // every vertex block is re-verified by CheckPositiveDefinite with the margin (backing off by
 // growing factors where it is too close to call), so the reported end is a verified certificate
 // and, by the argument above, so is every smaller ω.
+//
+// One vertex per axis (no s range: the default box of a scenario): λ* in closed form. Write Â =
+// [A11 b; cᵀ a22] (ũ last). With P̂ = blkdiag(P5, 1) the condition reads
+//   [ A11ᵀP5 + P5A11   P5b + c ]
+//   [ (P5b + c)ᵀ      −r      ]  ≺ 0,   r = 2(λτ − a22),
+// the KYP form of numerics/kyp.h: with A11 (the lag-free loop) Hurwitz a P5 exists, and is
+// ≻ 0, iff 2 Re H(jν) < r for all ν ∈ ℝ ∪ {∞}, H(s) = cᵀ(sI − A11)⁻¹b. So
+//   λ* = (a22 + max(0, sup_ν Re H(jν)))/τ,   ω_c = 1/λ*,
+// exactly (the lossless S-procedure of one scalar block). The supremum comes from the
+// level-set iteration. The other side is proved by the witness ν* of the supremum: at
+// λ = (a22 + Re H(jν*))/τ the vector [(jν*I − A11)⁻¹b; 1] makes the quadratic form above ≥ 0
+// for every P5, so no certificate exists at ω > 1/λ (RobustEdge::omega_upper, up to the
+// round-off of one complex solve). A certificate with the verification margin still needs
+// the SDP: the Riccati solutions of the KYP lemma are extreme points of the feasible set (the
+// matrix above is then rank one plus qI, and q ≤ slack/max|x(jν)|² is tiny near λ*), so
+// their margin is far below the slack. But the SDP starts from the Riccati solution at
+// λ ≈ λ*(1 + 1e-4 … 1e-1) (instead of its Lyapunov start, often decades above), runs with
+// 1.5× the verification margin instead of 3×, and stops once ρ ≤ ρ*(1 + 5e-7): its
+// verified end and omega_upper then bracket ω_c to 1e-6 and the existence test is not run
+// (RobustCertifiedOmegaIntervals).
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -45,6 +65,7 @@
 #include <string>
 #include <vector>
 
+#include "../numerics/kyp.h"
 #include "../numerics/lmi_barrier.h"
 #include "adrcert/analysis/robust_certificate.h"
 #include "adrcert/numerics/lyapunov.h"
@@ -78,16 +99,88 @@ struct AxisEdge {
   int steps = 0;
 };
 
-// One axis: the vertex matrices Â_v (ω-free, ũ diagonal without the lag) and τ.
-AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0, double rho_min) {
-  AxisEdge out;
-  const double eps = 3.0 * kDefaultPositiveDefiniteMargin;
+// The mean of the vertices' Â at ω0, lag included.
+MatrixXd CentreOf(const std::vector<MatrixXd>& Ahat, double tau, double omega0) {
   MatrixXd centre = MatrixXd::Zero(kN, kN);
   for (const MatrixXd& A : Ahat) centre += A / static_cast<double>(Ahat.size());
-  centre(kU, kU) -= tau / omega0;  // balance the loop at ω0, lag included
+  centre(kU, kU) -= tau / omega0;
+  return centre;
+}
+
+// Diagonal balancing of `centre`: coordinates y = C x̂, C = diag(c).
+VectorXd BalancingOf(const MatrixXd& centre) {
   VectorXd d;
-  Balance(centre, &d);  // D⁻¹ centre D: coordinates y = D⁻¹ x̂
-  VectorXd c = d.cwiseInverse();
+  Balance(centre, &d);  // D⁻¹ centre D
+  return d.cwiseInverse();
+}
+
+// What the KYP condition says of one vertex (the comment at the top), in ρ = ω0·λ.
+struct FrequencyEdge {
+  bool ok = false;     // A11 Hurwitz and the level-set iteration settled
+  double rho_c = 0.0;  // ω0·λ*: no certificate at ρ < rho_c (0: λ* ≤ 0, no bound)
+  bool has_start = false;
+  MatrixXd P5y;          // a Riccati solution in the coordinates of BalancingOf(CentreOf(·)),
+  double rho_start = 0;  // strictly feasible at ρ = rho_start with 10× the margin
+};
+
+FrequencyEdge EdgeByFrequency(const MatrixXd& Ahat, double tau, double omega0, double rho_min) {
+  FrequencyEdge out;
+  const VectorXd c = BalancingOf(CentreOf({Ahat}, tau, omega0));
+  const MatrixXd Ay = c.asDiagonal() * Ahat * c.cwiseInverse().asDiagonal();
+  const MatrixXd A11 = Ay.topLeftCorner(kU, kU);
+  const VectorXd b = Ay.col(kU).head(kU), cv = Ay.row(kU).head(kU).transpose();
+  const double a22 = Ay(kU, kU);
+  const internal::RealPartPeak peak = internal::SupRealPart(A11, b, cv);
+  if (!peak.ok) return out;
+  out.ok = true;
+  const double gamma = std::max(peak.value, 0.0);  // sup over ν ∈ ℝ ∪ {∞} (H(j∞) = 0)
+  const double lambda_c = (a22 + gamma) / tau;
+  if (lambda_c > 0.0) out.rho_c = omega0 * lambda_c;
+  // A start for the SDP: the Riccati solution at λ = λ* + δ·scale for the smallest δ in
+  // 1e-4 … 1e-1 where it passes 10× the verification margin in the SDP's coordinates
+  // (Riccati solutions are extreme points of the feasible set: their margin is far below δ).
+  const double lambda_min = rho_min / omega0;
+  const double scale = std::max(std::abs(lambda_c), (std::abs(a22) + gamma) / tau);
+  const double gain2 = internal::PeakGainSquared(A11, b);
+  if (!(scale > 0.0) || !std::isfinite(scale) || !(gain2 > 0.0) || !std::isfinite(gain2))
+    return out;
+  MatrixXd E = MatrixXd::Zero(kN, kN);
+  E(kU, kU) = 1.0;
+  for (double delta = 1e-4; delta <= 0.11; delta *= 10.0) {
+    const double lambda = std::max(lambda_c + delta * scale, lambda_min);
+    const double slack = tau * (lambda - lambda_c);  // r/2 − sup Re H
+    const double r = 2.0 * (lambda * tau - a22);
+    // q|x(jν)|² ≤ slack/2 < r/2 − Re H(jν) on the grid: the Riccati equation stays solvable.
+    const std::optional<MatrixXd> P5 =
+        internal::KypRiccati(A11, b, cv, r, 0.5 * slack / gain2 * MatrixXd::Identity(kU, kU));
+    if (!P5) continue;
+    MatrixXd Py = MatrixXd::Zero(kN, kN);
+    Py.topLeftCorner(kU, kU) = *P5;
+    Py(kU, kU) = 1.0;
+    const MatrixXd M = -(Ay.transpose() * Py + Py * Ay) + 2.0 * lambda * tau * E;
+    const double m = 10.0 * kDefaultPositiveDefiniteMargin;
+    if (!CheckPositiveDefinite(Py, m).positive_definite ||
+        !CheckPositiveDefinite(M, m).positive_definite)
+      continue;
+    out.has_start = true;
+    out.P5y = *P5;
+    out.rho_start = omega0 * lambda;
+    return out;
+  }
+  return out;
+}
+
+// One axis: the vertex matrices Â_v (ω-free, ũ diagonal without the lag) and τ.
+// With `kyp` (one vertex): started from its Riccati solution and stopped within 5e-7 of its
+// λ*, with 1.5× the verification margin (its witness closes the end: no existence test
+// follows); else 3× the margin from the Lyapunov start below.
+AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0, double rho_min,
+                   const FrequencyEdge* kyp = nullptr) {
+  AxisEdge out;
+  const bool warm = kyp != nullptr && kyp->has_start;
+  const double eps = (kyp != nullptr ? 1.5 : 3.0) * kDefaultPositiveDefiniteMargin;
+  const MatrixXd centre = CentreOf(Ahat, tau, omega0);
+  VectorXd c = BalancingOf(centre);
   std::vector<std::pair<int, int>> vars;
   for (int i = 0; i < kU; ++i)
     for (int j = i; j < kU; ++j) vars.emplace_back(i, j);
@@ -146,12 +239,16 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
   double rho = std::max(1.0, 2.0 * rho_min);
   {
     const MatrixXd Ac = c.asDiagonal() * centre * c.cwiseInverse().asDiagonal();
-    try {
-      const MatrixXd X =
-          SolveContinuousLyapunov(Ac.topLeftCorner(kU, kU), MatrixXd::Identity(kU, kU)).P;
-      if (X.allFinite() && Eigen::LLT<MatrixXd>(X).info() == Eigen::Success) P5 = X;
-    } catch (const std::invalid_argument&) {
-      // no unique Lyapunov solution: start from I (phase one decides)
+    if (warm) {
+      P5 = kyp->P5y;
+    } else {
+      try {
+        const MatrixXd X =
+            SolveContinuousLyapunov(Ac.topLeftCorner(kU, kU), MatrixXd::Identity(kU, kU)).P;
+        if (X.allFinite() && Eigen::LLT<MatrixXd>(X).info() == Eigen::Success) P5 = X;
+      } catch (const std::invalid_argument&) {
+        // no unique Lyapunov solution: start from I (phase one decides)
+      }
     }
     // Unit diagonal in the start: y = C x̂ with C_i = c_i/√(P5_ii) on the P5 block.
     for (int i = 0; i < kU; ++i) {
@@ -185,14 +282,20 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
       const double b = std::ldexp(1.0, k), need = need_of(b);
       if (need < best) best = need, beta = b;
     }
-    if (std::isfinite(best)) {
+    if (warm) {
+      rho = kyp->rho_start;
+    } else if (std::isfinite(best)) {
       P5 *= beta;
       rho = std::max({2.0 * best, best + 1.0, 2.0 * rho_min});
     }
   }
+  const double rho_stop =
+      kyp != nullptr && kyp->rho_c > rho_min * (1.0 + 1e-6) ? kyp->rho_c * (1.0 + 5e-7) : 0.0;
+  const auto stop = [rho_stop](const VectorXd& y) { return y[kM] <= rho_stop; };
   const internal::LmiSolution sol =
       internal::SolveLmi(Build(c), ToY(P5, rho), 1e-8, /*objective_floor=*/rho_min,
-                         /*max_newton_steps=*/200, {}, /*centering_decrement=*/1e-6);
+                         /*max_newton_steps=*/200, stop, /*centering_decrement=*/1e-6,
+                         warm ? kyp->rho_start - kyp->rho_c : 0.0);
   out.steps = sol.newton_steps;
   if (!sol.feasible) {
     out.status = sol.converged ? RobustEdge::Status::kEmpty : RobustEdge::Status::kUndecided;
@@ -250,7 +353,7 @@ std::string_view ToString(RobustEdge::Status s) {
 }
 
 RobustEdge RobustCertifiedEdge(const RobustBox& box, const ScaledGains& gains, double omega_hi,
-                               double omega_ref, double margin) {
+                               double omega_ref, double margin, RobustEdgeMethod method) {
   ValidateRobustBox(box);
   internal::CheckGainsMatchPlant(gains.n(), box.n());
   internal::CheckPositive(omega_hi, "omega_hi");
@@ -282,7 +385,15 @@ RobustEdge RobustCertifiedEdge(const RobustBox& box, const ScaledGains& gains, d
       A(kU, kU) += v.tau[0] / omega0;
       Ahat.push_back(std::move(A));
     }
-    const AxisEdge e = SolveAxis(Ahat, tau, omega0, rho_min);
+    FrequencyEdge f;
+    if (Ahat.size() == 1 && method == RobustEdgeMethod::kAuto) {
+      f = EdgeByFrequency(Ahat[0], tau, omega0, rho_min);
+      if (f.ok) {
+        ++out.frequency_axes;
+        if (f.rho_c > 0.0) out.omega_upper = std::min(out.omega_upper, omega0 / f.rho_c);
+      }
+    }
+    const AxisEdge e = SolveAxis(Ahat, tau, omega0, rho_min, f.ok ? &f : nullptr);
     out.newton_steps += e.steps;
     if (e.status != RobustEdge::Status::kFound) {
       out.status = e.status;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <type_traits>
+#include <vector>
 
 #include "adrcert/numerics/damped_newton.h"
 
@@ -15,6 +17,22 @@ using Eigen::VectorXd;
 
 namespace {
 
+// The blocks with their Fk stacked once: column k of Fm is vec(F_bk) (N² × K), so that
+// F_b(y) = F_b0 + mat(Fm·y) is one matrix-vector product.
+struct Prepared {
+  const LmiProblem& p;
+  std::vector<MatrixXd> Fm;
+  explicit Prepared(const LmiProblem& problem) : p(problem) {
+    for (const AffineLmiBlock& b : p.blocks) {
+      const Eigen::Index n = b.F0.rows();
+      MatrixXd m(n * n, static_cast<Eigen::Index>(b.Fk.size()));
+      for (std::size_t k = 0; k < b.Fk.size(); ++k)
+        m.col(static_cast<Eigen::Index>(k)) = b.Fk[k].reshaped();
+      Fm.push_back(std::move(m));
+    }
+  }
+};
+
 MatrixXd Assemble(const AffineLmiBlock& b, const VectorXd& y) {
   MatrixXd F = b.F0;
   for (std::size_t k = 0; k < b.Fk.size(); ++k)
@@ -23,30 +41,54 @@ MatrixXd Assemble(const AffineLmiBlock& b, const VectorXd& y) {
   return 0.5 * (F + F.transpose());
 }
 
+// F_b(y) (its lower triangle is what the Cholesky factorizations read).
+void Assemble(const Prepared& q, std::size_t b, const VectorXd& y, MatrixXd& F) {
+  F = q.p.blocks[b].F0;
+  F.reshaped().noalias() += q.Fm[b] * y;
+  F = 0.5 * (F + F.transpose()).eval();
+}
+
 // −Σ log det F_b(y), empty outside the domain.
-std::optional<double> Barrier(const LmiProblem& p, const VectorXd& y) {
+template <class Problem>
+std::optional<double> Barrier(const Problem& p, const VectorXd& y) {
   double sum = 0.0;
-  for (const AffineLmiBlock& b : p.blocks) {
-    Eigen::LLT<MatrixXd> llt(Assemble(b, y));
+  MatrixXd F;
+  std::size_t blocks = 0;
+  if constexpr (std::is_same_v<Problem, Prepared>) {
+    blocks = p.p.blocks.size();
+  } else {
+    blocks = p.blocks.size();
+  }
+  for (std::size_t i = 0; i < blocks; ++i) {
+    if constexpr (std::is_same_v<Problem, Prepared>) {
+      Assemble(p, i, y, F);
+    } else {
+      F = Assemble(p.blocks[i], y);
+    }
+    Eigen::LLT<Eigen::Ref<MatrixXd>> llt(F);
     if (llt.info() != Eigen::Success) return std::nullopt;
     const auto d = llt.matrixLLT().diagonal();
-    for (Eigen::Index i = 0; i < d.size(); ++i) {
-      if (!(d[i] > 0.0) || !std::isfinite(d[i])) return std::nullopt;
-      sum -= 2.0 * std::log(d[i]);
+    for (Eigen::Index j = 0; j < d.size(); ++j) {
+      if (!(d[j] > 0.0) || !std::isfinite(d[j])) return std::nullopt;
+      sum -= 2.0 * std::log(d[j]);
     }
   }
   return sum;
 }
 
 // Gradient and Hessian of −Σ log det F_b at y (W_bk = L⁻¹ F_bk L⁻ᵀ: g_k = −Σ tr W_bk,
-// H_kl = Σ ⟨W_bk, W_bl⟩).
-bool Derivatives(const LmiProblem& p, const VectorXd& y, VectorXd& g, MatrixXd& H) {
+// H_kl = Σ ⟨W_bk, W_bl⟩). Dense blocks: all W_bk from two triangular solves with the
+// stacked [F_b1 … F_bK] (W_bk is symmetric: L⁻¹(L⁻¹F_bk)ᵀ), H from one Gram product.
+bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H) {
+  const LmiProblem& p = q.p;
   const Eigen::Index K = y.size();
   g = VectorXd::Zero(K);
   H = MatrixXd::Zero(K, K);
-  std::vector<MatrixXd> W(static_cast<std::size_t>(K));
-  for (const AffineLmiBlock& b : p.blocks) {
-    Eigen::LLT<MatrixXd> llt(Assemble(b, y));
+  MatrixXd F, X, Xt;
+  for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
+    const AffineLmiBlock& b = p.blocks[bi];
+    Assemble(q, bi, y, F);
+    Eigen::LLT<Eigen::Ref<MatrixXd>> llt(F);
     if (llt.info() != Eigen::Success) return false;
     const auto L = llt.matrixL();
     if (static_cast<Eigen::Index>(b.terms.size()) == K) {
@@ -68,18 +110,16 @@ bool Derivatives(const LmiProblem& p, const VectorXd& y, VectorXd& g, MatrixXd& 
       }
       continue;
     }
-    for (Eigen::Index k = 0; k < K; ++k) {
-      MatrixXd X = L.solve(b.Fk[static_cast<std::size_t>(k)]);
-      W[static_cast<std::size_t>(k)] = L.solve(X.transpose());
-      g[k] -= W[static_cast<std::size_t>(k)].trace();
-    }
+    const Eigen::Index n = F.rows();
+    X = q.Fm[bi].reshaped(n, n * K);  // [F_b1 … F_bK]
+    L.solveInPlace(X);                // [L⁻¹F_b1 …]
+    Xt.resize(n, n * K);
     for (Eigen::Index k = 0; k < K; ++k)
-      for (Eigen::Index l = k; l < K; ++l) {
-        const double v =
-            W[static_cast<std::size_t>(k)].cwiseProduct(W[static_cast<std::size_t>(l)]).sum();
-        H(k, l) += v;
-        if (l != k) H(l, k) += v;
-      }
+      Xt.middleCols(k * n, n) = X.middleCols(k * n, n).transpose();
+    L.solveInPlace(Xt);  // [W_b1 … W_bK]
+    const auto Wm = Xt.reshaped(n * n, K);
+    H.noalias() += Wm.transpose().lazyProduct(Wm);  // small: no GEMM packing
+    for (Eigen::Index k = 0; k < K; ++k) g[k] -= Xt.middleCols(k * n, n).trace();
   }
   return true;
 }
@@ -95,6 +135,7 @@ template <class Gap, class Stop>
 double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, int max_steps,
                   int& steps, bool& converged, Stop stop, double centering_decrement = 1e-9) {
   const double total = TotalSize(p);
+  const Prepared q(p);
   converged = false;
   VectorXd g;
   MatrixXd H;
@@ -103,10 +144,10 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
     // decrement was below 1e-3 (the gap bound m/t holds up to a factor 1 + O(λ)).
     bool centered = false;
     for (int it = 0; it < 60 && steps < max_steps; ++it) {
-      if (!Derivatives(p, y, g, H)) return t;
+      if (!Derivatives(q, y, g, H)) return t;
       const VectorXd grad = t * p.c + g;
       const auto phi = [&](const VectorXd& x) -> std::optional<double> {
-        const auto b = Barrier(p, x);
+        const auto b = Barrier(q, x);
         if (!b) return std::nullopt;
         return -(t * p.c.dot(x) + *b);
       };
@@ -135,7 +176,8 @@ bool LmiStrictlyFeasible(const LmiProblem& p, const VectorXd& y) {
 
 LmiSolution SolveLmi(const LmiProblem& p, const VectorXd& y0, double relative_gap,
                      double objective_floor, int max_newton_steps,
-                     const std::function<bool(const VectorXd&)>& stop, double centering_decrement) {
+                     const std::function<bool(const VectorXd&)>& stop, double centering_decrement,
+                     double initial_gap) {
   LmiSolution out;
   const Eigen::Index K = p.c.size();
   VectorXd y = y0;
@@ -188,7 +230,9 @@ LmiSolution SolveLmi(const LmiProblem& p, const VectorXd& y0, double relative_ga
     return out;
   }
   const double floor = objective_floor;
-  const double t0 = TotalSize(p) / std::max({std::abs(p.c.dot(y)), floor, 1e-300});
+  const double t0 = initial_gap > 0.0
+                        ? TotalSize(p) / initial_gap
+                        : TotalSize(p) / std::max({std::abs(p.c.dot(y)), floor, 1e-300});
   bool stopped = false;
   const double t_end = PathFollow(
       p, y, t0,

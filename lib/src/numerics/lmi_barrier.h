@@ -55,11 +55,13 @@ struct LmiSolution {
 /// the first iterate it accepts (LmiSolution::stopped). `centering_decrement`: each
 /// centering ends at Newton decrement λ² below it (a point counts as central, for the gap
 /// bounds, at λ² < 1e-3; a looser value saves Newton steps when only a sign is wanted).
+/// `initial_gap` (> 0): y0 is known to lie within about that of the optimum in cᵀy, and the
+/// path starts at t = m/initial_gap instead of m/|cᵀy0| (a warm start is not thrown back).
 LmiSolution SolveLmi(const LmiProblem& problem, const Eigen::VectorXd& y0,
                      double relative_gap = 1e-7, double objective_floor = 0.0,
                      int max_newton_steps = 400,
                      const std::function<bool(const Eigen::VectorXd&)>& stop = {},
-                     double centering_decrement = 1e-9);
+                     double centering_decrement = 1e-9, double initial_gap = 0.0);
 
 /// Cholesky-based test F_b(y) ≻ 0 for every block (symmetrized).
 bool LmiStrictlyFeasible(const LmiProblem& problem, const Eigen::VectorXd& y);

@@ -21,6 +21,7 @@
 /// −(A_iᵀP + PA_i) − 2αP pass CheckPositiveDefinite with the stated margin.
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -123,7 +124,17 @@ struct RobustEdge {
   Eigen::MatrixXd P;               ///< the certificate in ξ at `omega` (kFound).
   double margin = 0.0;             ///< smallest Jacobi-scaled λ_min of P and the vertex blocks.
   int newton_steps = 0;
+  /// No certificate of this form above it: ω_c ≤ omega_upper, from a witness frequency of the
+  /// KYP condition on an axis with one vertex (robust_certified_edge.cc); +∞ where only the
+  /// SDP answered.
+  double omega_upper = std::numeric_limits<double>::infinity();
+  int frequency_axes = 0;  ///< axes where the KYP condition gave λ*, a start and a stop.
 };
+/// How RobustCertifiedEdge solves each axis: kAuto, on an axis with one vertex (no s range),
+/// takes λ* from the KYP frequency condition (the SDP then starts from its Riccati solution
+/// and stops within 5e-7 of it; omega_upper is set); kSdp always the plain SDP (the test
+/// oracle).
+enum class RobustEdgeMethod { kAuto, kSdp };
 /// "found", "empty", "undecided", "not_applicable".
 std::string_view ToString(RobustEdge::Status s);
 
@@ -133,7 +144,8 @@ std::string_view ToString(RobustEdge::Status s);
 /// @throws std::invalid_argument on an invalid box, size mismatch or omega_hi ≤ 0.
 RobustEdge RobustCertifiedEdge(const RobustBox& box, const ScaledGains& gains, double omega_hi,
                                double omega_ref = 0.0,
-                               double margin = kDefaultPositiveDefiniteMargin);
+                               double margin = kDefaultPositiveDefiniteMargin,
+                               RobustEdgeMethod method = RobustEdgeMethod::kAuto);
 
 /// The edge's certificate carried to another ω of the same gains (the same P̂ in the ω-free
 /// coordinates of robust_certified_edge.cc): a common V there when omega ≤ e.omega.

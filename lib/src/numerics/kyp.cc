@@ -1,0 +1,141 @@
+#include "kyp.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <vector>
+
+namespace adrcert::internal {
+
+namespace {
+
+using Eigen::MatrixXcd;
+using Eigen::MatrixXd;
+using Eigen::VectorXcd;
+using Eigen::VectorXd;
+
+VectorXcd Resolvent(const MatrixXd& A, const VectorXd& b, double nu) {
+  MatrixXcd M = -A.cast<std::complex<double>>();
+  M.diagonal().array() += std::complex<double>(0.0, nu);
+  return M.partialPivLu().solve(b.cast<std::complex<double>>());
+}
+
+// The frequencies the grid visits: 0, the imaginary parts of A's eigenvalues and 10 points
+// a decade from 1e-2 of the smallest to 1e2 of the largest eigenvalue modulus.
+// Empty when A is not Hurwitz (or has a non-finite eigenvalue).
+std::vector<double> FrequencyGrid(const MatrixXd& A) {
+  const VectorXcd ev = Eigen::EigenSolver<MatrixXd>(A, false).eigenvalues();
+  std::vector<double> nu{0.0};
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (const std::complex<double>& z : ev) {
+    if (!std::isfinite(z.real()) || !std::isfinite(z.imag()) || !(z.real() < 0.0)) return {};
+    lo = std::min(lo, std::abs(z));
+    hi = std::max(hi, std::abs(z));
+    if (z.imag() > 0.0) nu.push_back(z.imag());
+  }
+  const double a = std::log10(1e-2 * lo), e = std::log10(1e2 * hi);
+  for (double x = a; x <= e + 1e-12; x += 0.1) nu.push_back(std::pow(10.0, x));
+  return nu;
+}
+
+}  // namespace
+
+double RealPartAt(const MatrixXd& A, const VectorXd& b, const VectorXd& c, double nu) {
+  return (c.cast<std::complex<double>>().transpose() * Resolvent(A, b, nu))(0).real();
+}
+
+double PeakGainSquared(const MatrixXd& A, const VectorXd& b) {
+  double peak = 0.0;
+  for (double nu : FrequencyGrid(A)) peak = std::max(peak, Resolvent(A, b, nu).squaredNorm());
+  return peak;
+}
+
+RealPartPeak SupRealPart(const MatrixXd& A, const VectorXd& b, const VectorXd& c) {
+  RealPartPeak out;
+  const std::vector<double> grid = FrequencyGrid(A);
+  if (grid.empty()) return out;
+  out.value = -std::numeric_limits<double>::infinity();
+  for (double nu : grid)
+    if (const double v = RealPartAt(A, b, c, nu); v > out.value) out.value = v, out.nu = nu;
+  if (!(out.value > 0.0)) {
+    // The level-set matrix needs a level ≠ 0; a non-positive peak on the grid is reported as
+    // it is (H(j∞) = 0 bounds the caller's supremum from below anyway).
+    out.ok = std::isfinite(out.value);
+    return out;
+  }
+  // Level γ: the eigenvalues of Z(γ) = blkdiag(A, −A) + [b; b][cᵀ, −cᵀ]/(2γ) on the imaginary
+  // axis are the jν with H(jν) + H(−jν) = 2γ, i.e. Re H(jν) = γ (the zeros of the realization
+  // [cᵀ, −cᵀ](sI − blkdiag(A, −A))⁻¹[b; b] − 2γ of H(s) + H(−s) − 2γ; A Hurwitz, so no
+  // uncontrollable or unobservable mode sits on the axis). Between consecutive crossings
+  // Re H is above or below γ; its values at their midpoints raise γ (quadratic convergence).
+  const int n = static_cast<int>(A.rows());
+  MatrixXd Z0 = MatrixXd::Zero(2 * n, 2 * n);
+  Z0.topLeftCorner(n, n) = A;
+  Z0.bottomRightCorner(n, n) = -A;
+  VectorXd bb(2 * n), cc(2 * n);
+  bb << b, b;
+  cc << c, -c;
+  const MatrixXd bc = bb * cc.transpose();
+  for (out.iterations = 1; out.iterations <= 40; ++out.iterations) {
+    const MatrixXd Z = Z0 + bc / (2.0 * out.value);
+    const VectorXcd ev = Eigen::EigenSolver<MatrixXd>(Z, false).eigenvalues();
+    const double tol = 1e-8 * Z.norm();
+    std::vector<double> nus{0.0};
+    for (const std::complex<double>& z : ev)
+      if (std::abs(z.real()) <= tol) nus.push_back(std::abs(z.imag()));
+    std::sort(nus.begin(), nus.end());
+    double best = out.value, best_nu = out.nu;
+    for (std::size_t k = 1; k < nus.size(); ++k) {
+      if (nus[k] - nus[k - 1] <= 1e-12 * nus[k]) continue;
+      const double m = 0.5 * (nus[k] + nus[k - 1]);
+      if (const double v = RealPartAt(A, b, c, m); v > best) best = v, best_nu = m;
+    }
+    if (!(best > out.value * (1.0 + 1e-12))) {
+      out.ok = true;
+      return out;
+    }
+    out.value = best;
+    out.nu = best_nu;
+  }
+  return out;  // did not settle
+}
+
+std::optional<MatrixXd> KypRiccati(const MatrixXd& A, const VectorXd& b, const VectorXd& c,
+                                   double r, const MatrixXd& Q, bool stable) {
+  // AᵀP + PA + (Pb + c)(Pb + c)ᵀ/r + qI = ÃᵀP + PÃ + P R P + Q̃ with Ã = A + bcᵀ/r,
+  // R = bbᵀ/r, Q̃ = ccᵀ/r + qI; its Hamiltonian [Ã R; −Q̃ −Ãᵀ] maps [I; P] onto itself
+  // (times Ã + RP) for every solution; the stable subspace [X; Y] gives P = Y X⁻¹.
+  const int n = static_cast<int>(A.rows());
+  const MatrixXd At = A + b * c.transpose() / r;
+  MatrixXd H(2 * n, 2 * n);
+  H.topLeftCorner(n, n) = At;
+  H.topRightCorner(n, n) = b * b.transpose() / r;
+  H.bottomLeftCorner(n, n) = -(c * c.transpose() / r + Q);
+  H.bottomRightCorner(n, n) = -At.transpose();
+  const Eigen::EigenSolver<MatrixXd> es(H);
+  if (es.info() != Eigen::Success) return std::nullopt;
+  const double tol = 1e-10 * H.norm();
+  MatrixXcd X(n, n), Y(n, n);
+  int k = 0;
+  for (int i = 0; i < 2 * n; ++i) {
+    if (std::abs(es.eigenvalues()[i].real()) <= tol) return std::nullopt;  // on the axis
+    if ((es.eigenvalues()[i].real() < 0.0) == stable) {
+      if (k == n) return std::nullopt;
+      X.col(k) = es.eigenvectors().col(i).head(n);
+      Y.col(k) = es.eigenvectors().col(i).tail(n);
+      ++k;
+    }
+  }
+  if (k != n) return std::nullopt;
+  const Eigen::PartialPivLU<MatrixXcd> lu(X.transpose());
+  const MatrixXcd Pt = lu.solve(Y.transpose());  // Xᵀ Pᵀ = Yᵀ
+  MatrixXd P = Pt.transpose().real();
+  P = 0.5 * (P + P.transpose()).eval();
+  if (!P.allFinite()) return std::nullopt;
+  return P;
+}
+
+}  // namespace adrcert::internal

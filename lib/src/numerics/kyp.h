@@ -1,0 +1,51 @@
+#pragma once
+// Internal: the frequency-domain side of the Kalman–Yakubovich–Popov lemma for one scalar
+// input, used where a block-diagonal Lyapunov certificate has one scalar block (the robust
+// edge of analysis/robust_certified_edge.cc). For A (N×N) Hurwitz, b, c ∈ ℝᴺ and
+// H(s) = cᵀ(sI − A)⁻¹b, the LMI
+//   [ AᵀP + PA   Pb + c ]
+//   [ (Pb + c)ᵀ   −r    ]  ≺ 0                                              (KYP)
+// has a symmetric solution P iff 2 Re H(jν) < r for every ν ∈ ℝ ∪ {∞} (Rantzer, "On the
+// Kalman–Yakubovich–Popov lemma", Systems & Control Letters 28, 1996; the strict form with A
+// Hurwitz); every solution is then ≻ 0 (AᵀP + PA ≺ 0). Here: sup_ν Re H(jν) by the level-set
+// iteration of Boyd & Balakrishnan (Systems & Control Letters 15, 1990: the imaginary-axis
+// eigenvalues of a Hamiltonian-type matrix are the ν where Re H(jν) crosses the level), and
+// a solution P from the stabilizing solution of the Riccati equation
+//   AᵀP + PA + (Pb + c)(Pb + c)ᵀ/r + qI = 0,
+// whose Schur complement makes (KYP) hold with −qI in place of the upper-left block. Results
+// are candidates: the caller verifies. Not installed.
+
+#include <Eigen/Core>
+#include <optional>
+
+namespace adrcert::internal {
+
+/// Re H(jν) for H(s) = cᵀ(sI − A)⁻¹b (complex LU of jνI − A).
+double RealPartAt(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& c,
+                  double nu);
+
+struct RealPartPeak {
+  bool ok = false;     ///< A Hurwitz and the iteration ended (no level crossing above `value`).
+  double value = 0.0;  ///< sup over finite ν ≥ 0 of Re H(jν) (attained at `nu`; a lower bound).
+  double nu = 0.0;
+  int iterations = 0;
+};
+
+/// sup_{ν ≥ 0} Re H(jν) by a frequency grid (10 points a decade over the spectrum of A, the
+/// imaginary parts of its eigenvalues) refined by the level-set iteration to a relative
+/// 1e-12. ok = false when A is not Hurwitz (by its eigenvalues) or the iteration did not settle.
+RealPartPeak SupRealPart(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                         const Eigen::VectorXd& c);
+
+/// The stabilizing solution P of AᵀP + PA + (Pb + c)(Pb + c)ᵀ/r + qI = 0 (r > 0, q ≥ 0) from
+/// the stable invariant subspace of its Hamiltonian; std::nullopt when that subspace does
+/// not have dimension N (a level crossing: the frequency condition fails) or is singular.
+std::optional<Eigen::MatrixXd> KypRiccati(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                                          const Eigen::VectorXd& c, double r,
+                                          const Eigen::MatrixXd& Q, bool stable = true);
+
+/// max over SupRealPart's frequency grid of |(jνI − A)⁻¹b|² (an estimate of the peak: it
+/// sizes q in KypRiccati).
+double PeakGainSquared(const Eigen::MatrixXd& A, const Eigen::VectorXd& b);
+
+}  // namespace adrcert::internal
