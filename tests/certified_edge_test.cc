@@ -100,9 +100,12 @@ TEST(CertifiedEdge, NearTheHurwitzBoundaryTheSetIsStillTheBisections) {
   const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
   ScaledGains g = BandwidthGains(1, 1.0, 0.1);
   g.k3[0] = 8.99;
+  // This close to the boundary the existence test itself is noisy at ~1e-7: the end moves by
+  // 1.6e-7 when ω_ref (the exact set's end, the SDP's scaling only) moves by 5e-11, as it did
+  // when the exact set came from the crossings instead of the scan.
   const Edges e = BothEdges(plant, g);
   ASSERT_GT(e.bisection, 0.0);
-  EXPECT_NEAR(e.sdp / e.bisection, 1.0, 1e-7);
+  EXPECT_NEAR(e.sdp / e.bisection, 1.0, 5e-7);
 }
 
 TEST(CertifiedEdge, AnEndShortOfTheEdgeMovesUpToIt) {

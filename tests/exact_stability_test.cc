@@ -10,6 +10,7 @@
 
 #include "adrcert/analysis/numerical_warnings.h"
 #include "adrcert/numerics/spectral.h"
+#include "numerics/hurwitz_crossings.h"
 #include "test_util.h"
 
 namespace adrcert {
@@ -164,6 +165,69 @@ TEST(ExactStability, UnstableReducedLoopHasNoTLimit) {
   EXPECT_TRUE(StableOmegaIntervals(p, BandwidthGains(1, 1.0, 0.5),
                                    DisturbanceCompensation::kObserver, LogScanOptions{})
                   .empty());
+}
+
+// The bialternate sum's eigenvalues are the pairwise sums λ_i + λ_j, i < j (its defining
+// property, checked on random matrices against an eigen-solve of A).
+TEST(HurwitzCrossings, BialternateSumHasThePairwiseSums) {
+  std::mt19937 rng(1320);
+  for (int trial = 0; trial < 10; ++trial) {
+    const int n = 2 + trial % 5;
+    MatrixXd A(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) A(i, j) = testing::Uniform(rng, -2.0, 2.0);
+    const Eigen::VectorXcd ev = Eigen::EigenSolver<MatrixXd>(A).eigenvalues();
+    Eigen::VectorXcd got = Eigen::EigenSolver<MatrixXd>(internal::BialternateSum(A)).eigenvalues();
+    ASSERT_EQ(got.size(), n * (n - 1) / 2);
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const std::complex<double> s = ev[i] + ev[j];
+        double best = std::numeric_limits<double>::infinity();
+        for (Eigen::Index k = 0; k < got.size(); ++k) best = std::min(best, std::abs(got[k] - s));
+        EXPECT_LE(best, 1e-9 * (1.0 + A.norm())) << trial;
+      }
+  }
+}
+
+// One axis: the set from the crossings equals the scan's (same verified ends to the
+// tolerance, same interval count) on random plants — B_model ≠ B, w_c off, gains near the
+// Hurwitz boundary, κ over four decades — with far fewer eigenvalue solves.
+TEST(ExactStability, CrossingsEqualTheScan) {
+  std::mt19937 rng(1321);
+  const DisturbanceCompensation modes[] = {DisturbanceCompensation::kObserver,
+                                           DisturbanceCompensation::kOff};
+  int multi = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    Plant p = testing::RandomPlant(rng, 1);
+    if (trial % 3 == 1) p.B_model(0, 0) *= testing::Uniform(rng, 0.5, 2.0);
+    ScaledGains g = trial % 2 ? BandwidthGains(1, 1.0, testing::LogUniform(rng, 1e-3, 10.0))
+                              : testing::RandomScaledGains(rng, 1);
+    if (trial % 7 == 3) {  // K̄o = (3, 3, 8.99): near the observer's Hurwitz boundary (k1k2 = 9)
+      g.k1[0] = g.k2[0] = 3.0;
+      g.k3[0] = 8.99;
+    }
+    const DisturbanceCompensation wc = modes[trial % 2];
+    LogScanOptions scan;
+    scan.lo = 1e-3 / p.T[0];
+    scan.hi = 1e5 / p.T[0];
+    const IntervalSet fast = StableOmegaIntervals(p, g, wc, scan);
+    const IntervalSet slow = StableOmegaIntervalsByScan(p, g, wc, scan);
+    ASSERT_EQ(fast.intervals.size(), slow.intervals.size()) << trial;
+    multi += fast.intervals.size() > 1;
+    for (std::size_t k = 0; k < fast.intervals.size(); ++k) {
+      const Interval &a = fast.intervals[k], &b = slow.intervals[k];
+      EXPECT_EQ(a.verified, b.verified) << trial;
+      // Both ends lie in verified brackets of the boundary: within their widths.
+      const double tol = 1e-9 + 2.0 * std::max(a.bracket, b.bracket);
+      EXPECT_NEAR(a.lo, b.lo, tol * std::max(b.lo, 1e-300)) << trial;
+      ASSERT_EQ(a.hi.has_value(), b.hi.has_value()) << trial;
+      if (a.hi) {
+        EXPECT_NEAR(*a.hi / *b.hi, 1.0, tol) << trial;
+      }
+    }
+    EXPECT_LT(4 * fast.evaluations, slow.evaluations) << trial;
+  }
+  EXPECT_GE(multi, 1);  // some plant has a stable set in pieces
 }
 
 TEST(Spectral, BalancingPreservesEigenvalues) {

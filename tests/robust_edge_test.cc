@@ -345,6 +345,50 @@ TEST(RobustEdge, FrequencyConditionBracketsTheEdge) {
   EXPECT_GE(closed, 10);
 }
 
+// Nested boxes (RobustBox::nested_in_omega): the robust exact set by bisection equals the
+// scan's (s ranges, B_model ≠ B_ref, coupled and decoupled n = 2), with far fewer searches;
+// a box with T_lo > 0 is left to the scan (the same evaluations).
+TEST(RobustExactByBisection, EqualsTheScanOnNestedBoxes) {
+  std::mt19937 rng(1307);
+  int compared = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    Case c = RandomSlopeFreeCase(rng, trial);
+    if (trial % 4 == 3) {  // coupled axes
+      c.box.B_ref = testing::RandomB(rng, 2);
+      c.box.B_model = c.box.B_ref;
+      c.box.s_lo = c.box.s_hi = c.box.T_lo = VectorXd::Zero(2);
+      c.box.s_lo.setConstant(0.9);
+      c.box.s_hi.setConstant(1.1);
+      c.box.T_hi = VectorXd::Constant(2, LogUniform(rng, 1e-3, 1.0));
+      c.box.friction_lo = c.box.friction_hi = c.box.compensation_lo = c.box.compensation_hi =
+          VectorXd::Zero(2);
+      c.gains = BandwidthGains(2, 1.0, LogUniform(rng, 0.01, 1.0));
+    }
+    ASSERT_TRUE(c.box.nested_in_omega()) << trial;
+    LogScanOptions scan = ScanFor(c.box);
+    scan.points_per_decade = 40;  // the default density
+    const IntervalSet bis = RobustExactOmegaIntervals(c.box, c.gains, scan);
+    const IntervalSet by_scan = RobustExactOmegaIntervalsByScan(c.box, c.gains, scan);
+    ASSERT_EQ(bis.intervals.size(), by_scan.intervals.size()) << trial;
+    if (bis.empty()) continue;
+    ASSERT_EQ(bis.intervals.size(), 1u) << trial;
+    EXPECT_EQ(bis.intervals[0].lo, by_scan.intervals[0].lo) << trial;
+    ASSERT_EQ(bis.sup().has_value(), by_scan.sup().has_value()) << trial;
+    if (bis.sup()) {
+      EXPECT_NEAR(*bis.sup() / *by_scan.sup(), 1.0, 1e-9) << trial;
+    }
+    EXPECT_LT(4 * bis.evaluations, by_scan.evaluations) << trial;
+    ++compared;
+  }
+  EXPECT_GE(compared, 8);
+  Case c = RandomSlopeFreeCase(rng, 0);
+  c.box.T_lo[0] = 0.5 * c.box.T_hi[0];
+  ASSERT_FALSE(c.box.nested_in_omega());
+  const LogScanOptions scan = ScanFor(c.box);
+  EXPECT_EQ(RobustExactOmegaIntervals(c.box, c.gains, scan).evaluations,
+            RobustExactOmegaIntervalsByScan(c.box, c.gains, scan).evaluations);
+}
+
 TEST(RobustEdge, AppliesOnlyWhereTheScalingHolds) {
   const RobustBox base =
       LagBox(MatrixXd::Identity(2, 2), MatrixXd::Identity(2, 2), VectorXd::Constant(2, 0.1));

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
+#include <vector>
 
+#include "../numerics/hurwitz_crossings.h"
 #include "adrcert/model/fields.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/verified.h"
@@ -11,15 +14,109 @@
 namespace adrcert {
 
 namespace {
-// The stable set of a one-parameter family of closed-loop matrices: a double-precision scan
-// of the spectral abscissa, the lo = 0 limit when the first scan point is stable and the
-// reduced loop is proved Hurwitz (singular perturbation ωT → 0, MATH.md §3), then every
-// interval re-decided and its ends bracketed by VerifyHurwitz.
+
+using Eigen::MatrixXd;
+
+// One axis, in the coordinates of InterconnectionMatrix, [x1 x2 u ẑ1 ẑ2 ẑ3]: with
+// S(ω) = diag(1, ω⁻¹, ω⁻², 1, ω⁻¹, ω⁻²) every entry of S M(ω) S⁻¹ carries one factor ω but
+// the lag's τ-terms in the u row (the ωT scaling of MATH.md §3; robust_certified_edge.cc
+// writes it out for the robust loop), so S M(ω) S⁻¹/ω = Â0 + ω⁻¹Â1 with Â0, Â1 free of ω.
+// Both are read off M at ω = 1 and 2 and the identity is checked at ω = 0.1 and 10;
+// std::nullopt where it does not hold (to 1e-11 of the norms).
+struct OmegaFreeFamily {
+  MatrixXd A0, A1;
+};
+template <class MatrixAt>
+std::optional<OmegaFreeFamily> OmegaFree(const MatrixAt& matrix) {
+  auto scaled = [&](double w) -> MatrixXd {
+    const MatrixXd M = matrix(w);
+    if (M.rows() != 6) return {};
+    Eigen::VectorXd d(6);
+    d << 1.0, 1.0 / w, 1.0 / (w * w), 1.0, 1.0 / w, 1.0 / (w * w);
+    return d.asDiagonal() * M * d.cwiseInverse().asDiagonal() / w;
+  };
+  const MatrixXd a = scaled(1.0), b = scaled(2.0);
+  if (a.size() == 0 || !a.allFinite() || !b.allFinite()) return std::nullopt;
+  OmegaFreeFamily f{MatrixXd(), 2.0 * (a - b)};
+  f.A0 = a - f.A1;
+  for (double w : {0.1, 10.0}) {
+    const MatrixXd m = scaled(w);
+    const double tol = 1e-11 * (f.A0.norm() + f.A1.norm() / w);
+    if (!m.allFinite() || (m - f.A0 - f.A1 / w).norm() > tol) return std::nullopt;
+  }
+  return f;
+}
+
+// The stable set from the crossings of the family: eig M(ω) = ω·eig(Â0 + μÂ1), μ = 1/ω, so
+// stability changes only at the candidates of internal::HurwitzCrossingCandidates; each
+// piece between them is decided at its geometric midpoint by the spectral abscissa. A
+// coarse scan (4 points a decade) must agree with the pieces away from their ends, else
+// std::nullopt (the scan answers). Same conventions as FindIntervalsLog (ends inside the
+// range, lo_at_range_start, an open top).
+template <class MatrixAt>
+std::optional<IntervalSet> StableSetByCrossings(const MatrixAt& matrix,
+                                                const LogScanOptions& options) {
+  const std::optional<OmegaFreeFamily> f = OmegaFree(matrix);
+  if (!f) return std::nullopt;
+  IntervalSet set;
+  set.range_lo = options.lo;
+  set.range_hi = options.hi;
+  std::vector<double> ends{options.lo};
+  const std::vector<double> mu =
+      internal::HurwitzCrossingCandidates(f->A0, f->A1, 1.0 / options.hi, 1.0 / options.lo);
+  for (auto it = mu.rbegin(); it != mu.rend(); ++it)
+    if (1.0 / *it > ends.back() * (1.0 + 1e-12)) ends.push_back(1.0 / *it);
+  if (ends.back() >= options.hi * (1.0 - 1e-12)) ends.pop_back();
+  ends.push_back(options.hi);
+  auto stable = [&](double w) {
+    ++set.evaluations;
+    return SpectralAbscissa(matrix(w)) < 0.0;
+  };
+  std::vector<char> piece(ends.size() - 1);
+  for (std::size_t i = 0; i + 1 < ends.size(); ++i)
+    piece[i] = stable(std::sqrt(ends[i] * ends[i + 1]));
+  const double decades = std::log10(options.hi / options.lo);
+  const int grid = std::max(2, static_cast<int>(std::ceil(4.0 * decades)));
+  std::size_t k = 0;
+  for (int g = 0; g <= grid; ++g) {
+    const double x = options.lo * std::pow(options.hi / options.lo, static_cast<double>(g) / grid);
+    while (k + 2 < ends.size() && x >= ends[k + 1]) ++k;
+    const bool near_end =
+        std::abs(x - ends[k]) <= 1e-6 * x || std::abs(x - ends[k + 1]) <= 1e-6 * x;
+    if (!near_end && stable(x) != static_cast<bool>(piece[k])) return std::nullopt;
+  }
+  for (std::size_t i = 0; i < piece.size(); ++i) {
+    if (!piece[i]) continue;
+    if (i > 0 && piece[i - 1]) {  // a candidate that crosses nothing: one interval
+      if (i + 1 == piece.size())
+        set.intervals.back().hi.reset();
+      else
+        set.intervals.back().hi = ends[i + 1];
+      continue;
+    }
+    Interval iv;
+    iv.lo = ends[i];
+    iv.lo_at_range_start = i == 0;
+    if (i + 1 < piece.size()) iv.hi = ends[i + 1];
+    set.intervals.push_back(iv);
+  }
+  return set;
+}
+
+// The stable set of a one-parameter family of closed-loop matrices: from its crossings where
+// the ωT scaling gives them (one axis), else a double-precision scan of the spectral
+// abscissa; the lo = 0 limit when the first point is stable and the reduced loop is proved
+// Hurwitz (singular perturbation ωT → 0, MATH.md §3), then every interval re-decided and its
+// ends bracketed by VerifyHurwitz.
 template <class MatrixAt>
 IntervalSet VerifiedStableSet(const MatrixAt& matrix, const LogScanOptions& options,
-                              bool reduced_loop_hurwitz) {
+                              bool reduced_loop_hurwitz, bool omega_family = false) {
+  std::optional<IntervalSet> by_crossings;
+  if (omega_family) by_crossings = StableSetByCrossings(matrix, options);
   IntervalSet set =
-      FindIntervalsLog([&](double x) { return SpectralAbscissa(matrix(x)) < 0.0; }, options);
+      by_crossings
+          ? std::move(*by_crossings)
+          : FindIntervalsLog([&](double x) { return SpectralAbscissa(matrix(x)) < 0.0; }, options);
   if (!set.empty() && set.intervals.front().lo_at_range_start && reduced_loop_hurwitz) {
     set.intervals.front().lo = 0.0;
     set.intervals.front().lo_at_range_start = false;
@@ -46,8 +143,9 @@ bool ReducedLoopIsHurwitz(const Plant& plant, const PhysicalGains& gains,
   return VerifyHurwitz(ReducedInterconnectionMatrix(plant, gains, wc)).stable();
 }
 
-IntervalSet StableOmegaIntervals(const Plant& plant, const ScaledGains& gains,
-                                 DisturbanceCompensation wc, const LogScanOptions& options) {
+namespace {
+IntervalSet StableOmegaSet(const Plant& plant, const ScaledGains& gains, DisturbanceCompensation wc,
+                           const LogScanOptions& options, bool by_crossings) {
   ScaledGains g = gains;
   auto matrix = [&](double omega) {
     g.omega = omega;
@@ -55,7 +153,19 @@ IntervalSet StableOmegaIntervals(const Plant& plant, const ScaledGains& gains,
   };
   ScaledGains g1 = gains;
   g1.omega = 1.0;
-  return VerifiedStableSet(matrix, options, ReducedLoopIsHurwitz(plant, ToPhysical(g1), wc));
+  return VerifiedStableSet(matrix, options, ReducedLoopIsHurwitz(plant, ToPhysical(g1), wc),
+                           by_crossings && plant.n() == 1);
+}
+}  // namespace
+
+IntervalSet StableOmegaIntervals(const Plant& plant, const ScaledGains& gains,
+                                 DisturbanceCompensation wc, const LogScanOptions& options) {
+  return StableOmegaSet(plant, gains, wc, options, true);
+}
+
+IntervalSet StableOmegaIntervalsByScan(const Plant& plant, const ScaledGains& gains,
+                                       DisturbanceCompensation wc, const LogScanOptions& options) {
+  return StableOmegaSet(plant, gains, wc, options, false);
 }
 
 TimeConstantLimit MaxStableTimeConstant(const Plant& plant, const ScaledGains& gains,

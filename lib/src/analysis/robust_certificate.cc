@@ -657,15 +657,10 @@ std::optional<IntervalSet> ByOneSdp(const RobustBox& box, const ScaledGains& gai
   return std::nullopt;
 }
 
-// Every T_lo = 0 and no slope, coupled axes allowed: the ũ-decoupled certificate carries
-// over to every smaller ω (the lag term 2ω⁻¹Σ τ_i d_i E_ii of robust_certified_edge.cc is
-// ⪰ 0 for any diagonal D), so the set is (0, ω_c) — but λ·D is bilinear with more than one
-// lag weight, so ω_c comes from bisection with the existence test rather than one SDP.
-bool SetIsInterval(const RobustBox& box) {
-  return (box.T_lo.array() == 0.0).all() && box.friction_lo.isZero(0.0) &&
-         box.friction_hi.isZero(0.0) && box.compensation_lo.isZero(0.0) &&
-         box.compensation_hi.isZero(0.0);
-}
+// RobustBox::nested_in_omega, coupled axes allowed: the ũ-decoupled certificate carries over
+// to every smaller ω (the lag term 2ω⁻¹Σ τ_i d_i E_ii of robust_certified_edge.cc is ⪰ 0 for
+// any diagonal D), so the set is (0, ω_c) — but λ·D is bilinear with more than one lag
+// weight, so ω_c comes from bisection with the existence test rather than one SDP.
 
 // RobustCertifiedOmegaIntervals on such a box: (0, ω_c] ∩ within, ω_c bisected in log ω
 // between the first point of `within` and its top (2 + ~log2(ln(top/lo)/tol) tests).
@@ -708,7 +703,7 @@ IntervalSet RobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGain
   if (!options.parameter_dependent && certified_already == nullptr) {
     if (RobustOneSdpApplies(box))
       if (std::optional<IntervalSet> r = ByOneSdp(box, gains, within, scan, options)) return *r;
-    if (SetIsInterval(box))
+    if (box.nested_in_omega())
       if (std::optional<IntervalSet> r = ByBisection(box, gains, within, scan, options)) return *r;
   }
   return RobustCertifiedOmegaIntervalsByScan(box, gains, within, scan, options, certified_already);

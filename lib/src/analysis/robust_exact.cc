@@ -218,28 +218,72 @@ RobustExactResult AnalyzeRobustExact(const RobustBox& box, const PhysicalGains& 
   return out;
 }
 
-IntervalSet RobustExactOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
-                                      const LogScanOptions& scan,
-                                      const RobustExactOptions& options) {
-  ValidateRobustBox(box);
-  if (std::string e = scan.Validate(); !e.empty()) throw std::invalid_argument(e);
-  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
-  const int n = box.n();
-  const bool split = box.decoupled() && n > 1;
+namespace {
+
+// max_θ α(ω, θ) < 0 at the given depth, per axis for decoupled axes.
+struct BoxStable {
+  const RobustBox& box;
+  const ScaledGains& gains;
+  const RobustExactOptions& options;
   std::vector<RobustBox> axes;
-  if (split)
-    for (int i = 0; i < n; ++i) axes.push_back(box.Axis(i));
-  ScaledGains g = gains;
-  auto stable = [&](double omega, Depth depth) {
+  int evaluations = 0;
+  BoxStable(const RobustBox& b, const ScaledGains& g, const RobustExactOptions& o)
+      : box(b), gains(g), options(o) {
+    if (box.decoupled() && box.n() > 1)
+      for (int i = 0; i < box.n(); ++i) axes.push_back(box.Axis(i));
+  }
+  bool operator()(double omega, Depth depth) {
+    ++evaluations;
+    ScaledGains g = gains;
     g.omega = omega;
     const PhysicalGains p = ToPhysical(g);
-    if (!split) return AnalyzeOne(box, p, options, depth).spectral_abscissa < 0.0;
-    for (int i = 0; i < n; ++i)
-      if (!(AnalyzeOne(axes[static_cast<std::size_t>(i)], AxisGains(p, i), options, depth)
+    if (axes.empty()) return AnalyzeOne(box, p, options, depth).spectral_abscissa < 0.0;
+    for (std::size_t i = 0; i < axes.size(); ++i)
+      if (!(AnalyzeOne(axes[i], AxisGains(p, static_cast<int>(i)), options, depth)
                 .spectral_abscissa < 0.0))
         return false;
     return true;
-  };
+  }
+};
+
+void CheckArguments(const RobustBox& box, const LogScanOptions& scan,
+                    const RobustExactOptions& options) {
+  ValidateRobustBox(box);
+  if (std::string e = scan.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+}
+
+}  // namespace
+
+IntervalSet RobustExactOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
+                                      const LogScanOptions& scan,
+                                      const RobustExactOptions& options) {
+  CheckArguments(box, scan, options);
+  if (!box.nested_in_omega()) return RobustExactOmegaIntervalsByScan(box, gains, scan, options);
+  // The set is an interval (0, ω_r) (RobustBox::nested_in_omega): the full search at the
+  // range ends, then bisection in log ω between them. Where the search finds the range start
+  // unstable the scan answers: that would make the set empty, but at extreme scales (κ = 1e-4
+  // from ω = 1e-6) the search is not reliable there and the scan finds slivers above it.
+  BoxStable stable(box, gains, options);
+  auto full = [&](double w) { return stable(w, Depth::kDecide); };
+  if (!full(scan.lo)) return RobustExactOmegaIntervalsByScan(box, gains, scan, options);
+  IntervalSet set;
+  set.range_lo = scan.lo;
+  set.range_hi = scan.hi;
+  Interval iv;
+  iv.lo = scan.lo;
+  iv.lo_at_range_start = true;
+  if (!full(scan.hi)) iv.hi = BisectLog(full, scan.lo, scan.hi, scan.relative_tolerance);
+  set.intervals.push_back(iv);
+  set.evaluations = stable.evaluations;
+  return set;
+}
+
+IntervalSet RobustExactOmegaIntervalsByScan(const RobustBox& box, const ScaledGains& gains,
+                                            const LogScanOptions& scan,
+                                            const RobustExactOptions& options) {
+  CheckArguments(box, scan, options);
+  BoxStable stable(box, gains, options);
   // Scan with the quick search, then move every end inward with the full search until it
   // holds there (an interior worst point the quick search missed lowers the end).
   IntervalSet set = FindIntervalsLog([&](double w) { return stable(w, Depth::kQuick); }, scan);
@@ -279,6 +323,7 @@ IntervalSet RobustExactOmegaIntervals(const RobustBox& box, const ScaledGains& g
     kept.push_back(iv);
   }
   set.intervals = std::move(kept);
+  set.evaluations = stable.evaluations;
   return set;
 }
 

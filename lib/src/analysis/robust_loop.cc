@@ -40,6 +40,11 @@ bool RobustBox::lag_reaches_zero() const { return (T_lo.array() == 0.0).any(); }
 
 bool RobustBox::decoupled() const { return IsDiagonal(B_ref) && IsDiagonal(B_model); }
 
+bool RobustBox::nested_in_omega() const {
+  return (T_lo.array() == 0.0).all() && friction_lo.isZero(0.0) && friction_hi.isZero(0.0) &&
+         compensation_lo.isZero(0.0) && compensation_hi.isZero(0.0);
+}
+
 RobustBox RobustBox::Axis(int i) const {
   RobustBox a;
   a.B_ref = MatrixXd::Constant(1, 1, B_ref(i, i));

@@ -44,8 +44,18 @@ bool ReducedLoopIsHurwitz(const Plant& plant, const PhysicalGains& gains,
 /// options.hi has hi empty: stability for ω → ∞ is not proved (reports print the range end
 /// with open_at_range_end).
 /// @throws std::invalid_argument on invalid options or size mismatch.
+/// One axis: the set comes from the crossings, not a scan. By the ωT scaling,
+/// eig M(ω) = ω·eig(Â0 + ω⁻¹Â1) (checked numerically), so stability changes only where
+/// Â0 + μÂ1 is singular or has two eigenvalues summing to zero (a guardian map: two
+/// generalized eigenvalue problems, 6×6 and 15×15); each piece between those μ is decided at
+/// one point, a coarse scan (4 points a decade) must agree, and the ends are verified as
+/// above. This also finds intervals narrower than the scan step. Several axes: the scan.
 IntervalSet StableOmegaIntervals(const Plant& plant, const ScaledGains& gains,
                                  DisturbanceCompensation wc, const LogScanOptions& options);
+
+/// The scan for every n (the oracle of the crossings in the tests).
+IntervalSet StableOmegaIntervalsByScan(const Plant& plant, const ScaledGains& gains,
+                                       DisturbanceCompensation wc, const LogScanOptions& options);
 
 /// The uniform scalings s of the plant's T (T' = s·T) that keep given gains stable.
 struct TimeConstantLimit {

@@ -55,13 +55,21 @@ struct RobustExactResult {
 RobustExactResult AnalyzeRobustExact(const RobustBox& box, const PhysicalGains& gains,
                                      const RobustExactOptions& options = {});
 
-/// The ω (for fixed K̄, κ; gains.omega ignored) where the whole box is stable: log scan of
-/// max_θ α(ω, θ) (corners and the local search at every point) and bisection of every sign
-/// change to options.relative_tolerance; ends are bracketed by the search, not by proofs
-/// (Interval::verified stays false).
+/// The ω (for fixed K̄, κ; gains.omega ignored) where the whole box is stable, decided by
+/// max_θ α(ω, θ) < 0 (corners and the local search). Where RobustBox::nested_in_omega holds
+/// the set is one interval from 0: the search at scan.lo and scan.hi, then bisection in log ω
+/// to scan.relative_tolerance (~40 searches); else RobustExactOmegaIntervalsByScan. Ends are
+/// bracketed by the search, not by proofs (Interval::verified stays false).
 IntervalSet RobustExactOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
                                       const LogScanOptions& scan,
                                       const RobustExactOptions& options = {});
+
+/// The same by a log scan of the quick search (corners and one sweep from the worst) at every
+/// point and bisection of every sign change, each end then moved inward until the full search
+/// holds there: any box (the test oracle of the bisection).
+IntervalSet RobustExactOmegaIntervalsByScan(const RobustBox& box, const ScaledGains& gains,
+                                            const LogScanOptions& scan,
+                                            const RobustExactOptions& options = {});
 
 /// The same set read off the nominal exact set where the ωT scaling decides it: the box is
 /// the nominal plant with the lag T' ∈ [0, T] on every axis and nothing else uncertain

@@ -47,6 +47,12 @@ struct RobustBox {
   [[nodiscard]] bool lag_reaches_zero() const;
   /// B_ref and B_model diagonal: the loop splits into independent axes.
   [[nodiscard]] bool decoupled() const;
+  /// Every T_lo = 0 and no friction or compensation slope. The loop at (ω, T') is then
+  /// ω·S⁻¹(Â − (ωT')⁻¹E)S (robust_certified_edge.cc): only ωT' matters, and the box of ωT'
+  /// values, [0, ωT_hi], grows with ω. So a property of the whole box at ω (stable at every
+  /// point, one common V) holds at every smaller ω: the robust exact and certified sets are
+  /// intervals (0, ω_r), found by bisection instead of a scan.
+  [[nodiscard]] bool nested_in_omega() const;
   /// The box of axis i alone (requires decoupled()).
   [[nodiscard]] RobustBox Axis(int i) const;
 };
