@@ -38,6 +38,7 @@ add_library(adrcert
   src/numerics/dsdp_lmi.cc
   src/numerics/lmi_barrier.cc
   src/numerics/kyp.cc
+  src/numerics/logdet_derivatives.cc
   src/numerics/hurwitz_crossings.cc
   # analysis: exact stability, certificates, bounds
   src/analysis/error_dynamics.cc

@@ -52,7 +52,7 @@
 // matrix above is then rank one plus qI, and q ≤ slack/max|x(jν)|² is tiny near λ*), so
 // their margin is far below the slack. But the SDP starts from the Riccati solution at
 // λ ≈ λ*(1 + 1e-4 … 1e-1) (instead of its Lyapunov start, often decades above), runs with
-// 1.5× the verification margin instead of 3×, and stops once ρ ≤ ρ*(1 + 5e-7): its
+// 1.5× the verification margin instead of 3×, and stops once ρ ≤ ρ*(1 + 7e-7): its
 // verified end and omega_upper then bracket ω_c to 1e-6 and the existence test is not run
 // (RobustCertifiedOmegaIntervals).
 
@@ -171,7 +171,7 @@ FrequencyEdge EdgeByFrequency(const MatrixXd& Ahat, double tau, double omega0, d
 }
 
 // One axis: the vertex matrices Â_v (ω-free, ũ diagonal without the lag) and τ.
-// With `kyp` (one vertex): started from its Riccati solution and stopped within 5e-7 of its
+// With `kyp` (one vertex): started from its Riccati solution and stopped within 7e-7 of its
 // λ*, with 1.5× the verification margin (its witness closes the end: no existence test
 // follows); else 3× the margin from the Lyapunov start below.
 AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0, double rho_min,
@@ -290,7 +290,7 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
     }
   }
   const double rho_stop =
-      kyp != nullptr && kyp->rho_c > rho_min * (1.0 + 1e-6) ? kyp->rho_c * (1.0 + 5e-7) : 0.0;
+      kyp != nullptr && kyp->rho_c > rho_min * (1.0 + 1e-6) ? kyp->rho_c * (1.0 + 7e-7) : 0.0;
   const auto stop = [rho_stop](const VectorXd& y) { return y[kM] <= rho_stop; };
   const internal::LmiSolution sol =
       internal::SolveLmi(Build(c), ToY(P5, rho), 1e-8, /*objective_floor=*/rho_min,

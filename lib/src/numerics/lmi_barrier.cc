@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "adrcert/numerics/damped_newton.h"
+#include "logdet_derivatives.h"
 
 namespace adrcert::internal {
 
@@ -17,18 +18,18 @@ using Eigen::VectorXd;
 
 namespace {
 
-// The blocks with their Fk stacked once: column k of Fm is vec(F_bk) (N² × K), so that
-// F_b(y) = F_b0 + mat(Fm·y) is one matrix-vector product.
+// The blocks with their Fk stacked once as [F_b1 … F_bK] (N × N·K; as N² × K its column k
+// is vec(F_bk)), so that F_b(y) = F_b0 + mat(stack·y) is one matrix-vector product.
 struct Prepared {
   const LmiProblem& p;
-  std::vector<MatrixXd> Fm;
+  std::vector<MatrixXd> stack;
   explicit Prepared(const LmiProblem& problem) : p(problem) {
     for (const AffineLmiBlock& b : p.blocks) {
       const Eigen::Index n = b.F0.rows();
-      MatrixXd m(n * n, static_cast<Eigen::Index>(b.Fk.size()));
+      MatrixXd m(n, n * static_cast<Eigen::Index>(b.Fk.size()));
       for (std::size_t k = 0; k < b.Fk.size(); ++k)
-        m.col(static_cast<Eigen::Index>(k)) = b.Fk[k].reshaped();
-      Fm.push_back(std::move(m));
+        m.middleCols(static_cast<Eigen::Index>(k) * n, n) = b.Fk[k];
+      stack.push_back(std::move(m));
     }
   }
 };
@@ -44,7 +45,8 @@ MatrixXd Assemble(const AffineLmiBlock& b, const VectorXd& y) {
 // F_b(y) (its lower triangle is what the Cholesky factorizations read).
 void Assemble(const Prepared& q, std::size_t b, const VectorXd& y, MatrixXd& F) {
   F = q.p.blocks[b].F0;
-  F.reshaped().noalias() += q.Fm[b] * y;
+  const Eigen::Index n = F.rows();
+  F.reshaped().noalias() += q.stack[b].reshaped(n * n, y.size()) * y;
   F = 0.5 * (F + F.transpose()).eval();
 }
 
@@ -77,21 +79,25 @@ std::optional<double> Barrier(const Problem& p, const VectorXd& y) {
 }
 
 // Gradient and Hessian of −Σ log det F_b at y (W_bk = L⁻¹ F_bk L⁻ᵀ: g_k = −Σ tr W_bk,
-// H_kl = Σ ⟨W_bk, W_bl⟩). Dense blocks: all W_bk from two triangular solves with the
-// stacked [F_b1 … F_bK] (W_bk is symmetric: L⁻¹(L⁻¹F_bk)ᵀ), H from one Gram product.
+// H_kl = Σ ⟨W_bk, W_bl⟩): dense blocks by AddLogDetDerivatives on the stack, low-rank
+// blocks from the Gram matrix of L⁻¹Z.
 bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H) {
   const LmiProblem& p = q.p;
   const Eigen::Index K = y.size();
   g = VectorXd::Zero(K);
   H = MatrixXd::Zero(K, K);
-  MatrixXd F, X, Xt;
+  MatrixXd F, work;
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
     const AffineLmiBlock& b = p.blocks[bi];
     Assemble(q, bi, y, F);
+    if (static_cast<Eigen::Index>(b.terms.size()) != K) {
+      if (!AddLogDetDerivatives(F, q.stack[bi], -1.0, 1.0, g, H, work)) return false;
+      continue;
+    }
     Eigen::LLT<Eigen::Ref<MatrixXd>> llt(F);
     if (llt.info() != Eigen::Success) return false;
     const auto L = llt.matrixL();
-    if (static_cast<Eigen::Index>(b.terms.size()) == K) {
+    {
       const MatrixXd Zh = L.solve(b.Z);
       const MatrixXd G = Zh.transpose() * Zh;
       for (Eigen::Index k = 0; k < K; ++k) {
@@ -108,18 +114,7 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H)
           if (l != k) H(l, k) += v;
         }
       }
-      continue;
     }
-    const Eigen::Index n = F.rows();
-    X = q.Fm[bi].reshaped(n, n * K);  // [F_b1 … F_bK]
-    L.solveInPlace(X);                // [L⁻¹F_b1 …]
-    Xt.resize(n, n * K);
-    for (Eigen::Index k = 0; k < K; ++k)
-      Xt.middleCols(k * n, n) = X.middleCols(k * n, n).transpose();
-    L.solveInPlace(Xt);  // [W_b1 … W_bK]
-    const auto Wm = Xt.reshaped(n * n, K);
-    H.noalias() += Wm.transpose().lazyProduct(Wm);  // small: no GEMM packing
-    for (Eigen::Index k = 0; k < K; ++k) g[k] -= Xt.middleCols(k * n, n).trace();
   }
   return true;
 }
