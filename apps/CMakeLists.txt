@@ -3,8 +3,9 @@ if(ADRCERT_BUILD_CLI)
   add_executable(adrcert_cli adrcert_main.cc)
   set_target_properties(adrcert_cli PROPERTIES OUTPUT_NAME adrcert)
   target_link_libraries(adrcert_cli PRIVATE adrcert::adrcert CLI11::CLI11 adrcert_warnings)
-  # Debian ships static archives of libstdc++ and libgcc only (not of NLopt, DSDP, LAPACK):
-  # those two are linked in, which saves the start-up's relocations against them.
+  # Debian ships static archives of libstdc++ and libgcc but not of NLopt: those two are
+  # linked in, which saves the start-up's relocations against them. DSDP (and LAPACK, BLAS
+  # and gfortran behind it) is not linked at all: the library loads it on first use.
   if(ADRCERT_STATIC_RUNTIME AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT ADRCERT_SANITIZE
      AND NOT ADRCERT_BUILD_FUZZ)
     target_link_options(adrcert_cli PRIVATE -static-libstdc++ -static-libgcc)

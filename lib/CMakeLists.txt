@@ -10,6 +10,9 @@ find_package(Boost 1.74 REQUIRED)
 # DSDP (Debian libdsdp-dev) solves the robust certificate's SDP (analysis/robust_certificate.h).
 find_path(DSDP_INCLUDE_DIR dsdp5.h PATH_SUFFIXES dsdp REQUIRED)
 find_library(DSDP_LIBRARY dsdp REQUIRED)
+# It is loaded at run time (numerics/dsdp_lmi.cc, dlopen): by its file name, else its path.
+get_filename_component(DSDP_LIBRARY_REAL ${DSDP_LIBRARY} REALPATH)
+get_filename_component(DSDP_LIBRARY_NAME ${DSDP_LIBRARY_REAL} NAME)
 
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in
                ${CMAKE_CURRENT_BINARY_DIR}/include/adrcert/version.h @ONLY)
@@ -96,8 +99,10 @@ target_include_directories(adrcert
 target_compile_features(adrcert PUBLIC cxx_std_20)
 target_link_libraries(adrcert
   PUBLIC Eigen3::Eigen
-  PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json Threads::Threads Boost::headers ${DSDP_LIBRARY}
-          $<BUILD_INTERFACE:adrcert_warnings>)
+  PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json Threads::Threads Boost::headers
+          ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:adrcert_warnings>)
+set_source_files_properties(src/numerics/dsdp_lmi.cc PROPERTIES COMPILE_DEFINITIONS
+  "ADRCERT_DSDP_SONAME=\"${DSDP_LIBRARY_NAME}\";ADRCERT_DSDP_PATH=\"${DSDP_LIBRARY_REAL}\"")
 
 include(CMakePackageConfigHelpers)
 install(TARGETS adrcert EXPORT adrcertTargets
