@@ -105,8 +105,8 @@ RealPartPeak SupRealPart(const MatrixXd& A, const VectorXd& b, const VectorXd& c
 
 std::optional<MatrixXd> KypRiccati(const MatrixXd& A, const VectorXd& b, const VectorXd& c,
                                    double r, const MatrixXd& Q, bool stable) {
-  // AᵀP + PA + (Pb + c)(Pb + c)ᵀ/r + qI = ÃᵀP + PÃ + P R P + Q̃ with Ã = A + bcᵀ/r,
-  // R = bbᵀ/r, Q̃ = ccᵀ/r + qI; its Hamiltonian [Ã R; −Q̃ −Ãᵀ] maps [I; P] onto itself
+  // AᵀP + PA + (Pb + c)(Pb + c)ᵀ/r + Q = ÃᵀP + PÃ + P R P + Q̃ with Ã = A + bcᵀ/r,
+  // R = bbᵀ/r, Q̃ = ccᵀ/r + Q; its Hamiltonian [Ã R; −Q̃ −Ãᵀ] maps [I; P] onto itself
   // (times Ã + RP) for every solution; the stable subspace [X; Y] gives P = Y X⁻¹.
   const int n = static_cast<int>(A.rows());
   const MatrixXd At = A + b * c.transpose() / r;

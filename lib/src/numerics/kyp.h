@@ -37,9 +37,11 @@ struct RealPartPeak {
 RealPartPeak SupRealPart(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
                          const Eigen::VectorXd& c);
 
-/// The stabilizing solution P of AᵀP + PA + (Pb + c)(Pb + c)ᵀ/r + qI = 0 (r > 0, q ≥ 0) from
-/// the stable invariant subspace of its Hamiltonian; std::nullopt when that subspace does
-/// not have dimension N (a level crossing: the frequency condition fails) or is singular.
+/// The stabilizing solution P of AᵀP + PA + (Pb + c)(Pb + c)ᵀ/r + Q = 0 (r > 0, Q ⪰ 0; the
+/// header comment's qI) from the stable invariant subspace of its Hamiltonian (`stable` =
+/// false: the anti-stabilizing one, from the unstable subspace); std::nullopt when an
+/// eigenvalue lies within 1e-10‖H‖ of the imaginary axis (a level crossing: the frequency
+/// condition with Q fails), the subspace does not have dimension N, or P is not finite.
 std::optional<Eigen::MatrixXd> KypRiccati(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
                                           const Eigen::VectorXd& c, double r,
                                           const Eigen::MatrixXd& Q, bool stable = true);
