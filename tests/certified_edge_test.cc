@@ -47,6 +47,28 @@ TEST(CertifiedEdge, PaperPlantReferenceValues) {
   }
 }
 
+TEST(CertifiedEdge, TheBarrierConvergesOnThePaperPlant) {
+  // Paper plant, κ = 0.1 … 10: near the end of the path the Newton Hessian's diagonal spans
+  // eight decades and its unscaled LDLᵀ met a pivot that cancelled to zero (found measuring
+  // issue 13); the path then spent its 300-step budget raising t without moving and the end
+  // was only a lower bracket. With the Jacobi-scaled retry (numerics/damped_newton.h) and
+  // the path stopped at an unsolvable Hessian, every one converges well within the budget
+  // and its end is the bisection's.
+  const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  for (const double kappa : {0.1, 1.0, 3.0, 10.0}) {
+    const ScaledGains g = BandwidthGains(1, 1.0, kappa);
+    LogScanOptions scan;
+    const IntervalSet exact =
+        StableOmegaIntervals(plant, g, DisturbanceCompensation::kObserver, scan);
+    const CertifiedEdge e = OptimizedCertifiedEdge(plant, g, scan.hi, exact.sup().value_or(0.0));
+    ASSERT_EQ(e.status, CertifiedEdge::Status::kFound) << kappa;
+    EXPECT_TRUE(e.converged) << kappa;
+    EXPECT_LT(e.newton_steps, 200) << kappa;
+    const Edges both = BothEdges(plant, g);
+    EXPECT_NEAR(e.omega / both.bisection, 1.0, 1e-7) << kappa;
+  }
+}
+
 TEST(CertifiedEdge, AgreesWithTheBisectionOnRandomPlants) {
   // n = 1 and 2, coupled B over four decades of scale, T over two decades, κ over two:
   // the one-SDP edge equals the bisection's to 1e-7 relative (issue 13's requirement).

@@ -173,6 +173,7 @@ struct CertificateSearcher::Impl {
       return xx[m] > 0.0 && Verify(lmi.ToP(xx.head(m)), nullptr, nullptr, nullptr);
     };
     int steps = 0;
+    bool central = false;  // the last centering ended at a near-central point
     for (double beta = scale / (2.0 * N); beta * 2 * N > 1e-9 * scale; beta *= 0.1) {
       double decrement = 1.0;
       for (int it = 0; it < 50 && steps < options.max_newton_steps; ++it, ++steps) {
@@ -211,8 +212,10 @@ struct CertificateSearcher::Impl {
         }
         if (decrement < 1e-8) break;
       }
-      // Near-central point: s* ≤ s + 2Nβ (duality gap of the central path).
-      if (decrement < 1e-2 && x[m] + 2.0 * N * beta < 0.0) {
+      // Near-central point: s* ≤ s + 2Nβ (duality gap of the central path). A negative
+      // decrement is a Hessian that round-off made indefinite: no bound from it.
+      central = decrement >= 0.0 && decrement < 1e-2;
+      if (central && x[m] + 2.0 * N * beta < 0.0) {
         y = x.head(m);
         return Feasibility::kInfeasible;
       }
@@ -221,8 +224,13 @@ struct CertificateSearcher::Impl {
         return Feasibility::kUndecided;
       }
     }
+    // The path ended (2Nβ at 1e-9 of the scale): at a near-central point s* ≤ s + 2Nβ, so
+    // no margin above round-off exists (s* = 0 exactly where A_s is not Hurwitz: P̂ can
+    // tend to a singular matrix with Q̂ ⪰ 0); where the last centering failed (an indefinite
+    // Hessian near the edge) that is no proof.
     y = x.head(m);
-    return certified_at(x) ? Feasibility::kCertified : Feasibility::kInfeasible;
+    if (certified_at(x)) return Feasibility::kCertified;
+    return central ? Feasibility::kInfeasible : Feasibility::kUndecided;
   }
 
   struct Search {

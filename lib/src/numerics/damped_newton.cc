@@ -20,7 +20,18 @@ NewtonStep DampedNewtonStep(Eigen::VectorXd& x, double phi_x, const Eigen::Vecto
                             double scale) {
   NewtonStep out;
   Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
-  const Eigen::VectorXd step = ldlt.solve(g);
+  Eigen::VectorXd step = ldlt.solve(g);
+  if (ldlt.info() != Eigen::Success || !step.allFinite()) {
+    // Jacobi-scaled: D H D (D = Diag(H)^-½) has a unit diagonal; barrier Hessians near the
+    // end of a path have diagonals over many decades (1e14 … 1e22), and unscaled LDLᵀ can
+    // meet a pivot that cancels to zero. The same step, Δ = D (DHD)⁻¹ D g.
+    const Eigen::VectorXd hd = H.diagonal();
+    if ((hd.array() > 0.0).all() && hd.allFinite()) {
+      const Eigen::VectorXd d = hd.cwiseSqrt().cwiseInverse();
+      ldlt.compute(d.asDiagonal() * H * d.asDiagonal());
+      step = d.cwiseProduct(ldlt.solve(d.cwiseProduct(g)));
+    }
+  }
   if (ldlt.info() != Eigen::Success || !step.allFinite()) {
     out.status = NewtonStep::Status::kSingularHessian;
     out.decrement = std::numeric_limits<double>::quiet_NaN();

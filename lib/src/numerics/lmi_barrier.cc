@@ -150,6 +150,9 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
       ++steps;
       const NewtonStep s = DampedNewtonStep(y, phi_y, -grad, H, phi);
       if (stop(y)) return t;
+      // H does not depend on t: a Hessian that cannot be solved (after Jacobi scaling) stays
+      // so on the rest of the path, and raising t from the same point only spends steps.
+      if (s.status == NewtonStep::Status::kSingularHessian) return t;
       centered = s.status == NewtonStep::Status::kStationary ||
                  (s.status == NewtonStep::Status::kMoved && s.decrement < 1e-3);
       if (s.status != NewtonStep::Status::kMoved || s.decrement < centering_decrement) break;

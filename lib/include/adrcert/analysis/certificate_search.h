@@ -48,9 +48,12 @@ struct CertificateSearchOptions {
 enum class Feasibility {
   kCertified,   ///< a P̄c, P̄o was found and passed VerifyCertificate (certificate.h).
   kInfeasible,  ///< phase one proved max μ < 0 up to its centering accuracy: at a
-                ///< near-central point (λ² < 1e-2) the duality-gap bound s + 2Nβ < 0.
-  kUndecided,   ///< neither within the Newton-step budget (max_newton_steps), or the
-                ///< iterate left the domain: reported as "not certified", never as "no".
+                ///< near-central point (0 ≤ λ² < 1e-2) the duality-gap bound s + 2Nβ < 0,
+                ///< or its path ended (2Nβ at 1e-9 of its scale) at such a point
+                ///< without a verified certificate (max μ within round-off of 0 or below).
+  kUndecided,   ///< neither within the Newton-step budget (max_newton_steps), the
+                ///< iterate left the domain, or the path ended at a point that was not
+                ///< near-central: reported as "not certified", never as "no".
 };
 /// "certified", "infeasible", "undecided".
 std::string_view ToString(Feasibility f);

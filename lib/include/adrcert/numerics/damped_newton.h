@@ -31,6 +31,8 @@ std::string_view ToString(NewtonStep::Status s);
 /// direction Δ = H⁻¹g, the damped length t₀ = 1/(1 + λ) when λ² > ¼ (else 1), then
 /// backtracking t ← t/2 until the Armijo test holds. `phi` returns empty outside the
 /// domain. `scale` divides the decrement (a barrier weight β: λ² of the problem φ/β).
+/// Where the LDLᵀ solve of H fails it is repeated on the Jacobi-scaled D H D
+/// (D = Diag(H)^-½), the same Δ in exact arithmetic (kSingularHessian only if that fails too).
 NewtonStep DampedNewtonStep(Eigen::VectorXd& x, double phi_x, const Eigen::VectorXd& g,
                             const Eigen::MatrixXd& H,
                             const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi,
