@@ -649,12 +649,14 @@ std::optional<IntervalSet> ByOneSdp(const RobustBox& box, const ScaledGains& gai
     bool open = e.reaches_range_end && !top;  // certified up to scan.hi, exact set open
     // The KYP witness bounds ω_c from above: no test is needed when it is within tol.
     const bool closed = e.omega_upper <= lo * (1.0 + tol);
-    // A barrier that stopped short (step budget) may sit decades inside the edge, and the
-    // capped existence test can miss certificates there (small ω): growing steps from such an
-    // end would stop at once. Then the bisection or the scan answers.
-    if (!e.converged && !closed && !e.reaches_range_end) return std::nullopt;
-    if (!open && !e.reaches_range_end && !closed)
-      lo = ExtendUpLog(exists, lo, std::min(cap, e.omega_upper), tol, tol);
+    if (!open && !e.reaches_range_end && !closed) {
+      const double end = ExtendUpLog(exists, lo, std::min(cap, e.omega_upper), tol, tol);
+      // A barrier that stopped short (step budget) may sit decades inside the edge, where
+      // the capped existence test can miss certificates (small ω): if its first step up
+      // already fails, that end is no evidence of the edge; the bisection or the scan answers.
+      if (!e.converged && end == lo) return std::nullopt;
+      lo = end;
+    }
     AppendUpTo(within, lo, open, out);
     return out;
   }
