@@ -282,34 +282,36 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
         P5(j, i) /= s;
       }
     }
-    // The ρ that β·P5 needs (∞ where the lag-free block is not ≻ 0): the Schur complement of
-    // the ũ entry, F_ũũ − f ᵀG⁻¹f ≥ 0 at every vertex; β is chosen to minimize it.
-    const internal::LmiProblem prob = Build(c);
-    auto need_of = [&](double beta) {
-      double need = 0.0;
-      const VectorXd y = ToY(beta * P5, 0.0);
-      for (std::size_t v = 0; v < Ahat.size(); ++v) {
-        const auto& b = prob.blocks[v];
-        MatrixXd F = b.F0;
-        for (int k = 0; k < kM; ++k) F += y[k] * b.Fk[k];
-        Eigen::LLT<MatrixXd> llt(F.topLeftCorner(kU, kU));
-        if (llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
-        const double schur =
-            F(kU, kU) - F.row(kU).head(kU).dot(llt.solve(F.col(kU).head(kU)).col(0));
-        need = std::max(need, -schur / b.Fk[kM](kU, kU));
-      }
-      return need;
-    };
-    double best = std::numeric_limits<double>::infinity(), beta = 1.0;
-    for (int k = -60; k <= 60; ++k) {
-      const double b = std::ldexp(1.0, k), need = need_of(b);
-      if (need < best) best = need, beta = b;
-    }
     if (warm) {
-      rho = kyp->rho_start;
-    } else if (std::isfinite(best)) {
-      P5 *= beta;
-      rho = std::max({2.0 * best, best + 1.0, 2.0 * rho_min});
+      rho = kyp->rho_start;  // the Riccati solution's own ρ (EdgeByFrequency)
+    } else {
+      // The ρ that β·P5 needs (∞ where the lag-free block is not ≻ 0): the Schur complement
+      // of the ũ entry, F_ũũ − f ᵀG⁻¹f ≥ 0 at every vertex; β is chosen to minimize it.
+      const internal::LmiProblem prob = Build(c);
+      auto need_of = [&](double beta) {
+        double need = 0.0;
+        const VectorXd y = ToY(beta * P5, 0.0);
+        for (std::size_t v = 0; v < Ahat.size(); ++v) {
+          const auto& b = prob.blocks[v];
+          MatrixXd F = b.F0;
+          for (int k = 0; k < kM; ++k) F += y[k] * b.Fk[k];
+          Eigen::LLT<MatrixXd> llt(F.topLeftCorner(kU, kU));
+          if (llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+          const double schur =
+              F(kU, kU) - F.row(kU).head(kU).dot(llt.solve(F.col(kU).head(kU)).col(0));
+          need = std::max(need, -schur / b.Fk[kM](kU, kU));
+        }
+        return need;
+      };
+      double best = std::numeric_limits<double>::infinity(), beta = 1.0;
+      for (int k = -60; k <= 60; ++k) {
+        const double b = std::ldexp(1.0, k), need = need_of(b);
+        if (need < best) best = need, beta = b;
+      }
+      if (std::isfinite(best)) {
+        P5 *= beta;
+        rho = std::max({2.0 * best, best + 1.0, 2.0 * rho_min});
+      }
     }
   }
   const double rho_stop =
