@@ -31,6 +31,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "adrcert/analysis/certificate.h"
@@ -83,14 +84,11 @@ CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gain
   VectorXd Et = VectorXd::Zero(N);  // E (diagonal: the same in every diagonal coordinates)
   for (int i = 0; i < n; ++i) Et[5 * n + i] = 1.0 / plant.T[i];
   // Variables: the upper triangles of P'c (2n) and P'o (3n), then ρ (λ = ρ/ω0).
-  struct Entry {
-    int i, j;
-  };
-  std::vector<Entry> vars;
+  std::vector<std::pair<int, int>> vars;
   for (int b0 : {0, 2 * n}) {
     const int size = b0 == 0 ? 2 * n : 3 * n;
     for (int i = 0; i < size; ++i)
-      for (int j = i; j < size; ++j) vars.push_back({b0 + i, b0 + j});
+      for (int j = i; j < size; ++j) vars.emplace_back(b0 + i, b0 + j);
   }
   const int m = static_cast<int>(vars.size());
   const double rho_min = omega0 / omega_hi;  // ω ≤ omega_hi: no claim beyond the range
@@ -112,7 +110,7 @@ CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gain
     main.Fk.resize(m + 1);
     for (int k = 0; k < m; ++k) {
       MatrixXd B = MatrixXd::Zero(N, N);
-      B(vars[k].i, vars[k].j) = B(vars[k].j, vars[k].i) = 1.0;
+      B(vars[k].first, vars[k].second) = B(vars[k].second, vars[k].first) = 1.0;
       main.Fk[k] = -(B * A + A.transpose() * B);
     }
     main.Fk[m] = (2.0 * gamma_u / omega0) * Et.asDiagonal();
@@ -122,23 +120,9 @@ CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gain
     const double eps = 3.0 * kDefaultPositiveDefiniteMargin;
     main.F0 -= eps * MatrixXd(main.F0.diagonal().asDiagonal());
     for (MatrixXd& F : main.Fk) F -= eps * MatrixXd(F.diagonal().asDiagonal());
-    // Low-rank form for the Newton derivatives (lmi_barrier.h): with Z = [I, Aᵀ] (columns
-    // e_l, a_l = Aᵀe_l), the entry (i, j) of P' gives −(e_i a_jᵀ + a_j e_iᵀ) − (e_j a_iᵀ + a_i
-    // e_jᵀ), rank ≤ 4, and its margin term +2ε(A_ji e_ie_iᵀ + A_ij e_je_jᵀ); ρ gives diagonal
-    // terms.
-    main.Z.resize(N, 2 * N);
-    main.Z << MatrixXd::Identity(N, N), A.transpose();
-    main.terms.resize(m + 1);
-    for (int k = 0; k < m; ++k) {
-      const int i = vars[k].i, j = vars[k].j;
-      auto& t = main.terms[k];
-      t.push_back({i, N + j, -1.0});
-      t.push_back({i, i, eps * A(j, i)});
-      if (i != j) {
-        t.push_back({j, N + i, -1.0});
-        t.push_back({j, j, eps * A(i, j)});
-      }
-    }
+    // Low-rank form for the Newton derivatives (lmi_barrier.h, SetLyapunovTerms); ρ gives
+    // diagonal terms.
+    internal::SetLyapunovTerms(A, vars, eps, m + 1, main);
     for (int i = 0; i < n; ++i)
       main.terms[m].push_back(
           {5 * n + i, 5 * n + i, (1.0 - eps) * gamma_u / omega0 * Et[5 * n + i]});
@@ -149,7 +133,7 @@ CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gain
       blk.F0 = MatrixXd::Zero(size, size);
       blk.Fk.assign(m + 1, MatrixXd::Zero(size, size));
       for (int k = 0; k < m; ++k) {
-        const int i = vars[k].i - b0, j = vars[k].j - b0;
+        const int i = vars[k].first - b0, j = vars[k].second - b0;
         if (i < 0 || j < 0 || i >= size || j >= size) continue;
         blk.Fk[k](i, j) = blk.Fk[k](j, i) = 1.0;
       }
@@ -165,14 +149,14 @@ CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gain
   auto ToY = [&](const MatrixXd& Ph, double rho, const VectorXd& sigma) {
     VectorXd y(m + 1);
     for (int k = 0; k < m; ++k)
-      y[k] = Ph(vars[k].i, vars[k].j) / (sigma[vars[k].i] * sigma[vars[k].j]);
+      y[k] = Ph(vars[k].first, vars[k].second) / (sigma[vars[k].first] * sigma[vars[k].second]);
     y[m] = rho;
     return y;
   };
   auto ToPhat = [&](const VectorXd& y, const VectorXd& sigma) {
     MatrixXd Ph = MatrixXd::Zero(5 * n, 5 * n);
     for (int k = 0; k < m; ++k) {
-      const int i = vars[k].i, j = vars[k].j;
+      const auto [i, j] = vars[k];
       Ph(i, j) = Ph(j, i) = y[k] * sigma[i] * sigma[j];
     }
     return Ph;

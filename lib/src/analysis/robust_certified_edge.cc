@@ -208,22 +208,8 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
       MatrixXd L = MatrixXd::Zero(kN, kN);
       L(kU, kU) = 2.0 * tau / omega0;  // 2ρ(τ/ω0)·d·E (d = 1; E and C commute)
       b.Fk.push_back(with_margin(L));
-      // Low-rank form for the Newton derivatives (lmi_barrier.h), as in certified_edge.cc:
-      // Z = [I, Aᵀ]; the entry (i, j) of P5 gives −(e_i a_jᵀ + a_j e_iᵀ) − (e_j a_iᵀ + a_i e_jᵀ)
-      // and its margin term +2ε(A_ji e_ie_iᵀ + A_ij e_je_jᵀ); ρ a diagonal term.
-      b.Z.resize(kN, 2 * kN);
-      b.Z << MatrixXd::Identity(kN, kN), A.transpose();
-      b.terms.resize(kM + 1);
-      for (int k = 0; k < kM; ++k) {
-        const auto [i, j] = vars[static_cast<std::size_t>(k)];
-        auto& t = b.terms[static_cast<std::size_t>(k)];
-        t.push_back({i, kN + j, -1.0});
-        t.push_back({i, i, eps * A(j, i)});
-        if (i != j) {
-          t.push_back({j, kN + i, -1.0});
-          t.push_back({j, j, eps * A(i, j)});
-        }
-      }
+      // Low-rank form for the Newton derivatives (lmi_barrier.h); ρ a diagonal term.
+      internal::SetLyapunovTerms(A, vars, eps, kM + 1, b);
       b.terms[kM].push_back({kU, kU, (1.0 - eps) * tau / omega0});
       prob.blocks.push_back(std::move(b));
     }

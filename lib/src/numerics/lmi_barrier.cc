@@ -168,6 +168,24 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
 
 }  // namespace
 
+void SetLyapunovTerms(const MatrixXd& A, const std::vector<std::pair<int, int>>& entries,
+                      double eps, int variables, AffineLmiBlock& b) {
+  const int N = static_cast<int>(A.rows());
+  b.Z.resize(N, 2 * N);
+  b.Z << MatrixXd::Identity(N, N), A.transpose();
+  b.terms.assign(static_cast<std::size_t>(variables), {});
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const auto [i, j] = entries[k];
+    auto& t = b.terms[k];
+    t.push_back({i, N + j, -1.0});
+    t.push_back({i, i, eps * A(j, i)});
+    if (i != j) {
+      t.push_back({j, N + i, -1.0});
+      t.push_back({j, j, eps * A(i, j)});
+    }
+  }
+}
+
 bool LmiStrictlyFeasible(const LmiProblem& p, const VectorXd& y) {
   return Barrier(p, y).has_value();
 }

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace adrcert::internal {
@@ -30,6 +31,15 @@ struct AffineLmiBlock {
   Eigen::MatrixXd Z;
   std::vector<std::vector<LowRankTerm>> terms;
 };
+
+/// The low-rank form of a Lyapunov-type block F(P) = −(PA + AᵀP), with the margin of
+/// F − ε·Diag(F) (ε = eps): variable k < entries.size() is the symmetric entry (i, j) of P.
+/// With Z = [I, Aᵀ] (columns e_l, a_l = Aᵀe_l) that entry gives −(e_i a_jᵀ + a_j e_iᵀ)
+/// − (e_j a_iᵀ + a_i e_jᵀ), rank ≤ 4, and the margin +2ε(A_ji e_ie_iᵀ + A_ij e_je_jᵀ). Sets
+/// b.Z and b.terms (resized to `variables`; the terms of the other variables are left to
+/// the caller).
+void SetLyapunovTerms(const Eigen::MatrixXd& A, const std::vector<std::pair<int, int>>& entries,
+                      double eps, int variables, AffineLmiBlock& b);
 
 struct LmiProblem {
   std::vector<AffineLmiBlock> blocks;
