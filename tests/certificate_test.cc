@@ -78,15 +78,18 @@ TEST(Certificate, ExistsSaysInfeasibleBeyondTheExactSetAndCertifiedInside) {
   EXPECT_EQ(ToString(Feasibility::kUndecided), "undecided");
 }
 
+// φ(x) = Σ log x_i + log(1 − Σ x_i), empty outside the open simplex.
+std::optional<double> SimplexLogBarrier(const VectorXd& x) {
+  const double rest = 1.0 - x.sum();
+  if ((x.array() <= 0.0).any() || !(rest > 0.0)) return std::nullopt;
+  return x.array().log().sum() + std::log(rest);
+}
+
 TEST(DampedNewton, MaximizesALogBarrier) {
   // φ(x) = Σ log x_i + log(1 − Σ x_i): maximizer x_i = 1/(d + 1) (analytic center of the
   // simplex), reached from any interior point.
   const int d = 3;
-  auto phi = [&](const VectorXd& x) -> std::optional<double> {
-    const double rest = 1.0 - x.sum();
-    if ((x.array() <= 0.0).any() || !(rest > 0.0)) return std::nullopt;
-    return x.array().log().sum() + std::log(rest);
-  };
+  const auto phi = SimplexLogBarrier;
   VectorXd x = VectorXd::Constant(d, 0.01);
   x[0] = 0.9;
   NewtonStep step;
@@ -118,6 +121,67 @@ TEST(DampedNewton, MaximizesALogBarrier) {
   step = DampedNewtonStep(x, 1e300, VectorXd::Ones(d), MatrixXd::Identity(d, d), phi);
   EXPECT_EQ(step.status, NewtonStep::Status::kNoAscent);
   EXPECT_EQ(x, x0);
+}
+
+TEST(DampedNewton, TheSquareRootRouteTakesTheSameSteps) {
+  // The simplex barrier of MaximizesALogBarrier with H = JᵀJ, J = [diag(1/x); 1ᵀ/rest]: the
+  // QR route gives the same iterates as the LDLᵀ one and ends stationary at the center.
+  const int d = 3;
+  const auto phi = SimplexLogBarrier;
+  VectorXd x = VectorXd::Constant(d, 0.01), y;
+  x[0] = 0.9;
+  y = x;
+  NewtonStep a, b;
+  int it = 0;
+  for (; it < 100; ++it) {
+    const double rest = 1.0 - x.sum();
+    const VectorXd g = x.cwiseInverse() - VectorXd::Constant(d, 1.0 / rest);
+    MatrixXd J(d + 1, d);
+    J.topRows(d) = x.cwiseInverse().asDiagonal();
+    J.row(d).setConstant(1.0 / rest);
+    a = DampedNewtonStepFromRoot(x, *phi(x), g, J, phi);
+    b = DampedNewtonStep(y, *phi(y), g, J.transpose() * J, phi);
+    ASSERT_EQ(a.status, b.status) << it;
+    EXPECT_NEAR(a.decrement, b.decrement, 1e-10 * (1.0 + b.decrement)) << it;
+    EXPECT_LT((x - y).norm(), 1e-12) << it;
+    y = x;  // the same point for the next comparison
+    if (a.status != NewtonStep::Status::kMoved) break;
+  }
+  EXPECT_EQ(a.status, NewtonStep::Status::kStationary) << ToString(a.status);
+  EXPECT_LT(it, 40);
+  for (int i = 0; i < d; ++i) EXPECT_NEAR(x[i], 1.0 / (d + 1), 1e-7);
+  // A zero column or a rank-deficient J: no step, decrement NaN.
+  const VectorXd x0 = x;
+  MatrixXd J = MatrixXd::Identity(d + 1, d);
+  J.col(1).setZero();
+  a = DampedNewtonStepFromRoot(x, *phi(x), VectorXd::Ones(d), J, phi);
+  EXPECT_EQ(a.status, NewtonStep::Status::kSingularHessian);
+  EXPECT_TRUE(std::isnan(a.decrement));
+  J = MatrixXd::Identity(d + 1, d);
+  J.col(2) = J.col(0) + J.col(1);
+  a = DampedNewtonStepFromRoot(x, *phi(x), VectorXd::Ones(d), J, phi);
+  EXPECT_EQ(a.status, NewtonStep::Status::kSingularHessian);
+  EXPECT_EQ(x, x0);
+}
+
+TEST(DampedNewton, AnIndefiniteSolveIsNoStep) {
+  // H = diag(1, −1) is not a barrier Hessian (H ⪰ 0): with g = (0, 1), λ² = gᵀH⁻¹g = −1 —
+  // once passed as "stationary" (λ² ≤ 1e-14), which let a barrier path claim centrality.
+  auto phi = [](const VectorXd& v) -> std::optional<double> { return -v.squaredNorm(); };
+  VectorXd x = VectorXd::Zero(2);
+  MatrixXd H = MatrixXd::Identity(2, 2);
+  H(1, 1) = -1.0;
+  NewtonStep s = DampedNewtonStep(x, 0.0, VectorXd::Unit(2, 1), H, phi);
+  EXPECT_EQ(s.status, NewtonStep::Status::kSingularHessian) << ToString(s.status);
+  EXPECT_TRUE(std::isnan(s.decrement));
+  // g = (1, 0): λ² = 1 > 0, but the factorization has a negative pivot. Accepted by default
+  // (the certificate search's phase one uses the direction), refused with positive_pivots.
+  s = DampedNewtonStep(x, 0.0, VectorXd::Unit(2, 0), H, phi);
+  EXPECT_EQ(s.status, NewtonStep::Status::kNoAscent) << ToString(s.status);  // φ falls
+  EXPECT_NEAR(s.decrement, 1.0, 1e-15);
+  s = DampedNewtonStep(x, 0.0, VectorXd::Unit(2, 0), H, phi, 1.0, /*positive_pivots=*/true);
+  EXPECT_EQ(s.status, NewtonStep::Status::kSingularHessian) << ToString(s.status);
+  EXPECT_EQ(x, VectorXd::Zero(2));
 }
 
 }  // namespace

@@ -114,20 +114,39 @@ TEST(CertifiedEdge, OneCertificateCoversEveryOmegaBelowTheEdge) {
   }
 }
 
-TEST(CertifiedEdge, NearTheHurwitzBoundaryTheSetIsStillTheBisections) {
-  // Observer K̄ = (3, 3, 8.99), 0.1 % inside the Hurwitz boundary K̄1K̄2 > K̄3: the barrier
-  // stops far inside the edge while claiming its gap (ill-conditioned Newton systems); the
-  // existence test above the end catches it, the end moves up to the edge and the set is the
-  // bisection's.
+TEST(CertifiedEdge, NearTheHurwitzBoundaryTheBarrierReachesTheEdge) {
+  // Observer K̄ = (3, 3, 8.99), 0.1 % inside the Hurwitz boundary K̄1K̄2 > K̄3. The barrier
+  // used to stop 4.5 decades inside the edge (8e-8 against 3.05e-3 rad/s) while claiming its
+  // gap: its Newton Hessians' LDLᵀ turned indefinite (scaled eigenvalues 1e-8 … 4 and one
+  // −2e-16), the negative λ² passed as "stationary", and t was raised without a step. With
+  // the pivots checked and the step from the QR of the Hessian's square root there
+  // (numerics/damped_newton.h), the path converges at the edge from any scaling reference,
+  // the set needs no existence test (evaluations = 1), and its end carries a verified
+  // certificate at or above the bisection's: that oracle's existence tests are noisy this
+  // close to the boundary (a cold start does not certify even the SDP's verified end), so
+  // it lands ~5e-7 lower.
   const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
   ScaledGains g = BandwidthGains(1, 1.0, 0.1);
   g.k3[0] = 8.99;
-  // This close to the boundary the existence test itself is noisy at ~1e-7: the end moves by
-  // 1.6e-7 when ω_ref (the exact set's end, the SDP's scaling only) moves by 5e-11, as it did
-  // when the exact set came from the crossings instead of the scan.
-  const Edges e = BothEdges(plant, g);
-  ASSERT_GT(e.bisection, 0.0);
-  EXPECT_NEAR(e.sdp / e.bisection, 1.0, 5e-7);
+  LogScanOptions scan;
+  const IntervalSet exact =
+      StableOmegaIntervals(plant, g, DisturbanceCompensation::kObserver, scan);
+  const IntervalSet set = OptimizedCertificateOmegaIntervals(plant, g, exact, scan);
+  ASSERT_TRUE(set.sup());
+  EXPECT_EQ(set.evaluations, 1);
+  for (const double omega_ref : {1e-3, 1.0, *exact.sup()}) {
+    const CertifiedEdge e = OptimizedCertifiedEdge(plant, g, scan.hi, omega_ref);
+    ASSERT_EQ(e.status, CertifiedEdge::Status::kFound) << omega_ref;
+    EXPECT_TRUE(e.converged) << omega_ref;
+    EXPECT_NEAR(e.omega / *set.sup(), 1.0, 1e-9) << omega_ref;
+    ScaledGains at = g;
+    at.omega = e.omega;
+    EXPECT_TRUE(VerifyCertificate(plant, at, e.Pc, e.Po).certified()) << omega_ref;
+  }
+  const Edges both = BothEdges(plant, g);
+  ASSERT_GT(both.bisection, 0.0);
+  EXPECT_GE(*set.sup(), both.bisection * (1.0 - 1e-8));
+  EXPECT_LT(*set.sup(), both.bisection * (1.0 + 1e-6));
 }
 
 TEST(CertifiedEdge, AnEndShortOfTheEdgeMovesUpToIt) {

@@ -403,17 +403,22 @@ IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledG
   const std::optional<double> top = exact.sup();
   const CertifiedEdge e = OptimizedCertifiedEdge(plant, gains, scan.hi, top.value_or(0.0));
   out.evaluations = 1;
-  // The existence test just above the end decides whether it is the edge (the barrier's own
-  // convergence test is not trusted alone: on ill-conditioned problems, e.g. gains near the
-  // Hurwitz boundary, it can stop at a point far inside); if a certificate exists there,
-  // the scan-and-bisection answers instead.
-  // Where it certifies (the barrier stopped short, e.g. n = 4 within its step budget), the
-  // end moves up by growing steps (1e-7, 1e-6, … relative) and is bisected to the scan's
-  // tolerance: the set is an interval, so this is its edge.
+  // A converged end is the edge: the barrier's last centering was near-central (λ² < 1e-3
+  // from a factorization consistent with H ⪰ 0 — an LDLᵀ with positive pivots, or the QR of
+  // the Hessian's square root late on the path, numerics/lmi_barrier.cc), so its gap bound
+  // m/t < 1e-8·ρ holds (2m/t for the inexact centering) and no block-diagonal certificate
+  // exists above ω0/(ρ(1 − 2e-8)), up to the solver's accuracy. (Before the pivots were checked, an
+  // indefinite solve's negative λ² passed as "stationary" and near the Hurwitz boundary the path
+  // "converged" 4.5 decades inside the edge; certified_edge_test.cc.) A non-converged end (the step
+  // budget, e.g. n = 4, or a Hessian neither route solves) is a verified lower bracket only: the
+  // existence test just above it decides, and where it certifies the end moves up by growing steps
+  // (1e-7, 1e-6, … relative) and is bisected to the scan's tolerance — the set is an
+  // interval, so this is its edge. An undecided edge (no verified end) leaves the set to the
+  // scan-and-bisection.
   if (e.status == CertifiedEdge::Status::kUndecided)
     return OptimizedCertificateOmegaIntervalsByBisection(plant, gains, exact, scan, options);
   double end = e.omega;
-  if (e.status == CertifiedEdge::Status::kFound && !e.reaches_range_end) {
+  if (e.status == CertifiedEdge::Status::kFound && !e.reaches_range_end && !e.converged) {
     CertificateSearcher searcher(plant, gains, options);
     auto exists = [&](double w) {
       ++out.evaluations;

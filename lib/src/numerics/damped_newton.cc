@@ -1,6 +1,7 @@
 #include "adrcert/numerics/damped_newton.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/QR>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -14,30 +15,12 @@ std::string_view ToString(NewtonStep::Status s) {
   return NameByIndex(s, {"moved", "stationary", "singular_hessian", "no_ascent"});
 }
 
-NewtonStep DampedNewtonStep(Eigen::VectorXd& x, double phi_x, const Eigen::VectorXd& g,
-                            const Eigen::MatrixXd& H,
-                            const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi,
-                            double scale) {
-  NewtonStep out;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
-  Eigen::VectorXd step = ldlt.solve(g);
-  if (ldlt.info() != Eigen::Success || !step.allFinite()) {
-    // Jacobi-scaled: D H D (D = Diag(H)^-½) has a unit diagonal; barrier Hessians near the
-    // end of a path have diagonals over many decades (1e14 … 1e22), and unscaled LDLᵀ can
-    // meet a pivot that cancels to zero. The same step, Δ = D (DHD)⁻¹ D g.
-    const Eigen::VectorXd hd = H.diagonal();
-    if ((hd.array() > 0.0).all() && hd.allFinite()) {
-      const Eigen::VectorXd d = hd.cwiseSqrt().cwiseInverse();
-      ldlt.compute(d.asDiagonal() * H * d.asDiagonal());
-      step = d.cwiseProduct(ldlt.solve(d.cwiseProduct(g)));
-    }
-  }
-  if (ldlt.info() != Eigen::Success || !step.allFinite()) {
-    out.status = NewtonStep::Status::kSingularHessian;
-    out.decrement = std::numeric_limits<double>::quiet_NaN();
-    return out;
-  }
-  out.decrement = g.dot(step) / scale;
+namespace {
+// Given Δ and out.decrement (λ², already divided by scale): stationary, or the damped
+// length with Armijo backtracking.
+NewtonStep LineSearch(Eigen::VectorXd& x, double phi_x, const Eigen::VectorXd& step,
+                      const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi,
+                      double scale, NewtonStep out) {
   if (!(out.decrement > 1e-14)) {
     out.status = NewtonStep::Status::kStationary;
     return out;
@@ -54,6 +37,72 @@ NewtonStep DampedNewtonStep(Eigen::VectorXd& x, double phi_x, const Eigen::Vecto
   }
   out.status = NewtonStep::Status::kNoAscent;
   return out;
+}
+}  // namespace
+
+NewtonStep DampedNewtonStep(Eigen::VectorXd& x, double phi_x, const Eigen::VectorXd& g,
+                            const Eigen::MatrixXd& H,
+                            const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi,
+                            double scale, bool positive_pivots) {
+  NewtonStep out;
+  // λ² = gᵀH⁻¹g ≥ 0 for H ⪰ 0: a clearly negative value is a solve that round-off made
+  // indefinite (a cancelled pivot of an ill-conditioned barrier Hessian), not a direction.
+  const auto usable = [&](const Eigen::LDLT<Eigen::MatrixXd>& f, const Eigen::VectorXd& d) {
+    return f.info() == Eigen::Success && (!positive_pivots || f.isPositive()) && d.allFinite() &&
+           !(g.dot(d) / scale < -1e-14);
+  };
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
+  Eigen::VectorXd step = ldlt.solve(g);
+  if (!usable(ldlt, step)) {
+    // Jacobi-scaled: D H D (D = Diag(H)^-½) has a unit diagonal; barrier Hessians near the
+    // end of a path have diagonals over many decades (1e14 … 1e22), and unscaled LDLᵀ can
+    // meet a pivot that cancels to zero. The same step, Δ = D (DHD)⁻¹ D g.
+    const Eigen::VectorXd hd = H.diagonal();
+    if ((hd.array() > 0.0).all() && hd.allFinite()) {
+      const Eigen::VectorXd d = hd.cwiseSqrt().cwiseInverse();
+      ldlt.compute(d.asDiagonal() * H * d.asDiagonal());
+      step = d.cwiseProduct(ldlt.solve(d.cwiseProduct(g)));
+    }
+  }
+  if (!usable(ldlt, step)) {
+    out.status = NewtonStep::Status::kSingularHessian;
+    out.decrement = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
+  out.decrement = g.dot(step) / scale;
+  return LineSearch(x, phi_x, step, phi, scale, out);
+}
+
+NewtonStep DampedNewtonStepFromRoot(
+    Eigen::VectorXd& x, double phi_x, const Eigen::VectorXd& g, const Eigen::MatrixXd& J,
+    const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi, double scale) {
+  NewtonStep out;
+  out.status = NewtonStep::Status::kSingularHessian;
+  out.decrement = std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Index K = J.cols();
+  if (g.size() != K || !g.allFinite() || !J.allFinite()) return out;
+  // Unit columns (the Jacobi scaling of H = JᵀJ), then J D P = Q R: H = D⁻¹P RᵀR PᵀD⁻¹, so
+  // Δ = D P R⁻¹R⁻ᵀ PᵀD g and λ² = ‖R⁻ᵀPᵀD g‖² — a sum of squares, never negative, with the
+  // condition of J (the square root of H's) entering the solve.
+  Eigen::VectorXd d(K);
+  for (Eigen::Index k = 0; k < K; ++k) {
+    const double c = J.col(k).norm();
+    if (!(c > 0.0)) return out;
+    d[k] = 1.0 / c;
+  }
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(J * d.asDiagonal());
+  if (qr.rank() < K) return out;
+  const auto R = qr.matrixR().topLeftCorner(K, K).triangularView<Eigen::Upper>();
+  Eigen::VectorXd v = qr.colsPermutation().transpose() * d.cwiseProduct(g);
+  R.transpose().solveInPlace(v);
+  out.decrement = v.squaredNorm() / scale;
+  R.solveInPlace(v);
+  const Eigen::VectorXd step = d.cwiseProduct(qr.colsPermutation() * v);
+  if (!step.allFinite() || !std::isfinite(out.decrement)) {
+    out.decrement = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
+  return LineSearch(x, phi_x, step, phi, scale, out);
 }
 
 }  // namespace adrcert

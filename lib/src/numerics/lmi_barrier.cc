@@ -119,6 +119,37 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H)
   return true;
 }
 
+// The square root of the barrier Hessian: J = [vec W_b1 … vec W_bK] stacked over the blocks
+// (Σ_b N_b² rows), so that H = JᵀJ (H_kl = Σ_b ⟨W_bk, W_bl⟩), and the gradient g as in
+// Derivatives. Dense in every block (O(K Σ N_b³)): only for the steps where the Hessian's
+// own factorization fails.
+bool HessianRoot(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& J) {
+  const LmiProblem& p = q.p;
+  const Eigen::Index K = y.size();
+  Eigen::Index rows = 0;
+  for (const AffineLmiBlock& b : p.blocks) rows += b.F0.rows() * b.F0.rows();
+  g = VectorXd::Zero(K);
+  J.resize(rows, K);
+  MatrixXd F;
+  Eigen::Index r0 = 0;
+  for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
+    Assemble(q, bi, y, F);
+    const Eigen::Index n = F.rows();
+    const Eigen::LLT<MatrixXd> llt(F);
+    if (llt.info() != Eigen::Success) return false;
+    const auto L = llt.matrixL();
+    const MatrixXd X = L.solve(q.stack[bi]);  // [L⁻¹F_1 …]
+    MatrixXd W(n, n * K);
+    for (Eigen::Index k = 0; k < K; ++k)
+      W.middleCols(k * n, n) = X.middleCols(k * n, n).transpose();
+    L.solveInPlace(W);  // [W_1 … W_K]
+    J.middleRows(r0, n * n) = W.reshaped(n * n, K);
+    for (Eigen::Index k = 0; k < K; ++k) g[k] -= W.middleCols(k * n, n).trace();
+    r0 += n * n;
+  }
+  return true;
+}
+
 int TotalSize(const LmiProblem& p) {
   int m = 0;
   for (const AffineLmiBlock& b : p.blocks) m += static_cast<int>(b.F0.rows());
@@ -148,10 +179,17 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
       };
       const double phi_y = *phi(y);
       ++steps;
-      const NewtonStep s = DampedNewtonStep(y, phi_y, -grad, H, phi);
+      NewtonStep s = DampedNewtonStep(y, phi_y, -grad, H, phi, 1.0, /*positive_pivots=*/true);
+      if (s.status == NewtonStep::Status::kSingularHessian) {
+        // Late on the path H's condition passes 1/ε: the step from its square root instead.
+        VectorXd gb;
+        MatrixXd J;
+        if (HessianRoot(q, y, gb, J))
+          s = DampedNewtonStepFromRoot(y, phi_y, -(t * p.c + gb), J, phi);
+      }
       if (stop(y)) return t;
-      // H does not depend on t: a Hessian that cannot be solved (after Jacobi scaling) stays
-      // so on the rest of the path, and raising t from the same point only spends steps.
+      // H does not depend on t: a Hessian that cannot be solved (by either route) stays so
+      // on the rest of the path, and raising t from the same point only spends steps.
       if (s.status == NewtonStep::Status::kSingularHessian) return t;
       centered = s.status == NewtonStep::Status::kStationary ||
                  (s.status == NewtonStep::Status::kMoved && s.decrement < 1e-3);

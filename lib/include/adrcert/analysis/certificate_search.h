@@ -126,8 +126,10 @@ struct CertifiedEdge {
   Status status = Status::kNotApplicable;
   double omega = 0.0;              ///< the verified end (kFound).
   bool reaches_range_end = false;  ///< the SDP's optimum is at omega_hi (the set may go on).
-  /// The barrier reached its duality-gap target (1e-8 relative on 1/ω); when false the end
-  /// is still a verified certificate, but it is not proved to lie at the edge.
+  /// The barrier reached its duality-gap target (1e-8 relative on 1/ω) at a near-central
+  /// point (its Newton decrement from a factorization consistent with a positive semidefinite
+  /// Hessian); when false the end is still a verified certificate, but not shown to lie at
+  /// the edge.
   bool converged = false;
   Eigen::MatrixXd Pc, Po;  ///< the certificate at `omega` (γ = 1).
   int newton_steps = 0;
@@ -143,11 +145,12 @@ CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gain
 
 /// The ω where a block-diagonal certificate exists, for fixed κ, K̄ (gains.omega ignored):
 /// the interval (0, ω_c] of OptimizedCertifiedEdge (one SDP; its end verified), open at
-/// scan.hi when ω_c reaches it, empty when ω_c < scan.lo or none exists. The existence
-/// test at ω_c(1 + 1e-7) must not find a certificate; where it does (the barrier stopped
-/// short), the end moves up by growing steps while it certifies and is bisected to
-/// max(scan.relative_tolerance, 1e-9) — the set is an interval. Where the SDP is undecided
-/// the set is that of OptimizedCertificateOmegaIntervalsByBisection. `exact` (the exact
+/// scan.hi when ω_c reaches it, empty when ω_c < scan.lo or none exists. A converged SDP's
+/// end is the edge (to its gap bound); a non-converged one is only a lower bracket: there the
+/// existence test at ω_c(1 + 1e-7) decides, and where it finds a certificate the end moves up
+/// by growing steps while it certifies and is bisected to max(scan.relative_tolerance, 1e-9)
+/// — the set is an interval (`evaluations` counts the SDP and these tests). Where the SDP is
+/// undecided the set is that of OptimizedCertificateOmegaIntervalsByBisection. `exact` (the exact
 /// stable set) only sets the SDP's scaling; the certified set lies inside it by Lyapunov's theorem.
 /// Empty when B0 ≠ B.
 IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledGains& gains,

@@ -14,8 +14,9 @@ namespace adrcert {
 struct NewtonStep {
   enum class Status {
     kMoved,  ///< x ← x + tΔ with φ(x + tΔ) ≥ φ(x) + ¼·t·gᵀΔ (Armijo), Δ = H⁻¹g.
-    kStationary,       ///< λ² = gᵀΔ/scale ≤ 1e-14 (or not a number): no step taken.
-    kSingularHessian,  ///< the LDLᵀ solve of HΔ = g failed or gave a non-finite Δ:
+    kStationary,       ///< |λ²| ≤ 1e-14, λ² = gᵀΔ/scale: no step taken.
+    kSingularHessian,  ///< the LDLᵀ solve of HΔ = g failed, gave a non-finite Δ or a
+                       ///< λ² < −1e-14 (impossible for H ⪰ 0: an indefinite solve):
                        ///< no step taken, decrement NaN. (Eigen's LDLᵀ solves a singular
                        ///< but finite H in the pseudo-inverse sense; H = 0 gives Δ = 0,
                        ///< kStationary.)
@@ -32,10 +33,23 @@ std::string_view ToString(NewtonStep::Status s);
 /// backtracking t ← t/2 until the Armijo test holds. `phi` returns empty outside the
 /// domain. `scale` divides the decrement (a barrier weight β: λ² of the problem φ/β).
 /// Where the LDLᵀ solve of H fails it is repeated on the Jacobi-scaled D H D
-/// (D = Diag(H)^-½), the same Δ in exact arithmetic (kSingularHessian only if that fails too).
+/// (D = Diag(H)^-½), the same Δ in exact arithmetic (kSingularHessian only if that fails too);
+/// so is a solve whose λ² comes out negative. With `positive_pivots` a factorization with a
+/// negative pivot counts as failed too (H ⪰ 0 in exact arithmetic): a kMoved or kStationary
+/// step's λ² then comes from a factorization consistent with H ⪰ 0, as a centering test
+/// needs.
 NewtonStep DampedNewtonStep(Eigen::VectorXd& x, double phi_x, const Eigen::VectorXd& g,
                             const Eigen::MatrixXd& H,
                             const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi,
-                            double scale = 1.0);
+                            double scale = 1.0, bool positive_pivots = false);
+
+/// The same step with H = JᵀJ given by a square root J (rows × K): Δ and λ² from a
+/// column-pivoted QR of J with unit columns, so that λ² = ‖R⁻ᵀPᵀDg‖² is never negative and
+/// only J's condition (the square root of H's) enters. For the last steps of a barrier path,
+/// where the Hessian's condition passes 1/ε and its LDLᵀ solve turns indefinite.
+/// kSingularHessian where J has a zero column or numerical rank < K.
+NewtonStep DampedNewtonStepFromRoot(
+    Eigen::VectorXd& x, double phi_x, const Eigen::VectorXd& g, const Eigen::MatrixXd& J,
+    const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi, double scale = 1.0);
 
 }  // namespace adrcert
