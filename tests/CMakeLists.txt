@@ -20,6 +20,7 @@ add_executable(adrcert_tests
   certified_edge_test.cc
   robust_edge_test.cc
   kyp_test.cc
+  lmi_barrier_test.cc
   region_map_test.cc
   csdp_crosscheck_test.cc
   trajectory_test.cc
@@ -38,7 +39,7 @@ add_executable(adrcert_tests
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main
   nlohmann_json::nlohmann_json adrcert_warnings ${CSDP_LIBRARY} LAPACK::LAPACK)
-# lib/src: kyp_test.cc reads an internal header (numerics/kyp.h).
+# lib/src: kyp_test.cc and lmi_barrier_test.cc read internal headers (numerics/).
 target_include_directories(adrcert_tests PRIVATE ${CSDP_INCLUDE_DIR} ${PROJECT_SOURCE_DIR}/lib/src)
 target_compile_definitions(adrcert_tests PRIVATE
   ADRCERT_CLI_PATH="$<TARGET_FILE:adrcert_cli>"

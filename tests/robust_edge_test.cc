@@ -179,11 +179,15 @@ TEST(RobustEdge, CoupledAxesBisectTheInterval) {
   EXPECT_GE(compared, 3);
 }
 
-// κ = 1e-4 (the end of the valid range), ω from 1e-6: the SDP is undecided, the robust exact
-// set splits into slivers below 7e-3 rad/s and the capped existence test misses certificates
-// at small ω, so the bisection cannot start; the scan answers (found while hardening: the
-// bisection alone reported an empty set).
-TEST(RobustEdge, WhereTheBisectionCannotStartTheScanAnswers) {
+// κ = 1e-4 (the end of the valid range), ω from 1e-6. Found while hardening: the SDP ended
+// far inside (1.1e-5 rad/s after its 200 steps), the robust exact set splits into slivers
+// below 7e-3 rad/s and the capped existence test misses certificates at small ω, so the
+// bisection could not start and the scan answered (0, 1.44]. With the exact line search of
+// the barrier (numerics/lmi_barrier.cc) the SDP, started from the KYP Riccati solution, now
+// stops inside the KYP bracket: its end carries a verified certificate within 1e-6 of the
+// witness bound omega_upper (26.3668 rad/s), far above what the scan finds (a sound but
+// weak lower bound here); the set stays clipped to the exact set's slivers.
+TEST(RobustEdge, AtTheEndOfTheKappaRangeTheEdgeReachesTheKypBracket) {
   const RobustBox box =
       LagBox(MatrixXd::Ones(1, 1), MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
   const ScaledGains g = BandwidthGains(1, 1.0, 1e-4);
@@ -191,12 +195,20 @@ TEST(RobustEdge, WhereTheBisectionCannotStartTheScanAnswers) {
   scan.lo = 1e-6;
   scan.hi = 1e9;
   const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan);
+  ASSERT_TRUE(ex.sup());
+  const RobustEdge e = RobustCertifiedEdge(box, g, scan.hi, *ex.sup());
+  ASSERT_EQ(e.status, RobustEdge::Status::kFound);
+  ASSERT_EQ(e.frequency_axes, 1);
+  EXPECT_LE(e.omega, e.omega_upper);
+  EXPECT_GE(e.omega, e.omega_upper * (1.0 - 1e-6));
+  EXPECT_NEAR(e.omega_upper, 26.3668, 1e-3);
   scan.points_per_decade = 10;
   const IntervalSet got = RobustCertifiedOmegaIntervals(box, g, ex, scan);
   const IntervalSet by_scan = RobustCertifiedOmegaIntervalsByScan(box, g, ex, scan);
   ASSERT_TRUE(got.sup() && by_scan.sup());
-  EXPECT_EQ(*got.sup(), *by_scan.sup());
-  EXPECT_NEAR(*got.sup(), 1.44, 0.01);
+  EXPECT_EQ(*got.sup(), e.omega);
+  EXPECT_GE(*got.sup(), *by_scan.sup());
+  EXPECT_EQ(got.intervals.size(), ex.intervals.size());  // clipped to every sliver
 }
 
 // The edge's P, carried to ω = f·ω_c in the ω-free coordinates, passes the independent
@@ -311,6 +323,10 @@ TEST(RobustEdge, FrequencyConditionBracketsTheEdge) {
     const RobustEdge e = RobustCertifiedEdge(c.box, c.gains, hi, hi);  // as the set calls it
     ASSERT_EQ(e.status, RobustEdge::Status::kFound) << i;
     EXPECT_EQ(e.frequency_axes, c.box.n()) << i;
+    // From the Riccati start (an extreme point) the damped steps crawled: on the paper plant
+    // (κ = 0.01, 0.1, 1) 98, 64, 64 steps, the first centering alone 60 of the 98; with the
+    // exact line search 45, 39, 40 (89 with w_c off).
+    EXPECT_LE(e.newton_steps, (i < 3 ? 60 : 100) * c.box.n()) << i;
     if (e.reaches_range_end) continue;
     ASSERT_TRUE(std::isfinite(e.omega_upper)) << i;
     EXPECT_LE(e.omega, e.omega_upper) << i;

@@ -268,7 +268,7 @@ TEST(RobustCertificate, NeverCertifiesAFalseBox) {
     if (r.status == RobustCertificate::Status::kUndecided) ++undecided;
     if (!r.certified()) continue;
     ++certified;
-    ASSERT_GT(r.decay_rate, 0.0);
+    ASSERT_GT(r.decay_rate, 0.0) << "trial " << trial << ": " << r.note;
     ASSERT_LE(r.decay_rate, r.decay_upper_bound * (1.0 + 1e-9));
     std::string where;
     ASSERT_TRUE(EveryGridPointDecaysAtLeast(c.box, pg, r.decay_rate, &where))

@@ -16,14 +16,13 @@
 // sets do not inherit this: a friction slope (units 1/s) or a sample period does not scale
 // with ω, so those sets keep their scans (robust_certificate.h, sampled_loop.h).
 //
-// The SDP is solved by the barrier method of numerics/lmi_barrier.h in balanced
-// coordinates, with λ = ρ/ω0 around a reference ω0 so that ρ is of order one. The end point
-// is a candidate: the P̄c, P̄o of the last iterate are re-verified by VerifyCertificate at
-// the reported ω (backed off by growing factors where the margin test is too close to call),
-// so the reported end is a verified certificate and, by the argument above, so is every
-// smaller ω. The barrier's duality-gap bound gives the upper bracket: no block-diagonal
-// certificate exists above ω0/(ρ − gap) (up to the solver's accuracy, as Feasibility's
-// kInfeasible).
+// The SDP is solved by the barrier method of numerics/lmi_barrier.h (with its exact line
+// search) in balanced coordinates, with λ = ρ/ω0 around a reference ω0 so that ρ is of order one.
+// The end point is a candidate: the P̄c, P̄o of the last iterate are re-verified by VerifyCertificate
+// at the reported ω (backed off by growing factors where the margin test is too close to call), so
+// the reported end is a verified certificate and, by the argument above, so is every smaller ω. The
+// barrier's duality-gap bound gives the upper bracket: no block-diagonal certificate exists above
+// ω0/(ρ − gap) (up to the solver's accuracy, as Feasibility's kInfeasible).
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -200,7 +199,8 @@ CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gain
   for (int i = 0; i < 5 * n; ++i) sigma[i] = std::sqrt(Ph(i, i));
   const internal::LmiSolution sol =
       internal::SolveLmi(Build(sigma), ToY(Ph, rho, sigma), 1e-8, /*objective_floor=*/rho_min,
-                         /*max_newton_steps=*/300, {}, /*centering_decrement=*/1e-6);
+                         /*max_newton_steps=*/300, {}, /*centering_decrement=*/1e-6,
+                         /*initial_gap=*/0.0, /*exact_line_search=*/true);
   out.newton_steps = sol.newton_steps;
   if (!sol.feasible) {
     // Phase one found no point: no block-diagonal certificate at any ω ≤ omega_hi.

@@ -556,8 +556,10 @@ void SecondLook(const RobustBox& box, const PhysicalGains& gains, const RobustCe
   for (const RobustPoint& v : vertices) A.push_back(RobustLoopMatrix(box, gains, v));
   MatrixXd P = RobustEdgeCertificateAt(e, sc.omega);
   P /= Eigen::SelfAdjointEigenSolver<MatrixXd>(P, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  // As SearchCapped: verified a little below the decay this P has (maximize_decay or not:
+  // the edge's P is not optimized for decay here).
   const double found = DecayOf(A, P);
-  double alpha = o.maximize_decay && found > 0.0 ? found * (1.0 - 1e-2) : 0.0, worst = 0.0;
+  double alpha = found > 0.0 ? found * (1.0 - 1e-2) : 0.0, worst = 0.0;
   bool ok = false;
   for (int k = 0; k < 5 && !ok; ++k) {
     ok = Verify(A, P, MatrixXd(), {}, alpha, o.margin, &worst);

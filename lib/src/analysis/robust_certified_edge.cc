@@ -22,15 +22,15 @@
 // −τ(EP + PE) is indefinite) or for coupled axes with a lag each (one d per axis: λ·d is
 // bilinear); those sets keep the scan.
 //
-// The SDP is solved by the barrier method of numerics/lmi_barrier.h in balanced coordinates
-// with λ = ρ/ω0 (ω0 a reference ω, so that ρ is of order one), from a strictly feasible start
-// where one exists (P5 from the Lyapunov equation of the centre's lag-free block, scaled to
-// minimize the ρ it needs, ρ from the Schur complement of the ũ entry; else its phase one).
-// Unlike the nominal SDP, this one is degenerate at its optimum: P5 tends to a nearly
-// singular matrix (eigenvalues 1e-8 of its largest on the paper plant) and the LMI loses rank
-// two, so the barrier stalls about 1e-6 short of λ* (200 Newton steps: more do not help) (neither
-// it nor DSDP reaches a 1e-8 gap; bounding cond(P) moves the optimum by far more). The end is
-// therefore a verified lower bracket of ω_c, which RobustCertifiedOmegaIntervals closes with the
+// The SDP is solved by the barrier method of numerics/lmi_barrier.h (with its exact line
+// search) in balanced coordinates with λ = ρ/ω0 (ω0 a reference ω, so that ρ is of order one), from
+// a strictly feasible start where one exists (P5 from the Lyapunov equation of the centre's
+// lag-free block, scaled to minimize the ρ it needs, ρ from the Schur complement of the ũ entry;
+// else its phase one). Unlike the nominal SDP, this one is degenerate at its optimum: P5 tends to a
+// nearly singular matrix (eigenvalues 1e-8 of its largest on the paper plant) and the LMI loses
+// rank two, so the barrier stalls about 1e-6 short of λ* (200 Newton steps: more do not help)
+// (neither it nor DSDP reaches a 1e-8 gap; bounding cond(P) moves the optimum by far more). The end
+// is therefore a verified lower bracket of ω_c, which RobustCertifiedOmegaIntervals closes with the
 // existence test. It is a candidate until verified: P is mapped back to ξ at the reported ω and
 // every vertex block is re-verified by CheckPositiveDefinite with the margin (backing off by
 // growing factors where it is too close to call), so the reported end is a verified certificate
@@ -306,7 +306,7 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
   const internal::LmiSolution sol =
       internal::SolveLmi(Build(c), ToY(P5, rho), 1e-8, /*objective_floor=*/rho_min,
                          /*max_newton_steps=*/200, stop, /*centering_decrement=*/1e-6,
-                         warm ? kyp->rho_start - kyp->rho_c : 0.0);
+                         warm ? kyp->rho_start - kyp->rho_c : 0.0, /*exact_line_search=*/true);
   out.steps = sol.newton_steps;
   if (!sol.feasible) {
     out.status = sol.converged ? RobustEdge::Status::kEmpty : RobustEdge::Status::kUndecided;

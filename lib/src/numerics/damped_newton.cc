@@ -15,36 +15,9 @@ std::string_view ToString(NewtonStep::Status s) {
   return NameByIndex(s, {"moved", "stationary", "singular_hessian", "no_ascent"});
 }
 
-namespace {
-// Given Δ and out.decrement (λ², already divided by scale): stationary, or the damped
-// length with Armijo backtracking.
-NewtonStep LineSearch(Eigen::VectorXd& x, double phi_x, const Eigen::VectorXd& step,
-                      const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi,
-                      double scale, NewtonStep out) {
-  if (!(out.decrement > 1e-14)) {
-    out.status = NewtonStep::Status::kStationary;
-    return out;
-  }
-  double t = out.decrement > 0.25 ? 1.0 / (1.0 + std::sqrt(out.decrement)) : 1.0;  // damped
-  for (int ls = 0; ls < 60; ++ls, t *= 0.5) {
-    Eigen::VectorXd x1 = x + t * step;
-    const auto phi1 = phi(x1);
-    if (phi1 && *phi1 >= phi_x + 0.25 * t * scale * out.decrement) {
-      x = std::move(x1);
-      out.status = NewtonStep::Status::kMoved;
-      return out;
-    }
-  }
-  out.status = NewtonStep::Status::kNoAscent;
-  return out;
-}
-}  // namespace
-
-NewtonStep DampedNewtonStep(Eigen::VectorXd& x, double phi_x, const Eigen::VectorXd& g,
-                            const Eigen::MatrixXd& H,
-                            const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi,
-                            double scale, bool positive_pivots) {
-  NewtonStep out;
+NewtonDirection SolveNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixXd& H, double scale,
+                                  bool positive_pivots) {
+  NewtonDirection out;
   // λ² = gᵀH⁻¹g ≥ 0 for H ⪰ 0: a clearly negative value is a solve that round-off made
   // indefinite (a cancelled pivot of an ill-conditioned barrier Hessian), not a direction.
   const auto usable = [&](const Eigen::LDLT<Eigen::MatrixXd>& f, const Eigen::VectorXd& d) {
@@ -64,21 +37,16 @@ NewtonStep DampedNewtonStep(Eigen::VectorXd& x, double phi_x, const Eigen::Vecto
       step = d.cwiseProduct(ldlt.solve(d.cwiseProduct(g)));
     }
   }
-  if (!usable(ldlt, step)) {
-    out.status = NewtonStep::Status::kSingularHessian;
-    out.decrement = std::numeric_limits<double>::quiet_NaN();
-    return out;
-  }
+  if (!usable(ldlt, step)) return out;
+  out.solved = true;
   out.decrement = g.dot(step) / scale;
-  return LineSearch(x, phi_x, step, phi, scale, out);
+  out.step = std::move(step);
+  return out;
 }
 
-NewtonStep DampedNewtonStepFromRoot(
-    Eigen::VectorXd& x, double phi_x, const Eigen::VectorXd& g, const Eigen::MatrixXd& J,
-    const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi, double scale) {
-  NewtonStep out;
-  out.status = NewtonStep::Status::kSingularHessian;
-  out.decrement = std::numeric_limits<double>::quiet_NaN();
+NewtonDirection SolveNewtonSystemFromRoot(const Eigen::VectorXd& g, const Eigen::MatrixXd& J,
+                                          double scale) {
+  NewtonDirection out;
   const Eigen::Index K = J.cols();
   if (g.size() != K || !g.allFinite() || !J.allFinite()) return out;
   // Unit columns (the Jacobi scaling of H = JᵀJ), then J D P = Q R: H = D⁻¹P RᵀR PᵀD⁻¹, so
@@ -95,14 +63,55 @@ NewtonStep DampedNewtonStepFromRoot(
   const auto R = qr.matrixR().topLeftCorner(K, K).triangularView<Eigen::Upper>();
   Eigen::VectorXd v = qr.colsPermutation().transpose() * d.cwiseProduct(g);
   R.transpose().solveInPlace(v);
-  out.decrement = v.squaredNorm() / scale;
+  const double decrement = v.squaredNorm() / scale;
   R.solveInPlace(v);
-  const Eigen::VectorXd step = d.cwiseProduct(qr.colsPermutation() * v);
-  if (!step.allFinite() || !std::isfinite(out.decrement)) {
+  Eigen::VectorXd step = d.cwiseProduct(qr.colsPermutation() * v);
+  if (!step.allFinite() || !std::isfinite(decrement)) return out;
+  out.solved = true;
+  out.decrement = decrement;
+  out.step = std::move(step);
+  return out;
+}
+
+NewtonStep DampedStepAlong(Eigen::VectorXd& x, double phi_x, const NewtonDirection& d,
+                           const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi,
+                           double scale) {
+  NewtonStep out;
+  out.decrement = d.decrement;
+  if (!d.solved) {
+    out.status = NewtonStep::Status::kSingularHessian;
     out.decrement = std::numeric_limits<double>::quiet_NaN();
     return out;
   }
-  return LineSearch(x, phi_x, step, phi, scale, out);
+  if (!(out.decrement > 1e-14)) {
+    out.status = NewtonStep::Status::kStationary;
+    return out;
+  }
+  double t = out.decrement > 0.25 ? 1.0 / (1.0 + std::sqrt(out.decrement)) : 1.0;  // damped
+  for (int ls = 0; ls < 60; ++ls, t *= 0.5) {
+    Eigen::VectorXd x1 = x + t * d.step;
+    const auto phi1 = phi(x1);
+    if (phi1 && *phi1 >= phi_x + 0.25 * t * scale * out.decrement) {
+      x = std::move(x1);
+      out.status = NewtonStep::Status::kMoved;
+      return out;
+    }
+  }
+  out.status = NewtonStep::Status::kNoAscent;
+  return out;
+}
+
+NewtonStep DampedNewtonStep(Eigen::VectorXd& x, double phi_x, const Eigen::VectorXd& g,
+                            const Eigen::MatrixXd& H,
+                            const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi,
+                            double scale, bool positive_pivots) {
+  return DampedStepAlong(x, phi_x, SolveNewtonSystem(g, H, scale, positive_pivots), phi, scale);
+}
+
+NewtonStep DampedNewtonStepFromRoot(
+    Eigen::VectorXd& x, double phi_x, const Eigen::VectorXd& g, const Eigen::MatrixXd& J,
+    const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi, double scale) {
+  return DampedStepAlong(x, phi_x, SolveNewtonSystemFromRoot(g, J, scale), phi, scale);
 }
 
 }  // namespace adrcert

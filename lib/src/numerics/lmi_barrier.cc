@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <type_traits>
 #include <vector>
@@ -150,6 +151,72 @@ bool HessianRoot(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& J)
   return true;
 }
 
+// Exact line search along a Newton direction Δ of φ(y) = −(t cᵀy + barrier(y)). With
+// F_b(y) = LLᵀ and X_b = L⁻¹ΔF_bL⁻ᵀ (ΔF_b = Σ_k Δ_k F_bk) reduced to a tridiagonal T_b by
+// Householder similarity, log det F_b(y + sΔ) = log det F_b(y) + log det(I + sT_b), so
+// G(s) = φ(y) − φ(y + sΔ) = s·t·cᵀΔ − Σ_b log det(I + sT_b) costs O(Σ N_b) per s with G', G''
+// (AddTridiagonalLogDet). Its minimizer (G convex, G'(0) = −λ² < 0) by safeguarded Newton,
+// to 1e-4 relative. The damped step 1/(1 + λ) of DampedStepAlong is safe but short far from
+// the centre: from an extreme-point start (the robust SDP's Riccati solution) the first
+// centering took its whole 60 steps at λ² ≈ 5. The step is taken (y updated, true) only if
+// φ rises at y + s*Δ, as re-evaluated by Cholesky.
+bool ExactLineStep(const Prepared& q, double t, double phi_y, const VectorXd& d,
+                   const std::function<std::optional<double>(const VectorXd&)>& phi, VectorXd& y) {
+  const LmiProblem& p = q.p;
+  std::vector<std::pair<VectorXd, VectorXd>> tri;  // (diagonal, subdiagonal) per block
+  MatrixXd F, X;
+  for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
+    Assemble(q, bi, y, F);
+    const Eigen::Index n = F.rows();
+    Eigen::LLT<Eigen::Ref<MatrixXd>> llt(F);
+    if (llt.info() != Eigen::Success) return false;
+    X.resize(n, n);
+    X.reshaped().noalias() = q.stack[bi].reshaped(n * n, d.size()) * d;  // ΔF_b
+    llt.matrixL().solveInPlace(X);
+    X.transposeInPlace();
+    llt.matrixL().solveInPlace(X);  // L⁻¹ΔF_bL⁻ᵀ (symmetric up to round-off)
+    X = 0.5 * (X + X.transpose()).eval();
+    if (n <= 2) {
+      tri.emplace_back(X.diagonal(), n == 2 ? VectorXd::Constant(1, X(1, 0)) : VectorXd());
+    } else {
+      const Eigen::Tridiagonalization<MatrixXd> td(X);
+      tri.emplace_back(td.diagonal(), td.subDiagonal());
+    }
+  }
+  const double lin = t * p.c.dot(d);
+  auto derivatives = [&](double s, double& g1, double& g2) {
+    double h1 = 0.0, h2 = 0.0;
+    for (const auto& [a, b] : tri)
+      if (!AddTridiagonalLogDet(a, b, s, h1, h2)) return false;
+    g1 = lin - h1;
+    g2 = -h2;
+    return std::isfinite(g1) && std::isfinite(g2);
+  };
+  double lo = 0.0, hi = std::numeric_limits<double>::infinity(), s = 1.0;
+  for (int it = 0; it < 40; ++it) {
+    double g1 = 0.0, g2 = 0.0;
+    if (!derivatives(s, g1, g2)) {  // outside the domain
+      hi = s;
+      s = 0.5 * (lo + hi);
+      continue;
+    }
+    (g1 < 0.0 ? lo : hi) = s;
+    double next = g2 > 0.0 ? s - g1 / g2 : -1.0;
+    if (!(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : 2.0 * s;
+    const bool done = std::abs(next - s) <= 1e-4 * s;
+    s = next;
+    if (done) break;
+  }
+  double g1 = 0.0, g2 = 0.0;
+  if (!derivatives(s, g1, g2)) s = lo;
+  if (!(s > 0.0)) return false;
+  VectorXd y1 = y + s * d;
+  const std::optional<double> phi1 = phi(y1);
+  if (!phi1 || !(*phi1 > phi_y)) return false;
+  y = std::move(y1);
+  return true;
+}
+
 int TotalSize(const LmiProblem& p) {
   int m = 0;
   for (const AffineLmiBlock& b : p.blocks) m += static_cast<int>(b.F0.rows());
@@ -159,7 +226,8 @@ int TotalSize(const LmiProblem& p) {
 // Path following from a strictly feasible y. `stop` ends it early (phase one: s < 0).
 template <class Gap, class Stop>
 double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, int max_steps,
-                  int& steps, bool& converged, Stop stop, double centering_decrement = 1e-9) {
+                  int& steps, bool& converged, Stop stop, double centering_decrement = 1e-9,
+                  bool exact_line_search = false) {
   const double total = TotalSize(p);
   const Prepared q(p);
   converged = false;
@@ -179,13 +247,20 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
       };
       const double phi_y = *phi(y);
       ++steps;
-      NewtonStep s = DampedNewtonStep(y, phi_y, -grad, H, phi, 1.0, /*positive_pivots=*/true);
-      if (s.status == NewtonStep::Status::kSingularHessian) {
+      NewtonDirection dir = SolveNewtonSystem(-grad, H, 1.0, /*positive_pivots=*/true);
+      if (!dir.solved) {
         // Late on the path H's condition passes 1/ε: the step from its square root instead.
         VectorXd gb;
         MatrixXd J;
-        if (HessianRoot(q, y, gb, J))
-          s = DampedNewtonStepFromRoot(y, phi_y, -(t * p.c + gb), J, phi);
+        if (HessianRoot(q, y, gb, J)) dir = SolveNewtonSystemFromRoot(-(t * p.c + gb), J);
+      }
+      NewtonStep s;
+      if (exact_line_search && dir.solved && dir.decrement > 1e-14 &&
+          ExactLineStep(q, t, phi_y, dir.step, phi, y)) {
+        s.status = NewtonStep::Status::kMoved;
+        s.decrement = dir.decrement;
+      } else {
+        s = DampedStepAlong(y, phi_y, dir, phi);
       }
       if (stop(y)) return t;
       // H does not depend on t: a Hessian that cannot be solved (by either route) stays so
@@ -205,6 +280,25 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
 }
 
 }  // namespace
+
+// The pivots of I + sT = LDLᵀ, d_1 = 1 + s·a_1, d_k = 1 + s·a_k − s²b²_{k−1}/d_{k−1}
+// (h = Σ log d_k), differentiated along the recurrence.
+bool AddTridiagonalLogDet(const VectorXd& a, const VectorXd& b, double s, double& h1, double& h2) {
+  double d = 1.0 + s * a[0], d1 = a[0], d2 = 0.0;  // d_k and its first two derivatives
+  for (Eigen::Index k = 0;; ++k) {
+    if (!(d > 0.0)) return false;
+    h1 += d1 / d;
+    h2 += d2 / d - (d1 / d) * (d1 / d);
+    if (k + 1 == a.size()) return true;
+    // v = u/d with u = s²β: v' = (u' − v d')/d, v'' = (u'' − 2v'd' − v d'')/d.
+    const double beta = b[k] * b[k];
+    const double u = s * s * beta, u1 = 2.0 * s * beta, u2 = 2.0 * beta;
+    const double v = u / d, v1 = (u1 - v * d1) / d, v2 = (u2 - 2.0 * v1 * d1 - v * d2) / d;
+    d = 1.0 + s * a[k + 1] - v;
+    d1 = a[k + 1] - v1;
+    d2 = -v2;
+  }
+}
 
 void SetLyapunovTerms(const MatrixXd& A, const std::vector<std::pair<int, int>>& entries,
                       double eps, int variables, AffineLmiBlock& b) {
@@ -231,7 +325,7 @@ bool LmiStrictlyFeasible(const LmiProblem& p, const VectorXd& y) {
 LmiSolution SolveLmi(const LmiProblem& p, const VectorXd& y0, double relative_gap,
                      double objective_floor, int max_newton_steps,
                      const std::function<bool(const VectorXd&)>& stop, double centering_decrement,
-                     double initial_gap) {
+                     double initial_gap, bool exact_line_search) {
   LmiSolution out;
   const Eigen::Index K = p.c.size();
   VectorXd y = y0;
@@ -296,7 +390,7 @@ LmiSolution SolveLmi(const LmiProblem& p, const VectorXd& y0, double relative_ga
         stopped = stop && stop(x);
         return stopped;
       },
-      centering_decrement);
+      centering_decrement, exact_line_search);
   out.stopped = stopped;
   if (out.converged) out.gap_bound = 2.0 * TotalSize(p) / t_end;
   out.y = y;

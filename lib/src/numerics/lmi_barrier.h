@@ -67,11 +67,23 @@ struct LmiSolution {
 /// bounds, at λ² < 1e-3; a looser value saves Newton steps when only a sign is wanted).
 /// `initial_gap` (> 0): y0 is known to lie within about that of the optimum in cᵀy, and the
 /// path starts at t = m/initial_gap instead of m/|cᵀy0| (a warm start is not thrown back).
+/// `exact_line_search`: the path's Newton steps take the exact minimizer along the direction
+/// (lmi_barrier.cc, ExactLineStep) instead of the damped length — far fewer steps from a
+/// start near the boundary, where the damped phase crawls; off by default: on the
+/// robust margin problems it reaches the analytic centre too quickly, and their stop at the
+/// first positive margin, which the slower damped path meets on its way, then comes later.
 LmiSolution SolveLmi(const LmiProblem& problem, const Eigen::VectorXd& y0,
                      double relative_gap = 1e-7, double objective_floor = 0.0,
                      int max_newton_steps = 400,
                      const std::function<bool(const Eigen::VectorXd&)>& stop = {},
-                     double centering_decrement = 1e-9, double initial_gap = 0.0);
+                     double centering_decrement = 1e-9, double initial_gap = 0.0,
+                     bool exact_line_search = false);
+
+/// h(s) = log det(I + sT) for a symmetric tridiagonal T (diagonal a, subdiagonal b, of
+/// length a.size() − 1): adds h'(s) to h1 and h''(s) to h2 in O(a.size()); false outside the
+/// domain (I + sT not positive definite). The exact line search of SolveLmi.
+bool AddTridiagonalLogDet(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double s, double& h1,
+                          double& h2);
 
 /// Cholesky-based test F_b(y) ≻ 0 for every block (symmetrized).
 bool LmiStrictlyFeasible(const LmiProblem& problem, const Eigen::VectorXd& y);

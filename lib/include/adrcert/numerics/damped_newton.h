@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string_view>
 
@@ -42,6 +43,25 @@ NewtonStep DampedNewtonStep(Eigen::VectorXd& x, double phi_x, const Eigen::Vecto
                             const Eigen::MatrixXd& H,
                             const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi,
                             double scale = 1.0, bool positive_pivots = false);
+
+/// The solve of DampedNewtonStep alone: Δ = H⁻¹g and λ² = gᵀΔ/scale, with the same
+/// Jacobi-scaled retry and checks; `solved` false (Δ empty, λ² NaN) where DampedNewtonStep
+/// says kSingularHessian. For callers with a line search of their own.
+struct NewtonDirection {
+  bool solved = false;
+  Eigen::VectorXd step;
+  double decrement = std::numeric_limits<double>::quiet_NaN();
+};
+NewtonDirection SolveNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixXd& H,
+                                  double scale = 1.0, bool positive_pivots = false);
+/// The same from a square root J of H (H = JᵀJ), as DampedNewtonStepFromRoot.
+NewtonDirection SolveNewtonSystemFromRoot(const Eigen::VectorXd& g, const Eigen::MatrixXd& J,
+                                          double scale = 1.0);
+/// DampedNewtonStep's step along a solved direction: kSingularHessian when not solved,
+/// kStationary at λ² ≤ 1e-14, else the damped length with Armijo backtracking.
+NewtonStep DampedStepAlong(Eigen::VectorXd& x, double phi_x, const NewtonDirection& d,
+                           const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi,
+                           double scale = 1.0);
 
 /// The same step with H = JᵀJ given by a square root J (rows × K): Δ and λ² from a
 /// column-pivoted QR of J with unit columns, so that λ² = ‖R⁻ᵀPᵀDg‖² is never negative and

@@ -1,0 +1,114 @@
+// The barrier method of lib/src/numerics/lmi_barrier.h on small SDPs with known optima: the
+// exact line search against the damped steps (the same optimum, fewer Newton steps from a
+// start next to the boundary), and its tridiagonal log-det derivatives against finite
+// differences of a Cholesky log det.
+#include "numerics/lmi_barrier.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <random>
+
+namespace adrcert {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+double LogDetOfIPlus(const MatrixXd& X, double s) {
+  const Eigen::LLT<MatrixXd> llt(MatrixXd::Identity(X.rows(), X.rows()) + s * X);
+  return 2.0 * llt.matrixLLT().diagonal().array().log().sum();
+}
+
+TEST(LmiBarrier, TridiagonalLogDetDerivativesMatchFiniteDifferences) {
+  std::mt19937 rng(20261217);
+  std::normal_distribution<double> z;
+  for (int n : {1, 2, 3, 6, 9}) {
+    MatrixXd X(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j <= i; ++j) X(i, j) = X(j, i) = z(rng);
+    // The tridiagonal form is similar to X: the derivatives of log det(I + sX) itself.
+    VectorXd a = X.diagonal(), b(std::max(n - 1, 0));
+    if (n > 2) {
+      const Eigen::Tridiagonalization<MatrixXd> td(X);
+      a = td.diagonal();
+      b = td.subDiagonal();
+    } else if (n == 2) {
+      b[0] = X(1, 0);
+    }
+    const double lmax =
+        Eigen::SelfAdjointEigenSolver<MatrixXd>(X).eigenvalues().cwiseAbs().maxCoeff();
+    for (double f : {0.05, 0.3, 0.9}) {
+      const double s = f / lmax, e = 1e-5 / lmax;
+      double h1 = 0.0, h2 = 0.0;
+      ASSERT_TRUE(internal::AddTridiagonalLogDet(a, b, s, h1, h2)) << n << " " << f;
+      const double fd1 = (LogDetOfIPlus(X, s + e) - LogDetOfIPlus(X, s - e)) / (2.0 * e);
+      const double fd2 =
+          (LogDetOfIPlus(X, s + e) - 2.0 * LogDetOfIPlus(X, s) + LogDetOfIPlus(X, s - e)) / (e * e);
+      EXPECT_NEAR(h1, fd1, 1e-6 * (1.0 + std::abs(fd1))) << n << " " << f;
+      EXPECT_NEAR(h2, fd2, 1e-3 * (1.0 + std::abs(fd2))) << n << " " << f;
+    }
+    // Outside the domain (I + sX indefinite): refused.
+    double h1 = 0.0, h2 = 0.0;
+    const Eigen::SelfAdjointEigenSolver<MatrixXd> es(X);
+    const double lmin = es.eigenvalues().minCoeff(), lmx = es.eigenvalues().maxCoeff();
+    if (lmin < 0.0) {
+      EXPECT_FALSE(internal::AddTridiagonalLogDet(a, b, -1.5 / lmin, h1, h2)) << n;
+    }
+    if (lmx > 0.0) {
+      EXPECT_FALSE(internal::AddTridiagonalLogDet(a, b, -1.5 / lmx, h1, h2)) << n;
+    }
+  }
+}
+
+// minimize λ subject to λI − (A + yB) ≻ 0 over (y, λ): λ* = min_y λ_max(A + yB), a convex
+// function of y (the reference by golden section). Started from λ0 = λ_max(A + y0B)(1 + 1e-9),
+// an extreme point, both line searches reach λ* to the gap; the exact one in fewer steps.
+TEST(LmiBarrier, TheExactLineSearchReachesTheSameOptimumInFewerSteps) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> z;
+  for (int trial = 0; trial < 6; ++trial) {
+    const int n = 3 + trial % 3;
+    MatrixXd A(n, n), B(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j <= i; ++j) {
+        A(i, j) = A(j, i) = z(rng);
+        B(i, j) = B(j, i) = z(rng);
+      }
+    auto lmax = [&](double y) {
+      return Eigen::SelfAdjointEigenSolver<MatrixXd>(A + y * B).eigenvalues().maxCoeff();
+    };
+    double lo = -20.0, hi = 20.0;
+    const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+    for (int it = 0; it < 200; ++it) {
+      const double m1 = hi - phi * (hi - lo), m2 = lo + phi * (hi - lo);
+      if (lmax(m1) < lmax(m2)) {
+        hi = m2;
+      } else {
+        lo = m1;
+      }
+    }
+    const double reference = lmax(0.5 * (lo + hi));
+    internal::LmiProblem p;
+    p.c = VectorXd::Unit(2, 1);
+    internal::AffineLmiBlock b;
+    b.F0 = -A;
+    b.Fk = {-B, MatrixXd::Identity(n, n)};
+    p.blocks.push_back(b);
+    VectorXd y0(2);
+    y0 << 1.0, lmax(1.0) * (1.0 + 1e-9) + 1e-9;
+    const internal::LmiSolution damped = internal::SolveLmi(p, y0, 1e-9, 1.0, 400);
+    const internal::LmiSolution exact =
+        internal::SolveLmi(p, y0, 1e-9, 1.0, 400, {}, 1e-9, 0.0, /*exact_line_search=*/true);
+    ASSERT_TRUE(damped.converged && exact.converged) << trial;
+    EXPECT_NEAR(exact.objective, reference, 1e-7 * (1.0 + std::abs(reference))) << trial;
+    EXPECT_NEAR(damped.objective, reference, 1e-7 * (1.0 + std::abs(reference))) << trial;
+    EXPECT_LT(exact.newton_steps, damped.newton_steps) << trial;
+    EXPECT_TRUE(internal::LmiStrictlyFeasible(p, exact.y)) << trial;
+  }
+}
+
+}  // namespace
+}  // namespace adrcert
