@@ -81,22 +81,27 @@ std::optional<double> Barrier(const Problem& p, const VectorXd& y) {
 
 // Gradient and Hessian of −Σ log det F_b at y (W_bk = L⁻¹ F_bk L⁻ᵀ: g_k = −Σ tr W_bk,
 // H_kl = Σ ⟨W_bk, W_bl⟩): dense blocks by AddLogDetDerivatives on the stack, low-rank
-// blocks from the Gram matrix of L⁻¹Z.
-bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H) {
+// blocks from the Gram matrix of L⁻¹Z. `factors` receives each block's Cholesky factor
+// (lower triangle) for the line search.
+bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
+                 std::vector<MatrixXd>& factors) {
   const LmiProblem& p = q.p;
   const Eigen::Index K = y.size();
   g = VectorXd::Zero(K);
   H = MatrixXd::Zero(K, K);
   MatrixXd F, work;
+  factors.resize(p.blocks.size());
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
     const AffineLmiBlock& b = p.blocks[bi];
     Assemble(q, bi, y, F);
     if (static_cast<Eigen::Index>(b.terms.size()) != K) {
-      if (!AddLogDetDerivatives(F, q.stack[bi], -1.0, 1.0, g, H, work)) return false;
+      if (!AddLogDetDerivatives(F, q.stack[bi], -1.0, 1.0, g, H, work, nullptr, &factors[bi]))
+        return false;
       continue;
     }
     Eigen::LLT<Eigen::Ref<MatrixXd>> llt(F);
     if (llt.info() != Eigen::Success) return false;
+    factors[bi] = F;  // L in the lower triangle
     const auto L = llt.matrixL();
     {
       const MatrixXd Zh = L.solve(b.Z);
@@ -152,29 +157,28 @@ bool HessianRoot(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& J)
 }
 
 // Exact line search along a Newton direction Δ of φ(y) = −(t cᵀy + barrier(y)). With
-// F_b(y) = LLᵀ and X_b = L⁻¹ΔF_bL⁻ᵀ (ΔF_b = Σ_k Δ_k F_bk) reduced to a tridiagonal T_b by
-// Householder similarity, log det F_b(y + sΔ) = log det F_b(y) + log det(I + sT_b), so
-// G(s) = φ(y) − φ(y + sΔ) = s·t·cᵀΔ − Σ_b log det(I + sT_b) costs O(Σ N_b) per s with G', G''
-// (AddTridiagonalLogDet). Its minimizer (G convex, G'(0) = −λ² < 0) by safeguarded Newton,
-// to 1e-4 relative. The damped step 1/(1 + λ) of DampedStepAlong is safe but short far from
-// the centre: from an extreme-point start (the robust SDP's Riccati solution) the first
-// centering took its whole 60 steps at λ² ≈ 5. The step is taken (y updated, true) only if
-// φ rises at y + s*Δ, as re-evaluated by Cholesky.
-bool ExactLineStep(const Prepared& q, double t, double phi_y, const VectorXd& d,
+// F_b(y) = LLᵀ (`factors`, from Derivatives at y) and X_b = L⁻¹ΔF_bL⁻ᵀ (ΔF_b = Σ_k Δ_k F_bk)
+// reduced to a tridiagonal T_b by Householder similarity, log det F_b(y + sΔ) = log det F_b(y) +
+// log det(I + sT_b), so G(s) = φ(y) − φ(y + sΔ) = s·t·cᵀΔ − Σ_b log det(I + sT_b) costs O(Σ N_b)
+// per s with G', G'' (AddTridiagonalLogDet). Its minimizer (G convex, G'(0) = −λ² < 0) by
+// safeguarded Newton, to 1e-4 relative. The damped step 1/(1 + λ) of DampedStepAlong is safe but
+// short far from the centre: from an extreme-point start (the robust SDP's Riccati solution) the
+// first centering took its whole 60 steps at λ² ≈ 5. The step is taken (y updated, true) only if φ
+// rises at y + s*Δ, as re-evaluated by Cholesky.
+bool ExactLineStep(const Prepared& q, const std::vector<MatrixXd>& factors, double t, double phi_y,
+                   const VectorXd& d,
                    const std::function<std::optional<double>(const VectorXd&)>& phi, VectorXd& y) {
   const LmiProblem& p = q.p;
   std::vector<std::pair<VectorXd, VectorXd>> tri;  // (diagonal, subdiagonal) per block
-  MatrixXd F, X;
+  MatrixXd X;
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
-    Assemble(q, bi, y, F);
-    const Eigen::Index n = F.rows();
-    Eigen::LLT<Eigen::Ref<MatrixXd>> llt(F);
-    if (llt.info() != Eigen::Success) return false;
+    const Eigen::Index n = p.blocks[bi].F0.rows();
+    const auto L = factors[bi].triangularView<Eigen::Lower>();  // F_b(y) = LLᵀ
     X.resize(n, n);
     X.reshaped().noalias() = q.stack[bi].reshaped(n * n, d.size()) * d;  // ΔF_b
-    llt.matrixL().solveInPlace(X);
+    L.solveInPlace(X);
     X.transposeInPlace();
-    llt.matrixL().solveInPlace(X);  // L⁻¹ΔF_bL⁻ᵀ (symmetric up to round-off)
+    L.solveInPlace(X);  // L⁻¹ΔF_bL⁻ᵀ (symmetric up to round-off)
     X = 0.5 * (X + X.transpose()).eval();
     if (n <= 2) {
       tri.emplace_back(X.diagonal(), n == 2 ? VectorXd::Constant(1, X(1, 0)) : VectorXd());
@@ -233,19 +237,27 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
   converged = false;
   VectorXd g;
   MatrixXd H;
+  std::vector<MatrixXd> factors;
   while (steps < max_steps) {
     // Centering: maximize φ(y) = −(t cᵀy + barrier(y)). `centered`: the last Newton
     // decrement was below 1e-3 (the gap bound m/t holds up to a factor 1 + O(λ)).
     bool centered = false;
     for (int it = 0; it < 60 && steps < max_steps; ++it) {
-      if (!Derivatives(q, y, g, H)) return t;
+      if (!Derivatives(q, y, g, H, factors)) return t;
       const VectorXd grad = t * p.c + g;
       const auto phi = [&](const VectorXd& x) -> std::optional<double> {
         const auto b = Barrier(q, x);
         if (!b) return std::nullopt;
         return -(t * p.c.dot(x) + *b);
       };
-      const double phi_y = *phi(y);
+      // φ(y) from the factors just computed (the same Cholesky factorizations as Barrier's).
+      double barrier_y = 0.0;
+      for (const MatrixXd& L : factors)
+        for (Eigen::Index j = 0; j < L.rows(); ++j) {
+          if (!(L(j, j) > 0.0) || !std::isfinite(L(j, j))) return t;
+          barrier_y -= 2.0 * std::log(L(j, j));
+        }
+      const double phi_y = -(t * p.c.dot(y) + barrier_y);
       ++steps;
       NewtonDirection dir = SolveNewtonSystem(-grad, H, 1.0, /*positive_pivots=*/true);
       if (!dir.solved) {
@@ -256,7 +268,7 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
       }
       NewtonStep s;
       if (exact_line_search && dir.solved && dir.decrement > 1e-14 &&
-          ExactLineStep(q, t, phi_y, dir.step, phi, y)) {
+          ExactLineStep(q, factors, t, phi_y, dir.step, phi, y)) {
         s.status = NewtonStep::Status::kMoved;
         s.decrement = dir.decrement;
       } else {

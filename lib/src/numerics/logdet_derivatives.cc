@@ -8,7 +8,8 @@ namespace adrcert::internal {
 using Eigen::MatrixXd;
 
 bool AddLogDetDerivatives(const MatrixXd& F, const MatrixXd& stack, double g_scale, double h_scale,
-                          Eigen::VectorXd& g, MatrixXd& H, MatrixXd& work, double* logdet) {
+                          Eigen::VectorXd& g, MatrixXd& H, MatrixXd& work, double* logdet,
+                          MatrixXd* factor) {
   const Eigen::Index n = F.rows();
   const Eigen::Index K = stack.cols() / n;
   const Eigen::LLT<MatrixXd> llt(F);
@@ -34,6 +35,7 @@ bool AddLogDetDerivatives(const MatrixXd& F, const MatrixXd& stack, double g_sca
   else
     H.noalias() += h_scale * (Wm.transpose() * Wm);
   for (Eigen::Index k = 0; k < K; ++k) g[k] += g_scale * work.middleCols(k * n, n).trace();
+  if (factor) *factor = llt.matrixLLT();
   return true;
 }
 

@@ -13,10 +13,12 @@ namespace adrcert::internal {
 /// −∂_k∂_l log det F. With W_k = L⁻¹F_kL⁻ᵀ (F = LLᵀ, W_k symmetric) every W_k comes from two
 /// triangular solves with the whole stack and H from one Gram product of the vec(W_k):
 /// O(K N³ + K² N²) flops in three BLAS-3 calls instead of K² small products. `work` is reused
-/// between calls; `logdet` (optional) receives log det F. Returns false (g, H untouched) when
-/// F is not positive definite.
+/// between calls; `logdet` (optional) receives log det F and `factor` (optional) the Cholesky
+/// factor L in its lower triangle. Returns false (g, H untouched) when F is not positive
+/// definite.
 bool AddLogDetDerivatives(const Eigen::MatrixXd& F, const Eigen::MatrixXd& stack, double g_scale,
                           double h_scale, Eigen::VectorXd& g, Eigen::MatrixXd& H,
-                          Eigen::MatrixXd& work, double* logdet = nullptr);
+                          Eigen::MatrixXd& work, double* logdet = nullptr,
+                          Eigen::MatrixXd* factor = nullptr);
 
 }  // namespace adrcert::internal
