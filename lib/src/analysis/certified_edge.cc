@@ -131,10 +131,16 @@ CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gain
       internal::AffineLmiBlock blk;
       blk.F0 = MatrixXd::Zero(size, size);
       blk.Fk.assign(m + 1, MatrixXd::Zero(size, size));
+      // Low-rank form too (Z = I: entry (i, j) is e_ie_jᵀ + e_je_iᵀ, ½·2e_ie_iᵀ on the
+      // diagonal): dense, these two blocks' Gram products cost O(m²(2n)²) and dominated the
+      // Newton step for n ≥ 4.
+      blk.Z = MatrixXd::Identity(size, size);
+      blk.terms.resize(static_cast<std::size_t>(m + 1));
       for (int k = 0; k < m; ++k) {
         const int i = vars[k].first - b0, j = vars[k].second - b0;
         if (i < 0 || j < 0 || i >= size || j >= size) continue;
         blk.Fk[k](i, j) = blk.Fk[k](j, i) = 1.0;
+        blk.terms[static_cast<std::size_t>(k)].push_back({i, j, i == j ? 0.5 : 1.0});
       }
       prob.blocks.push_back(std::move(blk));
     }
