@@ -125,15 +125,15 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
   return true;
 }
 
-// The square root of the barrier Hessian: J = [vec W_b1 … vec W_bK] stacked over the blocks
-// (Σ_b N_b² rows), so that H = JᵀJ (H_kl = Σ_b ⟨W_bk, W_bl⟩), and the gradient g as in
-// Derivatives. Dense in every block (O(K Σ N_b³)): only for the steps where the Hessian's
-// own factorization fails.
+// The square root of the barrier Hessian: J = [svec W_b1 … svec W_bK] stacked over the
+// blocks (svec: the lower triangle, off-diagonal entries ×√2; Σ_b N_b(N_b + 1)/2 rows), so
+// that H = JᵀJ (H_kl = Σ_b ⟨W_bk, W_bl⟩), and the gradient g as in Derivatives. Dense in
+// every block (O(K Σ N_b³)): only for the steps where the Hessian's own factorization fails.
 bool HessianRoot(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& J) {
   const LmiProblem& p = q.p;
   const Eigen::Index K = y.size();
   Eigen::Index rows = 0;
-  for (const AffineLmiBlock& b : p.blocks) rows += b.F0.rows() * b.F0.rows();
+  for (const AffineLmiBlock& b : p.blocks) rows += b.F0.rows() * (b.F0.rows() + 1) / 2;
   g = VectorXd::Zero(K);
   J.resize(rows, K);
   MatrixXd F;
@@ -149,9 +149,16 @@ bool HessianRoot(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& J)
     for (Eigen::Index k = 0; k < K; ++k)
       W.middleCols(k * n, n) = X.middleCols(k * n, n).transpose();
     L.solveInPlace(W);  // [W_1 … W_K]
-    J.middleRows(r0, n * n) = W.reshaped(n * n, K);
-    for (Eigen::Index k = 0; k < K; ++k) g[k] -= W.middleCols(k * n, n).trace();
-    r0 += n * n;
+    for (Eigen::Index k = 0; k < K; ++k) {
+      const auto Wk = W.middleCols(k * n, n);
+      Eigen::Index r = r0;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        J(r++, k) = Wk(j, j);
+        for (Eigen::Index i = j + 1; i < n; ++i) J(r++, k) = std::sqrt(2.0) * Wk(i, j);
+      }
+      g[k] -= Wk.trace();
+    }
+    r0 += n * (n + 1) / 2;
   }
   return true;
 }
