@@ -203,9 +203,11 @@ CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gain
     }
   }
   for (int i = 0; i < 5 * n; ++i) sigma[i] = std::sqrt(Ph(i, i));
+  // Each centering ends at λ² < 1e-3, the barrier's own test for a central point (its gap
+  // bound): further quadratic steps only polish points that t then leaves.
   const internal::LmiSolution sol =
       internal::SolveLmi(Build(sigma), ToY(Ph, rho, sigma), 1e-8, /*objective_floor=*/rho_min,
-                         /*max_newton_steps=*/300, {}, /*centering_decrement=*/1e-6,
+                         /*max_newton_steps=*/300, {}, /*centering_decrement=*/1e-3,
                          /*initial_gap=*/0.0, /*exact_line_search=*/true);
   out.newton_steps = sol.newton_steps;
   if (!sol.feasible) {

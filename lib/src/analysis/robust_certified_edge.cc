@@ -305,7 +305,7 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
   const auto stop = [rho_stop](const VectorXd& y) { return y[kM] <= rho_stop; };
   const internal::LmiSolution sol =
       internal::SolveLmi(Build(c), ToY(P5, rho), 1e-8, /*objective_floor=*/rho_min,
-                         /*max_newton_steps=*/200, stop, /*centering_decrement=*/1e-6,
+                         /*max_newton_steps=*/200, stop, /*centering_decrement=*/1e-3,
                          warm ? kyp->rho_start - kyp->rho_c : 0.0, /*exact_line_search=*/true);
   out.steps = sol.newton_steps;
   if (!sol.feasible) {
