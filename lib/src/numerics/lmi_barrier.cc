@@ -127,24 +127,21 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
 
 // The square root of the barrier Hessian: J = [svec W_b1 … svec W_bK] stacked over the
 // blocks (svec: the lower triangle, off-diagonal entries ×√2; Σ_b N_b(N_b + 1)/2 rows), so
-// that H = JᵀJ (H_kl = Σ_b ⟨W_bk, W_bl⟩), and the gradient g as in Derivatives. Dense in
-// every block (O(K Σ N_b³)): only for the steps where the Hessian's own factorization fails.
-bool HessianRoot(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& J) {
+// that H = JᵀJ (H_kl = Σ_b ⟨W_bk, W_bl⟩), and the gradient g as in Derivatives, from its
+// Cholesky `factors` at y. Dense in every block (O(K Σ N_b³)): only for the steps where the
+// Hessian's own factorization fails.
+bool HessianRoot(const Prepared& q, const std::vector<MatrixXd>& factors, Eigen::Index K,
+                 VectorXd& g, MatrixXd& J) {
   const LmiProblem& p = q.p;
-  const Eigen::Index K = y.size();
   Eigen::Index rows = 0;
   for (const AffineLmiBlock& b : p.blocks) rows += b.F0.rows() * (b.F0.rows() + 1) / 2;
   g = VectorXd::Zero(K);
   J.resize(rows, K);
-  MatrixXd F;
   Eigen::Index r0 = 0;
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
-    Assemble(q, bi, y, F);
-    const Eigen::Index n = F.rows();
-    const Eigen::LLT<MatrixXd> llt(F);
-    if (llt.info() != Eigen::Success) return false;
-    const auto L = llt.matrixL();
-    const MatrixXd X = L.solve(q.stack[bi]);  // [L⁻¹F_1 …]
+    const Eigen::Index n = p.blocks[bi].F0.rows();
+    const auto L = factors[bi].triangularView<Eigen::Lower>();  // F_b(y) = LLᵀ
+    const MatrixXd X = L.solve(q.stack[bi]);                    // [L⁻¹F_1 …]
     MatrixXd W(n, n * K);
     for (Eigen::Index k = 0; k < K; ++k)
       W.middleCols(k * n, n) = X.middleCols(k * n, n).transpose();
@@ -211,7 +208,11 @@ bool ExactLineStep(const Prepared& q, const std::vector<MatrixXd>& factors, doub
       s = 0.5 * (lo + hi);
       continue;
     }
-    (g1 < 0.0 ? lo : hi) = s;
+    if (g1 < 0.0) {
+      lo = s;
+    } else {
+      hi = s;
+    }
     double next = g2 > 0.0 ? s - g1 / g2 : -1.0;
     if (!(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : 2.0 * s;
     const bool done = std::abs(next - s) <= 1e-4 * s;
@@ -271,7 +272,8 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
         // Late on the path H's condition passes 1/ε: the step from its square root instead.
         VectorXd gb;
         MatrixXd J;
-        if (HessianRoot(q, y, gb, J)) dir = SolveNewtonSystemFromRoot(-(t * p.c + gb), J);
+        if (HessianRoot(q, factors, y.size(), gb, J))
+          dir = SolveNewtonSystemFromRoot(-(t * p.c + gb), J);
       }
       NewtonStep s;
       if (exact_line_search && dir.solved && dir.decrement > 1e-14 &&
