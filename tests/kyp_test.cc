@@ -122,6 +122,8 @@ TEST(Kyp, RiccatiSolutionSatisfiesTheLmiAndFailsBelowTheLevel) {
     const System s = RandomSystem(rng);
     const internal::RealPartPeak p = SupRealPart(s.A, s.b, s.c);
     ASSERT_TRUE(p.ok) << trial;
+    // The peak gain comes from the same grid and resolvents as PeakGainSquared's.
+    EXPECT_EQ(p.peak_gain_squared, internal::PeakGainSquared(s.A, s.b)) << trial;
     const double level = std::max(p.value, 1e-3);
     const int n = static_cast<int>(s.A.rows());
     // q|x(jν)|² ≤ 0.1·level < r/2 − Re H(jν): the Riccati equation is solvable.

@@ -107,6 +107,36 @@ TEST(Lyapunov, RandomStableAgainstKronecker) {
   }
 }
 
+// One Schur form for several right sides (iterative refinement): the same P as the one-shot
+// solver, bit for bit, and a refinement step from the residual does not move an accurate P.
+TEST(Lyapunov, FactoredSolverGivesTheOneShotSolutions) {
+  std::mt19937 rng(1217);
+  for (int N : {1, 2, 6, 15}) {
+    Eigen::MatrixXd H(N, N);
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) H(i, j) = testing::Uniform(rng, -1.0, 1.0);
+    H -= (H.eigenvalues().real().maxCoeff() + 0.1) * Eigen::MatrixXd::Identity(N, N);
+    const ContinuousLyapunovSolver solver(H);
+    for (int rep = 0; rep < 2; ++rep) {
+      const Eigen::MatrixXd Q = testing::RandomSpd(rng, N);
+      const LyapunovSolution a = solver.Solve(Q), b = SolveContinuousLyapunov(H, Q);
+      EXPECT_EQ(a.P, b.P) << "N = " << N;
+      EXPECT_EQ(a.relative_residual, b.relative_residual);
+      const Eigen::MatrixXd R = Q + H.transpose() * a.P + a.P * H;           // round-off
+      const Eigen::MatrixXd dP = solver.Solve(0.5 * (R + R.transpose())).P;  // the correction
+      EXPECT_LE(dP.norm(), 1e-12 * a.P.norm()) << "N = " << N;
+    }
+  }
+  Eigen::Matrix2d Hs;
+  Hs << 1, 0, 0, -1;  // λ1 + λ2 = 0: no unique solution, refused at construction
+  EXPECT_THROW(ContinuousLyapunovSolver{Hs}, std::invalid_argument);
+  const ContinuousLyapunovSolver ok(-Eigen::Matrix2d::Identity());
+  EXPECT_THROW(ok.Solve(Eigen::Matrix3d::Identity()), std::invalid_argument);
+  Eigen::Matrix2d Qn;
+  Qn << 1, 0.5, 0, 1;  // not symmetric
+  EXPECT_THROW(ok.Solve(Qn), std::invalid_argument);
+}
+
 TEST(Lyapunov, ScaleInvariantResidual) {
   // Scaling H by 1e6 scales P by 1e-6; the relative residual stays at round-off level.
   const Eigen::MatrixXd H0 =

@@ -141,7 +141,7 @@ FrequencyEdge EdgeByFrequency(const MatrixXd& Ahat, double tau, double omega0, d
   // (Riccati solutions are extreme points of the feasible set: their margin is far below δ).
   const double lambda_min = rho_min / omega0;
   const double scale = std::max(std::abs(lambda_c), (std::abs(a22) + gamma) / tau);
-  const double gain2 = internal::PeakGainSquared(A11, b);
+  const double gain2 = peak.peak_gain_squared;
   if (!(scale > 0.0) || !std::isfinite(scale) || !(gain2 > 0.0) || !std::isfinite(gain2))
     return out;
   MatrixXd E = MatrixXd::Zero(kN, kN);

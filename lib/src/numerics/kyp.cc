@@ -17,11 +17,41 @@ using Eigen::MatrixXd;
 using Eigen::VectorXcd;
 using Eigen::VectorXd;
 
-VectorXcd Resolvent(const MatrixXd& A, const VectorXd& b, double nu) {
-  MatrixXcd M = -A.cast<std::complex<double>>();
-  M.diagonal().array() += std::complex<double>(0.0, nu);
-  return M.partialPivLu().solve(b.cast<std::complex<double>>());
-}
+// x(ν) = (jνI − A)⁻¹b for many ν: A = QHQᵀ (H upper Hessenberg) once, then each ν solves
+// (jνI − H)z = Qᵀb by Gaussian elimination with partial pivoting between adjacent rows
+// (O(N²); jν is no eigenvalue of a Hurwitz A) and x = Qz.
+class Resolvents {
+ public:
+  Resolvents(const MatrixXd& A, const VectorXd& b) {
+    const Eigen::HessenbergDecomposition<MatrixXd> hd(A);
+    H_ = hd.matrixH();
+    Q_ = hd.matrixQ();
+    qb_ = Q_.transpose() * b;
+  }
+  VectorXcd At(double nu) const {
+    const Eigen::Index n = H_.rows();
+    M_ = -H_.cast<std::complex<double>>();
+    M_.diagonal().array() += std::complex<double>(0.0, nu);
+    z_ = qb_.cast<std::complex<double>>();
+    for (Eigen::Index k = 0; k + 1 < n; ++k) {
+      if (std::abs(M_(k + 1, k)) > std::abs(M_(k, k))) {
+        M_.row(k).tail(n - k).swap(M_.row(k + 1).tail(n - k));
+        std::swap(z_[k], z_[k + 1]);
+      }
+      const std::complex<double> l = M_(k + 1, k) / M_(k, k);
+      M_.row(k + 1).tail(n - k - 1) -= l * M_.row(k).tail(n - k - 1);
+      z_[k + 1] -= l * z_[k];
+    }
+    M_.triangularView<Eigen::Upper>().solveInPlace(z_);
+    return Q_ * z_;
+  }
+
+ private:
+  MatrixXd H_, Q_;
+  VectorXd qb_;
+  mutable MatrixXcd M_;  // workspace
+  mutable VectorXcd z_;
+};
 
 // The frequencies the grid visits: 0, the imaginary parts of A's eigenvalues and 10 points
 // a decade from 1e-2 of the smallest to 1e2 of the largest eigenvalue modulus.
@@ -44,12 +74,13 @@ std::vector<double> FrequencyGrid(const MatrixXd& A) {
 }  // namespace
 
 double RealPartAt(const MatrixXd& A, const VectorXd& b, const VectorXd& c, double nu) {
-  return (c.cast<std::complex<double>>().transpose() * Resolvent(A, b, nu))(0).real();
+  return (c.cast<std::complex<double>>().transpose() * Resolvents(A, b).At(nu))(0).real();
 }
 
 double PeakGainSquared(const MatrixXd& A, const VectorXd& b) {
   double peak = 0.0;
-  for (double nu : FrequencyGrid(A)) peak = std::max(peak, Resolvent(A, b, nu).squaredNorm());
+  const Resolvents x(A, b);
+  for (double nu : FrequencyGrid(A)) peak = std::max(peak, x.At(nu).squaredNorm());
   return peak;
 }
 
@@ -58,8 +89,14 @@ RealPartPeak SupRealPart(const MatrixXd& A, const VectorXd& b, const VectorXd& c
   const std::vector<double> grid = FrequencyGrid(A);
   if (grid.empty()) return out;
   out.value = -std::numeric_limits<double>::infinity();
-  for (double nu : grid)
-    if (const double v = RealPartAt(A, b, c, nu); v > out.value) out.value = v, out.nu = nu;
+  const VectorXcd cc = c.cast<std::complex<double>>();
+  const Resolvents resolvents(A, b);
+  auto real_part = [&](double nu) { return (cc.transpose() * resolvents.At(nu))(0).real(); };
+  for (double nu : grid) {
+    const VectorXcd x = resolvents.At(nu);
+    out.peak_gain_squared = std::max(out.peak_gain_squared, x.squaredNorm());
+    if (const double v = (cc.transpose() * x)(0).real(); v > out.value) out.value = v, out.nu = nu;
+  }
   if (!(out.value > 0.0)) {
     // The level-set matrix needs a level ≠ 0; a non-positive peak on the grid is reported as
     // it is (H(j∞) = 0 bounds the caller's supremum from below anyway).
@@ -75,10 +112,10 @@ RealPartPeak SupRealPart(const MatrixXd& A, const VectorXd& b, const VectorXd& c
   MatrixXd Z0 = MatrixXd::Zero(2 * n, 2 * n);
   Z0.topLeftCorner(n, n) = A;
   Z0.bottomRightCorner(n, n) = -A;
-  VectorXd bb(2 * n), cc(2 * n);
+  VectorXd bb(2 * n), c2(2 * n);
   bb << b, b;
-  cc << c, -c;
-  const MatrixXd bc = bb * cc.transpose();
+  c2 << c, -c;
+  const MatrixXd bc = bb * c2.transpose();
   for (out.iterations = 1; out.iterations <= 40; ++out.iterations) {
     const MatrixXd Z = Z0 + bc / (2.0 * out.value);
     const VectorXcd ev = Eigen::EigenSolver<MatrixXd>(Z, false).eigenvalues();
@@ -91,7 +128,7 @@ RealPartPeak SupRealPart(const MatrixXd& A, const VectorXd& b, const VectorXd& c
     for (std::size_t k = 1; k < nus.size(); ++k) {
       if (nus[k] - nus[k - 1] <= 1e-12 * nus[k]) continue;
       const double m = 0.5 * (nus[k] + nus[k - 1]);
-      if (const double v = RealPartAt(A, b, c, m); v > best) best = v, best_nu = m;
+      if (const double v = real_part(m); v > best) best = v, best_nu = m;
     }
     if (!(best > out.value * (1.0 + 1e-12))) {
       out.ok = true;

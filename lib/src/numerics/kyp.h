@@ -20,7 +20,8 @@
 
 namespace adrcert::internal {
 
-/// Re H(jν) for H(s) = cᵀ(sI − A)⁻¹b (complex LU of jνI − A).
+/// Re H(jν) for H(s) = cᵀ(sI − A)⁻¹b (from the Hessenberg form of A: O(N²) per ν after an
+/// O(N³) reduction, which SupRealPart and PeakGainSquared share over their grids).
 double RealPartAt(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& c,
                   double nu);
 
@@ -29,6 +30,9 @@ struct RealPartPeak {
   double value = 0.0;  ///< sup over finite ν ≥ 0 of Re H(jν) (attained at `nu`; a lower bound).
   double nu = 0.0;
   int iterations = 0;
+  /// max over the frequency grid of |(jνI − A)⁻¹b|² (PeakGainSquared's value, from the same
+  /// resolvents; 0 when A is not Hurwitz).
+  double peak_gain_squared = 0.0;
 };
 
 /// sup_{ν ≥ 0} Re H(jν) by a frequency grid (10 points a decade over the spectrum of A, the

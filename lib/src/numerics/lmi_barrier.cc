@@ -24,6 +24,11 @@ namespace {
 struct Prepared {
   const LmiProblem& p;
   std::vector<MatrixXd> stack;
+  // Work buffers of Barrier, Derivatives and ExactLineStep, reused along the path (their sizes
+  // do not change from one Newton step to the next).
+  mutable MatrixXd F, work, Zh, G, X;
+  mutable std::vector<VectorXd> diag, sub;
+  mutable std::vector<Eigen::Tridiagonalization<MatrixXd>> tridiag;
   explicit Prepared(const LmiProblem& problem) : p(problem) {
     for (const AffineLmiBlock& b : p.blocks) {
       const Eigen::Index n = b.F0.rows();
@@ -31,7 +36,10 @@ struct Prepared {
       for (std::size_t k = 0; k < b.Fk.size(); ++k)
         m.middleCols(static_cast<Eigen::Index>(k) * n, n) = b.Fk[k];
       stack.push_back(std::move(m));
+      tridiag.emplace_back(n > 2 ? n : 3);
     }
+    diag.resize(p.blocks.size());
+    sub.resize(p.blocks.size());
   }
 };
 
@@ -55,7 +63,7 @@ void Assemble(const Prepared& q, std::size_t b, const VectorXd& y, MatrixXd& F) 
 template <class Problem>
 std::optional<double> Barrier(const Problem& p, const VectorXd& y) {
   double sum = 0.0;
-  MatrixXd F;
+  MatrixXd local;
   std::size_t blocks = 0;
   if constexpr (std::is_same_v<Problem, Prepared>) {
     blocks = p.p.blocks.size();
@@ -63,12 +71,14 @@ std::optional<double> Barrier(const Problem& p, const VectorXd& y) {
     blocks = p.blocks.size();
   }
   for (std::size_t i = 0; i < blocks; ++i) {
+    MatrixXd* F = &local;
     if constexpr (std::is_same_v<Problem, Prepared>) {
-      Assemble(p, i, y, F);
+      F = &p.F;
+      Assemble(p, i, y, *F);
     } else {
-      F = Assemble(p.blocks[i], y);
+      local = Assemble(p.blocks[i], y);
     }
-    Eigen::LLT<Eigen::Ref<MatrixXd>> llt(F);
+    Eigen::LLT<Eigen::Ref<MatrixXd>> llt(*F);
     if (llt.info() != Eigen::Success) return std::nullopt;
     const auto d = llt.matrixLLT().diagonal();
     for (Eigen::Index j = 0; j < d.size(); ++j) {
@@ -87,9 +97,9 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
                  std::vector<MatrixXd>& factors) {
   const LmiProblem& p = q.p;
   const Eigen::Index K = y.size();
-  g = VectorXd::Zero(K);
-  H = MatrixXd::Zero(K, K);
-  MatrixXd F, work;
+  g.setZero(K);
+  H.setZero(K, K);
+  MatrixXd &F = q.F, &work = q.work, &Zh = q.Zh, &G = q.G;
   factors.resize(p.blocks.size());
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
     const AffineLmiBlock& b = p.blocks[bi];
@@ -104,8 +114,9 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
     factors[bi] = F;  // L in the lower triangle
     const auto L = llt.matrixL();
     {
-      const MatrixXd Zh = L.solve(b.Z);
-      const MatrixXd G = Zh.transpose() * Zh;
+      Zh = b.Z;
+      L.solveInPlace(Zh);
+      G.noalias() = Zh.transpose().lazyProduct(Zh);
       for (Eigen::Index k = 0; k < K; ++k) {
         const auto& tk = b.terms[static_cast<std::size_t>(k)];
         double tr = 0.0;
@@ -173,8 +184,7 @@ bool ExactLineStep(const Prepared& q, const std::vector<MatrixXd>& factors, doub
                    const VectorXd& d,
                    const std::function<std::optional<double>(const VectorXd&)>& phi, VectorXd& y) {
   const LmiProblem& p = q.p;
-  std::vector<std::pair<VectorXd, VectorXd>> tri;  // (diagonal, subdiagonal) per block
-  MatrixXd X;
+  MatrixXd& X = q.X;
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
     const Eigen::Index n = p.blocks[bi].F0.rows();
     const auto L = factors[bi].triangularView<Eigen::Lower>();  // F_b(y) = LLᵀ
@@ -184,18 +194,22 @@ bool ExactLineStep(const Prepared& q, const std::vector<MatrixXd>& factors, doub
     X.transposeInPlace();
     L.solveInPlace(X);  // L⁻¹ΔF_bL⁻ᵀ (symmetric up to round-off)
     X = 0.5 * (X + X.transpose()).eval();
+    VectorXd &a = q.diag[bi], &b = q.sub[bi];  // the tridiagonal form's diagonals
     if (n <= 2) {
-      tri.emplace_back(X.diagonal(), n == 2 ? VectorXd::Constant(1, X(1, 0)) : VectorXd());
+      a = X.diagonal();
+      b.resize(n - 1);
+      if (n == 2) b[0] = X(1, 0);
     } else {
-      const Eigen::Tridiagonalization<MatrixXd> td(X);
-      tri.emplace_back(td.diagonal(), td.subDiagonal());
+      q.tridiag[bi].compute(X);
+      a = q.tridiag[bi].diagonal();
+      b = q.tridiag[bi].subDiagonal();
     }
   }
   const double lin = t * p.c.dot(d);
   auto derivatives = [&](double s, double& g1, double& g2) {
     double h1 = 0.0, h2 = 0.0;
-    for (const auto& [a, b] : tri)
-      if (!AddTridiagonalLogDet(a, b, s, h1, h2)) return false;
+    for (std::size_t bi = 0; bi < p.blocks.size(); ++bi)
+      if (!AddTridiagonalLogDet(q.diag[bi], q.sub[bi], s, h1, h2)) return false;
     g1 = lin - h1;
     g2 = -h2;
     return std::isfinite(g1) && std::isfinite(g2);

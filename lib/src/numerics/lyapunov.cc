@@ -47,29 +47,31 @@ std::vector<std::complex<double>> BlockEigenvalues(const MatrixXd& S,
   }
   return ev;
 }
-}  // namespace
 
-LyapunovSolution SolveContinuousLyapunov(const Eigen::Ref<const MatrixXd>& H,
-                                         const Eigen::Ref<const MatrixXd>& Q) {
-  const Eigen::Index N = H.rows();
-  internal::CheckSquare(H, "H");
+// Q of H's size, finite and symmetric (to 1e-12 relative).
+void CheckRightSide(const Eigen::Ref<const MatrixXd>& Q, Eigen::Index N) {
   internal::CheckSizeOf(Q, N, "Q", "H");
-  if (!H.allFinite()) internal::Fail("H", "a matrix with non-finite entries", "finite entries");
   if (!Q.allFinite()) internal::Fail("Q", "a matrix with non-finite entries", "finite entries");
   const double qnorm = Q.norm();
   const double asym = (Q - Q.transpose()).norm();
   if (asym > 1e-12 * qnorm)
     internal::Fail("Q", "a matrix with ||Q - Q^T|| / ||Q|| = " + internal::Num(asym / qnorm),
                    "a symmetric matrix");
+}
+}  // namespace
 
+ContinuousLyapunovSolver::ContinuousLyapunovSolver(const Eigen::Ref<const MatrixXd>& H) : H_(H) {
+  internal::CheckSquare(H, "H");
+  if (!H.allFinite()) internal::Fail("H", "a matrix with non-finite entries", "finite entries");
   // Real Schur form H = U S Uᵀ (Bartels & Stewart 1972, step 1; SLICOT SB03MD).
-  Eigen::RealSchur<MatrixXd> schur(H);
-  const MatrixXd& S = schur.matrixT();
-  const MatrixXd& U = schur.matrixU();
-  const std::vector<Block> blocks = SchurBlocks(S);
+  const Eigen::RealSchur<MatrixXd> schur(H);
+  S_ = schur.matrixT();
+  U_ = schur.matrixU();
+  const std::vector<Block> blocks = SchurBlocks(S_);
+  for (const Block& b : blocks) blocks_.emplace_back(b.start, b.size);
 
   // Unique solvability: λi + λj ≠ 0 for all pairs, judged relative to ‖H‖.
-  const auto ev = BlockEigenvalues(S, blocks);
+  const auto ev = BlockEigenvalues(S_, blocks);
   const double tol = 1e3 * std::numeric_limits<double>::epsilon() * H.norm();
   for (std::size_t i = 0; i < ev.size(); ++i)
     for (std::size_t j = i; j < ev.size(); ++j)
@@ -80,42 +82,61 @@ LyapunovSolution SolveContinuousLyapunov(const Eigen::Ref<const MatrixXd>& H,
                            internal::Num(ev[j].real()) + (ev[j].imag() >= 0 ? "+" : "") +
                            internal::Num(ev[j].imag()) + "i summing to ~0",
                        "lambda_i + lambda_j != 0 for all eigenvalue pairs (e.g. H Hurwitz)");
+}
+
+LyapunovSolution ContinuousLyapunovSolver::Solve(const Eigen::Ref<const MatrixXd>& Q) const {
+  const Eigen::Index N = H_.rows();
+  CheckRightSide(Q, N);
+  const double qnorm = Q.norm();
 
   // Step 2: Sᵀ X + X S = −C, C = Uᵀ Q U, solved block by block in lexicographic order of
-  // (k, l ≥ k); X is symmetric, so X_lk = X_klᵀ is filled as we go.
-  const MatrixXd C = U.transpose() * Q * U;
+  // (k, l ≥ k); X is symmetric, so X_lk = X_klᵀ is filled as we go. The blocks are 1×1 or
+  // 2×2: their systems live on the stack (at most 4×4).
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
+  using SmallBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2, 2>;
+  const MatrixXd C = U_.transpose() * Q * U_;
   MatrixXd X = MatrixXd::Zero(N, N);
-  for (std::size_t bk = 0; bk < blocks.size(); ++bk) {
-    const auto [rk, pk] = blocks[bk];
-    for (std::size_t bl = bk; bl < blocks.size(); ++bl) {
-      const auto [cl, ql] = blocks[bl];
+  for (std::size_t bk = 0; bk < blocks_.size(); ++bk) {
+    const auto [rk, pk] = blocks_[bk];
+    for (std::size_t bl = bk; bl < blocks_.size(); ++bl) {
+      const auto [cl, ql] = blocks_[bl];
       // R = −C_kl − Σ_{i<k} S_ikᵀ X_il − Σ_{j<l} X_kj S_jl
-      MatrixXd R = -C.block(rk, cl, pk, ql);
-      if (rk > 0) R.noalias() -= S.block(0, rk, rk, pk).transpose() * X.block(0, cl, rk, ql);
-      if (cl > 0) R.noalias() -= X.block(rk, 0, pk, cl) * S.block(0, cl, cl, ql);
+      SmallBlock R = -C.block(rk, cl, pk, ql);
+      if (rk > 0) R.noalias() -= S_.block(0, rk, rk, pk).transpose() * X.block(0, cl, rk, ql);
+      if (cl > 0) R.noalias() -= X.block(rk, 0, pk, cl) * S_.block(0, cl, cl, ql);
       // S_kkᵀ Y + Y S_ll = R  ⇔  (I_q ⊗ S_kkᵀ + S_llᵀ ⊗ I_p) vec(Y) = vec(R).
       const Eigen::Index m = pk * ql;
-      MatrixXd K = MatrixXd::Zero(m, m);
-      const MatrixXd Skk = S.block(rk, rk, pk, pk), Sll = S.block(cl, cl, ql, ql);
+      Small K = Small::Zero(m, m);
+      const auto Skk = S_.block(rk, rk, pk, pk);
+      const auto Sll = S_.block(cl, cl, ql, ql);
       for (Eigen::Index b = 0; b < ql; ++b)
         for (Eigen::Index a = 0; a < pk; ++a) {
           const Eigen::Index row = b * pk + a;
           for (Eigen::Index a2 = 0; a2 < pk; ++a2) K(row, b * pk + a2) += Skk(a2, a);
           for (Eigen::Index b2 = 0; b2 < ql; ++b2) K(row, b2 * pk + a) += Sll(b2, b);
         }
-      const Eigen::VectorXd y = K.fullPivLu().solve(Eigen::Map<const Eigen::VectorXd>(R.data(), m));
-      const Eigen::Map<const MatrixXd> Y(y.data(), pk, ql);
+      const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1> y = K.fullPivLu().solve(R.reshaped());
+      const auto Y = y.reshaped(pk, ql);
       X.block(rk, cl, pk, ql) = Y;
       X.block(cl, rk, ql, pk) = Y.transpose();
     }
   }
 
   LyapunovSolution sol;
-  sol.P = U * X * U.transpose();
+  sol.P = U_ * X * U_.transpose();
   sol.P = 0.5 * (sol.P + sol.P.transpose()).eval();
-  const MatrixXd res = H.transpose() * sol.P + sol.P * H + Q;
+  const MatrixXd res = H_.transpose() * sol.P + sol.P * H_ + Q;
   sol.relative_residual = qnorm > 0.0 ? res.norm() / qnorm : res.norm();
   return sol;
+}
+
+LyapunovSolution SolveContinuousLyapunov(const Eigen::Ref<const MatrixXd>& H,
+                                         const Eigen::Ref<const MatrixXd>& Q) {
+  internal::CheckSquare(H, "H");
+  internal::CheckSizeOf(Q, H.rows(), "Q", "H");
+  if (!H.allFinite()) internal::Fail("H", "a matrix with non-finite entries", "finite entries");
+  CheckRightSide(Q, H.rows());  // before the Schur form, as the messages' order promises
+  return ContinuousLyapunovSolver(H).Solve(Q);
 }
 
 LyapunovSolution SolveDiscreteLyapunov(const Eigen::Ref<const MatrixXd>& A,

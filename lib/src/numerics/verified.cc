@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -223,8 +224,14 @@ HurwitzVerdict VerifyHurwitz(const Eigen::Ref<const MatrixXd>& M) {
   internal::CheckSquare(M, "M");
   if (!M.allFinite()) internal::Fail("M", "a matrix with non-finite entries", "finite entries");
   const MatrixXd Mb = Balance(M);  // D⁻¹MD with D powers of two: exactly similar to M
+  std::optional<ContinuousLyapunovSolver> solver;
+  try {
+    solver.emplace(Mb);  // one Schur form for the solve and its refinements
+  } catch (const std::invalid_argument&) {
+    return HurwitzVerdict{};  // no unique solution at working precision
+  }
   return VerifyByInertia(
-      Mb.rows(), [&](const MatrixXd& Q) { return SolveContinuousLyapunov(Mb, Q).P; },
+      Mb.rows(), [&](const MatrixXd& Q) { return solver->Solve(Q).P; },
       [&](const MatrixXd& P, MatrixXd& R, MatrixXd& F) { DecreaseMatrix(P, Mb, R, F); });
 }
 

@@ -4,6 +4,8 @@
 /// corrected form of MATH.md §5; the paper prints P Hᵀ + H P = −Q).
 
 #include <Eigen/Core>
+#include <utility>
+#include <vector>
 
 namespace adrcert {
 
@@ -24,6 +26,22 @@ struct LyapunovSolution {
 ///         below 1e3·ε·‖H‖_F (no unique solution at working precision).
 LyapunovSolution SolveContinuousLyapunov(const Eigen::Ref<const Eigen::MatrixXd>& H,
                                          const Eigen::Ref<const Eigen::MatrixXd>& Q);
+
+/// SolveContinuousLyapunov with its first step (the real Schur form of H and the solvability
+/// check) done once, for several right-hand sides: iterative refinement solves for the
+/// residual with the same H. Solve(Q) gives what SolveContinuousLyapunov(H, Q) gives.
+/// @throws std::invalid_argument (constructor) if H is not square, has a non-finite entry or
+///         some |λi + λj| is below 1e3·ε·‖H‖_F; (Solve) if Q is not of H's size, not
+///         symmetric or not finite.
+class ContinuousLyapunovSolver {
+ public:
+  explicit ContinuousLyapunovSolver(const Eigen::Ref<const Eigen::MatrixXd>& H);
+  LyapunovSolution Solve(const Eigen::Ref<const Eigen::MatrixXd>& Q) const;
+
+ private:
+  Eigen::MatrixXd H_, S_, U_;                                  // H = U S Uᵀ
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> blocks_;  // (start, size) of S's blocks
+};
 
 /// Solves the Stein (discrete Lyapunov) equation Aᵀ P A − P = −Q through the Cayley
 /// transform H = (A − I)(A + I)⁻¹, which maps the open unit disc onto the open left
