@@ -147,5 +147,47 @@ TEST(Kyp, RiccatiSolutionSatisfiesTheLmiAndFailsBelowTheLevel) {
   EXPECT_EQ(solved, 20);
 }
 
+// The shaped weight: q_small on the (one or two) directions of x(jν*), a larger q_big across
+// them, within the frequency condition on the grid; its Riccati solution solves the KYP LMI
+// and is better centred (a larger log det of the KYP matrix) than the one of q_small·I.
+TEST(Kyp, ShapedWeightKeepsTheLmiAndCentresTheSolution) {
+  std::mt19937 rng(1317);
+  int shaped = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const System s = RandomSystem(rng);
+    const internal::RealPartPeak p = SupRealPart(s.A, s.b, s.c);
+    ASSERT_TRUE(p.ok) << trial;
+    if (!(p.value > 1e-3)) continue;  // no tight frequency: nothing to shape
+    const int n = static_cast<int>(s.A.rows());
+    const double r = 2.0 * p.value * (1.0 + 1e-3);  // close to the level
+    const double q = 0.5 * (r / 2.0 - p.value) / p.peak_gain_squared;
+    const std::optional<MatrixXd> W = internal::ShapedKypWeight(s.A, s.b, s.c, r, p.nu, q, 0.8);
+    ASSERT_TRUE(W.has_value()) << trial;
+    EXPECT_LE((*W - W->transpose()).norm(), 1e-14 * W->norm()) << trial;
+    const VectorXd ev = Eigen::SelfAdjointEigenSolver<MatrixXd>(*W).eigenvalues();
+    EXPECT_NEAR(ev[0], q, 1e-9 * ev[n - 1]) << trial;  // the smallest is q_small
+    EXPECT_GE(ev[n - 1], q * (1.0 - 1e-12)) << trial;
+    const std::optional<MatrixXd> P = KypRiccati(s.A, s.b, s.c, r, *W);
+    const std::optional<MatrixXd> P0 = KypRiccati(s.A, s.b, s.c, r, q * MatrixXd::Identity(n, n));
+    ASSERT_TRUE(P0.has_value()) << trial;
+    if (!P) continue;  // the condition failed between grid points: the caller falls back
+    auto kyp = [&](const MatrixXd& X) {
+      MatrixXd M(n + 1, n + 1);
+      const VectorXd w = X * s.b + s.c;
+      M << -(s.A.transpose() * X + X * s.A), -w, -w.transpose(), r;
+      return M;
+    };
+    const MatrixXd M = kyp(*P), M0 = kyp(*P0);
+    ASSERT_TRUE(CheckPositiveDefinite(M, 0.0).positive_definite) << trial;
+    const double logdet =
+        2.0 * Eigen::LLT<MatrixXd>(M).matrixL().toDenseMatrix().diagonal().array().log().sum();
+    const double logdet0 =
+        2.0 * Eigen::LLT<MatrixXd>(M0).matrixL().toDenseMatrix().diagonal().array().log().sum();
+    EXPECT_GE(logdet, logdet0 - 1e-6) << trial;
+    shaped += logdet > logdet0 + 1.0;
+  }
+  EXPECT_GE(shaped, 12);  // a clearly better centre on most random systems (18 of 20 here)
+}
+
 }  // namespace
 }  // namespace adrcert

@@ -325,8 +325,8 @@ TEST(RobustEdge, FrequencyConditionBracketsTheEdge) {
     EXPECT_EQ(e.frequency_axes, c.box.n()) << i;
     // From the Riccati start (an extreme point) the damped steps crawled: on the paper plant
     // (κ = 0.01, 0.1, 1) 98, 64, 64 steps, the first centering alone 60 of the 98; with the
-    // exact line search 45, 39, 40 (89 with w_c off).
-    EXPECT_LE(e.newton_steps, (i < 3 ? 60 : 100) * c.box.n()) << i;
+    // exact line search 45, 39, 40 (89 with w_c off); from the shaped weight (kyp.h) 20, 25, 21.
+    EXPECT_LE(e.newton_steps, (i < 3 ? 30 : 100) * c.box.n()) << i;
     if (e.reaches_range_end) continue;
     ASSERT_TRUE(std::isfinite(e.omega_upper)) << i;
     EXPECT_LE(e.omega, e.omega_upper) << i;

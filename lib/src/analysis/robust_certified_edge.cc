@@ -52,9 +52,13 @@
 // matrix above is then rank one plus qI, and q ≤ slack/max|x(jν)|² is tiny near λ*), so
 // their margin is far below the slack. But the SDP starts from the Riccati solution at
 // λ ≈ λ*(1 + 1e-4 … 1e-1) (instead of its Lyapunov start, often decades above), runs with
-// 1.5× the verification margin instead of 3×, and stops once ρ ≤ ρ*(1 + 7e-7): its
+// 1.5× the verification margin instead of 3×, and stops once ρ ≤ ρ*(1 + 3e-7): its
 // verified end and omega_upper then bracket ω_c to 1e-6 and the existence test is not run
-// (RobustCertifiedOmegaIntervals).
+// (RobustCertifiedOmegaIntervals). The Riccati weight is shaped (numerics/kyp.h,
+// ShapedKypWeight): small only on the two directions of x(jν*), where every solution near λ* is
+// nearly singular, so that the start is an extreme point in those two directions only. From qI
+// the first centring crawled (32 of the default scenario's 39 Newton steps); from the shaped
+// weight the edge takes ~20.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -151,17 +155,28 @@ FrequencyEdge EdgeByFrequency(const MatrixXd& Ahat, double tau, double omega0, d
     const double slack = tau * (lambda - lambda_c);  // r/2 − sup Re H
     const double r = 2.0 * (lambda * tau - a22);
     // q|x(jν)|² ≤ slack/2 < r/2 − Re H(jν) on the grid: the Riccati equation stays solvable.
-    const std::optional<MatrixXd> P5 =
-        internal::KypRiccati(A11, b, cv, r, 0.5 * slack / gain2 * MatrixXd::Identity(kU, kU));
+    // The shaped weight first (its solution is far better centred: the SDP's first centring
+    // took 32 of its 39 steps from the qI solution on the default scenario, 19 of 26 from it).
+    const double q = 0.5 * slack / gain2;
+    std::vector<MatrixXd> weights;
+    if (auto W = internal::ShapedKypWeight(A11, b, cv, r, peak.nu, q, 0.8))
+      weights.push_back(std::move(*W));
+    weights.push_back(q * MatrixXd::Identity(kU, kU));
+    std::optional<MatrixXd> P5;
+    for (const MatrixXd& Q : weights) {
+      P5 = internal::KypRiccati(A11, b, cv, r, Q);
+      if (!P5) continue;
+      MatrixXd Py = MatrixXd::Zero(kN, kN);
+      Py.topLeftCorner(kU, kU) = *P5;
+      Py(kU, kU) = 1.0;
+      const MatrixXd M = -(Ay.transpose() * Py + Py * Ay) + 2.0 * lambda * tau * E;
+      const double m = 10.0 * kDefaultPositiveDefiniteMargin;
+      if (CheckPositiveDefinite(Py, m).positive_definite &&
+          CheckPositiveDefinite(M, m).positive_definite)
+        break;
+      P5.reset();
+    }
     if (!P5) continue;
-    MatrixXd Py = MatrixXd::Zero(kN, kN);
-    Py.topLeftCorner(kU, kU) = *P5;
-    Py(kU, kU) = 1.0;
-    const MatrixXd M = -(Ay.transpose() * Py + Py * Ay) + 2.0 * lambda * tau * E;
-    const double m = 10.0 * kDefaultPositiveDefiniteMargin;
-    if (!CheckPositiveDefinite(Py, m).positive_definite ||
-        !CheckPositiveDefinite(M, m).positive_definite)
-      continue;
     out.has_start = true;
     out.P5y = *P5;
     out.rho_start = omega0 * lambda;
@@ -171,7 +186,7 @@ FrequencyEdge EdgeByFrequency(const MatrixXd& Ahat, double tau, double omega0, d
 }
 
 // One axis: the vertex matrices Â_v (ω-free, ũ diagonal without the lag) and τ.
-// With `kyp` (one vertex): started from its Riccati solution and stopped within 7e-7 of its
+// With `kyp` (one vertex): started from its Riccati solution and stopped within 3e-7 of its
 // λ*, with 1.5× the verification margin (its witness closes the end: no existence test
 // follows); else 3× the margin from the Lyapunov start below.
 AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0, double rho_min,
@@ -301,7 +316,7 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
     }
   }
   const double rho_stop =
-      kyp != nullptr && kyp->rho_c > rho_min * (1.0 + 1e-6) ? kyp->rho_c * (1.0 + 7e-7) : 0.0;
+      kyp != nullptr && kyp->rho_c > rho_min * (1.0 + 1e-6) ? kyp->rho_c * (1.0 + 3e-7) : 0.0;
   const auto stop = [rho_stop](const VectorXd& y) { return y[kM] <= rho_stop; };
   const internal::LmiSolution sol =
       internal::SolveLmi(Build(c), ToY(P5, rho), 1e-8, /*objective_floor=*/rho_min,

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -138,6 +139,34 @@ RealPartPeak SupRealPart(const MatrixXd& A, const VectorXd& b, const VectorXd& c
     out.nu = best_nu;
   }
   return out;  // did not settle
+}
+
+std::optional<MatrixXd> ShapedKypWeight(const MatrixXd& A, const VectorXd& b, const VectorXd& c,
+                                        double r, double nu_star, double q_small, double fraction) {
+  const std::vector<double> grid = FrequencyGrid(A);
+  if (grid.empty()) return std::nullopt;
+  const int n = static_cast<int>(A.rows());
+  const Resolvents resolvents(A, b);
+  const VectorXcd xs = resolvents.At(nu_star);
+  MatrixXd V(n, 2);
+  V.col(0) = xs.real();
+  V.col(1) = xs.imag();
+  const int rank = xs.imag().norm() > 1e-12 * xs.real().norm() ? 2 : 1;
+  const Eigen::HouseholderQR<MatrixXd> qr(V.leftCols(rank));
+  const MatrixXd basis = qr.householderQ() * MatrixXd::Identity(n, rank);
+  const MatrixXd Pi = basis * basis.transpose();
+  const VectorXcd cc = c.cast<std::complex<double>>();
+  double q_big = std::numeric_limits<double>::infinity();
+  for (double nu : grid) {
+    const VectorXcd x = resolvents.At(nu);
+    const VectorXcd along = Pi.cast<std::complex<double>>() * x;
+    const double room = r / 2.0 - (cc.transpose() * x)(0).real() - q_small * along.squaredNorm();
+    const double across = (x - along).squaredNorm();
+    if (across > 0.0) q_big = std::min(q_big, room / across);
+  }
+  if (!std::isfinite(q_big)) q_big = q_small;
+  q_big = std::max(q_small, fraction * q_big);
+  return MatrixXd(q_small * Pi + q_big * (MatrixXd::Identity(n, n) - Pi));
 }
 
 std::optional<MatrixXd> KypRiccati(const MatrixXd& A, const VectorXd& b, const VectorXd& c,

@@ -50,6 +50,19 @@ std::optional<Eigen::MatrixXd> KypRiccati(const Eigen::MatrixXd& A, const Eigen:
                                           const Eigen::VectorXd& c, double r,
                                           const Eigen::MatrixXd& Q, bool stable = true);
 
+/// A weight Q for KypRiccati that keeps its solution away from the extreme points a scalar qI
+/// gives: Q = q_small·Π + q_big·(I − Π), Π the orthogonal projector onto span{Re x(jν*),
+/// Im x(jν*)} (x(jν) = (jνI − A)⁻¹b, ν* the peak of Re H, `nu_star`), the directions in which
+/// every solution's KYP matrix is nearly singular near the level anyway, and q_big the largest
+/// value with x(jν)ᴴQx(jν) ≤ fraction·(r/2 − Re H(jν)) on SupRealPart's grid (at least
+/// q_small). With qI the KYP matrix has N − 1 eigenvalues of order q; with this Q only two
+/// stay that small. A candidate: between grid points the frequency condition with Q may fail
+/// (KypRiccati then has no solution) and the caller verifies what it gets. std::nullopt when
+/// A is not Hurwitz.
+std::optional<Eigen::MatrixXd> ShapedKypWeight(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                                               const Eigen::VectorXd& c, double r, double nu_star,
+                                               double q_small, double fraction);
+
 /// max over SupRealPart's frequency grid of |(jνI − A)⁻¹b|² (an estimate of the peak: it
 /// sizes q in KypRiccati).
 double PeakGainSquared(const Eigen::MatrixXd& A, const Eigen::VectorXd& b);
