@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <complex>
 #include <limits>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -192,6 +194,50 @@ TEST(HurwitzCrossings, BialternateSumHasThePairwiseSums) {
 // One axis: the set from the crossings equals the scan's (same verified ends to the
 // tolerance, same interval count) on random plants — B_model ≠ B, w_c off, gains near the
 // Hurwitz boundary, κ over four decades — with far fewer eigenvalue solves.
+// The Routh–Hurwitz test of the characteristic polynomial against the eigenvalues: it
+// agrees wherever it answers, answers wherever the spectral abscissa is clear of the axis
+// (here > 1e-3·‖A‖), and declines on the axis. References: companion matrices of
+// (s + 1)⁶ (stable, a sextuple root) and (s − 0.1)(s + 1)⁵ (unstable), a ±i pair.
+TEST(HurwitzCrossings, RouthTestAgreesWithTheEigenvalues) {
+  std::mt19937 rng(1218);
+  int declined = 0, total = 0;
+  for (int n = 1; n <= 8; ++n)
+    for (int rep = 0; rep < 40; ++rep) {
+      MatrixXd A(n, n);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) A(i, j) = testing::Uniform(rng, -1.0, 1.0);
+      const double shift = SpectralAbscissa(A) + testing::Uniform(rng, -0.5, 0.5);
+      A -= shift * MatrixXd::Identity(n, n);
+      A *= std::pow(10.0, testing::Uniform(rng, -3.0, 3.0));  // scale-free
+      const double alpha = SpectralAbscissa(A);
+      const std::optional<bool> r = internal::RouthHurwitzStable(A);
+      ++total;
+      if (!r) {
+        ++declined;
+        EXPECT_LE(std::abs(alpha), 1e-3 * A.norm()) << n << " " << rep;
+        continue;
+      }
+      if (std::abs(alpha) > 1e-9 * A.norm()) {
+        EXPECT_EQ(*r, alpha < 0.0) << n << " " << rep;
+      }
+    }
+  EXPECT_LE(declined, total / 20);
+  auto companion = [](const std::vector<double>& c) {  // monic, c lowest degree first
+    const int n = static_cast<int>(c.size());
+    MatrixXd C = MatrixXd::Zero(n, n);
+    for (int i = 1; i < n; ++i) C(i, i - 1) = 1.0;
+    for (int i = 0; i < n; ++i) C(i, n - 1) = -c[static_cast<std::size_t>(i)];
+    return C;
+  };
+  // (s + 1)⁶ = s⁶ + 6s⁵ + 15s⁴ + 20s³ + 15s² + 6s + 1
+  EXPECT_EQ(internal::RouthHurwitzStable(companion({1, 6, 15, 20, 15, 6})), true);
+  // (s − 0.1)(s + 1)⁵ = s⁶ + 4.9s⁵ + 9.5s⁴ + 9s³ + 4s² + 0.5s − 0.1
+  EXPECT_EQ(internal::RouthHurwitzStable(companion({-0.1, 0.5, 4.0, 9.0, 9.5, 4.9})), false);
+  MatrixXd rot(2, 2);
+  rot << 0.0, 1.0, -1.0, 0.0;
+  EXPECT_FALSE(internal::RouthHurwitzStable(rot).has_value());
+}
+
 TEST(ExactStability, CrossingsEqualTheScan) {
   std::mt19937 rng(1321);
   const DisturbanceCompensation modes[] = {DisturbanceCompensation::kObserver,

@@ -50,9 +50,9 @@ std::optional<OmegaFreeFamily> OmegaFree(const MatrixAt& matrix) {
 // The stable set from the crossings of the family: eig M(ω) = ω·eig(Â0 + μÂ1), μ = 1/ω, so
 // stability changes only at the candidates of internal::HurwitzCrossingCandidates; each
 // piece between them is decided at its geometric midpoint by the spectral abscissa. A
-// coarse scan (4 points a decade) must agree with the pieces away from their ends, else
-// std::nullopt (the scan answers). Same conventions as FindIntervalsLog (ends inside the
-// range, lo_at_range_start, an open top).
+// coarse scan (4 points a decade, by the Routh–Hurwitz test of the family) must agree with
+// the pieces away from their ends, else std::nullopt (the scan answers). Same conventions as
+// FindIntervalsLog (ends inside the range, lo_at_range_start, an open top).
 template <class MatrixAt>
 std::optional<IntervalSet> StableSetByCrossings(const MatrixAt& matrix,
                                                 const LogScanOptions& options) {
@@ -72,6 +72,13 @@ std::optional<IntervalSet> StableSetByCrossings(const MatrixAt& matrix,
     ++set.evaluations;
     return SpectralAbscissa(matrix(w)) < 0.0;
   };
+  // The grid's check by the Routh–Hurwitz test on the ω-free family (a third of an eigenvalue
+  // solve), the eigenvalues where it cannot say.
+  auto fast_stable = [&](double w) {
+    ++set.evaluations;
+    if (const std::optional<bool> r = internal::RouthHurwitzStable(f->A0 + f->A1 / w)) return *r;
+    return SpectralAbscissa(matrix(w)) < 0.0;
+  };
   std::vector<char> piece(ends.size() - 1);
   for (std::size_t i = 0; i + 1 < ends.size(); ++i)
     piece[i] = stable(std::sqrt(ends[i] * ends[i + 1]));
@@ -83,7 +90,7 @@ std::optional<IntervalSet> StableSetByCrossings(const MatrixAt& matrix,
     while (k + 2 < ends.size() && x >= ends[k + 1]) ++k;
     const bool near_end =
         std::abs(x - ends[k]) <= 1e-6 * x || std::abs(x - ends[k + 1]) <= 1e-6 * x;
-    if (!near_end && stable(x) != static_cast<bool>(piece[k])) return std::nullopt;
+    if (!near_end && fast_stable(x) != static_cast<bool>(piece[k])) return std::nullopt;
   }
   for (std::size_t i = 0; i < piece.size(); ++i) {
     if (!piece[i]) continue;

@@ -8,6 +8,7 @@
 // piece between candidates by one stability test. Not installed.
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 namespace adrcert::internal {
@@ -20,5 +21,13 @@ Eigen::MatrixXd BialternateSum(const Eigen::MatrixXd& A);
 /// zero, sorted; each a real generalized eigenvalue (imaginary part ≤ 1e-8 of its modulus).
 std::vector<double> HurwitzCrossingCandidates(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& A1,
                                               double mu_lo, double mu_hi);
+
+/// Whether A is Hurwitz by the Routh–Hurwitz criterion on its characteristic polynomial (from
+/// the Hessenberg form of the balanced A, by La Budde's recurrence: O(N³) with no QR
+/// iteration, ~3× cheaper than an eigenvalue solve at N = 6): a cheap consistency test, not a
+/// proof. std::nullopt where the Routh array meets a first-column entry within 1e-9 of its
+/// row's scale (an eigenvalue near the imaginary axis, or a polynomial too ill-conditioned to
+/// say): the caller then asks the eigenvalues.
+std::optional<bool> RouthHurwitzStable(const Eigen::MatrixXd& A);
 
 }  // namespace adrcert::internal
