@@ -156,7 +156,9 @@ FrequencyEdge EdgeByFrequency(const MatrixXd& Ahat, double tau, double omega0, d
     const double r = 2.0 * (lambda * tau - a22);
     // q|x(jν)|² ≤ slack/2 < r/2 − Re H(jν) on the grid: the Riccati equation stays solvable.
     // The shaped weight first (its solution is far better centred: the SDP's first centring
-    // took 32 of its 39 steps from the qI solution on the default scenario, 19 of 26 from it).
+    // took 32 of its 39 Newton steps from the qI solution on the default scenario; from the
+    // shaped one the whole edge takes 20). qI only where the shaped equation has no solution: a
+    // shaped solution that fails the margin says that qI's, less central, would too.
     const double q = 0.5 * slack / gain2;
     std::vector<MatrixXd> weights;
     if (auto W = internal::ShapedKypWeight(A11, b, cv, r, peak.nu, q, 0.8))
@@ -164,17 +166,17 @@ FrequencyEdge EdgeByFrequency(const MatrixXd& Ahat, double tau, double omega0, d
     weights.push_back(q * MatrixXd::Identity(kU, kU));
     std::optional<MatrixXd> P5;
     for (const MatrixXd& Q : weights) {
-      P5 = internal::KypRiccati(A11, b, cv, r, Q);
-      if (!P5) continue;
+      std::optional<MatrixXd> X = internal::KypRiccati(A11, b, cv, r, Q);
+      if (!X) continue;
       MatrixXd Py = MatrixXd::Zero(kN, kN);
-      Py.topLeftCorner(kU, kU) = *P5;
+      Py.topLeftCorner(kU, kU) = *X;
       Py(kU, kU) = 1.0;
       const MatrixXd M = -(Ay.transpose() * Py + Py * Ay) + 2.0 * lambda * tau * E;
       const double m = 10.0 * kDefaultPositiveDefiniteMargin;
       if (CheckPositiveDefinite(Py, m).positive_definite &&
           CheckPositiveDefinite(M, m).positive_definite)
-        break;
-      P5.reset();
+        P5 = std::move(X);
+      break;
     }
     if (!P5) continue;
     out.has_start = true;

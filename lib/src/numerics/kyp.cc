@@ -30,20 +30,28 @@ class Resolvents {
     qb_ = Q_.transpose() * b;
   }
   VectorXcd At(double nu) const {
+    using C = std::complex<double>;
     const Eigen::Index n = H_.rows();
-    M_ = -H_.cast<std::complex<double>>();
-    M_.diagonal().array() += std::complex<double>(0.0, nu);
-    z_ = qb_.cast<std::complex<double>>();
+    M_ = -H_.cast<C>();
+    M_.diagonal().array() += C(0.0, nu);
+    z_ = qb_.cast<C>();
+    // 1/d as conj(d)/|d|²: the C library's complex division (__divdc3, with its inf/NaN cases)
+    // cost as much as the rest of the solve; d ≠ 0 here (jν is no eigenvalue).
+    auto inverse = [](C d) { return std::conj(d) / std::norm(d); };
     for (Eigen::Index k = 0; k + 1 < n; ++k) {
       if (std::abs(M_(k + 1, k)) > std::abs(M_(k, k))) {
         M_.row(k).tail(n - k).swap(M_.row(k + 1).tail(n - k));
         std::swap(z_[k], z_[k + 1]);
       }
-      const std::complex<double> l = M_(k + 1, k) / M_(k, k);
+      const C l = M_(k + 1, k) * inverse(M_(k, k));
       M_.row(k + 1).tail(n - k - 1) -= l * M_.row(k).tail(n - k - 1);
       z_[k + 1] -= l * z_[k];
     }
-    M_.triangularView<Eigen::Upper>().solveInPlace(z_);
+    for (Eigen::Index k = n - 1; k >= 0; --k) {  // back substitution
+      C v = z_[k];
+      for (Eigen::Index j = k + 1; j < n; ++j) v -= M_(k, j) * z_[j];
+      z_[k] = v * inverse(M_(k, k));
+    }
     return Q_ * z_;
   }
 
@@ -156,10 +164,11 @@ std::optional<MatrixXd> ShapedKypWeight(const MatrixXd& A, const VectorXd& b, co
   const MatrixXd basis = qr.householderQ() * MatrixXd::Identity(n, rank);
   const MatrixXd Pi = basis * basis.transpose();
   const VectorXcd cc = c.cast<std::complex<double>>();
+  const MatrixXcd Pic = Pi.cast<std::complex<double>>();
   double q_big = std::numeric_limits<double>::infinity();
   for (double nu : grid) {
     const VectorXcd x = resolvents.At(nu);
-    const VectorXcd along = Pi.cast<std::complex<double>>() * x;
+    const VectorXcd along = Pic * x;
     const double room = r / 2.0 - (cc.transpose() * x)(0).real() - q_small * along.squaredNorm();
     const double across = (x - along).squaredNorm();
     if (across > 0.0) q_big = std::min(q_big, room / across);
