@@ -68,12 +68,13 @@ QY1Parts BuildParts(const Plant& plant, const ScaledGains& g, const MatrixXd& Pc
   return p;
 }
 
-void Combine(const QY1Parts& p, double omega, MatrixXd& out) {
+void Combine(const MatrixXd& q0, const MatrixXd& ma, const MatrixXd& mb, const MatrixXd& mt,
+             double omega, MatrixXd& out) {
   const double w2 = omega * omega;
-  out = p.q0;
-  out.noalias() += (1.0 / w2) * p.ma;
-  out.noalias() += w2 * p.mb;
-  out.noalias() += (1.0 / omega) * p.mt;
+  out = q0;
+  out.noalias() += (1.0 / w2) * ma;
+  out.noalias() += w2 * mb;
+  out.noalias() += (1.0 / omega) * mt;
 }
 }  // namespace
 
@@ -89,7 +90,8 @@ MatrixXd QY1Matrix(const Plant& plant, const ScaledGains& gains, const MatrixXd&
                    const MatrixXd& Po) {
   internal::CheckPositive(gains.omega, "gains.omega");
   MatrixXd out;
-  Combine(BuildParts(plant, gains, Pc, Po), gains.omega, out);
+  const QY1Parts p = BuildParts(plant, gains, Pc, Po);
+  Combine(p.q0, p.ma, p.mb, p.mt, gains.omega, out);
   return out;
 }
 
@@ -110,7 +112,7 @@ QY1Family::QY1Family(const Plant& plant, const ScaledGains& gains, const MatrixX
 }
 
 void QY1Family::Evaluate(double omega, MatrixXd& out) const {
-  Combine({q0_, ma_, mb_, mt_}, omega, out);
+  Combine(q0_, ma_, mb_, mt_, omega, out);  // by reference: no copies per ω
 }
 
 MatrixXd QY1Family::Evaluate(double omega) const {

@@ -11,6 +11,7 @@
 namespace adrcert::internal {
 
 using Eigen::MatrixXd;
+using Eigen::VectorXd;
 
 MatrixXd BialternateSum(const MatrixXd& A) {
   const Eigen::Index n = A.rows();
@@ -67,64 +68,58 @@ std::optional<bool> RouthHurwitzStable(const MatrixXd& A) {
   const MatrixXd H = Eigen::HessenbergDecomposition<MatrixXd>(Balance(A / norm)).matrixH();
   // Every value carries its magnitude — the sum of the moduli of the terms it was computed
   // from — so that cancellation is seen: an entry below 1e-9 of its magnitude is round-off.
-  struct Poly {
-    std::vector<double> v, m;  // coefficients (lowest degree first) and their magnitudes
-  };
   // La Budde: p_k(x) = det(xI − H_k) for the leading k×k block,
-  //   p_k = (x − h_kk) p_{k−1} − Σ_{i<k} h_ik (Π_{i<j≤k} h_{j,j−1}) p_{i−1}   (1-based).
-  std::vector<Poly> p(static_cast<std::size_t>(n) + 1);
-  p[0] = {{1.0}, {1.0}};
+  //   p_k = (x − h_kk) p_{k−1} − Σ_{i<k} h_ik (Π_{i<j≤k} h_{j,j−1}) p_{i−1}   (1-based),
+  // column k of pv (pm: magnitudes) holding p_k's coefficients, lowest degree first.
+  MatrixXd pv = MatrixXd::Zero(n + 1, n + 1), pm = MatrixXd::Zero(n + 1, n + 1);
+  pv(0, 0) = pm(0, 0) = 1.0;
   for (Eigen::Index k = 1; k <= n; ++k) {
-    Poly pk{std::vector<double>(static_cast<std::size_t>(k) + 1, 0.0),
-            std::vector<double>(static_cast<std::size_t>(k) + 1, 0.0)};
-    const Poly& prev = p[static_cast<std::size_t>(k) - 1];
     const double h = H(k - 1, k - 1);
-    for (std::size_t j = 0; j < prev.v.size(); ++j) {
-      pk.v[j + 1] += prev.v[j];
-      pk.m[j + 1] += prev.m[j];
-      pk.v[j] -= h * prev.v[j];
-      pk.m[j] += std::abs(h) * prev.m[j];
+    for (Eigen::Index j = 0; j < k; ++j) {
+      pv(j + 1, k) += pv(j, k - 1);
+      pm(j + 1, k) += pm(j, k - 1);
+      pv(j, k) -= h * pv(j, k - 1);
+      pm(j, k) += std::abs(h) * pm(j, k - 1);
     }
     double prod = 1.0;
     for (Eigen::Index i = k - 1; i >= 1; --i) {
       prod *= H(i, i - 1);
       const double w = H(i - 1, k - 1) * prod;
-      const Poly& q = p[static_cast<std::size_t>(i) - 1];
-      for (std::size_t j = 0; j < q.v.size(); ++j) {
-        pk.v[j] -= w * q.v[j];
-        pk.m[j] += std::abs(w) * q.m[j];
+      for (Eigen::Index j = 0; j < i; ++j) {
+        pv(j, k) -= w * pv(j, i - 1);
+        pm(j, k) += std::abs(w) * pm(j, i - 1);
       }
     }
-    p[static_cast<std::size_t>(k)] = std::move(pk);
   }
-  const Poly& a = p[static_cast<std::size_t>(n)];  // monic
-  // Routh array: rows of alternate coefficients from the top degree down; A is Hurwitz iff
-  // every first-column entry is positive.
-  Poly r0, r1;
-  for (Eigen::Index j = n; j >= 0; j -= 2) {
-    r0.v.push_back(a.v[static_cast<std::size_t>(j)]);
-    r0.m.push_back(a.m[static_cast<std::size_t>(j)]);
-  }
-  for (Eigen::Index j = n - 1; j >= 0; j -= 2) {
-    r1.v.push_back(a.v[static_cast<std::size_t>(j)]);
-    r1.m.push_back(a.m[static_cast<std::size_t>(j)]);
-  }
+  // Routh array: rows of alternate coefficients of p_n (monic) from the top degree down; A is
+  // Hurwitz iff every first-column entry is positive. Rows r0 (the one above) and r1 with
+  // their magnitudes, `len` entries each.
+  const Eigen::Index w = n / 2 + 1;
+  VectorXd r0v = VectorXd::Zero(w), r0m = VectorXd::Zero(w), r1v = VectorXd::Zero(w),
+           r1m = VectorXd::Zero(w), nv(w), nm(w);
+  Eigen::Index len0 = 0, len1 = 0;
+  for (Eigen::Index j = n; j >= 0; j -= 2, ++len0) r0v[len0] = pv(j, n), r0m[len0] = pm(j, n);
+  for (Eigen::Index j = n - 1; j >= 0; j -= 2, ++len1) r1v[len1] = pv(j, n), r1m[len1] = pm(j, n);
   for (Eigen::Index row = 1; row <= n; ++row) {
-    if (r1.v.empty() || !std::isfinite(r1.v[0]) || !(std::abs(r1.v[0]) > 1e-9 * r1.m[0]))
+    if (len1 == 0 || !std::isfinite(r1v[0]) || !(std::abs(r1v[0]) > 1e-9 * r1m[0]))
       return std::nullopt;
-    if (r1.v[0] < 0.0) return false;
-    Poly next;
-    const double ratio = r0.v[0] / r1.v[0];
-    for (std::size_t j = 0; j + 1 < r0.v.size(); ++j) {
-      const bool has = j + 1 < r1.v.size();
-      const double below = has ? r1.v[j + 1] : 0.0, below_m = has ? r1.m[j + 1] : 0.0;
-      next.v.push_back(r0.v[j + 1] - ratio * below);
-      // |ratio| carries the relative errors of r0[0] and r1[0] into the product.
-      const double rel = r0.m[0] / std::abs(r0.v[0]) + r1.m[0] / std::abs(r1.v[0]);
-      next.m.push_back(r0.m[j + 1] + std::abs(ratio) * (below_m + std::abs(below) * rel));
+    if (r1v[0] < 0.0) return false;
+    const double ratio = r0v[0] / r1v[0];
+    // |ratio| carries the relative errors of r0[0] and r1[0] into the product.
+    const double rel = r0m[0] / std::abs(r0v[0]) + r1m[0] / std::abs(r1v[0]);
+    const Eigen::Index len = len0 - 1;
+    for (Eigen::Index j = 0; j < len; ++j) {
+      const bool has = j + 1 < len1;
+      const double below = has ? r1v[j + 1] : 0.0, below_m = has ? r1m[j + 1] : 0.0;
+      nv[j] = r0v[j + 1] - ratio * below;
+      nm[j] = r0m[j + 1] + std::abs(ratio) * (below_m + std::abs(below) * rel);
     }
-    r0 = std::move(r1);
-    r1 = std::move(next);
+    r0v.swap(r1v);
+    r0m.swap(r1m);
+    r1v.swap(nv);
+    r1m.swap(nm);
+    len0 = len1;
+    len1 = len;
   }
   return true;
 }

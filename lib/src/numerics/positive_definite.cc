@@ -24,11 +24,14 @@ PositiveDefiniteCheck CheckPositiveDefinite(const Eigen::Ref<const Eigen::Matrix
     if (!(Q(i, i) > 0.0) || !std::isfinite(Q(i, i))) return out;  // not PD
     d[i] = 1.0 / std::sqrt(Q(i, i));
   }
-  Eigen::MatrixXd S = d.asDiagonal() * (0.5 * (Q + Q.transpose())) * d.asDiagonal();
+  // D·sym(Q)·D entrywise (one buffer; the Cholesky factorizes it in place).
+  Eigen::MatrixXd S(N, N);
+  for (Eigen::Index j = 0; j < N; ++j)
+    for (Eigen::Index i = 0; i < N; ++i) S(i, j) = (d[i] * (0.5 * (Q(i, j) + Q(j, i)))) * d[j];
   if (!S.allFinite()) return out;
   if (compute_scaled_lambda_min) out.scaled_lambda_min = SymmetricLambdaMin(S);
   S.diagonal().array() -= relative_margin;
-  Eigen::LLT<Eigen::MatrixXd> llt(S);
+  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(S);
   out.positive_definite = llt.info() == Eigen::Success;
   return out;
 }
