@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
+#include <random>
 #include <stdexcept>
 
 namespace adrcert {
@@ -41,6 +43,48 @@ TEST(PositiveDefinite, NonPositiveDiagonalAndBadInput) {
   EXPECT_THROW(CheckPositiveDefinite(Eigen::MatrixXd(2, 3)), std::invalid_argument);
   EXPECT_THROW(CheckPositiveDefinite(Eigen::Matrix2d::Identity(), -1.0), std::invalid_argument);
   EXPECT_THROW(CheckPositiveDefinite(Eigen::Matrix2d::Identity(), 1.0), std::invalid_argument);
+}
+
+// The in-place variant decides as CheckPositiveDefinite on matrices at the margin's edge:
+// random badly scaled, slightly asymmetric Q = D(C + τI)D with C's λ_min shifted to
+// τ ∈ ±(margin·[0.5, 2]) and around 0, and the bad inputs of the test above.
+TEST(PositiveDefinite, InPlaceDecidesTheSame) {
+  std::mt19937 rng(1219);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int yes = 0, no = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int n = 1 + trial % 7;
+    Eigen::MatrixXd G(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) G(i, j) = u(rng);
+    Eigen::MatrixXd C = G * G.transpose();
+    const Eigen::VectorXd s = C.diagonal().cwiseSqrt().cwiseInverse();
+    C = s.asDiagonal() * C * s.asDiagonal();
+    const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(C).eigenvalues()[0];
+    const double margins[] = {0.0, 1e-10, 1e-6};
+    const double margin = margins[trial % 3];
+    const double tau = (trial % 2 ? 1.0 : -1.0) * (0.5 + 1.5 * (u(rng) + 1.0) / 2.0) * margin;
+    C.diagonal().array() += tau - lmin + margin;
+    Eigen::MatrixXd Q = C;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        Q(i, j) *= std::pow(10.0, 3.0 * (i + j) / 7.0);  // a congruence D C D
+        if (i != j) Q(i, j) *= 1.0 + 1e-13 * u(rng);  // asymmetric round-off
+      }
+    const bool expected = CheckPositiveDefinite(Q, margin).positive_definite;
+    Eigen::MatrixXd W = Q;
+    EXPECT_EQ(PositiveDefiniteInPlace(W, margin), expected) << trial;
+    (expected ? yes : no) += 1;
+  }
+  EXPECT_GT(yes, 50);  // both answers occur
+  EXPECT_GT(no, 50);
+  Eigen::Matrix2d Z;
+  Z << 0, 0, 0, 1;
+  EXPECT_FALSE(PositiveDefiniteInPlace(Z));
+  Eigen::MatrixXd R(2, 3);
+  EXPECT_THROW(PositiveDefiniteInPlace(R), std::invalid_argument);
+  Eigen::MatrixXd I = Eigen::MatrixXd::Identity(2, 2);
+  EXPECT_THROW(PositiveDefiniteInPlace(I, 1.0), std::invalid_argument);
 }
 
 TEST(PositiveDefinite, GeneralizedLambdaMin) {

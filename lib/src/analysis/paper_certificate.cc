@@ -193,7 +193,7 @@ IntervalSet PaperCertificateOmegaIntervals(const Plant& plant, const ScaledGains
   MatrixXd buffer;
   auto certified = [&](double omega) {
     family.Evaluate(omega, buffer);
-    return CheckPositiveDefinite(buffer).positive_definite;
+    return PositiveDefiniteInPlace(buffer);
   };
   IntervalSet set = FindIntervalsLog(certified, options);
   // Re-verify each interval at an interior point by the independent construction.

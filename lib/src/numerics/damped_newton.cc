@@ -16,7 +16,7 @@ std::string_view ToString(NewtonStep::Status s) {
 }
 
 NewtonDirection SolveNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixXd& H, double scale,
-                                  bool positive_pivots) {
+                                  bool positive_pivots, Eigen::LDLT<Eigen::MatrixXd>* workspace) {
   NewtonDirection out;
   // λ² = gᵀH⁻¹g ≥ 0 for H ⪰ 0: a clearly negative value is a solve that round-off made
   // indefinite (a cancelled pivot of an ill-conditioned barrier Hessian), not a direction.
@@ -24,7 +24,9 @@ NewtonDirection SolveNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixX
     return f.info() == Eigen::Success && (!positive_pivots || f.isPositive()) && d.allFinite() &&
            !(g.dot(d) / scale < -1e-14);
   };
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
+  Eigen::LDLT<Eigen::MatrixXd> local;
+  Eigen::LDLT<Eigen::MatrixXd>& ldlt = workspace ? *workspace : local;
+  ldlt.compute(H);
   Eigen::VectorXd step = ldlt.solve(g);
   if (!usable(ldlt, step)) {
     // Jacobi-scaled: D H D (D = Diag(H)^-½) has a unit diagonal; barrier Hessians near the

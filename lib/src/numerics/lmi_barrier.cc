@@ -24,9 +24,9 @@ namespace {
 struct Prepared {
   const LmiProblem& p;
   std::vector<MatrixXd> stack;
-  // Work buffers of Barrier, Derivatives and ExactLineStep, reused along the path (their sizes
-  // do not change from one Newton step to the next).
-  mutable MatrixXd F, work, Zh, G, X;
+  // Work buffers of Barrier, Derivatives and ExactLineStep, one per block, reused along the
+  // path (their sizes do not change from one Newton step to the next).
+  mutable std::vector<MatrixXd> F, work, Zh, G, X;
   mutable std::vector<VectorXd> diag, sub;
   mutable std::vector<Eigen::Tridiagonalization<MatrixXd>> tridiag;
   explicit Prepared(const LmiProblem& problem) : p(problem) {
@@ -38,10 +38,17 @@ struct Prepared {
       stack.push_back(std::move(m));
       tridiag.emplace_back(n > 2 ? n : 3);
     }
+    for (auto* v : {&F, &work, &Zh, &G, &X}) v->resize(p.blocks.size());
     diag.resize(p.blocks.size());
     sub.resize(p.blocks.size());
   }
 };
+
+// X ← (X + Xᵀ)/2 without a temporary.
+void SymmetrizeInPlace(MatrixXd& X) {
+  for (Eigen::Index j = 0; j < X.cols(); ++j)
+    for (Eigen::Index i = j + 1; i < X.rows(); ++i) X(i, j) = X(j, i) = 0.5 * (X(i, j) + X(j, i));
+}
 
 MatrixXd Assemble(const AffineLmiBlock& b, const VectorXd& y) {
   MatrixXd F = b.F0;
@@ -56,7 +63,7 @@ void Assemble(const Prepared& q, std::size_t b, const VectorXd& y, MatrixXd& F) 
   F = q.p.blocks[b].F0;
   const Eigen::Index n = F.rows();
   F.reshaped().noalias() += q.stack[b].reshaped(n * n, y.size()) * y;
-  F = 0.5 * (F + F.transpose()).eval();
+  SymmetrizeInPlace(F);
 }
 
 // −Σ log det F_b(y), empty outside the domain.
@@ -73,7 +80,7 @@ std::optional<double> Barrier(const Problem& p, const VectorXd& y) {
   for (std::size_t i = 0; i < blocks; ++i) {
     MatrixXd* F = &local;
     if constexpr (std::is_same_v<Problem, Prepared>) {
-      F = &p.F;
+      F = &p.F[i];
       Assemble(p, i, y, *F);
     } else {
       local = Assemble(p.blocks[i], y);
@@ -99,10 +106,10 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
   const Eigen::Index K = y.size();
   g.setZero(K);
   H.setZero(K, K);
-  MatrixXd &F = q.F, &work = q.work, &Zh = q.Zh, &G = q.G;
   factors.resize(p.blocks.size());
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
     const AffineLmiBlock& b = p.blocks[bi];
+    MatrixXd &F = q.F[bi], &work = q.work[bi], &Zh = q.Zh[bi], &G = q.G[bi];
     Assemble(q, bi, y, F);
     if (static_cast<Eigen::Index>(b.terms.size()) != K) {
       if (!AddLogDetDerivatives(F, q.stack[bi], -1.0, 1.0, g, H, work, nullptr, &factors[bi]))
@@ -184,8 +191,8 @@ bool ExactLineStep(const Prepared& q, const std::vector<MatrixXd>& factors, doub
                    const VectorXd& d,
                    const std::function<std::optional<double>(const VectorXd&)>& phi, VectorXd& y) {
   const LmiProblem& p = q.p;
-  MatrixXd& X = q.X;
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
+    MatrixXd& X = q.X[bi];
     const Eigen::Index n = p.blocks[bi].F0.rows();
     const auto L = factors[bi].triangularView<Eigen::Lower>();  // F_b(y) = LLᵀ
     X.resize(n, n);
@@ -193,7 +200,7 @@ bool ExactLineStep(const Prepared& q, const std::vector<MatrixXd>& factors, doub
     L.solveInPlace(X);
     X.transposeInPlace();
     L.solveInPlace(X);  // L⁻¹ΔF_bL⁻ᵀ (symmetric up to round-off)
-    X = 0.5 * (X + X.transpose()).eval();
+    SymmetrizeInPlace(X);
     VectorXd &a = q.diag[bi], &b = q.sub[bi];  // the tridiagonal form's diagonals
     if (n <= 2) {
       a = X.diagonal();
@@ -260,18 +267,21 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
   VectorXd g;
   MatrixXd H;
   std::vector<MatrixXd> factors;
+  Eigen::LDLT<MatrixXd> ldlt;  // the Newton systems' factorization, reused
+  // φ(x) = −(t cᵀx + barrier(x)) at the current t, wrapped once (not per Newton step).
+  const std::function<std::optional<double>(const VectorXd&)> phi =
+      [&](const VectorXd& x) -> std::optional<double> {
+    const auto b = Barrier(q, x);
+    if (!b) return std::nullopt;
+    return -(t * p.c.dot(x) + *b);
+  };
   while (steps < max_steps) {
     // Centering: maximize φ(y) = −(t cᵀy + barrier(y)). `centered`: the last Newton
     // decrement was below 1e-3 (the gap bound m/t holds up to a factor 1 + O(λ)).
     bool centered = false;
     for (int it = 0; it < 60 && steps < max_steps; ++it) {
       if (!Derivatives(q, y, g, H, factors)) return t;
-      const VectorXd grad = t * p.c + g;
-      const auto phi = [&](const VectorXd& x) -> std::optional<double> {
-        const auto b = Barrier(q, x);
-        if (!b) return std::nullopt;
-        return -(t * p.c.dot(x) + *b);
-      };
+      g += t * p.c;  // the gradient of −φ
       // φ(y) from the factors just computed (the same Cholesky factorizations as Barrier's).
       double barrier_y = 0.0;
       for (const MatrixXd& L : factors)
@@ -281,7 +291,7 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
         }
       const double phi_y = -(t * p.c.dot(y) + barrier_y);
       ++steps;
-      NewtonDirection dir = SolveNewtonSystem(-grad, H, 1.0, /*positive_pivots=*/true);
+      NewtonDirection dir = SolveNewtonSystem(-g, H, 1.0, /*positive_pivots=*/true, &ldlt);
       if (!dir.solved) {
         // Late on the path H's condition passes 1/ε: the step from its square root instead.
         VectorXd gb;

@@ -36,6 +36,36 @@ PositiveDefiniteCheck CheckPositiveDefinite(const Eigen::Ref<const Eigen::Matrix
   return out;
 }
 
+bool PositiveDefiniteInPlace(Eigen::Ref<Eigen::MatrixXd> Q, double relative_margin) {
+  if (Q.rows() != Q.cols() || Q.rows() == 0)
+    internal::Fail("Q", "a " + internal::Size(Q.rows(), Q.cols()) + " matrix",
+                   "a non-empty square matrix");
+  if (!(relative_margin >= 0.0 && relative_margin < 1.0))
+    internal::Fail("relative_margin", internal::Num(relative_margin), "a number in [0, 1)");
+  const Eigen::Index N = Q.rows();
+  for (Eigen::Index i = 0; i < N; ++i)
+    if (!(Q(i, i) > 0.0) || !std::isfinite(Q(i, i))) return false;
+  // The lower triangle of D·sym(Q)·D as CheckPositiveDefinite forms it, column by column:
+  // the diagonal (still Q's) and the upper triangle are read before they are written.
+  bool finite = true;
+  for (Eigen::Index j = 0; j < N; ++j) {
+    const double dj = 1.0 / std::sqrt(Q(j, j));
+    for (Eigen::Index i = j + 1; i < N; ++i) {
+      const double di = 1.0 / std::sqrt(Q(i, i));
+      Q(i, j) = (di * (0.5 * (Q(i, j) + Q(j, i)))) * dj;
+      finite = finite && std::isfinite(Q(i, j));
+    }
+  }
+  for (Eigen::Index j = 0; j < N; ++j) {
+    const double dj = 1.0 / std::sqrt(Q(j, j));
+    Q(j, j) = (dj * (0.5 * (Q(j, j) + Q(j, j)))) * dj - relative_margin;
+    finite = finite && std::isfinite(Q(j, j));
+  }
+  if (!finite) return false;
+  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(Q);
+  return llt.info() == Eigen::Success;
+}
+
 double SymmetricLambdaMin(const Eigen::Ref<const Eigen::MatrixXd>& Q) {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Q, Eigen::EigenvaluesOnly);
   return es.eigenvalues()(0);

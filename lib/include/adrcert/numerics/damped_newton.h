@@ -4,6 +4,7 @@
 /// the inner loop of both the analytic centering and the phase-one path-following of the
 /// certificate search (Boyd & Vandenberghe, Convex Optimization, 2004, §9.5 and §11.3).
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <functional>
 #include <limits>
@@ -46,14 +47,16 @@ NewtonStep DampedNewtonStep(Eigen::VectorXd& x, double phi_x, const Eigen::Vecto
 
 /// The solve of DampedNewtonStep alone: Δ = H⁻¹g and λ² = gᵀΔ/scale, with the same
 /// Jacobi-scaled retry and checks; `solved` false (Δ empty, λ² NaN) where DampedNewtonStep
-/// says kSingularHessian. For callers with a line search of their own.
+/// says kSingularHessian. For callers with a line search of their own; `workspace` (optional)
+/// holds the factorization between calls, so that a loop of solves of one size allocates once.
 struct NewtonDirection {
   bool solved = false;
   Eigen::VectorXd step;
   double decrement = std::numeric_limits<double>::quiet_NaN();
 };
 NewtonDirection SolveNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixXd& H,
-                                  double scale = 1.0, bool positive_pivots = false);
+                                  double scale = 1.0, bool positive_pivots = false,
+                                  Eigen::LDLT<Eigen::MatrixXd>* workspace = nullptr);
 /// The same from a square root J of H (H = JᵀJ), as DampedNewtonStepFromRoot.
 NewtonDirection SolveNewtonSystemFromRoot(const Eigen::VectorXd& g, const Eigen::MatrixXd& J,
                                           double scale = 1.0);

@@ -29,6 +29,14 @@ PositiveDefiniteCheck CheckPositiveDefinite(const Eigen::Ref<const Eigen::Matrix
                                             double relative_margin = kDefaultPositiveDefiniteMargin,
                                             bool compute_scaled_lambda_min = false);
 
+/// CheckPositiveDefinite(Q, δ).positive_definite with Q's own storage as the work buffer: Q
+/// is overwritten (its lower triangle with the Cholesky factor), nothing is allocated. The
+/// same decision from the same arithmetic on the lower triangle (which is all the Cholesky
+/// reads); for scans that rebuild Q at every point.
+/// @throws std::invalid_argument as CheckPositiveDefinite.
+bool PositiveDefiniteInPlace(Eigen::Ref<Eigen::MatrixXd> Q,
+                             double relative_margin = kDefaultPositiveDefiniteMargin);
+
 /// Smallest eigenvalue of a symmetric matrix (self-adjoint QR iteration).
 double SymmetricLambdaMin(const Eigen::Ref<const Eigen::MatrixXd>& Q);
 
