@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <vector>
 
 #include "check.h"
 
@@ -43,22 +44,26 @@ bool PositiveDefiniteInPlace(Eigen::Ref<Eigen::MatrixXd> Q, double relative_marg
   if (!(relative_margin >= 0.0 && relative_margin < 1.0))
     internal::Fail("relative_margin", internal::Num(relative_margin), "a number in [0, 1)");
   const Eigen::Index N = Q.rows();
-  for (Eigen::Index i = 0; i < N; ++i)
+  // D's entries as CheckPositiveDefinite computes them, on the stack for the usual sizes.
+  constexpr Eigen::Index kStack = 64;
+  double stack[kStack];
+  std::vector<double> heap(N > kStack ? static_cast<std::size_t>(N) : 0);
+  double* d = N > kStack ? heap.data() : stack;
+  for (Eigen::Index i = 0; i < N; ++i) {
     if (!(Q(i, i) > 0.0) || !std::isfinite(Q(i, i))) return false;
-  // The lower triangle of D·sym(Q)·D as CheckPositiveDefinite forms it, column by column:
-  // the diagonal (still Q's) and the upper triangle are read before they are written.
+    d[i] = 1.0 / std::sqrt(Q(i, i));
+  }
+  // The lower triangle of D·sym(Q)·D as CheckPositiveDefinite forms it, column by column
+  // (the upper triangle is read before the lower one is written).
   bool finite = true;
   for (Eigen::Index j = 0; j < N; ++j) {
-    const double dj = 1.0 / std::sqrt(Q(j, j));
     for (Eigen::Index i = j + 1; i < N; ++i) {
-      const double di = 1.0 / std::sqrt(Q(i, i));
-      Q(i, j) = (di * (0.5 * (Q(i, j) + Q(j, i)))) * dj;
+      Q(i, j) = (d[i] * (0.5 * (Q(i, j) + Q(j, i)))) * d[j];
       finite = finite && std::isfinite(Q(i, j));
     }
   }
   for (Eigen::Index j = 0; j < N; ++j) {
-    const double dj = 1.0 / std::sqrt(Q(j, j));
-    Q(j, j) = (dj * (0.5 * (Q(j, j) + Q(j, j)))) * dj - relative_margin;
+    Q(j, j) = (d[j] * (0.5 * (Q(j, j) + Q(j, j)))) * d[j] - relative_margin;
     finite = finite && std::isfinite(Q(j, j));
   }
   if (!finite) return false;
