@@ -27,6 +27,11 @@ struct Prepared {
   // Work buffers of Barrier, Derivatives and ExactLineStep, one per block, reused along the
   // path (their sizes do not change from one Newton step to the next).
   mutable std::vector<MatrixXd> F, work, Zh, G, X;
+  // F[b] of every low-rank block holds the Cholesky factor (lower triangle) of F_b(factored_at)
+  // when `factored`: the line search's check of y + sΔ factors the point the next Newton step
+  // starts from, which then reuses it.
+  mutable VectorXd factored_at;
+  mutable bool factored = false;
   mutable std::vector<VectorXd> diag, sub;
   mutable std::vector<Eigen::Tridiagonalization<MatrixXd>> tridiag;
   explicit Prepared(const LmiProblem& problem) : p(problem) {
@@ -77,6 +82,7 @@ std::optional<double> Barrier(const Problem& p, const VectorXd& y) {
   } else {
     blocks = p.blocks.size();
   }
+  if constexpr (std::is_same_v<Problem, Prepared>) p.factored = false;
   for (std::size_t i = 0; i < blocks; ++i) {
     MatrixXd* F = &local;
     if constexpr (std::is_same_v<Problem, Prepared>) {
@@ -93,6 +99,10 @@ std::optional<double> Barrier(const Problem& p, const VectorXd& y) {
       sum -= 2.0 * std::log(d[j]);
     }
   }
+  if constexpr (std::is_same_v<Problem, Prepared>) {
+    p.factored_at = y;
+    p.factored = true;
+  }
   return sum;
 }
 
@@ -107,19 +117,24 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
   g.setZero(K);
   H.setZero(K, K);
   factors.resize(p.blocks.size());
+  const bool reuse =
+      q.factored && q.factored_at.size() == y.size() && (q.factored_at.array() == y.array()).all();
+  q.factored = false;
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
     const AffineLmiBlock& b = p.blocks[bi];
     MatrixXd &F = q.F[bi], &work = q.work[bi], &Zh = q.Zh[bi], &G = q.G[bi];
-    Assemble(q, bi, y, F);
     if (static_cast<Eigen::Index>(b.terms.size()) != K) {
+      Assemble(q, bi, y, F);
       if (!AddLogDetDerivatives(F, q.stack[bi], -1.0, 1.0, g, H, work, nullptr, &factors[bi]))
         return false;
       continue;
     }
-    Eigen::LLT<Eigen::Ref<MatrixXd>> llt(F);
-    if (llt.info() != Eigen::Success) return false;
+    if (!reuse) {  // else F holds the factor at y already (Barrier's)
+      Assemble(q, bi, y, F);
+      if (Eigen::LLT<Eigen::Ref<MatrixXd>>(F).info() != Eigen::Success) return false;
+    }
     factors[bi] = F;  // L in the lower triangle
-    const auto L = llt.matrixL();
+    const auto L = F.triangularView<Eigen::Lower>();
     {
       Zh = b.Z;
       L.solveInPlace(Zh);
@@ -140,6 +155,8 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
       }
     }
   }
+  q.factored_at = y;  // the low-rank blocks' factors at y (the dense ones are not cached)
+  q.factored = true;
   return true;
 }
 
