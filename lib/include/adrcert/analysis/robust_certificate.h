@@ -132,7 +132,7 @@ struct RobustEdge {
 };
 /// How RobustCertifiedEdge solves each axis: kAuto, on an axis with one vertex (no s range),
 /// takes λ* from the KYP frequency condition (the SDP then starts from its Riccati solution
-/// and stops within 7e-7 of it; omega_upper is set); kSdp always the plain SDP (the test
+/// and stops within 3e-7 of it; omega_upper is set); kSdp always the plain SDP (the test
 /// oracle).
 enum class RobustEdgeMethod { kAuto, kSdp };
 /// "found", "empty", "undecided", "not_applicable".
