@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+#include <limits>
 #include <random>
 
 #include "adrcert/analysis/certificate.h"
@@ -91,6 +95,22 @@ TEST(CertifiedEdge, AgreesWithTheBisectionOnRandomPlants) {
   EXPECT_GE(compared, 20);
 }
 
+// The edge's certificate, carried to f·ω_c as P(ω_c)·f⁴ (the same P̂ in the ω-free
+// coordinates), passes the independent re-verification at each f, and the existence test finds
+// none 1e-5 above the edge.
+void ExpectVerifiedEdge(const Plant& plant, const ScaledGains& g, const CertifiedEdge& e, int trial,
+                        std::initializer_list<double> fractions) {
+  for (double f : fractions) {
+    ScaledGains at = g;
+    at.omega = f * e.omega;
+    const double s = f * f * f * f;
+    EXPECT_TRUE(VerifyCertificate(plant, at, e.Pc * s, e.Po * s).certified())
+        << trial << " at " << f << " omega_c";
+  }
+  CertificateSearcher searcher(plant, g);
+  EXPECT_NE(searcher.Exists(e.omega * (1 + 1e-5)), Feasibility::kCertified) << trial;
+}
+
 TEST(CertifiedEdge, OneCertificateCoversEveryOmegaBelowTheEdge) {
   // The ωT argument: the end's certificate, carried to ω < ω_c as P(ω) = P(ω_c)·(ω/ω_c)⁴
   // (the same P̂ in the ω-free coordinates), passes the independent re-verification at
@@ -102,15 +122,7 @@ TEST(CertifiedEdge, OneCertificateCoversEveryOmegaBelowTheEdge) {
     const ScaledGains g = BandwidthGains(n, 1.0, testing::LogUniform(rng, 0.03, 3.0));
     const CertifiedEdge e = OptimizedCertifiedEdge(plant, g, 1e6);
     ASSERT_EQ(e.status, CertifiedEdge::Status::kFound) << trial;
-    for (double f : {1.0, 0.999, 0.9, 0.5, 0.1, 1e-2, 1e-4, 1e-6}) {
-      ScaledGains at = g;
-      at.omega = f * e.omega;
-      const double s = f * f * f * f;
-      EXPECT_TRUE(VerifyCertificate(plant, at, e.Pc * s, e.Po * s).certified())
-          << trial << " at " << f << " omega_c";
-    }
-    CertificateSearcher searcher(plant, g);
-    EXPECT_NE(searcher.Exists(e.omega * (1 + 1e-5)), Feasibility::kCertified) << trial;
+    ExpectVerifiedEdge(plant, g, e, trial, {1.0, 0.999, 0.9, 0.5, 0.1, 1e-2, 1e-4, 1e-6});
   }
 }
 
@@ -150,8 +162,9 @@ TEST(CertifiedEdge, NearTheHurwitzBoundaryTheBarrierReachesTheEdge) {
 }
 
 TEST(CertifiedEdge, AnEndShortOfTheEdgeMovesUpToIt) {
-  // Four coupled axes: the barrier's 300 steps end ~1e-7 inside the edge; the reported end
-  // is certified and the existence test finds none 1e-6 above it.
+  // Four coupled axes, the full SDP: its 300 steps used to end ~1e-7 inside the edge (they
+  // now converge, and the existence test's move up is not needed); either way the reported
+  // end is certified and the existence test finds none 1e-6 above it.
   MatrixXd B(4, 4);
   B << 1.0, 0.2, 0.0, 0.1, 0.2, 1.5, 0.1, 0.0, 0.0, 0.1, 0.8, 0.2, 0.1, 0.0, 0.2, 1.2;
   const Plant plant = MakePlant(B, VectorXd::Constant(4, 0.1));
@@ -160,16 +173,130 @@ TEST(CertifiedEdge, AnEndShortOfTheEdgeMovesUpToIt) {
   scan.relative_tolerance = 1e-8;
   const IntervalSet exact =
       StableOmegaIntervals(plant, g, DisturbanceCompensation::kObserver, scan);
-  const IntervalSet set = OptimizedCertificateOmegaIntervals(plant, g, exact, scan);
+  // The axes are alike (one T, one K̄): reduced, the edge is the one-axis SDP's
+  // (AlikeAxesReduceToOneAxis). This test is about the full SDP's end.
+  CertificateSearchOptions full_sdp;
+  full_sdp.reduce_axes = false;
+  const IntervalSet set = OptimizedCertificateOmegaIntervals(plant, g, exact, scan, full_sdp);
   ASSERT_TRUE(set.sup());
-  const CertifiedEdge raw = OptimizedCertifiedEdge(plant, g, scan.hi, *exact.sup());
+  const CertifiedEdge raw = OptimizedCertifiedEdge(plant, g, scan.hi, *exact.sup(), false);
   ASSERT_EQ(raw.status, CertifiedEdge::Status::kFound);
+  EXPECT_EQ(raw.reduction, CertifiedEdge::Reduction::kNone);
   EXPECT_GE(*set.sup(), raw.omega);
   CertificateSearcher searcher(plant, g);
   EXPECT_EQ(searcher.Exists(*set.sup()), Feasibility::kCertified);
   EXPECT_NE(searcher.Exists(*set.sup() * (1.0 + 1e-6)), Feasibility::kCertified);
   // The one-axis edge of the same gains (B0 = B: the axes decouple in modal coordinates).
   EXPECT_NEAR(*set.sup() / 14.927760742, 1.0, 1e-7);
+  const IntervalSet reduced = OptimizedCertificateOmegaIntervals(plant, g, exact, scan);
+  ASSERT_TRUE(reduced.sup());
+  EXPECT_NEAR(*reduced.sup() / *set.sup(), 1.0, 1e-7);
+}
+
+// A well-conditioned coupled B (cond ≲ 4): the diagonal scaled by 0.2 … 5, off-diagonal
+// entries up to 0.2 of the geometric mean of their diagonal pair.
+MatrixXd CoupledB(std::mt19937& rng, int n) {
+  MatrixXd B(n, n);
+  VectorXd d(n);
+  for (int i = 0; i < n; ++i) d[i] = testing::LogUniform(rng, 0.2, 5.0);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      B(i, j) = i == j ? d[i] : testing::Uniform(rng, -0.2, 0.2) * std::sqrt(d[i] * d[j]);
+  return B;
+}
+
+// Axis i of the gains alone.
+ScaledGains AxisOf(const ScaledGains& g, int i) {
+  ScaledGains a = g;
+  for (VectorXd* k : {&a.k1, &a.k2, &a.k3, &a.kp, &a.kd}) *k = VectorXd::Constant(1, (*k)[i]);
+  return a;
+}
+
+TEST(CertifiedEdge, AlikeAxesReduceToOneAxis) {
+  // Every axis with the same T and K̄, B coupled: the n-axis edge is the one-axis edge with
+  // B = 1 (certified_edge.cc: the Kronecker lift P̄ ⊗ (BBᵀ)⁻¹ and the compression to
+  // {x ⊗ v}). The full SDP over all n axes, an independent construction, ends within 1e-7 of it.
+  std::mt19937 rng(2026);
+  for (int trial = 0; trial < 6; ++trial) {
+    const int n = 2 + trial % 2;
+    const double T = testing::LogUniform(rng, 1e-3, 1.0);
+    const Plant plant = MakePlant(CoupledB(rng, n), VectorXd::Constant(n, T));
+    const ScaledGains one_axis = trial % 2 == 0
+                                     ? BandwidthGains(1, 1.0, testing::LogUniform(rng, 0.03, 3.0))
+                                     : testing::RandomScaledGains(rng, 1);
+    ScaledGains g = one_axis;
+    for (VectorXd* k : {&g.k1, &g.k2, &g.k3, &g.kp, &g.kd}) *k = VectorXd::Constant(n, (*k)[0]);
+    const CertifiedEdge red = OptimizedCertifiedEdge(plant, g, 1e6);
+    ASSERT_EQ(red.status, CertifiedEdge::Status::kFound) << trial;
+    EXPECT_EQ(red.reduction, CertifiedEdge::Reduction::kIdenticalAxes) << trial;
+    const CertifiedEdge one = OptimizedCertifiedEdge(
+        MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, T)), one_axis, 1e6);
+    ASSERT_EQ(one.status, CertifiedEdge::Status::kFound) << trial;
+    EXPECT_NEAR(red.omega / one.omega, 1.0, 1e-9) << trial;
+    EXPECT_EQ(red.converged, one.converged) << trial;
+    const CertifiedEdge full = OptimizedCertifiedEdge(plant, g, 1e6, 0.0, /*reduce_axes=*/false);
+    ASSERT_EQ(full.status, CertifiedEdge::Status::kFound) << trial;
+    EXPECT_EQ(full.reduction, CertifiedEdge::Reduction::kNone) << trial;
+    EXPECT_NEAR(full.omega / red.omega, 1.0, 1e-7) << trial;
+    ExpectVerifiedEdge(plant, g, red, trial, {1.0, 0.999, 0.1});
+  }
+}
+
+TEST(CertifiedEdge, DecoupledAxesTakeTheSmallestAxisEdge) {
+  // B diagonal, each axis its own T and K̄ (the third a copy of the first in odd trials, so
+  // one SDP serves both): the edge is the smallest one-axis edge, and the full SDP agrees.
+  std::mt19937 rng(1717);
+  for (int trial = 0; trial < 4; ++trial) {
+    const int n = 3;
+    VectorXd b(n), T(n);
+    for (int i = 0; i < n; ++i) {
+      b[i] = testing::LogUniform(rng, 0.05, 5.0);
+      T[i] = testing::LogUniform(rng, 1e-3, 1.0);
+    }
+    ScaledGains g = testing::RandomScaledGains(rng, n);
+    if (trial % 2 == 1) {
+      T[2] = T[0];
+      for (VectorXd* k : {&g.k1, &g.k2, &g.k3, &g.kp, &g.kd}) (*k)[2] = (*k)[0];
+    }
+    const Plant plant = MakePlant(MatrixXd(b.asDiagonal()), T);
+    const CertifiedEdge red = OptimizedCertifiedEdge(plant, g, 1e6);
+    ASSERT_EQ(red.status, CertifiedEdge::Status::kFound) << trial;
+    EXPECT_EQ(red.reduction, CertifiedEdge::Reduction::kDecoupledAxes) << trial;
+    double smallest = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      const CertifiedEdge e = OptimizedCertifiedEdge(
+          MakePlant(MatrixXd::Constant(1, 1, b[i]), VectorXd::Constant(1, T[i])), AxisOf(g, i),
+          1e6);
+      ASSERT_EQ(e.status, CertifiedEdge::Status::kFound) << trial << " axis " << i;
+      smallest = std::min(smallest, e.omega);
+    }
+    // Each axis SDP here has its own B (there B = 1): the same edge to the SDP's accuracy.
+    EXPECT_NEAR(red.omega / smallest, 1.0, 1e-8) << trial;
+    const CertifiedEdge full = OptimizedCertifiedEdge(plant, g, 1e6, 0.0, /*reduce_axes=*/false);
+    ASSERT_EQ(full.status, CertifiedEdge::Status::kFound) << trial;
+    EXPECT_NEAR(full.omega / red.omega, 1.0, 1e-7) << trial;
+    ExpectVerifiedEdge(plant, g, red, trial, {1.0, 0.999, 0.1});
+  }
+}
+
+TEST(CertifiedEdge, AnIllConditionedLiftFallsBackToTheFullSdp) {
+  // B = [1 0.9; 0.9 1] (cond 19) with alike axes: the Jacobi-scaled λ_min of (BBᵀ)⁻¹ is
+  // 1 − 1.8/1.81, and the lifted certificate's scale-free margin (about the axis SDP's times
+  // that) fails the verification even backed off by 1e-2: the full SDP answers, as without
+  // the reduction.
+  MatrixXd B(2, 2);
+  B << 1.0, 0.9, 0.9, 1.0;
+  const Plant plant = MakePlant(B, VectorXd::Constant(2, 0.1));
+  const ScaledGains g = BandwidthGains(2, 1.0, 0.1);
+  const CertifiedEdge e = OptimizedCertifiedEdge(plant, g, 1e6);
+  const CertifiedEdge full = OptimizedCertifiedEdge(plant, g, 1e6, 0.0, /*reduce_axes=*/false);
+  ASSERT_EQ(e.status, CertifiedEdge::Status::kFound);
+  EXPECT_EQ(e.reduction, CertifiedEdge::Reduction::kNone);
+  EXPECT_EQ(e.omega, full.omega);
+  // Every n-axis certificate compresses to a one-axis one: the one-axis edge (14.9277609,
+  // PaperPlantReferenceValues) bounds it from above.
+  EXPECT_LT(e.omega, 14.9277609);
+  EXPECT_GT(e.omega, 14.9277609 * (1.0 - 1e-6));
 }
 
 TEST(CertifiedEdge, AnEdgeBelowTheSearchedRangeIsNotReported) {

@@ -179,6 +179,147 @@ TEST(RobustEdge, CoupledAxesBisectTheInterval) {
   EXPECT_GE(compared, 3);
 }
 
+// Coupled axes that are alike (one T_hi, one s range, B_model = B_ref, one K̄): the edge is the
+// one-axis edge with B = 1 (robust_certified_edge.cc: the lift Tᵀ(p ⊗ (B0B0ᵀ)⁻¹)T and the
+// compression to {x ⊗ v}). Against the scan of the n-axis box with its own capped SDP, an
+// independent construction; the lifted P checked at the vertices by the loop matrix.
+TEST(RobustEdge, AlikeCoupledAxesTakeTheOneAxisEdge) {
+  std::mt19937 rng(1306);
+  for (int trial = 0; trial < 4; ++trial) {
+    const int n = trial == 3 ? 3 : 2;
+    MatrixXd B(n, n);
+    VectorXd d(n);
+    for (int i = 0; i < n; ++i) d[i] = LogUniform(rng, 0.2, 5.0);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        B(i, j) = i == j ? d[i] : Uniform(rng, -0.2, 0.2) * std::sqrt(d[i] * d[j]);
+    const double T = LogUniform(rng, 1e-3, 1.0);
+    RobustBox box = LagBox(B, B, VectorXd::Constant(n, T));
+    if (trial >= 2) {  // a common s range
+      box.s_lo.setConstant(0.8);
+      box.s_hi.setConstant(1.25);
+    }
+    ScaledGains g = trial % 2 ? BandwidthGains(n, 1.0, LogUniform(rng, 0.01, 1.0))
+                              : testing::RandomScaledGains(rng, 1);
+    for (VectorXd* k : {&g.k1, &g.k2, &g.k3, &g.kp, &g.kd}) *k = VectorXd::Constant(n, (*k)[0]);
+    std::string why;
+    EXPECT_FALSE(RobustOneSdpApplies(box));
+    ASSERT_TRUE(RobustOneSdpApplies(box, g, &why)) << trial << ": " << why;
+    const LogScanOptions scan = ScanFor(box);
+    const RobustEdge e = RobustCertifiedEdge(box, g, scan.hi);
+    ASSERT_EQ(e.status, RobustEdge::Status::kFound) << trial;
+    EXPECT_TRUE(e.alike_axes) << trial;
+    RobustBox one = LagBox(MatrixXd::Ones(1, 1), MatrixXd::Ones(1, 1), VectorXd::Constant(1, T));
+    one.s_lo.setConstant(box.s_lo[0]);
+    one.s_hi.setConstant(box.s_hi[0]);
+    ScaledGains g1 = g;
+    for (VectorXd* k : {&g1.k1, &g1.k2, &g1.k3, &g1.kp, &g1.kd}) k->conservativeResize(1);
+    const RobustEdge e1 = RobustCertifiedEdge(one, g1, scan.hi);
+    ASSERT_EQ(e1.status, RobustEdge::Status::kFound) << trial;
+    EXPECT_LE(e.omega, e1.omega) << trial;  // e1's end, backed off where the lift needs it
+    EXPECT_GT(e.omega, e1.omega * (1.0 - 1e-6)) << trial;
+    EXPECT_EQ(e.omega_upper, e1.omega_upper) << trial;
+    // The lifted P: ũ-decoupled, and a common V at the box's vertices.
+    ScaledGains at = g;
+    at.omega = e.omega;
+    EXPECT_LE(e.P.bottomLeftCorner(n, 5 * n).norm(), 1e-12 * e.P.norm()) << trial;
+    EXPECT_TRUE(CheckPositiveDefinite(e.P).positive_definite) << trial;
+    for (double sv : {box.s_lo[0], box.s_hi[0]}) {
+      RobustPoint p;
+      p.s = VectorXd::Constant(n, sv);
+      p.tau = box.T_hi.cwiseInverse();
+      p.friction = p.secant = p.slope = VectorXd::Zero(n);
+      const MatrixXd A = RobustLoopMatrix(box, ToPhysical(at), p);
+      // Jacobi-scaled (the entries span decades), by eigenvalues.
+      const MatrixXd L = -(A.transpose() * e.P + e.P * A);
+      const VectorXd j = L.diagonal().cwiseSqrt().cwiseInverse();
+      const MatrixXd Ls = j.asDiagonal() * L * j.asDiagonal();
+      EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatrixXd>(Ls).eigenvalues().minCoeff(), 1e-10)
+          << trial << " s " << sv;
+    }
+    if (n > 2) continue;  // the n = 3 scan costs seconds
+    const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan);
+    const IntervalSet set = RobustCertifiedOmegaIntervals(box, g, ex, scan);
+    const IntervalSet by_scan = RobustCertifiedOmegaIntervalsByScan(box, g, ex, scan);
+    ASSERT_TRUE(set.sup() && by_scan.sup()) << trial;
+    EXPECT_NEAR(*set.sup() / *by_scan.sup(), 1.0, 5e-6) << trial;
+  }
+}
+
+TEST(RobustEdge, SixAlikeAxesLiftTheEdgeOfALargerMargin) {
+  // Six axes, B = I + 0.2(11ᵀ − I) (cond 2.5), T = 0.1 s, κ = 0.01: the lift of the one-axis
+  // edge for δ = 1e-10 fails the six-axis margin test (its Jacobi-scaled margin shrinks by μ,
+  // the λ_min of the Jacobi-scaled (BBᵀ)⁻¹); the one-axis edge for δ/μ lifts and passes. It
+  // lies in the one-axis KYP bracket, which bounds the six-axis edge too.
+  const int n = 6;
+  const MatrixXd B =
+      MatrixXd::Identity(n, n) + 0.2 * (MatrixXd::Ones(n, n) - MatrixXd::Identity(n, n));
+  const RobustBox box = LagBox(B, B, VectorXd::Constant(n, 0.1));
+  const ScaledGains g = BandwidthGains(n, 1.0, 0.01);
+  const RobustEdge e = RobustCertifiedEdge(box, g, 1e6);
+  ASSERT_EQ(e.status, RobustEdge::Status::kFound);
+  EXPECT_TRUE(e.alike_axes);
+  EXPECT_GE(e.margin, kDefaultPositiveDefiniteMargin);
+  EXPECT_LE(e.omega, e.omega_upper);
+  EXPECT_GT(e.omega, e.omega_upper * (1.0 - 1e-6));
+  // The one-axis witness: the default scenario's (robust.certified's KYP bound, 24.879111709).
+  EXPECT_NEAR(e.omega_upper, 24.8791117, 1e-6);
+}
+
+TEST(RobustEdge, TheSdpKeepsTheRequestedMargin) {
+  // Paper plant box (T' ∈ [0, 0.1 s]): the SDP's own margin follows the verification's δ.
+  // It was fixed at 1.5× the default 1e-10 and so, from δ = 5e-10 on, its end failed the
+  // verification and the edge was undecided (found lifting coupled alike axes, whose lift
+  // needs the one-axis edge at δ/μ). The ends stay in the KYP bracket.
+  const RobustBox box =
+      LagBox(MatrixXd::Ones(1, 1), MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
+  const ScaledGains g = BandwidthGains(1, 1.0, 0.01);
+  for (const double margin : {1e-10, 5e-10, 1e-9, 1e-8}) {
+    const RobustEdge e = RobustCertifiedEdge(box, g, 1e6, 0.0, margin);
+    ASSERT_EQ(e.status, RobustEdge::Status::kFound) << margin;
+    EXPECT_GE(e.margin, margin) << margin;
+    EXPECT_LE(e.omega, e.omega_upper) << margin;
+    EXPECT_GT(e.omega, e.omega_upper * (1.0 - 1e-5)) << margin;
+  }
+}
+
+TEST(RobustEdge, CoupledAxesThatDifferAreNotReduced) {
+  MatrixXd B(2, 2);
+  B << 1.0, 0.2, 0.1, 0.8;
+  const RobustBox base = LagBox(B, B, VectorXd::Constant(2, 0.1));
+  const ScaledGains g = BandwidthGains(2, 1.0, 0.1);
+  std::string why;
+  EXPECT_TRUE(RobustOneSdpApplies(base, g, &why)) << why;
+  EXPECT_TRUE(why.empty()) << why;
+  auto Reason = [&](const RobustBox& b, const ScaledGains& gg) {
+    std::string r;
+    EXPECT_FALSE(RobustOneSdpApplies(b, gg, &r));
+    EXPECT_EQ(RobustCertifiedEdge(b, gg, 1e3).status, RobustEdge::Status::kNotApplicable);
+    return r;
+  };
+  RobustBox b = base;
+  b.T_hi[1] = 0.2;
+  EXPECT_EQ(Reason(b, g), "coupled axes with different T_hi");
+  b = base;
+  b.s_common = false;
+  b.s_lo << 0.9, 0.8;
+  b.s_hi << 1.1, 1.2;
+  EXPECT_EQ(Reason(b, g), "coupled axes with different B scale ranges");
+  b.s_lo << 0.9, 0.9;
+  b.s_hi << 1.1, 1.1;
+  EXPECT_EQ(Reason(b, g), "coupled axes with independent B scales");
+  b = base;
+  b.B_model(0, 1) = 0.25;
+  EXPECT_EQ(Reason(b, g), "coupled axes with B_model != B");
+  ScaledGains other = g;
+  other.k3[1] = 0.9;
+  EXPECT_EQ(Reason(base, other), "coupled axes with different gains");
+  b = base;
+  b.T_lo[0] = 0.01;  // the box-only conditions come first
+  EXPECT_NE(Reason(b, g).find("axis 0 has T_lo > 0"), std::string::npos);
+  EXPECT_THROW(RobustOneSdpApplies(base, BandwidthGains(1, 1.0, 0.1)), std::invalid_argument);
+}
+
 // κ = 1e-4 (the end of the valid range), ω from 1e-6. Found while hardening: the SDP ended
 // far inside (1.1e-5 rad/s after its 200 steps), the robust exact set splits into slivers
 // below 7e-3 rad/s and the capped existence test misses certificates at small ω, so the

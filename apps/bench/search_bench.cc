@@ -64,7 +64,7 @@ BENCHMARK(BM_ExistsWarm_n1)->Unit(benchmark::kMicrosecond);
 // against the scan-and-bisection it replaced (kept as the test oracle), at bandwidth's
 // settings (8 points per decade, tolerance 1e-8).
 template <bool kBisection>
-void OptimizedSet(benchmark::State& state, int n) {
+void OptimizedSet(benchmark::State& state, int n, bool reduce_axes = true) {
   const adrcert::Plant p =
       adrcert::MakePlant(Eigen::MatrixXd::Identity(n, n) + 0.2 * Eigen::MatrixXd::Ones(n, n) -
                              0.2 * Eigen::MatrixXd::Identity(n, n),
@@ -75,10 +75,12 @@ void OptimizedSet(benchmark::State& state, int n) {
       adrcert::StableOmegaIntervals(p, g, adrcert::DisturbanceCompensation::kObserver, scan);
   scan.points_per_decade = 8;
   scan.relative_tolerance = 1e-8;
+  adrcert::CertificateSearchOptions options;
+  options.reduce_axes = reduce_axes;
   for (auto _ : state) {
     const adrcert::IntervalSet set =
         kBisection ? adrcert::OptimizedCertificateOmegaIntervalsByBisection(p, g, exact, scan)
-                   : adrcert::OptimizedCertificateOmegaIntervals(p, g, exact, scan);
+                   : adrcert::OptimizedCertificateOmegaIntervals(p, g, exact, scan, options);
     benchmark::DoNotOptimize(set.sup());
   }
 }
@@ -86,7 +88,15 @@ void BM_OptimizedSetOneSdp_n1(benchmark::State& state) { OptimizedSet<false>(sta
 void BM_OptimizedSetBisection_n1(benchmark::State& state) { OptimizedSet<true>(state, 1); }
 void BM_OptimizedSetOneSdp_n2(benchmark::State& state) { OptimizedSet<false>(state, 2); }
 void BM_OptimizedSetBisection_n2(benchmark::State& state) { OptimizedSet<true>(state, 2); }
+// n = 6 coupled axes (issue 13: ≤ 300× the one-axis time). The axes are alike (one T, one
+// K̄), so the edge is the one-axis SDP's and its lifted certificate is verified on the six
+// axes (certified_edge.cc); _FullSdp solves the 250-variable SDP over all six instead, the
+// cost wherever the axes differ and B is coupled.
+void BM_OptimizedSetOneSdp_n6(benchmark::State& state) { OptimizedSet<false>(state, 6); }
+void BM_OptimizedSetFullSdp_n6(benchmark::State& state) { OptimizedSet<false>(state, 6, false); }
 BENCHMARK(BM_OptimizedSetOneSdp_n1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OptimizedSetOneSdp_n6)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OptimizedSetFullSdp_n6)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OptimizedSetBisection_n1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OptimizedSetOneSdp_n2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OptimizedSetBisection_n2)->Unit(benchmark::kMillisecond);

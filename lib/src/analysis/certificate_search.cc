@@ -401,7 +401,8 @@ IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledG
   out.range_hi = scan.hi;
   if (!plant.model_matches()) return out;
   const std::optional<double> top = exact.sup();
-  const CertifiedEdge e = OptimizedCertifiedEdge(plant, gains, scan.hi, top.value_or(0.0));
+  const CertifiedEdge e =
+      OptimizedCertifiedEdge(plant, gains, scan.hi, top.value_or(0.0), options.reduce_axes);
   out.evaluations = 1;
   // A converged end is the edge: the barrier's last centering was near-central (λ² < 1e-3
   // from a factorization consistent with H ⪰ 0 — an LDLᵀ with positive pivots, or the QR of

@@ -26,9 +26,11 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -68,12 +70,34 @@ std::string_view ToString(CertifiedEdge::Status s) {
   return NameByIndex(s, {"found", "empty", "undecided", "not_applicable"});
 }
 
-CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gains, double omega_hi,
-                                     double omega_ref) {
-  internal::CheckGainsMatchPlant(gains.n(), plant.n());
-  internal::CheckPositive(omega_hi, "omega_hi");
+namespace {
+
+// The end: P̂ = diag(Ph_c, Ph_o, I) of the ω-free coordinates, re-verified by VerifyCertificate
+// at ω0/ρ (as P = ω⁴P̂, γ = 1), backed off by growing factors where the margin test is too
+// close to call. Sets out's status, omega, Pc, Po when one passes.
+bool VerifyEnd(const Plant& plant, const ScaledGains& gains, const MatrixXd& Ph_c,
+               const MatrixXd& Ph_o, double omega0, double rho, CertifiedEdge* out) {
+  for (double backoff = 0.0; backoff <= 1e-2; backoff = backoff == 0.0 ? 1e-12 : backoff * 10.0) {
+    const double w = omega0 / (rho * (1.0 + backoff));
+    const double w4 = w * w * w * w;
+    ScaledGains g = gains;
+    g.omega = w;
+    MatrixXd Pc = Ph_c * w4;
+    MatrixXd Po = Ph_o * w4;
+    if (VerifyCertificate(plant, g, Pc, Po).certified()) {
+      out->status = CertifiedEdge::Status::kFound;
+      out->omega = w;
+      out->Pc = std::move(Pc);
+      out->Po = std::move(Po);
+      return true;
+    }
+  }
+  return false;
+}
+
+CertifiedEdge FullEdge(const Plant& plant, const ScaledGains& gains, double omega_hi,
+                       double omega_ref) {
   CertifiedEdge out;
-  if (!plant.model_matches()) return out;  // kNotApplicable
   const int n = plant.n(), N = 6 * n;
   const double omega0 = omega_ref > 0.0 && std::isfinite(omega_ref)
                             ? std::min(omega_ref, omega_hi)
@@ -218,24 +242,137 @@ CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gain
   out.converged = sol.converged;
   Ph = ToPhat(sol.y, sigma);
   rho = sol.y[m];
-  for (double backoff = 0.0; backoff <= 1e-2; backoff = backoff == 0.0 ? 1e-12 : backoff * 10.0) {
-    const double w = omega0 / (rho * (1.0 + backoff));
-    const double w4 = w * w * w * w;
-    ScaledGains g = gains;
-    g.omega = w;
-    const MatrixXd Pc = Ph.topLeftCorner(2 * n, 2 * n) * w4;
-    const MatrixXd Po = Ph.block(2 * n, 2 * n, 3 * n, 3 * n) * w4;
-    if (VerifyCertificate(plant, g, Pc, Po).certified()) {
-      out.status = CertifiedEdge::Status::kFound;
-      out.omega = w;
-      out.Pc = Pc;
-      out.Po = Po;
-      out.reaches_range_end = rho <= rho_min * (1.0 + 1e-9);
-      return out;
-    }
+  if (VerifyEnd(plant, gains, Ph.topLeftCorner(2 * n, 2 * n), Ph.block(2 * n, 2 * n, 3 * n, 3 * n),
+                omega0, rho, &out)) {
+    out.reaches_range_end = rho <= rho_min * (1.0 + 1e-9);
+    return out;
   }
   out.status = CertifiedEdge::Status::kUndecided;
   return out;
+}
+
+// The axes' symmetry (OptimizedCertifiedEdge with reduce_axes). In the û coordinates of the
+// comment at the top, put w = Bû (the ẽ, z̄ coordinates unchanged). Then Bû' carries B·B⁻¹ = I
+// in front of the (ē, z̄) terms, the C2B, C0B columns become C2, C0, and the lag term is
+// −(ω)⁻¹BT⁻¹B⁻¹w. When every axis has the same lag τ and the same K̄ (one κ for all), every
+// block of the ω-free dynamics is a one-axis block times I_n: Â0 − λE = (a − λe) ⊗ I_n in the
+// (component, axis) ordering, a and e those of one axis with B = 1 and T = τ. The certificate
+// P̂ = diag(P̄c, P̄o, I) becomes, in w, P_w = diag(P̄c, P̄o, M) with M = (BBᵀ)⁻¹ (wᵀMw = ûᵀû).
+//   ⇐ A one-axis certificate p = diag(p_c, p_o, 1) lifts to P_w = p ⊗ M: the LMI matrix is
+//     (p(a − λe) + (·)ᵀ) ⊗ M, negative definite as the Kronecker product of a negative and a
+//     positive definite matrix; in û this is P̄c = p_c ⊗ M, P̄o = p_o ⊗ M, a scalar ũ block.
+//   ⇒ An n-axis certificate, compressed to {x ⊗ v : x ∈ R⁶} for any v ≠ 0, gives the one-axis
+//     matrix p(v)_ij = (e_i ⊗ v)ᵀP_w(e_j ⊗ v): block-diagonal with ũ entry vᵀMv > 0, and
+//     (x ⊗ v)ᵀ(P_w((a − λe) ⊗ I) + (·)ᵀ)(x ⊗ v) = xᵀ(p(v)(a − λe) + (·)ᵀ)x < 0 for x ≠ 0.
+//     Divided by vᵀMv it is a one-axis certificate.
+// So the n-axis LMI is feasible at λ exactly where the one-axis one is: the same λ*, the same
+// ω_c, whatever B is. When B is diagonal instead (any T_i, K̄_i), the same compression with
+// v = e_i, and the block-diagonal assembly for the converse, give ω_c = min_i of the one-axis
+// edges (each axis with B = 1 again: for one axis w = bû removes b; its lift is P̄ / b²); the
+// axis certificates, each valid below its own edge (the same P̂), are assembled at the
+// smallest edge. The lift is then re-verified on the n-axis plant (VerifyEnd): where that
+// fails (e.g. an M too ill-conditioned for the margin test) the full SDP runs instead. The
+// one-axis dual's bound is the n-axis one by ⇒, so `converged` carries over (the binding
+// axis's).
+bool SameAxes(const Plant& plant, const ScaledGains& g, int i, int j) {
+  return plant.T[i] == plant.T[j] && g.k1[i] == g.k1[j] && g.k2[i] == g.k2[j] &&
+         g.k3[i] == g.k3[j] && g.kp[i] == g.kp[j] && g.kd[i] == g.kd[j];
+}
+
+// Axis i alone with B = 1 (the one-axis problem of the comment above).
+CertifiedEdge AxisEdge(const Plant& plant, const ScaledGains& gains, int i, double omega_hi,
+                       double omega_ref) {
+  const Plant p = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, plant.T[i]));
+  ScaledGains g = gains;
+  for (VectorXd* k : {&g.k1, &g.k2, &g.k3, &g.kp, &g.kd}) *k = VectorXd::Constant(1, (*k)[i]);
+  return FullEdge(p, g, omega_hi, omega_ref);
+}
+
+// kFound/kEmpty from the one-axis SDPs, std::nullopt where the full SDP must answer.
+std::optional<CertifiedEdge> ReducedEdge(const Plant& plant, const ScaledGains& gains,
+                                         double omega_hi, double omega_ref) {
+  const int n = plant.n();
+  bool identical = true;
+  for (int i = 1; i < n && identical; ++i) identical = SameAxes(plant, gains, 0, i);
+  const bool diagonal =
+      (plant.B - MatrixXd(plant.B.diagonal().asDiagonal())).cwiseAbs().maxCoeff() == 0.0;
+  if (!identical && !diagonal) return std::nullopt;
+  CertifiedEdge out;
+  out.reduction = identical ? CertifiedEdge::Reduction::kIdenticalAxes
+                            : CertifiedEdge::Reduction::kDecoupledAxes;
+  MatrixXd Ph_c = MatrixXd::Zero(2 * n, 2 * n), Ph_o = MatrixXd::Zero(3 * n, 3 * n);
+  // An axis edge (or the empty answer, which holds for n axes by ⇒); false: no reduction.
+  auto Accept = [&](const CertifiedEdge& e) {
+    out.newton_steps += e.newton_steps;
+    if (e.status == CertifiedEdge::Status::kEmpty) {
+      out.status = e.status;
+      out.converged = e.converged;
+    }
+    return e.status == CertifiedEdge::Status::kFound || e.status == CertifiedEdge::Status::kEmpty;
+  };
+  if (identical) {
+    // M = (BBᵀ)⁻¹ = XᵀX, X = B⁻¹. Where the lift fails the verification (its scale-free margin
+    // is about the axis SDP's times the Jacobi-scaled λ_min of M: cond(B) = 100 already loses
+    // it), the full SDP answers; an axis SDP run with the margin divided by that λ_min ends
+    // lower than the full SDP (7e-7 at cond(B) = 100), so it is not tried.
+    const MatrixXd X = plant.B.fullPivLu().solve(MatrixXd::Identity(n, n));
+    MatrixXd M = X.transpose() * X;
+    M = (0.5 * (M + M.transpose())).eval();
+    const CertifiedEdge e = AxisEdge(plant, gains, 0, omega_hi, omega_ref);
+    if (!Accept(e)) return std::nullopt;
+    if (e.status == CertifiedEdge::Status::kEmpty) return out;
+    const double w4 = std::pow(e.omega, 4);
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) Ph_c.block(a * n, b * n, n, n) = (e.Pc(a, b) / w4) * M;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) Ph_o.block(a * n, b * n, n, n) = (e.Po(a, b) / w4) * M;
+    if (!VerifyEnd(plant, gains, Ph_c, Ph_o, e.omega, 1.0, &out)) return std::nullopt;
+    out.converged = e.converged;
+    out.reaches_range_end = e.reaches_range_end;
+    return out;
+  }
+  // Decoupled: one SDP per distinct axis, the certificates assembled at the smallest edge.
+  std::vector<CertifiedEdge> axis;
+  std::vector<int> solved_as(static_cast<std::size_t>(n));
+  int binding = 0;
+  for (int i = 0; i < n; ++i) {
+    int j = 0;
+    while (j < i && !SameAxes(plant, gains, i, j)) ++j;
+    solved_as[static_cast<std::size_t>(i)] =
+        j == i ? static_cast<int>(axis.size()) : solved_as[static_cast<std::size_t>(j)];
+    if (j == i) {
+      axis.push_back(AxisEdge(plant, gains, i, omega_hi, omega_ref));
+      if (!Accept(axis.back())) return std::nullopt;
+      if (axis.back().status == CertifiedEdge::Status::kEmpty) return out;
+      if (axis.back().omega < axis[static_cast<std::size_t>(binding)].omega)
+        binding = static_cast<int>(axis.size()) - 1;
+    }
+  }
+  const CertifiedEdge& top = axis[static_cast<std::size_t>(binding)];
+  for (int i = 0; i < n; ++i) {
+    const CertifiedEdge& e = axis[static_cast<std::size_t>(solved_as[static_cast<std::size_t>(i)])];
+    const double b = plant.B(i, i), s = 1.0 / (std::pow(e.omega, 4) * b * b);
+    for (int a = 0; a < 2; ++a)
+      for (int c = 0; c < 2; ++c) Ph_c(a * n + i, c * n + i) = e.Pc(a, c) * s;
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c < 3; ++c) Ph_o(a * n + i, c * n + i) = e.Po(a, c) * s;
+  }
+  if (!VerifyEnd(plant, gains, Ph_c, Ph_o, top.omega, 1.0, &out)) return std::nullopt;
+  out.converged = top.converged;
+  out.reaches_range_end = top.reaches_range_end;  // the smallest edge at omega_hi: all are
+  return out;
+}
+
+}  // namespace
+
+CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gains, double omega_hi,
+                                     double omega_ref, bool reduce_axes) {
+  internal::CheckGainsMatchPlant(gains.n(), plant.n());
+  internal::CheckPositive(omega_hi, "omega_hi");
+  if (!plant.model_matches()) return {};  // kNotApplicable
+  if (reduce_axes && plant.n() > 1)
+    if (std::optional<CertifiedEdge> r = ReducedEdge(plant, gains, omega_hi, omega_ref)) return *r;
+  return FullEdge(plant, gains, omega_hi, omega_ref);
 }
 
 }  // namespace adrcert

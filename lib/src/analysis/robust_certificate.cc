@@ -709,7 +709,7 @@ IntervalSet RobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGain
   if (std::string e = scan.Validate(); !e.empty()) throw std::invalid_argument(e);
   if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
   if (!options.parameter_dependent && certified_already == nullptr) {
-    if (RobustOneSdpApplies(box))
+    if (RobustOneSdpApplies(box, gains))
       if (std::optional<IntervalSet> r = ByOneSdp(box, gains, within, scan, options)) return *r;
     if (box.nested_in_omega())
       if (std::optional<IntervalSet> r = ByBisection(box, gains, within, scan, options)) return *r;

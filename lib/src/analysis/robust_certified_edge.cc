@@ -59,9 +59,22 @@
 // nearly singular, so that the start is an extreme point in those two directions only. From qI
 // the first centring crawled (32 of the default scenario's 39 Newton steps); from the shaped
 // weight the edge takes ~20.
+//
+// Coupled axes that are alike (one T_hi, one s range for all, B_model = B_ref = B0, one K̄):
+// one SDP too, the one-axis one. In w = B0ũ the loop at a vertex reads x2' = s(B0v) − s·w,
+// ẑ2' = … + B0v, w' = B0v' − B0T⁻¹B0⁻¹w = B0v' − τw with B0v = −Kpẑ1 − Kdẑ2 − ẑ3: every block
+// is the one-axis block (B_ref = B_model = 1) times Iₙ, A_v = a_v ⊗ Iₙ. A one-axis certificate
+// p lifts to p ⊗ M, M = (B0B0ᵀ)⁻¹ (the LMI matrix is then the one-axis one ⊗ M, and the ũ
+// block of Tᵀ(p ⊗ M)T, T = blkdiag(I, B0), is p_ũũ·I: still ũ-decoupled); compressing an
+// n-axis certificate (any diagonal D) to {x ⊗ v} gives a one-axis one at the same vertex,
+// as in certified_edge.cc. So the edge, and the KYP witness bound, are the one-axis ones. The
+// lift is re-verified on the n-axis box (its scale-free margin can be smaller than the
+// one-axis one by the Jacobi-scaled λ_min of M, AlikeAxesEdge); where it fails, the edge is
+// undecided and the bisection of robust_certificate.cc answers as for other coupled boxes.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -72,6 +85,7 @@
 #include "../numerics/kyp.h"
 #include "../numerics/lmi_barrier.h"
 #include "adrcert/analysis/robust_certificate.h"
+#include "adrcert/model/plant.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
@@ -127,7 +141,8 @@ struct FrequencyEdge {
   double rho_start = 0;  // strictly feasible at ρ = rho_start with 10× the margin
 };
 
-FrequencyEdge EdgeByFrequency(const MatrixXd& Ahat, double tau, double omega0, double rho_min) {
+FrequencyEdge EdgeByFrequency(const MatrixXd& Ahat, double tau, double omega0, double rho_min,
+                              double margin) {
   FrequencyEdge out;
   const VectorXd c = BalancingOf(CentreOf({Ahat}, tau, omega0));
   const MatrixXd Ay = c.asDiagonal() * Ahat * c.cwiseInverse().asDiagonal();
@@ -172,7 +187,7 @@ FrequencyEdge EdgeByFrequency(const MatrixXd& Ahat, double tau, double omega0, d
       Py.topLeftCorner(kU, kU) = *X;
       Py(kU, kU) = 1.0;
       const MatrixXd M = -(Ay.transpose() * Py + Py * Ay) + 2.0 * lambda * tau * E;
-      const double m = 10.0 * kDefaultPositiveDefiniteMargin;
+      const double m = 10.0 * margin;
       if (CheckPositiveDefinite(Py, m).positive_definite &&
           CheckPositiveDefinite(M, m).positive_definite)
         P5 = std::move(X);
@@ -192,10 +207,10 @@ FrequencyEdge EdgeByFrequency(const MatrixXd& Ahat, double tau, double omega0, d
 // λ*, with 1.5× the verification margin (its witness closes the end: no existence test
 // follows); else 3× the margin from the Lyapunov start below.
 AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0, double rho_min,
-                   const FrequencyEdge* kyp = nullptr) {
+                   double margin, const FrequencyEdge* kyp = nullptr) {
   AxisEdge out;
   const bool warm = kyp != nullptr && kyp->has_start;
-  const double eps = (kyp != nullptr ? 1.5 : 3.0) * kDefaultPositiveDefiniteMargin;
+  const double eps = (kyp != nullptr ? 1.5 : 3.0) * margin;
   const MatrixXd centre = CentreOf(Ahat, tau, omega0);
   VectorXd c = BalancingOf(centre);
   std::vector<std::pair<int, int>> vars;
@@ -341,10 +356,10 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
 }
 
 // Every vertex block of axis box `b` at ω verified with P = S(ω)P̂S(ω) (Cholesky with margin).
-bool VerifyAxis(const RobustBox& b, const PhysicalGains& p, const MatrixXd& Phat, double omega,
-                double margin, double* worst) {
-  const VectorXd w = OmegaWeights(omega);
-  const MatrixXd P = w.asDiagonal() * Phat * w.asDiagonal();
+// P ≻ 0 and −(AᵀP + PA) ≻ 0 at every vertex of b, each with the margin; the smallest
+// Jacobi-scaled λ_min into *worst.
+bool VerifyOnVertices(const RobustBox& b, const PhysicalGains& p, const MatrixXd& P, double margin,
+                      double* worst) {
   PositiveDefiniteCheck pc = CheckPositiveDefinite(P, margin, true);
   if (!pc.positive_definite) return false;
   double m = pc.scaled_lambda_min;
@@ -357,6 +372,95 @@ bool VerifyAxis(const RobustBox& b, const PhysicalGains& p, const MatrixXd& Phat
   }
   *worst = std::min(*worst, m);
   return true;
+}
+
+bool VerifyAxis(const RobustBox& b, const PhysicalGains& p, const MatrixXd& Phat, double omega,
+                double margin, double* worst) {
+  const VectorXd w = OmegaWeights(omega);
+  return VerifyOnVertices(b, p, w.asDiagonal() * Phat * w.asDiagonal(), margin, worst);
+}
+
+// Why coupled axes are not alike (empty: they are; the comment at the top).
+std::string NotAlike(const RobustBox& box, const ScaledGains& g) {
+  const int n = box.n();
+  for (int i = 1; i < n; ++i) {
+    if (box.T_hi[i] != box.T_hi[0]) return "coupled axes with different T_hi";
+    if (box.s_lo[i] != box.s_lo[0] || box.s_hi[i] != box.s_hi[0])
+      return "coupled axes with different B scale ranges";
+    if (g.k1[i] != g.k1[0] || g.k2[i] != g.k2[0] || g.k3[i] != g.k3[0] || g.kp[i] != g.kp[0] ||
+        g.kd[i] != g.kd[0])
+      return "coupled axes with different gains";
+  }
+  if (!box.s_common && (box.s_lo.array() != box.s_hi.array()).any())
+    return "coupled axes with independent B scales";
+  if ((box.B_model - box.B_ref).norm() > kModelMatchTolerance * box.B_ref.norm())
+    return "coupled axes with B_model != B";
+  return {};
+}
+
+// The coupled alike axes' edge: the one-axis edge, its certificate lifted (the comment at the
+// top) and verified on the n-axis box, backed off as in RobustCertifiedEdge. The lift's
+// scale-free margin is at least the one-axis one times μ = min(1, λ_min of the Jacobi-scaled
+// M): Tᵀ(L ⊗ M)T ⪰ m·Tᵀ(Diag(L) ⊗ M)T for L ⪰ m·Diag(L), and that right side is
+// blkdiag(Diag(L)_a·M, Diag(L)_ũ·I). So where the lift of the edge for `margin` fails, the
+// one-axis edge for margin/μ is lifted instead (its end a little lower, still verified here).
+RobustEdge AlikeAxesEdge(const RobustBox& box, const ScaledGains& gains, double omega_hi,
+                         double omega_ref, double margin, RobustEdgeMethod method) {
+  const int n = box.n();
+  RobustBox one;
+  one.B_ref = one.B_model = MatrixXd::Ones(1, 1);
+  one.s_lo = VectorXd::Constant(1, box.s_lo[0]);
+  one.s_hi = VectorXd::Constant(1, box.s_hi[0]);
+  one.s_common = true;
+  one.T_lo = VectorXd::Zero(1);
+  one.T_hi = VectorXd::Constant(1, box.T_hi[0]);
+  one.friction_lo = one.friction_hi = one.compensation_lo = one.compensation_hi = VectorXd::Zero(1);
+  one.w_c = box.w_c;
+  ScaledGains g1 = gains;
+  for (VectorXd* k : {&g1.k1, &g1.k2, &g1.k3, &g1.kp, &g1.kd}) *k = VectorXd::Constant(1, (*k)[0]);
+  const MatrixXd& B0 = box.B_model;
+  const MatrixXd X = B0.fullPivLu().solve(MatrixXd::Identity(n, n));
+  MatrixXd M = X.transpose() * X;  // (B0B0ᵀ)⁻¹
+  M = (0.5 * (M + M.transpose())).eval();
+  const VectorXd j = M.diagonal().cwiseSqrt().cwiseInverse();
+  const double mu = std::min(1.0, (j.asDiagonal() * M * j.asDiagonal())
+                                      .selfadjointView<Eigen::Lower>()
+                                      .eigenvalues()
+                                      .minCoeff());
+  MatrixXd T = MatrixXd::Identity(kN * n, kN * n);
+  T.bottomRightCorner(n, n) = B0;
+  RobustEdge out;
+  out.alike_axes = true;
+  for (const double m1 : {margin, margin / mu}) {
+    if (m1 != margin && !(mu > 1e-6 && mu < 1.0)) break;
+    const RobustEdge e = RobustCertifiedEdge(one, g1, omega_hi, omega_ref, m1, method);
+    out.newton_steps += e.newton_steps;
+    out.frequency_axes = e.frequency_axes;
+    out.omega_upper = e.omega_upper;  // compression: an n-axis certificate gives a one-axis one
+    out.status = e.status;
+    if (e.status != RobustEdge::Status::kFound) return out;
+    for (double backoff = 0.0; backoff <= 1e-2; backoff = backoff == 0.0 ? 1e-12 : backoff * 10.0) {
+      const double w = e.omega / (1.0 + backoff);
+      const MatrixXd p1 = RobustEdgeCertificateAt(e, w);
+      MatrixXd lifted(kN * n, kN * n);
+      for (int a = 0; a < kN; ++a)
+        for (int b = 0; b < kN; ++b) lifted.block(a * n, b * n, n, n) = p1(a, b) * M;
+      MatrixXd P = T.transpose() * lifted * T;
+      P = (0.5 * (P + P.transpose())).eval();
+      ScaledGains g = gains;
+      g.omega = w;
+      double worst = std::numeric_limits<double>::infinity();
+      if (!VerifyOnVertices(box, ToPhysical(g), P, margin, &worst)) continue;
+      out.omega = w;
+      out.margin = worst;
+      out.P = std::move(P);
+      out.converged = e.converged;
+      out.reaches_range_end = e.reaches_range_end;
+      return out;
+    }
+  }
+  out.status = RobustEdge::Status::kUndecided;
+  return out;
 }
 
 }  // namespace
@@ -376,6 +480,23 @@ bool RobustOneSdpApplies(const RobustBox& box, std::string* why) {
   return reason.empty();
 }
 
+bool RobustOneSdpApplies(const RobustBox& box, const ScaledGains& gains, std::string* why) {
+  ValidateRobustBox(box);
+  internal::CheckGainsMatchPlant(gains.n(), box.n());
+  std::string reason;
+  if (RobustOneSdpApplies(box, &reason)) return true;
+  RobustBox decoupled = box;  // the other conditions, without the coupling
+  decoupled.B_ref = MatrixXd::Identity(box.n(), box.n());
+  decoupled.B_model = decoupled.B_ref;
+  if (!RobustOneSdpApplies(decoupled, &reason)) {
+    if (why) *why = reason;
+    return false;
+  }
+  reason = NotAlike(box, gains);
+  if (why) *why = reason;
+  return reason.empty();
+}
+
 std::string_view ToString(RobustEdge::Status s) {
   return NameByIndex(s, {"found", "empty", "undecided", "not_applicable"});
 }
@@ -386,7 +507,11 @@ RobustEdge RobustCertifiedEdge(const RobustBox& box, const ScaledGains& gains, d
   internal::CheckGainsMatchPlant(gains.n(), box.n());
   internal::CheckPositive(omega_hi, "omega_hi");
   RobustEdge out;
-  if (!RobustOneSdpApplies(box)) return out;  // kNotApplicable
+  if (!RobustOneSdpApplies(box)) {
+    if (RobustOneSdpApplies(box, gains))
+      return AlikeAxesEdge(box, gains, omega_hi, omega_ref, margin, method);
+    return out;  // kNotApplicable
+  }
   const int n = box.n();
   const double omega0 = omega_ref > 0.0 && std::isfinite(omega_ref)
                             ? std::min(omega_ref, omega_hi)
@@ -415,13 +540,13 @@ RobustEdge RobustCertifiedEdge(const RobustBox& box, const ScaledGains& gains, d
     }
     FrequencyEdge f;
     if (Ahat.size() == 1 && method == RobustEdgeMethod::kAuto) {
-      f = EdgeByFrequency(Ahat[0], tau, omega0, rho_min);
+      f = EdgeByFrequency(Ahat[0], tau, omega0, rho_min, margin);
       if (f.ok) {
         ++out.frequency_axes;
         if (f.rho_c > 0.0) out.omega_upper = std::min(out.omega_upper, omega0 / f.rho_c);
       }
     }
-    const AxisEdge e = SolveAxis(Ahat, tau, omega0, rho_min, f.ok ? &f : nullptr);
+    const AxisEdge e = SolveAxis(Ahat, tau, omega0, rho_min, margin, f.ok ? &f : nullptr);
     out.newton_steps += e.steps;
     if (e.status != RobustEdge::Status::kFound) {
       out.status = e.status;

@@ -40,6 +40,9 @@ struct CertificateSearchOptions {
   int max_newton_steps = 400;
   /// The method of centers stops when μ(P_center) − c ≤ tol·|μ|.
   double margin_tolerance = 1e-5;
+  /// OptimizedCertificateOmegaIntervals: solve alike or decoupled axes as one-axis SDPs
+  /// (OptimizedCertifiedEdge's reduce_axes); false keeps the full SDP (a test oracle).
+  bool reduce_axes = true;
   /// Empty when valid, else a message naming the field, its value and the constraint.
   [[nodiscard]] std::string Validate() const;
 };
@@ -132,16 +135,29 @@ struct CertifiedEdge {
   /// the edge.
   bool converged = false;
   Eigen::MatrixXd Pc, Po;  ///< the certificate at `omega` (γ = 1).
-  int newton_steps = 0;
+  int newton_steps = 0;    ///< summed over the SDPs solved (one, or one per axis).
+  /// How the SDP was posed (the symmetry reduction written out in analysis/certified_edge.cc).
+  /// Either way the reported n-axis certificate passed VerifyCertificate on the given plant.
+  enum class Reduction {
+    kNone,           ///< one SDP over all n axes.
+    kIdenticalAxes,  ///< every axis has the same T and K̄ (B any): the one-axis SDP with B = 1,
+                     ///< its certificate lifted as P̄ ⊗ (BBᵀ)⁻¹.
+    kDecoupledAxes,  ///< B diagonal: one SDP per axis, the edge the smallest axis edge.
+  };
+  Reduction reduction = Reduction::kNone;
 };
 /// "found", "empty", "undecided", "not_applicable".
 std::string_view ToString(CertifiedEdge::Status s);
 
 /// ω_c for the plant and gains (gains.omega ignored), searched up to omega_hi; omega_ref
-/// (> 0, e.g. the exact set's upper end) sets the SDP's scaling only.
+/// (> 0, e.g. the exact set's upper end) sets the SDP's scaling only. With reduce_axes, n > 1
+/// axes that share T and K̄, or that B decouples, are solved as one-axis SDPs (the same edge,
+/// proved in certified_edge.cc; `reduction` says which); where the lifted certificate fails
+/// the verification the full SDP runs instead. reduce_axes = false always solves the full SDP
+/// (the reduction's test oracle).
 /// @throws std::invalid_argument on size mismatch or omega_hi ≤ 0.
 CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gains, double omega_hi,
-                                     double omega_ref = 0.0);
+                                     double omega_ref = 0.0, bool reduce_axes = true);
 
 /// The ω where a block-diagonal certificate exists, for fixed κ, K̄ (gains.omega ignored):
 /// the interval (0, ω_c] of OptimizedCertifiedEdge (one SDP; its end verified), open at

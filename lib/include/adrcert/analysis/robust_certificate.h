@@ -105,11 +105,17 @@ RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGa
 /// decoupled axes; else `why` says what fails.
 /// @throws std::invalid_argument on an invalid box.
 bool RobustOneSdpApplies(const RobustBox& box, std::string* why = nullptr);
+/// The same with the gains known: also coupled axes that are alike — one T_hi, one s range
+/// for all (s common or fixed), B_model = B_ref (to kModelMatchTolerance), one K̄ — whose edge
+/// is the one-axis edge (RobustEdge::alike_axes; robust_certified_edge.cc).
+/// @throws std::invalid_argument on an invalid box or a size mismatch.
+bool RobustOneSdpApplies(const RobustBox& box, const ScaledGains& gains,
+                         std::string* why = nullptr);
 
 /// The upper end of the ω set with a common ũ-decoupled V (fixed κ, K̄; the box of
-/// RobustOneSdpApplies). Only ωT matters and the lag enters through a positive semidefinite
-/// term, so the set is (0, ω_c) with ω_c = 1/λ* of one linear SDP in (P5, λ = 1/ω) per axis
-/// (the argument is written out in analysis/robust_certified_edge.cc).
+/// RobustOneSdpApplies with the gains). Only ωT matters and the lag enters through a positive
+/// semidefinite term, so the set is (0, ω_c) with ω_c = 1/λ* of one linear SDP in (P5, λ = 1/ω) per
+/// axis (the argument is written out in analysis/robust_certified_edge.cc).
 struct RobustEdge {
   enum class Status {
     kFound,          ///< `omega` carries a verified certificate P: so does every ω ≤ omega.
@@ -129,6 +135,9 @@ struct RobustEdge {
   /// SDP answered.
   double omega_upper = std::numeric_limits<double>::infinity();
   int frequency_axes = 0;  ///< axes where the KYP condition gave λ*, a start and a stop.
+  /// Coupled alike axes solved as one (B_ref = B_model = 1), the certificate lifted as
+  /// Tᵀ(P ⊗ (B0B0ᵀ)⁻¹)T, T = blkdiag(I, B0), and verified on the n-axis box.
+  bool alike_axes = false;
 };
 /// How RobustCertifiedEdge solves each axis: kAuto, on an axis with one vertex (no s range),
 /// takes λ* from the KYP frequency condition (the SDP then starts from its Riccati solution
