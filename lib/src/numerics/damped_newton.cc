@@ -16,16 +16,36 @@ std::string_view ToString(NewtonStep::Status s) {
 }
 
 NewtonDirection SolveNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixXd& H, double scale,
-                                  bool positive_pivots, Eigen::LDLT<Eigen::MatrixXd>* workspace) {
+                                  bool positive_pivots, NewtonSystemWorkspace* workspace) {
   NewtonDirection out;
+  NewtonSystemWorkspace local;
+  NewtonSystemWorkspace& w = workspace ? *workspace : local;
+  if (positive_pivots && H.rows() >= kBlockedCholeskyMinSize && H.rows() == H.cols() &&
+      g.size() == H.rows()) {
+    const Eigen::VectorXd hd = H.diagonal();
+    if ((hd.array() > 0.0).all() && hd.allFinite()) {
+      const Eigen::VectorXd d = hd.cwiseSqrt().cwiseInverse();
+      w.scaled = d.asDiagonal() * H * d.asDiagonal();
+      w.llt.compute(w.scaled);
+      if (w.llt.info() == Eigen::Success) {
+        Eigen::VectorXd step = d.cwiseProduct(w.llt.solve(d.cwiseProduct(g)));
+        const double decrement = g.dot(step) / scale;
+        if (step.allFinite() && std::isfinite(decrement) && !(decrement < -1e-14)) {
+          out.solved = true;
+          out.decrement = decrement;
+          out.step = std::move(step);
+          return out;
+        }
+      }
+    }
+  }
   // λ² = gᵀH⁻¹g ≥ 0 for H ⪰ 0: a clearly negative value is a solve that round-off made
   // indefinite (a cancelled pivot of an ill-conditioned barrier Hessian), not a direction.
   const auto usable = [&](const Eigen::LDLT<Eigen::MatrixXd>& f, const Eigen::VectorXd& d) {
     return f.info() == Eigen::Success && (!positive_pivots || f.isPositive()) && d.allFinite() &&
            !(g.dot(d) / scale < -1e-14);
   };
-  Eigen::LDLT<Eigen::MatrixXd> local;
-  Eigen::LDLT<Eigen::MatrixXd>& ldlt = workspace ? *workspace : local;
+  Eigen::LDLT<Eigen::MatrixXd>& ldlt = w.ldlt;
   ldlt.compute(H);
   Eigen::VectorXd step = ldlt.solve(g);
   if (!usable(ldlt, step)) {
@@ -47,7 +67,7 @@ NewtonDirection SolveNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixX
 }
 
 NewtonDirection SolveNewtonSystemFromRoot(const Eigen::VectorXd& g, const Eigen::MatrixXd& J,
-                                          double scale) {
+                                          double scale, NewtonRootWorkspace* workspace) {
   NewtonDirection out;
   const Eigen::Index K = J.cols();
   if (g.size() != K || !g.allFinite() || !J.allFinite()) return out;
@@ -60,7 +80,33 @@ NewtonDirection SolveNewtonSystemFromRoot(const Eigen::VectorXd& g, const Eigen:
     if (!(c > 0.0)) return out;
     d[k] = 1.0 / c;
   }
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(J * d.asDiagonal());
+  NewtonRootWorkspace local;
+  NewtonRootWorkspace& w = workspace != nullptr ? *workspace : local;
+  w.scaled = J * d.asDiagonal();
+  const Eigen::MatrixXd& Jd = w.scaled;
+  // The blocked (unpivoted) QR first: with unit columns and a clearly regular R (every
+  // |R_kk| above 1e-8 of the largest) its solve is as accurate as the pivoted one's, and it
+  // costs a fraction (the column-pivoted QR is rank-one updates; this was a third of an
+  // n = 6 SDP's time). Else the pivoted QR decides the rank.
+  {
+    const Eigen::HouseholderQR<Eigen::MatrixXd>& qr = w.qr.compute(Jd);
+    const auto R = qr.matrixQR().topLeftCorner(K, K).triangularView<Eigen::Upper>();
+    const Eigen::VectorXd r = qr.matrixQR().diagonal().head(K).cwiseAbs();
+    if (r.minCoeff() > 1e-8 * r.maxCoeff()) {
+      Eigen::VectorXd v = d.cwiseProduct(g);
+      R.transpose().solveInPlace(v);
+      const double decrement = v.squaredNorm() / scale;
+      R.solveInPlace(v);
+      Eigen::VectorXd step = d.cwiseProduct(v);
+      if (step.allFinite() && std::isfinite(decrement)) {
+        out.solved = true;
+        out.decrement = decrement;
+        out.step = std::move(step);
+        return out;
+      }
+    }
+  }
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Jd);
   if (qr.rank() < K) return out;
   const auto R = qr.matrixR().topLeftCorner(K, K).triangularView<Eigen::Upper>();
   Eigen::VectorXd v = qr.colsPermutation().transpose() * d.cwiseProduct(g);

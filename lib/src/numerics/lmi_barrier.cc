@@ -27,6 +27,7 @@ struct Prepared {
   // Work buffers of Barrier, Derivatives and ExactLineStep, one per block, reused along the
   // path (their sizes do not change from one Newton step to the next).
   mutable std::vector<MatrixXd> F, work, Zh, G, X;
+  mutable std::vector<MatrixXd> root_X, root_W;  // HessianRoot's per-block n × nK work
   // F[b] of every low-rank block holds the Cholesky factor (lower triangle) of F_b(factored_at)
   // when `factored`: the line search's check of y + sΔ factors the point the next Newton step
   // starts from, which then reuses it.
@@ -176,8 +177,15 @@ bool HessianRoot(const Prepared& q, const std::vector<MatrixXd>& factors, Eigen:
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
     const Eigen::Index n = p.blocks[bi].F0.rows();
     const auto L = factors[bi].triangularView<Eigen::Lower>();  // F_b(y) = LLᵀ
-    const MatrixXd X = L.solve(q.stack[bi]);                    // [L⁻¹F_1 …]
-    MatrixXd W(n, n * K);
+    if (q.root_X.size() != p.blocks.size()) {
+      q.root_X.resize(p.blocks.size());
+      q.root_W.resize(p.blocks.size());
+    }
+    MatrixXd& X = q.root_X[bi];
+    MatrixXd& W = q.root_W[bi];
+    X = q.stack[bi];
+    L.solveInPlace(X);  // [L⁻¹F_1 …]
+    W.resize(n, n * K);
     for (Eigen::Index k = 0; k < K; ++k)
       W.middleCols(k * n, n) = X.middleCols(k * n, n).transpose();
     L.solveInPlace(W);  // [W_1 … W_K]
@@ -284,7 +292,10 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
   VectorXd g;
   MatrixXd H;
   std::vector<MatrixXd> factors;
-  Eigen::LDLT<MatrixXd> ldlt;  // the Newton systems' factorization, reused
+  NewtonSystemWorkspace ldlt;  // the Newton systems' factorizations, reused
+  VectorXd root_g;             // the square-root route's gradient, J and QR, reused
+  MatrixXd root_J;
+  NewtonRootWorkspace root_work;
   // φ(x) = −(t cᵀx + barrier(x)) at the current t, wrapped once (not per Newton step).
   const std::function<std::optional<double>(const VectorXd&)> phi =
       [&](const VectorXd& x) -> std::optional<double> {
@@ -311,10 +322,8 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
       NewtonDirection dir = SolveNewtonSystem(-g, H, 1.0, /*positive_pivots=*/true, &ldlt);
       if (!dir.solved) {
         // Late on the path H's condition passes 1/ε: the step from its square root instead.
-        VectorXd gb;
-        MatrixXd J;
-        if (HessianRoot(q, factors, y.size(), gb, J))
-          dir = SolveNewtonSystemFromRoot(-(t * p.c + gb), J);
+        if (HessianRoot(q, factors, y.size(), root_g, root_J))
+          dir = SolveNewtonSystemFromRoot(-(t * p.c + root_g), root_J, 1.0, &root_work);
       }
       NewtonStep s;
       if (exact_line_search && dir.solved && dir.decrement > 1e-14 &&

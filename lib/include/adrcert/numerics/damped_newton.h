@@ -6,6 +6,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/QR>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -54,12 +55,30 @@ struct NewtonDirection {
   Eigen::VectorXd step;
   double decrement = std::numeric_limits<double>::quiet_NaN();
 };
+/// The factorizations of SolveNewtonSystem, kept between calls of one size.
+struct NewtonSystemWorkspace {
+  Eigen::LDLT<Eigen::MatrixXd> ldlt;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::MatrixXd scaled;
+};
+/// With positive_pivots and K ≥ kBlockedCholeskyMinSize unknowns the Jacobi-scaled Cholesky
+/// factorization (blocked: Eigen's LDLᵀ is rank-one updates, most of a 250-variable Newton
+/// step) is tried first; it succeeds exactly where H is numerically positive definite, the
+/// condition positive_pivots asks of the LDLᵀ.
+inline constexpr Eigen::Index kBlockedCholeskyMinSize = 64;
 NewtonDirection SolveNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixXd& H,
                                   double scale = 1.0, bool positive_pivots = false,
-                                  Eigen::LDLT<Eigen::MatrixXd>* workspace = nullptr);
+                                  NewtonSystemWorkspace* workspace = nullptr);
+/// The square-root solve's work (the column-scaled J and its QR), kept between calls of one
+/// size so that they allocate once.
+struct NewtonRootWorkspace {
+  Eigen::MatrixXd scaled;
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr;
+};
 /// The same from a square root J of H (H = JᵀJ), as DampedNewtonStepFromRoot.
 NewtonDirection SolveNewtonSystemFromRoot(const Eigen::VectorXd& g, const Eigen::MatrixXd& J,
-                                          double scale = 1.0);
+                                          double scale = 1.0,
+                                          NewtonRootWorkspace* workspace = nullptr);
 /// DampedNewtonStep's step along a solved direction: kSingularHessian when not solved,
 /// kStationary at λ² ≤ 1e-14, else the damped length with Armijo backtracking.
 NewtonStep DampedStepAlong(Eigen::VectorXd& x, double phi_x, const NewtonDirection& d,
