@@ -184,5 +184,43 @@ TEST(DampedNewton, AnIndefiniteSolveIsNoStep) {
   EXPECT_EQ(x, VectorXd::Zero(2));
 }
 
+TEST(DampedNewton, LargeSystemsTakeTheBlockedRoutesToTheSameStep) {
+  // K = 120 ≥ kBlockedCholeskyMinSize: H = JᵀJ with a random 300 × 120 J whose columns span
+  // six decades. The Jacobi-scaled Cholesky (positive_pivots) and the plain LDLᵀ give the
+  // same step, and so does the blocked QR of J; a dependent column goes to the pivoted QR,
+  // which finds the rank short. An indefinite H is refused.
+  std::mt19937 rng(64);
+  const int K = 120;
+  MatrixXd J(300, K);
+  for (int i = 0; i < J.rows(); ++i)
+    for (int k = 0; k < K; ++k) J(i, k) = testing::Uniform(rng, -1.0, 1.0);
+  for (int k = 0; k < K; ++k) J.col(k) *= std::pow(10.0, 6.0 * k / (K - 1) - 3.0);
+  VectorXd g(K);
+  for (int k = 0; k < K; ++k) g[k] = testing::Uniform(rng, -1.0, 1.0);
+  const MatrixXd H = J.transpose() * J;
+  NewtonSystemWorkspace w;
+  const NewtonDirection chol = SolveNewtonSystem(g, H, 1.0, /*positive_pivots=*/true, &w);
+  const NewtonDirection ldlt = SolveNewtonSystem(g, H);
+  ASSERT_TRUE(chol.solved && ldlt.solved);
+  EXPECT_LT((chol.step - ldlt.step).norm(), 1e-8 * ldlt.step.norm());
+  EXPECT_NEAR(chol.decrement, ldlt.decrement, 1e-10 * ldlt.decrement);
+  NewtonRootWorkspace rw;
+  const NewtonDirection qr = SolveNewtonSystemFromRoot(g, J, 1.0, &rw);
+  ASSERT_TRUE(qr.solved);
+  EXPECT_LT((qr.step - ldlt.step).norm(), 1e-8 * ldlt.step.norm());
+  EXPECT_NEAR(qr.decrement, ldlt.decrement, 1e-10 * ldlt.decrement);
+  // The same workspace again: the same answer.
+  const NewtonDirection again = SolveNewtonSystemFromRoot(g, J, 1.0, &rw);
+  EXPECT_EQ(again.step, qr.step);
+  // Column 7 a combination of columns 3 and 5: the blocked QR's |R_77| falls below 1e-8 of
+  // the largest, the pivoted QR decides the rank (K − 1): no step.
+  MatrixXd Jn = J;
+  Jn.col(7) = J.col(3) / J.col(3).norm() + J.col(5) / J.col(5).norm();
+  EXPECT_FALSE(SolveNewtonSystemFromRoot(g, Jn).solved);
+  MatrixXd Hi = H;
+  Hi(0, 0) = -Hi(0, 0);
+  EXPECT_FALSE(SolveNewtonSystem(g, Hi, 1.0, /*positive_pivots=*/true, &w).solved);
+}
+
 }  // namespace
 }  // namespace adrcert
