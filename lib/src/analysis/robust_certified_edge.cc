@@ -431,8 +431,9 @@ RobustEdge AlikeAxesEdge(const RobustBox& box, const ScaledGains& gains, double 
   T.bottomRightCorner(n, n) = B0;
   RobustEdge out;
   out.alike_axes = true;
-  for (const double m1 : {margin, margin / mu}) {
-    if (m1 != margin && !(mu > 1e-6 && mu < 1.0)) break;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    if (attempt == 1 && !(mu > 1e-6 && mu < 1.0)) break;  // the same SDP, or a hopeless lift
+    const double m1 = attempt == 0 ? margin : margin / mu;
     const RobustEdge e = RobustCertifiedEdge(one, g1, omega_hi, omega_ref, m1, method);
     out.newton_steps += e.newton_steps;
     out.frequency_axes = e.frequency_axes;
