@@ -402,8 +402,9 @@ std::string NotAlike(const RobustBox& box, const ScaledGains& g) {
 // top) and verified on the n-axis box, backed off as in RobustCertifiedEdge. The lift's
 // scale-free margin is at least the one-axis one times μ = min(1, λ_min of the Jacobi-scaled
 // M): Tᵀ(L ⊗ M)T ⪰ m·Tᵀ(Diag(L) ⊗ M)T for L ⪰ m·Diag(L), and that right side is
-// blkdiag(Diag(L)_a·M, Diag(L)_ũ·I). So where the lift of the edge for `margin` fails, the
-// one-axis edge for margin/μ is lifted instead (its end a little lower, still verified here).
+// blkdiag(Diag(L)_a·M, Diag(L)_ũ·I). So where the lift of the edge for `margin` fails within
+// 1e-7 of it, the one-axis edge for margin/μ is lifted instead (its SDP path differs; its end
+// is verified here like the other).
 RobustEdge AlikeAxesEdge(const RobustBox& box, const ScaledGains& gains, double omega_hi,
                          double omega_ref, double margin, RobustEdgeMethod method) {
   const int n = box.n();
@@ -431,16 +432,10 @@ RobustEdge AlikeAxesEdge(const RobustBox& box, const ScaledGains& gains, double 
   T.bottomRightCorner(n, n) = B0;
   RobustEdge out;
   out.alike_axes = true;
-  for (int attempt = 0; attempt < 2; ++attempt) {
-    if (attempt == 1 && !(mu > 1e-6 && mu < 1.0)) break;  // the same SDP, or a hopeless lift
-    const double m1 = attempt == 0 ? margin : margin / mu;
-    const RobustEdge e = RobustCertifiedEdge(one, g1, omega_hi, omega_ref, m1, method);
-    out.newton_steps += e.newton_steps;
-    out.frequency_axes = e.frequency_axes;
-    out.omega_upper = e.omega_upper;  // compression: an n-axis certificate gives a one-axis one
-    out.status = e.status;
-    if (e.status != RobustEdge::Status::kFound) return out;
-    for (double backoff = 0.0; backoff <= 1e-2; backoff = backoff == 0.0 ? 1e-12 : backoff * 10.0) {
+  // The lift of edge e, backed off by up to max_backoff; true with `out` set when it passes.
+  auto Lift = [&](const RobustEdge& e, double max_backoff) {
+    for (double backoff = 0.0; backoff <= max_backoff;
+         backoff = backoff == 0.0 ? 1e-12 : backoff * 10.0) {
       const double w = e.omega / (1.0 + backoff);
       const MatrixXd p1 = RobustEdgeCertificateAt(e, w);
       MatrixXd lifted(kN * n, kN * n);
@@ -452,14 +447,35 @@ RobustEdge AlikeAxesEdge(const RobustBox& box, const ScaledGains& gains, double 
       g.omega = w;
       double worst = std::numeric_limits<double>::infinity();
       if (!VerifyOnVertices(box, ToPhysical(g), P, margin, &worst)) continue;
+      out.status = RobustEdge::Status::kFound;
       out.omega = w;
       out.margin = worst;
       out.P = std::move(P);
       out.converged = e.converged;
       out.reaches_range_end = e.reaches_range_end;
-      return out;
+      return true;
     }
+    return false;
+  };
+  auto Solve = [&](double m1) {
+    RobustEdge e = RobustCertifiedEdge(one, g1, omega_hi, omega_ref, m1, method);
+    out.newton_steps += e.newton_steps;
+    out.frequency_axes = e.frequency_axes;
+    out.omega_upper = e.omega_upper;  // compression: an n-axis certificate gives a one-axis one
+    out.status = e.status;
+    return e;
+  };
+  // The plain lift within 1e-7 of the edge (inside the witness's 1e-6: no existence test
+  // follows); else the edge for margin/μ, backed off as far as needed; else the plain one so.
+  const RobustEdge e0 = Solve(margin);
+  if (e0.status != RobustEdge::Status::kFound) return out;
+  if (Lift(e0, 1e-7)) return out;
+  if (mu > 1e-6 && mu < 1.0) {
+    const RobustEdge e1 = Solve(margin / mu);
+    if (e1.status == RobustEdge::Status::kFound && Lift(e1, 1e-2)) return out;
+    out.omega_upper = e0.omega_upper;
   }
+  if (Lift(e0, 1e-2)) return out;
   out.status = RobustEdge::Status::kUndecided;
   return out;
 }
