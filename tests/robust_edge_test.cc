@@ -318,6 +318,12 @@ TEST(RobustEdge, CoupledAxesThatDifferAreNotReduced) {
   b.T_lo[0] = 0.01;  // the box-only conditions come first
   EXPECT_NE(Reason(b, g).find("axis 0 has T_lo > 0"), std::string::npos);
   EXPECT_THROW(RobustOneSdpApplies(base, BandwidthGains(1, 1.0, 0.1)), std::invalid_argument);
+  // A decoupled box applies without the gains' help, and `why` is cleared.
+  why = "stale";
+  EXPECT_TRUE(RobustOneSdpApplies(
+      LagBox(MatrixXd::Identity(2, 2), MatrixXd::Identity(2, 2), VectorXd::Constant(2, 0.1)), other,
+      &why));
+  EXPECT_TRUE(why.empty()) << why;
 }
 
 // κ = 1e-4 (the end of the valid range), ω from 1e-6. Found while hardening: the SDP ended

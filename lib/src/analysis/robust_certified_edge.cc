@@ -501,7 +501,10 @@ bool RobustOneSdpApplies(const RobustBox& box, const ScaledGains& gains, std::st
   ValidateRobustBox(box);
   internal::CheckGainsMatchPlant(gains.n(), box.n());
   std::string reason;
-  if (RobustOneSdpApplies(box, &reason)) return true;
+  if (RobustOneSdpApplies(box, &reason)) {
+    if (why) why->clear();
+    return true;
+  }
   RobustBox decoupled = box;  // the other conditions, without the coupling
   decoupled.B_ref = MatrixXd::Identity(box.n(), box.n());
   decoupled.B_model = decoupled.B_ref;
