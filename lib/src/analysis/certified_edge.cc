@@ -41,6 +41,7 @@
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
+#include "axis_gains.h"
 #include "check.h"
 #include "numerics/lmi_barrier.h"
 
@@ -275,17 +276,14 @@ CertifiedEdge FullEdge(const Plant& plant, const ScaledGains& gains, double omeg
 // one-axis dual's bound is the n-axis one by ⇒, so `converged` carries over (the binding
 // axis's).
 bool SameAxes(const Plant& plant, const ScaledGains& g, int i, int j) {
-  return plant.T[i] == plant.T[j] && g.k1[i] == g.k1[j] && g.k2[i] == g.k2[j] &&
-         g.k3[i] == g.k3[j] && g.kp[i] == g.kp[j] && g.kd[i] == g.kd[j];
+  return plant.T[i] == plant.T[j] && internal::SameAxisGains(g, i, j);
 }
 
 // Axis i alone with B = 1 (the one-axis problem of the comment above).
 CertifiedEdge AxisEdge(const Plant& plant, const ScaledGains& gains, int i, double omega_hi,
                        double omega_ref) {
   const Plant p = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, plant.T[i]));
-  ScaledGains g = gains;
-  for (VectorXd* k : {&g.k1, &g.k2, &g.k3, &g.kp, &g.kd}) *k = VectorXd::Constant(1, (*k)[i]);
-  return FullEdge(p, g, omega_hi, omega_ref);
+  return FullEdge(p, internal::OneAxisGains(gains, i), omega_hi, omega_ref);
 }
 
 // kFound/kEmpty from the one-axis SDPs, std::nullopt where the full SDP must answer.

@@ -89,6 +89,7 @@
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
+#include "axis_gains.h"
 #include "check.h"
 #include "robust_coordinates.h"
 
@@ -387,9 +388,7 @@ std::string NotAlike(const RobustBox& box, const ScaledGains& g) {
     if (box.T_hi[i] != box.T_hi[0]) return "coupled axes with different T_hi";
     if (box.s_lo[i] != box.s_lo[0] || box.s_hi[i] != box.s_hi[0])
       return "coupled axes with different B scale ranges";
-    if (g.k1[i] != g.k1[0] || g.k2[i] != g.k2[0] || g.k3[i] != g.k3[0] || g.kp[i] != g.kp[0] ||
-        g.kd[i] != g.kd[0])
-      return "coupled axes with different gains";
+    if (!internal::SameAxisGains(g, i, 0)) return "coupled axes with different gains";
   }
   if (!box.s_common && (box.s_lo.array() != box.s_hi.array()).any())
     return "coupled axes with independent B scales";
@@ -417,8 +416,7 @@ RobustEdge AlikeAxesEdge(const RobustBox& box, const ScaledGains& gains, double 
   one.T_hi = VectorXd::Constant(1, box.T_hi[0]);
   one.friction_lo = one.friction_hi = one.compensation_lo = one.compensation_hi = VectorXd::Zero(1);
   one.w_c = box.w_c;
-  ScaledGains g1 = gains;
-  for (VectorXd* k : {&g1.k1, &g1.k2, &g1.k3, &g1.kp, &g1.kd}) *k = VectorXd::Constant(1, (*k)[0]);
+  const ScaledGains g1 = internal::OneAxisGains(gains, 0);
   const MatrixXd& B0 = box.B_model;
   const MatrixXd X = B0.fullPivLu().solve(MatrixXd::Identity(n, n));
   MatrixXd M = X.transpose() * X;  // (B0B0ᵀ)⁻¹
