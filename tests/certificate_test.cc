@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <limits>
 #include <random>
 
 #include "adrcert/analysis/certificate_search.h"
@@ -209,9 +210,12 @@ TEST(DampedNewton, LargeSystemsTakeTheBlockedRoutesToTheSameStep) {
   ASSERT_TRUE(qr.solved);
   EXPECT_LT((qr.step - ldlt.step).norm(), 1e-8 * ldlt.step.norm());
   EXPECT_NEAR(qr.decrement, ldlt.decrement, 1e-10 * ldlt.decrement);
-  // The same workspace again: the same answer.
+  // The same workspace again: conjugate gradients preconditioned with that QR's own factor,
+  // the same answer to round-off.
   const NewtonDirection again = SolveNewtonSystemFromRoot(g, J, 1.0, &rw);
-  EXPECT_EQ(again.step, qr.step);
+  ASSERT_TRUE(again.solved);
+  EXPECT_LT((again.step - qr.step).norm(), 1e-12 * qr.step.norm());
+  EXPECT_NEAR(again.decrement, qr.decrement, 1e-12 * qr.decrement);
   // Column 7 a combination of columns 3 and 5: the blocked QR's |R_77| falls below 1e-8 of
   // the largest, the pivoted QR decides the rank (K − 1): no step.
   MatrixXd Jn = J;
@@ -220,6 +224,90 @@ TEST(DampedNewton, LargeSystemsTakeTheBlockedRoutesToTheSameStep) {
   MatrixXd Hi = H;
   Hi(0, 0) = -Hi(0, 0);
   EXPECT_FALSE(SolveNewtonSystem(g, Hi, 1.0, /*positive_pivots=*/true, &w).solved);
+}
+
+TEST(DampedNewton, TheSquareRootRoutePreconditionsWithTheLastFactor) {
+  // H₀ = J₀ᵀJ₀ factored by QR (K = 120, columns over six decades); then J₁ = (I + E)J₀ with
+  // ‖E‖ ~ 1e-2, a Hessian within a few per cent of H₀ (what a Newton step inside the Dikin
+  // ellipsoid of a self-concordant barrier gives): the conjugate gradients preconditioned
+  // with H₀'s factor give the fresh QR's step of J₁ to the CG tolerance and keep H₀'s factor
+  // (its scaling D₀ is still the workspace's). An unrelated J₂ (another random matrix): the
+  // CG either converges or gives way to a QR of J₂, and the step is J₂'s either way.
+  std::mt19937 rng(65);
+  const int K = 120;
+  auto random_root = [&] {
+    MatrixXd J(300, K);
+    for (int i = 0; i < J.rows(); ++i)
+      for (int k = 0; k < K; ++k) J(i, k) = testing::Uniform(rng, -1.0, 1.0);
+    for (int k = 0; k < K; ++k) J.col(k) *= std::pow(10.0, 6.0 * k / (K - 1) - 3.0);
+    return J;
+  };
+  const MatrixXd J0 = random_root();
+  VectorXd g(K);
+  for (int k = 0; k < K; ++k) g[k] = testing::Uniform(rng, -1.0, 1.0);
+  NewtonRootWorkspace rw;
+  ASSERT_TRUE(SolveNewtonSystemFromRoot(g, J0, 1.0, &rw).solved);
+  ASSERT_TRUE(rw.factored);
+  const VectorXd d0 = rw.d;
+  MatrixXd E(J0.rows(), J0.rows());
+  for (int i = 0; i < E.rows(); ++i)
+    for (int k = 0; k < E.cols(); ++k)
+      E(i, k) = testing::Uniform(rng, -1e-2, 1e-2) / std::sqrt(double(E.rows()));
+  const MatrixXd J1 = J0 + E * J0;  // (1 − ‖E‖)²H₀ ⪯ H₁ ⪯ (1 + ‖E‖)²H₀
+  const NewtonDirection cg = SolveNewtonSystemFromRoot(g, J1, 1.0, &rw);
+  const NewtonDirection fresh = SolveNewtonSystemFromRoot(g, J1);
+  ASSERT_TRUE(cg.solved && fresh.solved);
+  EXPECT_EQ(rw.d, d0);  // no new QR: the CG answered
+  const MatrixXd H1 = J1.transpose() * J1;
+  const double err = std::sqrt((cg.step - fresh.step).dot(H1 * (cg.step - fresh.step)));
+  EXPECT_LT(err, 1e-6 * std::sqrt(fresh.decrement));  // in the H₁ norm: λ-relative
+  EXPECT_NEAR(cg.decrement, fresh.decrement, 1e-10 * fresh.decrement);
+  const MatrixXd J2 = random_root();
+  const NewtonDirection far = SolveNewtonSystemFromRoot(g, J2, 1.0, &rw);
+  const NewtonDirection far_fresh = SolveNewtonSystemFromRoot(g, J2);
+  ASSERT_TRUE(far.solved && far_fresh.solved);
+  const MatrixXd H2 = J2.transpose() * J2;
+  const double err2 = std::sqrt((far.step - far_fresh.step).dot(H2 * (far.step - far_fresh.step)));
+  EXPECT_LT(err2, 1e-6 * std::sqrt(far_fresh.decrement));
+  EXPECT_NEAR(far.decrement, far_fresh.decrement, 1e-10 * far_fresh.decrement);
+}
+
+TEST(DampedNewton, TheRegularizedDirectionBoundsTheDecrementFromBelow) {
+  // Well conditioned (K = 100, H = JᵀJ with a 250 × 100 random J): the regularized step is
+  // the Newton step to ~δ·cond and its λ² at most the exact one. Ill conditioned (column 9
+  // within 1e-9 of a combination of columns 2 and 4): the regularized λ² is still a lower
+  // bound on the exact one (from the QR of J, which holds that condition's square root), and
+  // far below it: the damped flat direction is where that decrement lives. Bad input: none.
+  std::mt19937 rng(66);
+  const int K = 100;
+  MatrixXd J(250, K);
+  for (int i = 0; i < J.rows(); ++i)
+    for (int k = 0; k < K; ++k) J(i, k) = testing::Uniform(rng, -1.0, 1.0);
+  VectorXd g(K);
+  for (int k = 0; k < K; ++k) g[k] = testing::Uniform(rng, -1.0, 1.0);
+  const MatrixXd H = J.transpose() * J;
+  const NewtonDirection exact = SolveNewtonSystem(g, H, 1.0, /*positive_pivots=*/true);
+  const NewtonDirection reg = SolveRegularizedNewtonSystem(g, H);
+  ASSERT_TRUE(exact.solved && reg.solved);
+  EXPECT_LT((reg.step - exact.step).norm(), 1e-8 * exact.step.norm());
+  EXPECT_LE(reg.decrement, exact.decrement * (1.0 + 1e-12));
+  MatrixXd Jb = J;
+  Jb.col(9) = J.col(2) + J.col(4);
+  for (int i = 0; i < Jb.rows(); ++i) Jb(i, 9) += 1e-9 * testing::Uniform(rng, -1.0, 1.0);
+  const MatrixXd Hb = Jb.transpose() * Jb;
+  const NewtonDirection root = SolveNewtonSystemFromRoot(g, Jb);
+  const NewtonDirection regb = SolveRegularizedNewtonSystem(g, Hb, 2.0);
+  ASSERT_TRUE(root.solved && regb.solved);
+  EXPECT_LE(2.0 * regb.decrement, root.decrement * (1.0 + 1e-6));  // scale 2 halves λ²
+  EXPECT_LT(2.0 * regb.decrement, 1e-3 * root.decrement);
+  MatrixXd Hneg = H;
+  Hneg(3, 3) = 0.0;
+  EXPECT_FALSE(SolveRegularizedNewtonSystem(g, Hneg).solved);
+  EXPECT_FALSE(SolveRegularizedNewtonSystem(g.head(K - 1), H).solved);
+  EXPECT_FALSE(SolveRegularizedNewtonSystem(g, H.leftCols(K - 1)).solved);
+  VectorXd gn = g;
+  gn[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(SolveRegularizedNewtonSystem(gn, H).solved);
 }
 
 }  // namespace

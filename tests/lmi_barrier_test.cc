@@ -10,6 +10,11 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <random>
+#include <utility>
+#include <vector>
+
+#include "adrcert/numerics/lyapunov.h"
+#include "test_util.h"
 
 namespace adrcert {
 namespace {
@@ -107,6 +112,75 @@ TEST(LmiBarrier, TheExactLineSearchReachesTheSameOptimumInFewerSteps) {
     EXPECT_NEAR(damped.objective, reference, 1e-7 * (1.0 + std::abs(reference))) << trial;
     EXPECT_LT(exact.newton_steps, damped.newton_steps) << trial;
     EXPECT_TRUE(internal::LmiStrictlyFeasible(p, exact.y)) << trial;
+  }
+}
+
+// minimize λ subject to −(PA + AᵀP) − I ≻ 0 and λI − P ≻ 0 over (P, λ), A Hurwitz with ~60 %
+// zero entries (as the balanced loop matrices are): every feasible P is ⪰ P_L, the solution
+// of AᵀP + PA = −I, so λ* = λ_max(P_L) (the reference, by Bartels–Stewart). The Lyapunov
+// block in the low-rank form of SetLyapunovTerms and in its dense Fk give that optimum, and
+// with a margin ε the two forms agree with each other; the margin terms of zero A entries
+// are left out of the form (they add exactly nothing).
+TEST(LmiBarrier, TheLowRankLyapunovFormMatchesTheDenseOneAndTheLyapunovBound) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 4; ++trial) {
+    const int N = 4 + trial % 3;
+    MatrixXd A = MatrixXd::Zero(N, N);
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j)
+        if (i == j || testing::Uniform(rng, 0.0, 1.0) < 0.4) A(i, j) = testing::Uniform(rng, -2, 2);
+    A.diagonal().array() -= Eigen::EigenSolver<MatrixXd>(A).eigenvalues().real().maxCoeff() + 0.5;
+    const MatrixXd PL = SolveContinuousLyapunov(A, MatrixXd::Identity(N, N)).P;
+    const double reference = Eigen::SelfAdjointEigenSolver<MatrixXd>(PL).eigenvalues().maxCoeff();
+    std::vector<std::pair<int, int>> entries;
+    for (int i = 0; i < N; ++i)
+      for (int j = i; j < N; ++j) entries.emplace_back(i, j);
+    const int K = static_cast<int>(entries.size()) + 1;  // P's entries, then λ
+    for (double eps : {0.0, 0.01}) {
+      internal::LmiProblem p;
+      p.c = VectorXd::Unit(K, K - 1);
+      internal::AffineLmiBlock lyap, upper;
+      lyap.F0 = -MatrixXd::Identity(N, N);
+      upper.F0 = MatrixXd::Zero(N, N);
+      for (int k = 0; k < K - 1; ++k) {
+        const auto [i, j] = entries[static_cast<std::size_t>(k)];
+        MatrixXd E = MatrixXd::Zero(N, N);
+        E(i, j) = E(j, i) = 1.0;
+        MatrixXd F = -(E * A + A.transpose() * E);
+        F -= eps * MatrixXd(F.diagonal().asDiagonal());
+        lyap.Fk.push_back(F);
+        upper.Fk.push_back(-E);
+      }
+      lyap.Fk.push_back(MatrixXd::Zero(N, N));
+      upper.Fk.push_back(MatrixXd::Identity(N, N));
+      p.blocks = {lyap, upper};
+      internal::LmiProblem low = p;
+      internal::SetLyapunovTerms(A, entries, eps, K, low.blocks[0]);
+      std::size_t terms = 0, expected = 0;
+      for (const auto& t : low.blocks[0].terms) terms += t.size();
+      for (const auto& [i, j] : entries)
+        expected +=
+            1 + (eps != 0.0 && A(j, i) != 0.0) + (i != j ? 1 + (eps != 0.0 && A(i, j) != 0.0) : 0);
+      EXPECT_EQ(terms, expected) << trial;
+      VectorXd y0(K);  // 2·P_L (the Lyapunov block at I ≻ 0 for ε = 0), λ above it
+      for (int k = 0; k < K - 1; ++k) {
+        const auto [i, j] = entries[static_cast<std::size_t>(k)];
+        y0[k] = 2.0 * PL(i, j) * (1.0 + 3.0 * eps);
+      }
+      y0[K - 1] = 3.0 * reference * (1.0 + 3.0 * eps);
+      const internal::LmiSolution dense =
+          internal::SolveLmi(p, y0, 1e-9, 1.0, 400, {}, 1e-9, 0.0, /*exact_line_search=*/true);
+      const internal::LmiSolution lowrank =
+          internal::SolveLmi(low, y0, 1e-9, 1.0, 400, {}, 1e-9, 0.0, /*exact_line_search=*/true);
+      ASSERT_TRUE(dense.converged && lowrank.converged) << trial << " eps " << eps;
+      EXPECT_NEAR(lowrank.objective, dense.objective, 1e-8 * reference) << trial << " " << eps;
+      if (eps == 0.0) {
+        EXPECT_NEAR(lowrank.objective, reference, 1e-7 * reference) << trial;
+      } else {
+        EXPECT_GT(lowrank.objective, reference) << trial;  // a margin costs
+      }
+      EXPECT_TRUE(internal::LmiStrictlyFeasible(p, lowrank.y)) << trial;
+    }
   }
 }
 

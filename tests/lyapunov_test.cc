@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <limits>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
@@ -130,6 +131,27 @@ TEST(Lyapunov, FactoredSolverGivesTheOneShotSolutions) {
   Eigen::Matrix2d Hs;
   Hs << 1, 0, 0, -1;  // λ1 + λ2 = 0: no unique solution, refused at construction
   EXPECT_THROW(ContinuousLyapunovSolver{Hs}, std::invalid_argument);
+  // TryFactor: the same refusal as an empty result (VerifyHurwitz's undecided, no exception
+  // on that path); the same solutions where it factors; bad input still throws.
+  EXPECT_FALSE(ContinuousLyapunovSolver::TryFactor(Hs).has_value());
+  Eigen::Matrix2d Hrot;
+  Hrot << 0, 1, -1, 0;  // ±i
+  EXPECT_FALSE(ContinuousLyapunovSolver::TryFactor(Hrot).has_value());
+  {
+    Eigen::MatrixXd H(4, 4);
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) H(i, j) = testing::Uniform(rng, -1.0, 1.0);
+    H -= (H.eigenvalues().real().maxCoeff() + 0.1) * Eigen::MatrixXd::Identity(4, 4);
+    const std::optional<ContinuousLyapunovSolver> tried = ContinuousLyapunovSolver::TryFactor(H);
+    ASSERT_TRUE(tried.has_value());
+    const Eigen::MatrixXd Q = testing::RandomSpd(rng, 4);
+    EXPECT_EQ(tried->Solve(Q).P, SolveContinuousLyapunov(H, Q).P);
+  }
+  EXPECT_THROW(ContinuousLyapunovSolver::TryFactor(Eigen::MatrixXd::Identity(2, 3)),
+               std::invalid_argument);
+  Eigen::Matrix2d Hn = -Eigen::Matrix2d::Identity();
+  Hn(1, 0) = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(ContinuousLyapunovSolver::TryFactor(Hn), std::invalid_argument);
   const ContinuousLyapunovSolver ok(-Eigen::Matrix2d::Identity());
   EXPECT_THROW(ok.Solve(Eigen::Matrix3d::Identity()), std::invalid_argument);
   Eigen::Matrix2d Qn;

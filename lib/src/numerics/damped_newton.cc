@@ -20,10 +20,12 @@ NewtonDirection SolveNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixX
   NewtonDirection out;
   NewtonSystemWorkspace local;
   NewtonSystemWorkspace& w = workspace ? *workspace : local;
+  bool scaled_tried = false;  // the Jacobi-scaled D H D factored (and failed) already
   if (positive_pivots && H.rows() >= kBlockedCholeskyMinSize && H.rows() == H.cols() &&
       g.size() == H.rows()) {
     const Eigen::VectorXd hd = H.diagonal();
     if ((hd.array() > 0.0).all() && hd.allFinite()) {
+      scaled_tried = true;
       const Eigen::VectorXd d = hd.cwiseSqrt().cwiseInverse();
       w.scaled = d.asDiagonal() * H * d.asDiagonal();
       w.llt.compute(w.scaled);
@@ -48,7 +50,7 @@ NewtonDirection SolveNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixX
   Eigen::LDLT<Eigen::MatrixXd>& ldlt = w.ldlt;
   ldlt.compute(H);
   Eigen::VectorXd step = ldlt.solve(g);
-  if (!usable(ldlt, step)) {
+  if (!usable(ldlt, step) && !scaled_tried) {
     // Jacobi-scaled: D H D (D = Diag(H)^-½) has a unit diagonal; barrier Hessians near the
     // end of a path have diagonals over many decades (1e14 … 1e22), and unscaled LDLᵀ can
     // meet a pivot that cancels to zero. The same step, Δ = D (DHD)⁻¹ D g.
@@ -62,6 +64,30 @@ NewtonDirection SolveNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixX
   if (!usable(ldlt, step)) return out;
   out.solved = true;
   out.decrement = g.dot(step) / scale;
+  out.step = std::move(step);
+  return out;
+}
+
+NewtonDirection SolveRegularizedNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixXd& H,
+                                             double scale, NewtonSystemWorkspace* workspace) {
+  NewtonDirection out;
+  const Eigen::Index K = H.rows();
+  if (H.cols() != K || g.size() != K || K == 0 || !g.allFinite() || !H.allFinite()) return out;
+  const Eigen::VectorXd hd = H.diagonal();
+  if (!(hd.array() > 0.0).all()) return out;
+  NewtonSystemWorkspace local;
+  NewtonSystemWorkspace& w = workspace ? *workspace : local;
+  const Eigen::VectorXd d = hd.cwiseSqrt().cwiseInverse();
+  w.scaled = d.asDiagonal() * H * d.asDiagonal();
+  w.scaled.diagonal().array() +=
+      kNewtonRegularization * static_cast<double>(K) * std::numeric_limits<double>::epsilon();
+  w.llt.compute(w.scaled);
+  if (w.llt.info() != Eigen::Success) return out;
+  Eigen::VectorXd step = d.cwiseProduct(w.llt.solve(d.cwiseProduct(g)));
+  const double decrement = g.dot(step) / scale;
+  if (!step.allFinite() || !std::isfinite(decrement) || decrement < 0.0) return out;
+  out.solved = true;
+  out.decrement = decrement;
   out.step = std::move(step);
   return out;
 }
@@ -82,23 +108,70 @@ NewtonDirection SolveNewtonSystemFromRoot(const Eigen::VectorXd& g, const Eigen:
   }
   NewtonRootWorkspace local;
   NewtonRootWorkspace& w = workspace != nullptr ? *workspace : local;
+  if (w.factored && w.d.size() == K && w.qr.matrixQR().cols() == K) {
+    // Preconditioned conjugate gradients on H Δ = g, H = JᵀJ, M = D₀⁻¹RᵀRD₀⁻¹ (M⁻¹v =
+    // D₀R⁻¹R⁻ᵀD₀v). ρ = rᵀM⁻¹r; ρ at x = 0 is gᵀM⁻¹g, λ² with H₀ for H.
+    const auto R = w.qr.matrixQR().topLeftCorner(K, K).triangularView<Eigen::Upper>();
+    auto precondition = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out_v) {
+      out_v = w.d.cwiseProduct(v);
+      R.transpose().solveInPlace(out_v);
+      R.solveInPlace(out_v);
+      out_v = w.d.cwiseProduct(out_v);
+    };
+    w.x.setZero(K);
+    w.r = g;
+    precondition(w.r, w.z);
+    w.p = w.z;
+    double rho = w.r.dot(w.z);
+    const double rho0 = rho;
+    bool converged = !(rho0 > 0.0);  // g = 0: Δ = 0
+    for (int it = 0; it < kRootCgMaxIterations && !converged && std::isfinite(rho); ++it) {
+      w.Jp.noalias() = J * w.p;
+      const double pHp = w.Jp.squaredNorm();
+      if (!(pHp > 0.0) || !std::isfinite(pHp)) break;
+      const double alpha = rho / pHp;
+      w.x += alpha * w.p;
+      w.r.noalias() -= alpha * (J.transpose() * w.Jp);
+      precondition(w.r, w.z);
+      const double rho_next = w.r.dot(w.z);
+      converged = rho_next <= kRootCgTolerance * kRootCgTolerance * rho0;
+      w.p = w.z + (rho_next / rho) * w.p;
+      rho = rho_next;
+    }
+    if (converged && w.x.allFinite()) {
+      const double decrement = g.dot(w.x) / scale;
+      if (std::isfinite(decrement) && decrement >= 0.0) {
+        out.solved = true;
+        out.decrement = decrement;
+        out.step = w.x;
+        return out;
+      }
+    }
+  }
+  w.factored = false;
   w.scaled = J * d.asDiagonal();
   const Eigen::MatrixXd& Jd = w.scaled;
-  // The blocked (unpivoted) QR first: with unit columns and a clearly regular R (every
-  // |R_kk| above 1e-8 of the largest) its solve is as accurate as the pivoted one's, and it
-  // costs a fraction (the column-pivoted QR is rank-one updates; this was a third of an
-  // n = 6 SDP's time). Else the pivoted QR decides the rank.
+  // The blocked (unpivoted) QR first: Householder QR is backward stable with or without
+  // pivoting, so with unit columns and a clearly regular R its solve is as accurate as the
+  // pivoted one's, and it costs a fraction (the column-pivoted QR is rank-one updates; this
+  // was a third of an n = 6 SDP's time). Clearly regular: every |R_kk| above 10³ times the
+  // pivoted QR's own rank threshold, K·ε of the largest. Else the pivoted QR decides the
+  // rank.
   {
     const Eigen::HouseholderQR<Eigen::MatrixXd>& qr = w.qr.compute(Jd);
     const auto R = qr.matrixQR().topLeftCorner(K, K).triangularView<Eigen::Upper>();
     const Eigen::VectorXd r = qr.matrixQR().diagonal().head(K).cwiseAbs();
-    if (r.minCoeff() > 1e-8 * r.maxCoeff()) {
+    const double regular =
+        1e3 * static_cast<double>(K) * std::numeric_limits<double>::epsilon() * r.maxCoeff();
+    if (r.minCoeff() > regular) {
       Eigen::VectorXd v = d.cwiseProduct(g);
       R.transpose().solveInPlace(v);
       const double decrement = v.squaredNorm() / scale;
       R.solveInPlace(v);
       Eigen::VectorXd step = d.cwiseProduct(v);
       if (step.allFinite() && std::isfinite(decrement)) {
+        w.factored = true;  // R is a preconditioner for the next solve
+        w.d = d;
         out.solved = true;
         out.decrement = decrement;
         out.step = std::move(step);

@@ -164,8 +164,10 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
 // The square root of the barrier Hessian: J = [svec W_b1 … svec W_bK] stacked over the
 // blocks (svec: the lower triangle, off-diagonal entries ×√2; Σ_b N_b(N_b + 1)/2 rows), so
 // that H = JᵀJ (H_kl = Σ_b ⟨W_bk, W_bl⟩), and the gradient g as in Derivatives, from its
-// Cholesky `factors` at y. Dense in every block (O(K Σ N_b³)): only for the steps where the
-// Hessian's own factorization fails.
+// Cholesky `factors` at y. Only for the steps where the Hessian's own factorization fails,
+// right after Derivatives at the same y: a low-rank block's W_bk = Σ coef·(ẑ_x ẑ_yᵀ + ẑ_y ẑ_xᵀ)
+// comes from the Ẑ = L⁻¹Z that Derivatives left in q.Zh (O(N_b² r_k) per column, r_k terms),
+// a dense block's from two triangular solves of its whole stack (O(K N_b³)).
 bool HessianRoot(const Prepared& q, const std::vector<MatrixXd>& factors, Eigen::Index K,
                  VectorXd& g, MatrixXd& J) {
   const LmiProblem& p = q.p;
@@ -174,8 +176,29 @@ bool HessianRoot(const Prepared& q, const std::vector<MatrixXd>& factors, Eigen:
   g = VectorXd::Zero(K);
   J.resize(rows, K);
   Eigen::Index r0 = 0;
+  const double root2 = std::sqrt(2.0);
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
-    const Eigen::Index n = p.blocks[bi].F0.rows();
+    const AffineLmiBlock& b = p.blocks[bi];
+    const Eigen::Index n = b.F0.rows();
+    if (static_cast<Eigen::Index>(b.terms.size()) == K && q.Zh[bi].rows() == n) {
+      const MatrixXd& Zh = q.Zh[bi];
+      for (Eigen::Index k = 0; k < K; ++k) {
+        auto col = J.col(k).segment(r0, n * (n + 1) / 2);
+        col.setZero();
+        for (const LowRankTerm& a : b.terms[static_cast<std::size_t>(k)]) {
+          const auto zx = Zh.col(a.x), zy = Zh.col(a.y);
+          g[k] -= 2.0 * a.coef * zx.dot(zy);  // tr W_bk
+          Eigen::Index r = 0;
+          for (Eigen::Index j = 0; j < n; ++j) {
+            col[r++] += 2.0 * a.coef * zx[j] * zy[j];
+            const double cx = root2 * a.coef * zy[j], cy = root2 * a.coef * zx[j];
+            for (Eigen::Index i = j + 1; i < n; ++i) col[r++] += cx * zx[i] + cy * zy[i];
+          }
+        }
+      }
+      r0 += n * (n + 1) / 2;
+      continue;
+    }
     const auto L = factors[bi].triangularView<Eigen::Lower>();  // F_b(y) = LLᵀ
     if (q.root_X.size() != p.blocks.size()) {
       q.root_X.resize(p.blocks.size());
@@ -281,6 +304,12 @@ int TotalSize(const LmiProblem& p) {
   return m;
 }
 
+// The pure Newton step is taken below λ² = 0.15² (its bound (λ/(1 − λ))⁴ on the next λ² is
+// then below 1e-3, the centering test of the gap bound); at most 8 regularized directions in
+// one centering.
+constexpr double kPureNewtonDecrement = 0.0225;
+constexpr int kMaxRegularizedSteps = 8;
+
 // Path following from a strictly feasible y. `stop` ends it early (phase one: s < 0).
 template <class Gap, class Stop>
 double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, int max_steps,
@@ -307,6 +336,7 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
     // Centering: maximize φ(y) = −(t cᵀy + barrier(y)). `centered`: the last Newton
     // decrement was below 1e-3 (the gap bound m/t holds up to a factor 1 + O(λ)).
     bool centered = false;
+    int regularized = 0;
     for (int it = 0; it < 60 && steps < max_steps; ++it) {
       if (!Derivatives(q, y, g, H, factors)) return t;
       g += t * p.c;  // the gradient of −φ
@@ -320,10 +350,42 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
       const double phi_y = -(t * p.c.dot(y) + barrier_y);
       ++steps;
       NewtonDirection dir = SolveNewtonSystem(-g, H, 1.0, /*positive_pivots=*/true, &ldlt);
+      bool approximate = false;  // dir from the regularized H: λ² only a lower bound
       if (!dir.solved) {
-        // Late on the path H's condition passes 1/ε: the step from its square root instead.
-        if (HessianRoot(q, factors, y.size(), root_g, root_J))
+        // Late on the path H's condition passes 1/ε. Far from the centre (a regularized λ²,
+        // a lower bound on the true one, of at least 1) the regularized direction serves the
+        // line search for one Cholesky factorization; else, and after kMaxRegularizedSteps of
+        // them in one centering (a bound on the steps they could waste), the step from H's
+        // square root, whose λ² the centering test and the gap bound can rest on.
+        if (y.size() >= kBlockedCholeskyMinSize && regularized < kMaxRegularizedSteps) {
+          NewtonDirection reg = SolveRegularizedNewtonSystem(-g, H, 1.0, &ldlt);
+          if (reg.solved && reg.decrement >= 1.0) {
+            dir = std::move(reg);
+            approximate = true;
+            ++regularized;
+          }
+        }
+        if (!dir.solved && HessianRoot(q, factors, y.size(), root_g, root_J))
           dir = SolveNewtonSystemFromRoot(-(t * p.c + root_g), root_J, 1.0, &root_work);
+      }
+      // In the region of quadratic convergence the pure Newton step: −φ is self-concordant,
+      // so for λ < 1 it stays in the domain and λ(y + Δ) ≤ (λ/(1 − λ))² (Nesterov,
+      // Introductory Lectures on Convex Optimization, 2004, Thm 4.1.14). Where that bound on
+      // the new λ² is below centering_decrement the centering ends there, without one more
+      // Newton system to learn what the bound already says.
+      if (!approximate && dir.solved && dir.decrement > 1e-14 &&
+          dir.decrement < kPureNewtonDecrement) {
+        VectorXd y1 = y + dir.step;
+        const std::optional<double> phi1 = phi(y1);
+        if (phi1 && *phi1 >= phi_y + 0.25 * dir.decrement) {  // the Armijo test at length 1
+          y = std::move(y1);
+          if (stop(y)) return t;
+          const double lambda = std::sqrt(dir.decrement);
+          const double next = std::pow(lambda / (1.0 - lambda), 4);  // ≥ λ² at the new y
+          centered = dir.decrement < 1e-3 || next < 1e-3;
+          if (next < centering_decrement) break;
+          continue;
+        }
       }
       NewtonStep s;
       if (exact_line_search && dir.solved && dir.decrement > 1e-14 &&
@@ -377,14 +439,17 @@ void SetLyapunovTerms(const MatrixXd& A, const std::vector<std::pair<int, int>>&
   b.Z.resize(N, 2 * N);
   b.Z << MatrixXd::Identity(N, N), A.transpose();
   b.terms.assign(static_cast<std::size_t>(variables), {});
+  // A margin term with a zero coefficient (ε = 0 or a zero entry of A) adds exactly nothing:
+  // it is left out (the balanced ADRC loop matrices are ~80 % zeros, and each term enters
+  // the Hessian's inner loop for every pair of variables).
   for (std::size_t k = 0; k < entries.size(); ++k) {
     const auto [i, j] = entries[k];
     auto& t = b.terms[k];
     t.push_back({i, N + j, -1.0});
-    t.push_back({i, i, eps * A(j, i)});
+    if (const double c = eps * A(j, i); c != 0.0) t.push_back({i, i, c});
     if (i != j) {
       t.push_back({j, N + i, -1.0});
-      t.push_back({j, j, eps * A(i, j)});
+      if (const double c = eps * A(i, j); c != 0.0) t.push_back({j, j, c});
     }
   }
 }

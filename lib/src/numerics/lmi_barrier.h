@@ -35,9 +35,9 @@ struct AffineLmiBlock {
 /// The low-rank form of a Lyapunov-type block F(P) = −(PA + AᵀP), with the margin of
 /// F − ε·Diag(F) (ε = eps): variable k < entries.size() is the symmetric entry (i, j) of P.
 /// With Z = [I, Aᵀ] (columns e_l, a_l = Aᵀe_l) that entry gives −(e_i a_jᵀ + a_j e_iᵀ)
-/// − (e_j a_iᵀ + a_i e_jᵀ), rank ≤ 4, and the margin +2ε(A_ji e_ie_iᵀ + A_ij e_je_jᵀ). Sets
-/// b.Z and b.terms (resized to `variables`; the terms of the other variables are left to
-/// the caller).
+/// − (e_j a_iᵀ + a_i e_jᵀ), rank ≤ 4, and the margin +2ε(A_ji e_ie_iᵀ + A_ij e_je_jᵀ) (its
+/// terms left out where the coefficient is zero). Sets b.Z and b.terms (resized to
+/// `variables`; the terms of the other variables are left to the caller).
 void SetLyapunovTerms(const Eigen::MatrixXd& A, const std::vector<std::pair<int, int>>& entries,
                       double eps, int variables, AffineLmiBlock& b);
 
@@ -64,7 +64,12 @@ struct LmiSolution {
 /// the first strictly feasible y is returned. `stop` (optional) ends the path following at
 /// the first iterate it accepts (LmiSolution::stopped). `centering_decrement`: each
 /// centering ends at Newton decrement λ² below it (a point counts as central, for the gap
-/// bounds, at λ² < 1e-3; a looser value saves Newton steps when only a sign is wanted).
+/// bounds, at λ² < 1e-3; a looser value saves Newton steps when only a sign is wanted) —
+/// computed, or proved by the pure Newton step taken below λ² = 0.15², after which
+/// λ² ≤ (λ/(1 − λ))⁴ (self-concordance). Systems of ≥ kBlockedCholeskyMinSize variables whose
+/// Hessian no longer factors take, far from the centre, the regularized direction
+/// (damped_newton.h, SolveRegularizedNewtonSystem), else the square-root solve,
+/// preconditioned conjugate gradients from the last QR when they converge.
 /// `initial_gap` (> 0): y0 is known to lie within about that of the optimum in cᵀy, and the
 /// path starts at t = m/initial_gap instead of m/|cᵀy0| (a warm start is not thrown back).
 /// `exact_line_search`: the path's Newton steps take the exact minimizer along the direction

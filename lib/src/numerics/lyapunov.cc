@@ -60,7 +60,8 @@ void CheckRightSide(const Eigen::Ref<const MatrixXd>& Q, Eigen::Index N) {
 }
 }  // namespace
 
-ContinuousLyapunovSolver::ContinuousLyapunovSolver(const Eigen::Ref<const MatrixXd>& H) : H_(H) {
+ContinuousLyapunovSolver::ContinuousLyapunovSolver(const Eigen::Ref<const MatrixXd>& H, Unchecked)
+    : H_(H) {
   internal::CheckSquare(H, "H");
   if (!H.allFinite()) internal::Fail("H", "a matrix with non-finite entries", "finite entries");
   // Real Schur form H = U S Uᵀ (Bartels & Stewart 1972, step 1; SLICOT SB03MD).
@@ -69,19 +70,34 @@ ContinuousLyapunovSolver::ContinuousLyapunovSolver(const Eigen::Ref<const Matrix
   U_ = schur.matrixU();
   const std::vector<Block> blocks = SchurBlocks(S_);
   for (const Block& b : blocks) blocks_.emplace_back(b.start, b.size);
+}
 
+std::string ContinuousLyapunovSolver::SingularPair() const {
   // Unique solvability: λi + λj ≠ 0 for all pairs, judged relative to ‖H‖.
-  const auto ev = BlockEigenvalues(S_, blocks);
-  const double tol = 1e3 * std::numeric_limits<double>::epsilon() * H.norm();
+  const auto ev = BlockEigenvalues(S_, SchurBlocks(S_));
+  const double tol = 1e3 * std::numeric_limits<double>::epsilon() * H_.norm();
+  auto text = [](std::complex<double> z) {
+    return internal::Num(z.real()) + (z.imag() >= 0 ? "+" : "") + internal::Num(z.imag()) + "i";
+  };
   for (std::size_t i = 0; i < ev.size(); ++i)
     for (std::size_t j = i; j < ev.size(); ++j)
-      if (std::abs(ev[i] + ev[j]) <= tol)
-        internal::Fail("H",
-                       "a matrix with eigenvalues " + internal::Num(ev[i].real()) +
-                           (ev[i].imag() >= 0 ? "+" : "") + internal::Num(ev[i].imag()) + "i and " +
-                           internal::Num(ev[j].real()) + (ev[j].imag() >= 0 ? "+" : "") +
-                           internal::Num(ev[j].imag()) + "i summing to ~0",
-                       "lambda_i + lambda_j != 0 for all eigenvalue pairs (e.g. H Hurwitz)");
+      if (std::abs(ev[i] + ev[j]) <= tol) return text(ev[i]) + " and " + text(ev[j]);
+  return {};
+}
+
+ContinuousLyapunovSolver::ContinuousLyapunovSolver(const Eigen::Ref<const MatrixXd>& H)
+    : ContinuousLyapunovSolver(H, Unchecked{}) {
+  const std::string pair = SingularPair();
+  if (!pair.empty())
+    internal::Fail("H", "a matrix with eigenvalues " + pair + " summing to ~0",
+                   "lambda_i + lambda_j != 0 for all eigenvalue pairs (e.g. H Hurwitz)");
+}
+
+std::optional<ContinuousLyapunovSolver> ContinuousLyapunovSolver::TryFactor(
+    const Eigen::Ref<const MatrixXd>& H) {
+  ContinuousLyapunovSolver solver(H, Unchecked{});
+  if (!solver.SingularPair().empty()) return std::nullopt;
+  return solver;
 }
 
 LyapunovSolution ContinuousLyapunovSolver::Solve(const Eigen::Ref<const MatrixXd>& Q) const {

@@ -224,12 +224,10 @@ HurwitzVerdict VerifyHurwitz(const Eigen::Ref<const MatrixXd>& M) {
   internal::CheckSquare(M, "M");
   if (!M.allFinite()) internal::Fail("M", "a matrix with non-finite entries", "finite entries");
   const MatrixXd Mb = Balance(M);  // D⁻¹MD with D powers of two: exactly similar to M
-  std::optional<ContinuousLyapunovSolver> solver;
-  try {
-    solver.emplace(Mb);  // one Schur form for the solve and its refinements
-  } catch (const std::invalid_argument&) {
-    return HurwitzVerdict{};  // no unique solution at working precision
-  }
+  // One Schur form for the solve and its refinements; none where λi + λj ≈ 0 for a pair
+  // (no unique solution at working precision): undecided.
+  const std::optional<ContinuousLyapunovSolver> solver = ContinuousLyapunovSolver::TryFactor(Mb);
+  if (!solver) return HurwitzVerdict{};
   return VerifyByInertia(
       Mb.rows(), [&](const MatrixXd& Q) { return solver->Solve(Q).P; },
       [&](const MatrixXd& P, MatrixXd& R, MatrixXd& F) { DecreaseMatrix(P, Mb, R, F); });

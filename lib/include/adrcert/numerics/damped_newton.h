@@ -64,18 +64,48 @@ struct NewtonSystemWorkspace {
 /// With positive_pivots and K ≥ kBlockedCholeskyMinSize unknowns the Jacobi-scaled Cholesky
 /// factorization (blocked: Eigen's LDLᵀ is rank-one updates, most of a 250-variable Newton
 /// step) is tried first; it succeeds exactly where H is numerically positive definite, the
-/// condition positive_pivots asks of the LDLᵀ.
+/// condition positive_pivots asks of the LDLᵀ. Where it fails, the unscaled LDLᵀ (whose
+/// diagonal pivoting still finds positive pivots in most such steps of the n = 3, 4 SDPs) is
+/// the one retry: the scaled LDLᵀ's after it rescued a few in a hundred, for a second
+/// rank-one factorization in every failing step.
 inline constexpr Eigen::Index kBlockedCholeskyMinSize = 64;
 NewtonDirection SolveNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixXd& H,
                                   double scale = 1.0, bool positive_pivots = false,
                                   NewtonSystemWorkspace* workspace = nullptr);
+/// An approximate Newton direction for the steps where H's condition has passed 1/ε and
+/// its factorizations fail: Δ = D (DHD + δI)⁻¹ D g with D = Diag(H)^-½ and
+/// δ = kNewtonRegularization·K·ε relative to DHD's unit diagonal (a few hundred times the
+/// round-off of forming DHD), by the Cholesky factorization. Its λ² = gᵀΔ/scale is a lower
+/// bound on the decrement gᵀH⁻¹g/scale (H ⪯ H + δD⁻², exact arithmetic), not the decrement:
+/// a λ² ≥ 1 proves the point far from the centre, where any descent direction serves a line
+/// search, but a small one proves nothing (the damped directions are exactly the flat ones
+/// that centering and gap need). `solved` false where D H D + δI is not numerically positive
+/// definite or H has a non-positive diagonal entry.
+inline constexpr double kNewtonRegularization = 128.0;
+NewtonDirection SolveRegularizedNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixXd& H,
+                                             double scale = 1.0,
+                                             NewtonSystemWorkspace* workspace = nullptr);
 /// The square-root solve's work (the column-scaled J and its QR), kept between calls of one
-/// size so that they allocate once.
+/// size so that they allocate once. `factored` marks a QR of the last solve's J D that a
+/// later solve may precondition with (SolveNewtonSystemFromRoot).
 struct NewtonRootWorkspace {
   Eigen::MatrixXd scaled;
   Eigen::HouseholderQR<Eigen::MatrixXd> qr;
+  Eigen::VectorXd d;  ///< the column scaling of the factored J
+  bool factored = false;
+  Eigen::VectorXd r, z, p, x, Jp;  ///< the conjugate gradients' vectors
 };
-/// The same from a square root J of H (H = JᵀJ), as DampedNewtonStepFromRoot.
+/// The same from a square root J of H (H = JᵀJ), as DampedNewtonStepFromRoot. With a
+/// `workspace` that holds the factor R (J₀D₀ = QR) of an earlier solve (the previous Newton
+/// step of the same path), H Δ = g is first solved by conjugate gradients preconditioned with
+/// H₀ = D₀⁻¹RᵀRD₀⁻¹, with the products Hv = Jᵀ(Jv) (so vᵀHv = ‖Jv‖² ≥ 0 whatever the
+/// condition): for a self-concordant barrier, a point within the Dikin ellipsoid of the last
+/// one has (1 − λ)²H₀ ⪯ H ⪯ (1 − λ)⁻²H₀, and the iteration needs a few steps instead of a new
+/// QR. Converged when the preconditioned residual is below kRootCgTolerance of g's (both in
+/// the H₀⁻¹ norm) within kRootCgMaxIterations; else the QR of J D, which the workspace then
+/// keeps.
+inline constexpr double kRootCgTolerance = 1e-7;
+inline constexpr int kRootCgMaxIterations = 40;
 NewtonDirection SolveNewtonSystemFromRoot(const Eigen::VectorXd& g, const Eigen::MatrixXd& J,
                                           double scale = 1.0,
                                           NewtonRootWorkspace* workspace = nullptr);

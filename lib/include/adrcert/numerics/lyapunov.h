@@ -4,6 +4,8 @@
 /// corrected form of MATH.md §5; the paper prints P Hᵀ + H P = −Q).
 
 #include <Eigen/Core>
+#include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -36,9 +38,19 @@ LyapunovSolution SolveContinuousLyapunov(const Eigen::Ref<const Eigen::MatrixXd>
 class ContinuousLyapunovSolver {
  public:
   explicit ContinuousLyapunovSolver(const Eigen::Ref<const Eigen::MatrixXd>& H);
+  /// The same without the exception for the one outcome a caller may expect: empty where
+  /// some |λi + λj| is below 1e3·ε·‖H‖_F (no unique solution at working precision).
+  /// @throws std::invalid_argument if H is not square or has a non-finite entry.
+  static std::optional<ContinuousLyapunovSolver> TryFactor(
+      const Eigen::Ref<const Eigen::MatrixXd>& H);
   LyapunovSolution Solve(const Eigen::Ref<const Eigen::MatrixXd>& Q) const;
 
  private:
+  struct Unchecked {};
+  ContinuousLyapunovSolver(const Eigen::Ref<const Eigen::MatrixXd>& H, Unchecked);
+  // The first pair (i, j) with |λi + λj| ≤ 1e3·ε·‖H‖_F, as "a+bi and c+di"; empty if none.
+  std::string SingularPair() const;
+
   Eigen::MatrixXd H_, S_, U_;                                  // H = U S Uᵀ
   std::vector<std::pair<Eigen::Index, Eigen::Index>> blocks_;  // (start, size) of S's blocks
 };
