@@ -41,6 +41,7 @@ NewtonDirection SolveNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixX
       }
     }
   }
+  if (scaled_tried && w.cholesky_only) return out;
   // λ² = gᵀH⁻¹g ≥ 0 for H ⪰ 0: a clearly negative value is a solve that round-off made
   // indefinite (a cancelled pivot of an ill-conditioned barrier Hessian), not a direction.
   const auto usable = [&](const Eigen::LDLT<Eigen::MatrixXd>& f, const Eigen::VectorXd& d) {

@@ -351,6 +351,10 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
       ++steps;
       NewtonDirection dir = SolveNewtonSystem(-g, H, 1.0, /*positive_pivots=*/true, &ldlt);
       bool approximate = false;  // dir from the regularized H: λ² only a lower bound
+      // After the first Hessian on this path that the Cholesky factorization could not
+      // solve, no LDLᵀ retries (their rank-one updates cost a dozen Cholesky factorizations
+      // of 250 variables; the condition only grows along the path).
+      if (!dir.solved && y.size() >= kBlockedCholeskyMinSize) ldlt.cholesky_only = true;
       if (!dir.solved) {
         // Late on the path H's condition passes 1/ε. Far from the centre (a regularized λ²,
         // a lower bound on the true one, of at least 1) the regularized direction serves the

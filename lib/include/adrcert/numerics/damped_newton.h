@@ -60,6 +60,10 @@ struct NewtonSystemWorkspace {
   Eigen::LDLT<Eigen::MatrixXd> ldlt;
   Eigen::LLT<Eigen::MatrixXd> llt;
   Eigen::MatrixXd scaled;
+  /// Set by a caller with a route of its own for the systems the Cholesky factorization
+  /// cannot solve: where the blocked Cholesky is tried (positive_pivots, K ≥
+  /// kBlockedCholeskyMinSize) and fails, no LDLᵀ retry (K³/3 rank-one updates).
+  bool cholesky_only = false;
 };
 /// With positive_pivots and K ≥ kBlockedCholeskyMinSize unknowns the Jacobi-scaled Cholesky
 /// factorization (blocked: Eigen's LDLᵀ is rank-one updates, most of a 250-variable Newton
