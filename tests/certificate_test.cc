@@ -185,6 +185,16 @@ TEST(DampedNewton, AnIndefiniteSolveIsNoStep) {
   EXPECT_EQ(x, VectorXd::Zero(2));
 }
 
+// A rows × K square root of a Newton Hessian: uniform entries, columns scaled over six
+// decades (1e-3 … 1e3).
+MatrixXd RandomRoot(std::mt19937& rng, int rows, int K) {
+  MatrixXd J(rows, K);
+  for (int i = 0; i < J.rows(); ++i)
+    for (int k = 0; k < K; ++k) J(i, k) = testing::Uniform(rng, -1.0, 1.0);
+  for (int k = 0; k < K; ++k) J.col(k) *= std::pow(10.0, 6.0 * k / (K - 1) - 3.0);
+  return J;
+}
+
 TEST(DampedNewton, LargeSystemsTakeTheBlockedRoutesToTheSameStep) {
   // K = 120 ≥ kBlockedCholeskyMinSize: H = JᵀJ with a random 300 × 120 J whose columns span
   // six decades. The Jacobi-scaled Cholesky (positive_pivots) and the plain LDLᵀ give the
@@ -192,10 +202,7 @@ TEST(DampedNewton, LargeSystemsTakeTheBlockedRoutesToTheSameStep) {
   // which finds the rank short. An indefinite H is refused.
   std::mt19937 rng(64);
   const int K = 120;
-  MatrixXd J(300, K);
-  for (int i = 0; i < J.rows(); ++i)
-    for (int k = 0; k < K; ++k) J(i, k) = testing::Uniform(rng, -1.0, 1.0);
-  for (int k = 0; k < K; ++k) J.col(k) *= std::pow(10.0, 6.0 * k / (K - 1) - 3.0);
+  const MatrixXd J = RandomRoot(rng, 300, K);
   VectorXd g(K);
   for (int k = 0; k < K; ++k) g[k] = testing::Uniform(rng, -1.0, 1.0);
   const MatrixXd H = J.transpose() * J;
@@ -235,14 +242,7 @@ TEST(DampedNewton, TheSquareRootRoutePreconditionsWithTheLastFactor) {
   // CG either converges or gives way to a QR of J₂, and the step is J₂'s either way.
   std::mt19937 rng(65);
   const int K = 120;
-  auto random_root = [&] {
-    MatrixXd J(300, K);
-    for (int i = 0; i < J.rows(); ++i)
-      for (int k = 0; k < K; ++k) J(i, k) = testing::Uniform(rng, -1.0, 1.0);
-    for (int k = 0; k < K; ++k) J.col(k) *= std::pow(10.0, 6.0 * k / (K - 1) - 3.0);
-    return J;
-  };
-  const MatrixXd J0 = random_root();
+  const MatrixXd J0 = RandomRoot(rng, 300, K);
   VectorXd g(K);
   for (int k = 0; k < K; ++k) g[k] = testing::Uniform(rng, -1.0, 1.0);
   NewtonRootWorkspace rw;
@@ -262,7 +262,7 @@ TEST(DampedNewton, TheSquareRootRoutePreconditionsWithTheLastFactor) {
   const double err = std::sqrt((cg.step - fresh.step).dot(H1 * (cg.step - fresh.step)));
   EXPECT_LT(err, 1e-6 * std::sqrt(fresh.decrement));  // in the H₁ norm: λ-relative
   EXPECT_NEAR(cg.decrement, fresh.decrement, 1e-10 * fresh.decrement);
-  const MatrixXd J2 = random_root();
+  const MatrixXd J2 = RandomRoot(rng, 300, K);
   const NewtonDirection far = SolveNewtonSystemFromRoot(g, J2, 1.0, &rw);
   const NewtonDirection far_fresh = SolveNewtonSystemFromRoot(g, J2);
   ASSERT_TRUE(far.solved && far_fresh.solved);

@@ -15,6 +15,74 @@ std::string_view ToString(NewtonStep::Status s) {
   return NameByIndex(s, {"moved", "stationary", "singular_hessian", "no_ascent"});
 }
 
+namespace {
+
+// Δ = D (DHD + shift·I)⁻¹ D g by the Cholesky factorization of the Jacobi-scaled H
+// (D = Diag(H)^-½, hd = Diag(H) > 0) in w; not solved where it fails, Δ is not finite or
+// λ² = gᵀΔ/scale < −floor.
+NewtonDirection ScaledCholeskyDirection(const Eigen::VectorXd& g, const Eigen::MatrixXd& H,
+                                        const Eigen::VectorXd& hd, double shift, double scale,
+                                        double floor, NewtonSystemWorkspace& w) {
+  NewtonDirection out;
+  const Eigen::VectorXd d = hd.cwiseSqrt().cwiseInverse();
+  w.scaled = d.asDiagonal() * H * d.asDiagonal();
+  if (shift != 0.0) w.scaled.diagonal().array() += shift;
+  w.llt.compute(w.scaled);
+  if (w.llt.info() != Eigen::Success) return out;
+  Eigen::VectorXd step = d.cwiseProduct(w.llt.solve(d.cwiseProduct(g)));
+  const double decrement = g.dot(step) / scale;
+  if (!step.allFinite() || !std::isfinite(decrement) || decrement < -floor) return out;
+  out.solved = true;
+  out.decrement = decrement;
+  out.step = std::move(step);
+  return out;
+}
+
+// SolveNewtonSystemFromRoot's conjugate gradients on H Δ = g, H = JᵀJ, preconditioned with
+// the workspace's factor: M = D₀⁻¹RᵀRD₀⁻¹ (M⁻¹v = D₀R⁻¹R⁻ᵀD₀v). ρ = rᵀM⁻¹r; ρ at x = 0 is
+// gᵀM⁻¹g, λ² with H₀ for H. Not solved where they do not converge.
+NewtonDirection PreconditionedRootSolve(const Eigen::VectorXd& g, const Eigen::MatrixXd& J,
+                                        double scale, NewtonRootWorkspace& w) {
+  NewtonDirection out;
+  const Eigen::Index K = J.cols();
+  const auto R = w.qr.matrixQR().topLeftCorner(K, K).triangularView<Eigen::Upper>();
+  auto precondition = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out_v) {
+    out_v = w.d.cwiseProduct(v);
+    R.transpose().solveInPlace(out_v);
+    R.solveInPlace(out_v);
+    out_v = w.d.cwiseProduct(out_v);
+  };
+  w.x.setZero(K);
+  w.r = g;
+  precondition(w.r, w.z);
+  w.p = w.z;
+  double rho = w.r.dot(w.z);
+  const double rho0 = rho;
+  bool converged = !(rho0 > 0.0);  // g = 0: Δ = 0
+  for (int it = 0; it < kRootCgMaxIterations && !converged && std::isfinite(rho); ++it) {
+    w.Jp.noalias() = J * w.p;
+    const double pHp = w.Jp.squaredNorm();
+    if (!(pHp > 0.0) || !std::isfinite(pHp)) break;
+    const double alpha = rho / pHp;
+    w.x += alpha * w.p;
+    w.r.noalias() -= alpha * (J.transpose() * w.Jp);
+    precondition(w.r, w.z);
+    const double rho_next = w.r.dot(w.z);
+    converged = rho_next <= kRootCgTolerance * kRootCgTolerance * rho0;
+    w.p = w.z + (rho_next / rho) * w.p;
+    rho = rho_next;
+  }
+  if (!converged || !w.x.allFinite()) return out;
+  const double decrement = g.dot(w.x) / scale;
+  if (!std::isfinite(decrement) || decrement < 0.0) return out;
+  out.solved = true;
+  out.decrement = decrement;
+  out.step = w.x;
+  return out;
+}
+
+}  // namespace
+
 NewtonDirection SolveNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixXd& H, double scale,
                                   bool positive_pivots, NewtonSystemWorkspace* workspace) {
   NewtonDirection out;
@@ -26,19 +94,8 @@ NewtonDirection SolveNewtonSystem(const Eigen::VectorXd& g, const Eigen::MatrixX
     const Eigen::VectorXd hd = H.diagonal();
     if ((hd.array() > 0.0).all() && hd.allFinite()) {
       scaled_tried = true;
-      const Eigen::VectorXd d = hd.cwiseSqrt().cwiseInverse();
-      w.scaled = d.asDiagonal() * H * d.asDiagonal();
-      w.llt.compute(w.scaled);
-      if (w.llt.info() == Eigen::Success) {
-        Eigen::VectorXd step = d.cwiseProduct(w.llt.solve(d.cwiseProduct(g)));
-        const double decrement = g.dot(step) / scale;
-        if (step.allFinite() && std::isfinite(decrement) && !(decrement < -1e-14)) {
-          out.solved = true;
-          out.decrement = decrement;
-          out.step = std::move(step);
-          return out;
-        }
-      }
+      NewtonDirection chol = ScaledCholeskyDirection(g, H, hd, 0.0, scale, 1e-14, w);
+      if (chol.solved) return chol;
     }
   }
   if (scaled_tried && w.cholesky_only) return out;
@@ -77,20 +134,10 @@ NewtonDirection SolveRegularizedNewtonSystem(const Eigen::VectorXd& g, const Eig
   const Eigen::VectorXd hd = H.diagonal();
   if (!(hd.array() > 0.0).all()) return out;
   NewtonSystemWorkspace local;
-  NewtonSystemWorkspace& w = workspace ? *workspace : local;
-  const Eigen::VectorXd d = hd.cwiseSqrt().cwiseInverse();
-  w.scaled = d.asDiagonal() * H * d.asDiagonal();
-  w.scaled.diagonal().array() +=
-      kNewtonRegularization * static_cast<double>(K) * std::numeric_limits<double>::epsilon();
-  w.llt.compute(w.scaled);
-  if (w.llt.info() != Eigen::Success) return out;
-  Eigen::VectorXd step = d.cwiseProduct(w.llt.solve(d.cwiseProduct(g)));
-  const double decrement = g.dot(step) / scale;
-  if (!step.allFinite() || !std::isfinite(decrement) || decrement < 0.0) return out;
-  out.solved = true;
-  out.decrement = decrement;
-  out.step = std::move(step);
-  return out;
+  return ScaledCholeskyDirection(
+      g, H, hd,
+      kNewtonRegularization * static_cast<double>(K) * std::numeric_limits<double>::epsilon(),
+      scale, 0.0, workspace ? *workspace : local);
 }
 
 NewtonDirection SolveNewtonSystemFromRoot(const Eigen::VectorXd& g, const Eigen::MatrixXd& J,
@@ -110,44 +157,8 @@ NewtonDirection SolveNewtonSystemFromRoot(const Eigen::VectorXd& g, const Eigen:
   NewtonRootWorkspace local;
   NewtonRootWorkspace& w = workspace != nullptr ? *workspace : local;
   if (w.factored && w.d.size() == K && w.qr.matrixQR().cols() == K) {
-    // Preconditioned conjugate gradients on H Δ = g, H = JᵀJ, M = D₀⁻¹RᵀRD₀⁻¹ (M⁻¹v =
-    // D₀R⁻¹R⁻ᵀD₀v). ρ = rᵀM⁻¹r; ρ at x = 0 is gᵀM⁻¹g, λ² with H₀ for H.
-    const auto R = w.qr.matrixQR().topLeftCorner(K, K).triangularView<Eigen::Upper>();
-    auto precondition = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out_v) {
-      out_v = w.d.cwiseProduct(v);
-      R.transpose().solveInPlace(out_v);
-      R.solveInPlace(out_v);
-      out_v = w.d.cwiseProduct(out_v);
-    };
-    w.x.setZero(K);
-    w.r = g;
-    precondition(w.r, w.z);
-    w.p = w.z;
-    double rho = w.r.dot(w.z);
-    const double rho0 = rho;
-    bool converged = !(rho0 > 0.0);  // g = 0: Δ = 0
-    for (int it = 0; it < kRootCgMaxIterations && !converged && std::isfinite(rho); ++it) {
-      w.Jp.noalias() = J * w.p;
-      const double pHp = w.Jp.squaredNorm();
-      if (!(pHp > 0.0) || !std::isfinite(pHp)) break;
-      const double alpha = rho / pHp;
-      w.x += alpha * w.p;
-      w.r.noalias() -= alpha * (J.transpose() * w.Jp);
-      precondition(w.r, w.z);
-      const double rho_next = w.r.dot(w.z);
-      converged = rho_next <= kRootCgTolerance * kRootCgTolerance * rho0;
-      w.p = w.z + (rho_next / rho) * w.p;
-      rho = rho_next;
-    }
-    if (converged && w.x.allFinite()) {
-      const double decrement = g.dot(w.x) / scale;
-      if (std::isfinite(decrement) && decrement >= 0.0) {
-        out.solved = true;
-        out.decrement = decrement;
-        out.step = w.x;
-        return out;
-      }
-    }
+    NewtonDirection cg = PreconditionedRootSolve(g, J, scale, w);
+    if (cg.solved) return cg;
   }
   w.factored = false;
   w.scaled = J * d.asDiagonal();

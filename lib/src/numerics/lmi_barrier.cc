@@ -354,14 +354,15 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
       // After the first Hessian on this path that the Cholesky factorization could not
       // solve, no LDLᵀ retries (their rank-one updates cost a dozen Cholesky factorizations
       // of 250 variables; the condition only grows along the path).
-      if (!dir.solved && y.size() >= kBlockedCholeskyMinSize) ldlt.cholesky_only = true;
+      const bool large = y.size() >= kBlockedCholeskyMinSize;
+      if (!dir.solved && large) ldlt.cholesky_only = true;
       if (!dir.solved) {
         // Late on the path H's condition passes 1/ε. Far from the centre (a regularized λ²,
         // a lower bound on the true one, of at least 1) the regularized direction serves the
         // line search for one Cholesky factorization; else, and after kMaxRegularizedSteps of
         // them in one centering (a bound on the steps they could waste), the step from H's
         // square root, whose λ² the centering test and the gap bound can rest on.
-        if (y.size() >= kBlockedCholeskyMinSize && regularized < kMaxRegularizedSteps) {
+        if (large && regularized < kMaxRegularizedSteps) {
           NewtonDirection reg = SolveRegularizedNewtonSystem(-g, H, 1.0, &ldlt);
           if (reg.solved && reg.decrement >= 1.0) {
             dir = std::move(reg);
