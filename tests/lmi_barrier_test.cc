@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <functional>
 #include <random>
 #include <utility>
 #include <vector>
@@ -115,73 +116,125 @@ TEST(LmiBarrier, TheExactLineSearchReachesTheSameOptimumInFewerSteps) {
   }
 }
 
-// minimize λ subject to −(PA + AᵀP) − I ≻ 0 and λI − P ≻ 0 over (P, λ), A Hurwitz with ~60 %
-// zero entries (as the balanced loop matrices are): every feasible P is ⪰ P_L, the solution
-// of AᵀP + PA = −I, so λ* = λ_max(P_L) (the reference, by Bartels–Stewart). The Lyapunov
-// block in the low-rank form of SetLyapunovTerms and in its dense Fk give that optimum, and
-// with a margin ε the two forms agree with each other; the margin terms of zero A entries
-// are left out of the form (they add exactly nothing).
+// minimize λ subject to −(PA + AᵀP) − I ≻ 0 and λI − P ≻ 0 over (P, λ), A Hurwitz: every
+// feasible P is ⪰ P_L, the solution of AᵀP + PA = −I, so λ* = λ_max(P_L) (`reference`, by
+// Bartels–Stewart). `dense` has the Lyapunov block's Fk, `low` also its low-rank form of
+// SetLyapunovTerms (with the margin F − ε·Diag(F)); y0 is strictly feasible.
+struct LyapunovSdp {
+  internal::LmiProblem dense, low;
+  std::vector<std::pair<int, int>> entries;
+  VectorXd y0;
+  double reference = 0.0;
+};
+
+LyapunovSdp MakeLyapunovSdp(const MatrixXd& A, double eps) {
+  LyapunovSdp out;
+  const int N = static_cast<int>(A.rows());
+  const MatrixXd PL = SolveContinuousLyapunov(A, MatrixXd::Identity(N, N)).P;
+  out.reference = Eigen::SelfAdjointEigenSolver<MatrixXd>(PL).eigenvalues().maxCoeff();
+  for (int i = 0; i < N; ++i)
+    for (int j = i; j < N; ++j) out.entries.emplace_back(i, j);
+  const int K = static_cast<int>(out.entries.size()) + 1;  // P's entries, then λ
+  internal::LmiProblem& p = out.dense;
+  p.c = VectorXd::Unit(K, K - 1);
+  internal::AffineLmiBlock lyap, upper;
+  lyap.F0 = -MatrixXd::Identity(N, N);
+  upper.F0 = MatrixXd::Zero(N, N);
+  for (int k = 0; k < K - 1; ++k) {
+    const auto [i, j] = out.entries[static_cast<std::size_t>(k)];
+    MatrixXd E = MatrixXd::Zero(N, N);
+    E(i, j) = E(j, i) = 1.0;
+    MatrixXd F = -(E * A + A.transpose() * E);
+    F -= eps * MatrixXd(F.diagonal().asDiagonal());
+    lyap.Fk.push_back(F);
+    upper.Fk.push_back(-E);
+  }
+  lyap.Fk.push_back(MatrixXd::Zero(N, N));
+  upper.Fk.push_back(MatrixXd::Identity(N, N));
+  p.blocks = {lyap, upper};
+  out.low = p;
+  internal::SetLyapunovTerms(A, out.entries, eps, K, out.low.blocks[0]);
+  out.y0.resize(K);  // 2·P_L (the Lyapunov block at I ≻ 0 for ε = 0), λ above it
+  for (int k = 0; k < K - 1; ++k) {
+    const auto [i, j] = out.entries[static_cast<std::size_t>(k)];
+    out.y0[k] = 2.0 * PL(i, j) * (1.0 + 3.0 * eps);
+  }
+  out.y0[K - 1] = 3.0 * out.reference * (1.0 + 3.0 * eps);
+  return out;
+}
+
+// A Hurwitz N × N matrix with ~60 % zero entries (as the balanced loop matrices are).
+MatrixXd SparseHurwitz(int N, std::mt19937& rng) {
+  MatrixXd A = MatrixXd::Zero(N, N);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j)
+      if (i == j || testing::Uniform(rng, 0.0, 1.0) < 0.4) A(i, j) = testing::Uniform(rng, -2, 2);
+  A.diagonal().array() -= Eigen::EigenSolver<MatrixXd>(A).eigenvalues().real().maxCoeff() + 0.5;
+  return A;
+}
+
+internal::LmiSolution SolveExact(const internal::LmiProblem& p, const VectorXd& y0,
+                                 const std::function<bool(const VectorXd&)>& stop = {}) {
+  return internal::SolveLmi(p, y0, 1e-9, 1.0, 400, stop, 1e-9, 0.0, /*exact_line_search=*/true);
+}
+
+// The low-rank form of SetLyapunovTerms and the dense Fk give λ* = λ_max(P_L), and with a
+// margin ε the two forms agree with each other; the margin terms of zero A entries are left
+// out of the form (they add exactly nothing). The dense form's λ enters only the second
+// block, the low-rank form's λ has no terms in the first: both forms' derivatives run over
+// the variables that enter a block.
 TEST(LmiBarrier, TheLowRankLyapunovFormMatchesTheDenseOneAndTheLyapunovBound) {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 4; ++trial) {
-    const int N = 4 + trial % 3;
-    MatrixXd A = MatrixXd::Zero(N, N);
-    for (int i = 0; i < N; ++i)
-      for (int j = 0; j < N; ++j)
-        if (i == j || testing::Uniform(rng, 0.0, 1.0) < 0.4) A(i, j) = testing::Uniform(rng, -2, 2);
-    A.diagonal().array() -= Eigen::EigenSolver<MatrixXd>(A).eigenvalues().real().maxCoeff() + 0.5;
-    const MatrixXd PL = SolveContinuousLyapunov(A, MatrixXd::Identity(N, N)).P;
-    const double reference = Eigen::SelfAdjointEigenSolver<MatrixXd>(PL).eigenvalues().maxCoeff();
-    std::vector<std::pair<int, int>> entries;
-    for (int i = 0; i < N; ++i)
-      for (int j = i; j < N; ++j) entries.emplace_back(i, j);
-    const int K = static_cast<int>(entries.size()) + 1;  // P's entries, then λ
+    const MatrixXd A = SparseHurwitz(4 + trial % 3, rng);
     for (double eps : {0.0, 0.01}) {
-      internal::LmiProblem p;
-      p.c = VectorXd::Unit(K, K - 1);
-      internal::AffineLmiBlock lyap, upper;
-      lyap.F0 = -MatrixXd::Identity(N, N);
-      upper.F0 = MatrixXd::Zero(N, N);
-      for (int k = 0; k < K - 1; ++k) {
-        const auto [i, j] = entries[static_cast<std::size_t>(k)];
-        MatrixXd E = MatrixXd::Zero(N, N);
-        E(i, j) = E(j, i) = 1.0;
-        MatrixXd F = -(E * A + A.transpose() * E);
-        F -= eps * MatrixXd(F.diagonal().asDiagonal());
-        lyap.Fk.push_back(F);
-        upper.Fk.push_back(-E);
-      }
-      lyap.Fk.push_back(MatrixXd::Zero(N, N));
-      upper.Fk.push_back(MatrixXd::Identity(N, N));
-      p.blocks = {lyap, upper};
-      internal::LmiProblem low = p;
-      internal::SetLyapunovTerms(A, entries, eps, K, low.blocks[0]);
+      const LyapunovSdp sdp = MakeLyapunovSdp(A, eps);
       std::size_t terms = 0, expected = 0;
-      for (const auto& t : low.blocks[0].terms) terms += t.size();
-      for (const auto& [i, j] : entries)
+      for (const auto& t : sdp.low.blocks[0].terms) terms += t.size();
+      for (const auto& [i, j] : sdp.entries)
         expected +=
             1 + (eps != 0.0 && A(j, i) != 0.0) + (i != j ? 1 + (eps != 0.0 && A(i, j) != 0.0) : 0);
       EXPECT_EQ(terms, expected) << trial;
-      VectorXd y0(K);  // 2·P_L (the Lyapunov block at I ≻ 0 for ε = 0), λ above it
-      for (int k = 0; k < K - 1; ++k) {
-        const auto [i, j] = entries[static_cast<std::size_t>(k)];
-        y0[k] = 2.0 * PL(i, j) * (1.0 + 3.0 * eps);
-      }
-      y0[K - 1] = 3.0 * reference * (1.0 + 3.0 * eps);
-      const internal::LmiSolution dense =
-          internal::SolveLmi(p, y0, 1e-9, 1.0, 400, {}, 1e-9, 0.0, /*exact_line_search=*/true);
-      const internal::LmiSolution lowrank =
-          internal::SolveLmi(low, y0, 1e-9, 1.0, 400, {}, 1e-9, 0.0, /*exact_line_search=*/true);
+      const internal::LmiSolution dense = SolveExact(sdp.dense, sdp.y0);
+      const internal::LmiSolution lowrank = SolveExact(sdp.low, sdp.y0);
       ASSERT_TRUE(dense.converged && lowrank.converged) << trial << " eps " << eps;
+      const double reference = sdp.reference;
       EXPECT_NEAR(lowrank.objective, dense.objective, 1e-8 * reference) << trial << " " << eps;
       if (eps == 0.0) {
         EXPECT_NEAR(lowrank.objective, reference, 1e-7 * reference) << trial;
       } else {
         EXPECT_GT(lowrank.objective, reference) << trial;  // a margin costs
       }
-      EXPECT_TRUE(internal::LmiStrictlyFeasible(p, lowrank.y)) << trial;
+      EXPECT_TRUE(internal::LmiStrictlyFeasible(sdp.dense, lowrank.y)) << trial;
     }
   }
+}
+
+// The path buffers a thread keeps between SDPs carry nothing from one to the next: an SDP
+// solved again after one of other sizes takes the same steps to the same point, bit for bit,
+// and so does one whose callback solves another SDP on the same thread (which then gets
+// buffers of its own) — with that inner SDP's answer its own.
+TEST(LmiBarrier, TheSharedPathBuffersCarryNothingBetweenSdps) {
+  std::mt19937 rng(5);
+  const LyapunovSdp a = MakeLyapunovSdp(SparseHurwitz(6, rng), 0.01);
+  const LyapunovSdp b = MakeLyapunovSdp(SparseHurwitz(3, rng), 0.0);
+  const internal::LmiSolution first = SolveExact(a.low, a.y0);
+  const internal::LmiSolution other = SolveExact(b.dense, b.y0);
+  ASSERT_TRUE(first.converged && other.converged);
+  const internal::LmiSolution again = SolveExact(a.low, a.y0);
+  EXPECT_EQ(again.newton_steps, first.newton_steps);
+  EXPECT_TRUE(again.y == first.y);
+  int inner_calls = 0;
+  internal::LmiSolution inner;
+  const internal::LmiSolution nested = SolveExact(a.low, a.y0, [&](const VectorXd&) {
+    if (inner_calls++ == 0) inner = SolveExact(b.dense, b.y0);
+    return false;
+  });
+  EXPECT_GT(inner_calls, 0);
+  EXPECT_EQ(nested.newton_steps, first.newton_steps);
+  EXPECT_TRUE(nested.y == first.y);
+  EXPECT_EQ(inner.newton_steps, other.newton_steps);
+  EXPECT_TRUE(inner.y == other.y);
 }
 
 }  // namespace

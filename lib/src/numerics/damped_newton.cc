@@ -191,7 +191,7 @@ NewtonDirection SolveNewtonSystemFromRoot(const Eigen::VectorXd& g, const Eigen:
       }
     }
   }
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Jd);
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr = w.pivoted.compute(Jd);
   if (qr.rank() < K) return out;
   const auto R = qr.matrixR().topLeftCorner(K, K).triangularView<Eigen::Upper>();
   Eigen::VectorXd v = qr.colsPermutation().transpose() * d.cwiseProduct(g);

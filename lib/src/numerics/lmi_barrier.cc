@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <type_traits>
 #include <vector>
@@ -19,34 +20,155 @@ using Eigen::VectorXd;
 
 namespace {
 
+// A low-rank block's terms in one array, variable after variable in its support's order:
+// the terms of support[a] are begin[a] … begin[a + 1] − 1, and owner[c] is the support position
+// of term c's variable (the Hessian's inner loop then runs over one array).
+struct FlatTerms {
+  std::vector<int> x, y, owner, begin;
+  std::vector<double> coef;
+};
+
+// The buffers of one path: the stacked Fk, the per-block work of Barrier, Derivatives,
+// HessianRoot and ExactLineStep, and the Newton systems'. Kept per thread from one path to
+// the next (PathFollow leases them): an SDP's sizes repeat along a scan, a region's rows or
+// a sweep, and a 250-variable path (n = 6) allocated ~11 MB afresh, whose first touches were
+// ~20 % of its time on the development VM (~2800 page faults).
+struct PathBuffers {
+  std::vector<MatrixXd> stack, F, work, Zh, G, X;
+  std::vector<MatrixXd> root_X, root_W;  // HessianRoot's per-block n × nK work
+  // Per block, the variables that enter it (nonzero F_bk; low-rank blocks: with terms), and
+  // for a dense block that not all variables enter, its stack of those F_bk alone with the
+  // derivatives over them (scattered into g, H).
+  std::vector<std::vector<Eigen::Index>> support;
+  std::vector<MatrixXd> support_stack, support_H;
+  std::vector<VectorXd> support_g;
+  std::vector<FlatTerms> flat;  // a low-rank block's terms over its support
+  std::vector<MatrixXd> Gt;     // Gᵀ (G(i, j) = Gt(j, i) read along Gt's columns)
+  VectorXd row;                 // Derivatives' per-row sums
+  std::vector<VectorXd> diag, sub;
+  std::vector<Eigen::Tridiagonalization<MatrixXd>> tridiag;
+  VectorXd g, root_g, factored_at;
+  MatrixXd H, root_J;
+  std::vector<MatrixXd> factors;
+  NewtonSystemWorkspace newton;  // the Newton systems' factorizations
+  NewtonRootWorkspace root;      // the square-root route's scaled J and QR
+  bool in_use = false;
+};
+
+// The thread's PathBuffers, or a set of its own when they are in use (a path inside a path's
+// callback).
+class PathBufferLease {
+ public:
+  PathBufferLease() {
+    thread_local PathBuffers shared;
+    if (shared.in_use) {
+      own_ = std::make_unique<PathBuffers>();
+      buffers_ = own_.get();
+    } else {
+      buffers_ = &shared;
+    }
+    buffers_->in_use = true;
+  }
+  ~PathBufferLease() { buffers_->in_use = false; }
+  PathBufferLease(const PathBufferLease&) = delete;
+  PathBufferLease& operator=(const PathBufferLease&) = delete;
+  PathBuffers& operator*() const { return *buffers_; }
+
+ private:
+  std::unique_ptr<PathBuffers> own_;
+  PathBuffers* buffers_ = nullptr;
+};
+
 // The blocks with their Fk stacked once as [F_b1 … F_bK] (N × N·K; as N² × K its column k
-// is vec(F_bk)), so that F_b(y) = F_b0 + mat(stack·y) is one matrix-vector product.
+// is vec(F_bk)), so that F_b(y) = F_b0 + mat(stack·y) is one matrix-vector product. The
+// work buffers, one per block, are the lease's (their sizes do not change from one Newton
+// step to the next).
 struct Prepared {
   const LmiProblem& p;
-  std::vector<MatrixXd> stack;
-  // Work buffers of Barrier, Derivatives and ExactLineStep, one per block, reused along the
-  // path (their sizes do not change from one Newton step to the next).
-  mutable std::vector<MatrixXd> F, work, Zh, G, X;
-  mutable std::vector<MatrixXd> root_X, root_W;  // HessianRoot's per-block n × nK work
+  std::vector<MatrixXd>& stack;
+  std::vector<MatrixXd>&F, &work, &Zh, &G, &X;
+  std::vector<MatrixXd>&root_X, &root_W;
+  std::vector<std::vector<Eigen::Index>>& support;
+  std::vector<MatrixXd>&support_stack, &support_H;
+  std::vector<VectorXd>& support_g;
+  std::vector<FlatTerms>& flat;
+  std::vector<MatrixXd>& Gt;
+  VectorXd& row;
   // F[b] of every low-rank block holds the Cholesky factor (lower triangle) of F_b(factored_at)
   // when `factored`: the line search's check of y + sΔ factors the point the next Newton step
   // starts from, which then reuses it.
-  mutable VectorXd factored_at;
+  VectorXd& factored_at;
   mutable bool factored = false;
-  mutable std::vector<VectorXd> diag, sub;
-  mutable std::vector<Eigen::Tridiagonalization<MatrixXd>> tridiag;
-  explicit Prepared(const LmiProblem& problem) : p(problem) {
-    for (const AffineLmiBlock& b : p.blocks) {
-      const Eigen::Index n = b.F0.rows();
-      MatrixXd m(n, n * static_cast<Eigen::Index>(b.Fk.size()));
-      for (std::size_t k = 0; k < b.Fk.size(); ++k)
-        m.middleCols(static_cast<Eigen::Index>(k) * n, n) = b.Fk[k];
-      stack.push_back(std::move(m));
-      tridiag.emplace_back(n > 2 ? n : 3);
+  std::vector<VectorXd>&diag, &sub;
+  std::vector<Eigen::Tridiagonalization<MatrixXd>>& tridiag;
+  Prepared(const LmiProblem& problem, PathBuffers& b)
+      : p(problem),
+        stack(b.stack),
+        F(b.F),
+        work(b.work),
+        Zh(b.Zh),
+        G(b.G),
+        X(b.X),
+        root_X(b.root_X),
+        root_W(b.root_W),
+        support(b.support),
+        support_stack(b.support_stack),
+        support_H(b.support_H),
+        support_g(b.support_g),
+        flat(b.flat),
+        Gt(b.Gt),
+        row(b.row),
+        factored_at(b.factored_at),
+        diag(b.diag),
+        sub(b.sub),
+        tridiag(b.tridiag) {
+    const std::size_t blocks = p.blocks.size();
+    for (auto* v : {&stack, &F, &work, &Zh, &G, &X, &support_stack, &support_H}) v->resize(blocks);
+    support.resize(blocks);
+    support_g.resize(blocks);
+    flat.resize(blocks);
+    Gt.resize(blocks);
+    diag.resize(blocks);
+    sub.resize(blocks);
+    if (tridiag.size() != blocks) tridiag.assign(blocks, Eigen::Tridiagonalization<MatrixXd>());
+    for (std::size_t i = 0; i < blocks; ++i) {
+      const AffineLmiBlock& blk = p.blocks[i];
+      const Eigen::Index n = blk.F0.rows();
+      MatrixXd& m = stack[i];
+      m.resize(n, n * static_cast<Eigen::Index>(blk.Fk.size()));
+      for (std::size_t k = 0; k < blk.Fk.size(); ++k)
+        m.middleCols(static_cast<Eigen::Index>(k) * n, n) = blk.Fk[k];
+      const Eigen::Index K = static_cast<Eigen::Index>(blk.Fk.size());
+      const bool low_rank = static_cast<Eigen::Index>(blk.terms.size()) == K;
+      std::vector<Eigen::Index>& s = support[i];
+      s.clear();
+      for (Eigen::Index k = 0; k < K; ++k)
+        if (low_rank ? !blk.terms[static_cast<std::size_t>(k)].empty()
+                     : !blk.Fk[static_cast<std::size_t>(k)].isZero(0.0))
+          s.push_back(k);
+      if (low_rank) {
+        FlatTerms& f = flat[i];
+        for (auto* v : {&f.x, &f.y, &f.owner, &f.begin}) v->clear();
+        f.coef.clear();
+        for (std::size_t a = 0; a < s.size(); ++a) {
+          f.begin.push_back(static_cast<int>(f.x.size()));
+          for (const LowRankTerm& t : blk.terms[static_cast<std::size_t>(s[a])]) {
+            f.x.push_back(t.x);
+            f.y.push_back(t.y);
+            f.coef.push_back(t.coef);
+            f.owner.push_back(static_cast<int>(a));
+          }
+        }
+        f.begin.push_back(static_cast<int>(f.x.size()));
+      }
+      if (!low_rank && static_cast<Eigen::Index>(s.size()) < K) {
+        MatrixXd& c = support_stack[i];
+        c.resize(n, n * static_cast<Eigen::Index>(s.size()));
+        for (std::size_t a = 0; a < s.size(); ++a)
+          c.middleCols(static_cast<Eigen::Index>(a) * n, n) =
+              blk.Fk[static_cast<std::size_t>(s[a])];
+      }
     }
-    for (auto* v : {&F, &work, &Zh, &G, &X}) v->resize(p.blocks.size());
-    diag.resize(p.blocks.size());
-    sub.resize(p.blocks.size());
   }
 };
 
@@ -124,10 +246,29 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
     const AffineLmiBlock& b = p.blocks[bi];
     MatrixXd &F = q.F[bi], &work = q.work[bi], &Zh = q.Zh[bi], &G = q.G[bi];
+    const std::vector<Eigen::Index>& support = q.support[bi];
+    const Eigen::Index S = static_cast<Eigen::Index>(support.size());
     if (static_cast<Eigen::Index>(b.terms.size()) != K) {
       Assemble(q, bi, y, F);
-      if (!AddLogDetDerivatives(F, q.stack[bi], -1.0, 1.0, g, H, work, nullptr, &factors[bi]))
+      if (S == K) {
+        if (!AddLogDetDerivatives(F, q.stack[bi], -1.0, 1.0, g, H, work, nullptr, &factors[bi]))
+          return false;
+        continue;
+      }
+      // Only the variables that enter the block (a bound ρ > ρ_min enters through one of
+      // 250): its derivatives over those, scattered (the others' are exact zeros).
+      VectorXd& gs = q.support_g[bi];
+      MatrixXd& Hs = q.support_H[bi];
+      gs.setZero(S);
+      Hs.setZero(S, S);
+      if (!AddLogDetDerivatives(F, q.support_stack[bi], -1.0, 1.0, gs, Hs, work, nullptr,
+                                &factors[bi]))
         return false;
+      for (Eigen::Index a = 0; a < S; ++a) {
+        const Eigen::Index k = support[static_cast<std::size_t>(a)];
+        g[k] += gs[a];
+        for (Eigen::Index c = 0; c < S; ++c) H(support[static_cast<std::size_t>(c)], k) += Hs(c, a);
+      }
       continue;
     }
     if (!reuse) {  // else F holds the factor at y already (Barrier's)
@@ -140,18 +281,37 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
       Zh = b.Z;
       L.solveInPlace(Zh);
       G.noalias() = Zh.transpose().lazyProduct(Zh);
-      for (Eigen::Index k = 0; k < K; ++k) {
-        const auto& tk = b.terms[static_cast<std::size_t>(k)];
+      // Over the variables with terms alone (a P ≻ 0 block's: 78 or 171 of 250), in the
+      // same order: the others add exact zeros. Row k's sums over every later term at once
+      // (one loop over the flat terms, Gt's columns contiguous), each sum in the order of a
+      // term-by-term double loop.
+      const FlatTerms& f = q.flat[bi];
+      MatrixXd& Gt = q.Gt[bi];
+      Gt = G.transpose();
+      VectorXd& row = q.row;
+      row.resize(S);
+      const int T = f.begin.back();
+      for (Eigen::Index ka = 0; ka < S; ++ka) {
+        const Eigen::Index k = support[static_cast<std::size_t>(ka)];
+        const int a0 = f.begin[static_cast<std::size_t>(ka)];
+        const int a1 = f.begin[static_cast<std::size_t>(ka) + 1];
         double tr = 0.0;
-        for (const LowRankTerm& a : tk) tr += 2.0 * a.coef * G(a.x, a.y);
+        for (int a = a0; a < a1; ++a) tr += 2.0 * f.coef[a] * G(f.x[a], f.y[a]);
         g[k] -= tr;
-        for (Eigen::Index l = k; l < K; ++l) {
-          double v = 0.0;
-          for (const LowRankTerm& a : tk)
-            for (const LowRankTerm& c : b.terms[static_cast<std::size_t>(l)])
-              v += 2.0 * a.coef * c.coef * (G(a.x, c.x) * G(a.y, c.y) + G(a.x, c.y) * G(a.y, c.x));
-          H(k, l) += v;
-          if (l != k) H(l, k) += v;
+        row.segment(ka, S - ka).setZero();
+        for (int a = a0; a < a1; ++a) {
+          const double* gx = Gt.col(f.x[a]).data();  // gx[i] = G(x_a, i)
+          const double* gy = Gt.col(f.y[a]).data();
+          const double ca = 2.0 * f.coef[a];
+          for (int c = a0; c < T; ++c) {
+            const int cx = f.x[c], cy = f.y[c];
+            row[f.owner[c]] += ca * f.coef[c] * (gx[cx] * gy[cy] + gx[cy] * gy[cx]);
+          }
+        }
+        for (Eigen::Index la = ka; la < S; ++la) {
+          const Eigen::Index l = support[static_cast<std::size_t>(la)];
+          H(k, l) += row[la];
+          if (l != k) H(l, k) += row[la];
         }
       }
     }
@@ -316,15 +476,19 @@ double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, in
                   int& steps, bool& converged, Stop stop, double centering_decrement = 1e-9,
                   bool exact_line_search = false) {
   const double total = TotalSize(p);
-  const Prepared q(p);
+  const PathBufferLease lease;
+  PathBuffers& buffers = *lease;
+  const Prepared q(p, buffers);
   converged = false;
-  VectorXd g;
-  MatrixXd H;
-  std::vector<MatrixXd> factors;
-  NewtonSystemWorkspace ldlt;  // the Newton systems' factorizations, reused
-  VectorXd root_g;             // the square-root route's gradient, J and QR, reused
-  MatrixXd root_J;
-  NewtonRootWorkspace root_work;
+  VectorXd& g = buffers.g;
+  MatrixXd& H = buffers.H;
+  std::vector<MatrixXd>& factors = buffers.factors;
+  NewtonSystemWorkspace& ldlt = buffers.newton;
+  ldlt.cholesky_only = false;
+  VectorXd& root_g = buffers.root_g;  // the square-root route's gradient, J and QR
+  MatrixXd& root_J = buffers.root_J;
+  NewtonRootWorkspace& root_work = buffers.root;
+  root_work.factored = false;  // no preconditioner from an earlier path
   // φ(x) = −(t cᵀx + barrier(x)) at the current t, wrapped once (not per Newton step).
   const std::function<std::optional<double>(const VectorXd&)> phi =
       [&](const VectorXd& x) -> std::optional<double> {

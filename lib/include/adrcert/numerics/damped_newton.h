@@ -95,7 +95,8 @@ NewtonDirection SolveRegularizedNewtonSystem(const Eigen::VectorXd& g, const Eig
 struct NewtonRootWorkspace {
   Eigen::MatrixXd scaled;
   Eigen::HouseholderQR<Eigen::MatrixXd> qr;
-  Eigen::VectorXd d;  ///< the column scaling of the factored J
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> pivoted;  ///< where qr's R is not clearly regular
+  Eigen::VectorXd d;                                    ///< the column scaling of the factored J
   bool factored = false;
   Eigen::VectorXd r, z, p, x, Jp;  ///< the conjugate gradients' vectors
 };
