@@ -210,6 +210,22 @@ TEST(LmiBarrier, TheLowRankLyapunovFormMatchesTheDenseOneAndTheLyapunovBound) {
   }
 }
 
+// LyapunovBasisTerm is −(BA + AᵀB) for B = e_ie_jᵀ + e_je_iᵀ (e_ie_iᵀ on the diagonal) to the
+// last bit: the two products' entries are single terms, A's entries themselves.
+TEST(LmiBarrier, TheLyapunovBasisTermIsTheProductForm) {
+  std::mt19937 rng(3);
+  MatrixXd A(5, 5);
+  for (Eigen::Index k = 0; k < A.size(); ++k) A.data()[k] = testing::Uniform(rng, -3, 3);
+  for (int i = 0; i < 5; ++i)
+    for (int j = i; j < 5; ++j) {
+      MatrixXd B = MatrixXd::Zero(5, 5);
+      B(i, j) = B(j, i) = 1.0;
+      const MatrixXd F = internal::LyapunovBasisTerm(A, i, j);
+      EXPECT_TRUE(F == -(B * A + A.transpose() * B)) << i << " " << j;
+      EXPECT_TRUE(F == F.transpose()) << i << " " << j;
+    }
+}
+
 // The path buffers a thread keeps between SDPs carry nothing from one to the next: an SDP
 // solved again after one of other sizes takes the same steps to the same point, bit for bit,
 // and so does one whose callback solves another SDP on the same thread (which then gets

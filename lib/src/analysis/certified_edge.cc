@@ -132,11 +132,8 @@ CertifiedEdge FullEdge(const Plant& plant, const ScaledGains& gains, double omeg
     J *= gamma_u;
     main.F0 = -(J * A + A.transpose() * J);
     main.Fk.resize(m + 1);
-    for (int k = 0; k < m; ++k) {
-      MatrixXd B = MatrixXd::Zero(N, N);
-      B(vars[k].first, vars[k].second) = B(vars[k].second, vars[k].first) = 1.0;
-      main.Fk[k] = -(B * A + A.transpose() * B);
-    }
+    for (int k = 0; k < m; ++k)
+      main.Fk[k] = internal::LyapunovBasisTerm(A, vars[k].first, vars[k].second);
     main.Fk[m] = (2.0 * gamma_u / omega0) * Et.asDiagonal();
     // F − ε·Diag(F) ≻ 0 (affine too) is λ_min(D F D) > ε for D = Diag(F)^-½: the scale-free
     // test of CheckPositiveDefinite, which diagonal congruences leave unchanged. ε = 3× its

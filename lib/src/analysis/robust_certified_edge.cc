@@ -233,11 +233,8 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
       MatrixXd J = MatrixXd::Zero(kN, kN);
       J(kU, kU) = 1.0;
       b.F0 = with_margin(-(J * A + A.transpose() * J));
-      for (const auto& [i, j] : vars) {
-        MatrixXd B = MatrixXd::Zero(kN, kN);
-        B(i, j) = B(j, i) = 1.0;
-        b.Fk.push_back(with_margin(-(B * A + A.transpose() * B)));
-      }
+      for (const auto& [i, j] : vars)
+        b.Fk.push_back(with_margin(internal::LyapunovBasisTerm(A, i, j)));
       MatrixXd L = MatrixXd::Zero(kN, kN);
       L(kU, kU) = 2.0 * tau / omega0;  // 2ρ(τ/ω0)·d·E (d = 1; E and C commute)
       b.Fk.push_back(with_margin(L));

@@ -20,6 +20,25 @@ using Eigen::VectorXd;
 
 namespace {
 
+// The lower triangle of (X + Xᵀ)/2, column after column (entry (i, j), i ≥ j): F_b(y) is
+// symmetric, so its assembly needs these N(N + 1)/2 of its N² entries. For an exactly
+// symmetric X (every block here) the entries are X's own.
+void LowerTriangle(const MatrixXd& X, VectorXd& v) {
+  const Eigen::Index n = X.rows();
+  v.resize(n * (n + 1) / 2);
+  Eigen::Index r = 0;
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = j; i < n; ++i) v[r++] = 0.5 * (X(i, j) + X(j, i));
+}
+
+// X ← the symmetric matrix whose lower triangle is v (LowerTriangle's order).
+void FromLowerTriangle(const VectorXd& v, Eigen::Index n, MatrixXd& X) {
+  X.resize(n, n);
+  Eigen::Index r = 0;
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = j; i < n; ++i) X(i, j) = X(j, i) = v[r++];
+}
+
 // A low-rank block's terms in one array, variable after variable in its support's order:
 // the terms of support[a] are begin[a] … begin[a + 1] − 1, and owner[c] is the support position
 // of term c's variable (the Hessian's inner loop then runs over one array).
@@ -35,6 +54,8 @@ struct FlatTerms {
 // ~20 % of its time on the development VM (~2800 page faults).
 struct PathBuffers {
   std::vector<MatrixXd> stack, F, work, Zh, G, X;
+  std::vector<MatrixXd> half;            // the stacked lower triangles (LowerStack)
+  std::vector<VectorXd> f0_half, lower;  // F_b0's lower triangle; an assembled one
   std::vector<MatrixXd> root_X, root_W;  // HessianRoot's per-block n × nK work
   // Per block, the variables that enter it (nonzero F_bk; low-rank blocks: with terms), and
   // for a dense block that not all variables enter, its stack of those F_bk alone with the
@@ -85,7 +106,9 @@ class PathBufferLease {
 // step to the next).
 struct Prepared {
   const LmiProblem& p;
-  std::vector<MatrixXd>& stack;
+  std::vector<MatrixXd>& stack;  // dense blocks only (their derivatives')
+  std::vector<MatrixXd>& half;
+  std::vector<VectorXd>&f0_half, &lower;
   std::vector<MatrixXd>&F, &work, &Zh, &G, &X;
   std::vector<MatrixXd>&root_X, &root_W;
   std::vector<std::vector<Eigen::Index>>& support;
@@ -104,6 +127,9 @@ struct Prepared {
   Prepared(const LmiProblem& problem, PathBuffers& b)
       : p(problem),
         stack(b.stack),
+        half(b.half),
+        f0_half(b.f0_half),
+        lower(b.lower),
         F(b.F),
         work(b.work),
         Zh(b.Zh),
@@ -123,7 +149,10 @@ struct Prepared {
         sub(b.sub),
         tridiag(b.tridiag) {
     const std::size_t blocks = p.blocks.size();
-    for (auto* v : {&stack, &F, &work, &Zh, &G, &X, &support_stack, &support_H}) v->resize(blocks);
+    for (auto* v : {&stack, &half, &F, &work, &Zh, &G, &X, &support_stack, &support_H})
+      v->resize(blocks);
+    f0_half.resize(blocks);
+    lower.resize(blocks);
     support.resize(blocks);
     support_g.resize(blocks);
     flat.resize(blocks);
@@ -134,12 +163,24 @@ struct Prepared {
     for (std::size_t i = 0; i < blocks; ++i) {
       const AffineLmiBlock& blk = p.blocks[i];
       const Eigen::Index n = blk.F0.rows();
-      MatrixXd& m = stack[i];
-      m.resize(n, n * static_cast<Eigen::Index>(blk.Fk.size()));
-      for (std::size_t k = 0; k < blk.Fk.size(); ++k)
-        m.middleCols(static_cast<Eigen::Index>(k) * n, n) = blk.Fk[k];
       const Eigen::Index K = static_cast<Eigen::Index>(blk.Fk.size());
       const bool low_rank = static_cast<Eigen::Index>(blk.terms.size()) == K;
+      LowerTriangle(blk.F0, f0_half[i]);
+      MatrixXd& h = half[i];
+      h.resize(n * (n + 1) / 2, K);
+      for (Eigen::Index k = 0; k < K; ++k) {
+        VectorXd& col = lower[i];
+        LowerTriangle(blk.Fk[static_cast<std::size_t>(k)], col);
+        h.col(k) = col;
+      }
+      MatrixXd& m = stack[i];
+      if (low_rank) {
+        m.resize(0, 0);
+      } else {
+        m.resize(n, n * K);
+        for (std::size_t k = 0; k < blk.Fk.size(); ++k)
+          m.middleCols(static_cast<Eigen::Index>(k) * n, n) = blk.Fk[k];
+      }
       std::vector<Eigen::Index>& s = support[i];
       s.clear();
       for (Eigen::Index k = 0; k < K; ++k)
@@ -186,12 +227,14 @@ MatrixXd Assemble(const AffineLmiBlock& b, const VectorXd& y) {
   return 0.5 * (F + F.transpose());
 }
 
-// F_b(y) (its lower triangle is what the Cholesky factorizations read).
+// F_b(y) (its lower triangle is what the Cholesky factorizations read), from the stacked
+// lower triangles: half the entries of the N² × K stack's product (at n = 6 that stack is
+// 2.6 MB, streamed for every point the line search tries).
 void Assemble(const Prepared& q, std::size_t b, const VectorXd& y, MatrixXd& F) {
-  F = q.p.blocks[b].F0;
-  const Eigen::Index n = F.rows();
-  F.reshaped().noalias() += q.stack[b].reshaped(n * n, y.size()) * y;
-  SymmetrizeInPlace(F);
+  VectorXd& v = q.lower[b];
+  v = q.f0_half[b];
+  v.noalias() += q.half[b] * y;
+  FromLowerTriangle(v, q.p.blocks[b].F0.rows(), F);
 }
 
 // −Σ log det F_b(y), empty outside the domain.
@@ -403,8 +446,9 @@ bool ExactLineStep(const Prepared& q, const std::vector<MatrixXd>& factors, doub
     MatrixXd& X = q.X[bi];
     const Eigen::Index n = p.blocks[bi].F0.rows();
     const auto L = factors[bi].triangularView<Eigen::Lower>();  // F_b(y) = LLᵀ
-    X.resize(n, n);
-    X.reshaped().noalias() = q.stack[bi].reshaped(n * n, d.size()) * d;  // ΔF_b
+    VectorXd& v = q.lower[bi];
+    v.noalias() = q.half[bi] * d;
+    FromLowerTriangle(v, n, X);  // ΔF_b
     L.solveInPlace(X);
     X.transposeInPlace();
     L.solveInPlace(X);  // L⁻¹ΔF_bL⁻ᵀ (symmetric up to round-off)
@@ -600,6 +644,13 @@ bool AddTridiagonalLogDet(const VectorXd& a, const VectorXd& b, double s, double
     d1 = a[k + 1] - v1;
     d2 = -v2;
   }
+}
+
+MatrixXd LyapunovBasisTerm(const MatrixXd& A, int i, int j) {
+  MatrixXd BA = MatrixXd::Zero(A.rows(), A.cols());
+  BA.row(i) = A.row(j);
+  BA.row(j) = A.row(i);
+  return -(BA + BA.transpose());
 }
 
 void SetLyapunovTerms(const MatrixXd& A, const std::vector<std::pair<int, int>>& entries,

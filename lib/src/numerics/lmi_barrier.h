@@ -32,6 +32,11 @@ struct AffineLmiBlock {
   std::vector<std::vector<LowRankTerm>> terms;
 };
 
+/// −(BA + AᵀB) for the symmetric basis matrix B = e_ie_jᵀ + e_je_iᵀ (e_ie_iᵀ for i = j): the
+/// Lyapunov block's F_k for entry (i, j) of P. BA has A's row j in row i and its row i in row
+/// j, and AᵀB = (BA)ᵀ: the products' exact entries, without two N³ products per variable.
+Eigen::MatrixXd LyapunovBasisTerm(const Eigen::MatrixXd& A, int i, int j);
+
 /// The low-rank form of a Lyapunov-type block F(P) = −(PA + AᵀP), with the margin of
 /// F − ε·Diag(F) (ε = eps): variable k < entries.size() is the symmetric entry (i, j) of P.
 /// With Z = [I, Aᵀ] (columns e_l, a_l = Aᵀe_l) that entry gives −(e_i a_jᵀ + a_j e_iᵀ)
