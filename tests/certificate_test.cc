@@ -237,7 +237,7 @@ TEST(DampedNewton, TheSquareRootRoutePreconditionsWithTheLastFactor) {
   // H₀ = J₀ᵀJ₀ factored by QR (K = 120, columns over six decades); then J₁ = (I + E)J₀ with
   // ‖E‖ ~ 1e-2, a Hessian within a few per cent of H₀ (what a Newton step inside the Dikin
   // ellipsoid of a self-concordant barrier gives): the conjugate gradients preconditioned
-  // with H₀'s factor give the fresh QR's step of J₁ to the CG tolerance and keep H₀'s factor
+  // with H₀'s factor give the fresh QR's step of J₁ to their forcing η and keep H₀'s factor
   // (its scaling D₀ is still the workspace's). An unrelated J₂ (another random matrix): the
   // CG either converges or gives way to a QR of J₂, and the step is J₂'s either way.
   std::mt19937 rng(65);
@@ -258,18 +258,27 @@ TEST(DampedNewton, TheSquareRootRoutePreconditionsWithTheLastFactor) {
   const NewtonDirection fresh = SolveNewtonSystemFromRoot(g, J1);
   ASSERT_TRUE(cg.solved && fresh.solved);
   EXPECT_EQ(rw.d, d0);  // no new QR: the CG answered
+  // The inexact step's error in the H₁ norm is below √c·η·λ₀ (c ≈ (1 + ‖E‖)²/(1 − ‖E‖)²,
+  // λ₀ ≈ λ, η ≤ kRootCgForcing), and by Galerkin orthogonality CG's λ² = gᵀx falls short of
+  // gᵀH⁻¹g by exactly that error squared.
   const MatrixXd H1 = J1.transpose() * J1;
   const double err = std::sqrt((cg.step - fresh.step).dot(H1 * (cg.step - fresh.step)));
-  EXPECT_LT(err, 1e-6 * std::sqrt(fresh.decrement));  // in the H₁ norm: λ-relative
-  EXPECT_NEAR(cg.decrement, fresh.decrement, 1e-10 * fresh.decrement);
+  EXPECT_LT(err, 1.2 * kRootCgForcing * std::sqrt(fresh.decrement));
+  EXPECT_NEAR(fresh.decrement - cg.decrement, err * err,
+              1e-3 * err * err + 1e-12 * fresh.decrement);
   const MatrixXd J2 = RandomRoot(rng, 300, K);
   const NewtonDirection far = SolveNewtonSystemFromRoot(g, J2, 1.0, &rw);
   const NewtonDirection far_fresh = SolveNewtonSystemFromRoot(g, J2);
   ASSERT_TRUE(far.solved && far_fresh.solved);
   const MatrixXd H2 = J2.transpose() * J2;
   const double err2 = std::sqrt((far.step - far_fresh.step).dot(H2 * (far.step - far_fresh.step)));
-  EXPECT_LT(err2, 1e-6 * std::sqrt(far_fresh.decrement));
-  EXPECT_NEAR(far.decrement, far_fresh.decrement, 1e-10 * far_fresh.decrement);
+  if (rw.d != d0) {  // a new QR: the exact step
+    EXPECT_LT(err2, 1e-6 * std::sqrt(far_fresh.decrement));
+    EXPECT_NEAR(far.decrement, far_fresh.decrement, 1e-10 * far_fresh.decrement);
+  } else {  // CG with an unrelated preconditioner converged: still a Galerkin step
+    EXPECT_NEAR(far_fresh.decrement - far.decrement, err2 * err2,
+                1e-3 * err2 * err2 + 1e-12 * far_fresh.decrement);
+  }
 }
 
 TEST(DampedNewton, TheRegularizedDirectionBoundsTheDecrementFromBelow) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -40,7 +41,8 @@ NewtonDirection ScaledCholeskyDirection(const Eigen::VectorXd& g, const Eigen::M
 
 // SolveNewtonSystemFromRoot's conjugate gradients on H Δ = g, H = JᵀJ, preconditioned with
 // the workspace's factor: M = D₀⁻¹RᵀRD₀⁻¹ (M⁻¹v = D₀R⁻¹R⁻ᵀD₀v). ρ = rᵀM⁻¹r; ρ at x = 0 is
-// gᵀM⁻¹g, λ² with H₀ for H. Not solved where they do not converge.
+// gᵀM⁻¹g, λ₀² (λ² with H₀ for H); converged at ρ ≤ η²ρ₀ (the header's forcing η). Not solved
+// where they do not converge.
 NewtonDirection PreconditionedRootSolve(const Eigen::VectorXd& g, const Eigen::MatrixXd& J,
                                         double scale, NewtonRootWorkspace& w) {
   NewtonDirection out;
@@ -58,6 +60,10 @@ NewtonDirection PreconditionedRootSolve(const Eigen::VectorXd& g, const Eigen::M
   w.p = w.z;
   double rho = w.r.dot(w.z);
   const double rho0 = rho;
+  const double eta =
+      K >= kBlockedCholeskyMinSize
+          ? std::max(kRootCgTolerance, kRootCgForcing * std::min(1.0, std::sqrt(rho0)))
+          : kRootCgTolerance;
   bool converged = !(rho0 > 0.0);  // g = 0: Δ = 0
   for (int it = 0; it < kRootCgMaxIterations && !converged && std::isfinite(rho); ++it) {
     w.Jp.noalias() = J * w.p;
@@ -68,7 +74,7 @@ NewtonDirection PreconditionedRootSolve(const Eigen::VectorXd& g, const Eigen::M
     w.r.noalias() -= alpha * (J.transpose() * w.Jp);
     precondition(w.r, w.z);
     const double rho_next = w.r.dot(w.z);
-    converged = rho_next <= kRootCgTolerance * kRootCgTolerance * rho0;
+    converged = rho_next <= eta * eta * rho0;
     w.p = w.z + (rho_next / rho) * w.p;
     rho = rho_next;
   }

@@ -106,9 +106,17 @@ struct NewtonRootWorkspace {
 /// H₀ = D₀⁻¹RᵀRD₀⁻¹, with the products Hv = Jᵀ(Jv) (so vᵀHv = ‖Jv‖² ≥ 0 whatever the
 /// condition): for a self-concordant barrier, a point within the Dikin ellipsoid of the last
 /// one has (1 − λ)²H₀ ⪯ H ⪯ (1 − λ)⁻²H₀, and the iteration needs a few steps instead of a new
-/// QR. Converged when the preconditioned residual is below kRootCgTolerance of g's (both in
-/// the H₀⁻¹ norm) within kRootCgMaxIterations; else the QR of J D, which the workspace then
-/// keeps.
+/// QR. Converged when the preconditioned residual is below η of g's (both in the H₀⁻¹ norm)
+/// within kRootCgMaxIterations; else the QR of J D, which the workspace then keeps. With
+/// K ≥ kBlockedCholeskyMinSize unknowns, where a QR costs dozens of CG iterations, the step
+/// is an inexact Newton step (Dembo, Eisenstat and Steihaug, SIAM J. Numer. Anal. 19, 1982):
+/// η = kRootCgForcing·min(1, λ₀) with λ₀² = gᵀH₀⁻¹g (the decrement with H₀), never below
+/// kRootCgTolerance. With H⁻¹ ⪯ c·H₀⁻¹ the step's error is then at most √c·η·λ₀ in the H
+/// norm, and the returned λ² (CG's gᵀx, which only grows towards gᵀH⁻¹g) is low by exactly
+/// that error squared (Galerkin orthogonality): far from the centre a direction good to 1e-3,
+/// near it an error O(λ²) that keeps Newton's quadratic convergence, and a relative error
+/// ≤ c·1e-6 in the λ² the centering tests read. Smaller systems: η = kRootCgTolerance.
+inline constexpr double kRootCgForcing = 1e-3;
 inline constexpr double kRootCgTolerance = 1e-7;
 inline constexpr int kRootCgMaxIterations = 40;
 NewtonDirection SolveNewtonSystemFromRoot(const Eigen::VectorXd& g, const Eigen::MatrixXd& J,
