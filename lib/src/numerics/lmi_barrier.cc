@@ -51,7 +51,9 @@ struct FlatTerms {
 // HessianRoot and ExactLineStep, and the Newton systems'. Kept per thread from one path to
 // the next (PathFollow leases them): an SDP's sizes repeat along a scan, a region's rows or
 // a sweep, and a 250-variable path (n = 6) allocated ~11 MB afresh, whose first touches were
-// ~20 % of its time on the development VM (~2800 page faults).
+// ~20 % of its time on the development VM (~2800 page faults). The price: a thread keeps the
+// buffers, each at the size the last SDP to use it gave it (~11 MB after an n = 6 SDP),
+// until it exits.
 struct PathBuffers {
   std::vector<MatrixXd> stack, F, work, Zh, G, X;
   std::vector<MatrixXd> half;            // the stacked lower triangles (LowerStack)
