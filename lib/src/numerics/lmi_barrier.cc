@@ -56,7 +56,7 @@ struct FlatTerms {
 // until it exits.
 struct PathBuffers {
   std::vector<MatrixXd> stack, F, work, Zh, G, X;
-  std::vector<MatrixXd> half;            // the stacked lower triangles (LowerStack)
+  std::vector<MatrixXd> half;            // per block, column k F_bk's LowerTriangle
   std::vector<VectorXd> f0_half, lower;  // F_b0's lower triangle; an assembled one
   std::vector<MatrixXd> root_X, root_W;  // HessianRoot's per-block n × nK work
   // Per block, the variables that enter it (nonzero F_bk; low-rank blocks: with terms), and
@@ -102,8 +102,9 @@ class PathBufferLease {
   PathBuffers* buffers_ = nullptr;
 };
 
-// The blocks with their Fk stacked once as [F_b1 … F_bK] (N × N·K; as N² × K its column k
-// is vec(F_bk)), so that F_b(y) = F_b0 + mat(stack·y) is one matrix-vector product. The
+// The blocks with their Fk stacked once as lower triangles (`half`: N(N + 1)/2 × K, column
+// k F_bk's LowerTriangle), so that F_b(y)'s lower triangle F_b0 + half·y is one matrix-vector
+// product; a dense block also as [F_b1 … F_bK] (`stack`: N × N·K) for its derivatives. The
 // work buffers, one per block, are the lease's (their sizes do not change from one Newton
 // step to the next).
 struct Prepared {
