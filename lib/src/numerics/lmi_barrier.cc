@@ -109,74 +109,39 @@ class PathBufferLease {
 // step to the next).
 struct Prepared {
   const LmiProblem& p;
-  std::vector<MatrixXd>& stack;  // dense blocks only (their derivatives')
-  std::vector<MatrixXd>& half;
-  std::vector<VectorXd>&f0_half, &lower;
-  std::vector<MatrixXd>&F, &work, &Zh, &G, &X;
-  std::vector<MatrixXd>&root_X, &root_W;
-  std::vector<std::vector<Eigen::Index>>& support;
-  std::vector<MatrixXd>&support_stack, &support_H;
-  std::vector<VectorXd>& support_g;
-  std::vector<FlatTerms>& flat;
-  std::vector<MatrixXd>& Gt;
-  VectorXd& row;
-  // F[b] of every low-rank block holds the Cholesky factor (lower triangle) of F_b(factored_at)
-  // when `factored`: the line search's check of y + sΔ factors the point the next Newton step
-  // starts from, which then reuses it.
-  VectorXd& factored_at;
+  PathBuffers& b;  // `stack`: dense blocks only (their derivatives')
+  // b.F[i] of every low-rank block holds the Cholesky factor (lower triangle) of
+  // F_b(b.factored_at) when `factored`: the line search's check of y + sΔ factors the point
+  // the next Newton step starts from, which then reuses it.
   mutable bool factored = false;
-  std::vector<VectorXd>&diag, &sub;
-  std::vector<Eigen::Tridiagonalization<MatrixXd>>& tridiag;
-  Prepared(const LmiProblem& problem, PathBuffers& b)
-      : p(problem),
-        stack(b.stack),
-        half(b.half),
-        f0_half(b.f0_half),
-        lower(b.lower),
-        F(b.F),
-        work(b.work),
-        Zh(b.Zh),
-        G(b.G),
-        X(b.X),
-        root_X(b.root_X),
-        root_W(b.root_W),
-        support(b.support),
-        support_stack(b.support_stack),
-        support_H(b.support_H),
-        support_g(b.support_g),
-        flat(b.flat),
-        Gt(b.Gt),
-        row(b.row),
-        factored_at(b.factored_at),
-        diag(b.diag),
-        sub(b.sub),
-        tridiag(b.tridiag) {
+  Prepared(const LmiProblem& problem, PathBuffers& buffers) : p(problem), b(buffers) {
     const std::size_t blocks = p.blocks.size();
-    for (auto* v : {&stack, &half, &F, &work, &Zh, &G, &X, &support_stack, &support_H})
+    for (auto* v :
+         {&b.stack, &b.half, &b.F, &b.work, &b.Zh, &b.G, &b.X, &b.support_stack, &b.support_H})
       v->resize(blocks);
-    f0_half.resize(blocks);
-    lower.resize(blocks);
-    support.resize(blocks);
-    support_g.resize(blocks);
-    flat.resize(blocks);
-    Gt.resize(blocks);
-    diag.resize(blocks);
-    sub.resize(blocks);
-    if (tridiag.size() != blocks) tridiag.assign(blocks, Eigen::Tridiagonalization<MatrixXd>());
+    b.f0_half.resize(blocks);
+    b.lower.resize(blocks);
+    b.support.resize(blocks);
+    b.support_g.resize(blocks);
+    b.flat.resize(blocks);
+    b.Gt.resize(blocks);
+    b.diag.resize(blocks);
+    b.sub.resize(blocks);
+    if (b.tridiag.size() != blocks) b.tridiag.assign(blocks, Eigen::Tridiagonalization<MatrixXd>());
     for (std::size_t i = 0; i < blocks; ++i) {
       const AffineLmiBlock& blk = p.blocks[i];
       const Eigen::Index n = blk.F0.rows();
       const Eigen::Index K = static_cast<Eigen::Index>(blk.Fk.size());
       const bool low_rank = static_cast<Eigen::Index>(blk.terms.size()) == K;
-      LowerTriangle(blk.F0, f0_half[i]);
-      MatrixXd& h = half[i];
+      LowerTriangle(blk.F0, b.f0_half[i]);
+      MatrixXd& h = b.half[i];
       h.resize(n * (n + 1) / 2, K);
       for (Eigen::Index k = 0; k < K; ++k) {
-        VectorXd& col = lower[i];
+        VectorXd& col = b.lower[i];
         LowerTriangle(blk.Fk[static_cast<std::size_t>(k)], col);
         h.col(k) = col;
       }
-      MatrixXd& m = stack[i];
+      MatrixXd& m = b.stack[i];
       if (low_rank) {
         m.resize(0, 0);
       } else {
@@ -184,14 +149,14 @@ struct Prepared {
         for (std::size_t k = 0; k < blk.Fk.size(); ++k)
           m.middleCols(static_cast<Eigen::Index>(k) * n, n) = blk.Fk[k];
       }
-      std::vector<Eigen::Index>& s = support[i];
+      std::vector<Eigen::Index>& s = b.support[i];
       s.clear();
       for (Eigen::Index k = 0; k < K; ++k)
         if (low_rank ? !blk.terms[static_cast<std::size_t>(k)].empty()
                      : !blk.Fk[static_cast<std::size_t>(k)].isZero(0.0))
           s.push_back(k);
       if (low_rank) {
-        FlatTerms& f = flat[i];
+        FlatTerms& f = b.flat[i];
         for (auto* v : {&f.x, &f.y, &f.owner, &f.begin}) v->clear();
         f.coef.clear();
         for (std::size_t a = 0; a < s.size(); ++a) {
@@ -206,7 +171,7 @@ struct Prepared {
         f.begin.push_back(static_cast<int>(f.x.size()));
       }
       if (!low_rank && static_cast<Eigen::Index>(s.size()) < K) {
-        MatrixXd& c = support_stack[i];
+        MatrixXd& c = b.support_stack[i];
         c.resize(n, n * static_cast<Eigen::Index>(s.size()));
         for (std::size_t a = 0; a < s.size(); ++a)
           c.middleCols(static_cast<Eigen::Index>(a) * n, n) =
@@ -234,9 +199,9 @@ MatrixXd Assemble(const AffineLmiBlock& b, const VectorXd& y) {
 // lower triangles: half the entries of the N² × K stack's product (at n = 6 that stack is
 // 2.6 MB, streamed for every point the line search tries).
 void Assemble(const Prepared& q, std::size_t b, const VectorXd& y, MatrixXd& F) {
-  VectorXd& v = q.lower[b];
-  v = q.f0_half[b];
-  v.noalias() += q.half[b] * y;
+  VectorXd& v = q.b.lower[b];
+  v = q.b.f0_half[b];
+  v.noalias() += q.b.half[b] * y;
   FromLowerTriangle(v, q.p.blocks[b].F0.rows(), F);
 }
 
@@ -255,7 +220,7 @@ std::optional<double> Barrier(const Problem& p, const VectorXd& y) {
   for (std::size_t i = 0; i < blocks; ++i) {
     MatrixXd* F = &local;
     if constexpr (std::is_same_v<Problem, Prepared>) {
-      F = &p.F[i];
+      F = &p.b.F[i];
       Assemble(p, i, y, *F);
     } else {
       local = Assemble(p.blocks[i], y);
@@ -269,7 +234,7 @@ std::optional<double> Barrier(const Problem& p, const VectorXd& y) {
     }
   }
   if constexpr (std::is_same_v<Problem, Prepared>) {
-    p.factored_at = y;
+    p.b.factored_at = y;
     p.factored = true;
   }
   return sum;
@@ -286,28 +251,28 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
   g.setZero(K);
   H.setZero(K, K);
   factors.resize(p.blocks.size());
-  const bool reuse =
-      q.factored && q.factored_at.size() == y.size() && (q.factored_at.array() == y.array()).all();
+  const bool reuse = q.factored && q.b.factored_at.size() == y.size() &&
+                     (q.b.factored_at.array() == y.array()).all();
   q.factored = false;
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
     const AffineLmiBlock& b = p.blocks[bi];
-    MatrixXd &F = q.F[bi], &work = q.work[bi], &Zh = q.Zh[bi], &G = q.G[bi];
-    const std::vector<Eigen::Index>& support = q.support[bi];
+    MatrixXd &F = q.b.F[bi], &work = q.b.work[bi], &Zh = q.b.Zh[bi], &G = q.b.G[bi];
+    const std::vector<Eigen::Index>& support = q.b.support[bi];
     const Eigen::Index S = static_cast<Eigen::Index>(support.size());
     if (static_cast<Eigen::Index>(b.terms.size()) != K) {
       Assemble(q, bi, y, F);
       if (S == K) {
-        if (!AddLogDetDerivatives(F, q.stack[bi], -1.0, 1.0, g, H, work, nullptr, &factors[bi]))
+        if (!AddLogDetDerivatives(F, q.b.stack[bi], -1.0, 1.0, g, H, work, nullptr, &factors[bi]))
           return false;
         continue;
       }
       // Only the variables that enter the block (a bound ρ > ρ_min enters through one of
       // 250): its derivatives over those, scattered (the others' are exact zeros).
-      VectorXd& gs = q.support_g[bi];
-      MatrixXd& Hs = q.support_H[bi];
+      VectorXd& gs = q.b.support_g[bi];
+      MatrixXd& Hs = q.b.support_H[bi];
       gs.setZero(S);
       Hs.setZero(S, S);
-      if (!AddLogDetDerivatives(F, q.support_stack[bi], -1.0, 1.0, gs, Hs, work, nullptr,
+      if (!AddLogDetDerivatives(F, q.b.support_stack[bi], -1.0, 1.0, gs, Hs, work, nullptr,
                                 &factors[bi]))
         return false;
       for (Eigen::Index a = 0; a < S; ++a) {
@@ -331,10 +296,10 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
       // same order: the others add exact zeros. Row k's sums over every later term at once
       // (one loop over the flat terms, Gt's columns contiguous), each sum in the order of a
       // term-by-term double loop.
-      const FlatTerms& f = q.flat[bi];
-      MatrixXd& Gt = q.Gt[bi];
+      const FlatTerms& f = q.b.flat[bi];
+      MatrixXd& Gt = q.b.Gt[bi];
       Gt = G.transpose();
-      VectorXd& row = q.row;
+      VectorXd& row = q.b.row;
       row.resize(S);
       const int T = f.begin.back();
       for (Eigen::Index ka = 0; ka < S; ++ka) {
@@ -362,7 +327,7 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
       }
     }
   }
-  q.factored_at = y;  // the low-rank blocks' factors at y (the dense ones are not cached)
+  q.b.factored_at = y;  // the low-rank blocks' factors at y (the dense ones are not cached)
   q.factored = true;
   return true;
 }
@@ -372,7 +337,7 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
 // that H = JᵀJ (H_kl = Σ_b ⟨W_bk, W_bl⟩), and the gradient g as in Derivatives, from its
 // Cholesky `factors` at y. Only for the steps where the Hessian's own factorization fails,
 // right after Derivatives at the same y: a low-rank block's W_bk = Σ coef·(ẑ_x ẑ_yᵀ + ẑ_y ẑ_xᵀ)
-// comes from the Ẑ = L⁻¹Z that Derivatives left in q.Zh (O(N_b² r_k) per column, r_k terms),
+// comes from the Ẑ = L⁻¹Z that Derivatives left in q.b.Zh (O(N_b² r_k) per column, r_k terms),
 // a dense block's from two triangular solves of its whole stack (O(K N_b³)).
 bool HessianRoot(const Prepared& q, const std::vector<MatrixXd>& factors, Eigen::Index K,
                  VectorXd& g, MatrixXd& J) {
@@ -386,8 +351,8 @@ bool HessianRoot(const Prepared& q, const std::vector<MatrixXd>& factors, Eigen:
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
     const AffineLmiBlock& b = p.blocks[bi];
     const Eigen::Index n = b.F0.rows();
-    if (static_cast<Eigen::Index>(b.terms.size()) == K && q.Zh[bi].rows() == n) {
-      const MatrixXd& Zh = q.Zh[bi];
+    if (static_cast<Eigen::Index>(b.terms.size()) == K && q.b.Zh[bi].rows() == n) {
+      const MatrixXd& Zh = q.b.Zh[bi];
       for (Eigen::Index k = 0; k < K; ++k) {
         auto col = J.col(k).segment(r0, n * (n + 1) / 2);
         col.setZero();
@@ -406,13 +371,13 @@ bool HessianRoot(const Prepared& q, const std::vector<MatrixXd>& factors, Eigen:
       continue;
     }
     const auto L = factors[bi].triangularView<Eigen::Lower>();  // F_b(y) = LLᵀ
-    if (q.root_X.size() != p.blocks.size()) {
-      q.root_X.resize(p.blocks.size());
-      q.root_W.resize(p.blocks.size());
+    if (q.b.root_X.size() != p.blocks.size()) {
+      q.b.root_X.resize(p.blocks.size());
+      q.b.root_W.resize(p.blocks.size());
     }
-    MatrixXd& X = q.root_X[bi];
-    MatrixXd& W = q.root_W[bi];
-    X = q.stack[bi];
+    MatrixXd& X = q.b.root_X[bi];
+    MatrixXd& W = q.b.root_W[bi];
+    X = q.b.stack[bi];
     L.solveInPlace(X);  // [L⁻¹F_1 …]
     W.resize(n, n * K);
     for (Eigen::Index k = 0; k < K; ++k)
@@ -446,32 +411,32 @@ bool ExactLineStep(const Prepared& q, const std::vector<MatrixXd>& factors, doub
                    const std::function<std::optional<double>(const VectorXd&)>& phi, VectorXd& y) {
   const LmiProblem& p = q.p;
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
-    MatrixXd& X = q.X[bi];
+    MatrixXd& X = q.b.X[bi];
     const Eigen::Index n = p.blocks[bi].F0.rows();
     const auto L = factors[bi].triangularView<Eigen::Lower>();  // F_b(y) = LLᵀ
-    VectorXd& v = q.lower[bi];
-    v.noalias() = q.half[bi] * d;
+    VectorXd& v = q.b.lower[bi];
+    v.noalias() = q.b.half[bi] * d;
     FromLowerTriangle(v, n, X);  // ΔF_b
     L.solveInPlace(X);
     X.transposeInPlace();
     L.solveInPlace(X);  // L⁻¹ΔF_bL⁻ᵀ (symmetric up to round-off)
     SymmetrizeInPlace(X);
-    VectorXd &a = q.diag[bi], &b = q.sub[bi];  // the tridiagonal form's diagonals
+    VectorXd &a = q.b.diag[bi], &b = q.b.sub[bi];  // the tridiagonal form's diagonals
     if (n <= 2) {
       a = X.diagonal();
       b.resize(n - 1);
       if (n == 2) b[0] = X(1, 0);
     } else {
-      q.tridiag[bi].compute(X);
-      a = q.tridiag[bi].diagonal();
-      b = q.tridiag[bi].subDiagonal();
+      q.b.tridiag[bi].compute(X);
+      a = q.b.tridiag[bi].diagonal();
+      b = q.b.tridiag[bi].subDiagonal();
     }
   }
   const double lin = t * p.c.dot(d);
   auto derivatives = [&](double s, double& g1, double& g2) {
     double h1 = 0.0, h2 = 0.0;
     for (std::size_t bi = 0; bi < p.blocks.size(); ++bi)
-      if (!AddTridiagonalLogDet(q.diag[bi], q.sub[bi], s, h1, h2)) return false;
+      if (!AddTridiagonalLogDet(q.b.diag[bi], q.b.sub[bi], s, h1, h2)) return false;
     g1 = lin - h1;
     g2 = -h2;
     return std::isfinite(g1) && std::isfinite(g2);
