@@ -25,7 +25,7 @@ option(ADRCERT_SANITIZE
   "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer, float-cast-overflow included (GCC leaves it out of 'undefined'); any finding aborts"
   OFF)
 option(ADRCERT_BUILD_FUZZ
-  "Build the libFuzzer target tests/fuzz (clang only; the library with ASan, UBSan and coverage)"
+  "Build the libFuzzer target tests/fuzz (clang only; everything with ASan, UBSan and libFuzzer coverage, so the tests can run in the same tree)"
   OFF)
 if(ADRCERT_BUILD_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

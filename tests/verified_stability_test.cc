@@ -165,6 +165,7 @@ TEST(VerifyHurwitz, CampaignAgreesWithFiftyDigitRouth) {
     EXPECT_EQ(v.stable(), ref == Routh::kStable) << "trial " << trial << " class " << cls;
   }
   // Recorded in the XML report (--gtest_output=xml), not printed.
+  ::testing::Test::RecordProperty("decided", decided);
   ::testing::Test::RecordProperty("compared", compared);
   ::testing::Test::RecordProperty("undecided", undecided);
   ::testing::Test::RecordProperty("double_sign_wrong", double_sign_wrong);
@@ -172,6 +173,7 @@ TEST(VerifyHurwitz, CampaignAgreesWithFiftyDigitRouth) {
     ::testing::Test::RecordProperty("undecided_class" + std::to_string(k), undecided_by_class[k]);
     ::testing::Test::RecordProperty("stable_class" + std::to_string(k), stable_by_class[k]);
   }
+  EXPECT_EQ(decided + undecided, 3000);
   EXPECT_GE(compared, 2700);
   EXPECT_LE(undecided, 150) << "undecided " << undecided << " of 3000";
 }
