@@ -6,7 +6,8 @@
 #                                                under the sanitizers (what CI does: one
 #                                                sanitized build of the library serves both)
 # Builds into build-fuzz/ (the library with ASan, UBSan and coverage instrumentation),
-# seeds the corpus with notebooks-data/scenarios/, uses the schema dictionary, and fails
+# seeds the corpus with notebooks-data/scenarios/, uses the schema dictionary, fuzzes with
+# one worker per core for SECONDS of wall time, and fails
 # (exit ≠ 0) on any crash, uncaught exception, timeout (10 s per input), leak or input
 # needing more than 2 GB. Findings are written to build-fuzz/findings/.
 set -euo pipefail
@@ -44,6 +45,12 @@ fi
 # The corpus grows in build-fuzz/corpus; the shipped scenarios are the seeds.
 mkdir -p build-fuzz/corpus build-fuzz/findings
 find notebooks-data/scenarios -name '*.json' -exec cp {} build-fuzz/corpus/ \;
-build-fuzz/bin/adrcert_scenario_fuzz build-fuzz/corpus \
+# One worker per core (libFuzzer's fork mode). Fork mode skips timeouts and out-of-memory
+# inputs by default: the -ignore_* flags make every kind of finding stop the run with exit ≠ 0.
+build-fuzz/bin/adrcert_scenario_fuzz build-fuzz/corpus -fork="$jobs" \
+  -ignore_crashes=0 -ignore_timeouts=0 -ignore_ooms=0 \
   -dict=tests/fuzz/scenario.dict -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-  -max_len=8192 -artifact_prefix=build-fuzz/findings/ -print_final_stats=1
+  -max_len=8192 -artifact_prefix=build-fuzz/findings/ -print_final_stats=1 2>&1 |
+  tee build-fuzz/fuzz.log
+# The workers' last status line: executions, coverage, corpus, findings.
+echo "fuzz: $(grep -E '^#[0-9]+: ' build-fuzz/fuzz.log | tail -n 1)"
