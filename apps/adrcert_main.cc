@@ -63,6 +63,31 @@ std::string AsFlagMessage(const std::string& message) {
   return message;
 }
 
+// CLI11's failed conversion "Could not convert: --kappa = abc" as the CLI's other messages
+// put it: "--kappa = abc: expected a number" (the option's type, looked up in the
+// subcommand that was parsed, then in the top level). Other messages are kept as CLI11
+// wrote them.
+std::string ConversionMessage(CLI::App& app, const std::string& what) {
+  const std::string prefix = "Could not convert: ";
+  const std::size_t eq = what.find(" = ");
+  if (what.rfind(prefix, 0) != 0 || eq == std::string::npos) return what;
+  const std::string name = what.substr(prefix.size(), eq - prefix.size());
+  const CLI::Option* option = nullptr;
+  for (CLI::App* sub : app.get_subcommands())
+    if (option == nullptr) option = sub->get_option_no_throw(name);
+  if (option == nullptr) option = app.get_option_no_throw(name);
+  if (option == nullptr) return what;
+  const std::string type = option->get_type_name(), text = what.substr(eq + 3);
+  // An integer's digits that do not fit an int (CLI11 reads INT options into int).
+  const bool digits = text.find_first_of("0123456789") != std::string::npos &&
+                      text.find_first_not_of("+-0123456789") == std::string::npos;
+  const std::string expected = type == "FLOAT" ? "a number"
+                               : type == "INT"
+                                   ? (digits ? "an integer within ±2147483647" : "an integer")
+                                   : "a value of type " + type;
+  return what.substr(prefix.size()) + ": expected " + expected;
+}
+
 // Numerical warnings (inputs the verdicts may not resolve) go to stderr, one line each, so
 // that --json output stays one object on stdout.
 void PrintWarnings(const std::vector<std::string>& warnings) {
@@ -429,6 +454,10 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ConversionError& e) {
+    std::cerr << "adrcert: error: " << ConversionMessage(app, e.what())
+              << " (see adrcert --help)\n";
+    return kExitBadInput;
   } catch (const CLI::ParseError& e) {
     std::cerr << "adrcert: error: " << e.what() << " (see adrcert --help)\n";
     return kExitBadInput;

@@ -200,7 +200,14 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
   ExpectBadInput("certify /nonexistent.json", "nonexistent");
   ExpectBadInput("frobnicate", "frobnicate");
   ExpectBadInput("bandwidth --kappa -1", "--kappa = -1");
-  ExpectBadInput("bandwidth --kappa abc", "kappa");
+  // A flag's text that is not of its type: the flag, the text and the type expected.
+  ExpectBadInput("bandwidth --kappa abc", "--kappa = abc: expected a number");
+  ExpectBadInput("bandwidth --points-per-decade 1.5",
+                 "--points-per-decade = 1.5: expected an integer");
+  ExpectBadInput("bandwidth --points-per-decade 2147483648",
+                 "--points-per-decade = 2147483648: expected an integer within ±2147483647");
+  ExpectBadInput("region --threads x", "--threads = x: expected an integer");
+  ExpectBadInput("simulate --output-rate 1,2", "--output-rate = 1,2: expected a number");
   ExpectBadInput("bandwidth --omega-min 0", "--omega-min = 0");
   ExpectBadInput("bandwidth --omega-min 10 --omega-max 1", "--omega-max = 1");
   ExpectBadInput("bandwidth --points-per-decade 0", "--points-per-decade");
