@@ -454,12 +454,17 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
-  } catch (const CLI::ConversionError& e) {
-    std::cerr << "adrcert: error: " << ConversionMessage(app, e.what())
-              << " (see adrcert --help)\n";
-    return kExitBadInput;
   } catch (const CLI::ParseError& e) {
-    std::cerr << "adrcert: error: " << e.what() << " (see adrcert --help)\n";
+    // An unknown argument is the error to report even where CLI11 first failed on what
+    // followed it ("bandwidth --frob 1": the 1 taken for the scenario file).
+    // ExtrasError joins its list from the back: reversed, they are named in the order given.
+    const std::vector<std::string> extra = app.remaining(true);
+    std::string message = e.what();
+    if (!extra.empty())
+      message = CLI::ExtrasError(std::vector<std::string>(extra.rbegin(), extra.rend())).what();
+    else if (dynamic_cast<const CLI::ConversionError*>(&e) != nullptr)
+      message = ConversionMessage(app, message);
+    std::cerr << "adrcert: error: " << message << " (see adrcert --help)\n";
     return kExitBadInput;
   }
 

@@ -208,6 +208,11 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
                  "--points-per-decade = 2147483648: expected an integer within ±2147483647");
   ExpectBadInput("region --threads x", "--threads = x: expected an integer");
   ExpectBadInput("simulate --output-rate 1,2", "--output-rate = 1,2: expected a number");
+  // An unknown flag is what is reported, also where the text after it was taken for the
+  // scenario file or a flag after it fails to convert.
+  ExpectBadInput("bandwidth --frob 1", "not expected: --frob");
+  ExpectBadInput("bandwidth --frob --kappa abc", "not expected: --frob");
+  ExpectBadInput("certify --bogus --bogus2", "not expected: --bogus --bogus2");
   ExpectBadInput("bandwidth --omega-min 0", "--omega-min = 0");
   ExpectBadInput("bandwidth --omega-min 10 --omega-max 1", "--omega-max = 1");
   ExpectBadInput("bandwidth --points-per-decade 0", "--points-per-decade");
