@@ -116,6 +116,40 @@ TEST(Cli, BandwidthJsonKeys) {
   EXPECT_GE(rc[0][1].get<double>(), oc[0][1].get<double>());
 }
 
+// κ = 1e-5 (inside the valid range): the controller's pole −κω lies within ~1e-5 of the
+// imaginary axis relative to the observer's, and the Lyapunov proofs of VerifyHurwitz are
+// undecided over most of ω. Double precision puts the boundary near ωT = 1/(3κ); the
+// proofs confirm stability only at scattered points, so the exact set's reported end is a
+// point proved stable (5.77 rad/s, the scan interval's midpoint) with no point proved
+// unstable above it. The report must say so: the optimized certificate, proved over
+// (0, 26.4] (a certified ω is stable), is not reported as 457 % of the exact ω_max.
+TEST(Cli, BandwidthSaysWhenTheExactEndIsNotLocated) {
+  const std::string path = WriteFile("tiny_kappa.json", R"({
+    "plant": { "B": 1.0, "T": 0.1 },
+    "gains": { "omega": 4.0, "kappa": 1e-5, "observer": [3, 3, 1], "controller": [1, 2] }
+  })");
+  const Result r = RunCli("bandwidth " + path + " --json --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["exact"]["ends_verified"].size(), 1u);
+  EXPECT_FALSE(j["exact"]["ends_verified"][0].get<bool>());
+  const double exact = j["exact"]["omega_max"].get<double>();
+  const double certified = j["optimized_certificate"]["omega_max"].get<double>();
+  EXPECT_GT(certified, exact);  // the exact end is a lower bound here, not the boundary
+  EXPECT_TRUE(j["optimized_certificate"]["ratio_to_exact_omega_max"].is_null());
+  const Result t = RunCli("bandwidth " + path + " --quiet");
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("omega_max >= "), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("the end is not located"), std::string::npos) << t.out;
+  EXPECT_EQ(t.out.find("% of the exact omega_max"), std::string::npos) << t.out;
+  // Where the end is located (the default), the ratio is given and a certified set lies
+  // inside the stable one.
+  const auto d = nlohmann::json::parse(RunCli("bandwidth --json").out);
+  EXPECT_TRUE(d["exact"]["ends_verified"][0].get<bool>());
+  EXPECT_LT(d["optimized_certificate"]["ratio_to_exact_omega_max"].get<double>(), 1.0);
+  EXPECT_NE(RunCli("bandwidth").out.find("      omega_max = 336.128"), std::string::npos);
+}
+
 TEST(Cli, BandwidthKappaOverrideAndRange) {
   const std::string path =
       std::string(ADRCERT_SOURCE_DIR) + "/notebooks-data/scenarios/small_qc.json";

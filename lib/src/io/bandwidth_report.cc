@@ -14,6 +14,28 @@ std::optional<double> SampledOmegaMax(const IntervalSet& set) {
   if (set.empty() || !set.intervals.front().lo_at_range_start) return std::nullopt;
   return set.intervals.front().hi;
 }
+
+// The exact ω_max as the denominator of a ratio: only where the end is located (a ratio to a
+// point merely proved stable below an unlocated boundary would overstate the fraction).
+std::optional<double> LocatedOmegaMax(const IntervalSet& exact) {
+  if (exact.empty() || !UpperEndLocated(exact.intervals.back())) return std::nullopt;
+  return exact.sup();
+}
+
+// The ω_max line of an exact set: the located end, or where the proofs stopped deciding
+// short of the boundary, what is proved (stable up to there) and that the end is not located.
+void OmegaMaxLine(std::ostringstream& o, const char* label, const Interval& top,
+                  const Eigen::VectorXd* T) {
+  if (!top.hi) return;
+  if (UpperEndLocated(top)) {
+    o << "      " << label << " = " << Fmt(*top.hi, "%.10g") << " rad/s";
+    if (T) o << ", omega_max*T = " << VecText(*top.hi * *T);
+    return;
+  }
+  o << "      " << label << " >= " << Fmt(*top.hi, "%.10g")
+    << " rad/s: proved stable up to there, but the proofs are undecided above it and no point"
+       " was proved unstable, so the end is not located";
+}
 }  // namespace
 
 std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
@@ -42,8 +64,9 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
   IntervalFlags(r.optimized, oc);
   const auto osup = r.optimized.sup();
   oc["omega_max"] = !r.optimized.empty() && osup ? JsonNumber(*osup) : json(nullptr);
+  const auto located = LocatedOmegaMax(r.exact);
   oc["ratio_to_exact_omega_max"] =
-      !r.optimized.empty() && osup && sup ? JsonNumber(*osup / *sup) : json(nullptr);
+      !r.optimized.empty() && osup && located ? JsonNumber(*osup / *located) : json(nullptr);
   j["optimized_certificate"] = oc;
   j["warnings"] = r.warnings;
   if (r.sampled) {  // MATH.md §10, present in sampled mode (INTERFACES.md)
@@ -55,7 +78,7 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
     // ωh is large, are listed in omega_intervals but are not a bandwidth one can tune up to).
     const auto ssup = SampledOmegaMax(*r.sampled);
     sm["omega_max"] = ssup ? JsonNumber(*ssup) : json(nullptr);
-    sm["ratio_to_exact_omega_max"] = ssup && sup ? JsonNumber(*ssup / *sup) : json(nullptr);
+    sm["ratio_to_exact_omega_max"] = ssup && located ? JsonNumber(*ssup / *located) : json(nullptr);
     sm["sample_period"] = JsonNumber(r.sampled_loop->period);
     sm["observer"] = NameOf(r.sampled_loop->observer, SimulationSettings::kDiscretizationNames);
     sm["delay"] = r.sampled_loop->delay;
@@ -70,7 +93,7 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
   const auto rsup = r.robust_exact.sup();
   re["omega_max"] = !r.robust_exact.empty() && rsup ? JsonNumber(*rsup) : json(nullptr);
   re["ratio_to_exact_omega_max"] =
-      !r.robust_exact.empty() && rsup && sup ? JsonNumber(*rsup / *sup) : json(nullptr);
+      !r.robust_exact.empty() && rsup && located ? JsonNumber(*rsup / *located) : json(nullptr);
   rc["omega_intervals"] = Intervals(r.robust_certified);
   IntervalFlags(r.robust_certified, rc);
   const auto csup = r.robust_certified.sup();
@@ -100,18 +123,24 @@ std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {
   o << "searched omega in [" << Fmt(r.exact.range_lo) << ", " << Fmt(r.exact.range_hi)
     << "] rad/s\n\n";
   o << "  exact stable set (MATH.md §3):        " << IntervalsText(r.exact) << "\n";
-  if (const auto sup = r.exact.sup())
-    o << "      omega_max = " << Fmt(*sup, "%.10g")
-      << " rad/s, omega_max*T = " << VecText(*sup * r.T) << "\n";
+  const auto located = LocatedOmegaMax(r.exact);
+  if (!r.exact.empty() && r.exact.intervals.back().hi) {
+    OmegaMaxLine(o, "omega_max", r.exact.intervals.back(), &r.T);
+    o << "\n";
+  }
   if (r.sampled) {
     o << "  sampled stable set (§10, " << Fmt(1.0 / r.sampled_loop->period) << " Hz, "
       << NameOf(r.sampled_loop->observer, SimulationSettings::kDiscretizationNames)
       << (r.sampled_loop->delay ? ", delay" : "") << "): " << IntervalsText(*r.sampled) << "\n";
     if (const auto ssup = SampledOmegaMax(*r.sampled)) {
-      o << "      sampled omega_max = " << Fmt(*ssup, "%.10g")
-        << " rad/s (end of the stable interval from small omega)";
-      if (const auto sup = r.exact.sup())
-        o << " = " << Fmt(100.0 * *ssup / *sup, "%.1f") << " % of the continuous omega_max";
+      if (UpperEndLocated(r.sampled->intervals.front())) {
+        o << "      sampled omega_max = " << Fmt(*ssup, "%.10g")
+          << " rad/s (end of the stable interval from small omega)";
+        if (located)
+          o << " = " << Fmt(100.0 * *ssup / *located, "%.1f") << " % of the continuous omega_max";
+      } else {
+        OmegaMaxLine(o, "sampled omega_max", r.sampled->intervals.front(), nullptr);
+      }
       o << "\n";
     }
   }
@@ -128,10 +157,12 @@ std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {
   } else {
     o << IntervalsText(r.optimized) << "\n";
     const auto osup = r.optimized.sup();
-    if (!r.optimized.empty() && osup && r.exact.sup())
+    if (!r.optimized.empty() && osup && located)
       o << "      certified omega_max = " << Fmt(*osup, "%.10g")
-        << " rad/s = " << Fmt(100.0 * *osup / *r.exact.sup(), "%.1f")
-        << " % of the exact omega_max\n";
+        << " rad/s = " << Fmt(100.0 * *osup / *located, "%.1f") << " % of the exact omega_max\n";
+    else if (!r.optimized.empty() && osup)
+      o << "      certified omega_max = " << Fmt(*osup, "%.10g")
+        << " rad/s (proved stable: a certified omega is; the exact end is not located)\n";
   }
   o << "  robust exact set (§11, every fixed point of the box): " << IntervalsText(r.robust_exact)
     << "\n";

@@ -32,6 +32,10 @@ std::string MatText(const Eigen::MatrixXd& M, const char* fmt = "%.6g");
 /// another encoding) replaced by U+FFFD, so that the output is always valid JSON.
 std::string Dump(const json& j);
 std::string IntervalsText(const IntervalSet& set);
+/// Whether an exact set's finite upper end is located: a point proved unstable lies within
+/// end_brackets outside it (VerifyIntervals' hi_outside). Where the proofs stop deciding
+/// short of the boundary, the end is only a point proved stable somewhere below it.
+inline bool UpperEndLocated(const Interval& iv) { return iv.hi && iv.hi_outside; }
 std::string PlantLine(const Scenario& s, const ScaledGains& g);
 
 }  // namespace adrcert::internal
