@@ -150,6 +150,31 @@ TEST(Cli, BandwidthSaysWhenTheExactEndIsNotLocated) {
   EXPECT_NE(RunCli("bandwidth").out.find("      omega_max = 336.128"), std::string::npos);
 }
 
+// The robust exact verdict is "not stable" only where the worst point is proved unstable.
+// At κ = 1e-5, ω = 0.001 the search's double-precision α is +2.1e-8 at T = 3.8e-6 s, a point
+// whose eigenvalues in 60-digit arithmetic (mpmath) all have Re ≤ −9.99e-9 and where
+// VerifyHurwitz is undecided: the verdict is undecided (it had said "NOT stable" beside the
+// common quadratic V that certifies the whole box).
+TEST(Cli, CertifyRobustExactIsNotStableOnlyWhereProved) {
+  const std::string path = WriteFile("tiny_kappa_low_omega.json", R"({
+    "plant": { "B": 1.0, "T": 0.1 },
+    "gains": { "omega": 0.001, "kappa": 1e-5, "observer": [3, 3, 1], "controller": [1, 2] }
+  })");
+  const Result r = RunCli("certify " + path + " --json --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& ex = j["robust"]["exact"];
+  EXPECT_GE(ex["spectral_abscissa"].get<double>(), 0.0);  // the estimate alone would say unstable
+  EXPECT_EQ(ex["worst_verdict"], "undecided");
+  EXPECT_TRUE(ex["stable"].is_null());
+  EXPECT_TRUE(j["robust"]["certified"]["certified"].get<bool>());
+  const Result t = RunCli("certify " + path + " --quiet");
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("exact, fixed parameters: undecided (worst point at an edge"),
+            std::string::npos)
+      << t.out;
+}
+
 TEST(Cli, BandwidthKappaOverrideAndRange) {
   const std::string path =
       std::string(ADRCERT_SOURCE_DIR) + "/notebooks-data/scenarios/small_qc.json";

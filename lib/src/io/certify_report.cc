@@ -11,14 +11,16 @@ using namespace internal;  // the shared report helpers (report_common.h)
 namespace {
 std::string CertificateText(const CertifyResult& r);  // paper, optimized, bounds (below)
 
-// The exact robust verdict as reported: decided when stable, or when a point of the box is
-// not stable (α ≥ 0 or proved unstable); undecided when the box was not searched.
+// The exact robust verdict as reported: stable when the search found no α ≥ 0 and its
+// worst point is proved Hurwitz, not stable only when that worst point is proved unstable;
+// otherwise undecided (the box not searched, or a double-precision α ≥ 0 that the proofs do
+// not confirm: κ = 1e-5 at ω = 0.001 gave α = +2e-8 at a point whose 60-digit eigenvalues
+// all lie in the left half-plane).
 enum class RobustVerdict { kStable, kUnstable, kUndecided };
 RobustVerdict VerdictOf(const RobustExactResult& e) {
   if (!e.note.empty()) return RobustVerdict::kUndecided;
   if (e.stable) return RobustVerdict::kStable;
-  if (e.spectral_abscissa >= 0.0 || e.worst_verdict == HurwitzVerdict::Decision::kUnstable)
-    return RobustVerdict::kUnstable;
+  if (e.worst_verdict == HurwitzVerdict::Decision::kUnstable) return RobustVerdict::kUnstable;
   return RobustVerdict::kUndecided;
 }
 
@@ -90,8 +92,10 @@ std::string RobustText(const CertifyResult& r) {
         : verdict == RobustVerdict::kUnstable ? "NOT stable"
                                               : "undecided");
   if (e.note.empty())
-    o << " (worst point at a " << e.worst_location << ": " << Describe(e.worst, rc.box)
-      << "; spectral abscissa " << Fmt(e.spectral_abscissa) << " 1/s)";
+    o << " (worst point at "
+      << (e.worst_location == "edge" || e.worst_location == "interior" ? "an " : "a ")
+      << e.worst_location << ": " << Describe(e.worst, rc.box) << "; spectral abscissa "
+      << Fmt(e.spectral_abscissa) << " 1/s)";
   o << "\n";
   const RobustCertificate& c = rc.certified;
   o << "  certified, time-varying: ";
