@@ -116,6 +116,21 @@ TEST(Cli, BandwidthJsonKeys) {
   EXPECT_GE(rc[0][1].get<double>(), oc[0][1].get<double>());
 }
 
+// The paper's plant (B = 1, T = 0.1 s) at bandwidth gains (ω, κ) as a scenario file.
+std::string PaperPlantAt(const std::string& name, const std::string& omega,
+                         const std::string& kappa) {
+  return WriteFile(name, R"({ "plant": { "B": 1.0, "T": 0.1 }, "gains": { "omega": )" + omega +
+                             R"(, "kappa": )" + kappa +
+                             R"(, "observer": [3, 3, 1], "controller": [1, 2] } })");
+}
+
+// The CLI's --json --quiet output, parsed; an exit code other than 0 fails the test.
+nlohmann::json RunJson(const std::string& args) {
+  const Result r = RunCli(args + " --json --quiet");
+  EXPECT_EQ(r.code, 0) << args << "\nstderr: " << r.err;
+  return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+}
+
 // κ = 1e-5 (inside the valid range): the controller's pole −κω lies within ~1e-5 of the
 // imaginary axis relative to the observer's, and the Lyapunov proofs of VerifyHurwitz are
 // undecided over most of ω. Double precision puts the boundary near ωT = 1/(3κ); the
@@ -124,13 +139,8 @@ TEST(Cli, BandwidthJsonKeys) {
 // unstable above it. The report must say so: the optimized certificate, proved over
 // (0, 26.4] (a certified ω is stable), is not reported as 457 % of the exact ω_max.
 TEST(Cli, BandwidthSaysWhenTheExactEndIsNotLocated) {
-  const std::string path = WriteFile("tiny_kappa.json", R"({
-    "plant": { "B": 1.0, "T": 0.1 },
-    "gains": { "omega": 4.0, "kappa": 1e-5, "observer": [3, 3, 1], "controller": [1, 2] }
-  })");
-  const Result r = RunCli("bandwidth " + path + " --json --quiet");
-  ASSERT_EQ(r.code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const std::string path = PaperPlantAt("tiny_kappa.json", "4.0", "1e-5");
+  const nlohmann::json j = RunJson("bandwidth " + path);
   ASSERT_EQ(j["exact"]["ends_verified"].size(), 1u);
   EXPECT_FALSE(j["exact"]["ends_verified"][0].get<bool>());
   const double exact = j["exact"]["omega_max"].get<double>();
@@ -156,13 +166,8 @@ TEST(Cli, BandwidthSaysWhenTheExactEndIsNotLocated) {
 // VerifyHurwitz is undecided: the verdict is undecided (it had said "NOT stable" beside the
 // common quadratic V that certifies the whole box).
 TEST(Cli, CertifyRobustExactIsNotStableOnlyWhereProved) {
-  const std::string path = WriteFile("tiny_kappa_low_omega.json", R"({
-    "plant": { "B": 1.0, "T": 0.1 },
-    "gains": { "omega": 0.001, "kappa": 1e-5, "observer": [3, 3, 1], "controller": [1, 2] }
-  })");
-  const Result r = RunCli("certify " + path + " --json --quiet");
-  ASSERT_EQ(r.code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const std::string path = PaperPlantAt("tiny_kappa_low_omega.json", "0.001", "1e-5");
+  const nlohmann::json j = RunJson("certify " + path);
   const auto& ex = j["robust"]["exact"];
   EXPECT_GE(ex["spectral_abscissa"].get<double>(), 0.0);  // the estimate alone would say unstable
   EXPECT_EQ(ex["worst_verdict"], "undecided");
