@@ -160,7 +160,7 @@ std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {
     if (!r.optimized.empty() && osup && located)
       o << "      certified omega_max = " << Fmt(*osup, "%.10g")
         << " rad/s = " << Fmt(100.0 * *osup / *located, "%.1f") << " % of the exact omega_max\n";
-    else if (!r.optimized.empty() && osup)
+    else if (!r.optimized.empty() && osup && r.exact.sup())  // a finite end, not located
       o << "      certified omega_max = " << Fmt(*osup, "%.10g")
         << " rad/s (proved stable: a certified omega is; the exact end is not located)\n";
   }
