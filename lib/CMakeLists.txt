@@ -99,8 +99,18 @@ target_include_directories(adrcert
 target_compile_features(adrcert PUBLIC cxx_std_20)
 target_link_libraries(adrcert
   PUBLIC Eigen3::Eigen
-  PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json Threads::Threads Boost::headers
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads Boost::headers
           ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:adrcert_warnings>)
+if(ADRCERT_STATIC_CLI_ACTIVE)
+  # The static program (cmake/StaticCli.cmake) sets ADRCERT_LINK_STATIC_NLOPT on itself and
+  # links the static NLopt; every other consumer, installed ones included, the shared one.
+  # Sections per function let that link drop unused code and order the hot functions.
+  target_link_libraries(adrcert PRIVATE
+    $<IF:$<BOOL:$<TARGET_PROPERTY:ADRCERT_LINK_STATIC_NLOPT>>,$<BUILD_INTERFACE:${ADRCERT_STATIC_NLOPT_LIBRARY}>,NLopt::nlopt>)
+  target_compile_options(adrcert PRIVATE -ffunction-sections -fdata-sections)
+else()
+  target_link_libraries(adrcert PRIVATE NLopt::nlopt)
+endif()
 set_source_files_properties(src/numerics/dsdp_lmi.cc PROPERTIES COMPILE_DEFINITIONS
   "ADRCERT_DSDP_SONAME=\"${DSDP_LIBRARY_NAME}\";ADRCERT_DSDP_PATH=\"${DSDP_LIBRARY_REAL}\"")
 

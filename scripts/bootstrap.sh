@@ -14,7 +14,7 @@ case "$mode" in
   *) echo "usage: bash scripts/bootstrap.sh run|test|deps" >&2; exit 2 ;;
 esac
 
-packages=(cmake make g++ pkg-config
+packages=(cmake make g++ pkg-config lld valgrind
           libeigen3-dev libnlopt-dev libnlopt-cxx-dev
           libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libboost-dev
           libsdp-dev libdsdp-dev liblapack-dev libblas-dev

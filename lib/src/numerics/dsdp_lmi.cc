@@ -31,9 +31,26 @@ struct DsdpApi {
   std::string error;  // empty: every function resolved
 };
 
+}  // namespace
+}  // namespace adrcert::internal
+
+// Defined by the linker in every dynamically linked program and shared object; absent (null,
+// being weak) in a fully static one, the adrcert program of cmake/StaticCli.cmake.
+extern "C" __attribute__((weak)) const char _DYNAMIC[];
+
+namespace adrcert::internal {
+namespace {
+
 const DsdpApi& Dsdp() {
   static const DsdpApi api = [] {
     DsdpApi a;
+    // Read through a volatile: GCC's -Waddress takes the weak array for never null.
+    const char* volatile dynamic = _DYNAMIC;
+    if (dynamic == nullptr) {
+      // dlopen in a static program would bring a second C library into the process.
+      a.error = "DSDP is not available in a statically linked program";
+      return a;
+    }
     void* lib = nullptr;
     for (const char* name : {ADRCERT_DSDP_SONAME, ADRCERT_DSDP_PATH})
       if ((lib = dlopen(name, RTLD_NOW | RTLD_LOCAL)) != nullptr) break;
