@@ -163,20 +163,66 @@ TEST(Cli, BandwidthSaysWhenTheExactEndIsNotLocated) {
 // The robust exact verdict is "not stable" only where the worst point is proved unstable.
 // At κ = 1e-5, ω = 0.001 the search's double-precision α is +2.1e-8 at T = 3.8e-6 s, a point
 // whose eigenvalues in 60-digit arithmetic (mpmath) all have Re ≤ −9.99e-9 and where
-// VerifyHurwitz is undecided: the verdict is undecided (it had said "NOT stable" beside the
-// common quadratic V that certifies the whole box).
+// VerifyHurwitz is undecided. The search alone is undecided there (it had said "NOT stable");
+// the common quadratic V that certifies the box decides it: every fixed point of a box the
+// loop depends on multi-affinely is a convex combination of its vertices, and a common V
+// over them is one at that point (certify_report.cc, VerdictOf).
 TEST(Cli, CertifyRobustExactIsNotStableOnlyWhereProved) {
   const std::string path = PaperPlantAt("tiny_kappa_low_omega.json", "0.001", "1e-5");
   const nlohmann::json j = RunJson("certify " + path);
   const auto& ex = j["robust"]["exact"];
   EXPECT_GE(ex["spectral_abscissa"].get<double>(), 0.0);  // the estimate alone would say unstable
   EXPECT_EQ(ex["worst_verdict"], "undecided");
-  EXPECT_TRUE(ex["stable"].is_null());
-  EXPECT_TRUE(j["robust"]["certified"]["certified"].get<bool>());
+  ASSERT_TRUE(j["robust"]["certified"]["certified"].get<bool>());
+  EXPECT_TRUE(ex["stable"].get<bool>());
+  EXPECT_EQ(ex["decided_by"], "robust_certificate");
   const Result t = RunCli("certify " + path + " --quiet");
   ASSERT_EQ(t.code, 0) << t.err;
-  EXPECT_NE(t.out.find("exact, fixed parameters: undecided (worst point at an edge"),
+  EXPECT_NE(t.out.find("exact, fixed parameters: stable (implied by the time-varying certificate "
+                       "below; the search alone is undecided, its worst point at an edge"),
             std::string::npos)
+      << t.out;
+  EXPECT_NE(t.out.find("robust exact stable:       yes (implied by a robust certificate)"),
+            std::string::npos)
+      << t.out;
+}
+
+// Without a certificate an undecided search stays undecided: B = 1e-8, T = 10 s, ω = 4,
+// κ = 1e-5 (one of the sweep's extreme scenarios) has neither a common V nor a proof.
+TEST(Cli, CertifyRobustExactStaysUndecidedWithoutACertificate) {
+  const std::string path = WriteFile("undecided_robust.json", R"({
+    "plant": { "B": 1e-8, "T": 10 },
+    "gains": { "omega": 4, "kappa": 1e-5, "observer": [3, 3, 1], "controller": [1, 2] } })");
+  const nlohmann::json j = RunJson("certify " + path);
+  const auto& ex = j["robust"]["exact"];
+  ASSERT_FALSE(j["robust"]["certified"]["certified"].get<bool>());
+  ASSERT_FALSE(j["robust"]["parameter_dependent"]["certified"].get<bool>());
+  EXPECT_EQ(ex["worst_verdict"], "undecided");
+  EXPECT_TRUE(ex["stable"].is_null());
+  EXPECT_EQ(ex["decided_by"], "corners_and_local_search");
+}
+
+// A stiff loop (T = 1e-6 s beside a controller pole at κω = 1e-8 rad/s): the vertex's
+// double-precision α is +3.7e-5 (at T = 0, the lag-free loop, whose poles are exactly −ω and
+// −κω), the verified common V decays at 1.2e-9 1/s. The eigenvalue bound "at most −3.4e-8 for
+// any common V" contradicted the verified rate: it is withdrawn (null) and said why.
+TEST(Cli, CertifyWithdrawsADecayBoundTheCertificateContradicts) {
+  const std::string path = WriteFile("stiff_robust.json", R"({
+    "plant": { "B": 1e-8, "T": 1e-6 },
+    "gains": { "omega": 0.001, "kappa": 1e-5, "observer": [3, 3, 1], "controller": [1, 2] } })");
+  const nlohmann::json j = RunJson("certify " + path);
+  const auto& c = j["robust"]["certified"];
+  ASSERT_TRUE(c["certified"].get<bool>());
+  EXPECT_GT(c["decay_rate"].get<double>(), 0.0);
+  EXPECT_TRUE(c["decay_upper_bound"].is_null());
+  EXPECT_NE(c["note"].get<std::string>().find("no upper bound on the decay rate"),
+            std::string::npos);
+  EXPECT_TRUE(j["robust"]["exact"]["stable"].get<bool>());
+  const Result t = RunCli("certify " + path + " --quiet");
+  ASSERT_EQ(t.code, 0) << t.err;
+  const std::size_t line = t.out.find("certified, time-varying: yes");
+  ASSERT_NE(line, std::string::npos) << t.out;
+  EXPECT_EQ(t.out.substr(line, t.out.find('\n', line) - line).find("at most"), std::string::npos)
       << t.out;
 }
 

@@ -588,6 +588,15 @@ RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGa
   if (!r.certified() && r.status != RobustCertificate::Status::kNotApplicable &&
       !options.parameter_dependent && RobustOneSdpApplies(box))
     SecondLook(box, gains, options, r);
+  // decay_upper_bound is −max_i α(A(θ_i)) from double-precision eigenvalues. A verified rate
+  // above it shows that they are not accurate (a stiff loop: T = 1e-6 s with κω = 1e-8 rad/s
+  // put a vertex's α at +3.7e-5 beside a certified rate of 1.2e-9): the bound is withdrawn.
+  if (r.certified() && !(r.decay_rate <= r.decay_upper_bound)) {
+    r.decay_upper_bound = std::numeric_limits<double>::quiet_NaN();
+    r.note +=
+        "; no upper bound on the decay rate: the vertices' double-precision eigenvalues put "
+        "it below the verified rate, so they are not accurate here";
+  }
   return r;
 }
 

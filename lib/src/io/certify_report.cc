@@ -15,13 +15,35 @@ std::string CertificateText(const CertifyResult& r);  // paper, optimized, bound
 // worst point is proved Hurwitz, not stable only when that worst point is proved unstable;
 // otherwise undecided (the box not searched, or a double-precision α ≥ 0 that the proofs do
 // not confirm: κ = 1e-5 at ω = 0.001 gave α = +2e-8 at a point whose 60-digit eigenvalues
-// all lie in the left half-plane).
-enum class RobustVerdict { kStable, kUnstable, kUndecided };
-RobustVerdict VerdictOf(const RobustExactResult& e) {
-  if (!e.note.empty()) return RobustVerdict::kUndecided;
-  if (e.stable) return RobustVerdict::kStable;
-  if (e.worst_verdict == HurwitzVerdict::Decision::kUnstable) return RobustVerdict::kUnstable;
-  return RobustVerdict::kUndecided;
+// all lie in the left half-plane), unless a robust certificate decides it (kImplied).
+//
+// Why a certificate implies it: both analyses work on the same box, in which every parameter
+// enters the loop matrix multi-affinely (analysis/robust_loop.h), so A(θ) at any fixed θ of the
+// box is a convex combination of the vertex matrices with the product weights of θ. A common
+// P with A(θ_i)ᵀP + PA(θ_i) + 2αP ≺ 0 at every vertex (α > 0, each block and P re-verified by
+// Cholesky) then gives the same at θ: A(θ) is Hurwitz. With every T_lo = 0 the ũ-decoupled
+// P = blkdiag(P5, D) also covers the lag-free loop: its P5 block is the reduced loop's
+// Lyapunov inequality. The parameter-dependent V = ξᵀ(P0 + P1/T)ξ is, at each fixed T, a
+// quadratic Lyapunov function of that loop. A point the proofs found unstable is reported as
+// such (a certificate beside it would be a contradiction, never seen: the 225 extreme
+// scenarios of the tenth stop's sweep had none).
+enum class RobustVerdict { kStable, kUnstable, kUndecided, kImplied };
+RobustVerdict VerdictOf(const RobustCertify& rc) {
+  const RobustExactResult& e = rc.exact;
+  RobustVerdict v = RobustVerdict::kUndecided;
+  if (e.note.empty() && e.stable)
+    v = RobustVerdict::kStable;
+  else if (e.note.empty() && e.worst_verdict == HurwitzVerdict::Decision::kUnstable)
+    v = RobustVerdict::kUnstable;
+  if (v == RobustVerdict::kUndecided &&
+      (rc.certified.certified() || rc.parameter_dependent.certified()))
+    v = RobustVerdict::kImplied;
+  return v;
+}
+
+// Which certificate decides an implied verdict (the time-varying one where both certify).
+const char* ImpliedBy(const RobustCertify& rc) {
+  return rc.certified.certified() ? "the time-varying certificate" : "the constant-T certificate";
 }
 
 json RobustJson(const RobustCertify& rc) {
@@ -29,10 +51,12 @@ json RobustJson(const RobustCertify& rc) {
   j["box"] = RobustBoxJson(rc.box, rc.from_uncertainty);
   const RobustExactResult& e = rc.exact;
   json ex;
-  const RobustVerdict verdict = VerdictOf(e);
+  const RobustVerdict verdict = VerdictOf(rc);
   ex["stable"] = verdict == RobustVerdict::kUndecided ? json(nullptr)
-                                                      : json(verdict == RobustVerdict::kStable);
-  ex["decided_by"] = "corners_and_local_search";
+                                                      : json(verdict != RobustVerdict::kUnstable);
+  ex["decided_by"] = verdict != RobustVerdict::kImplied ? "corners_and_local_search"
+                     : rc.certified.certified()         ? "robust_certificate"
+                                                        : "parameter_dependent_certificate";
   ex["worst_point"] = RobustPointJson(e.worst);
   ex["worst_location"] = e.worst_location;
   ex["worst_verdict"] = ToString(e.worst_verdict);
@@ -86,22 +110,28 @@ std::string RobustText(const CertifyResult& r) {
   o << "\nrobust (MATH.md §11): " << RobustBoxText(rc.box, rc.from_uncertainty) << "\n";
   const RobustExactResult& e = rc.exact;
   if (!e.note.empty()) o << "  exact: " << e.note << "\n";
-  const RobustVerdict verdict = VerdictOf(e);
+  const RobustVerdict verdict = VerdictOf(rc);
+  const bool implied = verdict == RobustVerdict::kImplied;
   o << "  exact, fixed parameters: "
-    << (verdict == RobustVerdict::kStable     ? "stable"
-        : verdict == RobustVerdict::kUnstable ? "NOT stable"
-                                              : "undecided");
+    << (verdict == RobustVerdict::kUnstable    ? "NOT stable"
+        : verdict == RobustVerdict::kUndecided ? "undecided"
+                                               : "stable");
+  if (implied) o << " (implied by " << ImpliedBy(rc) << " below; the search alone is undecided";
   if (e.note.empty())
-    o << " (worst point at "
+    o << (implied ? ", its " : " (") << "worst point at "
       << (e.worst_location == "edge" || e.worst_location == "interior" ? "an " : "a ")
       << e.worst_location << ": " << Describe(e.worst, rc.box) << "; spectral abscissa "
-      << Fmt(e.spectral_abscissa) << " 1/s)";
+      << Fmt(e.spectral_abscissa) << " 1/s";
+  if (implied || e.note.empty()) o << ")";
   o << "\n";
   const RobustCertificate& c = rc.certified;
   o << "  certified, time-varying: ";
   if (c.certified())
-    o << "yes, decay rate " << Fmt(c.decay_rate) << " 1/s (at most " << Fmt(c.decay_upper_bound)
-      << " for any common V); " << c.note << "\n";
+    o << "yes, decay rate " << Fmt(c.decay_rate) << " 1/s"
+      << (std::isfinite(c.decay_upper_bound)
+              ? " (at most " + Fmt(c.decay_upper_bound) + " for any common V)"
+              : std::string())
+      << "; " << c.note << "\n";
   else
     o << "no (" << ToString(c.status) << ": " << c.note << ")\n";
   const RobustCertificate& q = rc.parameter_dependent;
@@ -124,10 +154,11 @@ std::string SideBySide(const CertifyResult& r) {
         : r.exact.verdict == HurwitzVerdict::Decision::kUnstable ? "no"
                                                                  : "undecided")
     << "\n";
-  const RobustVerdict rv = VerdictOf(r.robust.exact);
+  const RobustVerdict rv = VerdictOf(r.robust);
   o << "  robust exact stable:       "
     << (rv == RobustVerdict::kStable     ? "yes"
         : rv == RobustVerdict::kUnstable ? "no"
+        : rv == RobustVerdict::kImplied  ? "yes (implied by a robust certificate)"
                                          : "undecided")
     << "\n";
   o << "  paper certificate:         "

@@ -72,7 +72,9 @@ struct RobustCertificate {
   Status status = Status::kUndecided;
   [[nodiscard]] bool certified() const { return status == Status::kCertified; }
   double decay_rate = 0.0;         ///< verified α [1/s] (V' ≤ −2αV); 0 unless certified.
-  double decay_upper_bound = 0.0;  ///< −max_i α(A(θ_i)) [1/s]: no common V does better.
+  double decay_upper_bound = 0.0;  ///< −max_i α(A(θ_i)) [1/s]: no common V does better;
+                                   ///< NaN where a verified rate exceeds it (the vertices'
+                                   ///< double-precision eigenvalues are then not accurate).
   Eigen::MatrixXd P;               ///< in ξ = [x1 x2 ẑ1 ẑ2 ẑ3 ũ], λ_max(P) = 1 (P0 when
                                    ///< parameter-dependent).
   Eigen::MatrixXd P1;  ///< parameter-dependent only: V = ξᵀ(P + P1/T)ξ [s⁻¹·P1].
