@@ -116,12 +116,18 @@ TEST(Cli, BandwidthJsonKeys) {
   EXPECT_GE(rc[0][1].get<double>(), oc[0][1].get<double>());
 }
 
-// The paper's plant (B = 1, T = 0.1 s) at bandwidth gains (ω, κ) as a scenario file.
+// A one-axis plant (B, T) at bandwidth gains (ω, κ) as a scenario file.
+std::string PlantAt(const std::string& name, const std::string& B, const std::string& T,
+                    const std::string& omega, const std::string& kappa) {
+  return WriteFile(name, R"({ "plant": { "B": )" + B + R"(, "T": )" + T +
+                             R"( }, "gains": { "omega": )" + omega + R"(, "kappa": )" + kappa +
+                             R"(, "observer": [3, 3, 1], "controller": [1, 2] } })");
+}
+
+// The paper's plant (B = 1, T = 0.1 s) at bandwidth gains (ω, κ).
 std::string PaperPlantAt(const std::string& name, const std::string& omega,
                          const std::string& kappa) {
-  return WriteFile(name, R"({ "plant": { "B": 1.0, "T": 0.1 }, "gains": { "omega": )" + omega +
-                             R"(, "kappa": )" + kappa +
-                             R"(, "observer": [3, 3, 1], "controller": [1, 2] } })");
+  return PlantAt(name, "1.0", "0.1", omega, kappa);
 }
 
 // The CLI's --json --quiet output, parsed; an exit code other than 0 fails the test.
@@ -190,9 +196,7 @@ TEST(Cli, CertifyRobustExactIsNotStableOnlyWhereProved) {
 // Without a certificate an undecided search stays undecided: B = 1e-8, T = 10 s, ω = 4,
 // κ = 1e-5 (one of the sweep's extreme scenarios) has neither a common V nor a proof.
 TEST(Cli, CertifyRobustExactStaysUndecidedWithoutACertificate) {
-  const std::string path = WriteFile("undecided_robust.json", R"({
-    "plant": { "B": 1e-8, "T": 10 },
-    "gains": { "omega": 4, "kappa": 1e-5, "observer": [3, 3, 1], "controller": [1, 2] } })");
+  const std::string path = PlantAt("undecided_robust.json", "1e-8", "10", "4", "1e-5");
   const nlohmann::json j = RunJson("certify " + path);
   const auto& ex = j["robust"]["exact"];
   ASSERT_FALSE(j["robust"]["certified"]["certified"].get<bool>());
@@ -207,9 +211,7 @@ TEST(Cli, CertifyRobustExactStaysUndecidedWithoutACertificate) {
 // −κω), the verified common V decays at 1.2e-9 1/s. The eigenvalue bound "at most −3.4e-8 for
 // any common V" contradicted the verified rate: it is withdrawn (null) and said why.
 TEST(Cli, CertifyWithdrawsADecayBoundTheCertificateContradicts) {
-  const std::string path = WriteFile("stiff_robust.json", R"({
-    "plant": { "B": 1e-8, "T": 1e-6 },
-    "gains": { "omega": 0.001, "kappa": 1e-5, "observer": [3, 3, 1], "controller": [1, 2] } })");
+  const std::string path = PlantAt("stiff_robust.json", "1e-8", "1e-6", "0.001", "1e-5");
   const nlohmann::json j = RunJson("certify " + path);
   const auto& c = j["robust"]["certified"];
   ASSERT_TRUE(c["certified"].get<bool>());

@@ -41,9 +41,15 @@ RobustVerdict VerdictOf(const RobustCertify& rc) {
   return v;
 }
 
-// Which certificate decides an implied verdict (the time-varying one where both certify).
-const char* ImpliedBy(const RobustCertify& rc) {
-  return rc.certified.certified() ? "the time-varying certificate" : "the constant-T certificate";
+// The certificate that decides an implied verdict (the time-varying one where both certify):
+// its `decided_by` name and its name in the text.
+struct Implying {
+  const char* key;
+  const char* text;
+};
+Implying ImpliedBy(const RobustCertify& rc) {
+  if (rc.certified.certified()) return {"robust_certificate", "the time-varying certificate"};
+  return {"parameter_dependent_certificate", "the constant-T certificate"};
 }
 
 json RobustJson(const RobustCertify& rc) {
@@ -54,9 +60,8 @@ json RobustJson(const RobustCertify& rc) {
   const RobustVerdict verdict = VerdictOf(rc);
   ex["stable"] = verdict == RobustVerdict::kUndecided ? json(nullptr)
                                                       : json(verdict != RobustVerdict::kUnstable);
-  ex["decided_by"] = verdict != RobustVerdict::kImplied ? "corners_and_local_search"
-                     : rc.certified.certified()         ? "robust_certificate"
-                                                        : "parameter_dependent_certificate";
+  ex["decided_by"] =
+      verdict == RobustVerdict::kImplied ? ImpliedBy(rc).key : "corners_and_local_search";
   ex["worst_point"] = RobustPointJson(e.worst);
   ex["worst_location"] = e.worst_location;
   ex["worst_verdict"] = ToString(e.worst_verdict);
@@ -111,18 +116,23 @@ std::string RobustText(const CertifyResult& r) {
   const RobustExactResult& e = rc.exact;
   if (!e.note.empty()) o << "  exact: " << e.note << "\n";
   const RobustVerdict verdict = VerdictOf(rc);
-  const bool implied = verdict == RobustVerdict::kImplied;
+  const std::string worst =
+      !e.note.empty()
+          ? std::string()
+          : "worst point at " +
+                std::string(e.worst_location == "edge" || e.worst_location == "interior" ? "an "
+                                                                                         : "a ") +
+                e.worst_location + ": " + Describe(e.worst, rc.box) + "; spectral abscissa " +
+                Fmt(e.spectral_abscissa) + " 1/s";
   o << "  exact, fixed parameters: "
     << (verdict == RobustVerdict::kUnstable    ? "NOT stable"
         : verdict == RobustVerdict::kUndecided ? "undecided"
                                                : "stable");
-  if (implied) o << " (implied by " << ImpliedBy(rc) << " below; the search alone is undecided";
-  if (e.note.empty())
-    o << (implied ? ", its " : " (") << "worst point at "
-      << (e.worst_location == "edge" || e.worst_location == "interior" ? "an " : "a ")
-      << e.worst_location << ": " << Describe(e.worst, rc.box) << "; spectral abscissa "
-      << Fmt(e.spectral_abscissa) << " 1/s";
-  if (implied || e.note.empty()) o << ")";
+  if (verdict == RobustVerdict::kImplied)
+    o << " (implied by " << ImpliedBy(rc).text << " below; the search alone is undecided"
+      << (worst.empty() ? "" : ", its " + worst) << ")";
+  else if (!worst.empty())
+    o << " (" << worst << ")";
   o << "\n";
   const RobustCertificate& c = rc.certified;
   o << "  certified, time-varying: ";

@@ -11,6 +11,10 @@ extern "C" {
 #include <dsdp5.h>
 }
 
+// Defined by the linker in every dynamically linked program and shared object; absent (null,
+// being weak) in a fully static one, the adrcert program of cmake/StaticCli.cmake.
+extern "C" __attribute__((weak)) const char _DYNAMIC[];
+
 namespace adrcert::internal {
 
 namespace {
@@ -30,16 +34,6 @@ struct DsdpApi {
 #undef ADRCERT_DSDP_DECLARE
   std::string error;  // empty: every function resolved
 };
-
-}  // namespace
-}  // namespace adrcert::internal
-
-// Defined by the linker in every dynamically linked program and shared object; absent (null,
-// being weak) in a fully static one, the adrcert program of cmake/StaticCli.cmake.
-extern "C" __attribute__((weak)) const char _DYNAMIC[];
-
-namespace adrcert::internal {
-namespace {
 
 const DsdpApi& Dsdp() {
   static const DsdpApi api = [] {
