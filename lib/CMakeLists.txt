@@ -37,6 +37,8 @@ add_library(adrcert
   src/numerics/interval_search.cc
   src/numerics/damped_newton.cc
   src/numerics/verified.cc
+  src/numerics/enclosure.cc
+  src/numerics/enclosed_exp.cc
   src/numerics/run_control.cc
   src/numerics/dsdp_lmi.cc
   src/numerics/lmi_barrier.cc

@@ -33,6 +33,7 @@ add_executable(adrcert_tests
   run_control_test.cc
   hostile_input_test.cc
   sampled_loop_test.cc
+  sampled_proof_test.cc
   value_bound_test.cc
   sampled_value_bound_test.cc
   robust_test.cc

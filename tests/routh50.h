@@ -17,13 +17,11 @@ using F50 = boost::multiprecision::cpp_bin_float_50;
 
 enum class Routh { kStable, kUnstable, kUndecided };
 
-/// Coefficients c[0..N] of det(λI − A) = λ^N + c[1]λ^{N−1} + … + c[N].
-inline std::vector<F50> CharPoly50(const Eigen::MatrixXd& A0) {
-  const int N = static_cast<int>(A0.rows());
-  std::vector<std::vector<F50>> A(N, std::vector<F50>(N));
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) A[i][j] = A0(i, j);  // exact conversion
-  // Reduction to upper Hessenberg form by Gaussian similarity with partial pivoting.
+/// Coefficients, ascending powers, of det(λI − A) for a matrix of any precision F: Gaussian
+/// similarity with partial pivoting to upper Hessenberg form, then Hyman's recurrence.
+template <class F>
+std::vector<F> CharPolyAscending(std::vector<std::vector<F>> A) {
+  const int N = static_cast<int>(A.size());
   for (int k = 1; k < N - 1; ++k) {
     int piv = k;
     for (int i = k + 1; i < N; ++i)
@@ -34,31 +32,41 @@ inline std::vector<F50> CharPoly50(const Eigen::MatrixXd& A0) {
       for (int i = 0; i < N; ++i) std::swap(A[i][piv], A[i][k]);
     }
     for (int i = k + 1; i < N; ++i) {
-      const F50 m = A[i][k - 1] / A[k][k - 1];
+      const F m = A[i][k - 1] / A[k][k - 1];
       if (m == 0) continue;
       for (int j = 0; j < N; ++j) A[i][j] -= m * A[k][j];
       for (int j = 0; j < N; ++j) A[j][k] += m * A[j][i];
     }
   }
   // p_k(λ) = (λ − h_kk) p_{k−1} − Σ_{i<k} h_ik (Π_{j=i+1}^{k} h_{j,j−1}) p_{i−1}.
-  std::vector<std::vector<F50>> p(N + 1);
-  p[0] = {F50(1)};  // coefficients in ascending powers
+  std::vector<std::vector<F>> p(N + 1);
+  p[0] = {F(1)};
   for (int k = 1; k <= N; ++k) {
-    std::vector<F50> q(k + 1, F50(0));
+    std::vector<F> q(k + 1, F(0));
     for (int d = 0; d < k; ++d) {
       q[d + 1] += p[k - 1][d];
       q[d] -= A[k - 1][k - 1] * p[k - 1][d];
     }
-    F50 prod = 1;
+    F prod = 1;
     for (int i = k - 1; i >= 1; --i) {
       prod *= A[i][i - 1];
-      const F50 f = A[i - 1][k - 1] * prod;
+      const F f = A[i - 1][k - 1] * prod;
       for (std::size_t d = 0; d < p[i - 1].size(); ++d) q[d] -= f * p[i - 1][d];
     }
     p[k] = std::move(q);
   }
+  return p[N];
+}
+
+/// Coefficients c[0..N] of det(λI − A) = λ^N + c[1]λ^{N−1} + … + c[N].
+inline std::vector<F50> CharPoly50(const Eigen::MatrixXd& A0) {
+  const int N = static_cast<int>(A0.rows());
+  std::vector<std::vector<F50>> A(N, std::vector<F50>(N));
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) A[i][j] = A0(i, j);  // exact conversion
+  const std::vector<F50> asc = CharPolyAscending(std::move(A));
   std::vector<F50> c(N + 1);
-  for (int d = 0; d <= N; ++d) c[N - d] = p[N][d];  // c[0] = 1 (leading)
+  for (int d = 0; d <= N; ++d) c[N - d] = asc[d];  // c[0] = 1 (leading)
   return c;
 }
 

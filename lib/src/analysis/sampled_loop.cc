@@ -2,12 +2,13 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "adrcert/model/fields.h"
+#include "adrcert/numerics/enclosed_exp.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/spectral.h"
 #include "check.h"
@@ -16,32 +17,35 @@ namespace adrcert {
 
 using Eigen::MatrixXd;
 
-DiscreteObserver DiscretizeObserver(double K1, double K2, double K3, double h,
-                                    ObserverDiscretization method) {
-  Eigen::Matrix3d Ao;
-  Ao << -K1, 1, 0, -K2, 0, 1, -K3, 0, 0;
-  const Eigen::Vector3d L(K1, K2, K3), Ew(0, 1, 0);
-  DiscreteObserver o;
-  if (method == ObserverDiscretization::kForwardEuler) {
-    o.Phi = Eigen::Matrix3d::Identity() + h * Ao;
-    o.Gy = h * L;
-    o.Gw = h * Ew;
-    return o;
-  }
-  // Exact zero-order hold: exp([Ao L Ew; 0 0 0]·h) (Van Loan, IEEE TAC 23, 1978).
+namespace {
+
+// The observer's Van Loan matrix [A_o L e2; 0 0 0]·h (5×5).
+Eigen::Matrix<double, 5, 5> ObserverVanLoan(double K1, double K2, double K3, double h) {
   Eigen::Matrix<double, 5, 5> M = Eigen::Matrix<double, 5, 5>::Zero();
-  M.block<3, 3>(0, 0) = Ao;
-  M.col(3).head<3>() = L;
-  M.col(4).head<3>() = Ew;
-  const Eigen::Matrix<double, 5, 5> E = (M * h).exp();
-  o.Phi = E.block<3, 3>(0, 0);
-  o.Gy = E.col(3).head<3>();
-  o.Gw = E.col(4).head<3>();
-  return o;
+  M.block<3, 3>(0, 0) << -K1, 1, 0, -K2, 0, 1, -K3, 0, 0;
+  M.col(3).head<3>() << K1, K2, K3;
+  M(1, 4) = 1.0;
+  return M * h;
 }
 
-MatrixXd SampledLoopMatrix(const Plant& plant, const PhysicalGains& g, DisturbanceCompensation wc,
-                           const SampledLoop& loop) {
+// One lag axis [ξ1 ξ2 u]' = [ξ2; u; T⁻¹(a − u)] with a held, as Van Loan's [A B; 0 0]·h (4×4):
+// x2 = x2(0) + B ∫u, x1 = x1(0) + h x2(0) + B ∫∫u, and u is per axis, so the plant's one-step
+// map is B times these scalars.
+Eigen::Matrix4d LagAxisVanLoan(double T, double h) {
+  Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
+  M(0, 1) = 1.0;
+  M(1, 2) = 1.0;
+  M(2, 2) = -1.0 / T;
+  M(2, 3) = 1.0 / T;
+  return M * h;
+}
+
+// The per-axis discretizations and the assembly of A_d, for a box of exponentials
+// (EnclosedExp) or midpoints only (BalancedExp, radius zero).
+template <class Exp>
+EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
+                                   DisturbanceCompensation wc, const SampledLoop& loop,
+                                   const Exp& exp_box) {
   const int n = plant.n();
   internal::CheckSizeOf(plant.B_model, n, "plant.B_model", "plant.B");
   internal::CheckVectorSize(plant.T, n, "plant.T");
@@ -50,54 +54,124 @@ MatrixXd SampledLoopMatrix(const Plant& plant, const PhysicalGains& g, Disturban
   if (!(loop.period > 0.0) || !std::isfinite(loop.period))
     internal::Fail("period", internal::Num(loop.period), "a positive sample period [s]");
   const double h = loop.period;
-  // Plant [x1 x2 u]' = A_p [x1 x2 u] + B_p a, held a: exp([A_p B_p; 0 0]·h).
-  MatrixXd Mp = MatrixXd::Zero(4 * n, 4 * n);
-  Mp.block(0, n, n, n).setIdentity();
-  Mp.block(n, 2 * n, n, n) = plant.B;
+  const int N = loop.delay ? 7 * n : 6 * n;
+  EnclosedMatrix Ad{MatrixXd::Zero(N, N), MatrixXd::Zero(N, N)};
+  const auto put = [&](Eigen::Index r, Eigen::Index c, const EnclosedMatrix& b) {
+    Ad.mid.block(r, c, b.rows(), b.cols()) = b.mid;
+    Ad.rad.block(r, c, b.rows(), b.cols()) = b.rad;
+  };
+  // The lag axes: diag(e_rc) of the per-axis maps, then the plant's blocks B·diag(e).
+  std::array<std::array<EnclosedMatrix, 4>, 3> e;  // e[r][c]: n×n diagonal, row r, column c
+  for (auto& row : e)
+    for (EnclosedMatrix& m : row) m = EnclosedMatrix::Exact(MatrixXd::Zero(n, n));
   for (int i = 0; i < n; ++i) {
-    Mp(2 * n + i, 2 * n + i) = -1.0 / plant.T[i];
-    Mp(2 * n + i, 3 * n + i) = 1.0 / plant.T[i];
+    const EnclosedMatrix E = exp_box(LagAxisVanLoan(plant.T[i], h));
+    for (int r = 0; r < 3; ++r)
+      for (int c = 2; c < 4; ++c) {
+        e[r][c].mid(i, i) = E.mid(r, c);
+        e[r][c].rad(i, i) = E.rad(r, c);
+      }
   }
-  const MatrixXd Ep = (Mp * h).exp();
-  const MatrixXd Adp = Ep.topLeftCorner(3 * n, 3 * n), Bdp = Ep.topRightCorner(3 * n, n);
+  const EnclosedMatrix B = EnclosedMatrix::Exact(plant.B);
+  const EnclosedMatrix I = EnclosedMatrix::Exact(MatrixXd::Identity(n, n));
+  put(0, 0, I);
+  put(0, n, EnclosedMatrix::Exact(h * MatrixXd::Identity(n, n)));  // exact: h·1
+  put(n, n, I);
+  put(0, 2 * n, Multiply(B, e[0][2]));
+  put(n, 2 * n, Multiply(B, e[1][2]));
+  put(2 * n, 2 * n, e[2][2]);
+  // Bdp: the held input's column blocks.
+  EnclosedMatrix Bdp{MatrixXd::Zero(3 * n, n), MatrixXd::Zero(3 * n, n)};
+  {
+    const EnclosedMatrix b0 = Multiply(B, e[0][3]), b1 = Multiply(B, e[1][3]);
+    Bdp.mid << b0.mid, b1.mid, e[2][3].mid;
+    Bdp.rad << b0.rad, b1.rad, e[2][3].rad;
+  }
   // Observer blocks on [ẑ1; ẑ2; ẑ3] (block r, axis i at r·n + i).
-  MatrixXd Phi = MatrixXd::Zero(3 * n, 3 * n), Gy = MatrixXd::Zero(3 * n, n),
-           Gw = MatrixXd::Zero(3 * n, n);
+  EnclosedMatrix Phi{MatrixXd::Zero(3 * n, 3 * n), MatrixXd::Zero(3 * n, 3 * n)};
+  EnclosedMatrix Gy{MatrixXd::Zero(3 * n, n), MatrixXd::Zero(3 * n, n)}, Gw = Gy;
   for (int i = 0; i < n; ++i) {
-    const DiscreteObserver o = DiscretizeObserver(g.K1[i], g.K2[i], g.K3[i], h, loop.observer);
+    EnclosedMatrix E;
+    if (loop.observer == ObserverDiscretization::kForwardEuler) {
+      // Φ = I + h A_o, Γy = h L, Γw = h e2: two roundings an entry at most.
+      E.mid = ObserverVanLoan(g.K1[i], g.K2[i], g.K3[i], h);
+      E.mid.topLeftCorner<3, 3>() += Eigen::Matrix3d::Identity();
+      E.rad = RoundingGamma(2.0) * (E.mid.cwiseAbs() + MatrixXd::Identity(5, 5));
+    } else {
+      E = exp_box(ObserverVanLoan(g.K1[i], g.K2[i], g.K3[i], h));
+    }
     for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) Phi(r * n + i, c * n + i) = o.Phi(r, c);
-      Gy(r * n + i, i) = o.Gy[r];
-      Gw(r * n + i, i) = o.Gw[r];
+      for (int c = 0; c < 3; ++c) {
+        Phi.mid(r * n + i, c * n + i) = E.mid(r, c);
+        Phi.rad(r * n + i, c * n + i) = E.rad(r, c);
+      }
+      Gy.mid(r * n + i, i) = E.mid(r, 3);
+      Gy.rad(r * n + i, i) = E.rad(r, 3);
+      Gw.mid(r * n + i, i) = E.mid(r, 4);
+      Gw.rad(r * n + i, i) = E.rad(r, 4);
     }
   }
-  // v = B0⁻¹(−Kp ẑ1 − Kd ẑ2 − c ẑ3) = F ẑ.
+  // v = B0⁻¹ K ẑ, K = [−Kp −Kd −c I]: F = B0⁻¹K, and B0 F = K exactly.
   const double c = wc == DisturbanceCompensation::kObserver ? 1.0 : 0.0;
-  MatrixXd K(n, 3 * n);
-  K << -MatrixXd(g.Kp.asDiagonal()), -MatrixXd(g.Kd.asDiagonal()), -c * MatrixXd::Identity(n, n);
-  const MatrixXd F = plant.B_model.partialPivLu().solve(K);
-  const MatrixXd GwB0 = Gw * plant.B_model;
-  const int N = loop.delay ? 7 * n : 6 * n;
-  MatrixXd Ad = MatrixXd::Zero(N, N);
-  Ad.topLeftCorner(3 * n, 3 * n) = Adp;
-  Ad.block(3 * n, 0, 3 * n, n) = Gy;  // y = x1
-  Ad.block(3 * n, 3 * n, 3 * n, 3 * n) = Phi;
-  if (loop.delay) {  // a = v_prev; v_prev⁺ = F ẑ
-    Ad.block(0, 6 * n, 3 * n, n) = Bdp;
-    Ad.block(3 * n, 6 * n, 3 * n, n) = GwB0;
-    Ad.block(6 * n, 3 * n, n, 3 * n) = F;
-  } else {  // a = F ẑ
-    Ad.block(0, 3 * n, 3 * n, 3 * n) = Bdp * F;
-    Ad.block(3 * n, 3 * n, 3 * n, 3 * n) += GwB0 * F;
+  MatrixXd Kmat(n, 3 * n);
+  Kmat << -MatrixXd(g.Kp.asDiagonal()), -MatrixXd(g.Kd.asDiagonal()), -c * MatrixXd::Identity(n, n);
+  const EnclosedMatrix K = EnclosedMatrix::Exact(Kmat);
+  const EnclosedMatrix B0inv = EnclosedInverse(plant.B_model);
+  if (B0inv.mid.size() == 0)
+    throw std::domain_error("the sampled loop: B_model cannot be inverted in double precision");
+  const EnclosedMatrix F = Multiply(B0inv, K);
+  put(3 * n, 0, Gy);  // y = x1
+  if (loop.delay) {   // a = v_prev; v_prev⁺ = F ẑ
+    put(3 * n, 3 * n, Phi);
+    put(0, 6 * n, Bdp);
+    put(3 * n, 6 * n, Multiply(Gw, EnclosedMatrix::Exact(plant.B_model)));
+    put(6 * n, 3 * n, F);
+  } else {  // a = F ẑ: the observer's Γw B0 F = Γw K
+    put(0, 3 * n, Multiply(Bdp, F));
+    put(3 * n, 3 * n, Add(Phi, Multiply(Gw, K)));
   }
   return Ad;
 }
 
+EnclosedMatrix MidpointOnly(const Eigen::Ref<const MatrixXd>& X) {
+  return EnclosedMatrix::Exact(BalancedExp(X));
+}
+
+}  // namespace
+
+DiscreteObserver DiscretizeObserver(double K1, double K2, double K3, double h,
+                                    ObserverDiscretization method) {
+  DiscreteObserver o;
+  if (method == ObserverDiscretization::kForwardEuler) {
+    o.Phi << 1 - h * K1, h, 0, -h * K2, 1, h, -h * K3, 0, 1;
+    o.Gy = h * Eigen::Vector3d(K1, K2, K3);
+    o.Gw = Eigen::Vector3d(0, h, 0);
+    return o;
+  }
+  // Exact zero-order hold: exp([A_o L e2; 0 0 0]·h) (Van Loan, IEEE TAC 23, 1978), balanced.
+  const MatrixXd E = BalancedExp(ObserverVanLoan(K1, K2, K3, h));
+  o.Phi = E.topLeftCorner(3, 3);
+  o.Gy = E.col(3).head(3);
+  o.Gw = E.col(4).head(3);
+  return o;
+}
+
+MatrixXd SampledLoopMatrix(const Plant& plant, const PhysicalGains& g, DisturbanceCompensation wc,
+                           const SampledLoop& loop) {
+  return AssembleSampledLoop(plant, g, wc, loop, MidpointOnly).mid;
+}
+
+EnclosedMatrix EnclosedSampledLoopMatrix(const Plant& plant, const PhysicalGains& g,
+                                         DisturbanceCompensation wc, const SampledLoop& loop) {
+  return AssembleSampledLoop(plant, g, wc, loop,
+                             [](const Eigen::Ref<const MatrixXd>& X) { return EnclosedExp(X); });
+}
+
 SampledStability AnalyzeSampledStability(const Plant& plant, const PhysicalGains& gains,
                                          DisturbanceCompensation wc, const SampledLoop& loop) {
-  const MatrixXd Ad = SampledLoopMatrix(plant, gains, wc, loop);
+  const EnclosedMatrix Ad = EnclosedSampledLoopMatrix(plant, gains, wc, loop);
   SampledStability out;
-  out.spectral_radius = Eigenvalues(Ad).cwiseAbs().maxCoeff();
+  out.spectral_radius = Eigenvalues(Ad.mid).cwiseAbs().maxCoeff();
   out.verdict = VerifySchur(Ad).decision;
   return out;
 }
@@ -105,12 +179,14 @@ SampledStability AnalyzeSampledStability(const Plant& plant, const PhysicalGains
 namespace {
 // The stable set of a one-parameter family of one-step maps: a scan of ρ, then every
 // interval re-decided and its ends bracketed by VerifySchur.
+// `matrix(x, enclosed)` is A_d at x: its midpoint (enclosed = false) or its box.
 template <class MatrixAt>
 IntervalSet VerifiedSchurSet(const MatrixAt& matrix, const LogScanOptions& options) {
   IntervalSet set = FindIntervalsLog(
-      [&](double x) { return Eigenvalues(matrix(x)).cwiseAbs().maxCoeff() < 1.0; }, options);
+      [&](double x) { return Eigenvalues(matrix(x, false).mid).cwiseAbs().maxCoeff() < 1.0; },
+      options);
   VerifyIntervals(
-      set, [&](double x) { return AsVerified(VerifySchur(matrix(x))); },
+      set, [&](double x) { return AsVerified(VerifySchur(matrix(x, true))); },
       options.relative_tolerance);
   return set;
 }
@@ -126,9 +202,10 @@ IntervalSet SampledStableOmegaIntervals(const Plant& plant, const ScaledGains& g
   LogScanOptions scan = options;
   scan.lo = std::min(std::max(options.lo, kMinOmegaPeriod / loop.period), options.hi / 2);
   return VerifiedSchurSet(
-      [&](double w) {
+      [&](double w, bool enclosed) {
         g.omega = w;
-        return SampledLoopMatrix(plant, ToPhysical(g), wc, loop);
+        return enclosed ? EnclosedSampledLoopMatrix(plant, ToPhysical(g), wc, loop)
+                        : EnclosedMatrix::Exact(SampledLoopMatrix(plant, ToPhysical(g), wc, loop));
       },
       scan);
 }
@@ -149,8 +226,10 @@ SamplePeriodLimit MaxStableSamplePeriod(const Plant& plant, const PhysicalGains&
   scan.hi = out.range_hi = 1e2 / rate;
   scan.relative_tolerance = 1e-8;
   out.intervals = VerifiedSchurSet(
-      [&](double h) {
-        return SampledLoopMatrix(plant, gains, wc, SampledLoop{h, observer, delay});
+      [&](double h, bool enclosed) {
+        const SampledLoop loop{h, observer, delay};
+        return enclosed ? EnclosedSampledLoopMatrix(plant, gains, wc, loop)
+                        : EnclosedMatrix::Exact(SampledLoopMatrix(plant, gains, wc, loop));
       },
       scan);
   if (out.intervals.empty() || !out.intervals.intervals.front().lo_at_range_start) {
@@ -171,6 +250,13 @@ SamplePeriodLimit MaxStableSamplePeriod(const Plant& plant, const PhysicalGains&
 
 SteinCertificate SolveSteinCertificate(const Eigen::Ref<const MatrixXd>& Ad) {
   internal::CheckSquare(Ad, "Ad");
+  return SolveSteinCertificate(EnclosedMatrix::Exact(Ad));
+}
+
+SteinCertificate SolveSteinCertificate(const EnclosedMatrix& box) {
+  internal::CheckSquare(box.mid, "Ad");
+  internal::CheckSizeOf(box.rad, box.mid.rows(), "Ad.rad", "Ad");
+  const MatrixXd& Ad = box.mid;
   SteinCertificate out;
   const Eigen::Index N = Ad.rows();
   // In balanced coordinates Ab = D⁻¹ A_d D (D powers of 2, exact): the states' scales span
@@ -192,7 +278,9 @@ SteinCertificate SolveSteinCertificate(const Eigen::Ref<const MatrixXd>& Ad) {
       (Ad.transpose() * out.P * Ad - out.P + MatrixXd(dinv.cwiseAbs2().asDiagonal())).norm() /
       dinv.cwiseAbs2().norm();
   if (!VerifiedPositiveDefinite(Pb)) return out;
-  const std::optional<double> c = VerifiedSteinDecreaseLambdaMin(Pb, Ab);
+  // The box in balanced coordinates: D⁻¹ rad D (exact).
+  const EnclosedMatrix boxb{Ab, d.cwiseInverse().asDiagonal() * box.rad * d.asDiagonal()};
+  const std::optional<double> c = VerifiedSteinDecreaseLambdaMin(Pb, boxb);
   if (!c) return out;
   const double lmax = VerifiedLambdaMaxUpperBound(Pb);
   out.certified = true;

@@ -8,6 +8,8 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
+#include "adrcert/numerics/enclosed_exp.h"
+
 namespace adrcert {
 
 using Eigen::MatrixXd;
@@ -62,7 +64,7 @@ SampledValueBound ComputeSampledValueBound(const Plant& plant, const PhysicalGai
     Mp(2 * n + i, 3 * n + i) = 1.0 / plant.T[i];  // held a
     Mp(n + i, 4 * n + i) = 1.0;                   // e2' input (held)
   }
-  const MatrixXd Ep = (Mp * h).exp();
+  const MatrixXd Ep = BalancedExp(Mp * h);
   const MatrixXd Ap = Mp.topLeftCorner(3 * n, 3 * n);
   const MatrixXd Ga = Ep.block(0, 3 * n, 3 * n, n), Ge2 = Ep.block(0, 4 * n, 3 * n, n);
   // Observer discretization per axis (ε rows 3n + r·n + i).

@@ -167,6 +167,29 @@ void SteinDecreaseMatrix(const MatrixXd& P, const MatrixXd& A, MatrixXd& R, Matr
   F = (g * (2.0 + g)) * 0.5 * (G + G.transpose()) + Gamma(1.0) * R.cwiseAbs();
 }
 
+// Adds to F the bound on |ΔᵀPA + AᵀPΔ + ΔᵀPΔ| over every |Δ| ≤ rad: the change of P − AᵀPA
+// when A moves within its box.
+void AddSteinPerturbation(const MatrixXd& P, const MatrixXd& A, const MatrixXd& rad, MatrixXd& F) {
+  const MatrixXd aP = P.cwiseAbs();
+  const MatrixXd G = rad.transpose() * (aP * A.cwiseAbs());
+  const double k = static_cast<double>(A.rows());
+  // Sums of 2k² non-negative terms in double: inflated by 1 + γ_{2k²+4}.
+  F += ((G + G.transpose()) + rad.transpose() * (aP * rad)) * (1.0 + Gamma(2.0 * k * k + 4.0));
+}
+
+// The box D⁻¹ A D (D = diag(d), powers of two: exact) of the balanced coordinates.
+MatrixXd BalancedRadius(const MatrixXd& rad, const VectorXd& d) {
+  return d.cwiseInverse().asDiagonal() * rad * d.asDiagonal();
+}
+
+void CheckEnclosure(const EnclosedMatrix& A) {
+  internal::CheckSquare(A.mid, "A");
+  internal::CheckSizeOf(A.rad, A.mid.rows(), "A.rad", "A");
+  if (!A.mid.allFinite() || !A.rad.allFinite() || (A.rad.array() < 0.0).any())
+    internal::Fail("A", "a box with non-finite entries or a negative radius",
+                   "finite entries and radii >= 0");
+}
+
 // The inertia argument behind VerifyHurwitz and VerifySchur. `solve(Q)` solves the
 // (continuous or discrete) Lyapunov equation with right side Q; `decrease(P, R, F)` forms
 // its decrease matrix R (= I for the exact solution) with the rounding bound F. With R ≻ 0
@@ -240,6 +263,29 @@ std::optional<double> VerifiedSteinDecreaseLambdaMin(const Eigen::Ref<const Matr
   MatrixXd R, F;
   SteinDecreaseMatrix(P, A, R, F);
   return VerifiedPositiveLambdaMin(R, F);
+}
+
+std::optional<double> VerifiedSteinDecreaseLambdaMin(const Eigen::Ref<const MatrixXd>& P,
+                                                     const EnclosedMatrix& A) {
+  CheckEnclosure(A);
+  internal::CheckSizeOf(P, A.rows(), "P", "A");
+  MatrixXd R, F;
+  SteinDecreaseMatrix(P, A.mid, R, F);
+  AddSteinPerturbation(P, A.mid, A.rad, F);
+  return VerifiedPositiveLambdaMin(R, F);
+}
+
+HurwitzVerdict VerifySchur(const EnclosedMatrix& A) {
+  CheckEnclosure(A);
+  VectorXd d;
+  const MatrixXd Ab = Balance(A.mid, &d);
+  const MatrixXd Rb = BalancedRadius(A.rad, d);
+  return VerifyByInertia(
+      Ab.rows(), [&](const MatrixXd& Q) { return SolveDiscreteLyapunov(Ab, Q).P; },
+      [&](const MatrixXd& P, MatrixXd& R, MatrixXd& F) {
+        SteinDecreaseMatrix(P, Ab, R, F);
+        AddSteinPerturbation(P, Ab, Rb, F);
+      });
 }
 
 HurwitzVerdict VerifySchur(const Eigen::Ref<const MatrixXd>& A) {

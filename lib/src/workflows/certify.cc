@@ -30,7 +30,7 @@ CertifyResult Certify(const Scenario& s) {
     sc.period_limit =
         MaxStableSamplePeriod(s.plant, physical, s.compensation.w_c, loop->observer, loop->delay);
     sc.stein =
-        SolveSteinCertificate(SampledLoopMatrix(s.plant, physical, s.compensation.w_c, *loop));
+        SolveSteinCertificate(EnclosedSampledLoopMatrix(s.plant, physical, s.compensation.w_c, *loop));
     r.sampled = sc;
   }
   r.robust.box = RobustBoxOf(s);

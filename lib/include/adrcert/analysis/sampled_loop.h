@@ -44,15 +44,26 @@ struct DiscreteObserver {
 DiscreteObserver DiscretizeObserver(double K1, double K2, double K3, double h,
                                     ObserverDiscretization method);
 
-/// A_d for the plant, physical gains and compensation (6n×6n, or 7n×7n with the delay).
+/// A_d for the plant, physical gains and compensation (6n×6n, or 7n×7n with the delay), its
+/// exponentials by BalancedExp (enclosed_exp.h): accurate, but without an error bound; for
+/// scans and simulation.
 /// @throws std::invalid_argument on inconsistent sizes or a period that is not > 0.
+/// @throws std::domain_error when B_model cannot be inverted in double precision.
 Eigen::MatrixXd SampledLoopMatrix(const Plant& plant, const PhysicalGains& gains,
                                   DisturbanceCompensation wc, const SampledLoop& loop);
+
+/// A_d in a box that contains the exact one-step map of the given plant and gains: the
+/// exponentials of each lag and observer axis by EnclosedExp, the law's B0⁻¹ by
+/// EnclosedInverse, the products with their rounding (enclosure.h). Every proof about the
+/// sampled loop (VerifySchur, the Stein certificate) covers this box.
+/// @throws as SampledLoopMatrix.
+EnclosedMatrix EnclosedSampledLoopMatrix(const Plant& plant, const PhysicalGains& gains,
+                                         DisturbanceCompensation wc, const SampledLoop& loop);
 
 /// Exact stability of the sampled loop.
 struct SampledStability {
   HurwitzVerdict::Decision verdict = HurwitzVerdict::Decision::kUndecided;  ///< VerifySchur
-  double spectral_radius = 0.0;  ///< ρ(A_d), double-precision estimate.
+  double spectral_radius = 0.0;  ///< ρ of the enclosed A_d's midpoint (double estimate).
   [[nodiscard]] bool stable() const { return verdict == HurwitzVerdict::Decision::kStable; }
 };
 SampledStability AnalyzeSampledStability(const Plant& plant, const PhysicalGains& gains,
@@ -107,5 +118,8 @@ struct SteinCertificate {
   double relative_residual = 0.0;
 };
 SteinCertificate SolveSteinCertificate(const Eigen::Ref<const Eigen::MatrixXd>& Ad);
+/// The same, certified for every matrix of the box (the decrease P − ÃᵀPÃ ⪰ c I proved for
+/// every Ã in it; P from the midpoint).
+SteinCertificate SolveSteinCertificate(const EnclosedMatrix& Ad);
 
 }  // namespace adrcert

@@ -21,6 +21,7 @@
 #include <optional>
 #include <string_view>
 
+#include "adrcert/numerics/enclosure.h"
 #include "adrcert/numerics/interval_search.h"
 
 namespace adrcert {
@@ -86,6 +87,11 @@ HurwitzVerdict VerifyHurwitz(const Eigen::Ref<const Eigen::MatrixXd>& M);
 /// @throws std::invalid_argument on inconsistent sizes or a non-symmetric P.
 std::optional<double> VerifiedSteinDecreaseLambdaMin(const Eigen::Ref<const Eigen::MatrixXd>& P,
                                                      const Eigen::Ref<const Eigen::MatrixXd>& A);
+/// The same bound for every matrix of the box A (enclosure.h): λ_min(P − ÃᵀPÃ) ≥ c for every
+/// |Ã − A.mid| ≤ A.rad, the perturbation bounded entrywise by
+/// Rᵀ|P||A| + |A|ᵀ|P|R + Rᵀ|P|R (R = A.rad).
+std::optional<double> VerifiedSteinDecreaseLambdaMin(const Eigen::Ref<const Eigen::MatrixXd>& P,
+                                                     const EnclosedMatrix& A);
 
 /// Proves A Schur stable (every |λ| < 1) or not, or says undecided — the discrete-time
 /// counterpart (Wimmer, "On the Ostrowski–Schneider inertia theorem", J. Math. Anal. Appl.
@@ -95,5 +101,11 @@ std::optional<double> VerifiedSteinDecreaseLambdaMin(const Eigen::Ref<const Eige
 /// HurwitzVerdict's (kStable: ρ(A) < 1 proved; kUnstable: ρ(A) > 1 proved).
 /// @throws std::invalid_argument if A is not square or not finite.
 HurwitzVerdict VerifySchur(const Eigen::Ref<const Eigen::MatrixXd>& A);
+/// The decision for every matrix of the box A at once (enclosure.h): one P with P − ÃᵀPÃ ≻ 0
+/// proved for every |Ã − A.mid| ≤ A.rad (MATH.md §13), so that
+/// kStable proves every matrix of the box Schur and kUnstable proves each of them not Schur.
+/// The box is balanced with the midpoint's D (D⁻¹ rad D: exact).
+/// @throws std::invalid_argument if A is not square, or its midpoint or radius not finite.
+HurwitzVerdict VerifySchur(const EnclosedMatrix& A);
 
 }  // namespace adrcert

@@ -1,0 +1,146 @@
+#include "adrcert/numerics/enclosed_exp.h"
+
+#include <algorithm>
+#include <boost/multiprecision/cpp_bin_float.hpp>
+#include <cmath>
+#include <limits>
+#include <unsupported/Eigen/MatrixFunctions>
+#include <vector>
+
+#include "adrcert/model/fields.h"
+#include "adrcert/numerics/spectral.h"
+#include "adrcert/numerics/verified.h"
+#include "check.h"
+
+namespace adrcert {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+namespace {
+
+using Quad = boost::multiprecision::cpp_bin_float_quad;
+// The unit roundoff of Quad: 2⁻¹¹³.
+const double kQuadUnit = std::ldexp(1.0, -std::numeric_limits<Quad>::digits);
+constexpr double kTiny = 16.0 * std::numeric_limits<double>::min();
+
+// γ_k for Quad (k u / (1 − k u), doubled for its own rounding as RoundingGamma).
+double QuadGamma(double k) { return 2.0 * k * kQuadUnit / (1.0 - k * kQuadUnit); }
+
+double InfNorm(const MatrixXd& a) { return a.cwiseAbs().rowwise().sum().maxCoeff(); }
+
+// D⁻¹XD with D powers of two (exact): Balance (spectral.h), then every column whose row is
+// zero off the diagonal — a held input's — scaled to ∞-norm about 1, which Balance leaves.
+MatrixXd BalanceForExp(const Eigen::Ref<const MatrixXd>& X, VectorXd* d) {
+  MatrixXd B = Balance(X, d);
+  const Eigen::Index n = B.rows();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double row = B.row(j).cwiseAbs().sum() - std::abs(B(j, j));
+    const double col = B.col(j).cwiseAbs().sum() - std::abs(B(j, j));
+    if (row != 0.0 || col == 0.0) continue;
+    const double f = std::ldexp(1.0, -std::ilogb(col));
+    B.col(j) *= f;
+    B(j, j) /= f;  // the diagonal entry is unchanged by the similarity
+    (*d)[j] *= f;
+  }
+  return B;
+}
+
+// Square matrices of Quad, row-major.
+struct QuadMatrix {
+  int n = 0;
+  std::vector<Quad> a;
+  explicit QuadMatrix(int size) : n(size), a(static_cast<std::size_t>(size) * size) {}
+  Quad& operator()(int i, int j) { return a[static_cast<std::size_t>(i) * n + j]; }
+  const Quad& operator()(int i, int j) const { return a[static_cast<std::size_t>(i) * n + j]; }
+};
+
+QuadMatrix Product(const QuadMatrix& x, const QuadMatrix& y) {
+  QuadMatrix z(x.n);
+  for (int i = 0; i < x.n; ++i)
+    for (int k = 0; k < x.n; ++k) {
+      if (x(i, k) == 0) continue;
+      for (int j = 0; j < x.n; ++j) z(i, j) += x(i, k) * y(k, j);
+    }
+  return z;
+}
+
+// |x| in double, rounded so that it bounds the exact |x| (conversion error ≤ u|x|).
+MatrixXd AbsUpper(const QuadMatrix& x) {
+  MatrixXd m(x.n, x.n);
+  for (int i = 0; i < x.n; ++i)
+    for (int j = 0; j < x.n; ++j)
+      m(i, j) = std::abs(static_cast<double>(x(i, j))) * (1.0 + RoundingGamma(1.0)) + kTiny;
+  return m;
+}
+
+}  // namespace
+
+MatrixXd BalancedExp(const Eigen::Ref<const MatrixXd>& X) {
+  internal::CheckSquare(X, "X");
+  VectorXd d;
+  const MatrixXd E = BalanceForExp(X, &d).exp();
+  return d.asDiagonal() * E * d.cwiseInverse().asDiagonal();
+}
+
+EnclosedMatrix EnclosedExp(const Eigen::Ref<const MatrixXd>& X) {
+  internal::CheckSquare(X, "X");
+  if (!X.allFinite()) internal::Fail("X", "a matrix with non-finite entries", "finite entries");
+  const int n = static_cast<int>(X.rows());
+  VectorXd d;
+  const MatrixXd Xb = BalanceForExp(X, &d);
+  // Y = Xb·2⁻ˢ with ‖Y‖∞ ≤ 1/8 (an exact scaling).
+  const double norm = InfNorm(Xb) * (1.0 + RoundingGamma(static_cast<double>(n)));
+  int s = 0;
+  if (norm > 0.125) s = std::max(0, std::ilogb(norm / 0.125) + 1);
+  const MatrixXd Yd = std::ldexp(1.0, -s) * Xb;
+  const double ynorm = norm * std::ldexp(1.0, -s);
+  QuadMatrix Y(n), T(n), Z(n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) Y(i, j) = Quad(Yd(i, j));
+  for (int i = 0; i < n; ++i) T(i, i) = Z(i, i) = 1;
+  // Taylor's series to a remainder below 2⁻¹²⁰ (relative to e^{‖Y‖} ≥ 1).
+  double term = 1.0;  // ‖Y‖^k / k!
+  int K = 0;
+  for (int k = 1; k < 200; ++k) {
+    Z = Product(Z, Y);
+    const Quad inv_k = Quad(1) / k;
+    for (Quad& z : Z.a) z *= inv_k;
+    for (std::size_t e = 0; e < T.a.size(); ++e) T.a[e] += Z.a[e];
+    term *= ynorm / k;
+    K = k;
+    const double remainder = term * ynorm / (k + 1) / (1.0 - ynorm / (k + 2));
+    if (remainder < std::ldexp(1.0, -120)) break;
+  }
+  const double remainder =
+      term * ynorm / (K + 1) / (1.0 - ynorm / (K + 2)) * kRadiusInflation;
+  // The series' rounding: each term Z_k carries k products of n-term dot products and a
+  // division, and the K additions: γ_{K(n+3)} Σ‖Y‖^k/k! ≤ γ_{K(n+3)} e^{‖Y‖}.
+  const double series_rounding =
+      QuadGamma(static_cast<double>(K) * (n + 3)) * std::exp(ynorm) * kRadiusInflation;
+  MatrixXd R = MatrixXd::Constant(n, n, remainder + series_rounding + kTiny);
+  // Squarings with an entrywise radius.
+  for (int j = 0; j < s; ++j) {
+    const MatrixXd A = AbsUpper(T);
+    T = Product(T, T);
+    R = ((A * R + R * A + R * R + QuadGamma(n + 2.0) * (A * A)) * (1.0 + RoundingGamma(4.0 * n + 4.0)))
+            .eval();  // the sum of 4n non-negative terms: relative rounding ≤ γ_{4n}
+    R.array() += kTiny;
+  }
+  EnclosedMatrix out;
+  out.mid.resize(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) out.mid(i, j) = static_cast<double>(T(i, j));
+  // The conversion to double: ≤ u|mid| (and gradual underflow's absolute part).
+  R = (R + RoundingGamma(1.0) * out.mid.cwiseAbs()) * kRadiusInflation;
+  R.array() += kTiny;
+  // Undo the balancing: exp(X) = D exp(Xb) D⁻¹ (powers of two: exact).
+  const VectorXd dinv = d.cwiseInverse();
+  out.mid = d.asDiagonal() * out.mid * dinv.asDiagonal();
+  out.rad = d.asDiagonal() * R * dinv.asDiagonal();
+  if (!out.mid.allFinite() || !out.rad.allFinite())
+    throw std::overflow_error("EnclosedExp: the exponential overflows double precision");
+  return out;
+}
+
+}  // namespace adrcert

@@ -1,0 +1,212 @@
+// The sampled loop's proofs cover the one-step map the loop really has: the enclosed
+// exponential contains the exact one, and the verdicts agree with an independent 100-digit
+// construction (sampled_reference.h) on a seeded campaign.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "adrcert/analysis/sampled_loop.h"
+#include "adrcert/model/gains.h"
+#include "adrcert/model/plant.h"
+#include "adrcert/numerics/enclosed_exp.h"
+#include "adrcert/numerics/spectral.h"
+#include "adrcert/numerics/verified.h"
+#include "sampled_reference.h"
+
+namespace adrcert {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using testing::F100;
+using testing::Mat100;
+using testing::Schur100;
+using D = HurwitzVerdict::Decision;
+
+Mat100 To100(const MatrixXd& a) {
+  Mat100 m = testing::Zeros100(static_cast<int>(a.rows()), static_cast<int>(a.cols()));
+  for (int i = 0; i < a.rows(); ++i)
+    for (int j = 0; j < a.cols(); ++j) m[i][j] = a(i, j);
+  return m;
+}
+
+// Whether every entry of the 100-digit matrix lies in the box.
+bool Contains(const EnclosedMatrix& box, const Mat100& exact) {
+  for (int i = 0; i < box.rows(); ++i)
+    for (int j = 0; j < box.cols(); ++j)
+      if (abs(exact[i][j] - F100(box.mid(i, j))) > F100(box.rad(i, j))) return false;
+  return true;
+}
+
+TEST(EnclosedExp, RotationIsEnclosedTightly) {
+  // exp([0 t; −t 0]) = [cos t, sin t; −sin t, cos t].
+  for (const double t : {1e-8, 0.3, 2.0, 40.0}) {
+    MatrixXd X(2, 2);
+    X << 0, t, -t, 0;
+    const EnclosedMatrix E = EnclosedExp(X);
+    Mat100 exact = testing::Zeros100(2, 2);
+    exact[0][0] = exact[1][1] = cos(F100(t));
+    exact[0][1] = sin(F100(t));
+    exact[1][0] = -sin(F100(t));
+    EXPECT_TRUE(Contains(E, exact)) << t;
+    EXPECT_LT(E.max_radius(), 1e-14) << t;
+  }
+}
+
+TEST(EnclosedExp, UnbalancedObserverMatrixIsEnclosedEntryByEntry) {
+  // The Van Loan matrix of a fast observer: entries from h to K3·h (ω³h). A plain Padé in
+  // double loses the small entries; the box must contain the 100-digit exponential and be
+  // narrow relative to each entry.
+  std::mt19937 rng(20261223);
+  std::uniform_real_distribution<double> lw(-1.0, 6.0), lwh(-3.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const double w = std::pow(10.0, lw(rng)), h = std::pow(10.0, lwh(rng)) / w;
+    MatrixXd M = MatrixXd::Zero(5, 5);
+    M.topLeftCorner(3, 3) << -3 * w, 1, 0, -3 * w * w, 0, 1, -w * w * w, 0, 0;
+    M.col(3).head(3) << 3 * w, 3 * w * w, w * w * w;
+    M(1, 4) = 1.0;
+    M *= h;
+    const EnclosedMatrix E = EnclosedExp(M);
+    ASSERT_TRUE(Contains(E, testing::Exp100(To100(M)))) << "w = " << w << " h = " << h;
+    for (int i = 0; i < 5; ++i)
+      for (int j = 0; j < 5; ++j)
+        if (E.mid(i, j) != 0.0) {
+          EXPECT_LT(E.rad(i, j), 1e-9 * std::abs(E.mid(i, j)) + 1e-300);
+        }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 60);
+}
+
+// The reproducer: ZOH observer with a one-sample delay at ωh = 2.2; the truth is
+// ρ = 1.3188 (100-digit Schur–Cohn: unstable), which an unbalanced Padé exponential had
+// turned into a proved ρ = 0.9994.
+TEST(SampledProof, ZohReproducerIsProvedUnstable) {
+  const Plant p = MakePlant(MatrixXd::Constant(1, 1, 0.0169020849128291),
+                            VectorXd::Constant(1, 3.82619081502882e-06));
+  ScaledGains sg = BandwidthGains(1, 119751.96730508575, 0.03816969869763474);
+  const PhysicalGains g = ToPhysical(sg);
+  const SampledLoop loop{1.0 / 54010.249542080994, ObserverDiscretization::kZeroOrderHold, true};
+  const SampledStability st =
+      AnalyzeSampledStability(p, g, DisturbanceCompensation::kObserver, loop);
+  EXPECT_EQ(st.verdict, D::kUnstable);
+  EXPECT_NEAR(st.spectral_radius, 1.3188, 5e-4);
+  testing::Sampled100Case c{p.B, p.B_model, p.T, g.Kp, g.Kd, g.K1, g.K2, g.K3, true,
+                            loop.period, true, true};
+  EXPECT_EQ(testing::DecideSampled100(c), Schur100::kUnstable);
+  EXPECT_FALSE(SolveSteinCertificate(EnclosedSampledLoopMatrix(
+                                         p, g, DisturbanceCompensation::kObserver, loop))
+                   .certified);
+}
+
+struct CampaignCase {
+  Plant plant;
+  PhysicalGains gains;
+  DisturbanceCompensation wc;
+  SampledLoop loop;
+};
+
+testing::Sampled100Case Reference(const CampaignCase& k) {
+  return {k.plant.B,     k.plant.B_model, k.plant.T,
+          k.gains.Kp,    k.gains.Kd,      k.gains.K1,
+          k.gains.K2,    k.gains.K3,      k.wc == DisturbanceCompensation::kObserver,
+          k.loop.period, k.loop.observer == ObserverDiscretization::kZeroOrderHold,
+          k.loop.delay};
+}
+
+// A random case: 1 or 2 axes (coupled), B_model ≠ B on a share, lags and ωh over decades.
+CampaignCase RandomCase(std::mt19937& rng, double omega_h) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n = u(rng) < 0.7 ? 1 : 2;
+  MatrixXd B(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      B(i, j) = (i == j ? 1.0 : 0.3 * (2 * u(rng) - 1)) * std::pow(10.0, 4 * u(rng) - 2);
+  const double w = std::pow(10.0, 8 * u(rng) - 1), h = omega_h / w;
+  VectorXd T(n);
+  for (int i = 0; i < n; ++i) T[i] = h * std::pow(10.0, 4 * u(rng) - 2);
+  Plant p = MakePlant(B, T);
+  if (u(rng) < 0.3) p.B_model = B * (0.7 + 0.6 * u(rng));
+  const PhysicalGains g = ToPhysical(BandwidthGains(n, w, std::pow(10.0, -2 + 2 * u(rng))));
+  const auto obs =
+      u(rng) < 0.6 ? ObserverDiscretization::kZeroOrderHold : ObserverDiscretization::kForwardEuler;
+  return {p, g, DisturbanceCompensation::kObserver, SampledLoop{h, obs, u(rng) < 0.5}};
+}
+
+// ≥ 500 sampled cases, ωh from 1e-3 to 10: every proved verdict agrees with the 100-digit
+// truth, and most are decided.
+TEST(SampledProof, CampaignAgreesWithHundredDigitTruth) {
+  std::mt19937 rng(33);
+  std::uniform_real_distribution<double> lwh(-3.0, 1.0);
+  int cases = 0, decided = 0, far = 0, far_decided = 0, wrong = 0;
+  for (int trial = 0; trial < 520; ++trial) {
+    const CampaignCase k = RandomCase(rng, std::pow(10.0, lwh(rng)));
+    const SampledStability st = AnalyzeSampledStability(k.plant, k.gains, k.wc, k.loop);
+    const Schur100 truth = testing::DecideSampled100(Reference(k));
+    ++cases;
+    if (st.verdict != D::kUndecided) {
+      ++decided;
+      if (truth == Schur100::kUndecided ||
+          (st.verdict == D::kStable) != (truth == Schur100::kStable)) {
+        ++wrong;
+        ADD_FAILURE() << "trial " << trial << ": proved " << ToString(st.verdict)
+                      << ", rho = " << st.spectral_radius << ", h = " << k.loop.period;
+      }
+    }
+    if (std::abs(st.spectral_radius - 1.0) > 1e-8) {
+      ++far;
+      if (st.verdict != D::kUndecided) ++far_decided;
+    }
+  }
+  std::printf("[sampled campaign] %d cases, %d decided (%.1f %%), %d of %d away from |rho| = 1 "
+              "decided (%.1f %%), %d wrong\n",
+              cases, decided, 100.0 * decided / cases, far_decided, far,
+              100.0 * far_decided / std::max(far, 1), wrong);
+  EXPECT_GE(cases, 500);
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GE(far_decided, 0.9 * far);
+}
+
+// The ends of the reported sampled ω intervals: each reported end is proved stable and its
+// outside point proved unstable, and the 100-digit truth agrees at both.
+TEST(SampledProof, IntervalEndsAgreeWithHundredDigitTruth) {
+  std::mt19937 rng(34);
+  int ends = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    CampaignCase k = RandomCase(rng, 1.0);
+    const double kappa = 0.05 + 0.2 * (trial % 3);
+    const ScaledGains sg = BandwidthGains(k.plant.n(), 1.0, kappa);
+    LogScanOptions scan;
+    scan.lo = 1e-2 / k.loop.period;
+    scan.hi = 1e2 / k.loop.period;
+    scan.points_per_decade = 20;
+    scan.relative_tolerance = 1e-6;
+    const IntervalSet set = SampledStableOmegaIntervals(k.plant, sg, k.wc, k.loop, scan);
+    for (const Interval& iv : set.intervals) {
+      if (!iv.verified) continue;
+      const auto check = [&](double w, Schur100 expected) {
+        ScaledGains g = sg;
+        g.omega = w;
+        k.gains = ToPhysical(g);
+        EXPECT_EQ(testing::DecideSampled100(Reference(k)), expected) << "omega = " << w;
+        ++ends;
+      };
+      if (iv.hi && iv.hi_outside) {
+        check(*iv.hi, Schur100::kStable);
+        check(*iv.hi_outside, Schur100::kUnstable);
+      }
+      if (!iv.lo_at_range_start && iv.lo_outside) {
+        check(iv.lo, Schur100::kStable);
+        check(*iv.lo_outside, Schur100::kUnstable);
+      }
+    }
+  }
+  EXPECT_GE(ends, 12);
+}
+
+}  // namespace
+}  // namespace adrcert
