@@ -51,6 +51,7 @@ add_library(adrcert
   src/analysis/robust_certificate.cc
   src/analysis/robust_certified_edge.cc
   src/analysis/robust_coordinates.cc
+  src/analysis/robust_cover.cc
   src/analysis/robust_exact.cc
   src/analysis/robust_loop.cc
   src/analysis/exact_stability.cc

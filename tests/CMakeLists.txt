@@ -37,6 +37,7 @@ add_executable(adrcert_tests
   value_bound_test.cc
   sampled_value_bound_test.cc
   robust_test.cc
+  robust_proof_test.cc
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main
   nlohmann_json::nlohmann_json adrcert_warnings ${CSDP_LIBRARY} LAPACK::LAPACK)

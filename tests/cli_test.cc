@@ -203,7 +203,7 @@ TEST(Cli, CertifyRobustExactStaysUndecidedWithoutACertificate) {
   ASSERT_FALSE(j["robust"]["parameter_dependent"]["certified"].get<bool>());
   EXPECT_EQ(ex["worst_verdict"], "undecided");
   EXPECT_TRUE(ex["stable"].is_null());
-  EXPECT_EQ(ex["decided_by"], "corners_and_local_search");
+  EXPECT_TRUE(ex["decided_by"].is_null());
 }
 
 // A stiff loop (T = 1e-6 s beside a controller pole at κω = 1e-8 rad/s): the vertex's

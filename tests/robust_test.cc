@@ -257,7 +257,7 @@ bool DecreaseHoldsAtRandomPoints(std::mt19937& rng, const RobustBox& b, const Ph
 // parameters, against the exact robust verdict, and for the ũ-decoupled structure.
 TEST(RobustCertificate, NeverCertifiesAFalseBox) {
   std::mt19937 rng(1103);
-  int certified = 0, not_found = 0, undecided = 0;
+  int certified = 0, not_found = 0, undecided = 0, exact_covered = 0;
   for (int trial = 0; trial < 2000; ++trial) {
     const Case c = RandomCase(rng, trial);
     const PhysicalGains pg = ToPhysical(c.gains);
@@ -275,7 +275,12 @@ TEST(RobustCertificate, NeverCertifiesAFalseBox) {
         << "trial " << trial << ": " << where;
     ASSERT_TRUE(DecreaseHoldsAtRandomPoints(rng, c.box, pg, r.P, r.decay_rate))
         << "trial " << trial;
-    EXPECT_TRUE(AnalyzeRobustExact(c.box, pg).stable) << "trial " << trial;
+    // A common V proves the box: the exact analysis finds nothing unstable (its covering may
+    // stop short, e.g. at a lag range reaching T = 0, which the report then decides by V).
+    const RobustExactResult ex = AnalyzeRobustExact(c.box, pg);
+    EXPECT_NE(ex.worst_verdict, HurwitzVerdict::Decision::kUnstable) << "trial " << trial;
+    if (ex.stable) ++exact_covered;
+    else if (std::getenv("ADRCERT_ROBUST_STATS")) std::fprintf(stderr, "uncovered %d: %s %g\n", trial, ex.proof_note.c_str(), ex.uncovered_share);
     if (r.u_decoupled) {
       const int n = c.box.n();
       EXPECT_TRUE(r.P.block(5 * n, 0, n, 5 * n).isZero(0.0));
@@ -284,8 +289,8 @@ TEST(RobustCertificate, NeverCertifiesAFalseBox) {
     }
   }
   if (std::getenv("ADRCERT_ROBUST_STATS"))
-    std::fprintf(stderr, "certified %d not_found %d undecided %d\n", certified, not_found,
-                 undecided);
+    std::fprintf(stderr, "certified %d not_found %d undecided %d covered %d\n", certified,
+                 not_found, undecided, exact_covered);
   // The campaign must exercise both answers.
   EXPECT_GT(certified, 400);
   EXPECT_GT(not_found, 200);

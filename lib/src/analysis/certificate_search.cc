@@ -438,6 +438,7 @@ IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledG
   Interval iv;
   iv.lo = 0.0;
   if (!e.reaches_range_end) iv.hi = end;
+  iv.interior = kInteriorByNestedCertificate;
   out.intervals.push_back(iv);
   return out;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -17,22 +18,33 @@ namespace {
 
 using Eigen::MatrixXd;
 
-// One axis, in the coordinates of InterconnectionMatrix, [x1 x2 u ẑ1 ẑ2 ẑ3]: with
-// S(ω) = diag(1, ω⁻¹, ω⁻², 1, ω⁻¹, ω⁻²) every entry of S M(ω) S⁻¹ carries one factor ω but
-// the lag's τ-terms in the u row (the ωT scaling of MATH.md §3; robust_certified_edge.cc
-// writes it out for the robust loop), so S M(ω) S⁻¹/ω = Â0 + ω⁻¹Â1 with Â0, Â1 free of ω.
-// Both are read off M at ω = 1 and 2 and the identity is checked at ω = 0.1 and 10;
+// The families whose stability changes only at crossings (MATH.md §13): in the coordinates
+// of InterconnectionMatrix, [x1 x2 u ẑ1 ẑ2 ẑ3] (blocks of n), a matrix X(x) = Â0 + x⁻¹Â1
+// with the stability of the loop at x.
+//  - kOmega: with S(ω) = diag(1, ω⁻¹, ω⁻², 1, ω⁻¹, ω⁻²) (per block) every entry of
+//    S M(ω) S⁻¹ carries one factor ω but the lag's τ-terms in the u rows (the ωT scaling of
+//    MATH.md §3; robust_certified_edge.cc writes it out for the robust loop), so
+//    X(ω) = S M(ω) S⁻¹/ω, a positive multiple of a similar matrix.
+//  - kLag: the lags scaled by x enter only as x⁻¹T⁻¹ in the u rows: X(x) = M(x).
+// Â0, Â1 are read off at x = 1 and 2 and the identity is checked at x = 0.1 and 10;
 // std::nullopt where it does not hold (to 1e-11 of the norms).
+enum class FamilyKind { kScan, kOmega, kLag };
+// The bialternate pencil has N(N − 1)/2 rows (N = 6n): 153 at n = 3, a QZ of ~20 ms; beyond,
+// the scan answers (and the interior is reported undecided).
+constexpr int kMaxCrossingAxes = 3;
 struct OmegaFreeFamily {
   MatrixXd A0, A1;
 };
 template <class MatrixAt>
-std::optional<OmegaFreeFamily> OmegaFree(const MatrixAt& matrix) {
+std::optional<OmegaFreeFamily> OmegaFree(const MatrixAt& matrix, FamilyKind kind) {
   auto scaled = [&](double w) -> MatrixXd {
     const MatrixXd M = matrix(w);
-    if (M.rows() != 6) return {};
-    Eigen::VectorXd d(6);
-    d << 1.0, 1.0 / w, 1.0 / (w * w), 1.0, 1.0 / w, 1.0 / (w * w);
+    if (kind == FamilyKind::kLag) return M;
+    if (M.rows() % 6 != 0) return {};
+    const Eigen::Index n = M.rows() / 6;
+    Eigen::VectorXd d(M.rows());
+    const double f[6] = {1.0, 1.0 / w, 1.0 / (w * w), 1.0, 1.0 / w, 1.0 / (w * w)};
+    for (int b = 0; b < 6; ++b) d.segment(b * n, n).setConstant(f[b]);
     return d.asDiagonal() * M * d.cwiseInverse().asDiagonal() / w;
   };
   const MatrixXd a = scaled(1.0), b = scaled(2.0);
@@ -55,9 +67,25 @@ std::optional<OmegaFreeFamily> OmegaFree(const MatrixAt& matrix) {
 // FindIntervalsLog (ends inside the range, lo_at_range_start, an open top).
 template <class MatrixAt>
 std::optional<IntervalSet> StableSetByCrossings(const MatrixAt& matrix,
-                                                const LogScanOptions& options) {
-  const std::optional<OmegaFreeFamily> f = OmegaFree(matrix);
+                                                const LogScanOptions& options, FamilyKind kind,
+                                                bool* no_crossing_below) {
+  const std::optional<OmegaFreeFamily> f = OmegaFree(matrix, kind);
   if (!f) return std::nullopt;
+  // Below the range (μ > 1/lo): the verdict on each piece between the candidates, decided
+  // at one point of it on the ω-free family; stable on every piece proves (0, lo] stable.
+  {
+    const std::vector<double> below = internal::HurwitzCrossingCandidates(
+        f->A0, f->A1, 1.0 / options.lo, std::numeric_limits<double>::max());
+    std::vector<double> mu{1.0 / options.lo};
+    for (double m : below)
+      if (m > mu.back() * (1.0 + 1e-12)) mu.push_back(m);
+    bool all_stable = true;
+    for (std::size_t k = 0; k < mu.size() && all_stable; ++k) {
+      const double at = k + 1 < mu.size() ? std::sqrt(mu[k] * mu[k + 1]) : 10.0 * mu[k];
+      all_stable = SpectralAbscissa(f->A0 + at * f->A1) < 0.0;
+    }
+    *no_crossing_below = all_stable;
+  }
   IntervalSet set;
   set.range_lo = options.lo;
   set.range_hi = options.hi;
@@ -105,6 +133,7 @@ std::optional<IntervalSet> StableSetByCrossings(const MatrixAt& matrix,
     iv.lo = ends[i];
     iv.lo_at_range_start = i == 0;
     if (i + 1 < piece.size()) iv.hi = ends[i + 1];
+    iv.interior = kInteriorByCrossings;
     set.intervals.push_back(iv);
   }
   return set;
@@ -117,9 +146,11 @@ std::optional<IntervalSet> StableSetByCrossings(const MatrixAt& matrix,
 // ends bracketed by VerifyHurwitz.
 template <class MatrixAt>
 IntervalSet VerifiedStableSet(const MatrixAt& matrix, const LogScanOptions& options,
-                              bool reduced_loop_hurwitz, bool omega_family = false) {
+                              bool reduced_loop_hurwitz, FamilyKind family) {
   std::optional<IntervalSet> by_crossings;
-  if (omega_family) by_crossings = StableSetByCrossings(matrix, options);
+  bool no_crossing_below = false;
+  if (family != FamilyKind::kScan)
+    by_crossings = StableSetByCrossings(matrix, options, family, &no_crossing_below);
   IntervalSet set =
       by_crossings
           ? std::move(*by_crossings)
@@ -127,6 +158,10 @@ IntervalSet VerifiedStableSet(const MatrixAt& matrix, const LogScanOptions& opti
   if (!set.empty() && set.intervals.front().lo_at_range_start && reduced_loop_hurwitz) {
     set.intervals.front().lo = 0.0;
     set.intervals.front().lo_at_range_start = false;
+    // (0, lo) is proved only where every piece below the range is decided stable; else the
+    // proof covers the searched part (the ωT → 0 limit is the reduced loop's, not a proof
+    // of the points between).
+    if (!no_crossing_below) set.intervals.front().interior_from = options.lo;
   }
   VerifyIntervals(
       set, [&](double x) { return AsVerified(VerifyHurwitz(matrix(x))); },
@@ -161,7 +196,8 @@ IntervalSet StableOmegaSet(const Plant& plant, const ScaledGains& gains, Disturb
   ScaledGains g1 = gains;
   g1.omega = 1.0;
   return VerifiedStableSet(matrix, options, ReducedLoopIsHurwitz(plant, ToPhysical(g1), wc),
-                           by_crossings && plant.n() == 1);
+                           by_crossings && plant.n() <= kMaxCrossingAxes ? FamilyKind::kOmega
+                                                                         : FamilyKind::kScan);
 }
 }  // namespace
 
@@ -194,7 +230,9 @@ TimeConstantLimit MaxStableTimeConstant(const Plant& plant, const ScaledGains& g
   opt.hi = std::max(1e8 / x_ref, 2.0);
   opt.points_per_decade = 20;
   opt.relative_tolerance = 1e-10;
-  const IntervalSet set = VerifiedStableSet(matrix, opt, ReducedLoopIsHurwitz(plant, p1, wc));
+  const IntervalSet set =
+      VerifiedStableSet(matrix, opt, ReducedLoopIsHurwitz(plant, p1, wc),
+                        plant.n() <= kMaxCrossingAxes ? FamilyKind::kLag : FamilyKind::kScan);
   out.intervals = set;
   for (const Interval& iv : set.intervals) {
     if (!(iv.lo <= 1.0 && (!iv.hi || *iv.hi >= 1.0))) continue;

@@ -629,6 +629,7 @@ void AppendUpTo(const IntervalSet& within, double end, bool open, IntervalSet& o
     Interval c;
     c.lo = iv.lo;
     c.lo_at_range_start = iv.lo_at_range_start;
+    c.interior = kInteriorByNestedCertificate;  // the certificate at `end` covers every ω below
     if (open)
       c.hi = iv.hi;
     else

@@ -1,5 +1,6 @@
 #include "robust_coordinates.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -99,6 +100,52 @@ VectorXd RobustCoordinates::WithVanishingLag(const VectorXd& u, VectorXd tau) co
     if (c.vanishing && u[k] <= 0.0) tau[c.axis] = std::numeric_limits<double>::infinity();
   }
   return tau;
+}
+
+double RobustCoordinates::SplitPoint(int k, double a, double b) const {
+  const Coordinate& c = coords_[static_cast<std::size_t>(k)];
+  const double mid = 0.5 * (a + b);
+  if (c.kind != Kind::kLag || c.log || !(c.lo > 0.0)) return mid;
+  const double ta = c.lo + a * (c.hi - c.lo), tb = c.lo + b * (c.hi - c.lo);
+  const double u = (std::sqrt(ta * tb) - c.lo) / (c.hi - c.lo);
+  return u > a && u < b ? u : mid;
+}
+
+RobustBox RobustCoordinates::SubBox(const VectorXd& lo, const VectorXd& hi) const {
+  RobustBox b = box_;
+  std::vector<bool> comp_seen(static_cast<std::size_t>(box_.n()), false);
+  for (int k = 0; k < size(); ++k) {
+    const Coordinate& c = coords_[static_cast<std::size_t>(k)];
+    const double a = c.lo + lo[k] * (c.hi - c.lo), z = c.lo + hi[k] * (c.hi - c.lo);
+    switch (c.kind) {
+      case Kind::kScale:
+        if (c.axis < 0) {
+          b.s_lo.setConstant(a);
+          b.s_hi.setConstant(z);
+        } else {
+          b.s_lo[c.axis] = a;
+          b.s_hi[c.axis] = z;
+        }
+        break;
+      case Kind::kLag:  // τ ∈ [a, z] (kVertices)
+        b.T_lo[c.axis] = 1.0 / z;
+        b.T_hi[c.axis] = 1.0 / a;
+        break;
+      case Kind::kFriction:
+        b.friction_lo[c.axis] = a;
+        b.friction_hi[c.axis] = z;
+        break;
+      case Kind::kSecant:
+      case Kind::kSlope: {
+        const std::size_t i = static_cast<std::size_t>(c.axis);
+        b.compensation_lo[c.axis] = comp_seen[i] ? std::min(b.compensation_lo[c.axis], a) : a;
+        b.compensation_hi[c.axis] = comp_seen[i] ? std::max(b.compensation_hi[c.axis], z) : z;
+        comp_seen[i] = true;
+        break;
+      }
+    }
+  }
+  return b;
 }
 
 std::vector<RobustPoint> RobustCoordinates::Vertices() const {

@@ -35,6 +35,13 @@ class RobustCoordinates {
   /// tau with +∞ on the axes whose vanishing lag sits at 0 in u (for reports).
   [[nodiscard]] Eigen::VectorXd WithVanishingLag(const Eigen::VectorXd& u,
                                                  Eigen::VectorXd tau) const;
+  /// The box of the unit sub-cube [lo, hi] (kVertices): each coordinate's range narrowed;
+  /// the lag's τ range back as T = 1/τ; the compensation range the hull of the secant's and
+  /// the slope's (a superset where they differ).
+  [[nodiscard]] RobustBox SubBox(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) const;
+  /// Where to split coordinate k's unit range [a, b]: the midpoint, or for a lag (τ, which
+  /// spans decades) the unit point of the geometric mean of its τ range.
+  [[nodiscard]] double SplitPoint(int k, double a, double b) const;
   /// Every vertex of the box (kVertices).
   [[nodiscard]] std::vector<RobustPoint> Vertices() const;
 

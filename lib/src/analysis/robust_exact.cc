@@ -9,6 +9,7 @@
 #include "adrcert/numerics/spectral.h"
 #include "check.h"
 #include "robust_coordinates.h"
+#include "robust_cover.h"
 
 namespace adrcert {
 
@@ -170,7 +171,15 @@ RobustExactResult AnalyzeOne(const RobustBox& box, const PhysicalGains& gains,
     r.worst.tau = coords.WithVanishingLag(best.u, r.worst.tau);
   }
   r.worst_verdict = v.decision;
-  r.stable = best.value < 0.0 && v.stable();
+  r.stable = false;
+  if (best.value < 0.0 && v.stable()) {
+    // The search found nothing unstable: the box is stable only where the covering proves it.
+    const internal::RobustCover cover = internal::CoverRobustBox(box, gains, o.max_cells);
+    r.cells = cover.cells;
+    r.uncovered_share = cover.uncovered_share;
+    r.stable = cover.covered;
+    if (!cover.covered) r.proof_note = cover.note;
+  }
   return r;
 }
 
@@ -179,6 +188,9 @@ RobustExactResult AnalyzeOne(const RobustBox& box, const PhysicalGains& gains,
 std::string RobustExactOptions::Validate() const {
   if (sweeps < 0 || sweeps > 100)
     return "robust.sweeps = " + std::to_string(sweeps) + ": expected an integer in [0, 100]";
+  if (max_cells < 1 || max_cells > 1000000)
+    return "robust.max_cells = " + std::to_string(max_cells) +
+           ": expected an integer in [1, 1000000]";
   if (golden_steps < 0 || golden_steps > 100)
     return "robust.golden_steps = " + std::to_string(golden_steps) +
            ": expected an integer in [0, 100]";
@@ -199,6 +211,7 @@ RobustExactResult AnalyzeRobustExact(const RobustBox& box, const PhysicalGains& 
   out.worst.s = out.worst.tau = out.worst.friction = out.worst.secant = out.worst.slope =
       VectorXd::Zero(n);
   out.worst_verdict = HurwitzVerdict::Decision::kStable;
+  double covered_share = 1.0;  // the product of the axes' covered shares
   for (int i = 0; i < n; ++i) {
     const RobustExactResult a = AnalyzeOne(box.Axis(i), AxisGains(gains, i), options);
     out.worst.s[i] = a.worst.s[0];
@@ -209,12 +222,16 @@ RobustExactResult AnalyzeRobustExact(const RobustBox& box, const PhysicalGains& 
     out.parameters += a.parameters;
     out.evaluations += a.evaluations;
     out.stable = out.stable && a.stable;
+    out.cells += a.cells;
+    covered_share *= 1.0 - a.uncovered_share;
+    if (out.proof_note.empty()) out.proof_note = a.proof_note;
     if (a.spectral_abscissa > out.spectral_abscissa) {
       out.spectral_abscissa = a.spectral_abscissa;
       out.worst_location = a.worst_location;
       out.worst_verdict = a.worst_verdict;
     }
   }
+  out.uncovered_share = 1.0 - covered_share;
   return out;
 }
 
@@ -349,6 +366,7 @@ std::optional<IntervalSet> RobustExactFromNominal(const RobustBox& box, const Pl
   iv.lo = scan.lo;
   iv.lo_at_range_start = true;
   iv.lo_outside.reset();
+  iv.interior = iv.interior.empty() ? std::string_view() : kInteriorByScaling;
   out.intervals.push_back(iv);
   return out;
 }

@@ -60,8 +60,14 @@ json RobustJson(const RobustCertify& rc) {
   const RobustVerdict verdict = VerdictOf(rc);
   ex["stable"] = verdict == RobustVerdict::kUndecided ? json(nullptr)
                                                       : json(verdict != RobustVerdict::kUnstable);
-  ex["decided_by"] =
-      verdict == RobustVerdict::kImplied ? ImpliedBy(rc).key : "corners_and_local_search";
+  ex["decided_by"] = verdict == RobustVerdict::kImplied  ? json(ImpliedBy(rc).key)
+                     : verdict == RobustVerdict::kStable ? json("branch_and_bound")
+                     : verdict == RobustVerdict::kUnstable
+                         ? json("corners_and_local_search")
+                         : json(nullptr);
+  ex["uncovered_share"] = JsonNumber(e.stable ? 0.0 : e.uncovered_share);
+  ex["cells"] = e.cells;
+  ex["proof_note"] = e.proof_note;
   ex["worst_point"] = RobustPointJson(e.worst);
   ex["worst_location"] = e.worst_location;
   ex["worst_verdict"] = ToString(e.worst_verdict);
@@ -128,11 +134,17 @@ std::string RobustText(const CertifyResult& r) {
     << (verdict == RobustVerdict::kUnstable    ? "NOT stable"
         : verdict == RobustVerdict::kUndecided ? "undecided"
                                                : "stable");
+  const std::string cover =
+      e.proof_note.empty() ? std::string()
+                           : "; covering: " + Fmt(100.0 * e.uncovered_share) +
+                                 " % of the box unproved, " + e.proof_note;
   if (verdict == RobustVerdict::kImplied)
     o << " (implied by " << ImpliedBy(rc).text << " below; the search alone is undecided"
-      << (worst.empty() ? "" : ", its " + worst) << ")";
+      << (worst.empty() ? "" : ", its " + worst) << cover << ")";
+  else if (verdict == RobustVerdict::kStable)
+    o << " (every sub-box proved, " << e.cells << " of them; " << worst << ")";
   else if (!worst.empty())
-    o << " (" << worst << ")";
+    o << " (" << worst << cover << ")";
   o << "\n";
   const RobustCertificate& c = rc.certified;
   o << "  certified, time-varying: ";

@@ -1,5 +1,6 @@
 #include "report_common.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -19,13 +20,22 @@ json Intervals(const IntervalSet& set, double scale) {
 
 void IntervalFlags(const IntervalSet& set, json& j) {
   j["open_at_range_end"] = !set.intervals.empty() && !set.intervals.back().hi;
-  json v = json::array(), w = json::array();
+  json v = json::array(), w = json::array(), ip = json::array(), by = json::array(),
+       from = json::array();
   for (const Interval& iv : set.intervals) {
     v.push_back(iv.verified);
     w.push_back(JsonNumber(iv.bracket));
+    ip.push_back(!iv.interior.empty());
+    by.push_back(iv.interior.empty() ? json(nullptr) : json(std::string(iv.interior)));
+    from.push_back(iv.interior.empty() ? json(nullptr)
+                                       : JsonNumber(std::max(iv.lo, iv.interior_from)));
   }
   j["ends_verified"] = v;
   j["end_brackets"] = w;  // relative width of each interval's widest end bracket
+  // MATH.md §13: whether every point between the ends is proved, and by which argument.
+  j["interior_proved"] = ip;
+  j["interior_proof"] = by;
+  j["interior_proved_from"] = from;  // the proved part is [this, the interval's upper end]
   j["undecided"] = set.undecided;
 }
 
@@ -229,6 +239,10 @@ std::string IntervalsText(const IntervalSet& set) {
     s += ", ";
     s += iv.hi ? Fmt(*iv.hi, "%.10g") + "]" : std::string("beyond range)");
     if (iv.lo_at_range_start) s += " (lower end = range start)";
+    if (iv.interior.empty())
+      s += " (interior undecided: ends proved, points between scanned)";
+    else if (iv.interior_from > iv.lo)
+      s += " (proved from " + Fmt(iv.interior_from) + "; below, the wT -> 0 limit)";
   }
   return s;
 }

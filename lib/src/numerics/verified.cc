@@ -167,9 +167,12 @@ void SteinDecreaseMatrix(const MatrixXd& P, const MatrixXd& A, MatrixXd& R, Matr
   F = (g * (2.0 + g)) * 0.5 * (G + G.transpose()) + Gamma(1.0) * R.cwiseAbs();
 }
 
-// Adds to F the bound on |ΔᵀPA + AᵀPΔ + ΔᵀPΔ| over every |Δ| ≤ rad: the change of P − AᵀPA
-// when A moves within its box.
-void AddSteinPerturbation(const MatrixXd& P, const MatrixXd& A, const MatrixXd& rad, MatrixXd& F) {
+// SteinDecreaseMatrix with the box's perturbation: F also bounds |ΔᵀPA + AᵀPΔ + ΔᵀPΔ| over
+// every |Δ| ≤ rad, the change of P − AᵀPA when A moves within its box.
+void BoxSteinDecreaseMatrix(const MatrixXd& P, const MatrixXd& A, const MatrixXd& rad, MatrixXd& R,
+                            MatrixXd& F) {
+  SteinDecreaseMatrix(P, A, R, F);
+  if (!rad.any()) return;
   const MatrixXd aP = P.cwiseAbs();
   const MatrixXd G = rad.transpose() * (aP * A.cwiseAbs());
   const double k = static_cast<double>(A.rows());
@@ -246,23 +249,45 @@ HurwitzVerdict VerifyByInertia(Eigen::Index N, const Solve& solve, const Decreas
 HurwitzVerdict VerifyHurwitz(const Eigen::Ref<const MatrixXd>& M) {
   internal::CheckSquare(M, "M");
   if (!M.allFinite()) internal::Fail("M", "a matrix with non-finite entries", "finite entries");
-  const MatrixXd Mb = Balance(M);  // D⁻¹MD with D powers of two: exactly similar to M
-  // One Schur form for the solve and its refinements; none where λi + λj ≈ 0 for a pair
-  // (no unique solution at working precision): undecided.
-  const std::optional<ContinuousLyapunovSolver> solver = ContinuousLyapunovSolver::TryFactor(Mb);
-  if (!solver) return HurwitzVerdict{};
-  return VerifyByInertia(
-      Mb.rows(), [&](const MatrixXd& Q) { return solver->Solve(Q).P; },
-      [&](const MatrixXd& P, MatrixXd& R, MatrixXd& F) { DecreaseMatrix(P, Mb, R, F); });
+  return VerifyHurwitz(EnclosedMatrix::Exact(M));
 }
 
 std::optional<double> VerifiedSteinDecreaseLambdaMin(const Eigen::Ref<const MatrixXd>& P,
                                                      const Eigen::Ref<const MatrixXd>& A) {
   internal::CheckSquare(A, "A");
-  internal::CheckSizeOf(P, A.rows(), "P", "A");
+  return VerifiedSteinDecreaseLambdaMin(P, EnclosedMatrix::Exact(A));
+}
+
+namespace {
+// DecreaseMatrix with the box's perturbation: |ΔᵀP + PΔ| ≤ Rᵀ|P| + |P|R, sums of 2k
+// non-negative terms inflated by 1 + γ_{2k+4}.
+void BoxDecreaseMatrix(const MatrixXd& P, const MatrixXd& M, const MatrixXd& rad, MatrixXd& R,
+                       MatrixXd& F) {
+  DecreaseMatrix(P, M, R, F);
+  if (!rad.any()) return;
+  const MatrixXd G = P.cwiseAbs() * rad;
+  F += (G + G.transpose()) * (1.0 + Gamma(2.0 * static_cast<double>(M.rows()) + 4.0));
+}
+}  // namespace
+
+bool VerifiedLyapunovDecrease(const Eigen::Ref<const MatrixXd>& P, const EnclosedMatrix& M) {
+  CheckEnclosure(M);
+  internal::CheckSizeOf(P, M.rows(), "P", "M");
   MatrixXd R, F;
-  SteinDecreaseMatrix(P, A, R, F);
-  return VerifiedPositiveLambdaMin(R, F);
+  BoxDecreaseMatrix(P, M.mid, M.rad, R, F);
+  return VerifiedPositiveDefinite(R, F);
+}
+
+HurwitzVerdict VerifyHurwitz(const EnclosedMatrix& M) {
+  CheckEnclosure(M);
+  VectorXd d;
+  const MatrixXd Mb = Balance(M.mid, &d);
+  const MatrixXd Rb = BalancedRadius(M.rad, d);
+  const std::optional<ContinuousLyapunovSolver> solver = ContinuousLyapunovSolver::TryFactor(Mb);
+  if (!solver) return HurwitzVerdict{};
+  return VerifyByInertia(
+      Mb.rows(), [&](const MatrixXd& Q) { return solver->Solve(Q).P; },
+      [&](const MatrixXd& P, MatrixXd& R, MatrixXd& F) { BoxDecreaseMatrix(P, Mb, Rb, R, F); });
 }
 
 std::optional<double> VerifiedSteinDecreaseLambdaMin(const Eigen::Ref<const MatrixXd>& P,
@@ -270,8 +295,7 @@ std::optional<double> VerifiedSteinDecreaseLambdaMin(const Eigen::Ref<const Matr
   CheckEnclosure(A);
   internal::CheckSizeOf(P, A.rows(), "P", "A");
   MatrixXd R, F;
-  SteinDecreaseMatrix(P, A.mid, R, F);
-  AddSteinPerturbation(P, A.mid, A.rad, F);
+  BoxSteinDecreaseMatrix(P, A.mid, A.rad, R, F);
   return VerifiedPositiveLambdaMin(R, F);
 }
 
@@ -282,19 +306,13 @@ HurwitzVerdict VerifySchur(const EnclosedMatrix& A) {
   const MatrixXd Rb = BalancedRadius(A.rad, d);
   return VerifyByInertia(
       Ab.rows(), [&](const MatrixXd& Q) { return SolveDiscreteLyapunov(Ab, Q).P; },
-      [&](const MatrixXd& P, MatrixXd& R, MatrixXd& F) {
-        SteinDecreaseMatrix(P, Ab, R, F);
-        AddSteinPerturbation(P, Ab, Rb, F);
-      });
+      [&](const MatrixXd& P, MatrixXd& R, MatrixXd& F) { BoxSteinDecreaseMatrix(P, Ab, Rb, R, F); });
 }
 
 HurwitzVerdict VerifySchur(const Eigen::Ref<const MatrixXd>& A) {
   internal::CheckSquare(A, "A");
   if (!A.allFinite()) internal::Fail("A", "a matrix with non-finite entries", "finite entries");
-  const MatrixXd Ab = Balance(A);  // exactly similar: the same eigenvalues
-  return VerifyByInertia(
-      Ab.rows(), [&](const MatrixXd& Q) { return SolveDiscreteLyapunov(Ab, Q).P; },
-      [&](const MatrixXd& P, MatrixXd& R, MatrixXd& F) { SteinDecreaseMatrix(P, Ab, R, F); });
+  return VerifySchur(EnclosedMatrix::Exact(A));
 }
 
 }  // namespace adrcert

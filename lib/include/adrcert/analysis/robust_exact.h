@@ -13,8 +13,12 @@
 /// and golden section along each coordinate, repeated until no coordinate improves). At
 /// the worst point the loop is checked by VerifyHurwitz (a proof for that point). The
 /// corners are exact; the edge/face/interior maximization is a local search (cross-checked
-/// against dense sampling in tests/robust_test.cc), so `stable` means "every corner
-/// stable and no unstable point found by the search", with the worst point proved.
+/// against dense sampling in tests/robust_test.cc): the fast way to find a counterexample.
+/// `stable` is a proof: where the search finds nothing unstable, the box is covered by
+/// branch and bound with certified neighbourhoods (MATH.md §13; the loop is multi-affine in
+/// the parameters, so one enclosed matrix per sub-box and one VerifyHurwitz prove the whole
+/// sub-box), and `stable` holds only when every sub-box is proved; else the verdict is
+/// undecided with the uncovered share.
 
 #include <Eigen/Core>
 #include <optional>
@@ -31,14 +35,18 @@ namespace adrcert {
 struct RobustExactOptions {
   int sweeps = 3;         ///< coordinate-ascent sweeps per start (0: corners only).
   int golden_steps = 14;  ///< golden-section steps per coordinate line.
+  int max_cells = 1024;   ///< sub-boxes the covering proof may verify.
   /// Empty when valid, else a message naming the field.
   [[nodiscard]] std::string Validate() const;
 };
 
 struct RobustExactResult {
-  /// Every corner and every point the search visited has α < 0, and the worst point is
-  /// proved Hurwitz (worst_verdict).
+  /// Proved: every point of the box is Hurwitz (the covering of every sub-box; the search
+  /// found nothing unstable and its worst point is proved Hurwitz, worst_verdict).
   bool stable = false;
+  int cells = 0;                 ///< sub-boxes the covering verified.
+  double uncovered_share = 1.0;  ///< share of the box (unit cube) the covering left unproved.
+  std::string proof_note;        ///< why the covering stopped short, when it did.
   double spectral_abscissa = 0.0;  ///< α at the worst point found (estimate).
   RobustPoint worst;               ///< the worst point (tau = ∞ on an axis: the T → 0 limit).
   std::string worst_location;      ///< "corner", "edge", "face", "interior" or "nominal".

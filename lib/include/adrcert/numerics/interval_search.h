@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace adrcert {
@@ -36,7 +37,23 @@ struct Interval {
   double bracket = 0.0;
   /// The verified-false points outside each finite end (set with `verified`).
   std::optional<double> lo_outside, hi_outside;
+  /// The argument that proves every point between the ends (MATH.md §13), one of the
+  /// kInterior… names; empty when only the ends are proved and the points between come from
+  /// a scan (a narrow band between scan points could be missed): the interior is undecided.
+  std::string_view interior;
+  /// With `interior` set: the proof covers [max(lo, interior_from), hi] (an interval extended
+  /// to lo = 0 by the ωT → 0 limit is proved from the range start).
+  double interior_from = 0.0;
 };
+
+/// The crossing (guardian) argument: the verdict changes only at the real generalized
+/// eigenvalues of the family's determinant and bialternate-sum pencils, and each piece
+/// between them is decided at one point.
+inline constexpr std::string_view kInteriorByCrossings = "crossings";
+/// One verified certificate whose ω-scaling covers every smaller ω (a nested set).
+inline constexpr std::string_view kInteriorByNestedCertificate = "nested_certificate";
+/// The ωT scaling: the box's verdict at ω is the nominal verdict on (0, ω], itself proved.
+inline constexpr std::string_view kInteriorByScaling = "omega_T_scaling";
 
 /// A decision that may be a proof either way, or not.
 enum class Verified { kYes, kNo, kUndecided };

@@ -81,6 +81,18 @@ inline constexpr std::string_view kHurwitzMethod = "lyapunov_inertia";
 /// unstable).
 /// @throws std::invalid_argument if M is not square or not finite.
 HurwitzVerdict VerifyHurwitz(const Eigen::Ref<const Eigen::MatrixXd>& M);
+/// The decision for every matrix of the box M at once (enclosure.h): one P with
+/// ÃᵀP + PÃ ≺ 0 proved for every |Ã − M.mid| ≤ M.rad (the perturbation bounded entrywise by
+/// Rᵀ|P| + |P|R), so that kStable proves every matrix of the box Hurwitz and kUnstable proves
+/// none of them is (MATH.md §13).
+/// @throws std::invalid_argument if M is not square, or its midpoint or radius not finite.
+HurwitzVerdict VerifyHurwitz(const EnclosedMatrix& M);
+
+/// Whether −(ÃᵀP + PÃ) ≻ 0 is proved for every matrix Ã of the box M (P symmetric, of M's
+/// size): the Lyapunov decrease of a given P, the rounding and the box accounted for. With
+/// P ≻ 0 proved as well, every matrix of the box — and every convex combination of such
+/// boxes' matrices (the vertices of a multi-affine family) — is Hurwitz.
+bool VerifiedLyapunovDecrease(const Eigen::Ref<const Eigen::MatrixXd>& P, const EnclosedMatrix& M);
 
 /// A proved lower bound c > 0 on λ_min(P − AᵀPA) (P symmetric, A square of its size), the
 /// rounding of the products accounted for; empty when no c > 0 can be proved.

@@ -1,0 +1,133 @@
+#include "robust_cover.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include "adrcert/numerics/enclosure.h"
+#include "adrcert/numerics/lyapunov.h"
+#include "adrcert/numerics/spectral.h"
+#include "adrcert/numerics/verified.h"
+#include "adrcert/analysis/robust_certificate.h"
+#include "robust_coordinates.h"
+
+namespace adrcert::internal {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+namespace {
+struct Cell {
+  VectorXd lo, hi;  // in the unit cube
+  double volume;
+};
+
+enum class CellVerdict { kProved, kUnstable, kNotProved };
+
+constexpr int kCertificateCells = 8;
+
+// One P for the whole cell: the Lyapunov solution of the centre's balanced matrix, P ≻ 0
+// proved, and the decrease −(A_vᵀP + PA_v) ≻ 0 proved at each of the cell's vertices (in the
+// centre's balanced coordinates, an exact similarity). Every point of the cell is a convex
+// combination of the vertex matrices (multi-affine entries, product weights), so the
+// decrease, and with P ≻ 0 Hurwitz stability, holds on the whole cell. Each vertex matrix is
+// given the assembly's rounding, 16·N·u of its entries, as a box.
+CellVerdict VerifyCellByCentre(const RobustBox& box, const PhysicalGains& gains,
+                               const RobustCoordinates& coords, const Cell& c, double N) {
+  const int p = coords.size();
+  const MatrixXd Ac = RobustLoopMatrix(box, gains, coords.Frozen(0.5 * (c.lo + c.hi)));
+  VectorXd d;
+  const MatrixXd Mb = Balance(Ac, &d);
+  const VectorXd dinv = d.cwiseInverse();
+  const std::optional<ContinuousLyapunovSolver> solver = ContinuousLyapunovSolver::TryFactor(Mb);
+  if (!solver) return CellVerdict::kNotProved;
+  MatrixXd P = solver->Solve(MatrixXd::Identity(Mb.rows(), Mb.cols())).P;
+  P = (0.5 * (P + P.transpose())).eval();
+  if (!P.allFinite() || !VerifiedPositiveDefinite(P))
+    return VerifyHurwitz(Ac).unstable() ? CellVerdict::kUnstable : CellVerdict::kNotProved;
+  const long corners = 1L << p;
+  for (long k = 0; k < corners; ++k) {
+    VectorXd u(p);
+    for (int j = 0; j < p; ++j) u[j] = (k >> j) & 1L ? c.hi[j] : c.lo[j];
+    const MatrixXd V = RobustLoopMatrix(box, gains, coords.Frozen(u));
+    EnclosedMatrix Vb;
+    Vb.mid = dinv.asDiagonal() * V * d.asDiagonal();
+    Vb.rad = (16.0 * N * kUnitRoundoff) * Vb.mid.cwiseAbs();
+    if (!VerifiedLyapunovDecrease(P, Vb)) return CellVerdict::kNotProved;
+  }
+  return CellVerdict::kProved;
+}
+
+// The cell by its centre's P, else by a common V of the cell's box (SearchRobustCertificate,
+// verified there: a V for time-varying parameters is one for every fixed point; with a lag
+// range reaching 0 its ũ-decoupled V covers every T ≤ T_hi).
+CellVerdict VerifyCell(const RobustBox& box, const PhysicalGains& gains,
+                       const RobustCoordinates& coords, const Cell& c, double N,
+                       int& certificate_budget) {
+  CellVerdict v = CellVerdict::kNotProved;
+  if (!box.lag_reaches_zero()) {
+    v = VerifyCellByCentre(box, gains, coords, c, N);
+    if (v != CellVerdict::kNotProved) return v;
+  }
+  if (certificate_budget <= 0) return v;
+  --certificate_budget;
+  RobustCertificateOptions o;
+  o.maximize_decay = false;
+  const RobustBox cell = coords.SubBox(c.lo, c.hi);
+  if (SearchRobustCertificate(cell, gains, o).certified()) return CellVerdict::kProved;
+  return v;
+}
+
+}  // namespace
+
+RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int max_cells) {
+  RobustCover out;
+  const RobustCoordinates coords(box, RobustCoordinates::Mode::kVertices);
+  const int p = coords.size();
+  const double N = 6.0 * box.n();
+  // The common-V searches are SDPs (~1 ms at n = 1, ~0.1 s at n = 4): the largest sub-boxes
+  // get them (the queue is breadth first: the box, its halves, its quarters).
+  int certificate_budget = kCertificateCells;
+  std::deque<Cell> queue{{VectorXd::Zero(p), VectorXd::Ones(p), 1.0}};  // breadth first
+  double uncovered = 0.0;
+  while (!queue.empty()) {
+    Cell c = queue.front();
+    queue.pop_front();
+    if (out.cells >= max_cells) {
+      uncovered += c.volume;
+      continue;
+    }
+    ++out.cells;
+    const CellVerdict v = VerifyCell(box, gains, coords, c, N, certificate_budget);
+    if (v == CellVerdict::kProved) continue;
+    // Split the widest coordinate, unless the cell is already at the resolution limit.
+    int k = 0;
+    for (int j = 1; j < p; ++j)
+      if (c.hi[j] - c.lo[j] > c.hi[k] - c.lo[k]) k = j;
+    if (p == 0 || c.hi[k] - c.lo[k] < std::ldexp(1.0, -24) || v == CellVerdict::kUnstable) {
+      uncovered += c.volume;
+      if (out.note.empty())
+        out.note = v == CellVerdict::kUnstable
+                       ? "a sub-box's centre is proved unstable"
+                       : "a sub-box could not be decided at the resolution limit";
+      continue;
+    }
+    const double m = coords.SplitPoint(k, c.lo[k], c.hi[k]);
+    Cell a = c, b = c;
+    a.hi[k] = m;
+    b.lo[k] = m;
+    a.volume = c.volume * (m - c.lo[k]) / (c.hi[k] - c.lo[k]);
+    b.volume = c.volume - a.volume;
+    queue.push_back(a);
+    queue.push_back(b);
+  }
+  out.uncovered_share = uncovered;
+  out.covered = uncovered == 0.0;
+  if (!out.covered && out.note.empty())
+    out.note = "the budget of " + std::to_string(max_cells) + " sub-boxes ran out";
+  return out;
+}
+
+}  // namespace adrcert::internal

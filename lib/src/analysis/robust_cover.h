@@ -1,0 +1,36 @@
+#pragma once
+// Internal: the proof that every fixed point of a RobustBox gives a Hurwitz loop, by branch
+// and bound with certified neighbourhoods (MATH.md §13). Not installed.
+//
+// Every parameter — s, τ = T⁻¹, the friction slope, the compensation secant and slope —
+// enters RobustLoopMatrix multi-affinely, so the loop at any point of a sub-box is a convex
+// combination of the sub-box's vertex matrices (product weights). One P — the Lyapunov
+// solution at the sub-box's centre, P ≻ 0 proved — with the decrease AᵀP + PA ≺ 0 proved at
+// every vertex (VerifiedLyapunovDecrease, each vertex matrix boxed by the assembly's
+// rounding, 16·N·u of its entries) proves the whole sub-box Hurwitz. The secant and the
+// slope are separate coordinates here (the frozen box, secant = slope, is its diagonal),
+// so a covering proves the frozen box; a sub-box proved unstable is not a counterexample
+// of the frozen box and is left uncovered. A sub-box the centre's P does not prove is tried
+// with a common V of the sub-box (SearchRobustCertificate, which verifies it): a V for
+// time-varying parameters holds at every fixed point, and a lag range reaching T = 0 (a ray
+// in τ, which the centre's P cannot cover) is covered by its ũ-decoupled V.
+
+#include <string>
+
+#include "adrcert/analysis/robust_loop.h"
+#include "adrcert/model/gains.h"
+
+namespace adrcert::internal {
+
+struct RobustCover {
+  bool covered = false;         ///< every point of the box proved Hurwitz.
+  double uncovered_share = 1.0; ///< the share of the box (unit-cube volume) not proved.
+  int cells = 0;                ///< sub-boxes verified.
+  std::string note;             ///< why the covering stopped short, when it did.
+};
+
+/// Covers the box by bisection of its widest unit coordinate, at most max_cells
+/// verifications, sub-boxes no narrower than 2⁻²⁴ of a coordinate.
+RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int max_cells);
+
+}  // namespace adrcert::internal
