@@ -206,6 +206,15 @@ IntervalSet StableOmegaIntervals(const Plant& plant, const ScaledGains& gains,
   return StableOmegaSet(plant, gains, wc, options, true);
 }
 
+void CloseTailByCertificate(IntervalSet& exact, const IntervalSet& nested) {
+  if (exact.empty() || nested.empty()) return;
+  Interval& e = exact.intervals.front();
+  const Interval& c = nested.intervals.front();
+  if (e.lo != 0.0 || e.interior.empty() || !(e.interior_from > 0.0)) return;
+  if (c.lo != 0.0 || c.interior != kInteriorByNestedCertificate) return;
+  if (!c.hi || *c.hi >= e.interior_from) e.interior_from = 0.0;
+}
+
 IntervalSet StableOmegaIntervalsByScan(const Plant& plant, const ScaledGains& gains,
                                        DisturbanceCompensation wc, const LogScanOptions& options) {
   return StableOmegaSet(plant, gains, wc, options, false);

@@ -178,7 +178,8 @@ RobustExactResult AnalyzeOne(const RobustBox& box, const PhysicalGains& gains,
     r.cells = cover.cells;
     r.uncovered_share = cover.uncovered_share;
     r.stable = cover.covered;
-    if (!cover.covered) r.proof_note = cover.note;
+    if (cover.covered) r.proof = "branch_and_bound";
+    else r.proof_note = cover.note;
   }
   return r;
 }
@@ -232,6 +233,7 @@ RobustExactResult AnalyzeRobustExact(const RobustBox& box, const PhysicalGains& 
     }
   }
   out.uncovered_share = 1.0 - covered_share;
+  if (out.stable) out.proof = "branch_and_bound";
   return out;
 }
 

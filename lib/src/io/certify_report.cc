@@ -61,7 +61,7 @@ json RobustJson(const RobustCertify& rc) {
   ex["stable"] = verdict == RobustVerdict::kUndecided ? json(nullptr)
                                                       : json(verdict != RobustVerdict::kUnstable);
   ex["decided_by"] = verdict == RobustVerdict::kImplied  ? json(ImpliedBy(rc).key)
-                     : verdict == RobustVerdict::kStable ? json("branch_and_bound")
+                     : verdict == RobustVerdict::kStable ? json(std::string(e.proof))
                      : verdict == RobustVerdict::kUnstable
                          ? json("corners_and_local_search")
                          : json(nullptr);
@@ -141,8 +141,12 @@ std::string RobustText(const CertifyResult& r) {
   if (verdict == RobustVerdict::kImplied)
     o << " (implied by " << ImpliedBy(rc).text << " below; the search alone is undecided"
       << (worst.empty() ? "" : ", its " + worst) << cover << ")";
+  else if (verdict == RobustVerdict::kStable && e.proof == kInteriorByScaling)
+    o << " (by the wT scaling: the nominal loop is proved stable for every omega' <= omega; "
+      << worst << ")";
   else if (verdict == RobustVerdict::kStable)
-    o << " (every sub-box proved, " << e.cells << " of them; " << worst << ")";
+    o << " (every point proved: " << e.cells << " sub-box" << (e.cells == 1 ? "" : "es")
+      << " covered; " << worst << ")";
   else if (!worst.empty())
     o << " (" << worst << cover << ")";
   o << "\n";

@@ -55,6 +55,7 @@ BandwidthResult Bandwidth(const Scenario& s, const BandwidthOptions& options) {
     coarse.points_per_decade = options.optimized_points_per_decade;
     coarse.relative_tolerance = std::max(options.scan.relative_tolerance, 1e-8);
     r.optimized = OptimizedCertificateOmegaIntervals(s.plant, g, r.exact, coarse, options.search);
+    CloseTailByCertificate(r.exact, r.optimized);
   } else {
     r.paper.range_lo = r.optimized.range_lo = options.scan.lo;
     r.paper.range_hi = r.optimized.range_hi = options.scan.hi;

@@ -1,11 +1,39 @@
 #include "adrcert/workflows/certify.h"
 
+#include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/numerical_warnings.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/work_budget.h"
 
 namespace adrcert {
+
+namespace {
+// Where the covering stopped short on the box of the ωT scaling (the nominal plant, every lag
+// in [0, T]), the box at ω is stable iff the nominal loop is stable at every ω' ≤ ω
+// (RobustExactFromNominal): proved when the nominal set's first interval (0, ω_max] contains
+// ω with its interior proved from 0 (crossings, the tail closed by the optimized edge).
+void ProveRobustExactByScaling(const Scenario& s, CertifyResult& r) {
+  RobustExactResult& e = r.robust.exact;
+  if (e.stable || !e.note.empty() || e.worst_verdict == HurwitzVerdict::Decision::kUnstable) return;
+  const LogScanOptions scan;
+  IntervalSet nominal = StableOmegaIntervals(s.plant, s.gains, s.compensation.w_c, scan);
+  if (s.plant.model_matches() && s.compensation.w_c == DisturbanceCompensation::kObserver)
+    CloseTailByCertificate(nominal,
+                           OptimizedCertificateOmegaIntervals(s.plant, s.gains, nominal, scan));
+  const std::optional<IntervalSet> by =
+      RobustExactFromNominal(r.robust.box, s.plant, s.compensation.w_c, nominal, scan);
+  if (!by || nominal.empty()) return;
+  const Interval& first = nominal.intervals.front();
+  const double w = s.gains.omega;
+  if (first.lo == 0.0 && !first.interior.empty() && first.interior_from == 0.0 &&
+      (!first.hi || w <= *first.hi) && first.verified) {
+    e.stable = true;
+    e.proof = kInteriorByScaling;
+    e.proof_note.clear();
+  }
+}
+}  // namespace
 
 CertifyResult Certify(const Scenario& s) {
   CheckAxisBudget(s, kMaxAxesCertificate, "certify");
@@ -36,6 +64,7 @@ CertifyResult Certify(const Scenario& s) {
   r.robust.box = RobustBoxOf(s);
   r.robust.from_uncertainty = s.uncertainty.has_value();
   r.robust.exact = AnalyzeRobustExact(r.robust.box, physical);
+  ProveRobustExactByScaling(s, r);
   r.robust.certified = SearchRobustCertificate(r.robust.box, physical);
   RobustCertificateOptions pd;
   pd.parameter_dependent = true;

@@ -49,9 +49,19 @@ bool ReducedLoopIsHurwitz(const Plant& plant, const PhysicalGains& gains,
 /// Â0 + μÂ1 is singular or has two eigenvalues summing to zero (a guardian map: two
 /// generalized eigenvalue problems, 6×6 and 15×15); each piece between those μ is decided at
 /// one point, a coarse scan (4 points a decade) must agree, and the ends are verified as
-/// above. This also finds intervals narrower than the scan step. Several axes: the scan.
+/// above. This also finds intervals narrower than the scan step. Up to 3 axes the same
+/// (per-block scaling); beyond, the scan, whose interiors are reported undecided
+/// (Interval::interior). An interval extended to 0 by the ωT → 0 limit is proved from the
+/// range start unless every piece below the range is decided stable too.
 IntervalSet StableOmegaIntervals(const Plant& plant, const ScaledGains& gains,
                                  DisturbanceCompensation wc, const LogScanOptions& options);
+
+/// Closes the ωT → 0 tail of a crossing-proved set with a nested certificate: where the
+/// first interval of `exact` starts at 0 with its interior proved from some ω_a > 0, and
+/// `nested`'s first interval (0, ω_c] is proved by one certificate for every ω ≤ ω_c
+/// (kInteriorByNestedCertificate; a certificate proves stability) with ω_c ≥ ω_a, the whole
+/// first interval of `exact` is proved (interior_from = 0).
+void CloseTailByCertificate(IntervalSet& exact, const IntervalSet& nested);
 
 /// The scan for every n (the oracle of the crossings in the tests).
 IntervalSet StableOmegaIntervalsByScan(const Plant& plant, const ScaledGains& gains,

@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "adrcert/analysis/robust_loop.h"
 #include "adrcert/model/gains.h"
@@ -44,6 +45,9 @@ struct RobustExactResult {
   /// Proved: every point of the box is Hurwitz (the covering of every sub-box; the search
   /// found nothing unstable and its worst point is proved Hurwitz, worst_verdict).
   bool stable = false;
+  /// The argument behind `stable`: "branch_and_bound", "omega_T_scaling" (set by the
+  /// workflow from the nominal set, RobustExactFromNominal), empty when not stable.
+  std::string_view proof;
   int cells = 0;                 ///< sub-boxes the covering verified.
   double uncovered_share = 1.0;  ///< share of the box (unit cube) the covering left unproved.
   std::string proof_note;        ///< why the covering stopped short, when it did.
