@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <Eigen/Dense>
 #include <random>
 
@@ -21,7 +23,8 @@ using Eigen::VectorXd;
 // Margin μ = λ_min(Q_Y1, P) recomputed from the printed P̄c, P̄o only (block formula).
 double IndependentMargin(const Plant& plant, const ScaledGains& g, const MatrixXd& Pc,
                          const MatrixXd& Po) {
-  return GeneralizedLambdaMin(QY1Matrix(plant, g, Pc, Po), testing::BlockP(Pc, Po));
+  return GeneralizedLambdaMin(QY1Matrix(plant, g, Pc, Po), testing::BlockP(Pc, Po))
+      .value_or(-std::numeric_limits<double>::infinity());
 }
 
 struct Case {

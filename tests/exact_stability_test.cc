@@ -89,6 +89,7 @@ TEST(ExactStability, OmegaMaxTimesTIsConstant) {
 
 TEST(ExactStability, IntervalEndsAreSignChangesOfTheSpectralAbscissa) {
   std::mt19937 rng(3);
+  int ends = 0;
   for (int trial = 0; trial < 12; ++trial) {
     const int n = 1 + trial % 2;
     const Plant plant = testing::RandomPlant(rng, n);
@@ -103,8 +104,10 @@ TEST(ExactStability, IntervalEndsAreSignChangesOfTheSpectralAbscissa) {
       b.omega = *iv.hi * (1 + 1e-7);
       EXPECT_TRUE(AnalyzeExactStability(plant, ToPhysical(a), wc).stable()) << trial;
       EXPECT_FALSE(AnalyzeExactStability(plant, ToPhysical(b), wc).stable()) << trial;
+      ++ends;
     }
   }
+  EXPECT_GE(ends, 10);  // open intervals are skipped: most trials must have a finite end
 }
 
 TEST(ExactStability, MaxStableTimeConstantMatchesOmegaMax) {

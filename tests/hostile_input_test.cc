@@ -7,6 +7,9 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
+#include <cerrno>
+#include <cstring>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -311,6 +314,10 @@ Outcome RunCli(const std::vector<std::string>& args, const std::string& stem) {
   const std::string out = stem + "_stdout", err = stem + "_stderr";
   const auto start = std::chrono::steady_clock::now();
   const pid_t pid = fork();
+  if (pid < 0) {  // no child: nothing to wait for or kill (kill(−1) would signal everything)
+    ADD_FAILURE() << "fork failed: " << std::strerror(errno);
+    return Outcome{};
+  }
   if (pid == 0) {
     const int in = open("/dev/null", O_RDONLY);
     const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);

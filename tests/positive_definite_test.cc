@@ -1,4 +1,5 @@
 #include "adrcert/numerics/positive_definite.h"
+#include "adrcert/numerics/verified.h"
 
 #include <gtest/gtest.h>
 
@@ -91,12 +92,30 @@ TEST(PositiveDefinite, GeneralizedLambdaMin) {
   // Q = diag(2, 6), P = diag(1, 3): generalized eigenvalues 2, 2.
   const Eigen::Matrix2d Q = Eigen::Vector2d(2, 6).asDiagonal();
   const Eigen::Matrix2d P = Eigen::Vector2d(1, 3).asDiagonal();
-  EXPECT_NEAR(GeneralizedLambdaMin(Q, P), 2.0, 1e-14);
+  EXPECT_NEAR(GeneralizedLambdaMin(Q, P).value(), 2.0, 1e-14);
   Eigen::Matrix2d R;
   R << 0.0, 1.0, 1.0, 0.0;  // P = I: eigenvalues ±1
-  EXPECT_NEAR(GeneralizedLambdaMin(R, Eigen::Matrix2d::Identity()), -1.0, 1e-14);
-  EXPECT_THROW(GeneralizedLambdaMin(Q, -P), std::invalid_argument);
+  EXPECT_NEAR(GeneralizedLambdaMin(R, Eigen::Matrix2d::Identity()).value(), -1.0, 1e-14);
+  // P not positive definite is a numerical outcome (empty), not a bad argument.
+  EXPECT_FALSE(GeneralizedLambdaMin(Q, -P).has_value());
   EXPECT_THROW(GeneralizedLambdaMin(Q, Eigen::Matrix3d::Identity()), std::invalid_argument);
+}
+
+// The proved lower bound lies below the exact μ = 2 and within 1e-10 of it, and a pencil
+// whose μ is 1e-9 (Q = diag(1e-9, 1), P = I) keeps a bound below 1e-9 (the reported margin
+// of a nearly singular certificate never exceeds the truth).
+TEST(PositiveDefinite, VerifiedGeneralizedLambdaMinIsALowerBound) {
+  const Eigen::Matrix2d Q = Eigen::Vector2d(2, 6).asDiagonal();
+  const Eigen::Matrix2d P = Eigen::Vector2d(1, 3).asDiagonal();
+  const std::optional<double> c = VerifiedGeneralizedLambdaMin(Q, P);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_LE(*c, 2.0);
+  EXPECT_GT(*c, 2.0 * (1.0 - 1e-10));
+  Eigen::Matrix2d S = Eigen::Vector2d(8.343950e-10, 1.0).asDiagonal();
+  const std::optional<double> d = VerifiedGeneralizedLambdaMin(S, Eigen::Matrix2d::Identity());
+  ASSERT_TRUE(d.has_value());
+  EXPECT_LE(*d, 8.343950e-10);
+  EXPECT_FALSE(VerifiedGeneralizedLambdaMin(-Q, P).has_value());
 }
 
 }  // namespace

@@ -245,6 +245,7 @@ TEST(VerifyHurwitz, TimeConstantIntervalsAtTinyOmegaT) {
     }
   }
   ::testing::Test::RecordProperty("T_ends", found);
+  EXPECT_GE(found, 30);  // the campaign checks ends, not only verdicts
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <limits>
 
 #include "adrcert/analysis/certificate.h"
 #include "adrcert/numerics/positive_definite.h"
@@ -98,7 +99,8 @@ MatrixXd BlockLmi::ToP(const VectorXd& y) const {
 }
 
 double BlockLmi::MarginOf(const MatrixXd& P) const {
-  return GeneralizedLambdaMin(LyapunovDecreaseMatrix(P, A_, omega_), 0.5 * (P + P.transpose()));
+  return GeneralizedLambdaMin(LyapunovDecreaseMatrix(P, A_, omega_), 0.5 * (P + P.transpose()))
+      .value_or(-std::numeric_limits<double>::infinity());
 }
 
 }  // namespace adrcert::internal

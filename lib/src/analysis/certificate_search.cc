@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "adrcert/analysis/certificate.h"
+#include "adrcert/numerics/verified.h"
 #include "adrcert/analysis/error_dynamics.h"
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/model/fields.h"
@@ -377,8 +378,9 @@ OptimizedCertificate CertificateSearcher::Optimize(double omega) {
   out.Pc = Pc;
   out.Po = Po;
   out.QY1 = Q;
-  out.margin = GeneralizedLambdaMin(Q, CompositeP(Pc, Po, 1.0));
-  out.lambda_min = SymmetricLambdaMin(Q);
+  // Reported margins are proved lower bounds (the SDP's own μ is an estimate).
+  out.margin = VerifiedGeneralizedLambdaMin(Q, CompositeP(Pc, Po, 1.0)).value_or(0.0);
+  out.lambda_min = VerifiedPositiveLambdaMin(0.5 * (Q + Q.transpose())).value_or(0.0);
   out.check = CheckPositiveDefinite(Q, kDefaultPositiveDefiniteMargin, true);
   out.T_scale = CertifiedTimeConstantScale(Q, s.plant, omega);
   if (out.T_scale) out.T_cert = *out.T_scale * s.plant.T;

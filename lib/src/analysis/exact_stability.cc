@@ -257,6 +257,12 @@ TimeConstantLimit MaxStableTimeConstant(const Plant& plant, const ScaledGains& g
     }
     out.T_max = out.scale * plant.T;
   }
+  // No reported interval holds s = 1: "scenario_T_unstable" only where the scenario's loop
+  // is proved unstable; else (an interval dropped as undecided, a verdict lost in rounding)
+  // the limit is undecided.
+  if (out.status == TimeConstantLimit::Status::kScenarioUnstable &&
+      !VerifyHurwitz(matrix(1.0)).unstable())
+    out.status = TimeConstantLimit::Status::kUndecided;
   return out;
 }
 

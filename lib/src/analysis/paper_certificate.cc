@@ -13,6 +13,8 @@
 #include "adrcert/model/fields.h"
 #include "adrcert/model/scaling.h"
 #include "adrcert/numerics/lyapunov.h"
+#include "adrcert/numerics/positive_definite.h"
+#include "adrcert/numerics/verified.h"
 #include "check.h"
 
 namespace adrcert {
@@ -153,8 +155,16 @@ PaperCertificate EvaluatePaperCertificate(const Plant& plant, const ScaledGains&
   out.QY1 = v.QY1;
   out.identity_mismatch = v.identity_mismatch;
   out.check = v.check;
-  out.lambda_min = SymmetricLambdaMin(out.QY1);
-  out.decay_margin = GeneralizedLambdaMin(out.QY1, CompositeP(out.lyapunov.Pc, out.lyapunov.Po));
+  const Eigen::MatrixXd P = CompositeP(out.lyapunov.Pc, out.lyapunov.Po);
+  const Eigen::MatrixXd Qs = 0.5 * (out.QY1 + out.QY1.transpose());
+  // Certified: proved lower bounds; else the (non-positive) double estimates, NaN-free.
+  if (v.status == CertificateVerification::Status::kCertified) {
+    out.lambda_min = VerifiedPositiveLambdaMin(Qs).value_or(0.0);
+    out.decay_margin = VerifiedGeneralizedLambdaMin(Qs, P).value_or(0.0);
+  } else {
+    out.lambda_min = std::min(SymmetricLambdaMin(Qs), 0.0);
+    out.decay_margin = std::min(GeneralizedLambdaMin(Qs, P).value_or(0.0), 0.0);
+  }
   switch (v.status) {
     case CertificateVerification::Status::kCertified:
       out.status = PaperCertificate::Status::kCertified;

@@ -164,7 +164,8 @@ double DecayOf(const std::vector<MatrixXd>& A, const MatrixXd& P0, const MatrixX
     const MatrixXd P = P1.size() ? MatrixXd(P0 + tau[i] * P1) : P0;
     Eigen::LLT<MatrixXd> llt(P);
     if (llt.info() != Eigen::Success) return -std::numeric_limits<double>::infinity();
-    d = std::min(d, 0.5 * GeneralizedLambdaMin(-(A[i].transpose() * P + P * A[i]), P));
+    d = std::min(d, 0.5 * GeneralizedLambdaMin(-(A[i].transpose() * P + P * A[i]), P)
+                              .value_or(-std::numeric_limits<double>::infinity()));
   }
   return d;
 }

@@ -314,8 +314,11 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
       o << "none (the scenario's T is not in a stable interval)\n";
       break;
     case TimeConstantLimit::Status::kUndecided:
-      o << "undecided (the interval's end could not be bracketed by proofs; near s = "
-        << Fmt(r.T_limit.scale) << ")\n";
+      if (r.T_limit.scale > 0.0)
+        o << "undecided (the interval's end could not be bracketed by proofs; near s = "
+          << Fmt(r.T_limit.scale) << ")\n";
+      else
+        o << "undecided (no interval holds the scenario's T, which is not proved unstable)\n";
       break;
   }
   if (r.sampled) {

@@ -62,7 +62,11 @@ std::string CrosscheckJson(const Scenario& s, const CrosscheckResult& r) {
   ratio["peak_e1"] =
       ok && peak ? vec_ratio(r.peak.peak_e1, r.simulated.tail_max_abs_e1) : json(nullptr);
   j["ratios"] = ratio;
-  j["sound"] = r.sound;
+  // null where the comparison was not made (soundness "not_checked", soundness_note says why).
+  j["sound"] = r.soundness == CrosscheckResult::Soundness::kNotChecked ? json(nullptr)
+                                                                       : json(r.sound);
+  j["soundness"] = ToString(r.soundness);
+  j["soundness_note"] = r.soundness_note;
   j["warnings"] = r.warnings;
   if (r.worst_case_e1) {
     const bool d = r.derivative_peak.status != PeakBound::Status::kNotApplicable;
@@ -132,10 +136,10 @@ std::string CrosscheckText(const Scenario& s, const CrosscheckResult& r) {
   if (r.worst_case_e1)
     o << "\nworst-case input (bang-bang, sign of the impulse response): e1 = "
       << VecText(*r.worst_case_e1) << "\n";
-  if (r.sound)
+  if (r.soundness == CrosscheckResult::Soundness::kSound)
     o << "\nsound: yes (every bound >= its simulated value)\n";
-  else if (!ok)
-    o << "\nsound: not checked (the simulation did not run to t_final)\n";
+  else if (r.soundness == CrosscheckResult::Soundness::kNotChecked)
+    o << "\nsound: not checked (" << r.soundness_note << ")\n";
   else
     o << "\nsound: NO (some bound is below its simulated value: a bound failed)\n";
   return o.str();

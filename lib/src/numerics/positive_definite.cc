@@ -73,14 +73,13 @@ double SymmetricLambdaMin(const Eigen::Ref<const Eigen::MatrixXd>& Q) {
   return es.eigenvalues()(0);
 }
 
-double GeneralizedLambdaMin(const Eigen::Ref<const Eigen::MatrixXd>& Q,
-                            const Eigen::Ref<const Eigen::MatrixXd>& P) {
+std::optional<double> GeneralizedLambdaMin(const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                                           const Eigen::Ref<const Eigen::MatrixXd>& P) {
   if (Q.rows() != Q.cols() || P.rows() != Q.rows() || P.cols() != Q.cols())
     internal::Fail("P", "a " + internal::Size(P.rows(), P.cols()) + " matrix",
                    "the size of Q (" + internal::Size(Q.rows(), Q.cols()) + ")");
   Eigen::LLT<Eigen::MatrixXd> llt(P);
-  if (llt.info() != Eigen::Success)
-    internal::Fail("P", "a matrix that is not positive definite", "a positive definite matrix");
+  if (llt.info() != Eigen::Success) return std::nullopt;
   const Eigen::MatrixXd L = llt.matrixL();
   Eigen::MatrixXd M = L.triangularView<Eigen::Lower>().solve(Q);
   M = L.triangularView<Eigen::Lower>().solve(M.transpose()).transpose().eval();

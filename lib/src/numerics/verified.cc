@@ -10,6 +10,7 @@
 
 #include "adrcert/model/fields.h"
 #include "adrcert/numerics/lyapunov.h"
+#include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
 #include "check.h"
 
@@ -137,6 +138,25 @@ std::optional<double> VerifiedPositiveLambdaMin(const Eigen::Ref<const MatrixXd>
     MatrixXd G = F.size() ? MatrixXd(F) : MatrixXd::Zero(N, N);
     for (Eigen::Index i = 0; i < N; ++i) G(i, i) += Gamma(1.0) * std::abs(B(i, i));
     if (VerifiedPositiveDefinite(B, G)) return c;
+  }
+  return std::nullopt;
+}
+
+std::optional<double> VerifiedGeneralizedLambdaMin(const Eigen::Ref<const MatrixXd>& Q,
+                                                   const Eigen::Ref<const MatrixXd>& P) {
+  internal::CheckSquare(Q, "Q");
+  internal::CheckSizeOf(P, Q.rows(), "P", "Q");
+  const MatrixXd Qs = 0.5 * (Q + Q.transpose()), Ps = 0.5 * (P + P.transpose());
+  if (!Qs.allFinite() || !Ps.allFinite() || !VerifiedPositiveDefinite(Ps)) return std::nullopt;
+  const std::optional<double> mu = GeneralizedLambdaMin(Qs, Ps);
+  if (!mu || !(*mu > 0.0)) return std::nullopt;
+  for (double back : {1e-12, 1e-10, 1e-8, 1e-6, 1e-4, 1e-2, 0.1, 0.5}) {
+    const double c = *mu * (1.0 - back);
+    // B = Q − cP with |B_exact − B| ≤ u(|Q| + 2|c||P|) (one product, one subtraction).
+    MatrixXd B = Qs - c * Ps;
+    B = (0.5 * (B + B.transpose())).eval();
+    const MatrixXd F = Gamma(2.0) * (Qs.cwiseAbs() + c * Ps.cwiseAbs()) * kRadiusInflation;
+    if (VerifiedPositiveDefinite(B, F)) return c;
   }
   return std::nullopt;
 }

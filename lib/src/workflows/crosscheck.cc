@@ -8,6 +8,7 @@
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/numerical_warnings.h"
 #include "adrcert/analysis/sampled_value_bound.h"
+#include "adrcert/model/fields.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/work_budget.h"
 
@@ -146,6 +147,11 @@ TightPeakBound ComputeTightPeakBound(const Scenario& s, const BoundInputs& input
   return out;
 }
 
+std::string_view ToString(CrosscheckResult::Soundness s) {
+  // In declaration order: kSound, kBoundFailed, kNotChecked.
+  return NameByIndex(s, {"sound", "bound_failed", "not_checked"});
+}
+
 CrosscheckResult Crosscheck(const Scenario& s, bool worst_case, const RunControl& control) {
   CheckAxisBudget(s, kMaxAxesCertificate, "crosscheck");
   ValidateScenario(s);
@@ -177,17 +183,30 @@ CrosscheckResult Crosscheck(const Scenario& s, bool worst_case, const RunControl
     out.worst_case_e1 = wc;
   }
   const SimulationResult& r = out.simulated;
-  out.sound = r.status == SimulationResult::Status::kOk;
-  if (out.sound) {
+  using S = CrosscheckResult::Soundness;
+  if (r.status != SimulationResult::Status::kOk) {
+    out.soundness = S::kNotChecked;
+    out.soundness_note = "the simulation did not run to t_final";
+  } else if (out.transient_factor > kSteadyTail) {
+    // The bounds are limsup bounds (t → ∞): a tail that still carries the transient is not
+    // what they bound.
+    out.soundness = S::kNotChecked;
+    out.soundness_note =
+        "the simulated tail is not yet the steady state the limsup bounds describe (lengthen "
+        "simulation.t_final)";
+  } else {
+    bool below = false;
     if (out.lyapunov.ultimate_zeta && *out.lyapunov.ultimate_zeta < r.tail_max_zeta_bar)
-      out.sound = false;
+      below = true;
     if (out.lyapunov.ultimate_e1 &&
         (out.lyapunov.ultimate_e1->array() < r.tail_max_abs_e1.array()).any())
-      out.sound = false;
+      below = true;
     if (out.peak.status != PeakBound::Status::kNotApplicable &&
         (out.peak.peak_e1.array() < r.tail_max_abs_e1.array()).any())
-      out.sound = false;
+      below = true;
+    out.soundness = below ? S::kBoundFailed : S::kSound;
   }
+  out.sound = out.soundness == S::kSound;
   return out;
 }
 

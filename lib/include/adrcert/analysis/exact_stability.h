@@ -73,9 +73,11 @@ struct TimeConstantLimit {
     kFound,             ///< the scenario's T (s = 1) is proved stable and the interval
                         ///< containing it ends at `scale` (proved unstable just above).
     kStableThroughout,  ///< s = 1 lies in an interval still stable at the top of the range.
-    kScenarioUnstable,  ///< s = 1 is in no stable interval (T_max is null).
+    kScenarioUnstable,  ///< s = 1 is in no stable interval and the scenario's loop is proved
+                        ///< unstable (T_max is null).
     kUndecided,         ///< s = 1 lies in a stable interval whose upper end could not be
-                        ///< bracketed by proofs.
+                        ///< bracketed by proofs, or in no interval without being proved
+                        ///< unstable (T_max is null then).
   };
   Status status = Status::kScenarioUnstable;
   double scale = 0.0;     ///< s_max (kFound), or the top of the range (kStableThroughout).

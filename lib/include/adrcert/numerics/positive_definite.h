@@ -3,6 +3,7 @@
 /// Positive definiteness decided by Cholesky with a stated, scale-free margin.
 
 #include <Eigen/Core>
+#include <optional>
 
 namespace adrcert {
 
@@ -41,9 +42,12 @@ bool PositiveDefiniteInPlace(Eigen::Ref<Eigen::MatrixXd> Q,
 double SymmetricLambdaMin(const Eigen::Ref<const Eigen::MatrixXd>& Q);
 
 /// Smallest generalized eigenvalue μ of Q x = μ P x for symmetric Q and P ≻ 0
-/// (by Cholesky of P: μ = λ_min(L⁻¹ Q L⁻ᵀ)).
-/// @throws std::invalid_argument if the sizes differ or P is not positive definite.
-double GeneralizedLambdaMin(const Eigen::Ref<const Eigen::MatrixXd>& Q,
-                            const Eigen::Ref<const Eigen::MatrixXd>& P);
+/// (by Cholesky of P: μ = λ_min(L⁻¹ Q L⁻ᵀ)), a double-precision estimate; empty when the
+/// Cholesky factorization of P fails (P not positive definite at working precision: a
+/// numerical outcome, not a bad argument). VerifiedGeneralizedLambdaMin (verified.h) gives
+/// a proved lower bound.
+/// @throws std::invalid_argument if the sizes differ.
+std::optional<double> GeneralizedLambdaMin(const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                                           const Eigen::Ref<const Eigen::MatrixXd>& P);
 
 }  // namespace adrcert

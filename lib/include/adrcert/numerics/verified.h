@@ -49,6 +49,13 @@ bool VerifiedPositiveDefinite(const Eigen::Ref<const Eigen::MatrixXd>& A,
 std::optional<double> VerifiedPositiveLambdaMin(
     const Eigen::Ref<const Eigen::MatrixXd>& A,
     const Eigen::Ref<const Eigen::MatrixXd>& F = Eigen::MatrixXd());
+/// A proved lower bound c > 0 on the smallest generalized eigenvalue of Q x = μ P x
+/// (Q, P symmetric, P ≻ 0 proved): Q − cP ≻ 0 proved, the rounding of forming it bounded;
+/// c starts at the double estimate and backs off until the proof holds. Empty when P ≻ 0 or
+/// a positive c cannot be proved.
+/// @throws std::invalid_argument if the sizes differ or the matrices are not symmetric.
+std::optional<double> VerifiedGeneralizedLambdaMin(const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                                                   const Eigen::Ref<const Eigen::MatrixXd>& P);
 /// A proved upper bound on λ_max(A) for symmetric A (exactly as given).
 double VerifiedLambdaMaxUpperBound(const Eigen::Ref<const Eigen::MatrixXd>& A);
 

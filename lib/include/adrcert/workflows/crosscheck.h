@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "adrcert/analysis/bound_inputs.h"
@@ -65,11 +66,24 @@ struct CrosscheckResult {
   /// transient can remain at the start of the simulated tail (the predictions are limsup
   /// bounds; a factor near 1 means the tail is not yet the steady state).
   double transient_factor = 0.0;
-  bool sound = false;  ///< every non-null prediction ≥ its simulated value (and the run ok).
+  /// Whether the limsup bounds were compared with the simulated tail, and how that came out.
+  enum class Soundness {
+    kSound,        ///< every non-null prediction ≥ its simulated value.
+    kBoundFailed,  ///< some prediction is below its simulated value.
+    kNotChecked,   ///< no comparison: the run did not finish, or its tail is not yet the
+                   ///< steady state the bounds describe (transient_factor > kSteadyTail).
+  };
+  Soundness soundness = Soundness::kNotChecked;
+  bool sound = false;  ///< soundness == kSound.
+  std::string soundness_note;  ///< why the comparison was not made (kNotChecked).
   std::vector<std::string> warnings;  ///< NumericalWarnings of the plant and gains.
 };
+/// The largest transient_factor at which the simulated tail counts as steady.
+inline constexpr double kSteadyTail = 1e-3;
+/// "sound", "bound_failed", "not_checked".
+std::string_view ToString(CrosscheckResult::Soundness s);
 /// @param control the simulation's budget and progress (SimulationRequest::control); a run
-///        stopped at its time limit is not compared (sound = false, status "time_limit").
+///        stopped at its time limit is not compared (not checked, status "time_limit").
 CrosscheckResult Crosscheck(const Scenario& scenario, bool worst_case,
                             const RunControl& control = {});
 
