@@ -593,3 +593,31 @@ TEST(Cli, SampledLoopKeysInSampledModeOnly) {
   }
 }
 }  // namespace
+
+// One answer per question: on coupled axes with B_model = B and one common lag, wherever
+// `bandwidth`'s robust certified set says certified, `certify` at that ω certifies too
+// (the three disagreements of a 30-plant sweep, at 0.3, 0.9 and 0.999 of the set's end;
+// `certify` had said not_found there).
+TEST(Cli, CertifyCertifiesWhereTheRobustCertifiedSetSays) {
+  const char* cases[] = {
+      R"({"plant":{"B":[[0.11429058523579423,-0.0687546912437893],[0.8867134339966274,1.9858621862206574]],"T":[0.5043145233659444,0.5043145233659444]},"gains":{"omega":1,"kappa":0.006067571624221979}})",
+      R"({"plant":{"B":[[0.4281404011988965,-0.03756322752627228],[0.4093382682818185,0.1300175143642769]],"T":[0.8419740167864858,0.8419740167864858]},"gains":{"omega":1,"kappa":0.003607147555638991}})",
+      R"({"plant":{"B":[[1.2310850976844263,-0.37509926131418614],[-0.3664000286732456,0.2264412538585184]],"T":[0.0017162821934073131,0.0017162821934073131]},"gains":{"omega":1,"kappa":0.007450237398309594}})"};
+  int checked = 0;
+  for (const char* text : cases) {
+    nlohmann::json s = nlohmann::json::parse(text);
+    const std::string path = WriteFile("one_answer.json", s.dump());
+    const nlohmann::json b = RunJson("bandwidth " + path);
+    const auto& iv = b["robust"]["certified"]["omega_intervals"];
+    ASSERT_FALSE(iv.empty());
+    const double hi = iv[0][1].get<double>();
+    for (const double f : {0.3, 0.9, 0.999}) {
+      s["gains"]["omega"] = f * hi;
+      const std::string p = WriteFile("one_answer_at.json", s.dump());
+      EXPECT_EQ(RunJson("certify " + p)["robust"]["certified"]["status"], "certified")
+          << text << " at " << f << " x " << hi;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 9);
+}

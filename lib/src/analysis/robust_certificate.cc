@@ -586,8 +586,19 @@ void SecondLook(const RobustBox& box, const PhysicalGains& gains, const RobustCe
 RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGains& gains,
                                           const RobustCertificateOptions& options) {
   RobustCertificate r = SearchCapped(box, gains, options);
+  // One answer per question: where the decay maximization stopped without a certificate,
+  // the existence test (what the ω sets use) is asked too.
   if (!r.certified() && r.status != RobustCertificate::Status::kNotApplicable &&
-      !options.parameter_dependent && RobustOneSdpApplies(box))
+      options.maximize_decay) {
+    RobustCertificateOptions exists = options;
+    exists.maximize_decay = false;
+    RobustCertificate e = SearchCapped(box, gains, exists);
+    if (e.certified()) r = std::move(e);
+  }
+  if (!r.certified() && r.status != RobustCertificate::Status::kNotApplicable &&
+      !options.parameter_dependent &&
+      RobustOneSdpApplies(box, ToScaled(gains, DefaultScaling(gains).omega,
+                                        DefaultScaling(gains).kappa)))
     SecondLook(box, gains, options, r);
   // decay_upper_bound is −max_i α(A(θ_i)) from double-precision eigenvalues. A verified rate
   // above it shows that they are not accurate (a stiff loop: T = 1e-6 s with κω = 1e-8 rad/s

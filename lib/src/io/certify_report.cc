@@ -270,6 +270,11 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
             : JsonNumber(sc.period_limit.period);
     sm["max_sample_period_status"] = ToString(sc.period_limit.status);
     sm["sample_period_intervals"] = Intervals(sc.period_limit.intervals);
+    {
+      json f;  // per interval: ends proved, interior (MATH.md §13) not yet covered for h
+      IntervalFlags(sc.period_limit.intervals, f);
+      sm["sample_period_flags"] = f;
+    }
     json st;
     st["certified"] = sc.stein.certified;
     st["decay_per_sample"] =
@@ -340,7 +345,8 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
       case SamplePeriodLimit::Status::kFound:
         o << Fmt(sc.period_limit.period) << " s (" << Fmt(1.0 / sc.period_limit.period)
           << " Hz; margin " << Fmt(sc.period_limit.period / sc.loop.period, "%.3g")
-          << " x the scenario's period)\n";
+          << " x the scenario's period; the end is proved, the shorter periods are scanned,"
+             " not proved)\n";
         break;
       case SamplePeriodLimit::Status::kStableThroughout:
         o << "no limit found up to " << Fmt(sc.period_limit.period) << " s\n";

@@ -76,7 +76,8 @@ inline constexpr double kMinOmegaPeriod = 1e-6;
 /// scan of ρ(A_d) (options.points_per_decade; an interval narrower than one scan step can
 /// be missed, as for the continuous set) with each change bisected to
 /// options.relative_tolerance, then every interval re-decided and its ends bracketed by
-/// VerifySchur. The scan starts at max(options.lo, kMinOmegaPeriod / h): below ωh ≈ 1e-6
+/// VerifySchur on the enclosed A_d (the interiors are scanned, not proved: Interval::interior
+/// stays empty). The scan starts at max(options.lo, kMinOmegaPeriod / h): below ωh ≈ 1e-6
 /// the observer's eigenvalues lie within rounding of 1 and nothing can be proved. No
 /// interval is extended to ω → 0 (lo is that start when the first point is stable).
 IntervalSet SampledStableOmegaIntervals(const Plant& plant, const ScaledGains& gains,
@@ -85,6 +86,8 @@ IntervalSet SampledStableOmegaIntervals(const Plant& plant, const ScaledGains& g
 
 /// The largest sample period h_max such that the loop is stable for every h in
 /// [range_lo, h_max] (the scan below), ZOH or Euler observer, with or without the delay.
+/// The end is proved (stable at h_max, unstable just above, each on its enclosed A_d); the
+/// periods between the scan points are not (Interval::interior stays empty: undecided).
 struct SamplePeriodLimit {
   enum class Status {
     kFound,               ///< h_max proved: stable at h_max, unstable within the bracket above.
