@@ -8,6 +8,8 @@
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/interconnection.h"
 #include "adrcert/analysis/paper_certificate.h"
+#include "adrcert/analysis/robust_exact.h"
+#include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
@@ -97,6 +99,38 @@ void BM_StableOmegaIntervals(benchmark::State& state) {
         plant, g, adrcert::DisturbanceCompensation::kObserver, adrcert::LogScanOptions{}));
 }
 BENCHMARK(BM_StableOmegaIntervals)->Unit(benchmark::kMillisecond);
+
+// A 2 × 2 box verdict with its proof (target ≤ 50 ms): s ∈ [0.8, 1.25], T ∈ [5, 20] ms on
+// one axis at ω = 4 (well inside: one sub-box) and ω = 40 (nearer the robust edge: a few).
+void BM_RobustBoxVerdict(benchmark::State& state) {
+  adrcert::RobustBox b;
+  b.B_ref = b.B_model = Eigen::MatrixXd::Ones(1, 1);
+  b.s_lo = Eigen::VectorXd::Constant(1, 0.8);
+  b.s_hi = Eigen::VectorXd::Constant(1, 1.25);
+  b.T_lo = Eigen::VectorXd::Constant(1, 0.005);
+  b.T_hi = Eigen::VectorXd::Constant(1, 0.02);
+  b.friction_lo = b.friction_hi = b.compensation_lo = b.compensation_hi =
+      Eigen::VectorXd::Zero(1);
+  const adrcert::PhysicalGains g = adrcert::ToPhysical(
+      adrcert::BandwidthGains(1, static_cast<double>(state.range(0)), 0.3));
+  for (auto _ : state) {
+    const adrcert::RobustExactResult r = adrcert::AnalyzeRobustExact(b, g);
+    if (!r.stable) state.SkipWithError("the box was not proved stable");
+    benchmark::DoNotOptimize(r.cells);
+  }
+}
+BENCHMARK(BM_RobustBoxVerdict)->Arg(4)->Arg(40)->Unit(benchmark::kMillisecond);
+
+// The sampled loop's enclosed one-step map (one axis, ZOH, delay): the price of the proof.
+void BM_EnclosedSampledLoopMatrix(benchmark::State& state) {
+  const adrcert::Plant plant = BenchPlant(1);
+  const adrcert::PhysicalGains g = adrcert::ToPhysical(adrcert::BandwidthGains(1, 400.0, 0.1));
+  const adrcert::SampledLoop loop{1e-4, adrcert::ObserverDiscretization::kZeroOrderHold, true};
+  for (auto _ : state)
+    benchmark::DoNotOptimize(adrcert::EnclosedSampledLoopMatrix(
+        plant, g, adrcert::DisturbanceCompensation::kObserver, loop));
+}
+BENCHMARK(BM_EnclosedSampledLoopMatrix)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
