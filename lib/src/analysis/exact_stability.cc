@@ -74,12 +74,12 @@ std::optional<IntervalSet> StableSetByCrossings(const MatrixAt& matrix,
   // Below the range (μ > 1/lo): the verdict on each piece between the candidates, decided
   // at one point of it on the ω-free family; stable on every piece proves (0, lo] stable.
   {
-    const std::vector<double> below = internal::HurwitzCrossingCandidates(
+    const std::optional<std::vector<double>> below = internal::HurwitzCrossingCandidates(
         f->A0, f->A1, 1.0 / options.lo, std::numeric_limits<double>::max());
     std::vector<double> mu{1.0 / options.lo};
-    for (double m : below)
+    for (double m : below.value_or(std::vector<double>{}))
       if (m > mu.back() * (1.0 + 1e-12)) mu.push_back(m);
-    bool all_stable = true;
+    bool all_stable = below.has_value();
     for (std::size_t k = 0; k < mu.size() && all_stable; ++k) {
       const double at = k + 1 < mu.size() ? std::sqrt(mu[k] * mu[k + 1]) : 10.0 * mu[k];
       all_stable = SpectralAbscissa(f->A0 + at * f->A1) < 0.0;
@@ -90,8 +90,10 @@ std::optional<IntervalSet> StableSetByCrossings(const MatrixAt& matrix,
   set.range_lo = options.lo;
   set.range_hi = options.hi;
   std::vector<double> ends{options.lo};
-  const std::vector<double> mu =
+  const std::optional<std::vector<double>> candidates =
       internal::HurwitzCrossingCandidates(f->A0, f->A1, 1.0 / options.hi, 1.0 / options.lo);
+  if (!candidates) return std::nullopt;  // not known complete: the scan answers
+  const std::vector<double>& mu = *candidates;
   for (auto it = mu.rbegin(); it != mu.rend(); ++it)
     if (1.0 / *it > ends.back() * (1.0 + 1e-12)) ends.push_back(1.0 / *it);
   if (ends.back() >= options.hi * (1.0 - 1e-12)) ends.pop_back();

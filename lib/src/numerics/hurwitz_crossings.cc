@@ -35,27 +35,54 @@ MatrixXd BialternateSum(const MatrixXd& A) {
 }
 
 namespace {
-// Real μ in (lo, hi) with (G0 + μG1)v = 0: G0 v = −μ G1 v.
-void AppendRealRoots(const MatrixXd& G0, const MatrixXd& G1, double lo, double hi,
+// Real μ in (lo, hi) with (G0 + μG1)v = 0: G0 v = −μ G1 v. From the real QZ form directly
+// (Eigen's GeneralizedEigenSolver asserts instead of reporting a QZ that did not converge):
+// its 1×1 diagonal blocks are the real eigenvalues α/β, its 2×2 blocks complex pairs.
+bool AppendRealRoots(const MatrixXd& G0, const MatrixXd& G1, double lo, double hi,
                      std::vector<double>& out) {
-  Eigen::GeneralizedEigenSolver<MatrixXd> ges(G0, G1, false);
-  if (ges.info() != Eigen::Success) return;
-  const auto& alpha = ges.alphas();
-  const auto& beta = ges.betas();
-  for (Eigen::Index i = 0; i < alpha.size(); ++i) {
-    if (beta[i] == 0.0) continue;
-    const std::complex<double> mu = -alpha[i] / beta[i];
-    if (!std::isfinite(mu.real()) || std::abs(mu.imag()) > 1e-8 * std::abs(mu)) continue;
-    if (mu.real() > lo && mu.real() < hi) out.push_back(mu.real());
+  if (G0.size() == 0) return true;
+  if (!G0.allFinite() || !G1.allFinite()) return false;
+  Eigen::RealQZ<MatrixXd> qz(G0, G1, /*computeQZ=*/false);
+  if (qz.info() != Eigen::Success) return false;
+  const MatrixXd& S = qz.matrixS();
+  const MatrixXd& T = qz.matrixT();
+  const Eigen::Index n = S.rows();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (i + 1 < n && S(i + 1, i) != 0.0) {
+      // A 2×2 block: det(S − λT) = aλ² − bλ + c (T upper triangular); its roots are kept
+      // when real to 1e-8 of their modulus (a double root split by rounding).
+      const double s11 = S(i, i), s12 = S(i, i + 1), s21 = S(i + 1, i), s22 = S(i + 1, i + 1);
+      const double t11 = T(i, i), t12 = T(i, i + 1), t22 = T(i + 1, i + 1);
+      const std::complex<double> a = t11 * t22, b = s11 * t22 + s22 * t11 - t12 * s21,
+                                 c = s11 * s22 - s12 * s21;
+      if (a != 0.0) {
+        const std::complex<double> d = std::sqrt(b * b - 4.0 * a * c);
+        for (const std::complex<double> lambda : {(b + d) / (2.0 * a), (b - d) / (2.0 * a)}) {
+          const std::complex<double> mu = -lambda;
+          if (std::isfinite(mu.real()) && std::abs(mu.imag()) <= 1e-8 * std::abs(mu) &&
+              mu.real() > lo && mu.real() < hi)
+            out.push_back(mu.real());
+        }
+      }
+      ++i;
+      continue;
+    }
+    const double beta = T(i, i);
+    if (beta == 0.0) continue;
+    const double mu = -S(i, i) / beta;
+    if (std::isfinite(mu) && mu > lo && mu < hi) out.push_back(mu);
   }
+  return true;
 }
 }  // namespace
 
-std::vector<double> HurwitzCrossingCandidates(const MatrixXd& A0, const MatrixXd& A1, double mu_lo,
-                                              double mu_hi) {
+std::optional<std::vector<double>> HurwitzCrossingCandidates(const MatrixXd& A0,
+                                                             const MatrixXd& A1, double mu_lo,
+                                                             double mu_hi) {
   std::vector<double> out;
-  AppendRealRoots(A0, A1, mu_lo, mu_hi, out);
-  AppendRealRoots(BialternateSum(A0), BialternateSum(A1), mu_lo, mu_hi, out);
+  if (!AppendRealRoots(A0, A1, mu_lo, mu_hi, out) ||
+      !AppendRealRoots(BialternateSum(A0), BialternateSum(A1), mu_lo, mu_hi, out))
+    return std::nullopt;
   std::sort(out.begin(), out.end());
   return out;
 }

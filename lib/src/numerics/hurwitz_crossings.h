@@ -19,8 +19,11 @@ Eigen::MatrixXd BialternateSum(const Eigen::MatrixXd& A);
 
 /// The real μ in (mu_lo, mu_hi) where A0 + μA1 is singular or has two eigenvalues summing to
 /// zero, sorted; each a real generalized eigenvalue (imaginary part ≤ 1e-8 of its modulus).
-std::vector<double> HurwitzCrossingCandidates(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& A1,
-                                              double mu_lo, double mu_hi);
+/// std::nullopt when a QZ iteration did not converge (or a pencil is not finite): then the
+/// candidates are not known to be complete.
+std::optional<std::vector<double>> HurwitzCrossingCandidates(const Eigen::MatrixXd& A0,
+                                                             const Eigen::MatrixXd& A1,
+                                                             double mu_lo, double mu_hi);
 
 /// Whether A is Hurwitz by the Routh–Hurwitz criterion on its characteristic polynomial (from
 /// the Hessenberg form of the balanced A, by La Budde's recurrence: O(N³) with no QR
