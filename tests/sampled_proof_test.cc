@@ -72,6 +72,15 @@ TEST(EnclosedExp, UnbalancedObserverMatrixIsEnclosedEntryByEntry) {
     M *= h;
     const EnclosedMatrix E = EnclosedExp(M);
     ASSERT_TRUE(Contains(E, testing::Exp100(To100(M)))) << "w = " << w << " h = " << h;
+    // With an input box (the rounding of forming K·h): the exponential of a matrix one ulp
+    // away in every entry lies in it too.
+    const MatrixXd rad = RoundingGamma(2.0) * M.cwiseAbs();
+    MatrixXd M1 = M;
+    for (int i = 0; i < 5; ++i)
+      for (int j = 0; j < 5; ++j)
+        if (M(i, j) != 0.0) M1(i, j) = std::nextafter(M(i, j), (i + j) % 2 ? 1e300 : -1e300);
+    ASSERT_TRUE(Contains(EnclosedExp(M, rad), testing::Exp100(To100(M1))))
+        << "w = " << w << " h = " << h;
     for (int i = 0; i < 5; ++i)
       for (int j = 0; j < 5; ++j)
         if (E.mid(i, j) != 0.0) {

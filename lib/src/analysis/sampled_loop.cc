@@ -163,8 +163,11 @@ MatrixXd SampledLoopMatrix(const Plant& plant, const PhysicalGains& g, Disturban
 
 EnclosedMatrix EnclosedSampledLoopMatrix(const Plant& plant, const PhysicalGains& g,
                                          DisturbanceCompensation wc, const SampledLoop& loop) {
-  return AssembleSampledLoop(plant, g, wc, loop,
-                             [](const Eigen::Ref<const MatrixXd>& X) { return EnclosedExp(X); });
+  // The Van Loan matrices are formed in double (K·h, −h/T: at most two roundings an entry):
+  // their exact values lie within γ_2|X|, and the box covers them.
+  return AssembleSampledLoop(plant, g, wc, loop, [](const Eigen::Ref<const MatrixXd>& X) {
+    return EnclosedExp(X, RoundingGamma(2.0) * X.cwiseAbs());
+  });
 }
 
 SampledStability AnalyzeSampledStability(const Plant& plant, const PhysicalGains& gains,

@@ -83,9 +83,15 @@ MatrixXd BalancedExp(const Eigen::Ref<const MatrixXd>& X) {
   return d.asDiagonal() * E * d.cwiseInverse().asDiagonal();
 }
 
-EnclosedMatrix EnclosedExp(const Eigen::Ref<const MatrixXd>& X) {
+EnclosedMatrix EnclosedExp(const Eigen::Ref<const MatrixXd>& X,
+                           const Eigen::Ref<const MatrixXd>& X_rad) {
   internal::CheckSquare(X, "X");
   if (!X.allFinite()) internal::Fail("X", "a matrix with non-finite entries", "finite entries");
+  if (X_rad.size() != 0) {
+    internal::CheckSizeOf(X_rad, X.rows(), "X_rad", "X");
+    if (!X_rad.allFinite() || (X_rad.array() < 0.0).any())
+      internal::Fail("X_rad", "a radius with negative or non-finite entries", "entries >= 0");
+  }
   const int n = static_cast<int>(X.rows());
   VectorXd d;
   const MatrixXd Xb = BalanceForExp(X, &d);
@@ -118,7 +124,15 @@ EnclosedMatrix EnclosedExp(const Eigen::Ref<const MatrixXd>& X) {
   // division, and the K additions: γ_{K(n+3)} Σ‖Y‖^k/k! ≤ γ_{K(n+3)} e^{‖Y‖}.
   const double series_rounding =
       QuadGamma(static_cast<double>(K) * (n + 3)) * std::exp(ynorm) * kRadiusInflation;
-  MatrixXd R = MatrixXd::Constant(n, n, remainder + series_rounding + kTiny);
+  // The input's box: ‖e^{Y+Δ} − e^Y‖ ≤ ‖Δ‖e^{‖Y‖+‖Δ‖} (Δ = D⁻¹X_rad D·2⁻ˢ, exact scaling).
+  double input = 0.0;
+  if (X_rad.size() != 0) {
+    const MatrixXd Db = std::ldexp(1.0, -s) * (d.cwiseInverse().asDiagonal() * X_rad *
+                                               d.asDiagonal());
+    const double dnorm = InfNorm(Db) * (1.0 + RoundingGamma(static_cast<double>(n) + 2.0));
+    input = dnorm * std::exp(ynorm + dnorm) * kRadiusInflation;
+  }
+  MatrixXd R = MatrixXd::Constant(n, n, remainder + series_rounding + input + kTiny);
   // Squarings with an entrywise radius.
   for (int j = 0; j < s; ++j) {
     const MatrixXd A = AbsUpper(T);

@@ -16,9 +16,12 @@
 
 namespace adrcert {
 
-/// exp(X) in a box that contains the exact exponential of the given double matrix X.
-/// @throws std::invalid_argument if X is not square or not finite.
-EnclosedMatrix EnclosedExp(const Eigen::Ref<const Eigen::MatrixXd>& X);
+/// exp(X̃) in a box that contains the exact exponential of every X̃ with |X̃ − X| ≤ X_rad
+/// (entrywise; empty: X exactly as given). The input's radius enters the series stage as
+/// ‖ΔY‖∞e^{‖Y‖∞ + ‖ΔY‖∞} (ΔY = D⁻¹X_rad D·2⁻ˢ), which the squarings then carry.
+/// @throws std::invalid_argument if X is not square, not finite, or X_rad of another size.
+EnclosedMatrix EnclosedExp(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                           const Eigen::Ref<const Eigen::MatrixXd>& X_rad = Eigen::MatrixXd());
 
 /// exp(X) to double precision without the bound: the balanced scaling-and-squaring in double
 /// (Eigen's Padé on D⁻¹XD), accurate in every entry to what the balancing allows; for the
