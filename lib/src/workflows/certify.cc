@@ -27,7 +27,7 @@ void ProveRobustExactByScaling(const Scenario& s, CertifyResult& r) {
   const Interval& first = nominal.intervals.front();
   const double w = s.gains.omega;
   if (first.lo == 0.0 && !first.interior.empty() && first.interior_from == 0.0 &&
-      (!first.hi || w <= *first.hi) && first.verified) {
+      w <= first.hi.value_or(scan.hi) && first.verified) {
     e.stable = true;
     e.proof = kInteriorByScaling;
     e.proof_note.clear();
