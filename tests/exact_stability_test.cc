@@ -279,6 +279,42 @@ TEST(ExactStability, CrossingsEqualTheScan) {
   EXPECT_GE(multi, 1);  // some plant has a stable set in pieces
 }
 
+// Four coupled axes (the most the commands take): the ω and lag sets come from the
+// crossings, every interval's interior proved by them, and the ω set equals the scan's.
+TEST(ExactStability, FourCoupledAxesAreDecidedByCrossings) {
+  std::mt19937 rng(1322);
+  int intervals = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    const Plant p = testing::RandomPlant(rng, 4);
+    const ScaledGains g = trial % 2 ? BandwidthGains(4, 1.0, testing::LogUniform(rng, 1e-2, 1.0))
+                                    : testing::RandomScaledGains(rng, 4);
+    LogScanOptions scan;
+    scan.lo = 1e-3 / p.T.maxCoeff();
+    scan.hi = 1e5 / p.T.minCoeff();
+    const IntervalSet fast = StableOmegaIntervals(p, g, DisturbanceCompensation::kObserver, scan);
+    const IntervalSet slow =
+        StableOmegaIntervalsByScan(p, g, DisturbanceCompensation::kObserver, scan);
+    ASSERT_EQ(fast.intervals.size(), slow.intervals.size()) << trial;
+    for (std::size_t k = 0; k < fast.intervals.size(); ++k) {
+      const Interval &a = fast.intervals[k], &b = slow.intervals[k];
+      EXPECT_EQ(a.interior, kInteriorByCrossings) << trial;
+      EXPECT_TRUE(b.interior.empty()) << trial;  // a scan proves the ends only
+      const double tol = 1e-9 + 2.0 * std::max(a.bracket, b.bracket);
+      ASSERT_EQ(a.hi.has_value(), b.hi.has_value()) << trial;
+      if (a.hi) {
+        EXPECT_NEAR(*a.hi / *b.hi, 1.0, tol) << trial;
+      }
+      ++intervals;
+    }
+    const TimeConstantLimit lag = MaxStableTimeConstant(p, g, DisturbanceCompensation::kObserver);
+    for (const Interval& iv : lag.intervals.intervals) {
+      EXPECT_EQ(iv.interior, kInteriorByCrossings) << trial;
+      ++intervals;
+    }
+  }
+  EXPECT_GE(intervals, 8);
+}
+
 TEST(Spectral, BalancingPreservesEigenvalues) {
   // A badly scaled similarity D A D⁻¹ of a matrix with known eigenvalues −1, −2, −3.
   MatrixXd A(3, 3);

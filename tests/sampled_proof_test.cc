@@ -33,11 +33,13 @@ Mat100 To100(const MatrixXd& a) {
   return m;
 }
 
-// Whether every entry of the 100-digit matrix lies in the box.
-bool Contains(const EnclosedMatrix& box, const Mat100& exact) {
+// Whether every entry of the 100-digit matrix lies in the box (widened by the reference's
+// own rounding, `slack`, where a long 100-digit product leaves ~1e-100 in an exact zero).
+bool Contains(const EnclosedMatrix& box, const Mat100& exact, double slack = 0.0) {
   for (int i = 0; i < box.rows(); ++i)
     for (int j = 0; j < box.cols(); ++j)
-      if (abs(exact[i][j] - F100(box.mid(i, j))) > F100(box.rad(i, j))) return false;
+      if (abs(exact[i][j] - F100(box.mid(i, j))) > F100(box.rad(i, j)) + F100(slack))
+        return false;
   return true;
 }
 
@@ -215,6 +217,48 @@ TEST(SampledProof, IntervalEndsAgreeWithHundredDigitTruth) {
     }
   }
   EXPECT_GE(ends, 12);
+}
+
+// A box over a range of gains and periods (SampledLoopRange) contains the exact one-step
+// map of every loop in the range: the 100-digit A_d at the range's ends and at points
+// inside lies in it, for ZOH and Euler, with and without the delay.
+TEST(SampledProof, RangeBoxContainsEveryLoopOfTheRange) {
+  std::mt19937 rng(35);
+  std::uniform_real_distribution<double> u(0.0, 1.0), lwh(-3.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const CampaignCase k = RandomCase(rng, std::pow(10.0, lwh(rng)));
+    const double dg = std::pow(10.0, -6 + 4 * u(rng)), dh = trial % 2 ? 1e-4 : 0.0;
+    SampledLoopRange range{k.gains, dh * k.loop.period};
+    for (Eigen::VectorXd* v : {&range.gains_rad.Kp, &range.gains_rad.Kd, &range.gains_rad.K1,
+                               &range.gains_rad.K2, &range.gains_rad.K3})
+      *v = dg * v->cwiseAbs();
+    const EnclosedMatrix box = EnclosedSampledLoopMatrix(k.plant, k.gains, k.wc, k.loop, range);
+    // t = ±1 less a hair: the point, rounded to double, stays inside the range.
+    for (const double t : {-1.0 + 1e-9, -0.37, 0.0, 0.81, 1.0 - 1e-9}) {
+      CampaignCase at = k;
+      for (auto [g, r] : {std::pair{&at.gains.Kp, &range.gains_rad.Kp},
+                          {&at.gains.Kd, &range.gains_rad.Kd}, {&at.gains.K1, &range.gains_rad.K1},
+                          {&at.gains.K2, &range.gains_rad.K2}, {&at.gains.K3, &range.gains_rad.K3}})
+        *g += t * *r;
+      at.loop.period += -t * range.period_rad;
+      const Mat100 exact = testing::SampledMatrix100(Reference(at));
+      ASSERT_TRUE(Contains(box, exact, 1e-90 * box.mid.cwiseAbs().maxCoeff()))
+          << "trial " << trial << ", t = " << t;
+      ++checked;
+    }
+    // The box is first-order tight entry by entry: the radius of an entry that the range
+    // moves at all stays within a modest factor of the relative range (no normwise spread
+    // onto the small entries).
+    const EnclosedMatrix point = EnclosedSampledLoopMatrix(k.plant, k.gains, k.wc, k.loop);
+    for (Eigen::Index i = 0; i < box.rows(); ++i)
+      for (Eigen::Index j = 0; j < box.cols(); ++j)
+        if (point.mid(i, j) != 0.0)
+          EXPECT_LT(box.rad(i, j), 1e4 * std::max(dg, dh) * std::abs(point.mid(i, j)) +
+                                       1e-12 * box.mid.cwiseAbs().maxCoeff())
+              << "trial " << trial << " entry " << i << "," << j;
+  }
+  EXPECT_EQ(checked, 24 * 5);
 }
 
 }  // namespace

@@ -29,9 +29,10 @@ using Eigen::MatrixXd;
 // Â0, Â1 are read off at x = 1 and 2 and the identity is checked at x = 0.1 and 10;
 // std::nullopt where it does not hold (to 1e-11 of the norms).
 enum class FamilyKind { kScan, kOmega, kLag };
-// The bialternate pencil has N(N − 1)/2 rows (N = 6n): 153 at n = 3, a QZ of ~20 ms; beyond,
-// the scan answers (and the interior is reported undecided).
-constexpr int kMaxCrossingAxes = 3;
+// The bialternate pencil has N(N − 1)/2 rows (N = 6n): 153 at n = 3 (a QZ of ~20 ms), 276 at
+// n = 4 (~75 ms for the set), the most the commands take; beyond (the library's exact
+// analysis alone), the scan answers and the interior is reported undecided.
+constexpr int kMaxCrossingAxes = 4;
 struct OmegaFreeFamily {
   MatrixXd A0, A1;
 };

@@ -40,12 +40,24 @@ Eigen::Matrix4d LagAxisVanLoan(double T, double h) {
   return M * h;
 }
 
+// The radius of a Van Loan matrix formed in double from a gain box and a period box:
+// entries x·h with |x̃ − x| ≤ x_rad, |h̃ − h| ≤ h_rad differ from the computed x·h by at most
+// |x|h_rad + x_rad(h + h_rad) + γ_2|x h| (two roundings an entry: the product and, for
+// −h/T, the quotient).
+template <class M>
+MatrixXd VanLoanRadius(const M& X, const M& factor_rad, double h, double h_rad) {
+  const MatrixXd Xa = X.cwiseAbs();
+  return (Xa * (h_rad / h) + factor_rad * (h + h_rad) + RoundingGamma(2.0) * Xa) *
+         kRadiusInflation;
+}
+
 // The per-axis discretizations and the assembly of A_d, for a box of exponentials
-// (EnclosedExp) or midpoints only (BalancedExp, radius zero).
+// (EnclosedExp, given each Van Loan matrix and its input radius) or midpoints only
+// (BalancedExp, radius zero). `range` widens the gains and the period to a box.
 template <class Exp>
 EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
                                    DisturbanceCompensation wc, const SampledLoop& loop,
-                                   const Exp& exp_box) {
+                                   const SampledLoopRange& range, const Exp& exp_box) {
   const int n = plant.n();
   internal::CheckSizeOf(plant.B_model, n, "plant.B_model", "plant.B");
   internal::CheckVectorSize(plant.T, n, "plant.T");
@@ -54,6 +66,17 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
   if (!(loop.period > 0.0) || !std::isfinite(loop.period))
     internal::Fail("period", internal::Num(loop.period), "a positive sample period [s]");
   const double h = loop.period;
+  if (range.gains_rad.n() != 0)
+    for (const Eigen::VectorXd* v : {&range.gains_rad.Kp, &range.gains_rad.Kd,
+                                     &range.gains_rad.K1, &range.gains_rad.K2, &range.gains_rad.K3})
+      internal::CheckVectorSize(*v, n, "range.gains_rad");
+  if (!(range.period_rad >= 0.0 && range.period_rad < h))
+    internal::Fail("range.period_rad", internal::Num(range.period_rad),
+                   "a radius in [0, period)");
+  const double h_rad = range.period_rad;
+  const auto grad = [&](const Eigen::VectorXd& v, int i) {
+    return range.gains_rad.n() != 0 ? std::abs(v[i]) : 0.0;
+  };
   const int N = loop.delay ? 7 * n : 6 * n;
   EnclosedMatrix Ad{MatrixXd::Zero(N, N), MatrixXd::Zero(N, N)};
   const auto put = [&](Eigen::Index r, Eigen::Index c, const EnclosedMatrix& b) {
@@ -65,7 +88,8 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
   for (auto& row : e)
     for (EnclosedMatrix& m : row) m = EnclosedMatrix::Exact(MatrixXd::Zero(n, n));
   for (int i = 0; i < n; ++i) {
-    const EnclosedMatrix E = exp_box(LagAxisVanLoan(plant.T[i], h));
+    const Eigen::Matrix4d X = LagAxisVanLoan(plant.T[i], h);
+    const EnclosedMatrix E = exp_box(X, VanLoanRadius(X, Eigen::Matrix4d::Zero().eval(), h, h_rad));
     for (int r = 0; r < 3; ++r)
       for (int c = 2; c < 4; ++c) {
         e[r][c].mid(i, i) = E.mid(r, c);
@@ -75,7 +99,8 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
   const EnclosedMatrix B = EnclosedMatrix::Exact(plant.B);
   const EnclosedMatrix I = EnclosedMatrix::Exact(MatrixXd::Identity(n, n));
   put(0, 0, I);
-  put(0, n, EnclosedMatrix::Exact(h * MatrixXd::Identity(n, n)));  // exact: h·1
+  put(0, n, EnclosedMatrix{h * MatrixXd::Identity(n, n),  // h·1: exact, but for the range
+                           h_rad * MatrixXd::Identity(n, n)});
   put(n, n, I);
   put(0, 2 * n, Multiply(B, e[0][2]));
   put(n, 2 * n, Multiply(B, e[1][2]));
@@ -92,13 +117,20 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
   EnclosedMatrix Gy{MatrixXd::Zero(3 * n, n), MatrixXd::Zero(3 * n, n)}, Gw = Gy;
   for (int i = 0; i < n; ++i) {
     EnclosedMatrix E;
+    const Eigen::Matrix<double, 5, 5> X = ObserverVanLoan(g.K1[i], g.K2[i], g.K3[i], h);
+    // The gains' radii in the places of ObserverVanLoan's gains (before the factor h).
+    Eigen::Matrix<double, 5, 5> Xg = Eigen::Matrix<double, 5, 5>::Zero();
+    Xg.col(0).head<3>() << grad(range.gains_rad.K1, i), grad(range.gains_rad.K2, i),
+        grad(range.gains_rad.K3, i);
+    Xg.col(3).head<3>() = Xg.col(0).head<3>();
+    const MatrixXd X_rad = VanLoanRadius(X, Xg, h, h_rad);
     if (loop.observer == ObserverDiscretization::kForwardEuler) {
       // Φ = I + h A_o, Γy = h L, Γw = h e2: two roundings an entry at most.
-      E.mid = ObserverVanLoan(g.K1[i], g.K2[i], g.K3[i], h);
+      E.mid = X;
       E.mid.topLeftCorner<3, 3>() += Eigen::Matrix3d::Identity();
-      E.rad = RoundingGamma(2.0) * (E.mid.cwiseAbs() + MatrixXd::Identity(5, 5));
+      E.rad = RoundingGamma(2.0) * (E.mid.cwiseAbs() + MatrixXd::Identity(5, 5)) + X_rad;
     } else {
-      E = exp_box(ObserverVanLoan(g.K1[i], g.K2[i], g.K3[i], h));
+      E = exp_box(X, X_rad);
     }
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) {
@@ -115,7 +147,12 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
   const double c = wc == DisturbanceCompensation::kObserver ? 1.0 : 0.0;
   MatrixXd Kmat(n, 3 * n);
   Kmat << -MatrixXd(g.Kp.asDiagonal()), -MatrixXd(g.Kd.asDiagonal()), -c * MatrixXd::Identity(n, n);
-  const EnclosedMatrix K = EnclosedMatrix::Exact(Kmat);
+  EnclosedMatrix K = EnclosedMatrix::Exact(Kmat);
+  if (range.gains_rad.n() != 0) {
+    K.rad.setZero();
+    K.rad.leftCols(n).diagonal() = range.gains_rad.Kp.cwiseAbs();
+    K.rad.middleCols(n, n).diagonal() = range.gains_rad.Kd.cwiseAbs();
+  }
   const EnclosedMatrix B0inv = EnclosedInverse(plant.B_model);
   if (B0inv.mid.size() == 0)
     throw std::domain_error("the sampled loop: B_model cannot be inverted in double precision");
@@ -133,7 +170,7 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
   return Ad;
 }
 
-EnclosedMatrix MidpointOnly(const Eigen::Ref<const MatrixXd>& X) {
+EnclosedMatrix MidpointOnly(const Eigen::Ref<const MatrixXd>& X, const MatrixXd& /*X_rad*/) {
   return EnclosedMatrix::Exact(BalancedExp(X));
 }
 
@@ -158,16 +195,19 @@ DiscreteObserver DiscretizeObserver(double K1, double K2, double K3, double h,
 
 MatrixXd SampledLoopMatrix(const Plant& plant, const PhysicalGains& g, DisturbanceCompensation wc,
                            const SampledLoop& loop) {
-  return AssembleSampledLoop(plant, g, wc, loop, MidpointOnly).mid;
+  return AssembleSampledLoop(plant, g, wc, loop, SampledLoopRange{}, MidpointOnly).mid;
 }
 
 EnclosedMatrix EnclosedSampledLoopMatrix(const Plant& plant, const PhysicalGains& g,
-                                         DisturbanceCompensation wc, const SampledLoop& loop) {
+                                         DisturbanceCompensation wc, const SampledLoop& loop,
+                                         const SampledLoopRange& range) {
   // The Van Loan matrices are formed in double (K·h, −h/T: at most two roundings an entry):
-  // their exact values lie within γ_2|X|, and the box covers them.
-  return AssembleSampledLoop(plant, g, wc, loop, [](const Eigen::Ref<const MatrixXd>& X) {
-    return EnclosedExp(X, RoundingGamma(2.0) * X.cwiseAbs());
-  });
+  // their exact values (and those of the range) lie within VanLoanRadius, which the box
+  // covers.
+  return AssembleSampledLoop(plant, g, wc, loop, range,
+                             [](const Eigen::Ref<const MatrixXd>& X, const MatrixXd& X_rad) {
+                               return EnclosedExp(X, X_rad);
+                             });
 }
 
 SampledStability AnalyzeSampledStability(const Plant& plant, const PhysicalGains& gains,

@@ -74,6 +74,29 @@ MatrixXd AbsUpper(const QuadMatrix& x) {
   return m;
 }
 
+// An entrywise upper bound of e^W for W ≥ 0 (entrywise): Taylor's series in double, every
+// term non-negative, its rounding bounded by γ_{K(n+2)} of the sum, the remainder
+// ‖W‖^{K+1}/(K+1)!·1/(1 − ‖W‖/(K+2)) added to every entry (each entry of a non-negative
+// matrix is at most its ∞-norm).
+MatrixXd ExpUpper(const MatrixXd& W) {
+  const Eigen::Index n = W.rows();
+  const double w = InfNorm(W) * (1.0 + RoundingGamma(static_cast<double>(n)));
+  MatrixXd sum = MatrixXd::Identity(n, n), term = sum;
+  double t = 1.0;  // ‖W‖^k / k!
+  int K = 0;
+  for (int k = 1; k < 400; ++k) {
+    term = (term * W / k).eval();
+    sum += term;
+    t *= w / k;
+    K = k;
+    if (k + 2 > 2.0 * w && t * w / (k + 1) < 1e-30) break;
+  }
+  if (!(K + 2 > 2.0 * w)) return MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
+  const double remainder = t * w / (K + 1) / (1.0 - w / (K + 2));
+  return (sum * (1.0 + RoundingGamma(static_cast<double>(K) * (n + 2))))
+             .array() + (remainder * kRadiusInflation + kTiny);
+}
+
 }  // namespace
 
 MatrixXd BalancedExp(const Eigen::Ref<const MatrixXd>& X) {
@@ -124,15 +147,17 @@ EnclosedMatrix EnclosedExp(const Eigen::Ref<const MatrixXd>& X,
   // division, and the K additions: γ_{K(n+3)} Σ‖Y‖^k/k! ≤ γ_{K(n+3)} e^{‖Y‖}.
   const double series_rounding =
       QuadGamma(static_cast<double>(K) * (n + 3)) * std::exp(ynorm) * kRadiusInflation;
-  // The input's box: ‖e^{Y+Δ} − e^Y‖ ≤ ‖Δ‖e^{‖Y‖+‖Δ‖} (Δ = D⁻¹X_rad D·2⁻ˢ, exact scaling).
-  double input = 0.0;
+  // The input's box, entrywise: e^{Y+Δ} − e^Y = ∫₀¹ e^{t(Y+Δ)} Δ e^{(1−t)Y} dt, and
+  // |e^{tW}| ≤ e^{|W|} for t ∈ [0, 1], so |e^{Y+Δ} − e^Y| ≤ e^{|Y|+D} D e^{|Y|} for every
+  // |Δ| ≤ D = D⁻¹X_rad D·2⁻ˢ (exact scaling); each factor bounded by ExpUpper.
+  MatrixXd R = MatrixXd::Constant(n, n, remainder + series_rounding + kTiny);
   if (X_rad.size() != 0) {
-    const MatrixXd Db = std::ldexp(1.0, -s) * (d.cwiseInverse().asDiagonal() * X_rad *
-                                               d.asDiagonal());
-    const double dnorm = InfNorm(Db) * (1.0 + RoundingGamma(static_cast<double>(n) + 2.0));
-    input = dnorm * std::exp(ynorm + dnorm) * kRadiusInflation;
+    const MatrixXd Db = (std::ldexp(1.0, -s) * (d.cwiseInverse().asDiagonal() * X_rad *
+                                                d.asDiagonal())) *
+                        (1.0 + RoundingGamma(static_cast<double>(n) + 2.0));
+    const MatrixXd Ya = Yd.cwiseAbs();
+    R += (ExpUpper(Ya + Db) * Db * ExpUpper(Ya)) * (1.0 + RoundingGamma(2.0 * n + 2.0));
   }
-  MatrixXd R = MatrixXd::Constant(n, n, remainder + series_rounding + input + kTiny);
   // Squarings with an entrywise radius.
   for (int j = 0; j < s; ++j) {
     const MatrixXd A = AbsUpper(T);

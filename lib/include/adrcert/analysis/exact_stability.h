@@ -49,8 +49,9 @@ bool ReducedLoopIsHurwitz(const Plant& plant, const PhysicalGains& gains,
 /// Â0 + μÂ1 is singular or has two eigenvalues summing to zero (a guardian map: two
 /// generalized eigenvalue problems, 6×6 and 15×15); each piece between those μ is decided at
 /// one point, a coarse scan (4 points a decade) must agree, and the ends are verified as
-/// above. This also finds intervals narrower than the scan step. Up to 3 axes the same
-/// (per-block scaling); beyond, the scan, whose interiors are reported undecided
+/// above. This also finds intervals narrower than the scan step. Up to 4 axes (every loop
+/// the commands take) the same (per-block scaling); beyond, the scan, whose interiors are
+/// reported undecided
 /// (Interval::interior). An interval extended to 0 by the ωT → 0 limit is proved from the
 /// range start unless every piece below the range is decided stable too.
 IntervalSet StableOmegaIntervals(const Plant& plant, const ScaledGains& gains,

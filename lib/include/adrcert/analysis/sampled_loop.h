@@ -52,13 +52,23 @@ DiscreteObserver DiscretizeObserver(double K1, double K2, double K3, double h,
 Eigen::MatrixXd SampledLoopMatrix(const Plant& plant, const PhysicalGains& gains,
                                   DisturbanceCompensation wc, const SampledLoop& loop);
 
-/// A_d in a box that contains the exact one-step map of the given plant and gains: the
-/// exponentials of each lag and observer axis by EnclosedExp, the law's B0⁻¹ by
-/// EnclosedInverse, the products with their rounding (enclosure.h). Every proof about the
-/// sampled loop (VerifySchur, the Stein certificate) covers this box.
-/// @throws as SampledLoopMatrix.
+/// A box of gains and periods around the given ones: every gain within gains ± gains_rad
+/// (entrywise; gains_rad empty: the gains exactly) and every period within
+/// period ± period_rad.
+struct SampledLoopRange {
+  PhysicalGains gains_rad;
+  double period_rad = 0.0;  ///< in [0, period).
+};
+
+/// A_d in a box that contains the exact one-step map of the given plant and gains (and of
+/// every gain and period of `range`): the exponentials of each lag and observer axis by
+/// EnclosedExp, the law's B0⁻¹ by EnclosedInverse, the products with their rounding
+/// (enclosure.h). Every proof about the sampled loop (VerifySchur, the Stein certificate,
+/// the covering of its stable sets) covers this box.
+/// @throws as SampledLoopMatrix; std::overflow_error when the box is too wide for double.
 EnclosedMatrix EnclosedSampledLoopMatrix(const Plant& plant, const PhysicalGains& gains,
-                                         DisturbanceCompensation wc, const SampledLoop& loop);
+                                         DisturbanceCompensation wc, const SampledLoop& loop,
+                                         const SampledLoopRange& range = {});
 
 /// Exact stability of the sampled loop.
 struct SampledStability {

@@ -17,9 +17,11 @@
 namespace adrcert {
 
 /// exp(X̃) in a box that contains the exact exponential of every X̃ with |X̃ − X| ≤ X_rad
-/// (entrywise; empty: X exactly as given). The input's radius enters the series stage as
-/// ‖ΔY‖∞e^{‖Y‖∞ + ‖ΔY‖∞} (ΔY = D⁻¹X_rad D·2⁻ˢ), which the squarings then carry.
+/// (entrywise; empty: X exactly as given). The input's radius enters the series stage
+/// entrywise, as e^{|Y|+D} D e^{|Y|} (D = D⁻¹X_rad D·2⁻ˢ, from
+/// e^{Y+Δ} − e^Y = ∫₀¹ e^{t(Y+Δ)}Δe^{(1−t)Y}dt), which the squarings then carry.
 /// @throws std::invalid_argument if X is not square, not finite, or X_rad of another size.
+/// @throws std::overflow_error when the result or its radius is not finite in double.
 EnclosedMatrix EnclosedExp(const Eigen::Ref<const Eigen::MatrixXd>& X,
                            const Eigen::Ref<const Eigen::MatrixXd>& X_rad = Eigen::MatrixXd());
 
