@@ -20,6 +20,14 @@
 namespace adrcert {
 namespace {
 
+// The robust exact ω set as the search finds it, without the covering proof (the tests of
+// the search and of the certified edges inside it).
+RobustExactOptions SearchOnly() {
+  RobustExactOptions o;
+  o.prove_sets = false;
+  return o;
+}
+
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using testing::LogUniform;
@@ -115,7 +123,7 @@ TEST(RobustEdge, PaperPlantAgreesWithTheScan) {
   for (int k = 0; k < 3; ++k) {
     const ScaledGains g = BandwidthGains(1, 1.0, kappas[k]);
     LogScanOptions scan;
-    const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan);
+    const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan, SearchOnly());
     scan.points_per_decade = 10;
     const IntervalSet one = RobustCertifiedOmegaIntervals(box, g, ex, scan);
     const IntervalSet by_scan = RobustCertifiedOmegaIntervalsByScan(box, g, ex, scan);
@@ -135,7 +143,7 @@ TEST(RobustEdge, AgreesWithTheScanOnRandomBoxes) {
     const Case c = RandomSlopeFreeCase(rng, trial);
     ASSERT_TRUE(RobustOneSdpApplies(c.box)) << trial;
     const LogScanOptions scan = ScanFor(c.box);
-    const IntervalSet ex = RobustExactOmegaIntervals(c.box, c.gains, scan);
+    const IntervalSet ex = RobustExactOmegaIntervals(c.box, c.gains, scan, SearchOnly());
     const IntervalSet one = RobustCertifiedOmegaIntervals(c.box, c.gains, ex, scan);
     const IntervalSet by_scan = RobustCertifiedOmegaIntervalsByScan(c.box, c.gains, ex, scan);
     ASSERT_EQ(one.empty(), by_scan.empty()) << trial;
@@ -166,7 +174,7 @@ TEST(RobustEdge, CoupledAxesBisectTheInterval) {
     }
     const ScaledGains g = BandwidthGains(2, 1.0, LogUniform(rng, 0.01, 1.0));
     const LogScanOptions scan = ScanFor(box);
-    const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan);
+    const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan, SearchOnly());
     const IntervalSet bis = RobustCertifiedOmegaIntervals(box, g, ex, scan);
     const IntervalSet by_scan = RobustCertifiedOmegaIntervalsByScan(box, g, ex, scan);
     ASSERT_EQ(bis.empty(), by_scan.empty()) << trial;
@@ -238,7 +246,7 @@ TEST(RobustEdge, AlikeCoupledAxesTakeTheOneAxisEdge) {
           << trial << " s " << sv;
     }
     if (n > 2) continue;  // the n = 3 scan costs seconds
-    const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan);
+    const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan, SearchOnly());
     const IntervalSet set = RobustCertifiedOmegaIntervals(box, g, ex, scan);
     const IntervalSet by_scan = RobustCertifiedOmegaIntervalsByScan(box, g, ex, scan);
     ASSERT_TRUE(set.sup() && by_scan.sup()) << trial;
@@ -341,7 +349,7 @@ TEST(RobustEdge, AtTheEndOfTheKappaRangeTheEdgeReachesTheKypBracket) {
   LogScanOptions scan;
   scan.lo = 1e-6;
   scan.hi = 1e9;
-  const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan);
+  const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan, SearchOnly());
   ASSERT_TRUE(ex.sup());
   const RobustEdge e = RobustCertifiedEdge(box, g, scan.hi, *ex.sup());
   ASSERT_EQ(e.status, RobustEdge::Status::kFound);
@@ -435,7 +443,7 @@ TEST(RobustEdge, CertifyTakesTheEdgeWhereTheCappedSdpFindsNone) {
   // existence test cannot close the last gap here): within 1e-4 of the edge found from
   // another reference ω.
   LogScanOptions scan;
-  const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan);
+  const IntervalSet ex = RobustExactOmegaIntervals(box, g, scan, SearchOnly());
   scan.points_per_decade = 10;
   const IntervalSet rc = RobustCertifiedOmegaIntervals(box, g, ex, scan);
   ASSERT_TRUE(rc.sup());
@@ -530,8 +538,8 @@ TEST(RobustExactByBisection, EqualsTheScanOnNestedBoxes) {
     ASSERT_TRUE(c.box.nested_in_omega()) << trial;
     LogScanOptions scan = ScanFor(c.box);
     scan.points_per_decade = 40;  // the default density
-    const IntervalSet bis = RobustExactOmegaIntervals(c.box, c.gains, scan);
-    const IntervalSet by_scan = RobustExactOmegaIntervalsByScan(c.box, c.gains, scan);
+    const IntervalSet bis = RobustExactOmegaIntervals(c.box, c.gains, scan, SearchOnly());
+    const IntervalSet by_scan = RobustExactOmegaIntervalsByScan(c.box, c.gains, scan, SearchOnly());
     ASSERT_EQ(bis.intervals.size(), by_scan.intervals.size()) << trial;
     if (bis.empty()) continue;
     ASSERT_EQ(bis.intervals.size(), 1u) << trial;
@@ -548,8 +556,8 @@ TEST(RobustExactByBisection, EqualsTheScanOnNestedBoxes) {
   c.box.T_lo[0] = 0.5 * c.box.T_hi[0];
   ASSERT_FALSE(c.box.nested_in_omega());
   const LogScanOptions scan = ScanFor(c.box);
-  EXPECT_EQ(RobustExactOmegaIntervals(c.box, c.gains, scan).evaluations,
-            RobustExactOmegaIntervalsByScan(c.box, c.gains, scan).evaluations);
+  EXPECT_EQ(RobustExactOmegaIntervals(c.box, c.gains, scan, SearchOnly()).evaluations,
+            RobustExactOmegaIntervalsByScan(c.box, c.gains, scan, SearchOnly()).evaluations);
 }
 
 TEST(RobustEdge, AppliesOnlyWhereTheScalingHolds) {
@@ -611,7 +619,11 @@ TEST(RobustExactFromNominal, EqualsTheSearchedSet) {
     EXPECT_EQ(derived->intervals[0].lo, searched.intervals[0].lo) << trial;
     ASSERT_EQ(derived->sup().has_value(), searched.sup().has_value()) << trial;
     if (derived->sup()) {
-      EXPECT_NEAR(*derived->sup() / *searched.sup(), 1.0, 1e-8) << trial;
+      // The searched set's end is proved (covering) a bracket below the edge, or is the
+      // search's own end where the proof stops short.
+      const Interval& top = searched.intervals.back();
+      EXPECT_LE(*searched.sup(), *derived->sup() * (1.0 + 1e-8)) << trial;
+      EXPECT_NEAR(*searched.sup() / *derived->sup(), 1.0, 1e-8 + 1.01 * top.bracket) << trial;
     }
     ++compared;
   }

@@ -14,6 +14,7 @@
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/robust_exact.h"
 #include "adrcert/analysis/robust_loop.h"
+#include "adrcert/numerics/interval_search.h"
 #include "adrcert/model/gains.h"
 #include "adrcert/model/plant.h"
 #include "routh50.h"
@@ -121,6 +122,118 @@ TEST(RobustProof, LagBoxPastTheLimitIsNeverStable) {
     ++boxes;
   }
   EXPECT_GE(boxes, 30);
+}
+
+// Boxes holding an unstable band of lags between stable corners. One axis with w_c off has
+// an ω set in pieces, (0, a] ∪ [b, c] (its crossings); by the ωT scaling the loop at ω0 with
+// the lag T is the loop at ω0·T/T0 with T0, so the lags T0·[a, b]/ω0 form an unstable band
+// between the stable lags below and above. A box from inside the first piece to inside the
+// second holds the band (from a few % of its range up): it is never stable, the band's
+// middle is unstable at 50 digits, and where the verdict is proved not stable (the search's
+// worst point proved unstable) the 50-digit decision agrees there.
+TEST(RobustProof, InteriorLagBandsAreNeverStable) {
+  std::mt19937 rng(3304);
+  int boxes = 0, decided = 0;
+  double narrowest = 1.0;
+  for (int trial = 0; trial < 3000 && boxes < 40; ++trial) {
+    Plant p = testing::RandomPlant(rng, 1);
+    if (trial % 3 == 1) p.B_model(0, 0) *= Uniform(rng, 0.5, 2.0);
+    ScaledGains sg = trial % 2 ? BandwidthGains(1, 1.0, LogUniform(rng, 1e-3, 10.0))
+                               : testing::RandomScaledGains(rng, 1);
+    if (trial % 2 == 0) {  // an observer near its Hurwitz boundary k3 = k1·k2
+      sg.k1[0] = Uniform(rng, 2.0, 4.0);
+      sg.k2[0] = Uniform(rng, 2.0, 4.0);
+      sg.k3[0] = sg.k1[0] * sg.k2[0] * Uniform(rng, 0.97, 0.9999);
+    }
+    LogScanOptions scan;
+    scan.lo = 1e-3 / p.T[0];
+    scan.hi = 1e5 / p.T[0];
+    const IntervalSet set = StableOmegaIntervals(p, sg, DisturbanceCompensation::kOff, scan);
+    if (set.intervals.size() < 2 || !set.intervals[0].hi || !set.intervals[1].hi) continue;
+    if (set.intervals[0].interior != kInteriorByCrossings ||
+        set.intervals[1].interior != kInteriorByCrossings)
+      continue;
+    const double a = *set.intervals[0].hi, b = set.intervals[1].lo, c = *set.intervals[1].hi;
+    const double w0 = Uniform(rng, 0.5, 2.0) * b;  // the box's gains
+    sg.omega = w0;
+    const PhysicalGains g = ToPhysical(sg);
+    // Lags: from a/3 (first piece) to a point of the second piece, up to near its top.
+    const double top = b * std::pow(c / b, Uniform(rng, 0.3, 0.9));
+    RobustBox box = BoxOf(p, 1.0, 1.0, VectorXd::Constant(1, p.T[0] * (a / 3.0) / w0),
+                          VectorXd::Constant(1, p.T[0] * top / w0));
+    box.w_c = DisturbanceCompensation::kOff;
+    const double band_share = (b - a) / (top - a / 3.0);
+    narrowest = std::min(narrowest, band_share);
+    // The construction: the band's middle is unstable, both lag ends stable, at 50 digits.
+    const double mid = std::sqrt(a * b);
+    ASSERT_EQ(TruthAt(box, g, 1.0, VectorXd::Constant(1, p.T[0] * mid / w0)), Routh::kUnstable)
+        << "trial " << trial;
+    ASSERT_EQ(TruthAt(box, g, 1.0, box.T_lo), Routh::kStable) << "trial " << trial;
+    ASSERT_EQ(TruthAt(box, g, 1.0, box.T_hi), Routh::kStable) << "trial " << trial;
+    const RobustExactResult r = AnalyzeRobustExact(box, g);
+    EXPECT_FALSE(r.stable) << "trial " << trial << ", band share " << band_share;
+    if (r.worst_verdict == HurwitzVerdict::Decision::kUnstable) {
+      ++decided;
+      EXPECT_EQ(testing::Decide50(RobustLoopMatrix(box, g, r.worst)), Routh::kUnstable)
+          << "trial " << trial;
+    }
+    ++boxes;
+  }
+  std::printf("[lag band boxes] %d boxes (narrowest band %.3g of the lag range), %d proved "
+              "not stable\n",
+              boxes, narrowest, decided);
+  EXPECT_GE(boxes, 30);
+  EXPECT_GE(decided, 0.9 * boxes);
+}
+
+// The robust ω sets the covering proves (interior "covering"): every ω on a log grid of the
+// interval, ends included, is stable at every point of a 5 × 5 box grid at 50 digits, and
+// the end's outside point holds an unstable point (the search's worst point, proved).
+TEST(RobustProof, ProvedOmegaSetsHoldAtFiftyDigits) {
+  std::mt19937 rng(3305);
+  int proved = 0, sets = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const Plant p = testing::RandomPlant(rng, 1);
+    const ScaledGains sg = BandwidthGains(1, 1.0, LogUniform(rng, 0.02, 1.0));
+    const double s_lo = Uniform(rng, 0.6, 1.0), s_hi = s_lo * Uniform(rng, 1.0, 1.6);
+    const double T_lo = trial % 3 == 0 ? 0.0 : p.T[0] / LogUniform(rng, 1.5, 20.0);
+    const RobustBox b = BoxOf(p, s_lo, s_hi, VectorXd::Constant(1, T_lo), p.T);
+    LogScanOptions scan;
+    scan.lo = 1e-2 / p.T[0];
+    scan.hi = 1e3 / p.T[0];
+    const IntervalSet set = RobustExactOmegaIntervals(b, sg, scan);
+    ++sets;
+    for (const Interval& iv : set.intervals) {
+      if (iv.interior != kInteriorByCovering) continue;
+      ++proved;
+      const double hi = iv.hi ? *iv.hi : scan.hi;
+      for (int k = 0; k <= 6; ++k) {
+        ScaledGains g = sg;
+        g.omega = iv.lo * std::pow(hi / iv.lo, k / 6.0);
+        const PhysicalGains pg = ToPhysical(g);
+        for (int i = 0; i <= 4; ++i)
+          for (int j = 0; j <= 4; ++j) {
+            const double s = s_lo + (s_hi - s_lo) * i / 4.0;
+            const double T = T_lo > 0.0 ? T_lo * std::pow(p.T[0] / T_lo, j / 4.0)
+                                        : p.T[0] * j / 4.0 + 1e-9 * p.T[0];
+            EXPECT_EQ(TruthAt(b, pg, s, VectorXd::Constant(1, T)), Routh::kStable)
+                << "trial " << trial << ", omega " << g.omega << ", s " << s << ", T " << T;
+          }
+      }
+      if (iv.hi) {
+        ASSERT_TRUE(iv.verified && iv.hi_outside) << "trial " << trial;
+        ScaledGains g = sg;
+        g.omega = *iv.hi_outside;
+        const RobustExactResult r = AnalyzeRobustExact(b, ToPhysical(g));
+        ASSERT_EQ(r.worst_verdict, HurwitzVerdict::Decision::kUnstable) << "trial " << trial;
+        EXPECT_EQ(testing::Decide50(RobustLoopMatrix(b, ToPhysical(g), r.worst)),
+                  Routh::kUnstable)
+            << "trial " << trial;
+      }
+    }
+  }
+  std::printf("[robust omega sets] %d sets, %d intervals proved by covering\n", sets, proved);
+  EXPECT_GE(proved, 9);
 }
 
 }  // namespace

@@ -25,6 +25,14 @@
 namespace adrcert {
 namespace {
 
+// The robust exact ω set as the search finds it, without the covering proof (the tests of
+// the certified sets inside it).
+RobustExactOptions SearchOnly() {
+  RobustExactOptions o;
+  o.prove_sets = false;
+  return o;
+}
+
 using Eigen::MatrixXd;
 using Eigen::VectorXcd;
 using Eigen::VectorXd;
@@ -114,6 +122,7 @@ TEST(RobustCertificate, ReferenceFiguresOfTheWrittenTheory) {
   box.T_lo.setZero();
   const double kappas[] = {0.01, 0.1, 1.0};
   const double cert[] = {24.9, 16.3, 5.29}, exact[] = {336.0, 36.3, 6.98};
+  int covered = 0;  // sets whose interior the covering proves (the proved end backed off)
   for (int k = 0; k < 3; ++k) {
     const ScaledGains g = BandwidthGains(1, 1.0, kappas[k]);
     LogScanOptions scan;
@@ -127,7 +136,10 @@ TEST(RobustCertificate, ReferenceFiguresOfTheWrittenTheory) {
     // only destabilizes as it grows).
     const IntervalSet nominal =
         StableOmegaIntervals(plant, g, DisturbanceCompensation::kObserver, scan);
-    EXPECT_NEAR(*ex.sup(), *nominal.sup(), 1e-8 * *nominal.sup());
+    // (within the bracket of the proved end: the covering backs the end off the edge)
+    EXPECT_NEAR(*ex.sup(), *nominal.sup(),
+                (1e-8 + 1.01 * ex.intervals.back().bracket) * *nominal.sup());
+    covered += ex.intervals.back().interior == kInteriorByCovering;
     LogScanOptions coarse = scan;
     coarse.points_per_decade = 10;
     const IntervalSet rc = RobustCertifiedOmegaIntervals(box, g, ex, coarse);
@@ -139,6 +151,7 @@ TEST(RobustCertificate, ReferenceFiguresOfTheWrittenTheory) {
     EXPECT_GE(*rc.sup(), *opt.sup() * (1.0 - 1e-6)) << kappas[k];
     EXPECT_LE(*rc.sup(), *ex.sup());
   }
+  EXPECT_GE(covered, 2);
 }
 
 // A random box for the campaign: n = 1 or 2, coupled B, B_model ≠ B, friction and
@@ -386,7 +399,7 @@ TEST(RobustCertificate, ParameterDependentRowClosesTheLagGap) {
   o.parameter_dependent = true;
   const IntervalSet pd = RobustCertifiedOmegaIntervals(box, g, ex, coarse, o);
   ASSERT_TRUE(ex.sup() && common.sup() && pd.sup());
-  EXPECT_NEAR(*ex.sup(), 27.8966, 1e-3);
+  EXPECT_NEAR(*ex.sup(), 27.8966, 1e-3 + 1.01 * ex.intervals.back().bracket * 27.8966);
   EXPECT_NEAR(*common.sup(), 22.066, 1e-2);
   EXPECT_NEAR(*pd.sup(), *ex.sup(), 1e-4 * *ex.sup());
   EXPECT_LE(*pd.sup(), *ex.sup());
@@ -406,7 +419,7 @@ TEST(RobustExact, EdgesMatchDenseSampling) {
     scan.lo = 1e-3 / b.T_hi[0];
     scan.hi = 1e4 / b.T_hi[0];
     scan.points_per_decade = 20;
-    const IntervalSet ex = RobustExactOmegaIntervals(b, c.gains, scan);
+    const IntervalSet ex = RobustExactOmegaIntervals(b, c.gains, scan, SearchOnly());
     if (ex.empty() || !ex.intervals.front().hi) continue;
     const double edge = *ex.intervals.front().hi;
     // Dense grid: coordinates s, T (log; T → 0 as 1e-6·T_hi and the lag-free loop),
@@ -487,7 +500,7 @@ TEST(RobustCertificate, ContainsTheOptimizedBlockDiagonalSet) {
     const IntervalSet ex = StableOmegaIntervals(plant, g, DisturbanceCompensation::kObserver, scan);
     const IntervalSet opt = OptimizedCertificateOmegaIntervals(plant, g, ex, scan);
     if (opt.empty() || !opt.sup()) continue;
-    const IntervalSet rex = RobustExactOmegaIntervals(box, g, scan);
+    const IntervalSet rex = RobustExactOmegaIntervals(box, g, scan, SearchOnly());
     const IntervalSet rc = RobustCertifiedOmegaIntervals(box, g, rex, scan);
     ASSERT_FALSE(rc.empty()) << trial;
     ASSERT_TRUE(rc.sup()) << trial;

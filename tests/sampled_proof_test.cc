@@ -253,10 +253,11 @@ TEST(SampledProof, RangeBoxContainsEveryLoopOfTheRange) {
     const EnclosedMatrix point = EnclosedSampledLoopMatrix(k.plant, k.gains, k.wc, k.loop);
     for (Eigen::Index i = 0; i < box.rows(); ++i)
       for (Eigen::Index j = 0; j < box.cols(); ++j)
-        if (point.mid(i, j) != 0.0)
+        if (point.mid(i, j) != 0.0) {
           EXPECT_LT(box.rad(i, j), 1e4 * std::max(dg, dh) * std::abs(point.mid(i, j)) +
                                        1e-12 * box.mid.cwiseAbs().maxCoeff())
               << "trial " << trial << " entry " << i << "," << j;
+        }
   }
   EXPECT_EQ(checked, 24 * 5);
 }

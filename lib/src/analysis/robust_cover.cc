@@ -26,7 +26,16 @@ struct Cell {
 
 enum class CellVerdict { kProved, kUnstable, kNotProved };
 
-constexpr int kCertificateCells = 8;
+// The common-V searches a covering may run: an SDP a sub-box (~1 ms at n = 1, ~0.1 s at
+// n = 4), far stronger than the centre's P near the box's edge (a box at 0.99 of its ω edge:
+// 137 sub-boxes with it, > 1024 without): up to kMaxCertificateCells at n = 1, fewer beyond
+// (a box that cannot be covered costs them all).
+constexpr int kMaxCertificateCells = 256;
+int CertificateCells(int max_cells, int n) {
+  return std::max(8, std::min(max_cells, kMaxCertificateCells) / (n * n * n));
+}
+// Where a lag range reaching 0 is split, a share of T_hi (CoverRobustBox).
+constexpr double kRaySplit = 0.1;
 
 // One P for the whole cell: the Lyapunov solution of the centre's balanced matrix, P ≻ 0
 // proved, and the decrease −(A_vᵀP + PA_v) ≻ 0 proved at each of the cell's vertices (in the
@@ -82,14 +91,48 @@ CellVerdict VerifyCell(const RobustBox& box, const PhysicalGains& gains,
 
 }  // namespace
 
+namespace {
+RobustCover CoverBox(const RobustBox& box, const PhysicalGains& gains, int max_cells);
+}  // namespace
+
 RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int max_cells) {
+  if (!box.lag_reaches_zero()) return CoverBox(box, gains, max_cells);
+  {  // the whole box by one ũ-decoupled V first: one SDP where it holds
+    RobustCertificateOptions o;
+    o.maximize_decay = false;
+    if (SearchRobustCertificate(box, gains, o).certified()) {
+      RobustCover whole;
+      whole.covered = true;
+      whole.uncovered_share = 0.0;
+      whole.cells = 1;
+      return whole;
+    }
+  }
+  // A lag range reaching 0 is a ray in T⁻¹, which only a ũ-decoupled common V covers: weak
+  // near the edge (a box at 0.9 of its ω edge: not covered in 1024 sub-boxes). Its short
+  // part, T ≤ kRaySplit·T_hi, is left to that V, the rest to the centre's P.
+  RobustBox ray = box, rest = box;
+  for (Eigen::Index i = 0; i < box.T_lo.size(); ++i)
+    if (box.T_lo[i] == 0.0) ray.T_hi[i] = rest.T_lo[i] = kRaySplit * box.T_hi[i];
+  // The two parts' shares are of their own unit cubes: the larger one is reported.
+  const RobustCover a = CoverBox(rest, gains, max_cells);
+  RobustCover b = CoverBox(ray, gains, std::max(1, max_cells - a.cells));
+  b.cells += a.cells + 1;
+  b.covered = a.covered && b.covered;
+  b.uncovered_share = std::max(a.uncovered_share, b.uncovered_share);
+  if (!a.covered) b.note = a.note;
+  return b;
+}
+
+namespace {
+RobustCover CoverBox(const RobustBox& box, const PhysicalGains& gains, int max_cells) {
   RobustCover out;
   const RobustCoordinates coords(box, RobustCoordinates::Mode::kVertices);
   const int p = coords.size();
   const double N = 6.0 * box.n();
-  // The common-V searches are SDPs (~1 ms at n = 1, ~0.1 s at n = 4): the largest sub-boxes
-  // get them (the queue is breadth first: the box, its halves, its quarters).
-  int certificate_budget = kCertificateCells;
+  // The largest sub-boxes get the common-V searches first (the queue is breadth first: the
+  // box, its halves, its quarters).
+  int certificate_budget = CertificateCells(max_cells, box.n());
   std::deque<Cell> queue{{VectorXd::Zero(p), VectorXd::Ones(p), 1.0}};  // breadth first
   double uncovered = 0.0;
   while (!queue.empty()) {
@@ -129,5 +172,6 @@ RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int
     out.note = "the budget of " + std::to_string(max_cells) + " sub-boxes ran out";
   return out;
 }
+}  // namespace
 
 }  // namespace adrcert::internal

@@ -24,13 +24,16 @@ namespace adrcert::internal {
 
 struct RobustCover {
   bool covered = false;         ///< every point of the box proved Hurwitz.
-  double uncovered_share = 1.0; ///< the share of the box (unit-cube volume) not proved.
+  /// The share of the box (unit-cube volume) not proved; with a lag range reaching 0 (split
+  /// at kRaySplit·T_hi) the larger of the two parts' shares.
+  double uncovered_share = 1.0;
   int cells = 0;                ///< sub-boxes verified.
   std::string note;             ///< why the covering stopped short, when it did.
 };
 
 /// Covers the box by bisection of its widest unit coordinate, at most max_cells
-/// verifications, sub-boxes no narrower than 2⁻²⁴ of a coordinate.
+/// verifications, sub-boxes no narrower than 2⁻²⁴ of a coordinate. A lag range reaching 0
+/// is covered in two parts: T ≤ T_hi/10 by the ũ-decoupled V, the rest by the centre's P.
 RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int max_cells);
 
 }  // namespace adrcert::internal

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
 #include <stdexcept>
 #include <vector>
 
@@ -265,6 +267,168 @@ struct BoxStable {
   }
 };
 
+// Sub-boxes one covering of the proof of a robust ω set may verify (a failing covering
+// costs its whole budget).
+constexpr int kSetCoverCells = 256;
+// Coverings a robust ω interval may try (cells of ω and the backed-off ends).
+constexpr int kSetCoverCalls = 48;
+
+// Whether every fixed point of the box is proved Hurwitz at these gains: the covering of
+// robust_cover.h, per axis for independent axes.
+bool CoveredAt(const RobustBox& box, const PhysicalGains& p, int max_cells) {
+  if (!box.decoupled() || box.n() == 1)
+    return internal::CoverRobustBox(box, p, max_cells).covered;
+  for (int i = 0; i < box.n(); ++i)
+    if (!internal::CoverRobustBox(box.Axis(i), AxisGains(p, i), max_cells).covered) return false;
+  return true;
+}
+
+// The cell [x, y] of ω proved at every point. Only ωT matters here (no friction or
+// compensation slope): the loop at ω' with the lag T is ω'·S⁻¹(Â − (ω'T)⁻¹E)S
+// (RobustBox::nested_in_omega), with the stability of the loop at y with the lag (ω'/y)·T.
+// So the box at y with its lags widened to [(x/y)·T_lo, T_hi] holds every ω' ∈ [x, y], and
+// one covering of it proves the cell.
+bool CellCovered(const RobustBox& box, const ScaledGains& gains, double x, double y,
+                 int max_cells = kSetCoverCells) {
+  RobustBox wide = box;
+  wide.T_lo = box.T_lo * (x / y);
+  ScaledGains g = gains;
+  g.omega = y;
+  try {
+    return CoveredAt(wide, ToPhysical(g), max_cells);
+  } catch (const std::exception&) {  // a covering that cannot be formed proves nothing
+    return false;
+  }
+}
+
+// A point proved not robustly stable: the search's worst point proved unstable.
+bool ProvedUnstableAt(const RobustBox& box, const ScaledGains& gains, double omega,
+                      const RobustExactOptions& o) {
+  ScaledGains g = gains;
+  g.omega = omega;
+  const PhysicalGains p = ToPhysical(g);
+  const auto unstable = [&](const RobustBox& b, const PhysicalGains& q) {
+    RobustExactResult r = AnalyzeOne(b, q, o, Depth::kDecide);
+    if (!(r.spectral_abscissa > 0.0)) return false;
+    return AnalyzeOne(b, q, o, Depth::kFull).worst_verdict == HurwitzVerdict::Decision::kUnstable;
+  };
+  if (!box.decoupled() || box.n() == 1) return unstable(box, p);
+  for (int i = 0; i < box.n(); ++i)
+    if (unstable(box.Axis(i), AxisGains(p, i))) return true;
+  return false;
+}
+
+// Proves each interval of a robust exact ω set (found by the search) at every point, where
+// only ωT matters. The search's ends lie within `tol` of the edge, where no covering
+// succeeds, so the top cell [0.95·b', b'] is tried at b' = b·(1 − f), f = 1e-3, 1e-2, 1e-1
+// (a box that cannot be proved costs 3·kSetCoverCells sub-boxes), the bottom end likewise,
+// and the cells
+// between, each wider than the one above it, are bisected where one fails. Each end's
+// outside point is then proved unstable (from the search's end outward). An interval so
+// proved gets kInteriorByCovering, its proved ends, and `verified` with the bracket from
+// proved stable to proved unstable; one that is not keeps the search's ends, unproved.
+void ProveRobustSet(IntervalSet& set, const RobustBox& box, const ScaledGains& gains,
+                    const LogScanOptions& scan, const RobustExactOptions& o) {
+  if (!o.prove_sets) return;
+  if (!box.friction_lo.isZero(0.0) || !box.friction_hi.isZero(0.0) ||
+      !box.compensation_lo.isZero(0.0) || !box.compensation_hi.isZero(0.0))
+    return;
+  const double tol = scan.relative_tolerance;
+  struct Backoff {
+    double f;
+    int cells;
+  };
+  const Backoff backoff[] = {{1e-3, kSetCoverCells}, {1e-2, kSetCoverCells}, {1e-1, kSetCoverCells}};
+  constexpr double kEndCell = 0.95;  // the end cells' width ratio
+  for (Interval& iv : set.intervals) {
+    const bool lo_end = !iv.lo_at_range_start && iv.lo > scan.lo;
+    const double a0 = std::max(iv.lo, scan.lo), b0 = iv.hi ? *iv.hi : scan.hi;
+    double a = a0, b = b0;
+    std::vector<std::pair<double, double>> todo;  // cells left to prove, in log ω
+    bool ends = true;
+    if (iv.hi) {  // the top end backed off; an open end must hold where it is
+      ends = false;
+      for (const Backoff& k : backoff) {
+        const double y = b0 * (1.0 - k.f), x = std::max(a0, kEndCell * y);
+        if (y <= a0) break;
+        if ((ends = CellCovered(box, gains, x, y, k.cells))) {
+          b = x;  // proved down to x; the interval's end is y
+          iv.hi = y;
+          break;
+        }
+      }
+    }
+    if (ends && lo_end) {
+      ends = false;
+      for (const Backoff& k : backoff) {
+        const double x = a0 * (1.0 + k.f), y = std::min(b, x / kEndCell);
+        if (x >= b) break;
+        if ((ends = CellCovered(box, gains, x, y, k.cells))) {
+          a = y;
+          iv.lo = x;
+          break;
+        }
+      }
+    }
+    if (!ends) {
+      if (iv.hi) iv.hi = b0;
+      iv.lo = lo_end ? a0 : iv.lo;
+      continue;
+    }
+    // The cells between, from the top: ratios 0.9, 0.8, 0.6, then the rest.
+    for (double r : {0.9, 0.8, 0.6}) {
+      if (b <= a) break;
+      const double x = std::max(a, r * b);
+      todo.push_back({x, b});
+      b = x;
+    }
+    if (b > a) todo.push_back({a, b});
+    bool covered = true;
+    int calls = 0;
+    while (!todo.empty() && covered) {
+      const auto [x, y] = todo.back();
+      todo.pop_back();
+      if (calls++ >= kSetCoverCalls) {
+        covered = false;
+      } else if (!CellCovered(box, gains, x, y)) {
+        if (y / x < 1.0 + 1e-6) covered = false;
+        const double m = std::sqrt(x * y);
+        todo.push_back({x, m});
+        todo.push_back({m, y});
+      }
+    }
+    if (!covered) {
+      if (iv.hi) iv.hi = b0;
+      iv.lo = lo_end ? a0 : iv.lo;
+      continue;
+    }
+    iv.interior = kInteriorByCovering;
+    iv.interior_from = 0.0;
+    // The outside points, proved unstable from the search's ends outward.
+    const auto outside = [&](double e, double dir) -> std::optional<double> {
+      for (double f = tol; f <= 0.1; f *= 100.0) {
+        const double out = dir > 0 ? e * (1.0 + f) : e / (1.0 + f);
+        if (ProvedUnstableAt(box, gains, out, o)) return out;
+      }
+      return std::nullopt;
+    };
+    double bracket = tol;
+    bool verified = true;
+    if (iv.hi) {
+      iv.hi_outside = outside(b0, 1.0);
+      verified = verified && iv.hi_outside.has_value();
+      if (iv.hi_outside) bracket = std::max(bracket, (*iv.hi_outside - *iv.hi) / *iv.hi_outside);
+    }
+    if (lo_end) {
+      iv.lo_outside = outside(a0, -1.0);
+      verified = verified && iv.lo_outside.has_value();
+      if (iv.lo_outside) bracket = std::max(bracket, (iv.lo - *iv.lo_outside) / iv.lo);
+    }
+    iv.verified = verified;
+    iv.bracket = bracket;
+  }
+}
+
 void CheckArguments(const RobustBox& box, const LogScanOptions& scan,
                     const RobustExactOptions& options) {
   ValidateRobustBox(box);
@@ -295,6 +459,7 @@ IntervalSet RobustExactOmegaIntervals(const RobustBox& box, const ScaledGains& g
   if (!full(scan.hi)) iv.hi = BisectLog(full, scan.lo, scan.hi, scan.relative_tolerance);
   set.intervals.push_back(iv);
   set.evaluations = stable.evaluations;
+  ProveRobustSet(set, box, gains, scan, options);
   return set;
 }
 
@@ -343,6 +508,7 @@ IntervalSet RobustExactOmegaIntervalsByScan(const RobustBox& box, const ScaledGa
   }
   set.intervals = std::move(kept);
   set.evaluations = stable.evaluations;
+  ProveRobustSet(set, box, gains, scan, options);
   return set;
 }
 

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -89,7 +90,13 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
   rb["box_source"] = r.robust_from_uncertainty ? "uncertainty" : "default";
   re["omega_intervals"] = Intervals(r.robust_exact);
   IntervalFlags(r.robust_exact, re);
-  re["decided_by"] = r.robust_exact_by_scaling ? "omega_T_scaling" : "corners_and_local_search";
+  const bool covered =
+      !r.robust_exact.empty() &&
+      std::all_of(r.robust_exact.intervals.begin(), r.robust_exact.intervals.end(),
+                  [](const Interval& iv) { return iv.interior == kInteriorByCovering; });
+  re["decided_by"] = r.robust_exact_by_scaling ? "omega_T_scaling"
+                     : covered                 ? "branch_and_bound"
+                                               : "corners_and_local_search";
   const auto rsup = r.robust_exact.sup();
   re["omega_max"] = !r.robust_exact.empty() && rsup ? JsonNumber(*rsup) : json(nullptr);
   re["ratio_to_exact_omega_max"] =

@@ -37,6 +37,11 @@ struct RobustExactOptions {
   int sweeps = 3;         ///< coordinate-ascent sweeps per start (0: corners only).
   int golden_steps = 14;  ///< golden-section steps per coordinate line.
   int max_cells = 1024;   ///< sub-boxes the covering proof may verify.
+  /// The ω sets (RobustExactOmegaIntervals…): prove each interval at every point by the
+  /// covering in ω (interior kInteriorByCovering, ends backed off to proved points and
+  /// bracketed by proved-unstable ones; ~0.5–2 s a set at n = 1). false: the search's set
+  /// alone, its ends and interior unproved (for comparisons of the search itself).
+  bool prove_sets = true;
   /// Empty when valid, else a message naming the field.
   [[nodiscard]] std::string Validate() const;
 };
@@ -70,8 +75,14 @@ RobustExactResult AnalyzeRobustExact(const RobustBox& box, const PhysicalGains& 
 /// The ω (for fixed K̄, κ; gains.omega ignored) where the whole box is stable, decided by
 /// max_θ α(ω, θ) < 0 (corners and the local search). Where RobustBox::nested_in_omega holds
 /// the set is one interval from 0: the search at scan.lo and scan.hi, then bisection in log ω
-/// to scan.relative_tolerance (~40 searches); else RobustExactOmegaIntervalsByScan. Ends are
-/// bracketed by the search, not by proofs (Interval::verified stays false).
+/// to scan.relative_tolerance (~40 searches); else RobustExactOmegaIntervalsByScan. The
+/// search's ends are then proved where only ωT matters (no friction or compensation slope)
+/// and options.prove_sets: each interval is covered by ω cells, the cell [x, y] proved by the
+/// branch and bound of the box at y with its lags widened to [(x/y)·T_lo, T_hi] (the ωT
+/// scaling); a proved interval has Interval::interior = kInteriorByCovering, its ends backed
+/// off the edge (1e-3, 1e-2 or 1e-1 of the end) to proved points, and `verified` with the
+/// bracket up to a point proved unstable. An interval not proved keeps the search's ends,
+/// with `verified` false and the interior undecided.
 IntervalSet RobustExactOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
                                       const LogScanOptions& scan,
                                       const RobustExactOptions& options = {});

@@ -54,6 +54,10 @@ inline constexpr std::string_view kInteriorByCrossings = "crossings";
 inline constexpr std::string_view kInteriorByNestedCertificate = "nested_certificate";
 /// The ωT scaling: the box's verdict at ω is the nominal verdict on (0, ω], itself proved.
 inline constexpr std::string_view kInteriorByScaling = "omega_T_scaling";
+/// A covering by cells, each proved at every point: a robust box's ω cell [x, y] by the
+/// branch and bound of the box at y with its lags widened to [(x/y)·T_lo, T_hi] (the ωT
+/// scaling).
+inline constexpr std::string_view kInteriorByCovering = "covering";
 
 /// A decision that may be a proof either way, or not.
 enum class Verified { kYes, kNo, kUndecided };
