@@ -147,17 +147,26 @@ nlohmann::json RunJson(const std::string& args) {
 TEST(Cli, BandwidthSaysWhenTheExactEndIsNotLocated) {
   const std::string path = PaperPlantAt("tiny_kappa.json", "4.0", "1e-5");
   const nlohmann::json j = RunJson("bandwidth " + path);
-  ASSERT_EQ(j["exact"]["ends_verified"].size(), 1u);
-  EXPECT_FALSE(j["exact"]["ends_verified"][0].get<bool>());
-  const double exact = j["exact"]["omega_max"].get<double>();
-  const double certified = j["optimized_certificate"]["omega_max"].get<double>();
-  EXPECT_GT(certified, exact);  // the exact end is a lower bound here, not the boundary
-  EXPECT_TRUE(j["optimized_certificate"]["ratio_to_exact_omega_max"].is_null());
+  // The loop's enclosed matrix cannot be proved this close to the boundary: the exact set
+  // is either an interval with its end not located, or none proved with the scan's interval
+  // counted undecided — never a located end, and no ratio to it.
   const Result t = RunCli("bandwidth " + path + " --quiet");
   ASSERT_EQ(t.code, 0) << t.err;
-  EXPECT_NE(t.out.find("omega_max >= "), std::string::npos) << t.out;
-  EXPECT_NE(t.out.find("the end is not located"), std::string::npos) << t.out;
+  EXPECT_TRUE(j["optimized_certificate"]["ratio_to_exact_omega_max"].is_null());
   EXPECT_EQ(t.out.find("% of the exact omega_max"), std::string::npos) << t.out;
+  if (j["exact"]["ends_verified"].empty()) {
+    EXPECT_GE(j["exact"]["undecided"].get<int>(), 1);
+    EXPECT_TRUE(j["exact"]["omega_max"].is_null());
+    EXPECT_NE(t.out.find("none proved in"), std::string::npos) << t.out;
+  } else {
+    ASSERT_EQ(j["exact"]["ends_verified"].size(), 1u);
+    EXPECT_FALSE(j["exact"]["ends_verified"][0].get<bool>());
+    const double exact = j["exact"]["omega_max"].get<double>();
+    const double certified = j["optimized_certificate"]["omega_max"].get<double>();
+    EXPECT_GT(certified, exact);  // the exact end is a lower bound here, not the boundary
+    EXPECT_NE(t.out.find("omega_max >= "), std::string::npos) << t.out;
+    EXPECT_NE(t.out.find("the end is not located"), std::string::npos) << t.out;
+  }
   // Where the end is located (the default), the ratio is given and a certified set lies
   // inside the stable one.
   const auto d = nlohmann::json::parse(RunCli("bandwidth --json").out);

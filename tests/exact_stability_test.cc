@@ -37,19 +37,20 @@ double OmegaMax(const Plant& plant, double kappa, DisturbanceCompensation wc) {
 // sympy from the §3 interconnection; roots bisected in 30-digit mpmath arithmetic):
 //   T p(s) = T s⁶ + (2Tκω + 3Tω + 1) s⁵ + (Tκ²ω² + 6Tκω² + 3Tω² + 2κω + 3ω) s⁴
 //          + (κ² + 6κ + 3) ω² s³ + (3κ² + 6κ + 1) ω³ s² + (3κ² + 2κ) ω⁴ s + κ² ω⁵  (w_c on).
+// (The ends are proved on the enclosed loop matrix, whose box resolves the edge to ~1e-8.)
 TEST(ExactStability, PaperPlantOmegaMaxMatchesRouthHurwitz) {
   EXPECT_NEAR(OmegaMax(PaperPlant(0.1), 0.01, DisturbanceCompensation::kObserver) /
                   336.128452535848088878889798791,
-              1.0, 1e-9);
+              1.0, 1e-8);
   EXPECT_NEAR(OmegaMax(PaperPlant(0.1), 0.01, DisturbanceCompensation::kOff) /
                   1997.56519225987046850787409158,
-              1.0, 1e-9);
+              1.0, 1e-8);
   EXPECT_NEAR(OmegaMax(PaperPlant(1.0), 0.5, DisturbanceCompensation::kObserver) /
                   0.999738556389860910140206925336,
-              1.0, 1e-9);
+              1.0, 1e-8);
   EXPECT_NEAR(OmegaMax(PaperPlant(1.0), 0.5, DisturbanceCompensation::kOff) /
                   1.44413631092348409387530071361,
-              1.0, 1e-9);
+              1.0, 1e-8);
 }
 
 TEST(ExactStability, HandCheckedCharacteristicPolynomial) {

@@ -29,6 +29,13 @@ using Eigen::MatrixXd;
 // Â0, Â1 are read off at x = 1 and 2 and the identity is checked at x = 0.1 and 10;
 // std::nullopt where it does not hold (to 1e-11 of the norms).
 enum class FamilyKind { kScan, kOmega, kLag };
+
+// VerifyHurwitz on the loop's enclosed matrix (interconnection.h): undecided where B0 cannot
+// be inverted in double precision.
+HurwitzVerdict VerifyEnclosed(const EnclosedMatrix& M) {
+  if (M.mid.size() == 0) return {};
+  return VerifyHurwitz(M);
+}
 // The bialternate pencil has N(N − 1)/2 rows (N = 6n): 153 at n = 3 (a QZ of ~20 ms), 276 at
 // n = 4 (~75 ms for the set), the most the commands take; beyond (the library's exact
 // analysis alone), the scan answers and the interior is reported undecided.
@@ -66,8 +73,8 @@ std::optional<OmegaFreeFamily> OmegaFree(const MatrixAt& matrix, FamilyKind kind
 // coarse scan (4 points a decade, by the Routh–Hurwitz test of the family) must agree with
 // the pieces away from their ends, else std::nullopt (the scan answers). Same conventions as
 // FindIntervalsLog (ends inside the range, lo_at_range_start, an open top).
-template <class MatrixAt>
-std::optional<IntervalSet> StableSetByCrossings(const MatrixAt& matrix,
+template <class MatrixAt, class VerifyAt>
+std::optional<IntervalSet> StableSetByCrossings(const MatrixAt& matrix, const VerifyAt& verify,
                                                 const LogScanOptions& options, FamilyKind kind,
                                                 bool* no_crossing_below) {
   const std::optional<OmegaFreeFamily> f = OmegaFree(matrix, kind);
@@ -83,7 +90,10 @@ std::optional<IntervalSet> StableSetByCrossings(const MatrixAt& matrix,
     bool all_stable = below.has_value();
     for (std::size_t k = 0; k < mu.size() && all_stable; ++k) {
       const double at = k + 1 < mu.size() ? std::sqrt(mu[k] * mu[k + 1]) : 10.0 * mu[k];
-      all_stable = SpectralAbscissa(f->A0 + at * f->A1) < 0.0;
+      // Each piece proved at one point, on the loop's own matrix there (x = 1/μ).
+      all_stable = SpectralAbscissa(f->A0 + at * f->A1) < 0.0 &&
+                   std::isfinite(1.0 / at) && 1.0 / at > 0.0 &&
+                   verify(1.0 / at).stable();
     }
     *no_crossing_below = all_stable;
   }
@@ -123,20 +133,28 @@ std::optional<IntervalSet> StableSetByCrossings(const MatrixAt& matrix,
         std::abs(x - ends[k]) <= 1e-6 * x || std::abs(x - ends[k + 1]) <= 1e-6 * x;
     if (!near_end && fast_stable(x) != static_cast<bool>(piece[k])) return std::nullopt;
   }
+  // The verdict is constant on each piece: one proved point proves the piece; an interval
+  // with a piece the proof does not decide keeps its interior undecided.
+  const auto piece_proved = [&](std::size_t i) {
+    return verify(std::sqrt(ends[i] * ends[i + 1])).stable();
+  };
   for (std::size_t i = 0; i < piece.size(); ++i) {
     if (!piece[i]) continue;
+    bool proved = piece_proved(i);
     if (i > 0 && piece[i - 1]) {  // a candidate that crosses nothing: one interval
+      proved = proved && verify(ends[i]).stable();  // and the candidate itself
       if (i + 1 == piece.size())
         set.intervals.back().hi.reset();
       else
         set.intervals.back().hi = ends[i + 1];
+      if (!proved) set.intervals.back().interior = {};
       continue;
     }
     Interval iv;
     iv.lo = ends[i];
     iv.lo_at_range_start = i == 0;
     if (i + 1 < piece.size()) iv.hi = ends[i + 1];
-    iv.interior = kInteriorByCrossings;
+    if (proved) iv.interior = kInteriorByCrossings;
     set.intervals.push_back(iv);
   }
   return set;
@@ -147,13 +165,14 @@ std::optional<IntervalSet> StableSetByCrossings(const MatrixAt& matrix,
 // abscissa; the lo = 0 limit when the first point is stable and the reduced loop is proved
 // Hurwitz (singular perturbation ωT → 0, MATH.md §3), then every interval re-decided and its
 // ends bracketed by VerifyHurwitz.
-template <class MatrixAt>
-IntervalSet VerifiedStableSet(const MatrixAt& matrix, const LogScanOptions& options,
-                              bool reduced_loop_hurwitz, FamilyKind family) {
+template <class MatrixAt, class VerifyAt>
+IntervalSet VerifiedStableSet(const MatrixAt& matrix, const VerifyAt& verify,
+                              const LogScanOptions& options, bool reduced_loop_hurwitz,
+                              FamilyKind family) {
   std::optional<IntervalSet> by_crossings;
   bool no_crossing_below = false;
   if (family != FamilyKind::kScan)
-    by_crossings = StableSetByCrossings(matrix, options, family, &no_crossing_below);
+    by_crossings = StableSetByCrossings(matrix, verify, options, family, &no_crossing_below);
   IntervalSet set =
       by_crossings
           ? std::move(*by_crossings)
@@ -167,7 +186,7 @@ IntervalSet VerifiedStableSet(const MatrixAt& matrix, const LogScanOptions& opti
     if (!no_crossing_below) set.intervals.front().interior_from = options.lo;
   }
   VerifyIntervals(
-      set, [&](double x) { return AsVerified(VerifyHurwitz(matrix(x))); },
+      set, [&](double x) { return AsVerified(verify(x)); },
       options.relative_tolerance);
   return set;
 }
@@ -179,13 +198,13 @@ ExactStability AnalyzeExactStability(const Plant& plant, const PhysicalGains& ga
   const Eigen::MatrixXd M = InterconnectionMatrix(plant, gains, wc);
   out.poles = Eigenvalues(M);
   out.spectral_abscissa = out.poles.real().maxCoeff();
-  out.verdict = VerifyHurwitz(M).decision;
+  out.verdict = VerifyEnclosed(EnclosedInterconnectionMatrix(plant, gains, wc)).decision;
   return out;
 }
 
 bool ReducedLoopIsHurwitz(const Plant& plant, const PhysicalGains& gains,
                           DisturbanceCompensation wc) {
-  return VerifyHurwitz(ReducedInterconnectionMatrix(plant, gains, wc)).stable();
+  return VerifyEnclosed(EnclosedReducedInterconnectionMatrix(plant, gains, wc)).stable();
 }
 
 namespace {
@@ -196,9 +215,14 @@ IntervalSet StableOmegaSet(const Plant& plant, const ScaledGains& gains, Disturb
     g.omega = omega;
     return InterconnectionMatrix(plant, ToPhysical(g), wc);
   };
+  ScaledGains gv = gains;
+  auto verify = [&](double omega) {
+    gv.omega = omega;
+    return VerifyEnclosed(EnclosedInterconnectionMatrix(plant, ToPhysical(gv), wc));
+  };
   ScaledGains g1 = gains;
   g1.omega = 1.0;
-  return VerifiedStableSet(matrix, options, ReducedLoopIsHurwitz(plant, ToPhysical(g1), wc),
+  return VerifiedStableSet(matrix, verify, options, ReducedLoopIsHurwitz(plant, ToPhysical(g1), wc),
                            by_crossings && plant.n() <= kMaxCrossingAxes ? FamilyKind::kOmega
                                                                          : FamilyKind::kScan);
 }
@@ -242,8 +266,13 @@ TimeConstantLimit MaxStableTimeConstant(const Plant& plant, const ScaledGains& g
   opt.hi = std::max(1e8 / x_ref, 2.0);
   opt.points_per_decade = 20;
   opt.relative_tolerance = 1e-10;
+  Plant pv = plant;
+  auto verify = [&](double s) {
+    pv.T = (s * w) * plant.T;
+    return VerifyEnclosed(EnclosedInterconnectionMatrix(pv, p1, wc));
+  };
   const IntervalSet set =
-      VerifiedStableSet(matrix, opt, ReducedLoopIsHurwitz(plant, p1, wc),
+      VerifiedStableSet(matrix, verify, opt, ReducedLoopIsHurwitz(plant, p1, wc),
                         plant.n() <= kMaxCrossingAxes ? FamilyKind::kLag : FamilyKind::kScan);
   out.intervals = set;
   for (const Interval& iv : set.intervals) {
@@ -264,7 +293,7 @@ TimeConstantLimit MaxStableTimeConstant(const Plant& plant, const ScaledGains& g
   // is proved unstable; else (an interval dropped as undecided, a verdict lost in rounding)
   // the limit is undecided.
   if (out.status == TimeConstantLimit::Status::kScenarioUnstable &&
-      !VerifyHurwitz(matrix(1.0)).unstable())
+      !verify(1.0).unstable())
     out.status = TimeConstantLimit::Status::kUndecided;
   return out;
 }

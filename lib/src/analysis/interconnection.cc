@@ -1,6 +1,9 @@
 #include "adrcert/analysis/interconnection.h"
 
 #include <Eigen/LU>
+#include <optional>
+
+#include "adrcert/numerics/verified.h"
 
 #include "check.h"
 
@@ -61,6 +64,71 @@ MatrixXd ReducedInterconnectionMatrix(const Plant& plant, const PhysicalGains& g
   M.block(n, 2 * n, n, 3 * n) = plant.B * F;
   FillObserver(g, n, 2 * n, 0, 2 * n, M);
   M.block(3 * n, 2 * n, n, 3 * n) += plant.B_model * F;
+  return M;
+}
+
+namespace {
+// K = [−Kp, −Kd, −c I] (exact) and F = B0⁻¹K in a box; std::nullopt where B0⁻¹ cannot be
+// enclosed.
+struct EnclosedLaw {
+  EnclosedMatrix K, F;
+};
+std::optional<EnclosedLaw> EnclosedControlGain(const Plant& plant, const PhysicalGains& g,
+                                               DisturbanceCompensation wc) {
+  const int n = plant.n();
+  const double c = wc == DisturbanceCompensation::kObserver ? 1.0 : 0.0;
+  MatrixXd K(n, 3 * n);
+  K << -MatrixXd(g.Kp.asDiagonal()), -MatrixXd(g.Kd.asDiagonal()), -c * MatrixXd::Identity(n, n);
+  const EnclosedMatrix B0inv = EnclosedInverse(plant.B_model);
+  if (B0inv.mid.size() == 0) return std::nullopt;
+  EnclosedLaw law{EnclosedMatrix::Exact(K), {}};
+  law.F = Multiply(B0inv, law.K);
+  return law;
+}
+// The observer rows of `mid` (FillObserver, exact doubles) plus K in the ẑ2 rows, with the
+// sums' rounding: rows [row, row + 3n), the ẑ columns from z_col.
+void AddLawToObserver(const EnclosedLaw& law, int n, int row, int z_col, EnclosedMatrix& M) {
+  EnclosedMatrix obs{M.mid.block(row + n, z_col, n, 3 * n), M.rad.block(row + n, z_col, n, 3 * n)};
+  const EnclosedMatrix sum = Add(obs, law.K);
+  M.mid.block(row + n, z_col, n, 3 * n) = sum.mid;
+  M.rad.block(row + n, z_col, n, 3 * n) = sum.rad;
+}
+void Put(EnclosedMatrix& M, Eigen::Index r, Eigen::Index c, const EnclosedMatrix& b) {
+  M.mid.block(r, c, b.rows(), b.cols()) = b.mid;
+  M.rad.block(r, c, b.rows(), b.cols()) = b.rad;
+}
+}  // namespace
+
+EnclosedMatrix EnclosedInterconnectionMatrix(const Plant& plant, const PhysicalGains& g,
+                                             DisturbanceCompensation wc) {
+  internal::CheckGainsMatchPlant(g.n(), plant.n());
+  const int n = plant.n();
+  const std::optional<EnclosedLaw> law = EnclosedControlGain(plant, g, wc);
+  if (!law) return {};
+  const Eigen::VectorXd tinv = plant.T.cwiseInverse();  // one rounding each
+  const EnclosedMatrix Tinv{MatrixXd(tinv.asDiagonal()),
+                            MatrixXd((RoundingGamma(1.0) * tinv.cwiseAbs()).asDiagonal())};
+  EnclosedMatrix M = EnclosedMatrix::Exact(MatrixXd::Zero(6 * n, 6 * n));
+  M.mid.block(0, n, n, n).setIdentity();
+  M.mid.block(n, 2 * n, n, n) = plant.B;
+  Put(M, 2 * n, 2 * n, EnclosedMatrix{-Tinv.mid, Tinv.rad});
+  Put(M, 2 * n, 3 * n, Multiply(Tinv, law->F));
+  FillObserver(g, n, 3 * n, 0, 3 * n, M.mid);  // exact: gains and ±1 in distinct places
+  AddLawToObserver(*law, n, 3 * n, 3 * n, M);
+  return M;
+}
+
+EnclosedMatrix EnclosedReducedInterconnectionMatrix(const Plant& plant, const PhysicalGains& g,
+                                                    DisturbanceCompensation wc) {
+  internal::CheckGainsMatchPlant(g.n(), plant.n());
+  const int n = plant.n();
+  const std::optional<EnclosedLaw> law = EnclosedControlGain(plant, g, wc);
+  if (!law) return {};
+  EnclosedMatrix M = EnclosedMatrix::Exact(MatrixXd::Zero(5 * n, 5 * n));
+  M.mid.block(0, n, n, n).setIdentity();
+  Put(M, n, 2 * n, Multiply(EnclosedMatrix::Exact(plant.B), law->F));
+  FillObserver(g, n, 2 * n, 0, 2 * n, M.mid);
+  AddLawToObserver(*law, n, 2 * n, 2 * n, M);
   return M;
 }
 

@@ -230,6 +230,11 @@ std::string MatText(const Eigen::MatrixXd& M, const char* fmt) {
 }
 
 std::string IntervalsText(const IntervalSet& set) {
+  if (set.empty() && set.undecided > 0)
+    return "none proved in [" + Fmt(set.range_lo) + ", " + Fmt(set.range_hi) + "] (" +
+           std::to_string(set.undecided) +
+           (set.undecided == 1 ? " interval" : " intervals") +
+           " of the scan undecided: too close to the stability boundary for the proof)";
   if (set.empty()) return "none in [" + Fmt(set.range_lo) + ", " + Fmt(set.range_hi) + "]";
   std::string s;
   for (const Interval& iv : set.intervals) {
@@ -239,7 +244,9 @@ std::string IntervalsText(const IntervalSet& set) {
     s += ", ";
     s += iv.hi ? Fmt(*iv.hi, "%.10g") + "]" : std::string("beyond range)");
     if (iv.lo_at_range_start) s += " (lower end = range start)";
-    if (iv.interior.empty())
+    if (iv.interior.empty() && !iv.verified)
+      s += " (not proved: found by the search; ends and points between undecided)";
+    else if (iv.interior.empty())
       s += " (interior undecided: ends proved, points between scanned)";
     else if (iv.interior_from > iv.lo)
       s += " (proved from " + Fmt(iv.interior_from) + "; below, the wT -> 0 limit)";

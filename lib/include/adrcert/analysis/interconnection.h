@@ -10,6 +10,7 @@
 #include "adrcert/model/compensation.h"
 #include "adrcert/model/gains.h"
 #include "adrcert/model/plant.h"
+#include "adrcert/numerics/enclosure.h"
 
 namespace adrcert {
 
@@ -23,5 +24,15 @@ Eigen::MatrixXd InterconnectionMatrix(const Plant& plant, const PhysicalGains& g
 /// ω · spec(reduced) ∪ {−1/T}, so the stable ω set reaches down to 0 iff this is Hurwitz.
 Eigen::MatrixXd ReducedInterconnectionMatrix(const Plant& plant, const PhysicalGains& gains,
                                              DisturbanceCompensation wc);
+
+/// The same matrices in a box that contains the exact ones for the given plant and gains
+/// (the assembly's rounding enclosed: B0⁻¹ by EnclosedInverse, T⁻¹ within one rounding, the
+/// products and sums with theirs; the observer's B0·v term is B0·B0⁻¹K = K exactly). Every
+/// proof about the continuous loop (VerifyHurwitz) covers this box. Empty (0×0) where B0
+/// cannot be inverted in double precision.
+EnclosedMatrix EnclosedInterconnectionMatrix(const Plant& plant, const PhysicalGains& gains,
+                                             DisturbanceCompensation wc);
+EnclosedMatrix EnclosedReducedInterconnectionMatrix(const Plant& plant, const PhysicalGains& gains,
+                                                    DisturbanceCompensation wc);
 
 }  // namespace adrcert
