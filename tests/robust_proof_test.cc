@@ -188,10 +188,11 @@ TEST(RobustProof, InteriorLagBandsAreNeverStable) {
 
 // The robust ω sets the covering proves (interior "covering"): every ω on a log grid of the
 // interval, ends included, is stable at every point of a 5 × 5 box grid at 50 digits, and
-// the end's outside point holds an unstable point (the search's worst point, proved).
+// the end's outside point holds an unstable point (the search's worst point, proved), and
+// the box verdict at ω inside the set and at its end says stable.
 TEST(RobustProof, ProvedOmegaSetsHoldAtFiftyDigits) {
   std::mt19937 rng(3305);
-  int proved = 0, sets = 0;
+  int proved = 0, sets = 0, verdicts = 0;
   for (int trial = 0; trial < 12; ++trial) {
     const Plant p = testing::RandomPlant(rng, 1);
     const ScaledGains sg = BandwidthGains(1, 1.0, LogUniform(rng, 0.02, 1.0));
@@ -220,6 +221,15 @@ TEST(RobustProof, ProvedOmegaSetsHoldAtFiftyDigits) {
                 << "trial " << trial << ", omega " << g.omega << ", s " << s << ", T " << T;
           }
       }
+      // One answer per question: the box verdict (certify's) at ω inside the proved set, and
+      // at its proved end, is stable.
+      for (const double w : {std::sqrt(iv.lo * hi), hi}) {
+        ScaledGains g = sg;
+        g.omega = w;
+        const RobustExactResult r = AnalyzeRobustExact(b, ToPhysical(g));
+        EXPECT_TRUE(r.stable) << "trial " << trial << ", omega " << w << ": " << r.proof_note;
+        ++verdicts;
+      }
       if (iv.hi) {
         ASSERT_TRUE(iv.verified && iv.hi_outside) << "trial " << trial;
         ScaledGains g = sg;
@@ -234,6 +244,7 @@ TEST(RobustProof, ProvedOmegaSetsHoldAtFiftyDigits) {
   }
   std::printf("[robust omega sets] %d sets, %d intervals proved by covering\n", sets, proved);
   EXPECT_GE(proved, 9);
+  EXPECT_GE(verdicts, 18);
 }
 
 }  // namespace
