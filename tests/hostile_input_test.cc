@@ -87,6 +87,8 @@ std::vector<Row> Rows() {
       {"empty_file", "certify {file}", " ", 2, "malformed JSON"},
       {"truncated", "certify {file}", kBase, 2, "malformed JSON"},
       {"nul_bytes", "certify {file}", std::string("{\0\0}", 4), 2, "malformed JSON"},
+      {"valid_json_then_nul", "certify {file}", kBase + "}" + std::string(1, '\0') + "garbage", 2,
+       "a NUL byte at offset"},
       {"invalid_utf8_string", "certify {file}", With("\"description\": \"\xff\xfe\""), 2,
        "malformed JSON"},
       {"json_flag_first", "--json certify", "", 0, "\"exact\""},

@@ -404,6 +404,11 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
     throw std::invalid_argument(source + ": " + std::to_string(text.size()) +
                                 " bytes: expected a scenario of at most " +
                                 std::to_string(kMaxScenarioBytes) + " bytes");
+  // nlohmann's lexer ends the input at a NUL byte, which would accept valid JSON followed
+  // by a NUL and anything at all.
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+    throw std::invalid_argument(source + ": malformed JSON: a NUL byte at offset " +
+                                std::to_string(nul) + ": expected JSON text, which has none");
   CheckDepth(text, source);
   json root;
   // The keys of the objects being parsed (duplicates are an error) and the path to the
