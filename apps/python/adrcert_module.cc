@@ -61,6 +61,17 @@ py::array_t<double, py::array::c_style | py::array::forcecast> FloatArray(py::ha
                                                                           const char* name,
                                                                           int ndim) {
   using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  // The cast to float64 would keep a complex array's real part: refused instead.
+  std::string kind;
+  try {
+    if (const py::array raw = py::array::ensure(value); raw && raw.dtype().kind() == 'c')
+      kind = py::str(raw.dtype()).cast<std::string>();
+  } catch (const py::error_already_set&) {
+    PyErr_Clear();
+  }
+  if (!kind.empty())
+    throw std::invalid_argument(std::string(name) + ": a complex array (dtype " + kind +
+                                "): expected real numbers");
   Array a;
   try {
     a = Array::ensure(value);

@@ -167,6 +167,9 @@ def test_bad_options(call, message, paper):
     (lambda: adrcert.discrete_lyapunov(-np.eye(2), np.eye(2)), "expected no eigenvalue at -1"),
     (lambda: adrcert.spectral_abscissa(np.ones((2, 3))), "A: expected a non-empty square"),
     (lambda: adrcert.verify_hurwitz([[np.inf]]), "A[0, 0] = inf"),
+    # a complex array is refused, not cut to its real part (-1 + 100j is not "stable")
+    (lambda: adrcert.verify_hurwitz([[-1 + 100j]]), "A: a complex array (dtype complex128)"),
+    (lambda: adrcert.lyapunov(np.eye(2, dtype=complex), np.eye(2)), "H: a complex array"),
     (lambda: adrcert.tight_bound(-np.eye(2), np.ones((3, 1)), [1]), "G: expected 2 rows"),
     (lambda: adrcert.tight_bound(-np.eye(2), np.ones((2, 1)), [1, 2]), "input_bounds: expected 1"),
     (lambda: adrcert.tight_bound(-np.eye(2), np.ones((2, 1)), [-1]), "expected entries >= 0"),
