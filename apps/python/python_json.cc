@@ -25,6 +25,22 @@ std::string Key(const std::string& path, const std::string& key) {
 
 std::string Where(const std::string& path) { return path.empty() ? "scenario" : path; }
 
+// A str as UTF-8; one UTF-8 cannot encode (a lone surrogate) is bad input, named by `where`
+// and shown by ascii() (escaped).
+std::string Utf8(py::handle h, const std::string& where) {
+  Py_ssize_t size = 0;
+  if (const char* p = PyUnicode_AsUTF8AndSize(h.ptr(), &size)) return std::string(p, size);
+  PyErr_Clear();
+  std::string shown = "?";
+  if (PyObject* a = PyObject_ASCII(h.ptr())) {
+    shown = py::reinterpret_steal<py::str>(a).cast<std::string>().substr(0, 60);
+  } else {
+    PyErr_Clear();
+  }
+  throw std::invalid_argument(where + " " + shown +
+                              ": expected a str that UTF-8 can encode (no lone surrogates)");
+}
+
 json ToJsonAt(py::handle h, const std::string& path, int depth) {
   if (depth > adrcert::kMaxScenarioDepth)
     throw std::invalid_argument(Where(path) + ": nested deeper than " +
@@ -51,7 +67,7 @@ json ToJsonAt(py::handle h, const std::string& path, int depth) {
       throw std::invalid_argument(Where(path) + " = " + Num(d) + ": expected a finite number");
     return d;
   }
-  if (PyUnicode_Check(h.ptr())) return h.cast<std::string>();
+  if (PyUnicode_Check(h.ptr())) return Utf8(h, Where(path));
   if (PyList_Check(h.ptr()) || PyTuple_Check(h.ptr())) {
     json out = json::array();
     const py::sequence seq = py::reinterpret_borrow<py::sequence>(h);
@@ -66,7 +82,7 @@ json ToJsonAt(py::handle h, const std::string& path, int depth) {
       if (!PyUnicode_Check(kv[0].ptr()))
         throw std::invalid_argument(Where(path) + ": key " + py::repr(kv[0]).cast<std::string>() +
                                     ": expected a str key");
-      const std::string key = kv[0].cast<std::string>();
+      const std::string key = Utf8(kv[0], Where(path) + ": key");
       out[key] = ToJsonAt(kv[1], Key(path, key), depth + 1);
     }
     return out;

@@ -109,6 +109,9 @@ class Weird:
     ({"plant": {"B": float("inf"), "T": 0.1}}, "plant.B = inf: expected a finite number"),
     ({"plant": {"B": 1, "T": [0.1, 10 ** 400]}}, "plant.T[1] = "),
     ({1: 2}, "scenario: key 1: expected a str key"),
+    # a lone surrogate cannot be encoded: bad input (ValueError), shown escaped
+    ({"\ud800": 1}, "scenario: key '\\ud800': expected a str that UTF-8 can encode"),
+    ({"description": "a\ud800"}, "description 'a\\ud800': expected a str that UTF-8"),
     ({"plant": {"B": Weird()}}, "plant.B = <"),
     (42, "scenario = 42: expected a dict (the scenario JSON) or a path"),
     ("/nonexistent/file.json", "/nonexistent/file.json"),
