@@ -87,6 +87,13 @@ std::vector<Row> Rows() {
       {"empty_file", "certify {file}", " ", 2, "malformed JSON"},
       {"truncated", "certify {file}", kBase, 2, "malformed JSON"},
       {"nul_bytes", "certify {file}", std::string("{\0\0}", 4), 2, "malformed JSON"},
+      {"flat_B_150000", "certify {file}",
+       R"({"plant": {"B": [)" + [] {
+         std::string v = "1";
+         for (int i = 1; i < 150000; ++i) v += ",1";
+         return v;
+       }() + R"(], "T": 0.1}, )" + kGains + "}",
+       2, "plant.B = an array of 150000 rows: expected at most 32 axes"},
       {"valid_json_then_nul", "certify {file}", kBase + "}" + std::string(1, '\0') + "garbage", 2,
        "a NUL byte at offset"},
       {"invalid_utf8_string", "certify {file}", With("\"description\": \"\xff\xfe\""), 2,

@@ -9,6 +9,7 @@
 
 #include "adrcert/model/valid_ranges.h"
 #include "adrcert/workflows/scenario_models.h"
+#include "adrcert/workflows/work_budget.h"
 #include "json_fields.h"
 
 namespace adrcert {
@@ -38,6 +39,13 @@ MatrixXd Matrix(const json& j, const std::string& path, int rows) {
 
 int AxisCount(const json& B) {
   if (B.is_number()) return 1;
+  // The size is checked before any n x n matrix is allocated (150 000 numbers would ask
+  // for 180 GB). No command takes more than kMaxAxesSimulation axes; up to kMaxParsedAxes
+  // the command's own budget says so (CheckAxisBudget), beyond, the parser.
+  constexpr std::size_t kMaxParsedAxes = 1024;
+  if (B.is_array() && B.size() > kMaxParsedAxes)
+    Fail("plant.B", "an array of " + std::to_string(B.size()) + " rows",
+         "at most " + std::to_string(kMaxAxesSimulation) + " axes (rows)");
   if (B.is_array() && !B.empty()) return static_cast<int>(B.size());
   Fail("plant.B", Show(B), "a number (n = 1) or a non-empty square matrix (array of rows)");
 }
