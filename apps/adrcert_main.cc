@@ -17,6 +17,7 @@
 #include <tuple>
 #include <vector>
 
+#include "adrcert/io/printable.h"
 #include "adrcert/io/report.h"
 #include "adrcert/io/scenario_json.h"
 #include "adrcert/model/valid_ranges.h"
@@ -464,7 +465,7 @@ int main(int argc, char** argv) {
       message = CLI::ExtrasError(std::vector<std::string>(extra.rbegin(), extra.rend())).what();
     else if (dynamic_cast<const CLI::ConversionError*>(&e) != nullptr)
       message = ConversionMessage(app, message);
-    std::cerr << "adrcert: error: " << message << " (see adrcert --help)\n";
+    std::cerr << "adrcert: error: " << adrcert::Printable(message) << " (see adrcert --help)\n";
     return kExitBadInput;
   }
 
@@ -492,13 +493,13 @@ int main(int argc, char** argv) {
     if (!std::cout) throw WriteError("writing the result to standard output failed");
     return rc;
   } catch (const WriteError& e) {
-    std::cerr << "adrcert: error: " << e.what() << "\n";
+    std::cerr << "adrcert: error: " << adrcert::Printable(e.what()) << "\n";
     return 1;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "adrcert: error: " << e.what() << "\n";
+    std::cerr << "adrcert: error: " << adrcert::Printable(e.what()) << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "adrcert: internal error: " << e.what() << "\n";
+    std::cerr << "adrcert: internal error: " << adrcert::Printable(e.what()) << "\n";
     return 1;
   }
 }

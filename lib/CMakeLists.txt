@@ -81,6 +81,7 @@ add_library(adrcert
   # io: scenario JSON, reports
   src/io/json_fields.cc
   src/io/scenario_json.cc
+  src/io/printable.cc
   src/io/report_common.cc
   src/io/certify_report.cc
   src/io/bandwidth_report.cc

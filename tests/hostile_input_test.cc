@@ -8,6 +8,8 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 
+#include "adrcert/io/printable.h"
+
 #include <cerrno>
 #include <cstring>
 #include <sys/resource.h>
@@ -94,6 +96,13 @@ std::vector<Row> Rows() {
          return v;
        }() + R"(], "T": 0.1}, )" + kGains + "}",
        2, "plant.B = an array of 150000 rows: expected at most 32 axes"},
+      // Echoed input is escaped and cut: one line, no terminal control, bounded length.
+      {"key_with_escape", "certify {file}", With(R"("ke\u001b[2Jy": 1)"), 2,
+       "unknown key 'ke\\e[2Jy': expected one of"},
+      {"key_with_newline", "certify {file}", With(R"("a\nb": 1)"), 2,
+       "unknown key 'a\\nb': expected one of"},
+      {"key_500k", "certify {file}", With("\"" + std::string(500000, 'k') + "\": 1"), 2,
+       "bytes cut ...]"},
       {"valid_json_then_nul", "certify {file}", kBase + "}" + std::string(1, '\0') + "garbage", 2,
        "a NUL byte at offset"},
       {"invalid_utf8_string", "certify {file}", With("\"description\": \"\xff\xfe\""), 2,
@@ -410,5 +419,25 @@ TEST_P(HostileInput, HandledWithinCaps) {
 
 INSTANTIATE_TEST_SUITE_P(Table, HostileInput, ::testing::ValuesIn(Rows()),
                          [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
+
+// Echoed text: control bytes escaped, long text cut on a character boundary with the cut
+// length named, everything else unchanged.
+TEST(Printable, EscapesControlBytesAndCutsLongText) {
+  EXPECT_EQ(adrcert::Printable("a\nb\rc\td\x1b[2Je\x01\x7f"), "a\\nb\\rc\\td\\e[2Je\\x01\\x7f");
+  EXPECT_EQ(adrcert::Printable("ω = 4 rad/s"), "ω = 4 rad/s");  // UTF-8 passes
+  std::string long_text;
+  for (int i = 0; i < 3000; ++i) long_text += "ω";  // 2 bytes a character
+  const std::string cut = adrcert::Printable(long_text, 1001);
+  EXPECT_LT(cut.size(), 1100u);
+  EXPECT_NE(cut.find("bytes cut ...]"), std::string::npos);
+  // No broken sequence: every byte of the cut text is part of a whole "ω" or ASCII.
+  const std::size_t mark = cut.find(" [... ");
+  ASSERT_NE(mark, std::string::npos);
+  EXPECT_EQ(mark % 2, 0u);
+  const std::string head = cut.substr(0, mark);
+  for (std::size_t k = 0; k < head.size(); k += 2) EXPECT_EQ(head.substr(k, 2), "ω");
+  const std::size_t n = std::stoul(cut.substr(mark + 6));
+  EXPECT_EQ(head.size() + n + (cut.size() - cut.find("...] ") - 5), long_text.size());
+}
 
 }  // namespace

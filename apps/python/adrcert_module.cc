@@ -19,6 +19,7 @@
 #include <tuple>
 #include <vector>
 
+#include "adrcert/io/printable.h"
 #include "adrcert/adrcert.h"
 #include "adrcert/version.h"
 #include "adrcert/workflows/bandwidth.h"
@@ -482,6 +483,15 @@ PYBIND11_MODULE(adrcert, m) {
   namespace py = pybind11;
   using namespace adrcert_python;
   using py::arg;
+  // Bad input is a ValueError whose message echoes the input escaped and cut, as the CLI's
+  // (io/printable.h): a key holding ESC[2J must not clear the terminal of a traceback.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const std::invalid_argument& e) {
+      PyErr_SetString(PyExc_ValueError, adrcert::Printable(e.what()).c_str());
+    }
+  });
   m.doc() = R"doc(adrcert: certify ADRC loops (extended state observer + PD law) on plants with a
 first-order input lag u' = (v - u)/T.
 

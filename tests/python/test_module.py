@@ -112,6 +112,8 @@ class Weird:
     # a lone surrogate cannot be encoded: bad input (ValueError), shown escaped
     ({"\ud800": 1}, "scenario: key '\\ud800': expected a str that UTF-8 can encode"),
     ({"description": "a\ud800"}, "description 'a\\ud800': expected a str that UTF-8"),
+    # echoed input is escaped: an ESC in a key cannot reach the terminal
+    ({"plant": {"B": 1, "T": 0.1}, "k\x1b[2Jy": 1}, "unknown key 'k\\e[2Jy'"),
     ({"plant": {"B": Weird()}}, "plant.B = <"),
     (42, "scenario = 42: expected a dict (the scenario JSON) or a path"),
     ("/nonexistent/file.json", "/nonexistent/file.json"),

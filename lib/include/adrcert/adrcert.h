@@ -16,6 +16,7 @@
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/analysis/peak_bound.h"
 #include "adrcert/analysis/value_bound.h"
+#include "adrcert/io/printable.h"
 #include "adrcert/io/report.h"
 #include "adrcert/io/scenario_json.h"
 #include "adrcert/model/certificate_weights.h"

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "adrcert/io/printable.h"
 #include "report_common.h"
 
 namespace adrcert {
@@ -126,7 +127,7 @@ std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {
   ScaledGains g = s.gains;
   g.kappa = r.kappa;
   std::ostringstream o;
-  o << "adrcert bandwidth: " << s.source << "\n" << PlantLine(s, g);
+  o << "adrcert bandwidth: " << Printable(s.source) << "\n" << PlantLine(s, g);
   o << "searched omega in [" << Fmt(r.exact.range_lo) << ", " << Fmt(r.exact.range_hi)
     << "] rad/s\n\n";
   o << "  exact stable set (MATH.md §3):        " << IntervalsText(r.exact) << "\n";

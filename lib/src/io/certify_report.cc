@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "adrcert/io/printable.h"
 #include "report_common.h"
 
 namespace adrcert {
@@ -292,7 +293,7 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
 std::string CertifyText(const Scenario& s, const CertifyResult& r) {
   const PhysicalGains physical = s.physical();
   std::ostringstream o;
-  o << "adrcert certify: " << s.source << "\n" << PlantLine(s, s.gains);
+  o << "adrcert certify: " << Printable(s.source) << "\n" << PlantLine(s, s.gains);
   o << "point:  omega = " << Fmt(s.gains.omega) << " rad/s, kappa = " << Fmt(s.gains.kappa)
     << "  (physical Kp " << VecText(physical.Kp) << ", Kd " << VecText(physical.Kd) << ", K1 "
     << VecText(physical.K1) << ", K2 " << VecText(physical.K2) << ", K3 " << VecText(physical.K3)
