@@ -447,6 +447,19 @@ int main(int argc, char** argv) {
   tune->add_option("--bound", tune_bound, "tight or lyapunov")->capture_default_str();
   AddRunFlags(tune, tune_args.run);
 
+  // An empty value ("--kappa ''") is bad input, not "no value": CLI11 would leave an
+  // optional unset and run on the scenario's own value without a word.
+  const CLI::Validator non_empty(
+      [](const std::string& v) {
+        return v.empty() ? std::string("an empty string: expected a value") : std::string();
+      },
+      "");
+  for (CLI::App* cmd : app.get_subcommands({}))
+    for (CLI::Option* opt : cmd->get_options())
+      if (opt->get_type_size() != 0 && !opt->get_positional()) opt->check(non_empty);
+  for (CLI::Option* opt : app.get_options())
+    if (opt->get_type_size() != 0 && !opt->get_positional()) opt->check(non_empty);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

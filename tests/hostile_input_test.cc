@@ -103,6 +103,10 @@ std::vector<Row> Rows() {
        "unknown key 'a\\nb': expected one of"},
       {"key_500k", "certify {file}", With("\"" + std::string(500000, 'k') + "\": 1"), 2,
        "bytes cut ...]"},
+      {"kappa_empty", "bandwidth {file} --kappa {empty}", With(R"("description": "x")"), 2,
+       "--kappa: an empty string: expected a value"},
+      {"csv_empty", "simulate {file} --csv {empty}", With(R"("description": "x")"), 2,
+       "--csv: an empty string: expected a value"},
       {"valid_json_then_nul", "certify {file}", kBase + "}" + std::string(1, '\0') + "garbage", 2,
        "a NUL byte at offset"},
       {"invalid_utf8_string", "certify {file}", With("\"description\": \"\xff\xfe\""), 2,
@@ -387,6 +391,7 @@ TEST_P(HostileInput, HandledWithinCaps) {
   const std::string file = stem + ".json";
   for (std::string a : Split(row.args)) {
     if (a == "{file}") a = file;
+    if (a == "{empty}") a.clear();  // an empty argument ("--kappa ''")
     args.push_back(a);
   }
   if (!row.file.empty()) std::ofstream(file, std::ios::binary) << row.file;
