@@ -1,10 +1,13 @@
 // adrcert: command-line front end over the adrcert library (INTERFACES.md "Commands").
 // Exit codes: 0 done; 2 bad input (one line on stderr naming what is wrong).
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <csignal>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -100,24 +103,67 @@ struct WriteError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The temporary file being written, removed by SIGINT / SIGTERM before the signal's
+// default action (async-signal-safe: a fixed buffer and unlink).
+char g_partial[4096] = {0};
+extern "C" void RemovePartialAndReraise(int sig) {
+  if (g_partial[0] != 0) unlink(g_partial);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
 // An output file for --csv: checked for writability before the run (a bad path is bad
-// input); written at the end to "<path>.partial" and renamed into place, so that a failed
-// run or write never leaves a truncated file that looks complete. Device files
-// (/dev/stdout, /dev/full) are written in place.
+// input); written to a temporary file of its own in the target's directory (mkstemp:
+// concurrent runs never share one) and renamed into place at the end, so that a failed or
+// interrupted run never leaves a truncated file that looks complete, and every run that
+// succeeds leaves a complete file. A symlink is followed (its target is written, the link
+// stays); device and /proc paths (/dev/stdout, /dev/full) are written in place; the
+// scenario file itself is refused.
 class OutputFile {
  public:
-  OutputFile(const std::string& path, const char* flag) : path_(path) {
+  OutputFile(const std::string& path, const char* flag, const std::string& input = {})
+      : path_(path) {
     if (path.empty()) return;
+    namespace fs = std::filesystem;
     std::error_code ec;
-    direct_ = std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec);
-    tmp_ = direct_ ? path : path + ".partial";
-    out_.open(tmp_, std::ios::binary | std::ios::trunc);
+    if (!input.empty() && fs::exists(path, ec) && fs::equivalent(path, input, ec))
+      throw std::invalid_argument(std::string(flag) + " = " + path +
+                                  ": the scenario file itself: expected another path");
+    const bool special = path.rfind("/dev/", 0) == 0 || path.rfind("/proc/", 0) == 0;
+    direct_ = special || (fs::exists(path, ec) && !fs::is_regular_file(path, ec));
+    if (direct_) {
+      tmp_ = path;
+      out_.open(tmp_, std::ios::binary | std::ios::trunc);
+    } else {
+      // A symlink (chain) is followed to its target, which may not exist yet.
+      fs::path p = path;
+      for (int hops = 0; hops < 40 && fs::is_symlink(fs::symlink_status(p, ec)); ++hops) {
+        const fs::path link = fs::read_symlink(p, ec);
+        if (ec) break;
+        p = link.is_absolute() ? link : p.parent_path() / link;
+      }
+      if (p != fs::path(path)) target_ = p.lexically_normal().string();
+      if (target_.empty()) target_ = path;
+      std::string pattern = target_ + ".partial.XXXXXX";
+      const int fd = mkstemp(pattern.data());
+      if (fd >= 0) {
+        close(fd);
+        tmp_ = pattern;
+        if (tmp_.size() < sizeof g_partial) {
+          std::memcpy(g_partial, tmp_.c_str(), tmp_.size() + 1);
+          std::signal(SIGINT, RemovePartialAndReraise);
+          std::signal(SIGTERM, RemovePartialAndReraise);
+        }
+        out_.open(tmp_, std::ios::binary | std::ios::trunc);
+      }
+    }
     if (!out_)
       throw std::invalid_argument(std::string(flag) + " = " + path + ": cannot open for writing");
   }
   ~OutputFile() {
     if (out_.is_open()) out_.close();
     if (!committed_ && !direct_ && !tmp_.empty()) std::remove(tmp_.c_str());
+    if (!direct_) g_partial[0] = 0;
   }
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
@@ -131,18 +177,25 @@ class OutputFile {
     Append(text);
     Commit();
   }
-  // Flushes, closes and moves the file into place.
+  // Flushes, closes and moves the file into place (mkstemp made it 0600: the file gets the
+  // mode a new file would, 0666 less the umask).
   void Commit() {
     out_.flush();
     if (!out_) throw WriteError("writing " + path_ + " failed (disk full or not writable)");
     out_.close();
-    if (!direct_ && std::rename(tmp_.c_str(), path_.c_str()) != 0)
-      throw WriteError("renaming " + tmp_ + " to " + path_ + " failed");
+    if (!direct_) {
+      const mode_t mask = umask(0);
+      umask(mask);
+      chmod(tmp_.c_str(), 0666 & ~mask);
+      if (std::rename(tmp_.c_str(), target_.c_str()) != 0)
+        throw WriteError("renaming " + tmp_ + " to " + target_ + " failed");
+      g_partial[0] = 0;
+    }
     committed_ = true;
   }
 
  private:
-  std::string path_, tmp_;
+  std::string path_, tmp_, target_;
   std::ofstream out_;
   bool direct_ = false, committed_ = false;
 };
@@ -288,7 +341,7 @@ int RunRegion(const std::string& path, const RegionFlags& f, const RunFlags& run
   opt.margins = !f.no_margins;
   std::tie(opt.kappa_search_lo, opt.kappa_search_hi) = ParseRange(f.kappa_search, "--kappa-search");
   ThrowIfInvalid(opt.Validate());
-  OutputFile csv(f.csv, "--csv");
+  OutputFile csv(f.csv, "--csv", path);
   adrcert::RegionReport report;
   {
     ProgressLine progress("region", "kappa rows", run.quiet);
@@ -311,7 +364,7 @@ int RunSimulate(const std::string& path, const std::string& csv_path,
   }
   adrcert::CheckAxisBudget(s, adrcert::kMaxAxesSimulation, "simulate");
   adrcert::SimulationRequest req = adrcert::MakeSimulationRequest(s);
-  OutputFile csv(csv_path, "--csv");
+  OutputFile csv(csv_path, "--csv", path);
   if (csv.enabled()) {  // streamed: rows go to the file as they are computed
     csv.Append(adrcert::SimulateCsvHeader(adrcert::SimulationColumns(s.n())));
     req.row_sink = [&csv](double t, const std::vector<double>& row) {

@@ -601,6 +601,58 @@ TEST(Cli, SampledLoopKeysInSampledModeOnly) {
     EXPECT_FALSE(nlohmann::json::parse(r.out).contains("sampled")) << cmd;
   }
 }
+// --csv is written to a temporary file of its own and renamed into place: 4 runs started at
+// once on one path each exit 0 and leave one complete file (the header, every row of one
+// run, a final newline) and no temporary; a symlink is followed (the link stays); the
+// scenario file itself is refused and left intact; an interrupted run leaves nothing.
+TEST(Cli, CsvOutputIsNeverCorrupted) {
+  const std::string scenario = WriteFile("csv_concurrent.json", R"({
+      "plant": {"B": 1, "T": 0.1}, "gains": {"omega": 4, "kappa": 0.5},
+      "simulation": {"t_final": 2, "output_rate": 2000}})");
+  const std::string out = Dir() + "_concurrent.csv";
+  const std::string run = std::string(ADRCERT_CLI_PATH) + " simulate " + scenario + " --csv " +
+                          out + " --quiet >/dev/null 2>&1";
+  std::string all;
+  for (int k = 0; k < 4; ++k) all += "(" + run + "; echo $? >> " + out + ".rc) & ";
+  ASSERT_EQ(std::system((all + "wait").c_str()), 0);
+  EXPECT_EQ(Slurp(out + ".rc"), "0\n0\n0\n0\n");
+  const std::string csv = Slurp(out);
+  const long lines = std::count(csv.begin(), csv.end(), '\n');
+  EXPECT_EQ(lines, 1 + 4001) << "header and 2 s at 2 kHz";  // rows at 0, 0.5 ms, ..., 2 s
+  EXPECT_EQ(csv.back(), '\n');
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(out).parent_path()))
+    EXPECT_EQ(e.path().string().find(out + ".partial"), std::string::npos) << e.path();
+  // A symlink: its target is written, the link stays a link.
+  const std::string target = Dir() + "_csv_target.csv", link = Dir() + "_csv_link.csv";
+  std::filesystem::remove(link);
+  std::filesystem::create_symlink(target, link);
+  ASSERT_EQ(RunCli("simulate " + scenario + " --csv " + link + " --quiet").code, 0);
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  EXPECT_EQ(Slurp(target), csv);
+  // The scenario itself: refused before the run, the file unchanged.
+  const std::string before = Slurp(scenario);
+  const Result self = RunCli("simulate " + scenario + " --csv " + scenario + " --quiet");
+  EXPECT_EQ(self.code, 2);
+  EXPECT_NE(self.err.find("the scenario file itself"), std::string::npos) << self.err;
+  EXPECT_EQ(Slurp(scenario), before);
+  // SIGINT mid-run: no file, no temporary.
+  const std::string slow = WriteFile("csv_slow.json", R"({
+      "plant": {"B": 1, "T": 0.1}, "gains": {"omega": 4, "kappa": 0.5},
+      "simulation": {"t_final": 200, "output_rate": 20000}})");
+  const std::string interrupted = Dir() + "_interrupted.csv";
+  const int status =
+      std::system(("timeout -s INT 0.3 " + std::string(ADRCERT_CLI_PATH) + " simulate " + slow +
+                   " --csv " + interrupted + " --quiet >/dev/null 2>&1")
+                      .c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 124) << "the run was interrupted, not refused or finished";
+  EXPECT_FALSE(std::filesystem::exists(interrupted));
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(out).parent_path()))
+    EXPECT_EQ(e.path().string().find(interrupted + ".partial"), std::string::npos) << e.path();
+  for (const std::string& f : {out, out + ".rc", target, link})
+    std::filesystem::remove(f);
+}
+
 }  // namespace
 
 // One answer per question: on coupled axes with B_model = B and one common lag, wherever
