@@ -157,7 +157,7 @@ class OutputFile {
         out_.open(tmp_, std::ios::binary | std::ios::trunc);
       }
     }
-    if (!out_)
+    if (!out_.is_open() || !out_)
       throw std::invalid_argument(std::string(flag) + " = " + path + ": cannot open for writing");
   }
   ~OutputFile() {
