@@ -1,6 +1,8 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <vector>
 
 #include "report_common.h"
 
@@ -22,8 +24,15 @@ std::string RegionCsv(const RegionMap& map) {
   std::string out =
       "omega,kappa,spectral_abscissa,exact_stable,paper_lambda_min,paper_certified,"
       "optimized_margin,optimized_certified,sampled_spectral_radius,sampled_stable\n";
-  for (const RegionPoint& p : map.points) {
-    if (!p.computed) continue;  // points cut by a time limit
+  // Whole κ rows only, the rows `rows_done` counts: a row a time limit stopped part way is
+  // left out, its computed points too.
+  const std::size_t nw = std::max<std::size_t>(map.omega.size(), 1);
+  std::vector<char> whole(map.points.size() / nw + 1, 1);
+  for (std::size_t k = 0; k < map.points.size(); ++k)
+    if (!map.points[k].computed) whole[k / nw] = 0;
+  for (std::size_t k = 0; k < map.points.size(); ++k) {
+    const RegionPoint& p = map.points[k];
+    if (!whole[k / nw]) continue;
     out += CsvNum(p.omega) + "," + CsvNum(p.kappa) + "," + CsvNum(p.spectral_abscissa) + "," +
            (p.exact_stable ? "1" : "0") + "," + CsvNum(p.paper_lambda_min) + "," +
            (p.paper_certified ? "1" : "0") + "," + CsvNum(p.optimized_margin) + "," +
