@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "adrcert/io/report.h"
 #include "adrcert/io/scenario_json.h"
 #include "adrcert/workflows/region.h"
 
@@ -149,4 +152,23 @@ TEST(RegionMap, GridValidation) {
 }
 
 }  // namespace
+// After a time limit the CSV holds the whole κ rows only, the rows rows_done counts: a
+// row stopped part way is left out, its computed points too.
+TEST(RegionMap, CsvHoldsWholeRowsOnly) {
+  RegionMap map;
+  map.omega = {1.0, 2.0, 3.0};
+  map.kappa = {0.1, 0.2, 0.3};
+  map.points.resize(9);
+  for (std::size_t k = 0; k < 9; ++k) {
+    map.points[k].omega = map.omega[k % 3];
+    map.points[k].kappa = map.kappa[k / 3];
+  }
+  for (std::size_t k : {0, 1, 2, 6, 7}) map.points[k].computed = true;  // row 1 none, row 2 part
+  map.rows_done = 1;
+  map.status = RunStatus::kTimeLimit;
+  const std::string csv = RegionCsv(map);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3);  // the header and row 0
+  EXPECT_EQ(csv.find("0.3"), std::string::npos) << csv;
+}
+
 }  // namespace adrcert
