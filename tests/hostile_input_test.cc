@@ -90,19 +90,20 @@ std::vector<Row> Rows() {
       {"truncated", "certify {file}", kBase, 2, "malformed JSON"},
       {"nul_bytes", "certify {file}", std::string("{\0\0}", 4), 2, "malformed JSON"},
       {"flat_B_150000", "certify {file}",
-       R"({"plant": {"B": [)" + [] {
-         std::string v = "1";
-         for (int i = 1; i < 150000; ++i) v += ",1";
-         return v;
-       }() + R"(], "T": 0.1}, )" + kGains + "}",
+       [] {
+         std::string v = R"({"plant": {"B": [1)";
+         for (int i = 1; i < 150000; ++i) v.append(",1");
+         return v.append(R"(], "T": 0.1}, )").append(kGains).append("}");
+       }(),
        2, "plant.B = an array of 150000 rows: expected at most 32 axes"},
       // Echoed input is escaped and cut: one line, no terminal control, bounded length.
       {"key_with_escape", "certify {file}", With(R"("ke\u001b[2Jy": 1)"), 2,
        "unknown key 'ke\\e[2Jy': expected one of"},
       {"key_with_newline", "certify {file}", With(R"("a\nb": 1)"), 2,
        "unknown key 'a\\nb': expected one of"},
-      {"key_500k", "certify {file}", With("\"" + std::string(500000, 'k') + "\": 1"), 2,
-       "bytes cut ...]"},
+      // (append, not operator+ on a temporary: GCC 12's -Wrestrict misfires on that)
+      {"key_500k", "certify {file}",
+       With(std::string("\"").append(500000, 'k').append("\": 1")), 2, "bytes cut ...]"},
       {"kappa_empty", "bandwidth {file} --kappa {empty}", With(R"("description": "x")"), 2,
        "--kappa: an empty string: expected a value"},
       {"csv_empty", "simulate {file} --csv {empty}", With(R"("description": "x")"), 2,
