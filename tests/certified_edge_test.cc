@@ -53,8 +53,8 @@ TEST(CertifiedEdge, PaperPlantReferenceValues) {
 
 TEST(CertifiedEdge, TheBarrierConvergesOnThePaperPlant) {
   // Paper plant, κ = 0.1 … 10: near the end of the path the Newton Hessian's diagonal spans
-  // eight decades and its unscaled LDLᵀ met a pivot that cancelled to zero (found measuring
-  // issue 13); the path then spent its 300-step budget raising t without moving and the end
+  // eight decades and its unscaled LDLᵀ met a pivot that cancelled to zero; the path then
+  // spent its 300-step budget raising t without moving and the end
   // was only a lower bracket. With the Jacobi-scaled retry (numerics/damped_newton.h) and
   // the path stopped at an unsolvable Hessian, every one converges well within the budget
   // and its end is the bisection's.
@@ -75,7 +75,7 @@ TEST(CertifiedEdge, TheBarrierConvergesOnThePaperPlant) {
 
 TEST(CertifiedEdge, AgreesWithTheBisectionOnRandomPlants) {
   // n = 1 and 2, coupled B over four decades of scale, T over two decades, κ over two:
-  // the one-SDP edge equals the bisection's to 1e-7 relative (issue 13's requirement).
+  // the one-SDP edge equals the bisection's to 1e-7 relative (the requirement).
   std::mt19937 rng(1313);
   int compared = 0;
   for (int trial = 0; trial < 24; ++trial) {

@@ -1,4 +1,4 @@
-// The bad-input table (issue "hostile input"): each row is one hostile or malformed input
+// The bad-input table: each row is one hostile or malformed input
 // to build/bin/adrcert — a scenario file, CLI flags, a device — with the exit code and
 // the first line of stderr it must give, run under a time and memory cap. Exit 2 rows must
 // print exactly one line naming the field and nothing on stdout; exit 0 rows (budgets that

@@ -1,4 +1,4 @@
-// The robust sets where the ωT scaling decides them (issue 13): the certified set from one SDP
+// The robust sets where the ωT scaling decides them: the certified set from one SDP
 // and the existence test (analysis/robust_certified_edge.cc) against the scan, the robust
 // exact set read off the nominal one (RobustExactFromNominal) against the corner-and-search
 // scan, and the scaling identity both rest on.

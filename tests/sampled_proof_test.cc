@@ -93,7 +93,7 @@ TEST(EnclosedExp, UnbalancedObserverMatrixIsEnclosedEntryByEntry) {
   EXPECT_EQ(checked, 60);
 }
 
-// The reproducer: ZOH observer with a one-sample delay at ωh = 2.2; the truth is
+// A reproducer found by a 50-digit campaign: ZOH observer with a one-sample delay at ωh = 2.2; the truth is
 // ρ = 1.3188 (100-digit Schur–Cohn: unstable), which an unbalanced Padé exponential had
 // turned into a proved ρ = 0.9994.
 TEST(SampledProof, ZohReproducerIsProvedUnstable) {

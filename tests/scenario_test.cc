@@ -328,7 +328,7 @@ TEST(Scenario, SimulationSettingsRoundTripThroughTheFieldList) {
             0);
 }
 
-// Parsing limits (issue: hostile input): refused before parsing, exit 2 in the CLI.
+// Parsing limits: refused before parsing, exit 2 in the CLI.
 TEST(Scenario, ParsingLimits) {
   auto message = [](const std::string& text) {
     try {

@@ -93,7 +93,8 @@ MatrixXd IllConditionedB(std::mt19937& rng, int n, double cond) {
   return orth() * s.asDiagonal() * orth().transpose() * testing::LogUniform(rng, 0.1, 10.0);
 }
 
-// The four hard classes of the issue, and ordinary random cases.
+// Four hard classes (tiny ωT, ill-conditioned coupled B, an observer at its Hurwitz
+// boundary, three coupled mismatched axes), and ordinary random cases.
 Case MakeCase(std::mt19937& rng, int cls) {
   Case c;
   switch (cls) {

@@ -1,4 +1,4 @@
-// Benchmarks of the bounds (issue: perturbation bounds and cross-check). Release build:
+// Benchmarks of the bounds Release build:
 //   build/bin/adrcert_bounds_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -53,7 +53,7 @@ adrcert::Scenario VerticalAxis(const char* hu) {
       "trajectory": {"type": "sine", "amplitude": 0.17351071895878434, "omega": 0.20943951023931953}})");
 }
 
-// Issue 9's target (≤ 5 ms): the value-bounded L1 bound of one telescope axis.
+// Target ≤ 5 ms: the value-bounded L1 bound of one telescope axis.
 void BM_ValueBoundTelescopeAxis(benchmark::State& state) {
   adrcert::Scenario s = VerticalAxis("none");
   adrcert::ValueBoundInputs in = adrcert::DeriveValueBoundInputs(s);

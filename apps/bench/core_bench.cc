@@ -1,4 +1,4 @@
-// Benchmarks of the core analysis (issue: core analysis). Run a Release build:
+// Benchmarks of the core analysis Run a Release build:
 //   build/bin/adrcert_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -42,7 +42,7 @@ BENCHMARK(BM_QY1Point)->Arg(1)->Arg(2);
 
 // The verified Hurwitz decision (Lyapunov inertia) of one closed-loop matrix, at a point
 // well inside the stable set (ω = 4) and near its edge (ω = 0.99999·ω_max = 336.125),
-// where iterative refinement is needed. Target (issue 14): ≤ 50 µs for one axis.
+// where iterative refinement is needed. Target: ≤ 50 µs for one axis.
 void BM_VerifyHurwitz(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const double omega = state.range(1) == 0 ? 4.0 : 336.128452535848 * (1 - 1e-5);

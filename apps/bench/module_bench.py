@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Benchmarks of the Python module (issue 12's targets; Google Benchmark cannot time Python):
+"""Benchmarks of the Python module (Google Benchmark cannot time Python):
 
   in-process adrcert.bandwidth() on the default scenario against the CLI `adrcert --json`
   (process start included), and sweep throughput on a 2-worker dask LocalCluster against

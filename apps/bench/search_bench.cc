@@ -1,4 +1,4 @@
-// Benchmarks of the certificate search (issue: certificate search). Release build:
+// Benchmarks of the certificate search Release build:
 //   build/bin/adrcert_search_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -60,7 +60,7 @@ void BM_ExistsWarm_n1(benchmark::State& state) {
 }
 BENCHMARK(BM_ExistsWarm_n1)->Unit(benchmark::kMicrosecond);
 
-// The optimized certificate's ω set of the default plant (κ = 0.01): one SDP (issue 13)
+// The optimized certificate's ω set of the default plant (κ = 0.01): one SDP
 // against the scan-and-bisection it replaced (kept as the test oracle), at bandwidth's
 // settings (8 points per decade, tolerance 1e-8).
 template <bool kBisection>
@@ -88,7 +88,7 @@ void BM_OptimizedSetOneSdp_n1(benchmark::State& state) { OptimizedSet<false>(sta
 void BM_OptimizedSetBisection_n1(benchmark::State& state) { OptimizedSet<true>(state, 1); }
 void BM_OptimizedSetOneSdp_n2(benchmark::State& state) { OptimizedSet<false>(state, 2); }
 void BM_OptimizedSetBisection_n2(benchmark::State& state) { OptimizedSet<true>(state, 2); }
-// n = 6 coupled axes (issue 13: ≤ 300× the one-axis time). The axes are alike (one T, one
+// n = 6 coupled axes (target: ≤ 300× the one-axis time). The axes are alike (one T, one
 // K̄), so the edge is the one-axis SDP's and its lifted certificate is verified on the six
 // axes (certified_edge.cc); _FullSdp solves the 250-variable SDP over all six instead, the
 // cost wherever the axes differ and B is coupled.
@@ -110,7 +110,7 @@ void BM_BandwidthDefault(benchmark::State& state) {
 BENCHMARK(BM_BandwidthDefault)->Unit(benchmark::kMillisecond);
 
 // The same with the scenario sampled at 1 kHz (ZOH observer): the sampled ω set of
-// MATH.md §10 on top (issue target: at most 2x BM_BandwidthDefault).
+// MATH.md §10 on top (target: at most 2x BM_BandwidthDefault).
 void BM_BandwidthDefaultSampled(benchmark::State& state) {
   adrcert::Scenario s = adrcert::DefaultScenario();
   s.simulation.mode = adrcert::SimulationSettings::Mode::kSampled;
@@ -120,7 +120,7 @@ void BM_BandwidthDefaultSampled(benchmark::State& state) {
 }
 BENCHMARK(BM_BandwidthDefaultSampled)->Unit(benchmark::kMillisecond);
 
-// MATH.md §11 (issue: robust certification, target ≤ 20 ms): the common-V certificate with
+// MATH.md §11 (target ≤ 20 ms): the common-V certificate with
 // the decay rate maximized for one axis, a 2×2 box (s ∈ [0.8, 1.25], T ∈ [0.05, 0.1] s) and
 // friction (slope ∈ [0, 0.5]): 8 vertices; the paper plant's gains at ω = 4, κ = 0.1.
 adrcert::RobustBox PaperBox() {
@@ -171,7 +171,7 @@ void BM_RegionMap64(benchmark::State& state) {
 }
 BENCHMARK(BM_RegionMap64)->Unit(benchmark::kSecond)->Iterations(1);
 
-// The certified map alone (one SDP per κ row, no per-point margins): issue 13's ≤ 1 s.
+// The certified map alone (one SDP per κ row, no per-point margins): target ≤ 1 s.
 void BM_RegionMap64NoMargins(benchmark::State& state) {
   const adrcert::Scenario s = adrcert::DefaultScenario();
   adrcert::RegionOptions o;
