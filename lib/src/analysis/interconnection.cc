@@ -88,14 +88,9 @@ std::optional<EnclosedLaw> EnclosedControlGain(const Plant& plant, const Physica
 // The observer rows of `mid` (FillObserver, exact doubles) plus K in the ẑ2 rows, with the
 // sums' rounding: rows [row, row + 3n), the ẑ columns from z_col.
 void AddLawToObserver(const EnclosedLaw& law, int n, int row, int z_col, EnclosedMatrix& M) {
-  EnclosedMatrix obs{M.mid.block(row + n, z_col, n, 3 * n), M.rad.block(row + n, z_col, n, 3 * n)};
-  const EnclosedMatrix sum = Add(obs, law.K);
-  M.mid.block(row + n, z_col, n, 3 * n) = sum.mid;
-  M.rad.block(row + n, z_col, n, 3 * n) = sum.rad;
-}
-void Put(EnclosedMatrix& M, Eigen::Index r, Eigen::Index c, const EnclosedMatrix& b) {
-  M.mid.block(r, c, b.rows(), b.cols()) = b.mid;
-  M.rad.block(r, c, b.rows(), b.cols()) = b.rad;
+  const EnclosedMatrix obs{M.mid.block(row + n, z_col, n, 3 * n),
+                           M.rad.block(row + n, z_col, n, 3 * n)};
+  SetBlock(M, row + n, z_col, Add(obs, law.K));
 }
 }  // namespace
 
@@ -111,8 +106,8 @@ EnclosedMatrix EnclosedInterconnectionMatrix(const Plant& plant, const PhysicalG
   EnclosedMatrix M = EnclosedMatrix::Exact(MatrixXd::Zero(6 * n, 6 * n));
   M.mid.block(0, n, n, n).setIdentity();
   M.mid.block(n, 2 * n, n, n) = plant.B;
-  Put(M, 2 * n, 2 * n, EnclosedMatrix{-Tinv.mid, Tinv.rad});
-  Put(M, 2 * n, 3 * n, Multiply(Tinv, law->F));
+  SetBlock(M, 2 * n, 2 * n, EnclosedMatrix{-Tinv.mid, Tinv.rad});
+  SetBlock(M, 2 * n, 3 * n, Multiply(Tinv, law->F));
   FillObserver(g, n, 3 * n, 0, 3 * n, M.mid);  // exact: gains and ±1 in distinct places
   AddLawToObserver(*law, n, 3 * n, 3 * n, M);
   return M;
@@ -126,7 +121,7 @@ EnclosedMatrix EnclosedReducedInterconnectionMatrix(const Plant& plant, const Ph
   if (!law) return {};
   EnclosedMatrix M = EnclosedMatrix::Exact(MatrixXd::Zero(5 * n, 5 * n));
   M.mid.block(0, n, n, n).setIdentity();
-  Put(M, n, 2 * n, Multiply(EnclosedMatrix::Exact(plant.B), law->F));
+  SetBlock(M, n, 2 * n, Multiply(EnclosedMatrix::Exact(plant.B), law->F));
   FillObserver(g, n, 2 * n, 0, 2 * n, M.mid);
   AddLawToObserver(*law, n, 2 * n, 2 * n, M);
   return M;

@@ -288,14 +288,13 @@ bool CoveredAt(const RobustBox& box, const PhysicalGains& p, int max_cells) {
 // (RobustBox::nested_in_omega), with the stability of the loop at y with the lag (ω'/y)·T.
 // So the box at y with its lags widened to [(x/y)·T_lo, T_hi] holds every ω' ∈ [x, y], and
 // one covering of it proves the cell.
-bool CellCovered(const RobustBox& box, const ScaledGains& gains, double x, double y,
-                 int max_cells = kSetCoverCells) {
+bool CellCovered(const RobustBox& box, const ScaledGains& gains, double x, double y) {
   RobustBox wide = box;
   wide.T_lo = box.T_lo * (x / y);
   ScaledGains g = gains;
   g.omega = y;
   try {
-    return CoveredAt(wide, ToPhysical(g), max_cells);
+    return CoveredAt(wide, ToPhysical(g), kSetCoverCells);
   } catch (const std::exception&) {  // a covering that cannot be formed proves nothing
     return false;
   }
@@ -334,24 +333,20 @@ void ProveRobustSet(IntervalSet& set, const RobustBox& box, const ScaledGains& g
       !box.compensation_lo.isZero(0.0) || !box.compensation_hi.isZero(0.0))
     return;
   const double tol = scan.relative_tolerance;
-  struct Backoff {
-    double f;
-    int cells;
-  };
-  const Backoff backoff[] = {{1e-3, kSetCoverCells}, {1e-2, kSetCoverCells}, {1e-1, kSetCoverCells}};
+  const double backoff[] = {1e-3, 1e-2, 1e-1};
   constexpr double kEndCell = 0.95;  // the end cells' width ratio
-  for (Interval& iv : set.intervals) {
+  for (Interval& found : set.intervals) {
+    Interval iv = found;  // the proved interval, kept only where the proof completes
     const bool lo_end = !iv.lo_at_range_start && iv.lo > scan.lo;
     const double a0 = std::max(iv.lo, scan.lo), b0 = iv.hi ? *iv.hi : scan.hi;
     double a = a0, b = b0;
-    std::vector<std::pair<double, double>> todo;  // cells left to prove, in log ω
     bool ends = true;
     if (iv.hi) {  // the top end backed off; an open end must hold where it is
       ends = false;
-      for (const Backoff& k : backoff) {
-        const double y = b0 * (1.0 - k.f), x = std::max(a0, kEndCell * y);
+      for (const double f : backoff) {
+        const double y = b0 * (1.0 - f), x = std::max(a0, kEndCell * y);
         if (y <= a0) break;
-        if ((ends = CellCovered(box, gains, x, y, k.cells))) {
+        if ((ends = CellCovered(box, gains, x, y))) {
           b = x;  // proved down to x; the interval's end is y
           iv.hi = y;
           break;
@@ -360,22 +355,19 @@ void ProveRobustSet(IntervalSet& set, const RobustBox& box, const ScaledGains& g
     }
     if (ends && lo_end) {
       ends = false;
-      for (const Backoff& k : backoff) {
-        const double x = a0 * (1.0 + k.f), y = std::min(b, x / kEndCell);
+      for (const double f : backoff) {
+        const double x = a0 * (1.0 + f), y = std::min(b, x / kEndCell);
         if (x >= b) break;
-        if ((ends = CellCovered(box, gains, x, y, k.cells))) {
+        if ((ends = CellCovered(box, gains, x, y))) {
           a = y;
           iv.lo = x;
           break;
         }
       }
     }
-    if (!ends) {
-      if (iv.hi) iv.hi = b0;
-      iv.lo = lo_end ? a0 : iv.lo;
-      continue;
-    }
+    if (!ends) continue;
     // The cells between, from the top: ratios 0.9, 0.8, 0.6, then the rest.
+    std::vector<std::pair<double, double>> todo;  // cells left to prove, in log ω
     for (double r : {0.9, 0.8, 0.6}) {
       if (b <= a) break;
       const double x = std::max(a, r * b);
@@ -397,11 +389,7 @@ void ProveRobustSet(IntervalSet& set, const RobustBox& box, const ScaledGains& g
         todo.push_back({m, y});
       }
     }
-    if (!covered) {
-      if (iv.hi) iv.hi = b0;
-      iv.lo = lo_end ? a0 : iv.lo;
-      continue;
-    }
+    if (!covered) continue;
     iv.interior = kInteriorByCovering;
     iv.interior_from = 0.0;
     // The outside points, proved unstable from the search's ends outward.
@@ -426,6 +414,7 @@ void ProveRobustSet(IntervalSet& set, const RobustBox& box, const ScaledGains& g
     }
     iv.verified = verified;
     iv.bracket = bracket;
+    found = iv;
   }
 }
 

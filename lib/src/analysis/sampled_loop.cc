@@ -79,10 +79,6 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
   };
   const int N = loop.delay ? 7 * n : 6 * n;
   EnclosedMatrix Ad{MatrixXd::Zero(N, N), MatrixXd::Zero(N, N)};
-  const auto put = [&](Eigen::Index r, Eigen::Index c, const EnclosedMatrix& b) {
-    Ad.mid.block(r, c, b.rows(), b.cols()) = b.mid;
-    Ad.rad.block(r, c, b.rows(), b.cols()) = b.rad;
-  };
   // The lag axes: diag(e_rc) of the per-axis maps, then the plant's blocks B·diag(e).
   std::array<std::array<EnclosedMatrix, 4>, 3> e;  // e[r][c]: n×n diagonal, row r, column c
   for (auto& row : e)
@@ -98,13 +94,14 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
   }
   const EnclosedMatrix B = EnclosedMatrix::Exact(plant.B);
   const EnclosedMatrix I = EnclosedMatrix::Exact(MatrixXd::Identity(n, n));
-  put(0, 0, I);
-  put(0, n, EnclosedMatrix{h * MatrixXd::Identity(n, n),  // h·1: exact, but for the range
-                           h_rad * MatrixXd::Identity(n, n)});
-  put(n, n, I);
-  put(0, 2 * n, Multiply(B, e[0][2]));
-  put(n, 2 * n, Multiply(B, e[1][2]));
-  put(2 * n, 2 * n, e[2][2]);
+  SetBlock(Ad, 0, 0, I);
+  // h·1: exact, but for the range of periods.
+  SetBlock(Ad, 0, n,
+           EnclosedMatrix{h * MatrixXd::Identity(n, n), h_rad * MatrixXd::Identity(n, n)});
+  SetBlock(Ad, n, n, I);
+  SetBlock(Ad, 0, 2 * n, Multiply(B, e[0][2]));
+  SetBlock(Ad, n, 2 * n, Multiply(B, e[1][2]));
+  SetBlock(Ad, 2 * n, 2 * n, e[2][2]);
   // Bdp: the held input's column blocks.
   EnclosedMatrix Bdp{MatrixXd::Zero(3 * n, n), MatrixXd::Zero(3 * n, n)};
   {
@@ -157,15 +154,15 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
   if (B0inv.mid.size() == 0)
     throw std::domain_error("the sampled loop: B_model cannot be inverted in double precision");
   const EnclosedMatrix F = Multiply(B0inv, K);
-  put(3 * n, 0, Gy);  // y = x1
+  SetBlock(Ad, 3 * n, 0, Gy);  // y = x1
   if (loop.delay) {   // a = v_prev; v_prev⁺ = F ẑ
-    put(3 * n, 3 * n, Phi);
-    put(0, 6 * n, Bdp);
-    put(3 * n, 6 * n, Multiply(Gw, EnclosedMatrix::Exact(plant.B_model)));
-    put(6 * n, 3 * n, F);
+    SetBlock(Ad, 3 * n, 3 * n, Phi);
+    SetBlock(Ad, 0, 6 * n, Bdp);
+    SetBlock(Ad, 3 * n, 6 * n, Multiply(Gw, EnclosedMatrix::Exact(plant.B_model)));
+    SetBlock(Ad, 6 * n, 3 * n, F);
   } else {  // a = F ẑ: the observer's Γw B0 F = Γw K
-    put(0, 3 * n, Multiply(Bdp, F));
-    put(3 * n, 3 * n, Add(Phi, Multiply(Gw, K)));
+    SetBlock(Ad, 0, 3 * n, Multiply(Bdp, F));
+    SetBlock(Ad, 3 * n, 3 * n, Add(Phi, Multiply(Gw, K)));
   }
   return Ad;
 }

@@ -38,6 +38,11 @@ EnclosedMatrix Multiply(const EnclosedMatrix& a, const EnclosedMatrix& b) {
   return c;
 }
 
+void SetBlock(EnclosedMatrix& M, Eigen::Index r, Eigen::Index c, const EnclosedMatrix& b) {
+  M.mid.block(r, c, b.rows(), b.cols()) = b.mid;
+  M.rad.block(r, c, b.rows(), b.cols()) = b.rad;
+}
+
 EnclosedMatrix Add(const EnclosedMatrix& a, const EnclosedMatrix& b) {
   if (a.rows() != b.rows() || a.cols() != b.cols())
     internal::Fail("EnclosedMatrix", "operands of inconsistent sizes", "equal sizes");

@@ -26,6 +26,9 @@ struct EnclosedMatrix {
   [[nodiscard]] double max_radius() const;
 };
 
+/// Writes the box b into M at row r, column c (midpoint and radius).
+void SetBlock(EnclosedMatrix& M, Eigen::Index r, Eigen::Index c, const EnclosedMatrix& b);
+
 /// A box for the product of any two matrices of the boxes.
 EnclosedMatrix Multiply(const EnclosedMatrix& a, const EnclosedMatrix& b);
 /// A box for a + b.
