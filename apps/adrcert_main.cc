@@ -1,6 +1,7 @@
 // adrcert: command-line front end over the adrcert library (INTERFACES.md "Commands").
 // Exit codes: 0 done; 2 bad input (one line on stderr naming what is wrong).
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -133,7 +134,20 @@ class OutputFile {
     direct_ = special || (fs::exists(path, ec) && !fs::is_regular_file(path, ec));
     if (direct_) {
       tmp_ = path;
+      // A FIFO is opened only when someone reads it (a blocking open would wait forever):
+      // a non-blocking open fails with ENXIO when no reader is there, and once it succeeds
+      // the stream's own open cannot block; the probe closes after it.
+      struct stat st {};
+      int probe = -1;
+      if (stat(path.c_str(), &st) == 0 && S_ISFIFO(st.st_mode)) {
+        probe = open(path.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+        if (probe < 0)
+          throw std::invalid_argument(std::string(flag) + " = " + path +
+                                      ": a FIFO no one reads: expected a file, or a FIFO with "
+                                      "a reader");
+      }
       out_.open(tmp_, std::ios::binary | std::ios::trunc);
+      if (probe >= 0) close(probe);
     } else {
       // A symlink (chain) is followed to its target, which may not exist yet.
       fs::path p = path;

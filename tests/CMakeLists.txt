@@ -87,7 +87,12 @@ set(ADRCERT_SLOW_TESTS
   RobustCertificate.ParameterDependentRowClosesTheLagGap
   RobustExact.EdgesMatchDenseSampling
   RobustCertificate.BarrierAndDsdpAgree
-  RobustCertificate.ContainsTheOptimizedBlockDiagonalSet)
+  RobustCertificate.ContainsTheOptimizedBlockDiagonalSet
+  RobustProof.ProvedOmegaSetsHoldAtFiftyDigits
+  RobustProof.StableBoxesAreStableAtEveryGridPointAtFiftyDigits
+  RobustExactByBisection.EqualsTheScanOnNestedBoxes
+  Cli.CertifyCertifiesWhereTheRobustCertifiedSetSays
+  Cli.BandwidthSaysWhenTheExactEndIsNotLocated)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/slow_labels.cmake
   "set_tests_properties(${ADRCERT_SLOW_TESTS} PROPERTIES LABELS slow)\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES

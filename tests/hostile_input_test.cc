@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <cstring>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -247,13 +248,13 @@ std::vector<Row> Rows() {
        "40x40 matrix: expected at most 32 axes for simulate"},
       {"sampled_5e7", "simulate {file}",
        With(R"("simulation": {"mode": "sampled", "sample_rate": 5e7})"), 2,
-       "expected t_final * sample_rate * substeps <= 200000000 plant steps"},
+       "expected t_final * sample_rate * substeps * axes <= 200000000 plant steps"},
       {"substeps_1e7_samples", "simulate {file}",
        With(R"("simulation": {"mode": "sampled", "sample_rate": 5e5, "substeps": 1000})"), 2,
        "plant steps"},
       {"continuous_fast_reference", "simulate {file}",
        With(R"("trajectory": {"type": "sine", "amplitude": 1, "omega": 1e8})"), 2,
-       "expected t_final * 100000000 1/s"},
+       "(100000000 1/s from the reference frequency"},
       {"fast_reference_budget", "simulate --json --max-seconds 1 {file}",
        With(R"("trajectory": {"type": "sine", "amplitude": 1, "omega": 1e6})"), 0,
        "\"status\": \"time_limit\""},
@@ -263,7 +264,7 @@ std::vector<Row> Rows() {
        0, "\"status\""},
       {"long_sampled_budget", "simulate --max-seconds 1 {file}", With(sim), 0,
        "STOPPED at the time limit"},
-      {"csv_streams", "simulate --max-seconds 2 --output-rate 500000 --csv /dev/null {file}",
+      {"csv_streams", "simulate --max-seconds 2 --output-rate 450000 --csv /dev/null {file}",
        With(R"("simulation": {"t_final": 20})"), 0, "status:"},
       {"crosscheck_budget", "crosscheck --max-seconds 1 {file}", With(sim), 0, "not checked"},
       // A slow loop sampled fast: the sampled bound's l1 sums stop at their work cap.
@@ -271,6 +272,35 @@ std::vector<Row> Rows() {
        R"({"plant": {"B": 1, "T": 0.01}, "gains": {"omega": 1, "kappa": 0.05},
            "simulation": {"t_final": 1, "mode": "sampled", "sample_rate": 1e6}})",
        0, "\"peak_e1\": null"},
+      // Every dimension of the work: stiffness, axes, simulated time, grid, output.
+      {"friction_stiffness_max", "simulate {file}",
+       With(R"("disturbance": {"friction": {"fc": 1e15, "ft": 1e9}})"), 2,
+       "from the friction slope fc*ft"},
+      {"compensation_stiffness", "simulate {file}",
+       With(R"("compensation": {"h_u": "estimate", "fc": 1e3, "ft": 1e9})"), 2,
+       "from the compensation's slope fc*ft"},
+      {"axes_32_sampled_step_cap", "simulate {file}",
+       [] {
+         std::string s = Axes(32);
+         s.pop_back();
+         return s.append(R"(, "simulation": {"mode": "sampled", "sample_rate": 1e7}})");
+       }(),
+       2, "on 32 axes: expected t_final * sample_rate * substeps * axes <= 200000000"},
+      {"t_final_1e6", "simulate {file}", With(R"("simulation": {"t_final": 1e6})"), 2,
+       "simulation.t_final = 1000000: the continuous run needs about"},
+      {"t_final_1e6_budget", "simulate --max-seconds 2 {file}",
+       With(R"("simulation": {"t_final": 1e6})"), 0, "STOPPED at the time limit"},
+      {"output_rate_1e7_without_csv", "simulate --output-rate 1e7 {file}",
+       With(R"("simulation": {"t_final": 5})"), 0, "status: ok"},
+      {"output_rate_1e7_csv", "simulate --output-rate 1e7 --csv /dev/null {file}",
+       With(R"("description": "x")"), 2, "output values"},
+      {"region_grid_max", "region --json --max-seconds 1 --omega 0.01:1000:4096 --kappa 0.001:10:4096",
+       "", 2, "expected omega.count * kappa.count <= 1048576 grid points"},
+      {"region_half_million_budget",
+       "region --json --max-seconds 1 --omega 0.01:1000:1024 --kappa 0.001:10:512", "", 0,
+       "\"status\": \"time_limit\""},
+      {"fifo_no_writer", "certify {fifo}", "", 2, "no data for 10 s"},
+      {"csv_fifo_no_reader", "simulate --csv {fifo}", "", 2, "a FIFO no one reads"},
       {"region_budget", "region --json --max-seconds 1 --omega 0.01:1000:256 --kappa 0.001:10:256",
        "", 0, "\"status\": \"time_limit\""},
       {"tune_budget", "tune --json --max-seconds 0.5", "", 0, "\"status\""},
@@ -393,11 +423,17 @@ TEST_P(HostileInput, HandledWithinCaps) {
   for (std::string a : Split(row.args)) {
     if (a == "{file}") a = file;
     if (a == "{empty}") a.clear();  // an empty argument ("--kappa ''")
+    if (a == "{fifo}") {  // a FIFO no one writes or reads
+      a = stem + ".fifo";
+      std::filesystem::remove(a);
+      EXPECT_EQ(mkfifo(a.c_str(), 0600), 0) << std::strerror(errno);
+    }
     args.push_back(a);
   }
   if (!row.file.empty()) std::ofstream(file, std::ios::binary) << row.file;
   const Outcome r = RunCli(args, stem);
   std::filesystem::remove(file);
+  std::filesystem::remove(stem + ".fifo");
   // ADRCERT_HOSTILE_REPORT=<file>: one line per row (name, seconds, peak RSS in KiB), for
   // the figures quoted in the closing note; the test itself prints nothing.
   if (const char* report = std::getenv("ADRCERT_HOSTILE_REPORT"))

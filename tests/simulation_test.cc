@@ -13,6 +13,7 @@
 #include "adrcert/model/scaling.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/workflows/scenario_models.h"
+#include "simulation/loop.h"
 #include "test_util.h"
 
 namespace adrcert {
@@ -403,38 +404,101 @@ TEST(Simulation, SettingsValidation) {
 }
 
 TEST(Simulation, WorkLimits) {
-  // The work of one run is bounded (model/valid_ranges.h), with the fields named.
+  // The work of one run is bounded (model/valid_ranges.h), with the fields named: every
+  // dimension counts — samples, substeps and axes; the stiffest rate, the tolerance and
+  // the evaluation grid; the output's values per row.
   SimulationRequest r = MakeSimulationRequest(Nonlinear());
   EXPECT_EQ(SimulationWorkError(r), "");
   r.settings.mode = SimulationSettings::Mode::kSampled;
   r.settings.sample_rate = 5e7;
   EXPECT_EQ(SimulationWorkError(r).rfind("simulation.t_final, sample_rate, substeps = (8 s, "
-                                         "50000000 Hz, 1): expected t_final * sample_rate * "
-                                         "substeps <= 200000000 plant steps",
+                                         "50000000 Hz, 1) on 2 axes: expected t_final * "
+                                         "sample_rate * substeps * axes <= 200000000 plant steps",
                                          0),
             0u)
       << SimulationWorkError(r);
   EXPECT_THROW(Simulate(r), std::invalid_argument);
+  // A wall-clock budget bounds the time instead.
+  r.control.max_seconds = 1.0;
+  EXPECT_EQ(SimulationWorkError(r), "");
+  r.control.max_seconds = std::numeric_limits<double>::infinity();
   r.settings.sample_rate = 1e4;
   r.settings.substeps = 1000;
   r.settings.t_final = 1000;
   EXPECT_NE(SimulationWorkError(r).find("plant steps"), std::string::npos);
-  r = MakeSimulationRequest(Nonlinear());
-  r.settings.t_final = 1e6;  // × 500 1/s (1/T) = 5e8 > 1e8
-  EXPECT_EQ(
-      SimulationWorkError(r).rfind("simulation.t_final = 1000000: expected t_final * 500 1/s", 0),
-      0u)
-      << SimulationWorkError(r);
-  // Rows matter only when they are kept or streamed.
-  r = MakeSimulationRequest(Nonlinear());
-  r.settings.output_rate = 1e7;
+  // The axes multiply the work: 1e6 samples at 100 substeps are fine on 2 axes, not on 32.
+  r.settings.t_final = 100;
+  r.settings.substeps = 100;
   EXPECT_EQ(SimulationWorkError(r), "");
-  r.record = true;
-  EXPECT_EQ(SimulationWorkError(r).rfind("simulation.t_final, output_rate = (8 s, 10000000 Hz): "
-                                         "expected t_final * output_rate <= 10000000 output rows",
+  SimulationRequest wide = r;
+  wide.plant.B = Eigen::MatrixXd::Identity(32, 32);
+  wide.plant.T = Eigen::VectorXd::Constant(32, 0.002);
+  EXPECT_NE(SimulationWorkError(wide).find("on 32 axes: expected"), std::string::npos)
+      << SimulationWorkError(wide);
+  // Continuous: 10 steps per stiffest time scale (1/T = 500 1/s here) × t_final.
+  r = MakeSimulationRequest(Nonlinear());
+  r.settings.t_final = 1e5;  // ≈ 10 × 1e5 × 500 × 2 axes = 1e9 > 1e8
+  EXPECT_EQ(SimulationWorkError(r).rfind("simulation.t_final = 100000: the continuous run needs "
+                                         "about 1e+09 integrator steps (500 1/s from the lag",
                                          0),
             0u)
       << SimulationWorkError(r);
+  r.settings.t_final = 8e3;  // 8e7 steps
+  EXPECT_EQ(SimulationWorkError(r), "");
+  r.settings.rtol = 1e-12;  // 6.3× the steps
+  EXPECT_NE(SimulationWorkError(r).find("rtol 1e-12"), std::string::npos) << SimulationWorkError(r);
+  // A steep friction model is stiffness the integrator must follow (slope fc·ft).
+  r = MakeSimulationRequest(Nonlinear());
+  r.model.h = FrictionFunction(Eigen::VectorXd::Constant(1, 1e6), 1e6);
+  EXPECT_NE(SimulationWorkError(r).find("1e+12 1/s from the friction slope fc*ft"),
+            std::string::npos)
+      << SimulationWorkError(r);
+  // Rows kept in memory and streamed rows are bounded by their values; the output rate
+  // alone counts only through the evaluation grid (2e7 points at 1e7 Hz over 2 s).
+  r = MakeSimulationRequest(Nonlinear());
+  r.settings.t_final = 2;
+  r.settings.output_rate = 1e7;
+  EXPECT_EQ(SimulationWorkError(r), "");
+  r.record = true;
+  EXPECT_EQ(SimulationWorkError(r).rfind(
+                "simulation.t_final, output_rate = (2 s, 10000000 Hz) on 2 axes: expected "
+                "t_final * output_rate * (1 + 10 axes) <= 20000000 output values kept in memory",
+                0),
+            0u)
+      << SimulationWorkError(r);
+  r.record = false;
+  r.row_sink = [](double, const std::vector<double>&) {};
+  EXPECT_EQ(SimulationWorkError(r).rfind("simulation.t_final, output_rate = (2 s, 10000000 Hz) "
+                                         "on 2 axes: expected t_final * output_rate * (1 + 10 "
+                                         "axes) <= 100000000 output values",
+                                         0),
+            0u)
+      << SimulationWorkError(r);
+}
+
+// A long run's memory does not grow with simulated time when no rows are kept: the
+// integrals accumulate point by point. The streamed Simpson sum equals the rule on the
+// stored samples (a cubic is integrated exactly, on odd and even point counts).
+TEST(Simulation, IntegralsNeedNoMemoryOfTheRun) {
+  for (const int points : {2, 3, 4, 5, 10, 11}) {
+    const double dt = 1.0 / (points - 1);
+    double streamed = 0.0;
+    {
+      adrcert::internal::SimpsonSum sum;
+      for (int k = 0; k < points; ++k) {
+        const double t = k * dt;
+        sum.Add(t * t * t);
+      }
+      streamed = sum.Value(dt);
+    }
+    // ∫₀¹ t³ dt = 1/4: exact for Simpson on an odd point count; the end correction is exact
+    // on quadratics only (an even count: off by dt⁴/4 for t³, as the correction's error
+    // term −dt⁴ f⁽³⁾/24 says); 2 points are the trapezoid, (0 + 1)/2.
+    if (points == 2)
+      EXPECT_DOUBLE_EQ(streamed, 0.5);
+    else
+      EXPECT_NEAR(streamed, 0.25, points % 2 == 1 ? 1e-15 : 1.000001 * std::pow(dt, 4) / 4) << points;
+  }
 }
 
 // The output rate never changes the metrics: an output interval far beyond the run (it

@@ -91,9 +91,19 @@ py::array_t<double, py::array::c_style | py::array::forcecast> FloatArray(py::ha
 }
 
 // A float64 matrix with finite entries.
+// The building blocks take matrices up to the loop matrix of kMaxAxesSimulation axes
+// (6·32 = 192 rows): the dense O(m³) solvers then finish within about a second.
+constexpr py::ssize_t kMaxBlockSize = 6 * adrcert::kMaxAxesSimulation;
+
 MatrixXd ToMatrix(py::handle value, const char* name) {
   const auto a = FloatArray(value, name, 2);
   const auto rows = a.shape(0), cols = a.shape(1);
+  if (rows > kMaxBlockSize || cols > kMaxBlockSize)
+    throw std::invalid_argument(std::string(name) + ": a " + std::to_string(rows) + "x" +
+                                std::to_string(cols) + " matrix: expected at most " +
+                                std::to_string(kMaxBlockSize) +
+                                " rows and columns (the loop matrix of " +
+                                std::to_string(adrcert::kMaxAxesSimulation) + " axes)");
   MatrixXd M(rows, cols);
   const auto v = a.unchecked<2>();
   for (py::ssize_t r = 0; r < rows; ++r)
@@ -117,6 +127,9 @@ MatrixXd ToSquare(py::handle value, const char* name) {
 
 VectorXd ToVector(py::handle value, const char* name) {
   const auto a = FloatArray(value, name, 1);
+  if (a.shape(0) > kMaxBlockSize)
+    throw std::invalid_argument(std::string(name) + ": " + std::to_string(a.shape(0)) +
+                                " entries: expected at most " + std::to_string(kMaxBlockSize));
   VectorXd x(a.shape(0));
   for (py::ssize_t i = 0; i < a.shape(0); ++i) {
     if (!std::isfinite(a.at(i)))

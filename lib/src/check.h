@@ -18,6 +18,13 @@ inline std::string Num(double x) {
   return buf;
 }
 
+/// An estimate as printed in messages: two significant digits ("1.6e+08", "20").
+inline std::string Approx(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2g", x);
+  return buf;
+}
+
 /// "[lo, hi]" as printed in messages.
 inline std::string PairText(double lo, double hi) {
   std::string s = "[";

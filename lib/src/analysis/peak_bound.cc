@@ -36,8 +36,15 @@ namespace {
 // The integration of X' = AX, s' = |X| of ComputeImpulseL1 with any Odeint dense-output
 // stepper (explicit Dormand–Prince, or Rosenbrock for stiff loops): records the e1 sign
 // changes and stops once ‖X‖ has decayed below 1e-12 of its peak, at 200/|α|, or after
-// kMaxSteps steps (then `converged` is false).
-constexpr int kMaxL1Steps = 4000000;
+// MaxL1Steps steps (then `converged` is false).
+//
+// The step cap: 4e6 steps for the error dynamics of up to 4 axes (A 24×24, G 24×8), and
+// beyond that a cap on the work, steps × rows(A)² × cols(G) ≤ 4e6 · 24² · 8 (each step
+// multiplies X, rows(A) × cols(G), by a rows(A)² matrix a few times): about 10 s here.
+int MaxL1Steps(int rows, int cols) {
+  const double per_step = double(rows) * double(rows) * double(std::max(cols, 1));
+  return static_cast<int>(std::min(4e6, 4e6 * 24.0 * 24.0 * 8.0 / per_step));
+}
 
 template <class Stepper, class System, class StateT>
 void IntegrateL1(Stepper& stepper, const System& sys, StateT x, int n, int N, int m, double alpha,
@@ -49,8 +56,9 @@ void IntegrateL1(Stepper& stepper, const System& sys, StateT x, int n, int N, in
     for (int j = 0; j < m; ++j) prev[i * m + j] = out.initial_sign[i][j];
   StateT tmp = x;
   out.converged = false;
+  const int max_steps = MaxL1Steps(N, m);
   while (stepper.current_time() < t_max) {
-    if (out.steps >= kMaxL1Steps) return;
+    if (out.steps >= max_steps) return;
     const auto [t0, t1] = stepper.do_step(sys);
     ++out.steps;
     const StateT& cur = stepper.current_state();
@@ -114,8 +122,9 @@ void ExponentialL1(const MatrixXd& A, const MatrixXd& G, int n, double alpha, do
   const double t_max = 200.0 / std::abs(alpha);
   double t = 0.0;
   out.converged = false;
+  const int max_steps = MaxL1Steps(N, m);
   for (int level_steps = 0; t < t_max; ++level_steps) {
-    if (out.steps >= kMaxL1Steps) return;
+    if (out.steps >= max_steps) return;
     const MatrixXd Xm = E_half * X, X1 = E * X;
     S += (h / 6.0) * (X.cwiseAbs() + 4.0 * Xm.cwiseAbs() + X1.cwiseAbs());
     for (int i = 0; i < n; ++i)

@@ -1,6 +1,12 @@
 #include "adrcert/io/scenario_json.h"
 
-#include <fstream>
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -494,13 +500,58 @@ Scenario ParseScenario(const std::string& text, const std::string& source) {
   }
 }
 
+namespace {
+
+// Closes a POSIX file descriptor on scope exit.
+struct Fd {
+  int fd;
+  ~Fd() {
+    if (fd >= 0) close(fd);
+  }
+};
+
+// At most `limit` + 1 bytes of the file at `path`. A regular file is read to its end; a
+// FIFO, pipe, socket or device is opened without blocking and read as data arrives, and a
+// wait of kScenarioIdleSeconds with no data (a FIFO no one writes, a terminal) is an error,
+// as is a device that never ends (it hits the size limit).
+std::string ReadBounded(const std::string& path, std::size_t limit) {
+  const Fd f{open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
+  if (f.fd < 0)
+    throw std::invalid_argument(path + ": cannot open scenario file for reading (" +
+                                std::strerror(errno) + ")");
+  struct stat st {};
+  if (fstat(f.fd, &st) != 0 || S_ISDIR(st.st_mode))
+    throw std::invalid_argument(path + ": a directory: expected a scenario file");
+  const bool stream = !S_ISREG(st.st_mode);
+  std::string text;
+  char buf[1 << 16];
+  while (text.size() <= limit) {
+    if (stream) {
+      pollfd p{f.fd, POLLIN, 0};
+      const int ready = poll(&p, 1, static_cast<int>(kScenarioIdleSeconds * 1000));
+      if (ready < 0 && errno == EINTR) continue;
+      if (ready == 0)
+        throw std::invalid_argument(
+            path + ": no data for " + std::to_string(static_cast<int>(kScenarioIdleSeconds)) +
+            " s (a FIFO or device no one writes): expected a scenario file or a stream that "
+            "delivers one");
+    }
+    const ssize_t got = read(f.fd, buf, sizeof buf);
+    if (got < 0 && (errno == EINTR || errno == EAGAIN)) continue;
+    if (got < 0)
+      throw std::invalid_argument(path + ": cannot read scenario file (" + std::strerror(errno) +
+                                  ")");
+    if (got == 0) break;  // end of file, or the last writer closed
+    text.append(buf, static_cast<std::size_t>(got));
+  }
+  return text;
+}
+
+}  // namespace
+
 Scenario LoadScenarioFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open scenario file for reading");
   // Read at most one byte more than the limit (a device like /dev/zero never ends).
-  std::string text(kMaxScenarioBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(in.gcount()));
+  const std::string text = ReadBounded(path, kMaxScenarioBytes);
   if (text.size() > kMaxScenarioBytes)
     throw std::invalid_argument(path + ": larger than " + std::to_string(kMaxScenarioBytes) +
                                 " bytes: expected a scenario file of at most that size");

@@ -1,5 +1,6 @@
 #include "adrcert/model/loop_model.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace adrcert {
@@ -22,6 +23,7 @@ StateFunction FrictionFunction(const Eigen::VectorXd& fc_level, double ft, Frict
       db(i, i) = fc[i] * ft * (1.0 - th * th);
     }
   };
+  f.max_slope = n > 0 ? fc.cwiseAbs().maxCoeff() * ft : 0.0;  // tanh is steepest at 0
   return f;
 }
 
@@ -43,6 +45,8 @@ DisturbanceFunction SumOfSines(std::vector<SineComponent> comps) {
       for (int i = 0; i < n; ++i)
         dt[i] += c.amplitude[i] * c.omega[i] * std::cos(c.omega[i] * t + c.phase[i]);
   };
+  for (const SineComponent& c : comps)
+    if (c.omega.size() > 0) q.max_frequency = std::max(q.max_frequency, c.omega.cwiseAbs().maxCoeff());
   return q;
 }
 

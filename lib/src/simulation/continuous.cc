@@ -47,26 +47,15 @@ void RunContinuous(const RunContext& c, SimulationResult& res) {
   const auto& [req, L, m, rec, block_scale, dt_out, deadline] = c;
   const SimulationSettings& set = req.settings;
   const int n = L.n;
-  // Evaluation grid: ≥ 2e4 points, and 20 per fastest time scale (observer 1/(3ω), lag T,
-  // reference frequency), with the output times on it.
-  const double fastest = FastestRate(req);
-  double dt = std::min(set.t_final / 2e4, 0.05 / fastest);
-  dt = std::max(dt, set.t_final / 2e6);
-  // Output times on the grid: dt is shortened to dt_out/k. An output interval beyond 2e6
-  // grid steps (longer than the run) leaves the grid alone and records t = 0 only, so the
-  // output rate never changes the metrics (and never overflows the step count).
-  const double ratio = std::ceil(dt_out / dt);
-  long long per_out = std::numeric_limits<long long>::max();
-  if (ratio <= 2e6) {
-    per_out = std::max(1LL, static_cast<long long>(ratio));
-    dt = dt_out / static_cast<double>(per_out);
-  }
+  const ContinuousGrid grid = MakeContinuousGrid(req);
+  const double dt = grid.dt;
+  const long long per_out = grid.per_out;
   State x = InitialState(req, 6);
   long long k = 0, evaluations = 1;
   ContinuousSystem sys{&L, &c, &evaluations};
   // ISE and ISC by Simpson's rule on the evaluation grid (not as ODE states, whose
   // absolute tolerance would swamp integrals of small errors).
-  std::vector<std::vector<double>> e1sq(n), vsq(n);
+  std::vector<SimpsonSum> ise(n), isc(n);
   auto observe = [&](const State& s, double t) {
     CheckFinite(s.data(), s.size(), n, block_scale, m.threshold, t);
     const double *x1 = &s[0], *x2 = &s[n], *u = &s[2 * n], *z1 = &s[3 * n], *z2 = &s[4 * n],
@@ -78,8 +67,8 @@ void RunContinuous(const RunContext& c, SimulationResult& res) {
     Evaluate(L, x1, x2, u, z1, z2, z3, L.v.data(), t, m, rec && k % per_out == 0 ? rec : nullptr);
     for (int i = 0; i < n; ++i) {
       const double e1 = L.d0[i] - x1[i];
-      e1sq[i].push_back(e1 * e1);
-      vsq[i].push_back(L.v[i] * L.v[i]);
+      ise[i].Add(e1 * e1);
+      isc[i].Add(L.v[i] * L.v[i]);
     }
     res.t_end = t;
     if (DeadlinePassed(c, k++, t)) throw TimeLimitReached{t};
@@ -103,8 +92,8 @@ void RunContinuous(const RunContext& c, SimulationResult& res) {
   res.ISE.resize(n);
   res.ISC.resize(n);
   for (int i = 0; i < n; ++i) {
-    res.ISE[i] = Simpson(e1sq[i], dt);
-    res.ISC[i] = Simpson(vsq[i], dt);
+    res.ISE[i] = ise[i].Value(dt);
+    res.ISC[i] = isc[i].Value(dt);
   }
 }
 

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -190,28 +191,83 @@ inline void Evaluate(const Loop& L, const double* x1, const double* x2, const do
   }
 }
 
-// ∫ f over a uniform grid with spacing dt: composite Simpson on an even number of
-// intervals, the last interval by the 3-point end correction when the count is odd.
-inline double Simpson(const std::vector<double>& f, double dt) {
-  const std::size_t m = f.size();
-  if (m < 2) return 0.0;
-  if (m == 2) return 0.5 * dt * (f[0] + f[1]);
-  const std::size_t intervals = m - 1;
-  const std::size_t even = intervals % 2 == 0 ? intervals : intervals - 1;
-  double sum = 0.0;
-  for (std::size_t k = 0; k + 2 <= even; k += 2) sum += f[k] + 4.0 * f[k + 1] + f[k + 2];
-  sum *= dt / 3.0;
-  if (even != intervals)  // last interval: ∫ over [m−2, m−1] of the parabola through the last 3
-    sum += dt * (-f[m - 3] + 8.0 * f[m - 2] + 5.0 * f[m - 1]) / 12.0;
-  return sum;
-}
+// ∫ f over a uniform grid with spacing dt, accumulated point by point (no memory that grows
+// with the run): composite Simpson on an even number of intervals, the last interval by the
+// 3-point end correction when the count is odd.
+class SimpsonSum {
+ public:
+  void Add(double f) {
+    f_[0] = f_[1];
+    f_[1] = f_[2];
+    f_[2] = f;
+    if (++m_ >= 3 && m_ % 2 == 1) pairs_ += f_[0] + 4.0 * f_[1] + f_[2];
+  }
+  [[nodiscard]] double Value(double dt) const {
+    if (m_ < 2) return 0.0;
+    if (m_ == 2) return 0.5 * dt * (f_[1] + f_[2]);
+    double sum = pairs_ * dt / 3.0;
+    if (m_ % 2 == 0)  // odd interval count: ∫ over the last interval of the parabola
+      sum += dt * (-f_[0] + 8.0 * f_[1] + 5.0 * f_[2]) / 12.0;  // through the last 3 points
+    return sum;
+  }
+
+ private:
+  long long m_ = 0;           // points added
+  double f_[3] = {0, 0, 0};   // the last three, newest last
+  double pairs_ = 0.0;        // Σ f[k] + 4 f[k+1] + f[k+2] over the completed pairs
+};
 
 // The loop's fastest rate [1/s]: the observer (3ω), the lag (1/T), the reference frequency.
-// It sets the continuous mode's evaluation grid and bounds its work.
+// It sets the continuous mode's evaluation grid.
 inline double FastestRate(const SimulationRequest& req) {
   double fastest = std::max(3.0 * req.gains.omega, req.plant.T.cwiseInverse().maxCoeff());
   for (const AxisTrajectory& a : req.trajectory.axes()) fastest = std::max(fastest, a.omega);
   return fastest;
+}
+
+// The rate that bounds the adaptive integrator's step [1/s], and what it is: the fastest
+// rate above, the disturbance's frequency, or the stiffness a steep friction model adds
+// (its slope fc·ft, in the plant or in the compensation). It sets the work estimate.
+struct StiffestRate {
+  double rate = 0.0;
+  const char* what = "";
+};
+inline StiffestRate Stiffest(const SimulationRequest& req) {
+  StiffestRate s{3.0 * req.gains.omega, "the observer, 3 omega"};
+  auto take = [&s](double rate, const char* what) {
+    if (rate > s.rate) s = {rate, what};
+  };
+  take(req.plant.T.cwiseInverse().maxCoeff(), "the lag, 1/T");
+  for (const AxisTrajectory& a : req.trajectory.axes()) take(a.omega, "the reference frequency");
+  take(req.model.q.max_frequency, "the disturbance q's frequency");
+  take(req.model.h.max_slope, "the friction slope fc*ft");
+  take(req.model.h1.max_slope, "the compensation's slope fc*ft");
+  return s;
+}
+
+// The continuous mode's evaluation grid: ≥ 2e4 points, and 20 per fastest time scale
+// (observer 1/(3ω), lag T, reference frequency), with the output times on it — dt is then
+// shortened to dt_out/k, and every per_out-th point is an output row. An output interval
+// beyond 2e6 grid steps (longer than the run) leaves the grid alone and records t = 0 only
+// (and never overflows the step count). The grid is the same whether rows are kept or not,
+// so keeping rows never changes the metrics.
+struct ContinuousGrid {
+  double dt = 0.0;
+  long long per_out = 0;
+  [[nodiscard]] double points(double t_final) const { return t_final / dt + 1.0; }
+};
+inline ContinuousGrid MakeContinuousGrid(const SimulationRequest& req) {
+  const SimulationSettings& set = req.settings;
+  const double fastest = FastestRate(req);
+  ContinuousGrid g;
+  g.dt = std::max(std::min(set.t_final / 2e4, 0.05 / fastest), set.t_final / 2e6);
+  g.per_out = std::numeric_limits<long long>::max();
+  const double dt_out = 1.0 / set.output_rate;
+  if (const double ratio = std::ceil(dt_out / g.dt); ratio <= 2e6) {
+    g.per_out = std::max(1LL, static_cast<long long>(ratio));
+    g.dt = dt_out / static_cast<double>(g.per_out);
+  }
+  return g;
 }
 
 inline State InitialState(const SimulationRequest& req, int blocks) {

@@ -42,25 +42,42 @@ std::string ValidateSimulationSettings(const SimulationSettings& s, int n) {
 std::string SimulationWorkError(const SimulationRequest& req) {
   using internal::Num;
   const SimulationSettings& s = req.settings;
-  if (s.mode == SimulationSettings::Mode::kSampled) {
-    if (const double steps = s.t_final * s.sample_rate * s.substeps;
+  const double axes = req.plant.n();
+  const std::string on_axes = " on " + Num(axes) + (axes == 1 ? " axis" : " axes");
+  // A wall-clock budget bounds the time itself: then only the output's size is limited.
+  const bool budgeted = std::isfinite(req.control.max_seconds);
+  if (!budgeted && s.mode == SimulationSettings::Mode::kSampled) {
+    if (const double steps = s.t_final * s.sample_rate * s.substeps * axes;
         steps > ranges::kMaxSampledSteps)
       return "simulation.t_final, sample_rate, substeps = (" + Num(s.t_final) + " s, " +
-             Num(s.sample_rate) + " Hz, " + std::to_string(s.substeps) +
-             "): expected t_final * sample_rate * substeps <= " + Num(ranges::kMaxSampledSteps) +
-             " plant steps (got " + Num(steps) + ")";
-  } else {
-    const double fastest = internal::FastestRate(req);
-    if (s.t_final * fastest > ranges::kMaxContinuousTimeScales)
-      return "simulation.t_final = " + Num(s.t_final) + ": expected t_final * " + Num(fastest) +
-             " 1/s (the loop's fastest rate: 3 omega, 1/T, the reference frequency) <= " +
-             Num(ranges::kMaxContinuousTimeScales) +
-             " in continuous mode (the integrator's work); shorten t_final or use mode sampled";
+             Num(s.sample_rate) + " Hz, " + std::to_string(s.substeps) + ")" + on_axes +
+             ": expected t_final * sample_rate * substeps * axes <= " +
+             Num(ranges::kMaxSampledSteps) + " plant steps (got " + Num(steps) + ")";
+  } else if (!budgeted) {
+    // ~10 adaptive steps per stiffest time scale at rtol 1e-8 (a 5th-order pair: steps grow
+    // like rtol^(-1/5)), and the evaluation grid at ~1/8 of a step a point.
+    const internal::StiffestRate stiff = internal::Stiffest(req);
+    const double tolerance = std::max(1.0, std::pow(1e-8 / s.rtol, 0.2));
+    const double grid = internal::MakeContinuousGrid(req).points(s.t_final);
+    const double steps = (10.0 * s.t_final * stiff.rate * tolerance + grid / 8.0) * axes;
+    if (!(steps <= ranges::kMaxContinuousSteps))
+      return "simulation.t_final = " + Num(s.t_final) + ": the continuous run needs about " +
+             internal::Approx(steps) + " integrator steps (" + Num(stiff.rate) + " 1/s from " +
+             stiff.what + ", rtol " + Num(s.rtol) + ", " + internal::Approx(grid) +
+             " evaluation points" + on_axes +
+             "); expected at most " + Num(ranges::kMaxContinuousSteps) +
+             ": shorten t_final, raise rtol, or use mode sampled";
   }
-  if ((req.record || req.row_sink) && s.t_final * s.output_rate > ranges::kMaxOutputRows)
+  const double per_row = 1.0 + 10.0 * axes;
+  if (req.row_sink && s.t_final * s.output_rate * per_row > ranges::kMaxOutputValues)
     return "simulation.t_final, output_rate = (" + Num(s.t_final) + " s, " + Num(s.output_rate) +
-           " Hz): expected t_final * output_rate <= " + Num(ranges::kMaxOutputRows) +
-           " output rows";
+           " Hz)" + on_axes + ": expected t_final * output_rate * (1 + 10 axes) <= " +
+           Num(ranges::kMaxOutputValues) + " output values";
+  if (req.record && !req.row_sink &&
+      s.t_final * s.output_rate * per_row > ranges::kMaxRecordedValues)
+    return "simulation.t_final, output_rate = (" + Num(s.t_final) + " s, " + Num(s.output_rate) +
+           " Hz)" + on_axes + ": expected t_final * output_rate * (1 + 10 axes) <= " +
+           Num(ranges::kMaxRecordedValues) + " output values kept in memory";
   return {};
 }
 

@@ -45,6 +45,12 @@ std::string RegionOptions::Validate() const {
   using internal::Num;
   if (std::string e = omega.Validate("omega"); !e.empty()) return e;
   if (std::string e = kappa.Validate("kappa"); !e.empty()) return e;
+  // The map's output counts in its budget: its points are held and printed whole.
+  if (const double points = double(omega.count) * kappa.count; points > kMaxRegionPoints)
+    return "kappa.count = " + std::to_string(kappa.count) + ": expected omega.count * " +
+           "kappa.count <= " + Num(kMaxRegionPoints) + " grid points (got " +
+           std::to_string(omega.count) + " * " + std::to_string(kappa.count) + " = " +
+           Num(points) + "; each point is ~60 bytes of JSON and ~300 bytes of memory)";
   // Grids within the valid ω and κ ranges (model/valid_ranges.h).
   const std::tuple<const char*, double, NumberRule> ends[] = {
       {"omega.lo", omega.lo, ranges::kOmega},

@@ -24,7 +24,9 @@ namespace adrcert {
 /// integrals, the tail beyond the horizon below 1e-10 of the total.
 struct ImpulseL1 {
   bool stable = false;  ///< A proved Hurwitz (VerifyHurwitz; else the norms are not computed).
-  /// The integration reached its horizon (false after 4e6 steps: norms not set).
+  /// The integration reached its horizon (false after its step cap — 4e6 steps up to a
+  /// 24×24 A with 8 inputs, fewer beyond, steps × rows(A)² × cols(G) ≤ 4e6·24²·8 —:
+  /// norms not set).
   bool converged = false;
   /// "dopri5", or "exponential" (exact e^{Ah} steps on a doubling grid, Simpson on |X|)
   /// for stiff A (fastest decay rate > 1e4·|α|) or when Dormand–Prince needs over 4e6 steps.

@@ -19,6 +19,9 @@ struct StateFunction {
   std::function<void(const double* a, const double* b, double* out)> value;
   std::function<void(const double* a, const double* b, Eigen::MatrixXd& da, Eigen::MatrixXd& db)>
       jacobian;
+  /// A bound on |∂f/∂a| + |∂f/∂b| over every argument [1/s when f is a rate]: the
+  /// stiffness it adds to the loop, for the simulator's work estimate (0: not stiff).
+  double max_slope = 0.0;
   [[nodiscard]] explicit operator bool() const { return static_cast<bool>(value); }
 };
 
@@ -30,6 +33,8 @@ struct DisturbanceFunction {
                      Eigen::MatrixXd& dx1, Eigen::MatrixXd& dx2, Eigen::MatrixXd& du,
                      Eigen::VectorXd& dt)>
       jacobian;
+  /// Its highest angular frequency [rad/s], for the simulator's work estimate (0: none).
+  double max_frequency = 0.0;
   [[nodiscard]] explicit operator bool() const { return static_cast<bool>(value); }
 };
 

@@ -73,7 +73,7 @@ inline constexpr NumberRule kRelativeTolerance = NumberRule::Closed(1e-13, 0.1);
 inline constexpr NumberRule kAbsoluteTolerance = NumberRule::Closed(1e-20, 1e20);
 
 /// Sample rate [Hz] 1e-3 … 1e8 and output rate [Hz] 1e-6 … 1e7. Their products with t_final
-/// are bounded too (kMaxSimulationWork, kMaxOutputRows).
+/// are bounded too (kMaxSampledSteps, kMaxOutputValues).
 inline constexpr NumberRule kSampleRate = NumberRule::Closed(1e-3, 1e8, "[Hz]");
 inline constexpr NumberRule kOutputRate = NumberRule::Closed(1e-6, 1e7, "[Hz]");
 
@@ -84,12 +84,19 @@ inline constexpr NumberRule kDivergenceThreshold = NumberRule::Closed(1.0, 1e100
 inline constexpr NumberRule kWeightEntry = NumberRule::Magnitude(1e12);
 inline constexpr double kMaxWeightCondition = 1e12;
 
-/// The sampled simulation's work: samples × substeps ≤ 2e8 plant steps (about a minute
-/// per axis here); the output rows t_final × output_rate ≤ 1e7.
+/// The simulator's work (simulation.h, SimulationWorkError), each limit a run of about
+/// 20–45 s of one core here at its bound:
+/// - sampled mode: samples × substeps × axes ≤ 2e8 plant steps (~20 s);
+/// - continuous mode: an upper estimate of the adaptive steps, 10 per stiffest time scale,
+///   t_final × (stiffest rate: 3ω, 1/T, the reference and disturbance frequencies, a
+///   friction slope fc·ft) × (1e-8/rtol)^(1/5) × 10, plus one step per 8 evaluation-grid
+///   points, times the axes, ≤ 1e8 integrator steps (~45 s where a loop kept excited
+///   attains the estimate; a loop whose fast modes have decayed takes fewer steps);
+/// - output: streamed rows × values per row (1 + 10 per axis) ≤ 1e8 (~20 s, 1.4 GB of CSV);
+///   rows kept in memory (the library's `record`, Python's rows) ≤ 2e7 values (~200 MB).
 inline constexpr double kMaxSampledSteps = 2e8;
-/// The continuous mode's work: t_final times the fastest rate of the loop (3ω, 1/T, the
-/// reference frequency) ≤ 1e8, i.e. at most about 1e9 adaptive steps (tens of minutes).
-inline constexpr double kMaxContinuousTimeScales = 1e8;
-inline constexpr double kMaxOutputRows = 1e7;
+inline constexpr double kMaxContinuousSteps = 1e8;
+inline constexpr double kMaxOutputValues = 1e8;
+inline constexpr double kMaxRecordedValues = 2e7;
 
 }  // namespace adrcert::ranges

@@ -93,10 +93,14 @@ SimulationResult Simulate(const SimulationRequest& request);
 /// empty when valid, else the message naming the field.
 std::string ValidateSimulationSettings(const SimulationSettings& s, int n);
 
-/// The work limits of one run (model/valid_ranges.h): sampled mode t_final · sample_rate ·
-/// substeps ≤ kMaxSampledSteps; continuous mode t_final · (fastest rate) ≤
-/// kMaxContinuousTimeScales; with recorded or streamed rows t_final · output_rate ≤
-/// kMaxOutputRows. Empty when within them, else the message naming the fields.
+/// The work limits of one run (model/valid_ranges.h), each about 20 s at its bound:
+/// sampled mode t_final · sample_rate · substeps · axes ≤ kMaxSampledSteps; continuous mode
+/// the estimated integrator steps (from the stiffest rate — observer, lag, reference or
+/// disturbance frequency, friction slope fc·ft —, rtol, the evaluation grid and the axes)
+/// ≤ kMaxContinuousSteps; streamed rows × values ≤ kMaxOutputValues, recorded ones
+/// ≤ kMaxRecordedValues. With a finite control.max_seconds the run's time is bounded by the
+/// budget instead, and only the output limits apply. Empty when within them, else the
+/// message naming the fields.
 std::string SimulationWorkError(const SimulationRequest& request);
 
 }  // namespace adrcert

@@ -25,6 +25,10 @@ struct LogGrid {
   [[nodiscard]] std::vector<double> Points() const;
 };
 
+/// The largest map: ω points × κ points ≤ 2²⁰ (about 60 MB of JSON and 300 MB of memory,
+/// computed or not; a grid's count alone is at most 4096).
+inline constexpr double kMaxRegionPoints = 1 << 20;
+
 struct RegionOptions {
   LogGrid omega{1e-2, 1e3, 64};
   LogGrid kappa{1e-3, 10.0, 64};
