@@ -146,6 +146,13 @@ std::vector<Row> Rows() {
       {"scaled_gain_huge", "certify {file}",
        "{" + kPlant + R"(, "gains": {"omega": 5, "kappa": 0.1, "observer": [3e7, 3e7, 1]}})", 2,
        "gains.observer[0][0] = 30000000"},
+      // In-range gains whose certificate equation is singular in double precision: named.
+      {"controller_gains_stiff", "certify {file}",
+       "{" + kPlant + R"(, "gains": {"omega": 5, "kappa": 0.1, "controller": [1e-6, 1e6]}})", 2,
+       "gains.controller = [1e-06, 1000000]: expected gains whose slowest root (-1e-12)"},
+      {"observer_gains_stiff", "bandwidth {file}",
+       "{" + kPlant + R"(, "gains": {"omega": 5, "kappa": 0.1, "observer": [1e6, 1e6, 1e-6]}})", 2,
+       "gains.observer = [1000000, 1000000, 1e-06]: expected gains whose slowest root"},
       {"physical_gain_huge", "certify {file}",
        "{" + kPlant + R"(, "gains": {"Kp": 1, "Kd": 2, "K1": 3, "K2": 3, "K3": 1e70}})", 2,
        "gains"},

@@ -11,7 +11,12 @@
 #include <pybind11/stl.h>
 
 #include <Eigen/Core>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <future>
+#include <memory>
+#include <thread>
 #include <cstdio>
 #include <optional>
 #include <stdexcept>
@@ -181,6 +186,36 @@ adrcert::RunControl Control(std::optional<double> max_seconds) {
   return c;
 }
 
+// Runs `work` — a long C++ call that polls `control` — on a worker thread while this
+// thread, which holds Python's signal handlers, checks for signals every 50 ms. When a
+// handler raises (Ctrl-C: KeyboardInterrupt) the control's cancel hook turns true, the
+// worker stops at its next safe point (a few per second) and the exception propagates
+// once the worker has returned; its partial result is dropped. Called with the GIL held.
+template <class Work>
+auto Interruptible(adrcert::RunControl& control, Work work) -> decltype(work()) {
+  using Result = decltype(work());
+  auto stop = std::make_shared<std::atomic<bool>>(false);
+  control.cancel = [stop] { return stop->load(std::memory_order_relaxed); };
+  std::packaged_task<Result()> task(std::move(work));
+  std::future<Result> done = task.get_future();
+  bool interrupted = false;
+  {
+    py::gil_scoped_release nogil;
+    std::thread worker(std::move(task));
+    while (done.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+      if (interrupted) continue;
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) {  // the handler's exception is now set
+        interrupted = true;
+        stop->store(true, std::memory_order_relaxed);
+      }
+    }
+    worker.join();
+  }
+  if (interrupted) throw py::error_already_set();
+  return done.get();  // rethrows what the work threw (bad input: ValueError)
+}
+
 // The library's option field names as the keyword arguments that set them.
 std::string AsKeywordMessage(const std::string& message) {
   static const std::pair<const char*, const char*> kMap[] = {
@@ -267,11 +302,8 @@ py::object Region(const py::object& scenario, const std::tuple<double, double, i
   std::tie(opt.kappa_search_lo, opt.kappa_search_hi) = kappa_search;
   ThrowIfInvalid(opt.Validate());
   opt.control = Control(max_seconds);
-  std::string text;
-  {
-    py::gil_scoped_release nogil;
-    text = adrcert::RegionJson(s, adrcert::Region(s, opt));
-  }
+  const std::string text =
+      Interruptible(opt.control, [&] { return adrcert::RegionJson(s, adrcert::Region(s, opt)); });
   return Report(text, {"omega", "kappa"});
 }
 
@@ -290,11 +322,11 @@ py::object Simulate(const py::object& scenario, bool record, std::optional<doubl
   req.control = Control(max_seconds);
   adrcert::SimulationResult r;
   std::string text;
-  {
-    py::gil_scoped_release nogil;
+  Interruptible(req.control, [&] {
     r = adrcert::Simulate(req);
     text = adrcert::SimulateJson(s, r);
-  }
+    return 0;
+  });
   py::object out = Report(text);
   if (record) {
     const auto rows = static_cast<py::ssize_t>(r.rows.size());
@@ -317,15 +349,15 @@ py::object Simulate(const py::object& scenario, bool record, std::optional<doubl
 py::object Crosscheck(const py::object& scenario, bool worst_case,
                       std::optional<double> max_seconds) {
   const adrcert::Scenario s = ToScenario(scenario);
-  const adrcert::RunControl control = Control(max_seconds);
+  adrcert::RunControl control = Control(max_seconds);
   std::string text;
   std::vector<std::string> warnings;
-  {
-    py::gil_scoped_release nogil;
+  Interruptible(control, [&] {
     const adrcert::CrosscheckResult r = adrcert::Crosscheck(s, worst_case, control);
     warnings = r.warnings;
     text = adrcert::CrosscheckJson(s, r);
-  }
+    return 0;
+  });
   Warn(warnings);
   return Report(text);
 }
@@ -337,12 +369,9 @@ py::object Tune(const py::object& scenario, const std::string& bound,
     throw std::invalid_argument("bound = " + bound + ": expected tight or lyapunov");
   const auto obj =
       bound == "tight" ? adrcert::TuneObjective::kTight : adrcert::TuneObjective::kLyapunov;
-  const adrcert::RunControl control = Control(max_seconds);
-  std::string text;
-  {
-    py::gil_scoped_release nogil;
-    text = adrcert::TuneJson(s, adrcert::Tune(s, obj, control), obj);
-  }
+  adrcert::RunControl control = Control(max_seconds);
+  const std::string text =
+      Interruptible(control, [&] { return adrcert::TuneJson(s, adrcert::Tune(s, obj, control), obj); });
   return Report(text);
 }
 

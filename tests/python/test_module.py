@@ -179,6 +179,11 @@ def test_bad_options(call, message, paper):
     (lambda: adrcert.tight_bound(-np.eye(2), np.ones((2, 1)), [1, 2]), "input_bounds: expected 1"),
     (lambda: adrcert.tight_bound(-np.eye(2), np.ones((2, 1)), [-1]), "expected entries >= 0"),
     (lambda: adrcert.tight_bound(-np.eye(2), np.ones((2, 1)), [1], n=3), "n = 3: expected"),
+    # sizes: up to the loop matrix of 32 axes (192 rows), checked before any solve
+    (lambda: adrcert.lyapunov(-np.eye(5000), np.eye(5000)),
+     "H: a 5000x5000 matrix: expected at most 192 rows and columns"),
+    (lambda: adrcert.tight_bound(-np.eye(2), np.ones((2, 1000)), np.ones(1000)),
+     "G: a 2x1000 matrix: expected at most 192"),
 ])
 def test_bad_arrays(call, message):
     with pytest.raises(ValueError) as e:
@@ -359,6 +364,42 @@ def test_gil_is_released_during_a_solve(paper):
     # Held, the GIL would stop this loop for the whole solve (~solo); released, only
     # scheduling gaps remain.
     assert gap < 0.25 * solo, (gap, solo)
+
+
+# A long call returns on Ctrl-C with KeyboardInterrupt, soon after the signal (the module
+# checks for signals every 50 ms and the library stops at its next safe point), and the
+# module works normally afterwards. Uninterrupted, each call below runs for 20 s (the
+# sampled runs: 1.9e8 plant steps) to many minutes (the 65536-point map with margins).
+# The building blocks (lyapunov, ...) are bounded by their size instead (192 rows: < 1 s).
+LONG_SAMPLED = {"mode": "sampled", "sample_rate": 1e4, "t_final": 1.9e4}
+LONG_CALLS = {
+    "region": lambda s: adrcert.region(s, omega=(0.01, 1000.0, 256), kappa=(0.001, 10.0, 256)),
+    "simulate": lambda s: adrcert.simulate(dict(s, simulation=LONG_SAMPLED)),
+    "crosscheck": lambda s: adrcert.crosscheck(dict(s, simulation=LONG_SAMPLED)),
+}
+
+
+@pytest.mark.parametrize("name", sorted(LONG_CALLS))
+def test_ctrl_c_interrupts_a_long_call(name, paper):
+    import signal
+    sent = []
+
+    def interrupt():  # from the timer's thread: Python runs the handler on the main thread
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(0.5, interrupt)
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        try:
+            LONG_CALLS[name](paper)
+        finally:
+            timer.cancel()
+    latency = time.perf_counter() - sent[0]
+    # Measured here: 0.001 s (simulate) to 0.06 s (region, a point's SDP); the bound leaves a
+    # loaded machine room and is far below the call's own time.
+    assert latency < 10.0, latency
+    assert adrcert.certify(paper)["exact"]["stable"] in (True, False)  # still usable
 
 
 def test_no_scenario_is_the_cli_default_run():

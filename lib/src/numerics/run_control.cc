@@ -26,6 +26,7 @@ Deadline::Deadline(const RunControl& control)
       bounded_(std::isfinite(control.max_seconds)) {}
 
 bool Deadline::Passed() const {
+  if (control_->cancel && control_->cancel()) return true;
   return bounded_ &&
          std::chrono::duration<double>(Clock::now() - start_).count() >= control_->max_seconds;
 }

@@ -193,16 +193,17 @@ std::optional<double> CertifiedOmegaMax(const Scenario& s, double kappa) {
   return OmegaMaxPair(s, kappa).second;
 }
 
-KappaSearch BestKappa(const Scenario& s, double lo, double hi, double max_seconds) {
+KappaSearch BestKappa(const Scenario& s, double lo, double hi, const RunControl& budget) {
   internal::CheckPositive(lo, "kappa range lo");
   if (!(hi > lo) || !std::isfinite(hi))
     internal::Fail("kappa range hi", internal::Num(hi),
                    "a finite number > lo (" + internal::Num(lo) + ")");
-  const RunControl budget{max_seconds, {}};
   if (const std::string e = budget.Validate(); !e.empty()) throw std::invalid_argument(e);
   const Deadline deadline(budget);
   KappaSearch out;
+  nlopt::opt o(nlopt::LN_SBPLX, 1);
   auto value = [&](double log_kappa) {
+    if (out.evaluations > 0 && deadline.Passed()) o.force_stop();  // a cancel or the budget
     ++out.evaluations;
     return CertifiedOmegaMax(s, std::exp(log_kappa)).value_or(0.0);
   };
@@ -225,7 +226,6 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi, double max_second
     struct Data {
       decltype(value)* f;
     } data{&value};
-    nlopt::opt o(nlopt::LN_SBPLX, 1);
     o.set_lower_bounds(std::log(lo));
     o.set_upper_bounds(std::log(hi));
     o.set_max_objective([](unsigned, const double* z, double*,
@@ -235,7 +235,8 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi, double max_second
     o.set_xtol_abs(1e-3);
     o.set_maxeval(30);
     o.set_initial_step((std::log(hi) - std::log(lo)) / 16.0);
-    if (std::isfinite(max_seconds)) o.set_maxtime(std::max(1e-3, deadline.Remaining()));
+    if (std::isfinite(budget.max_seconds))
+      o.set_maxtime(std::max(1e-3, deadline.Remaining()));
     std::vector<double> z{best_z};
     double v = best_v;
     out.note = internal::RunNlopt(o, z, v, "NLopt Subplex");
@@ -271,8 +272,10 @@ RegionReport Region(const Scenario& s, const RegionOptions& options) {
     report.best_kappa.note = "not run: time limit reached";
     return report;
   }
-  report.best_kappa = BestKappa(s, options.kappa_search_lo, options.kappa_search_hi,
-                                std::max(1e-3, deadline.Remaining()));
+  RunControl rest;  // what is left of the budget, and the same cancel
+  rest.max_seconds = std::max(1e-3, deadline.Remaining());
+  rest.cancel = options.control.cancel;
+  report.best_kappa = BestKappa(s, options.kappa_search_lo, options.kappa_search_hi, rest);
   if (report.best_kappa.time_limited || deadline.Passed()) {
     report.status = RunStatus::kTimeLimit;
     return report;  // the T table is not computed

@@ -88,13 +88,16 @@ TuneResult Tune(const Scenario& s, TuneObjective obj, const RunControl& control)
     int* evals;
     Deadline* deadline;
     double total;
-  } data{&s, obj, &out.evaluations, &deadline, total};
+    nlopt::opt* o;
+  } data{&s, obj, &out.evaluations, &deadline, total, nullptr};
   nlopt::opt o(nlopt::LN_SBPLX, 2);
+  data.o = &o;
   o.set_lower_bounds(lb);
   o.set_upper_bounds(ub);
   o.set_min_objective(
       [](unsigned, const double* z, double*, void* d) {
         Data& D = *static_cast<Data*>(d);
+        if (D.deadline->Passed()) D.o->force_stop();  // a cancel, or the budget
         ++*D.evals;
         D.deadline->Report(1 + *D.evals, D.total);
         const double v = BoundAt(*D.s, std::exp(z[0]), std::exp(z[1]), D.obj);

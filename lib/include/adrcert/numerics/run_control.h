@@ -1,7 +1,7 @@
 #pragma once
 /// @file run_control.h
-/// A wall-clock budget and a progress callback for the long computations (the simulator,
-/// `region`, `tune`, `crosscheck`). A run that reaches its budget stops at the next safe
+/// A wall-clock budget, a progress callback and a cancellation hook for the long
+/// computations (the simulator, `region`, `tune`, `crosscheck`). A run that reaches its budget stops at the next safe
 /// point and says so in its status (RunStatus::kTimeLimit); what it computed so far is kept
 /// and marked as partial. The library never prints: the CLI draws progress from the
 /// callback.
@@ -29,6 +29,11 @@ struct RunControl {
   /// simulated seconds in 1e-3 units …), at most every 1/10 s and from any thread, under
   /// the caller's lock where several threads report. May be empty.
   std::function<void(double done, double total)> progress;
+  /// Polled with the deadline at the run's safe points (several times a second, from any
+  /// thread): once it returns true the run stops there as at its budget — the same partial
+  /// results, status kTimeLimit — and the caller, who asked for the stop, knows why (the
+  /// Python module raises KeyboardInterrupt). Must be cheap and thread-safe. May be empty.
+  std::function<bool()> cancel;
   /// Empty when valid, else "max_seconds = <v>: expected …".
   [[nodiscard]] std::string Validate() const;
 };
@@ -37,7 +42,7 @@ struct RunControl {
 class Deadline {
  public:
   explicit Deadline(const RunControl& control);
-  /// True once the budget is spent (reads the steady clock).
+  /// True once the budget is spent (reads the steady clock) or the run is cancelled.
   [[nodiscard]] bool Passed() const;
   /// Seconds left (infinity without a budget, 0 when passed).
   [[nodiscard]] double Remaining() const;

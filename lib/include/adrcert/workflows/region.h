@@ -101,11 +101,12 @@ struct KappaSearch {
 };
 
 /// Maximizes CertifiedOmegaMax over log κ ∈ [log lo, log hi]: a coarse scan (9 points)
-/// then NLopt's bounded local Subplex polish from the best scan point; within max_seconds
-/// (the scan stops and the polish is cut at the budget; `note` says so).
+/// then NLopt's bounded local Subplex polish from the best scan point; within
+/// control.max_seconds and until control.cancel (the scan stops and the polish is cut;
+/// `note` says so).
 /// @throws std::invalid_argument when the range is invalid.
 KappaSearch BestKappa(const Scenario& scenario, double kappa_lo, double kappa_hi,
-                      double max_seconds = std::numeric_limits<double>::infinity());
+                      const RunControl& control = {});
 
 /// Exact and certified ω_max for T scaled by each factor (scenario's κ and K̄).
 struct TScalingRow {
