@@ -21,8 +21,8 @@ option(ADRCERT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(ADRCERT_STATIC_RUNTIME
   "Link the adrcert program with the static libstdc++ and libgcc (GCC; ~1.5 ms less start-up; off under the sanitizers)"
   ON)
-option(ADRCERT_STATIC_CLI
-  "Link the adrcert program fully static, NLopt built from Debian's source, hot functions laid out together (GCC and lld; ~2.5 ms less per run; falls back to ADRCERT_STATIC_RUNTIME with a message)"
+option(ADRCERT_WITH_DSDP
+  "Link DSDP (Debian libdsdp-dev), the optional second solver of the robust certificate's SDP, when it is found"
   ON)
 option(ADRCERT_SANITIZE
   "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer, float-cast-overflow included (GCC leaves it out of 'undefined'); any finding aborts"
@@ -56,7 +56,6 @@ add_library(adrcert_warnings INTERFACE)
 target_compile_options(adrcert_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${ADRCERT_WARNINGS_AS_ERRORS}>:-Werror>)
 
-include(cmake/StaticCli.cmake)
 add_subdirectory(lib)
 if(ADRCERT_SANITIZE OR ADRCERT_BUILD_FUZZ)
   set(ADRCERT_BUILD_PYTHON OFF)

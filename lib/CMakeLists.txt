@@ -7,12 +7,21 @@ find_package(NLopt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED)
-# DSDP (Debian libdsdp-dev) solves the robust certificate's SDP (analysis/robust_certificate.h).
-find_path(DSDP_INCLUDE_DIR dsdp5.h PATH_SUFFIXES dsdp REQUIRED)
-find_library(DSDP_LIBRARY dsdp REQUIRED)
-# It is loaded at run time (numerics/dsdp_lmi.cc, dlopen): by its file name, else its path.
-get_filename_component(DSDP_LIBRARY_REAL ${DSDP_LIBRARY} REALPATH)
-get_filename_component(DSDP_LIBRARY_NAME ${DSDP_LIBRARY_REAL} NAME)
+# DSDP (Debian libdsdp-dev, no pkg-config file) is an optional second solver of the robust
+# certificate's SDP (analysis/robust_certificate.h, Solver::kDsdp), linked when found.
+set(ADRCERT_HAVE_DSDP OFF)
+if(ADRCERT_WITH_DSDP)
+  find_path(DSDP_INCLUDE_DIR dsdp5.h PATH_SUFFIXES dsdp)
+  find_library(DSDP_LIBRARY dsdp)
+  if(DSDP_INCLUDE_DIR AND DSDP_LIBRARY)
+    set(ADRCERT_HAVE_DSDP ON)
+    message(STATUS "adrcert: DSDP found (${DSDP_LIBRARY}): Solver::kDsdp available")
+  else()
+    message(STATUS "adrcert: DSDP not found (Debian: libdsdp-dev): Solver::kDsdp reports "
+                   "that it is not built in")
+  endif()
+endif()
+set(ADRCERT_HAVE_DSDP ${ADRCERT_HAVE_DSDP} PARENT_SCOPE)
 
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in
                ${CMAKE_CURRENT_BINARY_DIR}/include/adrcert/version.h @ONLY)
@@ -99,24 +108,18 @@ target_include_directories(adrcert
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${DSDP_INCLUDE_DIR})
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(adrcert PUBLIC cxx_std_20)
 target_link_libraries(adrcert
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json Threads::Threads Boost::headers
-          ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:adrcert_warnings>)
-if(ADRCERT_STATIC_CLI_ACTIVE)
-  # The static program (cmake/StaticCli.cmake) sets ADRCERT_LINK_STATIC_NLOPT on itself and
-  # links the static NLopt; every other consumer, installed ones included, the shared one.
-  # Sections per function let that link drop unused code and order the hot functions.
-  target_link_libraries(adrcert PRIVATE
-    $<IF:$<BOOL:$<TARGET_PROPERTY:ADRCERT_LINK_STATIC_NLOPT>>,$<BUILD_INTERFACE:${ADRCERT_STATIC_NLOPT_LIBRARY}>,NLopt::nlopt>)
-  target_compile_options(adrcert PRIVATE -ffunction-sections -fdata-sections)
-else()
-  target_link_libraries(adrcert PRIVATE NLopt::nlopt)
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads Boost::headers NLopt::nlopt
+          $<BUILD_INTERFACE:adrcert_warnings>)
+if(ADRCERT_HAVE_DSDP)
+  target_include_directories(adrcert PRIVATE ${DSDP_INCLUDE_DIR})
+  target_link_libraries(adrcert PRIVATE ${DSDP_LIBRARY})
+  set_source_files_properties(src/numerics/dsdp_lmi.cc PROPERTIES COMPILE_DEFINITIONS
+    ADRCERT_HAVE_DSDP=1)
 endif()
-set_source_files_properties(src/numerics/dsdp_lmi.cc PROPERTIES COMPILE_DEFINITIONS
-  "ADRCERT_DSDP_SONAME=\"${DSDP_LIBRARY_NAME}\";ADRCERT_DSDP_PATH=\"${DSDP_LIBRARY_REAL}\"")
 
 include(CMakePackageConfigHelpers)
 install(TARGETS adrcert EXPORT adrcertTargets

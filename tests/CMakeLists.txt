@@ -61,13 +61,6 @@ add_test(NAME consumer_find_package
     "-DCONSUMER_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 
-# The fully static, ordered program (cmake/StaticCli.cmake).
-if(ADRCERT_STATIC_CLI_ACTIVE)
-  add_test(NAME static_program
-    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:adrcert_cli>
-      -DORDER=${PROJECT_BINARY_DIR}/apps/adrcert.order
-      -P ${CMAKE_CURRENT_SOURCE_DIR}/static_program.cmake)
-endif()
 
 # The long random sweeps carry the label "slow" (each runs for seconds in Release and
 # tens of seconds under sanitizers): a quick loop runs `ctest -LE slow`; CI runs all.

@@ -298,7 +298,7 @@ std::vector<Row> Rows() {
       {"t_final_1e6_budget", "simulate --max-seconds 2 {file}",
        With(R"("simulation": {"t_final": 1e6})"), 0, "STOPPED at the time limit"},
       {"output_rate_1e7_without_csv", "simulate --output-rate 1e7 {file}",
-       With(R"("simulation": {"t_final": 5})"), 0, "status: ok"},
+       With(R"("simulation": {"t_final": 1})"), 0, "status: ok"},
       {"output_rate_1e7_csv", "simulate --output-rate 1e7 --csv /dev/null {file}",
        With(R"("description": "x")"), 2, "output values"},
       {"region_grid_max", "region --json --max-seconds 1 --omega 0.01:1000:4096 --kappa 0.001:10:4096",

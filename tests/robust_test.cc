@@ -20,6 +20,7 @@
 #include "adrcert/io/scenario_json.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/workflows/scenario_models.h"
+#include "numerics/dsdp_lmi.h"
 #include "test_util.h"
 
 namespace adrcert {
@@ -513,6 +514,7 @@ TEST(RobustCertificate, ContainsTheOptimizedBlockDiagonalSet) {
 // The barrier method and DSDP never contradict each other: a box one solver certifies
 // (with its P verified independently) is never declared not_found by the other.
 TEST(RobustCertificate, BarrierAndDsdpAgree) {
+  if (!adrcert::internal::DsdpAvailable()) GTEST_SKIP() << "built without DSDP";
   std::mt19937 rng(1106);
   int both = 0;
   for (int trial = 0; trial < 150; ++trial) {

@@ -22,6 +22,9 @@ struct DsdpSolution {
   std::string reason;  ///< DSDP's termination reason, for notes.
 };
 
+/// Whether DSDP was found at configure and linked (else MaximizeLmiDsdp says so in `reason`).
+bool DsdpAvailable();
+
 /// @param gap_tolerance DSDP's relative duality-gap tolerance.
 DsdpSolution MaximizeLmiDsdp(const LmiProblem& problem, double gap_tolerance = 1e-7,
                              int max_iterations = 200);
