@@ -63,7 +63,8 @@ add_test(NAME consumer_find_package
 
 
 # The long random sweeps carry the label "slow" (each runs for seconds in Release and
-# tens of seconds under sanitizers): a quick loop runs `ctest -LE slow`; CI runs all.
+# tens of seconds to minutes under the sanitizers): a quick loop and CI's sanitizer run
+# take `ctest -LE slow`; the README's test command runs all.
 # The labels are set after gtest_discover_tests' own include file has defined the tests.
 set(ADRCERT_SLOW_TESTS
   Bounds.PredictionsHoldOverRandomCertifiedScenarios
@@ -85,7 +86,10 @@ set(ADRCERT_SLOW_TESTS
   RobustProof.StableBoxesAreStableAtEveryGridPointAtFiftyDigits
   RobustExactByBisection.EqualsTheScanOnNestedBoxes
   Cli.CertifyCertifiesWhereTheRobustCertifiedSetSays
-  Cli.BandwidthSaysWhenTheExactEndIsNotLocated)
+  Cli.BandwidthSaysWhenTheExactEndIsNotLocated
+  RobustEdge.AlikeCoupledAxesTakeTheOneAxisEdge
+  RobustExactFromNominal.EqualsTheSearchedSet
+  CertificateSearch.NeverBelowThePaperIdentityMargin)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/slow_labels.cmake
   "set_tests_properties(${ADRCERT_SLOW_TESTS} PROPERTIES LABELS slow)\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
