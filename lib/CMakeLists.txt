@@ -21,7 +21,6 @@ if(ADRCERT_WITH_DSDP)
                    "that it is not built in")
   endif()
 endif()
-set(ADRCERT_HAVE_DSDP ${ADRCERT_HAVE_DSDP} PARENT_SCOPE)
 
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in
                ${CMAKE_CURRENT_BINARY_DIR}/include/adrcert/version.h @ONLY)

@@ -1,4 +1,4 @@
-// Benchmarks of the bounds Release build:
+// Benchmarks of the bounds. Release build:
 //   build/bin/adrcert_bounds_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>

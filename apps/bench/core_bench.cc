@@ -1,4 +1,4 @@
-// Benchmarks of the core analysis Run a Release build:
+// Benchmarks of the core analysis. Run a Release build:
 //   build/bin/adrcert_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-// Benchmarks of the certificate search Release build:
+// Benchmarks of the certificate search. Release build:
 //   build/bin/adrcert_search_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Benchmarks of the closed-loop simulator Release build:
+// Benchmarks of the closed-loop simulator. Release build:
 //   build/bin/adrcert_sim_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 

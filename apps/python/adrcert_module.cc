@@ -213,7 +213,7 @@ auto Interruptible(adrcert::RunControl& control, Work work) -> decltype(work()) 
     worker.join();
   }
   if (interrupted) throw py::error_already_set();
-  return done.get();  // rethrows what the work threw (bad input: ValueError)
+  return done.get();  // the result (or none), or rethrows what the work threw (ValueError)
 }
 
 // The library's option field names as the keyword arguments that set them.
@@ -325,7 +325,6 @@ py::object Simulate(const py::object& scenario, bool record, std::optional<doubl
   Interruptible(req.control, [&] {
     r = adrcert::Simulate(req);
     text = adrcert::SimulateJson(s, r);
-    return 0;
   });
   py::object out = Report(text);
   if (record) {
@@ -356,7 +355,6 @@ py::object Crosscheck(const py::object& scenario, bool worst_case,
     const adrcert::CrosscheckResult r = adrcert::Crosscheck(s, worst_case, control);
     warnings = r.warnings;
     text = adrcert::CrosscheckJson(s, r);
-    return 0;
   });
   Warn(warnings);
   return Report(text);

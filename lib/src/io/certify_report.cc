@@ -26,8 +26,8 @@ std::string CertificateText(const CertifyResult& r);  // paper, optimized, bound
 // P = blkdiag(P5, D) also covers the lag-free loop: its P5 block is the reduced loop's
 // Lyapunov inequality. The parameter-dependent V = ξᵀ(P0 + P1/T)ξ is, at each fixed T, a
 // quadratic Lyapunov function of that loop. A point the proofs found unstable is reported as
-// such (a certificate beside it would be a contradiction, never seen: the 225 extreme
-// scenarios of the tenth stop's sweep had none).
+// such (a certificate beside it would be a contradiction: none has been seen in extreme
+// scenarios).
 enum class RobustVerdict { kStable, kUnstable, kUndecided, kImplied };
 RobustVerdict VerdictOf(const RobustCertify& rc) {
   const RobustExactResult& e = rc.exact;

@@ -3,9 +3,11 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "adrcert/model/valid_ranges.h"
 #include "check.h"
@@ -95,21 +97,18 @@ void CheckPolynomials(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const 
 // eigenvalues sum to within 1e3·ε·‖H‖_F of 0 (numerics/lyapunov.h). Gains with a root
 // that slow next to their size are refused here, naming the field, with a factor 10 to
 // spare: every gain accepted can be certified. |λi + λj| ≥ 2·min|Re λ| for roots in the
-// left half-plane.
-void CheckLyapunovSolvable(const std::vector<Eigen::VectorXcd>& roots, double norm_f,
+// left half-plane. `slowest[i]` is min|Re λ| of axis i, `gains[i]` its gains as text.
+void CheckLyapunovSolvable(const std::vector<double>& slowest, double norm_f,
                            const std::string& field, const std::vector<std::string>& gains) {
   const double floor = 1e4 * std::numeric_limits<double>::epsilon() * norm_f;
-  for (std::size_t i = 0; i < roots.size(); ++i) {
-    double slowest = std::numeric_limits<double>::infinity();
-    for (Eigen::Index k = 0; k < roots[i].size(); ++k)
-      slowest = std::min(slowest, std::abs(roots[i][k].real()));
-    if (2.0 * slowest > floor) continue;
+  for (std::size_t i = 0; i < slowest.size(); ++i) {
+    if (2.0 * slowest[i] > floor) continue;
     // (append, not operator+ on a temporary: GCC 12's -Wrestrict misfires on that)
     const std::string axis =
-        roots.size() > 1 ? std::string("[").append(std::to_string(i)).append("]") : "";
+        slowest.size() > 1 ? std::string("[").append(std::to_string(i)).append("]") : "";
     Fail(std::string(field).append(axis), gains[i],
          std::string("gains whose slowest root (")
-             .append(Num(-slowest))
+             .append(Num(-slowest[i]))
              .append(") is at least ")
              .append(Num(floor / 2.0))
              .append(" in size (5e3 eps times the gains' size ")
@@ -119,36 +118,35 @@ void CheckLyapunovSolvable(const std::vector<Eigen::VectorXcd>& roots, double no
   }
 }
 
-// The roots of s² + d s + p and s³ + a s² + b s + c per axis, and the Frobenius norms of
-// the block companion matrices H_c, H_o (analysis/error_dynamics.h).
+// "[x, y, …]" of the gains as printed in messages.
+std::string GainsText(std::initializer_list<double> values) {
+  std::string t = "[";
+  for (const double v : values) t.append(t.size() > 1 ? ", " : "").append(Num(v));
+  return t.append("]");
+}
+
+// The slowest roots of s² + d s + p (closed form) and s³ + a s² + b s + c (companion
+// eigenvalues) per axis, and the Frobenius norms of the block companion matrices H_c, H_o
+// (analysis/error_dynamics.h).
 void CheckCertificateConditioning(const ScaledGains& g, const char* field) {
   const Eigen::Index n = g.kp.size();
-  std::vector<Eigen::VectorXcd> rc, ro;
+  std::vector<double> sc, so;
   std::vector<std::string> tc, to;
   double nc = static_cast<double>(n), no = 2.0 * static_cast<double>(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    Eigen::Matrix2d C;
-    C << 0, 1, -g.kp[i], -g.kd[i];
+    // Real roots: the small one accurately as 2p / (d + sqrt(d² − 4p)); complex: Re = −d/2.
+    const double disc = g.kd[i] * g.kd[i] - 4.0 * g.kp[i];
+    sc.push_back(disc >= 0.0 ? 2.0 * g.kp[i] / (g.kd[i] + std::sqrt(disc)) : 0.5 * g.kd[i]);
     Eigen::Matrix3d O;
     O << -g.k1[i], 1, 0, -g.k2[i], 0, 1, -g.k3[i], 0, 0;
-    rc.push_back(Eigen::EigenSolver<Eigen::Matrix2d>(C, false).eigenvalues());
-    ro.push_back(Eigen::EigenSolver<Eigen::Matrix3d>(O, false).eigenvalues());
-    // The small real root of s² + d s + p, accurately: 2p / (d + sqrt(d² − 4p)).
-    if (const double disc = g.kd[i] * g.kd[i] - 4.0 * g.kp[i]; disc >= 0.0)
-      rc.back()[1] = -2.0 * g.kp[i] / (g.kd[i] + std::sqrt(disc));
+    so.push_back(Eigen::EigenSolver<Eigen::Matrix3d>(O, false).eigenvalues().real().cwiseAbs().minCoeff());
     nc += g.kp[i] * g.kp[i] + g.kd[i] * g.kd[i];
     no += g.k1[i] * g.k1[i] + g.k2[i] * g.k2[i] + g.k3[i] * g.k3[i];
-    tc.push_back(std::string("[").append(Num(g.kp[i])).append(", ").append(Num(g.kd[i])).append("]"));
-    to.push_back(std::string("[")
-                     .append(Num(g.k1[i]))
-                     .append(", ")
-                     .append(Num(g.k2[i]))
-                     .append(", ")
-                     .append(Num(g.k3[i]))
-                     .append("]"));
+    tc.push_back(GainsText({g.kp[i], g.kd[i]}));
+    to.push_back(GainsText({g.k1[i], g.k2[i], g.k3[i]}));
   }
-  CheckLyapunovSolvable(rc, std::sqrt(nc), std::string(field) + ".controller", tc);
-  CheckLyapunovSolvable(ro, std::sqrt(no), std::string(field) + ".observer", to);
+  CheckLyapunovSolvable(sc, std::sqrt(nc), std::string(field) + ".controller", tc);
+  CheckLyapunovSolvable(so, std::sqrt(no), std::string(field) + ".observer", to);
 }
 
 }  // namespace
