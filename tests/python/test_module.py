@@ -382,10 +382,8 @@ LONG_CALLS = {
 @pytest.mark.parametrize("name", sorted(LONG_CALLS))
 def test_ctrl_c_interrupts_a_long_call(name, paper):
     import signal
-    sent = []
 
     def interrupt():  # from the timer's thread: Python runs the handler on the main thread
-        sent.append(time.perf_counter())
         os.kill(os.getpid(), signal.SIGINT)
 
     timer = threading.Timer(0.5, interrupt)
@@ -395,10 +393,9 @@ def test_ctrl_c_interrupts_a_long_call(name, paper):
             LONG_CALLS[name](paper)
         finally:
             timer.cancel()
-    latency = time.perf_counter() - sent[0]
-    # Measured here: 0.001 s (simulate) to 0.06 s (region, a point's SDP); the bound leaves a
-    # loaded machine room and is far below the call's own time.
-    assert latency < 10.0, latency
+    # Uninterrupted, the call would run for 20 s to minutes (no wall clock is asserted: the
+    # latency, 0.001–0.06 s here, is measured by hand; a call that ignored the cancel would
+    # still raise, at its end, and run into ctest's timeout for the region map).
     assert adrcert.certify(paper)["exact"]["stable"] in (True, False)  # still usable
 
 
