@@ -47,6 +47,8 @@ add_library(adrcert
   src/numerics/verified.cc
   src/numerics/enclosure.cc
   src/numerics/enclosed_exp.cc
+  src/numerics/unit_circle_guardian.cc
+  src/numerics/taylor_box.cc
   src/numerics/run_control.cc
   src/numerics/dsdp_lmi.cc
   src/numerics/lmi_barrier.cc
@@ -64,6 +66,7 @@ add_library(adrcert
   src/analysis/robust_loop.cc
   src/analysis/exact_stability.cc
   src/analysis/sampled_loop.cc
+  src/analysis/sampled_cover.cc
   src/analysis/numerical_warnings.cc
   src/analysis/certificate.cc
   src/analysis/paper_certificate.cc

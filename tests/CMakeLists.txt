@@ -34,6 +34,7 @@ add_executable(adrcert_tests
   hostile_input_test.cc
   sampled_loop_test.cc
   sampled_proof_test.cc
+  unit_circle_guardian_test.cc
   value_bound_test.cc
   sampled_value_bound_test.cc
   robust_test.cc

@@ -13,6 +13,7 @@
 #include "adrcert/model/plant.h"
 #include "adrcert/numerics/enclosed_exp.h"
 #include "adrcert/numerics/spectral.h"
+#include "adrcert/numerics/taylor_box.h"
 #include "adrcert/numerics/verified.h"
 #include "sampled_reference.h"
 
@@ -83,6 +84,9 @@ TEST(EnclosedExp, UnbalancedObserverMatrixIsEnclosedEntryByEntry) {
         if (M(i, j) != 0.0) M1(i, j) = std::nextafter(M(i, j), (i + j) % 2 ? 1e300 : -1e300);
     ASSERT_TRUE(Contains(EnclosedExp(M, rad), testing::Exp100(To100(M1))))
         << "w = " << w << " h = " << h;
+    // In double arithmetic (the Taylor models' cheaper exponentials) the box still holds it.
+    ASSERT_TRUE(Contains(EnclosedExp(M, rad, ExpPrecision::kDouble), testing::Exp100(To100(M1))))
+        << "double: w = " << w << " h = " << h;
     for (int i = 0; i < 5; ++i)
       for (int j = 0; j < 5; ++j)
         if (E.mid(i, j) != 0.0) {
@@ -119,6 +123,7 @@ struct CampaignCase {
   PhysicalGains gains;
   DisturbanceCompensation wc;
   SampledLoop loop;
+  ScaledGains scaled;  ///< the gains as scaled ones (BandwidthGains): gains = ToPhysical(scaled).
 };
 
 testing::Sampled100Case Reference(const CampaignCase& k) {
@@ -142,10 +147,40 @@ CampaignCase RandomCase(std::mt19937& rng, double omega_h) {
   for (int i = 0; i < n; ++i) T[i] = h * std::pow(10.0, 4 * u(rng) - 2);
   Plant p = MakePlant(B, T);
   if (u(rng) < 0.3) p.B_model = B * (0.7 + 0.6 * u(rng));
-  const PhysicalGains g = ToPhysical(BandwidthGains(n, w, std::pow(10.0, -2 + 2 * u(rng))));
+  const ScaledGains sg = BandwidthGains(n, w, std::pow(10.0, -2 + 2 * u(rng)));
+  const PhysicalGains g = ToPhysical(sg);
   const auto obs =
       u(rng) < 0.6 ? ObserverDiscretization::kZeroOrderHold : ObserverDiscretization::kForwardEuler;
-  return {p, g, DisturbanceCompensation::kObserver, SampledLoop{h, obs, u(rng) < 0.5}};
+  return {p, g, DisturbanceCompensation::kObserver, SampledLoop{h, obs, u(rng) < 0.5}, sg};
+}
+
+// The reference at the real ω (the gains K̄_i ω^i, K̄p (κω)², K̄d κω in 100 digits, with no
+// rounding of ToPhysical) or at the real period h.
+testing::Sampled100Case ReferenceAtOmega(const CampaignCase& k, const F100& w) {
+  testing::Sampled100Case c = Reference(k);
+  const ScaledGains& g = k.scaled;
+  const F100 cw = F100(g.kappa) * w;
+  for (int i = 0; i < k.plant.n(); ++i) {
+    c.K1_exact.push_back(F100(g.k1[i]) * w);
+    c.K2_exact.push_back(F100(g.k2[i]) * w * w);
+    c.K3_exact.push_back(F100(g.k3[i]) * w * w * w);
+    c.Kp_exact.push_back(F100(g.kp[i]) * cw * cw);
+    c.Kd_exact.push_back(F100(g.kd[i]) * cw);
+  }
+  return c;
+}
+
+// Whether the 100-digit A at t lies in the model's c0 + t c1 + t² c2.
+bool ModelContains(const TaylorBox& F, const F100& t, const Mat100& exact, double slack) {
+  for (int i = 0; i < F.rows(); ++i)
+    for (int j = 0; j < F.cols(); ++j) {
+      const F100 mid = F100(F.c0.mid(i, j)) + t * F100(F.c1.mid(i, j)) +
+                       t * t * F100(F.c2.mid(i, j));
+      const F100 rad = F100(F.c0.rad(i, j)) + abs(t) * F100(F.c1.rad(i, j)) +
+                       t * t * F100(F.c2.rad(i, j));
+      if (abs(exact[i][j] - mid) > rad + F100(slack)) return false;
+    }
+  return true;
 }
 
 // ≥ 500 sampled cases, ωh from 1e-3 to 10: every proved verdict agrees with the 100-digit
@@ -260,6 +295,111 @@ TEST(SampledProof, RangeBoxContainsEveryLoopOfTheRange) {
         }
   }
   EXPECT_EQ(checked, 24 * 5);
+}
+
+// The Taylor models of A_d over a cell (SampledLoopOmegaModel, SampledLoopPeriodModel)
+// contain the 100-digit one-step map at every real point of the cell: the loop at
+// ω = c + t·w with the exact gains K̄_i ω^i (no double holds them), and at h = c + t·w; ZOH
+// and Euler, with and without the delay, cells from 1e-6 to 0.3 of their centre.
+TEST(SampledProof, TaylorModelsContainEveryLoopOfTheCell) {
+  std::mt19937 rng(36);
+  std::uniform_real_distribution<double> u(0.0, 1.0), lwh(-3.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const CampaignCase k = RandomCase(rng, std::pow(10.0, lwh(rng)));
+    const double rel = std::pow(10.0, -6 + 5.5 * u(rng));
+    const bool omega = trial % 2 == 0;
+    const double centre = omega ? k.scaled.omega : k.loop.period;
+    const SampledCell cell{centre, rel * centre};
+    const TaylorBox F = omega ? SampledLoopOmegaModel(k.plant, k.scaled, k.wc, k.loop, cell)
+                              : SampledLoopPeriodModel(k.plant, k.gains, k.wc, k.loop, cell);
+    for (const double t : {-1.0, -0.37, 0.0, 0.81, 1.0}) {
+      const F100 x = F100(cell.center) + F100(t) * F100(cell.half_width);
+      testing::Sampled100Case c = Reference(k);
+      if (omega) {
+        c = ReferenceAtOmega(k, x);
+      } else {
+        c.h_exact = x;
+      }
+      const Mat100 exact = testing::SampledMatrix100(c);
+      ASSERT_TRUE(ModelContains(F, F100(t), exact, 1e-90 * F.c0.mid.cwiseAbs().maxCoeff()))
+          << "trial " << trial << (omega ? " (omega" : " (period") << " cell, rel " << rel
+          << "), t = " << t;
+      ++checked;
+    }
+    // The point model (half_width 0) is the enclosed point: it holds the loop there.
+    const TaylorBox P = omega ? SampledLoopOmegaModel(k.plant, k.scaled, k.wc, k.loop,
+                                                      SampledCell{centre, 0.0})
+                              : SampledLoopPeriodModel(k.plant, k.gains, k.wc, k.loop,
+                                                       SampledCell{centre, 0.0});
+    testing::Sampled100Case c = Reference(k);
+    if (omega) c = ReferenceAtOmega(k, F100(centre));
+    EXPECT_TRUE(Contains(P.c0, testing::SampledMatrix100(c),
+                         1e-90 * P.c0.mid.cwiseAbs().maxCoeff()))
+        << "trial " << trial;
+  }
+  EXPECT_EQ(checked, 24 * 5);
+}
+
+// Every interval whose interior the covering proves (kInteriorByGuardian) is stable at
+// 100 digits at points spread over the proved part and next to both its ends; ω sets and
+// period sets, ZOH and Euler, delay on and off, 1 and 2 axes, ωh from 1e-3 to 10.
+TEST(SampledProof, CoveredIntervalsHoldAtHundredDigits) {
+  std::mt19937 rng(37);
+  std::uniform_real_distribution<double> lwh(-3.0, 1.0);
+  int intervals = 0, covered = 0, whole = 0, points = 0, wrong = 0;
+  double proved_log = 0.0, total_log = 0.0;
+  for (int trial = 0; trial < 32; ++trial) {
+    const CampaignCase k = RandomCase(rng, std::pow(10.0, lwh(rng)));
+    const bool omega = trial % 2 == 0;
+    IntervalSet set;
+    if (omega) {
+      LogScanOptions scan;
+      scan.lo = 1e-2 / k.loop.period;
+      scan.hi = 1e2 / k.loop.period;
+      scan.points_per_decade = 20;
+      scan.relative_tolerance = 1e-8;
+      set = SampledStableOmegaIntervals(k.plant, k.scaled, k.wc, k.loop, scan);
+    } else {
+      set = MaxStableSamplePeriod(k.plant, k.gains, k.wc, k.loop.observer, k.loop.delay)
+                .intervals;
+    }
+    for (const Interval& iv : set.intervals) {
+      if (!iv.verified) continue;
+      ++intervals;
+      const double top = iv.hi.value_or(set.range_hi);
+      total_log += std::log(top / iv.lo);
+      if (iv.interior != kInteriorByGuardian) continue;
+      ++covered;
+      const double from = std::max(iv.lo, iv.interior_from);
+      if (from <= iv.lo) ++whole;
+      proved_log += std::log(top / from);
+      std::vector<double> xs = {from, from * (1 + 1e-9), top * (1 - 1e-9), top};
+      for (int q = 1; q <= 6; ++q) xs.push_back(from * std::pow(top / from, q / 7.0));
+      for (const double x : xs) {
+        testing::Sampled100Case c = Reference(k);
+        if (omega) {
+          c = ReferenceAtOmega(k, F100(x));
+        } else {
+          c.h_exact = F100(x);
+        }
+        ++points;
+        if (testing::DecideSampled100(c) != Schur100::kStable) {
+          ++wrong;
+          ADD_FAILURE() << "trial " << trial << (omega ? ": omega = " : ": h = ") << x
+                        << " inside the proved [" << from << ", " << top << "]";
+        }
+      }
+    }
+  }
+  std::printf("[sampled covering] %d intervals, %d covered (%d whole), %.1f %% of their log "
+              "length proved; %d points at 100 digits, %d wrong\n",
+              intervals, covered, whole, 100.0 * proved_log / std::max(total_log, 1e-300),
+              points, wrong);
+  EXPECT_GE(intervals, 24);
+  EXPECT_GE(covered, 16);
+  EXPECT_GE(points, 160);
+  EXPECT_EQ(wrong, 0);
 }
 
 }  // namespace

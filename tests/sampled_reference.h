@@ -100,12 +100,21 @@ struct Sampled100Case {
   double h = 1e-3;
   bool zoh = true;
   bool delay = false;
+  /// Exact values that override the doubles when given (non-empty; h_exact > 0): the loop at
+  /// a real point of an ω or period cell, which no double represents.
+  std::vector<F100> Kp_exact, Kd_exact, K1_exact, K2_exact, K3_exact;
+  F100 h_exact = 0;
 };
+
+/// The gain of axis i: the exact value when given, else the double.
+inline F100 Gain100(const std::vector<F100>& exact, const Eigen::VectorXd& v, int i) {
+  return exact.empty() ? F100(v[i]) : exact[static_cast<std::size_t>(i)];
+}
 
 /// A_d in 100 digits, state [x1; x2; u; ẑ1; ẑ2; ẑ3] (+ v_prev with the delay).
 inline Mat100 SampledMatrix100(const Sampled100Case& c) {
   const int n = static_cast<int>(c.B.rows());
-  const F100 h = c.h;
+  const F100 h = c.h_exact > 0 ? c.h_exact : F100(c.h);
   // Plant with the held input a: d/dt [x1 x2 u a] = [0 I 0 0; 0 0 B 0; 0 0 −T⁻¹ T⁻¹; 0 0 0 0].
   Mat100 Mp = Zeros100(4 * n, 4 * n);
   for (int i = 0; i < n; ++i) {
@@ -119,7 +128,8 @@ inline Mat100 SampledMatrix100(const Sampled100Case& c) {
   Mat100 Phi = Zeros100(3 * n, 3 * n), Gy = Zeros100(3 * n, n), Gw = Zeros100(3 * n, n);
   for (int i = 0; i < n; ++i) {
     Mat100 M = Zeros100(5, 5);
-    const F100 k1 = c.K1[i], k2 = c.K2[i], k3 = c.K3[i];
+    const F100 k1 = Gain100(c.K1_exact, c.K1, i), k2 = Gain100(c.K2_exact, c.K2, i),
+               k3 = Gain100(c.K3_exact, c.K3, i);
     M[0][0] = -k1;
     M[0][1] = 1;
     M[1][0] = -k2;
@@ -148,8 +158,8 @@ inline Mat100 SampledMatrix100(const Sampled100Case& c) {
   // F = B0⁻¹ K, K = [−Kp −Kd −c I].
   Mat100 K = Zeros100(n, 3 * n);
   for (int i = 0; i < n; ++i) {
-    K[i][i] = -F100(c.Kp[i]);
-    K[i][n + i] = -F100(c.Kd[i]);
+    K[i][i] = -Gain100(c.Kp_exact, c.Kp, i);
+    K[i][n + i] = -Gain100(c.Kd_exact, c.Kd, i);
     K[i][2 * n + i] = c.wc ? -1 : 0;
   }
   const Mat100 F = Mul100(Inverse100(c.B_model), K);

@@ -132,6 +132,28 @@ void BM_EnclosedSampledLoopMatrix(benchmark::State& state) {
 }
 BENCHMARK(BM_EnclosedSampledLoopMatrix)->Unit(benchmark::kMicrosecond);
 
+// The largest stable sample period of the telescope's two axes (Table 2 gains, T = 0.5 ms
+// assumed, ZOH observer) with every shorter period proved by the guardian covering: the
+// sampled part of `certify` on telescope/50vs_hu_reference.json.
+void BM_SamplePeriodLimitWithCovering(benchmark::State& state) {
+  const adrcert::Plant plant = adrcert::MakePlant(
+      Eigen::Vector2d(0.2, 1.0 / 30.0).asDiagonal().toDenseMatrix(), Eigen::Vector2d(5e-4, 5e-4));
+  adrcert::PhysicalGains g;
+  g.Kp = Eigen::Vector2d(225, 225);
+  g.Kd = Eigen::Vector2d(24, 24);
+  g.K1 = Eigen::Vector2d(1200, 240);
+  g.K2 = Eigen::Vector2d(570000, 22800);
+  g.K3 = Eigen::Vector2d(1e8, 800000);
+  for (auto _ : state) {
+    const adrcert::SamplePeriodLimit lim = adrcert::MaxStableSamplePeriod(
+        plant, g, adrcert::DisturbanceCompensation::kObserver,
+        adrcert::ObserverDiscretization::kZeroOrderHold, false);
+    if (!lim.interior_proved) state.SkipWithError("the periods were not all proved");
+    benchmark::DoNotOptimize(lim.period);
+  }
+}
+BENCHMARK(BM_SamplePeriodLimitWithCovering)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -6,11 +6,15 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "adrcert/model/fields.h"
 #include "adrcert/numerics/enclosed_exp.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/spectral.h"
+#include "adrcert/numerics/taylor_box.h"
+#include "sampled_cover.h"
 #include "check.h"
 
 namespace adrcert {
@@ -51,6 +55,92 @@ MatrixXd VanLoanRadius(const M& X, const M& factor_rad, double h, double h_rad) 
          kRadiusInflation;
 }
 
+// The pieces of A_d, of a value type V: EnclosedMatrix (a box) or TaylorBox (a model over a
+// cell of ω or of the period).
+template <class V>
+struct LoopPieces {
+  std::vector<V> lag;       // per axis: exp of LagAxisVanLoan (4×4)
+  std::vector<V> observer;  // per axis: exp of ObserverVanLoan, or Euler's I + X (5×5)
+  V h;                      // h·1 (n×n)
+  V K;                      // the law's [−Kp −Kd −c·1] (n×3n)
+};
+
+template <class V>
+V Zeros(Eigen::Index r, Eigen::Index c) {
+  const EnclosedMatrix z = EnclosedMatrix::Exact(MatrixXd::Zero(r, c));
+  if constexpr (std::is_same_v<V, TaylorBox>) return TaylorBox::Constant(z);
+  else return z;
+}
+
+template <class V>
+V Lift(const EnclosedMatrix& m) {
+  if constexpr (std::is_same_v<V, TaylorBox>) return TaylorBox::Constant(m);
+  else return m;
+}
+
+// A_d from its pieces (eq. of sampled_loop.h): the plant's blocks B·diag(e) of the lag axes'
+// maps, the observer's blocks, and the law v = B0⁻¹K ẑ.
+template <class V>
+V AssemblePieces(const Plant& plant, const LoopPieces<V>& p, bool delay) {
+  const int n = plant.n();
+  const int N = delay ? 7 * n : 6 * n;
+  V Ad = Zeros<V>(N, N);
+  // e[r][c]: n×n diagonal, row r, column c of the lag axes' maps.
+  std::array<std::array<V, 4>, 3> e;
+  for (auto& row : e)
+    for (V& m : row) m = Zeros<V>(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 2; c < 4; ++c) SetEntry(e[r][c], i, i, p.lag[i], r, c);
+  const V B = Lift<V>(EnclosedMatrix::Exact(plant.B));
+  const V I = Lift<V>(EnclosedMatrix::Exact(MatrixXd::Identity(n, n)));
+  SetBlock(Ad, 0, 0, I);
+  SetBlock(Ad, 0, n, p.h);
+  SetBlock(Ad, n, n, I);
+  SetBlock(Ad, 0, 2 * n, Multiply(B, e[0][2]));
+  SetBlock(Ad, n, 2 * n, Multiply(B, e[1][2]));
+  SetBlock(Ad, 2 * n, 2 * n, e[2][2]);
+  // Bdp: the held input's column blocks.
+  V Bdp = Zeros<V>(3 * n, n);
+  SetBlock(Bdp, 0, 0, Multiply(B, e[0][3]));
+  SetBlock(Bdp, n, 0, Multiply(B, e[1][3]));
+  SetBlock(Bdp, 2 * n, 0, e[2][3]);
+  // Observer blocks on [ẑ1; ẑ2; ẑ3] (block r, axis i at r·n + i).
+  V Phi = Zeros<V>(3 * n, 3 * n), Gy = Zeros<V>(3 * n, n), Gw = Zeros<V>(3 * n, n);
+  for (int i = 0; i < n; ++i)
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) SetEntry(Phi, r * n + i, c * n + i, p.observer[i], r, c);
+      SetEntry(Gy, r * n + i, i, p.observer[i], r, 3);
+      SetEntry(Gw, r * n + i, i, p.observer[i], r, 4);
+    }
+  // v = B0⁻¹ K ẑ: F = B0⁻¹K, and B0 F = K exactly.
+  const EnclosedMatrix B0inv = EnclosedInverse(plant.B_model);
+  if (B0inv.mid.size() == 0)
+    throw std::domain_error("the sampled loop: B_model cannot be inverted in double precision");
+  const V F = Multiply(Lift<V>(B0inv), p.K);
+  SetBlock(Ad, 3 * n, 0, Gy);  // y = x1
+  if (delay) {  // a = v_prev; v_prev⁺ = F ẑ
+    SetBlock(Ad, 3 * n, 3 * n, Phi);
+    SetBlock(Ad, 0, 6 * n, Bdp);
+    SetBlock(Ad, 3 * n, 6 * n, Multiply(Gw, Lift<V>(EnclosedMatrix::Exact(plant.B_model))));
+    SetBlock(Ad, 6 * n, 3 * n, F);
+  } else {  // a = F ẑ: the observer's Γw B0 F = Γw K
+    SetBlock(Ad, 0, 3 * n, Multiply(Bdp, F));
+    SetBlock(Ad, 3 * n, 3 * n, Add(Phi, Multiply(Gw, p.K)));
+  }
+  return Ad;
+}
+
+void CheckLoop(const Plant& plant, const PhysicalGains& g, double h) {
+  const int n = plant.n();
+  internal::CheckSizeOf(plant.B_model, n, "plant.B_model", "plant.B");
+  internal::CheckVectorSize(plant.T, n, "plant.T");
+  for (const Eigen::VectorXd* v : {&g.Kp, &g.Kd, &g.K1, &g.K2, &g.K3})
+    internal::CheckVectorSize(*v, n, "gains");
+  if (!(h > 0.0) || !std::isfinite(h))
+    internal::Fail("period", internal::Num(h), "a positive sample period [s]");
+}
+
 // The per-axis discretizations and the assembly of A_d, for a box of exponentials
 // (EnclosedExp, given each Van Loan matrix and its input radius) or midpoints only
 // (BalancedExp, radius zero). `range` widens the gains and the period to a box.
@@ -59,12 +149,7 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
                                    DisturbanceCompensation wc, const SampledLoop& loop,
                                    const SampledLoopRange& range, const Exp& exp_box) {
   const int n = plant.n();
-  internal::CheckSizeOf(plant.B_model, n, "plant.B_model", "plant.B");
-  internal::CheckVectorSize(plant.T, n, "plant.T");
-  for (const Eigen::VectorXd* v : {&g.Kp, &g.Kd, &g.K1, &g.K2, &g.K3})
-    internal::CheckVectorSize(*v, n, "gains");
-  if (!(loop.period > 0.0) || !std::isfinite(loop.period))
-    internal::Fail("period", internal::Num(loop.period), "a positive sample period [s]");
+  CheckLoop(plant, g, loop.period);
   const double h = loop.period;
   if (range.gains_rad.n() != 0)
     for (const Eigen::VectorXd* v : {&range.gains_rad.Kp, &range.gains_rad.Kd,
@@ -77,41 +162,13 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
   const auto grad = [&](const Eigen::VectorXd& v, int i) {
     return range.gains_rad.n() != 0 ? std::abs(v[i]) : 0.0;
   };
-  const int N = loop.delay ? 7 * n : 6 * n;
-  EnclosedMatrix Ad{MatrixXd::Zero(N, N), MatrixXd::Zero(N, N)};
-  // The lag axes: diag(e_rc) of the per-axis maps, then the plant's blocks B·diag(e).
-  std::array<std::array<EnclosedMatrix, 4>, 3> e;  // e[r][c]: n×n diagonal, row r, column c
-  for (auto& row : e)
-    for (EnclosedMatrix& m : row) m = EnclosedMatrix::Exact(MatrixXd::Zero(n, n));
+  LoopPieces<EnclosedMatrix> p;
   for (int i = 0; i < n; ++i) {
     const Eigen::Matrix4d X = LagAxisVanLoan(plant.T[i], h);
-    const EnclosedMatrix E = exp_box(X, VanLoanRadius(X, Eigen::Matrix4d::Zero().eval(), h, h_rad));
-    for (int r = 0; r < 3; ++r)
-      for (int c = 2; c < 4; ++c) {
-        e[r][c].mid(i, i) = E.mid(r, c);
-        e[r][c].rad(i, i) = E.rad(r, c);
-      }
+    p.lag.push_back(exp_box(X, VanLoanRadius(X, Eigen::Matrix4d::Zero().eval(), h, h_rad)));
   }
-  const EnclosedMatrix B = EnclosedMatrix::Exact(plant.B);
-  const EnclosedMatrix I = EnclosedMatrix::Exact(MatrixXd::Identity(n, n));
-  SetBlock(Ad, 0, 0, I);
   // h·1: exact, but for the range of periods.
-  SetBlock(Ad, 0, n,
-           EnclosedMatrix{h * MatrixXd::Identity(n, n), h_rad * MatrixXd::Identity(n, n)});
-  SetBlock(Ad, n, n, I);
-  SetBlock(Ad, 0, 2 * n, Multiply(B, e[0][2]));
-  SetBlock(Ad, n, 2 * n, Multiply(B, e[1][2]));
-  SetBlock(Ad, 2 * n, 2 * n, e[2][2]);
-  // Bdp: the held input's column blocks.
-  EnclosedMatrix Bdp{MatrixXd::Zero(3 * n, n), MatrixXd::Zero(3 * n, n)};
-  {
-    const EnclosedMatrix b0 = Multiply(B, e[0][3]), b1 = Multiply(B, e[1][3]);
-    Bdp.mid << b0.mid, b1.mid, e[2][3].mid;
-    Bdp.rad << b0.rad, b1.rad, e[2][3].rad;
-  }
-  // Observer blocks on [ẑ1; ẑ2; ẑ3] (block r, axis i at r·n + i).
-  EnclosedMatrix Phi{MatrixXd::Zero(3 * n, 3 * n), MatrixXd::Zero(3 * n, 3 * n)};
-  EnclosedMatrix Gy{MatrixXd::Zero(3 * n, n), MatrixXd::Zero(3 * n, n)}, Gw = Gy;
+  p.h = EnclosedMatrix{h * MatrixXd::Identity(n, n), h_rad * MatrixXd::Identity(n, n)};
   for (int i = 0; i < n; ++i) {
     EnclosedMatrix E;
     const Eigen::Matrix<double, 5, 5> X = ObserverVanLoan(g.K1[i], g.K2[i], g.K3[i], h);
@@ -129,42 +186,131 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
     } else {
       E = exp_box(X, X_rad);
     }
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) {
-        Phi.mid(r * n + i, c * n + i) = E.mid(r, c);
-        Phi.rad(r * n + i, c * n + i) = E.rad(r, c);
-      }
-      Gy.mid(r * n + i, i) = E.mid(r, 3);
-      Gy.rad(r * n + i, i) = E.rad(r, 3);
-      Gw.mid(r * n + i, i) = E.mid(r, 4);
-      Gw.rad(r * n + i, i) = E.rad(r, 4);
-    }
+    p.observer.push_back(E);
   }
-  // v = B0⁻¹ K ẑ, K = [−Kp −Kd −c I]: F = B0⁻¹K, and B0 F = K exactly.
   const double c = wc == DisturbanceCompensation::kObserver ? 1.0 : 0.0;
   MatrixXd Kmat(n, 3 * n);
   Kmat << -MatrixXd(g.Kp.asDiagonal()), -MatrixXd(g.Kd.asDiagonal()), -c * MatrixXd::Identity(n, n);
-  EnclosedMatrix K = EnclosedMatrix::Exact(Kmat);
+  p.K = EnclosedMatrix::Exact(Kmat);
   if (range.gains_rad.n() != 0) {
-    K.rad.setZero();
-    K.rad.leftCols(n).diagonal() = range.gains_rad.Kp.cwiseAbs();
-    K.rad.middleCols(n, n).diagonal() = range.gains_rad.Kd.cwiseAbs();
+    p.K.rad.leftCols(n).diagonal() = range.gains_rad.Kp.cwiseAbs();
+    p.K.rad.middleCols(n, n).diagonal() = range.gains_rad.Kd.cwiseAbs();
   }
-  const EnclosedMatrix B0inv = EnclosedInverse(plant.B_model);
-  if (B0inv.mid.size() == 0)
-    throw std::domain_error("the sampled loop: B_model cannot be inverted in double precision");
-  const EnclosedMatrix F = Multiply(B0inv, K);
-  SetBlock(Ad, 3 * n, 0, Gy);  // y = x1
-  if (loop.delay) {   // a = v_prev; v_prev⁺ = F ẑ
-    SetBlock(Ad, 3 * n, 3 * n, Phi);
-    SetBlock(Ad, 0, 6 * n, Bdp);
-    SetBlock(Ad, 3 * n, 6 * n, Multiply(Gw, EnclosedMatrix::Exact(plant.B_model)));
-    SetBlock(Ad, 6 * n, 3 * n, F);
-  } else {  // a = F ẑ: the observer's Γw B0 F = Γw K
-    SetBlock(Ad, 0, 3 * n, Multiply(Bdp, F));
-    SetBlock(Ad, 3 * n, 3 * n, Add(Phi, Multiply(Gw, K)));
+  return AssemblePieces(plant, p, loop.delay);
+}
+
+// A scalar Taylor model over the cell: c0 + t c1 + t² c2(t), c2(t) ∈ [c2 − c2_rad, c2 + c2_rad].
+struct ScalarModel {
+  double c0 = 0, c0_rad = 0, c1 = 0, c1_rad = 0, c2 = 0, c2_rad = 0;
+};
+
+// x^p for x = center + t·half_width, p ∈ {−2, −1, 0, 1, 2}: the polynomial for p ≥ 0; for
+// p < 0, with τ = tδ, δ = w/a < 1, (1 + τ)⁻¹ = 1 − τ + τ²/(1 + τ) and
+// (1 + τ)⁻² = 1 − 2τ + τ²(3 + 2τ)/(1 + τ)², whose last factors are monotone in τ.
+// Each coefficient carries its rounding (a few operations: γ_8 of its size).
+ScalarModel PowerModel(const SampledCell& x, int p) {
+  const double a = x.center, w = x.half_width, d = w / a;
+  ScalarModel m;
+  switch (p) {
+    case 0: m.c0 = 1.0; return m;
+    case 1: m.c0 = a; m.c1 = w; break;
+    case 2: m.c0 = a * a; m.c1 = 2.0 * a * w; m.c2 = w * w; break;
+    case -1: {
+      m.c0 = 1.0 / a;
+      m.c1 = -d / a;
+      const double lo = d * d / (a * (1.0 + d)), hi = d * d / (a * (1.0 - d));
+      m.c2 = 0.5 * (lo + hi);
+      m.c2_rad = 0.5 * (hi - lo);
+      break;
+    }
+    case -2: {
+      const double a2 = a * a;
+      m.c0 = 1.0 / a2;
+      m.c1 = -2.0 * d / a2;
+      // (3 + 2τ)/(1 + τ)² decreases in τ: its extremes at τ = ±δ.
+      const double lo = d * d * (3.0 + 2.0 * d) / ((1.0 + d) * (1.0 + d) * a2),
+                   hi = d * d * (3.0 - 2.0 * d) / ((1.0 - d) * (1.0 - d) * a2);
+      m.c2 = 0.5 * (lo + hi);
+      m.c2_rad = 0.5 * (hi - lo);
+      break;
+    }
+    default: internal::Fail("PowerModel", std::to_string(p), "a power in [-2, 2]");
   }
-  return Ad;
+  const double g = RoundingGamma(8.0);
+  m.c0_rad += g * std::abs(m.c0);
+  m.c1_rad += g * std::abs(m.c1);
+  m.c2_rad = (m.c2_rad + g * (std::abs(m.c2) + m.c2_rad)) * kRadiusInflation;
+  return m;
+}
+
+// The diagonal matrix model diag(f_i) of scalar models, or f·M for a fixed matrix M.
+TaylorBox DiagonalModel(const std::vector<ScalarModel>& f) {
+  const Eigen::Index n = static_cast<Eigen::Index>(f.size());
+  TaylorBox out;
+  for (EnclosedMatrix* c : {&out.c0, &out.c1, &out.c2})
+    *c = EnclosedMatrix::Exact(MatrixXd::Zero(n, n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const ScalarModel& m = f[static_cast<std::size_t>(i)];
+    out.c0.mid(i, i) = m.c0, out.c0.rad(i, i) = m.c0_rad;
+    out.c1.mid(i, i) = m.c1, out.c1.rad(i, i) = m.c1_rad;
+    out.c2.mid(i, i) = m.c2, out.c2.rad(i, i) = m.c2_rad;
+  }
+  return out;
+}
+
+// Σ_k M_k·f_k(t) for fixed matrices M_k (exact) and scalar models f_k.
+TaylorBox Combination(const std::vector<std::pair<MatrixXd, ScalarModel>>& terms,
+                      Eigen::Index rows, Eigen::Index cols) {
+  TaylorBox out;
+  for (EnclosedMatrix* c : {&out.c0, &out.c1, &out.c2})
+    *c = EnclosedMatrix::Exact(MatrixXd::Zero(rows, cols));
+  const double g = RoundingGamma(static_cast<double>(terms.size()) + 1.0);
+  for (const auto& [M, f] : terms) {
+    const MatrixXd Ma = M.cwiseAbs();
+    out.c0.mid += M * f.c0, out.c0.rad += Ma * (f.c0_rad + g * std::abs(f.c0));
+    out.c1.mid += M * f.c1, out.c1.rad += Ma * (f.c1_rad + g * std::abs(f.c1));
+    out.c2.mid += M * f.c2, out.c2.rad += Ma * (f.c2_rad + g * std::abs(f.c2));
+  }
+  for (EnclosedMatrix* c : {&out.c0, &out.c1, &out.c2}) c->rad *= kRadiusInflation;
+  return out;
+}
+
+ScalarModel Scaled(ScalarModel m, double c) {
+  // c·m, one rounding more an entry.
+  const double g = RoundingGamma(1.0);
+  m.c0 *= c, m.c1 *= c, m.c2 *= c;
+  m.c0_rad = std::abs(c) * m.c0_rad * kRadiusInflation + g * std::abs(m.c0);
+  m.c1_rad = std::abs(c) * m.c1_rad * kRadiusInflation + g * std::abs(m.c1);
+  m.c2_rad = std::abs(c) * m.c2_rad * kRadiusInflation + g * std::abs(m.c2);
+  return m;
+}
+
+// The law's K = [−Kp −Kd −c·1] for per-axis gain models.
+TaylorBox LawModel(const std::vector<ScalarModel>& Kp, const std::vector<ScalarModel>& Kd,
+                   DisturbanceCompensation wc) {
+  const Eigen::Index n = static_cast<Eigen::Index>(Kp.size());
+  std::vector<std::pair<MatrixXd, ScalarModel>> terms;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    MatrixXd at = MatrixXd::Zero(n, 3 * n);
+    at(i, i) = -1.0;
+    terms.emplace_back(at, Kp[static_cast<std::size_t>(i)]);
+    at.setZero();
+    at(i, n + i) = -1.0;
+    terms.emplace_back(at, Kd[static_cast<std::size_t>(i)]);
+  }
+  if (wc == DisturbanceCompensation::kObserver) {
+    MatrixXd at = MatrixXd::Zero(n, 3 * n);
+    at.rightCols(n) = -MatrixXd::Identity(n, n);
+    terms.emplace_back(at, PowerModel({1.0, 0.0}, 0));
+  }
+  return Combination(terms, n, 3 * n);
+}
+
+void CheckCell(const SampledCell& x, const char* name) {
+  if (!(std::isfinite(x.center) && x.center > 0.0 && std::isfinite(x.half_width) &&
+        x.half_width >= 0.0 && x.half_width < x.center))
+    internal::Fail(name, internal::Num(x.center) + " ± " + internal::Num(x.half_width),
+                   "a cell of positive values");
 }
 
 EnclosedMatrix MidpointOnly(const Eigen::Ref<const MatrixXd>& X, const MatrixXd& /*X_rad*/) {
@@ -207,6 +353,92 @@ EnclosedMatrix EnclosedSampledLoopMatrix(const Plant& plant, const PhysicalGains
                              });
 }
 
+TaylorBox SampledLoopOmegaModel(const Plant& plant, const ScaledGains& g,
+                                DisturbanceCompensation wc, const SampledLoop& loop,
+                                const SampledCell& omega) {
+  CheckCell(omega, "omega");
+  CheckLoop(plant, ToPhysical(g), loop.period);
+  const int n = plant.n();
+  const double h = loop.period;
+  LoopPieces<TaylorBox> p;
+  // The lag axes do not depend on ω.
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Matrix4d X = LagAxisVanLoan(plant.T[i], h);
+    p.lag.push_back(TaylorBox::Constant(
+        EnclosedExp(X, RoundingGamma(2.0) * X.cwiseAbs(), omega.value_precision)));
+  }
+  p.h = TaylorBox::Constant({h * MatrixXd::Identity(n, n), MatrixXd::Zero(n, n)});
+  // The observer with K_i = K̄_i ω^i: h·[A_o L e2; 0 0 0](ω) = ω·S Z S⁻¹ with
+  // Z = h·[A_o L e2; 0 0 0](ω = 1) and S = diag(1, ω, ω², 1, ω²), so its exponential is
+  // S exp(ωZ) S⁻¹ (ZOH); Euler's I + ω S Z S⁻¹ likewise.
+  std::vector<ScalarModel> s, sinv;
+  for (const int e : {0, 1, 2, 0, 2}) {
+    s.push_back(PowerModel(omega, e));
+    sinv.push_back(PowerModel(omega, -e));
+  }
+  const TaylorBox S = DiagonalModel(s), Sinv = DiagonalModel(sinv);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Matrix<double, 5, 5> Z = ObserverVanLoan(g.k1[i], g.k2[i], g.k3[i], h);
+    const MatrixXd Z_rad = RoundingGamma(2.0) * Z.cwiseAbs();
+    TaylorBox E;
+    if (loop.observer == ObserverDiscretization::kZeroOrderHold) {
+      E = SemigroupExp(Z, Z_rad, omega.center, omega.half_width, omega.value_precision);
+    } else {
+      E = Combination({{Z, PowerModel(omega, 1)}}, 5, 5);
+      E.c0.rad += Z_rad * (omega.center * (1.0 + RoundingGamma(1.0)));
+      E.c1.rad += Z_rad * (omega.half_width * (1.0 + RoundingGamma(1.0)));
+      E.c0.mid.topLeftCorner<3, 3>() += Eigen::Matrix3d::Identity();
+      E.c0.rad += RoundingGamma(1.0) * E.c0.mid.cwiseAbs();
+    }
+    p.observer.push_back(Multiply(Multiply(S, E), Sinv));
+  }
+  // Kp = K̄p (κω)², Kd = K̄d κω.
+  std::vector<ScalarModel> Kp, Kd;
+  for (int i = 0; i < n; ++i) {
+    Kp.push_back(Scaled(Scaled(Scaled(PowerModel(omega, 2), g.kappa), g.kappa), g.kp[i]));
+    Kd.push_back(Scaled(Scaled(PowerModel(omega, 1), g.kappa), g.kd[i]));
+  }
+  p.K = LawModel(Kp, Kd, wc);
+  return AssemblePieces(plant, p, loop.delay);
+}
+
+TaylorBox SampledLoopPeriodModel(const Plant& plant, const PhysicalGains& g,
+                                 DisturbanceCompensation wc, const SampledLoop& loop,
+                                 const SampledCell& period) {
+  CheckCell(period, "period");
+  CheckLoop(plant, g, period.center);
+  const int n = plant.n();
+  const double h0 = period.center, r = period.half_width;
+  LoopPieces<TaylorBox> p;
+  // Each Van Loan matrix is h·Z with Z fixed: exp((h0 + t r)Z) by the semigroup.
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Matrix4d Z = LagAxisVanLoan(plant.T[i], 1.0);  // 1/T: one rounding
+    p.lag.push_back(SemigroupExp(Z, RoundingGamma(1.0) * Z.cwiseAbs(), h0, r,
+                                 period.value_precision));
+  }
+  p.h = Combination({{MatrixXd::Identity(n, n), PowerModel(period, 1)}}, n, n);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Matrix<double, 5, 5> Z = ObserverVanLoan(g.K1[i], g.K2[i], g.K3[i], 1.0);
+    if (loop.observer == ObserverDiscretization::kZeroOrderHold) {
+      p.observer.push_back(
+          SemigroupExp(Z, MatrixXd::Zero(5, 5), h0, r, period.value_precision));
+    } else {  // I + hZ
+      TaylorBox E = Combination({{Z, PowerModel(period, 1)}}, 5, 5);
+      E.c0.mid.topLeftCorner<3, 3>() += Eigen::Matrix3d::Identity();
+      E.c0.rad += RoundingGamma(1.0) * E.c0.mid.cwiseAbs();
+      p.observer.push_back(E);
+    }
+  }
+  const ScalarModel one = PowerModel({1.0, 0.0}, 0);
+  std::vector<ScalarModel> Kp, Kd;
+  for (int i = 0; i < n; ++i) {
+    Kp.push_back(Scaled(one, g.Kp[i]));
+    Kd.push_back(Scaled(one, g.Kd[i]));
+  }
+  p.K = LawModel(Kp, Kd, wc);
+  return AssemblePieces(plant, p, loop.delay);
+}
+
 SampledStability AnalyzeSampledStability(const Plant& plant, const PhysicalGains& gains,
                                          DisturbanceCompensation wc, const SampledLoop& loop) {
   const EnclosedMatrix Ad = EnclosedSampledLoopMatrix(plant, gains, wc, loop);
@@ -241,13 +473,17 @@ IntervalSet SampledStableOmegaIntervals(const Plant& plant, const ScaledGains& g
   // verdict is possible: the scan starts at max(lo, kMinOmegaPeriod/h).
   LogScanOptions scan = options;
   scan.lo = std::min(std::max(options.lo, kMinOmegaPeriod / loop.period), options.hi / 2);
-  return VerifiedSchurSet(
+  IntervalSet set = VerifiedSchurSet(
       [&](double w, bool enclosed) {
         g.omega = w;
         return enclosed ? EnclosedSampledLoopMatrix(plant, ToPhysical(g), wc, loop)
                         : EnclosedMatrix::Exact(SampledLoopMatrix(plant, ToPhysical(g), wc, loop));
       },
       scan);
+  internal::CoverSampledSet(set, [&](const SampledCell& cell) {
+    return SampledLoopOmegaModel(plant, gains, wc, loop, cell);
+  });
+  return set;
 }
 
 std::string_view ToString(SamplePeriodLimit::Status s) {
@@ -272,6 +508,10 @@ SamplePeriodLimit MaxStableSamplePeriod(const Plant& plant, const PhysicalGains&
                         : EnclosedMatrix::Exact(SampledLoopMatrix(plant, gains, wc, loop));
       },
       scan);
+  const SampledLoop loop{out.range_lo, observer, delay};
+  internal::CoverSampledSet(out.intervals, [&](const SampledCell& cell) {
+    return SampledLoopPeriodModel(plant, gains, wc, loop, cell);
+  });
   if (out.intervals.empty() || !out.intervals.intervals.front().lo_at_range_start) {
     out.status = SamplePeriodLimit::Status::kUnstableAtSmallest;
     return out;
@@ -279,10 +519,12 @@ SamplePeriodLimit MaxStableSamplePeriod(const Plant& plant, const PhysicalGains&
   const Interval& first = out.intervals.intervals.front();
   if (!first.hi) {
     out.status = SamplePeriodLimit::Status::kStableThroughout;
+    out.interior_proved = !first.interior.empty() && first.interior_from <= first.lo;
     out.period = scan.hi;
     return out;
   }
   out.period = *first.hi;
+  out.interior_proved = !first.interior.empty() && first.interior_from <= first.lo;
   out.status =
       first.verified ? SamplePeriodLimit::Status::kFound : SamplePeriodLimit::Status::kUndecided;
   return out;

@@ -270,9 +270,11 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
             ? json(nullptr)
             : JsonNumber(sc.period_limit.period);
     sm["max_sample_period_status"] = ToString(sc.period_limit.status);
+    // Every period of [range_lo, max_sample_period] proved, not only the end.
+    sm["max_sample_period_interior_proved"] = sc.period_limit.interior_proved;
     sm["sample_period_intervals"] = Intervals(sc.period_limit.intervals);
     {
-      json f;  // per interval: ends proved, interior (MATH.md §13) not yet covered for h
+      json f;  // per interval: ends proved, and whether (and how) the interior is (MATH.md §13)
       IntervalFlags(sc.period_limit.intervals, f);
       sm["sample_period_flags"] = f;
     }
@@ -346,11 +348,19 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
       case SamplePeriodLimit::Status::kFound:
         o << Fmt(sc.period_limit.period) << " s (" << Fmt(1.0 / sc.period_limit.period)
           << " Hz; margin " << Fmt(sc.period_limit.period / sc.loop.period, "%.3g")
-          << " x the scenario's period; the end is proved, the shorter periods are scanned,"
-             " not proved)\n";
+          << " x the scenario's period; "
+          << (sc.period_limit.interior_proved
+                  ? "every shorter period down to " + Fmt(sc.period_limit.range_lo) +
+                        " s proved too, by the guardian covering)\n"
+                  : std::string("the end is proved, the shorter periods are scanned, not "
+                                "proved)\n"));
         break;
       case SamplePeriodLimit::Status::kStableThroughout:
-        o << "no limit found up to " << Fmt(sc.period_limit.period) << " s\n";
+        o << "no limit found up to " << Fmt(sc.period_limit.period) << " s"
+          << (sc.period_limit.interior_proved ? " (every period from " +
+                                                    Fmt(sc.period_limit.range_lo) + " s proved)"
+                                              : std::string(" (scanned, not proved)"))
+          << "\n";
         break;
       case SamplePeriodLimit::Status::kUnstableAtSmallest:
         o << "none (unstable already at h = " << Fmt(sc.period_limit.range_lo) << " s)\n";

@@ -248,6 +248,9 @@ std::string IntervalsText(const IntervalSet& set) {
       s += " (not proved: found by the search; ends and points between undecided)";
     else if (iv.interior.empty())
       s += " (interior undecided: ends proved, points between scanned)";
+    else if (iv.interior_from > iv.lo && iv.interior == kInteriorByGuardian)
+      s += " (proved from " + Fmt(iv.interior_from, "%.10g") +
+           " by the guardian covering; below, interior undecided: scanned)";
     else if (iv.interior_from > iv.lo)
       s += " (proved from " + Fmt(iv.interior_from) + "; below, the wT -> 0 limit)";
   }

@@ -16,6 +16,7 @@
 #include "adrcert/model/gains.h"
 #include "adrcert/model/plant.h"
 #include "adrcert/numerics/interval_search.h"
+#include "adrcert/numerics/taylor_box.h"
 #include "adrcert/numerics/verified.h"
 
 namespace adrcert {
@@ -70,6 +71,28 @@ EnclosedMatrix EnclosedSampledLoopMatrix(const Plant& plant, const PhysicalGains
                                          DisturbanceCompensation wc, const SampledLoop& loop,
                                          const SampledLoopRange& range = {});
 
+/// A cell of one parameter of the sampled loop: x = center + t·half_width, t ∈ [−1, 1].
+struct SampledCell {
+  double center = 0.0;
+  double half_width = 0.0;  ///< ≥ 0; 0: the point `center`, its rounding enclosed.
+  /// Of the exponentials giving the model's value and derivative (TaylorExp): double is
+  /// about 30× faster and enough where the cell's own width dominates the radius.
+  ExpPrecision value_precision = ExpPrecision::kQuad;
+};
+
+/// A_d as a Taylor model over a cell of ω (taylor_box.h): the gains of every ω in the cell by
+/// eq:design:scaled_gains from the scaled gains' K̄ and κ (gains.omega is not used), exactly,
+/// with no rounding of ToPhysical; the exponentials by TaylorExp. Every A_d(ω) of the cell,
+/// ω = center + t·half_width, lies in c0 + t c1 + t² c2.
+/// @throws as EnclosedSampledLoopMatrix.
+TaylorBox SampledLoopOmegaModel(const Plant& plant, const ScaledGains& gains,
+                                DisturbanceCompensation wc, const SampledLoop& loop,
+                                const SampledCell& omega);
+/// The same over a cell of the period (loop.period is not used).
+TaylorBox SampledLoopPeriodModel(const Plant& plant, const PhysicalGains& gains,
+                                 DisturbanceCompensation wc, const SampledLoop& loop,
+                                 const SampledCell& period);
+
 /// Exact stability of the sampled loop.
 struct SampledStability {
   HurwitzVerdict::Decision verdict = HurwitzVerdict::Decision::kUndecided;  ///< VerifySchur
@@ -86,8 +109,9 @@ inline constexpr double kMinOmegaPeriod = 1e-6;
 /// scan of ρ(A_d) (options.points_per_decade; an interval narrower than one scan step can
 /// be missed, as for the continuous set) with each change bisected to
 /// options.relative_tolerance, then every interval re-decided and its ends bracketed by
-/// VerifySchur on the enclosed A_d (the interiors are scanned, not proved: Interval::interior
-/// stays empty). The scan starts at max(options.lo, kMinOmegaPeriod / h): below ωh ≈ 1e-6
+/// VerifySchur on the enclosed A_d, and their interiors proved by a covering
+/// (Interval::interior = kInteriorByGuardian, from interior_from: below it, or where the
+/// covering did not reach, the points between the ends are scanned only). The scan starts at max(options.lo, kMinOmegaPeriod / h): below ωh ≈ 1e-6
 /// the observer's eigenvalues lie within rounding of 1 and nothing can be proved. No
 /// interval is extended to ω → 0 (lo is that start when the first point is stable).
 IntervalSet SampledStableOmegaIntervals(const Plant& plant, const ScaledGains& gains,
@@ -96,8 +120,8 @@ IntervalSet SampledStableOmegaIntervals(const Plant& plant, const ScaledGains& g
 
 /// The largest sample period h_max such that the loop is stable for every h in
 /// [range_lo, h_max] (the scan below), ZOH or Euler observer, with or without the delay.
-/// The end is proved (stable at h_max, unstable just above, each on its enclosed A_d); the
-/// periods between the scan points are not (Interval::interior stays empty: undecided).
+/// The end is proved (stable at h_max, unstable just above, each on its enclosed A_d), and
+/// the periods between by a covering (interior_proved; per interval, Interval::interior).
 struct SamplePeriodLimit {
   enum class Status {
     kFound,               ///< h_max proved: stable at h_max, unstable within the bracket above.
@@ -107,6 +131,10 @@ struct SamplePeriodLimit {
   };
   Status status = Status::kUndecided;
   double period = 0.0;    ///< h_max [s] (range_hi when stable throughout; 0 when none).
+  /// Every period of [range_lo, h_max] is proved stable (the covering of the first
+  /// interval, Interval::interior); otherwise only the end is, and the shorter periods are
+  /// scanned.
+  bool interior_proved = false;
   IntervalSet intervals;  ///< every stable h interval in the scanned range.
   double range_lo = 0.0, range_hi = 0.0;
 };

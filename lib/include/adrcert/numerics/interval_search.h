@@ -59,6 +59,11 @@ inline constexpr std::string_view kInteriorByScaling = "omega_T_scaling";
 /// scaling).
 inline constexpr std::string_view kInteriorByCovering = "covering";
 
+/// A covering of a sampled loop's interval by cells whose one-step maps are proved free of
+/// eigenvalues on the unit circle (the discrete guardian map on a Taylor model of A_d over
+/// each cell), with one point proved Schur.
+inline constexpr std::string_view kInteriorByGuardian = "guardian_covering";
+
 /// A decision that may be a proof either way, or not.
 enum class Verified { kYes, kNo, kUndecided };
 

@@ -1,0 +1,43 @@
+#pragma once
+// Internal: the covering of the sampled loop's stable ω and period sets by cells (MATH.md
+// §13), each proved free of eigenvalues on the unit circle (unit_circle_guardian.h) on a
+// Taylor model of A_d over the cell (SampledLoopOmegaModel, SampledLoopPeriodModel), taken to
+// the eigenvector coordinates of the cell's midpoint. With one point of a covered interval
+// proved Schur, every point of it is. Not installed.
+
+#include <functional>
+#include <vector>
+
+#include "adrcert/analysis/sampled_loop.h"
+#include "adrcert/numerics/interval_search.h"
+
+namespace adrcert::internal {
+
+/// A_d's Taylor model over a cell of the family's parameter.
+using SampledCellModel = std::function<TaylorBox(const SampledCell&)>;
+
+/// A box similar to F(t) for every t of the cell: V⁻¹D⁻¹F(t)DV coefficient by coefficient,
+/// D the balancing of c0's midpoint and V the real eigenvector basis of the balanced
+/// midpoint (the orthogonal Schur basis when that one is too ill-conditioned to invert).
+/// `blocks`, when given, receives the sizes of the diagonal blocks the box's midpoint nearly
+/// has (ExcludesUnitCircle's partition).
+EnclosedMatrix ModalRange(const TaylorBox& F, std::vector<int>* blocks = nullptr);
+
+/// Whether every A_d of the cell [lo, hi] is proved free of eigenvalues on the unit circle.
+bool CellExcludesUnitCircle(const SampledCellModel& model, double lo, double hi,
+                            ExpPrecision precision = ExpPrecision::kQuad);
+
+struct SampledCoverOptions {
+  int max_cells = 400;  ///< per interval.
+};
+
+/// Proves the interiors of the verified intervals of `set` by covering, from each upper end
+/// (the range's top for an open interval) down: a proved interval gets
+/// Interval::interior = kInteriorByGuardian, with interior_from its lower end, or the lowest
+/// point reached when the budget or the cells' width ran out (the part below stays
+/// undecided). An interval is only touched when its upper end is proved Schur on the
+/// enclosed model of that point. Returns the cells tried.
+int CoverSampledSet(IntervalSet& set, const SampledCellModel& model,
+                    const SampledCoverOptions& options = {});
+
+}  // namespace adrcert::internal
