@@ -159,9 +159,15 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
     internal::Fail("range.period_rad", internal::Num(range.period_rad),
                    "a radius in [0, period)");
   const double h_rad = range.period_rad;
-  const auto grad = [&](const Eigen::VectorXd& v, int i) {
-    return range.gains_rad.n() != 0 ? std::abs(v[i]) : 0.0;
-  };
+  // The range's gains and the gains' own radius (GainsRadius: the loop's gains as given).
+  PhysicalGains rad = GainsRadius(g);
+  if (range.gains_rad.n() != 0) {
+    rad.Kp += range.gains_rad.Kp.cwiseAbs();
+    rad.Kd += range.gains_rad.Kd.cwiseAbs();
+    rad.K1 += range.gains_rad.K1.cwiseAbs();
+    rad.K2 += range.gains_rad.K2.cwiseAbs();
+    rad.K3 += range.gains_rad.K3.cwiseAbs();
+  }
   LoopPieces<EnclosedMatrix> p;
   for (int i = 0; i < n; ++i) {
     const Eigen::Matrix4d X = LagAxisVanLoan(plant.T[i], h);
@@ -174,8 +180,7 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
     const Eigen::Matrix<double, 5, 5> X = ObserverVanLoan(g.K1[i], g.K2[i], g.K3[i], h);
     // The gains' radii in the places of ObserverVanLoan's gains (before the factor h).
     Eigen::Matrix<double, 5, 5> Xg = Eigen::Matrix<double, 5, 5>::Zero();
-    Xg.col(0).head<3>() << grad(range.gains_rad.K1, i), grad(range.gains_rad.K2, i),
-        grad(range.gains_rad.K3, i);
+    Xg.col(0).head<3>() << rad.K1[i], rad.K2[i], rad.K3[i];
     Xg.col(3).head<3>() = Xg.col(0).head<3>();
     const MatrixXd X_rad = VanLoanRadius(X, Xg, h, h_rad);
     if (loop.observer == ObserverDiscretization::kForwardEuler) {
@@ -192,10 +197,8 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
   MatrixXd Kmat(n, 3 * n);
   Kmat << -MatrixXd(g.Kp.asDiagonal()), -MatrixXd(g.Kd.asDiagonal()), -c * MatrixXd::Identity(n, n);
   p.K = EnclosedMatrix::Exact(Kmat);
-  if (range.gains_rad.n() != 0) {
-    p.K.rad.leftCols(n).diagonal() = range.gains_rad.Kp.cwiseAbs();
-    p.K.rad.middleCols(n, n).diagonal() = range.gains_rad.Kd.cwiseAbs();
-  }
+  p.K.rad.leftCols(n).diagonal() = rad.Kp;
+  p.K.rad.middleCols(n, n).diagonal() = rad.Kd;
   return AssemblePieces(plant, p, loop.delay);
 }
 
@@ -409,6 +412,7 @@ TaylorBox SampledLoopPeriodModel(const Plant& plant, const PhysicalGains& g,
   CheckLoop(plant, g, period.center);
   const int n = plant.n();
   const double h0 = period.center, r = period.half_width;
+  const PhysicalGains grad = GainsRadius(g);
   LoopPieces<TaylorBox> p;
   // Each Van Loan matrix is h·Z with Z fixed: exp((h0 + t r)Z) by the semigroup.
   for (int i = 0; i < n; ++i) {
@@ -419,11 +423,15 @@ TaylorBox SampledLoopPeriodModel(const Plant& plant, const PhysicalGains& g,
   p.h = Combination({{MatrixXd::Identity(n, n), PowerModel(period, 1)}}, n, n);
   for (int i = 0; i < n; ++i) {
     const Eigen::Matrix<double, 5, 5> Z = ObserverVanLoan(g.K1[i], g.K2[i], g.K3[i], 1.0);
+    MatrixXd Z_rad = MatrixXd::Zero(5, 5);  // the gains' radius in their places
+    Z_rad.col(0).head<3>() << grad.K1[i], grad.K2[i], grad.K3[i];
+    Z_rad.col(3).head<3>() = Z_rad.col(0).head<3>();
     if (loop.observer == ObserverDiscretization::kZeroOrderHold) {
-      p.observer.push_back(
-          SemigroupExp(Z, MatrixXd::Zero(5, 5), h0, r, period.value_precision));
+      p.observer.push_back(SemigroupExp(Z, Z_rad, h0, r, period.value_precision));
     } else {  // I + hZ
       TaylorBox E = Combination({{Z, PowerModel(period, 1)}}, 5, 5);
+      E.c0.rad += Z_rad * (h0 * (1.0 + RoundingGamma(1.0)));
+      E.c1.rad += Z_rad * (r * (1.0 + RoundingGamma(1.0)));
       E.c0.mid.topLeftCorner<3, 3>() += Eigen::Matrix3d::Identity();
       E.c0.rad += RoundingGamma(1.0) * E.c0.mid.cwiseAbs();
       p.observer.push_back(E);
@@ -434,6 +442,8 @@ TaylorBox SampledLoopPeriodModel(const Plant& plant, const PhysicalGains& g,
   for (int i = 0; i < n; ++i) {
     Kp.push_back(Scaled(one, g.Kp[i]));
     Kd.push_back(Scaled(one, g.Kd[i]));
+    Kp.back().c0_rad += grad.Kp[i] * kRadiusInflation;
+    Kd.back().c0_rad += grad.Kd[i] * kRadiusInflation;
   }
   p.K = LawModel(Kp, Kd, wc);
   return AssemblePieces(plant, p, loop.delay);

@@ -35,6 +35,15 @@ PhysicalGains ToPhysical(const ScaledGains& g) {
   return {g.kp * (cw * cw), g.kd * cw, g.k1 * w, g.k2 * (w * w), g.k3 * (w * w * w)};
 }
 
+PhysicalGains GainsRadius(const PhysicalGains& g) {
+  constexpr double u = 1.1102230246251565e-16, gamma6 = 2.0 * 6.0 * u / (1.0 - 6.0 * u);
+  // The radius is formed with one rounding more (a product): inflated by 1 + 4u.
+  const auto r = [](const Eigen::VectorXd& v) -> Eigen::VectorXd {
+    return v.cwiseAbs() * (gamma6 * (1.0 + 4.0 * u));
+  };
+  return {r(g.Kp), r(g.Kd), r(g.K1), r(g.K2), r(g.K3)};
+}
+
 ScaledGains ToScaled(const PhysicalGains& g, double omega, double kappa) {
   internal::CheckPositive(omega, "gains.omega");
   internal::CheckPositive(kappa, "gains.kappa");

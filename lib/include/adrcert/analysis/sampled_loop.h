@@ -61,8 +61,9 @@ struct SampledLoopRange {
   double period_rad = 0.0;  ///< in [0, period).
 };
 
-/// A_d in a box that contains the exact one-step map of the given plant and gains (and of
-/// every gain and period of `range`): the exponentials of each lag and observer axis by
+/// A_d in a box that contains the exact one-step map of the given plant and gains, of every
+/// gain within GainsRadius of them (the rounding of ToPhysical and ToScaled), and of every
+/// gain and period of `range`: the exponentials of each lag and observer axis by
 /// EnclosedExp, the law's B0⁻¹ by EnclosedInverse, the products with their rounding
 /// (enclosure.h). Every proof about the sampled loop (VerifySchur, the Stein certificate,
 /// the covering of its stable sets) covers this box.
@@ -75,20 +76,22 @@ EnclosedMatrix EnclosedSampledLoopMatrix(const Plant& plant, const PhysicalGains
 struct SampledCell {
   double center = 0.0;
   double half_width = 0.0;  ///< ≥ 0; 0: the point `center`, its rounding enclosed.
-  /// Of the exponentials giving the model's value and derivative (TaylorExp): double is
+  /// Of the exponentials giving the model's value (SemigroupExp's exp(x0 Z)): double is
   /// about 30× faster and enough where the cell's own width dominates the radius.
   ExpPrecision value_precision = ExpPrecision::kQuad;
 };
 
 /// A_d as a Taylor model over a cell of ω (taylor_box.h): the gains of every ω in the cell by
 /// eq:design:scaled_gains from the scaled gains' K̄ and κ (gains.omega is not used), exactly,
-/// with no rounding of ToPhysical; the exponentials by TaylorExp. Every A_d(ω) of the cell,
+/// with no rounding of ToPhysical; the exponentials by SemigroupExp, after the similarity
+/// that makes the observer's Van Loan matrix ω·S Z S⁻¹, S = diag(1, ω, ω², 1, ω²). Every A_d(ω) of the cell,
 /// ω = center + t·half_width, lies in c0 + t c1 + t² c2.
 /// @throws as EnclosedSampledLoopMatrix.
 TaylorBox SampledLoopOmegaModel(const Plant& plant, const ScaledGains& gains,
                                 DisturbanceCompensation wc, const SampledLoop& loop,
                                 const SampledCell& omega);
-/// The same over a cell of the period (loop.period is not used).
+/// The same over a cell of the period (loop.period is not used), for the gains within
+/// GainsRadius.
 TaylorBox SampledLoopPeriodModel(const Plant& plant, const PhysicalGains& gains,
                                  DisturbanceCompensation wc, const SampledLoop& loop,
                                  const SampledCell& period);

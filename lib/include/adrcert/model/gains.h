@@ -32,6 +32,13 @@ ScaledGains BandwidthGains(int n, double omega, double kappa);
 /// Physical gains from scaled ones (eq:design:scaled_gains).
 PhysicalGains ToPhysical(const ScaledGains& g);
 
+/// The radius within which the analyses know physical gains: ToPhysical's products (at
+/// most three roundings an entry) and, for gains a scenario gives in physical form, the
+/// ToScaled quotients before them (three more): γ_6·|g| entrywise (γ_k = 2ku/(1 − ku)).
+/// The proofs cover every gain within it, so they hold for the file's numbers and for the
+/// exact products of the scaled gains alike.
+PhysicalGains GainsRadius(const PhysicalGains& g);
+
 /// The gains of axis i alone (n = 1).
 PhysicalGains AxisGains(const PhysicalGains& g, int i);
 
