@@ -111,7 +111,7 @@ TEST(SampledProof, ZohReproducerIsProvedUnstable) {
   EXPECT_EQ(st.verdict, D::kUnstable);
   EXPECT_NEAR(st.spectral_radius, 1.3188, 5e-4);
   testing::Sampled100Case c{p.B, p.B_model, p.T, g.Kp, g.Kd, g.K1, g.K2, g.K3, true,
-                            loop.period, true, true};
+                            loop.period, true, true, {}, {}, {}, {}, {}, F100(0)};
   EXPECT_EQ(testing::DecideSampled100(c), Schur100::kUnstable);
   EXPECT_FALSE(SolveSteinCertificate(EnclosedSampledLoopMatrix(
                                          p, g, DisturbanceCompensation::kObserver, loop))
@@ -131,7 +131,9 @@ testing::Sampled100Case Reference(const CampaignCase& k) {
           k.gains.Kp,    k.gains.Kd,      k.gains.K1,
           k.gains.K2,    k.gains.K3,      k.wc == DisturbanceCompensation::kObserver,
           k.loop.period, k.loop.observer == ObserverDiscretization::kZeroOrderHold,
-          k.loop.delay};
+          k.loop.delay,  {},              {},
+          {},            {},              {},
+          F100(0)};
 }
 
 // A random case: 1 or 2 axes (coupled), B_model ≠ B on a share, lags and ωh over decades.

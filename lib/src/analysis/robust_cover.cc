@@ -42,7 +42,7 @@ constexpr double kRaySplit = 0.1;
 // centre's balanced coordinates, an exact similarity). Every point of the cell is a convex
 // combination of the vertex matrices (multi-affine entries, product weights), so the
 // decrease, and with P ≻ 0 Hurwitz stability, holds on the whole cell. Each vertex matrix is
-// given the assembly's rounding, 16·N·u of its entries, as a box.
+// the box that holds the exact one (EnclosedRobustLoopMatrix).
 CellVerdict VerifyCellByCentre(const RobustBox& box, const PhysicalGains& gains,
                                const RobustCoordinates& coords, const Cell& c, double N) {
   const int p = coords.size();
@@ -54,16 +54,20 @@ CellVerdict VerifyCellByCentre(const RobustBox& box, const PhysicalGains& gains,
   if (!solver) return CellVerdict::kNotProved;
   MatrixXd P = solver->Solve(MatrixXd::Identity(Mb.rows(), Mb.cols())).P;
   P = (0.5 * (P + P.transpose())).eval();
-  if (!P.allFinite() || !VerifiedPositiveDefinite(P))
-    return VerifyHurwitz(Ac).unstable() ? CellVerdict::kUnstable : CellVerdict::kNotProved;
+  if (!P.allFinite() || !VerifiedPositiveDefinite(P)) {
+    const EnclosedMatrix Ae = EnclosedRobustLoopMatrix(box, gains, coords.Frozen(0.5 * (c.lo + c.hi)));
+    return Ae.mid.size() && VerifyHurwitz(Ae).unstable() ? CellVerdict::kUnstable
+                                                          : CellVerdict::kNotProved;
+  }
   const long corners = 1L << p;
   for (long k = 0; k < corners; ++k) {
     VectorXd u(p);
     for (int j = 0; j < p; ++j) u[j] = (k >> j) & 1L ? c.hi[j] : c.lo[j];
-    const MatrixXd V = RobustLoopMatrix(box, gains, coords.Frozen(u));
-    EnclosedMatrix Vb;
-    Vb.mid = dinv.asDiagonal() * V * d.asDiagonal();
-    Vb.rad = (16.0 * N * kUnitRoundoff) * Vb.mid.cwiseAbs();
+    const EnclosedMatrix V = EnclosedRobustLoopMatrix(box, gains, coords.Frozen(u));
+    if (V.mid.size() == 0) return CellVerdict::kNotProved;
+    // In the centre's balanced coordinates: D⁻¹VD, exact (powers of 2).
+    const EnclosedMatrix Vb{dinv.asDiagonal() * V.mid * d.asDiagonal(),
+                            dinv.asDiagonal() * V.rad * d.asDiagonal()};
     if (!VerifiedLyapunovDecrease(P, Vb)) return CellVerdict::kNotProved;
   }
   return CellVerdict::kProved;

@@ -164,10 +164,14 @@ RobustExactResult AnalyzeOne(const RobustBox& box, const PhysicalGains& gains,
   if (decide_only) return r;
   r.worst = coords.Frozen(best.u);
   r.worst_location = Location(best.u);
-  // The worst point proved (the reduced loop as well at a vanishing lag).
-  HurwitzVerdict v = VerifyHurwitz(RobustLoopMatrix(box, gains, r.worst));
-  if (coords.AtVanishingLag(best.u) && v.stable()) {
-    v = VerifyHurwitz(RobustReducedLoopMatrix(box, gains, r.worst));
+  // The worst point proved on the loop's enclosed matrix (the reduced loop as well at a
+  // vanishing lag: the enclosed matrix's leading 5n×5n block).
+  const EnclosedMatrix We = EnclosedRobustLoopMatrix(box, gains, r.worst);
+  HurwitzVerdict v;
+  if (We.mid.size()) v = VerifyHurwitz(We);
+  if (coords.AtVanishingLag(best.u) && v.stable() && We.mid.size()) {
+    const Eigen::Index m = 5 * box.n();
+    v = VerifyHurwitz(EnclosedMatrix{We.mid.topLeftCorner(m, m), We.rad.topLeftCorner(m, m)});
     if (v.stable()) r.worst.tau = coords.WithVanishingLag(best.u, r.worst.tau);
   } else if (coords.AtVanishingLag(best.u)) {
     r.worst.tau = coords.WithVanishingLag(best.u, r.worst.tau);

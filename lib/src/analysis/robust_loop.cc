@@ -125,6 +125,55 @@ MatrixXd RobustLoopMatrix(const RobustBox& box, const PhysicalGains& g, const Ro
   return A;
 }
 
+EnclosedMatrix EnclosedRobustLoopMatrix(const RobustBox& box, const PhysicalGains& g,
+                                        const RobustPoint& th) {
+  const int n = box.n();
+  internal::CheckGainsMatchPlant(g.n(), n);
+  for (const VectorXd* v : {&th.s, &th.tau, &th.friction, &th.secant, &th.slope})
+    internal::CheckVectorSize(*v, n, "robust point");
+  const EnclosedMatrix B0inv = EnclosedInverse(box.B_model);
+  if (B0inv.mid.size() == 0) return {};
+  const double c = box.w_c == DisturbanceCompensation::kObserver ? 1.0 : 0.0;
+  const auto exact = [](const MatrixXd& m) { return EnclosedMatrix::Exact(m); };
+  const auto negated = [](EnclosedMatrix m) {
+    m.mid = -m.mid;  // exact
+    return m;
+  };
+  const MatrixXd I = MatrixXd::Identity(n, n);
+  const MatrixXd Kp = g.Kp.asDiagonal(), Kd = g.Kd.asDiagonal();
+  const MatrixXd K1 = g.K1.asDiagonal(), K2 = g.K2.asDiagonal(), K3 = g.K3.asDiagonal();
+  // F = B0⁻¹[−Kp, −Kd + Δ, −cI] for Δ = diag(δ) (δ: the secant or the slope).
+  const auto law = [&](const VectorXd& delta) {
+    EnclosedMatrix F = exact(MatrixXd::Zero(n, 3 * n));
+    SetBlock(F, 0, 0, Multiply(B0inv, exact(-Kp)));
+    SetBlock(F, 0, n, Multiply(B0inv, Add(exact(-Kd), exact(MatrixXd(delta.asDiagonal())))));
+    SetBlock(F, 0, 2 * n, EnclosedMatrix{-c * B0inv.mid, c * B0inv.rad});
+    return F;
+  };
+  EnclosedMatrix A = exact(MatrixXd::Zero(6 * n, 6 * n));
+  const auto put = [&](int r, int col, const EnclosedMatrix& b) { SetBlock(A, r * n, col * n, b); };
+  put(0, 1, exact(I));
+  const EnclosedMatrix B = Multiply(exact(MatrixXd(th.s.asDiagonal())), exact(box.B_ref));
+  SetBlock(A, n, 2 * n, Multiply(B, law(th.secant)));
+  put(1, 5, negated(B));
+  put(1, 1, exact(-MatrixXd(th.friction.asDiagonal())));
+  put(2, 0, exact(K1));
+  put(2, 2, exact(-K1));
+  put(2, 3, exact(I));
+  put(3, 0, exact(K2));
+  put(3, 2, negated(Add(exact(K2), exact(Kp))));
+  put(3, 3, exact(-Kd));
+  put(3, 4, exact((1.0 - c) * I));
+  put(4, 0, exact(K3));
+  put(4, 2, exact(-K3));
+  const EnclosedMatrix rows{A.mid.block(2 * n, 0, 3 * n, 6 * n), A.rad.block(2 * n, 0, 3 * n, 6 * n)};
+  SetBlock(A, 5 * n, 0, Multiply(law(th.slope), rows));
+  // ũ's own −τ on the diagonal, added to the product's block there (zero in ũ's column).
+  EnclosedMatrix last{A.mid.block(5 * n, 5 * n, n, n), A.rad.block(5 * n, 5 * n, n, n)};
+  put(5, 5, Add(last, exact(-MatrixXd(th.tau.asDiagonal()))));
+  return A;
+}
+
 MatrixXd RobustReducedLoopMatrix(const RobustBox& box, const PhysicalGains& g,
                                  const RobustPoint& th) {
   const int n = box.n();

@@ -28,6 +28,7 @@
 
 #include "adrcert/model/compensation.h"
 #include "adrcert/model/gains.h"
+#include "adrcert/numerics/enclosure.h"
 
 namespace adrcert {
 
@@ -69,6 +70,12 @@ struct RobustPoint {
 /// The 6n×6n matrix of the loop above at θ (gains physical, sizes checked).
 Eigen::MatrixXd RobustLoopMatrix(const RobustBox& box, const PhysicalGains& gains,
                                  const RobustPoint& theta);
+
+/// The same matrix in a box that holds the exact one for θ (enclosure.h): B0⁻¹ by
+/// EnclosedInverse and every product and sum with its rounding. Empty (0×0) when B_model
+/// cannot be inverted in double precision.
+EnclosedMatrix EnclosedRobustLoopMatrix(const RobustBox& box, const PhysicalGains& gains,
+                                        const RobustPoint& theta);
 
 /// The loop with the lag removed (u ≡ v, ũ ≡ 0): the leading 5n×5n block of
 /// RobustLoopMatrix (T → 0 limit; τ does not enter it).
