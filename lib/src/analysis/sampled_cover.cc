@@ -27,9 +27,8 @@ EnclosedMatrix Scaled(const EnclosedMatrix& m, const VectorXd& d) {
           ((di.asDiagonal() * m.rad * d.asDiagonal()) * kRadiusInflation).array() + kTiny};
 }
 
-// The real eigenvector basis of A: [Re v, Im v] for each complex pair, unit columns, and the
-// sizes of the diagonal blocks V⁻¹AV then nearly has (1 or 2). Empty when the eigenvalue
-// iteration fails.
+}  // namespace
+
 MatrixXd RealEigenBasis(const MatrixXd& A, std::vector<int>& blocks) {
   blocks.clear();
   Eigen::EigenSolver<MatrixXd> es(A);
@@ -55,6 +54,8 @@ MatrixXd RealEigenBasis(const MatrixXd& A, std::vector<int>& blocks) {
   }
   return V.allFinite() ? V : MatrixXd();
 }
+
+namespace {
 }  // namespace
 
 EnclosedMatrix ModalRange(const TaylorBox& F, std::vector<int>* blocks) {

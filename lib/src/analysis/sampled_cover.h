@@ -16,6 +16,11 @@ namespace adrcert::internal {
 /// A_d's Taylor model over a cell of the family's parameter.
 using SampledCellModel = std::function<TaylorBox(const SampledCell&)>;
 
+/// The real eigenvector basis V of A: [Re v, Im v] for each complex pair, unit columns, and
+/// in `blocks` the sizes (1 or 2) of the diagonal blocks V⁻¹AV then nearly has. Empty when
+/// the eigenvalue iteration fails.
+Eigen::MatrixXd RealEigenBasis(const Eigen::MatrixXd& A, std::vector<int>& blocks);
+
 /// A box similar to F(t) for every t of the cell: V⁻¹D⁻¹F(t)DV coefficient by coefficient,
 /// D the balancing of c0's midpoint and V the real eigenvector basis of the balanced
 /// midpoint (the orthogonal Schur basis when that one is too ill-conditioned to invert).

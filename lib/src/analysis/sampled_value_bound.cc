@@ -6,9 +6,13 @@
 #include <cmath>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <optional>
 #include <vector>
 
 #include "adrcert/numerics/enclosed_exp.h"
+#include "adrcert/numerics/enclosure.h"
+#include "adrcert/numerics/spectral.h"
+#include "adrcert/numerics/verified.h"
 
 namespace adrcert {
 
@@ -27,6 +31,65 @@ constexpr std::array<double, 6> kWeights = {0.085662246189585173, 0.180380786524
 constexpr long kMaxSamples = 4000000;
 // Work cap of the ℓ1 sums (multiply-adds, ~0.5 s): beyond, no bound (not converged).
 constexpr double kMaxWork = 1e9;
+
+// A bound S ≥ Σ_k ‖A^k‖ for every one-step map A of the box, in the balanced norm
+// ‖x‖ = ‖D⁻¹x‖∞ (D the balancing of the midpoint A_c, powers of 2):
+// - the midpoint's powers in double, P̂_{k+1} = fl(P̂_k A_b) (A_b = D⁻¹A_cD), with
+//   A_b^k − P̂_k = Σ_{j<k} A_b^{k−1−j} r_j, ‖r_j‖ ≤ γ_{N+2}‖P̂_j‖‖|A_b|‖, so
+//   u_k = ‖P̂_k‖ + max_{i<k} u_i · Σ_{j<k} ‖r_j‖ ≥ ‖A_b^k‖;
+// - at the first L with u_L < 1/2, S_c = Σ_{k<L} u_k / (1 − u_L) ≥ Σ_k ‖A_b^k‖;
+// - every A = A_c + Δ of the box (‖D⁻¹ΔD‖ ≤ δ): A^k − A_c^k = Σ_j A^j Δ A_c^{k−1−j}, so
+//   S ≤ S_c / (1 − δ S_c) (small gain), when δ S_c < 1.
+struct PowerSumBound {
+  double S = 0.0;    // ≥ Σ_k ‖A^k‖ for every A of the box
+  double G = 0.0;    // ≥ ‖D⁻¹(R + γ_N|A_c|)D‖∞: a step's deviation per unit ‖X̂‖
+  VectorXd d, dinv;  // D
+  // ‖D⁻¹x‖∞ for a vector (an upper bound).
+  [[nodiscard]] double Norm(const VectorXd& x) const {
+    return dinv.cwiseProduct(x).cwiseAbs().maxCoeff() * (1.0 + RoundingGamma(1.0));
+  }
+  // (|C|D)1: the outputs' gain from ‖·‖.
+  [[nodiscard]] VectorXd Gain(const MatrixXd& C) const {
+    return (C.cwiseAbs() * d.asDiagonal()).rowwise().sum() *
+           (1.0 + RoundingGamma(static_cast<double>(d.size()) + 2.0));
+  }
+};
+
+std::optional<PowerSumBound> PowerSumBoundOf(const MatrixXd& A, const MatrixXd& rad,
+                                             double max_work) {
+  const Eigen::Index N = A.rows();
+  const double Nd = static_cast<double>(N);
+  PowerSumBound out;
+  const MatrixXd Ab = Balance(A, &out.d);
+  out.dinv = out.d.cwiseInverse();
+  const auto inf_norm = [Nd](const MatrixXd& m) {
+    return m.cwiseAbs().rowwise().sum().maxCoeff() * (1.0 + RoundingGamma(Nd + 2.0));
+  };
+  const double a_norm = inf_norm(Ab), g = RoundingGamma(Nd + 2.0);
+  const long max_powers = std::max(16L, static_cast<long>(max_work / (Nd * Nd * Nd)));
+  MatrixXd P = MatrixXd::Identity(N, N);
+  double sum_u = 0.0, max_u = 0.0, sum_r = 0.0, Sc = 0.0;
+  for (long k = 0;; ++k) {
+    const double pk = inf_norm(P);
+    const double uk = (pk + max_u * sum_r) * kRadiusInflation;
+    if (!std::isfinite(uk) || k > max_powers) return std::nullopt;
+    if (k > 0 && uk < 0.5) {
+      Sc = sum_u / (1.0 - uk) * (1.0 + RoundingGamma(4.0));
+      break;
+    }
+    sum_u += uk;
+    max_u = std::max(max_u, uk);
+    sum_r += g * pk * a_norm;
+    P = (P * Ab).eval();
+  }
+  const double delta =
+      inf_norm(out.dinv.asDiagonal() * rad * out.d.asDiagonal());
+  if (!(delta * Sc < 0.5)) return std::nullopt;
+  out.S = Sc / (1.0 - delta * Sc) * (1.0 + RoundingGamma(4.0));
+  const MatrixXd Gm = rad + g * A.cwiseAbs();
+  out.G = inf_norm(out.dinv.asDiagonal() * Gm * out.d.asDiagonal());
+  return out;
+}
 
 }  // namespace
 
@@ -54,7 +117,17 @@ SampledValueBound ComputeSampledValueBound(const Plant& plant, const PhysicalGai
   VectorXd S = VectorXd::Constant(N, -1.0);
   S.segment(2 * n, n).setOnes();
   if (loop.delay) S.tail(n).setOnes();
-  const MatrixXd A = S.asDiagonal() * SampledLoopMatrix(plant, g, wc, loop) * S.asDiagonal();
+  // The enclosed one-step map (the same box the stability proof covers): the sums below run
+  // on its midpoint, and the deviation of every matrix of the box is bounded after them.
+  const EnclosedMatrix Abox = EnclosedSampledLoopMatrix(plant, g, wc, loop);
+  const MatrixXd A = S.asDiagonal() * Abox.mid * S.asDiagonal();  // S = ±1: exact
+  const std::optional<PowerSumBound> powers = PowerSumBoundOf(A, Abox.rad, kMaxWork);
+  if (!powers) {
+    out.note = "the powers of the sampled loop's one-step map are not proved to decay within "
+               "the work limit (the loop's slowest mode is too slow for its sample rate): "
+               "no bound";
+    return out;
+  }
   // Plant [e1 e2 u]: A_p, with the held a and the e2' input b (Van Loan).
   MatrixXd Mp = MatrixXd::Zero(5 * n, 5 * n);
   Mp.block(0, n, n, n).setIdentity();
@@ -179,13 +252,33 @@ SampledValueBound ComputeSampledValueBound(const Plant& plant, const PhysicalGai
         X.col(step_of[static_cast<std::size_t>(k)]) = IminusA.solve(X.col(k));
     }
     const MatrixXd X0 = X;
-    MatrixXd acc = MatrixXd::Zero(R, m_all);
+    // The step route's x0 = (I − A)⁻¹b for every A of the box: (I − A)(x0 − x̂0) is the
+    // computed residual (its rounding bounded) plus (A − A_mid)x̂0, and
+    // ‖(I − A)⁻¹‖ ≤ Σ_k ‖A^k‖ ≤ S.
+    VectorXd dev0 = VectorXd::Zero(m_all);
+    for (int k = 0; k < m; ++k)
+      if (step_of[static_cast<std::size_t>(k)] >= 0) {
+        const int c = step_of[static_cast<std::size_t>(k)];
+        const MatrixXd IA = MatrixXd::Identity(N, N) - A;
+        const VectorXd res = X.col(k) - IA * X.col(c);
+        const VectorXd r = res.cwiseAbs() * (1.0 + RoundingGamma(1.0)) +
+                           RoundingGamma(N + 2.0) * (IA.cwiseAbs() * X.col(c).cwiseAbs() +
+                                                     X.col(k).cwiseAbs()) +
+                           Abox.rad * X.col(c).cwiseAbs();
+        dev0[c] = powers->S * powers->Norm(r) * kRadiusInflation;
+      }
+    MatrixXd acc = MatrixXd::Zero(R, m_all), absX = MatrixXd::Zero(N, m_all);
+    // Σ_j ‖X̂_j‖ per column: each step's deviation, (A − A_mid)X̂_j and the product's rounding,
+    // is at most G‖X̂_j‖; carried by A's powers, Σ_k ‖X_k − X̂_k‖ ≤ S(dev0 + G Σ_j ‖X̂_j‖).
+    VectorXd norm_sum = VectorXd::Zero(m_all);
     double peak = X.cwiseAbs().maxCoeff();
     out.converged = false;
     const long max_samples = std::min<long>(
         kMaxSamples, static_cast<long>(kMaxWork / (static_cast<double>(N + R) * N * m_all)));
     for (long k = 0; k < max_samples; ++k) {
       acc += (C * X).cwiseAbs();
+      absX += X.cwiseAbs();
+      for (int c = 0; c < m_all; ++c) norm_sum[c] += powers->Norm(X.col(c));
       X = A * X;
       const double now = X.cwiseAbs().maxCoeff();
       peak = std::max(peak, now);
@@ -193,6 +286,22 @@ SampledValueBound ComputeSampledValueBound(const Plant& plant, const PhysicalGai
       if (now < 1e-13 * peak && k > 10) {
         out.converged = true;
         break;
+      }
+    }
+    if (out.converged) {
+      // The rounding of the sums (K terms, and |C X̂| itself), every deviation seen by the
+      // outputs ((|C|D)1 times the deviations), and the tail beyond the last sample:
+      // Σ_{k≥K} ‖X_k‖ ≤ S(‖X̂_K‖ + ‖X_K − X̂_K‖).
+      const double K = static_cast<double>(out.samples);
+      const MatrixXd Ca = C.cwiseAbs();
+      const VectorXd gain = powers->Gain(C);
+      for (int c = 0; c < m_all; ++c) {
+        const double deviation = powers->S * (dev0[c] + powers->G * norm_sum[c]);
+        const double tail = powers->S * (powers->Norm(X.col(c)) + deviation);
+        acc.col(c) = (acc.col(c) * (1.0 + RoundingGamma(K + 1.0)) +
+                      RoundingGamma(N + 2.0) * (Ca * absX.col(c)) +
+                      gain * ((deviation + tail) * (1.0 + RoundingGamma(4.0)))) *
+                     kRadiusInflation;
       }
     }
     if (!out.converged) {
@@ -206,8 +315,14 @@ SampledValueBound ComputeSampledValueBound(const Plant& plant, const PhysicalGai
       fr.tail(n) = feed[ks];
       VectorXd value = acc.col(k) * wv[k] + fr.cwiseAbs() * wv[k];
       if (step_of[ks] >= 0) {
-        const VectorXd s_inf = C * X0.col(step_of[ks]) + fr;
-        const VectorXd step = s_inf.cwiseAbs() * wv[k] + acc.col(step_of[ks]) * rate[ks];
+        const int c = step_of[ks];
+        const VectorXd s_inf = C * X0.col(c) + fr;
+        const VectorXd s_abs = (s_inf.cwiseAbs() +
+                                RoundingGamma(N + 2.0) * (C.cwiseAbs() * X0.col(c).cwiseAbs() +
+                                                          fr.cwiseAbs()) +
+                                powers->Gain(C) * dev0[c]) *
+                               kRadiusInflation;
+        const VectorXd step = s_abs * wv[k] + acc.col(c) * rate[ks];
         value = value.cwiseMin(step);
       }
       total += value;

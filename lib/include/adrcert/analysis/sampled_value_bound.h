@@ -18,6 +18,10 @@
 /// 6-point Gauss–Legendre quadrature over each sample. Between samples (the plant's
 /// excursion): |e2(t)| ≤ |e2_k| + h(|xd''| + |d| + Σ_j |B_ij| max(|u_j,k|, |a_j,k|)) (u_j
 /// moves monotonically toward the held a_j) and |e1(t)| ≤ |e1_k| + h·sup|e2|.
+/// The ℓ1 sums run on the midpoint of the enclosed A_d (EnclosedSampledLoopMatrix) and hold
+/// for every matrix of its box: with S ≥ Σ_k ‖A^k‖ over the box (balanced ∞-norm), each
+/// sample's deviation (the box's radius and the product's rounding), the sums' rounding and
+/// the tail after the last sample are added to them.
 
 #include <Eigen/Core>
 #include <string>
