@@ -44,7 +44,7 @@ constexpr double kRaySplit = 0.1;
 // decrease, and with P ≻ 0 Hurwitz stability, holds on the whole cell. Each vertex matrix is
 // the box that holds the exact one (EnclosedRobustLoopMatrix).
 CellVerdict VerifyCellByCentre(const RobustBox& box, const PhysicalGains& gains,
-                               const RobustCoordinates& coords, const Cell& c, double N) {
+                               const RobustCoordinates& coords, const Cell& c) {
   const int p = coords.size();
   const MatrixXd Ac = RobustLoopMatrix(box, gains, coords.Frozen(0.5 * (c.lo + c.hi)));
   VectorXd d;
@@ -77,11 +77,11 @@ CellVerdict VerifyCellByCentre(const RobustBox& box, const PhysicalGains& gains,
 // verified there: a V for time-varying parameters is one for every fixed point; with a lag
 // range reaching 0 its ũ-decoupled V covers every T ≤ T_hi).
 CellVerdict VerifyCell(const RobustBox& box, const PhysicalGains& gains,
-                       const RobustCoordinates& coords, const Cell& c, double N,
+                       const RobustCoordinates& coords, const Cell& c,
                        int& certificate_budget) {
   CellVerdict v = CellVerdict::kNotProved;
   if (!box.lag_reaches_zero()) {
-    v = VerifyCellByCentre(box, gains, coords, c, N);
+    v = VerifyCellByCentre(box, gains, coords, c);
     if (v != CellVerdict::kNotProved) return v;
   }
   if (certificate_budget <= 0) return v;
@@ -133,7 +133,6 @@ RobustCover CoverBox(const RobustBox& box, const PhysicalGains& gains, int max_c
   RobustCover out;
   const RobustCoordinates coords(box, RobustCoordinates::Mode::kVertices);
   const int p = coords.size();
-  const double N = 6.0 * box.n();
   // The largest sub-boxes get the common-V searches first (the queue is breadth first: the
   // box, its halves, its quarters).
   int certificate_budget = CertificateCells(max_cells, box.n());
@@ -147,7 +146,7 @@ RobustCover CoverBox(const RobustBox& box, const PhysicalGains& gains, int max_c
       continue;
     }
     ++out.cells;
-    const CellVerdict v = VerifyCell(box, gains, coords, c, N, certificate_budget);
+    const CellVerdict v = VerifyCell(box, gains, coords, c, certificate_budget);
     if (v == CellVerdict::kProved) continue;
     // Split the widest coordinate, unless the cell is already at the resolution limit.
     int k = 0;
