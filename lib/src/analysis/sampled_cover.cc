@@ -55,9 +55,6 @@ MatrixXd RealEigenBasis(const MatrixXd& A, std::vector<int>& blocks) {
   return V.allFinite() ? V : MatrixXd();
 }
 
-namespace {
-}  // namespace
-
 EnclosedMatrix ModalRange(const TaylorBox& F, std::vector<int>* blocks) {
   VectorXd d;
   const MatrixXd Ab = Balance(F.c0.mid, &d);

@@ -256,10 +256,10 @@ SampledValueBound ComputeSampledValueBound(const Plant& plant, const PhysicalGai
     // computed residual (its rounding bounded) plus (A − A_mid)x̂0, and
     // ‖(I − A)⁻¹‖ ≤ Σ_k ‖A^k‖ ≤ S.
     VectorXd dev0 = VectorXd::Zero(m_all);
+    const MatrixXd IA = MatrixXd::Identity(N, N) - A;
     for (int k = 0; k < m; ++k)
       if (step_of[static_cast<std::size_t>(k)] >= 0) {
         const int c = step_of[static_cast<std::size_t>(k)];
-        const MatrixXd IA = MatrixXd::Identity(N, N) - A;
         const VectorXd res = X.col(k) - IA * X.col(c);
         const VectorXd r = res.cwiseAbs() * (1.0 + RoundingGamma(1.0)) +
                            RoundingGamma(N + 2.0) * (IA.cwiseAbs() * X.col(c).cwiseAbs() +

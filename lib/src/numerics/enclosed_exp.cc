@@ -174,8 +174,10 @@ EnclosedMatrix EnclosedExpIn(const Eigen::Ref<const MatrixXd>& X,
   // The input's box, entrywise: e^{Y+Δ} − e^Y = ∫₀¹ e^{t(Y+Δ)} Δ e^{(1−t)Y} dt, and
   // |e^{tW}| ≤ e^{|W|} for t ∈ [0, 1], so |e^{Y+Δ} − e^Y| ≤ e^{|Y|+D} D e^{|Y|} for every
   // |Δ| ≤ D = D⁻¹X_rad D·2⁻ˢ (exact scaling); each factor bounded by ExpUpper.
-  MatrixXd R = MatrixXd::Constant(n, n, remainder + series_rounding + kTiny);
-  if constexpr (std::is_same_v<S, double>) {
+  MatrixXd R;
+  if constexpr (!std::is_same_v<S, double>) {
+    R = MatrixXd::Constant(n, n, remainder + series_rounding + kTiny);
+  } else {
     // In double the normwise bounds above would swamp the small entries: entrywise instead,
     // the rounding γ_{K(n+3)} Σ|Y|^k/k! ≤ γ_{K(n+3)} e^{|Y|} and the remainder
     // Σ_{k>K}|Y|^k/k! ≤ |Y|^{K+1}/(K+1)!·e^{|Y|}, the power bounded from above.

@@ -27,22 +27,10 @@ EnclosedMatrix Symmetric(const EnclosedMatrix& y) {
 
 EnclosedMatrix Zeros(Index r, Index c) { return EnclosedMatrix::Exact(MatrixXd::Zero(r, c)); }
 
-void CheckSame(const EnclosedMatrix& a, const EnclosedMatrix& b, const char* what) {
-  if (a.rows() != b.rows() || a.cols() != b.cols())
-    internal::Fail("TaylorBox", std::string(what) + ": coefficients of inconsistent sizes",
-                   "equal sizes");
-}
 }  // namespace
 
 TaylorBox TaylorBox::Constant(const EnclosedMatrix& m) {
   return {m, Zeros(m.rows(), m.cols()), Zeros(m.rows(), m.cols())};
-}
-
-TaylorBox TaylorBox::Polynomial(const EnclosedMatrix& c0, const EnclosedMatrix& c1,
-                                const EnclosedMatrix& c2) {
-  CheckSame(c0, c1, "c1");
-  CheckSame(c0, c2, "c2");
-  return {c0, c1, c2};
 }
 
 EnclosedMatrix TaylorBox::Range() const {

@@ -19,9 +19,6 @@ struct TaylorBox {
 
   /// A constant function (c1 = c2 = 0).
   static TaylorBox Constant(const EnclosedMatrix& m);
-  /// The polynomial c0 + t c1 + t² c2 with the given coefficient boxes.
-  static TaylorBox Polynomial(const EnclosedMatrix& c0, const EnclosedMatrix& c1,
-                              const EnclosedMatrix& c2);
   [[nodiscard]] Eigen::Index rows() const { return c0.rows(); }
   [[nodiscard]] Eigen::Index cols() const { return c0.cols(); }
   /// One box that holds F(t) for every t of the cell.
