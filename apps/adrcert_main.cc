@@ -1,4 +1,4 @@
-// adrcert: command-line front end over the adrcert library (INTERFACES.md "Commands").
+// adrcert: command-line front end over the adrcert library (docs/cli.md).
 // Exit codes: 0 done; 2 bad input (one line on stderr naming what is wrong).
 
 #include <fcntl.h>

@@ -56,7 +56,7 @@ axes[0, 0].legend()
 save(fig, "paper_simulation_grid.png")
 pd.DataFrame(rows)"""),
     ("md", "## Which of the paper's claims hold at the printed κ = 0.01\n\n"
-           "The exact stable ω set (MATH.md §3) for each T and w_c mode:"),
+           "The exact stable ω set (docs/theory.md §3) for each T and w_c mode:"),
     ("code", """claims = []
 for T in (0.1, 1.0):
     for wc in (True, False):
@@ -153,7 +153,7 @@ notebook("telescope.ipynb", [
            "coefficient\". That force points *along* the velocity: near x2 = 0 it is an anti-damping of slope "
            "fc·ft (500 for fc = 0.5), which no mount has. Friction opposes motion, h(x2) = −fc·tanh(ft·x2), and each "
            "compensation mirrors it (h_u = −fc·tanh(ft·xd') or −fc·tanh(ft·ẑ2)) so that the law's −h_u cancels h "
-           "(MATH.md §9). adrcert uses the physical sign; `\"paper_sign\": true` in `disturbance.friction` "
+           "(docs/theory.md §9). adrcert uses the physical sign; `\"paper_sign\": true` in `disturbance.friction` "
            "reproduces the printed one. The first cell shows both on the same experiment."),
     SETUP,
     ("code", """t_final = 3.0 if QUICK else 30.0
@@ -236,7 +236,7 @@ notebook("bounds.ipynb", [
     ("md", "# Predicted vs simulated tracking error over ω\n\n"
            "For a well-damped plant (B = 1, T = 10 ms, κ = 0.5, q(t) = 0.5 sin(2t), xd = 0.1 sin t) "
            "`adrcert.crosscheck` gives, per ω: the tight L1 peak bound, the sound Lyapunov bound "
-           "(MATH.md §8) and the simulated steady-state error. Log scale: the bounds differ by orders of magnitude."),
+           "(docs/theory.md §8) and the simulated steady-state error. Log scale: the bounds differ by orders of magnitude."),
     SETUP,
     ("code", """base = scenario(f"{SCENARIOS}/paper_plant.json", **{"plant.T": 0.01, "gains.kappa": 0.5,
     "disturbance": {"q": {"type": "sine", "amplitude": 0.5, "omega": 2.0}},
@@ -262,7 +262,7 @@ print("every bound above the simulated steady state (sound) at every ω:", bool(
 print("tight / simulated from", f"{rows['tight/simulated'].min():.3g}", "to", f"{rows['tight/simulated'].max():.3g};",
       "Lyapunov / simulated from", f"{rows['lyapunov/simulated'].min():.3g}", "to", f"{rows['lyapunov/simulated'].max():.3g}")
 rows"""),
-    ("md", "## The telescope axes: value-bounded tight bounds (MATH.md §12)\n\n"
+    ("md", "## The telescope axes: value-bounded tight bounds (docs/theory.md §12)\n\n"
            "Friction is state dependent and steep (slope fc·ft up to 500), so the derivative route of §8 fails "
            "(small-gain loop gain ~1e4). |h| ≤ fc whatever its slope: `crosscheck` takes, per axis, the smallest "
            "of the derivative route, the value route (sup bounds of h + q, h_u, xd'' or xd''' through the "
@@ -296,7 +296,7 @@ tele""")
 ])
 
 notebook("robust.ipynb", [
-    ("md", "# Robust certification (MATH.md §11): uncertain gain and lag, friction as a slope\n\n"
+    ("md", "# Robust certification (docs/theory.md §11): uncertain gain and lag, friction as a slope\n\n"
            "The box: the true gain `B = s·B_model` for `s` in `uncertainty.B_scale`, the lag `T` in "
            "`uncertainty.T` (lower end may be 0), friction slopes `[0, fc·ft]`. Two answers per ω: "
            "**robust exact** — every *fixed* point of the box gives a Hurwitz loop (corners exactly, "
@@ -309,7 +309,7 @@ notebook("robust.ipynb", [
     ("md", "## ω_max against the width of the box (paper plant, B = 1, T = 0.1 s, κ = 0.1)\n\n"
            "Width w: gain box `s ∈ [1/(1+w), 1+w]`, lag box `T ∈ [0.1/(1+w), 0.1(1+w)]` s, and both. "
            "The nominal exact ω_max (36.27 rad/s) and the optimized block-diagonal certificate's end "
-           "(MATH.md §7, nominal B and every T ≤ its T_cert) are drawn for reference. Dotted: the further "
+           "(docs/theory.md §7, nominal B and every T ≤ its T_cert) are drawn for reference. Dotted: the further "
            "row `V = ξᵀ(P0 + P1/T)ξ`, valid for a lag that is constant (not time-varying) in its range."),
     ("code", """base = f"{SCENARIOS}/paper_plant.json"
 widths = [0.0, 0.3] if QUICK else [0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.75, 1.0]
@@ -372,7 +372,7 @@ tele = pd.DataFrame(tele)
 tele"""),
     ("md", "## What share of the exact set each certificate reaches\n\n"
            "Paper plant, default box, κ from 0.01 to 1: nominal exact, robust exact, paper (Q̄ = I), "
-           "optimized block-diagonal and robust certified ω_max. MATH.md §11's reference figures: the "
+           "optimized block-diagonal and robust certified ω_max. docs/theory.md §11's reference figures: the "
            "robust V reaches 24.9 / 16.3 / 5.29 rad/s at κ = 0.01 / 0.1 / 1."),
     ("code", """share = []
 kappas = [0.01, 1.0] if QUICK else [0.01, 0.03, 0.1, 0.3, 1.0]
@@ -399,7 +399,7 @@ notebook("sweep.ipynb", [
     ("md", "# A design sweep on dask.distributed\n\n"
            "`adrcert.sweep` runs one command over many scenarios: here `bandwidth` over a 3-D grid of the "
            "lag T, the relative controller bandwidth κ and the width of a gain box `B_scale = [1/(1+w), 1+w]` "
-           "(paper plant, MATH.md §11), on a `LocalCluster` of two worker processes. The same code runs on a "
+           "(paper plant, docs/theory.md §11), on a `LocalCluster` of two worker processes. The same code runs on a "
            "real cluster with `Client(\"scheduler:8786\")`; without a client it runs serially, with the same "
            "results in the same order."),
     SETUP,
@@ -426,7 +426,7 @@ rows = pd.DataFrame([dict(T=T, kappa=k, width=w,
                      for (T, k, w), r in zip(grid, results)])
 rows["robust_certified_times_T"] = rows.robust_certified.astype(float) * rows["T"]
 rows.head(12)"""),
-    ("md", "Only ωT matters for stability and for the certificate (MATH.md §3, §6): ω_max·T is one curve per "
+    ("md", "Only ωT matters for stability and for the certificate (docs/theory.md §3, §6): ω_max·T is one curve per "
            "box width, whatever T. The plot shows the robust certified ω_max·T against κ, one line per T; the "
            "printed spread across T is the certified edge's resolution (points where the SDP solver decides "
            "neither way count as not certified, so each edge is found slightly inside the true one)."),

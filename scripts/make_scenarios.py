@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the paper's scenarios (MATH.md §9) into notebooks-data/scenarios/.
+"""Writes the paper's scenarios (docs/theory.md §9) into notebooks-data/scenarios/.
 
 Run from the repository root: python3 scripts/make_scenarios.py
 """
@@ -35,7 +35,7 @@ for T in (0.1, 1.0):
             })
 
 # Section 4 telescope mount: Table 2 gains, friction -fc*tanh(ft*x2) (opposing motion; the paper
-# prints +fc*tanh, MATH.md §9), three h_u designs,
+# prints +fc*tanh, docs/theory.md §9), three h_u designs,
 # sine references of period 30 s with peak velocity 50 v_s and 500 v_s, 10 kHz, 32-bit encoders.
 VS = 7.268e-5
 W = 2 * math.pi / 30.0

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Re-runs every notebook in notebooks-data/ headlessly; the figures go to
-# notebooks-data/figures/ (README "What it finds").
+# notebooks-data/figures/ (docs/results.md).
 #   bash scripts/run_notebooks.sh           full grids: writes the committed figures and
 #                                           stores the executed notebooks (with their
 #                                           printed numbers) in place

@@ -107,14 +107,14 @@ add_test(NAME library_only_configure
 
 # The Python module's tests (pytest, tests/python): the module against the CLI, its
 # validation and shapes; the parallel ones (a 2-worker dask LocalCluster, two threads) run
-# alone, since they use both cores.
+# alone, since they use both cores; the documents against the program (test_docs.py).
 if(TARGET adrcert_python)
   set(ADRCERT_PYTEST_ENV
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
     "PYTHONDONTWRITEBYTECODE=1"
     "ADRCERT_CLI=$<TARGET_FILE:adrcert_cli>"
     "ADRCERT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-  foreach(suite module parallel)
+  foreach(suite module parallel docs)
     add_test(NAME python_${suite}
       COMMAND ${ADRCERT_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
               ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py

@@ -98,7 +98,7 @@ TEST(Bounds, PredictionsHoldOverRandomCertifiedScenarios) {
 }
 
 TEST(Bounds, OnlyTheReferenceTermRemainsWithZeroDerivativeBounds) {
-  // MATH.md §8: with every derivative bound 0 except x_b3, a = 0 and Γ_V = γ‖B⁻¹‖x_b3.
+  // docs/theory.md §8: with every derivative bound 0 except x_b3, a = 0 and Γ_V = γ‖B⁻¹‖x_b3.
   Scenario s = ParseScenario(R"({"plant": {"B": [[2, 0.3], [0.1, 0.5]], "T": [0.01, 0.02]},
       "gains": {"omega": 5, "kappa": 0.5}, "bounds": {"qt": 0},
       "trajectory": {"type": "sine", "amplitude": [0.3, 0.2], "omega": [2, 3]}})");
@@ -236,7 +236,7 @@ TEST(Bounds, NoLyapunovBoundFromRoundOff) {
 }
 
 // Outside its theory (w_c off) the derivative route is not applicable, with the reason;
-// the value route of MATH.md §12 covers it and is sound against the simulation.
+// the value route of docs/theory.md §12 covers it and is sound against the simulation.
 TEST(Bounds, TightBoundNotApplicableWithCompensationOff) {
   Scenario s = DefaultScenario();
   s.compensation.w_c = DisturbanceCompensation::kOff;

@@ -121,7 +121,7 @@ TEST(CertificateSearch, OptimumIsStationary) {
 }
 
 TEST(CertificateSearch, PaperPlantHierarchy) {
-  // MATH.md §7: for the paper's simulation plant at κ = 0.01 the identity certificate is
+  // docs/theory.md §7: for the paper's simulation plant at κ = 0.01 the identity certificate is
   // empty while the optimized one is not: {paper} ⊆ {optimized} ⊆ {exact}.
   const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
   const ScaledGains g = BandwidthGains(1, 1.0, 0.01);
@@ -158,7 +158,7 @@ TEST(CertificateSearch, SmallOmegaTLimitReachesTheControllerDecayRate) {
 }
 
 TEST(CertificateSearch, PhysicalGainsIndependentOfScalingChoice) {
-  // MATH.md §4: the certificate's existence does not depend on the ω used to scale
+  // docs/theory.md §4: the certificate's existence does not depend on the ω used to scale
   // physical gains, and the decay rate ωμ (1/s) is the same: the scalings differ by a
   // block-diagonal congruence. Paper Table 2 gains with an assumed T = 0.5 ms.
   Eigen::MatrixXd B(2, 2);

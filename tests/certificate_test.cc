@@ -28,7 +28,7 @@ TEST(Certificate, CompositePMatchesEntrywiseAssembly) {
 }
 
 TEST(Certificate, DecreaseMatrixIsQY1OfTheBlockFormula) {
-  // The identity of MATH.md §6, Q_Y1 = −(P A_s + A_sᵀ P)/ω with P = diag(P̄c, P̄o, I), for
+  // The identity of docs/theory.md §6, Q_Y1 = −(P A_s + A_sᵀ P)/ω with P = diag(P̄c, P̄o, I), for
   // arbitrary symmetric P̄c, P̄o: the block formula and the product agree to round-off.
   std::mt19937 rng(12);
   for (int trial = 0; trial < 60; ++trial) {
@@ -57,7 +57,7 @@ TEST(Certificate, VerifyAcceptsFoundCertificatesAndRejectsTheRest) {
   EXPECT_TRUE(v.independent_positive_definite);
   EXPECT_LE(v.identity_mismatch, 1e-10);
   EXPECT_GT(v.check.scaled_lambda_min, 0.0);
-  // The paper's Q̄ = I certificate certifies nothing on this plant (README, MATH.md §6).
+  // The paper's Q̄ = I certificate certifies nothing on this plant (docs/theory.md §7).
   const ScaledLyapunovPair lp = SolveScaledLyapunov(g, IdentityWeights(1));
   const CertificateVerification w = VerifyCertificate(plant, g, lp.Pc, lp.Po);
   EXPECT_EQ(w.status, CertificateVerification::Status::kNotPositiveDefinite);

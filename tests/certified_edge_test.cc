@@ -39,7 +39,7 @@ Edges BothEdges(const Plant& plant, const ScaledGains& g) {
 }
 
 TEST(CertifiedEdge, PaperPlantReferenceValues) {
-  // Paper plant (MATH.md §9: B = 1, T = 0.1 s, Table 1 gains): the optimized block-diagonal
+  // Paper plant (docs/theory.md §9: B = 1, T = 0.1 s, Table 1 gains): the optimized block-diagonal
   // edges that the bisection gives (robust_test's hierarchy quotes 24.752, 14.928, 1.230).
   const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
   const double expected[] = {24.7516976844, 14.927760944, 1.22989472467};

@@ -95,7 +95,7 @@ TEST(Cli, BandwidthJsonKeys) {
   EXPECT_TRUE(j["paper_certificate"]["omega_intervals"].empty());
   EXPECT_EQ(j["omega_range"][0].get<double>(), 1e-4);
   EXPECT_EQ(j["omega_range"][1].get<double>(), 1e6);
-  // The optimized certificate reaches (0, ω_c) with ω_c < ω_max (MATH.md §7 hierarchy).
+  // The optimized certificate reaches (0, ω_c) with ω_c < ω_max (docs/theory.md §7 hierarchy).
   const auto& oc = j["optimized_certificate"]["omega_intervals"];
   ASSERT_EQ(oc.size(), 1u);
   EXPECT_EQ(oc[0][0].get<double>(), 0.0);
@@ -103,8 +103,8 @@ TEST(Cli, BandwidthJsonKeys) {
   EXPECT_LT(oc[0][1].get<double>(), j["exact"]["omega_max"].get<double>());
   EXPECT_NEAR(j["optimized_certificate"]["ratio_to_exact_omega_max"].get<double>(),
               oc[0][1].get<double>() / j["exact"]["omega_max"].get<double>(), 1e-12);
-  // Robust sets over the default box (B as given, T ∈ [0, T]; MATH.md §11): the exact one
-  // reaches the nominal ω_max, the certified one 24.9 rad/s (MATH.md's reference figure),
+  // Robust sets over the default box (B as given, T ∈ [0, T]; docs/theory.md §11): the exact one
+  // reaches the nominal ω_max, the certified one 24.9 rad/s (docs/theory.md's reference figure),
   // above the block-diagonal certificate's end.
   EXPECT_EQ(j["robust"]["box_source"], "default");
   const auto& re = j["robust"]["exact"]["omega_intervals"];
@@ -268,7 +268,7 @@ TEST(Cli, CertifyJsonKeys) {
             j["paper_certificate"]["decay_margin"].get<double>());
   EXPECT_EQ(j["optimized_certificate"]["Pc"].size(), 2u);
   EXPECT_EQ(j["optimized_certificate"]["Po"].size(), 3u);
-  // robust.* (INTERFACES.md): the default box, stable and certified here.
+  // robust.* (docs/json.md): the default box, stable and certified here.
   EXPECT_TRUE(j["robust"]["exact"]["stable"].get<bool>());
   EXPECT_TRUE(j["robust"]["certified"]["certified"].get<bool>());
   EXPECT_GT(j["robust"]["certified"]["decay_rate"].get<double>(), 0.0);
@@ -301,7 +301,7 @@ TEST(Cli, CertifyRobustWithUncertainty) {
   }
   const Result t = RunCli("certify " + path);
   ASSERT_EQ(t.code, 0) << t.err;
-  EXPECT_NE(t.out.find("robust (MATH.md §11)"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("robust (docs/theory.md §11)"), std::string::npos) << t.out;
   EXPECT_NE(t.out.find("side by side"), std::string::npos) << t.out;
   EXPECT_EQ(t.out.find("nan"), std::string::npos);
   std::remove(path.c_str());
@@ -461,14 +461,14 @@ TEST(Cli, CrosscheckJson) {
             j["simulated"]["tail_max_zeta_bar"].get<double>());
   EXPECT_NEAR(j["ratios"]["peak_e1"][0].get<double>(), peak / tail, 1e-12 * peak / tail);
   EXPECT_GE(j["worst_case"]["fraction_of_peak_bound"][0].get<double>(), 0.95);
-  // The reported bound is the smallest of its routes (MATH.md §8, §12), named per axis.
+  // The reported bound is the smallest of its routes (docs/theory.md §8, §12), named per axis.
   const auto& d = j["predicted"]["peak_routes_detail"];
   double best = d["value_e1"][0].get<double>();
   if (!d["derivative_e1"].is_null()) best = std::min(best, d["derivative_e1"][0].get<double>());
   EXPECT_EQ(peak, best);
   ASSERT_EQ(j["predicted"]["peak_routes"].size(), 1u);
   EXPECT_EQ(d["delta_split"]["status"], "not_applicable");  // no friction here
-  // A sampled scenario gets the sampled loop's value route (MATH.md §10, §12).
+  // A sampled scenario gets the sampled loop's value route (docs/theory.md §10, §12).
   const std::string sampled = WriteFile(
       "cc_sampled.json", R"({"plant": {"B": 1, "T": 0.01}, "gains": {"omega": 10, "kappa": 0.5},
           "disturbance": {"friction": {"fc": 0.2, "ft": 100}},
@@ -502,7 +502,7 @@ TEST(Cli, TuneJsonAndBadInput) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["found"].get<bool>());
   EXPECT_LE(j["e1_bound"].get<double>(), j["start_e1_bound"].get<double>());
-  // Steep friction: the derivative route fails (small gain), the value route of MATH.md §12
+  // Steep friction: the derivative route fails (small gain), the value route of docs/theory.md §12
   // gives tune a finite objective.
   const std::string friction =
       WriteFile("tune_friction.json",
@@ -572,7 +572,7 @@ TEST(Cli, AxisBudget) {
 
 namespace {
 TEST(Cli, SampledLoopKeysInSampledModeOnly) {
-  // INTERFACES.md: certify --json sampled.{stable, spectral_radius} and bandwidth --json
+  // docs/json.md: certify --json sampled.{stable, spectral_radius} and bandwidth --json
   // sampled.omega_intervals are present when simulation.mode is "sampled", absent otherwise.
   const std::string base = R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 4, "kappa": 0.1})";
   const std::string sampled = WriteFile(

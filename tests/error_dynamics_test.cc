@@ -17,7 +17,7 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 // ζ = Φ s for xd = 0, h = q = h_u = 0 (so z3 = 0): e = −[x1; x2], z̃ = [x1 − ẑ1; x2 − ẑ2; −ẑ3],
-// ũ = v − u with v = B⁻¹(−Kp ẑ1 − Kd ẑ2 − ẑ3) (MATH.md §1–§3).
+// ũ = v − u with v = B⁻¹(−Kp ẑ1 − Kd ẑ2 − ẑ3) (docs/theory.md §1–§3).
 MatrixXd ErrorCoordinateMap(const Plant& plant, const PhysicalGains& g) {
   const int n = plant.n();
   const MatrixXd I = MatrixXd::Identity(n, n);
@@ -42,7 +42,7 @@ TEST(Scaling, DeltaAndS) {
   const VectorXd expect = (VectorXd(6) << 4, 4, 2, 2, 1, 1).finished();
   EXPECT_TRUE(D.diagonal().isApprox(expect, 0.0));
   EXPECT_TRUE(MatrixXd(D).isDiagonal(0.0));
-  // ē = (κω)⁻¹Δ2(κω)e and z̄ = ω⁻²Δ3(ω)z̃ (MATH.md §4) equal the blocks of S.
+  // ē = (κω)⁻¹Δ2(κω)e and z̄ = ω⁻²Δ3(ω)z̃ (docs/theory.md §4) equal the blocks of S.
   const double w = 3.0, k = 0.2;
   const VectorXd s = ErrorScalingDiagonal(1, w, k);
   const MatrixXd Se = Delta(2, k * w, 1) / (k * w), Sz = Delta(3, w, 1) / (w * w);
@@ -65,7 +65,7 @@ TEST(ErrorDynamics, BandwidthPolesOfHcAndHo) {
 }
 
 TEST(ErrorDynamics, OriginalCoordinatesAreSimilar) {
-  // MATH.md §3: for w_c = ẑ3 and B0 = B the interconnection M and A are similar through the
+  // docs/theory.md §3: for w_c = ẑ3 and B0 = B the interconnection M and A are similar through the
   // explicit change of coordinates ζ = Φ s, i.e. Φ M = A Φ; so their spectra coincide.
   std::mt19937 rng(42);
   for (int trial = 0; trial < 60; ++trial) {
@@ -86,7 +86,7 @@ TEST(ErrorDynamics, OriginalCoordinatesAreSimilar) {
 }
 
 TEST(ErrorDynamics, ScaledEqualsSimilarityTransform) {
-  // MATH.md §4: A_s from the block formulas equals S A S⁻¹ with S = diag(I, (κω)⁻¹I, I,
+  // docs/theory.md §4: A_s from the block formulas equals S A S⁻¹ with S = diag(I, (κω)⁻¹I, I,
   // ω⁻¹I, ω⁻²I, I).
   std::mt19937 rng(7);
   for (int trial = 0; trial < 60; ++trial) {
@@ -106,7 +106,7 @@ TEST(ErrorDynamics, ScaledEqualsSimilarityTransform) {
 }
 
 TEST(ErrorDynamics, TimeScalingOfTheLoop) {
-  // MATH.md §3: spec M(ω, T) = ω · spec M(1, ωT) for bandwidth-scaled gains, any B, B0, w_c.
+  // docs/theory.md §3: spec M(ω, T) = ω · spec M(1, ωT) for bandwidth-scaled gains, any B, B0, w_c.
   std::mt19937 rng(99);
   for (int trial = 0; trial < 20; ++trial) {
     const int n = 1 + trial % 2;

@@ -80,7 +80,7 @@ TEST(ExactStability, HandCheckedCharacteristicPolynomial) {
 }
 
 TEST(ExactStability, OmegaMaxTimesTIsConstant) {
-  // MATH.md §3: for the paper plant the stable set is (0, ω_max) with ω_max ∝ 1/T.
+  // docs/theory.md §3: for the paper plant the stable set is (0, ω_max) with ω_max ∝ 1/T.
   const double ref = OmegaMax(PaperPlant(1.0), 0.01, DisturbanceCompensation::kObserver);
   for (double T : {1e-3, 0.01, 0.1, 3.0, 30.0})
     EXPECT_NEAR(OmegaMax(PaperPlant(T), 0.01, DisturbanceCompensation::kObserver) * T / ref, 1.0,

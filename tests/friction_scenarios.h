@@ -1,5 +1,5 @@
 #pragma once
-// Random friction scenarios for the soundness tests of the value-bounded bounds (MATH.md
+// Random friction scenarios for the soundness tests of the value-bounded bounds (docs/theory.md
 // §12): random plant (coupled B for n = 2), bandwidth gains with ωT in [0.02, 0.1], Coulomb
 // friction with random fc and ft up to 1e3, h_u none / reference / estimate by trial, a sine
 // q, slow or fast sine references; continuous mode, run for 30 slowest time constants.

@@ -21,7 +21,7 @@ CertificateWeights RandomWeights(std::mt19937& rng, int n) {
 }
 
 TEST(PaperCertificate, QY1IdentityOnRandomCases) {
-  // MATH.md §6: Q_Y1 (block formula) = −(P A_s + A_sᵀ P)/ω, P = diag(P̄c, P̄o, I), for random
+  // docs/theory.md §6: Q_Y1 (block formula) = −(P A_s + A_sᵀ P)/ω, P = diag(P̄c, P̄o, I), for random
   // n ∈ {1,2,3}, coupled B, T, ω, κ, Q̄.
   std::mt19937 rng(20261213);
   for (int trial = 0; trial < 150; ++trial) {
@@ -45,7 +45,7 @@ TEST(PaperCertificate, QY1IdentityOnRandomCases) {
 }
 
 TEST(PaperCertificate, LyapunovBlocksSolveTheCorrectedEquation) {
-  // MATH.md §5: H̄ᵀP̄ + P̄H̄ = −Q̄ (not the paper's printed P̄H̄ᵀ + H̄P̄ = −Q̄).
+  // docs/theory.md §5: H̄ᵀP̄ + P̄H̄ = −Q̄ (not the paper's printed P̄H̄ᵀ + H̄P̄ = −Q̄).
   std::mt19937 rng(1);
   const ScaledGains g = testing::RandomScaledGains(rng, 2);
   const CertificateWeights w = RandomWeights(rng, 2);
@@ -107,7 +107,7 @@ TEST(PaperCertificate, CertificateImpliesStabilityAndDecayRate) {
 }
 
 TEST(PaperCertificate, TimeConstantMonotonicity) {
-  // MATH.md §6: T enters only through 2ω⁻¹T⁻¹; a certificate at T holds for all T' ≼ T.
+  // docs/theory.md §6: T enters only through 2ω⁻¹T⁻¹; a certificate at T holds for all T' ≼ T.
   // The closed-form T_scale is checked against direct Cholesky tests at s·T.
   std::mt19937 rng(123);
   int checked = 0;
@@ -138,7 +138,7 @@ TEST(PaperCertificate, TimeConstantMonotonicity) {
 }
 
 TEST(PaperCertificate, PaperPlantIdentityWeightsCertifyNothing) {
-  // MATH.md §7: with Q̄c = Q̄o = I the condition certifies no ω for the paper's plant.
+  // docs/theory.md §7: with Q̄c = Q̄o = I the condition certifies no ω for the paper's plant.
   const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
   for (double kappa : {0.01, 0.1, 1.0}) {
     const IntervalSet set = PaperCertificateOmegaIntervals(plant, BandwidthGains(1, 1.0, kappa),
@@ -171,7 +171,7 @@ TEST(PaperCertificate, IntervalsWithSmallQcAreCertifiedInside) {
   EXPECT_FALSE(EvaluatePaperCertificate(plant, out, SmallQc(1)).certified());
   out.omega = iv.lo * (1 - 1e-6);
   EXPECT_FALSE(EvaluatePaperCertificate(plant, out, SmallQc(1)).certified());
-  // The certified set lies inside the exact stable set (MATH.md §7 hierarchy).
+  // The certified set lies inside the exact stable set (docs/theory.md §7 hierarchy).
   const IntervalSet exact =
       StableOmegaIntervals(plant, g, DisturbanceCompensation::kObserver, LogScanOptions{});
   ASSERT_EQ(exact.intervals.size(), 1u);

@@ -10,7 +10,7 @@ namespace adrcert {
 namespace {
 
 TEST(RegionMap, HierarchyHoldsAtEveryPointAndThreadsAgree) {
-  // {paper} ⊆ {optimized} ⊆ {exact} pointwise (MATH.md §7); 1 and 2 threads give the same
+  // {paper} ⊆ {optimized} ⊆ {exact} pointwise (docs/theory.md §7); 1 and 2 threads give the same
   // map (each κ row is independent).
   Scenario s = ParseScenario(R"({"plant": {"B": 1, "T": 0.001}, "gains": {"omega": 1, "kappa": 1},
       "certificate": {"Qc": [[0.01, 0], [0, 0.01]], "Qo": "identity"}})");
@@ -81,7 +81,7 @@ TEST(RegionMap, OneSdpPerRowAgreesWithThePointMargins) {
 }
 
 TEST(RegionMap, CertifiedOmegaMaxScalesWithOneOverT) {
-  // MATH.md §3 time scaling carries over to the block-diagonal certificate: A_s(ω, T) is a
+  // docs/theory.md §3 time scaling carries over to the block-diagonal certificate: A_s(ω, T) is a
   // block-diagonal similarity of ω·A_s(1, ωT), so certified ω_max · T is constant too.
   const Scenario s = DefaultScenario();
   const std::vector<TScalingRow> rows = OmegaMaxVersusT(s, {0.1, 1.0, 10.0});

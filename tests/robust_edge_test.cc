@@ -113,7 +113,7 @@ TEST(RobustEdge, LoopIsOmegaTimesAnOmegaFreeMatrixPlusTheLag) {
   }
 }
 
-// Paper plant, default box (T' ∈ [0, 0.1 s]): the robust certified edges of MATH.md §11's
+// Paper plant, default box (T' ∈ [0, 0.1 s]): the robust certified edges of docs/theory.md §11's
 // reference figures (24.9, 16.3, 5.29 rad/s; robust_test's ReferenceFigures) equal the scan's
 // to its 1e-6 tolerance, with far fewer existence tests.
 TEST(RobustEdge, PaperPlantAgreesWithTheScan) {

@@ -1,4 +1,4 @@
-// Robust box verdicts are proofs (MATH.md §13): `stable` only where branch and bound covers
+// Robust box verdicts are proofs (docs/theory.md §13): `stable` only where branch and bound covers
 // the whole box. Every box called stable is checked point by point on a grid by the
 // independent 50-digit Routh decision (routh50.h); a box reaching just past the lag limit
 // is never stable.

@@ -1,8 +1,8 @@
-// Robust analyses (MATH.md §11): the loop in (x, ẑ, ũ) coordinates against the
+// Robust analyses (docs/theory.md §11): the loop in (x, ẑ, ũ) coordinates against the
 // interconnection of §3, the exact robust set against dense sampling, the common-V
 // certificate against eigenvalues on a grid of the box and against the Lyapunov decrease
 // at random time-varying parameters, the hierarchy paper ⊆ optimized ⊆ robust certified ⊆
-// robust exact ⊆ exact, the reference figures of MATH.md §11, and the two SDP solvers.
+// robust exact ⊆ exact, the reference figures of docs/theory.md §11, and the two SDP solvers.
 
 #include <gtest/gtest.h>
 
@@ -114,7 +114,7 @@ TEST(RobustLoop, ReducedLoopIsTheLagFreeLimit) {
   }
 }
 
-// The paper plant (B = 1, T = 0.1 s), default box (B as given, T ∈ [0, T]): MATH.md §11's
+// The paper plant (B = 1, T = 0.1 s), default box (B as given, T ∈ [0, T]): docs/theory.md §11's
 // reference figures — robust certified ω_max 24.9, 16.3, 5.29 for κ = 0.01, 0.1, 1,
 // against the block-diagonal 24.75, 14.93, 1.23 and the exact 336, 36.3, 6.98.
 TEST(RobustCertificate, ReferenceFiguresOfTheWrittenTheory) {

@@ -1,4 +1,4 @@
-// The sampled-data loop of MATH.md §10 (analysis/sampled_loop.h): the Stein solver, the
+// The sampled-data loop of docs/theory.md §10 (analysis/sampled_loop.h): the Stein solver, the
 // verified Schur decision, A_d against an independent construction, the h → 0 limit, and
 // agreement with the simulator's sampled mode sample by sample.
 
@@ -177,7 +177,7 @@ double SampledOmegaMax(const Plant& p, double h, ObserverDiscretization obs, boo
 
 TEST(SampledLoop, OmegaMaxTendsToTheContinuousOneAsTheSamplePeriodShrinks) {
   // Paper plant B = 1, T = 0.1 s, κ = 0.1: continuous ω_max = 36.2656436 rad/s (bandwidth,
-  // MATH.md §3). Over three rates the sampled ω_max approaches it monotonically, from
+  // docs/theory.md §3). Over three rates the sampled ω_max approaches it monotonically, from
   // below for this κ, with or without the delay (not in general: for κ = 0.01 near ωh ≈ 0.5
   // the sampled loop is stable beyond the continuous ω_max; see sampled_loop.ipynb).
   const Plant p = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));

@@ -1,6 +1,6 @@
 #pragma once
 // An independent extended-precision construction of the sampled loop's one-step map A_d
-// (MATH.md §10) and its Schur decision, for the campaigns of
+// (docs/theory.md §10) and its Schur decision, for the campaigns of
 // sampled_proof_test.cc. Shares no code with the library: the plant's Van Loan matrix is
 // exponentiated whole (4n×4n, not per axis) and unbalanced, by Taylor's series and
 // squaring in 100-digit binary floating point (Boost.Multiprecision cpp_bin_float_100);

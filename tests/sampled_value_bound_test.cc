@@ -1,4 +1,4 @@
-// The sampled loop's value-bounded bound (sampled_value_bound.h, MATH.md §10, §12): its
+// The sampled loop's value-bounded bound (sampled_value_bound.h, docs/theory.md §10, §12): its
 // h → 0 limit against the continuous exogenous-input loop, and soundness against the
 // simulator's sampled mode over random friction scenarios.
 #include "adrcert/analysis/sampled_value_bound.h"

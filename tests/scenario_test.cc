@@ -14,7 +14,7 @@
 namespace adrcert {
 namespace {
 
-// The full example of INTERFACES.md "Scenario file".
+// The full example of docs/json.md "Scenario file".
 const char* kInterfacesExample = R"({
   "plant":   { "B": [[1.0]], "T": [0.1], "B_model": [[1.0]] },
   "gains":   { "omega": 4.0, "kappa": 0.01, "observer": [3, 3, 1], "controller": [1, 2] },

@@ -54,7 +54,7 @@ VectorXd ZetaBar(const SimulationResult& r, std::size_t k, int n, const VectorXd
 }
 
 TEST(Simulation, LyapunovDerivativeAlongTrajectoriesEqualsQY1Form) {
-  // MATH.md §6: in the linear case V' = −½ ω ζ̄ᵀ Q_Y1 ζ̄ for V = ½ ζ̄ᵀ diag(P̄c, P̄o, I) ζ̄, for
+  // docs/theory.md §6: in the linear case V' = −½ ω ζ̄ᵀ Q_Y1 ζ̄ for V = ½ ζ̄ᵀ diag(P̄c, P̄o, I) ζ̄, for
   // any P̄c, P̄o. V' from differences of the simulated V(t) (4th-order central).
   std::mt19937 rng(9);
   for (int trial = 0; trial < 3; ++trial) {
@@ -91,7 +91,7 @@ TEST(Simulation, LyapunovDerivativeAlongTrajectoriesEqualsQY1Form) {
 }
 
 TEST(Simulation, StableDecaysUnstableDiverges) {
-  // The sign of the exact spectral abscissa (MATH.md §3) decides what the simulation does.
+  // The sign of the exact spectral abscissa (docs/theory.md §3) decides what the simulation does.
   std::mt19937 rng(123);
   int stable = 0, unstable = 0;
   for (int trial = 0; trial < 30; ++trial) {

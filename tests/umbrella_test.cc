@@ -27,7 +27,7 @@ TEST(Umbrella, VersionAndOneCallPerLayer) {
 namespace adrcert {
 namespace {
 
-// Every status enum's report names (the JSON "status" values of INTERFACES.md and the
+// Every status enum's report names (the JSON "status" values of docs/json.md and the
 // reports), value by value: ToString is indexed by declaration order.
 TEST(Umbrella, StatusNames) {
   using SR = SimulationResult::Status;

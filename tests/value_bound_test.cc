@@ -1,4 +1,4 @@
-// The value-bounded tight bounds of MATH.md §12: the exogenous-input loop against the
+// The value-bounded tight bounds of docs/theory.md §12: the exogenous-input loop against the
 // closed loop of §3, its L1 norms against an independent quadrature, the worst-case input,
 // the invariant ellipsoid against the L1 bound, and soundness against the simulator over
 // random friction scenarios.
@@ -36,7 +36,7 @@ std::vector<std::complex<double>> Sorted(const MatrixXd& A) {
   return v;
 }
 
-// The vertical telescope axis of MATH.md §9 alone: B = 1/30, Table 2 gains, T = 0.5 ms.
+// The vertical telescope axis of docs/theory.md §9 alone: B = 1/30, Table 2 gains, T = 0.5 ms.
 Plant VerticalPlant() {
   return MakePlant(MatrixXd::Constant(1, 1, 1.0 / 30.0), VectorXd::Constant(1, 5e-4));
 }
@@ -50,7 +50,7 @@ PhysicalGains VerticalGains() {
   return g;
 }
 
-// ξ = [e1 e2 ε1 ε2 ẑ3 u] is an affine change of the coordinates of MATH.md §3: the same
+// ξ = [e1 e2 ε1 ε2 ẑ3 u] is an affine change of the coordinates of docs/theory.md §3: the same
 // spectrum for w_c on and off, B_model = B and ≠ B, coupled axes.
 TEST(ExogenousLoop, SpectrumMatchesTheInterconnection) {
   std::mt19937 rng(41);
@@ -102,7 +102,7 @@ TEST(ValueBound, L1NormsMatchAnIndependentQuadrature) {
     const double q = QuadratureL1(L.A, L.G.col(j), 0);
     EXPECT_NEAR(l1.norms(0, j), q, 1e-4 * q) << "channel " << j;
   }
-  // MATH.md §12 reference figure: ‖g_{e1←h}‖₁ = 2.02e-3 (vertical axis, T = 0.5 ms).
+  // docs/theory.md §12 reference figure: ‖g_{e1←h}‖₁ = 2.02e-3 (vertical axis, T = 0.5 ms).
   EXPECT_NEAR(l1.norms(0, 1), 2.02e-3, 0.005e-3);
 }
 
@@ -147,7 +147,7 @@ TEST(ValueBound, EllipsoidIsNeverBelowTheL1BoundForOneVertex) {
   }
 }
 
-// Friction opposes motion (MATH.md §9): h(x2) = −fc·tanh(ft·x2); "paper_sign" flips it.
+// Friction opposes motion (docs/theory.md §9): h(x2) = −fc·tanh(ft·x2); "paper_sign" flips it.
 TEST(ValueBound, FrictionOpposesMotionUnlessThePaperSignIsAsked) {
   const std::string base = R"({"plant": {"B": 1, "T": 0.01}, "gains": {"omega": 5, "kappa": 0.5,
       "observer": [3, 3, 1], "controller": [1, 2]}, "compensation": {"h_u": "reference"},

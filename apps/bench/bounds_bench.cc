@@ -42,7 +42,7 @@ void BM_TightBound(benchmark::State& state) {
 }
 BENCHMARK(BM_TightBound)->Unit(benchmark::kMillisecond);
 
-// The vertical telescope axis (MATH.md §9: B = 1/30, Table 2 gains, T = 0.5 ms assumed,
+// The vertical telescope axis (docs/theory.md §9: B = 1/30, Table 2 gains, T = 0.5 ms assumed,
 // fc = 0.15, ft = 1e3, 500 v_s reference) as one axis.
 adrcert::Scenario VerticalAxis(const char* hu) {
   return adrcert::ParseScenario(std::string(R"({"plant": {"B": 0.0333333333333333, "T": 0.0005},

@@ -110,7 +110,7 @@ void BM_BandwidthDefault(benchmark::State& state) {
 BENCHMARK(BM_BandwidthDefault)->Unit(benchmark::kMillisecond);
 
 // The same with the scenario sampled at 1 kHz (ZOH observer): the sampled ω set of
-// MATH.md §10 on top (target: at most 2x BM_BandwidthDefault).
+// docs/theory.md §10 on top (target: at most 2x BM_BandwidthDefault).
 void BM_BandwidthDefaultSampled(benchmark::State& state) {
   adrcert::Scenario s = adrcert::DefaultScenario();
   s.simulation.mode = adrcert::SimulationSettings::Mode::kSampled;
@@ -120,7 +120,7 @@ void BM_BandwidthDefaultSampled(benchmark::State& state) {
 }
 BENCHMARK(BM_BandwidthDefaultSampled)->Unit(benchmark::kMillisecond);
 
-// MATH.md §11 (target ≤ 20 ms): the common-V certificate with
+// docs/theory.md §11 (target ≤ 20 ms): the common-V certificate with
 // the decay rate maximized for one axis, a 2×2 box (s ∈ [0.8, 1.25], T ∈ [0.05, 0.1] s) and
 // friction (slope ∈ [0, 0.5]): 8 vertices; the paper plant's gains at ω = 4, κ = 0.1.
 adrcert::RobustBox PaperBox() {

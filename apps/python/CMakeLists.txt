@@ -1,4 +1,4 @@
-# The Python module `adrcert` (INTERFACES.md "Python module"): build/python/adrcert*.so,
+# The Python module `adrcert` (docs/python.md): build/python/adrcert*.so,
 # against Debian's /usr/bin/python3 (pybind11-dev, python3-dev, python3-numpy).
 # Debian's interpreter (with numpy), not another python3 that may come first on PATH.
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)

@@ -1,4 +1,4 @@
-// The Python module `adrcert` (INTERFACES.md "Python module"): the CLI's commands on
+// The Python module `adrcert` (docs/python.md): the CLI's commands on
 // scenario dicts or files, returning the CLI's --json keys as dicts (matrices and series as
 // numpy arrays), and the building blocks (Lyapunov solves, spectral abscissa, Q_Y1, the
 // certificate search, the tight bound) on numpy arrays. Scenarios are read by the library's
@@ -568,7 +568,7 @@ Building blocks on numpy arrays:
     search_certificate(scenario, omega=None, kappa=None)      the optimized certificate (§7)
     tight_bound(A, G, input_bounds, n=None)   L1 norms and the peak bound (§8)
 
-Section numbers are those of MATH.md.)doc";
+Section numbers are those of docs/theory.md.)doc";
   m.attr("__version__") = adrcert::kVersion;
 
   m.def("certify", &Certify, arg("scenario") = py::none(),
@@ -623,29 +623,29 @@ sign).)doc");
 proved to have Re > 0, else "undecided" (Lyapunov inertia with rounding accounted for).)doc");
   m.def("loop_matrix", &LoopMatrix, arg("scenario"), arg("omega") = py::none(),
         arg("kappa") = py::none(),
-        R"doc(The 6n x 6n closed-loop matrix M of s' = M s, s = [x1; x2; z1; z2; z3; u] (MATH.md
+        R"doc(The 6n x 6n closed-loop matrix M of s' = M s, s = [x1; x2; z1; z2; z3; u] (docs/theory.md
 §3) at the scenario's gains, or at (omega, kappa) with its K-bar.
 spectral_abscissa(loop_matrix(s)) is certify's exact.spectral_abscissa.)doc");
   m.def("error_dynamics", &ErrorDynamics, arg("scenario"), arg("omega") = py::none(),
         arg("kappa") = py::none(),
-        R"doc((A, G): the 6n x 6n error dynamics zeta' = A zeta + G w of MATH.md §2 and its
+        R"doc((A, G): the 6n x 6n error dynamics zeta' = A zeta + G w of docs/theory.md §2 and its
 input matrix for w = [xd'''; z3'] (the inputs of tight_bound).)doc");
   m.def("scaled_lyapunov", &ScaledLyapunov, arg("scenario"),
         R"doc((Pc, Po): the paper's P-bar_c, P-bar_o for the scenario's K-bar and weights Qc,
-Qo (MATH.md §5; independent of omega and kappa).)doc");
+Qo (docs/theory.md §5; independent of omega and kappa).)doc");
   m.def("qy1", &QY1, arg("scenario"), arg("Pc") = py::none(), arg("Po") = py::none(),
         arg("omega") = py::none(), arg("kappa") = py::none(),
-        R"doc(Q_Y1 (MATH.md §6) for symmetric Pc (2n x 2n), Po (3n x 3n), by default the
+        R"doc(Q_Y1 (docs/theory.md §6) for symmetric Pc (2n x 2n), Po (3n x 3n), by default the
 paper's; the loop is certified when Q_Y1 is positive definite.)doc");
   m.def("search_certificate", &SearchCertificateAt, arg("scenario"), arg("omega") = py::none(),
         arg("kappa") = py::none(),
-        R"doc(The margin-optimal block-diagonal certificate (MATH.md §7) at the scenario's (or
+        R"doc(The margin-optimal block-diagonal certificate (docs/theory.md §7) at the scenario's (or
 the given) omega, kappa: the dict certify reports as "optimized_certificate" (status,
 certified, margin, Pc, Po, QY1, T_cert, ...). Every certificate is re-verified.)doc");
   m.def("tight_bound", &TightBound, arg("A"), arg("G"), arg("input_bounds"), arg("n") = py::none(),
         R"doc(For x' = A x + G w with |w_j(t)| <= input_bounds[j]: `norms` (rows(A) x cols(G))
 the L1 norms of the impulse responses and `peak` (the first n outputs, default all) the
-tight peak bound sum_j norms[i, j] * input_bounds[j] (MATH.md §8). None unless A is proved
+tight peak bound sum_j norms[i, j] * input_bounds[j] (docs/theory.md §8). None unless A is proved
 Hurwitz (`stable`) and the integration reached its horizon (`converged`). With
 error_dynamics(s) the first n rows are e1.)doc");
   py::exec(adrcert_python::kSweepSource, m.attr("__dict__"));

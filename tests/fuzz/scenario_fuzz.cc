@@ -3,7 +3,7 @@
 // the exact stability verdict (cheap for the small n a fuzzer reaches). The contract under test:
 // any byte string either gives a Scenario or std::invalid_argument — never a crash, another
 // exception, a hang, unbounded memory or undefined behaviour (built with ASan and UBSan).
-// Run: bash scripts/fuzz.sh [seconds] (README "Fuzzing").
+// Run: bash scripts/fuzz.sh [seconds] (docs/building.md "Sanitizers and fuzzing").
 
 #include <cstddef>
 #include <cstdint>
@@ -29,7 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   (void)adrcert::MakeLoopModel(s);
   (void)adrcert::DeriveBoundInputs(s);
   (void)adrcert::NumericalWarnings(s.plant, s.gains);
-  // The robust box (MATH.md §11) is well formed for every accepted scenario.
+  // The robust box (docs/theory.md §11) is well formed for every accepted scenario.
   adrcert::ValidateRobustBox(adrcert::RobustBoxOf(s));
   if (s.n() <= 2) (void)adrcert::AnalyzeExactStability(s.plant, s.physical(), s.compensation.w_c);
   return 0;

@@ -13,7 +13,7 @@ SOURCE_DIR = os.environ.get("ADRCERT_SOURCE_DIR",
 SCENARIOS = os.path.join(SOURCE_DIR, "notebooks-data", "scenarios")
 CLI = os.environ.get("ADRCERT_CLI", os.path.join(SOURCE_DIR, "build", "bin", "adrcert"))
 
-# The paper's simulation plant with the bandwidth tuning (MATH.md §9), as a dict.
+# The paper's simulation plant with the bandwidth tuning (docs/theory.md §9), as a dict.
 PAPER = {
     "plant": {"B": 1.0, "T": 0.1},
     "gains": {"omega": 4.0, "kappa": 0.1, "observer": [3, 3, 1], "controller": [1, 2]},

@@ -1,5 +1,5 @@
 """The module against the CLI, its validation, its numpy shapes and the identities between
-its building blocks (MATH.md section numbers in the comments)."""
+its building blocks (docs/theory.md section numbers in the comments)."""
 import json
 import os
 import threading
@@ -306,7 +306,7 @@ def test_qy1_reproduces_the_certificates(paper):
 
 
 def test_tight_bound_is_the_derivative_route_of_crosscheck(paper):
-    # h = 0, q = 0: z3' = 0, and |xd'''| <= A w^3 = 1000 for xd = sin(10 t) (MATH.md §8).
+    # h = 0, q = 0: z3' = 0, and |xd'''| <= A w^3 = 1000 for xd = sin(10 t) (docs/theory.md §8).
     A, G = adrcert.error_dynamics(paper)
     tb = adrcert.tight_bound(A, G, [1000.0, 0.0], n=1)
     assert tb["stable"] and tb["converged"] and tb["norms"].shape == (6, 2)

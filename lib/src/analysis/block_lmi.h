@@ -1,5 +1,5 @@
 #pragma once
-// Internal: the affine parametrization of the block-diagonal certificate LMI of MATH.md §7
+// Internal: the affine parametrization of the block-diagonal certificate LMI of docs/theory.md §7
 // that the certificate search works in. Not installed.
 //
 // P = diag(P̄c, P̄o, γI) ranges over an affine family in the entries y of P̂c, P̂o in

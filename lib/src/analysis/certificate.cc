@@ -21,7 +21,7 @@ MatrixXd CompositeP(const Eigen::Ref<const MatrixXd>& Pc, const Eigen::Ref<const
   return P;
 }
 
-// (eq:general:stability:Y1) through the identity of MATH.md §6.
+// (eq:general:stability:Y1) through the identity of docs/theory.md §6.
 MatrixXd LyapunovDecreaseMatrix(const Eigen::Ref<const MatrixXd>& P,
                                 const Eigen::Ref<const MatrixXd>& As, double omega) {
   return -(P * As + As.transpose() * P) / omega;

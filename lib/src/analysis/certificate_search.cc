@@ -50,7 +50,7 @@ std::string CertificateSearchOptions::Validate() const {
   return {};
 }
 
-// The convex search (MATH.md §7) as a generalized eigenvalue problem over block-diagonal
+// The convex search (docs/theory.md §7) as a generalized eigenvalue problem over block-diagonal
 // P: maximize μ = λ_min(Q(P), P) (Q(P) = −(P A_s + A_sᵀ P)/ω is affine in P), by the method
 // of centers with damped-Newton analytic centers of log det(Q̂ − cP̂) + log det P̂, in the
 // coordinates of internal::BlockLmi. A certificate exists iff max μ > 0.

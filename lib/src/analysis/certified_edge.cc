@@ -1,6 +1,6 @@
 // The optimized certificate's ω set from one SDP (certificate_search.h, OptimizedCertifiedEdge).
 //
-// Why one SDP suffices (MATH.md §4, §6, §7). In the scaled coordinates ζ̄ = [ē; z̄; ũ] of §4,
+// Why one SDP suffices (docs/theory.md §4, §6, §7). In the scaled coordinates ζ̄ = [ē; z̄; ũ] of §4,
 // substitute û = ω⁻²ũ. Every block of A_s then carries exactly one factor ω:
 //   ē' = ω(κH̄c ē + κ⁻¹W̄1Δ3(κ) z̄ + κ⁻¹C2B û),   z̄' = ω(H̄o z̄ + C0B û),
 //   û' = ω(−(ωT)⁻¹û + B⁻¹(κ³K̄cH̄c ē + (κK̄cW̄1Δ3(κ) + W̄2Δ3(κ)H̄o) z̄)),

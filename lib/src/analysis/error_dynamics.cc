@@ -76,7 +76,7 @@ MatrixXd C2(int n) {
   return C;
 }
 
-// MATH.md §2: (eq:general:regulator error dynamics), (eq:general:observator error
+// docs/theory.md §2: (eq:general:regulator error dynamics), (eq:general:observator error
 // dynamics) and the ũ' row from the Appendix "Computation of v'".
 MatrixXd ErrorDynamicsMatrix(const Plant& plant, const PhysicalGains& g) {
   internal::CheckGainsMatchPlant(g.n(), plant.n());
@@ -97,7 +97,7 @@ MatrixXd ErrorDynamicsMatrix(const Plant& plant, const PhysicalGains& g) {
   return A;
 }
 
-// MATH.md §4: (eq:general:regulator auxiliary error dynamics),
+// docs/theory.md §4: (eq:general:regulator auxiliary error dynamics),
 // (eq:general:observator auxiliary error dynamics), (eq:general:stability:control law
 // derivative).
 MatrixXd ScaledErrorDynamicsMatrix(const Plant& plant, const ScaledGains& g) {

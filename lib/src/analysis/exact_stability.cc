@@ -18,12 +18,12 @@ namespace {
 
 using Eigen::MatrixXd;
 
-// The families whose stability changes only at crossings (MATH.md §13): in the coordinates
+// The families whose stability changes only at crossings (docs/theory.md §13): in the coordinates
 // of InterconnectionMatrix, [x1 x2 u ẑ1 ẑ2 ẑ3] (blocks of n), a matrix X(x) = Â0 + x⁻¹Â1
 // with the stability of the loop at x.
 //  - kOmega: with S(ω) = diag(1, ω⁻¹, ω⁻², 1, ω⁻¹, ω⁻²) (per block) every entry of
 //    S M(ω) S⁻¹ carries one factor ω but the lag's τ-terms in the u rows (the ωT scaling of
-//    MATH.md §3; robust_certified_edge.cc writes it out for the robust loop), so
+//    docs/theory.md §3; robust_certified_edge.cc writes it out for the robust loop), so
 //    X(ω) = S M(ω) S⁻¹/ω, a positive multiple of a similar matrix.
 //  - kLag: the lags scaled by x enter only as x⁻¹T⁻¹ in the u rows: X(x) = M(x).
 // Â0, Â1 are read off at x = 1 and 2 and the identity is checked at x = 0.1 and 10;
@@ -163,7 +163,7 @@ std::optional<IntervalSet> StableSetByCrossings(const MatrixAt& matrix, const Ve
 // The stable set of a one-parameter family of closed-loop matrices: from its crossings where
 // the ωT scaling gives them (one axis), else a double-precision scan of the spectral
 // abscissa; the lo = 0 limit when the first point is stable and the reduced loop is proved
-// Hurwitz (singular perturbation ωT → 0, MATH.md §3), then every interval re-decided and its
+// Hurwitz (singular perturbation ωT → 0, docs/theory.md §3), then every interval re-decided and its
 // ends bracketed by VerifyHurwitz.
 template <class MatrixAt, class VerifyAt>
 IntervalSet VerifiedStableSet(const MatrixAt& matrix, const VerifyAt& verify,
@@ -250,7 +250,7 @@ IntervalSet StableOmegaIntervalsByScan(const Plant& plant, const ScaledGains& ga
 TimeConstantLimit MaxStableTimeConstant(const Plant& plant, const ScaledGains& gains,
                                         DisturbanceCompensation wc) {
   TimeConstantLimit out;
-  // M(1, s·ωT): the loop at unit bandwidth with the lag scaled by s·ω (MATH.md §3).
+  // M(1, s·ωT): the loop at unit bandwidth with the lag scaled by s·ω (docs/theory.md §3).
   ScaledGains g1 = gains;
   g1.omega = 1.0;
   const PhysicalGains p1 = ToPhysical(g1);

@@ -36,7 +36,7 @@ void FillObserver(const PhysicalGains& g, int n, int row, int x1_col, int z_col,
 }
 }  // namespace
 
-// MATH.md §3, s = [x1; x2; u; ẑ1; ẑ2; ẑ3].
+// docs/theory.md §3, s = [x1; x2; u; ẑ1; ẑ2; ẑ3].
 MatrixXd InterconnectionMatrix(const Plant& plant, const PhysicalGains& g,
                                DisturbanceCompensation wc) {
   internal::CheckGainsMatchPlant(g.n(), plant.n());

@@ -30,7 +30,7 @@ double Norm2(const MatrixXd& M) {
 
 }  // namespace
 
-// MATH.md §8 (x2' from the e2 row of the error dynamics, ẑ2' with v substituted).
+// docs/theory.md §8 (x2' from the e2 row of the error dynamics, ẑ2' with v substituted).
 SignalDerivativeMaps DerivativeMaps(const Plant& plant, const PhysicalGains& p) {
   const int n = plant.n(), N = 6 * n;
   const MatrixXd I = MatrixXd::Identity(n, n), Z = MatrixXd::Zero(n, n);
@@ -45,7 +45,7 @@ SignalDerivativeMaps DerivativeMaps(const Plant& plant, const PhysicalGains& p) 
   return L;
 }
 
-// MATH.md §8.
+// docs/theory.md §8.
 LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& g, const MatrixXd& Pc,
                                      const MatrixXd& Po, double gamma, const BoundInputs& in,
                                      BoundRigor rigor) {
@@ -72,7 +72,7 @@ LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& g, c
   out.a = poc1 / (w * w) * (lin_q + lin_h + lin_hu) + gamma * binv * lin_hu;
   out.b = poc1 / (w * w) * (const_q + const_h + const_hu) + gamma * binv * (in.xb3 + const_hu);
   const MatrixXd P = CompositeP(Pc, Po, gamma);
-  // Q_Y1 for this P (MATH.md §6).
+  // Q_Y1 for this P (docs/theory.md §6).
   const MatrixXd As = ScaledErrorDynamicsMatrix(plant, g);
   MatrixXd Q = LyapunovDecreaseMatrix(P, As, w);
   Q = (0.5 * (Q + Q.transpose())).eval();

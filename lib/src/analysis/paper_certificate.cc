@@ -39,7 +39,7 @@ QY1Parts BuildParts(const Plant& plant, const ScaledGains& g, const MatrixXd& Pc
   const MatrixXd hc = Hc(g.kp, g.kd), ho = Ho(g.k1, g.k2, g.k3);
   const MatrixXd w1 = W1(g.kp, g.kd), kc = Kc(g.kp, g.kd), w2 = W2(g.kp, g.kd);
   const MatrixXd d3 = Delta(3, k, n);
-  // Q̄ := −(H̄ᵀP̄ + P̄H̄) (MATH.md §5 corrected form, §7 parametrization).
+  // Q̄ := −(H̄ᵀP̄ + P̄H̄) (docs/theory.md §5 corrected form, §7 parametrization).
   const MatrixXd Qc = -(hc.transpose() * Pc + Pc * hc);
   const MatrixXd Qo = -(ho.transpose() * Po + Po * ho);
 
@@ -80,14 +80,14 @@ void Combine(const MatrixXd& q0, const MatrixXd& ma, const MatrixXd& mb, const M
 }
 }  // namespace
 
-// (eq:general:Lyapunov equation), corrected form H̄ᵀP̄ + P̄H̄ = −Q̄ (MATH.md §5).
+// (eq:general:Lyapunov equation), corrected form H̄ᵀP̄ + P̄H̄ = −Q̄ (docs/theory.md §5).
 ScaledLyapunovPair SolveScaledLyapunov(const ScaledGains& g, const CertificateWeights& w) {
   const LyapunovSolution c = SolveContinuousLyapunov(Hc(g.kp, g.kd), w.Qc);
   const LyapunovSolution o = SolveContinuousLyapunov(Ho(g.k1, g.k2, g.k3), w.Qo);
   return {c.P, o.P, c.relative_residual, o.relative_residual};
 }
 
-// (eq:general:stability:Y1), MATH.md §6.
+// (eq:general:stability:Y1), docs/theory.md §6.
 MatrixXd QY1Matrix(const Plant& plant, const ScaledGains& gains, const MatrixXd& Pc,
                    const MatrixXd& Po) {
   internal::CheckPositive(gains.omega, "gains.omega");
@@ -97,7 +97,7 @@ MatrixXd QY1Matrix(const Plant& plant, const ScaledGains& gains, const MatrixXd&
   return out;
 }
 
-// Q_Y1 = −(P A_s + A_sᵀ P)/ω, P = diag(P̄c, P̄o, I) — the identity of MATH.md §6.
+// Q_Y1 = −(P A_s + A_sᵀ P)/ω, P = diag(P̄c, P̄o, I) — the identity of docs/theory.md §6.
 MatrixXd QY1FromScaledDynamics(const Plant& plant, const ScaledGains& gains, const MatrixXd& Pc,
                                const MatrixXd& Po) {
   return LyapunovDecreaseMatrix(CompositeP(Pc, Po), ScaledErrorDynamicsMatrix(plant, gains),
@@ -123,7 +123,7 @@ MatrixXd QY1Family::Evaluate(double omega) const {
   return out;
 }
 
-// T enters Q_Y1 only through 2ω⁻¹T⁻¹ (MATH.md §6). With Q = [R q; qᵀ D], D = 2ω⁻¹T⁻¹,
+// T enters Q_Y1 only through 2ω⁻¹T⁻¹ (docs/theory.md §6). With Q = [R q; qᵀ D], D = 2ω⁻¹T⁻¹,
 // Q(sT) ≻ 0 ⇔ R ≻ 0 and D/s − qᵀR⁻¹q ≻ 0 ⇔ s < 1/λ_max(D^{-1/2} qᵀR⁻¹q D^{-1/2}).
 std::optional<double> CertifiedTimeConstantScale(const MatrixXd& QY1, const Plant& plant,
                                                  double omega) {

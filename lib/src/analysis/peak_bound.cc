@@ -231,7 +231,7 @@ PeakBound ComputePeakBound(const Plant& plant, const ScaledGains& g, const Bound
   PeakBound out;
   const PhysicalGains p = ToPhysical(g);
   if (!plant.model_matches()) {
-    out.note = "not applicable: the error dynamics of MATH.md §2 assume B_model = B";
+    out.note = "not applicable: the error dynamics of docs/theory.md §2 assume B_model = B";
     return out;
   }
   out.l1 = ComputeImpulseL1(plant, p);
@@ -251,7 +251,7 @@ PeakBound ComputePeakBound(const Plant& plant, const ScaledGains& g, const Bound
     out.note = "exogenous xd''' and z3' = q'(t): tight for inputs with these per-axis bounds";
     return out;
   }
-  // Small gain: |w_j| ≤ w̄_j + λ_j ‖ζ‖∞ with λ from the state-dependent parts of MATH.md §8
+  // Small gain: |w_j| ≤ w̄_j + λ_j ‖ζ‖∞ with λ from the state-dependent parts of docs/theory.md §8
   // in unscaled coordinates (‖L ζ‖₂ ≤ ‖L‖₂ √N ‖ζ‖∞).
   const SignalDerivativeMaps L = DerivativeMaps(plant, p);
   auto nrm = [](const MatrixXd& M) { return Eigen::JacobiSVD<MatrixXd>(M).singularValues()(0); };

@@ -1,6 +1,6 @@
 // The certified robust ω set from one SDP per axis (robust_certificate.h, RobustCertifiedEdge).
 //
-// Why one SDP suffices where it applies (MATH.md §11; the nominal argument is in
+// Why one SDP suffices where it applies (docs/theory.md §11; the nominal argument is in
 // certified_edge.cc). Take one axis, no friction or compensation slope and T_lo = 0, so that
 // the vertices of the box differ only in the plant gain s and all carry τ = 1/T_hi
 // (robust_coordinates.h). In ξ = [x1 x2 ẑ1 ẑ2 ẑ3 ũ] the physical gains are K1 = k1ω,

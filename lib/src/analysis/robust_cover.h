@@ -1,6 +1,6 @@
 #pragma once
 // Internal: the proof that every fixed point of a RobustBox gives a Hurwitz loop, by branch
-// and bound with certified neighbourhoods (MATH.md §13). Not installed.
+// and bound with certified neighbourhoods (docs/theory.md §13). Not installed.
 //
 // Every parameter — s, τ = T⁻¹, the friction slope, the compensation secant and slope —
 // enters RobustLoopMatrix multi-affinely, so the loop at any point of a sub-box is a convex

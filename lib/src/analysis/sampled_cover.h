@@ -1,5 +1,5 @@
 #pragma once
-// Internal: the covering of the sampled loop's stable ω and period sets by cells (MATH.md
+// Internal: the covering of the sampled loop's stable ω and period sets by cells (docs/theory.md
 // §13), each proved free of eigenvalues on the unit circle (unit_circle_guardian.h) on a
 // Taylor model of A_d over the cell (SampledLoopOmegaModel, SampledLoopPeriodModel), taken to
 // the eigenvector coordinates of the cell's midpoint. With one point of a covered interval

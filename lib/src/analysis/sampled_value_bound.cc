@@ -340,7 +340,7 @@ SampledValueBound ComputeSampledValueBound(const Plant& plant, const PhysicalGai
     const double e2_sup = E2[i] + h * (in.xd2[i] + in.plant[i] + ub);
     out.peak_e1[i] = E1[i] + h * e2_sup;
   }
-  out.note = "sampled loop (MATH.md §10): l1 sums over " + std::to_string(out.samples) +
+  out.note = "sampled loop (docs/theory.md §10): l1 sums over " + std::to_string(out.samples) +
              " samples plus the inter-sample excursion";
   return out;
 }

@@ -33,7 +33,7 @@ ExogenousLoop MakeExogenousLoop(const Plant& plant, const PhysicalGains& g,
   L.n = n;
   L.A = MatrixXd::Zero(6 * n, 6 * n);
   L.G = MatrixXd::Zero(6 * n, 3 * n);
-  // Blocks: 0 e1, 1 e2, 2 ε1, 3 ε2, 4 ẑ3, 5 u (MATH.md §12 as in value_bound.h).
+  // Blocks: 0 e1, 1 e2, 2 ε1, 3 ε2, 4 ẑ3, 5 u (docs/theory.md §12 as in value_bound.h).
   auto blk = [&](int r, int col) { return L.A.block(r * n, col * n, n, n); };
   blk(0, 1) = I;
   blk(1, 5) = -plant.B;

@@ -71,7 +71,7 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
       !r.optimized.empty() && osup && located ? JsonNumber(*osup / *located) : json(nullptr);
   j["optimized_certificate"] = oc;
   j["warnings"] = r.warnings;
-  if (r.sampled) {  // MATH.md §10, present in sampled mode (INTERFACES.md)
+  if (r.sampled) {  // docs/theory.md §10, present in sampled mode (docs/json.md)
     json sm;
     sm["omega_intervals"] = Intervals(*r.sampled);
     IntervalFlags(*r.sampled, sm);
@@ -86,7 +86,7 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
     sm["delay"] = r.sampled_loop->delay;
     j["sampled"] = sm;
   }
-  // MATH.md §11 (INTERFACES.md robust.exact / robust.certified)
+  // docs/theory.md §11 (docs/json.md robust.exact / robust.certified)
   json rb, re, rc;
   rb["box_source"] = r.robust_from_uncertainty ? "uncertainty" : "default";
   re["omega_intervals"] = Intervals(r.robust_exact);
@@ -130,7 +130,7 @@ std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {
   o << "adrcert bandwidth: " << Printable(s.source) << "\n" << PlantLine(s, g);
   o << "searched omega in [" << Fmt(r.exact.range_lo) << ", " << Fmt(r.exact.range_hi)
     << "] rad/s\n\n";
-  o << "  exact stable set (MATH.md §3):        " << IntervalsText(r.exact) << "\n";
+  o << "  exact stable set (docs/theory.md §3): " << IntervalsText(r.exact) << "\n";
   const auto located = LocatedOmegaMax(r.exact);
   if (!r.exact.empty() && r.exact.intervals.back().hi) {
     OmegaMaxLine(o, "omega_max", r.exact.intervals.back(), &r.T);

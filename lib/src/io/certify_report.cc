@@ -119,7 +119,7 @@ json RobustJson(const RobustCertify& rc) {
 std::string RobustText(const CertifyResult& r) {
   const RobustCertify& rc = r.robust;
   std::ostringstream o;
-  o << "\nrobust (MATH.md §11): " << RobustBoxText(rc.box, rc.from_uncertainty) << "\n";
+  o << "\nrobust (docs/theory.md §11): " << RobustBoxText(rc.box, rc.from_uncertainty) << "\n";
   const RobustExactResult& e = rc.exact;
   if (!e.note.empty()) o << "  exact: " << e.note << "\n";
   const RobustVerdict verdict = VerdictOf(rc);
@@ -253,7 +253,7 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
   j["optimized_certificate"] = OptimizedJson(r.optimized);
   j["bounds"] = BoundsJson(r.bounds);
   j["warnings"] = r.warnings;
-  if (r.sampled) {  // MATH.md §10, present in sampled mode (INTERFACES.md)
+  if (r.sampled) {  // docs/theory.md §10, present in sampled mode (docs/json.md)
     const SampledCertify& sc = *r.sampled;
     json sm;
     sm["stable"] = sc.stability.verdict == HurwitzVerdict::Decision::kUndecided
@@ -274,7 +274,7 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
     sm["max_sample_period_interior_proved"] = sc.period_limit.interior_proved;
     sm["sample_period_intervals"] = Intervals(sc.period_limit.intervals);
     {
-      json f;  // per interval: ends proved, and whether (and how) the interior is (MATH.md §13)
+      json f;  // per interval: ends proved, and whether (and how) the interior is (docs/theory.md §13)
       IntervalFlags(sc.period_limit.intervals, f);
       sm["sample_period_flags"] = f;
     }
@@ -300,7 +300,7 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
     << "  (physical Kp " << VecText(physical.Kp) << ", Kd " << VecText(physical.Kd) << ", K1 "
     << VecText(physical.K1) << ", K2 " << VecText(physical.K2) << ", K3 " << VecText(physical.K3)
     << ")\n\n";
-  o << "exact closed loop (MATH.md §3)\n";
+  o << "exact closed loop (docs/theory.md §3)\n";
   o << "  stable:             "
     << (r.exact.verdict == HurwitzVerdict::Decision::kStable     ? "yes"
         : r.exact.verdict == HurwitzVerdict::Decision::kUnstable ? "NO"
@@ -331,7 +331,7 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
   }
   if (r.sampled) {
     const SampledCertify& sc = *r.sampled;
-    o << "\nsampled loop (MATH.md §10): h = " << Fmt(sc.loop.period) << " s ("
+    o << "\nsampled loop (docs/theory.md §10): h = " << Fmt(sc.loop.period) << " s ("
       << Fmt(1.0 / sc.loop.period) << " Hz), observer "
       << NameOf(sc.loop.observer, SimulationSettings::kDiscretizationNames)
       << (sc.loop.delay ? ", one-sample delay" : "") << "\n";
@@ -387,7 +387,7 @@ namespace {
 std::string CertificateText(const CertifyResult& r) {
   std::ostringstream o;
   const PaperCertificate& p = r.paper;
-  o << "\npaper certificate Q_Y1 ≻ 0 (MATH.md §6)";
+  o << "\npaper certificate Q_Y1 ≻ 0 (docs/theory.md §6)";
   if (p.status == PaperCertificate::Status::kNotApplicable) {
     o << "\n  not applicable: the certificate theory assumes w_c = z3 and B_model = B\n";
     return o.str();
@@ -406,7 +406,7 @@ std::string CertificateText(const CertifyResult& r) {
     << Fmt(p.lyapunov.residual_o, "%.1e") << "; identity Q_Y1 = -(P A_s + A_s' P)/omega to "
     << Fmt(p.identity_mismatch, "%.1e") << "\n";
   const OptimizedCertificate& q = r.optimized;
-  o << "\noptimized block-diagonal certificate (MATH.md §7: any Qc, Qo > 0)\n";
+  o << "\noptimized block-diagonal certificate (docs/theory.md §7: any Qc, Qo > 0)\n";
   o << "  certified:          " << (q.certified() ? "yes" : "no") << " (" << ToString(q.status)
     << ")\n";
   if (q.certified()) {
@@ -423,7 +423,7 @@ std::string CertificateText(const CertifyResult& r) {
       << " (<= 0: no block-diagonal certificate found at this omega)\n";
   }
   const CertifiedBounds& b = r.bounds;
-  o << "\nperturbation bounds (MATH.md §8; derivative bounds from the " << b.inputs.source << ")\n";
+  o << "\nperturbation bounds (docs/theory.md §8; derivative bounds from the " << b.inputs.source << ")\n";
   if (b.margin_bounds.valid) {
     o << "  Lambda_V, Gamma_V:  " << Fmt(b.margin_bounds.Lambda_V) << ", "
       << Fmt(b.margin_bounds.Gamma_V) << "  (margin-optimal certificate)\n";

@@ -23,7 +23,7 @@ std::string CrosscheckJson(const Scenario& s, const CrosscheckResult& r) {
   pr["peak_note"] = r.peak.note;
   pr["peak_routes"] = peak ? json(r.peak.routes) : json(nullptr);
   {
-    // The routes of the tight bound one by one (MATH.md §8, §12).
+    // The routes of the tight bound one by one (docs/theory.md §8, §12).
     json routes;
     const bool d = r.derivative_peak.status != PeakBound::Status::kNotApplicable;
     routes["derivative_e1"] = d ? JsonVector(r.derivative_peak.peak_e1) : json(nullptr);

@@ -1,5 +1,5 @@
 #pragma once
-// Internal: reading and writing the JSON of the scenario format (INTERFACES.md), the value
+// Internal: reading and writing the JSON of the scenario format (docs/json.md), the value
 // helpers of the reader and the field archives that read and write a struct's declared
 // fields (model/fields.h). Not installed.
 

@@ -85,7 +85,7 @@ std::string RegionJson(const Scenario& s, const RegionReport& r) {
   j["optimized_certificate"]["margin"] = mu;
   j["optimized_certificate"]["certified"] = cert;  // one SDP per κ row (margins or not)
   if (!r.map.points.empty() && r.map.points.front().sampled_spectral_radius)
-    j["sampled"]["spectral_radius"] = rho;  // MATH.md §10, in sampled mode
+    j["sampled"]["spectral_radius"] = rho;  // docs/theory.md §10, in sampled mode
   json bk;
   bk["found"] = r.best_kappa.found;
   bk["kappa"] = r.best_kappa.found ? JsonNumber(r.best_kappa.kappa) : json(nullptr);

@@ -32,7 +32,7 @@ void IntervalFlags(const IntervalSet& set, json& j) {
   }
   j["ends_verified"] = v;
   j["end_brackets"] = w;  // relative width of each interval's widest end bracket
-  // MATH.md §13: whether every point between the ends is proved, and by which argument.
+  // docs/theory.md §13: whether every point between the ends is proved, and by which argument.
   j["interior_proved"] = ip;
   j["interior_proof"] = by;
   j["interior_proved_from"] = from;  // the proved part is [this, the interval's upper end]

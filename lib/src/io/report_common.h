@@ -18,7 +18,7 @@ void IntervalFlags(const IntervalSet& set, json& j);
 json ScenarioJson(const Scenario& s, const ScaledGains& g);
 json OptimizedJson(const OptimizedCertificate& o);
 json BoundsJson(const CertifiedBounds& b);
-/// The robust box (MATH.md §11) as [lo, hi] pairs per axis, and where it came from.
+/// The robust box (docs/theory.md §11) as [lo, hi] pairs per axis, and where it came from.
 json RobustBoxJson(const RobustBox& box, bool from_uncertainty);
 /// One point of the box: s, T (0 for the T → 0 limit), friction and compensation slopes.
 json RobustPointJson(const RobustPoint& p);

@@ -65,7 +65,7 @@ std::string SimulateText(const Scenario& s, const SimulationResult& r) {
   o << "  max |e1|, last 25 %:       "
     << (tail ? VecText(r.tail_max_abs_e1) + "  [x1 unit]" : std::string("not reached")) << "\n";
   o << "  max |zeta_bar|, last 25 %: "
-    << (tail ? Fmt(r.tail_max_zeta_bar) + "  [x1 unit; zeta_bar = S zeta, MATH.md §4]"
+    << (tail ? Fmt(r.tail_max_zeta_bar) + "  [x1 unit; zeta_bar = S zeta, docs/theory.md §4]"
              : std::string("not reached"))
     << "\n";
   return o.str();

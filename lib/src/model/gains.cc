@@ -29,7 +29,7 @@ ScaledGains BandwidthGains(int n, double omega, double kappa) {
   return g;
 }
 
-// (eq:design:scaled_gains), MATH.md §4.
+// (eq:design:scaled_gains), docs/theory.md §4.
 PhysicalGains ToPhysical(const ScaledGains& g) {
   const double w = g.omega, cw = g.kappa * g.omega;
   return {g.kp * (cw * cw), g.kd * cw, g.k1 * w, g.k2 * (w * w), g.k3 * (w * w * w)};
@@ -101,7 +101,7 @@ void CheckPolynomials(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const 
   }
 }
 
-// The paper's certificate solves H_c P + P H_cᵀ = −Q and H_o P + P H_oᵀ = −Q (MATH.md §6)
+// The paper's certificate solves H_c P + P H_cᵀ = −Q and H_o P + P H_oᵀ = −Q (docs/theory.md §6)
 // for the block companion matrices of all axes; Bartels–Stewart refuses them once two
 // eigenvalues sum to within 1e3·ε·‖H‖_F of 0 (numerics/lyapunov.h). Gains with a root
 // that slow next to their size are refused here, naming the field, with a factor 10 to

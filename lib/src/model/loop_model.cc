@@ -8,7 +8,7 @@ namespace adrcert {
 StateFunction FrictionFunction(const Eigen::VectorXd& fc_level, double ft, FrictionSign sign) {
   StateFunction f;
   const int n = static_cast<int>(fc_level.size());
-  // h(b) = −fc·tanh(ft·b) opposes motion (MATH.md §9); the paper prints +fc·tanh(ft·b).
+  // h(b) = −fc·tanh(ft·b) opposes motion (docs/theory.md §9); the paper prints +fc·tanh(ft·b).
   const Eigen::VectorXd fc =
       sign == FrictionSign::kOpposesMotion ? Eigen::VectorXd(-fc_level) : fc_level;
   f.value = [fc, ft, n](const double*, const double* b, double* out) {

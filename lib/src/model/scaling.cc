@@ -15,7 +15,7 @@ Eigen::MatrixXd Delta(int m, double alpha, int n) {
   return d.asDiagonal();
 }
 
-// S = diag(I, (κω)⁻¹I, I, ω⁻¹I, ω⁻²I, I), MATH.md §4.
+// S = diag(I, (κω)⁻¹I, I, ω⁻¹I, ω⁻²I, I), docs/theory.md §4.
 Eigen::VectorXd ErrorScalingDiagonal(int n, double omega, double kappa) {
   internal::CheckPositive(omega, "omega");
   internal::CheckPositive(kappa, "kappa");

@@ -1,6 +1,6 @@
 #pragma once
 // Internal: the simulator's shared core — the loop's constant data in flat arrays, the
-// control law and observer terms of MATH.md §1, the metrics accumulated at evaluation
+// control law and observer terms of docs/theory.md §1, the metrics accumulated at evaluation
 // points, divergence detection, and the two runners (continuous.cc, sampled.cc).
 // Not installed.
 
@@ -34,7 +34,7 @@ struct Loop {
   double c = 1.0;  // w_c on/off
   const LoopModel* model = nullptr;
   const Trajectory* traj = nullptr;
-  Eigen::VectorXd S;  // ζ̄ = S ζ (MATH.md §4)
+  Eigen::VectorXd S;  // ζ̄ = S ζ (docs/theory.md §4)
   // Work arrays.
   mutable std::vector<double> d0, d1, d2, d3, hu, tmp, hp, qv, v, r;
 

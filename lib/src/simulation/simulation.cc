@@ -125,7 +125,7 @@ SimulationResult Simulate(const SimulationRequest& req) {
     return res;
   }
   // Continuous mode: with h, h_u, q bounded (the scenario's models are), an exactly
-  // unstable linear part (MATH.md §3) makes the state grow like exp(αt) whatever the run
+  // unstable linear part (docs/theory.md §3) makes the state grow like exp(αt) whatever the run
   // length; such a run is reported as diverged even if it has not yet reached the threshold.
   if (set.mode == SimulationSettings::Mode::kContinuous &&
       res.status == SimulationResult::Status::kOk) {

@@ -57,7 +57,7 @@ PeakBound CombinePeakBounds(const PeakBound& derivative, const ValueBoundedPeak&
   out.status = only_derivative ? derivative.status : PeakBound::Status::kValueBounded;
   std::string note = "per axis the smallest of: derivative route (" + derivative.note +
                      "); value route (sup bounds of h + q, h_u and xd'' or xd(3) through the "
-                     "exogenous-input loop, MATH.md §12); delta-split (" +
+                     "exogenous-input loop, docs/theory.md §12); delta-split (" +
                      std::string(ToString(value.split.status)) +
                      (value.split.note.empty() ? "" : ": " + value.split.note) + "). Used:";
   for (int i = 0; i < n; ++i) {
@@ -127,7 +127,7 @@ TightPeakBound ComputeTightPeakBound(const Scenario& s, const BoundInputs& input
   const int n = s.n();
   if (s.simulation.mode == SimulationSettings::Mode::kSampled) {
     out.derivative.note =
-        "not applicable: the derivative route is for the continuous loop (MATH.md §8)";
+        "not applicable: the derivative route is for the continuous loop (docs/theory.md §8)";
     out.peak = SampledPeak(s);
     return out;
   }
@@ -135,7 +135,7 @@ TightPeakBound ComputeTightPeakBound(const Scenario& s, const BoundInputs& input
     out.derivative = ComputePeakBound(s.plant, s.gains, inputs);
   } else {
     out.derivative.note =
-        "not applicable: its error dynamics (MATH.md §2) assume w_c = z3 and B_model = B";
+        "not applicable: its error dynamics (docs/theory.md §2) assume w_c = z3 and B_model = B";
   }
   ValueBoundInputs vin = DeriveValueBoundInputs(s);
   if (!delta_split) vin.slope.resize(0);

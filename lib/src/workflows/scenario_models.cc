@@ -73,7 +73,7 @@ std::optional<SampledLoop> SampledLoopOf(const Scenario& s) {
 
 LoopModel MakeLoopModel(const Scenario& s) {
   LoopModel m;
-  // The compensation mirrors the plant's friction model, sign included (MATH.md §9).
+  // The compensation mirrors the plant's friction model, sign included (docs/theory.md §9).
   const FrictionSign sign =
       s.disturbance.friction ? s.disturbance.friction->sign : FrictionSign::kOpposesMotion;
   if (s.disturbance.friction)

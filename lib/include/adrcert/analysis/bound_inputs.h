@@ -1,6 +1,6 @@
 #pragma once
 /// @file bound_inputs.h
-/// What the perturbation bounds of MATH.md §8 are computed from: the derivative bounds of
+/// What the perturbation bounds of docs/theory.md §8 are computed from: the derivative bounds of
 /// h_u, h, q and the reference's derivative bounds x_b1..x_b3.
 
 #include <Eigen/Core>
@@ -10,7 +10,7 @@
 
 namespace adrcert {
 
-/// The input bounds of MATH.md §8: derivative bounds and the trajectory's x_b1..x_b3.
+/// The input bounds of docs/theory.md §8: derivative bounds and the trajectory's x_b1..x_b3.
 struct BoundInputs {
   DerivativeBounds d;
   double xb1 = 0.0, xb2 = 0.0, xb3 = 0.0;

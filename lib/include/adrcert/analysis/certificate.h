@@ -1,6 +1,6 @@
 #pragma once
 /// @file certificate.h
-/// The block-diagonal Lyapunov certificate of MATH.md §5–§7, coded once:
+/// The block-diagonal Lyapunov certificate of docs/theory.md §5–§7, coded once:
 /// P = diag(P̄c, P̄o, γI) in the scaled coordinates ζ̄, its decrease matrix
 /// Q(P) = −(P A_s + A_sᵀ P)/ω, and the independent re-verification every reported
 /// certificate passes.
@@ -15,13 +15,13 @@
 namespace adrcert {
 
 /// P = diag(P̄c, P̄o, γ I) ∈ R^{6n×6n} (Pc 2n×2n, Po 3n×3n); γ = 1 is the paper's V
-/// (MATH.md §5).
+/// (docs/theory.md §5).
 Eigen::MatrixXd CompositeP(const Eigen::Ref<const Eigen::MatrixXd>& Pc,
                            const Eigen::Ref<const Eigen::MatrixXd>& Po, double gamma = 1.0);
 
 /// Q(P) = −(P A_s + A_sᵀ P)/ω: for V = ½ζ̄ᵀPζ̄ and ζ̄' = A_s ζ̄, V' = −½ω ζ̄ᵀQζ̄. With
 /// P = CompositeP(P̄c, P̄o, 1) it equals Q_Y1 of (eq:general:stability:Y1) (the identity of
-/// MATH.md §6). Affine in P; any matrix similar to A_s by a diagonal congruence may be used.
+/// docs/theory.md §6). Affine in P; any matrix similar to A_s by a diagonal congruence may be used.
 Eigen::MatrixXd LyapunovDecreaseMatrix(const Eigen::Ref<const Eigen::MatrixXd>& P,
                                        const Eigen::Ref<const Eigen::MatrixXd>& As, double omega);
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file certificate_search.h
-/// The optimized block-diagonal certificate of MATH.md §7: search
+/// The optimized block-diagonal certificate of docs/theory.md §7: search
 /// V = ½ ζ̄ᵀ diag(P̄c, P̄o, γI) ζ̄ over all P̄c, P̄o, γ (the Proposition's "if there exist
 /// Q_o, Q_c"), so that Q(P) = −(P A_s + A_sᵀ P)/ω ≻ 0.
 ///
@@ -81,7 +81,7 @@ struct OptimizedCertificate {
   /// (non-positive) margin found.
   double margin = 0.0;
   PositiveDefiniteCheck check;    ///< the Cholesky decision on QY1.
-  std::optional<double> T_scale;  ///< valid for all T' = s·T, s ≤ T_scale (MATH.md §6).
+  std::optional<double> T_scale;  ///< valid for all T' = s·T, s ≤ T_scale (docs/theory.md §6).
   Eigen::VectorXd T_cert;         ///< T_scale · T.
   int evaluations = 0;            ///< Newton steps used.
   std::string solver_note;        ///< how the search stopped (for reports).
@@ -179,7 +179,7 @@ IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledG
 /// sound) and is counted in `undecided`. An interval that reaches the start of a stable
 /// interval that itself starts at 0 is reported from 0: as ωT → 0 the (e, z̃) part of A_s is
 /// block triangular with Hurwitz diagonal blocks, which a block-diagonal P always
-/// certifies (MATH.md §3 time scaling).
+/// certifies (docs/theory.md §3 time scaling).
 IntervalSet OptimizedCertificateOmegaIntervalsByBisection(
     const Plant& plant, const ScaledGains& gains, const IntervalSet& exact,
     const LogScanOptions& scan, const CertificateSearchOptions& options = {});

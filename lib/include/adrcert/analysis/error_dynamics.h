@@ -1,6 +1,6 @@
 #pragma once
 /// @file error_dynamics.h
-/// The linear error dynamics ζ' = A ζ of MATH.md §2 and their scaled form A_s of §4, with
+/// The linear error dynamics ζ' = A ζ of docs/theory.md §2 and their scaled form A_s of §4, with
 /// the block matrices Hc, Ho, W1, W2, C0, C1, C2 of the paper.
 /// State order: ζ = [e1; e2; z̃1; z̃2; z̃3; ũ] (each block n), ζ̄ = S ζ.
 /// These assume w_c = ẑ3 and B0 = B; the general loop is in interconnection.h.
@@ -27,13 +27,13 @@ Eigen::MatrixXd C0(int n);
 Eigen::MatrixXd C1(int n);
 Eigen::MatrixXd C2(int n);
 
-/// The unscaled error-dynamics matrix of MATH.md §2:
+/// The unscaled error-dynamics matrix of docs/theory.md §2:
 ///   A = [Hc, W1, C2 B; 0, Ho, C0 B; B⁻¹Kc Hc, B⁻¹(Kc W1 + W2 Ho), −T⁻¹]
 /// (eq:general:regulator error dynamics), (eq:general:observator error dynamics).
 /// @throws std::invalid_argument on size mismatch between plant and gains.
 Eigen::MatrixXd ErrorDynamicsMatrix(const Plant& plant, const PhysicalGains& gains);
 
-/// The scaled error-dynamics matrix A_s built from the scaled block formulas of MATH.md §4
+/// The scaled error-dynamics matrix A_s built from the scaled block formulas of docs/theory.md §4
 /// (eq:general:regulator auxiliary error dynamics),
 /// (eq:general:observator auxiliary error dynamics), (eq:general:stability:control law
 /// derivative). Equal to S A S⁻¹ (tested, not used to build it).

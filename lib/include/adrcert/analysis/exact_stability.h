@@ -1,6 +1,6 @@
 #pragma once
 /// @file exact_stability.h
-/// Exact linear stability of the closed loop (MATH.md §3): spectral abscissa, the stable
+/// Exact linear stability of the closed loop (docs/theory.md §3): spectral abscissa, the stable
 /// observer-bandwidth set, and the largest input time constant that keeps given gains stable.
 
 #include <Eigen/Core>
@@ -39,7 +39,7 @@ bool ReducedLoopIsHurwitz(const Plant& plant, const PhysicalGains& gains,
 /// every end is bracketed by a proved-stable point inside and a proved-unstable point
 /// outside at options.relative_tolerance (Interval::verified). An interval whose first
 /// scan point is stable starts at 0 (lo = 0) when the reduced loop is proved Hurwitz: by the
-/// time scaling of MATH.md §3 small ω is the singular-perturbation limit ωT → 0. Otherwise
+/// time scaling of docs/theory.md §3 small ω is the singular-perturbation limit ωT → 0. Otherwise
 /// it starts at options.lo with lo_at_range_start set. An interval still stable at
 /// options.hi has hi empty: stability for ω → ∞ is not proved (reports print the range end
 /// with open_at_range_end).
@@ -91,7 +91,7 @@ struct TimeConstantLimit {
 /// "found", "stable_throughout_range", "scenario_T_unstable", "undecided".
 std::string_view ToString(TimeConstantLimit::Status s);
 
-/// Stability depends on T only through ωT (spec M(ω, T) = ω·spec M(1, ωT), MATH.md §3), so
+/// Stability depends on T only through ωT (spec M(ω, T) = ω·spec M(1, ωT), docs/theory.md §3), so
 /// the scan runs on M(1, s·ωT) with s·ω·max T from 1e-6 to 1e8 (20 points per decade,
 /// bisection to 1e-10, verified ends): far from the round-off of a lag pole 1/T ≫ ω.
 TimeConstantLimit MaxStableTimeConstant(const Plant& plant, const ScaledGains& gains,

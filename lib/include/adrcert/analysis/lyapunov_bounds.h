@@ -1,6 +1,6 @@
 #pragma once
 /// @file lyapunov_bounds.h
-/// The perturbation bounds Λ_V, Γ_V of MATH.md §8 (the re-derivation of the paper's
+/// The perturbation bounds Λ_V, Γ_V of docs/theory.md §8 (the re-derivation of the paper's
 /// (eq:general:stability:Lyapunov negative definiteness), (eq:general:stability:Lyapunov
 /// perturbation)) and the ultimate bounds on ‖ζ̄‖ and |e1| that follow, for a certificate
 /// P = diag(P̄c, P̄o, γI).
@@ -17,7 +17,7 @@
 namespace adrcert {
 
 /// The signal derivatives as exact linear maps of the unscaled ζ = [e1 e2 z̃1 z̃2 z̃3 ũ]
-/// (MATH.md §8): x1' = xd' + Lx1 ζ, x2' = xd'' + Lx2 ζ, ẑ1' = xd' + Lz1 ζ,
+/// (docs/theory.md §8): x1' = xd' + Lx1 ζ, x2' = xd'' + Lx2 ζ, ẑ1' = xd' + Lz1 ζ,
 /// ẑ2' = xd'' + Lz2 ζ, u' = Lu ζ (each n × 6n).
 struct SignalDerivativeMaps {
   Eigen::MatrixXd x1, x2, z1, z2, u;
@@ -35,7 +35,7 @@ struct LyapunovBounds {
   double paper_ultimate_zeta = 0.0;      ///< Γ_V/Λ_V, the paper's (eq:control:conclusion).
   double ultimate_zeta = 0.0;            ///< √(λmax(P)/λmin(P))·Γ_V/Λ_V (sound).
   Eigen::VectorXd ultimate_e1;           ///< r√λmax(P)·√((P⁻¹)_ii), per axis.
-  double a = 0.0, b = 0.0;               ///< the two coefficients of MATH.md §8.
+  double a = 0.0, b = 0.0;               ///< the two coefficients of docs/theory.md §8.
 };
 
 /// How the eigenvalues behind a bound are obtained.

@@ -2,8 +2,8 @@
 /// @file paper_certificate.h
 /// The paper's Lyapunov certificate: V = ½ēᵀP̄cē + ½z̄ᵀP̄oz̄ + ½ũᵀũ with P̄c, P̄o from the
 /// Lyapunov equations for chosen Q̄c, Q̄o, and the composite matrix Q_Y1 of
-/// (eq:general:stability:Y1), MATH.md §5–§6. Condition C1 is Q_Y1 ≻ 0.
-/// Assumes B0 = B (the theory of MATH.md §4–§7).
+/// (eq:general:stability:Y1), docs/theory.md §5–§6. Condition C1 is Q_Y1 ≻ 0.
+/// Assumes B0 = B (the theory of docs/theory.md §4–§7).
 
 #include <Eigen/Core>
 #include <optional>
@@ -18,20 +18,20 @@
 namespace adrcert {
 
 /// P̄c, P̄o solving H̄cᵀP̄c + P̄cH̄c = −Q̄c, H̄oᵀP̄o + P̄oH̄o = −Q̄o (eq:general:Lyapunov
-/// equation, corrected form, MATH.md §5). Independent of ω and κ.
+/// equation, corrected form, docs/theory.md §5). Independent of ω and κ.
 struct ScaledLyapunovPair {
   Eigen::MatrixXd Pc, Po;
   double residual_c = 0.0, residual_o = 0.0;  ///< relative residuals of the two solves.
 };
 ScaledLyapunovPair SolveScaledLyapunov(const ScaledGains& gains, const CertificateWeights& w);
 
-/// Q_Y1 from its block formula (eq:general:stability:Y1), MATH.md §6, for any symmetric
+/// Q_Y1 from its block formula (eq:general:stability:Y1), docs/theory.md §6, for any symmetric
 /// P̄c, P̄o (Q̄ := −(H̄ᵀP̄ + P̄H̄)). gains.omega, gains.kappa are the point evaluated.
 Eigen::MatrixXd QY1Matrix(const Plant& plant, const ScaledGains& gains, const Eigen::MatrixXd& Pc,
                           const Eigen::MatrixXd& Po);
 
 /// The independent construction Q_Y1 = −(P A_s + A_sᵀ P)/ω with P = diag(P̄c, P̄o, I) and
-/// A_s from ScaledErrorDynamicsMatrix (the identity of MATH.md §6).
+/// A_s from ScaledErrorDynamicsMatrix (the identity of docs/theory.md §6).
 Eigen::MatrixXd QY1FromScaledDynamics(const Plant& plant, const ScaledGains& gains,
                                       const Eigen::MatrixXd& Pc, const Eigen::MatrixXd& Po);
 
@@ -70,7 +70,7 @@ struct PaperCertificate {
   double decay_margin = 0.0;
   PositiveDefiniteCheck check;     ///< the Cholesky decision.
   double identity_mismatch = 0.0;  ///< ‖Q_Y1(block) − Q_Y1(−(PA_s + A_sᵀP)/ω)‖/‖Q_Y1‖.
-  /// The certificate stays valid for every T' = s·T with s ≤ T_scale (MATH.md §6, T enters
+  /// The certificate stays valid for every T' = s·T with s ≤ T_scale (docs/theory.md §6, T enters
   /// only as 2ω⁻¹T⁻¹); empty when no s > 0 certifies. Closed form by a Schur complement.
   std::optional<double> T_scale;
   Eigen::VectorXd T_cert;  ///< T_scale · T (when T_scale is set).

@@ -1,6 +1,6 @@
 #pragma once
 /// @file peak_bound.h
-/// The tight worst-case bound of MATH.md §8 (last paragraph): for the linear error system
+/// The tight worst-case bound of docs/theory.md §8 (last paragraph): for the linear error system
 /// ζ' = Aζ + G w of §2 with inputs w = [xd''' ; z3'] (ũ and z̃3 channels), the peak of
 /// e1_i over all inputs with |w_j(t)| ≤ w̄_j is Σ_j ‖g_ij‖₁ w̄_j, g_ij the impulse response
 /// from w_j to e1_i. Exact for that input class (the bang-bang input sign(g_ij(T − t))
@@ -40,7 +40,7 @@ struct ImpulseL1 {
   std::vector<std::vector<double>> initial_sign;  ///< sign of g_ij at t = 0+, [i][j].
 };
 
-/// A of MATH.md §2 and the input matrix G (ũ rows: B⁻¹ for xd''', z̃3 rows: I for z3').
+/// A of docs/theory.md §2 and the input matrix G (ũ rows: B⁻¹ for xd''', z̃3 rows: I for z3').
 Eigen::MatrixXd PeakInputMatrix(const Plant& plant);
 /// kAuto: "exponential" when stiff (fastest decay rate > 1e4·|α|), else "dopri5".
 enum class L1Method { kAuto, kDopri5, kExponential };
@@ -57,7 +57,7 @@ struct PeakBound {
     kExact,          ///< exogenous inputs (h ≡ 0, q = q(t)): the bound is tight.
     kSmallGain,      ///< state-dependent terms, closed by a small-gain step (gain < 1).
     kNotApplicable,  ///< unstable loop, or small-gain loop gain ≥ 1.
-    /// The minimum over the routes of MATH.md §12 (value-bounded inputs, δ-split) and the
+    /// The minimum over the routes of docs/theory.md §12 (value-bounded inputs, δ-split) and the
     /// above; `routes` names the one each axis took.
     kValueBounded,
   };
@@ -74,7 +74,7 @@ struct PeakBound {
 std::string_view ToString(PeakBound::Status s);
 
 /// The tight peak bound on |e1_i| (limsup over t) for the bounds `in` (per-axis xd3,
-/// z3rate; the state-dependent Lipschitz constants of MATH.md §8 in unscaled ζ).
+/// z3rate; the state-dependent Lipschitz constants of docs/theory.md §8 in unscaled ζ).
 PeakBound ComputePeakBound(const Plant& plant, const ScaledGains& gains, const BoundInputs& in);
 
 /// Drives the linear error loop from rest with the bang-bang input w_j(t) = w̄_j ·

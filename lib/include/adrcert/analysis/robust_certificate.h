@@ -1,6 +1,6 @@
 #pragma once
 /// @file robust_certificate.h
-/// The certified robust set (MATH.md §11): one quadratic V = ξᵀPξ for every vertex of the
+/// The certified robust set (docs/theory.md §11): one quadratic V = ξᵀPξ for every vertex of the
 /// box, A(θ_i)ᵀP + PA(θ_i) + 2αP ≺ 0, in the coordinates of robust_loop.h. The loop matrix
 /// is multi-affine in the parameters, so the vertex conditions hold on the whole box and
 /// for parameters that vary in time arbitrarily inside it (gain s(t), lag T(t), friction and

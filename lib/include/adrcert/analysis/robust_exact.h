@@ -1,6 +1,6 @@
 #pragma once
 /// @file robust_exact.h
-/// The exact robust set for time-invariant parameters (MATH.md §11): the gains for which
+/// The exact robust set for time-invariant parameters (docs/theory.md §11): the gains for which
 /// every fixed point of the box — plant gain s, lag T (down to T → 0 when T_lo = 0, the
 /// loop with u ≡ v) and frozen friction and compensation slopes — gives a Hurwitz loop.
 ///
@@ -15,7 +15,7 @@
 /// corners are exact; the edge/face/interior maximization is a local search (cross-checked
 /// against dense sampling in tests/robust_test.cc): the fast way to find a counterexample.
 /// `stable` is a proof: where the search finds nothing unstable, the box is covered by
-/// branch and bound with certified neighbourhoods (MATH.md §13; the loop is multi-affine in
+/// branch and bound with certified neighbourhoods (docs/theory.md §13; the loop is multi-affine in
 /// the parameters, so one enclosed matrix per sub-box and one VerifyHurwitz prove the whole
 /// sub-box), and `stable` holds only when every sub-box is proved; else the verdict is
 /// undecided with the uncovered share.
@@ -97,7 +97,7 @@ IntervalSet RobustExactOmegaIntervalsByScan(const RobustBox& box, const ScaledGa
 /// The same set read off the nominal exact set where the ωT scaling decides it: the box is
 /// the nominal plant with the lag T' ∈ [0, T] on every axis and nothing else uncertain
 /// (s = 1, B_ref = B, B_model = B0, T_hi = T, no slope, same w_c), with n = 1 or decoupled
-/// axes. The loop matrix is then ω·S⁻¹(Â − (ωT')⁻¹E)S (MATH.md §4, robust_certified_edge.cc),
+/// axes. The loop matrix is then ω·S⁻¹(Â − (ωT')⁻¹E)S (docs/theory.md §4, robust_certified_edge.cc),
 /// so its stability depends on ω and T' only through ωT': the box is stable at ω iff the
 /// nominal loop is stable at every ω' = ωT'/T ≤ ω, i.e. ω lies in the nominal set's first
 /// interval when that interval starts at 0 (the reduced loop proved Hurwitz, the ωT → 0

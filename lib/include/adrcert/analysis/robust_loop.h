@@ -1,6 +1,6 @@
 #pragma once
 /// @file robust_loop.h
-/// The loop of MATH.md §11 in the coordinates ξ = [x1; x2; ẑ1; ẑ2; ẑ3; ũ] (original plant
+/// The loop of docs/theory.md §11 in the coordinates ξ = [x1; x2; ẑ1; ẑ2; ẑ3; ũ] (original plant
 /// and observer states, ũ = v − u), in which every uncertain parameter enters affinely:
 /// the plant gain B = diag(s)·B_ref and the friction slope in the x2 row, the lag only as
 /// −T⁻¹ũ in the ũ row, and the estimate-based compensation h_u(ẑ2) through its secant (in v)

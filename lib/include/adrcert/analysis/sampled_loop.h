@@ -1,6 +1,6 @@
 #pragma once
 /// @file sampled_loop.h
-/// The linear sampled-data loop of MATH.md §10 — what firmware runs, and what the
+/// The linear sampled-data loop of docs/theory.md §10 — what firmware runs, and what the
 /// simulator's sampled mode runs (simulation.h): at t_k = k h the law uses the observer
 /// state before its update, v_k = B0⁻¹(−Kp ẑ1 − Kd ẑ2 − w_c ẑ3) (h = h_u = q = 0, xd = 0);
 /// the applied input a_k = v_k, or v_{k−1} with a one-sample delay, is held on [t_k, t_k+h);

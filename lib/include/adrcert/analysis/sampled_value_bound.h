@@ -1,6 +1,6 @@
 #pragma once
 /// @file sampled_value_bound.h
-/// The value-bounded tight bound of MATH.md §12 for the sampled loop of §10. In
+/// The value-bounded tight bound of docs/theory.md §12 for the sampled loop of §10. In
 /// reference-shifted coordinates z = [e1; e2; u; ε1; ε2; ε3; (a_prev)] at t_k (e = xd − x,
 /// ε = [xd; xd'; 0] − ẑ) the one-step map is z⁺ = S A_d S z + inputs, S = diag(−I, −I, I,
 /// −I, −I, −I, I), A_d of sampled_loop.h. The inputs, each with a sup bound:

@@ -1,6 +1,6 @@
 #pragma once
 /// @file value_bound.h
-/// Tight error bounds from value-bounded inputs (MATH.md §12). The loop in reference-shifted
+/// Tight error bounds from value-bounded inputs (docs/theory.md §12). The loop in reference-shifted
 /// original coordinates ξ = [e1; e2; ε1; ε2; ẑ3; u] (e = xd − x, ε1,2 = xd, xd' − ẑ1,2) is
 /// linear and driven by three exogenous channels, whatever h, q and h_u depend on:
 ///
@@ -10,10 +10,10 @@
 ///
 /// c = 1 (w_c = ẑ3) or 0. So |e1_i| ≤ Σ_j ‖g_{e1_i←w_j}‖₁ ‖w_j‖∞ for |h| ≤ fc and |q| ≤ q̄
 /// however steep h is; B0 ≠ B and w_c off are covered (the matrix is an affine change of the
-/// coordinates of MATH.md §3). The δ-split writes Coulomb friction as h(x2) = h(xd') + δ(t)e2
+/// coordinates of docs/theory.md §3). The δ-split writes Coulomb friction as h(x2) = h(xd') + δ(t)e2
 /// with δ ∈ [0, fc·ft] (a damping of e2): then only h(xd') is exogenous, and the
 /// time-varying δ is covered by one quadratic V at the slope vertices (invariant ellipsoid,
-/// the *-norm LMI of MATH.md §11).
+/// the *-norm LMI of docs/theory.md §11).
 
 #include <Eigen/Core>
 #include <optional>
@@ -52,7 +52,7 @@ struct ValueBoundInputs {
   /// Rate bounds for the step route (|C A⁻¹b|·w̄ + ‖C e^{At}A⁻¹b‖₁·ẇ̄, taken per column where
   /// smaller); empty: none. |xd'''| for the feedforward, fc·ft·|xd''| for h_u = "reference".
   Eigen::VectorXd feedforward_rate, compensation_rate;
-  /// Derivative route for the reference (MATH.md §8; valid for w_c = ẑ3, B0 = B): the
+  /// Derivative route for the reference (docs/theory.md §8; valid for w_c = ẑ3, B0 = B): the
   /// L1 norms n × n of the error dynamics from xd'''_j to e1_i, times |xd'''_j| =
   /// feedforward_rate. Empty: none.
   Eigen::MatrixXd reference_l1;
@@ -63,7 +63,7 @@ struct ValueBoundInputs {
   Eigen::VectorXd split_feedforward, split_plant, split_compensation;
 };
 
-/// The invariant-ellipsoid bound of the δ-split, re-verified (MATH.md §11–§12).
+/// The invariant-ellipsoid bound of the δ-split, re-verified (docs/theory.md §11–§12).
 struct EllipsoidBound {
   enum class Status {
     kVerified,    ///< the LMI holds at every slope vertex, proved by Cholesky with margin.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file report.h
-/// Result structs → JSON (keys of INTERFACES.md) and readable text. The library never
+/// Result structs → JSON (keys of docs/json.md) and readable text. The library never
 /// prints; these return strings.
 
 #include <string>
@@ -23,7 +23,7 @@ std::string ScenarioEchoJson(const Scenario& scenario);
 /// "optimized_certificate" (the Python module's `adrcert.search_certificate`).
 std::string OptimizedCertificateJson(const OptimizedCertificate& certificate);
 
-/// One JSON object with the `certify --json` keys of INTERFACES.md (exact.*,
+/// One JSON object with the `certify --json` keys of docs/json.md (exact.*,
 /// paper_certificate.*, optimized_certificate.*, bounds.*) plus documented extras.
 std::string CertifyJson(const Scenario& scenario, const CertifyResult& result);
 std::string CertifyText(const Scenario& scenario, const CertifyResult& result);
@@ -42,7 +42,7 @@ std::string RegionText(const Scenario& scenario, const RegionReport& report);
 /// (empty fields where a value does not apply).
 std::string RegionCsv(const RegionMap& map);
 
-/// `simulate --json` keys of INTERFACES.md (status, t_end, ISE, ISC, max_abs_e1,
+/// `simulate --json` keys of docs/json.md (status, t_end, ISE, ISC, max_abs_e1,
 /// tail_max_abs_e1, tail_max_zeta_bar; metrics null when diverged or failed; after a time
 /// limit (status "time_limit") over [0, t_end], the tail ones null before the last 25 %)
 /// plus mode and steps.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file scenario_json.h
-/// Reading a Scenario from the JSON format of INTERFACES.md.
+/// Reading a Scenario from the JSON format of docs/json.md.
 
 #include <cstddef>
 #include <string>

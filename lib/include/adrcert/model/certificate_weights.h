@@ -1,6 +1,6 @@
 #pragma once
 /// @file certificate_weights.h
-/// The weights Q̄c, Q̄o of the paper's Lyapunov equations (MATH.md §5).
+/// The weights Q̄c, Q̄o of the paper's Lyapunov equations (docs/theory.md §5).
 
 #include <Eigen/Core>
 

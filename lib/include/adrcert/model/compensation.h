@@ -20,7 +20,7 @@ std::string_view ToString(DisturbanceCompensation wc);
 /// The compensation h_u of the known dynamics (eq:general:known dynamics compensation).
 enum class HuDesign {
   kNone,       ///< h_u = 0.
-  kReference,  ///< h_u = −fc·tanh(ft·xd')  (the paper's h2, friction's sign: MATH.md §9).
+  kReference,  ///< h_u = −fc·tanh(ft·xd')  (the paper's h2, friction's sign: docs/theory.md §9).
   kEstimate,   ///< h_u = −fc·tanh(ft·ẑ2)   (the paper's h1).
 };
 /// The scenario file's names: "none", "reference", "estimate".

@@ -1,6 +1,6 @@
 #pragma once
 /// @file derivative_bounds.h
-/// The derivative bounds of MATH.md §8 (the paper's Assumptions 2–3).
+/// The derivative bounds of docs/theory.md §8 (the paper's Assumptions 2–3).
 
 #include <utility>
 

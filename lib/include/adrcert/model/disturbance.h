@@ -1,6 +1,6 @@
 #pragma once
 /// @file disturbance.h
-/// The scenario's disturbance models (MATH.md §1, §9): the plant's friction h(x2) and an
+/// The scenario's disturbance models (docs/theory.md §1, §9): the plant's friction h(x2) and an
 /// additive exogenous q(t).
 
 #include <Eigen/Core>
@@ -20,7 +20,7 @@ struct DisturbanceSignal {
   [[nodiscard]] Eigen::VectorXd RateBound() const;
 };
 
-/// Coulomb friction h(x2) = −fc·tanh(ft·x2) (MATH.md §9): it opposes motion, |h| ≤ fc, and
+/// Coulomb friction h(x2) = −fc·tanh(ft·x2) (docs/theory.md §9): it opposes motion, |h| ≤ fc, and
 /// its slope lies in [−fc·ft, 0].
 struct Friction {
   Eigen::VectorXd fc;  ///< Coulomb level per axis, ≥ 0.

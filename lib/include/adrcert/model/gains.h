@@ -2,7 +2,7 @@
 /// @file gains.h
 /// Observer and controller gains in the paper's two forms: scaled (bandwidth ω, relative
 /// controller bandwidth κ, scaled gains K̄) and physical (Table 2 style Kp, Kd, K1..K3).
-/// Conversion: (eq:design:scaled_gains), MATH.md §4.
+/// Conversion: (eq:design:scaled_gains), docs/theory.md §4.
 
 #include <Eigen/Core>
 

@@ -1,9 +1,9 @@
 #pragma once
 /// @file loop_model.h
-/// The nonlinear parts of the loop of MATH.md §1: the plant's known dynamics h(x1, x2),
+/// The nonlinear parts of the loop of docs/theory.md §1: the plant's known dynamics h(x1, x2),
 /// the compensation h_u = h1(ẑ1, ẑ2) + h2(xd, xd') (eq:general:known dynamics
 /// compensation) and the unknown disturbance q(x1, x2, u, t). A general callback interface
-/// for library users, each function with its Jacobians (the bounds of MATH.md §8 need
+/// for library users, each function with its Jacobians (the bounds of docs/theory.md §8 need
 /// them), and the scenario's models (the paper's friction, sine/constant/sum q).
 
 #include <Eigen/Core>
@@ -45,14 +45,14 @@ struct LoopModel {
   DisturbanceFunction q;  ///< unknown disturbance; empty: 0.
 };
 
-/// Which way the Coulomb friction model of MATH.md §9 points.
+/// Which way the Coulomb friction model of docs/theory.md §9 points.
 enum class FrictionSign {
   kOpposesMotion,  ///< −fc·tanh(ft·b): friction, the physical model (the default).
   kPaperPrinted,   ///< +fc·tanh(ft·b): the paper's printed sign (pushes along the motion, an
                    ///< anti-damping of slope fc·ft); only to reproduce the paper's plant.
 };
 
-/// The Coulomb friction model ∓fc·tanh(ft·b) of MATH.md §9 as a function of its second
+/// The Coulomb friction model ∓fc·tanh(ft·b) of docs/theory.md §9 as a function of its second
 /// argument, per axis (fc ≥ 0 the Coulomb level, ft > 0 the steepness).
 StateFunction FrictionFunction(const Eigen::VectorXd& fc, double ft,
                                FrictionSign sign = FrictionSign::kOpposesMotion);

@@ -1,6 +1,6 @@
 #pragma once
 /// @file plant.h
-/// The cascade plant of MATH.md §1: x1' = x2, x2' = B u + h + q, u' = T⁻¹(v − u).
+/// The cascade plant of docs/theory.md §1: x1' = x2, x2' = B u + h + q, u' = T⁻¹(v − u).
 
 #include <Eigen/Core>
 
@@ -18,7 +18,7 @@ inline constexpr double kModelMatchTolerance = 8.0 * 2.220446049250313e-16;
 /// The linear part of the plant (eq:general:nominal system), (eq:general:input dynamics).
 struct Plant {
   Eigen::MatrixXd B;        ///< n×n true input matrix, non-singular, may be coupled.
-  Eigen::MatrixXd B_model;  ///< n×n model gain B0 used by controller and observer (MATH.md §1).
+  Eigen::MatrixXd B_model;  ///< n×n model gain B0 used by controller and observer (docs/theory.md §1).
   Eigen::VectorXd T;        ///< diagonal of the input time-constant matrix T, all > 0 [s].
 
   /// Number of axes n.

@@ -2,7 +2,7 @@
 /// @file scenario.h
 /// A scenario: plant, gains, certificate weights, compensation, disturbance, derivative
 /// bounds, trajectory and simulation settings — everything one run of the tool is about.
-/// Reading it from the JSON format of INTERFACES.md is io/scenario_json.h. Every field
+/// Reading it from the JSON format of docs/json.md is io/scenario_json.h. Every field
 /// not given takes the default documented on it. The analyses and the simulator never see
 /// a Scenario (workflows/ take it apart).
 
@@ -42,7 +42,7 @@ struct Scenario {
   bool bounds_given = false;  ///< the file had a "bounds" object (else derived from models).
   Trajectory trajectory;      ///< default: sine, amplitude 1, omega 10 (the paper's xd).
   SimulationSettings simulation;
-  /// The `uncertainty` field (MATH.md §11); absent: the robust analyses cover B as given and
+  /// The `uncertainty` field (docs/theory.md §11); absent: the robust analyses cover B as given and
   /// every lag in [0, T] (the paper's T-monotone claim).
   std::optional<Uncertainty> uncertainty;
 
@@ -51,7 +51,7 @@ struct Scenario {
   [[nodiscard]] PhysicalGains physical() const { return ToPhysical(gains); }
 };
 
-/// The paper's simulation plant (MATH.md §9): n = 1, B = 1, T = 0.1 s, K̄o = (3, 3, 1),
+/// The paper's simulation plant (docs/theory.md §9): n = 1, B = 1, T = 0.1 s, K̄o = (3, 3, 1),
 /// K̄c = (1, 2), κ = 0.01, ω = 1, w_c on, xd = sin(10 t).
 Scenario DefaultScenario();
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file trajectory.h
 /// Reference trajectories xd(t) with exact derivatives up to the third (the analysis needs
-/// xd''', MATH.md §8) and their bounds x_b0 … x_b3 (the paper's Assumption 1).
+/// xd''', docs/theory.md §8) and their bounds x_b0 … x_b3 (the paper's Assumption 1).
 
 #include <Eigen/Core>
 #include <array>

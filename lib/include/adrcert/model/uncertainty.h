@@ -1,6 +1,6 @@
 #pragma once
 /// @file uncertainty.h
-/// What the designer does not know exactly (MATH.md §11): the plant gain B = diag(s)·B0
+/// What the designer does not know exactly (docs/theory.md §11): the plant gain B = diag(s)·B0
 /// for s in a box (B0 = B_model, what observer and law use) and the lag T in a range whose
 /// lower end may be 0. The scenario's optional `uncertainty` field.
 

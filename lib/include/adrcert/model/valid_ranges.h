@@ -1,7 +1,7 @@
 #pragma once
 /// @file valid_ranges.h
 /// The valid range of every number a scenario (or a CLI flag) gives, in one place, with the
-/// reason for each end. The README's table "Valid ranges" is this file. A value outside
+/// reason for each end. The table "Valid ranges" of docs/json.md is this file. A value outside
 /// its range is refused with one message naming the field, the value and the range; inside
 /// the ranges every derived quantity the analyses form — the physical gains K3 = K̄3 ω³ and
 /// Kp = K̄p (κω)², the loop matrix entries 1/T, K·B, the squares that Lyapunov solves and
@@ -12,7 +12,7 @@
 
 namespace adrcert::ranges {
 
-/// plant.T [s]: 1 ns … 10⁴ s. ωT is what matters (MATH.md §6); together with the ω range
+/// plant.T [s]: 1 ns … 10⁴ s. ωT is what matters (docs/theory.md §6); together with the ω range
 /// this keeps ωT in [1e-15, 1e13] and 1/T, T·ω³ representable.
 inline constexpr NumberRule kTimeConstant = NumberRule::Closed(1e-9, 1e4, "[s]");
 

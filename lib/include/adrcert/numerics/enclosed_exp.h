@@ -1,6 +1,6 @@
 #pragma once
 /// @file enclosed_exp.h
-/// The matrix exponential with a rigorous entrywise error bound (MATH.md §13), for the small blocks of the sampled loop (a lag axis 4×4,
+/// The matrix exponential with a rigorous entrywise error bound (docs/theory.md §13), for the small blocks of the sampled loop (a lag axis 4×4,
 /// an observer axis 5×5).
 ///
 /// A plain scaling-and-squaring in double of a matrix whose entries span h … K3·h loses the

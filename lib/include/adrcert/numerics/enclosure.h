@@ -3,7 +3,7 @@
 /// A real matrix known to lie in an entrywise box: every matrix X with |X − mid| ≤ rad
 /// (entrywise) is possible, and the exact one is among them. Matrices that are computed with
 /// error — an exponential, a product, an inverse — carry their box into the proofs of
-/// verified.h, so that a proof covers the matrix the loop really has (MATH.md §13).
+/// verified.h, so that a proof covers the matrix the loop really has (docs/theory.md §13).
 ///
 /// The operations below return boxes that contain every exact result for operands in the
 /// given boxes, the rounding of the double-precision midpoint computation included

@@ -1,7 +1,7 @@
 #pragma once
 /// @file interval_search.h
 /// The set {x ∈ [lo, hi] : pred(x)} as a union of intervals: a log-spaced scan, then
-/// bisection of every change of the predicate to a relative tolerance (MATH.md §3).
+/// bisection of every change of the predicate to a relative tolerance (docs/theory.md §3).
 
 #include <functional>
 #include <optional>
@@ -37,7 +37,7 @@ struct Interval {
   double bracket = 0.0;
   /// The verified-false points outside each finite end (set with `verified`).
   std::optional<double> lo_outside, hi_outside;
-  /// The argument that proves every point between the ends (MATH.md §13), one of the
+  /// The argument that proves every point between the ends (docs/theory.md §13), one of the
   /// kInterior… names; empty when only the ends are proved and the points between come from
   /// a scan (a narrow band between scan points could be missed): the interior is undecided.
   std::string_view interior;

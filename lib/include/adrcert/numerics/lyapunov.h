@@ -1,7 +1,7 @@
 #pragma once
 /// @file lyapunov.h
 /// Continuous Lyapunov equation  Hᵀ P + P H = −Q  (eq:general:Lyapunov equation in the
-/// corrected form of MATH.md §5; the paper prints P Hᵀ + H P = −Q).
+/// corrected form of docs/theory.md §5; the paper prints P Hᵀ + H P = −Q).
 
 #include <Eigen/Core>
 #include <optional>

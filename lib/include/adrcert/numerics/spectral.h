@@ -18,7 +18,7 @@ Eigen::MatrixXd Balance(const Eigen::Ref<const Eigen::MatrixXd>& A, Eigen::Vecto
 /// @throws std::invalid_argument if A is not square or not finite.
 Eigen::VectorXcd Eigenvalues(const Eigen::Ref<const Eigen::MatrixXd>& A);
 
-/// α(A) = max Re λ(A) (MATH.md §3).
+/// α(A) = max Re λ(A) (docs/theory.md §3).
 /// @throws std::invalid_argument if A is not square, empty or not finite.
 double SpectralAbscissa(const Eigen::Ref<const Eigen::MatrixXd>& A);
 

@@ -3,7 +3,7 @@
 /// A matrix-valued function of one parameter over a cell, t ∈ [−1, 1], as a first-order
 /// Taylor model with its remainder: F(t) = c0 + t·c1 + t²·c2(t), with c0 and c1 the value
 /// and the derivative at t = 0 (each in a box) and c2(t) in the box c2 for every t of the
-/// cell (MATH.md §13). Unlike one box over the cell, the model keeps the direction in which
+/// cell (docs/theory.md §13). Unlike one box over the cell, the model keeps the direction in which
 /// F moves: a similarity V⁻¹F(t)V taken coefficient by coefficient keeps the cancellation
 /// that makes the slow modes of a stiff loop move slowly, which a box over the cell loses.
 

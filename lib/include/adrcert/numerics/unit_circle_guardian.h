@@ -1,7 +1,7 @@
 #pragma once
 /// @file unit_circle_guardian.h
 /// A proof that no matrix of a box has an eigenvalue on the unit circle: the discrete
-/// guardian map (MATH.md §13). A real matrix A has an eigenvalue on the unit circle iff
+/// guardian map (docs/theory.md §13). A real matrix A has an eigenvalue on the unit circle iff
 /// λ_p λ_q = 1 for two of its eigenvalues (p = q: λ = ±1; p ≠ q: λ and its conjugate), iff
 /// the Stein operator X ↦ A X Aᵀ − X on symmetric matrices, whose eigenvalues are
 /// λ_p λ_q − 1 (p ≤ q), is singular. So when that operator is proved regular over a box

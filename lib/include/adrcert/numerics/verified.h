@@ -91,7 +91,7 @@ HurwitzVerdict VerifyHurwitz(const Eigen::Ref<const Eigen::MatrixXd>& M);
 /// The decision for every matrix of the box M at once (enclosure.h): one P with
 /// ÃᵀP + PÃ ≺ 0 proved for every |Ã − M.mid| ≤ M.rad (the perturbation bounded entrywise by
 /// Rᵀ|P| + |P|R), so that kStable proves every matrix of the box Hurwitz and kUnstable proves
-/// none of them is (MATH.md §13).
+/// none of them is (docs/theory.md §13).
 /// @throws std::invalid_argument if M is not square, or its midpoint or radius not finite.
 HurwitzVerdict VerifyHurwitz(const EnclosedMatrix& M);
 
@@ -121,7 +121,7 @@ std::optional<double> VerifiedSteinDecreaseLambdaMin(const Eigen::Ref<const Eige
 /// @throws std::invalid_argument if A is not square or not finite.
 HurwitzVerdict VerifySchur(const Eigen::Ref<const Eigen::MatrixXd>& A);
 /// The decision for every matrix of the box A at once (enclosure.h): one P with P − ÃᵀPÃ ≻ 0
-/// proved for every |Ã − A.mid| ≤ A.rad (MATH.md §13), so that
+/// proved for every |Ã − A.mid| ≤ A.rad (docs/theory.md §13), so that
 /// kStable proves every matrix of the box Schur and kUnstable proves each of them not Schur.
 /// The box is balanced with the midpoint's D (D⁻¹ rad D: exact).
 /// @throws std::invalid_argument if A is not square, or its midpoint or radius not finite.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file simulation.h
-/// The full nonlinear cascade loop of MATH.md §1 — plant, input lag, extended state
+/// The full nonlinear cascade loop of docs/theory.md §1 — plant, input lag, extended state
 /// observer with model gain B0, control law with w_c = ẑ3 or off, compensation h_u — in
 /// continuous time (Boost.Odeint, adaptive Dormand–Prince 5(4) with dense output, or
 /// Runge–Kutta–Fehlberg 7(8)) or as firmware runs it (controller and observer at a sample
@@ -35,7 +35,7 @@ struct SimulationResult {
     kOk,                ///< ran to t_final.
     kDiverged,          ///< a state entry became non-finite or exceeded divergence_threshold at
                         ///< t_end; in continuous mode also when the loop's linear part is exactly
-                        ///< unstable (α > 0, MATH.md §3), since with bounded h, h_u, q the state
+                        ///< unstable (α > 0, docs/theory.md §3), since with bounded h, h_u, q the state
                         ///< then grows like exp(αt) (t_end = t_final).
     kIntegratorFailed,  ///< Odeint gave up (step size underflow, no progress) at t_end;
                         ///< `message` has its reason. Metrics are not set.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file simulation_settings.h
-/// How the closed loop is simulated: the scenario's `simulation` object (INTERFACES.md).
+/// How the closed loop is simulated: the scenario's `simulation` object (docs/json.md).
 
 #include <Eigen/Core>
 #include <array>
@@ -14,7 +14,7 @@ namespace adrcert {
 
 struct SimulationSettings {
   enum class Mode { kContinuous, kSampled };
-  /// The observer's discretization: the analysis's (analysis/sampled_loop.h, MATH.md §10).
+  /// The observer's discretization: the analysis's (analysis/sampled_loop.h, docs/theory.md §10).
   using Discretization = ObserverDiscretization;
   static constexpr std::array<EnumName<Mode>, 2> kModeNames{
       {{Mode::kContinuous, "continuous"}, {Mode::kSampled, "sampled"}}};

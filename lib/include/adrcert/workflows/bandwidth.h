@@ -37,7 +37,7 @@ struct BandwidthResult {
   /// the scenario's period, observer and delay (same scan options as `exact`).
   std::optional<IntervalSet> sampled;
   std::optional<SampledLoop> sampled_loop;
-  /// MATH.md §11 over RobustBoxOf(scenario): ω stable for every fixed point of the box, and
+  /// docs/theory.md §11 over RobustBoxOf(scenario): ω stable for every fixed point of the box, and
   /// ω with one quadratic V for the whole box (inside robust_exact: one SDP and the
   /// existence test where RobustOneSdpApplies, else a scan at optimized_points_per_decade;
   /// ends to max(scan tolerance, 1e-6)).

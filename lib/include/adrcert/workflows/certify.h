@@ -17,7 +17,7 @@
 
 namespace adrcert {
 
-/// The sampled loop at the scenario's gains (MATH.md §10).
+/// The sampled loop at the scenario's gains (docs/theory.md §10).
 struct SampledCertify {
   SampledLoop loop;
   SampledStability stability;      ///< ρ(A_d) and the proved verdict.
@@ -25,7 +25,7 @@ struct SampledCertify {
   SteinCertificate stein;  ///< A_dᵀPA_d − P = −I, verified, with its decay per sample.
 };
 
-/// The robust analyses at the scenario's gains (MATH.md §11).
+/// The robust analyses at the scenario's gains (docs/theory.md §11).
 struct RobustCertify {
   RobustBox box;                  ///< RobustBoxOf(scenario).
   bool from_uncertainty = false;  ///< the scenario had an `uncertainty` field.
@@ -40,8 +40,8 @@ struct CertifyResult {
   ExactStability exact;
   TimeConstantLimit T_limit;       ///< largest uniformly scaled T keeping the gains stable.
   PaperCertificate paper;          ///< with the scenario's Q̄c, Q̄o; certificates assume w_c on.
-  OptimizedCertificate optimized;  ///< the optimized block-diagonal certificate (MATH.md §7).
-  CertifiedBounds bounds;          ///< MATH.md §8 for `optimized` (and a bound-tuned one).
+  OptimizedCertificate optimized;  ///< the optimized block-diagonal certificate (docs/theory.md §7).
+  CertifiedBounds bounds;          ///< docs/theory.md §8 for `optimized` (and a bound-tuned one).
   std::vector<std::string> warnings;      ///< NumericalWarnings of the plant and gains.
   std::optional<SampledCertify> sampled;  ///< when simulation.mode is "sampled".
   RobustCertify robust;                   ///< always (the default box without `uncertainty`).

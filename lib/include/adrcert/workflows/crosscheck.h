@@ -1,6 +1,6 @@
 #pragma once
 /// @file crosscheck.h
-/// Predicted vs simulated (`adrcert crosscheck`): the certified bounds of MATH.md §8 for a
+/// Predicted vs simulated (`adrcert crosscheck`): the certified bounds of docs/theory.md §8 for a
 /// scenario, and their comparison with a simulation of the full loop.
 
 #include <Eigen/Core>
@@ -20,7 +20,7 @@
 namespace adrcert {
 
 /// The Lyapunov bounds of the scenario's certificates: for the margin-optimal certificate
-/// (MATH.md §7) and for the one tuned to minimize the sound e1 bound.
+/// (docs/theory.md §7) and for the one tuned to minimize the sound e1 bound.
 struct CertifiedBounds {
   BoundInputs inputs;
   OptimizedCertificate certificate;  ///< margin-optimal (status kNotApplicable: no theory).
@@ -39,7 +39,7 @@ CertifiedBounds ComputeCertifiedBounds(const Scenario& scenario,
                                        bool tune_for_bound = true);
 
 /// The tight bound of a scenario (what `crosscheck` reports as predicted.peak_e1): for a
-/// continuous loop per axis the smallest of the derivative route (MATH.md §8, from `inputs`),
+/// continuous loop per axis the smallest of the derivative route (docs/theory.md §8, from `inputs`),
 /// the value route and, with `delta_split`, the δ-split (§12); for a sampled one its value
 /// route (sampled_value_bound.h).
 struct TightPeakBound {
@@ -53,7 +53,7 @@ TightPeakBound ComputeTightPeakBound(const Scenario& scenario, const BoundInputs
 struct CrosscheckResult {
   CertifiedBounds lyapunov;
   /// The tight bound reported: per axis the smallest valid one of the derivative route
-  /// (MATH.md §8, `derivative_peak`), the value route and the δ-split (§12, `value`);
+  /// (docs/theory.md §8, `derivative_peak`), the value route and the δ-split (§12, `value`);
   /// `peak.routes` names each axis's. For a sampled scenario: the sampled loop's value route
   /// (sampled_value_bound.h; null with measurement noise, which has no sup bound).
   PeakBound peak;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file region.h
 /// Maps over (ω, κ) and T: where the loop is stable, where the paper's certificate holds,
-/// where an optimized certificate exists (MATH.md §3, §6, §7), the κ that maximizes the
+/// where an optimized certificate exists (docs/theory.md §3, §6, §7), the κ that maximizes the
 /// certified bandwidth, and the certified ω_max as a function of T.
 
 #include <Eigen/Core>
@@ -65,12 +65,12 @@ struct RegionPoint {
   /// asked (RegionOptions::margins), or when the loop is exactly unstable (then no
   /// certificate can exist, by Lyapunov's theorem, and the search is skipped).
   std::optional<double> optimized_margin;
-  /// ω lies in the κ row's optimized certificate set (one SDP, its end verified: MATH.md §7,
+  /// ω lies in the κ row's optimized certificate set (one SDP, its end verified: docs/theory.md §7,
   /// OptimizedCertificateOmegaIntervals), the set `bandwidth` reports.
   bool optimized_certified = false;
   /// False for the points not computed before a time limit (all else unset).
   bool computed = false;
-  /// In sampled mode (simulation.mode "sampled"): ρ(A_d) of the sampled loop (MATH.md §10,
+  /// In sampled mode (simulation.mode "sampled"): ρ(A_d) of the sampled loop (docs/theory.md §10,
   /// a double-precision estimate like spectral_abscissa) and whether it is < 1.
   std::optional<double> sampled_spectral_radius;
   bool sampled_stable = false;
@@ -86,7 +86,7 @@ struct RegionMap {
 /// @throws std::invalid_argument when the options are invalid.
 RegionMap ComputeRegionMap(const Scenario& scenario, const RegionOptions& options);
 
-/// The certified ω_max (sup of the optimized-certificate ω set, MATH.md §7) for the
+/// The certified ω_max (sup of the optimized-certificate ω set, docs/theory.md §7) for the
 /// scenario's K̄ at a given κ; empty when no ω is certified.
 std::optional<double> CertifiedOmegaMax(const Scenario& scenario, double kappa);
 

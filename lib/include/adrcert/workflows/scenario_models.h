@@ -23,7 +23,7 @@ namespace adrcert {
 ///         value and the valid range.
 void ValidateScenario(const Scenario& scenario);
 
-/// The scenario's sampled loop (MATH.md §10) when `simulation.mode` is "sampled": period
+/// The scenario's sampled loop (docs/theory.md §10) when `simulation.mode` is "sampled": period
 /// 1/sample_rate, its observer discretization and delay; empty in continuous mode.
 std::optional<SampledLoop> SampledLoopOf(const Scenario& scenario);
 
@@ -34,13 +34,13 @@ LoopModel MakeLoopModel(const Scenario& scenario);
 /// The request for a scenario (its plant, gains, models, trajectory and settings).
 SimulationRequest MakeSimulationRequest(const Scenario& scenario);
 
-/// From the scenario's `bounds` when given, else from its models (MATH.md §8): the
+/// From the scenario's `bounds` when given, else from its models (docs/theory.md §8): the
 /// friction −fc·tanh(ft·b) has |∂/∂b| ≤ fc·ft; the compensation model is h1 (estimate) or
 /// h2 (reference); plant friction not matched by the model (a different fc, or h_u none)
 /// goes to q with qz2 = |fc_plant − fc_model|·ft; a sine q gives qt = ‖(Σ|a|ω)_i‖.
 BoundInputs DeriveBoundInputs(const Scenario& scenario);
 
-/// The value bounds of MATH.md §12 from the scenario's models: |xd''_i| from the
+/// The value bounds of docs/theory.md §12 from the scenario's models: |xd''_i| from the
 /// trajectory, |h + q| ≤ fc + Σ|a| (friction level plus q's amplitude), |h_u| ≤ the
 /// compensation's fc; the δ-split slopes fc·ft when the plant's friction opposes motion,
 /// with h(xd') merged into the feedforward channel when h_u is "reference" with the plant's
@@ -51,7 +51,7 @@ ValueBoundInputs DeriveValueBoundInputs(const Scenario& scenario);
 /// DeriveValueBoundInputs, |xd'| from the trajectory and the encoder's step.
 SampledValueInputs DeriveSampledValueInputs(const Scenario& scenario);
 
-/// The parameter box of the robust analyses (MATH.md §11). With `uncertainty.B_scale`:
+/// The parameter box of the robust analyses (docs/theory.md §11). With `uncertainty.B_scale`:
 /// B = diag(s)·B_model for s in it (one common s for a single pair); without: the plant's
 /// B (s ≡ 1). With `uncertainty.T`: that range; with an `uncertainty` field but no T: the
 /// plant's T; without the field: every lag in [0, T] (the paper's T-monotone claim). A

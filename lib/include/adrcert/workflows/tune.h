@@ -1,7 +1,7 @@
 #pragma once
 /// @file tune.h
 /// `adrcert tune`: the certified (ω, κ) that minimizes a bound on the tracking error
-/// (MATH.md §8).
+/// (docs/theory.md §8).
 
 #include <string>
 #include <string_view>
@@ -12,7 +12,7 @@
 namespace adrcert {
 
 /// `tune`: minimize the chosen certified e1 bound over (ω, κ) subject to a certificate
-/// existing (MATH.md §7), by NLopt Subplex over log ω ∈ [ω0/30, 30ω0], log κ ∈ [0.01, 3]
+/// existing (docs/theory.md §7), by NLopt Subplex over log ω ∈ [ω0/30, 30ω0], log κ ∈ [0.01, 3]
 /// from the best point of a 7×4 grid (ω0 the scenario's ω).
 enum class TuneObjective {
   kTight,     ///< crosscheck's tight bound (ComputeTightPeakBound, without the δ-split).
