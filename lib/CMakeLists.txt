@@ -58,6 +58,7 @@ add_library(adrcert
   # analysis: exact stability, certificates, bounds
   src/analysis/error_dynamics.cc
   src/analysis/interconnection.cc
+  src/analysis/outcome.cc
   src/analysis/robust_certificate.cc
   src/analysis/robust_certified_edge.cc
   src/analysis/robust_coordinates.cc

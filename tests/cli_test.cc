@@ -176,14 +176,14 @@ TEST(Cli, BandwidthSaysWhenTheExactEndIsNotLocated) {
 }
 
 // The robust exact verdict is "not stable" only where the worst point is proved unstable.
-// At κ = 1e-5, ω = 0.001 the search's double-precision α is +2.1e-8 at T = 3.8e-6 s, a point
-// whose eigenvalues in 60-digit arithmetic (mpmath) all have Re ≤ −9.99e-9 and where
-// VerifyHurwitz is undecided. The search alone is undecided there (it had said "NOT stable");
-// the common quadratic V that certifies the box decides it: every fixed point of a box the
-// loop depends on multi-affinely is a convex combination of its vertices, and a common V
-// over them is one at that point (certify_report.cc, VerdictOf).
+// At κ = 1e-5, ω = 0.001 with T = 1e-6 s the search's double-precision α is +4.1e-5 at an
+// edge point where VerifyHurwitz is undecided, so the search alone is undecided; the common
+// quadratic V that certifies the box (proved on the enclosed vertex matrices) decides it:
+// every fixed point of a box the loop depends on multi-affinely is a convex combination of
+// its vertices, and a common V over them is one at that point (docs/theory.md §11; decided in
+// the library, CertifyVerdicts::robust_exact).
 TEST(Cli, CertifyRobustExactIsNotStableOnlyWhereProved) {
-  const std::string path = PaperPlantAt("tiny_kappa_low_omega.json", "0.001", "1e-5");
+  const std::string path = PlantAt("tiny_kappa_low_omega.json", "1.0", "1e-6", "0.001", "1e-5");
   const nlohmann::json j = RunJson("certify " + path);
   const auto& ex = j["robust"]["exact"];
   EXPECT_GE(ex["spectral_abscissa"].get<double>(), 0.0);  // the estimate alone would say unstable
@@ -202,6 +202,19 @@ TEST(Cli, CertifyRobustExactIsNotStableOnlyWhereProved) {
       << t.out;
 }
 
+// The paper plant at κ = 1e-5, ω = 0.001: a common V passes the Cholesky-with-margin test on
+// the double-precision vertex matrix, but the decrease it proves there (λ_min ~ 4e-24 beside
+// diagonal entries ~ 7e-17) does not survive the rounding of the loop's own matrix (B0⁻¹ and
+// T⁻¹ known to ~1e-15): not proved on the enclosed vertex matrices, so not certified, and the
+// robust exact verdict, which the search leaves undecided, stays undecided.
+TEST(Cli, CertifyDoesNotCountACertificateUnprovedOnTheLoopsOwnMatrix) {
+  const std::string path = PaperPlantAt("unproved_robust.json", "0.001", "1e-5");
+  const nlohmann::json j = RunJson("certify " + path);
+  EXPECT_FALSE(j["robust"]["certified"]["certified"].get<bool>());
+  EXPECT_TRUE(j["robust"]["exact"]["stable"].is_null());
+  EXPECT_TRUE(j["robust"]["exact"]["decided_by"].is_null());
+}
+
 // Without a certificate an undecided search stays undecided: B = 1e-8, T = 10 s, ω = 4,
 // κ = 1e-5 (one of the sweep's extreme scenarios) has neither a common V nor a proof.
 TEST(Cli, CertifyRobustExactStaysUndecidedWithoutACertificate) {
@@ -215,12 +228,13 @@ TEST(Cli, CertifyRobustExactStaysUndecidedWithoutACertificate) {
   EXPECT_TRUE(ex["decided_by"].is_null());
 }
 
-// A stiff loop (T = 1e-6 s beside a controller pole at κω = 1e-8 rad/s): the vertex's
-// double-precision α is +3.7e-5 (at T = 0, the lag-free loop, whose poles are exactly −ω and
-// −κω), the verified common V decays at 1.2e-9 1/s. The eigenvalue bound "at most −3.4e-8 for
-// any common V" contradicted the verified rate: it is withdrawn (null) and said why.
+// A stiff loop (T = 1e-6 s beside a controller pole at κω = 1e-8 rad/s, B = 1e-4): the
+// vertex's double-precision α is positive (at T = 0, the lag-free loop, whose poles are
+// exactly −ω and −κω), the verified common V decays at 1.2e-9 1/s. An eigenvalue bound "at
+// most … for any common V" below it would contradict the verified rate: it is withdrawn
+// (null) and said why.
 TEST(Cli, CertifyWithdrawsADecayBoundTheCertificateContradicts) {
-  const std::string path = PlantAt("stiff_robust.json", "1e-8", "1e-6", "0.001", "1e-5");
+  const std::string path = PlantAt("stiff_robust.json", "1e-4", "1e-6", "0.001", "1e-5");
   const nlohmann::json j = RunJson("certify " + path);
   const auto& c = j["robust"]["certified"];
   ASSERT_TRUE(c["certified"].get<bool>());

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "adrcert/analysis/certificate_search.h"
@@ -17,8 +18,10 @@
 #include "adrcert/analysis/interconnection.h"
 #include "adrcert/analysis/robust_certificate.h"
 #include "adrcert/analysis/robust_exact.h"
+#include "adrcert/io/report.h"
 #include "adrcert/io/scenario_json.h"
 #include "adrcert/numerics/spectral.h"
+#include "adrcert/workflows/certify.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "numerics/dsdp_lmi.h"
 #include "test_util.h"
@@ -533,6 +536,75 @@ TEST(RobustCertificate, BarrierAndDsdpAgree) {
   }
   if (std::getenv("ADRCERT_ROBUST_STATS")) std::fprintf(stderr, "both certified %d\n", both);
   EXPECT_GT(both, 20);
+}
+
+// A C++ caller of Certify() sees the robust exact verdict that a certificate implies
+// (docs/theory.md §11): with T = 1e-6 s and κ = 1e-4 the box search is undecided
+// (double-precision eigenvalues within rounding of the axis at the lag-free corner), the
+// common ũ-decoupled V is verified, and the verdict is proved by it — in the library, and the
+// JSON says what the library decided. The implication itself is checked at 60 fixed lags
+// over the box, T from 1e-4·T_hi to T_hi: AᵀP + PA ≺ 0 proved on the enclosed loop matrix
+// with the certificate's P.
+TEST(RobustCertify, ACertificateImpliesTheExactVerdictInTheLibrary) {
+  const Scenario s = ParseScenario(R"({"plant": {"B": 1.0, "T": 1e-6},
+      "gains": {"omega": 1.0, "kappa": 1e-4}})",
+                                   "test");
+  const CertifyResult r = Certify(s);
+  ASSERT_FALSE(r.robust.exact.stable) << "the search alone decides this box now";
+  ASSERT_TRUE(r.robust.certified.certified()) << r.robust.certified.note;
+  EXPECT_EQ(r.verdicts.robust_exact.verdict, Verdict::kProved);
+  EXPECT_EQ(r.verdicts.robust_exact.decided_by, "robust_certificate");
+  const auto j = nlohmann::json::parse(CertifyJson(s, r));
+  EXPECT_EQ(j["robust"]["exact"]["stable"], true);
+  EXPECT_EQ(j["robust"]["exact"]["decided_by"], "robust_certificate");
+
+  const PhysicalGains physical = s.physical();
+  RobustPoint theta = r.robust.certified.vertices.front().point;
+  int proved = 0;
+  for (int k = 0; k < 60; ++k) {
+    const double T = 1e-6 * std::pow(1e-4, k / 59.0);
+    theta.tau = VectorXd::Constant(1, 1.0 / T);
+    const EnclosedMatrix M = EnclosedRobustLoopMatrix(r.robust.box, physical, theta);
+    ASSERT_GT(M.mid.rows(), 0);
+    EXPECT_TRUE(VerifiedLyapunovDecrease(r.robust.certified.P, M)) << "T = " << T;
+    proved += VerifiedLyapunovDecrease(r.robust.certified.P, M);
+  }
+  EXPECT_EQ(proved, 60);
+}
+
+// Every robust certificate holds for the loop's own vertex matrices, not only for their
+// double-precision midpoints: over 81 extreme one-axis loops (B 1e-8 … 1e8, T 1e-6 … 10 s,
+// ω 1e-3 … 1e3, κ 1e-5 … 1, the default box) each certified P is proved, independently of
+// the search, to satisfy P ≻ 0 and −(ÃᵀP + PÃ) ≻ 0 for every matrix Ã of each vertex's
+// enclosure. Among them the paper plant at κ = 1e-5, ω = 0.001, whose margin-tested P was
+// not such a proof, is no longer certified.
+TEST(RobustCertificate, EveryCertificateHoldsOnTheEnclosedVertexMatrices) {
+  int certified = 0, cases = 0;
+  for (const char* B : {"1e-8", "1", "1e8"})
+    for (const char* T : {"1e-6", "0.1", "10"})
+      for (const char* w : {"1e-3", "1", "1e3"})
+        for (const char* k : {"1e-5", "1e-2", "1"}) {
+          const Scenario s = ParseScenario(std::string(R"({"plant": {"B": )") + B +
+                                               R"(, "T": )" + T + R"(}, "gains": {"omega": )" + w +
+                                               R"(, "kappa": )" + k + "}}",
+                                           "test");
+          const RobustBox box = RobustBoxOf(s);
+          const PhysicalGains p = s.physical();
+          const RobustCertificate c = SearchRobustCertificate(box, p);
+          ++cases;
+          if (!c.certified()) continue;
+          ++certified;
+          for (const RobustVertex& v : c.vertices) {
+            const EnclosedMatrix M = EnclosedRobustLoopMatrix(box, p, v.point);
+            EXPECT_TRUE(VerifiedLyapunovCertificate(c.P, MatrixXd::Zero(c.P.rows(), c.P.cols()), M))
+                << "B " << B << ", T " << T << ", omega " << w << ", kappa " << k;
+          }
+          if (std::string(B) == "1" && std::string(T) == "0.1" && std::string(w) == "1e-3" &&
+              std::string(k) == "1e-5")
+            ADD_FAILURE() << "the margin-tested P at kappa = 1e-5 is certified again";
+        }
+  EXPECT_EQ(cases, 81);
+  EXPECT_GE(certified, 40);
 }
 
 // Friction that opposes motion only damps: a scenario's box covers the slopes [0, fc·ft];

@@ -12,6 +12,7 @@
 #include "../numerics/lmi_barrier.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/spectral.h"
+#include "adrcert/numerics/verified.h"
 #include "check.h"
 #include "robust_coordinates.h"
 
@@ -179,9 +180,17 @@ struct Solved {
 };
 
 // The independent check in ξ: every P_i = P0 + τ_i P1 ≻ 0 and −(A_iᵀP_i + P_iA_i) − 2αP_i ≻ 0
-// by Cholesky with margin (P1 empty: one P).
-bool Verify(const std::vector<MatrixXd>& A, const MatrixXd& P0, const MatrixXd& P1,
-            const std::vector<double>& tau, double alpha, double margin, double* worst) {
+// by Cholesky with margin (P1 empty: one P), then proved on the loop's own vertex matrices
+// (docs/theory.md §13): for every matrix of each vertex's enclosure (EnclosedRobustLoopMatrix)
+// shifted by αI, and for P_i within the rounding of its sum, the decrease and P_i ≻ 0 are
+// proved with every rounding bounded (VerifiedLyapunovCertificate). The margin test alone
+// checks the double-precision vertex matrices, which can differ from the loop's in the digits
+// that decide a nearly singular decrease (κ = 1e-5: λ_min of the decrease ~1e-24 beside
+// diagonal entries ~1e-16).
+bool Verify(const RobustBox& box, const PhysicalGains& gains,
+            const std::vector<RobustPoint>& vertices, const std::vector<MatrixXd>& A,
+            const MatrixXd& P0, const MatrixXd& P1, const std::vector<double>& tau, double alpha,
+            double margin, double* worst) {
   double w = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < A.size(); ++i) {
     const MatrixXd P = P1.size() ? MatrixXd(P0 + tau[i] * P1) : P0;
@@ -191,6 +200,20 @@ bool Verify(const std::vector<MatrixXd>& A, const MatrixXd& P0, const MatrixXd& 
     c = CheckPositiveDefinite(-(A[i].transpose() * P + P * A[i]) - 2.0 * alpha * P, margin, true);
     if (!c.positive_definite) return false;
     w = std::min(w, c.scaled_lambda_min);
+  }
+  for (std::size_t i = 0; i < A.size(); ++i) {
+    const MatrixXd P = P1.size() ? MatrixXd(P0 + tau[i] * P1) : P0;
+    const MatrixXd P_rad = P1.size()
+                               ? MatrixXd((P0.cwiseAbs() + std::abs(tau[i]) * P1.cwiseAbs()) *
+                                          (3.0 * kUnitRoundoff))
+                               : MatrixXd::Zero(P.rows(), P.cols());
+    EnclosedMatrix M = EnclosedRobustLoopMatrix(box, gains, vertices[i]);
+    if (M.rows() == 0) return false;
+    if (alpha != 0.0) {  // Ã + αI: the diagonal's rounding joins the radius
+      M.mid.diagonal().array() += alpha;
+      M.rad.diagonal() += kUnitRoundoff * M.mid.diagonal().cwiseAbs();
+    }
+    if (!VerifiedLyapunovCertificate(P, P_rad, M)) return false;
   }
   *worst = w;
   return true;
@@ -382,9 +405,11 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
   const double scale_P =
       Eigen::SelfAdjointEigenSolver<MatrixXd>(P, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
   P /= scale_P;
+  P = (0.5 * (P + P.transpose())).eval();  // exactly symmetric: the P verified is the P reported
   std::vector<double> tau_s;  // τ in 1/s per vertex
   if (pd) {
     P1 = back(P1t) / (sigma * scale_P);
+    P1 = (0.5 * (P1 + P1.transpose())).eval();
     for (double t : tau_t) tau_s.push_back(t * sigma);
     // The structure the multi-convexity argument needs, exactly: no ũ coupling, P1(ũ,ũ) ≤ 0.
     P1.row(N - 1).head(N - 1).setZero();
@@ -401,12 +426,12 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
   double worst = 0.0;
   bool ok = false;
   for (int k = 0; k < 5 && !ok; ++k) {
-    ok = Verify(A, P, P1, tau_s, alpha, o.margin, &worst);
+    ok = Verify(box, gains, *vertices, A, P, P1, tau_s, alpha, o.margin, &worst);
     if (!ok) alpha = k < 3 ? 0.5 * alpha : 0.0;
   }
   if (!ok) {
     out.note = "the SDP's P failed the independent verification (Cholesky with margin " +
-               internal::Num(o.margin) + "): undecided";
+               internal::Num(o.margin) + ", then proved on the enclosed vertex matrices): undecided";
     return out;
   }
   out.status = RobustCertificate::Status::kCertified;
@@ -557,13 +582,14 @@ void SecondLook(const RobustBox& box, const PhysicalGains& gains, const RobustCe
   for (const RobustPoint& v : vertices) A.push_back(RobustLoopMatrix(box, gains, v));
   MatrixXd P = RobustEdgeCertificateAt(e, sc.omega);
   P /= Eigen::SelfAdjointEigenSolver<MatrixXd>(P, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  P = (0.5 * (P + P.transpose())).eval();
   // As SearchCapped: verified a little below the decay this P has (maximize_decay or not:
   // the edge's P is not optimized for decay here).
   const double found = DecayOf(A, P);
   double alpha = found > 0.0 ? found * (1.0 - 1e-2) : 0.0, worst = 0.0;
   bool ok = false;
   for (int k = 0; k < 5 && !ok; ++k) {
-    ok = Verify(A, P, MatrixXd(), {}, alpha, o.margin, &worst);
+    ok = Verify(box, gains, vertices, A, P, MatrixXd(), {}, alpha, o.margin, &worst);
     if (!ok) alpha = k < 3 ? 0.5 * alpha : 0.0;
   }
   if (!ok) return;

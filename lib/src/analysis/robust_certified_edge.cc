@@ -89,6 +89,7 @@
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
+#include "adrcert/numerics/verified.h"
 #include "axis_gains.h"
 #include "check.h"
 #include "robust_coordinates.h"
@@ -353,7 +354,8 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
   return out;
 }
 
-// Every vertex block of axis box `b` at ω verified with P = S(ω)P̂S(ω) (Cholesky with margin).
+// Every vertex block of axis box `b` at ω verified with P = S(ω)P̂S(ω) (Cholesky with margin,
+// then proved on the enclosed vertex matrices).
 // P ≻ 0 and −(AᵀP + PA) ≻ 0 at every vertex of b, each with the margin; the smallest
 // Jacobi-scaled λ_min into *worst.
 bool VerifyOnVertices(const RobustBox& b, const PhysicalGains& p, const MatrixXd& P, double margin,
@@ -367,15 +369,26 @@ bool VerifyOnVertices(const RobustBox& b, const PhysicalGains& p, const MatrixXd
     pc = CheckPositiveDefinite(-(A.transpose() * P + P * A), margin, true);
     if (!pc.positive_definite) return false;
     m = std::min(m, pc.scaled_lambda_min);
+    // Proved on the loop's own vertex matrix, not only its double-precision midpoint
+    // (docs/theory.md §13): P ≻ 0 and the decrease for every matrix of its enclosure.
+    const EnclosedMatrix E = EnclosedRobustLoopMatrix(b, p, v);
+    if (E.rows() == 0 || !VerifiedLyapunovCertificate(P, MatrixXd::Zero(P.rows(), P.cols()), E))
+      return false;
   }
   *worst = std::min(*worst, m);
   return true;
 }
 
+// D P D for a diagonal D = diag(w), exactly symmetric (the rounding of the two products
+// differs between (i, j) and (j, i)): the matrix verified is the one reported.
+MatrixXd Congruence(const VectorXd& w, const MatrixXd& P) {
+  const MatrixXd C = w.asDiagonal() * P * w.asDiagonal();
+  return 0.5 * (C + C.transpose());
+}
+
 bool VerifyAxis(const RobustBox& b, const PhysicalGains& p, const MatrixXd& Phat, double omega,
                 double margin, double* worst) {
-  const VectorXd w = OmegaWeights(omega);
-  return VerifyOnVertices(b, p, w.asDiagonal() * Phat * w.asDiagonal(), margin, worst);
+  return VerifyOnVertices(b, p, Congruence(OmegaWeights(omega), Phat), margin, worst);
 }
 
 // Why coupled axes are not alike (empty: they are; the comment at the top).
@@ -590,7 +603,7 @@ RobustEdge RobustCertifiedEdge(const RobustBox& box, const ScaledGains& gains, d
     out.P = MatrixXd::Zero(6 * n, 6 * n);  // the axes' P on the interleaved coordinates c·n + i
     const VectorXd sw = OmegaWeights(w);
     for (int i = 0; i < n; ++i) {
-      const MatrixXd Pi = sw.asDiagonal() * Phat[static_cast<std::size_t>(i)] * sw.asDiagonal();
+      const MatrixXd Pi = Congruence(sw, Phat[static_cast<std::size_t>(i)]);
       for (int a = 0; a < kN; ++a)
         for (int b = 0; b < kN; ++b) out.P(a * n + i, b * n + i) = Pi(a, b);
     }
@@ -610,7 +623,7 @@ MatrixXd RobustEdgeCertificateAt(const RobustEdge& e, double omega) {
   VectorXd r(kN * n);
   const VectorXd a = OmegaWeights(omega), b = OmegaWeights(e.omega);
   for (int c = 0; c < kN; ++c) r.segment(c * n, n).setConstant(a[c] / b[c]);
-  return r.asDiagonal() * e.P * r.asDiagonal();
+  return Congruence(r, e.P);
 }
 
 }  // namespace adrcert

@@ -75,7 +75,7 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
     json sm;
     sm["omega_intervals"] = Intervals(*r.sampled);
     IntervalFlags(*r.sampled, sm);
-    sm["decided_by"] = "stein_inertia";
+    sm["decided_by"] = kSteinMethod;
     // ω_max: the end of the stable interval reached from small ω (higher intervals, where
     // ωh is large, are listed in omega_intervals but are not a bandwidth one can tune up to).
     const auto ssup = SampledOmegaMax(*r.sampled);

@@ -12,60 +12,24 @@ using namespace internal;  // the shared report helpers (report_common.h)
 namespace {
 std::string CertificateText(const CertifyResult& r);  // paper, optimized, bounds (below)
 
-// The exact robust verdict as reported: stable when the search found no α ≥ 0 and its
-// worst point is proved Hurwitz, not stable only when that worst point is proved unstable;
-// otherwise undecided (the box not searched, or a double-precision α ≥ 0 that the proofs do
-// not confirm: κ = 1e-5 at ω = 0.001 gave α = +2e-8 at a point whose 60-digit eigenvalues
-// all lie in the left half-plane), unless a robust certificate decides it (kImplied).
-//
-// Why a certificate implies it: both analyses work on the same box, in which every parameter
-// enters the loop matrix multi-affinely (analysis/robust_loop.h), so A(θ) at any fixed θ of the
-// box is a convex combination of the vertex matrices with the product weights of θ. A common
-// P with A(θ_i)ᵀP + PA(θ_i) + 2αP ≺ 0 at every vertex (α > 0, each block and P re-verified by
-// Cholesky) then gives the same at θ: A(θ) is Hurwitz. With every T_lo = 0 the ũ-decoupled
-// P = blkdiag(P5, D) also covers the lag-free loop: its P5 block is the reduced loop's
-// Lyapunov inequality. The parameter-dependent V = ξᵀ(P0 + P1/T)ξ is, at each fixed T, a
-// quadratic Lyapunov function of that loop. A point the proofs found unstable is reported as
-// such (a certificate beside it would be a contradiction: none has been seen in extreme
-// scenarios).
-enum class RobustVerdict { kStable, kUnstable, kUndecided, kImplied };
-RobustVerdict VerdictOf(const RobustCertify& rc) {
-  const RobustExactResult& e = rc.exact;
-  RobustVerdict v = RobustVerdict::kUndecided;
-  if (e.note.empty() && e.stable)
-    v = RobustVerdict::kStable;
-  else if (e.note.empty() && e.worst_verdict == HurwitzVerdict::Decision::kUnstable)
-    v = RobustVerdict::kUnstable;
-  if (v == RobustVerdict::kUndecided &&
-      (rc.certified.certified() || rc.parameter_dependent.certified()))
-    v = RobustVerdict::kImplied;
-  return v;
+// A stability verdict as the text's first word.
+const char* YesNo(const Outcome& v) { return v.proved() ? "yes" : v.refuted() ? "NO" : "UNDECIDED"; }
+
+// The name in the text of the certificate that implied the robust exact verdict
+// (CertifyVerdicts::robust_exact, decided in the library), or null.
+const char* ImplyingCertificate(const Outcome& v) {
+  if (v.decided_by == "robust_certificate") return "the time-varying certificate";
+  if (v.decided_by == "parameter_dependent_certificate") return "the constant-T certificate";
+  return nullptr;
 }
 
-// The certificate that decides an implied verdict (the time-varying one where both certify):
-// its `decided_by` name and its name in the text.
-struct Implying {
-  const char* key;
-  const char* text;
-};
-Implying ImpliedBy(const RobustCertify& rc) {
-  if (rc.certified.certified()) return {"robust_certificate", "the time-varying certificate"};
-  return {"parameter_dependent_certificate", "the constant-T certificate"};
-}
-
-json RobustJson(const RobustCertify& rc) {
+json RobustJson(const RobustCertify& rc, const Outcome& verdict) {
   json j;
   j["box"] = RobustBoxJson(rc.box, rc.from_uncertainty);
   const RobustExactResult& e = rc.exact;
   json ex;
-  const RobustVerdict verdict = VerdictOf(rc);
-  ex["stable"] = verdict == RobustVerdict::kUndecided ? json(nullptr)
-                                                      : json(verdict != RobustVerdict::kUnstable);
-  ex["decided_by"] = verdict == RobustVerdict::kImplied  ? json(ImpliedBy(rc).key)
-                     : verdict == RobustVerdict::kStable ? json(std::string(e.proof))
-                     : verdict == RobustVerdict::kUnstable
-                         ? json("corners_and_local_search")
-                         : json(nullptr);
+  ex["stable"] = verdict.decided() ? json(verdict.proved()) : json(nullptr);
+  ex["decided_by"] = verdict.decided() ? json(verdict.decided_by) : json(nullptr);
   ex["uncovered_share"] = JsonNumber(e.stable ? 0.0 : e.uncovered_share);
   ex["cells"] = e.cells;
   ex["proof_note"] = e.proof_note;
@@ -122,7 +86,8 @@ std::string RobustText(const CertifyResult& r) {
   o << "\nrobust (docs/theory.md §11): " << RobustBoxText(rc.box, rc.from_uncertainty) << "\n";
   const RobustExactResult& e = rc.exact;
   if (!e.note.empty()) o << "  exact: " << e.note << "\n";
-  const RobustVerdict verdict = VerdictOf(rc);
+  const Outcome& verdict = r.verdicts.robust_exact;
+  const char* implied = ImplyingCertificate(verdict);
   const std::string worst =
       !e.note.empty()
           ? std::string()
@@ -132,20 +97,18 @@ std::string RobustText(const CertifyResult& r) {
                 e.worst_location + ": " + Describe(e.worst, rc.box) + "; spectral abscissa " +
                 Fmt(e.spectral_abscissa) + " 1/s";
   o << "  exact, fixed parameters: "
-    << (verdict == RobustVerdict::kUnstable    ? "NOT stable"
-        : verdict == RobustVerdict::kUndecided ? "undecided"
-                                               : "stable");
+    << (verdict.refuted() ? "NOT stable" : verdict.proved() ? "stable" : "undecided");
   const std::string cover =
       e.proof_note.empty() ? std::string()
                            : "; covering: " + Fmt(100.0 * e.uncovered_share) +
                                  " % of the box unproved, " + e.proof_note;
-  if (verdict == RobustVerdict::kImplied)
-    o << " (implied by " << ImpliedBy(rc).text << " below; the search alone is undecided"
+  if (implied)
+    o << " (implied by " << implied << " below; the search alone is undecided"
       << (worst.empty() ? "" : ", its " + worst) << cover << ")";
-  else if (verdict == RobustVerdict::kStable && e.proof == kInteriorByScaling)
+  else if (verdict.proved() && e.proof == kInteriorByScaling)
     o << " (by the wT scaling: the nominal loop is proved stable for every omega' <= omega; "
       << worst << ")";
-  else if (verdict == RobustVerdict::kStable)
+  else if (verdict.proved())
     o << " (every point proved: " << e.cells << " sub-box" << (e.cells == 1 ? "" : "es")
       << " covered; " << worst << ")";
   else if (!worst.empty())
@@ -177,16 +140,14 @@ std::string SideBySide(const CertifyResult& r) {
   std::ostringstream o;
   o << "\nside by side at this (omega, kappa)\n";
   o << "  nominal exact stable:      "
-    << (r.exact.stable()                                         ? "yes"
-        : r.exact.verdict == HurwitzVerdict::Decision::kUnstable ? "no"
-                                                                 : "undecided")
+    << (r.verdicts.exact.proved() ? "yes" : r.verdicts.exact.refuted() ? "no" : "undecided")
     << "\n";
-  const RobustVerdict rv = VerdictOf(r.robust);
+  const Outcome& rv = r.verdicts.robust_exact;
   o << "  robust exact stable:       "
-    << (rv == RobustVerdict::kStable     ? "yes"
-        : rv == RobustVerdict::kUnstable ? "no"
-        : rv == RobustVerdict::kImplied  ? "yes (implied by a robust certificate)"
-                                         : "undecided")
+    << (ImplyingCertificate(rv) ? "yes (implied by a robust certificate)"
+        : rv.proved()           ? "yes"
+        : rv.refuted()          ? "no"
+                                : "undecided")
     << "\n";
   o << "  paper certificate:         "
     << (r.paper.status == PaperCertificate::Status::kNotApplicable ? "not applicable"
@@ -208,8 +169,7 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
   j["scenario"] = ScenarioJson(s, s.gains);
   json ex;
   // Proved either way, else null ("undecided").
-  ex["stable"] = r.exact.verdict == HurwitzVerdict::Decision::kUndecided ? json(nullptr)
-                                                                         : json(r.exact.stable());
+  ex["stable"] = r.verdicts.exact.decided() ? json(r.verdicts.exact.proved()) : json(nullptr);
   ex["verdict"] = ToString(r.exact.verdict);
   ex["decided_by"] = kHurwitzMethod;
   ex["spectral_abscissa"] = JsonNumber(r.exact.spectral_abscissa);
@@ -256,11 +216,10 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
   if (r.sampled) {  // docs/theory.md §10, present in sampled mode (docs/json.md)
     const SampledCertify& sc = *r.sampled;
     json sm;
-    sm["stable"] = sc.stability.verdict == HurwitzVerdict::Decision::kUndecided
-                       ? json(nullptr)
-                       : json(sc.stability.stable());
+    sm["stable"] =
+        r.verdicts.sampled.decided() ? json(r.verdicts.sampled.proved()) : json(nullptr);
     sm["verdict"] = ToString(sc.stability.verdict);
-    sm["decided_by"] = "stein_inertia";
+    sm["decided_by"] = kSteinMethod;
     sm["spectral_radius"] = JsonNumber(sc.stability.spectral_radius);
     sm["sample_period"] = JsonNumber(sc.loop.period);
     sm["observer"] = NameOf(sc.loop.observer, SimulationSettings::kDiscretizationNames);
@@ -288,7 +247,7 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
     sm["stein_certificate"] = st;
     j["sampled"] = sm;
   }
-  j["robust"] = RobustJson(r.robust);
+  j["robust"] = RobustJson(r.robust, r.verdicts.robust_exact);
   return Dump(j);
 }
 
@@ -302,10 +261,7 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
     << ")\n\n";
   o << "exact closed loop (docs/theory.md §3)\n";
   o << "  stable:             "
-    << (r.exact.verdict == HurwitzVerdict::Decision::kStable     ? "yes"
-        : r.exact.verdict == HurwitzVerdict::Decision::kUnstable ? "NO"
-                                                                 : "UNDECIDED")
-    << " (proved by Lyapunov inertia)\n";
+    << YesNo(r.verdicts.exact) << " (proved by Lyapunov inertia)\n";
   o << "  spectral abscissa:  " << Fmt(r.exact.spectral_abscissa) << " 1/s (estimate)\n";
   o << "  stable lags:        T' = s*T for s in " << IntervalsText(r.T_limit.intervals) << "\n";
   o << "  largest T:          ";
@@ -336,10 +292,7 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
       << NameOf(sc.loop.observer, SimulationSettings::kDiscretizationNames)
       << (sc.loop.delay ? ", one-sample delay" : "") << "\n";
     o << "  stable:             "
-      << (sc.stability.verdict == HurwitzVerdict::Decision::kStable     ? "yes"
-          : sc.stability.verdict == HurwitzVerdict::Decision::kUnstable ? "NO"
-                                                                        : "UNDECIDED")
-      << " (proved by the discrete inertia theorem; continuous: " << ToString(r.exact.verdict)
+      << YesNo(r.verdicts.sampled) << " (proved by the discrete inertia theorem; continuous: " << ToString(r.exact.verdict)
       << ")\n";
     o << "  spectral radius:    " << Fmt(sc.stability.spectral_radius)
       << " (estimate; per sample)\n";

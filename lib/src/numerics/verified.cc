@@ -298,6 +298,21 @@ bool VerifiedLyapunovDecrease(const Eigen::Ref<const MatrixXd>& P, const Enclose
   return VerifiedPositiveDefinite(R, F);
 }
 
+bool VerifiedLyapunovCertificate(const Eigen::Ref<const MatrixXd>& P,
+                                 const Eigen::Ref<const MatrixXd>& P_rad, const EnclosedMatrix& M) {
+  CheckEnclosure(M);
+  internal::CheckSizeOf(P, M.rows(), "P", "M");
+  internal::CheckSizeOf(P_rad, M.rows(), "P_rad", "M");
+  if (!P_rad.allFinite() || (P_rad.array() < 0.0).any())
+    throw std::invalid_argument("P_rad: expected finite entries >= 0");
+  if (!VerifiedPositiveDefinite(P, P_rad)) return false;
+  MatrixXd R, F;
+  BoxDecreaseMatrix(P, M.mid, M.rad, R, F);
+  const MatrixXd G = (M.mid.cwiseAbs() + M.rad).transpose() * P_rad;
+  F += (G + G.transpose()) * (1.0 + Gamma(2.0 * static_cast<double>(M.rows()) + 4.0));
+  return VerifiedPositiveDefinite(R, F);
+}
+
 HurwitzVerdict VerifyHurwitz(const EnclosedMatrix& M) {
   CheckEnclosure(M);
   VectorXd d;

@@ -33,6 +33,60 @@ void ProveRobustExactByScaling(const Scenario& s, CertifyResult& r) {
     e.proof_note.clear();
   }
 }
+// A certificate's outcome: proved when it passed the verification; its absence proves
+// nothing (a search that found none is not a proof that none exists).
+template <class Certificate>
+Outcome CertificateOutcome(const Certificate& c, std::string message) {
+  Outcome o;
+  if (c.certified()) {
+    o.verdict = Verdict::kProved;
+    o.decided_by = "verified_certificate";
+  } else if (c.status == Certificate::Status::kNotApplicable) {
+    o.verdict = Verdict::kNotApplicable;
+  }
+  o.message = std::move(message);
+  return o;
+}
+
+// docs/theory.md §11 ("implied by a certificate") and §13 (boxes).
+Outcome RobustExactOutcome(const RobustCertify& rc) {
+  const RobustExactResult& e = rc.exact;
+  Outcome o;
+  if (e.note.empty() && e.stable) {
+    o.verdict = Verdict::kProved;
+    o.decided_by = std::string(e.proof);
+  } else if (e.note.empty() && e.worst_verdict == HurwitzVerdict::Decision::kUnstable) {
+    o.verdict = Verdict::kRefuted;
+    o.decided_by = "corners_and_local_search";
+  } else if (rc.certified.certified()) {
+    o.verdict = Verdict::kProved;
+    o.decided_by = "robust_certificate";
+    o.message = "implied by the time-varying certificate; the search alone is undecided";
+  } else if (rc.parameter_dependent.certified()) {
+    o.verdict = Verdict::kProved;
+    o.decided_by = "parameter_dependent_certificate";
+    o.message = "implied by the constant-T certificate; the search alone is undecided";
+  } else {
+    o.message = !e.note.empty() ? e.note : e.proof_note;
+  }
+  return o;
+}
+
+CertifyVerdicts Decide(const CertifyResult& r) {
+  CertifyVerdicts v;
+  v.exact = StabilityOutcome(r.exact.verdict, kHurwitzMethod);
+  v.paper = CertificateOutcome(r.paper, "");
+  v.optimized = CertificateOutcome(r.optimized, r.optimized.solver_note);
+  if (r.sampled)
+    v.sampled = StabilityOutcome(r.sampled->stability.verdict, kSteinMethod);
+  else
+    v.sampled.verdict = Verdict::kNotApplicable;
+  v.robust_exact = RobustExactOutcome(r.robust);
+  v.robust_certified = CertificateOutcome(r.robust.certified, r.robust.certified.note);
+  v.robust_parameter_dependent =
+      CertificateOutcome(r.robust.parameter_dependent, r.robust.parameter_dependent.note);
+  return v;
+}
 }  // namespace
 
 CertifyResult Certify(const Scenario& s) {
@@ -69,6 +123,7 @@ CertifyResult Certify(const Scenario& s) {
   RobustCertificateOptions pd;
   pd.parameter_dependent = true;
   r.robust.parameter_dependent = SearchRobustCertificate(r.robust.box, physical, pd);
+  r.verdicts = Decide(r);
   return r;
 }
 

@@ -96,6 +96,10 @@ TaylorBox SampledLoopPeriodModel(const Plant& plant, const PhysicalGains& gains,
                                  DisturbanceCompensation wc, const SampledLoop& loop,
                                  const SampledCell& period);
 
+/// The name of the method behind the sampled verdicts (the discrete inertia theorem on the
+/// enclosed A_d, docs/theory.md §10), reported as `decided_by`.
+inline constexpr std::string_view kSteinMethod = "stein_inertia";
+
 /// Exact stability of the sampled loop.
 struct SampledStability {
   HurwitzVerdict::Decision verdict = HurwitzVerdict::Decision::kUndecided;  ///< VerifySchur

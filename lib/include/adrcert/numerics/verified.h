@@ -100,6 +100,14 @@ HurwitzVerdict VerifyHurwitz(const EnclosedMatrix& M);
 /// P ≻ 0 proved as well, every matrix of the box — and every convex combination of such
 /// boxes' matrices (the vertices of a multi-affine family) — is Hurwitz.
 bool VerifiedLyapunovDecrease(const Eigen::Ref<const Eigen::MatrixXd>& P, const EnclosedMatrix& M);
+/// The same for every symmetric P̃ with |P̃ − P| ≤ P_rad entrywise (a P known only within the
+/// rounding of its own computation, e.g. P0 + τP1): −(ÃᵀP̃ + P̃Ã) ≻ 0 and P̃ ≻ 0 proved for
+/// every such P̃ and every matrix Ã of the box M, the term ÃᵀΔ + ΔÃ bounded entrywise by
+/// (|M.mid| + M.rad)ᵀP_rad + P_rad(|M.mid| + M.rad).
+/// @throws std::invalid_argument on inconsistent sizes or a negative or non-finite P_rad.
+bool VerifiedLyapunovCertificate(const Eigen::Ref<const Eigen::MatrixXd>& P,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& P_rad,
+                                 const EnclosedMatrix& M);
 
 /// A proved lower bound c > 0 on λ_min(P − AᵀPA) (P symmetric, A square of its size), the
 /// rounding of the products accounted for; empty when no c > 0 can be proved.

@@ -8,6 +8,7 @@
 
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/exact_stability.h"
+#include "adrcert/analysis/outcome.h"
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/analysis/robust_certificate.h"
 #include "adrcert/analysis/robust_exact.h"
@@ -35,6 +36,25 @@ struct RobustCertify {
   RobustCertificate parameter_dependent;
 };
 
+/// What `certify` decided, claim by claim, in the one vocabulary of outcome.h. Decided in the
+/// library (Certify), so that a C++ caller sees what the reports print.
+struct CertifyVerdicts {
+  Outcome exact;      ///< the nominal loop at (ω, κ) is Hurwitz ("lyapunov_inertia").
+  Outcome paper;      ///< the paper's certificate with the scenario's Q̄c, Q̄o holds.
+  Outcome optimized;  ///< an optimized block-diagonal certificate holds.
+  Outcome sampled;    ///< the sampled loop is Schur ("stein_inertia"); not_applicable when
+                      ///< the scenario is not sampled.
+  /// Every fixed point of the box is Hurwitz: proved by the covering ("branch_and_bound"),
+  /// by the ωT scaling ("omega_T_scaling") or, where those are undecided, implied by a robust
+  /// certificate ("robust_certificate", "parameter_dependent_certificate": a common V
+  /// verified at the vertices is one at every fixed point of the multi-affine box, and the
+  /// V affine in 1/T is one at each fixed T); refuted only by a point proved unstable
+  /// ("corners_and_local_search").
+  Outcome robust_exact;
+  Outcome robust_certified;            ///< one quadratic V for the whole box holds.
+  Outcome robust_parameter_dependent;  ///< the V affine in 1/T holds (constant lag).
+};
+
 /// Everything `certify` reports at the scenario's (ω, κ).
 struct CertifyResult {
   ExactStability exact;
@@ -45,6 +65,7 @@ struct CertifyResult {
   std::vector<std::string> warnings;      ///< NumericalWarnings of the plant and gains.
   std::optional<SampledCertify> sampled;  ///< when simulation.mode is "sampled".
   RobustCertify robust;                   ///< always (the default box without `uncertainty`).
+  CertifyVerdicts verdicts;               ///< what the above decides, claim by claim.
 };
 
 /// The certificate is searched once and passed on to the bounds.
