@@ -35,7 +35,7 @@ add_library(adrcert
   src/model/compensation.cc
   src/model/disturbance.cc
   src/model/certificate_weights.cc
-  src/model/fields.cc
+  src/common/fields.cc
   src/model/scenario.cc
   src/model/uncertainty.cc
   # numerics: Lyapunov, spectra, definiteness, interval search, Newton steps
@@ -56,6 +56,7 @@ add_library(adrcert
   src/numerics/logdet_derivatives.cc
   src/numerics/hurwitz_crossings.cc
   # analysis: exact stability, certificates, bounds
+  src/analysis/edge.cc
   src/analysis/error_dynamics.cc
   src/analysis/interconnection.cc
   src/analysis/outcome.cc

@@ -10,6 +10,7 @@
 #include <limits>
 #include <random>
 
+#include "adrcert/analysis/certified_edge.h"
 #include "adrcert/analysis/certificate.h"
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/exact_stability.h"

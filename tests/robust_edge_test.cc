@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "adrcert/analysis/robust_certified_edge.h"
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/robust_certificate.h"
 #include "adrcert/analysis/robust_exact.h"

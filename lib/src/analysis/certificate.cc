@@ -4,8 +4,8 @@
 #include <array>
 
 #include "adrcert/analysis/paper_certificate.h"
-#include "adrcert/model/fields.h"
-#include "check.h"
+#include "adrcert/common/fields.h"
+#include "common/check.h"
 
 namespace adrcert {
 

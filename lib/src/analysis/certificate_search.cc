@@ -10,13 +10,14 @@
 #include <utility>
 
 #include "adrcert/analysis/certificate.h"
+#include "adrcert/analysis/certified_edge.h"
 #include "adrcert/numerics/verified.h"
 #include "adrcert/analysis/error_dynamics.h"
 #include "adrcert/analysis/paper_certificate.h"
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 #include "adrcert/numerics/damped_newton.h"
 #include "block_lmi.h"
-#include "check.h"
+#include "common/check.h"
 #include "nlopt_run.h"
 
 namespace adrcert {

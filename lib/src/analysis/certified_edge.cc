@@ -36,13 +36,15 @@
 #include <vector>
 
 #include "adrcert/analysis/certificate.h"
+#include "adrcert/analysis/certified_edge.h"
+
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/error_dynamics.h"
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
 #include "axis_gains.h"
-#include "check.h"
+#include "common/check.h"
 #include "numerics/lmi_barrier.h"
 
 namespace adrcert {
@@ -66,10 +68,6 @@ MatrixXd OmegaFreeDynamics(const Plant& plant, const ScaledGains& gains, double 
 }
 
 }  // namespace
-
-std::string_view ToString(CertifiedEdge::Status s) {
-  return NameByIndex(s, {"found", "empty", "undecided", "not_applicable"});
-}
 
 namespace {
 

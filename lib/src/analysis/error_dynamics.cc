@@ -3,7 +3,7 @@
 #include <Eigen/LU>
 
 #include "adrcert/model/scaling.h"
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "../numerics/hurwitz_crossings.h"
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/verified.h"
 

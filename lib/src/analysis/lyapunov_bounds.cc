@@ -13,7 +13,7 @@
 #include "adrcert/model/scaling.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/verified.h"
-#include "check.h"
+#include "common/check.h"
 #include "nlopt_run.h"
 
 namespace adrcert {

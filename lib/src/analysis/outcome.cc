@@ -1,6 +1,6 @@
 #include "adrcert/analysis/outcome.h"
 
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 
 namespace adrcert {
 

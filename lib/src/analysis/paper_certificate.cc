@@ -10,12 +10,12 @@
 
 #include "adrcert/analysis/certificate.h"
 #include "adrcert/analysis/error_dynamics.h"
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 #include "adrcert/model/scaling.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/verified.h"
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

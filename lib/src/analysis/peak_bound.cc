@@ -11,11 +11,11 @@
 #include <utility>
 
 #include "adrcert/analysis/error_dynamics.h"
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 #include "adrcert/model/scaling.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/verified.h"
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

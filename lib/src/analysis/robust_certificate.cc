@@ -1,4 +1,5 @@
 #include "adrcert/analysis/robust_certificate.h"
+#include "adrcert/analysis/robust_certified_edge.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -13,7 +14,7 @@
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/verified.h"
-#include "check.h"
+#include "common/check.h"
 #include "robust_coordinates.h"
 
 namespace adrcert {

@@ -85,13 +85,14 @@
 #include "../numerics/kyp.h"
 #include "../numerics/lmi_barrier.h"
 #include "adrcert/analysis/robust_certificate.h"
+#include "adrcert/analysis/robust_certified_edge.h"
 #include "adrcert/model/plant.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/verified.h"
 #include "axis_gains.h"
-#include "check.h"
+#include "common/check.h"
 #include "robust_coordinates.h"
 
 namespace adrcert {
@@ -523,10 +524,6 @@ bool RobustOneSdpApplies(const RobustBox& box, const ScaledGains& gains, std::st
   reason = NotAlike(box, gains);
   if (why) *why = reason;
   return reason.empty();
-}
-
-std::string_view ToString(RobustEdge::Status s) {
-  return NameByIndex(s, {"found", "empty", "undecided", "not_applicable"});
 }
 
 RobustEdge RobustCertifiedEdge(const RobustBox& box, const ScaledGains& gains, double omega_hi,

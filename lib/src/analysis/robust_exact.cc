@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "adrcert/numerics/spectral.h"
-#include "check.h"
+#include "common/check.h"
 #include "robust_coordinates.h"
 #include "robust_cover.h"
 

@@ -5,7 +5,7 @@
 #include <limits>
 #include <sstream>
 
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

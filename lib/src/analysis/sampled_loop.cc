@@ -9,13 +9,13 @@
 #include <type_traits>
 #include <vector>
 
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 #include "adrcert/numerics/enclosed_exp.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/taylor_box.h"
 #include "sampled_cover.h"
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "../numerics/lmi_barrier.h"
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"

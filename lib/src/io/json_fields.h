@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "adrcert/model/fields.h"
-#include "check.h"
+#include "adrcert/common/fields.h"
+#include "common/check.h"
 
 namespace adrcert::internal {
 

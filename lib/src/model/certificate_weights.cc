@@ -5,7 +5,7 @@
 #include "adrcert/model/plant.h"
 #include "adrcert/model/valid_ranges.h"
 #include "adrcert/numerics/positive_definite.h"
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

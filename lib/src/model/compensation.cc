@@ -1,6 +1,6 @@
 #include "adrcert/model/compensation.h"
 
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 
 namespace adrcert {
 

@@ -6,8 +6,8 @@
 #include <array>
 #include <string>
 
-#include "adrcert/model/fields.h"
-#include "check.h"
+#include "adrcert/common/fields.h"
+#include "common/check.h"
 
 namespace adrcert::internal {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "adrcert/model/valid_ranges.h"
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

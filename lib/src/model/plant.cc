@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "adrcert/model/valid_ranges.h"
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "adrcert/model/valid_ranges.h"
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

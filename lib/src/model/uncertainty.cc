@@ -3,7 +3,7 @@
 #include <string>
 
 #include "adrcert/model/valid_ranges.h"
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

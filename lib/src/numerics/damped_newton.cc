@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 
 namespace adrcert {
 

@@ -8,10 +8,10 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/verified.h"
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

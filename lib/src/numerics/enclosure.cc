@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "adrcert/numerics/verified.h"
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

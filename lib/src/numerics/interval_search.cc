@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "adrcert/model/fields.h"
-#include "check.h"
+#include "adrcert/common/fields.h"
+#include "common/check.h"
 
 namespace adrcert {
 

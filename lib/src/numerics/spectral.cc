@@ -3,7 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

@@ -7,7 +7,7 @@
 
 #include "adrcert/numerics/enclosed_exp.h"
 #include "adrcert/numerics/verified.h"
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

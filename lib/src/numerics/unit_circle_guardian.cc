@@ -10,7 +10,7 @@
 
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/verified.h"
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

@@ -8,11 +8,11 @@
 #include <stdexcept>
 #include <vector>
 
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

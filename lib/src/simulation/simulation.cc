@@ -8,9 +8,9 @@
 #include <stdexcept>
 
 #include "adrcert/analysis/interconnection.h"
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 #include "adrcert/numerics/spectral.h"
-#include "check.h"
+#include "common/check.h"
 #include "loop.h"
 #include "model/field_validator.h"
 

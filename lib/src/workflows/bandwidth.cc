@@ -13,7 +13,7 @@
 #include "adrcert/model/valid_ranges.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/work_budget.h"
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 

@@ -3,6 +3,7 @@
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/numerical_warnings.h"
+#include "adrcert/workflows/crosscheck.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/work_budget.h"
 

@@ -8,7 +8,7 @@
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/numerical_warnings.h"
 #include "adrcert/analysis/sampled_value_bound.h"
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/work_budget.h"
 

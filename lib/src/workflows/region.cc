@@ -16,7 +16,7 @@
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/work_budget.h"
-#include "check.h"
+#include "common/check.h"
 #include "nlopt_run.h"
 
 namespace adrcert {

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "adrcert/model/valid_ranges.h"
-#include "check.h"
+#include "common/check.h"
 #include "model/field_validator.h"
 
 namespace adrcert {

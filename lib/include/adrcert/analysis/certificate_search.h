@@ -114,51 +114,6 @@ class CertificateSearcher {
 OptimizedCertificate SearchCertificate(const Plant& plant, const ScaledGains& gains,
                                        const CertificateSearchOptions& options = {});
 
-/// The upper end of the ω set with a block-diagonal certificate (fixed κ, K̄, B, T), from
-/// one SDP: only ωT matters and the lag enters through a positive semidefinite term, so the
-/// set is the interval (0, ω_c) and ω_c = 1/λ* for one linear SDP in (P̄c, P̄o, λ = 1/ω)
-/// (the argument is written out in analysis/certified_edge.cc).
-struct CertifiedEdge {
-  enum class Status {
-    kFound,          ///< `omega` carries a verified certificate (Pc, Po): so does every
-                     ///< ω ≤ omega (the same P in the ω-free coordinates).
-    kEmpty,          ///< the SDP is infeasible for every ω ≤ omega_hi (solver accuracy).
-    kUndecided,      ///< the solver stopped without a point that passed the verification.
-    kNotApplicable,  ///< B0 ≠ B: the certificate theory does not apply.
-  };
-  Status status = Status::kNotApplicable;
-  double omega = 0.0;              ///< the verified end (kFound).
-  bool reaches_range_end = false;  ///< the SDP's optimum is at omega_hi (the set may go on).
-  /// The barrier reached its duality-gap target (1e-8 relative on 1/ω) at a near-central
-  /// point (its Newton decrement from a factorization consistent with a positive semidefinite
-  /// Hessian); when false the end is still a verified certificate, but not shown to lie at
-  /// the edge.
-  bool converged = false;
-  Eigen::MatrixXd Pc, Po;  ///< the certificate at `omega` (γ = 1).
-  int newton_steps = 0;    ///< summed over the SDPs solved (one, or one per axis).
-  /// How the SDP was posed (the symmetry reduction written out in analysis/certified_edge.cc).
-  /// Either way the reported n-axis certificate passed VerifyCertificate on the given plant.
-  enum class Reduction {
-    kNone,           ///< one SDP over all n axes.
-    kIdenticalAxes,  ///< every axis has the same T and K̄ (B any): the one-axis SDP with B = 1,
-                     ///< its certificate lifted as P̄ ⊗ (BBᵀ)⁻¹.
-    kDecoupledAxes,  ///< B diagonal: one SDP per axis, the edge the smallest axis edge.
-  };
-  Reduction reduction = Reduction::kNone;
-};
-/// "found", "empty", "undecided", "not_applicable".
-std::string_view ToString(CertifiedEdge::Status s);
-
-/// ω_c for the plant and gains (gains.omega ignored), searched up to omega_hi; omega_ref
-/// (> 0, e.g. the exact set's upper end) sets the SDP's scaling only. With reduce_axes, n > 1
-/// axes that share T and K̄, or that B decouples, are solved as one-axis SDPs (the same edge,
-/// proved in certified_edge.cc; `reduction` says which); where the lifted certificate fails
-/// the verification the full SDP runs instead. reduce_axes = false always solves the full SDP
-/// (the reduction's test oracle).
-/// @throws std::invalid_argument on size mismatch or omega_hi ≤ 0.
-CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gains, double omega_hi,
-                                     double omega_ref = 0.0, bool reduce_axes = true);
-
 /// The ω where a block-diagonal certificate exists, for fixed κ, K̄ (gains.omega ignored):
 /// the interval (0, ω_c] of OptimizedCertifiedEdge (one SDP; its end verified), open at
 /// scan.hi when ω_c reaches it, empty when ω_c < scan.lo or none exists. A converged SDP's

@@ -15,17 +15,12 @@
 #include "adrcert/model/compensation.h"
 #include "adrcert/model/gains.h"
 #include "adrcert/model/plant.h"
+#include "adrcert/model/simulation_settings.h"
 #include "adrcert/numerics/interval_search.h"
 #include "adrcert/numerics/taylor_box.h"
 #include "adrcert/numerics/verified.h"
 
 namespace adrcert {
-
-/// How the observer is discretized.
-enum class ObserverDiscretization {
-  kZeroOrderHold,  ///< exact: exp([A_o L e2; 0 0 0]·h) (Van Loan's block form).
-  kForwardEuler,   ///< Φ = I + h A_o, Γy = h L, Γw = h e2.
-};
 
 /// The sampling of the loop.
 struct SampledLoop {

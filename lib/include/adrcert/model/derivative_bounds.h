@@ -4,7 +4,7 @@
 
 #include <utility>
 
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 #include "adrcert/model/valid_ranges.h"
 
 namespace adrcert {

@@ -18,7 +18,7 @@
 #include "adrcert/model/plant.h"
 #include "adrcert/model/trajectory.h"
 #include "adrcert/model/uncertainty.h"
-#include "adrcert/simulation/simulation_settings.h"
+#include "adrcert/model/simulation_settings.h"
 
 namespace adrcert {
 

@@ -8,7 +8,7 @@
 /// the bounds take, amplitudes times ω³ — stays a normal double with at least 1e30 of room
 /// below overflow, so no answer is the artefact of an overflow or an underflow.
 
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 
 namespace adrcert::ranges {
 

@@ -20,7 +20,7 @@
 #include "adrcert/model/plant.h"
 #include "adrcert/model/trajectory.h"
 #include "adrcert/numerics/run_control.h"
-#include "adrcert/simulation/simulation_settings.h"
+#include "adrcert/model/simulation_settings.h"
 
 namespace adrcert {
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "adrcert/analysis/certificate_search.h"
+#include "adrcert/analysis/certified_bounds.h"
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/outcome.h"
 #include "adrcert/analysis/paper_certificate.h"
@@ -14,7 +15,6 @@
 #include "adrcert/analysis/robust_exact.h"
 #include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/model/scenario.h"
-#include "adrcert/workflows/crosscheck.h"
 
 namespace adrcert {
 

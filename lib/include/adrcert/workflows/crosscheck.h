@@ -11,6 +11,7 @@
 
 #include "adrcert/analysis/bound_inputs.h"
 #include "adrcert/analysis/certificate_search.h"
+#include "adrcert/analysis/certified_bounds.h"
 #include "adrcert/analysis/lyapunov_bounds.h"
 #include "adrcert/analysis/peak_bound.h"
 #include "adrcert/analysis/value_bound.h"
@@ -19,17 +20,6 @@
 
 namespace adrcert {
 
-/// The Lyapunov bounds of the scenario's certificates: for the margin-optimal certificate
-/// (docs/theory.md §7) and for the one tuned to minimize the sound e1 bound.
-struct CertifiedBounds {
-  BoundInputs inputs;
-  OptimizedCertificate certificate;  ///< margin-optimal (status kNotApplicable: no theory).
-  LyapunovBounds margin_bounds;      ///< §8 for `certificate` (valid = Λ_V > 0).
-  BoundTunedCertificate tuned;       ///< §8 minimized over P.
-  /// The best of the two, per quantity (each is a valid bound): empty where none.
-  std::optional<double> ultimate_zeta, paper_ultimate_zeta;
-  std::optional<Eigen::VectorXd> ultimate_e1;
-};
 /// Searches the margin-optimal certificate (SearchCertificate), then as below.
 CertifiedBounds ComputeCertifiedBounds(const Scenario& scenario, bool tune_for_bound = true);
 /// The bounds for a certificate already found at the scenario's (ω, κ) (Certify passes its

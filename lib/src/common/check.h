@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 
 namespace adrcert::internal {
 

@@ -6,15 +6,20 @@
 #include <array>
 #include <cmath>
 
-#include "adrcert/analysis/sampled_loop.h"
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 #include "adrcert/model/valid_ranges.h"
 
 namespace adrcert {
 
+/// How the sampled loop's observer is discretized (docs/theory.md §10): the simulator's and
+/// the analyses' (analysis/sampled_loop.h) one description.
+enum class ObserverDiscretization {
+  kZeroOrderHold,  ///< exact: exp([A_o L e2; 0 0 0]·h) (Van Loan's block form).
+  kForwardEuler,   ///< Φ = I + h A_o, Γy = h L, Γw = h e2.
+};
+
 struct SimulationSettings {
   enum class Mode { kContinuous, kSampled };
-  /// The observer's discretization: the analysis's (analysis/sampled_loop.h, docs/theory.md §10).
   using Discretization = ObserverDiscretization;
   static constexpr std::array<EnumName<Mode>, 2> kModeNames{
       {{Mode::kContinuous, "continuous"}, {Mode::kSampled, "sampled"}}};

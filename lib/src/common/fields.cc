@@ -1,6 +1,6 @@
-#include "adrcert/model/fields.h"
+#include "adrcert/common/fields.h"
 
-#include "check.h"
+#include "common/check.h"
 
 namespace adrcert {
 
