@@ -50,8 +50,9 @@ add_library(adrcert
   src/numerics/unit_circle_guardian.cc
   src/numerics/taylor_box.cc
   src/numerics/run_control.cc
-  src/numerics/dsdp_lmi.cc
-  src/numerics/lmi_barrier.cc
+  src/numerics/sdp/barrier.cc
+  src/numerics/sdp/dsdp.cc
+  src/numerics/sdp/sdp.cc
   src/numerics/kyp.cc
   src/numerics/logdet_derivatives.cc
   src/numerics/hurwitz_crossings.cc
@@ -121,7 +122,7 @@ target_link_libraries(adrcert
 if(ADRCERT_HAVE_DSDP)
   target_include_directories(adrcert PRIVATE ${DSDP_INCLUDE_DIR})
   target_link_libraries(adrcert PRIVATE ${DSDP_LIBRARY})
-  set_source_files_properties(src/numerics/dsdp_lmi.cc PROPERTIES COMPILE_DEFINITIONS
+  set_source_files_properties(src/numerics/sdp/dsdp.cc PROPERTIES COMPILE_DEFINITIONS
     ADRCERT_HAVE_DSDP=1)
 endif()
 

@@ -1,8 +1,8 @@
-// The barrier method of lib/src/numerics/lmi_barrier.h on small SDPs with known optima: the
+// The barrier method of lib/src/numerics/sdp/barrier.h on small SDPs with known optima: the
 // exact line search against the damped steps (the same optimum, fewer Newton steps from a
 // start next to the boundary), and its tridiagonal log-det derivatives against finite
 // differences of a Cholesky log det.
-#include "numerics/lmi_barrier.h"
+#include "numerics/sdp/barrier.h"
 
 #include <gtest/gtest.h>
 
@@ -97,7 +97,7 @@ TEST(LmiBarrier, TheExactLineSearchReachesTheSameOptimumInFewerSteps) {
       }
     }
     const double reference = lmax(0.5 * (lo + hi));
-    internal::LmiProblem p;
+    internal::SdpProblem p;
     p.c = VectorXd::Unit(2, 1);
     internal::AffineLmiBlock b;
     b.F0 = -A;
@@ -105,13 +105,16 @@ TEST(LmiBarrier, TheExactLineSearchReachesTheSameOptimumInFewerSteps) {
     p.blocks.push_back(b);
     VectorXd y0(2);
     y0 << 1.0, lmax(1.0) * (1.0 + 1e-9) + 1e-9;
-    const internal::LmiSolution damped = internal::SolveLmi(p, y0, 1e-9, 1.0, 400);
-    const internal::LmiSolution exact =
-        internal::SolveLmi(p, y0, 1e-9, 1.0, 400, {}, 1e-9, 0.0, /*exact_line_search=*/true);
-    ASSERT_TRUE(damped.converged && exact.converged) << trial;
+    internal::SdpOptions o;
+    o.relative_gap = 1e-9;
+    o.objective_floor = 1.0;
+    const internal::SdpSummary damped = internal::BarrierSdpSolver().Solve(p, y0, o);
+    o.exact_line_search = true;
+    const internal::SdpSummary exact = internal::BarrierSdpSolver().Solve(p, y0, o);
+    ASSERT_TRUE(damped.converged() && exact.converged()) << trial;
     EXPECT_NEAR(exact.objective, reference, 1e-7 * (1.0 + std::abs(reference))) << trial;
     EXPECT_NEAR(damped.objective, reference, 1e-7 * (1.0 + std::abs(reference))) << trial;
-    EXPECT_LT(exact.newton_steps, damped.newton_steps) << trial;
+    EXPECT_LT(exact.iterations, damped.iterations) << trial;
     EXPECT_TRUE(internal::LmiStrictlyFeasible(p, exact.y)) << trial;
   }
 }
@@ -121,7 +124,7 @@ TEST(LmiBarrier, TheExactLineSearchReachesTheSameOptimumInFewerSteps) {
 // Bartels–Stewart). `dense` has the Lyapunov block's Fk, `low` also its low-rank form of
 // SetLyapunovTerms (with the margin F − ε·Diag(F)); y0 is strictly feasible.
 struct LyapunovSdp {
-  internal::LmiProblem dense, low;
+  internal::SdpProblem dense, low;
   std::vector<std::pair<int, int>> entries;
   VectorXd y0;
   double reference = 0.0;
@@ -135,7 +138,7 @@ LyapunovSdp MakeLyapunovSdp(const MatrixXd& A, double eps) {
   for (int i = 0; i < N; ++i)
     for (int j = i; j < N; ++j) out.entries.emplace_back(i, j);
   const int K = static_cast<int>(out.entries.size()) + 1;  // P's entries, then λ
-  internal::LmiProblem& p = out.dense;
+  internal::SdpProblem& p = out.dense;
   p.c = VectorXd::Unit(K, K - 1);
   internal::AffineLmiBlock lyap, upper;
   lyap.F0 = -MatrixXd::Identity(N, N);
@@ -173,9 +176,15 @@ MatrixXd SparseHurwitz(int N, std::mt19937& rng) {
   return A;
 }
 
-internal::LmiSolution SolveExact(const internal::LmiProblem& p, const VectorXd& y0,
-                                 const std::function<bool(const VectorXd&)>& stop = {}) {
-  return internal::SolveLmi(p, y0, 1e-9, 1.0, 400, stop, 1e-9, 0.0, /*exact_line_search=*/true);
+internal::SdpSummary SolveExact(internal::BarrierSdpSolver& solver, const internal::SdpProblem& p,
+                                const VectorXd& y0,
+                                const std::function<bool(const VectorXd&)>& stop = {}) {
+  internal::SdpOptions o;
+  o.relative_gap = 1e-9;
+  o.objective_floor = 1.0;
+  o.stop = stop;
+  o.exact_line_search = true;
+  return solver.Solve(p, y0, o);
 }
 
 // The low-rank form of SetLyapunovTerms and the dense Fk give λ* = λ_max(P_L), and with a
@@ -195,9 +204,10 @@ TEST(LmiBarrier, TheLowRankLyapunovFormMatchesTheDenseOneAndTheLyapunovBound) {
         expected +=
             1 + (eps != 0.0 && A(j, i) != 0.0) + (i != j ? 1 + (eps != 0.0 && A(i, j) != 0.0) : 0);
       EXPECT_EQ(terms, expected) << trial;
-      const internal::LmiSolution dense = SolveExact(sdp.dense, sdp.y0);
-      const internal::LmiSolution lowrank = SolveExact(sdp.low, sdp.y0);
-      ASSERT_TRUE(dense.converged && lowrank.converged) << trial << " eps " << eps;
+      internal::BarrierSdpSolver solver;
+      const internal::SdpSummary dense = SolveExact(solver, sdp.dense, sdp.y0);
+      const internal::SdpSummary lowrank = SolveExact(solver, sdp.low, sdp.y0);
+      ASSERT_TRUE(dense.converged() && lowrank.converged()) << trial << " eps " << eps;
       const double reference = sdp.reference;
       EXPECT_NEAR(lowrank.objective, dense.objective, 1e-8 * reference) << trial << " " << eps;
       if (eps == 0.0) {
@@ -226,30 +236,34 @@ TEST(LmiBarrier, TheLyapunovBasisTermIsTheProductForm) {
     }
 }
 
-// The path buffers a thread keeps between SDPs carry nothing from one to the next: an SDP
+// The work buffers a solver keeps between SDPs carry nothing from one to the next: an SDP
 // solved again after one of other sizes takes the same steps to the same point, bit for bit,
-// and so does one whose callback solves another SDP on the same thread (which then gets
-// buffers of its own) — with that inner SDP's answer its own.
-TEST(LmiBarrier, TheSharedPathBuffersCarryNothingBetweenSdps) {
+// and so does one whose callback solves another SDP on the same solver (which then gets
+// buffers of its own) — with that inner SDP's answer its own, and equal to a fresh solver's.
+TEST(LmiBarrier, TheSolversWorkBuffersCarryNothingBetweenSdps) {
   std::mt19937 rng(5);
   const LyapunovSdp a = MakeLyapunovSdp(SparseHurwitz(6, rng), 0.01);
   const LyapunovSdp b = MakeLyapunovSdp(SparseHurwitz(3, rng), 0.0);
-  const internal::LmiSolution first = SolveExact(a.low, a.y0);
-  const internal::LmiSolution other = SolveExact(b.dense, b.y0);
-  ASSERT_TRUE(first.converged && other.converged);
-  const internal::LmiSolution again = SolveExact(a.low, a.y0);
-  EXPECT_EQ(again.newton_steps, first.newton_steps);
+  internal::BarrierSdpSolver solver;
+  const internal::SdpSummary first = SolveExact(solver, a.low, a.y0);
+  const internal::SdpSummary other = SolveExact(solver, b.dense, b.y0);
+  ASSERT_TRUE(first.converged() && other.converged());
+  const internal::SdpSummary again = SolveExact(solver, a.low, a.y0);
+  EXPECT_EQ(again.iterations, first.iterations);
   EXPECT_TRUE(again.y == first.y);
+  internal::BarrierSdpSolver fresh;
+  const internal::SdpSummary alone = SolveExact(fresh, a.low, a.y0);
+  EXPECT_TRUE(alone.y == first.y);
   int inner_calls = 0;
-  internal::LmiSolution inner;
-  const internal::LmiSolution nested = SolveExact(a.low, a.y0, [&](const VectorXd&) {
-    if (inner_calls++ == 0) inner = SolveExact(b.dense, b.y0);
+  internal::SdpSummary inner;
+  const internal::SdpSummary nested = SolveExact(solver, a.low, a.y0, [&](const VectorXd&) {
+    if (inner_calls++ == 0) inner = SolveExact(solver, b.dense, b.y0);
     return false;
   });
   EXPECT_GT(inner_calls, 0);
-  EXPECT_EQ(nested.newton_steps, first.newton_steps);
+  EXPECT_EQ(nested.iterations, first.iterations);
   EXPECT_TRUE(nested.y == first.y);
-  EXPECT_EQ(inner.newton_steps, other.newton_steps);
+  EXPECT_EQ(inner.iterations, other.iterations);
   EXPECT_TRUE(inner.y == other.y);
 }
 

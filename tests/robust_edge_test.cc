@@ -339,7 +339,7 @@ TEST(RobustEdge, CoupledAxesThatDifferAreNotReduced) {
 // far inside (1.1e-5 rad/s after its 200 steps), the robust exact set splits into slivers
 // below 7e-3 rad/s and the capped existence test misses certificates at small ω, so the
 // bisection could not start and the scan answered (0, 1.44]. With the exact line search of
-// the barrier (numerics/lmi_barrier.cc) the SDP, started from the KYP Riccati solution, now
+// the barrier (numerics/sdp/barrier.cc) the SDP, started from the KYP Riccati solution, now
 // stops inside the KYP bracket: its end carries a verified certificate within 1e-6 of the
 // witness bound omega_upper (26.3668 rad/s), far above what the scan finds (a sound but
 // weak lower bound here); the set stays clipped to the exact set's slivers.

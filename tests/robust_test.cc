@@ -23,7 +23,7 @@
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/workflows/certify.h"
 #include "adrcert/workflows/scenario_models.h"
-#include "numerics/dsdp_lmi.h"
+#include "numerics/sdp/dsdp.h"
 #include "test_util.h"
 
 namespace adrcert {

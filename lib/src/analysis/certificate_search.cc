@@ -410,7 +410,7 @@ IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledG
   // A converged end is the edge: the barrier's last centering was near-central (λ² < 1e-3
   // from a factorization consistent with H ⪰ 0 — a Cholesky factor (≥ 64 unknowns) or an LDLᵀ
   // with positive pivots, or the QR of the Hessian's square root late on the path,
-  // numerics/lmi_barrier.cc), so its gap bound
+  // numerics/sdp/barrier.cc), so its gap bound
   // m/t < 1e-8·ρ holds (2m/t for the inexact centering) and no block-diagonal certificate
   // exists above ω0/(ρ(1 − 2e-8)), up to the solver's accuracy. (Before the pivots were checked, an
   // indefinite solve's negative λ² passed as "stationary" and near the Hurwitz boundary the path

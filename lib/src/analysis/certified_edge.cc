@@ -16,7 +16,7 @@
 // sets do not inherit this: a friction slope (units 1/s) or a sample period does not scale
 // with ω, so those sets keep their scans (robust_certificate.h, sampled_loop.h).
 //
-// The SDP is solved by the barrier method of numerics/lmi_barrier.h (with its exact line
+// The SDP is solved by the barrier method of numerics/sdp/barrier.h (with its exact line
 // search) in balanced coordinates, with λ = ρ/ω0 around a reference ω0 so that ρ is of order one.
 // The end point is a candidate: the P̄c, P̄o of the last iterate are re-verified by VerifyCertificate
 // at the reported ω (backed off by growing factors where the margin test is too close to call), so
@@ -45,7 +45,7 @@
 #include "adrcert/numerics/spectral.h"
 #include "axis_gains.h"
 #include "common/check.h"
-#include "numerics/lmi_barrier.h"
+#include "numerics/sdp/barrier.h"
 
 namespace adrcert {
 
@@ -121,7 +121,7 @@ CertifiedEdge FullEdge(const Plant& plant, const ScaledGains& gains, double omeg
     const double su = sigma[5 * n];
     const double gamma_u = 1.0 / (su * su);
     const MatrixXd A = sigma.asDiagonal() * A0 * sigma.cwiseInverse().asDiagonal();
-    internal::LmiProblem prob;
+    internal::SdpProblem prob;
     prob.c = VectorXd::Zero(m + 1);
     prob.c[m] = 1.0;
     internal::AffineLmiBlock main;  // G(P') + 2(ρ/ω0)γ'E ≻ 0, with a margin
@@ -139,7 +139,7 @@ CertifiedEdge FullEdge(const Plant& plant, const ScaledGains& gains, double omeg
     const double eps = 3.0 * kDefaultPositiveDefiniteMargin;
     main.F0 -= eps * MatrixXd(main.F0.diagonal().asDiagonal());
     for (MatrixXd& F : main.Fk) F -= eps * MatrixXd(F.diagonal().asDiagonal());
-    // Low-rank form for the Newton derivatives (lmi_barrier.h, SetLyapunovTerms); ρ gives
+    // Low-rank form for the Newton derivatives (sdp/barrier.h, SetLyapunovTerms); ρ gives
     // diagonal terms.
     internal::SetLyapunovTerms(A, vars, eps, m + 1, main);
     for (int i = 0; i < n; ++i)
@@ -200,7 +200,7 @@ CertifiedEdge FullEdge(const Plant& plant, const ScaledGains& gains, double omeg
   Ph.topLeftCorner(2 * n, 2 * n) = lp.Pc;
   double rho = std::max(1.0, 2.0 * rho_min);
   {
-    const internal::LmiProblem prob = Build(sigma);
+    const internal::SdpProblem prob = Build(sigma);
     auto Main = [&](double r) {
       MatrixXd F = prob.blocks[0].F0;
       const VectorXd y = ToY(Ph, r, sigma);
@@ -225,17 +225,21 @@ CertifiedEdge FullEdge(const Plant& plant, const ScaledGains& gains, double omeg
   for (int i = 0; i < 5 * n; ++i) sigma[i] = std::sqrt(Ph(i, i));
   // Each centering ends at λ² < 1e-3, the barrier's own test for a central point (its gap
   // bound): further quadratic steps only polish points that t then leaves.
-  const internal::LmiSolution sol =
-      internal::SolveLmi(Build(sigma), ToY(Ph, rho, sigma), 1e-8, /*objective_floor=*/rho_min,
-                         /*max_newton_steps=*/300, {}, /*centering_decrement=*/1e-3,
-                         /*initial_gap=*/0.0, /*exact_line_search=*/true);
-  out.newton_steps = sol.newton_steps;
+  internal::SdpOptions so;
+  so.relative_gap = 1e-8;
+  so.objective_floor = rho_min;
+  so.max_iterations = 300;
+  so.centering_decrement = 1e-3;
+  so.exact_line_search = true;
+  const internal::SdpSummary sol =
+      internal::BarrierSdpSolver().Solve(Build(sigma), ToY(Ph, rho, sigma), so);
+  out.newton_steps = sol.iterations;
   if (!sol.feasible) {
     // Phase one found no point: no block-diagonal certificate at any ω ≤ omega_hi.
-    out.status = sol.converged ? CertifiedEdge::Status::kEmpty : CertifiedEdge::Status::kUndecided;
+    out.status = sol.converged() ? CertifiedEdge::Status::kEmpty : CertifiedEdge::Status::kUndecided;
     return out;
   }
-  out.converged = sol.converged;
+  out.converged = sol.converged();
   Ph = ToPhat(sol.y, sigma);
   rho = sol.y[m];
   if (VerifyEnd(plant, gains, Ph.topLeftCorner(2 * n, 2 * n), Ph.block(2 * n, 2 * n, 3 * n, 3 * n),

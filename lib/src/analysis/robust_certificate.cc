@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "../numerics/dsdp_lmi.h"
-#include "../numerics/lmi_barrier.h"
+#include "../numerics/sdp/barrier.h"
+#include "../numerics/sdp/dsdp.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/verified.h"
@@ -23,7 +23,7 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using internal::AffineLmiBlock;
-using internal::LmiProblem;
+using internal::SdpProblem;
 
 // The symmetric basis of the admissible P: full, or blkdiag(full 5n, diagonal n).
 struct Basis {
@@ -73,9 +73,9 @@ constexpr double kMaxNewtonWork = 2e8;
 // The general form: P(τ) = P0 + τ·P1 (basis1 empty: P = P0), vertex i at τ_i; the
 // normalization I ⪯ P(τ) ⪯ cI at every distinct τ_i, and −P1(ũ,ũ) ≥ 0 when P1 is used
 // (lag_entry: index of that entry in basis1). Variables y = (P0 entries, P1 entries, t).
-LmiProblem MarginProblem(const std::vector<MatrixXd>& A, const std::vector<double>& tau,
+SdpProblem MarginProblem(const std::vector<MatrixXd>& A, const std::vector<double>& tau,
                          const Basis& basis, const Basis* basis1, int lag_entry, double alpha) {
-  LmiProblem p;
+  SdpProblem p;
   const int K0 = basis.size(), K1 = basis1 ? basis1->size() : 0, K = K0 + K1, N = basis.N;
   const MatrixXd I = MatrixXd::Identity(N, N);
   // Each variable: its basis matrix and whether it multiplies τ.
@@ -90,7 +90,7 @@ LmiProblem MarginProblem(const std::vector<MatrixXd>& A, const std::vector<doubl
     entries.push_back(basis1->entries[static_cast<std::size_t>(k)]);
   }
   auto scale = [&](int k, double t) { return k < K0 ? 1.0 : t; };
-  // Low-rank form (lmi_barrier.h): with M = −(A + αI) the block is MᵀP + PM − tI, and
+  // Low-rank form (sdp/barrier.h): with M = −(A + αI) the block is MᵀP + PM − tI, and
   // MᵀE_ab + E_abM = m_a e_bᵀ + e_b m_aᵀ + m_b e_aᵀ + e_a m_bᵀ (m_a = Mᵀe_a), Z = [Mᵀ I].
   for (std::size_t v = 0; v < A.size(); ++v) {
     const MatrixXd& Ai = A[v];
@@ -302,25 +302,31 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
   };
   std::string reason;
   VectorXd warm;  // the last strictly feasible P̂ (barrier warm start)
+  internal::BarrierSdpSolver barrier;  // one workspace for every solve of this box
+  internal::DsdpSdpSolver dsdp;
   auto sdp = [&](double alpha) {
     Attempt a;
-    const LmiProblem prob = MarginProblem(At, tau_t, basis, pd ? &basis1 : nullptr, K1 - 1, alpha);
+    const SdpProblem prob = MarginProblem(At, tau_t, basis, pd ? &basis1 : nullptr, K1 - 1, alpha);
+    // The largest margin t: minimize −t.
+    SdpProblem minp = prob;
+    minp.c = -prob.c;
     if (o.solver == RobustCertificateOptions::Solver::kDsdp) {
-      const internal::DsdpSolution r = internal::MaximizeLmiDsdp(prob, 1e-7, o.max_iterations);
+      internal::SdpOptions so;
+      so.relative_gap = 1e-7;
+      so.max_iterations = o.max_iterations;
+      const internal::SdpSummary r = dsdp.Solve(minp, VectorXd(), so);
       out.steps += r.iterations;
-      reason = r.reason;
-      a.converged = r.converged;
+      reason = r.message;
+      a.converged = r.converged();
       if (r.y.size() == K + 1) {
         a.t = r.y[K];
         split(r.y, a);
-        if (r.converged) a.t_upper = a.t + 1e-7 * std::max(1.0, std::abs(a.t));
+        if (r.converged()) a.t_upper = a.t + r.gap_bound;
       }
       return a;
     }
-    // Barrier: minimize −t from a strictly feasible start (P̂ = 2I or the last P found
-    // inside I ≺ P̂ ≺ cI, t below every vertex block).
-    internal::LmiProblem minp = prob;
-    minp.c = -prob.c;
+    // Barrier: from a strictly feasible start (P̂ = 2I or the last P found inside
+    // I ≺ P̂ ≺ cI, t below every vertex block).
     VectorXd y0(K + 1);
     y0.head(K0) = basis.Y(2.0 * MatrixXd::Identity(N, N));
     if (pd) {  // P1 = −(0.5/τ_max)e_ũe_ũᵀ: strictly inside P1(ũ,ũ) < 0 and I ≺ P(τ) ≺ cI
@@ -348,17 +354,21 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
     y0[K] = lmin - 1e-2 * std::abs(lmin) - 1e-6;
     // Only the sign of t* matters: stop at t > 0, or once the gap bound 2m/t_b is below
     // |t|/2 (relative gap 1/4), which proves t* ≤ t + |t|/2 < 0 for t < 0.
-    const internal::LmiSolution r = internal::SolveLmi(
-        minp, y0, 0.25, 1e-9, o.max_iterations, [K](const VectorXd& y) { return y[K] > 0.0; },
-        /*centering_decrement=*/1e-4);
-    out.steps += r.newton_steps;
+    internal::SdpOptions so;
+    so.relative_gap = 0.25;
+    so.objective_floor = 1e-9;
+    so.max_iterations = o.max_iterations;
+    so.stop = [K](const VectorXd& y) { return y[K] > 0.0; };
+    so.centering_decrement = 1e-4;
+    const internal::SdpSummary r = barrier.Solve(minp, y0, so);
+    out.steps += r.iterations;
     if (r.y.size() == K + 1 && r.y[K] > 0.0) warm = r.y.head(K);
-    reason = r.stopped ? "feasible" : r.converged ? "converged" : "iteration limit";
-    a.converged = r.converged;
+    reason = r.stopped() ? "feasible" : r.converged() ? "converged" : "iteration limit";
+    a.converged = r.converged();
     if (r.y.size() == K + 1) {
       a.t = r.y[K];
       split(r.y, a);
-      if (r.converged) a.t_upper = a.t + r.gap_bound;
+      if (r.converged()) a.t_upper = a.t + r.gap_bound;
     }
     return a;
   };

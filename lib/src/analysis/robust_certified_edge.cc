@@ -22,7 +22,7 @@
 // −τ(EP + PE) is indefinite) or for coupled axes with a lag each (one d per axis: λ·d is
 // bilinear); those sets keep the scan.
 //
-// The SDP is solved by the barrier method of numerics/lmi_barrier.h (with its exact line
+// The SDP is solved by the barrier method of numerics/sdp/barrier.h (with its exact line
 // search) in balanced coordinates with λ = ρ/ω0 (ω0 a reference ω, so that ρ is of order one), from
 // a strictly feasible start where one exists (P5 from the Lyapunov equation of the centre's
 // lag-free block, scaled to minimize the ρ it needs, ρ from the Schur complement of the ũ entry;
@@ -83,7 +83,7 @@
 #include <vector>
 
 #include "../numerics/kyp.h"
-#include "../numerics/lmi_barrier.h"
+#include "../numerics/sdp/barrier.h"
 #include "adrcert/analysis/robust_certificate.h"
 #include "adrcert/analysis/robust_certified_edge.h"
 #include "adrcert/model/plant.h"
@@ -222,7 +222,7 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
 
   // In y = C x̂ (C = diag(c)): A_y = C Â C⁻¹, P_y = C⁻¹P̂C⁻¹ with P_y(ũ, ũ) = 1.
   auto Build = [&](const VectorXd& cs) {
-    internal::LmiProblem prob;
+    internal::SdpProblem prob;
     prob.c = VectorXd::Zero(kM + 1);
     prob.c[kM] = 1.0;
     auto with_margin = [eps](MatrixXd F) {
@@ -240,7 +240,7 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
       MatrixXd L = MatrixXd::Zero(kN, kN);
       L(kU, kU) = 2.0 * tau / omega0;  // 2ρ(τ/ω0)·d·E (d = 1; E and C commute)
       b.Fk.push_back(with_margin(L));
-      // Low-rank form for the Newton derivatives (lmi_barrier.h); ρ a diagonal term.
+      // Low-rank form for the Newton derivatives (sdp/barrier.h); ρ a diagonal term.
       internal::SetLyapunovTerms(A, vars, eps, kM + 1, b);
       b.terms[kM].push_back({kU, kU, (1.0 - eps) * tau / omega0});
       prob.blocks.push_back(std::move(b));
@@ -305,7 +305,7 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
     } else {
       // The ρ that β·P5 needs (∞ where the lag-free block is not ≻ 0): the Schur complement
       // of the ũ entry, F_ũũ − f ᵀG⁻¹f ≥ 0 at every vertex; β is chosen to minimize it.
-      const internal::LmiProblem prob = Build(c);
+      const internal::SdpProblem prob = Build(c);
       auto need_of = [&](double beta) {
         double need = 0.0;
         const VectorXd y = ToY(beta * P5, 0.0);
@@ -335,17 +335,22 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
   const double rho_stop =
       kyp != nullptr && kyp->rho_c > rho_min * (1.0 + 1e-6) ? kyp->rho_c * (1.0 + 3e-7) : 0.0;
   const auto stop = [rho_stop](const VectorXd& y) { return y[kM] <= rho_stop; };
-  const internal::LmiSolution sol =
-      internal::SolveLmi(Build(c), ToY(P5, rho), 1e-8, /*objective_floor=*/rho_min,
-                         /*max_newton_steps=*/200, stop, /*centering_decrement=*/1e-3,
-                         warm ? kyp->rho_start - kyp->rho_c : 0.0, /*exact_line_search=*/true);
-  out.steps = sol.newton_steps;
+  internal::SdpOptions so;
+  so.relative_gap = 1e-8;
+  so.objective_floor = rho_min;
+  so.max_iterations = 200;
+  so.stop = stop;
+  so.centering_decrement = 1e-3;
+  so.initial_gap = warm ? kyp->rho_start - kyp->rho_c : 0.0;
+  so.exact_line_search = true;
+  const internal::SdpSummary sol = internal::BarrierSdpSolver().Solve(Build(c), ToY(P5, rho), so);
+  out.steps = sol.iterations;
   if (!sol.feasible) {
-    out.status = sol.converged ? RobustEdge::Status::kEmpty : RobustEdge::Status::kUndecided;
+    out.status = sol.converged() ? RobustEdge::Status::kEmpty : RobustEdge::Status::kUndecided;
     return out;
   }
   out.status = RobustEdge::Status::kFound;
-  out.converged = sol.converged;
+  out.converged = sol.converged();
   out.rho = sol.y[kM];
   MatrixXd Py = MatrixXd::Zero(kN, kN);
   for (int k = 0; k < kM; ++k)

@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "../numerics/lmi_barrier.h"
+#include "../numerics/sdp/barrier.h"
 #include "adrcert/common/fields.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/positive_definite.h"
@@ -68,7 +68,7 @@ namespace {
 struct EllipsoidLmi {
   int N = 0, m = 0;
   std::vector<std::pair<int, int>> pairs;  // Q's entries (i ≤ j)
-  internal::LmiProblem problem;
+  internal::SdpProblem problem;
 
   EllipsoidLmi(const std::vector<MatrixXd>& A, const MatrixXd& G, const VectorXd& c, double a,
                double trace_cap) {
@@ -174,6 +174,7 @@ RowResult SolveRow(const std::vector<MatrixXd>& A, const MatrixXd& G, const Vect
   MatrixXd Ac = MatrixXd::Zero(N, N);
   for (const MatrixXd& Av : A) Ac += Av / static_cast<double>(A.size());
   RowResult best;
+  internal::BarrierSdpSolver solver;  // one workspace for the row's α search
   auto eval = [&](double a) -> double {
     // Start: the shifted Lyapunov solution of the mean vertex with the inputs' weight.
     const MatrixXd H = (Ac + 0.5 * a * MatrixXd::Identity(N, N)).transpose();
@@ -188,8 +189,10 @@ RowResult SolveRow(const std::vector<MatrixXd>& A, const MatrixXd& G, const Vect
     const double cap = 1e8 * std::max(Q0.trace(), 1e-300);
     EllipsoidLmi lmi(A, G, c, a, cap);
     const VectorXd mu0 = VectorXd::Constant(m, a / (m + 1.0));
-    const internal::LmiSolution s = internal::SolveLmi(lmi.problem, lmi.ToY(Q0, mu0), 1e-4);
-    best.steps += s.newton_steps;
+    internal::SdpOptions so;
+    so.relative_gap = 1e-4;
+    const internal::SdpSummary s = solver.Solve(lmi.problem, lmi.ToY(Q0, mu0), so);
+    best.steps += s.iterations;
     if (!s.feasible) return std::numeric_limits<double>::infinity();
     best.any_feasible = true;
     const MatrixXd Q = lmi.Q(s.y);

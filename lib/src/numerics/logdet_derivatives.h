@@ -1,6 +1,6 @@
 #pragma once
 // Internal: first and second derivatives of log det F(y), F(y) = F0 + Σ_k y_k F_k, for the
-// barrier method of numerics/lmi_barrier.cc (dense blocks). The certificate search
+// barrier method of numerics/sdp/barrier.cc (dense blocks). The certificate search
 // (analysis/certificate_search.cc) keeps its explicit-inverse products: for its 6×6 to 24×24
 // blocks they measured faster than the stacked triangular solves. Not installed.
 

@@ -13,7 +13,7 @@
 /// T-monotone claim). Otherwise P is full and both τ vertices are used.
 ///
 /// The SDP — at a fixed α, maximize t with −(A_iᵀP + PA_i) − 2αP ⪰ tI, P ⪰ tI, P ⪯ I —
-/// is solved by DSDP (Debian libdsdp-dev; numerics/dsdp_lmi.h) in balanced, time-
+/// is solved by DSDP (Debian libdsdp-dev; numerics/sdp/dsdp.h) in balanced, time-
 /// normalized coordinates (D_b⁻¹A D_b/σ, D_b from balancing the centre of the box, σ its
 /// spectral radius): existence at α = 0, then bisection on α (upper bound
 /// −max_i α(A(θ_i)): no common V decays faster than its slowest vertex). The solver's answer is
@@ -42,8 +42,8 @@ struct RobustCertificateOptions {
   /// τ = T⁻¹ (its τ² term is −2P1(ũ,ũ)e_ũe_ũᵀ ⪰ 0), so the two τ vertices suffice.
   bool parameter_dependent = false;
   double decay_tolerance = 0.02;  ///< bisection on α stops at (hi − lo) ≤ tol·hi.
-  /// The SDP solver: the project's barrier method (numerics/lmi_barrier.h, the default) or
-  /// Debian's DSDP 5.8 (numerics/dsdp_lmi.h), kept as an independent cross-check.
+  /// The SDP solver: the project's barrier method (numerics/sdp/barrier.h, the default) or
+  /// Debian's DSDP 5.8 (numerics/sdp/dsdp.h), kept as an independent cross-check.
   enum class Solver { kBarrier, kDsdp };
   Solver solver = Solver::kBarrier;
   int max_iterations = 300;  ///< Newton steps (barrier) or DSDP iterations per SDP solve.

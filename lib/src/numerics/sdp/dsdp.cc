@@ -1,9 +1,10 @@
-#include "dsdp_lmi.h"
+#include "dsdp.h"
 
 #include <string>
 
 #if ADRCERT_HAVE_DSDP
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -66,18 +67,22 @@ void Packed(const Eigen::MatrixXd& M, double scale, std::vector<int>& ind,
 
 }  // namespace
 
-DsdpSolution MaximizeLmiDsdp(const LmiProblem& p, double gap_tolerance, int max_iterations) {
-  DsdpSolution out;
+SdpSummary DsdpSdpSolver::Solve(const SdpProblem& p, const Eigen::VectorXd& /*y0*/,
+                                const SdpOptions& options) {
+  SdpSummary out;
+  out.termination = SdpTermination::kSolverFailure;
+  const double gap_tolerance = options.relative_gap;
+  const int max_iterations = options.max_iterations;
   const int m = static_cast<int>(p.c.size());
   const int nblocks = static_cast<int>(p.blocks.size());
   DsdpHandle h;
   if (DSDPCreate(m, &h.dsdp) != 0) {
-    out.reason = "DSDPCreate failed";
+    out.message = "DSDPCreate failed";
     return out;
   }
   SDPCone cone = nullptr;
   if (DSDPCreateSDPCone(h.dsdp, nblocks, &cone) != 0) {
-    out.reason = "DSDPCreateSDPCone failed";
+    out.message = "DSDPCreateSDPCone failed";
     return out;
   }
   // DSDP keeps pointers to the data: it lives in `store` until DSDPDestroy.
@@ -102,12 +107,12 @@ DsdpSolution MaximizeLmiDsdp(const LmiProblem& p, double gap_tolerance, int max_
     }
   }
   for (int k = 0; k < m && info == 0; ++k)
-    info |= DSDPSetDualObjective(h.dsdp, k + 1, p.c[k]);
+    info |= DSDPSetDualObjective(h.dsdp, k + 1, -p.c[k]);  // DSDP maximizes: b = −c
   if (info == 0) info |= DSDPSetGapTolerance(h.dsdp, gap_tolerance);
   if (info == 0) info |= DSDPSetMaxIts(h.dsdp, max_iterations);
   if (info == 0) info |= DSDPSetup(h.dsdp);
   if (info != 0) {
-    out.reason = "DSDP set-up failed";
+    out.message = "DSDP set-up failed";
     return out;
   }
   info = DSDPSolve(h.dsdp);
@@ -116,14 +121,23 @@ DsdpSolution MaximizeLmiDsdp(const LmiProblem& p, double gap_tolerance, int max_
   DSDPSolutionType type = DSDP_PDUNKNOWN;
   DSDPGetSolutionType(h.dsdp, &type);
   DSDPGetIts(h.dsdp, &out.iterations);
-  out.reason = ReasonText(reason);
+  out.message = ReasonText(reason);
   Eigen::VectorXd y(m);
   if (DSDPGetY(h.dsdp, y.data(), m) == 0 && y.allFinite()) {
     out.y = y;
     out.objective = p.c.dot(y);
   }
-  out.converged =
+  const bool converged =
       info == 0 && reason == DSDP_CONVERGED && type == DSDP_PDFEASIBLE && out.y.size() == m;
+  out.feasible = converged;
+  if (converged) {
+    out.termination = SdpTermination::kConverged;
+    out.gap_bound = gap_tolerance * std::max(1.0, std::abs(out.objective));
+  } else if (reason == DSDP_MAX_IT) {
+    out.termination = SdpTermination::kIterationLimit;
+  } else if (reason == DSDP_INFEASIBLE_START || type == DSDP_INFEASIBLE) {
+    out.termination = SdpTermination::kInfeasible;
+  }
   return out;
 }
 
@@ -135,9 +149,10 @@ namespace adrcert::internal {
 
 bool DsdpAvailable() { return false; }
 
-DsdpSolution MaximizeLmiDsdp(const LmiProblem&, double, int) {
-  DsdpSolution out;
-  out.reason = "DSDP is not built in (configure found no libdsdp-dev)";
+SdpSummary DsdpSdpSolver::Solve(const SdpProblem&, const Eigen::VectorXd&, const SdpOptions&) {
+  SdpSummary out;
+  out.termination = SdpTermination::kNotAvailable;
+  out.message = "DSDP is not built in (configure found no libdsdp-dev)";
   return out;
 }
 

@@ -1,4 +1,4 @@
-#include "lmi_barrier.h"
+#include "barrier.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "adrcert/numerics/damped_newton.h"
-#include "logdet_derivatives.h"
+#include "numerics/logdet_derivatives.h"
 
 namespace adrcert::internal {
 
@@ -48,12 +48,12 @@ struct FlatTerms {
 };
 
 // The buffers of one path: the stacked Fk, the per-block work of Barrier, Derivatives,
-// HessianRoot and ExactLineStep, and the Newton systems'. Kept per thread from one path to
-// the next (PathFollow leases them): an SDP's sizes repeat along a scan, a region's rows or
-// a sweep, and a 250-variable path (n = 6) allocated ~11 MB afresh, whose first touches were
-// ~20 % of its time on the development VM (~2800 page faults). The price: a thread keeps the
-// buffers, each at the size the last SDP to use it gave it (~11 MB after an n = 6 SDP),
-// until it exits.
+// HessianRoot and ExactLineStep, and the Newton systems'. Owned by the solver
+// (BarrierSdpSolver::Workspace) and kept from one path to the next: an SDP's sizes repeat
+// along a bisection or an α search, and a 250-variable path (n = 6) allocated ~11 MB afresh,
+// whose first touches were ~20 % of its time on the development VM (~2800 page faults). The
+// price: a solver keeps the buffers, each at the size the last SDP to use it gave it, until it
+// is destroyed.
 struct PathBuffers {
   std::vector<MatrixXd> stack, F, work, Zh, G, X;
   std::vector<MatrixXd> half;            // per block, column k F_bk's LowerTriangle
@@ -78,17 +78,16 @@ struct PathBuffers {
   bool in_use = false;
 };
 
-// The thread's PathBuffers, or a set of its own when they are in use (a path inside a path's
-// callback).
+// The solver's PathBuffers, or a set of its own when they are in use (a path inside a path's
+// callback) or when there is no solver's (phase one's inner problem uses the same).
 class PathBufferLease {
  public:
-  PathBufferLease() {
-    thread_local PathBuffers shared;
-    if (shared.in_use) {
+  explicit PathBufferLease(PathBuffers* preferred) {
+    if (preferred == nullptr || preferred->in_use) {
       own_ = std::make_unique<PathBuffers>();
       buffers_ = own_.get();
     } else {
-      buffers_ = &shared;
+      buffers_ = preferred;
     }
     buffers_->in_use = true;
   }
@@ -108,13 +107,13 @@ class PathBufferLease {
 // work buffers, one per block, are the lease's (their sizes do not change from one Newton
 // step to the next).
 struct Prepared {
-  const LmiProblem& p;
+  const SdpProblem& p;
   PathBuffers& b;  // `stack`: dense blocks only (their derivatives')
   // b.F[i] of every low-rank block holds the Cholesky factor (lower triangle) of
   // F_b(b.factored_at) when `factored`: the line search's check of y + sΔ factors the point
   // the next Newton step starts from, which then reuses it.
   mutable bool factored = false;
-  Prepared(const LmiProblem& problem, PathBuffers& buffers) : p(problem), b(buffers) {
+  Prepared(const SdpProblem& problem, PathBuffers& buffers) : p(problem), b(buffers) {
     const std::size_t blocks = p.blocks.size();
     for (auto* v :
          {&b.stack, &b.half, &b.F, &b.work, &b.Zh, &b.G, &b.X, &b.support_stack, &b.support_H})
@@ -246,7 +245,7 @@ std::optional<double> Barrier(const Problem& p, const VectorXd& y) {
 // (lower triangle) for the line search.
 bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
                  std::vector<MatrixXd>& factors) {
-  const LmiProblem& p = q.p;
+  const SdpProblem& p = q.p;
   const Eigen::Index K = y.size();
   g.setZero(K);
   H.setZero(K, K);
@@ -341,7 +340,7 @@ bool Derivatives(const Prepared& q, const VectorXd& y, VectorXd& g, MatrixXd& H,
 // a dense block's from two triangular solves of its whole stack (O(K N_b³)).
 bool HessianRoot(const Prepared& q, const std::vector<MatrixXd>& factors, Eigen::Index K,
                  VectorXd& g, MatrixXd& J) {
-  const LmiProblem& p = q.p;
+  const SdpProblem& p = q.p;
   Eigen::Index rows = 0;
   for (const AffineLmiBlock& b : p.blocks) rows += b.F0.rows() * (b.F0.rows() + 1) / 2;
   g = VectorXd::Zero(K);
@@ -409,7 +408,7 @@ bool HessianRoot(const Prepared& q, const std::vector<MatrixXd>& factors, Eigen:
 bool ExactLineStep(const Prepared& q, const std::vector<MatrixXd>& factors, double t, double phi_y,
                    const VectorXd& d,
                    const std::function<std::optional<double>(const VectorXd&)>& phi, VectorXd& y) {
-  const LmiProblem& p = q.p;
+  const SdpProblem& p = q.p;
   for (std::size_t bi = 0; bi < p.blocks.size(); ++bi) {
     MatrixXd& X = q.b.X[bi];
     const Eigen::Index n = p.blocks[bi].F0.rows();
@@ -470,7 +469,7 @@ bool ExactLineStep(const Prepared& q, const std::vector<MatrixXd>& factors, doub
   return true;
 }
 
-int TotalSize(const LmiProblem& p) {
+int TotalSize(const SdpProblem& p) {
   int m = 0;
   for (const AffineLmiBlock& b : p.blocks) m += static_cast<int>(b.F0.rows());
   return m;
@@ -484,11 +483,11 @@ constexpr int kMaxRegularizedSteps = 8;
 
 // Path following from a strictly feasible y. `stop` ends it early (phase one: s < 0).
 template <class Gap, class Stop>
-double PathFollow(const LmiProblem& p, VectorXd& y, double t, Gap gap_target, int max_steps,
-                  int& steps, bool& converged, Stop stop, double centering_decrement = 1e-9,
-                  bool exact_line_search = false) {
+double PathFollow(PathBuffers* workspace, const SdpProblem& p, VectorXd& y, double t,
+                  Gap gap_target, int max_steps, int& steps, bool& converged, Stop stop,
+                  double centering_decrement = 1e-9, bool exact_line_search = false) {
   const double total = TotalSize(p);
-  const PathBufferLease lease;
+  const PathBufferLease lease(workspace);
   PathBuffers& buffers = *lease;
   const Prepared q(p, buffers);
   converged = false;
@@ -642,20 +641,25 @@ void SetLyapunovTerms(const MatrixXd& A, const std::vector<std::pair<int, int>>&
   }
 }
 
-bool LmiStrictlyFeasible(const LmiProblem& p, const VectorXd& y) {
+bool LmiStrictlyFeasible(const SdpProblem& p, const VectorXd& y) {
   return Barrier(p, y).has_value();
 }
 
-LmiSolution SolveLmi(const LmiProblem& p, const VectorXd& y0, double relative_gap,
-                     double objective_floor, int max_newton_steps,
-                     const std::function<bool(const VectorXd&)>& stop, double centering_decrement,
-                     double initial_gap, bool exact_line_search) {
-  LmiSolution out;
+struct BarrierSdpSolver::Workspace : PathBuffers {};
+
+BarrierSdpSolver::BarrierSdpSolver() : workspace_(std::make_unique<Workspace>()) {}
+BarrierSdpSolver::~BarrierSdpSolver() = default;
+
+SdpSummary BarrierSdpSolver::Solve(const SdpProblem& p, const VectorXd& y0,
+                                   const SdpOptions& options) {
+  SdpSummary out;
+  int& steps = out.iterations;
+  const int max_newton_steps = options.max_iterations;
   const Eigen::Index K = p.c.size();
   VectorXd y = y0;
   if (!LmiStrictlyFeasible(p, y)) {
     // Phase one: variables (y, s), blocks F_b(y) + sI ≻ 0 and s + 1 > 0, minimize s.
-    LmiProblem p1;
+    SdpProblem p1;
     double s0 = 1.0;
     for (const AffineLmiBlock& b : p.blocks) {
       AffineLmiBlock b1;
@@ -690,33 +694,42 @@ LmiSolution SolveLmi(const LmiProblem& p, const VectorXd& y0, double relative_ga
     ys << y, s0;
     bool conv = false;
     PathFollow(
-        p1, ys, TotalSize(p1) / s0, [](const VectorXd&) { return 1e-9; }, max_newton_steps,
-        out.newton_steps, conv, [&](const VectorXd& x) { return x[K] < 0.0; });
+        workspace_.get(), p1, ys, TotalSize(p1) / s0, [](const VectorXd&) { return 1e-9; },
+        max_newton_steps, steps, conv, [&](const VectorXd& x) { return x[K] < 0.0; });
+    out.termination = SdpTermination::kInfeasible;
+    out.message = "phase one found no strictly feasible point";
     if (!(ys[K] < 0.0)) return out;  // no strictly feasible point found
     y = ys.head(K);
     if (!LmiStrictlyFeasible(p, y)) return out;
   }
   out.feasible = true;
   if (p.c.isZero(0.0)) {  // a feasibility problem: done at the first strictly feasible y
+    out.termination = SdpTermination::kFeasiblePoint;
+    out.message = "feasible";
     out.y = y;
     return out;
   }
-  const double floor = objective_floor;
-  const double t0 = initial_gap > 0.0
-                        ? TotalSize(p) / initial_gap
+  const double floor = options.objective_floor;
+  const double t0 = options.initial_gap > 0.0
+                        ? TotalSize(p) / options.initial_gap
                         : TotalSize(p) / std::max({std::abs(p.c.dot(y)), floor, 1e-300});
-  bool stopped = false;
+  bool stopped = false, converged = false;
   const double t_end = PathFollow(
-      p, y, t0,
-      [&](const VectorXd& x) { return relative_gap * std::max(std::abs(p.c.dot(x)), floor); },
-      max_newton_steps, out.newton_steps, out.converged,
+      workspace_.get(), p, y, t0,
       [&](const VectorXd& x) {
-        stopped = stop && stop(x);
+        return options.relative_gap * std::max(std::abs(p.c.dot(x)), floor);
+      },
+      max_newton_steps, steps, converged,
+      [&](const VectorXd& x) {
+        stopped = options.stop && options.stop(x);
         return stopped;
       },
-      centering_decrement, exact_line_search);
-  out.stopped = stopped;
-  if (out.converged) out.gap_bound = 2.0 * TotalSize(p) / t_end;
+      options.centering_decrement, options.exact_line_search);
+  out.termination = stopped     ? SdpTermination::kStopped
+                    : converged ? SdpTermination::kConverged
+                                : SdpTermination::kIterationLimit;
+  out.message = stopped ? "stopped" : converged ? "converged" : "iteration limit";
+  if (converged) out.gap_bound = 2.0 * TotalSize(p) / t_end;
   out.y = y;
   out.objective = p.c.dot(y);
   out.feasible = LmiStrictlyFeasible(p, y);

@@ -1,0 +1,14 @@
+#include "sdp.h"
+
+#include "adrcert/common/fields.h"
+
+namespace adrcert::internal {
+
+std::string_view ToString(SdpTermination t) {
+  // In declaration order: kConverged, kStopped, kFeasiblePoint, kIterationLimit, kInfeasible,
+  // kSolverFailure, kNotAvailable.
+  return NameByIndex(t, {"converged", "stopped", "feasible_point", "iteration_limit", "infeasible",
+                         "solver_failure", "not_available"});
+}
+
+}  // namespace adrcert::internal
