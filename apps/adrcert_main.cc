@@ -401,7 +401,7 @@ int RunCrosscheck(const std::string& path, bool worst_case, const RunFlags& run,
   adrcert::CrosscheckResult r;
   {
     ProgressLine progress("crosscheck simulation", "s simulated", run.quiet);
-    r = adrcert::Crosscheck(s, worst_case, progress.Control(run));
+    r = adrcert::Crosscheck(s, {worst_case, progress.Control(run)});
   }
   PrintWarnings(r.warnings);
   std::cout << (as_json ? adrcert::CrosscheckJson(s, r) + "\n" : adrcert::CrosscheckText(s, r));
@@ -417,7 +417,7 @@ int RunTune(const std::string& path, const std::string& bound, const RunFlags& r
   adrcert::TuneResult r;
   {
     ProgressLine progress("tune", "evaluations", run.quiet);
-    r = adrcert::Tune(s, obj, progress.Control(run));
+    r = adrcert::Tune(s, {obj, progress.Control(run)});
   }
   std::cout << (as_json ? adrcert::TuneJson(s, r, obj) + "\n" : adrcert::TuneText(s, r, obj));
   return 0;

@@ -9,7 +9,7 @@
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/error_dynamics.h"
 #include "adrcert/analysis/paper_certificate.h"
-#include "adrcert/numerics/damped_newton.h"
+#include "numerics/damped_newton.h"
 #include "test_util.h"
 
 namespace adrcert {

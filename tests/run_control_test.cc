@@ -117,7 +117,7 @@ TEST(RunControl, TuneKeepsTheBestPointFoundInTime) {
       ParseScenario(R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 5, "kappa": 0.1}})");
   RunControl c;
   c.max_seconds = 1e-3;
-  const TuneResult r = Tune(s, TuneObjective::kTight, c);
+  const TuneResult r = Tune(s, {TuneObjective::kTight, c});
   EXPECT_EQ(r.status, RunStatus::kTimeLimit);
   EXPECT_LT(r.evaluations, 1 + 28 + 60);
   if (r.found) {

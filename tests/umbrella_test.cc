@@ -59,7 +59,18 @@ TEST(Umbrella, StatusNames) {
   EXPECT_EQ(ToString(EllipsoidBound::Status::kNotFound), "not_found");
   EXPECT_EQ(ToString(EllipsoidBound::Status::kUnverified), "unverified");
   EXPECT_EQ(ToString(EllipsoidBound::Status::kNotApplicable), "not_applicable");
-  EXPECT_EQ(ToString(NewtonStep::Status::kNoAscent), "no_ascent");
+  EXPECT_EQ(ToString(Verdict::kProved), "proved");
+  EXPECT_EQ(ToString(Verdict::kRefuted), "refuted");
+  EXPECT_EQ(ToString(Verdict::kUndecided), "undecided");
+  EXPECT_EQ(ToString(Verdict::kNotApplicable), "not_applicable");
+  EXPECT_EQ(ToString(Termination::kComplete), "complete");
+  EXPECT_EQ(ToString(Termination::kTimeLimit), "time_limit");
+  EXPECT_EQ(ToString(Termination::kIterationLimit), "iteration_limit");
+  EXPECT_EQ(ToString(Termination::kSolverFailure), "solver_failure");
+  EXPECT_EQ(ToString(EdgeStatus::kFound), "found");
+  EXPECT_EQ(ToString(EdgeStatus::kEmpty), "empty");
+  EXPECT_EQ(ToString(EdgeStatus::kUndecided), "undecided");
+  EXPECT_EQ(ToString(EdgeStatus::kNotApplicable), "not_applicable");
   EXPECT_EQ(ToString(CertificateVerification::Status::kBlocksNotPositiveDefinite),
             "blocks_not_positive_definite");
   EXPECT_EQ(ToString(HuDesign::kEstimate), "estimate");

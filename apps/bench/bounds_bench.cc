@@ -96,7 +96,7 @@ BENCHMARK(BM_SampledValueBoundTelescopeAxis)->Unit(benchmark::kMillisecond);
 
 void BM_CrosscheckPaperPlant(benchmark::State& state) {
   const adrcert::Scenario s = adrcert::DefaultScenario();
-  for (auto _ : state) benchmark::DoNotOptimize(adrcert::Crosscheck(s, false).sound);
+  for (auto _ : state) benchmark::DoNotOptimize(adrcert::Crosscheck(s).sound);
 }
 BENCHMARK(BM_CrosscheckPaperPlant)->Unit(benchmark::kMillisecond);
 

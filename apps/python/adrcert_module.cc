@@ -352,7 +352,7 @@ py::object Crosscheck(const py::object& scenario, bool worst_case,
   std::string text;
   std::vector<std::string> warnings;
   Interruptible(control, [&] {
-    const adrcert::CrosscheckResult r = adrcert::Crosscheck(s, worst_case, control);
+    const adrcert::CrosscheckResult r = adrcert::Crosscheck(s, {worst_case, control});
     warnings = r.warnings;
     text = adrcert::CrosscheckJson(s, r);
   });
@@ -369,7 +369,7 @@ py::object Tune(const py::object& scenario, const std::string& bound,
       bound == "tight" ? adrcert::TuneObjective::kTight : adrcert::TuneObjective::kLyapunov;
   adrcert::RunControl control = Control(max_seconds);
   const std::string text =
-      Interruptible(control, [&] { return adrcert::TuneJson(s, adrcert::Tune(s, obj, control), obj); });
+      Interruptible(control, [&] { return adrcert::TuneJson(s, adrcert::Tune(s, {obj, control}), obj); });
   return Report(text);
 }
 

@@ -41,7 +41,6 @@
 #include "adrcert/model/trajectory.h"
 #include "adrcert/model/uncertainty.h"
 #include "adrcert/model/valid_ranges.h"
-#include "adrcert/numerics/damped_newton.h"
 #include "adrcert/numerics/enclosed_exp.h"
 #include "adrcert/numerics/enclosure.h"
 #include "adrcert/numerics/interval_search.h"

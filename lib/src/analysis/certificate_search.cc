@@ -15,7 +15,7 @@
 #include "adrcert/analysis/error_dynamics.h"
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/common/fields.h"
-#include "adrcert/numerics/damped_newton.h"
+#include "numerics/damped_newton.h"
 #include "block_lmi.h"
 #include "common/check.h"
 #include "nlopt_run.h"

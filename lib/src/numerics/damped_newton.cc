@@ -1,4 +1,4 @@
-#include "adrcert/numerics/damped_newton.h"
+#include "numerics/damped_newton.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>

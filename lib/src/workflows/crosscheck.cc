@@ -152,7 +152,9 @@ std::string_view ToString(CrosscheckResult::Soundness s) {
   return NameByIndex(s, {"sound", "bound_failed", "not_checked"});
 }
 
-CrosscheckResult Crosscheck(const Scenario& s, bool worst_case, const RunControl& control) {
+CrosscheckResult Crosscheck(const Scenario& s, const CrosscheckOptions& options) {
+  const bool worst_case = options.worst_case;
+  const RunControl& control = options.control;
   CheckAxisBudget(s, kMaxAxesCertificate, "crosscheck");
   ValidateScenario(s);
   CrosscheckResult out;

@@ -39,7 +39,9 @@ double BoundAt(const Scenario& base, double omega, double kappa, TuneObjective o
 }
 }  // namespace
 
-TuneResult Tune(const Scenario& s, TuneObjective obj, const RunControl& control) {
+TuneResult Tune(const Scenario& s, const TuneOptions& options) {
+  const TuneObjective obj = options.objective;
+  const RunControl& control = options.control;
   CheckAxisBudget(s, kMaxAxesCertificate, "tune");
   ValidateScenario(s);
   if (const std::string e = control.Validate(); !e.empty()) throw std::invalid_argument(e);

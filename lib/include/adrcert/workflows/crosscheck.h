@@ -16,6 +16,7 @@
 #include "adrcert/analysis/peak_bound.h"
 #include "adrcert/analysis/value_bound.h"
 #include "adrcert/model/scenario.h"
+#include "adrcert/numerics/run_control.h"
 #include "adrcert/simulation/simulation.h"
 
 namespace adrcert {
@@ -72,9 +73,13 @@ struct CrosscheckResult {
 inline constexpr double kSteadyTail = 1e-3;
 /// "sound", "bound_failed", "not_checked".
 std::string_view ToString(CrosscheckResult::Soundness s);
-/// @param control the simulation's budget and progress (SimulationRequest::control); a run
-///        stopped at its time limit is not compared (not checked, status "time_limit").
-CrosscheckResult Crosscheck(const Scenario& scenario, bool worst_case,
-                            const RunControl& control = {});
+struct CrosscheckOptions {
+  /// Also drive the linear loop with the bang-bang input that attains the L1 bound.
+  bool worst_case = false;
+  /// The simulation's budget and progress (SimulationRequest::control); a run stopped at its
+  /// time limit is not compared (not checked, status "time_limit").
+  RunControl control;
+};
+CrosscheckResult Crosscheck(const Scenario& scenario, const CrosscheckOptions& options = {});
 
 }  // namespace adrcert

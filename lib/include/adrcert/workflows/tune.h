@@ -29,7 +29,10 @@ struct TuneResult {
   std::string note;
   RunStatus status = RunStatus::kComplete;  ///< kTimeLimit: the best point found in time.
 };
-/// @param control budget and progress (progress in evaluations of about 90).
-TuneResult Tune(const Scenario& scenario, TuneObjective objective, const RunControl& control = {});
+struct TuneOptions {
+  TuneObjective objective = TuneObjective::kTight;
+  RunControl control;  ///< budget and progress (progress in evaluations of about 90).
+};
+TuneResult Tune(const Scenario& scenario, const TuneOptions& options = {});
 
 }  // namespace adrcert

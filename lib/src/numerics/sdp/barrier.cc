@@ -10,7 +10,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "adrcert/numerics/damped_newton.h"
+#include "numerics/damped_newton.h"
 #include "numerics/logdet_derivatives.h"
 
 namespace adrcert::internal {

@@ -1,5 +1,5 @@
 #pragma once
-/// @file damped_newton.h
+/// @file damped_newton.h (internal, not installed)
 /// One damped Newton step with backtracking for maximizing a concave (barrier) function,
 /// the inner loop of both the analytic centering and the phase-one path-following of the
 /// certificate search (Boyd & Vandenberghe, Convex Optimization, 2004, §9.5 and §11.3).
