@@ -60,7 +60,7 @@ add_library(adrcert
   src/analysis/edge.cc
   src/analysis/error_dynamics.cc
   src/analysis/interconnection.cc
-  src/analysis/outcome.cc
+  src/common/outcome.cc
   src/analysis/robust_certificate.cc
   src/analysis/robust_certified_edge.cc
   src/analysis/robust_coordinates.cc

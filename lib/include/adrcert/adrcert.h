@@ -14,7 +14,7 @@
 #include "adrcert/analysis/interconnection.h"
 #include "adrcert/analysis/lyapunov_bounds.h"
 #include "adrcert/analysis/numerical_warnings.h"
-#include "adrcert/analysis/outcome.h"
+#include "adrcert/common/outcome.h"
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/analysis/peak_bound.h"
 #include "adrcert/analysis/robust_certificate.h"

@@ -461,9 +461,9 @@ IntervalSet OptimizedCertificateOmegaIntervalsByBisection(const Plant& plant,
       exact, scan,
       [&](double w) {
         const Feasibility f = searcher.Exists(w);
-        return f == Feasibility::kCertified   ? Verified::kYes
-               : f == Feasibility::kUndecided ? Verified::kUndecided
-                                              : Verified::kNo;
+        return f == Feasibility::kCertified   ? Verdict::kProved
+               : f == Feasibility::kUndecided ? Verdict::kUndecided
+                                              : Verdict::kRefuted;
       },
       [&](const Interval& ev, Interval& iv) {
         // ωT → 0 limit: always certifiable (see header)

@@ -790,12 +790,12 @@ IntervalSet RobustCertifiedOmegaIntervalsByScan(const RobustBox& box, const Scal
   return FindIntervalsWithin(within, sub, [&](double w) {
     if (certified_already)
       for (const Interval& iv : certified_already->intervals)
-        if (w >= iv.lo && w <= iv.hi.value_or(certified_already->range_hi)) return Verified::kYes;
+        if (w >= iv.lo && w <= iv.hi.value_or(certified_already->range_hi)) return Verdict::kProved;
     g.omega = w;
     const RobustCertificate c = SearchCapped(box, ToPhysical(g), o);
-    return c.certified()                                       ? Verified::kYes
-           : c.status == RobustCertificate::Status::kUndecided ? Verified::kUndecided
-                                                               : Verified::kNo;
+    return c.certified()                                       ? Verdict::kProved
+           : c.status == RobustCertificate::Status::kUndecided ? Verdict::kUndecided
+                                                               : Verdict::kRefuted;
   });
 }
 

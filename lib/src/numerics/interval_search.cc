@@ -118,26 +118,26 @@ struct EndBracket {
   double width = 0.0;    // relative width of the final bracket
   double outside = 0.0;  // that verified-false point
 };
-EndBracket BracketEnd(const std::function<Verified(double)>& verify, double e, double inside,
+EndBracket BracketEnd(const std::function<Verdict(double)>& verify, double e, double inside,
                       int outward, double tol, double limit, int& evals) {
   const double step = 1.0 + tol;
   double a = e;  // inside candidate
   double grow = step;
-  Verified va = verify(a);
+  Verdict va = verify(a);
   ++evals;
-  while (va != Verified::kYes) {  // move inward, never past the interior point
+  while (va != Verdict::kProved) {  // move inward, never past the interior point
     a = outward > 0 ? std::max(a / grow, inside) : std::min(a * grow, inside);
     grow *= grow;
     va = verify(a);
     ++evals;
     if (a == inside) break;
   }
-  if (va != Verified::kYes) return {e, false};
+  if (va != Verdict::kProved) return {e, false};
   double b = outward > 0 ? e * step : e / step;  // outside candidate
   grow = step;
-  Verified vb = verify(b);
+  Verdict vb = verify(b);
   ++evals;
-  for (int k = 0; vb != Verified::kNo && k < 30; ++k) {
+  for (int k = 0; vb != Verdict::kRefuted && k < 30; ++k) {
     grow *= grow;
     const double nb = outward > 0 ? std::min(e * grow, limit) : std::max(e / grow, limit);
     if (nb == b) break;
@@ -145,16 +145,16 @@ EndBracket BracketEnd(const std::function<Verified(double)>& verify, double e, d
     vb = verify(b);
     ++evals;
   }
-  if (vb != Verified::kNo) return {a, false};
+  if (vb != Verdict::kRefuted) return {a, false};
   // Bisection in log space between a (true) and b (false) with the verified predicate,
   // until the tolerance or an undecided midpoint (the proofs' resolution) stops it.
   while (std::abs(b - a) > tol * std::max(a, b)) {
     const double m = std::sqrt(a * b);
-    const Verified vm = verify(m);
+    const Verdict vm = verify(m);
     ++evals;
-    if (vm == Verified::kYes)
+    if (vm == Verdict::kProved)
       a = m;
-    else if (vm == Verified::kNo)
+    else if (vm == Verdict::kRefuted)
       b = m;
     else
       break;
@@ -163,17 +163,17 @@ EndBracket BracketEnd(const std::function<Verified(double)>& verify, double e, d
 }
 }  // namespace
 
-void VerifyIntervals(IntervalSet& set, const std::function<Verified(double)>& verify, double tol) {
+void VerifyIntervals(IntervalSet& set, const std::function<Verdict(double)>& verify, double tol) {
   std::vector<Interval> kept;
   for (std::size_t k = 0; k < set.intervals.size(); ++k) {
     Interval iv = set.intervals[k];
     const double lo_eff = std::max(iv.lo, set.range_lo);
     const double hi_eff = iv.hi ? *iv.hi : set.range_hi;
     const double mid = std::sqrt(lo_eff * hi_eff);
-    const Verified vm = verify(mid);
+    const Verdict vm = verify(mid);
     ++set.evaluations;
-    if (vm == Verified::kNo) continue;  // a phantom of the fast predicate
-    if (vm == Verified::kUndecided) {
+    if (vm == Verdict::kRefuted) continue;  // a phantom of the fast predicate
+    if (vm == Verdict::kUndecided) {
       ++set.undecided;
       continue;
     }
@@ -190,7 +190,7 @@ void VerifyIntervals(IntervalSet& set, const std::function<Verified(double)>& ve
       return r.end;
     };
     auto range_end = [&](double x) {
-      ok = ok && verify(x) == Verified::kYes;
+      ok = ok && verify(x) == Verdict::kProved;
       ++set.evaluations;
     };
     if (iv.hi)
@@ -208,7 +208,7 @@ void VerifyIntervals(IntervalSet& set, const std::function<Verified(double)>& ve
 }
 
 IntervalSet FindIntervalsWithin(const IntervalSet& within, const LogScanOptions& scan,
-                                const std::function<Verified(double)>& pred,
+                                const std::function<Verdict(double)>& pred,
                                 const std::function<void(const Interval&, Interval&)>& adjust) {
   if (const std::string err = scan.Validate(); !err.empty()) throw std::invalid_argument(err);
   IntervalSet out;
@@ -222,9 +222,9 @@ IntervalSet FindIntervalsWithin(const IntervalSet& within, const LogScanOptions&
     int undecided = 0;
     IntervalSet part = FindIntervalsLog(
         [&](double x) {
-          const Verified v = pred(x);
-          undecided += v == Verified::kUndecided;
-          return v == Verified::kYes;
+          const Verdict v = pred(x);
+          undecided += v == Verdict::kUndecided;
+          return v == Verdict::kProved;
         },
         sub);
     out.evaluations += part.evaluations;

@@ -350,4 +350,12 @@ HurwitzVerdict VerifySchur(const Eigen::Ref<const MatrixXd>& A) {
   return VerifySchur(EnclosedMatrix::Exact(A));
 }
 
+Outcome StabilityOutcome(HurwitzVerdict::Decision d, std::string_view method) {
+  Outcome o;
+  if (d == HurwitzVerdict::Decision::kStable) o.verdict = Verdict::kProved;
+  if (d == HurwitzVerdict::Decision::kUnstable) o.verdict = Verdict::kRefuted;
+  if (o.decided()) o.decided_by = std::string(method);
+  return o;
+}
+
 }  // namespace adrcert

@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "adrcert/common/outcome.h"
+
 namespace adrcert {
 
 struct LogScanOptions {
@@ -64,9 +66,6 @@ inline constexpr std::string_view kInteriorByCovering = "covering";
 /// each cell), with one point proved Schur.
 inline constexpr std::string_view kInteriorByGuardian = "guardian_covering";
 
-/// A decision that may be a proof either way, or not.
-enum class Verified { kYes, kNo, kUndecided };
-
 struct IntervalSet {
   std::vector<Interval> intervals;
   double range_lo = 0.0, range_hi = 0.0;
@@ -99,7 +98,7 @@ IntervalSet FindIntervalsLog(const std::function<bool(double)>& pred,
 /// (an undecided midpoint stops it, and Interval::bracket says how wide it stayed). The
 /// reported end is the verified-true side. Interval::verified says whether every end of that
 /// interval was bracketed.
-void VerifyIntervals(IntervalSet& set, const std::function<Verified(double)>& verify,
+void VerifyIntervals(IntervalSet& set, const std::function<Verdict(double)>& verify,
                      double relative_tolerance);
 
 /// The set {x : pred(x)} searched only inside the intervals of `within` (a superset, e.g.
@@ -111,7 +110,7 @@ void VerifyIntervals(IntervalSet& set, const std::function<Verified(double)>& ve
 /// Undecided predicate values count as false and are added to the result's `undecided`.
 /// @throws std::invalid_argument when the options are invalid.
 IntervalSet FindIntervalsWithin(const IntervalSet& within, const LogScanOptions& scan,
-                                const std::function<Verified(double)>& pred,
+                                const std::function<Verdict(double)>& pred,
                                 const std::function<void(const Interval&, Interval&)>& adjust = {});
 
 /// Largest x in [lo, hi] with pred(x) true given pred(lo) true and pred(hi) false,

@@ -21,6 +21,7 @@
 #include <optional>
 #include <string_view>
 
+#include "adrcert/common/outcome.h"
 #include "adrcert/numerics/enclosure.h"
 #include "adrcert/numerics/interval_search.h"
 
@@ -76,9 +77,13 @@ struct HurwitzVerdict {
 std::string_view ToString(HurwitzVerdict::Decision d);
 
 /// The verdict as an interval search's verified predicate (interval_search.h).
-inline Verified AsVerified(const HurwitzVerdict& v) {
-  return v.stable() ? Verified::kYes : v.unstable() ? Verified::kNo : Verified::kUndecided;
+inline Verdict AsVerified(const HurwitzVerdict& v) {
+  return v.stable() ? Verdict::kProved : v.unstable() ? Verdict::kRefuted : Verdict::kUndecided;
 }
+
+/// The outcome of a stability decision made by `method` (e.g. kHurwitzMethod): stable is
+/// proved, unstable refuted, anything else undecided (and decided_by empty).
+Outcome StabilityOutcome(HurwitzVerdict::Decision d, std::string_view method);
 
 /// The name of the method behind VerifyHurwitz's decisions (reported in JSON).
 inline constexpr std::string_view kHurwitzMethod = "lyapunov_inertia";

@@ -9,7 +9,7 @@
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/certified_bounds.h"
 #include "adrcert/analysis/exact_stability.h"
-#include "adrcert/analysis/outcome.h"
+#include "adrcert/common/outcome.h"
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/analysis/robust_certificate.h"
 #include "adrcert/analysis/robust_exact.h"

@@ -8,7 +8,6 @@
 #include <string>
 #include <string_view>
 
-#include "adrcert/numerics/verified.h"
 
 namespace adrcert {
 
@@ -45,9 +44,5 @@ struct Outcome {
   [[nodiscard]] bool refuted() const { return verdict == Verdict::kRefuted; }
   [[nodiscard]] bool decided() const { return proved() || refuted(); }
 };
-
-/// The outcome of a stability decision made by `method` (e.g. kHurwitzMethod): stable is
-/// proved, unstable refuted, anything else undecided (and decided_by empty).
-Outcome StabilityOutcome(HurwitzVerdict::Decision d, std::string_view method);
 
 }  // namespace adrcert

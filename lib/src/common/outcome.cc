@@ -1,4 +1,4 @@
-#include "adrcert/analysis/outcome.h"
+#include "adrcert/common/outcome.h"
 
 #include "adrcert/common/fields.h"
 
@@ -12,14 +12,6 @@ std::string_view ToString(Verdict v) {
 std::string_view ToString(Termination t) {
   // In declaration order: kComplete, kTimeLimit, kIterationLimit, kSolverFailure.
   return NameByIndex(t, {"complete", "time_limit", "iteration_limit", "solver_failure"});
-}
-
-Outcome StabilityOutcome(HurwitzVerdict::Decision d, std::string_view method) {
-  Outcome o;
-  if (d == HurwitzVerdict::Decision::kStable) o.verdict = Verdict::kProved;
-  if (d == HurwitzVerdict::Decision::kUnstable) o.verdict = Verdict::kRefuted;
-  if (o.decided()) o.decided_by = std::string(method);
-  return o;
 }
 
 }  // namespace adrcert
