@@ -304,8 +304,19 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
   VectorXd warm;  // the last strictly feasible P̂ (barrier warm start)
   internal::BarrierSdpSolver barrier;  // one workspace for every solve of this box
   internal::DsdpSdpSolver dsdp;
-  auto sdp = [&](double alpha) {
+  // Either solver's summary as an attempt: the margin t = y[K] and its proved upper bound.
+  auto take = [&](const internal::SdpSummary& r) {
     Attempt a;
+    out.steps += r.iterations;
+    a.converged = r.converged();
+    if (r.y.size() == K + 1) {
+      a.t = r.y[K];
+      split(r.y, a);
+      if (r.converged()) a.t_upper = a.t + r.gap_bound;
+    }
+    return a;
+  };
+  auto sdp = [&](double alpha) {
     const SdpProblem prob = MarginProblem(At, tau_t, basis, pd ? &basis1 : nullptr, K1 - 1, alpha);
     // The largest margin t: minimize −t.
     SdpProblem minp = prob;
@@ -315,15 +326,8 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
       so.relative_gap = 1e-7;
       so.max_iterations = o.max_iterations;
       const internal::SdpSummary r = dsdp.Solve(minp, VectorXd(), so);
-      out.steps += r.iterations;
       reason = r.message;
-      a.converged = r.converged();
-      if (r.y.size() == K + 1) {
-        a.t = r.y[K];
-        split(r.y, a);
-        if (r.converged()) a.t_upper = a.t + r.gap_bound;
-      }
-      return a;
+      return take(r);
     }
     // Barrier: from a strictly feasible start (P̂ = 2I or the last P found inside
     // I ≺ P̂ ≺ cI, t below every vertex block).
@@ -361,16 +365,9 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
     so.stop = [K](const VectorXd& y) { return y[K] > 0.0; };
     so.centering_decrement = 1e-4;
     const internal::SdpSummary r = barrier.Solve(minp, y0, so);
-    out.steps += r.iterations;
     if (r.y.size() == K + 1 && r.y[K] > 0.0) warm = r.y.head(K);
     reason = r.stopped() ? "feasible" : r.converged() ? "converged" : "iteration limit";
-    a.converged = r.converged();
-    if (r.y.size() == K + 1) {
-      a.t = r.y[K];
-      split(r.y, a);
-      if (r.converged()) a.t_upper = a.t + r.gap_bound;
-    }
-    return a;
+    return take(r);
   };
   // Existence: the largest margin at α = 0.
   const Attempt a0 = sdp(0.0);
