@@ -192,9 +192,11 @@ bool Verify(const RobustBox& box, const PhysicalGains& gains,
             const std::vector<RobustPoint>& vertices, const std::vector<MatrixXd>& A,
             const MatrixXd& P0, const MatrixXd& P1, const std::vector<double>& tau, double alpha,
             double margin, double* worst) {
+  // The margin tests first (cheap, and where the SDP's P fails they fail), then the proofs.
   double w = std::numeric_limits<double>::infinity();
+  std::vector<MatrixXd> Ps;
   for (std::size_t i = 0; i < A.size(); ++i) {
-    const MatrixXd P = P1.size() ? MatrixXd(P0 + tau[i] * P1) : P0;
+    const MatrixXd& P = Ps.emplace_back(P1.size() ? MatrixXd(P0 + tau[i] * P1) : P0);
     PositiveDefiniteCheck c = CheckPositiveDefinite(P, margin, true);
     if (!c.positive_definite) return false;
     w = std::min(w, c.scaled_lambda_min);
@@ -203,18 +205,17 @@ bool Verify(const RobustBox& box, const PhysicalGains& gains,
     w = std::min(w, c.scaled_lambda_min);
   }
   for (std::size_t i = 0; i < A.size(); ++i) {
-    const MatrixXd P = P1.size() ? MatrixXd(P0 + tau[i] * P1) : P0;
     const MatrixXd P_rad = P1.size()
                                ? MatrixXd((P0.cwiseAbs() + std::abs(tau[i]) * P1.cwiseAbs()) *
                                           (3.0 * kUnitRoundoff))
-                               : MatrixXd::Zero(P.rows(), P.cols());
+                               : MatrixXd::Zero(P0.rows(), P0.cols());
     EnclosedMatrix M = EnclosedRobustLoopMatrix(box, gains, vertices[i]);
     if (M.rows() == 0) return false;
     if (alpha != 0.0) {  // Ã + αI: the diagonal's rounding joins the radius
       M.mid.diagonal().array() += alpha;
       M.rad.diagonal() += kUnitRoundoff * M.mid.diagonal().cwiseAbs();
     }
-    if (!VerifiedLyapunovCertificate(P, P_rad, M)) return false;
+    if (!VerifiedLyapunovCertificate(Ps[i], P_rad, M)) return false;
   }
   *worst = w;
   return true;
@@ -590,7 +591,6 @@ void SecondLook(const RobustBox& box, const PhysicalGains& gains, const RobustCe
   for (const RobustPoint& v : vertices) A.push_back(RobustLoopMatrix(box, gains, v));
   MatrixXd P = RobustEdgeCertificateAt(e, sc.omega);
   P /= Eigen::SelfAdjointEigenSolver<MatrixXd>(P, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
-  P = (0.5 * (P + P.transpose())).eval();
   // As SearchCapped: verified a little below the decay this P has (maximize_decay or not:
   // the edge's P is not optimized for decay here).
   const double found = DecayOf(A, P);
