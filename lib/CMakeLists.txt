@@ -44,6 +44,7 @@ add_library(adrcert
   src/numerics/spectral.cc
   src/numerics/interval_search.cc
   src/numerics/damped_newton.cc
+  src/numerics/subplex.cc
   src/numerics/verified.cc
   src/numerics/enclosure.cc
   src/numerics/enclosed_exp.cc

@@ -5,7 +5,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <nlopt.hpp>
 #include <stdexcept>
 #include <utility>
 
@@ -18,7 +17,7 @@
 #include "numerics/damped_newton.h"
 #include "block_lmi.h"
 #include "common/check.h"
-#include "nlopt_run.h"
+#include "numerics/subplex.h"
 
 namespace adrcert {
 
@@ -302,26 +301,20 @@ struct CertificateSearcher::Impl {
   MatrixXd ColdStart() const {
     const MatrixXd Pc = paper_P.block(0, 0, 2 * n, 2 * n);
     const MatrixXd Po = paper_P.block(2 * n, 2 * n, 3 * n, 3 * n);
-    struct Data {
-      const Impl* self;
-      const MatrixXd *Pc, *Po;
-    } data{this, &Pc, &Po};
-    auto objective = [](unsigned, const double* z, double*, void* d) -> double {
-      const Data& D = *static_cast<const Data*>(d);
-      const MatrixXd P = CompositeP(*D.Pc, std::exp(z[0]) * *D.Po, std::exp(z[1]));
-      const double mu = D.self->lmi.MarginOf(P);
+    const auto margin = [&](std::span<const double> z) {
+      const double mu = lmi.MarginOf(CompositeP(Pc, std::exp(z[0]) * Po, std::exp(z[1])));
       return std::isfinite(mu) ? mu : -1e300;
     };
-    nlopt::opt o(nlopt::LN_SBPLX, 2);
-    o.set_lower_bounds(std::vector<double>{-60.0, -60.0});
-    o.set_upper_bounds(std::vector<double>{60.0, 60.0});
-    o.set_max_objective(objective, &data);
-    o.set_maxeval(300);
-    o.set_xtol_abs(1e-3);
-    o.set_initial_step(std::vector<double>{4.0, 4.0});
+    internal::SubplexOptions o;
+    o.maximize = true;
+    o.lower = {-60.0, -60.0};
+    o.upper = {60.0, 60.0};
+    o.max_evaluations = 300;
+    o.xtol_abs = 1e-3;
+    o.initial_step = {4.0, 4.0};
     std::vector<double> z{0.0, 0.0};
     double best = 0.0;
-    internal::RunNlopt(o, z, best, "NLopt Subplex");
+    internal::Subplex(margin, z, best, o);
     return CompositeP(Pc, std::exp(z[0]) * Po, std::exp(z[1]));
   }
 

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nlopt.hpp>
 
 #include "adrcert/analysis/certificate.h"
 #include "adrcert/analysis/error_dynamics.h"
@@ -14,7 +13,7 @@
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/verified.h"
 #include "common/check.h"
-#include "nlopt_run.h"
+#include "numerics/subplex.h"
 
 namespace adrcert {
 
@@ -153,34 +152,23 @@ BoundTunedCertificate TuneCertificateForBound(const Plant& plant, const ScaledGa
     for (int i = 0; i < no; ++i)
       for (int j = 0; j <= i; ++j) x.push_back(Lo(i, j));
   }
-  struct Data {
-    decltype(unpack)* unpack_fn;
-    const Plant* plant;
-    const ScaledGains* g;
-    const BoundInputs* in;
-    int evals = 0;
-  } data{&unpack, &plant, &g, &in};
-  auto objective = [](unsigned, const double* z, double*, void* vd) -> double {
-    Data& D = *static_cast<Data*>(vd);
-    ++D.evals;
+  int evaluations = 0;
+  const auto ultimate = [&](std::span<const double> z) {
+    ++evaluations;
     MatrixXd Pc, Po;
-    (*D.unpack_fn)(z, Pc, Po);
-    const LyapunovBounds b =
-        ComputeLyapunovBounds(*D.plant, *D.g, Pc, Po, 1.0, *D.in, BoundRigor::kEstimate);
-    if (!b.valid) return 1e300;
-    return b.ultimate_e1.maxCoeff();
+    unpack(z.data(), Pc, Po);
+    const LyapunovBounds b = ComputeLyapunovBounds(plant, g, Pc, Po, 1.0, in, BoundRigor::kEstimate);
+    return b.valid ? b.ultimate_e1.maxCoeff() : 1e300;
   };
-  nlopt::opt o(nlopt::LN_SBPLX, static_cast<unsigned>(mc + mo));
-  o.set_min_objective(objective, &data);
-  o.set_maxeval(400 * (mc + mo));
-  o.set_xtol_rel(1e-6);
-  std::vector<double> step(x.size());
+  internal::SubplexOptions o;
+  o.max_evaluations = 400 * (mc + mo);
+  o.xtol_rel = 1e-6;
+  o.initial_step.resize(x.size());
   for (std::size_t i = 0; i < x.size(); ++i)
-    step[i] = 0.1 * std::max(std::abs(x[i]), 1e-3 * std::abs(x[0]) + 1e-300);
-  o.set_initial_step(step);
+    o.initial_step[i] = 0.1 * std::max(std::abs(x[i]), 1e-3 * std::abs(x[0]) + 1e-300);
   double best = 0.0;
-  out.note = internal::RunNlopt(o, x, best, "NLopt Subplex");
-  out.evaluations = data.evals;
+  out.note = internal::Subplex(ultimate, x, best, o);
+  out.evaluations = evaluations;
   unpack(x.data(), out.Pc, out.Po);
   out.bounds = ComputeLyapunovBounds(plant, g, out.Pc, out.Po, 1.0, in);
   // Re-verify: the certificate behind a bound must be a certificate.

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
-#include <nlopt.hpp>
 #include <stdexcept>
 #include <thread>
 #include <tuple>
@@ -17,7 +16,7 @@
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/work_budget.h"
 #include "common/check.h"
-#include "nlopt_run.h"
+#include "numerics/subplex.h"
 
 namespace adrcert {
 
@@ -201,9 +200,7 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi, const RunControl&
   if (const std::string e = budget.Validate(); !e.empty()) throw std::invalid_argument(e);
   const Deadline deadline(budget);
   KappaSearch out;
-  nlopt::opt o(nlopt::LN_SBPLX, 1);
   auto value = [&](double log_kappa) {
-    if (out.evaluations > 0 && deadline.Passed()) o.force_stop();  // a cancel or the budget
     ++out.evaluations;
     return CertifiedOmegaMax(s, std::exp(log_kappa)).value_or(0.0);
   };
@@ -223,23 +220,19 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi, const RunControl&
     }
   }
   if (best_v > 0.0 && !cut && !deadline.Passed()) {
-    struct Data {
-      decltype(value)* f;
-    } data{&value};
-    o.set_lower_bounds(std::log(lo));
-    o.set_upper_bounds(std::log(hi));
-    o.set_max_objective([](unsigned, const double* z, double*,
-                           void* d) { return (*static_cast<Data*>(d)->f)(z[0]); },
-                        &data);
-    o.set_xtol_rel(1e-4);
-    o.set_xtol_abs(1e-3);
-    o.set_maxeval(30);
-    o.set_initial_step((std::log(hi) - std::log(lo)) / 16.0);
-    if (std::isfinite(budget.max_seconds))
-      o.set_maxtime(std::max(1e-3, deadline.Remaining()));
+    internal::SubplexOptions o;
+    o.maximize = true;
+    o.lower = {std::log(lo)};
+    o.upper = {std::log(hi)};
+    o.stop = [&] { return deadline.Passed(); };  // a cancel or the budget
+    o.xtol_rel = 1e-4;
+    o.xtol_abs = 1e-3;
+    o.max_evaluations = 30;
+    o.initial_step = {(std::log(hi) - std::log(lo)) / 16.0};
+    if (std::isfinite(budget.max_seconds)) o.max_seconds = deadline.Remaining();
     std::vector<double> z{best_z};
     double v = best_v;
-    out.note = internal::RunNlopt(o, z, v, "NLopt Subplex");
+    out.note = internal::Subplex([&](std::span<const double> x) { return value(x[0]); }, z, v, o);
     if (v > best_v) {
       best_v = v;
       best_z = z[0];

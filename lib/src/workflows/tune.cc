@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nlopt.hpp>
 #include <vector>
 
 #include "adrcert/analysis/certificate_search.h"
@@ -11,7 +10,7 @@
 #include "adrcert/workflows/crosscheck.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/work_budget.h"
-#include "nlopt_run.h"
+#include "numerics/subplex.h"
 
 namespace adrcert {
 
@@ -84,39 +83,27 @@ TuneResult Tune(const Scenario& s, const TuneOptions& options) {
                    : "no certified (omega, kappa) in the searched box";
     return out;
   }
-  struct Data {
-    const Scenario* s;
-    TuneObjective obj;
-    int* evals;
-    Deadline* deadline;
-    double total;
-    nlopt::opt* o;
-  } data{&s, obj, &out.evaluations, &deadline, total, nullptr};
-  nlopt::opt o(nlopt::LN_SBPLX, 2);
-  data.o = &o;
-  o.set_lower_bounds(lb);
-  o.set_upper_bounds(ub);
-  o.set_min_objective(
-      [](unsigned, const double* z, double*, void* d) {
-        Data& D = *static_cast<Data*>(d);
-        if (D.deadline->Passed()) D.o->force_stop();  // a cancel, or the budget
-        ++*D.evals;
-        D.deadline->Report(1 + *D.evals, D.total);
-        const double v = BoundAt(*D.s, std::exp(z[0]), std::exp(z[1]), D.obj);
-        return std::isfinite(v) ? v : 1e300;
-      },
-      &data);
-  o.set_maxeval(max_eval);
-  if (std::isfinite(control.max_seconds)) o.set_maxtime(std::max(1e-3, deadline.Remaining()));
-  o.set_xtol_rel(1e-4);
-  o.set_initial_step(std::vector<double>{0.5, 0.5});
+  const auto bound = [&](std::span<const double> z) {
+    ++out.evaluations;
+    deadline.Report(1 + out.evaluations, total);
+    const double v = BoundAt(s, std::exp(z[0]), std::exp(z[1]), obj);
+    return std::isfinite(v) ? v : 1e300;
+  };
+  internal::SubplexOptions o;
+  o.lower = lb;
+  o.upper = ub;
+  o.stop = [&] { return deadline.Passed(); };  // a cancel, or the budget
+  o.max_evaluations = max_eval;
+  if (std::isfinite(control.max_seconds)) o.max_seconds = deadline.Remaining();
+  o.xtol_rel = 1e-4;
+  o.initial_step = {0.5, 0.5};
   // Clamped: a grid point computed in floating point can sit an ulp outside the box.
   std::vector<double> z{std::clamp(bz, lb[0], ub[0]), std::clamp(bk, lb[1], ub[1])};
   double v = best;
   if (out.status == RunStatus::kTimeLimit)
     out.note = "grid cut at the time limit; no polish";
   else
-    out.note = internal::RunNlopt(o, z, v, "NLopt Subplex");
+    out.note = internal::Subplex(bound, z, v, o);
   if (deadline.Passed()) out.status = RunStatus::kTimeLimit;  // never without a budget
   if (v < best) {
     best = v;
