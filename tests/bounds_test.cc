@@ -48,7 +48,7 @@ std::optional<Scenario> RandomCertified(std::mt19937& rng, int n) {
     }
     s.trajectory = Trajectory(axes);
     s.disturbance.q = DisturbanceSignal{{q}};
-    if (CertificateSearcher(s.plant, s.gains).Exists(s.gains.omega) != Feasibility::kCertified)
+    if (CertificateSearcher(s.plant, s.gains).Exists(s.gains.omega) != Verdict::kProved)
       continue;
     const double alpha = SpectralAbscissa(ErrorDynamicsMatrix(s.plant, s.physical()));
     s.simulation.t_final = 40.0 / std::abs(alpha);

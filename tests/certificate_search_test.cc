@@ -50,7 +50,7 @@ TEST(CertificateSearch, NeverCertifiesAnUnstableLoop) {
     const Case c = RandomCase(rng, n);
     const double alpha = SpectralAbscissa(ScaledErrorDynamicsMatrix(c.plant, c.gains));
     CertificateSearcher searcher(c.plant, c.gains);
-    const bool exists = searcher.Exists(c.gains.omega) == Feasibility::kCertified;
+    const bool exists = searcher.Exists(c.gains.omega) == Verdict::kProved;
     unstable += alpha >= 0.0;
     certified += exists;
     if (alpha >= 0.0) {

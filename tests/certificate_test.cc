@@ -72,11 +72,11 @@ TEST(Certificate, VerifyAcceptsFoundCertificatesAndRejectsTheRest) {
 TEST(Certificate, ExistsSaysInfeasibleBeyondTheExactSetAndCertifiedInside) {
   const Plant plant = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, 0.1));
   CertificateSearcher s(plant, BandwidthGains(1, 1.0, 0.01));
-  EXPECT_EQ(s.Exists(10.0), Feasibility::kCertified);
+  EXPECT_EQ(s.Exists(10.0), Verdict::kProved);
   // ω = 1000 > ω_max = 336.13 (exact_stability_test.cc): A_s is not Hurwitz, so no
   // certificate exists and phase one must prove it rather than give up.
-  EXPECT_EQ(s.Exists(1000.0), Feasibility::kInfeasible);
-  EXPECT_EQ(ToString(Feasibility::kUndecided), "undecided");
+  EXPECT_EQ(s.Exists(1000.0), Verdict::kRefuted);
+  EXPECT_EQ(ToString(Verdict::kUndecided), "undecided");
 }
 
 // φ(x) = Σ log x_i + log(1 − Σ x_i), empty outside the open simplex.

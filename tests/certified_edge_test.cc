@@ -109,7 +109,7 @@ void ExpectVerifiedEdge(const Plant& plant, const ScaledGains& g, const Certifie
         << trial << " at " << f << " omega_c";
   }
   CertificateSearcher searcher(plant, g);
-  EXPECT_NE(searcher.Exists(e.omega * (1 + 1e-5)), Feasibility::kCertified) << trial;
+  EXPECT_NE(searcher.Exists(e.omega * (1 + 1e-5)), Verdict::kProved) << trial;
 }
 
 TEST(CertifiedEdge, OneCertificateCoversEveryOmegaBelowTheEdge) {
@@ -185,8 +185,8 @@ TEST(CertifiedEdge, AnEndShortOfTheEdgeMovesUpToIt) {
   EXPECT_EQ(raw.reduction, CertifiedEdge::Reduction::kNone);
   EXPECT_GE(*set.sup(), raw.omega);
   CertificateSearcher searcher(plant, g);
-  EXPECT_EQ(searcher.Exists(*set.sup()), Feasibility::kCertified);
-  EXPECT_NE(searcher.Exists(*set.sup() * (1.0 + 1e-6)), Feasibility::kCertified);
+  EXPECT_EQ(searcher.Exists(*set.sup()), Verdict::kProved);
+  EXPECT_NE(searcher.Exists(*set.sup() * (1.0 + 1e-6)), Verdict::kProved);
   // The one-axis edge of the same gains (B0 = B: the axes decouple in modal coordinates).
   EXPECT_NEAR(*set.sup() / 14.927760742, 1.0, 1e-7);
   const IntervalSet reduced = OptimizedCertificateOmegaIntervals(plant, g, exact, scan);

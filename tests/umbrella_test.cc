@@ -18,7 +18,7 @@ TEST(Umbrella, VersionAndOneCallPerLayer) {
   EXPECT_FALSE(ParseScenario(R"({"plant": {"B": 1, "T": 0.1},
                                   "gains": {"omega": 1, "kappa": 0.01}})")
                    .source.empty());                          // io
-  EXPECT_EQ(ToString(Feasibility::kCertified), "certified");  // analysis
+  EXPECT_EQ(ToString(OptimizedCertificate::Status::kCertified), "certified");  // analysis
 }
 
 }  // namespace
@@ -44,7 +44,6 @@ TEST(Umbrella, StatusNames) {
   EXPECT_EQ(ToString(OC::kNotFound), "not_found");
   EXPECT_EQ(ToString(OC::kVerificationFailed), "verification_failed");
   EXPECT_EQ(ToString(OC::kNotApplicable), "not_applicable");
-  EXPECT_EQ(ToString(Feasibility::kInfeasible), "infeasible");
   using TL = TimeConstantLimit::Status;
   EXPECT_EQ(ToString(TL::kFound), "found");
   EXPECT_EQ(ToString(TL::kStableThroughout), "stable_throughout_range");

@@ -103,4 +103,19 @@ double BlockLmi::MarginOf(const MatrixXd& P) const {
       .value_or(-std::numeric_limits<double>::infinity());
 }
 
+SdpProblem BlockLmi::PhaseOneProblem(const MatrixXd& R) const {
+  SdpProblem p;
+  p.blocks.resize(2);
+  AffineLmiBlock &decrease = p.blocks[0], &positive = p.blocks[1];
+  decrease.F0 = q0_;
+  decrease.Fk = Qk_;
+  decrease.Fk.push_back(-R);
+  positive.F0 = p0_;
+  positive.Fk = Pk_;
+  positive.Fk.push_back(MatrixXd::Zero(N_, N_));
+  p.c = VectorXd::Zero(m_ + 1);
+  p.c[m_] = -1.0;
+  return p;
+}
+
 }  // namespace adrcert::internal

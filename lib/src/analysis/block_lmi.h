@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "numerics/sdp/sdp.h"
+
 namespace adrcert::internal {
 
 /// log det M for symmetric positive definite M (Cholesky), and optionally M⁻¹; empty
@@ -34,6 +36,9 @@ class BlockLmi {
   [[nodiscard]] Eigen::MatrixXd ToP(const Eigen::VectorXd& y) const;
   /// μ(P) = λ_min(Q(P), P) for P ≻ 0 (scale- and coordinate-free).
   [[nodiscard]] double MarginOf(const Eigen::MatrixXd& P) const;
+  /// Phase one's SDP in x = [y; s]: maximize s (minimize −s) subject to Q̂(y) − sR ≻ 0 and
+  /// P̂(y) ≻ 0, for a fixed R ≻ 0.
+  [[nodiscard]] SdpProblem PhaseOneProblem(const Eigen::MatrixXd& R) const;
 
   [[nodiscard]] int variables() const { return m_; }
   [[nodiscard]] int dimension() const { return N_; }

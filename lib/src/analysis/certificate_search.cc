@@ -15,6 +15,7 @@
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/common/fields.h"
 #include "numerics/damped_newton.h"
+#include "numerics/sdp/barrier.h"
 #include "block_lmi.h"
 #include "common/check.h"
 #include "numerics/subplex.h"
@@ -26,11 +27,6 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using internal::LogDetPositiveDefinite;
 }  // namespace
-
-std::string_view ToString(Feasibility f) {
-  // In declaration order: kCertified, kInfeasible, kUndecided.
-  return NameByIndex(f, {"certified", "infeasible", "undecided"});
-}
 
 std::string_view ToString(OptimizedCertificate::Status s) {
   // In declaration order: kCertified, kNotFound, kVerificationFailed, kNotApplicable.
@@ -65,6 +61,7 @@ struct CertificateSearcher::Impl {
   CertificateSearchOptions options;
   int n, N, m;
   internal::BlockLmi lmi;
+  internal::BarrierSdpSolver solver;  // its work buffers kept from one ω to the next
   std::optional<MatrixXd> warm;  // last certified P (γ = 1), original coordinates
   MatrixXd paper_P;              // the paper's P (Q̄ = I, γ = 1), the cold start
   double omega = 0.0;
@@ -144,94 +141,46 @@ struct CertificateSearcher::Impl {
   }
 
   // Phase one with the reference normalization: maximize s subject to
-  // Q̂(y) − s R ⪰ 0, P̂(y) ⪰ 0, Σ w_i P̂_ii = N, with R = P̂(y0) fixed. This is a convex SDP whose
-  // optimum s* is positive iff a certificate exists, and s = μ(P0) at the start, so s* is
-  // on the scale of the margin (not of ‖Q‖). Barrier path-following (Boyd & Vandenberghe
-  // §11.3): maximize s + β[log det(Q̂ − sR) + log det P̂], β ← β/10; at a central point
-  // s* − s ≤ 2Nβ.
-  Feasibility PhaseOne(VectorXd& y, double mu_ref, int& evaluations) {
-    const auto& Qk = lmi.Qk();
-    const auto& Pk = lmi.Pk();
-    const MatrixXd R = lmi.PHat(y);
-    const int dim = m + 1;
-    // x = [y; s].
-    VectorXd x(dim);
+  // Q̂(y) − s R ⪰ 0, P̂(y) ⪰ 0, Σ w_i P̂_ii = N, with R = P̂(y0) fixed (BlockLmi::PhaseOneProblem).
+  // This is a convex SDP whose optimum s* is positive iff a certificate exists, and s = μ(P0)
+  // at the start, so s* is on the scale of the margin (not of ‖Q‖). Solved by the SDP layer's
+  // barrier path, stopped at the first iterate that certifies. A converged path's gap bound
+  // gives s* ≤ s + gap: below 0, no certificate exists (kInfeasible). Otherwise the path is
+  // continued from its end with a gap target 100 times smaller (the barrier's initial_gap
+  // keeps t), until the gap is at 1e-9 of the scale: then no margin above round-off exists
+  // (s* = 0 exactly where A_s is not Hurwitz: P̂ can tend to a singular matrix with Q̂ ⪰ 0).
+  // A path that ends unconverged (the step budget, a Hessian neither route solves) proves
+  // nothing: kUndecided.
+  Verdict PhaseOne(VectorXd& y, double mu_ref, int& evaluations) {
+    const internal::SdpProblem problem = lmi.PhaseOneProblem(lmi.PHat(y));
+    VectorXd x(m + 1);
     x << y, mu_ref - std::max(0.5 * std::abs(mu_ref), 1e-12);
     const double scale = std::max(std::abs(mu_ref), 1e-12);
-    std::vector<MatrixXd> WL(m), VP(m);
-    VectorXd g(dim);
-    MatrixXd H(dim, dim);
-    auto phi = [&](const VectorXd& xx, double beta) -> std::optional<double> {
-      const VectorXd yy = xx.head(m);
-      const MatrixXd Ph = lmi.PHat(yy);
-      const auto a = LogDetPositiveDefinite(lmi.QHat(yy) - xx[m] * R, nullptr);
-      if (!a) return std::nullopt;
-      const auto b = LogDetPositiveDefinite(Ph, nullptr);
-      if (!b) return std::nullopt;
-      return xx[m] + beta * (*a + *b);
-    };
-    auto certified_at = [&](const VectorXd& xx) {
+    const auto certified_at = [&](const VectorXd& xx) {
       return xx[m] > 0.0 && Verify(lmi.ToP(xx.head(m)), nullptr, nullptr, nullptr);
     };
+    internal::SdpOptions o;
+    o.stop = certified_at;
+    o.relative_gap = 0.5;
+    o.objective_floor = 1e-9 * scale;
     int steps = 0;
-    bool central = false;  // the last centering ended at a near-central point
-    for (double beta = scale / (2.0 * N); beta * 2 * N > 1e-9 * scale; beta *= 0.1) {
-      double decrement = 1.0;
-      for (int it = 0; it < 50 && steps < options.max_newton_steps; ++it, ++steps) {
-        const VectorXd yy = x.head(m);
-        const double s = x[m];
-        const MatrixXd Ph = lmi.PHat(yy);
-        MatrixXd W, V;
-        if (!LogDetPositiveDefinite(lmi.QHat(yy) - s * R, &W) || !LogDetPositiveDefinite(Ph, &V)) {
-          y = yy;
-          return Feasibility::kUndecided;
-        }
-        ++evaluations;
-        const MatrixXd WR = W * R;
-        for (int k = 0; k < m; ++k) {
-          WL[k].noalias() = W * Qk[k];
-          VP[k].noalias() = V * Pk[k];
-          g[k] = beta * (WL[k].trace() + VP[k].trace());
-        }
-        g[m] = 1.0 - beta * WR.trace();
-        for (int k = 0; k < m; ++k) {
-          for (int l = k; l < m; ++l)
-            H(k, l) = H(l, k) = beta * ((WL[k].cwiseProduct(WL[l].transpose())).sum() +
-                                        (VP[k].cwiseProduct(VP[l].transpose())).sum());
-          H(k, m) = H(m, k) = -beta * (WL[k].cwiseProduct(WR.transpose())).sum();
-        }
-        H(m, m) = beta * (WR.cwiseProduct(WR.transpose())).sum();  // H = −∇²
-        const auto phi_beta = [&](const VectorXd& xx) { return phi(xx, beta); };
-        const NewtonStep step = DampedNewtonStep(x, *phi(x, beta), g, H, phi_beta, beta);
-        // λ² of the barrier-scaled problem (NaN for a singular Hessian: then no
-        // infeasibility claim is made below).
-        decrement = step.decrement;
-        if (step.status != NewtonStep::Status::kMoved) break;
-        if (certified_at(x)) {
-          y = x.head(m);
-          return Feasibility::kCertified;
-        }
-        if (decrement < 1e-8) break;
-      }
-      // Near-central point: s* ≤ s + 2Nβ (duality gap of the central path). A negative
-      // decrement is a Hessian that round-off made indefinite: no bound from it.
-      central = decrement >= 0.0 && decrement < 1e-2;
-      if (central && x[m] + 2.0 * N * beta < 0.0) {
-        y = x.head(m);
-        return Feasibility::kInfeasible;
-      }
-      if (steps >= options.max_newton_steps) {
-        y = x.head(m);
-        return Feasibility::kUndecided;
-      }
+    for (;;) {
+      o.max_iterations = options.max_newton_steps - steps;
+      const internal::SdpSummary r = solver.Solve(problem, x, o);
+      steps += r.iterations;
+      evaluations += r.iterations;
+      if (r.y.size() == m + 1) x = r.y;
+      y = x.head(m);
+      if (r.stopped()) return Verdict::kProved;
+      if (!r.converged()) return Verdict::kUndecided;
+      const double s_end = x[m];
+      if (s_end + r.gap_bound < 0.0) return Verdict::kRefuted;
+      if (r.gap_bound <= 1e-9 * scale)
+        return certified_at(x) ? Verdict::kProved : Verdict::kRefuted;
+      if (steps >= options.max_newton_steps) return Verdict::kUndecided;
+      o.relative_gap *= 0.01;
+      o.initial_gap = r.gap_bound;
     }
-    // The path ended (2Nβ at 1e-9 of the scale): at a near-central point s* ≤ s + 2Nβ, so
-    // no margin above round-off exists (s* = 0 exactly where A_s is not Hurwitz: P̂ can
-    // tend to a singular matrix with Q̂ ⪰ 0); where the last centering failed (an indefinite
-    // Hessian near the edge) that is no proof.
-    y = x.head(m);
-    if (certified_at(x)) return Feasibility::kCertified;
-    return central ? Feasibility::kInfeasible : Feasibility::kUndecided;
   }
 
   struct Search {
@@ -329,10 +278,10 @@ CertificateSearcher::CertificateSearcher(const Plant& plant, const ScaledGains& 
 
 CertificateSearcher::~CertificateSearcher() = default;
 
-Feasibility CertificateSearcher::Exists(double omega) {
+Verdict CertificateSearcher::Exists(double omega) {
   internal::CheckPositive(omega, "omega");
   Impl& s = *impl_;
-  if (!s.plant.model_matches()) return Feasibility::kInfeasible;
+  if (!s.plant.model_matches()) return Verdict::kRefuted;
   s.Setup(omega);
   const MatrixXd P0 = s.StartPoint();
   MatrixXd Pc, Po;
@@ -340,12 +289,12 @@ Feasibility CertificateSearcher::Exists(double omega) {
     s.lmi.Recenter(P0);
     VectorXd y = s.lmi.ToY(P0);
     int evaluations = 0;
-    const Feasibility f = s.PhaseOne(y, s.lmi.MarginOf(P0), evaluations);
-    if (f != Feasibility::kCertified) return f;
-    if (!s.Verify(s.lmi.ToP(y), &Pc, &Po, nullptr)) return Feasibility::kUndecided;
+    const Verdict f = s.PhaseOne(y, s.lmi.MarginOf(P0), evaluations);
+    if (f != Verdict::kProved) return f;
+    if (!s.Verify(s.lmi.ToP(y), &Pc, &Po, nullptr)) return Verdict::kUndecided;
   }
   s.warm = CompositeP(Pc, Po, 1.0);
-  return Feasibility::kCertified;
+  return Verdict::kProved;
 }
 
 OptimizedCertificate CertificateSearcher::Optimize(double omega) {
@@ -420,9 +369,9 @@ IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledG
     CertificateSearcher searcher(plant, gains, options);
     auto exists = [&](double w) {
       ++out.evaluations;
-      const Feasibility f = searcher.Exists(w);
-      out.undecided += f == Feasibility::kUndecided;
-      return f == Feasibility::kCertified;
+      const Verdict f = searcher.Exists(w);
+      out.undecided += f == Verdict::kUndecided;
+      return f == Verdict::kProved;
     };
     end = ExtendUpLog(exists, end, top.value_or(scan.hi), 1e-7,
                       std::max(scan.relative_tolerance, 1e-9));
@@ -452,12 +401,7 @@ IntervalSet OptimizedCertificateOmegaIntervalsByBisection(const Plant& plant,
   CertificateSearcher searcher(plant, gains, options);
   return FindIntervalsWithin(
       exact, scan,
-      [&](double w) {
-        const Feasibility f = searcher.Exists(w);
-        return f == Feasibility::kCertified   ? Verdict::kProved
-               : f == Feasibility::kUndecided ? Verdict::kUndecided
-                                              : Verdict::kRefuted;
-      },
+      [&](double w) { return searcher.Exists(w); },
       [&](const Interval& ev, Interval& iv) {
         // ωT → 0 limit: always certifiable (see header)
         if (iv.lo_at_range_start && ev.lo == 0.0) {

@@ -22,7 +22,7 @@
 // at the reported ω (backed off by growing factors where the margin test is too close to call), so
 // the reported end is a verified certificate and, by the argument above, so is every smaller ω. The
 // barrier's duality-gap bound gives the upper bracket: no block-diagonal certificate exists above
-// ω0/(ρ − gap) (up to the solver's accuracy, as Feasibility's kInfeasible).
+// ω0/(ρ − gap) (up to the solver's accuracy, as Exists' kRefuted).
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>

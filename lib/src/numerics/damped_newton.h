@@ -1,8 +1,9 @@
 #pragma once
 /// @file damped_newton.h (internal, not installed)
-/// One damped Newton step with backtracking for maximizing a concave (barrier) function,
-/// the inner loop of both the analytic centering and the phase-one path-following of the
-/// certificate search (Boyd & Vandenberghe, Convex Optimization, 2004, §9.5 and §11.3).
+/// One damped Newton step with backtracking for maximizing a concave (barrier) function
+/// (Boyd & Vandenberghe, Convex Optimization, 2004, §9.5 and §11.3), and the Newton systems'
+/// solves: the inner loop of the SDP layer's barrier path (sdp/barrier.cc) and of the
+/// certificate search's method of centers (certificate_search.cc).
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>

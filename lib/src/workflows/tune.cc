@@ -24,7 +24,7 @@ double BoundAt(const Scenario& base, double omega, double kappa, TuneObjective o
   s.gains.omega = omega;
   s.gains.kappa = kappa;
   CertificateSearcher searcher(s.plant, s.gains);
-  if (searcher.Exists(omega) != Feasibility::kCertified)
+  if (searcher.Exists(omega) != Verdict::kProved)
     return std::numeric_limits<double>::infinity();
   const BoundInputs in = DeriveBoundInputs(s);
   if (obj == TuneObjective::kTight) {

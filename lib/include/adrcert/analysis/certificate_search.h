@@ -11,7 +11,8 @@
 /// eigenvalue problem by the method of centers (Boyd, El Ghaoui, Feron & Balakrishnan,
 /// "Linear Matrix Inequalities in System and Control Theory", SIAM 1994, §2.4) with
 /// damped-Newton analytic centers of log det(Q − cP) + log det P; existence alone (ω scans)
-/// by a phase-one SDP solved by barrier path-following with a duality-gap test. Both run
+/// by a phase-one SDP (maximize s with Q − sR ⪰ 0, P ⪰ 0) on the library's SDP layer (its
+/// barrier method), decided by the path's duality-gap bound. Both run
 /// in diagonally rescaled coordinates that keep the block structure. A cold start is found
 /// with NLopt (Subplex over the two block weights of the paper's Q̄ = I certificate, so the
 /// start is never worse than the paper's). Every answer is re-verified: P is rescaled to
@@ -26,6 +27,7 @@
 #include <string_view>
 #include <vector>
 
+#include "adrcert/common/outcome.h"
 #include "adrcert/model/gains.h"
 #include "adrcert/model/plant.h"
 #include "adrcert/numerics/interval_search.h"
@@ -46,20 +48,6 @@ struct CertificateSearchOptions {
   /// Empty when valid, else a message naming the field, its value and the constraint.
   [[nodiscard]] std::string Validate() const;
 };
-
-/// The answer to "does a certificate exist at this ω?".
-enum class Feasibility {
-  kCertified,   ///< a P̄c, P̄o was found and passed VerifyCertificate (certificate.h).
-  kInfeasible,  ///< phase one proved max μ < 0 up to its centering accuracy: at a
-                ///< near-central point (0 ≤ λ² < 1e-2) the duality-gap bound s + 2Nβ < 0,
-                ///< or its path ended (2Nβ at 1e-9 of its scale) at such a point
-                ///< without a verified certificate (max μ within round-off of 0 or below).
-  kUndecided,   ///< neither within the Newton-step budget (max_newton_steps), the
-                ///< iterate left the domain, or the path ended at a point that was not
-                ///< near-central: reported as "not certified", never as "no".
-};
-/// "certified", "infeasible", "undecided".
-std::string_view ToString(Feasibility f);
 
 /// The optimized certificate at one (ω, κ).
 struct OptimizedCertificate {
@@ -101,7 +89,13 @@ class CertificateSearcher {
 
   /// Whether a block-diagonal certificate exists at ω (phase one only: stops at the first
   /// verified certificate). Warm-starts from the last point found.
-  Feasibility Exists(double omega);
+  /// - kProved: a P̄c, P̄o was found and passed VerifyCertificate (certificate.h);
+  /// - kRefuted: phase one proved max μ < 0 up to its accuracy (at a central point of the
+  ///   path the duality-gap bound s + gap < 0, or the gap at 1e-9 of its scale without a
+  ///   verified certificate: max μ within round-off of 0 or below), or B0 ≠ B;
+  /// - kUndecided: neither within the Newton-step budget (max_newton_steps), or the path
+  ///   ended unconverged: reported as "not certified", never as "no".
+  Verdict Exists(double omega);
   /// The certificate at ω with the decay margin maximized.
   OptimizedCertificate Optimize(double omega);
 
