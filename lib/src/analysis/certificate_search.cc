@@ -10,14 +10,14 @@
 
 #include "adrcert/analysis/certificate.h"
 #include "adrcert/analysis/certified_edge.h"
-#include "adrcert/numerics/verified.h"
 #include "adrcert/analysis/error_dynamics.h"
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/common/fields.h"
-#include "numerics/damped_newton.h"
-#include "numerics/sdp/barrier.h"
+#include "adrcert/numerics/verified.h"
 #include "block_lmi.h"
 #include "common/check.h"
+#include "numerics/damped_newton.h"
+#include "numerics/sdp/barrier.h"
 #include "numerics/subplex.h"
 
 namespace adrcert {
@@ -34,12 +34,11 @@ std::string_view ToString(OptimizedCertificate::Status s) {
 }
 
 std::string CertificateSearchOptions::Validate() const {
-  if (max_center_iterations < 1 || max_center_iterations > 1000000)
-    return "max_center_iterations = " + std::to_string(max_center_iterations) +
-           ": expected an integer in [1, 1000000]";
-  if (max_newton_steps < 10 || max_newton_steps > 1000000)
-    return "max_newton_steps = " + std::to_string(max_newton_steps) +
-           ": expected an integer in [10, 1000000]";
+  if (std::string e = internal::FirstError(
+          {internal::IntegerRangeError("max_center_iterations", max_center_iterations, 1, 1000000),
+           internal::IntegerRangeError("max_newton_steps", max_newton_steps, 10, 1000000)});
+      !e.empty())
+    return e;
   if (!(margin_tolerance > 0.0 && margin_tolerance < 1.0))
     return "margin_tolerance = " + internal::Num(margin_tolerance) +
            ": expected a number in (0, 1)";
@@ -62,8 +61,8 @@ struct CertificateSearcher::Impl {
   int n, N, m;
   internal::BlockLmi lmi;
   internal::BarrierSdpSolver solver;  // its work buffers kept from one ω to the next
-  std::optional<MatrixXd> warm;  // last certified P (γ = 1), original coordinates
-  MatrixXd paper_P;              // the paper's P (Q̄ = I, γ = 1), the cold start
+  std::optional<MatrixXd> warm;       // last certified P (γ = 1), original coordinates
+  MatrixXd paper_P;                   // the paper's P (Q̄ = I, γ = 1), the cold start
   double omega = 0.0;
 
   Impl(const Plant& p, const ScaledGains& g, const CertificateSearchOptions& o)
@@ -400,8 +399,7 @@ IntervalSet OptimizedCertificateOmegaIntervalsByBisection(const Plant& plant,
   if (!plant.model_matches()) return out;
   CertificateSearcher searcher(plant, gains, options);
   return FindIntervalsWithin(
-      exact, scan,
-      [&](double w) { return searcher.Exists(w); },
+      exact, scan, [&](double w) { return searcher.Exists(w); },
       [&](const Interval& ev, Interval& iv) {
         // ωT → 0 limit: always certifiable (see header)
         if (iv.lo_at_range_start && ev.lo == 0.0) {

@@ -92,14 +92,19 @@ void AddLawToObserver(const EnclosedLaw& law, int n, int row, int z_col, Enclose
                            M.rad.block(row + n, z_col, n, 3 * n)};
   SetBlock(M, row + n, z_col, Add(obs, law.K));
 }
+// The enclosed law of both matrices, after the gains' size check.
+std::optional<EnclosedLaw> CheckedEnclosedLaw(const Plant& plant, const PhysicalGains& g,
+                                              DisturbanceCompensation wc) {
+  internal::CheckGainsMatchPlant(g.n(), plant.n());
+  return EnclosedControlGain(plant, g, wc);
+}
 }  // namespace
 
 EnclosedMatrix EnclosedInterconnectionMatrix(const Plant& plant, const PhysicalGains& g,
                                              DisturbanceCompensation wc) {
-  internal::CheckGainsMatchPlant(g.n(), plant.n());
-  const int n = plant.n();
-  const std::optional<EnclosedLaw> law = EnclosedControlGain(plant, g, wc);
+  const std::optional<EnclosedLaw> law = CheckedEnclosedLaw(plant, g, wc);
   if (!law) return {};
+  const int n = plant.n();
   const Eigen::VectorXd tinv = plant.T.cwiseInverse();  // one rounding each
   const EnclosedMatrix Tinv{MatrixXd(tinv.asDiagonal()),
                             MatrixXd((RoundingGamma(1.0) * tinv.cwiseAbs()).asDiagonal())};
@@ -115,10 +120,9 @@ EnclosedMatrix EnclosedInterconnectionMatrix(const Plant& plant, const PhysicalG
 
 EnclosedMatrix EnclosedReducedInterconnectionMatrix(const Plant& plant, const PhysicalGains& g,
                                                     DisturbanceCompensation wc) {
-  internal::CheckGainsMatchPlant(g.n(), plant.n());
-  const int n = plant.n();
-  const std::optional<EnclosedLaw> law = EnclosedControlGain(plant, g, wc);
+  const std::optional<EnclosedLaw> law = CheckedEnclosedLaw(plant, g, wc);
   if (!law) return {};
+  const int n = plant.n();
   EnclosedMatrix M = EnclosedMatrix::Exact(MatrixXd::Zero(5 * n, 5 * n));
   M.mid.block(0, n, n, n).setIdentity();
   SetBlock(M, n, 2 * n, Multiply(EnclosedMatrix::Exact(plant.B), law->F));

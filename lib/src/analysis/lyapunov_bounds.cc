@@ -157,7 +157,8 @@ BoundTunedCertificate TuneCertificateForBound(const Plant& plant, const ScaledGa
     ++evaluations;
     MatrixXd Pc, Po;
     unpack(z.data(), Pc, Po);
-    const LyapunovBounds b = ComputeLyapunovBounds(plant, g, Pc, Po, 1.0, in, BoundRigor::kEstimate);
+    const LyapunovBounds b =
+        ComputeLyapunovBounds(plant, g, Pc, Po, 1.0, in, BoundRigor::kEstimate);
     return b.valid ? b.ultimate_e1.maxCoeff() : 1e300;
   };
   internal::SubplexOptions o;

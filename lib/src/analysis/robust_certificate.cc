@@ -1,5 +1,4 @@
 #include "adrcert/analysis/robust_certificate.h"
-#include "adrcert/analysis/robust_certified_edge.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -11,6 +10,7 @@
 
 #include "../numerics/sdp/barrier.h"
 #include "../numerics/sdp/dsdp.h"
+#include "adrcert/analysis/robust_certified_edge.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/verified.h"
@@ -205,10 +205,10 @@ bool Verify(const RobustBox& box, const PhysicalGains& gains,
     w = std::min(w, c.scaled_lambda_min);
   }
   for (std::size_t i = 0; i < A.size(); ++i) {
-    const MatrixXd P_rad = P1.size()
-                               ? MatrixXd((P0.cwiseAbs() + std::abs(tau[i]) * P1.cwiseAbs()) *
-                                          (3.0 * kUnitRoundoff))
-                               : MatrixXd::Zero(P0.rows(), P0.cols());
+    const MatrixXd P_rad =
+        P1.size()
+            ? MatrixXd((P0.cwiseAbs() + std::abs(tau[i]) * P1.cwiseAbs()) * (3.0 * kUnitRoundoff))
+            : MatrixXd::Zero(P0.rows(), P0.cols());
     EnclosedMatrix M = EnclosedRobustLoopMatrix(box, gains, vertices[i]);
     if (M.rows() == 0) return false;
     if (alpha != 0.0) {  // Ã + αI: the diagonal's rounding joins the radius
@@ -302,7 +302,7 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
     if (pd) a.P1 = basis1.P(y.segment(K0, K1));
   };
   std::string reason;
-  VectorXd warm;  // the last strictly feasible P̂ (barrier warm start)
+  VectorXd warm;                       // the last strictly feasible P̂ (barrier warm start)
   internal::BarrierSdpSolver barrier;  // one workspace for every solve of this box
   internal::DsdpSdpSolver dsdp;
   // Either solver's summary as an attempt: the margin t = y[K] and its proved upper bound.
@@ -415,7 +415,7 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
       Eigen::SelfAdjointEigenSolver<MatrixXd>(P, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
   P /= scale_P;
   P = (0.5 * (P + P.transpose())).eval();  // exactly symmetric: the P verified is the P reported
-  std::vector<double> tau_s;  // τ in 1/s per vertex
+  std::vector<double> tau_s;               // τ in 1/s per vertex
   if (pd) {
     P1 = back(P1t) / (sigma * scale_P);
     P1 = (0.5 * (P1 + P1.transpose())).eval();
@@ -440,7 +440,8 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
   }
   if (!ok) {
     out.note = "the SDP's P failed the independent verification (Cholesky with margin " +
-               internal::Num(o.margin) + ", then proved on the enclosed vertex matrices): undecided";
+               internal::Num(o.margin) +
+               ", then proved on the enclosed vertex matrices): undecided";
     return out;
   }
   out.status = RobustCertificate::Status::kCertified;
@@ -474,12 +475,11 @@ std::string RobustCertificateOptions::Validate() const {
   using internal::Num;
   if (!(decay_tolerance > 0.0 && decay_tolerance < 1.0))
     return "robust.decay_tolerance = " + Num(decay_tolerance) + ": expected a number in (0, 1)";
-  if (max_iterations < 1 || max_iterations > 100000)
-    return "robust.max_iterations = " + std::to_string(max_iterations) +
-           ": expected an integer in [1, 100000]";
-  if (max_vertices < 1 || max_vertices > (1 << 20))
-    return "robust.max_vertices = " + std::to_string(max_vertices) +
-           ": expected an integer in [1, 1048576]";
+  if (std::string e = internal::FirstError(
+          {internal::IntegerRangeError("robust.max_iterations", max_iterations, 1, 100000),
+           internal::IntegerRangeError("robust.max_vertices", max_vertices, 1, 1048576)});
+      !e.empty())
+    return e;
   if (!(margin >= 0.0 && margin < 1.0))
     return "robust.margin = " + Num(margin) + ": expected a number in [0, 1)";
   return {};
@@ -631,8 +631,8 @@ RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGa
   }
   if (!r.certified() && r.status != RobustCertificate::Status::kNotApplicable &&
       !options.parameter_dependent &&
-      RobustOneSdpApplies(box, ToScaled(gains, DefaultScaling(gains).omega,
-                                        DefaultScaling(gains).kappa)))
+      RobustOneSdpApplies(
+          box, ToScaled(gains, DefaultScaling(gains).omega, DefaultScaling(gains).kappa)))
     SecondLook(box, gains, options, r);
   // decay_upper_bound is −max_i α(A(θ_i)) from double-precision eigenvalues. A verified rate
   // above it shows that they are not accurate (a stiff loop: T = 1e-6 s with κω = 1e-8 rad/s

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <utility>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "adrcert/numerics/spectral.h"
@@ -184,8 +184,10 @@ RobustExactResult AnalyzeOne(const RobustBox& box, const PhysicalGains& gains,
     r.cells = cover.cells;
     r.uncovered_share = cover.uncovered_share;
     r.stable = cover.covered;
-    if (cover.covered) r.proof = "branch_and_bound";
-    else r.proof_note = cover.note;
+    if (cover.covered)
+      r.proof = "branch_and_bound";
+    else
+      r.proof_note = cover.note;
   }
   return r;
 }
@@ -193,15 +195,10 @@ RobustExactResult AnalyzeOne(const RobustBox& box, const PhysicalGains& gains,
 }  // namespace
 
 std::string RobustExactOptions::Validate() const {
-  if (sweeps < 0 || sweeps > 100)
-    return "robust.sweeps = " + std::to_string(sweeps) + ": expected an integer in [0, 100]";
-  if (max_cells < 1 || max_cells > 1000000)
-    return "robust.max_cells = " + std::to_string(max_cells) +
-           ": expected an integer in [1, 1000000]";
-  if (golden_steps < 0 || golden_steps > 100)
-    return "robust.golden_steps = " + std::to_string(golden_steps) +
-           ": expected an integer in [0, 100]";
-  return {};
+  return internal::FirstError(
+      {internal::IntegerRangeError("robust.sweeps", sweeps, 0, 100),
+       internal::IntegerRangeError("robust.max_cells", max_cells, 1, 1000000),
+       internal::IntegerRangeError("robust.golden_steps", golden_steps, 0, 100)});
 }
 
 RobustExactResult AnalyzeRobustExact(const RobustBox& box, const PhysicalGains& gains,
@@ -280,8 +277,7 @@ constexpr int kSetCoverCalls = 48;
 // Whether every fixed point of the box is proved Hurwitz at these gains: the covering of
 // robust_cover.h, per axis for independent axes.
 bool CoveredAt(const RobustBox& box, const PhysicalGains& p, int max_cells) {
-  if (!box.decoupled() || box.n() == 1)
-    return internal::CoverRobustBox(box, p, max_cells).covered;
+  if (!box.decoupled() || box.n() == 1) return internal::CoverRobustBox(box, p, max_cells).covered;
   for (int i = 0; i < box.n(); ++i)
     if (!internal::CoverRobustBox(box.Axis(i), AxisGains(p, i), max_cells).covered) return false;
   return true;

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 
@@ -33,6 +34,22 @@ inline std::string PairText(double lo, double hi) {
   s += Num(hi);
   s += "]";
   return s;
+}
+
+/// Empty when lo ≤ value ≤ hi, else "<field> = <value>: expected an integer in [lo, hi]" (the
+/// options' Validate messages).
+inline std::string IntegerRangeError(const std::string& field, long long value, long long lo,
+                                     long long hi) {
+  if (value >= lo && value <= hi) return {};
+  return field + " = " + std::to_string(value) + ": expected an integer in [" + std::to_string(lo) +
+         ", " + std::to_string(hi) + "]";
+}
+
+/// The first non-empty message of `errors`; empty when they all are.
+inline std::string FirstError(std::initializer_list<std::string> errors) {
+  for (const std::string& e : errors)
+    if (!e.empty()) return e;
+  return {};
 }
 
 /// Throws std::invalid_argument("<field> = <value>: expected <expected>").

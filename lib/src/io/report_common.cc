@@ -138,12 +138,15 @@ json OptimizedJson(const OptimizedCertificate& o) {
   json j;
   j["status"] = ToString(o.status);
   j["certified"] = o.certified();
-  j["margin"] = o.certified() ? JsonNumber(o.margin) : json(nullptr);
-  j["lambda_min"] = o.certified() ? JsonNumber(o.lambda_min) : json(nullptr);
-  j["Pc"] = o.certified() ? JsonMatrix(o.Pc) : json(nullptr);
-  j["Po"] = o.certified() ? JsonMatrix(o.Po) : json(nullptr);
-  j["QY1"] = o.certified() ? JsonMatrix(o.QY1) : json(nullptr);
-  j["T_cert"] = o.certified() && o.T_scale ? JsonVector(o.T_cert) : json(nullptr);
+  // The certificate's numbers: null without a certificate.
+  const std::pair<const char*, json> numbers[] = {
+      {"margin", JsonNumber(o.margin)},
+      {"lambda_min", JsonNumber(o.lambda_min)},
+      {"Pc", JsonMatrix(o.Pc)},
+      {"Po", JsonMatrix(o.Po)},
+      {"QY1", JsonMatrix(o.QY1)},
+      {"T_cert", o.T_scale ? JsonVector(o.T_cert) : json(nullptr)}};
+  for (const auto& [key, value] : numbers) j[key] = o.certified() ? value : json(nullptr);
   j["evaluations"] = o.evaluations;
   j["solver_note"] = o.solver_note;
   return j;
@@ -232,8 +235,7 @@ std::string MatText(const Eigen::MatrixXd& M, const char* fmt) {
 std::string IntervalsText(const IntervalSet& set) {
   if (set.empty() && set.undecided > 0)
     return "none proved in [" + Fmt(set.range_lo) + ", " + Fmt(set.range_hi) + "] (" +
-           std::to_string(set.undecided) +
-           (set.undecided == 1 ? " interval" : " intervals") +
+           std::to_string(set.undecided) + (set.undecided == 1 ? " interval" : " intervals") +
            " of the scan undecided: too close to the stability boundary for the proof)";
   if (set.empty()) return "none in [" + Fmt(set.range_lo) + ", " + Fmt(set.range_hi) + "]";
   std::string s;

@@ -14,9 +14,9 @@ std::string LogScanOptions::Validate() const {
     return "lo = " + Num(lo) + ": expected a number in [1e-30, 1e30]";
   if (!(hi > lo) || !(hi <= 1e30))
     return "hi = " + Num(hi) + ": expected a number > lo (" + Num(lo) + ") and <= 1e30";
-  if (points_per_decade < 1 || points_per_decade > 10000)
-    return "points_per_decade = " + std::to_string(points_per_decade) +
-           ": expected an integer in [1, 10000]";
+  if (std::string e = internal::IntegerRangeError("points_per_decade", points_per_decade, 1, 10000);
+      !e.empty())
+    return e;
   if (!(relative_tolerance >= 1e-15 && relative_tolerance < 0.1))
     return "relative_tolerance = " + Num(relative_tolerance) +
            ": expected a number in [1e-15, 0.1)";

@@ -23,8 +23,8 @@ double Evaluate(unsigned n, const double* x, double* /*grad*/, void* data) {
 
 }  // namespace
 
-std::string Subplex(const std::function<double(std::span<const double>)>& f,
-                    std::vector<double>& x, double& value, const SubplexOptions& options) {
+std::string Subplex(const std::function<double(std::span<const double>)>& f, std::vector<double>& x,
+                    double& value, const SubplexOptions& options) {
   nlopt::opt o(nlopt::LN_SBPLX, static_cast<unsigned>(x.size()));
   Objective data{&f, &options, &o};
   if (!options.lower.empty()) o.set_lower_bounds(options.lower);

@@ -16,7 +16,7 @@
 namespace adrcert::internal {
 
 struct SubplexOptions {
-  bool maximize = false;            ///< maximize f instead of minimizing it.
+  bool maximize = false;             ///< maximize f instead of minimizing it.
   std::vector<double> lower, upper;  ///< bounds per variable; empty = unbounded.
   std::vector<double> initial_step;  ///< per variable; empty = NLopt's heuristic.
   int max_evaluations = 0;           ///< 0 = no limit.
@@ -33,7 +33,7 @@ struct SubplexOptions {
 /// stops early or throws: round-off limited, forced stop), and `value` f there. Returns the
 /// note "NLopt Subplex: converged" / ": evaluation limit" / ": time limit", or
 /// "NLopt Subplex stopped (<why>); best point kept".
-std::string Subplex(const std::function<double(std::span<const double>)>& f,
-                    std::vector<double>& x, double& value, const SubplexOptions& options);
+std::string Subplex(const std::function<double(std::span<const double>)>& f, std::vector<double>& x,
+                    double& value, const SubplexOptions& options);
 
 }  // namespace adrcert::internal

@@ -200,17 +200,23 @@ void BoxSteinDecreaseMatrix(const MatrixXd& P, const MatrixXd& A, const MatrixXd
   F += ((G + G.transpose()) + rad.transpose() * (aP * rad)) * (1.0 + Gamma(2.0 * k * k + 4.0));
 }
 
-// The box D⁻¹ A D (D = diag(d), powers of two: exact) of the balanced coordinates.
-MatrixXd BalancedRadius(const MatrixXd& rad, const VectorXd& d) {
-  return d.cwiseInverse().asDiagonal() * rad * d.asDiagonal();
-}
-
 void CheckEnclosure(const EnclosedMatrix& A) {
   internal::CheckSquare(A.mid, "A");
   internal::CheckSizeOf(A.rad, A.mid.rows(), "A.rad", "A");
   if (!A.mid.allFinite() || !A.rad.allFinite() || (A.rad.array() < 0.0).any())
     internal::Fail("A", "a box with non-finite entries or a negative radius",
                    "finite entries and radii >= 0");
+}
+
+// The box D⁻¹ A D of the balanced coordinates (D = diag(d) from Balance, powers of two: the
+// midpoint's and the radius' scaling are exact), after CheckEnclosure.
+EnclosedMatrix BalancedEnclosure(const EnclosedMatrix& A) {
+  CheckEnclosure(A);
+  VectorXd d;
+  EnclosedMatrix B;
+  B.mid = Balance(A.mid, &d);
+  B.rad = d.cwiseInverse().asDiagonal() * A.rad * d.asDiagonal();
+  return B;
 }
 
 // The inertia argument behind VerifyHurwitz and VerifySchur. `solve(Q)` solves the
@@ -314,15 +320,14 @@ bool VerifiedLyapunovCertificate(const Eigen::Ref<const MatrixXd>& P,
 }
 
 HurwitzVerdict VerifyHurwitz(const EnclosedMatrix& M) {
-  CheckEnclosure(M);
-  VectorXd d;
-  const MatrixXd Mb = Balance(M.mid, &d);
-  const MatrixXd Rb = BalancedRadius(M.rad, d);
-  const std::optional<ContinuousLyapunovSolver> solver = ContinuousLyapunovSolver::TryFactor(Mb);
+  const EnclosedMatrix B = BalancedEnclosure(M);
+  const std::optional<ContinuousLyapunovSolver> solver = ContinuousLyapunovSolver::TryFactor(B.mid);
   if (!solver) return HurwitzVerdict{};
   return VerifyByInertia(
-      Mb.rows(), [&](const MatrixXd& Q) { return solver->Solve(Q).P; },
-      [&](const MatrixXd& P, MatrixXd& R, MatrixXd& F) { BoxDecreaseMatrix(P, Mb, Rb, R, F); });
+      B.rows(), [&](const MatrixXd& Q) { return solver->Solve(Q).P; },
+      [&](const MatrixXd& P, MatrixXd& R, MatrixXd& F) {
+        BoxDecreaseMatrix(P, B.mid, B.rad, R, F);
+      });
 }
 
 std::optional<double> VerifiedSteinDecreaseLambdaMin(const Eigen::Ref<const MatrixXd>& P,
@@ -335,13 +340,12 @@ std::optional<double> VerifiedSteinDecreaseLambdaMin(const Eigen::Ref<const Matr
 }
 
 HurwitzVerdict VerifySchur(const EnclosedMatrix& A) {
-  CheckEnclosure(A);
-  VectorXd d;
-  const MatrixXd Ab = Balance(A.mid, &d);
-  const MatrixXd Rb = BalancedRadius(A.rad, d);
+  const EnclosedMatrix B = BalancedEnclosure(A);
   return VerifyByInertia(
-      Ab.rows(), [&](const MatrixXd& Q) { return SolveDiscreteLyapunov(Ab, Q).P; },
-      [&](const MatrixXd& P, MatrixXd& R, MatrixXd& F) { BoxSteinDecreaseMatrix(P, Ab, Rb, R, F); });
+      B.rows(), [&](const MatrixXd& Q) { return SolveDiscreteLyapunov(B.mid, Q).P; },
+      [&](const MatrixXd& P, MatrixXd& R, MatrixXd& F) {
+        BoxSteinDecreaseMatrix(P, B.mid, B.rad, R, F);
+      });
 }
 
 HurwitzVerdict VerifySchur(const Eigen::Ref<const MatrixXd>& A) {

@@ -25,9 +25,10 @@ std::string BandwidthOptions::Validate() const {
   if (!ranges::kOmega.Accepts(scan.hi))
     return "scan.hi = " + internal::Num(scan.hi) + ": expected " + ranges::kOmega.Expected();
   if (std::string err = search.Validate(); !err.empty()) return "search." + err;
-  if (optimized_points_per_decade < 1 || optimized_points_per_decade > 10000)
-    return "optimized_points_per_decade = " + std::to_string(optimized_points_per_decade) +
-           ": expected an integer in [1, 10000]";
+  if (std::string e = internal::IntegerRangeError("optimized_points_per_decade",
+                                                  optimized_points_per_decade, 1, 10000);
+      !e.empty())
+    return e;
   if (kappa && !ranges::kKappa.Accepts(*kappa))  // the scenario file's range for gains.kappa
     return "kappa = " + internal::Num(*kappa) + ": expected " + ranges::kKappa.Expected();
   return {};

@@ -26,8 +26,8 @@ std::string LogGrid::Validate(const std::string& name) const {
     return name + ".lo = " + Num(lo) + ": expected a number in [1e-30, 1e30]";
   if (!(hi >= lo && hi <= 1e30))
     return name + ".hi = " + Num(hi) + ": expected a number >= lo (" + Num(lo) + ") and <= 1e30";
-  if (count < 1 || count > 4096)
-    return name + ".count = " + std::to_string(count) + ": expected an integer in [1, 4096]";
+  if (std::string e = internal::IntegerRangeError(name + ".count", count, 1, 4096); !e.empty())
+    return e;
   if (count > 1 && !(hi > lo))
     return name + ".hi = " + Num(hi) + ": expected hi > lo when count > 1";
   return {};
@@ -48,8 +48,8 @@ std::string RegionOptions::Validate() const {
   if (const double points = double(omega.count) * kappa.count; points > kMaxRegionPoints)
     return "kappa.count = " + std::to_string(kappa.count) + ": expected omega.count * " +
            "kappa.count <= " + Num(kMaxRegionPoints) + " grid points (got " +
-           std::to_string(omega.count) + " * " + std::to_string(kappa.count) + " = " +
-           Num(points) + "; each point is ~60 bytes of JSON and ~300 bytes of memory)";
+           std::to_string(omega.count) + " * " + std::to_string(kappa.count) + " = " + Num(points) +
+           "; each point is ~60 bytes of JSON and ~300 bytes of memory)";
   // Grids within the valid ω and κ ranges (model/valid_ranges.h).
   const std::tuple<const char*, double, NumberRule> ends[] = {
       {"omega.lo", omega.lo, ranges::kOmega},
@@ -61,8 +61,7 @@ std::string RegionOptions::Validate() const {
   for (const auto& [name, x, rule] : ends)
     if (!rule.Accepts(x))
       return std::string(name) + " = " + Num(x) + ": expected " + rule.Expected();
-  if (threads < 1 || threads > 256)
-    return "threads = " + std::to_string(threads) + ": expected an integer in [1, 256]";
+  if (std::string e = internal::IntegerRangeError("threads", threads, 1, 256); !e.empty()) return e;
   if (!(kappa_search_lo > 0.0) || !(kappa_search_hi > kappa_search_lo) ||
       !std::isfinite(kappa_search_hi))
     return "kappa_search = " + Num(kappa_search_lo) + ":" + Num(kappa_search_hi) +

@@ -24,8 +24,7 @@ double BoundAt(const Scenario& base, double omega, double kappa, TuneObjective o
   s.gains.omega = omega;
   s.gains.kappa = kappa;
   CertificateSearcher searcher(s.plant, s.gains);
-  if (searcher.Exists(omega) != Verdict::kProved)
-    return std::numeric_limits<double>::infinity();
+  if (searcher.Exists(omega) != Verdict::kProved) return std::numeric_limits<double>::infinity();
   const BoundInputs in = DeriveBoundInputs(s);
   if (obj == TuneObjective::kTight) {
     // crosscheck's tight bound without the δ-split's LMI (too slow for ~90 evaluations).
