@@ -271,6 +271,13 @@ void AddRunFlags(CLI::App* cmd, RunFlags& f) {
                   "result");
 }
 
+// certify and bandwidth: the budget is checked between their stages.
+void AddStagedRunFlags(CLI::App* cmd, RunFlags& f) {
+  cmd->add_option("--max-seconds", f.max_seconds,
+                  "wall-clock budget [s], checked between stages: the stages not begun are "
+                  "reported as not computed (termination time_limit)");
+}
+
 void ThrowIfInvalid(const std::string& err) {
   if (!err.empty()) throw std::invalid_argument(AsFlagMessage(err));
 }
@@ -296,23 +303,27 @@ void AddBandwidthFlags(CLI::App* cmd, BandwidthFlags& f) {
       ->capture_default_str();
 }
 
-int RunBandwidth(const std::string& path, const BandwidthFlags& f, bool as_json) {
+int RunBandwidth(const std::string& path, const BandwidthFlags& f, const RunFlags& run,
+                 bool as_json) {
   const adrcert::Scenario s = Load(path);
+  ProgressLine progress("bandwidth", "stages", run.quiet);
   adrcert::BandwidthOptions opt;
+  opt.control = progress.Control(run);
   opt.kappa = f.kappa;
   opt.scan.lo = f.omega_min;
   opt.scan.hi = f.omega_max;
   opt.scan.points_per_decade = f.points_per_decade;
   ThrowIfInvalid(opt.Validate());
-  const adrcert::BandwidthResult r = adrcert::Bandwidth(s, opt);
+  const adrcert::BandwidthSummary r = adrcert::Bandwidth(s, opt);
   PrintWarnings(r.warnings);
   std::cout << (as_json ? adrcert::BandwidthJson(s, r) + "\n" : adrcert::BandwidthText(s, r));
   return 0;
 }
 
-int RunCertify(const std::string& path, bool as_json) {
+int RunCertify(const std::string& path, const RunFlags& run, bool as_json) {
   const adrcert::Scenario s = Load(path);
-  const adrcert::CertifyResult r = adrcert::Certify(s);
+  ProgressLine progress("certify", "stages", run.quiet);
+  const adrcert::CertifySummary r = adrcert::Certify(s, {progress.Control(run)});
   PrintWarnings(r.warnings);
   std::cout << (as_json ? adrcert::CertifyJson(s, r) + "\n" : adrcert::CertifyText(s, r));
   return 0;
@@ -356,7 +367,7 @@ int RunRegion(const std::string& path, const RegionFlags& f, const RunFlags& run
   std::tie(opt.kappa_search_lo, opt.kappa_search_hi) = ParseRange(f.kappa_search, "--kappa-search");
   ThrowIfInvalid(opt.Validate());
   OutputFile csv(f.csv, "--csv", path);
-  adrcert::RegionReport report;
+  adrcert::RegionSummary report;
   {
     ProgressLine progress("region", "kappa rows", run.quiet);
     opt.control = progress.Control(run);
@@ -398,7 +409,7 @@ int RunSimulate(const std::string& path, const std::string& csv_path,
 
 int RunCrosscheck(const std::string& path, bool worst_case, const RunFlags& run, bool as_json) {
   const adrcert::Scenario s = Load(path);
-  adrcert::CrosscheckResult r;
+  adrcert::CrosscheckSummary r;
   {
     ProgressLine progress("crosscheck simulation", "s simulated", run.quiet);
     r = adrcert::Crosscheck(s, {worst_case, progress.Control(run)});
@@ -414,7 +425,7 @@ int RunTune(const std::string& path, const std::string& bound, const RunFlags& r
     throw std::invalid_argument("--bound = " + bound + ": expected tight or lyapunov");
   const auto obj =
       bound == "tight" ? adrcert::TuneObjective::kTight : adrcert::TuneObjective::kLyapunov;
-  adrcert::TuneResult r;
+  adrcert::TuneSummary r;
   {
     ProgressLine progress("tune", "evaluations", run.quiet);
     r = adrcert::Tune(s, {obj, progress.Control(run)});
@@ -455,6 +466,7 @@ int main(int argc, char** argv) {
       app, "certify",
       "exact stability, both certificates and the error bounds at the scenario's (omega, kappa)",
       certify_args);
+  AddStagedRunFlags(certify, certify_args.run);
 
   BandwidthFlags bw_flags;
   CommandArgs bandwidth_args;
@@ -462,6 +474,7 @@ int main(int argc, char** argv) {
       app, "bandwidth", "stable and certified observer bandwidths omega for the scenario's kappa",
       bandwidth_args);
   AddBandwidthFlags(bandwidth, bw_flags);
+  AddStagedRunFlags(bandwidth, bandwidth_args.run);
 
   RegionFlags region_flags;
   CommandArgs region_args;
@@ -550,9 +563,11 @@ int main(int argc, char** argv) {
   }
 
   auto run = [&]() -> int {
-    if (certify->parsed()) return RunCertify(certify_args.path, certify_args.json || top_json);
+    if (certify->parsed())
+      return RunCertify(certify_args.path, certify_args.run, certify_args.json || top_json);
     if (bandwidth->parsed())
-      return RunBandwidth(bandwidth_args.path, bw_flags, bandwidth_args.json || top_json);
+      return RunBandwidth(bandwidth_args.path, bw_flags, bandwidth_args.run,
+                          bandwidth_args.json || top_json);
     if (region->parsed())
       return RunRegion(region_args.path, region_flags, region_args.run,
                        region_args.json || top_json);
@@ -564,7 +579,7 @@ int main(int argc, char** argv) {
                            crosscheck_args.json || top_json);
     if (tune->parsed())
       return RunTune(tune_args.path, tune_bound, tune_args.run, tune_args.json || top_json);
-    return RunBandwidth("", BandwidthFlags{}, top_json);
+    return RunBandwidth("", BandwidthFlags{}, RunFlags{}, top_json);
   };
   try {
     const int rc = run();

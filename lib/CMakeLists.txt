@@ -1,7 +1,7 @@
 include(GNUInstallDirs)
 
 # Each dependency is found where it is used: the library needs Eigen (public), NLopt,
-# nlohmann_json, Boost (Odeint) and Threads (private).
+# nlohmann_json (public: io/report.h), Boost (Odeint) and Threads (private).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -118,7 +118,9 @@ target_include_directories(adrcert
 target_compile_features(adrcert PUBLIC cxx_std_20)
 target_link_libraries(adrcert
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json Threads::Threads Boost::headers NLopt::nlopt
+  # nlohmann_json is public: io/report.h declares the reports' JSON objects.
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE Threads::Threads Boost::headers NLopt::nlopt
           $<BUILD_INTERFACE:adrcert_warnings>)
 if(ADRCERT_HAVE_DSDP)
   target_include_directories(adrcert PRIVATE ${DSDP_INCLUDE_DIR})

@@ -177,7 +177,7 @@ TEST(Bounds, TuneImprovesOnTheStart) {
   Scenario s = ParseScenario(R"({"plant": {"B": 1, "T": 0.01}, "gains": {"omega": 5, "kappa": 0.5},
       "disturbance": {"q": {"type": "sine", "amplitude": 0.5, "omega": 2}},
       "trajectory": {"type": "sine", "amplitude": 0.1, "omega": 1}})");
-  const TuneResult t = Tune(s);
+  const TuneSummary t = Tune(s);
   ASSERT_TRUE(t.found);
   ASSERT_GT(t.start_bound, 0.0);
   EXPECT_LE(t.bound, t.start_bound);
@@ -241,7 +241,7 @@ TEST(Bounds, TightBoundNotApplicableWithCompensationOff) {
   Scenario s = DefaultScenario();
   s.compensation.w_c = DisturbanceCompensation::kOff;
   s.simulation.t_final = 2.0;
-  const CrosscheckResult r = Crosscheck(s);
+  const CrosscheckSummary r = Crosscheck(s);
   EXPECT_EQ(r.derivative_peak.status, PeakBound::Status::kNotApplicable);
   EXPECT_NE(r.derivative_peak.note.find("w_c = z3 and B_model = B"), std::string::npos)
       << r.derivative_peak.note;

@@ -31,7 +31,7 @@ TEST(RegionMap, HierarchyHoldsAtEveryPointAndThreadsAgree) {
   EXPECT_GE(calls, 1);  // throttled to 10 per second, the last row always reported
   EXPECT_EQ(last, 5.0);
   EXPECT_EQ(b.rows_done, 5);
-  EXPECT_EQ(b.status, RunStatus::kComplete);
+  EXPECT_EQ(b.termination, Termination::kComplete);
   ASSERT_EQ(a.points.size(), 60u);
   int paper = 0, opt = 0, stable = 0;
   for (std::size_t i = 0; i < a.points.size(); ++i) {
@@ -165,7 +165,7 @@ TEST(RegionMap, CsvHoldsWholeRowsOnly) {
   }
   for (std::size_t k : {0, 1, 2, 6, 7}) map.points[k].computed = true;  // row 1 none, row 2 part
   map.rows_done = 1;
-  map.status = RunStatus::kTimeLimit;
+  map.termination = Termination::kTimeLimit;
   const std::string csv = RegionCsv(map);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3);  // the header and row 0
   EXPECT_EQ(csv.find("0.3"), std::string::npos) << csv;

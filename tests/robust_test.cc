@@ -549,7 +549,7 @@ TEST(RobustCertify, ACertificateImpliesTheExactVerdictInTheLibrary) {
   const Scenario s = ParseScenario(R"({"plant": {"B": 1.0, "T": 1e-6},
       "gains": {"omega": 1.0, "kappa": 1e-4}})",
                                    "test");
-  const CertifyResult r = Certify(s);
+  const CertifySummary r = Certify(s);
   ASSERT_FALSE(r.robust.exact.stable) << "the search alone decides this box now";
   ASSERT_TRUE(r.robust.certified.certified()) << r.robust.certified.note;
   EXPECT_EQ(r.verdicts.robust_exact.verdict, Verdict::kProved);

@@ -8,11 +8,16 @@
 
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "adrcert/io/report.h"
 #include "adrcert/io/scenario_json.h"
 #include "adrcert/simulation/simulation.h"
+#include "adrcert/workflows/bandwidth.h"
+#include "adrcert/workflows/certify.h"
 #include "adrcert/workflows/region.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/tune.h"
@@ -36,8 +41,8 @@ TEST(RunControl, ValidatesTheBudget) {
   SimulationRequest r = MakeSimulationRequest(Sampled(1.0));
   r.control.max_seconds = -2.0;
   EXPECT_THROW(Simulate(r), std::invalid_argument);
-  EXPECT_EQ(ToString(RunStatus::kComplete), "complete");
-  EXPECT_EQ(ToString(RunStatus::kTimeLimit), "time_limit");
+  EXPECT_EQ(ToString(Termination::kComplete), "complete");
+  EXPECT_EQ(ToString(Termination::kTimeLimit), "time_limit");
   EXPECT_EQ(ToString(SimulationResult::Status::kTimeLimit), "time_limit");
 }
 
@@ -100,8 +105,8 @@ TEST(RunControl, RegionStopsWithinARowAtTheBudget) {
   o.kappa = {1e-3, 10.0, 64};
   o.threads = 1;
   o.control.max_seconds = 0.05;
-  const RegionReport r = Region(s, o);
-  EXPECT_EQ(r.status, RunStatus::kTimeLimit);
+  const RegionSummary r = Region(s, o);
+  EXPECT_EQ(r.termination, Termination::kTimeLimit);
   EXPECT_LT(r.map.rows_done, 64);
   int computed = 0;
   for (const RegionPoint& p : r.map.points) computed += p.computed;
@@ -117,12 +122,70 @@ TEST(RunControl, TuneKeepsTheBestPointFoundInTime) {
       ParseScenario(R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 5, "kappa": 0.1}})");
   RunControl c;
   c.max_seconds = 1e-3;
-  const TuneResult r = Tune(s, {TuneObjective::kTight, c});
-  EXPECT_EQ(r.status, RunStatus::kTimeLimit);
+  const TuneSummary r = Tune(s, {TuneObjective::kTight, c});
+  EXPECT_EQ(r.termination, Termination::kTimeLimit);
   EXPECT_LT(r.evaluations, 1 + 28 + 60);
   if (r.found) {
     EXPECT_GT(r.bound, 0.0);
   }
+}
+
+// A staged workflow cut by its budget (here a cancel hook that turns true at its third poll,
+// which is deterministic where a clock is not): the stages begun are the full run's, the
+// others are named, their claims undecided by the time limit, their JSON sections null.
+TEST(RunControl, CertifyReportsTheStagesItDidNotBegin) {
+  const Scenario s = DefaultScenario();
+  const CertifySummary full = Certify(s);
+  EXPECT_EQ(full.completion.termination, Termination::kComplete);
+  EXPECT_TRUE(full.completion.not_computed.empty());
+  CertifyOptions o;
+  int polls = 0;
+  o.control.cancel = [&] { return ++polls > 2; };  // nominal, optimized: begun; robust: not
+  const CertifySummary part = Certify(s, o);
+  EXPECT_EQ(part.completion.termination, Termination::kTimeLimit);
+  EXPECT_EQ(
+      part.completion.not_computed,
+      (std::vector<std::string>{"robust.exact", "robust.certified", "robust.parameter_dependent"}));
+  EXPECT_EQ(part.exact.verdict, full.exact.verdict);
+  EXPECT_EQ(part.optimized.margin, full.optimized.margin);
+  EXPECT_EQ(part.verdicts.optimized.verdict, full.verdicts.optimized.verdict);
+  EXPECT_EQ(full.verdicts.robust_exact.verdict, Verdict::kProved);
+  for (const Outcome* v : {&part.verdicts.robust_exact, &part.verdicts.robust_certified,
+                           &part.verdicts.robust_parameter_dependent}) {
+    EXPECT_EQ(v->verdict, Verdict::kUndecided);
+    EXPECT_EQ(v->termination, Termination::kTimeLimit);
+  }
+  const nlohmann::json j = CertifyValue(s, part);
+  EXPECT_EQ(j["termination"], "time_limit");
+  EXPECT_TRUE(j["robust"]["exact"].is_null());
+  EXPECT_TRUE(j["robust"]["certified"].is_null());
+  EXPECT_FALSE(j["optimized_certificate"].is_null());
+  EXPECT_EQ(j["optimized_certificate"], CertifyValue(s, full)["optimized_certificate"]);
+  EXPECT_NE(CertifyText(s, part).find("not computed: robust.exact"), std::string::npos);
+  EXPECT_EQ(CertifyValue(s, full)["termination"], "complete");
+}
+
+TEST(RunControl, BandwidthReportsTheStagesItDidNotBegin) {
+  const Scenario s = DefaultScenario();
+  BandwidthOptions o;
+  const BandwidthSummary full = Bandwidth(s, o);
+  EXPECT_EQ(full.completion.termination, Termination::kComplete);
+  int polls = 0;
+  o.control.cancel = [&] { return ++polls > 1; };  // only the exact set
+  const BandwidthSummary part = Bandwidth(s, o);
+  EXPECT_EQ(part.completion.not_computed,
+            (std::vector<std::string>{"paper_certificate", "optimized_certificate", "robust.exact",
+                                      "robust.certified", "robust.parameter_dependent"}));
+  EXPECT_TRUE(part.optimized.empty());
+  EXPECT_TRUE(part.robust_exact.empty());
+  // The exact set's own proofs are the full run's; its tail is closed by the certificate's
+  // edge only in the full run.
+  ASSERT_FALSE(part.exact.empty());
+  EXPECT_EQ(part.exact.intervals.front().hi, full.exact.intervals.front().hi);
+  const nlohmann::json j = BandwidthValue(s, part);
+  EXPECT_TRUE(j["optimized_certificate"].is_null());
+  EXPECT_TRUE(j["robust"]["exact"].is_null());
+  EXPECT_EQ(j["exact"]["omega_intervals"], BandwidthValue(s, full)["exact"]["omega_intervals"]);
 }
 
 }  // namespace

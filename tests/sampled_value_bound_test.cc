@@ -67,7 +67,7 @@ TEST(SampledValueBound, SoundOverRandomSampledScenarios) {
                                            : ObserverDiscretization::kZeroOrderHold;
     s.simulation.delay = trial % 3 == 1;
     s.simulation.encoder_bits = trial % 5 == 0 ? 16 : 0;
-    const CrosscheckResult r = Crosscheck(s);
+    const CrosscheckSummary r = Crosscheck(s);
     if (r.simulated.status != SimulationResult::Status::kOk || r.transient_factor > 1e-3) continue;
     if (r.peak.status == PeakBound::Status::kNotApplicable) continue;
     ++checked;

@@ -177,7 +177,7 @@ TEST(ValueBound, SoundOverRandomFrictionScenarios) {
     if (!drawn) continue;
     Scenario& s = *drawn;
     const int n = s.n();
-    const CrosscheckResult r = Crosscheck(s);
+    const CrosscheckSummary r = Crosscheck(s);
     if (r.simulated.status != SimulationResult::Status::kOk || r.transient_factor > 1e-3) continue;
     if (r.peak.status == PeakBound::Status::kNotApplicable) continue;
     ++checked;

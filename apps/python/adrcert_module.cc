@@ -14,18 +14,19 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <future>
 #include <memory>
-#include <thread>
-#include <cstdio>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <vector>
 
-#include "adrcert/io/printable.h"
 #include "adrcert/adrcert.h"
+#include "adrcert/io/printable.h"
+#include "adrcert/io/report.h"
 #include "adrcert/version.h"
 #include "adrcert/workflows/bandwidth.h"
 #include "adrcert/workflows/certify.h"
@@ -241,29 +242,32 @@ void Warn(const std::vector<std::string>& warnings) {
       throw py::error_already_set();
 }
 
-py::object Report(const std::string& text, std::initializer_list<const char*> vector_keys = {}) {
-  return ToPython(json::parse(text), vector_keys);
+// A report's JSON object (io/report_json.h: the CLI's --json, before it is printed) as Python
+// values.
+py::object Report(const json& value, std::initializer_list<const char*> vector_keys = {}) {
+  return ToPython(value, vector_keys);
 }
 
 // ---------------------------------------------------------------------------------------
 // Commands
 
-py::object Certify(const py::object& scenario) {
+py::object Certify(const py::object& scenario, std::optional<double> max_seconds) {
   const adrcert::Scenario s = ToScenario(scenario);
-  std::string text;
+  adrcert::CertifyOptions opt;
+  opt.control = Control(max_seconds);
+  json value;
   std::vector<std::string> warnings;
-  {
-    py::gil_scoped_release nogil;
-    const adrcert::CertifyResult r = adrcert::Certify(s);
+  Interruptible(opt.control, [&] {
+    const adrcert::CertifySummary r = adrcert::Certify(s, opt);
     warnings = r.warnings;
-    text = adrcert::CertifyJson(s, r);
-  }
+    value = adrcert::CertifyValue(s, r);
+  });
   Warn(warnings);
-  return Report(text);
+  return Report(value);
 }
 
 py::object Bandwidth(const py::object& scenario, std::optional<double> kappa, double omega_min,
-                     double omega_max, int points_per_decade) {
+                     double omega_max, int points_per_decade, std::optional<double> max_seconds) {
   const adrcert::Scenario s = ToScenario(scenario);
   adrcert::BandwidthOptions opt;
   opt.kappa = kappa;
@@ -271,16 +275,16 @@ py::object Bandwidth(const py::object& scenario, std::optional<double> kappa, do
   opt.scan.hi = omega_max;
   opt.scan.points_per_decade = points_per_decade;
   ThrowIfInvalid(opt.Validate());
-  std::string text;
+  opt.control = Control(max_seconds);
+  json value;
   std::vector<std::string> warnings;
-  {
-    py::gil_scoped_release nogil;
-    const adrcert::BandwidthResult r = adrcert::Bandwidth(s, opt);
+  Interruptible(opt.control, [&] {
+    const adrcert::BandwidthSummary r = adrcert::Bandwidth(s, opt);
     warnings = r.warnings;
-    text = adrcert::BandwidthJson(s, r);
-  }
+    value = adrcert::BandwidthValue(s, r);
+  });
   Warn(warnings);
-  return Report(text);
+  return Report(value);
 }
 
 adrcert::LogGrid ToGrid(const std::tuple<double, double, int>& t) {
@@ -302,9 +306,9 @@ py::object Region(const py::object& scenario, const std::tuple<double, double, i
   std::tie(opt.kappa_search_lo, opt.kappa_search_hi) = kappa_search;
   ThrowIfInvalid(opt.Validate());
   opt.control = Control(max_seconds);
-  const std::string text =
-      Interruptible(opt.control, [&] { return adrcert::RegionJson(s, adrcert::Region(s, opt)); });
-  return Report(text, {"omega", "kappa"});
+  const json value =
+      Interruptible(opt.control, [&] { return adrcert::RegionValue(s, adrcert::Region(s, opt)); });
+  return Report(value, {"omega", "kappa"});
 }
 
 py::object Simulate(const py::object& scenario, bool record, std::optional<double> output_rate,
@@ -321,12 +325,12 @@ py::object Simulate(const py::object& scenario, bool record, std::optional<doubl
   req.record = record;
   req.control = Control(max_seconds);
   adrcert::SimulationResult r;
-  std::string text;
+  json value;
   Interruptible(req.control, [&] {
     r = adrcert::Simulate(req);
-    text = adrcert::SimulateJson(s, r);
+    value = adrcert::SimulateValue(s, r);
   });
-  py::object out = Report(text);
+  py::object out = Report(value);
   if (record) {
     const auto rows = static_cast<py::ssize_t>(r.rows.size());
     const auto cols = static_cast<py::ssize_t>(r.columns.size());
@@ -349,15 +353,15 @@ py::object Crosscheck(const py::object& scenario, bool worst_case,
                       std::optional<double> max_seconds) {
   const adrcert::Scenario s = ToScenario(scenario);
   adrcert::RunControl control = Control(max_seconds);
-  std::string text;
+  json value;
   std::vector<std::string> warnings;
   Interruptible(control, [&] {
-    const adrcert::CrosscheckResult r = adrcert::Crosscheck(s, {worst_case, control});
+    const adrcert::CrosscheckSummary r = adrcert::Crosscheck(s, {worst_case, control});
     warnings = r.warnings;
-    text = adrcert::CrosscheckJson(s, r);
+    value = adrcert::CrosscheckValue(s, r);
   });
   Warn(warnings);
-  return Report(text);
+  return Report(value);
 }
 
 py::object Tune(const py::object& scenario, const std::string& bound,
@@ -368,15 +372,16 @@ py::object Tune(const py::object& scenario, const std::string& bound,
   const auto obj =
       bound == "tight" ? adrcert::TuneObjective::kTight : adrcert::TuneObjective::kLyapunov;
   adrcert::RunControl control = Control(max_seconds);
-  const std::string text =
-      Interruptible(control, [&] { return adrcert::TuneJson(s, adrcert::Tune(s, {obj, control}), obj); });
-  return Report(text);
+  const json value = Interruptible(control, [&] {
+    return adrcert::TuneValue(s, adrcert::Tune(s, {obj, control}), obj);
+  });
+  return Report(value);
 }
 
 py::object ScenarioEcho(const py::object& scenario) {
   const adrcert::Scenario s = ToScenario(scenario);
   adrcert::ValidateScenario(s);
-  return Report(adrcert::ScenarioEchoJson(s));
+  return Report(adrcert::ScenarioEchoValue(s));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -476,12 +481,12 @@ py::object SearchCertificateAt(const py::object& scenario, std::optional<double>
                                std::optional<double> kappa) {
   const adrcert::Scenario s = ScenarioAt(scenario, omega, kappa);
   adrcert::CheckAxisBudget(s, adrcert::kMaxAxesCertificate, "search_certificate");
-  std::string text;
+  json value;
   {
     py::gil_scoped_release nogil;
-    text = adrcert::OptimizedCertificateJson(adrcert::SearchCertificate(s.plant, s.gains));
+    value = adrcert::OptimizedCertificateValue(adrcert::SearchCertificate(s.plant, s.gains));
   }
-  return Report(text);
+  return Report(value);
 }
 
 py::dict TightBound(const py::object& A, const py::object& G, const py::object& input_bounds,
@@ -571,14 +576,18 @@ Building blocks on numpy arrays:
 Section numbers are those of docs/theory.md.)doc";
   m.attr("__version__") = adrcert::kVersion;
 
-  m.def("certify", &Certify, arg("scenario") = py::none(),
+  m.def("certify", &Certify, arg("scenario") = py::none(), arg("max_seconds") = py::none(),
         R"doc(Exact stability, the paper's and the optimized certificates, the error bounds and
-the robust analyses at the scenario's (omega, kappa): the dict of `adrcert certify --json`.)doc");
+the robust analyses at the scenario's (omega, kappa): the dict of `adrcert certify --json`.
+`max_seconds` is checked between stages: the stages not begun are None, listed in
+`not_computed`, with `termination` "time_limit".)doc");
   m.def("bandwidth", &Bandwidth, arg("scenario") = py::none(), arg("kappa") = py::none(),
         arg("omega_min") = 1e-4, arg("omega_max") = 1e6, arg("points_per_decade") = 40,
+        arg("max_seconds") = py::none(),
         R"doc(The stable and certified observer bandwidths omega for the scenario's kappa (or
 `kappa`), searched in [omega_min, omega_max]: the dict of `adrcert bandwidth --json`
-(`exact.omega_intervals`, `optimized_certificate.omega_intervals`, ... as [lo, hi] lists).)doc");
+(`exact.omega_intervals`, `optimized_certificate.omega_intervals`, ... as [lo, hi] lists).
+`max_seconds` is checked between stages, as for `certify`.)doc");
   m.def("simulate", &Simulate, arg("scenario") = py::none(), arg("record") = false,
         arg("output_rate") = py::none(), arg("max_seconds") = py::none(),
         R"doc(Simulates the full nonlinear loop: the dict of `adrcert simulate --json`. With
@@ -621,9 +630,10 @@ sign).)doc");
   m.def("verify_hurwitz", &VerifyHurwitz, arg("A"),
         R"doc("stable" when every eigenvalue is proved to have Re < 0, "unstable" when one is
 proved to have Re > 0, else "undecided" (Lyapunov inertia with rounding accounted for).)doc");
-  m.def("loop_matrix", &LoopMatrix, arg("scenario"), arg("omega") = py::none(),
-        arg("kappa") = py::none(),
-        R"doc(The 6n x 6n closed-loop matrix M of s' = M s, s = [x1; x2; z1; z2; z3; u] (docs/theory.md
+  m.def(
+      "loop_matrix", &LoopMatrix, arg("scenario"), arg("omega") = py::none(),
+      arg("kappa") = py::none(),
+      R"doc(The 6n x 6n closed-loop matrix M of s' = M s, s = [x1; x2; z1; z2; z3; u] (docs/theory.md
 §3) at the scenario's gains, or at (omega, kappa) with its K-bar.
 spectral_abscissa(loop_matrix(s)) is certify's exact.spectral_abscissa.)doc");
   m.def("error_dynamics", &ErrorDynamics, arg("scenario"), arg("omega") = py::none(),
@@ -637,9 +647,10 @@ Qo (docs/theory.md §5; independent of omega and kappa).)doc");
         arg("omega") = py::none(), arg("kappa") = py::none(),
         R"doc(Q_Y1 (docs/theory.md §6) for symmetric Pc (2n x 2n), Po (3n x 3n), by default the
 paper's; the loop is certified when Q_Y1 is positive definite.)doc");
-  m.def("search_certificate", &SearchCertificateAt, arg("scenario"), arg("omega") = py::none(),
-        arg("kappa") = py::none(),
-        R"doc(The margin-optimal block-diagonal certificate (docs/theory.md §7) at the scenario's (or
+  m.def(
+      "search_certificate", &SearchCertificateAt, arg("scenario"), arg("omega") = py::none(),
+      arg("kappa") = py::none(),
+      R"doc(The margin-optimal block-diagonal certificate (docs/theory.md §7) at the scenario's (or
 the given) omega, kappa: the dict certify reports as "optimized_certificate" (status,
 certified, margin, Pc, Po, QY1, T_cert, ...). Every certificate is re-verified.)doc");
   m.def("tight_bound", &TightBound, arg("A"), arg("G"), arg("input_bounds"), arg("n") = py::none(),

@@ -146,8 +146,15 @@ py::object Convert(const json& j, std::string_view key, bool top,
       return py::int_(j.get<unsigned long long>());
     case json::value_t::number_float:
       return py::float_(j.get<double>());
-    case json::value_t::string:
-      return py::str(j.get<std::string>());
+    case json::value_t::string: {
+      // A report's strings are UTF-8 except where they echo bytes of the user's (a file
+      // name in another encoding): those become U+FFFD, as in the CLI's printed JSON.
+      const std::string& text = j.get_ref<const std::string&>();
+      PyObject* str = PyUnicode_DecodeUTF8(text.data(), static_cast<Py_ssize_t>(text.size()),
+                                           "replace");
+      if (str == nullptr) throw py::error_already_set();
+      return py::reinterpret_steal<py::str>(str);
+    }
     case json::value_t::object: {
       py::dict d;
       for (auto it = j.begin(); it != j.end(); ++it)

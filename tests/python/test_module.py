@@ -406,3 +406,21 @@ def test_no_scenario_is_the_cli_default_run():
     out = subprocess.run([CLI, "--json"], capture_output=True, text=True, check=True).stdout
     assert plain(adrcert.bandwidth()) == json.loads(out)
     assert adrcert.scenario()["source"] == "<built-in default>"
+
+
+@pytest.mark.parametrize("command", ["certify", "bandwidth"])
+def test_a_budget_reports_the_stages_not_begun(command, paper):
+    # 1 ns: spent within the first stage (the nominal loop, milliseconds), which always runs;
+    # every later stage is left out, null in the dict and named in not_computed, as in the CLI.
+    fn = getattr(adrcert, command)
+    part = fn(paper, max_seconds=1e-9)
+    assert part["termination"] == "time_limit"
+    assert "optimized_certificate" in part["not_computed"]
+    assert part["optimized_certificate"] is None
+    assert part["robust"]["exact"] is None
+    full = fn(paper)
+    assert full["termination"] == "complete" and full["not_computed"] == []
+    assert plain(part)["exact"]["stable" if command == "certify" else "omega_intervals"] == \
+        plain(full)["exact"]["stable" if command == "certify" else "omega_intervals"]
+    with pytest.raises(ValueError, match="max_seconds = 0"):
+        fn(paper, max_seconds=0)

@@ -40,7 +40,7 @@ void OmegaMaxLine(std::ostringstream& o, const char* label, const Interval& top,
 }
 }  // namespace
 
-std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
+nlohmann::json BandwidthValue(const Scenario& s, const BandwidthSummary& r) {
   ScaledGains g = s.gains;
   g.kappa = r.kappa;
   json j;
@@ -120,16 +120,19 @@ std::string BandwidthJson(const Scenario& s, const BandwidthResult& r) {
   rp["assumptions"] = "time-invariant lag; V = x'(P0 + P1/T)x";
   rb["parameter_dependent"] = rp;
   j["robust"] = rb;
-  return Dump(j);
+  CompletionJson(r.completion, j);
+  return j;
 }
 
-std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {
+std::string BandwidthText(const Scenario& s, const BandwidthSummary& r) {
   ScaledGains g = s.gains;
   g.kappa = r.kappa;
   std::ostringstream o;
   o << "adrcert bandwidth: " << Printable(s.source) << "\n" << PlantLine(s, g);
   o << "searched omega in [" << Fmt(r.exact.range_lo) << ", " << Fmt(r.exact.range_hi)
-    << "] rad/s\n\n";
+    << "] rad/s\n";
+  const Completion& done = r.completion;
+  o << CompletionText(done) << "\n";
   o << "  exact stable set (docs/theory.md §3): " << IntervalsText(r.exact) << "\n";
   const auto located = LocatedOmegaMax(r.exact);
   if (!r.exact.empty() && r.exact.intervals.back().hi) {
@@ -151,16 +154,22 @@ std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {
       }
       o << "\n";
     }
+  } else if (!done.computed("sampled")) {
+    o << "  sampled stable set (§10): not computed (time limit)\n";
   }
   const bool identity = s.weights.Qc.isIdentity(0.0) && s.weights.Qo.isIdentity(0.0);
   o << "  paper certificate Q_Y1 ≻ 0 (§6" << (identity ? ", Qc = Qo = I" : ", scenario Qc, Qo")
     << "): ";
-  if (!r.certificate_applicable)
+  if (!done.computed("paper_certificate"))
+    o << "not computed (time limit)\n";
+  else if (!r.certificate_applicable)
     o << "not applicable (needs w_c = z3 and B_model = B)\n";
   else
     o << IntervalsText(r.paper) << "\n";
   o << "  optimized certificate (§7, any Qc, Qo): ";
-  if (!r.certificate_applicable) {
+  if (!done.computed("optimized_certificate")) {
+    o << "not computed (time limit)\n";
+  } else if (!r.certificate_applicable) {
     o << "not applicable\n";
   } else {
     o << IntervalsText(r.optimized) << "\n";
@@ -172,10 +181,10 @@ std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {
       o << "      certified omega_max = " << Fmt(*osup, "%.10g")
         << " rad/s (proved stable: a certified omega is; the exact end is not located)\n";
   }
-  o << "  robust exact set (§11, every fixed point of the box): " << IntervalsText(r.robust_exact)
-    << "\n";
+  o << "  robust exact set (§11, every fixed point of the box): "
+    << UnlessComputed(done, "robust.exact", IntervalsText(r.robust_exact)) << "\n";
   o << "  robust certified set (§11, one V for the whole box):  "
-    << IntervalsText(r.robust_certified) << "\n";
+    << UnlessComputed(done, "robust.certified", IntervalsText(r.robust_certified)) << "\n";
   if (const auto csup = r.robust_certified.sup(); csup && !r.robust_certified.empty()) {
     o << "      robust certified omega_max = " << Fmt(*csup, "%.10g") << " rad/s";
     if (const auto rsup = r.robust_exact.sup(); rsup && !r.robust_exact.empty())
@@ -184,7 +193,9 @@ std::string BandwidthText(const Scenario& s, const BandwidthResult& r) {
   }
   if (r.robust_parameter_dependent_applicable)
     o << "  robust, constant T (V affine in 1/T):               "
-      << IntervalsText(r.robust_parameter_dependent) << "\n";
+      << UnlessComputed(done, "robust.parameter_dependent",
+                        IntervalsText(r.robust_parameter_dependent))
+      << "\n";
   o << "      (box: "
     << (r.robust_from_uncertainty ? "the scenario's uncertainty" : "B as given, every lag up to T")
     << "; certify shows its vertices and worst point)\n";

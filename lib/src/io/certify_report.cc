@@ -10,10 +10,12 @@ namespace adrcert {
 using namespace internal;  // the shared report helpers (report_common.h)
 
 namespace {
-std::string CertificateText(const CertifyResult& r);  // paper, optimized, bounds (below)
+std::string CertificateText(const CertifySummary& r);  // paper, optimized, bounds (below)
 
 // A stability verdict as the text's first word.
-const char* YesNo(const Outcome& v) { return v.proved() ? "yes" : v.refuted() ? "NO" : "UNDECIDED"; }
+const char* YesNo(const Outcome& v) {
+  return v.proved() ? "yes" : v.refuted() ? "NO" : "UNDECIDED";
+}
 
 // The name in the text of the certificate that implied the robust exact verdict
 // (CertifyVerdicts::robust_exact, decided in the library), or null.
@@ -80,12 +82,14 @@ json RobustJson(const RobustCertify& rc, const Outcome& verdict) {
   return j;
 }
 
-std::string RobustText(const CertifyResult& r) {
+std::string RobustText(const CertifySummary& r) {
   const RobustCertify& rc = r.robust;
   std::ostringstream o;
   o << "\nrobust (docs/theory.md §11): " << RobustBoxText(rc.box, rc.from_uncertainty) << "\n";
   const RobustExactResult& e = rc.exact;
-  if (!e.note.empty()) o << "  exact: " << e.note << "\n";
+  const Completion& done = r.completion;
+  if (!done.computed("robust.exact")) o << "  exact, fixed parameters: not computed (time limit)\n";
+  if (done.computed("robust.exact") && !e.note.empty()) o << "  exact: " << e.note << "\n";
   const Outcome& verdict = r.verdicts.robust_exact;
   const char* implied = ImplyingCertificate(verdict);
   const std::string worst =
@@ -96,27 +100,33 @@ std::string RobustText(const CertifyResult& r) {
                                                                                          : "a ") +
                 e.worst_location + ": " + Describe(e.worst, rc.box) + "; spectral abscissa " +
                 Fmt(e.spectral_abscissa) + " 1/s";
-  o << "  exact, fixed parameters: "
-    << (verdict.refuted() ? "NOT stable" : verdict.proved() ? "stable" : "undecided");
-  const std::string cover =
-      e.proof_note.empty() ? std::string()
-                           : "; covering: " + Fmt(100.0 * e.uncovered_share) +
-                                 " % of the box unproved, " + e.proof_note;
-  if (implied)
-    o << " (implied by " << implied << " below; the search alone is undecided"
-      << (worst.empty() ? "" : ", its " + worst) << cover << ")";
-  else if (verdict.proved() && e.proof == kInteriorByScaling)
-    o << " (by the wT scaling: the nominal loop is proved stable for every omega' <= omega; "
-      << worst << ")";
-  else if (verdict.proved())
-    o << " (every point proved: " << e.cells << " sub-box" << (e.cells == 1 ? "" : "es")
-      << " covered; " << worst << ")";
-  else if (!worst.empty())
-    o << " (" << worst << cover << ")";
-  o << "\n";
+  if (done.computed("robust.exact")) {
+    o << "  exact, fixed parameters: "
+      << (verdict.refuted()  ? "NOT stable"
+          : verdict.proved() ? "stable"
+                             : "undecided");
+    const std::string cover = e.proof_note.empty()
+                                  ? std::string()
+                                  : "; covering: " + Fmt(100.0 * e.uncovered_share) +
+                                        " % of the box unproved, " + e.proof_note;
+    if (implied)
+      o << " (implied by " << implied << " below; the search alone is undecided"
+        << (worst.empty() ? "" : ", its " + worst) << cover << ")";
+    else if (verdict.proved() && e.proof == kInteriorByScaling)
+      o << " (by the wT scaling: the nominal loop is proved stable for every omega' <= omega; "
+        << worst << ")";
+    else if (verdict.proved())
+      o << " (every point proved: " << e.cells << " sub-box" << (e.cells == 1 ? "" : "es")
+        << " covered; " << worst << ")";
+    else if (!worst.empty())
+      o << " (" << worst << cover << ")";
+    o << "\n";
+  }
   const RobustCertificate& c = rc.certified;
   o << "  certified, time-varying: ";
-  if (c.certified())
+  if (!done.computed("robust.certified"))
+    o << "not computed (time limit)\n";
+  else if (c.certified())
     o << "yes, decay rate " << Fmt(c.decay_rate) << " 1/s"
       << (std::isfinite(c.decay_upper_bound)
               ? " (at most " + Fmt(c.decay_upper_bound) + " for any common V)"
@@ -126,7 +136,9 @@ std::string RobustText(const CertifyResult& r) {
     o << "no (" << ToString(c.status) << ": " << c.note << ")\n";
   const RobustCertificate& q = rc.parameter_dependent;
   o << "  certified, constant T:   ";
-  if (q.certified())
+  if (!done.computed("robust.parameter_dependent"))
+    o << "not computed (time limit)\n";
+  else if (q.certified())
     o << "yes, decay rate " << Fmt(q.decay_rate) << " 1/s; " << q.note
       << " (assumes T constant; gain and slopes may vary)\n";
   else
@@ -135,36 +147,46 @@ std::string RobustText(const CertifyResult& r) {
   return o.str();
 }
 
-std::string SideBySide(const CertifyResult& r) {
+std::string SideBySide(const CertifySummary& r) {
   auto yes = [](bool b) { return b ? "yes" : "no"; };
   std::ostringstream o;
   o << "\nside by side at this (omega, kappa)\n";
   o << "  nominal exact stable:      "
-    << (r.verdicts.exact.proved() ? "yes" : r.verdicts.exact.refuted() ? "no" : "undecided")
+    << (r.verdicts.exact.proved()    ? "yes"
+        : r.verdicts.exact.refuted() ? "no"
+                                     : "undecided")
     << "\n";
   const Outcome& rv = r.verdicts.robust_exact;
   o << "  robust exact stable:       "
-    << (ImplyingCertificate(rv) ? "yes (implied by a robust certificate)"
-        : rv.proved()           ? "yes"
-        : rv.refuted()          ? "no"
-                                : "undecided")
+    << (ImplyingCertificate(rv)                     ? "yes (implied by a robust certificate)"
+        : rv.proved()                               ? "yes"
+        : rv.refuted()                              ? "no"
+        : rv.termination == Termination::kTimeLimit ? "not computed (time limit)"
+                                                    : "undecided")
     << "\n";
   o << "  paper certificate:         "
     << (r.paper.status == PaperCertificate::Status::kNotApplicable ? "not applicable"
                                                                    : yes(r.paper.certified()))
     << "\n";
+  const Completion& done = r.completion;
   o << "  optimized certificate:     "
-    << (r.optimized.status == OptimizedCertificate::Status::kNotApplicable
-            ? "not applicable"
-            : yes(r.optimized.certified()))
+    << UnlessComputed(done, "optimized_certificate",
+                      r.optimized.status == OptimizedCertificate::Status::kNotApplicable
+                          ? "not applicable"
+                          : yes(r.optimized.certified()))
     << "\n";
-  o << "  robust certificate:        " << ToString(r.robust.certified.status) << "\n";
-  o << "  robust, constant T:        " << ToString(r.robust.parameter_dependent.status) << "\n";
+  o << "  robust certificate:        "
+    << UnlessComputed(done, "robust.certified", std::string(ToString(r.robust.certified.status)))
+    << "\n";
+  o << "  robust, constant T:        "
+    << UnlessComputed(done, "robust.parameter_dependent",
+                      std::string(ToString(r.robust.parameter_dependent.status)))
+    << "\n";
   return o.str();
 }
 }  // namespace
 
-std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
+nlohmann::json CertifyValue(const Scenario& s, const CertifySummary& r) {
   json j;
   j["scenario"] = ScenarioJson(s, s.gains);
   json ex;
@@ -216,8 +238,7 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
   if (r.sampled) {  // docs/theory.md §10, present in sampled mode (docs/json.md)
     const SampledCertify& sc = *r.sampled;
     json sm;
-    sm["stable"] =
-        r.verdicts.sampled.decided() ? json(r.verdicts.sampled.proved()) : json(nullptr);
+    sm["stable"] = r.verdicts.sampled.decided() ? json(r.verdicts.sampled.proved()) : json(nullptr);
     sm["verdict"] = ToString(sc.stability.verdict);
     sm["decided_by"] = kSteinMethod;
     sm["spectral_radius"] = JsonNumber(sc.stability.spectral_radius);
@@ -233,7 +254,8 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
     sm["max_sample_period_interior_proved"] = sc.period_limit.interior_proved;
     sm["sample_period_intervals"] = Intervals(sc.period_limit.intervals);
     {
-      json f;  // per interval: ends proved, and whether (and how) the interior is (docs/theory.md §13)
+      json f;  // per interval: ends proved, and whether (and how) the interior is (docs/theory.md
+               // §13)
       IntervalFlags(sc.period_limit.intervals, f);
       sm["sample_period_flags"] = f;
     }
@@ -248,20 +270,21 @@ std::string CertifyJson(const Scenario& s, const CertifyResult& r) {
     j["sampled"] = sm;
   }
   j["robust"] = RobustJson(r.robust, r.verdicts.robust_exact);
-  return Dump(j);
+  CompletionJson(r.completion, j);
+  return j;
 }
 
-std::string CertifyText(const Scenario& s, const CertifyResult& r) {
+std::string CertifyText(const Scenario& s, const CertifySummary& r) {
   const PhysicalGains physical = s.physical();
   std::ostringstream o;
   o << "adrcert certify: " << Printable(s.source) << "\n" << PlantLine(s, s.gains);
   o << "point:  omega = " << Fmt(s.gains.omega) << " rad/s, kappa = " << Fmt(s.gains.kappa)
     << "  (physical Kp " << VecText(physical.Kp) << ", Kd " << VecText(physical.Kd) << ", K1 "
     << VecText(physical.K1) << ", K2 " << VecText(physical.K2) << ", K3 " << VecText(physical.K3)
-    << ")\n\n";
+    << ")\n";
+  o << CompletionText(r.completion) << "\n";
   o << "exact closed loop (docs/theory.md §3)\n";
-  o << "  stable:             "
-    << YesNo(r.verdicts.exact) << " (proved by Lyapunov inertia)\n";
+  o << "  stable:             " << YesNo(r.verdicts.exact) << " (proved by Lyapunov inertia)\n";
   o << "  spectral abscissa:  " << Fmt(r.exact.spectral_abscissa) << " 1/s (estimate)\n";
   o << "  stable lags:        T' = s*T for s in " << IntervalsText(r.T_limit.intervals) << "\n";
   o << "  largest T:          ";
@@ -291,8 +314,8 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
       << Fmt(1.0 / sc.loop.period) << " Hz), observer "
       << NameOf(sc.loop.observer, SimulationSettings::kDiscretizationNames)
       << (sc.loop.delay ? ", one-sample delay" : "") << "\n";
-    o << "  stable:             "
-      << YesNo(r.verdicts.sampled) << " (proved by the discrete inertia theorem; continuous: " << ToString(r.exact.verdict)
+    o << "  stable:             " << YesNo(r.verdicts.sampled)
+      << " (proved by the discrete inertia theorem; continuous: " << ToString(r.exact.verdict)
       << ")\n";
     o << "  spectral radius:    " << Fmt(sc.stability.spectral_radius)
       << " (estimate; per sample)\n";
@@ -310,9 +333,9 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
         break;
       case SamplePeriodLimit::Status::kStableThroughout:
         o << "no limit found up to " << Fmt(sc.period_limit.period) << " s"
-          << (sc.period_limit.interior_proved ? " (every period from " +
-                                                    Fmt(sc.period_limit.range_lo) + " s proved)"
-                                              : std::string(" (scanned, not proved)"))
+          << (sc.period_limit.interior_proved
+                  ? " (every period from " + Fmt(sc.period_limit.range_lo) + " s proved)"
+                  : std::string(" (scanned, not proved)"))
           << "\n";
         break;
       case SamplePeriodLimit::Status::kUnstableAtSmallest:
@@ -329,6 +352,8 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
         << " 1/s\n";
     else
       o << "none (P or P - Ad'P Ad not proved positive definite)\n";
+  } else if (!r.completion.computed("sampled")) {
+    o << "\nsampled loop (docs/theory.md §10): not computed (time limit)\n";
   }
   o << RobustText(r);
   o << CertificateText(r);
@@ -337,7 +362,7 @@ std::string CertifyText(const Scenario& s, const CertifyResult& r) {
 }
 
 namespace {
-std::string CertificateText(const CertifyResult& r) {
+std::string CertificateText(const CertifySummary& r) {
   std::ostringstream o;
   const PaperCertificate& p = r.paper;
   o << "\npaper certificate Q_Y1 ≻ 0 (docs/theory.md §6)";
@@ -360,6 +385,11 @@ std::string CertificateText(const CertifyResult& r) {
     << Fmt(p.identity_mismatch, "%.1e") << "\n";
   const OptimizedCertificate& q = r.optimized;
   o << "\noptimized block-diagonal certificate (docs/theory.md §7: any Qc, Qo > 0)\n";
+  if (!r.completion.computed("optimized_certificate")) {
+    o << "  not computed (time limit)\n\nperturbation bounds (docs/theory.md §8): not computed "
+         "(time limit)\n";
+    return o.str();
+  }
   o << "  certified:          " << (q.certified() ? "yes" : "no") << " (" << ToString(q.status)
     << ")\n";
   if (q.certified()) {
@@ -376,7 +406,8 @@ std::string CertificateText(const CertifyResult& r) {
       << " (<= 0: no block-diagonal certificate found at this omega)\n";
   }
   const CertifiedBounds& b = r.bounds;
-  o << "\nperturbation bounds (docs/theory.md §8; derivative bounds from the " << b.inputs.source << ")\n";
+  o << "\nperturbation bounds (docs/theory.md §8; derivative bounds from the " << b.inputs.source
+    << ")\n";
   if (b.margin_bounds.valid) {
     o << "  Lambda_V, Gamma_V:  " << Fmt(b.margin_bounds.Lambda_V) << ", "
       << Fmt(b.margin_bounds.Gamma_V) << "  (margin-optimal certificate)\n";

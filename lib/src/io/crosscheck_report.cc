@@ -8,7 +8,7 @@ namespace adrcert {
 
 using namespace internal;  // the shared report helpers (report_common.h)
 
-std::string CrosscheckJson(const Scenario& s, const CrosscheckResult& r) {
+nlohmann::json CrosscheckValue(const Scenario& s, const CrosscheckSummary& r) {
   json j;
   const bool ok = r.simulated.status == SimulationResult::Status::kOk;
   const bool peak = r.peak.status != PeakBound::Status::kNotApplicable;
@@ -63,8 +63,8 @@ std::string CrosscheckJson(const Scenario& s, const CrosscheckResult& r) {
       ok && peak ? vec_ratio(r.peak.peak_e1, r.simulated.tail_max_abs_e1) : json(nullptr);
   j["ratios"] = ratio;
   // null where the comparison was not made (soundness "not_checked", soundness_note says why).
-  j["sound"] = r.soundness == CrosscheckResult::Soundness::kNotChecked ? json(nullptr)
-                                                                       : json(r.sound);
+  j["sound"] =
+      r.soundness == CrosscheckSummary::Soundness::kNotChecked ? json(nullptr) : json(r.sound);
   j["soundness"] = ToString(r.soundness);
   j["soundness_note"] = r.soundness_note;
   j["warnings"] = r.warnings;
@@ -76,10 +76,10 @@ std::string CrosscheckJson(const Scenario& s, const CrosscheckResult& r) {
          d ? vec_ratio(*r.worst_case_e1, r.derivative_peak.peak_e1) : json(nullptr)}};
   }
   j["scenario"] = ScenarioJson(s, s.gains);
-  return Dump(j);
+  return j;
 }
 
-std::string CrosscheckText(const Scenario& s, const CrosscheckResult& r) {
+std::string CrosscheckText(const Scenario& s, const CrosscheckSummary& r) {
   std::ostringstream o;
   o << "adrcert crosscheck: " << s.source << "\n" << PlantLine(s, s.gains);
   o << "point:  omega = " << Fmt(s.gains.omega) << ", kappa = " << Fmt(s.gains.kappa)
@@ -136,9 +136,9 @@ std::string CrosscheckText(const Scenario& s, const CrosscheckResult& r) {
   if (r.worst_case_e1)
     o << "\nworst-case input (bang-bang, sign of the impulse response): e1 = "
       << VecText(*r.worst_case_e1) << "\n";
-  if (r.soundness == CrosscheckResult::Soundness::kSound)
+  if (r.soundness == CrosscheckSummary::Soundness::kSound)
     o << "\nsound: yes (every bound >= its simulated value)\n";
-  else if (r.soundness == CrosscheckResult::Soundness::kNotChecked)
+  else if (r.soundness == CrosscheckSummary::Soundness::kNotChecked)
     o << "\nsound: not checked (" << r.soundness_note << ")\n";
   else
     o << "\nsound: NO (some bound is below its simulated value: a bound failed)\n";

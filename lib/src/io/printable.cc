@@ -19,10 +19,18 @@ void AppendEscaped(std::string_view s, std::string& out) {
       continue;
     }
     switch (c) {
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      case 0x1b: out += "\\e"; break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case 0x1b:
+        out += "\\e";
+        break;
       default: {
         char buf[5];
         std::snprintf(buf, sizeof buf, "\\x%02x", c);

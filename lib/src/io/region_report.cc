@@ -42,9 +42,9 @@ std::string RegionCsv(const RegionMap& map) {
   return out;
 }
 
-std::string RegionJson(const Scenario& s, const RegionReport& r) {
+nlohmann::json RegionValue(const Scenario& s, const RegionSummary& r) {
   json j;
-  j["status"] = ToString(r.status);
+  j["status"] = ToString(r.termination);
   j["rows_done"] = r.map.rows_done;
   j["scenario"] = ScenarioJson(s, s.gains);
   j["omega"] = json::array();
@@ -104,10 +104,10 @@ std::string RegionJson(const Scenario& s, const RegionReport& r) {
                     {"exact_omega_max", Optional(t.exact_omega_max)},
                     {"certified_omega_max", Optional(t.certified_omega_max)}});
   j["omega_max_vs_T"] = rows;
-  return Dump(j);
+  return j;
 }
 
-std::string RegionText(const Scenario& s, const RegionReport& r) {
+std::string RegionText(const Scenario& s, const RegionSummary& r) {
   std::ostringstream o;
   o << "adrcert region: " << s.source << "\n" << PlantLine(s, s.gains);
   int stable = 0, paper = 0, opt = 0, computed = 0, sampled = 0;
@@ -121,7 +121,7 @@ std::string RegionText(const Scenario& s, const RegionReport& r) {
   o << "grid: " << r.map.omega.size() << " omega in [" << Fmt(r.map.omega.front()) << ", "
     << Fmt(r.map.omega.back()) << "] x " << r.map.kappa.size() << " kappa in ["
     << Fmt(r.map.kappa.front()) << ", " << Fmt(r.map.kappa.back()) << "] (log-spaced)\n";
-  if (r.status == RunStatus::kTimeLimit)
+  if (r.termination == Termination::kTimeLimit)
     o << "STOPPED at the time limit: " << r.map.rows_done << " of " << r.map.kappa.size()
       << " kappa rows computed" << (r.omega_max_vs_T.empty() ? "; omega_max-vs-T not run" : "")
       << "\n";

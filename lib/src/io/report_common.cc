@@ -205,12 +205,34 @@ std::string Dump(const json& j) { return j.dump(2, ' ', false, json::error_handl
 
 namespace adrcert {
 
-std::string ScenarioEchoJson(const Scenario& s) {
-  return internal::Dump(internal::ScenarioJson(s, s.gains));
+nlohmann::json ScenarioEchoValue(const Scenario& s) { return internal::ScenarioJson(s, s.gains); }
+nlohmann::json OptimizedCertificateValue(const OptimizedCertificate& c) {
+  return internal::OptimizedJson(c);
 }
 
+// Every report's JSON text: its object, printed.
+using internal::Dump;
+std::string ScenarioEchoJson(const Scenario& s) { return Dump(ScenarioEchoValue(s)); }
 std::string OptimizedCertificateJson(const OptimizedCertificate& c) {
-  return internal::Dump(internal::OptimizedJson(c));
+  return Dump(OptimizedCertificateValue(c));
+}
+std::string CertifyJson(const Scenario& s, const CertifySummary& r) {
+  return Dump(CertifyValue(s, r));
+}
+std::string BandwidthJson(const Scenario& s, const BandwidthSummary& r) {
+  return Dump(BandwidthValue(s, r));
+}
+std::string RegionJson(const Scenario& s, const RegionSummary& r) {
+  return Dump(RegionValue(s, r));
+}
+std::string SimulateJson(const Scenario& s, const SimulationResult& r) {
+  return Dump(SimulateValue(s, r));
+}
+std::string CrosscheckJson(const Scenario& s, const CrosscheckSummary& r) {
+  return Dump(CrosscheckValue(s, r));
+}
+std::string TuneJson(const Scenario& s, const TuneSummary& r, TuneObjective obj) {
+  return Dump(TuneValue(s, r, obj));
 }
 
 }  // namespace adrcert
@@ -270,4 +292,28 @@ std::string PlantLine(const Scenario& s, const ScaledGains& g) {
     << " (scaled), kappa = " << Fmt(g.kappa) << "\n";
   return o.str();
 }
+void CompletionJson(const Completion& c, json& j) {
+  j["termination"] = ToString(c.termination);
+  j["not_computed"] = c.not_computed;
+  for (const std::string& section : c.not_computed) {
+    const std::size_t dot = section.find('.');
+    if (dot == std::string::npos)
+      j[section] = nullptr;
+    else
+      j[section.substr(0, dot)][section.substr(dot + 1)] = nullptr;
+  }
+}
+
+std::string CompletionText(const Completion& c) {
+  if (c.not_computed.empty()) return {};
+  std::string s = "time limit reached (checked between stages); not computed:";
+  for (std::size_t i = 0; i < c.not_computed.size(); ++i)
+    s += (i == 0 ? " " : ", ") + c.not_computed[i];
+  return s + "\n";
+}
+
+std::string UnlessComputed(const Completion& c, std::string_view section, std::string text) {
+  return c.computed(section) ? std::move(text) : std::string("not computed (time limit)");
+}
+
 }  // namespace adrcert::internal

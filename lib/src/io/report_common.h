@@ -37,5 +37,12 @@ std::string IntervalsText(const IntervalSet& set);
 /// short of the boundary, the end is only a point proved stable somewhere below it.
 inline bool UpperEndLocated(const Interval& iv) { return iv.hi && iv.hi_outside; }
 std::string PlantLine(const Scenario& s, const ScaledGains& g);
+/// A staged workflow's completion into its report: "termination" and "not_computed", and
+/// null at every section left out ("robust.exact" is j["robust"]["exact"]).
+void CompletionJson(const Completion& c, json& j);
+/// Empty when complete; else one line naming the sections left out.
+std::string CompletionText(const Completion& c);
+/// "not computed (time limit)" when the section was left out, else `text`.
+std::string UnlessComputed(const Completion& c, std::string_view section, std::string text);
 
 }  // namespace adrcert::internal

@@ -8,7 +8,7 @@ namespace adrcert {
 
 using namespace internal;  // the shared report helpers (report_common.h)
 
-std::string SimulateJson(const Scenario& s, const SimulationResult& r) {
+nlohmann::json SimulateValue(const Scenario& s, const SimulationResult& r) {
   json j;
   // Metrics exist for a complete run, and over [0, t_end] for one stopped at its time limit.
   const bool ok =
@@ -26,7 +26,7 @@ std::string SimulateJson(const Scenario& s, const SimulationResult& r) {
   j["scenario"] = ScenarioJson(s, s.gains);
   // The settings run, by their declared field list: a valid `simulation` object.
   j["settings"] = JsonFieldWriter::Write(s.simulation);
-  return Dump(j);
+  return j;
 }
 
 std::string SimulateText(const Scenario& s, const SimulationResult& r) {

@@ -8,10 +8,10 @@ namespace adrcert {
 
 using namespace internal;  // the shared report helpers (report_common.h)
 
-std::string TuneJson(const Scenario& s, const TuneResult& r, TuneObjective obj) {
+nlohmann::json TuneValue(const Scenario& s, const TuneSummary& r, TuneObjective obj) {
   json j;
   j["objective"] = obj == TuneObjective::kTight ? "tight" : "lyapunov";
-  j["status"] = ToString(r.status);
+  j["status"] = ToString(r.termination);
   j["found"] = r.found;
   j["omega"] = r.found ? JsonNumber(r.omega) : json(nullptr);
   j["kappa"] = r.found ? JsonNumber(r.kappa) : json(nullptr);
@@ -20,10 +20,10 @@ std::string TuneJson(const Scenario& s, const TuneResult& r, TuneObjective obj) 
   j["evaluations"] = r.evaluations;
   j["note"] = r.note;
   j["scenario"] = ScenarioJson(s, s.gains);
-  return Dump(j);
+  return j;
 }
 
-std::string TuneText(const Scenario& s, const TuneResult& r, TuneObjective obj) {
+std::string TuneText(const Scenario& s, const TuneSummary& r, TuneObjective obj) {
   std::ostringstream o;
   o << "adrcert tune: " << s.source << "\n" << PlantLine(s, s.gains);
   o << "objective: minimize the " << (obj == TuneObjective::kTight ? "tight (L1)" : "Lyapunov")
@@ -32,7 +32,7 @@ std::string TuneText(const Scenario& s, const TuneResult& r, TuneObjective obj) 
   o << "start:     omega = " << Fmt(s.gains.omega) << ", kappa = " << Fmt(s.gains.kappa)
     << ": bound " << (r.start_bound > 0 ? Fmt(r.start_bound) : std::string("none (not certified)"))
     << "\n";
-  if (r.status == RunStatus::kTimeLimit)
+  if (r.termination == Termination::kTimeLimit)
     o << "STOPPED at the time limit: the best point found so far\n";
   if (!r.found) {
     o << "result:    " << r.note << "\n";

@@ -7,11 +7,6 @@
 
 namespace adrcert {
 
-std::string_view ToString(RunStatus s) {
-  // In declaration order: kComplete, kTimeLimit.
-  return NameByIndex(s, {"complete", "time_limit"});
-}
-
 std::string RunControl::Validate() const {
   if (!(max_seconds > 0.0))  // NaN, 0 and negative budgets; +infinity means none
     return "max_seconds = " + internal::Num(max_seconds) +
@@ -45,5 +40,25 @@ void Deadline::Report(double done, double total) {
   last_report_ = now;
   control_->progress(done, total);
 }
+
+bool Completion::computed(std::string_view section) const {
+  for (const std::string& s : not_computed)
+    if (s == section) return false;
+  return true;
+}
+
+StageRunner::StageRunner(const RunControl& control, int total, Completion& completion)
+    : deadline_(control), total_(total), completion_(&completion) {}
+
+bool StageRunner::Begin(std::initializer_list<const char*> sections) {
+  deadline_.Report(done_, total_);
+  ++done_;
+  if (!deadline_.Passed()) return true;
+  completion_->termination = Termination::kTimeLimit;
+  for (const char* s : sections) completion_->not_computed.emplace_back(s);
+  return false;
+}
+
+void StageRunner::Finish() { deadline_.Report(total_, total_); }
 
 }  // namespace adrcert

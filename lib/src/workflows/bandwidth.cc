@@ -25,6 +25,7 @@ std::string BandwidthOptions::Validate() const {
   if (!ranges::kOmega.Accepts(scan.hi))
     return "scan.hi = " + internal::Num(scan.hi) + ": expected " + ranges::kOmega.Expected();
   if (std::string err = search.Validate(); !err.empty()) return "search." + err;
+  if (std::string err = control.Validate(); !err.empty()) return "control." + err;
   if (std::string e = internal::IntegerRangeError("optimized_points_per_decade",
                                                   optimized_points_per_decade, 1, 10000);
       !e.empty())
@@ -34,54 +35,62 @@ std::string BandwidthOptions::Validate() const {
   return {};
 }
 
-BandwidthResult Bandwidth(const Scenario& s, const BandwidthOptions& options) {
+BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
   CheckAxisBudget(s, kMaxAxesCertificate, "bandwidth");
   ValidateScenario(s);
   if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
   ScaledGains g = s.gains;
   if (options.kappa) g.kappa = *options.kappa;
-  BandwidthResult r;
+  BandwidthSummary r;
+  r.sampled_loop = SampledLoopOf(s);
+  StageRunner stages(options.control, r.sampled_loop ? 6 : 5, r.completion);
   r.warnings = NumericalWarnings(s.plant, g);
   r.kappa = g.kappa;
   r.T = s.plant.T;
+  stages.Begin({});  // the exact set: always
   r.exact = StableOmegaIntervals(s.plant, g, s.compensation.w_c, options.scan);
-  if ((r.sampled_loop = SampledLoopOf(s)))
+  if (r.sampled_loop && stages.Begin({"sampled"}))
     r.sampled =
         SampledStableOmegaIntervals(s.plant, g, s.compensation.w_c, *r.sampled_loop, options.scan);
   r.certificate_applicable =
       s.plant.model_matches() && s.compensation.w_c == DisturbanceCompensation::kObserver;
-  if (r.certificate_applicable) {
+  r.paper.range_lo = r.optimized.range_lo = options.scan.lo;
+  r.paper.range_hi = r.optimized.range_hi = options.scan.hi;
+  if (stages.Begin({"paper_certificate", "optimized_certificate"}) && r.certificate_applicable) {
     r.paper = PaperCertificateOmegaIntervals(s.plant, g, s.weights, options.scan);
     LogScanOptions coarse = options.scan;
     coarse.points_per_decade = options.optimized_points_per_decade;
     coarse.relative_tolerance = std::max(options.scan.relative_tolerance, 1e-8);
     r.optimized = OptimizedCertificateOmegaIntervals(s.plant, g, r.exact, coarse, options.search);
     CloseTailByCertificate(r.exact, r.optimized);
-  } else {
-    r.paper.range_lo = r.optimized.range_lo = options.scan.lo;
-    r.paper.range_hi = r.optimized.range_hi = options.scan.hi;
   }
   const RobustBox box = RobustBoxOf(s);
   r.robust_from_uncertainty = s.uncertainty.has_value();
-  if (auto by_scaling =
-          RobustExactFromNominal(box, s.plant, s.compensation.w_c, r.exact, options.scan)) {
-    r.robust_exact = std::move(*by_scaling);
-    r.robust_exact_by_scaling = true;
-  } else {
-    r.robust_exact = RobustExactOmegaIntervals(box, g, options.scan);
+  for (IntervalSet* set : {&r.robust_exact, &r.robust_certified, &r.robust_parameter_dependent}) {
+    set->range_lo = options.scan.lo;
+    set->range_hi = options.scan.hi;
+  }
+  if (stages.Begin({"robust.exact"})) {
+    if (auto by_scaling =
+            RobustExactFromNominal(box, s.plant, s.compensation.w_c, r.exact, options.scan)) {
+      r.robust_exact = std::move(*by_scaling);
+      r.robust_exact_by_scaling = true;
+    } else {
+      r.robust_exact = RobustExactOmegaIntervals(box, g, options.scan);
+    }
   }
   LogScanOptions coarse = options.scan;
   coarse.points_per_decade = options.optimized_points_per_decade;
-  r.robust_certified = RobustCertifiedOmegaIntervals(box, g, r.robust_exact, coarse);
-  r.robust_parameter_dependent.range_lo = options.scan.lo;
-  r.robust_parameter_dependent.range_hi = options.scan.hi;
+  if (stages.Begin({"robust.certified"}))
+    r.robust_certified = RobustCertifiedOmegaIntervals(box, g, r.robust_exact, coarse);
   r.robust_parameter_dependent_applicable = ParameterDependentApplies(box);
-  if (r.robust_parameter_dependent_applicable) {
+  if (stages.Begin({"robust.parameter_dependent"}) && r.robust_parameter_dependent_applicable) {
     RobustCertificateOptions o;
     o.parameter_dependent = true;
     r.robust_parameter_dependent =
         RobustCertifiedOmegaIntervals(box, g, r.robust_exact, coarse, o, &r.robust_certified);
   }
+  stages.Finish();
   return r;
 }
 

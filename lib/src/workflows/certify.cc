@@ -1,5 +1,7 @@
 #include "adrcert/workflows/certify.h"
 
+#include <stdexcept>
+
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/numerical_warnings.h"
@@ -14,7 +16,7 @@ namespace {
 // in [0, T]), the box at ω is stable iff the nominal loop is stable at every ω' ≤ ω
 // (RobustExactFromNominal): proved when the nominal set's first interval (0, ω_max] contains
 // ω with its interior proved from 0 (crossings, the tail closed by the optimized edge).
-void ProveRobustExactByScaling(const Scenario& s, CertifyResult& r) {
+void ProveRobustExactByScaling(const Scenario& s, CertifySummary& r) {
   RobustExactResult& e = r.robust.exact;
   if (e.stable || !e.note.empty() || e.worst_verdict == HurwitzVerdict::Decision::kUnstable) return;
   const LogScanOptions scan;
@@ -73,7 +75,15 @@ Outcome RobustExactOutcome(const RobustCertify& rc) {
   return o;
 }
 
-CertifyVerdicts Decide(const CertifyResult& r) {
+// A claim whose stage the budget left out: undecided, by the time limit.
+Outcome NotComputed() {
+  Outcome o;
+  o.termination = Termination::kTimeLimit;
+  o.message = "not computed: the time limit was reached before this stage";
+  return o;
+}
+
+CertifyVerdicts Decide(const CertifySummary& r) {
   CertifyVerdicts v;
   v.exact = StabilityOutcome(r.exact.verdict, kHurwitzMethod);
   v.paper = CertificateOutcome(r.paper, "");
@@ -86,44 +96,66 @@ CertifyVerdicts Decide(const CertifyResult& r) {
   v.robust_certified = CertificateOutcome(r.robust.certified, r.robust.certified.note);
   v.robust_parameter_dependent =
       CertificateOutcome(r.robust.parameter_dependent, r.robust.parameter_dependent.note);
+  const Completion& c = r.completion;
+  if (!c.computed("optimized_certificate")) v.optimized = NotComputed();
+  if (!c.computed("sampled")) v.sampled = NotComputed();
+  if (!c.computed("robust.exact")) v.robust_exact = NotComputed();
+  if (!c.computed("robust.certified")) v.robust_certified = NotComputed();
+  if (!c.computed("robust.parameter_dependent")) v.robust_parameter_dependent = NotComputed();
   return v;
 }
 }  // namespace
 
-CertifyResult Certify(const Scenario& s) {
+std::string CertifyOptions::Validate() const { return control.Validate(); }
+
+CertifySummary Certify(const Scenario& s, const CertifyOptions& options) {
   CheckAxisBudget(s, kMaxAxesCertificate, "certify");
   ValidateScenario(s);
-  CertifyResult r;
+  if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
+  CertifySummary r;
+  const std::optional<SampledLoop> loop = SampledLoopOf(s);
+  StageRunner stages(options.control, loop ? 6 : 5, r.completion);
   r.warnings = NumericalWarnings(s.plant, s.gains);
   const PhysicalGains physical = s.physical();
+  // The nominal loop, its lag limit and the paper's certificate: always (milliseconds).
+  stages.Begin({});
   r.exact = AnalyzeExactStability(s.plant, physical, s.compensation.w_c);
   r.T_limit = MaxStableTimeConstant(s.plant, s.gains, s.compensation.w_c);
-  if (s.compensation.w_c == DisturbanceCompensation::kObserver) {
+  const bool observer = s.compensation.w_c == DisturbanceCompensation::kObserver;
+  if (observer) {
     r.paper = EvaluatePaperCertificate(s.plant, s.gains, s.weights);
-    r.optimized = SearchCertificate(s.plant, s.gains);
-    r.bounds = ComputeCertifiedBounds(s, r.optimized);
   } else {
     r.paper.Qc = s.weights.Qc;
     r.paper.Qo = s.weights.Qo;  // status stays kNotApplicable: the theory assumes w_c = ẑ3
   }
-  if (const std::optional<SampledLoop> loop = SampledLoopOf(s)) {
+  if (stages.Begin({"optimized_certificate", "bounds"}) && observer) {
+    r.optimized = SearchCertificate(s.plant, s.gains);
+    r.bounds = ComputeCertifiedBounds(s, r.optimized);
+  }
+  if (loop && stages.Begin({"sampled"})) {
     SampledCertify sc;
     sc.loop = *loop;
     sc.stability = AnalyzeSampledStability(s.plant, physical, s.compensation.w_c, *loop);
     sc.period_limit =
         MaxStableSamplePeriod(s.plant, physical, s.compensation.w_c, loop->observer, loop->delay);
-    sc.stein =
-        SolveSteinCertificate(EnclosedSampledLoopMatrix(s.plant, physical, s.compensation.w_c, *loop));
+    sc.stein = SolveSteinCertificate(
+        EnclosedSampledLoopMatrix(s.plant, physical, s.compensation.w_c, *loop));
     r.sampled = sc;
   }
   r.robust.box = RobustBoxOf(s);
   r.robust.from_uncertainty = s.uncertainty.has_value();
-  r.robust.exact = AnalyzeRobustExact(r.robust.box, physical);
-  ProveRobustExactByScaling(s, r);
-  r.robust.certified = SearchRobustCertificate(r.robust.box, physical);
-  RobustCertificateOptions pd;
-  pd.parameter_dependent = true;
-  r.robust.parameter_dependent = SearchRobustCertificate(r.robust.box, physical, pd);
+  if (stages.Begin({"robust.exact"})) {
+    r.robust.exact = AnalyzeRobustExact(r.robust.box, physical);
+    ProveRobustExactByScaling(s, r);
+  }
+  if (stages.Begin({"robust.certified"}))
+    r.robust.certified = SearchRobustCertificate(r.robust.box, physical);
+  if (stages.Begin({"robust.parameter_dependent"})) {
+    RobustCertificateOptions pd;
+    pd.parameter_dependent = true;
+    r.robust.parameter_dependent = SearchRobustCertificate(r.robust.box, physical, pd);
+  }
+  stages.Finish();
   r.verdicts = Decide(r);
   return r;
 }

@@ -147,17 +147,17 @@ TightPeakBound ComputeTightPeakBound(const Scenario& s, const BoundInputs& input
   return out;
 }
 
-std::string_view ToString(CrosscheckResult::Soundness s) {
+std::string_view ToString(CrosscheckSummary::Soundness s) {
   // In declaration order: kSound, kBoundFailed, kNotChecked.
   return NameByIndex(s, {"sound", "bound_failed", "not_checked"});
 }
 
-CrosscheckResult Crosscheck(const Scenario& s, const CrosscheckOptions& options) {
+CrosscheckSummary Crosscheck(const Scenario& s, const CrosscheckOptions& options) {
   const bool worst_case = options.worst_case;
   const RunControl& control = options.control;
   CheckAxisBudget(s, kMaxAxesCertificate, "crosscheck");
   ValidateScenario(s);
-  CrosscheckResult out;
+  CrosscheckSummary out;
   const int n = s.n();
   out.warnings = NumericalWarnings(s.plant, s.gains);
   out.lyapunov = ComputeCertifiedBounds(s);
@@ -185,7 +185,7 @@ CrosscheckResult Crosscheck(const Scenario& s, const CrosscheckOptions& options)
     out.worst_case_e1 = wc;
   }
   const SimulationResult& r = out.simulated;
-  using S = CrosscheckResult::Soundness;
+  using S = CrosscheckSummary::Soundness;
   if (r.status != SimulationResult::Status::kOk) {
     out.soundness = S::kNotChecked;
     out.soundness_note = "the simulation did not run to t_final";

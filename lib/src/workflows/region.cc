@@ -90,7 +90,7 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
     {
       std::lock_guard<std::mutex> lock(mutex);
       if (deadline.Passed()) {
-        map.status = RunStatus::kTimeLimit;
+        map.termination = Termination::kTimeLimit;
         return;
       }
     }
@@ -118,7 +118,7 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
     for (int iw = 0; iw < nw; ++iw) {
       if (deadline.Passed()) {  // a row under way stops too: its remaining points stay unset
         std::lock_guard<std::mutex> lock(mutex);
-        map.status = RunStatus::kTimeLimit;
+        map.termination = Termination::kTimeLimit;
         return;
       }
       RegionPoint& p = map.points[static_cast<std::size_t>(ik) * nw + iw];
@@ -253,14 +253,14 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi, const RunControl&
   return out;
 }
 
-RegionReport Region(const Scenario& s, const RegionOptions& options) {
+RegionSummary Region(const Scenario& s, const RegionOptions& options) {
   // ComputeRegionMap validates the options and the axis budget first.
   const Deadline deadline(options.control);
-  RegionReport report;
+  RegionSummary report;
   report.map = ComputeRegionMap(s, options);
-  report.status = report.map.status;
+  report.termination = report.map.termination;
   if (deadline.Passed()) {
-    report.status = RunStatus::kTimeLimit;
+    report.termination = Termination::kTimeLimit;
     report.best_kappa.note = "not run: time limit reached";
     return report;
   }
@@ -269,7 +269,7 @@ RegionReport Region(const Scenario& s, const RegionOptions& options) {
   rest.cancel = options.control.cancel;
   report.best_kappa = BestKappa(s, options.kappa_search_lo, options.kappa_search_hi, rest);
   if (report.best_kappa.time_limited || deadline.Passed()) {
-    report.status = RunStatus::kTimeLimit;
+    report.termination = Termination::kTimeLimit;
     return report;  // the T table is not computed
   }
   report.omega_max_vs_T = OmegaMaxVersusT(s, options.T_factors);

@@ -37,7 +37,7 @@ double BoundAt(const Scenario& base, double omega, double kappa, TuneObjective o
 }
 }  // namespace
 
-TuneResult Tune(const Scenario& s, const TuneOptions& options) {
+TuneSummary Tune(const Scenario& s, const TuneOptions& options) {
   const TuneObjective obj = options.objective;
   const RunControl& control = options.control;
   CheckAxisBudget(s, kMaxAxesCertificate, "tune");
@@ -46,7 +46,7 @@ TuneResult Tune(const Scenario& s, const TuneOptions& options) {
   Deadline deadline(control);
   const int max_eval = obj == TuneObjective::kTight ? 60 : 40;
   const double total = 1 + 28 + max_eval;  // start, grid, polish
-  TuneResult out;
+  TuneSummary out;
   if (s.compensation.w_c != DisturbanceCompensation::kObserver || !s.plant.model_matches()) {
     out.note = "the certificate theory needs w_c = z3 and B_model = B";
     return out;
@@ -59,11 +59,11 @@ TuneResult Tune(const Scenario& s, const TuneOptions& options) {
   const std::vector<double> ub{std::log(w0 * 30.0), std::log(3.0)};
   double best = std::isfinite(start) ? start : std::numeric_limits<double>::infinity();
   double bz = std::log(w0), bk = std::log(s.gains.kappa);
-  for (int i = 0; i <= 6 && out.status == RunStatus::kComplete; ++i)
+  for (int i = 0; i <= 6 && out.termination == Termination::kComplete; ++i)
     for (int k = 0; k <= 3; ++k) {
       deadline.Report(1 + out.evaluations, total);
       if (deadline.Passed()) {
-        out.status = RunStatus::kTimeLimit;
+        out.termination = Termination::kTimeLimit;
         break;
       }
       const double zw = lb[0] + (ub[0] - lb[0]) * i / 6.0;
@@ -77,7 +77,7 @@ TuneResult Tune(const Scenario& s, const TuneOptions& options) {
       }
     }
   if (!std::isfinite(best)) {
-    out.note = out.status == RunStatus::kTimeLimit
+    out.note = out.termination == Termination::kTimeLimit
                    ? "no certified (omega, kappa) found before the time limit"
                    : "no certified (omega, kappa) in the searched box";
     return out;
@@ -99,11 +99,11 @@ TuneResult Tune(const Scenario& s, const TuneOptions& options) {
   // Clamped: a grid point computed in floating point can sit an ulp outside the box.
   std::vector<double> z{std::clamp(bz, lb[0], ub[0]), std::clamp(bk, lb[1], ub[1])};
   double v = best;
-  if (out.status == RunStatus::kTimeLimit)
+  if (out.termination == Termination::kTimeLimit)
     out.note = "grid cut at the time limit; no polish";
   else
     out.note = internal::Subplex(bound, z, v, o);
-  if (deadline.Passed()) out.status = RunStatus::kTimeLimit;  // never without a budget
+  if (deadline.Passed()) out.termination = Termination::kTimeLimit;  // never without a budget
   if (v < best) {
     best = v;
     bz = z[0];

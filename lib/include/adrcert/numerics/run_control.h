@@ -1,26 +1,22 @@
 #pragma once
 /// @file run_control.h
 /// A wall-clock budget, a progress callback and a cancellation hook for the long
-/// computations (the simulator, `region`, `tune`, `crosscheck`). A run that reaches its budget stops at the next safe
-/// point and says so in its status (RunStatus::kTimeLimit); what it computed so far is kept
-/// and marked as partial. The library never prints: the CLI draws progress from the
-/// callback.
+/// computations (the simulator, `region`, `tune`, `crosscheck`). A run that reaches its budget
+/// stops at the next safe point and says so in its termination (Termination::kTimeLimit,
+/// common/outcome.h); what it computed so far is kept and marked as partial. The library never
+/// prints: the CLI draws progress from the callback.
 
 #include <chrono>
 #include <functional>
+#include <initializer_list>
 #include <limits>
 #include <string>
 #include <string_view>
+#include <vector>
+
+#include "adrcert/common/outcome.h"
 
 namespace adrcert {
-
-/// Whether a budgeted run finished.
-enum class RunStatus {
-  kComplete,   ///< ran to its end.
-  kTimeLimit,  ///< stopped at RunControl::max_seconds; results are partial.
-};
-/// "complete" / "time_limit".
-std::string_view ToString(RunStatus s);
 
 struct RunControl {
   /// Wall-clock budget in seconds, > 0; infinity (default) = none.
@@ -55,6 +51,35 @@ class Deadline {
   const RunControl* control_;
   Clock::time_point start_, last_report_;
   bool bounded_;
+};
+
+/// What a workflow made of stages (Certify, Bandwidth) computed under its budget: the budget
+/// is checked between stages, so a stage in progress runs to its end, and the stages not
+/// begun are listed by their JSON keys ("optimized_certificate", "robust.exact", …). Their
+/// members in the summary hold defaults, not answers; the reports print them as not
+/// computed (JSON: null).
+struct Completion {
+  Termination termination = Termination::kComplete;
+  std::vector<std::string> not_computed;
+  [[nodiscard]] bool computed(std::string_view section) const;
+};
+
+/// The stages of one workflow under one Deadline.
+class StageRunner {
+ public:
+  /// `total`: the number of stages (the progress callback's units).
+  StageRunner(const RunControl& control, int total, Completion& completion);
+  /// Reports the stages done so far and returns true when `sections` may be computed; once
+  /// the deadline has passed (or the run is cancelled) records them as not computed, sets
+  /// kTimeLimit and returns false.
+  bool Begin(std::initializer_list<const char*> sections);
+  /// Reports every stage done.
+  void Finish();
+
+ private:
+  Deadline deadline_;
+  int total_, done_ = 0;
+  Completion* completion_;
 };
 
 }  // namespace adrcert

@@ -11,6 +11,7 @@
 #include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/model/scenario.h"
 #include "adrcert/numerics/interval_search.h"
+#include "adrcert/numerics/run_control.h"
 
 namespace adrcert {
 
@@ -22,11 +23,16 @@ struct BandwidthOptions {
   /// bisected to max(scan.relative_tolerance, 1e-8).
   int optimized_points_per_decade = 10;
   CertificateSearchOptions search;
+  /// Budget, progress (stages done of the total) and cancel, checked between the stages —
+  /// the exact set (always computed), the sampled set, the certificates' sets, the robust
+  /// exact set, the robust certified set, the constant-T set — so a stage in progress runs
+  /// to its end.
+  RunControl control;
   /// Empty when valid, else a message naming the field.
   [[nodiscard]] std::string Validate() const;
 };
 
-struct BandwidthResult {
+struct BandwidthSummary {
   double kappa = 0.0;
   Eigen::VectorXd T;      ///< the plant's T (for ω_max·T).
   IntervalSet exact;      ///< ω with a stable loop (§3).
@@ -51,9 +57,16 @@ struct BandwidthResult {
   /// box T ∈ [0, T] of n = 1 or decoupled axes) rather than searched.
   bool robust_exact_by_scaling = false;
   std::vector<std::string> warnings;  ///< NumericalWarnings of the plant and gains.
+  /// kTimeLimit and the stages left out ("sampled", "paper_certificate",
+  /// "optimized_certificate", "robust.exact", "robust.certified",
+  /// "robust.parameter_dependent") when the budget ran out: their sets are empty and not
+  /// answers (the reports print them as not computed).
+  Completion completion;
 };
 
 /// @throws std::invalid_argument when the options are invalid.
-BandwidthResult Bandwidth(const Scenario& scenario, const BandwidthOptions& options);
+BandwidthSummary Bandwidth(const Scenario& scenario, const BandwidthOptions& options = {});
+
+using BandwidthResult [[deprecated("renamed BandwidthSummary")]] = BandwidthSummary;
 
 }  // namespace adrcert

@@ -15,6 +15,7 @@
 #include "adrcert/analysis/robust_exact.h"
 #include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/model/scenario.h"
+#include "adrcert/numerics/run_control.h"
 
 namespace adrcert {
 
@@ -55,8 +56,18 @@ struct CertifyVerdicts {
   Outcome robust_parameter_dependent;  ///< the V affine in 1/T holds (constant lag).
 };
 
+struct CertifyOptions {
+  /// Budget, progress (stages done of the total) and cancel. The budget is checked between
+  /// the stages — the nominal loop and the paper's certificate (always computed), the
+  /// optimized certificate with its bounds, the sampled loop, the robust exact verdict, the
+  /// robust certificate, the constant-T certificate — so a stage in progress runs to its end.
+  RunControl control;
+  /// Empty when valid, else a message naming the field.
+  [[nodiscard]] std::string Validate() const;
+};
+
 /// Everything `certify` reports at the scenario's (ω, κ).
-struct CertifyResult {
+struct CertifySummary {
   ExactStability exact;
   TimeConstantLimit T_limit;       ///< largest uniformly scaled T keeping the gains stable.
   PaperCertificate paper;          ///< with the scenario's Q̄c, Q̄o; certificates assume w_c on.
@@ -66,9 +77,16 @@ struct CertifyResult {
   std::optional<SampledCertify> sampled;  ///< when simulation.mode is "sampled".
   RobustCertify robust;                   ///< always (the default box without `uncertainty`).
   CertifyVerdicts verdicts;               ///< what the above decides, claim by claim.
+  /// kTimeLimit and the stages left out ("optimized_certificate", "bounds", "sampled",
+  /// "robust.exact", "robust.certified", "robust.parameter_dependent") when the budget ran
+  /// out; their verdicts are undecided with termination kTimeLimit.
+  Completion completion;
 };
 
 /// The certificate is searched once and passed on to the bounds.
-CertifyResult Certify(const Scenario& scenario);
+/// @throws std::invalid_argument when the scenario or the options are invalid.
+CertifySummary Certify(const Scenario& scenario, const CertifyOptions& options = {});
+
+using CertifyResult [[deprecated("renamed CertifySummary")]] = CertifySummary;
 
 }  // namespace adrcert

@@ -41,7 +41,7 @@ struct TightPeakBound {
 TightPeakBound ComputeTightPeakBound(const Scenario& scenario, const BoundInputs& inputs,
                                      bool delta_split = true);
 
-struct CrosscheckResult {
+struct CrosscheckSummary {
   CertifiedBounds lyapunov;
   /// The tight bound reported: per axis the smallest valid one of the derivative route
   /// (docs/theory.md §8, `derivative_peak`), the value route and the δ-split (§12, `value`);
@@ -72,7 +72,7 @@ struct CrosscheckResult {
 /// The largest transient_factor at which the simulated tail counts as steady.
 inline constexpr double kSteadyTail = 1e-3;
 /// "sound", "bound_failed", "not_checked".
-std::string_view ToString(CrosscheckResult::Soundness s);
+std::string_view ToString(CrosscheckSummary::Soundness s);
 struct CrosscheckOptions {
   /// Also drive the linear loop with the bang-bang input that attains the L1 bound.
   bool worst_case = false;
@@ -80,6 +80,8 @@ struct CrosscheckOptions {
   /// time limit is not compared (not checked, status "time_limit").
   RunControl control;
 };
-CrosscheckResult Crosscheck(const Scenario& scenario, const CrosscheckOptions& options = {});
+CrosscheckSummary Crosscheck(const Scenario& scenario, const CrosscheckOptions& options = {});
+
+using CrosscheckResult [[deprecated("renamed CrosscheckSummary")]] = CrosscheckSummary;
 
 }  // namespace adrcert

@@ -79,7 +79,7 @@ struct RegionPoint {
 struct RegionMap {
   std::vector<double> omega, kappa;         ///< the grids.
   std::vector<RegionPoint> points;          ///< row-major: index = i_kappa · |omega| + i_omega.
-  RunStatus status = RunStatus::kComplete;  ///< kTimeLimit: some κ rows were not computed.
+  Termination termination = Termination::kComplete;  ///< kTimeLimit: some κ rows were not computed.
   int rows_done = 0;                        ///< κ rows computed.
 };
 
@@ -118,8 +118,8 @@ std::vector<TScalingRow> OmegaMaxVersusT(const Scenario& scenario,
                                          const std::vector<double>& factors);
 
 /// What `adrcert region` reports: the map, the best-κ search and the ω_max-vs-T table.
-struct RegionReport {
-  RunStatus status = RunStatus::kComplete;  ///< kTimeLimit when any part was cut short.
+struct RegionSummary {
+  Termination termination = Termination::kComplete;  ///< kTimeLimit when any part was cut short.
   RegionMap map;
   KappaSearch best_kappa;
   std::vector<TScalingRow> omega_max_vs_T;
@@ -128,6 +128,8 @@ struct RegionReport {
 /// The whole `region` workflow: ComputeRegionMap over the grids, BestKappa over
 /// [kappa_search_lo, kappa_search_hi], OmegaMaxVersusT at T_factors.
 /// @throws std::invalid_argument when the options are invalid.
-RegionReport Region(const Scenario& scenario, const RegionOptions& options);
+RegionSummary Region(const Scenario& scenario, const RegionOptions& options);
+
+using RegionReport [[deprecated("renamed RegionSummary")]] = RegionSummary;
 
 }  // namespace adrcert

@@ -20,19 +20,21 @@ enum class TuneObjective {
 };
 /// "tight" / "lyapunov".
 std::string_view ToString(TuneObjective objective);
-struct TuneResult {
+struct TuneSummary {
   bool found = false;
   double omega = 0.0, kappa = 0.0;
   double bound = 0.0;        ///< max over axes of the chosen e1 bound at the optimum.
   double start_bound = 0.0;  ///< the same at the scenario's own (ω, κ) (0 if none).
   int evaluations = 0;
   std::string note;
-  RunStatus status = RunStatus::kComplete;  ///< kTimeLimit: the best point found in time.
+  Termination termination = Termination::kComplete;  ///< kTimeLimit: the best point found in time.
 };
 struct TuneOptions {
   TuneObjective objective = TuneObjective::kTight;
   RunControl control;  ///< budget and progress (progress in evaluations of about 90).
 };
-TuneResult Tune(const Scenario& scenario, const TuneOptions& options = {});
+TuneSummary Tune(const Scenario& scenario, const TuneOptions& options = {});
+
+using TuneResult [[deprecated("renamed TuneSummary")]] = TuneSummary;
 
 }  // namespace adrcert
