@@ -90,7 +90,14 @@ set(ADRCERT_SLOW_TESTS
   Cli.BandwidthSaysWhenTheExactEndIsNotLocated
   RobustEdge.AlikeCoupledAxesTakeTheOneAxisEdge
   RobustExactFromNominal.EqualsTheSearchedSet
-  CertificateSearch.NeverBelowThePaperIdentityMargin)
+  CertificateSearch.NeverBelowThePaperIdentityMargin
+  # 15–40 s each under the sanitizers (what they exercise, lighter tests run there too)
+  Cli.TuneJsonAndBadInput
+  SampledProof.CoveredIntervalsHoldAtHundredDigits
+  ValueBound.EllipsoidIsNeverBelowTheL1BoundForOneVertex
+  Kyp.SupremumEqualsADenseSweep
+  Bounds.TuneImprovesOnTheStart
+  VerifyHurwitz.IntervalEndsBracketTheTruth)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/slow_labels.cmake
   "set_tests_properties(${ADRCERT_SLOW_TESTS} PROPERTIES LABELS slow)\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
