@@ -74,8 +74,10 @@ add_library(adrcert
   src/analysis/numerical_warnings.cc
   src/analysis/certificate.cc
   src/analysis/paper_certificate.cc
-  src/analysis/block_lmi.cc
   src/analysis/certificate_search.cc
+  # the LMI problems (analysis/lmi/blocks.h)
+  src/analysis/lmi/blocks.cc src/analysis/lmi/block_diagonal.cc src/analysis/lmi/optimized_edge.cc
+  src/analysis/lmi/robust_edge.cc src/analysis/lmi/robust_margin.cc src/analysis/lmi/ellipsoid.cc
   src/analysis/certified_edge.cc
   src/analysis/lyapunov_bounds.cc
   src/analysis/peak_bound.cc

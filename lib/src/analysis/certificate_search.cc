@@ -14,7 +14,7 @@
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/common/fields.h"
 #include "adrcert/numerics/verified.h"
-#include "block_lmi.h"
+#include "analysis/lmi/block_diagonal.h"
 #include "common/check.h"
 #include "numerics/damped_newton.h"
 #include "numerics/sdp/barrier.h"

@@ -24,6 +24,8 @@
 // barrier's duality-gap bound gives the upper bracket: no block-diagonal certificate exists above
 // ω0/(ρ − gap) (up to the solver's accuracy, as Exists' kRefuted).
 
+#include "adrcert/analysis/certified_edge.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -36,13 +38,12 @@
 #include <vector>
 
 #include "adrcert/analysis/certificate.h"
-#include "adrcert/analysis/certified_edge.h"
-
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/error_dynamics.h"
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
+#include "analysis/lmi/optimized_edge.h"
 #include "axis_gains.h"
 #include "common/check.h"
 #include "numerics/sdp/barrier.h"
@@ -105,87 +106,9 @@ CertifiedEdge FullEdge(const Plant& plant, const ScaledGains& gains, double omeg
 
   VectorXd Et = VectorXd::Zero(N);  // E (diagonal: the same in every diagonal coordinates)
   for (int i = 0; i < n; ++i) Et[5 * n + i] = 1.0 / plant.T[i];
-  // Variables: the upper triangles of P'c (2n) and P'o (3n), then ρ (λ = ρ/ω0).
-  std::vector<std::pair<int, int>> vars;
-  for (int b0 : {0, 2 * n}) {
-    const int size = b0 == 0 ? 2 * n : 3 * n;
-    for (int i = 0; i < size; ++i)
-      for (int j = i; j < size; ++j) vars.emplace_back(b0 + i, b0 + j);
-  }
-  const int m = static_cast<int>(vars.size());
   const double rho_min = omega0 / omega_hi;  // ω ≤ omega_hi: no claim beyond the range
-
-  // The SDP in coordinates x' = Σx (Σ diagonal, one scalar σ_u on the ũ block so that its
-  // block stays a multiple of I): A' = ΣA0Σ⁻¹, P' = Σ⁻¹P̂Σ⁻¹, γ' = 1/σ_u².
-  auto Build = [&](const VectorXd& sigma) {
-    const double su = sigma[5 * n];
-    const double gamma_u = 1.0 / (su * su);
-    const MatrixXd A = sigma.asDiagonal() * A0 * sigma.cwiseInverse().asDiagonal();
-    internal::SdpProblem prob;
-    prob.c = VectorXd::Zero(m + 1);
-    prob.c[m] = 1.0;
-    internal::AffineLmiBlock main;  // G(P') + 2(ρ/ω0)γ'E ≻ 0, with a margin
-    MatrixXd J = MatrixXd::Zero(N, N);
-    J.bottomRightCorner(n, n).setIdentity();
-    J *= gamma_u;
-    main.F0 = -(J * A + A.transpose() * J);
-    main.Fk.resize(m + 1);
-    for (int k = 0; k < m; ++k)
-      main.Fk[k] = internal::LyapunovBasisTerm(A, vars[k].first, vars[k].second);
-    main.Fk[m] = (2.0 * gamma_u / omega0) * Et.asDiagonal();
-    // F − ε·Diag(F) ≻ 0 (affine too) is λ_min(D F D) > ε for D = Diag(F)^-½: the scale-free
-    // test of CheckPositiveDefinite, which diagonal congruences leave unchanged. ε = 3× its
-    // margin, so the end point passes VerifyCertificate.
-    const double eps = 3.0 * kDefaultPositiveDefiniteMargin;
-    main.F0 -= eps * MatrixXd(main.F0.diagonal().asDiagonal());
-    for (MatrixXd& F : main.Fk) F -= eps * MatrixXd(F.diagonal().asDiagonal());
-    // Low-rank form for the Newton derivatives (sdp/barrier.h, SetLyapunovTerms); ρ gives
-    // diagonal terms.
-    internal::SetLyapunovTerms(A, vars, eps, m + 1, main);
-    for (int i = 0; i < n; ++i)
-      main.terms[m].push_back(
-          {5 * n + i, 5 * n + i, (1.0 - eps) * gamma_u / omega0 * Et[5 * n + i]});
-    prob.blocks.push_back(std::move(main));
-    for (int b0 : {0, 2 * n}) {  // P'c ≻ 0, P'o ≻ 0
-      const int size = b0 == 0 ? 2 * n : 3 * n;
-      internal::AffineLmiBlock blk;
-      blk.F0 = MatrixXd::Zero(size, size);
-      blk.Fk.assign(m + 1, MatrixXd::Zero(size, size));
-      // Low-rank form too (Z = I: entry (i, j) is e_ie_jᵀ + e_je_iᵀ, ½·2e_ie_iᵀ on the
-      // diagonal): dense, these two blocks' Gram products cost O(m²(2n)²) and dominated the
-      // Newton step for n ≥ 4.
-      blk.Z = MatrixXd::Identity(size, size);
-      blk.terms.resize(static_cast<std::size_t>(m + 1));
-      for (int k = 0; k < m; ++k) {
-        const int i = vars[k].first - b0, j = vars[k].second - b0;
-        if (i < 0 || j < 0 || i >= size || j >= size) continue;
-        blk.Fk[k](i, j) = blk.Fk[k](j, i) = 1.0;
-        blk.terms[static_cast<std::size_t>(k)].push_back({i, j, i == j ? 0.5 : 1.0});
-      }
-      prob.blocks.push_back(std::move(blk));
-    }
-    internal::AffineLmiBlock lower;  // ρ > ρ_min
-    lower.F0 = MatrixXd::Constant(1, 1, -rho_min);
-    lower.Fk.assign(m + 1, MatrixXd::Zero(1, 1));
-    lower.Fk[m](0, 0) = 1.0;
-    prob.blocks.push_back(std::move(lower));
-    return prob;
-  };
-  auto ToY = [&](const MatrixXd& Ph, double rho, const VectorXd& sigma) {
-    VectorXd y(m + 1);
-    for (int k = 0; k < m; ++k)
-      y[k] = Ph(vars[k].first, vars[k].second) / (sigma[vars[k].first] * sigma[vars[k].second]);
-    y[m] = rho;
-    return y;
-  };
-  auto ToPhat = [&](const VectorXd& y, const VectorXd& sigma) {
-    MatrixXd Ph = MatrixXd::Zero(5 * n, 5 * n);
-    for (int k = 0; k < m; ++k) {
-      const auto [i, j] = vars[k];
-      Ph(i, j) = Ph(j, i) = y[k] * sigma[i] * sigma[j];
-    }
-    return Ph;
-  };
+  const internal::OptimizedEdgeLmi lmi(n, A0, Et, omega0, rho_min);
+  const int m = lmi.variables() - 1;  // P'c, P'o entries; then ρ
 
   // A strictly feasible start without phase one: the paper's P̄c (Q̄ = I) and β·P̄o with β
   // grown until the (ē, z̄) block of the LMI is positive definite, then ρ from the Schur
@@ -200,10 +123,10 @@ CertifiedEdge FullEdge(const Plant& plant, const ScaledGains& gains, double omeg
   Ph.topLeftCorner(2 * n, 2 * n) = lp.Pc;
   double rho = std::max(1.0, 2.0 * rho_min);
   {
-    const internal::SdpProblem prob = Build(sigma);
+    const internal::SdpProblem prob = lmi.Build(sigma);
     auto Main = [&](double r) {
       MatrixXd F = prob.blocks[0].F0;
-      const VectorXd y = ToY(Ph, r, sigma);
+      const VectorXd y = lmi.ToY(Ph, r, sigma);
       for (int k = 0; k <= m; ++k) F += y[k] * prob.blocks[0].Fk[k];
       return MatrixXd(0.5 * (F + F.transpose()));
     };
@@ -232,15 +155,16 @@ CertifiedEdge FullEdge(const Plant& plant, const ScaledGains& gains, double omeg
   so.centering_decrement = 1e-3;
   so.exact_line_search = true;
   const internal::SdpSummary sol =
-      internal::BarrierSdpSolver().Solve(Build(sigma), ToY(Ph, rho, sigma), so);
+      internal::BarrierSdpSolver().Solve(lmi.Build(sigma), lmi.ToY(Ph, rho, sigma), so);
   out.newton_steps = sol.iterations;
   if (!sol.feasible) {
     // Phase one found no point: no block-diagonal certificate at any ω ≤ omega_hi.
-    out.status = sol.converged() ? CertifiedEdge::Status::kEmpty : CertifiedEdge::Status::kUndecided;
+    out.status =
+        sol.converged() ? CertifiedEdge::Status::kEmpty : CertifiedEdge::Status::kUndecided;
     return out;
   }
   out.converged = sol.converged();
-  Ph = ToPhat(sol.y, sigma);
+  Ph = lmi.ToPhat(sol.y, sigma);
   rho = sol.y[m];
   if (VerifyEnd(plant, gains, Ph.topLeftCorner(2 * n, 2 * n), Ph.block(2 * n, 2 * n, 3 * n, 3 * n),
                 omega0, rho, &out)) {

@@ -14,6 +14,7 @@
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/verified.h"
+#include "analysis/lmi/robust_margin.h"
 #include "common/check.h"
 #include "robust_coordinates.h"
 
@@ -25,137 +26,14 @@ using Eigen::VectorXd;
 using internal::AffineLmiBlock;
 using internal::SdpProblem;
 
-// The symmetric basis of the admissible P: full, or blkdiag(full 5n, diagonal n).
-struct Basis {
-  int N = 0;
-  std::vector<std::pair<int, int>> entries;  // (i, j), i ≤ j
-  Basis(int N_, bool u_decoupled, int n) : N(N_) {
-    const int full = u_decoupled ? N - n : N;
-    for (int j = 0; j < full; ++j)
-      for (int i = 0; i <= j; ++i) entries.emplace_back(i, j);
-    for (int j = full; j < N; ++j) entries.emplace_back(j, j);
-  }
-  [[nodiscard]] int size() const { return static_cast<int>(entries.size()); }
-  [[nodiscard]] MatrixXd E(int k) const {
-    MatrixXd M = MatrixXd::Zero(N, N);
-    const auto [i, j] = entries[static_cast<std::size_t>(k)];
-    M(i, j) = 1.0;
-    M(j, i) = 1.0;
-    return M;
-  }
-  [[nodiscard]] MatrixXd P(const VectorXd& y) const {
-    MatrixXd M = MatrixXd::Zero(N, N);
-    for (int k = 0; k < size(); ++k) {
-      const auto [i, j] = entries[static_cast<std::size_t>(k)];
-      M(i, j) = y[k];
-      M(j, i) = y[k];
-    }
-    return M;
-  }
-  [[nodiscard]] VectorXd Y(const MatrixXd& P) const {
-    VectorXd y(size());
-    for (int k = 0; k < size(); ++k) {
-      const auto [i, j] = entries[static_cast<std::size_t>(k)];
-      y[k] = 0.5 * (P(i, j) + P(j, i));
-    }
-    return y;
-  }
-};
+using Basis = internal::RobustBasis;
 
 // At a fixed α: maximize t subject to −(A_iᵀP + PA_i) − 2αP ⪰ tI (every vertex) and
-// I ⪯ P ⪯ cI (c = kMaxCondition). Variables y = (entries of P, t); a certificate at α
-// with cond(P) ≤ c exists iff t* > 0.
-constexpr double kMaxCondition = 1e6;
+// I ⪯ P ⪯ cI (analysis/lmi/robust_margin.h).
+constexpr double kMaxCondition = internal::kRobustMaxCondition;
 // Work of one Newton step (Σ over vertex blocks of the Hessian and Gram products) beyond
 // which the SDP is not attempted (≈ 0.1 s per step).
 constexpr double kMaxNewtonWork = 2e8;
-
-// The general form: P(τ) = P0 + τ·P1 (basis1 empty: P = P0), vertex i at τ_i; the
-// normalization I ⪯ P(τ) ⪯ cI at every distinct τ_i, and −P1(ũ,ũ) ≥ 0 when P1 is used
-// (lag_entry: index of that entry in basis1). Variables y = (P0 entries, P1 entries, t).
-SdpProblem MarginProblem(const std::vector<MatrixXd>& A, const std::vector<double>& tau,
-                         const Basis& basis, const Basis* basis1, int lag_entry, double alpha) {
-  SdpProblem p;
-  const int K0 = basis.size(), K1 = basis1 ? basis1->size() : 0, K = K0 + K1, N = basis.N;
-  const MatrixXd I = MatrixXd::Identity(N, N);
-  // Each variable: its basis matrix and whether it multiplies τ.
-  std::vector<MatrixXd> E;
-  std::vector<std::pair<int, int>> entries;
-  for (int k = 0; k < K0; ++k) {
-    E.push_back(basis.E(k));
-    entries.push_back(basis.entries[static_cast<std::size_t>(k)]);
-  }
-  for (int k = 0; k < K1; ++k) {
-    E.push_back(basis1->E(k));
-    entries.push_back(basis1->entries[static_cast<std::size_t>(k)]);
-  }
-  auto scale = [&](int k, double t) { return k < K0 ? 1.0 : t; };
-  // Low-rank form (sdp/barrier.h): with M = −(A + αI) the block is MᵀP + PM − tI, and
-  // MᵀE_ab + E_abM = m_a e_bᵀ + e_b m_aᵀ + m_b e_aᵀ + e_a m_bᵀ (m_a = Mᵀe_a), Z = [Mᵀ I].
-  for (std::size_t v = 0; v < A.size(); ++v) {
-    const MatrixXd& Ai = A[v];
-    const double ti = tau.empty() ? 0.0 : tau[v];
-    AffineLmiBlock b;
-    b.F0 = MatrixXd::Zero(N, N);
-    for (int k = 0; k < K; ++k) {
-      const MatrixXd& Ek = E[static_cast<std::size_t>(k)];
-      b.Fk.push_back(scale(k, ti) * (-(Ai.transpose() * Ek + Ek * Ai) - 2.0 * alpha * Ek));
-    }
-    b.Fk.push_back(-I);  // −tI
-    const MatrixXd M = -(Ai + alpha * I);
-    b.Z.resize(N, 2 * N);
-    b.Z << M.transpose(), I;
-    for (int k = 0; k < K; ++k) {
-      const auto [a, c] = entries[static_cast<std::size_t>(k)];
-      const double w = scale(k, ti);
-      if (a == c)
-        b.terms.push_back({{a, N + a, w}});
-      else
-        b.terms.push_back({{a, N + c, w}, {c, N + a, w}});
-    }
-    std::vector<internal::LowRankTerm> t_terms;
-    for (int i = 0; i < N; ++i) t_terms.push_back({N + i, N + i, -0.5});
-    b.terms.push_back(std::move(t_terms));
-    p.blocks.push_back(std::move(b));
-  }
-  std::vector<double> levels = {0.0};
-  if (K1 > 0) {
-    levels.assign(tau.begin(), tau.end());
-    std::sort(levels.begin(), levels.end());
-    levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
-  }
-  for (const double tl : levels) {
-    AffineLmiBlock lower, upper;
-    lower.F0 = -I;
-    upper.F0 = kMaxCondition * I;
-    lower.Z = upper.Z = I;
-    for (int k = 0; k < K; ++k) {
-      const MatrixXd& Ek = E[static_cast<std::size_t>(k)];
-      const double w = scale(k, tl);
-      lower.Fk.push_back(w * Ek);
-      upper.Fk.push_back(-w * Ek);
-      const auto [a, c] = entries[static_cast<std::size_t>(k)];
-      lower.terms.push_back({{a, c, a == c ? 0.5 * w : w}});
-      upper.terms.push_back({{a, c, a == c ? -0.5 * w : -w}});
-    }
-    lower.Fk.push_back(MatrixXd::Zero(N, N));
-    upper.Fk.push_back(MatrixXd::Zero(N, N));
-    lower.terms.emplace_back();
-    upper.terms.emplace_back();
-    p.blocks.push_back(std::move(lower));
-    p.blocks.push_back(std::move(upper));
-  }
-  if (K1 > 0) {  // multi-convexity in τ: P1(ũ,ũ) ≤ 0
-    AffineLmiBlock r;
-    r.F0 = MatrixXd::Zero(1, 1);
-    r.Fk.assign(static_cast<std::size_t>(K + 1), MatrixXd::Zero(1, 1));
-    r.Fk[static_cast<std::size_t>(K0 + lag_entry)](0, 0) = -1.0;
-    p.blocks.push_back(std::move(r));
-  }
-  p.c = VectorXd::Zero(K + 1);
-  p.c[K] = 1.0;
-  return p;
-}
 
 // min_i λ_min(−(A_iᵀP_i + P_iA_i), 2P_i), P_i = P0 + τ_i P1 (P1 empty: P0): the decay the
 // certificate proves (−inf when some P_i is not ≻ 0).
@@ -318,7 +196,8 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
     return a;
   };
   auto sdp = [&](double alpha) {
-    const SdpProblem prob = MarginProblem(At, tau_t, basis, pd ? &basis1 : nullptr, K1 - 1, alpha);
+    const SdpProblem prob =
+        internal::RobustMarginProblem(At, tau_t, basis, pd ? &basis1 : nullptr, K1 - 1, alpha);
     // The largest margin t: minimize −t.
     SdpProblem minp = prob;
     minp.c = -prob.c;

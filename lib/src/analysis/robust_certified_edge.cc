@@ -72,6 +72,8 @@
 // one-axis one by the Jacobi-scaled λ_min of M, AlikeAxesEdge); where it fails, the edge is
 // undecided and the bisection of robust_certificate.cc answers as for other coupled boxes.
 
+#include "adrcert/analysis/robust_certified_edge.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -85,12 +87,12 @@
 #include "../numerics/kyp.h"
 #include "../numerics/sdp/barrier.h"
 #include "adrcert/analysis/robust_certificate.h"
-#include "adrcert/analysis/robust_certified_edge.h"
 #include "adrcert/model/plant.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/verified.h"
+#include "analysis/lmi/robust_edge.h"
 #include "axis_gains.h"
 #include "common/check.h"
 #include "robust_coordinates.h"
@@ -216,63 +218,7 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
   const double eps = (kyp != nullptr ? 1.5 : 3.0) * margin;
   const MatrixXd centre = CentreOf(Ahat, tau, omega0);
   VectorXd c = BalancingOf(centre);
-  std::vector<std::pair<int, int>> vars;
-  for (int i = 0; i < kU; ++i)
-    for (int j = i; j < kU; ++j) vars.emplace_back(i, j);
-
-  // In y = C x̂ (C = diag(c)): A_y = C Â C⁻¹, P_y = C⁻¹P̂C⁻¹ with P_y(ũ, ũ) = 1.
-  auto Build = [&](const VectorXd& cs) {
-    internal::SdpProblem prob;
-    prob.c = VectorXd::Zero(kM + 1);
-    prob.c[kM] = 1.0;
-    auto with_margin = [eps](MatrixXd F) {
-      F -= eps * MatrixXd(F.diagonal().asDiagonal());
-      return F;
-    };
-    for (const MatrixXd& Av : Ahat) {
-      const MatrixXd A = cs.asDiagonal() * Av * cs.cwiseInverse().asDiagonal();
-      internal::AffineLmiBlock b;
-      MatrixXd J = MatrixXd::Zero(kN, kN);
-      J(kU, kU) = 1.0;
-      b.F0 = with_margin(-(J * A + A.transpose() * J));
-      for (const auto& [i, j] : vars)
-        b.Fk.push_back(with_margin(internal::LyapunovBasisTerm(A, i, j)));
-      MatrixXd L = MatrixXd::Zero(kN, kN);
-      L(kU, kU) = 2.0 * tau / omega0;  // 2ρ(τ/ω0)·d·E (d = 1; E and C commute)
-      b.Fk.push_back(with_margin(L));
-      // Low-rank form for the Newton derivatives (sdp/barrier.h); ρ a diagonal term.
-      internal::SetLyapunovTerms(A, vars, eps, kM + 1, b);
-      b.terms[kM].push_back({kU, kU, (1.0 - eps) * tau / omega0});
-      prob.blocks.push_back(std::move(b));
-    }
-    internal::AffineLmiBlock p5;  // P5 ≻ 0 with the margin
-    p5.F0 = MatrixXd::Zero(kU, kU);
-    for (const auto& [i, j] : vars) {
-      MatrixXd B = MatrixXd::Zero(kU, kU);
-      B(i, j) = B(j, i) = 1.0;
-      p5.Fk.push_back(with_margin(B));
-    }
-    p5.Fk.push_back(MatrixXd::Zero(kU, kU));
-    p5.Z = MatrixXd::Identity(kU, kU);  // e_ie_jᵀ + e_je_iᵀ; (1 − ε)e_ie_iᵀ on the diagonal
-    p5.terms.resize(kM + 1);
-    for (int k = 0; k < kM; ++k) {
-      const auto [i, j] = vars[static_cast<std::size_t>(k)];
-      p5.terms[static_cast<std::size_t>(k)].push_back({i, j, i == j ? 0.5 * (1.0 - eps) : 1.0});
-    }
-    prob.blocks.push_back(std::move(p5));
-    internal::AffineLmiBlock lower;  // ρ > ρ_min: no claim beyond the range
-    lower.F0 = MatrixXd::Constant(1, 1, -rho_min);
-    lower.Fk.assign(kM + 1, MatrixXd::Zero(1, 1));
-    lower.Fk[kM](0, 0) = 1.0;
-    prob.blocks.push_back(std::move(lower));
-    return prob;
-  };
-  auto ToY = [&](const MatrixXd& P5, double rho) {
-    VectorXd y(kM + 1);
-    for (int k = 0; k < kM; ++k) y[k] = P5(vars[k].first, vars[k].second);
-    y[kM] = rho;
-    return y;
-  };
+  const internal::RobustEdgeLmi lmi(Ahat, tau, omega0, rho_min, eps);
 
   // Start: P5 from the Lyapunov equation of the balanced centre's lag-free block, ρ from the
   // Schur complement of the ũ entry over the vertices (phase one where that fails).
@@ -305,10 +251,10 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
     } else {
       // The ρ that β·P5 needs (∞ where the lag-free block is not ≻ 0): the Schur complement
       // of the ũ entry, F_ũũ − f ᵀG⁻¹f ≥ 0 at every vertex; β is chosen to minimize it.
-      const internal::SdpProblem prob = Build(c);
+      const internal::SdpProblem prob = lmi.Build(c);
       auto need_of = [&](double beta) {
         double need = 0.0;
-        const VectorXd y = ToY(beta * P5, 0.0);
+        const VectorXd y = lmi.ToY(beta * P5, 0.0);
         for (std::size_t v = 0; v < Ahat.size(); ++v) {
           const auto& b = prob.blocks[v];
           MatrixXd F = b.F0;
@@ -343,7 +289,8 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
   so.centering_decrement = 1e-3;
   so.initial_gap = warm ? kyp->rho_start - kyp->rho_c : 0.0;
   so.exact_line_search = true;
-  const internal::SdpSummary sol = internal::BarrierSdpSolver().Solve(Build(c), ToY(P5, rho), so);
+  const internal::SdpSummary sol =
+      internal::BarrierSdpSolver().Solve(lmi.Build(c), lmi.ToY(P5, rho), so);
   out.steps = sol.iterations;
   if (!sol.feasible) {
     out.status = sol.converged() ? RobustEdge::Status::kEmpty : RobustEdge::Status::kUndecided;
@@ -353,8 +300,10 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
   out.converged = sol.converged();
   out.rho = sol.y[kM];
   MatrixXd Py = MatrixXd::Zero(kN, kN);
-  for (int k = 0; k < kM; ++k)
-    Py(vars[k].first, vars[k].second) = Py(vars[k].second, vars[k].first) = sol.y[k];
+  for (int k = 0; k < kM; ++k) {
+    const auto [i, j] = lmi.vars()[static_cast<std::size_t>(k)];
+    Py(i, j) = Py(j, i) = sol.y[k];
+  }
   Py(kU, kU) = 1.0;
   out.Phat = c.asDiagonal() * Py * c.asDiagonal();  // P̂ = C P_y C
   return out;

@@ -1,4 +1,4 @@
-#include "block_lmi.h"
+#include "analysis/lmi/block_diagonal.h"
 
 #include <Eigen/Cholesky>
 #include <cmath>
