@@ -17,6 +17,7 @@
 #include "analysis/lmi/robust_margin.h"
 #include "common/check.h"
 #include "robust_coordinates.h"
+#include "robust_unchecked.h"
 
 namespace adrcert {
 
@@ -378,11 +379,16 @@ bool ParameterDependentApplies(const RobustBox& box, std::string* why) {
 namespace {
 
 // The search of the header without the one-SDP second look (the SDP per call).
+// The checks of every public entry (once per call; the scans' points do not repeat them).
+void CheckArguments(const RobustBox& box, int gains_n, const RobustCertificateOptions& options) {
+  ValidateRobustBox(box);
+  internal::CheckGainsMatchPlant(gains_n, box.n());
+  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+}
+
+// The arguments are the caller's, checked once at its public entry.
 RobustCertificate SearchCapped(const RobustBox& box, const PhysicalGains& gains,
                                const RobustCertificateOptions& options) {
-  ValidateRobustBox(box);
-  internal::CheckGainsMatchPlant(gains.n(), box.n());
-  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
   RobustCertificate r;
   r.u_decoupled = box.lag_reaches_zero();
   const int n = box.n();
@@ -462,7 +468,8 @@ void SecondLook(const RobustBox& box, const PhysicalGains& gains, const RobustCe
                 RobustCertificate& r) {
   const ScalingChoice sc = DefaultScaling(gains);
   const ScaledGains g = ToScaled(gains, sc.omega, sc.kappa);
-  const RobustEdge e = RobustCertifiedEdge(box, g, sc.omega * 1e6, sc.omega, o.margin);
+  const RobustEdge e =
+      internal::RobustCertifiedEdgeUnchecked(box, g, sc.omega * 1e6, sc.omega, o.margin);
   if (e.status != RobustEdge::Status::kFound || !(sc.omega <= e.omega)) return;
   const internal::RobustCoordinates coords(box, internal::RobustCoordinates::Mode::kVertices);
   std::vector<RobustPoint> vertices = coords.Vertices();
@@ -498,6 +505,12 @@ void SecondLook(const RobustBox& box, const PhysicalGains& gains, const RobustCe
 
 RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGains& gains,
                                           const RobustCertificateOptions& options) {
+  CheckArguments(box, gains.n(), options);
+  return internal::SearchRobustCertificateUnchecked(box, gains, options);
+}
+
+RobustCertificate internal::SearchRobustCertificateUnchecked(
+    const RobustBox& box, const PhysicalGains& gains, const RobustCertificateOptions& options) {
   RobustCertificate r = SearchCapped(box, gains, options);
   // One answer per question: where the decay maximization stopped without a certificate,
   // the existence test (what the ω sets use) is asked too.
@@ -510,7 +523,7 @@ RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGa
   }
   if (!r.certified() && r.status != RobustCertificate::Status::kNotApplicable &&
       !options.parameter_dependent &&
-      RobustOneSdpApplies(
+      internal::RobustOneSdpAppliesUnchecked(
           box, ToScaled(gains, DefaultScaling(gains).omega, DefaultScaling(gains).kappa)))
     SecondLook(box, gains, options, r);
   // decay_upper_bound is −max_i α(A(θ_i)) from double-precision eigenvalues. A verified rate
@@ -569,7 +582,8 @@ std::optional<IntervalSet> ByOneSdp(const RobustBox& box, const ScaledGains& gai
                                     const IntervalSet& within, const LogScanOptions& scan,
                                     const RobustCertificateOptions& options) {
   const std::optional<double> top = within.sup();
-  const RobustEdge e = RobustCertifiedEdge(box, gains, scan.hi, top.value_or(0.0), options.margin);
+  const RobustEdge e = internal::RobustCertifiedEdgeUnchecked(box, gains, scan.hi,
+                                                              top.value_or(0.0), options.margin);
   if (e.status == RobustEdge::Status::kFound) {
     // The set is (0, ω_c) (robust_certified_edge.cc) and e.omega is verified inside it.
     // The existence test closes the SDP's last gap: up from e.omega by growing steps
@@ -641,10 +655,10 @@ IntervalSet RobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGain
                                           const IntervalSet& within, const LogScanOptions& scan,
                                           const RobustCertificateOptions& options,
                                           const IntervalSet* certified_already) {
+  CheckArguments(box, gains.n(), options);
   if (std::string e = scan.Validate(); !e.empty()) throw std::invalid_argument(e);
-  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
   if (!options.parameter_dependent && certified_already == nullptr) {
-    if (RobustOneSdpApplies(box, gains))
+    if (internal::RobustOneSdpAppliesUnchecked(box, gains))
       if (std::optional<IntervalSet> r = ByOneSdp(box, gains, within, scan, options)) return *r;
     if (box.nested_in_omega())
       if (std::optional<IntervalSet> r = ByBisection(box, gains, within, scan, options)) return *r;
@@ -657,6 +671,7 @@ IntervalSet RobustCertifiedOmegaIntervalsByScan(const RobustBox& box, const Scal
                                                 const LogScanOptions& scan,
                                                 const RobustCertificateOptions& options,
                                                 const IntervalSet* certified_already) {
+  CheckArguments(box, gains.n(), options);
   if (std::string e = scan.Validate(); !e.empty()) throw std::invalid_argument(e);
   RobustCertificateOptions o = options;
   o.maximize_decay = false;

@@ -96,6 +96,7 @@
 #include "axis_gains.h"
 #include "common/check.h"
 #include "robust_coordinates.h"
+#include "robust_unchecked.h"
 
 namespace adrcert {
 
@@ -421,7 +422,7 @@ RobustEdge AlikeAxesEdge(const RobustBox& box, const ScaledGains& gains, double 
     return false;
   };
   auto Solve = [&](double m1) {
-    RobustEdge e = RobustCertifiedEdge(one, g1, omega_hi, omega_ref, m1, method);
+    RobustEdge e = internal::RobustCertifiedEdgeUnchecked(one, g1, omega_hi, omega_ref, m1, method);
     out.newton_steps += e.newton_steps;
     out.frequency_axes = e.frequency_axes;
     out.omega_upper = e.omega_upper;  // compression: an n-axis certificate gives a one-axis one
@@ -445,8 +446,7 @@ RobustEdge AlikeAxesEdge(const RobustBox& box, const ScaledGains& gains, double 
 
 }  // namespace
 
-bool RobustOneSdpApplies(const RobustBox& box, std::string* why) {
-  ValidateRobustBox(box);
+bool internal::RobustOneSdpAppliesUnchecked(const RobustBox& box, std::string* why) {
   std::string reason;
   if (box.n() > 1 && !box.decoupled()) reason = "coupled axes (one lag weight per axis)";
   for (int i = 0; i < box.n() && reason.empty(); ++i) {
@@ -460,18 +460,17 @@ bool RobustOneSdpApplies(const RobustBox& box, std::string* why) {
   return reason.empty();
 }
 
-bool RobustOneSdpApplies(const RobustBox& box, const ScaledGains& gains, std::string* why) {
-  ValidateRobustBox(box);
-  internal::CheckGainsMatchPlant(gains.n(), box.n());
+bool internal::RobustOneSdpAppliesUnchecked(const RobustBox& box, const ScaledGains& gains,
+                                            std::string* why) {
   std::string reason;
-  if (RobustOneSdpApplies(box, &reason)) {
+  if (RobustOneSdpAppliesUnchecked(box, &reason)) {
     if (why) why->clear();
     return true;
   }
   RobustBox decoupled = box;  // the other conditions, without the coupling
   decoupled.B_ref = MatrixXd::Identity(box.n(), box.n());
   decoupled.B_model = decoupled.B_ref;
-  if (!RobustOneSdpApplies(decoupled, &reason)) {
+  if (!RobustOneSdpAppliesUnchecked(decoupled, &reason)) {
     if (why) *why = reason;
     return false;
   }
@@ -480,14 +479,32 @@ bool RobustOneSdpApplies(const RobustBox& box, const ScaledGains& gains, std::st
   return reason.empty();
 }
 
+// The public entries: the checks, once, then the unchecked work.
+bool RobustOneSdpApplies(const RobustBox& box, std::string* why) {
+  ValidateRobustBox(box);
+  return internal::RobustOneSdpAppliesUnchecked(box, why);
+}
+
+bool RobustOneSdpApplies(const RobustBox& box, const ScaledGains& gains, std::string* why) {
+  ValidateRobustBox(box);
+  internal::CheckGainsMatchPlant(gains.n(), box.n());
+  return internal::RobustOneSdpAppliesUnchecked(box, gains, why);
+}
+
 RobustEdge RobustCertifiedEdge(const RobustBox& box, const ScaledGains& gains, double omega_hi,
                                double omega_ref, double margin, RobustEdgeMethod method) {
   ValidateRobustBox(box);
   internal::CheckGainsMatchPlant(gains.n(), box.n());
   internal::CheckPositive(omega_hi, "omega_hi");
+  return internal::RobustCertifiedEdgeUnchecked(box, gains, omega_hi, omega_ref, margin, method);
+}
+
+RobustEdge internal::RobustCertifiedEdgeUnchecked(const RobustBox& box, const ScaledGains& gains,
+                                                  double omega_hi, double omega_ref, double margin,
+                                                  RobustEdgeMethod method) {
   RobustEdge out;
-  if (!RobustOneSdpApplies(box)) {
-    if (RobustOneSdpApplies(box, gains))
+  if (!RobustOneSdpAppliesUnchecked(box)) {
+    if (RobustOneSdpAppliesUnchecked(box, gains))
       return AlikeAxesEdge(box, gains, omega_hi, omega_ref, margin, method);
     return out;  // kNotApplicable
   }

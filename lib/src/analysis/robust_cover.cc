@@ -6,12 +6,13 @@
 #include <optional>
 #include <vector>
 
+#include "adrcert/analysis/robust_certificate.h"
 #include "adrcert/numerics/enclosure.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/verified.h"
-#include "adrcert/analysis/robust_certificate.h"
 #include "robust_coordinates.h"
+#include "robust_unchecked.h"
 
 namespace adrcert::internal {
 
@@ -55,9 +56,10 @@ CellVerdict VerifyCellByCentre(const RobustBox& box, const PhysicalGains& gains,
   MatrixXd P = solver->Solve(MatrixXd::Identity(Mb.rows(), Mb.cols())).P;
   P = (0.5 * (P + P.transpose())).eval();
   if (!P.allFinite() || !VerifiedPositiveDefinite(P)) {
-    const EnclosedMatrix Ae = EnclosedRobustLoopMatrix(box, gains, coords.Frozen(0.5 * (c.lo + c.hi)));
+    const EnclosedMatrix Ae =
+        EnclosedRobustLoopMatrix(box, gains, coords.Frozen(0.5 * (c.lo + c.hi)));
     return Ae.mid.size() && VerifyHurwitz(Ae).unstable() ? CellVerdict::kUnstable
-                                                          : CellVerdict::kNotProved;
+                                                         : CellVerdict::kNotProved;
   }
   const long corners = 1L << p;
   for (long k = 0; k < corners; ++k) {
@@ -77,8 +79,7 @@ CellVerdict VerifyCellByCentre(const RobustBox& box, const PhysicalGains& gains,
 // verified there: a V for time-varying parameters is one for every fixed point; with a lag
 // range reaching 0 its ũ-decoupled V covers every T ≤ T_hi).
 CellVerdict VerifyCell(const RobustBox& box, const PhysicalGains& gains,
-                       const RobustCoordinates& coords, const Cell& c,
-                       int& certificate_budget) {
+                       const RobustCoordinates& coords, const Cell& c, int& certificate_budget) {
   CellVerdict v = CellVerdict::kNotProved;
   if (!box.lag_reaches_zero()) {
     v = VerifyCellByCentre(box, gains, coords, c);
@@ -89,7 +90,8 @@ CellVerdict VerifyCell(const RobustBox& box, const PhysicalGains& gains,
   RobustCertificateOptions o;
   o.maximize_decay = false;
   const RobustBox cell = coords.SubBox(c.lo, c.hi);
-  if (SearchRobustCertificate(cell, gains, o).certified()) return CellVerdict::kProved;
+  if (internal::SearchRobustCertificateUnchecked(cell, gains, o).certified())
+    return CellVerdict::kProved;
   return v;
 }
 
@@ -104,7 +106,7 @@ RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int
   {  // the whole box by one ũ-decoupled V first: one SDP where it holds
     RobustCertificateOptions o;
     o.maximize_decay = false;
-    if (SearchRobustCertificate(box, gains, o).certified()) {
+    if (internal::SearchRobustCertificateUnchecked(box, gains, o).certified()) {
       RobustCover whole;
       whole.covered = true;
       whole.uncovered_share = 0.0;
