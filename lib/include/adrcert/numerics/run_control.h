@@ -1,8 +1,9 @@
 #pragma once
 /// @file run_control.h
 /// A wall-clock budget, a progress callback and a cancellation hook for the long
-/// computations (the simulator, `region`, `tune`, `crosscheck`). A run that reaches its budget
-/// stops at the next safe point and says so in its termination (Termination::kTimeLimit,
+/// computations (the simulator, `region`, `tune`, `crosscheck`; `certify` and `bandwidth`
+/// between their stages, StageRunner below). A run that reaches its budget stops at the next
+/// safe point and says so in its termination (Termination::kTimeLimit,
 /// common/outcome.h); what it computed so far is kept and marked as partial. The library never
 /// prints: the CLI draws progress from the callback.
 
