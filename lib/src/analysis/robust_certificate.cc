@@ -29,9 +29,6 @@ using internal::SdpProblem;
 
 using Basis = internal::RobustBasis;
 
-// At a fixed α: maximize t subject to −(A_iᵀP + PA_i) − 2αP ⪰ tI (every vertex) and
-// I ⪯ P ⪯ cI (analysis/lmi/robust_margin.h).
-constexpr double kMaxCondition = internal::kRobustMaxCondition;
 // Work of one Newton step (Σ over vertex blocks of the Hessian and Gram products) beyond
 // which the SDP is not attempted (≈ 0.1 s per step).
 constexpr double kMaxNewtonWork = 2e8;
@@ -459,11 +456,11 @@ RobustCertificate SearchCapped(const RobustBox& box, const PhysicalGains& gains,
   return r;
 }
 
-// The SDP above bounds cond(P) by kMaxCondition in its coordinates, which can miss a
-// common V: on the boxes of RobustOneSdpApplies the certified set is (0, ω_c) with ω_c from
-// one SDP per axis (robust_certified_edge.cc), so gains whose ω (in any scaling) lies below
-// the edge are certified by the edge's P carried to them — verified here again, with its
-// decay rate.
+// The margin SDP (analysis/lmi/robust_margin.h) bounds cond(P) by kRobustMaxCondition in its
+// coordinates, which can miss a common V: on the boxes of RobustOneSdpApplies the certified set is
+// (0, ω_c) with ω_c from one SDP per axis (robust_certified_edge.cc), so gains whose ω (in any
+// scaling) lies below the edge are certified by the edge's P carried to them — verified here again,
+// with its decay rate.
 void SecondLook(const RobustBox& box, const PhysicalGains& gains, const RobustCertificateOptions& o,
                 RobustCertificate& r) {
   const ScalingChoice sc = DefaultScaling(gains);
