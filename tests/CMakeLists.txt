@@ -91,7 +91,13 @@ set(ADRCERT_SLOW_TESTS
   RobustEdge.AlikeCoupledAxesTakeTheOneAxisEdge
   RobustExactFromNominal.EqualsTheSearchedSet
   CertificateSearch.NeverBelowThePaperIdentityMargin
-  # 15–40 s each under the sanitizers (what they exercise, lighter tests run there too)
+  # 11–40 s each under the sanitizers (what they exercise, lighter tests run there too)
+  ExactStability.FourCoupledAxesAreDecidedByCrossings
+  SampledProof.IntervalEndsAgreeWithHundredDigitTruth
+  RegionMap.OneSdpPerRowAgreesWithThePointMargins
+  RobustProof.InteriorLagBandsAreNeverStable
+  SampledLoop.SimulatorIsBoundedBelowAndDivergesAboveTheSampledOmegaMax
+  CertificateSearch.OptimumIsStationary
   Cli.TuneJsonAndBadInput
   SampledProof.CoveredIntervalsHoldAtHundredDigits
   ValueBound.EllipsoidIsNeverBelowTheL1BoundForOneVertex
