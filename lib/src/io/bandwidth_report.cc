@@ -155,20 +155,20 @@ std::string BandwidthText(const Scenario& s, const BandwidthSummary& r) {
       o << "\n";
     }
   } else if (!done.computed("sampled")) {
-    o << "  sampled stable set (§10): not computed (time limit)\n";
+    o << "  sampled stable set (§10): " << kNotComputedText << "\n";
   }
   const bool identity = s.weights.Qc.isIdentity(0.0) && s.weights.Qo.isIdentity(0.0);
   o << "  paper certificate Q_Y1 ≻ 0 (§6" << (identity ? ", Qc = Qo = I" : ", scenario Qc, Qo")
     << "): ";
   if (!done.computed("paper_certificate"))
-    o << "not computed (time limit)\n";
+    o << kNotComputedText << "\n";
   else if (!r.certificate_applicable)
     o << "not applicable (needs w_c = z3 and B_model = B)\n";
   else
     o << IntervalsText(r.paper) << "\n";
   o << "  optimized certificate (§7, any Qc, Qo): ";
   if (!done.computed("optimized_certificate")) {
-    o << "not computed (time limit)\n";
+    o << kNotComputedText << "\n";
   } else if (!r.certificate_applicable) {
     o << "not applicable\n";
   } else {

@@ -82,15 +82,11 @@ json RobustJson(const RobustCertify& rc, const Outcome& verdict) {
   return j;
 }
 
-std::string RobustText(const CertifySummary& r) {
-  const RobustCertify& rc = r.robust;
-  std::ostringstream o;
-  o << "\nrobust (docs/theory.md §11): " << RobustBoxText(rc.box, rc.from_uncertainty) << "\n";
+// The robust exact verdict's lines: the search's note, the verdict and its argument.
+std::string RobustExactText(const RobustCertify& rc, const Outcome& verdict) {
   const RobustExactResult& e = rc.exact;
-  const Completion& done = r.completion;
-  if (!done.computed("robust.exact")) o << "  exact, fixed parameters: not computed (time limit)\n";
-  if (done.computed("robust.exact") && !e.note.empty()) o << "  exact: " << e.note << "\n";
-  const Outcome& verdict = r.verdicts.robust_exact;
+  std::ostringstream o;
+  if (!e.note.empty()) o << "  exact: " << e.note << "\n";
   const char* implied = ImplyingCertificate(verdict);
   const std::string worst =
       !e.note.empty()
@@ -100,32 +96,41 @@ std::string RobustText(const CertifySummary& r) {
                                                                                          : "a ") +
                 e.worst_location + ": " + Describe(e.worst, rc.box) + "; spectral abscissa " +
                 Fmt(e.spectral_abscissa) + " 1/s";
-  if (done.computed("robust.exact")) {
-    o << "  exact, fixed parameters: "
-      << (verdict.refuted()  ? "NOT stable"
-          : verdict.proved() ? "stable"
-                             : "undecided");
-    const std::string cover = e.proof_note.empty()
-                                  ? std::string()
-                                  : "; covering: " + Fmt(100.0 * e.uncovered_share) +
-                                        " % of the box unproved, " + e.proof_note;
-    if (implied)
-      o << " (implied by " << implied << " below; the search alone is undecided"
-        << (worst.empty() ? "" : ", its " + worst) << cover << ")";
-    else if (verdict.proved() && e.proof == kInteriorByScaling)
-      o << " (by the wT scaling: the nominal loop is proved stable for every omega' <= omega; "
-        << worst << ")";
-    else if (verdict.proved())
-      o << " (every point proved: " << e.cells << " sub-box" << (e.cells == 1 ? "" : "es")
-        << " covered; " << worst << ")";
-    else if (!worst.empty())
-      o << " (" << worst << cover << ")";
-    o << "\n";
-  }
+  o << "  exact, fixed parameters: "
+    << (verdict.refuted()  ? "NOT stable"
+        : verdict.proved() ? "stable"
+                           : "undecided");
+  const std::string cover = e.proof_note.empty() ? std::string()
+                                                 : "; covering: " + Fmt(100.0 * e.uncovered_share) +
+                                                       " % of the box unproved, " + e.proof_note;
+  if (implied)
+    o << " (implied by " << implied << " below; the search alone is undecided"
+      << (worst.empty() ? "" : ", its " + worst) << cover << ")";
+  else if (verdict.proved() && e.proof == kInteriorByScaling)
+    o << " (by the wT scaling: the nominal loop is proved stable for every omega' <= omega; "
+      << worst << ")";
+  else if (verdict.proved())
+    o << " (every point proved: " << e.cells << " sub-box" << (e.cells == 1 ? "" : "es")
+      << " covered; " << worst << ")";
+  else if (!worst.empty())
+    o << " (" << worst << cover << ")";
+  o << "\n";
+  return o.str();
+}
+
+std::string RobustText(const CertifySummary& r) {
+  const RobustCertify& rc = r.robust;
+  std::ostringstream o;
+  o << "\nrobust (docs/theory.md §11): " << RobustBoxText(rc.box, rc.from_uncertainty) << "\n";
+  const Completion& done = r.completion;
+  if (done.computed("robust.exact"))
+    o << RobustExactText(rc, r.verdicts.robust_exact);
+  else
+    o << "  exact, fixed parameters: " << kNotComputedText << "\n";
   const RobustCertificate& c = rc.certified;
   o << "  certified, time-varying: ";
   if (!done.computed("robust.certified"))
-    o << "not computed (time limit)\n";
+    o << kNotComputedText << "\n";
   else if (c.certified())
     o << "yes, decay rate " << Fmt(c.decay_rate) << " 1/s"
       << (std::isfinite(c.decay_upper_bound)
@@ -137,7 +142,7 @@ std::string RobustText(const CertifySummary& r) {
   const RobustCertificate& q = rc.parameter_dependent;
   o << "  certified, constant T:   ";
   if (!done.computed("robust.parameter_dependent"))
-    o << "not computed (time limit)\n";
+    o << kNotComputedText << "\n";
   else if (q.certified())
     o << "yes, decay rate " << Fmt(q.decay_rate) << " 1/s; " << q.note
       << " (assumes T constant; gain and slopes may vary)\n";
@@ -161,7 +166,7 @@ std::string SideBySide(const CertifySummary& r) {
     << (ImplyingCertificate(rv)                     ? "yes (implied by a robust certificate)"
         : rv.proved()                               ? "yes"
         : rv.refuted()                              ? "no"
-        : rv.termination == Termination::kTimeLimit ? "not computed (time limit)"
+        : rv.termination == Termination::kTimeLimit ? kNotComputedText
                                                     : "undecided")
     << "\n";
   o << "  paper certificate:         "
@@ -353,7 +358,7 @@ std::string CertifyText(const Scenario& s, const CertifySummary& r) {
     else
       o << "none (P or P - Ad'P Ad not proved positive definite)\n";
   } else if (!r.completion.computed("sampled")) {
-    o << "\nsampled loop (docs/theory.md §10): not computed (time limit)\n";
+    o << "\nsampled loop (docs/theory.md §10): " << kNotComputedText << "\n";
   }
   o << RobustText(r);
   o << CertificateText(r);
@@ -386,8 +391,8 @@ std::string CertificateText(const CertifySummary& r) {
   const OptimizedCertificate& q = r.optimized;
   o << "\noptimized block-diagonal certificate (docs/theory.md §7: any Qc, Qo > 0)\n";
   if (!r.completion.computed("optimized_certificate")) {
-    o << "  not computed (time limit)\n\nperturbation bounds (docs/theory.md §8): not computed "
-         "(time limit)\n";
+    o << "  " << kNotComputedText
+      << "\n\nperturbation bounds (docs/theory.md §8): " << kNotComputedText << "\n";
     return o.str();
   }
   o << "  certified:          " << (q.certified() ? "yes" : "no") << " (" << ToString(q.status)

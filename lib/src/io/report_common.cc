@@ -313,7 +313,7 @@ std::string CompletionText(const Completion& c) {
 }
 
 std::string UnlessComputed(const Completion& c, std::string_view section, std::string text) {
-  return c.computed(section) ? std::move(text) : std::string("not computed (time limit)");
+  return c.computed(section) ? std::move(text) : std::string(kNotComputedText);
 }
 
 }  // namespace adrcert::internal

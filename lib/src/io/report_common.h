@@ -42,7 +42,9 @@ std::string PlantLine(const Scenario& s, const ScaledGains& g);
 void CompletionJson(const Completion& c, json& j);
 /// Empty when complete; else one line naming the sections left out.
 std::string CompletionText(const Completion& c);
-/// "not computed (time limit)" when the section was left out, else `text`.
+/// What a report prints for a section its budget left out.
+inline constexpr const char* kNotComputedText = "not computed (time limit)";
+/// kNotComputedText when the section was left out, else `text`.
 std::string UnlessComputed(const Completion& c, std::string_view section, std::string text);
 
 }  // namespace adrcert::internal
