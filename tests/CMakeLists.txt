@@ -39,6 +39,7 @@ add_executable(adrcert_tests
   sampled_value_bound_test.cc
   robust_test.cc
   robust_proof_test.cc
+  modal_axes_test.cc
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main
   nlohmann_json::nlohmann_json adrcert_warnings ${CSDP_LIBRARY} LAPACK::LAPACK)

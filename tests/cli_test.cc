@@ -563,23 +563,42 @@ TEST(Cli, WriteFailuresAreReported) {
   EXPECT_FALSE(std::filesystem::exists(csv + ".partial"));
 }
 
-// Work budgets: the certificate commands refuse n > 4 axes at once (n = 5 took ~90 s).
+// Work budgets: the certificate commands refuse n > 8 axes at once (docs/cli.md).
 TEST(Cli, AxisBudget) {
   std::string B = "[", T = "[";
-  for (int i = 0; i < 5; ++i) {
+  for (int i = 0; i < 9; ++i) {
     B += std::string(i ? ", " : "") + "[";
-    for (int j = 0; j < 5; ++j) B += std::string(j ? ", " : "") + (i == j ? "1" : "0");
+    for (int j = 0; j < 9; ++j) B += std::string(j ? ", " : "") + (i == j ? "1" : "0");
     B += "]";
     T += std::string(i ? ", " : "") + "0.1";
   }
   const std::string path =
-      WriteFile("five.json", R"({"plant": {"B": )" + B + "], \"T\": " + T +
+      WriteFile("nine.json", R"({"plant": {"B": )" + B + "], \"T\": " + T +
                                  R"(]}, "gains": {"omega": 1, "kappa": 0.1}})");
   for (const char* cmd : {"certify", "bandwidth", "crosscheck", "tune", "region"})
     ExpectBadInput(std::string(cmd) + " " + path,
-                   std::string("plant.B = a 5x5 matrix: expected at most 4 axes for ") + cmd);
+                   std::string("plant.B = a 9x9 matrix: expected at most 8 axes for ") + cmd);
   const Result r = RunCli("simulate " + path + " --json");
   EXPECT_EQ(r.code, 0) << r.err;
+}
+
+// Six coupled axes (B = M⁻¹ of an inertia, distinct lags, alike gains): bandwidth answers, its
+// robust sets proved through the modal split (docs/theory.md §11) — the robust exact set is
+// the nominal one, proved by the ωT scaling.
+TEST(Cli, SixCoupledAxes) {
+  const std::string path = WriteFile("six.json", R"({"plant": {"B": [
+      [1.05, -0.21, 0.08, 0.0, 0.03, -0.1], [-0.21, 0.9, 0.12, -0.05, 0.0, 0.02],
+      [0.08, 0.12, 1.2, 0.1, -0.07, 0.0], [0.0, -0.05, 0.1, 0.7, 0.15, 0.04],
+      [0.03, 0.0, -0.07, 0.15, 0.95, -0.11], [-0.1, 0.02, 0.0, 0.04, -0.11, 1.1]],
+      "T": [0.05, 0.06, 0.07, 0.08, 0.09, 0.1]}, "gains": {"omega": 1, "kappa": 0.05}})");
+  const Result r = RunCli("bandwidth --quiet --json " + path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["robust"]["exact"]["omega_max"], j["exact"]["omega_max"]);
+  EXPECT_EQ(j["robust"]["exact"]["decided_by"], "omega_T_scaling");
+  EXPECT_EQ(j["robust"]["exact"]["interior_proved"][0], true);
+  EXPECT_EQ(j["robust"]["certified"]["omega_intervals"].size(), 1u);
+  EXPECT_EQ(j["robust"]["certified"]["interior_proved"][0], true);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../numerics/hurwitz_crossings.h"
+#include "axis_gains.h"
 #include "adrcert/common/fields.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/verified.h"
@@ -208,8 +209,68 @@ bool ReducedLoopIsHurwitz(const Plant& plant, const PhysicalGains& gains,
 }
 
 namespace {
+// a ∩ b of two verified sets of the same range. An end comes from the set it bounds (with its
+// outside point, which is unstable for the whole loop when it is for one axis); an interval
+// is verified, and its interior proved, only where both sets' are.
+IntervalSet Intersect(const IntervalSet& a, const IntervalSet& b) {
+  IntervalSet out;
+  out.range_lo = a.range_lo;
+  out.range_hi = a.range_hi;
+  out.evaluations = a.evaluations + b.evaluations;
+  out.undecided = a.undecided + b.undecided;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (const Interval& x : a.intervals)
+    for (const Interval& y : b.intervals) {
+      const double xh = x.hi.value_or(kInf), yh = y.hi.value_or(kInf);
+      const Interval& from_lo = x.lo >= y.lo ? x : y;
+      const Interval& from_hi = xh <= yh ? x : y;
+      if (!(from_lo.lo < from_hi.hi.value_or(kInf))) continue;
+      Interval iv = from_lo;
+      iv.hi = from_hi.hi;
+      iv.hi_outside = from_hi.hi_outside;
+      iv.verified = x.verified && y.verified && !x.interior.empty() && !y.interior.empty();
+      iv.bracket = std::max(x.bracket, y.bracket);
+      iv.interior = x.interior.empty() || y.interior.empty() ? std::string_view()
+                    : x.interior == y.interior ? x.interior
+                                               : kInteriorByCrossings;
+      iv.interior_from = std::max(x.interior_from, y.interior_from);
+      out.intervals.push_back(iv);
+    }
+  return out;
+}
+
+IntervalSet StableOmegaSet(const Plant& plant, const ScaledGains& gains, DisturbanceCompensation wc,
+                           const LogScanOptions& options, bool by_crossings);
+
+// Coupled axes beyond kMaxCrossingAxes whose law cancels B exactly with the same gains on
+// every axis are independent one-axis loops with B = 1 in x̃ = B0⁻¹x (docs/theory.md §11,
+// "modal axes"; ModalBox): the set is the intersection of the distinct lags' one-axis sets,
+// each with its crossing proof. std::nullopt where that does not apply.
+std::optional<IntervalSet> ModalStableOmegaSet(const Plant& plant, const ScaledGains& gains,
+                                               DisturbanceCompensation wc,
+                                               const LogScanOptions& options, bool by_crossings) {
+  const int n = plant.n();
+  if (!by_crossings || n <= kMaxCrossingAxes || plant.B_model != plant.B) return std::nullopt;
+  for (int i = 1; i < n; ++i)
+    if (!internal::SameAxisGains(gains, i, 0)) return std::nullopt;
+  std::vector<double> lags(plant.T.data(), plant.T.data() + n);
+  std::sort(lags.begin(), lags.end());
+  lags.erase(std::unique(lags.begin(), lags.end()), lags.end());
+  const ScaledGains one = internal::OneAxisGains(gains, 0);
+  std::optional<IntervalSet> out;
+  for (const double T : lags) {
+    const Plant axis = MakePlant(Eigen::MatrixXd::Ones(1, 1), Eigen::VectorXd::Constant(1, T));
+    IntervalSet s = StableOmegaSet(axis, one, wc, options, true);
+    out = out ? Intersect(*out, s) : std::move(s);
+  }
+  return out;
+}
+
 IntervalSet StableOmegaSet(const Plant& plant, const ScaledGains& gains, DisturbanceCompensation wc,
                            const LogScanOptions& options, bool by_crossings) {
+  if (std::optional<IntervalSet> modal =
+          ModalStableOmegaSet(plant, gains, wc, options, by_crossings))
+    return *modal;
   ScaledGains g = gains;
   auto matrix = [&](double omega) {
     g.omega = omega;

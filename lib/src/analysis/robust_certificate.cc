@@ -498,6 +498,35 @@ void SecondLook(const RobustBox& box, const PhysicalGains& gains, const RobustCe
            internal::Num(e.omega / sc.omega) + " x the gains' omega";
 }
 
+// The certificate of the modal box (ModalBox) carried to the box: P = SᵀP̃S (robust_loop.h),
+// normalized to λ_max = 1 and verified on the box's own vertices, at a decay a little below
+// the one P has there (as SecondLook). false when that verification fails (B0 far from
+// orthogonal can take the lift's margin below the check's).
+bool LiftModal(const RobustBox& box, const PhysicalGains& gains, const RobustCertificateOptions& o,
+               RobustCertificate& r) {
+  MatrixXd P = FromModalCoordinates(box, r.P);
+  P /= Eigen::SelfAdjointEigenSolver<MatrixXd>(P, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  const internal::RobustCoordinates coords(box, internal::RobustCoordinates::Mode::kVertices);
+  std::vector<RobustPoint> vertices = coords.Vertices();
+  if (static_cast<int>(vertices.size()) > o.max_vertices) return false;
+  std::vector<MatrixXd> A;
+  for (const RobustPoint& v : vertices) A.push_back(RobustLoopMatrix(box, gains, v));
+  const double found = std::min(DecayOf(A, P), r.decay_rate);
+  double alpha = found > 0.0 ? found * (1.0 - 1e-2) : 0.0, worst = 0.0;
+  bool ok = false;
+  for (int k = 0; k < 5 && !ok; ++k) {
+    ok = Verify(box, gains, vertices, A, P, MatrixXd(), {}, alpha, o.margin, &worst);
+    if (!ok) alpha = k < 3 ? 0.5 * alpha : 0.0;
+  }
+  if (!ok) return false;
+  r.decay_rate = alpha;
+  r.P = std::move(P);
+  r.margin = worst;
+  r.vertices.clear();
+  for (RobustPoint& v : vertices) r.vertices.push_back({-1, std::move(v)});
+  return true;
+}
+
 }  // namespace
 
 RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGains& gains,
@@ -508,6 +537,29 @@ RobustCertificate SearchRobustCertificate(const RobustBox& box, const PhysicalGa
 
 RobustCertificate internal::SearchRobustCertificateUnchecked(
     const RobustBox& box, const PhysicalGains& gains, const RobustCertificateOptions& options) {
+  // Coupled axes that are modal (robust_loop.h): the common V of the decoupled modal loop
+  // (one per axis), which exists exactly when one of this loop does; its P carried back and
+  // verified on this box, or kept in the modal coordinates when that check fails.
+  if (!options.parameter_dependent)
+    if (const std::optional<RobustBox> modal = ModalBox(box, gains)) {
+      RobustCertificate r = SearchRobustCertificateUnchecked(*modal, gains, options);
+      r.axes_decoupled = false;
+      r.modal_axes = true;
+      if (!r.certified()) return r;
+      const std::string per_axis = std::to_string(r.vertices.size()) + " axis vertices";
+      if (LiftModal(box, gains, options, r)) {
+        r.note = "per axis in modal coordinates (x~ = B0^-1 x; B_model = B, alike gains): " +
+                 per_axis + ", P carried back and verified on " +
+                 std::to_string(r.vertices.size()) + " vertices" +
+                 (r.u_decoupled ? " (u-decoupled: every T <= T_hi)" : "");
+      } else {
+        r.P_modal = true;
+        r.note = "per axis in modal coordinates (x~ = B0^-1 x; B_model = B, alike gains): " +
+                 per_axis + "; P is in the modal coordinates (carried back, it failed the "
+                 "verification's margin)";
+      }
+      return r;
+    }
   RobustCertificate r = SearchCapped(box, gains, options);
   // One answer per question: where the decay maximization stopped without a certificate,
   // the existence test (what the ω sets use) is asked too.
@@ -655,6 +707,9 @@ IntervalSet RobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGain
   CheckArguments(box, gains.n(), options);
   if (std::string e = scan.Validate(); !e.empty()) throw std::invalid_argument(e);
   if (!options.parameter_dependent && certified_already == nullptr) {
+    // Coupled axes that are modal: the same set, per axis (robust_loop.h).
+    if (const std::optional<RobustBox> modal = ModalBox(box, gains))
+      return RobustCertifiedOmegaIntervals(*modal, gains, within, scan, options);
     if (internal::RobustOneSdpAppliesUnchecked(box, gains))
       if (std::optional<IntervalSet> r = ByOneSdp(box, gains, within, scan, options)) return *r;
     if (box.nested_in_omega())

@@ -206,6 +206,9 @@ RobustExactResult AnalyzeRobustExact(const RobustBox& box, const PhysicalGains& 
   ValidateRobustBox(box);
   internal::CheckGainsMatchPlant(gains.n(), box.n());
   if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  // Coupled axes that are modal: the same fixed points, the same parameters (robust_loop.h).
+  if (const std::optional<RobustBox> modal = ModalBox(box, gains))
+    return AnalyzeRobustExact(*modal, gains, options);
   if (!box.decoupled() || box.n() == 1) return AnalyzeOne(box, gains, options);
   // Independent axes: the worst axis decides; the worst point collects every axis's.
   const int n = box.n();
@@ -431,6 +434,8 @@ IntervalSet RobustExactOmegaIntervals(const RobustBox& box, const ScaledGains& g
                                       const LogScanOptions& scan,
                                       const RobustExactOptions& options) {
   CheckArguments(box, scan, options);
+  if (const std::optional<RobustBox> modal = ModalBox(box, gains))  // robust_loop.h
+    return RobustExactOmegaIntervals(*modal, gains, scan, options);
   if (!box.nested_in_omega()) return RobustExactOmegaIntervalsByScan(box, gains, scan, options);
   // The set is an interval (0, ω_r) (RobustBox::nested_in_omega): the full search at the
   // range ends, then bisection in log ω between them. Where the search finds the range start
@@ -505,10 +510,21 @@ std::optional<IntervalSet> RobustExactFromNominal(const RobustBox& box, const Pl
                                                   DisturbanceCompensation w_c,
                                                   const IntervalSet& nominal,
                                                   const LogScanOptions& scan) {
+  return RobustExactFromNominal(box, plant, w_c, nominal, scan, nullptr);
+}
+
+std::optional<IntervalSet> RobustExactFromNominal(const RobustBox& box, const Plant& plant,
+                                                  DisturbanceCompensation w_c,
+                                                  const IntervalSet& nominal,
+                                                  const LogScanOptions& scan,
+                                                  const ScaledGains* gains) {
   ValidateRobustBox(box);
   if (std::string e = scan.Validate(); !e.empty()) throw std::invalid_argument(e);
   const int n = box.n();
-  if (plant.n() != n || box.w_c != w_c || (n > 1 && !box.decoupled())) return std::nullopt;
+  if (gains) internal::CheckGainsMatchPlant(gains->n(), n);
+  // Decoupled axes, or coupled ones that are modal (robust_loop.h): per axis in x̃ = B0⁻¹x.
+  const bool independent = n == 1 || box.decoupled() || (gains && ModalBox(box, *gains));
+  if (plant.n() != n || box.w_c != w_c || !independent) return std::nullopt;
   const bool nominal_box = (box.s_lo.array() == 1.0).all() && (box.s_hi.array() == 1.0).all() &&
                            box.B_ref == plant.B && box.B_model == plant.B_model &&
                            (box.T_lo.array() == 0.0).all() && box.T_hi == plant.T &&

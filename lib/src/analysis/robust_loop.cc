@@ -63,6 +63,44 @@ RobustBox RobustBox::Axis(int i) const {
   return a;
 }
 
+namespace {
+bool Alike(const VectorXd& v) { return v.size() == 0 || (v.array() == v[0]).all(); }
+
+std::optional<RobustBox> ModalBoxIf(const RobustBox& box, bool gains_alike) {
+  const int n = box.n();
+  if (n < 2 || box.decoupled() || !gains_alike || box.B_model != box.B_ref) return std::nullopt;
+  if (!Alike(box.s_lo) || !Alike(box.s_hi)) return std::nullopt;
+  if (!box.s_common && box.s_lo != box.s_hi) return std::nullopt;  // independent s_i
+  for (const VectorXd* v :
+       {&box.friction_lo, &box.friction_hi, &box.compensation_lo, &box.compensation_hi})
+    if (!v->isZero(0.0)) return std::nullopt;
+  RobustBox m = box;
+  m.B_ref = m.B_model = MatrixXd::Identity(n, n);
+  m.s_common = true;
+  return m;
+}
+}  // namespace
+
+std::optional<RobustBox> ModalBox(const RobustBox& box, const PhysicalGains& g) {
+  return ModalBoxIf(box, g.n() == box.n() && Alike(g.Kp) && Alike(g.Kd) && Alike(g.K1) &&
+                             Alike(g.K2) && Alike(g.K3));
+}
+
+std::optional<RobustBox> ModalBox(const RobustBox& box, const ScaledGains& g) {
+  return ModalBoxIf(box, g.n() == box.n() && Alike(g.kp) && Alike(g.kd) && Alike(g.k1) &&
+                             Alike(g.k2) && Alike(g.k3));
+}
+
+MatrixXd FromModalCoordinates(const RobustBox& box, const MatrixXd& P_modal) {
+  const int n = box.n();
+  internal::CheckSizeOf(P_modal, 6 * n, "P_modal", "6n");
+  const MatrixXd X = box.B_model.fullPivLu().solve(MatrixXd::Identity(n, n));  // B0⁻¹
+  MatrixXd S = MatrixXd::Identity(6 * n, 6 * n);
+  for (int c = 0; c < 5; ++c) S.block(c * n, c * n, n, n) = X;
+  MatrixXd P = S.transpose() * P_modal * S;
+  return 0.5 * (P + P.transpose());
+}
+
 void ValidateRobustBox(const RobustBox& box) {
   internal::CheckSquare(box.B_ref, "robust.B_ref");
   const int n = box.n();

@@ -50,10 +50,13 @@ json RobustJson(const RobustCertify& rc, const Outcome& verdict) {
   ce["decay_rate"] = c.certified() ? JsonNumber(c.decay_rate) : json(nullptr);
   ce["decay_upper_bound"] = JsonNumber(c.decay_upper_bound);
   ce["P"] = c.certified() ? JsonMatrix(c.P) : json(nullptr);
-  ce["coordinates"] = "x1, x2, z1_hat, z2_hat, z3_hat, u_tilde (each per axis)";
+  ce["coordinates"] = c.P_modal ? "modal: B0^-1 x1, B0^-1 x2, B0^-1 z1_hat, B0^-1 z2_hat, "
+                                  "B0^-1 z3_hat, u_tilde (each per axis)"
+                                : "x1, x2, z1_hat, z2_hat, z3_hat, u_tilde (each per axis)";
   ce["u_decoupled"] = c.u_decoupled;
   ce["valid_for_T_up_to"] = c.u_decoupled ? JsonVector(rc.box.T_hi) : json(nullptr);
   ce["axes_decoupled"] = c.axes_decoupled;
+  ce["modal_axes"] = c.modal_axes;
   json v = json::array();
   for (const RobustVertex& x : c.vertices) {
     json p = RobustPointJson(x.point);

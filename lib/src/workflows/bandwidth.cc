@@ -72,7 +72,7 @@ BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
   }
   if (stages.Begin({"robust.exact"})) {
     if (auto by_scaling =
-            RobustExactFromNominal(box, s.plant, s.compensation.w_c, r.exact, options.scan)) {
+            RobustExactFromNominal(box, s.plant, s.compensation.w_c, r.exact, options.scan, &g)) {
       r.robust_exact = std::move(*by_scaling);
       r.robust_exact_by_scaling = true;
     } else {

@@ -25,7 +25,7 @@ void ProveRobustExactByScaling(const Scenario& s, CertifySummary& r) {
     CloseTailByCertificate(nominal,
                            OptimizedCertificateOmegaIntervals(s.plant, s.gains, nominal, scan));
   const std::optional<IntervalSet> by =
-      RobustExactFromNominal(r.robust.box, s.plant, s.compensation.w_c, nominal, scan);
+      RobustExactFromNominal(r.robust.box, s.plant, s.compensation.w_c, nominal, scan, &s.gains);
   if (!by || nominal.empty()) return;
   const Interval& first = nominal.intervals.front();
   const double w = s.gains.omega;

@@ -12,7 +12,7 @@ void CheckAxisBudget(const Scenario& s, int max_axes, std::string_view command) 
       " matrix: expected at most " + std::to_string(max_axes) + " axes for " +
       std::string(command) +
       (max_axes == kMaxAxesCertificate
-           ? " (beyond 4 axes the certificate and robust searches take seconds to minutes)"
+           ? " (the certificate search's work grows like n^6)"
            : " (the closed loop is 6n x 6n; work grows like n^3)"));
 }
 

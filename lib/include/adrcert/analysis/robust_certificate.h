@@ -81,6 +81,12 @@ struct RobustCertificate {
   bool parameter_dependent = false;
   bool u_decoupled = false;     ///< P = blkdiag(P5, diagonal): valid for every T ≤ T_hi.
   bool axes_decoupled = false;  ///< solved per axis (B_ref, B_model diagonal).
+  /// Solved per axis in the modal coordinates of ModalBox (coupled B_model = B_ref, alike
+  /// gains, one s, no slope; robust_loop.h); P is carried back to ξ and verified there.
+  bool modal_axes = false;
+  /// modal_axes only: P is in the modal coordinates ξ̃ = Sξ (robust_loop.h), verified on the
+  /// modal box, because carried back to ξ it failed the verification's margin.
+  bool P_modal = false;
   std::vector<RobustVertex> vertices;
   /// Smallest Jacobi-scaled λ_min over P and the vertex blocks at decay_rate.
   double margin = 0.0;

@@ -109,5 +109,12 @@ std::optional<IntervalSet> RobustExactFromNominal(const RobustBox& box, const Pl
                                                   DisturbanceCompensation w_c,
                                                   const IntervalSet& nominal,
                                                   const LogScanOptions& scan);
+/// The same, where coupled axes that are modal (ModalBox at these gains) count as decoupled:
+/// their loop is, exactly, the decoupled loop in x̃ = B0⁻¹x (robust_loop.h). gains may be null.
+std::optional<IntervalSet> RobustExactFromNominal(const RobustBox& box, const Plant& plant,
+                                                  DisturbanceCompensation w_c,
+                                                  const IntervalSet& nominal,
+                                                  const LogScanOptions& scan,
+                                                  const ScaledGains* gains);
 
 }  // namespace adrcert

@@ -23,6 +23,7 @@
 /// convex hull of its vertex values.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,21 @@ struct RobustBox {
   /// The box of axis i alone (requires decoupled()).
   [[nodiscard]] RobustBox Axis(int i) const;
 };
+
+/// The box in modal coordinates, where that makes coupled axes independent (docs/theory.md
+/// §11, "modal axes"): n > 1 axes whose B_ref is not diagonal, B_model = B_ref exactly, one s
+/// for every axis, no friction or compensation slope, and the same gains on every axis. In
+/// x̃ = B0⁻¹x, ẑ̃ = B0⁻¹ẑ (ũ unchanged) the loop matrix at every θ is then exactly the one of
+/// the returned box (B_ref = B_model = I, the lags, s and w_c kept): A(θ) = S⁻¹Ã(θ)S with
+/// S = blkdiag(B0⁻¹, B0⁻¹, B0⁻¹, B0⁻¹, B0⁻¹, I). The similarity is the same at every θ, so
+/// the stability of every fixed point and the existence of a common V (ξᵀSᵀP̃Sξ) are the
+/// same for both boxes. std::nullopt otherwise (a box already decoupled included).
+std::optional<RobustBox> ModalBox(const RobustBox& box, const PhysicalGains& gains);
+std::optional<RobustBox> ModalBox(const RobustBox& box, const ScaledGains& gains);
+
+/// P̃ of the modal box (ModalBox) carried to the box's coordinates: SᵀP̃S, symmetrized. The
+/// product is computed in double precision: a caller verifies the result on the box.
+Eigen::MatrixXd FromModalCoordinates(const RobustBox& box, const Eigen::MatrixXd& P_modal);
 
 /// @throws std::invalid_argument naming the field when sizes or ranges are inconsistent
 ///         (s_lo ≤ s_hi positive, 0 ≤ T_lo ≤ T_hi with T_hi > 0, lo ≤ hi, finite).

@@ -11,10 +11,10 @@
 
 namespace adrcert {
 
-/// certify, bandwidth, region, crosscheck and tune (they search certificates): n ≤ 4
-/// (n = 4 takes seconds per ω point and ~8 s for `bandwidth`; n = 5 took ~90 s for
-/// `certify`).
-inline constexpr int kMaxAxesCertificate = 4;
+/// certify, bandwidth, region, crosscheck and tune (they search certificates): n ≤ 8 (the
+/// block-diagonal certificate search took ~32 s at n = 6 for `certify`; coupled axes that
+/// split in modal coordinates, docs/theory.md §11, take `bandwidth` under a second at n = 8).
+inline constexpr int kMaxAxesCertificate = 8;
 /// simulate (and the exact analysis alone): n ≤ 32 (the closed loop is 6n×6n).
 inline constexpr int kMaxAxesSimulation = 32;
 

@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""The axes table of docs/benchmarks.md: wall-clock medians of `bandwidth` and `certify` for
+n = 1 ... 8 coupled axes.
+
+The scenarios: B = M^-1 with M = A A^T / n + I (A standard normal, numpy seed 7: an inertia),
+distinct lags T_i from 0.05 to 0.1 s, the default gains with kappa = 0.05 (alike on every axis,
+so the robust sets split in modal coordinates, docs/theory.md section 11), the default box.
+And the 2-axis coupled box with friction (B_scale [0.8, 1.25], fc 0.05, ft 10), and n = 3
+with cond(B) = 3e7.
+
+Run from the repository root after the build:
+    /usr/bin/python3 scripts/axes_table.py [--max-certify-axes 8] [--repeat 3]
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+BIN = os.path.join("build", "bin", "adrcert")
+
+
+def coupled(n):
+    rng = np.random.default_rng(7)
+    a = rng.normal(size=(n, n))
+    m = a @ a.T / n + np.eye(n)
+    T = list(np.linspace(0.05, 0.1, n)) if n > 1 else [0.1]
+    return {"plant": {"B": np.linalg.inv(m).tolist(), "T": T},
+            "gains": {"omega": 1.0, "kappa": 0.05}}
+
+
+def friction_box():
+    return {"plant": {"B": [[1.0, 0.3], [0.3, 0.8]], "T": [0.1, 0.1]},
+            "gains": {"omega": 1.0, "kappa": 0.05},
+            "disturbance": {"friction": {"fc": [0.05, 0.05], "ft": 10.0}},
+            "uncertainty": {"B_scale": [0.8, 1.25]}}
+
+
+def ill_conditioned():
+    rng = np.random.default_rng(11)
+    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    b = q @ np.diag([1.0, np.sqrt(1.0 / 3e7), 1.0 / 3e7]) @ q.T
+    return {"plant": {"B": b.tolist(), "T": [0.1, 0.1, 0.1]},
+            "gains": {"omega": 1.0, "kappa": 0.05}}
+
+
+def median_seconds(args, repeat):
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        r = subprocess.run([BIN] + args + ["--quiet"], capture_output=True, text=True)
+        times.append(time.perf_counter() - t0)
+        if r.returncode != 0:
+            sys.exit(f"{' '.join(args)}: exit {r.returncode}: {r.stderr.strip()}")
+    return statistics.median(times)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--max-certify-axes", type=int, default=8)
+    ap.add_argument("--repeat", type=int, default=3)
+    o = ap.parse_args()
+    with tempfile.TemporaryDirectory() as d:
+        def write(name, sc):
+            path = os.path.join(d, name)
+            with open(path, "w") as f:
+                json.dump(sc, f)
+            return path
+        base_bw = base_c = None
+        print("| n | bandwidth [s] | × one axis | certify [s] | × one axis |")
+        print("|---|---|---|---|---|")
+        for n in range(1, 9):
+            path = write(f"n{n}.json", coupled(n))
+            bw = median_seconds(["bandwidth", path], o.repeat)
+            c = (median_seconds(["certify", path], 1 if n > 4 else o.repeat)
+                 if n <= o.max_certify_axes else None)
+            if n == 1:
+                base_bw, base_c = bw, c
+            cs = f"{c:.3g} | {c / base_c:.0f}×" if c is not None else "not run |"
+            print(f"| {n} | {bw:.3g} | {bw / base_bw:.0f}× | {cs} |")
+        default_bw = median_seconds(["bandwidth"], o.repeat)
+        fb = median_seconds(["bandwidth", write("friction_box.json", friction_box())], 1)
+        print(f"\n2-axis coupled box with friction: bandwidth {fb:.3g} s = "
+              f"{fb / default_bw:.0f}× the one-axis default ({default_bw:.3g} s)")
+        ic = write("cond3e7.json", ill_conditioned())
+        icb = median_seconds(["bandwidth", ic], 1)
+        icc = median_seconds(["certify", ic], 1)
+        print(f"n = 3, cond(B) = 3e7: bandwidth {icb:.3g} s, certify {icc:.3g} s")
+
+
+if __name__ == "__main__":
+    main()
