@@ -92,6 +92,8 @@ set(ADRCERT_SLOW_TESTS
   RobustEdge.AlikeCoupledAxesTakeTheOneAxisEdge
   RobustExactFromNominal.EqualsTheSearchedSet
   CertificateSearch.NeverBelowThePaperIdentityMargin
+  ModalAxes.TheBlockDiagonalCertificateIsTheWorstAxisLifted
+  ModalAxes.ProvedSetsOfTwoToEightCoupledAxesHoldAtFiftyDigits
   # 11–40 s each under the sanitizers (what they exercise, lighter tests run there too)
   ExactStability.FourCoupledAxesAreDecidedByCrossings
   SampledProof.IntervalEndsAgreeWithHundredDigitTruth

@@ -11,9 +11,13 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <string>
 #include <random>
 #include <vector>
 
+#include "adrcert/analysis/certificate_search.h"
+#include "adrcert/analysis/error_dynamics.h"
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/robust_certificate.h"
 #include "adrcert/analysis/robust_exact.h"
@@ -256,6 +260,52 @@ TEST(ModalAxes, TheCommonVIsCarriedBackAndHoldsOnTheCoupledLoop) {
     ++certified;
   }
   EXPECT_GE(certified, 8);
+}
+
+// certify's block-diagonal certificate beyond 4 coupled modal axes: the one-axis certificates
+// of the distinct lags lifted by S (certificate_search.cc, SearchModalAxes). It verifies on the
+// coupled loop (checked here again by the symmetric eigenvalues of −(PA_s + A_sᵀP) and P), and
+// its margin is the worst axis's: no block-diagonal certificate of the coupled loop does
+// better (compression to one modal axis), which the whole search at n = 5 confirms.
+TEST(ModalAxes, TheBlockDiagonalCertificateIsTheWorstAxisLifted) {
+  std::mt19937 rng(3605);
+  int checked = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    const int n = 5 + trial;
+    const Plant p = CoupledPlant(rng, n);
+    ScaledGains g = BandwidthGains(n, 1.0, LogUniform(rng, 0.02, 0.3));
+    g.omega = LogUniform(rng, 0.05, 0.5) / p.T.maxCoeff();
+    const OptimizedCertificate c = SearchCertificate(p, g);
+    if (!c.certified()) {
+      ADD_FAILURE() << "trial " << trial << ": " << ToString(c.status) << ", " << c.solver_note;
+      continue;
+    }
+    EXPECT_NE(c.solver_note.find("modal"), std::string::npos) << c.solver_note;
+    const MatrixXd P = testing::BlockP(c.Pc, c.Po, 1.0);
+    const MatrixXd A = ScaledErrorDynamicsMatrix(p, g);
+    const MatrixXd Q = -(P * A + A.transpose() * P) / g.omega;
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatrixXd>(0.5 * (Q + Q.transpose()))
+                  .eigenvalues()
+                  .minCoeff(),
+              0.0);
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatrixXd>(P).eigenvalues().minCoeff(), 0.0);
+    double worst = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      const OptimizedCertificate one = SearchCertificate(
+          MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, p.T[i])), BandwidthGains(1, g.omega, g.kappa));
+      ASSERT_TRUE(one.certified());
+      worst = std::min(worst, one.margin);
+    }
+    EXPECT_NEAR(c.margin, worst, 1e-6 * worst) << "trial " << trial;
+    if (n == 5) {  // the whole search: no better margin
+      CertificateSearcher whole(p, g);
+      const OptimizedCertificate w = whole.Optimize(g.omega);
+      ASSERT_TRUE(w.certified()) << w.solver_note;
+      EXPECT_LE(w.margin, c.margin * (1.0 + 1e-4)) << "trial " << trial;
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
 }
 
 }  // namespace

@@ -1,10 +1,12 @@
 #include "adrcert/analysis/certificate_search.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -14,6 +16,7 @@
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/common/fields.h"
 #include "adrcert/numerics/verified.h"
+#include "analysis/axis_gains.h"
 #include "analysis/lmi/block_diagonal.h"
 #include "common/check.h"
 #include "numerics/damped_newton.h"
@@ -329,8 +332,93 @@ OptimizedCertificate CertificateSearcher::Optimize(double omega) {
   return out;
 }
 
+namespace {
+
+// More coupled axes than this are searched per modal axis where they split (below).
+constexpr int kMaxAxesSearchedWhole = 4;
+
+// Coupled axes whose law cancels B exactly, with the same gains on every axis, are one-axis
+// loops with B = 1 in ẽ = B⁻¹e, z̃̃ = B⁻¹z̃ (ũ unchanged): A_s = S⁻¹Ã_sS with
+// S = blkdiag(B⁻¹ ×5, I) and Ã_s block-diagonal per axis (docs/theory.md §11 "modal axes"; the
+// rows of §2 with B0 = B and scalar gains). The block-diagonal class diag(P̄c, P̄o, γI) maps
+// onto itself under S (γ = 1 on every axis), and compressing any member to one modal axis
+// gives one of that axis with at least its margin, so the best margin is the worst axis's
+// best: the one-axis certificates of the distinct lags, placed on the interleaved
+// coordinates c·n + i and carried back by S. The lift is verified like any candidate
+// (VerifyCertificate); std::nullopt where the split does not apply, where n ≤
+// kMaxAxesSearchedWhole (those answers stay the whole search's), or where an axis's
+// certificate or the lift fails verification (the whole search answers).
+std::optional<OptimizedCertificate> SearchModalAxes(const Plant& plant, const ScaledGains& gains,
+                                                    const CertificateSearchOptions& options) {
+  const int n = plant.n();
+  if (n <= kMaxAxesSearchedWhole || plant.B_model != plant.B) return std::nullopt;
+  for (int i = 1; i < n; ++i)
+    if (!internal::SameAxisGains(gains, i, 0)) return std::nullopt;
+  const ScaledGains one = internal::OneAxisGains(gains, 0);
+  MatrixXd Pc_m = MatrixXd::Zero(2 * n, 2 * n), Po_m = MatrixXd::Zero(3 * n, 3 * n);
+  std::vector<std::pair<double, OptimizedCertificate>> solved;  // by distinct lag
+  int evaluations = 0;
+  for (int i = 0; i < n; ++i) {
+    const double T = plant.T[i];
+    auto it = std::find_if(solved.begin(), solved.end(), [&](const auto& e) { return e.first == T; });
+    if (it == solved.end()) {
+      OptimizedCertificate c = SearchCertificate(
+          MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, T)), one, options);
+      evaluations += c.evaluations;
+      if (c.status == OptimizedCertificate::Status::kNotFound) {
+        // No certificate on one axis: none for the loop (the compression above).
+        c.evaluations = evaluations;
+        c.solver_note = "per axis in modal coordinates (B_model = B, alike gains): axis " +
+                        std::to_string(i) + " has none (" + c.solver_note + ")";
+        c.T_scale.reset();
+        c.T_cert.resize(0);
+        return c;
+      }
+      if (!c.certified()) return std::nullopt;
+      solved.emplace_back(T, std::move(c));
+      it = solved.end() - 1;
+    }
+    const OptimizedCertificate& c = it->second;
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) Pc_m(a * n + i, b * n + i) = c.Pc(a, b);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) Po_m(a * n + i, b * n + i) = c.Po(a, b);
+  }
+  const MatrixXd X = plant.B.fullPivLu().solve(MatrixXd::Identity(n, n));  // B⁻¹
+  const auto lift = [&](const MatrixXd& Pm, int blocks) {
+    MatrixXd S = MatrixXd::Zero(blocks * n, blocks * n);
+    for (int c = 0; c < blocks; ++c) S.block(c * n, c * n, n, n) = X;
+    const MatrixXd P = S.transpose() * Pm * S;
+    return MatrixXd(0.5 * (P + P.transpose()));
+  };
+  const MatrixXd Pc = lift(Pc_m, 2), Po = lift(Po_m, 3);
+  const CertificateVerification v = VerifyCertificate(plant, gains, Pc, Po);
+  if (!v.certified()) return std::nullopt;
+  OptimizedCertificate out;
+  out.status = OptimizedCertificate::Status::kCertified;
+  out.Pc = Pc;
+  out.Po = Po;
+  out.QY1 = v.QY1;
+  out.evaluations = evaluations;
+  out.solver_note = "per axis in modal coordinates (B_model = B, alike gains): " +
+                    std::to_string(solved.size()) + " one-axis searches, lifted and verified";
+  out.margin = VerifiedGeneralizedLambdaMin(v.QY1, CompositeP(Pc, Po, 1.0)).value_or(0.0);
+  out.lambda_min = VerifiedPositiveLambdaMin(0.5 * (v.QY1 + v.QY1.transpose())).value_or(0.0);
+  out.check = CheckPositiveDefinite(v.QY1, kDefaultPositiveDefiniteMargin, true);
+  out.T_scale = CertifiedTimeConstantScale(v.QY1, plant, gains.omega);
+  if (out.T_scale) out.T_cert = *out.T_scale * plant.T;
+  return out;
+}
+
+}  // namespace
+
 OptimizedCertificate SearchCertificate(const Plant& plant, const ScaledGains& gains,
                                        const CertificateSearchOptions& options) {
+  internal::CheckGainsMatchPlant(gains.n(), plant.n());
+  if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
+  if (plant.model_matches())
+    if (std::optional<OptimizedCertificate> modal = SearchModalAxes(plant, gains, options))
+      return *modal;
   CertificateSearcher searcher(plant, gains, options);
   return searcher.Optimize(gains.omega);
 }

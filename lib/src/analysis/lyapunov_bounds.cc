@@ -161,8 +161,12 @@ BoundTunedCertificate TuneCertificateForBound(const Plant& plant, const ScaledGa
         ComputeLyapunovBounds(plant, g, Pc, Po, 1.0, in, BoundRigor::kEstimate);
     return b.valid ? b.ultimate_e1.maxCoeff() : 1e300;
   };
+  // 400 evaluations per unknown, at most those of 4 axes (mc + mo = 114): beyond, the unknowns
+  // grow like n² and each evaluation's eigenvalue problems like n³, and the search is a local
+  // improvement of a certificate already verified (8 axes would take ~175k evaluations).
+  constexpr int kMaxTunedUnknowns = 114;
   internal::SubplexOptions o;
-  o.max_evaluations = 400 * (mc + mo);
+  o.max_evaluations = 400 * std::min(mc + mo, kMaxTunedUnknowns);
   o.xtol_rel = 1e-6;
   o.initial_step.resize(x.size());
   for (std::size_t i = 0; i < x.size(); ++i)

@@ -498,20 +498,20 @@ void SecondLook(const RobustBox& box, const PhysicalGains& gains, const RobustCe
            internal::Num(e.omega / sc.omega) + " x the gains' omega";
 }
 
-// The certificate of the modal box (ModalBox) carried to the box: P = SᵀP̃S (robust_loop.h),
-// normalized to λ_max = 1 and verified on the box's own vertices, at a decay a little below
-// the one P has there (as SecondLook). false when that verification fails (B0 far from
-// orthogonal can take the lift's margin below the check's).
-bool LiftModal(const RobustBox& box, const PhysicalGains& gains, const RobustCertificateOptions& o,
-               RobustCertificate& r) {
-  MatrixXd P = FromModalCoordinates(box, r.P);
+// A candidate common V (P, no P1) verified on the box's own vertices, normalized to
+// λ_max = 1, at a decay a little below the one P has there (as SecondLook): r's P, decay,
+// margin and vertices set when it passes.
+bool VerifiedOnBox(const RobustBox& box, const PhysicalGains& gains, MatrixXd P,
+                   double decay_cap, const RobustCertificateOptions& o, RobustCertificate& r) {
+  if (!P.allFinite()) return false;
   P /= Eigen::SelfAdjointEigenSolver<MatrixXd>(P, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  if (!P.allFinite()) return false;
   const internal::RobustCoordinates coords(box, internal::RobustCoordinates::Mode::kVertices);
+  if (coords.size() > 30 || (1L << coords.size()) > o.max_vertices) return false;
   std::vector<RobustPoint> vertices = coords.Vertices();
-  if (static_cast<int>(vertices.size()) > o.max_vertices) return false;
   std::vector<MatrixXd> A;
   for (const RobustPoint& v : vertices) A.push_back(RobustLoopMatrix(box, gains, v));
-  const double found = std::min(DecayOf(A, P), r.decay_rate);
+  const double found = std::min(DecayOf(A, P), decay_cap);
   double alpha = found > 0.0 ? found * (1.0 - 1e-2) : 0.0, worst = 0.0;
   bool ok = false;
   for (int k = 0; k < 5 && !ok; ++k) {
@@ -525,6 +525,14 @@ bool LiftModal(const RobustBox& box, const PhysicalGains& gains, const RobustCer
   r.vertices.clear();
   for (RobustPoint& v : vertices) r.vertices.push_back({-1, std::move(v)});
   return true;
+}
+
+// The certificate of the modal box (ModalBox) carried to the box: P = SᵀP̃S (robust_loop.h),
+// verified on the box (VerifiedOnBox). false when that fails (B0 far from orthogonal can take
+// the lift's margin below the check's).
+bool LiftModal(const RobustBox& box, const PhysicalGains& gains, const RobustCertificateOptions& o,
+               RobustCertificate& r) {
+  return VerifiedOnBox(box, gains, FromModalCoordinates(box, r.P), r.decay_rate, o, r);
 }
 
 }  // namespace

@@ -55,7 +55,8 @@ LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& gain
 
 /// A certificate chosen to minimize the sound e1 bound (max over axes) instead of
 /// maximizing the margin: NLopt Subplex over Cholesky factors of P̄c, P̄o (γ = 1; the
-/// bound is invariant to scaling P) from a starting certificate.
+/// bound is invariant to scaling P) from a starting certificate, at most 400 evaluations per
+/// unknown and 45 600 in all (those of 4 axes).
 struct BoundTunedCertificate {
   bool found = false;  ///< a P with Λ_V > 0 and a verified Q_Y1 ≻ 0.
   Eigen::MatrixXd Pc, Po;
