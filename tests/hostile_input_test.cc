@@ -29,8 +29,10 @@
 
 namespace {
 
-// Caps per row: generous for the sanitizer build (ASan's shadow memory, slower code).
-constexpr double kTimeCapSeconds = 30.0;
+// Caps per row: generous for the sanitizer build (ASan's shadow memory, slower code; the
+// sampled bound's work cap, sampled_bound_work_cap, takes ~20 s there and 0.5 s in Release),
+// so that a loaded machine does not trip them: they catch a run away, not a slow run.
+constexpr double kTimeCapSeconds = 120.0;
 constexpr long kMemoryCapKiB = 1024 * 1024;  // 1 GiB
 
 const std::string kPlant = R"("plant": {"B": 1, "T": 0.1})";

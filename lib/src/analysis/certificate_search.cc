@@ -280,58 +280,6 @@ CertificateSearcher::CertificateSearcher(const Plant& plant, const ScaledGains& 
 
 CertificateSearcher::~CertificateSearcher() = default;
 
-Verdict CertificateSearcher::Exists(double omega) {
-  internal::CheckPositive(omega, "omega");
-  Impl& s = *impl_;
-  if (!s.plant.model_matches()) return Verdict::kRefuted;
-  s.Setup(omega);
-  const MatrixXd P0 = s.StartPoint();
-  MatrixXd Pc, Po;
-  if (!s.Verify(P0, &Pc, &Po, nullptr)) {
-    s.lmi.Recenter(P0);
-    VectorXd y = s.lmi.ToY(P0);
-    int evaluations = 0;
-    const Verdict f = s.PhaseOne(y, s.lmi.MarginOf(P0), evaluations);
-    if (f != Verdict::kProved) return f;
-    if (!s.Verify(s.lmi.ToP(y), &Pc, &Po, nullptr)) return Verdict::kUndecided;
-  }
-  s.warm = CompositeP(Pc, Po, 1.0);
-  return Verdict::kProved;
-}
-
-OptimizedCertificate CertificateSearcher::Optimize(double omega) {
-  internal::CheckPositive(omega, "omega");
-  Impl& s = *impl_;
-  OptimizedCertificate out;
-  if (!s.plant.model_matches()) return out;
-  s.Setup(omega);
-  const Impl::Search r = s.Centers(s.StartPoint(), false);
-  out.evaluations = r.evaluations;
-  out.solver_note = r.note;
-  out.margin = r.mu;
-  MatrixXd Pc, Po, Q;
-  if (!(r.mu > 0.0)) {
-    out.status = OptimizedCertificate::Status::kNotFound;
-    return out;
-  }
-  if (!s.Verify(r.P, &Pc, &Po, &Q)) {
-    out.status = OptimizedCertificate::Status::kVerificationFailed;
-    return out;
-  }
-  s.warm = CompositeP(Pc, Po, 1.0);
-  out.status = OptimizedCertificate::Status::kCertified;
-  out.Pc = Pc;
-  out.Po = Po;
-  out.QY1 = Q;
-  // Reported margins are proved lower bounds (the SDP's own μ is an estimate).
-  out.margin = VerifiedGeneralizedLambdaMin(Q, CompositeP(Pc, Po, 1.0)).value_or(0.0);
-  out.lambda_min = VerifiedPositiveLambdaMin(0.5 * (Q + Q.transpose())).value_or(0.0);
-  out.check = CheckPositiveDefinite(Q, kDefaultPositiveDefiniteMargin, true);
-  out.T_scale = CertifiedTimeConstantScale(Q, s.plant, omega);
-  if (out.T_scale) out.T_cert = *out.T_scale * s.plant.T;
-  return out;
-}
-
 namespace {
 
 // More coupled axes than this are searched per modal axis where they split (below).
@@ -412,13 +360,70 @@ std::optional<OptimizedCertificate> SearchModalAxes(const Plant& plant, const Sc
 
 }  // namespace
 
+Verdict CertificateSearcher::Exists(double omega) {
+  internal::CheckPositive(omega, "omega");
+  Impl& s = *impl_;
+  if (!s.plant.model_matches()) return Verdict::kRefuted;
+  s.Setup(omega);
+  const MatrixXd P0 = s.StartPoint();
+  MatrixXd Pc, Po;
+  if (!s.Verify(P0, &Pc, &Po, nullptr)) {
+    s.lmi.Recenter(P0);
+    VectorXd y = s.lmi.ToY(P0);
+    int evaluations = 0;
+    const Verdict f = s.PhaseOne(y, s.lmi.MarginOf(P0), evaluations);
+    if (f != Verdict::kProved) return f;
+    if (!s.Verify(s.lmi.ToP(y), &Pc, &Po, nullptr)) return Verdict::kUndecided;
+  }
+  s.warm = CompositeP(Pc, Po, 1.0);
+  return Verdict::kProved;
+}
+
+OptimizedCertificate CertificateSearcher::Optimize(double omega) {
+  internal::CheckPositive(omega, "omega");
+  Impl& s = *impl_;
+  OptimizedCertificate out;
+  if (!s.plant.model_matches()) return out;
+  {
+    ScaledGains g = s.gains;
+    g.omega = omega;
+    if (std::optional<OptimizedCertificate> modal = SearchModalAxes(s.plant, g, s.options)) {
+      if (modal->certified()) s.warm = CompositeP(modal->Pc, modal->Po, 1.0);
+      return *modal;
+    }
+  }
+  s.Setup(omega);
+  const Impl::Search r = s.Centers(s.StartPoint(), false);
+  out.evaluations = r.evaluations;
+  out.solver_note = r.note;
+  out.margin = r.mu;
+  MatrixXd Pc, Po, Q;
+  if (!(r.mu > 0.0)) {
+    out.status = OptimizedCertificate::Status::kNotFound;
+    return out;
+  }
+  if (!s.Verify(r.P, &Pc, &Po, &Q)) {
+    out.status = OptimizedCertificate::Status::kVerificationFailed;
+    return out;
+  }
+  s.warm = CompositeP(Pc, Po, 1.0);
+  out.status = OptimizedCertificate::Status::kCertified;
+  out.Pc = Pc;
+  out.Po = Po;
+  out.QY1 = Q;
+  // Reported margins are proved lower bounds (the SDP's own μ is an estimate).
+  out.margin = VerifiedGeneralizedLambdaMin(Q, CompositeP(Pc, Po, 1.0)).value_or(0.0);
+  out.lambda_min = VerifiedPositiveLambdaMin(0.5 * (Q + Q.transpose())).value_or(0.0);
+  out.check = CheckPositiveDefinite(Q, kDefaultPositiveDefiniteMargin, true);
+  out.T_scale = CertifiedTimeConstantScale(Q, s.plant, omega);
+  if (out.T_scale) out.T_cert = *out.T_scale * s.plant.T;
+  return out;
+}
+
 OptimizedCertificate SearchCertificate(const Plant& plant, const ScaledGains& gains,
                                        const CertificateSearchOptions& options) {
   internal::CheckGainsMatchPlant(gains.n(), plant.n());
   if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
-  if (plant.model_matches())
-    if (std::optional<OptimizedCertificate> modal = SearchModalAxes(plant, gains, options))
-      return *modal;
   CertificateSearcher searcher(plant, gains, options);
   return searcher.Optimize(gains.omega);
 }

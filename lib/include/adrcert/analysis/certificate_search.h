@@ -96,7 +96,9 @@ class CertificateSearcher {
   /// - kUndecided: neither within the Newton-step budget (max_newton_steps), or the path
   ///   ended unconverged: reported as "not certified", never as "no".
   Verdict Exists(double omega);
-  /// The certificate at ω with the decay margin maximized.
+  /// The certificate at ω with the decay margin maximized. Beyond 4 coupled axes that split
+  /// in modal coordinates (B_model = B, one K̄; docs/theory.md §7): the worst axis's one-axis
+  /// certificate lifted to the loop and verified (solver_note says so).
   OptimizedCertificate Optimize(double omega);
 
  private:
