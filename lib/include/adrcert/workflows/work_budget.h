@@ -12,8 +12,9 @@
 namespace adrcert {
 
 /// certify, bandwidth, region, crosscheck and tune (they search certificates): n ≤ 8 (the
-/// block-diagonal certificate search took ~32 s at n = 6 for `certify`; coupled axes that
-/// split in modal coordinates, docs/theory.md §11, take `bandwidth` under a second at n = 8).
+/// whole block-diagonal certificate search took ~30 s at n = 6; coupled axes that split in
+/// modal coordinates, docs/theory.md §7 and §11, take `bandwidth` under a second and
+/// `certify` ~13 s at n = 8).
 inline constexpr int kMaxAxesCertificate = 8;
 /// simulate (and the exact analysis alone): n ≤ 32 (the closed loop is 6n×6n).
 inline constexpr int kMaxAxesSimulation = 32;
