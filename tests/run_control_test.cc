@@ -188,5 +188,40 @@ TEST(RunControl, BandwidthReportsTheStagesItDidNotBegin) {
   EXPECT_EQ(j["exact"]["omega_intervals"], BandwidthValue(s, full)["exact"]["omega_intervals"]);
 }
 
+// bandwidth's robust exact proof polls the budget between its coverings: cut there, the set
+// keeps the search's interval, unproved, and the stage is listed in cut_short (docs/json.md).
+TEST(RunControl, BandwidthCutsTheRobustProofShortAndSaysSo) {
+  Scenario s = DefaultScenario();
+  Uncertainty u;
+  u.B_scale_lo = Eigen::VectorXd::Constant(1, 0.9);  // s ≠ 1: not read off the nominal set
+  u.B_scale_hi = Eigen::VectorXd::Constant(1, 1.1);
+  u.T_lo = Eigen::VectorXd::Zero(1);
+  u.T_hi = s.plant.T;
+  s.uncertainty = u;
+  s.gains.kappa = 0.1;  // a set the covering proves (at κ = 0.01 it stops short of the edge)
+  BandwidthOptions o;
+  const BandwidthSummary full = Bandwidth(s, o);
+  ASSERT_FALSE(full.robust_exact.empty());
+  ASSERT_EQ(full.robust_exact.intervals.front().interior, kInteriorByCovering);
+  EXPECT_TRUE(full.completion.cut_short.empty());
+  int polls = 0;
+  // Begin ×3 (nominal, certificates, robust.exact), one covering, then the budget is spent.
+  o.control.cancel = [&] { return ++polls > 4; };
+  const BandwidthSummary part = Bandwidth(s, o);
+  EXPECT_EQ(part.completion.termination, Termination::kTimeLimit);
+  EXPECT_EQ(part.completion.cut_short, (std::vector<std::string>{"robust.exact"}));
+  EXPECT_EQ(part.completion.not_computed,
+            (std::vector<std::string>{"robust.certified", "robust.parameter_dependent"}));
+  ASSERT_FALSE(part.robust_exact.empty());
+  EXPECT_TRUE(part.robust_exact.intervals.front().interior.empty());  // unproved, labelled
+  EXPECT_FALSE(part.robust_exact.intervals.front().verified);
+  const nlohmann::json j = BandwidthValue(s, part);
+  EXPECT_EQ(j["cut_short"], nlohmann::json::array({"robust.exact"}));
+  EXPECT_EQ(j["robust"]["exact"]["interior_proved"][0], false);
+  EXPECT_EQ(BandwidthValue(s, full)["cut_short"], nlohmann::json::array());
+  EXPECT_NE(BandwidthText(s, part).find("cut short (its unproved parts undecided): robust.exact"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace adrcert

@@ -98,11 +98,13 @@ CellVerdict VerifyCell(const RobustBox& box, const PhysicalGains& gains,
 }  // namespace
 
 namespace {
-RobustCover CoverBox(const RobustBox& box, const PhysicalGains& gains, int max_cells);
+RobustCover CoverBox(const RobustBox& box, const PhysicalGains& gains, int max_cells,
+                     const std::function<bool()>& stop);
 }  // namespace
 
-RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int max_cells) {
-  if (!box.lag_reaches_zero()) return CoverBox(box, gains, max_cells);
+RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int max_cells,
+                           const std::function<bool()>& stop) {
+  if (!box.lag_reaches_zero()) return CoverBox(box, gains, max_cells, stop);
   {  // the whole box by one ũ-decoupled V first: one SDP where it holds
     RobustCertificateOptions o;
     o.maximize_decay = false;
@@ -121,8 +123,8 @@ RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int
   for (Eigen::Index i = 0; i < box.T_lo.size(); ++i)
     if (box.T_lo[i] == 0.0) ray.T_hi[i] = rest.T_lo[i] = kRaySplit * box.T_hi[i];
   // The two parts' shares are of their own unit cubes: the larger one is reported.
-  const RobustCover a = CoverBox(rest, gains, max_cells);
-  RobustCover b = CoverBox(ray, gains, std::max(1, max_cells - a.cells));
+  const RobustCover a = CoverBox(rest, gains, max_cells, stop);
+  RobustCover b = CoverBox(ray, gains, std::max(1, max_cells - a.cells), stop);
   b.cells += a.cells + 1;
   b.covered = a.covered && b.covered;
   b.uncovered_share = std::max(a.uncovered_share, b.uncovered_share);
@@ -131,7 +133,8 @@ RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int
 }
 
 namespace {
-RobustCover CoverBox(const RobustBox& box, const PhysicalGains& gains, int max_cells) {
+RobustCover CoverBox(const RobustBox& box, const PhysicalGains& gains, int max_cells,
+                     const std::function<bool()>& stop) {
   RobustCover out;
   const RobustCoordinates coords(box, RobustCoordinates::Mode::kVertices);
   const int p = coords.size();
@@ -145,6 +148,11 @@ RobustCover CoverBox(const RobustBox& box, const PhysicalGains& gains, int max_c
     queue.pop_front();
     if (out.cells >= max_cells) {
       uncovered += c.volume;
+      continue;
+    }
+    if (stop && stop()) {
+      uncovered += c.volume;
+      if (out.note.empty()) out.note = "stopped at the time limit";
       continue;
     }
     ++out.cells;

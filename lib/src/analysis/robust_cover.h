@@ -15,6 +15,7 @@
 // time-varying parameters holds at every fixed point, and a lag range reaching T = 0 (a ray
 // in τ, which the centre's P cannot cover) is covered by its ũ-decoupled V.
 
+#include <functional>
 #include <string>
 
 #include "adrcert/analysis/robust_loop.h"
@@ -34,6 +35,9 @@ struct RobustCover {
 /// Covers the box by bisection of its widest unit coordinate, at most max_cells
 /// verifications, sub-boxes no narrower than 2⁻²⁴ of a coordinate. A lag range reaching 0
 /// is covered in two parts: T ≤ T_hi/10 by the ũ-decoupled V, the rest by the centre's P.
-RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int max_cells);
+/// `stop` (may be empty) is polled before each sub-box: once true, the sub-boxes left count
+/// as uncovered ("stopped at the time limit").
+RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int max_cells,
+                           const std::function<bool()>& stop = {});
 
 }  // namespace adrcert::internal

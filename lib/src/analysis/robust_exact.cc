@@ -279,10 +279,13 @@ constexpr int kSetCoverCalls = 48;
 
 // Whether every fixed point of the box is proved Hurwitz at these gains: the covering of
 // robust_cover.h, per axis for independent axes.
-bool CoveredAt(const RobustBox& box, const PhysicalGains& p, int max_cells) {
-  if (!box.decoupled() || box.n() == 1) return internal::CoverRobustBox(box, p, max_cells).covered;
+bool CoveredAt(const RobustBox& box, const PhysicalGains& p, int max_cells,
+               const std::function<bool()>& stop) {
+  if (!box.decoupled() || box.n() == 1)
+    return internal::CoverRobustBox(box, p, max_cells, stop).covered;
   for (int i = 0; i < box.n(); ++i)
-    if (!internal::CoverRobustBox(box.Axis(i), AxisGains(p, i), max_cells).covered) return false;
+    if (!internal::CoverRobustBox(box.Axis(i), AxisGains(p, i), max_cells, stop).covered)
+      return false;
   return true;
 }
 
@@ -291,13 +294,14 @@ bool CoveredAt(const RobustBox& box, const PhysicalGains& p, int max_cells) {
 // (RobustBox::nested_in_omega), with the stability of the loop at y with the lag (ω'/y)·T.
 // So the box at y with its lags widened to [(x/y)·T_lo, T_hi] holds every ω' ∈ [x, y], and
 // one covering of it proves the cell.
-bool CellCovered(const RobustBox& box, const ScaledGains& gains, double x, double y) {
+bool CellCovered(const RobustBox& box, const ScaledGains& gains, double x, double y,
+                 const std::function<bool()>& stop) {
   RobustBox wide = box;
   wide.T_lo = box.T_lo * (x / y);
   ScaledGains g = gains;
   g.omega = y;
   try {
-    return CoveredAt(wide, ToPhysical(g), kSetCoverCells);
+    return CoveredAt(wide, ToPhysical(g), kSetCoverCells, stop);
   } catch (const std::exception&) {  // a covering that cannot be formed proves nothing
     return false;
   }
@@ -336,6 +340,7 @@ void ProveRobustSet(IntervalSet& set, const RobustBox& box, const ScaledGains& g
       !box.compensation_lo.isZero(0.0) || !box.compensation_hi.isZero(0.0))
     return;
   const double tol = scan.relative_tolerance;
+  const auto stopped = [&] { return o.stop && o.stop(); };
   const double backoff[] = {1e-3, 1e-2, 1e-1};
   constexpr double kEndCell = 0.95;  // the end cells' width ratio
   for (Interval& found : set.intervals) {
@@ -349,7 +354,8 @@ void ProveRobustSet(IntervalSet& set, const RobustBox& box, const ScaledGains& g
       for (const double f : backoff) {
         const double y = b0 * (1.0 - f), x = std::max(a0, kEndCell * y);
         if (y <= a0) break;
-        if ((ends = CellCovered(box, gains, x, y))) {
+        if (stopped()) return;
+        if ((ends = CellCovered(box, gains, x, y, o.stop))) {
           b = x;  // proved down to x; the interval's end is y
           iv.hi = y;
           break;
@@ -361,7 +367,8 @@ void ProveRobustSet(IntervalSet& set, const RobustBox& box, const ScaledGains& g
       for (const double f : backoff) {
         const double x = a0 * (1.0 + f), y = std::min(b, x / kEndCell);
         if (x >= b) break;
-        if ((ends = CellCovered(box, gains, x, y))) {
+        if (stopped()) return;
+        if ((ends = CellCovered(box, gains, x, y, o.stop))) {
           a = y;
           iv.lo = x;
           break;
@@ -383,9 +390,10 @@ void ProveRobustSet(IntervalSet& set, const RobustBox& box, const ScaledGains& g
     while (!todo.empty() && covered) {
       const auto [x, y] = todo.back();
       todo.pop_back();
+      if (stopped()) return;
       if (calls++ >= kSetCoverCalls) {
         covered = false;
-      } else if (!CellCovered(box, gains, x, y)) {
+      } else if (!CellCovered(box, gains, x, y, o.stop)) {
         if (y / x < 1.0 + 1e-6) covered = false;
         const double m = std::sqrt(x * y);
         todo.push_back({x, m});
@@ -398,6 +406,7 @@ void ProveRobustSet(IntervalSet& set, const RobustBox& box, const ScaledGains& g
     // The outside points, proved unstable from the search's ends outward.
     const auto outside = [&](double e, double dir) -> std::optional<double> {
       for (double f = tol; f <= 0.1; f *= 100.0) {
+        if (stopped()) return std::nullopt;
         const double out = dir > 0 ? e * (1.0 + f) : e / (1.0 + f);
         if (ProvedUnstableAt(box, gains, out, o)) return out;
       }

@@ -295,6 +295,7 @@ std::string PlantLine(const Scenario& s, const ScaledGains& g) {
 void CompletionJson(const Completion& c, json& j) {
   j["termination"] = ToString(c.termination);
   j["not_computed"] = c.not_computed;
+  j["cut_short"] = c.cut_short;
   for (const std::string& section : c.not_computed) {
     const std::size_t dot = section.find('.');
     if (dot == std::string::npos)
@@ -305,8 +306,15 @@ void CompletionJson(const Completion& c, json& j) {
 }
 
 std::string CompletionText(const Completion& c) {
-  if (c.not_computed.empty()) return {};
-  std::string s = "time limit reached (checked between stages); not computed:";
+  std::string s;
+  if (!c.cut_short.empty()) {
+    s = "time limit reached inside a stage; cut short (its unproved parts undecided):";
+    for (std::size_t i = 0; i < c.cut_short.size(); ++i)
+      s += (i == 0 ? " " : ", ") + c.cut_short[i];
+    s += "\n";
+  }
+  if (c.not_computed.empty()) return s;
+  s += "time limit reached (checked between stages); not computed:";
   for (std::size_t i = 0; i < c.not_computed.size(); ++i)
     s += (i == 0 ? " " : ", ") + c.not_computed[i];
   return s + "\n";

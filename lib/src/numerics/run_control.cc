@@ -61,4 +61,9 @@ bool StageRunner::Begin(std::initializer_list<const char*> sections) {
 
 void StageRunner::Finish() { deadline_.Report(total_, total_); }
 
+void StageRunner::CutShort(const char* section) {
+  completion_->termination = Termination::kTimeLimit;
+  completion_->cut_short.emplace_back(section);
+}
+
 }  // namespace adrcert

@@ -76,7 +76,13 @@ BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
       r.robust_exact = std::move(*by_scaling);
       r.robust_exact_by_scaling = true;
     } else {
-      r.robust_exact = RobustExactOmegaIntervals(box, g, options.scan);
+      // The proof polls the budget between its coverings: a cut leaves the unproved
+      // intervals the search's, labelled (cut_short).
+      bool cut = false;
+      RobustExactOptions o;
+      o.stop = [&] { return cut = cut || stages.Passed(); };
+      r.robust_exact = RobustExactOmegaIntervals(box, g, options.scan, o);
+      if (cut) stages.CutShort("robust.exact");
     }
   }
   LogScanOptions coarse = options.scan;

@@ -21,6 +21,7 @@
 /// undecided with the uncovered share.
 
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -42,6 +43,10 @@ struct RobustExactOptions {
   /// bracketed by proved-unstable ones; ~0.5–2 s a set at n = 1). false: the search's set
   /// alone, its ends and interior unproved (for comparisons of the search itself).
   bool prove_sets = true;
+  /// Polled before each covering of the ω sets' proof (may be empty): once it returns true
+  /// the proof stops there, and the intervals not yet proved keep the search's ends,
+  /// unproved (the workflow's budget, StageRunner).
+  std::function<bool()> stop;
   /// Empty when valid, else a message naming the field.
   [[nodiscard]] std::string Validate() const;
 };

@@ -62,6 +62,10 @@ class Deadline {
 struct Completion {
   Termination termination = Termination::kComplete;
   std::vector<std::string> not_computed;
+  /// Sections whose stage began but stopped inside at the budget (the robust exact set's
+  /// proof, polled between its coverings): their answers stand, labelled, with the parts not
+  /// proved undecided.
+  std::vector<std::string> cut_short;
   [[nodiscard]] bool computed(std::string_view section) const;
 };
 
@@ -76,6 +80,10 @@ class StageRunner {
   bool Begin(std::initializer_list<const char*> sections);
   /// Reports every stage done.
   void Finish();
+  /// Whether the budget is spent or the run cancelled (for a stage that polls inside).
+  [[nodiscard]] bool Passed() const { return deadline_.Passed(); }
+  /// Records `section` as cut short by the budget (sets kTimeLimit).
+  void CutShort(const char* section);
 
  private:
   Deadline deadline_;
