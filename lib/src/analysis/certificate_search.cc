@@ -1,7 +1,6 @@
 #include "adrcert/analysis/certificate_search.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -16,7 +15,7 @@
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/common/fields.h"
 #include "adrcert/numerics/verified.h"
-#include "analysis/axis_gains.h"
+#include "analysis/modal_axes.h"
 #include "analysis/lmi/block_diagonal.h"
 #include "common/check.h"
 #include "numerics/damped_newton.h"
@@ -299,9 +298,7 @@ constexpr int kMaxAxesSearchedWhole = 4;
 std::optional<OptimizedCertificate> SearchModalAxes(const Plant& plant, const ScaledGains& gains,
                                                     const CertificateSearchOptions& options) {
   const int n = plant.n();
-  if (n <= kMaxAxesSearchedWhole || plant.B_model != plant.B) return std::nullopt;
-  for (int i = 1; i < n; ++i)
-    if (!internal::SameAxisGains(gains, i, 0)) return std::nullopt;
+  if (n <= kMaxAxesSearchedWhole || !internal::ModalPlant(plant, gains)) return std::nullopt;
   const ScaledGains one = internal::OneAxisGains(gains, 0);
   MatrixXd Pc_m = MatrixXd::Zero(2 * n, 2 * n), Po_m = MatrixXd::Zero(3 * n, 3 * n);
   std::vector<std::pair<double, OptimizedCertificate>> solved;  // by distinct lag
@@ -332,14 +329,9 @@ std::optional<OptimizedCertificate> SearchModalAxes(const Plant& plant, const Sc
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) Po_m(a * n + i, b * n + i) = c.Po(a, b);
   }
-  const MatrixXd X = plant.B.fullPivLu().solve(MatrixXd::Identity(n, n));  // B⁻¹
-  const auto lift = [&](const MatrixXd& Pm, int blocks) {
-    MatrixXd S = MatrixXd::Zero(blocks * n, blocks * n);
-    for (int c = 0; c < blocks; ++c) S.block(c * n, c * n, n, n) = X;
-    const MatrixXd P = S.transpose() * Pm * S;
-    return MatrixXd(0.5 * (P + P.transpose()));
-  };
-  const MatrixXd Pc = lift(Pc_m, 2), Po = lift(Po_m, 3);
+  // ẽ and z̃̃ are x-type blocks throughout: S = B⁻¹ on each.
+  const MatrixXd Pc = internal::FromModal(plant.B, Pc_m, 2);
+  const MatrixXd Po = internal::FromModal(plant.B, Po_m, 3);
   const CertificateVerification v = VerifyCertificate(plant, gains, Pc, Po);
   if (!v.certified()) return std::nullopt;
   OptimizedCertificate out;
@@ -422,8 +414,6 @@ OptimizedCertificate CertificateSearcher::Optimize(double omega) {
 
 OptimizedCertificate SearchCertificate(const Plant& plant, const ScaledGains& gains,
                                        const CertificateSearchOptions& options) {
-  internal::CheckGainsMatchPlant(gains.n(), plant.n());
-  if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
   CertificateSearcher searcher(plant, gains, options);
   return searcher.Optimize(gains.omega);
 }

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "../numerics/hurwitz_crossings.h"
-#include "axis_gains.h"
+#include "modal_axes.h"
 #include "adrcert/common/fields.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/verified.h"
@@ -250,9 +250,8 @@ std::optional<IntervalSet> ModalStableOmegaSet(const Plant& plant, const ScaledG
                                                DisturbanceCompensation wc,
                                                const LogScanOptions& options, bool by_crossings) {
   const int n = plant.n();
-  if (!by_crossings || n <= kMaxCrossingAxes || plant.B_model != plant.B) return std::nullopt;
-  for (int i = 1; i < n; ++i)
-    if (!internal::SameAxisGains(gains, i, 0)) return std::nullopt;
+  if (!by_crossings || n <= kMaxCrossingAxes || !internal::ModalPlant(plant, gains))
+    return std::nullopt;
   std::vector<double> lags(plant.T.data(), plant.T.data() + n);
   std::sort(lags.begin(), lags.end());
   lags.erase(std::unique(lags.begin(), lags.end()), lags.end());

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "analysis/modal_axes.h"
 #include "common/check.h"
 
 namespace adrcert {
@@ -87,18 +88,13 @@ std::optional<RobustBox> ModalBox(const RobustBox& box, const PhysicalGains& g) 
 }
 
 std::optional<RobustBox> ModalBox(const RobustBox& box, const ScaledGains& g) {
-  return ModalBoxIf(box, g.n() == box.n() && Alike(g.kp) && Alike(g.kd) && Alike(g.k1) &&
-                             Alike(g.k2) && Alike(g.k3));
+  return ModalBoxIf(box, g.n() == box.n() && internal::AllAxesAlike(g));
 }
 
 MatrixXd FromModalCoordinates(const RobustBox& box, const MatrixXd& P_modal) {
   const int n = box.n();
   internal::CheckSizeOf(P_modal, 6 * n, "P_modal", "6n");
-  const MatrixXd X = box.B_model.fullPivLu().solve(MatrixXd::Identity(n, n));  // B0⁻¹
-  MatrixXd S = MatrixXd::Identity(6 * n, 6 * n);
-  for (int c = 0; c < 5; ++c) S.block(c * n, c * n, n, n) = X;
-  MatrixXd P = S.transpose() * P_modal * S;
-  return 0.5 * (P + P.transpose());
+  return internal::FromModal(box.B_model, P_modal, 5);
 }
 
 void ValidateRobustBox(const RobustBox& box) {
