@@ -15,7 +15,7 @@ option(ADRCERT_BUILD_CLI "Build the adrcert command-line program (needs CLI11)" 
 option(ADRCERT_BUILD_TESTS "Build the GoogleTest suites (needs GTest, CSDP)" ${PROJECT_IS_TOP_LEVEL})
 option(ADRCERT_BUILD_BENCHMARKS "Build the Google Benchmark programs (apps/bench)" ${PROJECT_IS_TOP_LEVEL})
 option(ADRCERT_BUILD_PYTHON
-  "Build the Python module build/python/adrcert*.so (needs pybind11, python3-dev, numpy)"
+  "Build the Python package build/python/adrcert/ (needs pybind11, python3-dev, numpy)"
   ${PROJECT_IS_TOP_LEVEL})
 option(ADRCERT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(ADRCERT_STATIC_RUNTIME

@@ -19,7 +19,7 @@ if(ADRCERT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# The Python module (build/python/adrcert*.so); not under the sanitizers (the interpreter
+# The Python package (build/python/adrcert/); not under the sanitizers (the interpreter
 # would need the runtime preloaded) or the fuzz build.
 if(ADRCERT_BUILD_PYTHON)
   add_subdirectory(python)

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "adrcert/io/printable.h"
+#include "adrcert/io/region_svg.h"
 #include "adrcert/io/report.h"
 #include "adrcert/io/scenario_json.h"
 #include "adrcert/model/valid_ranges.h"
@@ -104,11 +105,14 @@ struct WriteError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The temporary file being written, removed by SIGINT / SIGTERM before the signal's
-// default action (async-signal-safe: a fixed buffer and unlink).
-char g_partial[4096] = {0};
+// The temporary files being written (one slot per output file: region writes --csv and
+// --svg), removed by SIGINT / SIGTERM before the signal's default action
+// (async-signal-safe: fixed buffers and unlink).
+constexpr int kPartialSlots = 2;
+char g_partial[kPartialSlots][4096] = {};
 extern "C" void RemovePartialAndReraise(int sig) {
-  if (g_partial[0] != 0) unlink(g_partial);
+  for (auto& partial : g_partial)
+    if (partial[0] != 0) unlink(partial);
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }
@@ -163,8 +167,10 @@ class OutputFile {
       if (fd >= 0) {
         close(fd);
         tmp_ = pattern;
-        if (tmp_.size() < sizeof g_partial) {
-          std::memcpy(g_partial, tmp_.c_str(), tmp_.size() + 1);
+        for (int k = 0; k < kPartialSlots && slot_ < 0; ++k)
+          if (g_partial[k][0] == 0) slot_ = k;
+        if (slot_ >= 0 && tmp_.size() < sizeof g_partial[slot_]) {
+          std::memcpy(g_partial[slot_], tmp_.c_str(), tmp_.size() + 1);
           std::signal(SIGINT, RemovePartialAndReraise);
           std::signal(SIGTERM, RemovePartialAndReraise);
         }
@@ -177,7 +183,7 @@ class OutputFile {
   ~OutputFile() {
     if (out_.is_open()) out_.close();
     if (!committed_ && !direct_ && !tmp_.empty()) std::remove(tmp_.c_str());
-    if (!direct_) g_partial[0] = 0;
+    if (slot_ >= 0) g_partial[slot_][0] = 0;
   }
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
@@ -203,7 +209,7 @@ class OutputFile {
       chmod(tmp_.c_str(), 0666 & ~mask);
       if (std::rename(tmp_.c_str(), target_.c_str()) != 0)
         throw WriteError("renaming " + tmp_ + " to " + target_ + " failed");
-      g_partial[0] = 0;
+      if (slot_ >= 0) g_partial[slot_][0] = 0;
     }
     committed_ = true;
   }
@@ -212,6 +218,7 @@ class OutputFile {
   std::string path_, tmp_, target_;
   std::ofstream out_;
   bool direct_ = false, committed_ = false;
+  int slot_ = -1;  // this file's g_partial slot
 };
 
 // A number as the messages print it (10 significant digits).
@@ -352,7 +359,7 @@ std::pair<double, double> ParseRange(const std::string& text, const std::string&
 }
 
 struct RegionFlags {
-  std::string omega = "0.01:1000:64", kappa = "0.001:10:64", csv, kappa_search = "0.001:10";
+  std::string omega = "0.01:1000:64", kappa = "0.001:10:64", csv, svg, kappa_search = "0.001:10";
   int threads = 2;
   bool no_margins = false;
 };
@@ -367,6 +374,12 @@ int RunRegion(const std::string& path, const RegionFlags& f, const RunFlags& run
   std::tie(opt.kappa_search_lo, opt.kappa_search_hi) = ParseRange(f.kappa_search, "--kappa-search");
   ThrowIfInvalid(opt.Validate());
   OutputFile csv(f.csv, "--csv", path);
+  if (!f.csv.empty() && !f.svg.empty()) {
+    std::error_code ec;
+    if (f.csv == f.svg || std::filesystem::equivalent(f.csv, f.svg, ec))
+      throw std::invalid_argument("--svg = " + f.svg + ": the --csv file too: expected another path");
+  }
+  OutputFile svg(f.svg, "--svg", path);
   adrcert::RegionSummary report;
   {
     ProgressLine progress("region", "kappa rows", run.quiet);
@@ -374,6 +387,7 @@ int RunRegion(const std::string& path, const RegionFlags& f, const RunFlags& run
     report = adrcert::Region(s, opt);
   }
   if (csv.enabled()) csv.Write(adrcert::RegionCsv(report.map));
+  if (svg.enabled()) svg.Write(adrcert::RegionSvg(s, report));
   std::cout << (as_json ? adrcert::RegionJson(s, report) + "\n" : adrcert::RegionText(s, report));
   return 0;
 }
@@ -486,6 +500,8 @@ int main(int argc, char** argv) {
   region->add_option("--kappa", region_flags.kappa, "log grid LO:HI:N of kappa")
       ->capture_default_str();
   region->add_option("--csv", region_flags.csv, "also write the grid as CSV to this file");
+  region->add_option("--svg", region_flags.svg,
+                     "also draw the map as an SVG picture into this file (docs/cli.md)");
   region->add_option("--threads", region_flags.threads, "worker threads")->capture_default_str();
   region->add_flag("--no-margins", region_flags.no_margins,
                    "skip the per-point optimized margins (the certified map stays; ~25x faster)");

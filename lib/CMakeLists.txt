@@ -103,6 +103,7 @@ add_library(adrcert
   src/io/certify_report.cc
   src/io/bandwidth_report.cc
   src/io/region_report.cc
+  src/io/region_svg.cc
   src/io/simulate_report.cc
   src/io/crosscheck_report.cc
   src/io/tune_report.cc

@@ -20,7 +20,9 @@ packages=(cmake make g++ pkg-config
           libeigen3-dev libnlopt-dev libnlopt-cxx-dev
           libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libboost-dev
           libsdp-dev libdsdp-dev liblapack-dev libblas-dev
-          pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed python3-tqdm)
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed python3-tqdm
+          python3-matplotlib python3-venv python3-pip python3-setuptools python3-wheel
+          python3-mypy chromium)
 # shellcheck source=scripts/ensure_packages.sh
 source scripts/ensure_packages.sh
 ensure_packages "${packages[@]}"

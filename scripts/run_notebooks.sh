@@ -8,7 +8,7 @@
 #                                           directory (CI's check that no notebook raises)
 # Installs what is missing (Debian's python3-matplotlib, python3-pandas, jupyter-nbconvert,
 # python3-ipykernel; the module's pybind11, numpy, dask.distributed through bootstrap.sh deps)
-# and builds build/bin/adrcert and the module build/python/adrcert*.so if needed.
+# and builds build/bin/adrcert and the package build/python/adrcert/ if needed.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -20,7 +20,7 @@ packages=(python3-matplotlib python3-pandas python3-nbformat python3-nbclient ju
 source scripts/ensure_packages.sh
 ensure_packages "${packages[@]}"
 bash scripts/bootstrap.sh deps  # the library's and the module's packages (a fresh machine has none)
-if [ ! -x build/bin/adrcert ] || ! compgen -G "build/python/adrcert*.so" >/dev/null; then
+if [ ! -x build/bin/adrcert ] || ! compgen -G "build/python/adrcert/_core*.so" >/dev/null; then
   # shellcheck disable=SC2086
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${ADRCERT_CMAKE_ARGS:-} >/dev/null
   cmake --build build -j "$(nproc 2>/dev/null || echo 2)" --target adrcert_cli adrcert_python

@@ -123,14 +123,19 @@ add_test(NAME library_only_configure
 
 # The Python module's tests (pytest, tests/python): the module against the CLI, its
 # validation and shapes; the parallel ones (a 2-worker dask LocalCluster, two threads) run
-# alone, since they use both cores; the documents against the program (test_docs.py).
+# alone, since they use both cores; the documents against the program (test_docs.py); the
+# certification report rendered in headless Chromium (test_report.py); pip and cmake
+# --install (test_install.py).
 if(TARGET adrcert_python)
   set(ADRCERT_PYTEST_ENV
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
     "PYTHONDONTWRITEBYTECODE=1"
     "ADRCERT_CLI=$<TARGET_FILE:adrcert_cli>"
-    "ADRCERT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-  foreach(suite module parallel docs)
+    "ADRCERT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "ADRCERT_BUILD_DIR=${PROJECT_BINARY_DIR}"
+    # Chromium and mypy are installed by scripts/bootstrap.sh: under ctest their tests run.
+    "ADRCERT_REQUIRE_TOOLS=1")
+  foreach(suite module parallel docs report install)
     add_test(NAME python_${suite}
       COMMAND ${ADRCERT_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
               ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py

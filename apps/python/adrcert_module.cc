@@ -1,11 +1,10 @@
-// The Python module `adrcert` (docs/python.md): the CLI's commands on
+// The Python package's extension `adrcert._core` (docs/python.md): the CLI's commands on
 // scenario dicts or files, returning the CLI's --json keys as dicts (matrices and series as
 // numpy arrays), and the building blocks (Lyapunov solves, spectral abscissa, Q_Y1, the
 // certificate search, the tight bound) on numpy arrays. Scenarios are read by the library's
 // scenario reader (io/scenario_json.h), the one set of field declarations; bad input raises
 // ValueError with the CLI's message. Solves and simulations run without the GIL.
 
-#include <pybind11/eval.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -36,7 +35,6 @@
 #include "adrcert/workflows/tune.h"
 #include "adrcert/workflows/work_budget.h"
 #include "python_json.h"
-#include "sweep_source.h"
 
 namespace adrcert_python {
 namespace {
@@ -524,7 +522,7 @@ py::dict TightBound(const py::object& A, const py::object& G, const py::object& 
 }  // namespace
 }  // namespace adrcert_python
 
-PYBIND11_MODULE(adrcert, m) {
+PYBIND11_MODULE(_core, m) {
   namespace py = pybind11;
   using namespace adrcert_python;
   using py::arg;
@@ -559,6 +557,7 @@ RuntimeWarning. The solves and simulations release the GIL, so threads run in pa
     sweep(scenarios, command="bandwidth", client=None, chunk_size=None, progress=None,
           **options)                 many scenarios, serially or on a dask.distributed Client
     scenario(scenario)               the scenario as the reports echo it (validated)
+    report(scenario, path=None, max_seconds=None)   the certification report (one HTML file)
 
 Building blocks on numpy arrays:
 
@@ -659,5 +658,4 @@ the L1 norms of the impulse responses and `peak` (the first n outputs, default a
 tight peak bound sum_j norms[i, j] * input_bounds[j] (docs/theory.md §8). None unless A is proved
 Hurwitz (`stable`) and the integration reached its horizon (`converged`). With
 error_dynamics(s) the first n rows are e1.)doc");
-  py::exec(adrcert_python::kSweepSource, m.attr("__dict__"));
 }

@@ -26,6 +26,7 @@
 #include "adrcert/analysis/value_bound.h"
 #include "adrcert/common/fields.h"
 #include "adrcert/io/printable.h"
+#include "adrcert/io/region_svg.h"
 #include "adrcert/io/report.h"
 #include "adrcert/io/scenario_json.h"
 #include "adrcert/model/certificate_weights.h"

@@ -1,17 +1,22 @@
-# adrcert.sweep: many scenarios through one command, serially or on a dask.distributed
-# cluster. Embedded in the module at build time (apps/python/CMakeLists.txt); it runs in the
-# module's namespace, so the commands below are the module's own functions.
+"""adrcert.sweep: many scenarios through one command, serially or on a dask.distributed
+cluster (docs/python.md "Sweeps over many scenarios")."""
+from __future__ import annotations
+
+from typing import Any, Iterable, Optional
+
+from . import _core
 
 _SWEEP_COMMANDS = ("certify", "bandwidth", "simulate", "crosscheck", "region", "tune")
 
 
-def _sweep_chunk(command, scenarios, options):
+def _sweep_chunk(command: str, scenarios: list[_core.Scenario],
+                 options: dict[str, Any]) -> list[_core.Result]:
     """One task of a sweep: `command` on each scenario of the chunk, in order."""
-    fn = globals()[command]
+    fn = getattr(_core, command)
     return [fn(s, **options) for s in scenarios]
 
 
-def _sweep_progress(progress, total, command):
+def _sweep_progress(progress: Optional[bool], total: int, command: str) -> Any:
     if progress is False or total == 0:
         return None
     try:
@@ -25,8 +30,9 @@ def _sweep_progress(progress, total, command):
                 delay=0.0 if progress else 2.0)
 
 
-def sweep(scenarios, command="bandwidth", client=None, chunk_size=None, progress=None,
-          **options):
+def sweep(scenarios: Iterable[_core.Scenario], command: str = "bandwidth", client: Any = None,
+          chunk_size: Optional[int] = None, progress: Optional[bool] = None,
+          **options: Any) -> list[_core.Result]:
     """Runs `command` ("certify", "bandwidth", "simulate", "crosscheck", "region", "tune") on
     every scenario and returns the list of result dicts in input order, each what the command
     itself returns; `options` are passed to it (e.g. kappa=0.1 for bandwidth).
@@ -50,7 +56,7 @@ def sweep(scenarios, command="bandwidth", client=None, chunk_size=None, progress
     scenarios = list(scenarios)
     for i, s in enumerate(scenarios):
         try:
-            scenario(s)
+            _core.scenario(s)
         except ValueError as e:
             raise ValueError("scenarios[%d]: %s" % (i, e)) from None
     if chunk_size is None:
@@ -65,7 +71,7 @@ def sweep(scenarios, command="bandwidth", client=None, chunk_size=None, progress
     bar = _sweep_progress(progress, len(scenarios), command)
     try:
         if client is None:
-            results = []
+            results: list[_core.Result] = []
             for s in scenarios:
                 results.extend(_sweep_chunk(command, [s], options))
                 if bar is not None:
@@ -83,11 +89,11 @@ def sweep(scenarios, command="bandwidth", client=None, chunk_size=None, progress
         for f in as_completed(futures):
             if bar is not None:
                 bar.update(size[f.key])
-        results = [None] * len(scenarios)
+        gathered: list[Any] = [None] * len(scenarios)
         for idx, chunk in zip(index, client.gather(futures)):
             for i, r in zip(idx, chunk):
-                results[i] = r
-        return results
+                gathered[i] = r
+        return gathered
     finally:
         if bar is not None:
             bar.close()
