@@ -89,17 +89,19 @@ adrcert.bandwidth(None, kappa="0.1")
                     reason="python3-mypy is not installed (scripts/bootstrap.sh installs it)")
 def test_mypy_strict_against_the_stubs(venv, tmp_path):
     python, _ = venv
-    good, bad = tmp_path / "good.py", tmp_path / "bad.py"
+    good, bad = tmp_path / "good.py", tmp_path / "bad.py"  # relative names in mypy's output
     good.write_text(GOOD)
     bad.write_text(BAD)
-    run = [python, "-m", "mypy", "--strict", "--no-incremental", "--cache-dir=/dev/null"]
-    p = subprocess.run(run + [str(good)], cwd=str(tmp_path), capture_output=True, text=True,
-                       env=clean_env(), check=False)
-    assert p.returncode == 0, p.stdout + p.stderr
-    # The stubs are what mypy read: a wrong argument type is caught.
-    p = subprocess.run(run + [str(bad)], cwd=str(tmp_path), capture_output=True, text=True,
-                       env=clean_env(), check=False)
-    assert p.returncode == 1 and 'Argument "kappa" to "bandwidth"' in p.stdout, p.stdout
+    # One run over both (mypy's start-up is most of its time): errors only in bad.py, and
+    # the one there shows the stubs are what mypy read.
+    p = subprocess.run([python, "-m", "mypy", "--strict", "--no-incremental",
+                        "--cache-dir=/dev/null", str(good), str(bad)], cwd=str(tmp_path),
+                       capture_output=True, text=True, env=clean_env(), check=False)
+    errors = [line for line in p.stdout.splitlines() if ": error:" in line]
+    assert p.returncode == 1, p.stdout + p.stderr
+    assert [e for e in errors if e.startswith("good.py")] == [], p.stdout
+    assert len(errors) == 1 and errors[0].startswith("bad.py:3:") and \
+        'Argument "kappa" to "bandwidth"' in errors[0], p.stdout
 
 
 def test_cmake_install_installs_the_package(tmp_path):

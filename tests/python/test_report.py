@@ -55,9 +55,12 @@ def render(path, png, size=(1100, 2400)):
 
 
 def not_blank(png):
-    img = matplotlib.image.imread(png)[:, :, :3]
+    """(share of pixels not near white, number of distinct colours at 4 bits per channel),
+    on every second pixel."""
+    img = matplotlib.image.imread(png)[::2, ::2, :3]
     inked = (img < 0.9).any(axis=2).mean()
-    return inked, len(np.unique((img * 15).round().reshape(-1, 3), axis=0))
+    q = (img * 15).round().astype(np.int32)
+    return inked, len(np.unique(q[..., 0] * 256 + q[..., 1] * 16 + q[..., 2]))
 
 
 @needs_chromium
@@ -149,6 +152,12 @@ def test_escaping_and_bad_input(tmp_path):
     p = subprocess.run([sys.executable, "-m", "adrcert", "--help"], capture_output=True,
                        text=True, check=False)
     assert p.returncode == 0 and "report" in p.stdout
+    # The scenario file is never overwritten; a write is whole or nothing.
+    before = name.read_bytes()
+    with pytest.raises(ValueError, match="the scenario file itself"):
+        adrcert.report(str(name), str(name))
+    assert name.read_bytes() == before
+    assert [f for f in os.listdir(tmp_path) if ".partial." in f] == []
 
 
 def test_time_limit_is_labelled():

@@ -3,6 +3,7 @@ themselves are the program `adrcert` (docs/cli.md) or the package's functions.""
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from typing import Optional, Sequence
@@ -45,6 +46,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         parser.print_help()
         return 2
     if args.command == "report":
+        if args.max_seconds is not None and not math.isfinite(args.max_seconds):
+            args.max_seconds = -1.0
         if args.max_seconds is not None and not args.max_seconds > 0:
             print("error: --max-seconds = %r: expected a positive number of seconds"
                   % args.max_seconds, file=sys.stderr)
@@ -56,7 +59,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             print("error: %s" % e, file=sys.stderr)
             return 2
         except OSError as e:
-            print("error: %s: cannot write the report (%s)" % (args.output, e.strerror),
+            print("error: -o = %s: cannot write the report (%s)" % (args.output, e.strerror),
                   file=sys.stderr)
             return 2
         print("wrote %s (%.1f s)" % (args.output, time.monotonic() - start), file=sys.stderr)

@@ -165,7 +165,7 @@ class _Figures:
         self._canvas = FigureCanvasSVG
         self._count = 0
 
-    def new(self, width: float = 7.5, height: float = 3.0, left: float = 1.6,
+    def new(self, width: float = 7.5, height: float = 3.0, left: float = 1.9,
             bottom: float = 0.55, top: float = 0.3, hspace: float = 0.3) -> Any:
         """A figure of width x height inches with fixed margins (inches): a layout engine
         would measure every label first and double the drawing time."""
@@ -195,19 +195,31 @@ class _Figures:
         return text[text.index("<svg"):]
 
 
-def _set_bars(figs: _Figures, ax: Any, rows: list[tuple[str, Optional[list[Any]], Optional[list[bool]]]],
+def _set_bars(figs: _Figures, ax: Any,
+              rows: list[tuple[str, Optional[dict[str, Any]], str]],
               lo_limit: float, hi_limit: float) -> None:
-    """Horizontal bars of interval sets on a log axis; hatched where the interior is not
-    proved."""
-    for y, (label, iv, proved) in enumerate(rows):
-        for i, (lo, hi) in enumerate(iv or []):
-            a = max(lo if lo else lo_limit, lo_limit)
-            b = min(hi if hi is not None else hi_limit, hi_limit)
-            if b <= a:
-                continue
-            ok = proved[i] if proved and i < len(proved) else False
-            ax.barh(y, b - a, left=a, height=0.6, color="#3b7dd8" if ok else "#f0c060",
-                    hatch=None if ok else "//", edgecolor="#1d3f6e")
+    """Horizontal bars of interval sets (an interval set's dict and the key of its
+    intervals) on a log axis: solid over the proved part [interior_proved_from, hi] of each
+    interval, hatched over the rest."""
+
+    def bar(y: int, a: float, b: float, proved: bool) -> None:
+        a, b = max(a, lo_limit), min(b, hi_limit)
+        if b > a:
+            ax.barh(y, b - a, left=a, height=0.6, color="#3b7dd8" if proved else "#f0c060",
+                    hatch=None if proved else "//", edgecolor="#1d3f6e")
+
+    for y, (_, d, key) in enumerate(rows):
+        d = d or {}
+        proved_from = d.get("interior_proved_from") or []
+        for i, (lo, hi) in enumerate(d.get(key) or []):
+            a = lo if lo else lo_limit
+            b = hi if hi is not None else hi_limit
+            start = proved_from[i] if i < len(proved_from) else None
+            if start is None:
+                bar(y, a, b, False)
+            else:
+                bar(y, a, max(a, start), False)
+                bar(y, max(a, start), b, True)
     ax.set_yticks(range(len(rows)), [r[0] for r in rows])
     ax.set_ylim(-0.6, len(rows) - 0.4)
     ax.invert_yaxis()
@@ -304,14 +316,37 @@ def report(scenario: _core.Scenario = None, path: Optional[str | os.PathLike[str
     map, e1(t) against the bounds, and the assumptions and warnings. Bad input raises
     ValueError as the commands do."""
     _core.scenario(scenario)  # validates before any work (ValueError with the CLI's message)
+    if path is not None and isinstance(scenario, (str, os.PathLike)) and os.path.exists(path) \
+            and os.path.samefile(path, scenario):
+        raise ValueError("path = %s: the scenario file itself: expected another path"
+                         % _CONTROL.sub("?", os.fspath(path)))
     source, text, digest = _scenario_source(scenario)
     results, caught = _run(max_seconds, scenario)
     with _DRAWING:
         page = _render(source, text, digest, results, caught)
     if path is not None:
-        with open(path, "w", encoding="utf-8") as f:
-            f.write(page)
+        _write_whole(os.fspath(path), page)
     return page
+
+
+def _write_whole(path: str, text: str) -> None:
+    """Writes `text` to a temporary file beside `path` and renames it into place: a failed
+    write never leaves a truncated report that looks complete."""
+    import tempfile
+
+    directory = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=os.path.basename(path) + ".partial.", dir=directory)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
 
 
 def _render(source: str, text: str, digest: str, r: dict[str, Any], caught: list[str]) -> str:
@@ -387,7 +422,7 @@ def _render(source: str, text: str, digest: str, r: dict[str, Any], caught: list
     hi = min(hi, b["omega_range"][1])
     fig = figs.new(7.5, 0.45 * len(sets) + 1.2)
     ax = fig.add_subplot()
-    _set_bars(figs, ax, [(k, v.get("omega_intervals"), v.get("interior_proved")) for k, v in sets], lo, hi)
+    _set_bars(figs, ax, [(k, v, "omega_intervals") for k, v in sets], lo, hi)
     ax.axvline(omega, color="#a31515", lw=1.5)
     ax.annotate("scenario ω = %.4g" % omega, (omega, -0.5), color="#a31515", fontsize=8,
                 xytext=(3, 0), textcoords="offset points", va="bottom")
@@ -397,7 +432,8 @@ def _render(source: str, text: str, digest: str, r: dict[str, Any], caught: list
         rows += _interval_flags(k, v)
     body["omega-sets"] = (
         "<figure>%s<figcaption>The ω sets of <code>bandwidth</code>, searched in [%s, %s] rad/s: "
-        "solid where every point is proved, hatched where the interior is not; the red line is "
+        "solid where every point is proved, hatched where not (found by a search or a scan); the "
+        "red line is "
         "the scenario's ω.</figcaption></figure>" % (
             figs.svg(fig), _fmt(b["omega_range"][0]), _fmt(b["omega_range"][1]))
         + _rows(rows))
@@ -409,7 +445,8 @@ def _render(source: str, text: str, digest: str, r: dict[str, Any], caught: list
         ends = [e for e in _collect_ends([tiv]) if e] + [tmax]
         fig = figs.new(7.5, 1.6)
         ax = fig.add_subplot()
-        _set_bars(figs, ax, [("exact", tiv, ex["T_intervals_flags"].get("interior_proved"))],
+        _set_bars(figs, ax, [("exact", dict(ex["T_intervals_flags"], T_intervals=tiv),
+                              "T_intervals")],
                   min(ends) / 100.0, max(ends) * 10.0)
         ax.axvline(tmax, color="#a31515", lw=1.5)
         ax.set_xlabel("largest lag max_i T_i [s] (every lag scaled together)")
