@@ -50,6 +50,7 @@ add_library(adrcert
   src/numerics/enclosed_exp.cc
   src/numerics/unit_circle_guardian.cc
   src/numerics/taylor_box.cc
+  src/numerics/multi_taylor.cc
   src/numerics/run_control.cc
   src/numerics/sdp/barrier.cc
   src/numerics/sdp/dsdp.cc
@@ -70,6 +71,7 @@ add_library(adrcert
   src/analysis/robust_loop.cc
   src/analysis/exact_stability.cc
   src/analysis/sampled_loop.cc
+  src/analysis/sampled_robust.cc
   src/analysis/sampled_cover.cc
   src/analysis/numerical_warnings.cc
   src/analysis/certificate.cc

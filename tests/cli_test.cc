@@ -604,6 +604,36 @@ TEST(Cli, SixCoupledAxes) {
 }  // namespace
 
 namespace {
+// certify --json sampled.robust.exact (docs/json.md): the sampled loop at every fixed plant of
+// the uncertainty box. The paper's plant at ω = 4, κ = 0.1 is stable up to T ≈ 0.9 s
+// (ωT = 3.627, docs/results.md), so a box of lags around 0.1 s is proved, one reaching 10 s
+// is refuted at a point, a zero-width box answers as the nominal loop, and without a box
+// the verdict is not applicable.
+TEST(Cli, SampledRobustBox) {
+  const std::string base = R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 4, "kappa": 0.1},
+      "simulation": {"mode": "sampled", "sample_rate": 100})";
+  const auto run = [&](const std::string& name, const std::string& box) {
+    const Result r = RunCli("certify --json " + WriteFile(name, base + box + "}"));
+    EXPECT_EQ(r.code, 0) << r.err;
+    return nlohmann::json::parse(r.out)["sampled"];
+  };
+  nlohmann::json j = run("box.json", R"(, "uncertainty": {"B_scale": [0.9, 1.1], "T": [0.08, 0.12]})");
+  EXPECT_EQ(j["robust"]["exact"]["stable"], true);
+  EXPECT_EQ(j["robust"]["exact"]["decided_by"], "stein_covering");
+  EXPECT_EQ(j["robust"]["exact"]["uncovered_share"], 0.0);
+  EXPECT_EQ(j["robust"]["exact"]["parameters"], 2);
+  j = run("wide.json", R"(, "uncertainty": {"B_scale": [0.9, 1.1], "T": [0.08, 10]})");
+  EXPECT_EQ(j["robust"]["exact"]["stable"], false);
+  EXPECT_EQ(j["robust"]["exact"]["decided_by"], "point_unstable");
+  EXPECT_GT(j["robust"]["exact"]["worst_point"]["spectral_radius"].get<double>(), 1.0);
+  j = run("zero.json", R"(, "uncertainty": {"B_scale": [1, 1], "T": [0.1, 0.1]})");
+  EXPECT_EQ(j["robust"]["exact"]["stable"], j["stable"]);
+  EXPECT_EQ(j["robust"]["exact"]["parameters"], 0);
+  j = run("none.json", "");
+  EXPECT_EQ(j["robust"]["exact"]["verdict"], "not_applicable");
+  EXPECT_TRUE(j["robust"]["exact"]["stable"].is_null());
+}
+
 TEST(Cli, SampledLoopKeysInSampledModeOnly) {
   // docs/json.md: certify --json sampled.{stable, spectral_radius} and bandwidth --json
   // sampled.omega_intervals are present when simulation.mode is "sampled", absent otherwise.

@@ -9,12 +9,15 @@
 #include <random>
 
 #include "adrcert/analysis/sampled_loop.h"
+#include "adrcert/analysis/sampled_robust.h"
 #include "adrcert/model/gains.h"
 #include "adrcert/model/plant.h"
 #include "adrcert/numerics/enclosed_exp.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/taylor_box.h"
 #include "adrcert/numerics/verified.h"
+#include "analysis/sampled_cover.h"
+#include "numerics/multi_taylor.h"
 #include "sampled_reference.h"
 
 namespace adrcert {
@@ -266,7 +269,9 @@ TEST(SampledProof, RangeBoxContainsEveryLoopOfTheRange) {
   for (int trial = 0; trial < 24; ++trial) {
     const CampaignCase k = RandomCase(rng, std::pow(10.0, lwh(rng)));
     const double dg = std::pow(10.0, -6 + 4 * u(rng)), dh = trial % 2 ? 1e-4 : 0.0;
-    SampledLoopRange range{k.gains, dh * k.loop.period};
+    SampledLoopRange range;
+    range.gains_rad = k.gains;
+    range.period_rad = dh * k.loop.period;
     for (Eigen::VectorXd* v : {&range.gains_rad.Kp, &range.gains_rad.Kd, &range.gains_rad.K1,
                                &range.gains_rad.K2, &range.gains_rad.K3})
       *v = dg * v->cwiseAbs();
@@ -402,6 +407,224 @@ TEST(SampledProof, CoveredIntervalsHoldAtHundredDigits) {
   EXPECT_GE(covered, 16);
   EXPECT_GE(points, 160);
   EXPECT_EQ(wrong, 0);
+}
+
+// ---- The uncertain sampled loop (sampled_robust.h): a box of gains B = s·B_ref and lags.
+
+// A box around a random case: lags T(1 ± δ), or [0, f·T] on every third trial (the lag may
+// vanish), and one scale s ∈ [1 − ε, 1 + ε] of B.
+struct BoxCase {
+  CampaignCase k;
+  RobustBox box;
+};
+
+BoxCase RandomBox(std::mt19937& rng, int trial, double omega_h) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  BoxCase b{RandomCase(rng, omega_h), {}};
+  const int n = b.k.plant.n();
+  const double delta = std::pow(10.0, -5 + 4.5 * u(rng)), eps = std::pow(10.0, -5 + 4.3 * u(rng));
+  b.box.B_ref = b.k.plant.B;
+  b.box.B_model = b.k.plant.B_model;
+  b.box.s_lo = VectorXd::Constant(n, 1.0 - eps);
+  b.box.s_hi = VectorXd::Constant(n, 1.0 + eps);
+  b.box.s_common = true;
+  b.box.T_lo = trial % 3 == 0 ? VectorXd::Zero(n) : VectorXd(b.k.plant.T * (1.0 - delta));
+  b.box.T_hi = b.k.plant.T * (trial % 3 == 0 ? 1.0 + 3.0 * u(rng) : 1.0 + delta);
+  b.box.w_c = b.k.wc;
+  return b;
+}
+
+// The case at the box point (s, T): T = 0 stands for the limit, a lag of 1e-9 of the period.
+testing::Sampled100Case ReferenceAt(const BoxCase& b, double s, const VectorXd& T) {
+  CampaignCase at = b.k;
+  at.plant.B = s * b.box.B_ref;
+  at.plant.T = T.cwiseMax(1e-9 * b.k.loop.period);
+  return Reference(at);
+}
+
+// The enclosure over a box of lags and B contains the 100-digit A_d at every point of it,
+// lag ranges from 0 included.
+TEST(SampledRobust, BoxEnclosureContainsEveryLoopOfTheBox) {
+  std::mt19937 rng(37);
+  std::uniform_real_distribution<double> lwh(-3.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const BoxCase b = RandomBox(rng, trial, std::pow(10.0, lwh(rng)));
+    const int n = b.k.plant.n();
+    SampledLoopRange range;
+    range.T_lo = b.box.T_lo;
+    range.T_hi = b.box.T_hi;
+    const double eps = b.box.s_hi[0] - 1.0;
+    range.B_rad = (eps * (1.0 + 1e-15)) * b.box.B_ref.cwiseAbs();
+    Plant mid = b.k.plant;
+    mid.T = 0.5 * (range.T_lo + range.T_hi);
+    const EnclosedMatrix box = EnclosedSampledLoopMatrix(mid, b.k.gains, b.k.wc, b.k.loop, range);
+    for (const double t : {-1.0, -0.37, 0.0, 0.81, 1.0}) {
+      VectorXd T(n);
+      for (int i = 0; i < n; ++i)
+        T[i] = mid.T[i] + t * 0.5 * (range.T_hi[i] - range.T_lo[i]) * (1.0 - 1e-12);
+      const Mat100 exact = testing::SampledMatrix100(ReferenceAt(b, 1.0 + t * eps, T));
+      ASSERT_TRUE(Contains(box, exact, 1e-90 * box.mid.cwiseAbs().maxCoeff()))
+          << "trial " << trial << ", t = " << t;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 24 * 5);
+}
+
+// The cell's model in its parameters (SampledLoopBoxModel: B's scale and each lag) contains
+// the 100-digit A_d at every point of the cell, t in [−1, 1]^p: c0 + Σ t_j c1_j + R.
+TEST(SampledRobust, BoxModelContainsEveryLoopOfTheCell) {
+  std::mt19937 rng(40);
+  std::uniform_real_distribution<double> u(0.0, 1.0), lwh(-3.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    BoxCase b = RandomBox(rng, trial, std::pow(10.0, lwh(rng)));
+    const int n = b.k.plant.n();
+    if (trial % 4 == 0) {  // lags from 0 below h/16: the model linear in T
+      b.box.T_lo.setZero();
+      b.box.T_hi.setConstant(b.k.loop.period / 20.0);
+    }
+    const internal::SampledBoxCell cell{b.box.B_ref, b.box.B_model, b.box.s_lo, b.box.s_hi,
+                                        true, b.box.T_lo, b.box.T_hi};
+    const MultiTaylor F = internal::SampledLoopBoxModel(cell, b.k.gains, b.k.wc, b.k.loop);
+    const double sc = 0.5 * (b.box.s_lo[0] + b.box.s_hi[0]), sr = b.box.s_hi[0] - sc;
+    for (int p = 0; p < 5; ++p) {
+      // The point at t: s = sc + t_0 sr; T_i = 1/(τc + t_i ρ) (the lag's own coordinate is
+      // τ = 1/T) or, for a range from 0, any T of it.
+      std::vector<double> t(static_cast<std::size_t>(1 + n));
+      for (double& x : t) x = p == 0 ? -1.0 : p == 1 ? 1.0 : 2 * u(rng) - 1;
+      VectorXd T(n);
+      for (int i = 0; i < n; ++i) {
+        const double lo = b.box.T_lo[i], hi = b.box.T_hi[i];
+        if (lo == 0.0) {
+          T[i] = hi * 0.5 * (1 + t[1 + i] * (1 - 1e-6));  // above ReferenceAt's floor
+          // Above h/16 the closed form is one box (no linear term); below, linear in T.
+          if (hi > b.k.loop.period / 16.0) t[1 + i] = 0.0;
+        } else {
+          const double tc = 0.5 * (1 / hi + 1 / lo), rho = 0.5 * (1 / lo - 1 / hi);
+          t[1 + i] *= 1 - 1e-9;
+          T[i] = 1.0 / (tc + t[1 + i] * rho);
+          // F's t for this T, as the model parametrizes it (its own rounded τc, ρ).
+        }
+      }
+      t[0] *= 1 - 1e-9;
+      const double s = sc + t[0] * sr;
+      const Mat100 exact = testing::SampledMatrix100(ReferenceAt(b, s, T));
+      // Evaluate the model at the model's own t: τc, ρ as LagAxisModel computes them.
+      EnclosedMatrix at = F.c0;
+      for (std::size_t j = 0; j < F.c1.size(); ++j) {
+        double tj = t[j];
+        if (j >= 1) {
+          const int i = static_cast<int>(j) - 1;
+          const double lo = b.box.T_lo[i], hi = b.box.T_hi[i];
+          if (lo == 0.0 && hi <= b.k.loop.period / 16.0) {
+            tj = (T[i] - 0.5 * hi) / (0.5 * hi);
+          } else if (lo > 0.0 && lo < hi) {
+            const double g = RoundingGamma(1.0);
+            const double tl = (1.0 / hi) * (1.0 - 2.0 * g), th = (1.0 / lo) * (1.0 + 2.0 * g);
+            const double c = 0.5 * (tl + th), r = std::max(th - c, c - tl) * (1.0 + 4.0 * g);
+            tj = (1.0 / T[i] - c) / r;
+          }
+        } else {
+          const double r = std::max(b.box.s_hi[0] - sc, sc - b.box.s_lo[0]) * (1.0 + 4.0 * RoundingGamma(1.0));
+          tj = (s - sc) / r;
+        }
+        at.mid += tj * F.c1[j].mid;
+        at.rad += std::abs(tj) * F.c1[j].rad;
+      }
+      // The test's own t carries a rounding of ~1e-16 relative: slack on the linear terms.
+      at.rad += F.R.rad;
+      for (const EnclosedMatrix& c : F.c1) at.rad += 1e-13 * c.mid.cwiseAbs();
+      ASSERT_TRUE(Contains(at, exact, 1e-90)) << "trial " << trial << ", point " << p;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 24 * 5);
+}
+
+// A box of zero width is the nominal sampled loop: the covering never contradicts the
+// nominal verdict, and decides as it does on most cases.
+TEST(SampledRobust, ZeroWidthBoxIsTheNominalLoop) {
+  std::mt19937 rng(38);
+  std::uniform_real_distribution<double> lwh(-3.0, 1.0);
+  int checked = 0, agree = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    CampaignCase k = RandomCase(rng, std::pow(10.0, lwh(rng)));
+    RobustBox box;
+    box.B_ref = k.plant.B;
+    box.B_model = k.plant.B_model;
+    box.s_lo = box.s_hi = VectorXd::Ones(k.plant.n());
+    box.T_lo = box.T_hi = k.plant.T;
+    box.w_c = k.wc;
+    const SampledRobustExact r = AnalyzeSampledRobustExact(box, k.gains, k.loop);
+    const D nominal = AnalyzeSampledStability(k.plant, k.gains, k.wc, k.loop).verdict;
+    if (r.outcome.proved()) {
+      EXPECT_NE(nominal, D::kUnstable) << "trial " << trial;
+    }
+    if (r.outcome.refuted()) {
+      EXPECT_NE(nominal, D::kStable) << "trial " << trial;
+    }
+    agree += (r.outcome.proved() && nominal == D::kStable) ||
+             (r.outcome.refuted() && nominal == D::kUnstable) ||
+             (r.outcome.verdict == Verdict::kUndecided && nominal == D::kUndecided);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 60);
+  EXPECT_GE(agree, 54);
+}
+
+// ≥ 200 boxes, some across the stability edge: every proved box is Schur at 100 digits at
+// its corners and random points, every refuting point is not Schur at 100 digits.
+TEST(SampledRobust, CampaignAgreesWithHundredDigitTruth) {
+  std::mt19937 rng(39);
+  std::uniform_real_distribution<double> u(0.0, 1.0), lwh(-3.0, 1.0);
+  int boxes = 0, proved = 0, refuted = 0, wrong = 0, points = 0;
+  SampledRobustOptions opt;
+  opt.max_cells = 96;
+  for (int trial = 0; boxes < 210; ++trial) {
+    BoxCase b = RandomBox(rng, trial, std::pow(10.0, lwh(rng)));
+    const int n = b.k.plant.n();
+    // A third of the boxes reach up to three times the lag: across the stability edge on
+    // many, often with a narrow unstable band at the top of the box.
+    if (trial % 3 == 1) b.box.T_hi = b.k.plant.T * (1.0 + 2.0 * u(rng));
+    const SampledRobustExact r = AnalyzeSampledRobustExact(b.box, b.k.gains, b.k.loop, opt);
+    ++boxes;
+    if (r.outcome.proved()) {
+      ++proved;
+      for (int p = 0; p < 6; ++p) {
+        VectorXd T(n);
+        for (int i = 0; i < n; ++i) {
+          const double t = p < 2 ? p : u(rng);
+          T[i] = b.box.T_lo[i] + t * (b.box.T_hi[i] - b.box.T_lo[i]);
+        }
+        const double s = b.box.s_lo[0] + (p % 2 ? 1.0 : u(rng)) * (b.box.s_hi[0] - b.box.s_lo[0]);
+        const Schur100 d = testing::DecideSampled100(ReferenceAt(b, s, T));
+        ++points;
+        if (d == Schur100::kUnstable) {
+          ++wrong;
+          ADD_FAILURE() << "trial " << trial << ": proved box has an unstable point";
+        }
+      }
+    } else if (r.outcome.refuted()) {
+      ++refuted;
+      const Schur100 d = testing::DecideSampled100(ReferenceAt(b, r.worst_s[0], r.worst_T));
+      ++points;
+      if (d == Schur100::kStable) {
+        ++wrong;
+        ADD_FAILURE() << "trial " << trial << ": refuting point is stable at 100 digits";
+      }
+    }
+  }
+  std::printf("[sampled robust] %d boxes: %d proved, %d refuted, %d undecided (decided share "
+              "%.2f); %d points checked at 100 digits, %d wrong\n",
+              boxes, proved, refuted, boxes - proved - refuted,
+              double(proved + refuted) / boxes, points, wrong);
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GE(boxes, 200);
+  EXPECT_GE(proved + refuted, boxes / 2);
+  EXPECT_GE(proved, 40);
+  EXPECT_GE(refuted, 20);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/analysis/robust_exact.h"
 #include "adrcert/analysis/sampled_loop.h"
+#include "adrcert/analysis/sampled_robust.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
@@ -132,18 +133,24 @@ void BM_EnclosedSampledLoopMatrix(benchmark::State& state) {
 }
 BENCHMARK(BM_EnclosedSampledLoopMatrix)->Unit(benchmark::kMicrosecond);
 
-// The largest stable sample period of the telescope's two axes (Table 2 gains, T = 0.5 ms
-// assumed, ZOH observer) with every shorter period proved by the guardian covering: the
-// sampled part of `certify` on telescope/50vs_hu_reference.json.
-void BM_SamplePeriodLimitWithCovering(benchmark::State& state) {
-  const adrcert::Plant plant = adrcert::MakePlant(
-      Eigen::Vector2d(0.2, 1.0 / 30.0).asDiagonal().toDenseMatrix(), Eigen::Vector2d(5e-4, 5e-4));
+// The telescope's Table 2 gains (physical, both axes).
+adrcert::PhysicalGains TelescopeGains() {
   adrcert::PhysicalGains g;
   g.Kp = Eigen::Vector2d(225, 225);
   g.Kd = Eigen::Vector2d(24, 24);
   g.K1 = Eigen::Vector2d(1200, 240);
   g.K2 = Eigen::Vector2d(570000, 22800);
   g.K3 = Eigen::Vector2d(1e8, 800000);
+  return g;
+}
+
+// The largest stable sample period of the telescope's two axes (Table 2 gains, T = 0.5 ms
+// assumed, ZOH observer) with every shorter period proved by the guardian covering: the
+// sampled part of `certify` on telescope/50vs_hu_reference.json.
+void BM_SamplePeriodLimitWithCovering(benchmark::State& state) {
+  const adrcert::Plant plant = adrcert::MakePlant(
+      Eigen::Vector2d(0.2, 1.0 / 30.0).asDiagonal().toDenseMatrix(), Eigen::Vector2d(5e-4, 5e-4));
+  const adrcert::PhysicalGains g = TelescopeGains();
   for (auto _ : state) {
     const adrcert::SamplePeriodLimit lim = adrcert::MaxStableSamplePeriod(
         plant, g, adrcert::DisturbanceCompensation::kObserver,
@@ -153,6 +160,27 @@ void BM_SamplePeriodLimitWithCovering(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SamplePeriodLimitWithCovering)->Unit(benchmark::kMillisecond);
+
+// The telescope's two axes (Table 2 gains, 10 kHz, ZOH observer) for every fixed plant of the
+// box B_scale [0.8, 1.25] (one s) × T [0.3, 0.7] ms on each axis: the verdict of
+// `certify`'s sampled.robust.exact (docs/theory.md §10, "The uncertain sampled loop").
+void BM_SampledRobustExactTelescopeBox(benchmark::State& state) {
+  adrcert::RobustBox box;
+  box.B_ref = Eigen::Vector2d(0.2, 1.0 / 30.0).asDiagonal().toDenseMatrix();
+  box.B_model = box.B_ref;
+  box.s_lo = Eigen::Vector2d(0.8, 0.8);
+  box.s_hi = Eigen::Vector2d(1.25, 1.25);
+  box.T_lo = Eigen::Vector2d(3e-4, 3e-4);
+  box.T_hi = Eigen::Vector2d(7e-4, 7e-4);
+  const adrcert::PhysicalGains g = TelescopeGains();
+  const adrcert::SampledLoop loop{1e-4, adrcert::ObserverDiscretization::kZeroOrderHold, false};
+  for (auto _ : state) {
+    const adrcert::SampledRobustExact r = adrcert::AnalyzeSampledRobustExact(box, g, loop);
+    if (!r.outcome.proved()) state.SkipWithError("the box was not proved");
+    benchmark::DoNotOptimize(r.cells);
+  }
+}
+BENCHMARK(BM_SampledRobustExactTelescopeBox)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -208,7 +208,7 @@ def test_every_cli_option_is_documented():
 
 def test_every_scenario_in_the_documents_is_valid():
     checked = 0
-    for f in ["README.md"] + [os.path.join("docs", d) for d in sorted(os.listdir(DOCS))]:
+    for f in ["README.md"] + [os.path.join("docs", d) for d in sorted(os.listdir(DOCS)) if d.endswith(".md")]:
         for info, block in fenced_blocks(read(f)):
             if info != "json":
                 continue

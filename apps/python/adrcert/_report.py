@@ -544,6 +544,14 @@ def _render(source: str, text: str, digest: str, r: dict[str, Any], caught: list
         samp_rows += _interval_flags("stable periods", samp.get("sample_period_flags", {}) | {
             "omega_intervals": samp.get("sample_period_intervals")}, unit="s")
         samp_rows += _interval_flags("stable ω at this h", bs or None)
+        sre = ((samp.get("robust") or {}).get("exact")) or {}
+        if sre:
+            samp_rows.append(("every fixed plant of the uncertainty box (proved by covering)",
+                              "%s%s%s" % (_verdict(sre.get("stable")) if sre.get("verdict") !=
+                                          "not_applicable" else _verdict("not_applicable"),
+                                          ", uncovered share %s" % _fmt(sre.get("uncovered_share"))
+                                          if sre.get("uncovered_share") is not None else "",
+                                          " — " + _esc(sre["note"]) if sre.get("note") else "")))
         samp_rows.append(("Stein certificate V(k+1) ≤ (1 − margin)·V(k)", "%s, margin %s, "
                           "decay per sample %s" % (_verdict(st.get("certified")),
                                                    _fmt(st.get("margin")),

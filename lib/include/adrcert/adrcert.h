@@ -22,6 +22,7 @@
 #include "adrcert/analysis/robust_exact.h"
 #include "adrcert/analysis/robust_loop.h"
 #include "adrcert/analysis/sampled_loop.h"
+#include "adrcert/analysis/sampled_robust.h"
 #include "adrcert/analysis/sampled_value_bound.h"
 #include "adrcert/analysis/value_bound.h"
 #include "adrcert/common/fields.h"

@@ -55,29 +55,54 @@ MatrixXd RealEigenBasis(const MatrixXd& A, std::vector<int>& blocks) {
   return V.allFinite() ? V : MatrixXd();
 }
 
+namespace {
+
+// The similarity of ModalRange for the balanced midpoint Ab: V (the real eigenvector basis,
+// or the orthogonal Schur basis when that one cannot be inverted) and its enclosed inverse;
+// false when neither can be inverted. `b` receives the blocks.
+bool ModalBasis(const MatrixXd& Ab, std::vector<int>& b, MatrixXd& V, EnclosedMatrix& Vi) {
+  V = RealEigenBasis(Ab, b);
+  Vi = V.size() ? EnclosedInverse(V) : EnclosedMatrix{};
+  if (Vi.mid.size() != 0) return true;
+  b = {static_cast<int>(Ab.rows())};
+  V = Eigen::RealSchur<MatrixXd>(Ab).matrixU();
+  Vi = EnclosedInverse(V);
+  return Vi.mid.size() != 0;
+}
+
+}  // namespace
+
 EnclosedMatrix ModalRange(const TaylorBox& F, std::vector<int>* blocks) {
   VectorXd d;
   const MatrixXd Ab = Balance(F.c0.mid, &d);
   const EnclosedMatrix c[3] = {Scaled(F.c0, d), Scaled(F.c1, d), Scaled(F.c2, d)};
   std::vector<int> b;
-  MatrixXd V = RealEigenBasis(Ab, b);
-  EnclosedMatrix Vi = V.size() ? EnclosedInverse(V) : EnclosedMatrix{};
-  if (Vi.mid.size() == 0) {  // the orthogonal Schur basis: always invertible
-    b = {static_cast<int>(Ab.rows())};
-    V = Eigen::RealSchur<MatrixXd>(Ab).matrixU();
-    Vi = EnclosedInverse(V);
-    if (Vi.mid.size() == 0) {
-      if (blocks) *blocks = b;
-      return TaylorBox{c[0], c[1], c[2]}.Range();
-    }
-  }
+  MatrixXd V;
+  EnclosedMatrix Vi;
+  const bool similar = ModalBasis(Ab, b, V, Vi);
   if (blocks) *blocks = b;
+  if (!similar) return TaylorBox{c[0], c[1], c[2]}.Range();
   const EnclosedMatrix Ve = EnclosedMatrix::Exact(V);
   TaylorBox modal;
   modal.c0 = Multiply(Multiply(Vi, c[0]), Ve);
   modal.c1 = Multiply(Multiply(Vi, c[1]), Ve);
   modal.c2 = Multiply(Multiply(Vi, c[2]), Ve);
   return modal.Range();
+}
+
+EnclosedMatrix ModalRange(const MultiTaylor& F, std::vector<int>* blocks) {
+  VectorXd d;
+  const MatrixXd Ab = Balance(F.c0.mid, &d);
+  MultiTaylor scaled{Scaled(F.c0, d), {}, Scaled(F.R, d)};
+  for (const EnclosedMatrix& c : F.c1) scaled.c1.push_back(Scaled(c, d));
+  scaled.R.mid.setZero();
+  std::vector<int> b;
+  MatrixXd V;
+  EnclosedMatrix Vi;
+  const bool similar = ModalBasis(Ab, b, V, Vi);
+  if (blocks) *blocks = b;
+  if (!similar) return scaled.Range();
+  return Transform(Vi, scaled, EnclosedMatrix::Exact(V)).Range();
 }
 
 bool CellExcludesUnitCircle(const SampledCellModel& model, double lo, double hi,

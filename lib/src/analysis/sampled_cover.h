@@ -10,6 +10,7 @@
 
 #include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/numerics/interval_search.h"
+#include "numerics/multi_taylor.h"
 
 namespace adrcert::internal {
 
@@ -27,6 +28,26 @@ Eigen::MatrixXd RealEigenBasis(const Eigen::MatrixXd& A, std::vector<int>& block
 /// `blocks`, when given, receives the sizes of the diagonal blocks the box's midpoint nearly
 /// has (ExcludesUnitCircle's partition).
 EnclosedMatrix ModalRange(const TaylorBox& F, std::vector<int>* blocks = nullptr);
+
+/// The same for a model in several parameters.
+EnclosedMatrix ModalRange(const MultiTaylor& F, std::vector<int>* blocks = nullptr);
+
+/// A cell of the uncertain plant (sampled_robust.h): B = diag(s)·B_ref with s_i in
+/// [s_lo_i, s_hi_i] (one s for every axis when s_common: then s_lo, s_hi are constant), every
+/// lag T_i in [T_lo_i, T_hi_i], 0 ≤ T_lo ≤ T_hi.
+struct SampledBoxCell {
+  Eigen::MatrixXd B_ref, B_model;
+  Eigen::VectorXd s_lo, s_hi;
+  bool s_common = true;
+  Eigen::VectorXd T_lo, T_hi;
+};
+
+/// A_d as a model over the cell in its parameters t ∈ [−1, 1]^p: t_0 … t_{k−1} the scales of
+/// B (k = 1 when s_common, else n), t_k … t_{k+n−1} the lags (a lag range from 0 enclosed
+/// whole, by its closed form; a zero-width range a constant). Every A_d of the cell lies in
+/// c0 + Σ t_j c1_j + R.
+MultiTaylor SampledLoopBoxModel(const SampledBoxCell& cell, const PhysicalGains& gains,
+                                DisturbanceCompensation wc, const SampledLoop& loop);
 
 /// Whether every A_d of the cell [lo, hi] is proved free of eigenvalues on the unit circle.
 bool CellExcludesUnitCircle(const SampledCellModel& model, double lo, double hi,

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -14,6 +16,7 @@
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/taylor_box.h"
+#include "numerics/multi_taylor.h"
 #include "sampled_cover.h"
 #include "common/check.h"
 
@@ -44,6 +47,39 @@ Eigen::Matrix4d LagAxisVanLoan(double T, double h) {
   return M * h;
 }
 
+// The lag axis's one-step map (the exponential of LagAxisVanLoan, rows ξ1, ξ2, u and the
+// columns of u and the held input a that A_d uses) for every lag T in [0, T_hi], from its
+// closed form with e = e^{−h/T}, q = T(1 − e):
+//   u⁺  = e u + (1 − e) a,   ξ2⁺ = ξ2 + q u + (h − q) a,
+//   ξ1⁺ = ξ1 + h ξ2 + T(h − q) u + (h²/2 − T h + T q) a.
+// On [0, T_hi]: e ∈ [0, e_hi], e_hi = e^{−h/T_hi} (increasing in T); q ∈ [0, T_hi]
+// (0 ≤ q ≤ T); T(h − q) ∈ [0, T_hi h] (q ≤ h: e ≥ 1 − h/T); h²/2 − T h + T q ∈
+// [h²/2 − T_hi h, h²/2 + T_hi²]. Each entry's interval is widened by its rounding.
+EnclosedMatrix LagAxisFromZero(double T_hi, double h) {
+  EnclosedMatrix E = EnclosedMatrix::Exact(MatrixXd::Identity(4, 4));
+  E.mid(0, 1) = h;
+  E.rad(0, 1) = RoundingGamma(1.0) * h;
+  // Each bound is a few operations on terms of at most `scale`: its rounding is within
+  // γ_4·scale.
+  const auto set = [&E](int r, int c, double lo, double hi, double scale) {
+    E.mid(r, c) = 0.5 * (lo + hi);
+    E.rad(r, c) = (0.5 * (hi - lo) + RoundingGamma(4.0) * scale) * kRadiusInflation +
+                  std::numeric_limits<double>::denorm_min();
+  };
+  // e_hi ≥ e^{−h/T_hi}: the quotient taken down by its rounding, exp's own up.
+  const double e_hi =
+      T_hi > 0.0 ? std::exp(-(h / T_hi) * (1.0 - RoundingGamma(1.0))) * (1.0 + RoundingGamma(2.0))
+                 : 0.0;
+  const double qmax = std::min(T_hi, h);
+  set(2, 2, 0.0, std::min(1.0, e_hi), 1.0);
+  set(2, 3, std::max(0.0, 1.0 - e_hi), 1.0, 1.0);
+  set(1, 2, 0.0, qmax, qmax);
+  set(1, 3, h - qmax, h, h);
+  set(0, 2, 0.0, T_hi * h, T_hi * h);
+  set(0, 3, 0.5 * h * h - T_hi * h, 0.5 * h * h + T_hi * T_hi, h * h + T_hi * h + T_hi * T_hi);
+  return E;
+}
+
 // The radius of a Van Loan matrix formed in double from a gain box and a period box:
 // entries x·h with |x̃ − x| ≤ x_rad, |h̃ − h| ≤ h_rad differ from the computed x·h by at most
 // |x|h_rad + x_rad(h + h_rad) + γ_2|x h| (two roundings an entry: the product and, for
@@ -63,18 +99,22 @@ struct LoopPieces {
   std::vector<V> observer;  // per axis: exp of ObserverVanLoan, or Euler's I + X (5×5)
   V h;                      // h·1 (n×n)
   V K;                      // the law's [−Kp −Kd −c·1] (n×3n)
+  EnclosedMatrix B;         // the plant's B (empty: plant.B exactly)
+  std::optional<V> Bv;      // the plant's B as a model (MultiTaylor: B = diag(s)·B_ref)
 };
 
 template <class V>
 V Zeros(Eigen::Index r, Eigen::Index c) {
   const EnclosedMatrix z = EnclosedMatrix::Exact(MatrixXd::Zero(r, c));
   if constexpr (std::is_same_v<V, TaylorBox>) return TaylorBox::Constant(z);
+  else if constexpr (std::is_same_v<V, MultiTaylor>) return MultiTaylor::Constant(z);
   else return z;
 }
 
 template <class V>
 V Lift(const EnclosedMatrix& m) {
   if constexpr (std::is_same_v<V, TaylorBox>) return TaylorBox::Constant(m);
+  else if constexpr (std::is_same_v<V, MultiTaylor>) return MultiTaylor::Constant(m);
   else return m;
 }
 
@@ -92,7 +132,7 @@ V AssemblePieces(const Plant& plant, const LoopPieces<V>& p, bool delay) {
   for (int i = 0; i < n; ++i)
     for (int r = 0; r < 3; ++r)
       for (int c = 2; c < 4; ++c) SetEntry(e[r][c], i, i, p.lag[i], r, c);
-  const V B = Lift<V>(EnclosedMatrix::Exact(plant.B));
+  const V B = p.Bv ? *p.Bv : Lift<V>(p.B.mid.size() != 0 ? p.B : EnclosedMatrix::Exact(plant.B));
   const V I = Lift<V>(EnclosedMatrix::Exact(MatrixXd::Identity(n, n)));
   SetBlock(Ad, 0, 0, I);
   SetBlock(Ad, 0, n, p.h);
@@ -145,9 +185,9 @@ void CheckLoop(const Plant& plant, const PhysicalGains& g, double h) {
 // (EnclosedExp, given each Van Loan matrix and its input radius) or midpoints only
 // (BalancedExp, radius zero). `range` widens the gains and the period to a box.
 template <class Exp>
-EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
-                                   DisturbanceCompensation wc, const SampledLoop& loop,
-                                   const SampledLoopRange& range, const Exp& exp_box) {
+LoopPieces<EnclosedMatrix> EnclosedPieces(const Plant& plant, const PhysicalGains& g,
+                                          DisturbanceCompensation wc, const SampledLoop& loop,
+                                          const SampledLoopRange& range, const Exp& exp_box) {
   const int n = plant.n();
   CheckLoop(plant, g, loop.period);
   const double h = loop.period;
@@ -168,10 +208,37 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
     rad.K2 += range.gains_rad.K2.cwiseAbs();
     rad.K3 += range.gains_rad.K3.cwiseAbs();
   }
+  const bool lag_range = range.T_lo.size() != 0 || range.T_hi.size() != 0;
+  if (lag_range) {
+    internal::CheckVectorSize(range.T_lo, n, "range.T_lo");
+    internal::CheckVectorSize(range.T_hi, n, "range.T_hi");
+    for (int i = 0; i < n; ++i)
+      if (!(range.T_lo[i] >= 0.0 && range.T_lo[i] <= range.T_hi[i] && std::isfinite(range.T_hi[i])))
+        internal::Fail("range.T_lo, range.T_hi",
+                       internal::Num(range.T_lo[i]) + ", " + internal::Num(range.T_hi[i]),
+                       "0 <= T_lo <= T_hi, finite");
+    if (h_rad != 0.0)
+      internal::Fail("range.period_rad", internal::Num(h_rad), "0 with a lag range");
+  }
   LoopPieces<EnclosedMatrix> p;
   for (int i = 0; i < n; ++i) {
-    const Eigen::Matrix4d X = LagAxisVanLoan(plant.T[i], h);
-    p.lag.push_back(exp_box(X, VanLoanRadius(X, Eigen::Matrix4d::Zero().eval(), h, h_rad)));
+    if (lag_range && range.T_lo[i] == 0.0) {
+      p.lag.push_back(LagAxisFromZero(range.T_hi[i], h));
+      continue;
+    }
+    const double T = lag_range ? 0.5 * (range.T_lo[i] + range.T_hi[i]) : plant.T[i];
+    const Eigen::Matrix4d X = LagAxisVanLoan(T, h);
+    Eigen::Matrix4d factor_rad = Eigen::Matrix4d::Zero();
+    if (lag_range) {  // |1/T̃ − 1/T| over [T_lo, T_hi], with the rounding of the three quotients
+      const double r = std::max(1.0 / range.T_lo[i] - 1.0 / T, 1.0 / T - 1.0 / range.T_hi[i]);
+      factor_rad(2, 2) = factor_rad(2, 3) =
+          (std::max(r, 0.0) + RoundingGamma(3.0) / range.T_lo[i]) * kRadiusInflation;
+    }
+    p.lag.push_back(exp_box(X, VanLoanRadius(X, factor_rad, h, h_rad)));
+  }
+  if (range.B_rad.size() != 0) {
+    internal::CheckSizeOf(range.B_rad, n, "range.B_rad", "plant.B");
+    p.B = {plant.B, range.B_rad.cwiseAbs()};
   }
   // h·1: exact, but for the range of periods.
   p.h = EnclosedMatrix{h * MatrixXd::Identity(n, n), h_rad * MatrixXd::Identity(n, n)};
@@ -199,7 +266,62 @@ EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
   p.K = EnclosedMatrix::Exact(Kmat);
   p.K.rad.leftCols(n).diagonal() = rad.Kp;
   p.K.rad.middleCols(n, n).diagonal() = rad.Kd;
-  return AssemblePieces(plant, p, loop.delay);
+  return p;
+}
+
+template <class Exp>
+EnclosedMatrix AssembleSampledLoop(const Plant& plant, const PhysicalGains& g,
+                                   DisturbanceCompensation wc, const SampledLoop& loop,
+                                   const SampledLoopRange& range, const Exp& exp_box) {
+  return AssemblePieces(plant, EnclosedPieces(plant, g, wc, loop, range, exp_box), loop.delay);
+}
+
+EnclosedMatrix Block(const EnclosedMatrix& m, Eigen::Index r, Eigen::Index c, Eigen::Index rows,
+                     Eigen::Index cols) {
+  return {m.mid.block(r, c, rows, cols), m.rad.block(r, c, rows, cols)};
+}
+
+// The lag axis's map over every lag of [T_lo, T_hi], 0 < T_lo < T_hi, as a model in its own
+// parameter t ∈ [−1, 1] (index `param`): in τ = 1/T ∈ [τc − ρ, τc + ρ] the Van Loan matrix is
+// X(t) = X0 + tY, X0 = h(A + τc E), Y = ρhE, affine, so with F(t) = exp(X(t)):
+// F(0) = exp(X0); F'(0) = the (1, 2) block of exp([X0 Y; 0 X0]) (Van Loan); and
+// F(t) − F(0) − tF'(0) = t²·F''(ξ)/2 entrywise, F''(ξ)/2 the (1, 3) block of
+// exp([X_ξ Y 0; 0 X_ξ Y; 0 0 X_ξ]), enclosed for every ξ ∈ [−1, 1] by the radius |Y| on X.
+MultiTaylor LagAxisModel(double T_lo, double T_hi, double h, int param) {
+  const double u = RoundingGamma(1.0);
+  const double tau_lo = (1.0 / T_hi) * (1.0 - 2.0 * u), tau_hi = (1.0 / T_lo) * (1.0 + 2.0 * u);
+  const double tc = 0.5 * (tau_lo + tau_hi);
+  const double rho = std::max(tau_hi - tc, tc - tau_lo) * (1.0 + 4.0 * u);
+  Eigen::Matrix4d A = Eigen::Matrix4d::Zero(), E = Eigen::Matrix4d::Zero();
+  A(0, 1) = A(1, 2) = h;
+  E(2, 2) = -1.0;
+  E(2, 3) = 1.0;
+  const Eigen::Matrix4d X0 = A + (h * tc) * E;  // one rounding in h·τc
+  const Eigen::Matrix4d X0_rad = RoundingGamma(2.0) * X0.cwiseAbs();
+  const Eigen::Matrix4d Y = (rho * h) * E, Y_rad = RoundingGamma(1.0) * Y.cwiseAbs();
+  MultiTaylor m;
+  m.c0 = EnclosedExp(X0, X0_rad);
+  MatrixXd M1 = MatrixXd::Zero(8, 8), M1_rad = MatrixXd::Zero(8, 8);
+  M1.block<4, 4>(0, 0) = M1.block<4, 4>(4, 4) = X0;
+  M1.block<4, 4>(0, 4) = Y;
+  M1_rad.block<4, 4>(0, 0) = M1_rad.block<4, 4>(4, 4) = X0_rad;
+  M1_rad.block<4, 4>(0, 4) = Y_rad;
+  const EnclosedMatrix E1 = EnclosedExp(M1, M1_rad);
+  m.c1.assign(static_cast<std::size_t>(param) + 1, EnclosedMatrix::Exact(MatrixXd::Zero(4, 4)));
+  m.c1[static_cast<std::size_t>(param)] = Block(E1, 0, 4, 4, 4);
+  MatrixXd M2 = MatrixXd::Zero(12, 12), M2_rad = MatrixXd::Zero(12, 12);
+  for (int b = 0; b < 3; ++b) {
+    M2.block<4, 4>(4 * b, 4 * b) = X0;
+    M2_rad.block<4, 4>(4 * b, 4 * b) = X0_rad + Y.cwiseAbs();
+  }
+  for (int b = 0; b < 2; ++b) {
+    M2.block<4, 4>(4 * b, 4 * b + 4) = Y;
+    M2_rad.block<4, 4>(4 * b, 4 * b + 4) = Y_rad;
+  }
+  const EnclosedMatrix E2 = EnclosedExp(M2, M2_rad);
+  const EnclosedMatrix F2 = Block(E2, 0, 8, 4, 4);
+  m.R = {MatrixXd::Zero(4, 4), (F2.mid.cwiseAbs() + F2.rad) * kRadiusInflation};
+  return m;
 }
 
 // A scalar Taylor model over the cell: c0 + t c1 + t² c2(t), c2(t) ∈ [c2 − c2_rad, c2 + c2_rad].
@@ -448,6 +570,99 @@ TaylorBox SampledLoopPeriodModel(const Plant& plant, const PhysicalGains& g,
   p.K = LawModel(Kp, Kd, wc);
   return AssemblePieces(plant, p, loop.delay);
 }
+
+// The lag axis's map over every lag of [0, T_hi], T_hi ≤ h/16, as a model in T = Tm + t·Tm
+// (Tm = T_hi/2, index `param`): with e = e^{−h/T} ∈ [0, e_hi] (e_hi ≤ e^{−16}) and the closed
+// form of LagAxisFromZero,
+//   q = T − Te,  h − q,  T(h − q) = Th − T² + T²e,  h²/2 − Th + Tq = h²/2 − Th + T² − T²e,
+// and T² = Tm² + 2t Tm² + t² Tm²: the linear parts exactly, t²Tm² and the e terms in R.
+MultiTaylor LagAxisNearZeroModel(double T_hi, double h, int param) {
+  const double Tm = 0.5 * T_hi;
+  const double e_hi = std::exp(-(h / T_hi) * (1.0 - RoundingGamma(1.0))) * (1.0 + RoundingGamma(2.0));
+  MultiTaylor m;
+  m.c0 = EnclosedMatrix::Exact(MatrixXd::Identity(4, 4));
+  m.c0.mid(0, 1) = h;
+  m.c1.assign(static_cast<std::size_t>(param) + 1, EnclosedMatrix::Exact(MatrixXd::Zero(4, 4)));
+  EnclosedMatrix& c1 = m.c1[static_cast<std::size_t>(param)];
+  m.R = EnclosedMatrix::Exact(MatrixXd::Zero(4, 4));
+  // entry (r, c): value c0 + t·c1, remainder radius R; each with the rounding of a few
+  // operations on terms of at most `scale`.
+  const auto set = [&](int r, int c, double v0, double v1, double rem, double scale) {
+    m.c0.mid(r, c) = v0;
+    m.c0.rad(r, c) = RoundingGamma(4.0) * scale;
+    c1.mid(r, c) = v1;
+    c1.rad(r, c) = RoundingGamma(4.0) * scale;
+    m.R.rad(r, c) = rem * kRadiusInflation;
+  };
+  const double T2 = Tm * Tm;
+  set(2, 2, 0.5 * e_hi, 0.0, 0.5 * e_hi, 1.0);
+  set(2, 3, 1.0 - 0.5 * e_hi, 0.0, 0.5 * e_hi, 1.0);
+  set(1, 2, Tm, Tm, T_hi * e_hi, T_hi);
+  set(1, 3, h - Tm, -Tm, T_hi * e_hi, h);
+  set(0, 2, Tm * h - T2, Tm * h - 2.0 * T2, T2 + T_hi * T_hi * e_hi, T_hi * h);
+  set(0, 3, 0.5 * h * h - Tm * h + T2, -Tm * h + 2.0 * T2, T2 + T_hi * T_hi * e_hi, h * h);
+  m.c0.rad(0, 1) = RoundingGamma(1.0) * h;
+  return m;
+}
+
+namespace internal {
+
+MultiTaylor SampledLoopBoxModel(const SampledBoxCell& cell, const PhysicalGains& g,
+                                DisturbanceCompensation wc, const SampledLoop& loop) {
+  const int n = static_cast<int>(cell.B_ref.rows());
+  const double h = loop.period;
+  const int k = cell.s_common ? 1 : n;
+  CheckVectorSize(cell.s_lo, n, "cell.s_lo");
+  CheckVectorSize(cell.s_hi, n, "cell.s_hi");
+  CheckVectorSize(cell.T_lo, n, "cell.T_lo");
+  CheckVectorSize(cell.T_hi, n, "cell.T_hi");
+  Plant plant;
+  plant.B = cell.B_ref;
+  plant.B_model = cell.B_model;
+  plant.T = cell.T_hi;
+  // The law and the observer: constant over the cell (the gains' own rounding enclosed).
+  LoopPieces<EnclosedMatrix> e = EnclosedPieces(
+      plant, g, wc, loop, SampledLoopRange{},
+      [](const Eigen::Ref<const MatrixXd>& X, const MatrixXd& X_rad) { return EnclosedExp(X, X_rad); });
+  LoopPieces<MultiTaylor> p;
+  for (const EnclosedMatrix& o : e.observer) p.observer.push_back(MultiTaylor::Constant(o));
+  p.h = MultiTaylor::Constant(e.h);
+  p.K = MultiTaylor::Constant(e.K);
+  for (int i = 0; i < n; ++i) {
+    const double lo = cell.T_lo[i], hi = cell.T_hi[i];
+    if (!(lo >= 0.0 && lo <= hi && std::isfinite(hi)))
+      Fail("cell.T_lo, cell.T_hi", Num(lo) + ", " + Num(hi), "0 <= T_lo <= T_hi, finite");
+    if (lo == 0.0 && hi > 0.0 && hi <= h / 16.0) {
+      p.lag.push_back(LagAxisNearZeroModel(hi, h, k + i));
+    } else if (lo == 0.0) {
+      p.lag.push_back(MultiTaylor::Constant(LagAxisFromZero(hi, h)));
+    } else if (lo == hi) {
+      const Eigen::Matrix4d X = LagAxisVanLoan(lo, h);
+      p.lag.push_back(MultiTaylor::Constant(EnclosedExp(X, RoundingGamma(2.0) * X.cwiseAbs())));
+    } else {
+      p.lag.push_back(LagAxisModel(lo, hi, h, k + i));
+    }
+  }
+  // B = diag(s)·B_ref, s = sc + t·r (one t, or one per axis): affine, exact in t.
+  MultiTaylor B;
+  const Eigen::VectorXd sc = 0.5 * (cell.s_lo + cell.s_hi);
+  const Eigen::VectorXd r =
+      ((cell.s_hi - sc).cwiseMax(sc - cell.s_lo) * (1.0 + 4.0 * RoundingGamma(1.0))).array() +
+      std::numeric_limits<double>::denorm_min();
+  const MatrixXd B0 = sc.asDiagonal() * cell.B_ref;
+  B.c0 = {B0, RoundingGamma(1.0) * B0.cwiseAbs()};
+  for (int j = 0; j < k; ++j) {
+    MatrixXd D = MatrixXd::Zero(n, n);
+    if (cell.s_common) D = r[0] * cell.B_ref;
+    else D.row(j) = r[j] * cell.B_ref.row(j);
+    B.c1.push_back({D, RoundingGamma(1.0) * D.cwiseAbs()});
+  }
+  B.R = EnclosedMatrix::Exact(MatrixXd::Zero(n, n));
+  p.Bv = B;
+  return AssemblePieces(plant, p, loop.delay);
+}
+
+}  // namespace internal
 
 SampledStability AnalyzeSampledStability(const Plant& plant, const PhysicalGains& gains,
                                          DisturbanceCompensation wc, const SampledLoop& loop) {

@@ -194,6 +194,61 @@ std::string SideBySide(const CertifySummary& r) {
 }
 }  // namespace
 
+namespace {
+
+// sampled.robust (docs/json.md): the sampled loop at every fixed plant of the uncertainty box.
+json SampledRobustJson(const SampledRobustExact& e, const Outcome& v) {
+  json x;
+  x["stable"] = v.decided() ? json(v.proved()) : json(nullptr);
+  x["verdict"] = ToString(v.verdict);
+  x["decided_by"] = v.decided() ? json(v.decided_by) : json(nullptr);
+  x["uncovered_share"] = v.verdict == Verdict::kNotApplicable ? json(nullptr)
+                                                               : JsonNumber(e.uncovered_share);
+  if (e.worst_s.size() != 0) {
+    json w;
+    w["B_scale"] = JsonVector(e.worst_s);
+    w["T"] = JsonVector(e.worst_T);
+    w["spectral_radius"] = JsonNumber(e.worst_spectral_radius);
+    w["verdict"] = ToString(e.worst_verdict);
+    x["worst_point"] = w;
+  } else {
+    x["worst_point"] = nullptr;
+  }
+  x["cells"] = e.cells;
+  x["evaluations"] = e.evaluations;
+  x["parameters"] = e.parameters;
+  x["note"] = v.termination == Termination::kTimeLimit && e.note.empty() ? v.message : e.note;
+  json out;
+  out["exact"] = x;
+  return out;
+}
+
+std::string SampledRobustText(const SampledRobustExact& e, const Outcome& v) {
+  std::string t;
+  switch (v.verdict) {
+    case Verdict::kProved:
+      t = "stable at every fixed plant of the box (proved by the covering, " +
+          std::to_string(e.cells) + " cells)";
+      break;
+    case Verdict::kRefuted:
+      t = "not stable: a plant of the box is proved unstable (rho ~ " +
+          Fmt(e.worst_spectral_radius) + ")";
+      break;
+    case Verdict::kUndecided:
+      t = "undecided (" + Fmt(100.0 * e.uncovered_share, "%.3g") + " % of the box not covered" +
+          (e.note.empty() ? std::string(")") : "; " + e.note + ")");
+      break;
+    case Verdict::kNotApplicable:
+      t = "not applicable (" + (e.note.empty() ? v.message : e.note) + ")";
+      break;
+  }
+  if (v.termination == Termination::kTimeLimit && e.cells == 0 && e.evaluations == 0)
+    t = kNotComputedText;
+  return t;
+}
+
+}  // namespace
+
 nlohmann::json CertifyValue(const Scenario& s, const CertifySummary& r) {
   json j;
   j["scenario"] = ScenarioJson(s, s.gains);
@@ -275,6 +330,7 @@ nlohmann::json CertifyValue(const Scenario& s, const CertifySummary& r) {
     st["relative_residual"] = JsonNumber(sc.stein.relative_residual);
     st["P"] = sc.stein.certified ? JsonMatrix(sc.stein.P) : json(nullptr);
     sm["stein_certificate"] = st;
+    sm["robust"] = SampledRobustJson(sc.robust_exact, r.verdicts.sampled_robust_exact);
     j["sampled"] = sm;
   }
   j["robust"] = RobustJson(r.robust, r.verdicts.robust_exact);
@@ -360,6 +416,8 @@ std::string CertifyText(const Scenario& s, const CertifySummary& r) {
         << " 1/s\n";
     else
       o << "none (P or P - Ad'P Ad not proved positive definite)\n";
+    o << "  uncertain plant:    " << SampledRobustText(sc.robust_exact, r.verdicts.sampled_robust_exact)
+      << "\n";
   } else if (!r.completion.computed("sampled")) {
     o << "\nsampled loop (docs/theory.md §10): " << kNotComputedText << "\n";
   }

@@ -88,10 +88,13 @@ CertifyVerdicts Decide(const CertifySummary& r) {
   v.exact = StabilityOutcome(r.exact.verdict, kHurwitzMethod);
   v.paper = CertificateOutcome(r.paper, "");
   v.optimized = CertificateOutcome(r.optimized, r.optimized.solver_note);
-  if (r.sampled)
+  if (r.sampled) {
     v.sampled = StabilityOutcome(r.sampled->stability.verdict, kSteinMethod);
-  else
+    v.sampled_robust_exact = r.sampled->robust_exact.outcome;
+  } else {
     v.sampled.verdict = Verdict::kNotApplicable;
+    v.sampled_robust_exact.verdict = Verdict::kNotApplicable;
+  }
   v.robust_exact = RobustExactOutcome(r.robust);
   v.robust_certified = CertificateOutcome(r.robust.certified, r.robust.certified.note);
   v.robust_parameter_dependent =
@@ -102,6 +105,7 @@ CertifyVerdicts Decide(const CertifySummary& r) {
   if (!c.computed("robust.exact")) v.robust_exact = NotComputed();
   if (!c.computed("robust.certified")) v.robust_certified = NotComputed();
   if (!c.computed("robust.parameter_dependent")) v.robust_parameter_dependent = NotComputed();
+  if (r.sampled && !c.computed("sampled.robust.exact")) v.sampled_robust_exact = NotComputed();
   return v;
 }
 }  // namespace
@@ -114,7 +118,7 @@ CertifySummary Certify(const Scenario& s, const CertifyOptions& options) {
   if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
   CertifySummary r;
   const std::optional<SampledLoop> loop = SampledLoopOf(s);
-  StageRunner stages(options.control, loop ? 6 : 5, r.completion);
+  StageRunner stages(options.control, loop ? 7 : 5, r.completion);
   r.warnings = NumericalWarnings(s.plant, s.gains);
   const PhysicalGains physical = s.physical();
   // The nominal loop, its lag limit and the paper's certificate: always (milliseconds).
@@ -154,6 +158,18 @@ CertifySummary Certify(const Scenario& s, const CertifyOptions& options) {
     RobustCertificateOptions pd;
     pd.parameter_dependent = true;
     r.robust.parameter_dependent = SearchRobustCertificate(r.robust.box, physical, pd);
+  }
+  if (r.sampled && stages.Begin({"sampled.robust.exact"})) {
+    SampledRobustExact& sre = r.sampled->robust_exact;
+    if (r.robust.from_uncertainty) {
+      SampledRobustOptions so;
+      so.control = options.control;
+      sre = AnalyzeSampledRobustExact(r.robust.box, physical, *loop, so);
+    } else {
+      sre.outcome.verdict = Verdict::kNotApplicable;
+      sre.note = "the scenario has no uncertainty box (the default box is the continuous loop's)";
+      sre.outcome.message = sre.note;
+    }
   }
   stages.Finish();
   r.verdicts = Decide(r);

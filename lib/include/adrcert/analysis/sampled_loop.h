@@ -54,6 +54,14 @@ Eigen::MatrixXd SampledLoopMatrix(const Plant& plant, const PhysicalGains& gains
 struct SampledLoopRange {
   PhysicalGains gains_rad;
   double period_rad = 0.0;  ///< in [0, period).
+  /// Every lag T_i in [T_lo_i, T_hi_i] (empty: plant.T exactly), 0 ≤ T_lo ≤ T_hi; needs
+  /// period_rad = 0. A lag range from 0 is enclosed by the lag map's closed form,
+  /// e = e^{−h/T} ∈ [0, e^{−h/T_hi}] and its integrals (sampled_robust.h); one from T_lo > 0
+  /// by EnclosedExp of the Van Loan matrix with the radius of 1/T.
+  Eigen::VectorXd T_lo, T_hi;
+  /// Every B̃ with |B̃ − plant.B| ≤ B_rad entrywise (empty: plant.B exactly; B_model stays
+  /// the law's).
+  Eigen::MatrixXd B_rad;
 };
 
 /// A_d in a box that contains the exact one-step map of the given plant and gains, of every

@@ -14,6 +14,7 @@
 #include "adrcert/analysis/robust_certificate.h"
 #include "adrcert/analysis/robust_exact.h"
 #include "adrcert/analysis/sampled_loop.h"
+#include "adrcert/analysis/sampled_robust.h"
 #include "adrcert/model/scenario.h"
 #include "adrcert/numerics/run_control.h"
 
@@ -25,6 +26,10 @@ struct SampledCertify {
   SampledStability stability;      ///< ρ(A_d) and the proved verdict.
   SamplePeriodLimit period_limit;  ///< the largest period keeping these gains stable.
   SteinCertificate stein;  ///< A_dᵀPA_d − P = −I, verified, with its decay per sample.
+  /// The sampled loop at every fixed plant of the scenario's `uncertainty` box
+  /// (sampled_robust.h); not_applicable without that field (the default box is the
+  /// continuous loop's) or with slopes.
+  SampledRobustExact robust_exact;
 };
 
 /// The robust analyses at the scenario's gains (docs/theory.md §11).
@@ -45,6 +50,9 @@ struct CertifyVerdicts {
   Outcome optimized;  ///< an optimized block-diagonal certificate holds.
   Outcome sampled;    ///< the sampled loop is Schur ("stein_inertia"); not_applicable when
                       ///< the scenario is not sampled.
+  /// The sampled loop is Schur at every fixed plant of the uncertainty box
+  /// ("stein_covering"); refuted by a point ("point_unstable").
+  Outcome sampled_robust_exact;
   /// Every fixed point of the box is Hurwitz: proved by the covering ("branch_and_bound"),
   /// by the ωT scaling ("omega_T_scaling") or, where those are undecided, implied by a robust
   /// certificate ("robust_certificate", "parameter_dependent_certificate": a common V
@@ -78,7 +86,8 @@ struct CertifySummary {
   RobustCertify robust;                   ///< always (the default box without `uncertainty`).
   CertifyVerdicts verdicts;               ///< what the above decides, claim by claim.
   /// kTimeLimit and the stages left out ("optimized_certificate", "bounds", "sampled",
-  /// "robust.exact", "robust.certified", "robust.parameter_dependent") when the budget ran
+  /// "robust.exact", "robust.certified", "robust.parameter_dependent",
+  /// "sampled.robust.exact") when the budget ran
   /// out; their verdicts are undecided with termination kTimeLimit.
   Completion completion;
 };

@@ -1,0 +1,57 @@
+#pragma once
+/// @file sampled_robust.h
+/// The sampled loop (sampled_loop.h, docs/theory.md §10) for every fixed plant of a robust
+/// box (robust_loop.h: B = diag(s)·B_ref with s in its range, every lag T_i in [T_lo, T_hi],
+/// T_lo ≥ 0): is A_d Schur at every point? Proved by a covering of the box (docs/theory.md
+/// §10, "The uncertain sampled loop"): on each cell A_d is a first-order model in the cell's
+/// parameters (internal SampledLoopBoxModel), whose box in the eigenvector coordinates of the
+/// cell's midpoint is proved free of eigenvalues on the unit circle; with the box's centre
+/// proved Schur, every point is. Cells not proved are split, up to a budget. Refuted only by
+/// a point (the centre or a corner) proved not Schur on its enclosed A_d.
+
+#include <Eigen/Core>
+#include <string>
+
+#include "adrcert/analysis/robust_loop.h"
+#include "adrcert/analysis/sampled_loop.h"
+#include "adrcert/common/outcome.h"
+#include "adrcert/model/gains.h"
+#include "adrcert/numerics/run_control.h"
+
+namespace adrcert {
+
+struct SampledRobustOptions {
+  int max_cells = 4096;  ///< cells the covering may enclose, ≥ 1.
+  RunControl control;    ///< polled between cells (max_seconds, cancel).
+  /// Empty when valid, else "<field> = <value>: expected …".
+  [[nodiscard]] std::string Validate() const;
+};
+
+/// The name of the covering argument, reported as `decided_by`.
+inline constexpr std::string_view kSampledCoveringMethod = "stein_covering";
+/// The argument of a refutation: a point of the box proved not Schur.
+inline constexpr std::string_view kSampledPointMethod = "point_unstable";
+
+struct SampledRobustExact {
+  /// kProved: every point of the box gives a Schur A_d (the covering left nothing);
+  /// kRefuted: a point is proved not Schur (worst_*); kUndecided: uncovered_share of the
+  /// box is left; kNotApplicable: the box has friction or compensation slopes, which the
+  /// sampled loop does not model (note).
+  Outcome outcome;
+  Eigen::VectorXd worst_s, worst_T;  ///< the point of largest ρ(A_d) among those evaluated.
+  double worst_spectral_radius = 0.0;  ///< ρ there (double-precision estimate).
+  HurwitzVerdict::Decision worst_verdict = HurwitzVerdict::Decision::kUndecided;
+  int cells = 0;                 ///< cells proved Schur.
+  int evaluations = 0;           ///< enclosures built and decided (cells and points).
+  double uncovered_share = 1.0;  ///< share of the box (unit cube of its parameters) left.
+  int parameters = 0;            ///< coordinates with lo < hi.
+  std::string note;              ///< why the covering stopped short, or was not run.
+};
+
+/// The verdict for `box` at `gains` (the box's B_model and w_c are the law's) and `loop`.
+/// @throws std::invalid_argument on an invalid box, gains, loop or options.
+SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const PhysicalGains& gains,
+                                             const SampledLoop& loop,
+                                             const SampledRobustOptions& options = {});
+
+}  // namespace adrcert
