@@ -553,7 +553,8 @@ def _render(source: str, text: str, digest: str, r: dict[str, Any], caught: list
                                           if sre.get("uncovered_share") is not None else "",
                                           " — " + _esc(sre["note"]) if sre.get("note") else "")))
         samp_rows.append(("Stein certificate V(k+1) ≤ (1 − margin)·V(k)", "%s, margin %s, "
-                          "decay per sample %s" % (_verdict(st.get("certified")),
+                          "decay per sample %s" % (_verdict("certified" if st.get("certified")
+                                                            else "not_certified"),
                                                    _fmt(st.get("margin")),
                                                    _fmt(st.get("decay_per_sample")))))
         body["sampled"] = _rows(samp_rows)
