@@ -181,6 +181,13 @@ void CheckLoop(const Plant& plant, const PhysicalGains& g, double h) {
     internal::Fail("period", internal::Num(h), "a positive sample period [s]");
 }
 
+// A lag range [lo, hi] of `owner` (its fields owner.T_lo, owner.T_hi): 0 ≤ lo ≤ hi, finite.
+void CheckLagRange(double lo, double hi, const std::string& owner) {
+  if (!(lo >= 0.0 && lo <= hi && std::isfinite(hi)))
+    internal::Fail(owner + ".T_lo, " + owner + ".T_hi",
+                   internal::Num(lo) + ", " + internal::Num(hi), "0 <= T_lo <= T_hi, finite");
+}
+
 // The per-axis discretizations and the assembly of A_d, for a box of exponentials
 // (EnclosedExp, given each Van Loan matrix and its input radius) or midpoints only
 // (BalancedExp, radius zero). `range` widens the gains and the period to a box.
@@ -212,11 +219,7 @@ LoopPieces<EnclosedMatrix> EnclosedPieces(const Plant& plant, const PhysicalGain
   if (lag_range) {
     internal::CheckVectorSize(range.T_lo, n, "range.T_lo");
     internal::CheckVectorSize(range.T_hi, n, "range.T_hi");
-    for (int i = 0; i < n; ++i)
-      if (!(range.T_lo[i] >= 0.0 && range.T_lo[i] <= range.T_hi[i] && std::isfinite(range.T_hi[i])))
-        internal::Fail("range.T_lo, range.T_hi",
-                       internal::Num(range.T_lo[i]) + ", " + internal::Num(range.T_hi[i]),
-                       "0 <= T_lo <= T_hi, finite");
+    for (int i = 0; i < n; ++i) CheckLagRange(range.T_lo[i], range.T_hi[i], "range");
     if (h_rad != 0.0)
       internal::Fail("range.period_rad", internal::Num(h_rad), "0 with a lag range");
   }
@@ -630,8 +633,7 @@ MultiTaylor SampledLoopBoxModel(const SampledBoxCell& cell, const PhysicalGains&
   p.K = MultiTaylor::Constant(e.K);
   for (int i = 0; i < n; ++i) {
     const double lo = cell.T_lo[i], hi = cell.T_hi[i];
-    if (!(lo >= 0.0 && lo <= hi && std::isfinite(hi)))
-      Fail("cell.T_lo, cell.T_hi", Num(lo) + ", " + Num(hi), "0 <= T_lo <= T_hi, finite");
+    CheckLagRange(lo, hi, "cell");
     if (lo == 0.0 && hi > 0.0 && hi <= h / 16.0) {
       p.lag.push_back(LagAxisNearZeroModel(hi, h, k + i));
     } else if (lo == 0.0) {

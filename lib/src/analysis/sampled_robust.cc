@@ -133,6 +133,7 @@ SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const Physica
       points.push_back(p);
     }
   }
+  HurwitzVerdict::Decision centre = HurwitzVerdict::Decision::kUndecided;  // points[0]'s
   for (const VectorXd& p : points) {
     // A lag of 0 has no sampled map of its own: the point is its limit, enclosed with the
     // lag range [0, 0].
@@ -140,6 +141,7 @@ SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const Physica
     ++out.evaluations;
     const double rho = Eigenvalues(Ad.mid).cwiseAbs().maxCoeff();
     const HurwitzVerdict::Decision d = VerifySchur(Ad).decision;
+    if (&p == &points.front()) centre = d;
     if (out.worst_s.size() == 0 || rho > out.worst_spectral_radius ||
         d == HurwitzVerdict::Decision::kUnstable) {
       out.worst_spectral_radius = rho;
@@ -157,8 +159,7 @@ SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const Physica
   // The covering: the box is connected and its centre is proved Schur, so where no cell
   // has an eigenvalue on the unit circle every point is Schur (docs/theory.md §13). A cell
   // not proved is split at its widest coordinate (relative to the box), within the budget.
-  if (VerifySchur(CellMatrix(P, Cell{points[0], points[0]})).decision !=
-      HurwitzVerdict::Decision::kStable) {
+  if (centre != HurwitzVerdict::Decision::kStable) {
     out.outcome.verdict = Verdict::kUndecided;
     out.note = "the box's centre is not proved Schur";
     out.outcome.message = out.note;
