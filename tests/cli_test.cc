@@ -622,16 +622,60 @@ TEST(Cli, SampledRobustBox) {
   EXPECT_EQ(j["robust"]["exact"]["decided_by"], "stein_covering");
   EXPECT_EQ(j["robust"]["exact"]["uncovered_share"], 0.0);
   EXPECT_EQ(j["robust"]["exact"]["parameters"], 2);
+  // One V for the plant switching inside the box: certified, its decay below 1.
+  EXPECT_EQ(j["robust"]["certified"]["certified"], true);
+  EXPECT_EQ(j["robust"]["certified"]["status"], "certified");
+  EXPECT_EQ(j["robust"]["certified"]["decided_by"], "common_stein_covering");
+  EXPECT_LT(j["robust"]["certified"]["decay_per_sample"].get<double>(), 1.0);
+  EXPECT_GT(j["robust"]["certified"]["margin"].get<double>(), 0.0);
+  EXPECT_EQ(j["robust"]["certified"]["P"].size(), 6u);
   j = run("wide.json", R"(, "uncertainty": {"B_scale": [0.9, 1.1], "T": [0.08, 10]})");
   EXPECT_EQ(j["robust"]["exact"]["stable"], false);
   EXPECT_EQ(j["robust"]["exact"]["decided_by"], "point_unstable");
   EXPECT_GT(j["robust"]["exact"]["worst_point"]["spectral_radius"].get<double>(), 1.0);
+  // An unstable plant in the box (its centre T = 5 s among them): never certified.
+  EXPECT_EQ(j["robust"]["certified"]["certified"], false);
+  EXPECT_EQ(j["robust"]["certified"]["status"], "centre_not_certified");
   j = run("zero.json", R"(, "uncertainty": {"B_scale": [1, 1], "T": [0.1, 0.1]})");
   EXPECT_EQ(j["robust"]["exact"]["stable"], j["stable"]);
   EXPECT_EQ(j["robust"]["exact"]["parameters"], 0);
+  EXPECT_EQ(j["robust"]["certified"]["certified"], j["stein_certificate"]["certified"]);
   j = run("none.json", "");
   EXPECT_EQ(j["robust"]["exact"]["verdict"], "not_applicable");
   EXPECT_TRUE(j["robust"]["exact"]["stable"].is_null());
+  EXPECT_EQ(j["robust"]["certified"]["status"], "not_applicable");
+}
+
+// bandwidth's sampled robust set (docs/json.md): inside the nominal sampled set, its first
+// end proved and bracketed to 2 %; absent (applicable false) without a box.
+TEST(Cli, SampledRobustBandwidth) {
+  const std::string base = R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 4, "kappa": 0.1},
+      "simulation": {"mode": "sampled", "sample_rate": 100})";
+  Result r = RunCli("bandwidth --json " +
+                    WriteFile("bw_box.json", base + R"(, "uncertainty": {"B_scale": [0.9, 1.1],
+                        "T": [0.08, 0.12]}})"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out)["sampled"];
+  const nlohmann::json& sr = j["robust"];
+  EXPECT_EQ(sr["applicable"], true);
+  const double nominal = j["omega_max"].get<double>();
+  const double exact = sr["exact"]["omega_max"].get<double>();
+  EXPECT_LE(exact, nominal);
+  EXPECT_EQ(sr["exact"]["ends_verified"][0], true);
+  EXPECT_LE(sr["exact"]["end_brackets"][0].get<double>(), 0.02);
+  EXPECT_EQ(sr["exact"]["interior_proved"][0], false);
+  // certify at the set's proved end says what bandwidth said there: proved at every plant.
+  nlohmann::json sc = nlohmann::json::parse(base + R"(, "uncertainty": {"B_scale": [0.9, 1.1],
+      "T": [0.08, 0.12]}})");
+  sc["gains"]["omega"] = exact;
+  r = RunCli("certify --json " + WriteFile("bw_top.json", sc.dump()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["sampled"]["robust"]["exact"]["stable"], true);
+  r = RunCli("bandwidth --json " + WriteFile("bw_nobox.json", base + "}"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out)["sampled"]["robust"];
+  EXPECT_EQ(j["applicable"], false);
+  EXPECT_TRUE(j["exact"]["omega_intervals"].is_null());
 }
 
 TEST(Cli, SampledLoopKeysInSampledModeOnly) {

@@ -8,8 +8,10 @@
 #include <cstdio>
 #include <random>
 
+#include "adrcert/analysis/robust_exact.h"
 #include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/analysis/sampled_robust.h"
+#include "adrcert/analysis/sampled_robust_certificate.h"
 #include "adrcert/model/gains.h"
 #include "adrcert/model/plant.h"
 #include "adrcert/numerics/enclosed_exp.h"
@@ -543,6 +545,17 @@ TEST(SampledRobust, BoxModelContainsEveryLoopOfTheCell) {
   EXPECT_EQ(checked, 24 * 5);
 }
 
+// The box of one plant: the case's own B and lags.
+RobustBox ZeroWidthBox(const CampaignCase& k) {
+  RobustBox box;
+  box.B_ref = k.plant.B;
+  box.B_model = k.plant.B_model;
+  box.s_lo = box.s_hi = VectorXd::Ones(k.plant.n());
+  box.T_lo = box.T_hi = k.plant.T;
+  box.w_c = k.wc;
+  return box;
+}
+
 // A box of zero width is the nominal sampled loop: the covering never contradicts the
 // nominal verdict, and decides as it does on most cases.
 TEST(SampledRobust, ZeroWidthBoxIsTheNominalLoop) {
@@ -551,12 +564,7 @@ TEST(SampledRobust, ZeroWidthBoxIsTheNominalLoop) {
   int checked = 0, agree = 0;
   for (int trial = 0; trial < 60; ++trial) {
     CampaignCase k = RandomCase(rng, std::pow(10.0, lwh(rng)));
-    RobustBox box;
-    box.B_ref = k.plant.B;
-    box.B_model = k.plant.B_model;
-    box.s_lo = box.s_hi = VectorXd::Ones(k.plant.n());
-    box.T_lo = box.T_hi = k.plant.T;
-    box.w_c = k.wc;
+    const RobustBox box = ZeroWidthBox(k);
     const SampledRobustExact r = AnalyzeSampledRobustExact(box, k.gains, k.loop);
     const D nominal = AnalyzeSampledStability(k.plant, k.gains, k.wc, k.loop).verdict;
     if (r.outcome.proved()) {
@@ -625,6 +633,192 @@ TEST(SampledRobust, CampaignAgreesWithHundredDigitTruth) {
   EXPECT_GE(proved + refuted, boxes / 2);
   EXPECT_GE(proved, 40);
   EXPECT_GE(refuted, 20);
+}
+
+// ---- One V for the switched sampled loop (sampled_robust_certificate.h).
+
+// (1 − m)·P − AᵀPA ≻ 0 in 100 digits (P given exactly as doubles): the certificate's claimed
+// decrease V(Aξ) ≤ (1 − m)V(ξ) at the exact A_d, by a Cholesky factorization.
+bool DecreaseHolds100(const MatrixXd& P, const Mat100& A, double m) {
+  const int N = static_cast<int>(P.rows());
+  Mat100 Pm = testing::Zeros100(N, N), At = testing::Zeros100(N, N);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) {
+      Pm[i][j] = F100(P(i, j));
+      At[i][j] = A[j][i];
+    }
+  const Mat100 AtPA = testing::Mul100(At, testing::Mul100(Pm, A));
+  Mat100 M = testing::Zeros100(N, N);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) M[i][j] = (1 - F100(m)) * Pm[i][j] - AtPA[i][j];
+  for (int j = 0; j < N; ++j) {  // in place: M = L Lᵀ
+    for (int k = 0; k < j; ++k) M[j][j] -= M[j][k] * M[j][k];
+    if (!(M[j][j] > 0)) return false;
+    M[j][j] = sqrt(M[j][j]);
+    for (int i = j + 1; i < N; ++i) {
+      for (int k = 0; k < j; ++k) M[i][j] -= M[i][k] * M[j][k];
+      M[i][j] /= M[j][j];
+    }
+  }
+  return true;
+}
+
+// A random point of the box (corners on the first two draws).
+std::pair<double, VectorXd> BoxPoint(std::mt19937& rng, const RobustBox& box, int p) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n = static_cast<int>(box.T_lo.size());
+  VectorXd T(n);
+  for (int i = 0; i < n; ++i) {
+    const double t = p < 2 ? p : u(rng);
+    T[i] = box.T_lo[i] + t * (box.T_hi[i] - box.T_lo[i]);
+  }
+  const double s = box.s_lo[0] + (p % 2 ? 1.0 - (p < 2) : u(rng)) * (box.s_hi[0] - box.s_lo[0]);
+  return {s, T};
+}
+
+// Every certified P decreases, by its reported margin, at the 100-digit A_d of the box's
+// corners and random points; the boxes reach across the stability edge, where no common V
+// may exist, and nothing certified there may fail.
+TEST(SampledRobustCertificate, DecreaseHoldsAtHundredDigits) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> u(0.0, 1.0), lwh(-3.0, 1.0);
+  int boxes = 0, certified = 0, points = 0, wrong = 0;
+  SampledRobustCertificateOptions opt;
+  opt.max_cells = 128;
+  for (int trial = 0; boxes < 90; ++trial) {
+    BoxCase b = RandomBox(rng, trial, std::pow(10.0, lwh(rng)));
+    if (trial % 3 == 1) b.box.T_hi = b.k.plant.T * (1.0 + 2.0 * u(rng));
+    const SampledRobustCertificate r = CertifySampledRobust(b.box, b.k.gains, b.k.loop, opt);
+    ++boxes;
+    if (!r.certified()) continue;
+    ++certified;
+    EXPECT_GT(r.margin, 0.0);
+    EXPECT_LT(r.decay_per_sample, 1.0);
+    EXPECT_EQ(r.uncovered_share, 0.0);
+    for (int p = 0; p < 5; ++p) {
+      const auto [s, T] = BoxPoint(rng, b.box, p);
+      ++points;
+      if (!DecreaseHolds100(r.P, testing::SampledMatrix100(ReferenceAt(b, s, T)),
+                            0.999 * r.margin)) {
+        ++wrong;
+        ADD_FAILURE() << "trial " << trial << ": P does not decrease at s = " << s;
+      }
+    }
+  }
+  std::printf("[sampled robust certificate] %d boxes: %d certified; %d points checked at 100 "
+              "digits, %d wrong\n",
+              boxes, certified, points, wrong);
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GE(certified, 20);
+  EXPECT_GE(points, 100);
+}
+
+// The switched sampled loop, the plant redrawn inside the box at every sample: along 20
+// certified boxes' trajectories V(ξ_k) = ξ_kᵀPξ_k falls by (1 − margin) at every step, as
+// the certificate states (the one-step maps in double precision, SampledLoopMatrix; the
+// tolerance is their rounding).
+TEST(SampledRobustCertificate, SwitchedLoopDecays) {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> lwh(-2.5, 0.5), g(-1.0, 1.0);
+  int cases = 0, steps = 0;
+  for (int trial = 0; cases < 20 && trial < 200; ++trial) {
+    const BoxCase b = RandomBox(rng, trial, std::pow(10.0, lwh(rng)));
+    SampledRobustCertificateOptions opt;
+    opt.max_cells = 128;
+    const SampledRobustCertificate r = CertifySampledRobust(b.box, b.k.gains, b.k.loop, opt);
+    if (!r.certified()) continue;
+    ++cases;
+    VectorXd xi(r.P.rows());
+    for (Eigen::Index i = 0; i < xi.size(); ++i) xi[i] = g(rng);
+    double V = xi.dot(r.P * xi);
+    const double V0 = V;
+    for (int k = 0; k < 200; ++k) {
+      const auto [s, T] = BoxPoint(rng, b.box, 2 + k);
+      Plant at = b.k.plant;
+      at.B = s * b.box.B_ref;
+      at.T = T.cwiseMax(1e-9 * b.k.loop.period);
+      xi = SampledLoopMatrix(at, b.k.gains, b.k.wc, b.k.loop) * xi;
+      const double next = xi.dot(r.P * xi);
+      ASSERT_LE(next, (1.0 - r.margin) * V + 1e-10 * V0) << "trial " << trial << ", step " << k;
+      V = next;
+      ++steps;
+    }
+    EXPECT_LE(V, std::pow(1.0 - r.margin, 200) * V0 * (1 + 1e-6) + 1e-8 * V0);
+  }
+  EXPECT_EQ(cases, 20);
+  EXPECT_EQ(steps, 20 * 200);
+}
+
+// A zero-width box is the nominal loop: certified exactly where the nominal Stein
+// certificate is (its P is the first candidate), with at least its margin.
+TEST(SampledRobustCertificate, ZeroWidthBoxIsTheNominalCertificate) {
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<double> lwh(-3.0, 1.0);
+  int checked = 0, certified = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    CampaignCase k = RandomCase(rng, std::pow(10.0, lwh(rng)));
+    const RobustBox box = ZeroWidthBox(k);
+    const SampledRobustCertificate r = CertifySampledRobust(box, k.gains, k.loop);
+    const SteinCertificate nominal = SolveSteinCertificate(
+        EnclosedSampledLoopMatrix(k.plant, k.gains, k.wc, k.loop));
+    EXPECT_EQ(r.certified(), nominal.certified) << "trial " << trial;
+    if (r.certified() && nominal.certified) {
+      // The nominal P is the first candidate; a faster decay may replace it.
+      EXPECT_GE(r.margin, nominal.margin * (1 - 1e-6)) << "trial " << trial;
+      ++certified;
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 40);
+  EXPECT_GE(certified, 20);
+}
+
+// As h → 0 the sampled loop's robust set approaches the continuous one (docs/theory.md §10):
+// on the paper's plant (B = 1, T = 0.1 s, κ = 0.1) with the box B_scale [0.9, 1.1] ×
+// T [0.08, 0.12] s, the robust sampled ω_max at 100 Hz, 300 Hz and 1 kHz (ZOH observer)
+// grows with the rate, stays below the continuous robust ω_max (28.63 rad/s,
+// RobustExactOmegaIntervals, proved by its covering) and at 1 kHz is within 5 % of it (the
+// nominal sampled loop's gap there is 2 %).
+TEST(SampledRobust, OmegaMaxApproachesTheContinuousOneAsTheRateGrows) {
+  RobustBox box;
+  box.B_ref = MatrixXd::Ones(1, 1);
+  box.B_model = box.B_ref;
+  box.s_lo = VectorXd::Constant(1, 0.9);
+  box.s_hi = VectorXd::Constant(1, 1.1);
+  box.T_lo = VectorXd::Constant(1, 0.08);
+  box.T_hi = VectorXd::Constant(1, 0.12);
+  box.friction_lo = box.friction_hi = box.compensation_lo = box.compensation_hi =
+      VectorXd::Zero(1);
+  box.w_c = DisturbanceCompensation::kObserver;
+  const ScaledGains g = BandwidthGains(1, 4.0, 0.1);
+  LogScanOptions scan;
+  scan.lo = 1e-2;
+  scan.hi = 1e3;
+  scan.points_per_decade = 10;
+  scan.relative_tolerance = 2e-3;
+  const std::optional<double> continuous = RobustExactOmegaIntervals(box, g, scan).sup();
+  ASSERT_TRUE(continuous.has_value());
+  Plant plant;
+  plant.B = plant.B_model = box.B_ref;
+  plant.T = VectorXd::Constant(1, 0.1);
+  std::vector<double> ends;
+  for (const double h : {1e-2, 1.0 / 300.0, 1e-3}) {
+    const SampledLoop loop{h, ObserverDiscretization::kZeroOrderHold, false};
+    const IntervalSet nominal = SampledStableOmegaIntervals(plant, g, box.w_c, loop, scan);
+    SampledRobustOptions o;
+    o.max_cells = 256;
+    const IntervalSet set = SampledRobustExactOmegaIntervals(box, g, loop, nominal, scan, o);
+    ASSERT_FALSE(set.empty()) << "h = " << h;
+    ASSERT_TRUE(set.intervals.front().lo_at_range_start) << "h = " << h;
+    ASSERT_TRUE(set.intervals.front().hi.has_value()) << "h = " << h;
+    ends.push_back(*set.intervals.front().hi);
+    std::printf("[sampled robust] h = %g s: omega_max %.6g rad/s (continuous robust %.6g)\n", h,
+                ends.back(), *continuous);
+  }
+  EXPECT_LT(ends[0], ends[1]);
+  EXPECT_LT(ends[1], ends[2]);
+  EXPECT_LE(ends[2], *continuous * (1 + 2e-3));
+  EXPECT_GT(ends[2], 0.95 * *continuous);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "adrcert/analysis/robust_exact.h"
 #include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/analysis/sampled_robust.h"
+#include "adrcert/analysis/sampled_robust_certificate.h"
 #include "adrcert/numerics/lyapunov.h"
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
@@ -164,7 +165,7 @@ BENCHMARK(BM_SamplePeriodLimitWithCovering)->Unit(benchmark::kMillisecond);
 // The telescope's two axes (Table 2 gains, 10 kHz, ZOH observer) for every fixed plant of the
 // box B_scale [0.8, 1.25] (one s) × T [0.3, 0.7] ms on each axis: the verdict of
 // `certify`'s sampled.robust.exact (docs/theory.md §10, "The uncertain sampled loop").
-void BM_SampledRobustExactTelescopeBox(benchmark::State& state) {
+adrcert::RobustBox TelescopeSampledBox() {
   adrcert::RobustBox box;
   box.B_ref = Eigen::Vector2d(0.2, 1.0 / 30.0).asDiagonal().toDenseMatrix();
   box.B_model = box.B_ref;
@@ -172,6 +173,11 @@ void BM_SampledRobustExactTelescopeBox(benchmark::State& state) {
   box.s_hi = Eigen::Vector2d(1.25, 1.25);
   box.T_lo = Eigen::Vector2d(3e-4, 3e-4);
   box.T_hi = Eigen::Vector2d(7e-4, 7e-4);
+  return box;
+}
+
+void BM_SampledRobustExactTelescopeBox(benchmark::State& state) {
+  const adrcert::RobustBox box = TelescopeSampledBox();
   const adrcert::PhysicalGains g = TelescopeGains();
   const adrcert::SampledLoop loop{1e-4, adrcert::ObserverDiscretization::kZeroOrderHold, false};
   for (auto _ : state) {
@@ -181,6 +187,26 @@ void BM_SampledRobustExactTelescopeBox(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SampledRobustExactTelescopeBox)->Unit(benchmark::kMillisecond);
+
+// The same box: the verdict and the search for one V for the plant switching inside it
+// (sampled.robust.certified), as `certify` computes both. Target: ≤ 200 ms. The counter
+// `certified` says whether the search found the V (on this box it does not: status
+// not_common, no P of the SDP decreases at every sample).
+void BM_SampledRobustVerdictAndCertificateTelescopeBox(benchmark::State& state) {
+  const adrcert::RobustBox box = TelescopeSampledBox();
+  const adrcert::PhysicalGains g = TelescopeGains();
+  const adrcert::SampledLoop loop{1e-4, adrcert::ObserverDiscretization::kZeroOrderHold, false};
+  bool certified = false;
+  for (auto _ : state) {
+    const adrcert::SampledRobustExact r = adrcert::AnalyzeSampledRobustExact(box, g, loop);
+    const adrcert::SampledRobustCertificate c = adrcert::CertifySampledRobust(box, g, loop);
+    if (!r.outcome.proved()) state.SkipWithError("the box was not proved");
+    certified = c.certified();
+    benchmark::DoNotOptimize(c.margin);
+  }
+  state.counters["certified"] = certified ? 1.0 : 0.0;
+}
+BENCHMARK(BM_SampledRobustVerdictAndCertificateTelescopeBox)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -412,9 +412,12 @@ def _render(source: str, text: str, digest: str, r: dict[str, Any], caught: list
         ("parameter-dependent V", rb.get("parameter_dependent")),
         ("sampled (h = %s s)" % _fmt((b.get("sampled") or {}).get("sample_period")),
          b.get("sampled")),
+        ("sampled robust exact",
+         (((b.get("sampled") or {}).get("robust") or {}).get("exact"))),
     ]
     sets = [(k, v) for k, v in sets if v is not None and (k != "parameter-dependent V"
-                                                         or v.get("applicable"))]
+                                                         or v.get("applicable"))
+            and (not k.startswith("sampled robust") or v.get("omega_intervals") is not None)]
     if "sampled" not in b:
         sets = [(k, v) for k, v in sets if not k.startswith("sampled")]
     lo, hi = _omega_limits(_collect_ends(v.get("omega_intervals") for _, v in sets), omega)
@@ -557,6 +560,18 @@ def _render(source: str, text: str, digest: str, r: dict[str, Any], caught: list
                                                             else "not_certified"),
                                                    _fmt(st.get("margin")),
                                                    _fmt(st.get("decay_per_sample")))))
+        src = ((samp.get("robust") or {}).get("certified")) or {}
+        if src:
+            samp_rows.append(("one V for the plant switching inside the box at every sample",
+                              "%s%s%s" % (_verdict("certified" if src.get("certified") else
+                                                   "not_applicable" if src.get("status") ==
+                                                   "not_applicable" else "not_certified"),
+                                          ", margin %s, decay per sample %s" % (
+                                              _fmt(src.get("margin")),
+                                              _fmt(src.get("decay_per_sample")))
+                                          if src.get("certified") else
+                                          " (%s)" % _esc(str(src.get("status"))),
+                                          " — " + _esc(src["note"]) if src.get("note") else "")))
         body["sampled"] = _rows(samp_rows)
     else:
         body["sampled"] = ("<p>The scenario runs the continuous loop (<code>simulation.mode</code>"

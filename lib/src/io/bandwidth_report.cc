@@ -1,7 +1,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
+#include <utility>
 
 #include "adrcert/io/printable.h"
 #include "report_common.h"
@@ -84,6 +86,25 @@ nlohmann::json BandwidthValue(const Scenario& s, const BandwidthSummary& r) {
     sm["sample_period"] = JsonNumber(r.sampled_loop->period);
     sm["observer"] = NameOf(r.sampled_loop->observer, SimulationSettings::kDiscretizationNames);
     sm["delay"] = r.sampled_loop->delay;
+    // docs/theory.md §10, "The uncertain sampled loop": the box's sampled sets.
+    json sr;
+    const auto robust_set = [&](const std::optional<IntervalSet>& set, const char* method,
+                                const std::optional<double>& of, const char* ratio_key) {
+      json x;
+      x["omega_intervals"] = set ? Intervals(*set) : json(nullptr);
+      if (set) IntervalFlags(*set, x);
+      x["decided_by"] = set ? json(method) : json(nullptr);
+      const auto e = set ? SampledOmegaMax(*set) : std::nullopt;
+      x["omega_max"] = e ? JsonNumber(*e) : json(nullptr);
+      x[ratio_key] = e && of ? JsonNumber(*e / *of) : json(nullptr);
+      return std::make_pair(x, e);
+    };
+    const auto [sre, sre_max] = robust_set(r.sampled_robust_exact, "stein_covering", ssup,
+                                     "ratio_to_sampled_omega_max");
+    sr["applicable"] = r.sampled_robust_note.empty();
+    sr["note"] = r.sampled_robust_note;
+    sr["exact"] = sre;
+    sm["robust"] = sr;
     j["sampled"] = sm;
   }
   // docs/theory.md §11 (docs/json.md robust.exact / robust.certified)
@@ -154,6 +175,19 @@ std::string BandwidthText(const Scenario& s, const BandwidthSummary& r) {
       }
       o << "\n";
     }
+    const auto line = [&](const char* label, const char* key,
+                          const std::optional<IntervalSet>& set) {
+      o << label;
+      if (!r.sampled_robust_note.empty())
+        o << "not applicable (" << r.sampled_robust_note << ")";
+      else if (!done.computed(key) || !set)
+        o << kNotComputedText;
+      else
+        o << IntervalsText(*set);
+      o << "\n";
+    };
+    line("  sampled robust exact set (§10, every fixed plant of the box): ",
+         "sampled.robust.exact", r.sampled_robust_exact);
   } else if (!done.computed("sampled")) {
     o << "  sampled stable set (§10): " << kNotComputedText << "\n";
   }

@@ -190,6 +190,27 @@ std::string SideBySide(const CertifySummary& r) {
     << UnlessComputed(done, "robust.parameter_dependent",
                       std::string(ToString(r.robust.parameter_dependent.status)))
     << "\n";
+  if (r.sampled) {
+    const auto stable = [](const Outcome& v) -> std::string {
+      return v.proved()                                ? "yes"
+             : v.refuted()                             ? "no"
+             : v.verdict == Verdict::kNotApplicable    ? "not applicable"
+             : v.termination == Termination::kTimeLimit ? std::string(kNotComputedText)
+                                                        : "undecided";
+    };
+    const Outcome& cv = r.verdicts.sampled_robust_certified;
+    o << "  sampled exact stable:      " << stable(r.verdicts.sampled) << "\n";
+    o << "  sampled robust exact:      " << stable(r.verdicts.sampled_robust_exact) << "\n";
+    o << "  sampled Stein certificate: "
+      << UnlessComputed(done, "sampled", yes(r.sampled->stein.certified)) << "\n";
+    o << "  sampled robust certified:  "
+      << (cv.proved()                                 ? "certified"
+          : cv.verdict == Verdict::kNotApplicable     ? "not applicable"
+          : cv.termination == Termination::kTimeLimit && r.sampled->robust_certified.status.empty()
+              ? std::string(kNotComputedText)
+              : r.sampled->robust_certified.status)
+      << "\n";
+  }
   return o.str();
 }
 }  // namespace
@@ -197,7 +218,46 @@ std::string SideBySide(const CertifySummary& r) {
 namespace {
 
 // sampled.robust (docs/json.md): the sampled loop at every fixed plant of the uncertainty box.
-json SampledRobustJson(const SampledRobustExact& e, const Outcome& v) {
+json SampledRobustCertifiedJson(const SampledRobustCertificate& c, const Outcome& v) {
+  json x;
+  x["certified"] = v.proved();
+  x["status"] = v.termination == Termination::kTimeLimit && c.status.empty() ? "not_computed"
+                                                                             : c.status;
+  x["decided_by"] = v.proved() ? json(v.decided_by) : json(nullptr);
+  x["decay_per_sample"] = v.proved() ? JsonNumber(c.decay_per_sample) : json(nullptr);
+  x["margin"] = v.proved() ? JsonNumber(c.margin) : json(nullptr);
+  x["P"] = v.proved() ? JsonMatrix(c.P) : json(nullptr);
+  x["uncovered_share"] = v.verdict == Verdict::kNotApplicable ? json(nullptr)
+                                                               : JsonNumber(c.uncovered_share);
+  if (c.fail_s.size() != 0) {
+    json f;
+    f["B_scale"] = JsonVector(c.fail_s);
+    f["T"] = JsonVector(c.fail_T);
+    x["failing_point"] = f;
+  } else {
+    x["failing_point"] = nullptr;
+  }
+  x["cells"] = c.cells;
+  x["evaluations"] = c.evaluations;
+  x["note"] = v.termination == Termination::kTimeLimit && c.note.empty() ? v.message : c.note;
+  return x;
+}
+
+std::string SampledRobustCertifiedText(const SampledRobustCertificate& c, const Outcome& v,
+                                       double period) {
+  if (v.termination == Termination::kTimeLimit && c.evaluations == 0) return kNotComputedText;
+  if (v.proved())
+    return "certified for a plant changing at every sample, V(k+1) <= (1 - " + Fmt(c.margin) +
+           ") V(k): sqrt V decays at >= " +
+           Fmt(-0.5 * std::log1p(-std::min(c.margin, 1.0 - 1e-16)) / period) + " 1/s (" +
+           std::to_string(c.cells) + " cells)";
+  if (v.verdict == Verdict::kNotApplicable)
+    return "not applicable (" + (c.note.empty() ? v.message : c.note) + ")";
+  return "not certified (" + c.status + (c.note.empty() ? std::string() : ": " + c.note) + ")";
+}
+
+json SampledRobustJson(const SampledRobustExact& e, const Outcome& v,
+                       const SampledRobustCertificate& c, const Outcome& cv) {
   json x;
   x["stable"] = v.decided() ? json(v.proved()) : json(nullptr);
   x["verdict"] = ToString(v.verdict);
@@ -220,6 +280,7 @@ json SampledRobustJson(const SampledRobustExact& e, const Outcome& v) {
   x["note"] = v.termination == Termination::kTimeLimit && e.note.empty() ? v.message : e.note;
   json out;
   out["exact"] = x;
+  out["certified"] = SampledRobustCertifiedJson(c, cv);
   return out;
 }
 
@@ -330,7 +391,8 @@ nlohmann::json CertifyValue(const Scenario& s, const CertifySummary& r) {
     st["relative_residual"] = JsonNumber(sc.stein.relative_residual);
     st["P"] = sc.stein.certified ? JsonMatrix(sc.stein.P) : json(nullptr);
     sm["stein_certificate"] = st;
-    sm["robust"] = SampledRobustJson(sc.robust_exact, r.verdicts.sampled_robust_exact);
+    sm["robust"] = SampledRobustJson(sc.robust_exact, r.verdicts.sampled_robust_exact,
+                                     sc.robust_certified, r.verdicts.sampled_robust_certified);
     j["sampled"] = sm;
   }
   j["robust"] = RobustJson(r.robust, r.verdicts.robust_exact);
@@ -416,7 +478,11 @@ std::string CertifyText(const Scenario& s, const CertifySummary& r) {
         << " 1/s\n";
     else
       o << "none (P or P - Ad'P Ad not proved positive definite)\n";
-    o << "  uncertain plant:    " << SampledRobustText(sc.robust_exact, r.verdicts.sampled_robust_exact)
+    o << "  uncertain plant:    "
+      << SampledRobustText(sc.robust_exact, r.verdicts.sampled_robust_exact) << "\n";
+    o << "  robust certificate: "
+      << SampledRobustCertifiedText(sc.robust_certified, r.verdicts.sampled_robust_certified,
+                                    sc.loop.period)
       << "\n";
   } else if (!r.completion.computed("sampled")) {
     o << "\nsampled loop (docs/theory.md §10): " << kNotComputedText << "\n";

@@ -10,6 +10,7 @@
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/analysis/robust_certificate.h"
 #include "adrcert/analysis/robust_exact.h"
+#include "adrcert/analysis/sampled_robust.h"
 #include "adrcert/model/valid_ranges.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/work_budget.h"
@@ -30,10 +31,19 @@ std::string BandwidthOptions::Validate() const {
                                                   optimized_points_per_decade, 1, 10000);
       !e.empty())
     return e;
+  if (!(sampled_robust_tolerance >= 1e-8 && sampled_robust_tolerance <= 0.02))
+    return "sampled_robust_tolerance = " + internal::Num(sampled_robust_tolerance) +
+           ": expected a number in [1e-8, 0.02]";
   if (kappa && !ranges::kKappa.Accepts(*kappa))  // the scenario file's range for gains.kappa
     return "kappa = " + internal::Num(*kappa) + ": expected " + ranges::kKappa.Expected();
   return {};
 }
+
+namespace {
+// The cells of one ω point's covering in the sampled robust scans: the scan needs a verdict per
+// point, and one near the set's edge that needs more stays undecided (counted).
+constexpr int kSampledRobustScanCells = 256;
+}  // namespace
 
 BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
   CheckAxisBudget(s, kMaxAxesCertificate, "bandwidth");
@@ -43,7 +53,7 @@ BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
   if (options.kappa) g.kappa = *options.kappa;
   BandwidthSummary r;
   r.sampled_loop = SampledLoopOf(s);
-  StageRunner stages(options.control, r.sampled_loop ? 6 : 5, r.completion);
+  StageRunner stages(options.control, r.sampled_loop ? 7 : 5, r.completion);
   r.warnings = NumericalWarnings(s.plant, g);
   r.kappa = g.kappa;
   r.T = s.plant.T;
@@ -95,6 +105,28 @@ BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
     o.parameter_dependent = true;
     r.robust_parameter_dependent =
         RobustCertifiedOmegaIntervals(box, g, r.robust_exact, coarse, o, &r.robust_certified);
+  }
+  if (r.sampled_loop && r.sampled) {
+    if (!r.robust_from_uncertainty)
+      r.sampled_robust_note =
+          "the scenario has no uncertainty box (the default box is the continuous loop's)";
+    else if (SampledRobustHasSlopes(box))
+      r.sampled_robust_note = "the sampled loop does not model friction or compensation slopes";
+    LogScanOptions sc = coarse;
+    sc.relative_tolerance = options.sampled_robust_tolerance;
+    // The coverings poll the workflow's budget: once it is spent every further point is
+    // undecided (not stable), and the stage is labelled cut short.
+    bool cut = false;
+    RunControl poll;
+    poll.cancel = [&] { return cut = cut || stages.Passed(); };
+    if (r.sampled_robust_note.empty() && stages.Begin({"sampled.robust.exact"})) {
+      SampledRobustOptions o;
+      o.max_cells = kSampledRobustScanCells;
+      o.control = poll;
+      r.sampled_robust_exact =
+          SampledRobustExactOmegaIntervals(box, g, *r.sampled_loop, *r.sampled, sc, o);
+      if (cut) stages.CutShort("sampled.robust.exact");
+    }
   }
   stages.Finish();
   return r;

@@ -83,6 +83,9 @@ Outcome NotComputed() {
   return o;
 }
 
+constexpr std::string_view kNoUncertaintyNote =
+    "the scenario has no uncertainty box (the default box is the continuous loop's)";
+
 CertifyVerdicts Decide(const CertifySummary& r) {
   CertifyVerdicts v;
   v.exact = StabilityOutcome(r.exact.verdict, kHurwitzMethod);
@@ -91,9 +94,11 @@ CertifyVerdicts Decide(const CertifySummary& r) {
   if (r.sampled) {
     v.sampled = StabilityOutcome(r.sampled->stability.verdict, kSteinMethod);
     v.sampled_robust_exact = r.sampled->robust_exact.outcome;
+    v.sampled_robust_certified = r.sampled->robust_certified.outcome;
   } else {
     v.sampled.verdict = Verdict::kNotApplicable;
     v.sampled_robust_exact.verdict = Verdict::kNotApplicable;
+    v.sampled_robust_certified.verdict = Verdict::kNotApplicable;
   }
   v.robust_exact = RobustExactOutcome(r.robust);
   v.robust_certified = CertificateOutcome(r.robust.certified, r.robust.certified.note);
@@ -106,6 +111,8 @@ CertifyVerdicts Decide(const CertifySummary& r) {
   if (!c.computed("robust.certified")) v.robust_certified = NotComputed();
   if (!c.computed("robust.parameter_dependent")) v.robust_parameter_dependent = NotComputed();
   if (r.sampled && !c.computed("sampled.robust.exact")) v.sampled_robust_exact = NotComputed();
+  if (r.sampled && !c.computed("sampled.robust.certified"))
+    v.sampled_robust_certified = NotComputed();
   return v;
 }
 }  // namespace
@@ -118,7 +125,7 @@ CertifySummary Certify(const Scenario& s, const CertifyOptions& options) {
   if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
   CertifySummary r;
   const std::optional<SampledLoop> loop = SampledLoopOf(s);
-  StageRunner stages(options.control, loop ? 7 : 5, r.completion);
+  StageRunner stages(options.control, loop ? 8 : 5, r.completion);
   r.warnings = NumericalWarnings(s.plant, s.gains);
   const PhysicalGains physical = s.physical();
   // The nominal loop, its lag limit and the paper's certificate: always (milliseconds).
@@ -167,8 +174,21 @@ CertifySummary Certify(const Scenario& s, const CertifyOptions& options) {
       sre = AnalyzeSampledRobustExact(r.robust.box, physical, *loop, so);
     } else {
       sre.outcome.verdict = Verdict::kNotApplicable;
-      sre.note = "the scenario has no uncertainty box (the default box is the continuous loop's)";
+      sre.note = std::string(kNoUncertaintyNote);
       sre.outcome.message = sre.note;
+    }
+  }
+  if (r.sampled && stages.Begin({"sampled.robust.certified"})) {
+    SampledRobustCertificate& src = r.sampled->robust_certified;
+    if (r.robust.from_uncertainty) {
+      SampledRobustCertificateOptions so;
+      so.control = options.control;
+      src = CertifySampledRobust(r.robust.box, physical, *loop, so);
+    } else {
+      src.outcome.verdict = Verdict::kNotApplicable;
+      src.status = "not_applicable";
+      src.note = std::string(kNoUncertaintyNote);
+      src.outcome.message = src.note;
     }
   }
   stages.Finish();

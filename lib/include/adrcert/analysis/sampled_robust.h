@@ -16,6 +16,7 @@
 #include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/common/outcome.h"
 #include "adrcert/model/gains.h"
+#include "adrcert/numerics/interval_search.h"
 #include "adrcert/numerics/run_control.h"
 
 namespace adrcert {
@@ -53,5 +54,21 @@ struct SampledRobustExact {
 SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const PhysicalGains& gains,
                                              const SampledLoop& loop,
                                              const SampledRobustOptions& options = {});
+
+/// The ω (for the gains' K̄ and κ; gains.omega ignored) where the box's sampled loop is proved
+/// Schur at every fixed plant (AnalyzeSampledRobustExact at ω), searched inside `within` (the
+/// nominal sampled set): a log scan at scan.points_per_decade, each change bisected to
+/// scan.relative_tolerance, then every end bracketed (VerifyIntervals) between a point proved
+/// and one refuted (a plant proved not Schur) — an end next to undecided points only keeps
+/// `verified` false, with its bracket. The ends are proved; the points between them are
+/// scanned, not proved (Interval::interior empty). An undecided point counts as not stable
+/// (IntervalSet::undecided). Not applicable (an empty set) with slopes (HasSlopes).
+IntervalSet SampledRobustExactOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
+                                             const SampledLoop& loop, const IntervalSet& within,
+                                             const LogScanOptions& scan,
+                                             const SampledRobustOptions& options = {});
+
+/// Whether the box has friction or compensation slopes, which the sampled loop does not model.
+bool SampledRobustHasSlopes(const RobustBox& box);
 
 }  // namespace adrcert

@@ -22,11 +22,13 @@ struct BandwidthOptions {
   /// each point is a convex search, so the default is coarser than `scan`); its ends are
   /// bisected to max(scan.relative_tolerance, 1e-8).
   int optimized_points_per_decade = 10;
+  /// Relative tolerance of the sampled robust set's ends (each point a covering).
+  double sampled_robust_tolerance = 2e-3;
   CertificateSearchOptions search;
   /// Budget, progress (stages done of the total) and cancel, checked between the stages —
   /// the exact set (always computed), the sampled set, the certificates' sets, the robust
-  /// exact set, the robust certified set, the constant-T set — so a stage in progress runs
-  /// to its end.
+  /// exact set, the robust certified set, the constant-T set, the sampled robust set — so a
+  /// stage in progress runs to its end (the sampled robust coverings also poll it).
   RunControl control;
   /// Empty when valid, else a message naming the field.
   [[nodiscard]] std::string Validate() const;
@@ -52,6 +54,13 @@ struct BandwidthSummary {
   /// axis and the axes are decoupled or n = 1: robust_parameter_dependent_applicable).
   IntervalSet robust_parameter_dependent;
   bool robust_parameter_dependent_applicable = false;
+  /// Sampled mode with an `uncertainty` box (docs/theory.md §10, "The uncertain sampled
+  /// loop"): the ω where the sampled loop is proved Schur at every fixed plant of the box
+  /// (inside `sampled`). Ends proved, to sampled_robust_tolerance; the points between them
+  /// scanned at optimized_points_per_decade. Empty otherwise, with the reason.
+  std::optional<IntervalSet> sampled_robust_exact;
+  std::string sampled_robust_note;  ///< why the sampled robust set was not searched.
+
   bool robust_from_uncertainty = false;
   /// robust_exact read off `exact` by the ωT scaling (RobustExactFromNominal: the default
   /// box T ∈ [0, T] of n = 1 or decoupled axes) rather than searched.
@@ -59,7 +68,7 @@ struct BandwidthSummary {
   std::vector<std::string> warnings;  ///< NumericalWarnings of the plant and gains.
   /// kTimeLimit and the stages left out ("sampled", "paper_certificate",
   /// "optimized_certificate", "robust.exact", "robust.certified",
-  /// "robust.parameter_dependent") when the budget ran out: their sets are empty and not
+  /// "robust.parameter_dependent", "sampled.robust.exact") when the budget ran out: their sets are empty and not
   /// answers (the reports print them as not computed).
   Completion completion;
 };

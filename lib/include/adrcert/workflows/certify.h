@@ -15,6 +15,7 @@
 #include "adrcert/analysis/robust_exact.h"
 #include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/analysis/sampled_robust.h"
+#include "adrcert/analysis/sampled_robust_certificate.h"
 #include "adrcert/model/scenario.h"
 #include "adrcert/numerics/run_control.h"
 
@@ -30,6 +31,9 @@ struct SampledCertify {
   /// (sampled_robust.h); not_applicable without that field (the default box is the
   /// continuous loop's) or with slopes.
   SampledRobustExact robust_exact;
+  /// One V for the sampled loop on the whole box, the plant free to change at every sample
+  /// (sampled_robust_certificate.h); not_applicable as robust_exact.
+  SampledRobustCertificate robust_certified;
 };
 
 /// The robust analyses at the scenario's gains (docs/theory.md §11).
@@ -53,6 +57,8 @@ struct CertifyVerdicts {
   /// The sampled loop is Schur at every fixed plant of the uncertainty box
   /// ("stein_covering"); refuted by a point ("point_unstable").
   Outcome sampled_robust_exact;
+  /// One V decreases at every sample for every plant of the box ("common_stein_covering").
+  Outcome sampled_robust_certified;
   /// Every fixed point of the box is Hurwitz: proved by the covering ("branch_and_bound"),
   /// by the ωT scaling ("omega_T_scaling") or, where those are undecided, implied by a robust
   /// certificate ("robust_certificate", "parameter_dependent_certificate": a common V
@@ -87,7 +93,7 @@ struct CertifySummary {
   CertifyVerdicts verdicts;               ///< what the above decides, claim by claim.
   /// kTimeLimit and the stages left out ("optimized_certificate", "bounds", "sampled",
   /// "robust.exact", "robust.certified", "robust.parameter_dependent",
-  /// "sampled.robust.exact") when the budget ran
+  /// "sampled.robust.exact", "sampled.robust.certified") when the budget ran
   /// out; their verdicts are undecided with termination kTimeLimit.
   Completion completion;
 };

@@ -7,6 +7,36 @@ namespace adrcert::internal {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
+namespace {
+
+// The normalization I ⪯ P ⪯ cI (c = kRobustMaxCondition) of P = Σ_k w_k y_k E_k, the margin
+// variable t (last) absent from both blocks.
+void AddConditionBounds(const std::vector<MatrixXd>& E,
+                        const std::vector<std::pair<int, int>>& entries,
+                        const std::vector<double>& w, SdpProblem& p) {
+  const Eigen::Index N = E.front().rows();
+  const MatrixXd I = MatrixXd::Identity(N, N);
+  AffineLmiBlock lower, upper;
+  lower.F0 = -I;
+  upper.F0 = kRobustMaxCondition * I;
+  lower.Z = upper.Z = I;
+  for (std::size_t k = 0; k < E.size(); ++k) {
+    lower.Fk.push_back(w[k] * E[k]);
+    upper.Fk.push_back(-w[k] * E[k]);
+    const auto [a, c] = entries[k];
+    lower.terms.push_back({{a, c, a == c ? 0.5 * w[k] : w[k]}});
+    upper.terms.push_back({{a, c, a == c ? -0.5 * w[k] : -w[k]}});
+  }
+  lower.Fk.push_back(MatrixXd::Zero(N, N));
+  upper.Fk.push_back(MatrixXd::Zero(N, N));
+  lower.terms.emplace_back();
+  upper.terms.emplace_back();
+  p.blocks.push_back(std::move(lower));
+  p.blocks.push_back(std::move(upper));
+}
+
+}  // namespace
+
 RobustBasis::RobustBasis(int N_, bool u_decoupled, int n) : N(N_) {
   const int full = u_decoupled ? N - n : N;
   for (int j = 0; j < full; ++j)
@@ -94,25 +124,9 @@ SdpProblem RobustMarginProblem(const std::vector<MatrixXd>& A, const std::vector
     levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
   }
   for (const double tl : levels) {
-    AffineLmiBlock lower, upper;
-    lower.F0 = -I;
-    upper.F0 = kRobustMaxCondition * I;
-    lower.Z = upper.Z = I;
-    for (int k = 0; k < K; ++k) {
-      const MatrixXd& Ek = E[static_cast<std::size_t>(k)];
-      const double w = scale(k, tl);
-      lower.Fk.push_back(w * Ek);
-      upper.Fk.push_back(-w * Ek);
-      const auto [a, c] = entries[static_cast<std::size_t>(k)];
-      lower.terms.push_back({{a, c, a == c ? 0.5 * w : w}});
-      upper.terms.push_back({{a, c, a == c ? -0.5 * w : -w}});
-    }
-    lower.Fk.push_back(MatrixXd::Zero(N, N));
-    upper.Fk.push_back(MatrixXd::Zero(N, N));
-    lower.terms.emplace_back();
-    upper.terms.emplace_back();
-    p.blocks.push_back(std::move(lower));
-    p.blocks.push_back(std::move(upper));
+    std::vector<double> w(static_cast<std::size_t>(K));
+    for (int k = 0; k < K; ++k) w[static_cast<std::size_t>(k)] = scale(k, tl);
+    AddConditionBounds(E, entries, w, p);
   }
   if (K1 > 0) {  // multi-convexity in τ: P1(ũ,ũ) ≤ 0
     AffineLmiBlock r;
@@ -121,6 +135,40 @@ SdpProblem RobustMarginProblem(const std::vector<MatrixXd>& A, const std::vector
     r.Fk[static_cast<std::size_t>(K0 + lag_entry)](0, 0) = -1.0;
     p.blocks.push_back(std::move(r));
   }
+  p.c = VectorXd::Zero(K + 1);
+  p.c[K] = 1.0;
+  return p;
+}
+
+SdpProblem SteinMarginProblem(const std::vector<MatrixXd>& A, const RobustBasis& basis,
+                              double decay) {
+  const double keep = 1.0 - decay;
+  SdpProblem p;
+  const int K = basis.size(), N = basis.N;
+  const MatrixXd I = MatrixXd::Identity(N, N);
+  for (const MatrixXd& Ai : A) {
+    AffineLmiBlock b;
+    b.F0 = MatrixXd::Zero(N, N);
+    for (int k = 0; k < K; ++k) {
+      const MatrixXd Ek = basis.E(k);
+      b.Fk.push_back(keep * Ek - Ai.transpose() * Ek * Ai);
+    }
+    b.Fk.push_back(-I);  // −tI
+    b.Z.resize(N, 2 * N);
+    b.Z << I, Ai.transpose();
+    for (int k = 0; k < K; ++k) {
+      const auto [i, j] = basis.entries[static_cast<std::size_t>(k)];
+      const double w = i == j ? 0.5 : 1.0;  // e_ie_iᵀ is 0.5·(e_ie_iᵀ + e_ie_iᵀ)
+      b.terms.push_back({{i, j, keep * w}, {N + i, N + j, -w}});
+    }
+    std::vector<LowRankTerm> t_terms;
+    for (int l = 0; l < N; ++l) t_terms.push_back({l, l, -0.5});
+    b.terms.push_back(std::move(t_terms));
+    p.blocks.push_back(std::move(b));
+  }
+  std::vector<MatrixXd> E;
+  for (int k = 0; k < K; ++k) E.push_back(basis.E(k));
+  AddConditionBounds(E, basis.entries, std::vector<double>(static_cast<std::size_t>(K), 1.0), p);
   p.c = VectorXd::Zero(K + 1);
   p.c[K] = 1.0;
   return p;

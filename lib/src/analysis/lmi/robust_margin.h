@@ -38,4 +38,12 @@ SdpProblem RobustMarginProblem(const std::vector<Eigen::MatrixXd>& A,
                                const std::vector<double>& tau, const RobustBasis& basis,
                                const RobustBasis* basis1, int lag_entry, double alpha);
 
+/// The discrete counterpart (the sampled loop's common V, sampled_robust_certificate.h): at a
+/// fixed decay m ∈ [0, 1), "maximize t" subject to (1 − m)P − A_iᵀPA_i ⪰ tI at every sample
+/// A_i and I ⪯ P ⪯ cI (c = kRobustMaxCondition). Variables y = (P's entries in `basis`, t).
+/// Low-rank forms: with Z = [I, Aᵀ] the entry (i, j) of P gives
+/// (1 − m)(e_ie_jᵀ + e_je_iᵀ) − (a_ia_jᵀ + a_ja_iᵀ), a_l = Aᵀe_l.
+SdpProblem SteinMarginProblem(const std::vector<Eigen::MatrixXd>& A, const RobustBasis& basis,
+                              double decay = 0.0);
+
 }  // namespace adrcert::internal
