@@ -190,8 +190,8 @@ BENCHMARK(BM_SampledRobustExactTelescopeBox)->Unit(benchmark::kMillisecond);
 
 // The same box: the verdict and the search for one V for the plant switching inside it
 // (sampled.robust.certified), as `certify` computes both. Target: ≤ 200 ms. The counter
-// `certified` says whether the search found the V (on this box it does not: status
-// not_common, no P of the SDP decreases at every sample).
+// `certified` says whether the search found the V (on this box it does not: cell_budget, the
+// SDP's candidates are not proved on the cells).
 void BM_SampledRobustVerdictAndCertificateTelescopeBox(benchmark::State& state) {
   const adrcert::RobustBox box = TelescopeSampledBox();
   const adrcert::PhysicalGains g = TelescopeGains();

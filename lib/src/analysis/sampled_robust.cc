@@ -21,6 +21,7 @@
 #include "analysis/lmi/robust_margin.h"
 #include "common/check.h"
 #include "numerics/sdp/barrier.h"
+#include "numerics/sdp/dsdp.h"
 #include "sampled_cover.h"
 
 namespace adrcert {
@@ -336,9 +337,9 @@ MultiTaylor Scaled(const MultiTaylor& F, double sigma) {
   return G;
 }
 // The SDP candidates of the certificate, each with the last failing point added.
-constexpr int kCuttingPlaneRounds = 4;
-// The bisection steps of the decay m once a common P is found.
-constexpr int kDecayBisections = 6;
+constexpr int kCuttingPlaneRounds = 3;
+// A candidate's covering that has proved no cell after this many checks is given up.
+constexpr int kBarrenCells = 256;
 
 std::optional<double> CellSteinDecrease(const MatrixXd& Pb, const MultiTaylor& F) {
   if (std::optional<double> c = VerifiedSteinDecreaseLambdaMin(Pb, F.Range())) return c;
@@ -434,12 +435,16 @@ SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const Physic
     covered = 0.0;
     c_min = std::numeric_limits<double>::infinity();
     out.cells = 0;
+    const int start = out.evaluations;
     while (!todo.empty()) {
       if (deadline.Passed()) {
         stopped = true;
         return std::nullopt;
       }
-      if (out.evaluations >= options.max_cells) {
+      // The budget, and a covering that has proved no cell in its first kBarrenCells checks
+      // (its cells are then far narrower than the box, and P's margin does not cover them).
+      if (out.evaluations >= options.max_cells ||
+          (out.cells == 0 && out.evaluations - start >= kBarrenCells)) {
         budget = true;
         return std::nullopt;
       }
@@ -490,8 +495,11 @@ SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const Physic
       return finish(Verdict::kUndecided, Termination::kTimeLimit, "time_limit",
                     "the time limit stopped the covering");
     return finish(Verdict::kUndecided, Termination::kIterationLimit, "cell_budget",
-                  "the covering reached its cell budget (" + std::to_string(options.max_cells) +
-                      " cells)");
+                  out.cells == 0 && out.evaluations < options.max_cells
+                      ? "the covering proved no cell in its first " +
+                            std::to_string(kBarrenCells) + " checks"
+                      : "the covering reached its cell budget (" +
+                            std::to_string(options.max_cells) + " cells)");
   };
 
   // The SDP of the largest margin t over the samples at decay m, (1 − m)P − A_iᵀPA_i ⪰ tI
@@ -517,12 +525,21 @@ SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const Physic
     internal::SdpOptions so;
     so.relative_gap = 1e-3;
     so.objective_floor = 1e-9;
-    const internal::SdpSummary r = solver.Solve(prob, y0, so);
-    if (r.y.size() != basis.size() + 1 || !(r.y[basis.size()] > 0.0)) return std::nullopt;
-    MatrixXd Ps = basis.P(r.y.head(basis.size()));
-    Ps = 0.5 * (Ps + Ps.transpose());
-    if (!VerifiedPositiveDefinite(Ps)) return std::nullopt;
-    return Ps;
+    so.max_iterations = 200;  // beyond, DSDP's answer is cheaper
+    // The barrier first; where it ends without a positive margin, DSDP (when built in), whose
+    // last iterate is a candidate too (the covering decides).
+    const auto take = [&](const internal::SdpSummary& r) -> std::optional<MatrixXd> {
+      if (r.y.size() != basis.size() + 1 || !(r.y[basis.size()] > 0.0)) return std::nullopt;
+      MatrixXd Ps = basis.P(r.y.head(basis.size()));
+      Ps = 0.5 * (Ps + Ps.transpose());
+      if (!Ps.allFinite() || !VerifiedPositiveDefinite(Ps)) return std::nullopt;
+      return Ps;
+    };
+    if (std::optional<MatrixXd> Ps = take(solver.Solve(prob, y0, so))) return Ps;
+    if (!internal::DsdpAvailable()) return std::nullopt;
+    internal::SdpOptions ds;
+    ds.relative_gap = 1e-6;
+    return take(internal::DsdpSdpSolver().Solve(prob, VectorXd(), ds));
   };
 
   // First candidate: the Stein equation AᵀPA − P = −I at the centre (the nominal
@@ -540,77 +557,69 @@ SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const Physic
     return finish(Verdict::kUndecided, Termination::kComplete, "centre_not_certified",
                   "no Stein certificate at the box's centre (its A_d is not proved Schur)");
   std::optional<VectorXd> fail = try_candidate(Pb, 1.0);
-  std::optional<MatrixXd> found;
-  if (!fail && !stopped && !budget) found = Pb;
-  for (int round = 0; round < kCuttingPlaneRounds && fail && !found; ++round) {
-    if (deadline.Passed()) stopped = true;
-    if (stopped || budget) break;
+  if (stopped || budget) return unfinished();
+
+  // The SDP's candidates at decay m = f·(1 − ρ²) for each f (ρ the largest over the samples;
+  // a lower decay leaves the cells more of the margin t), each tried by the covering.
+  // Returns the first proved (P, its margin) above better_than, else the point where the last
+  // one failed (in `fail`).
+  double rho_max = 0.0;
+  const auto ladder = [&](std::initializer_list<double> fractions,
+                          double better_than) -> std::optional<std::pair<MatrixXd, double>> {
+    rho_max = 0.0;
+    for (const MatrixXd& A : mids)
+      rho_max = std::max(rho_max, Eigenvalues(A).cwiseAbs().maxCoeff());
+    const double lo = std::max(0.0, 1.0 - rho_max * rho_max);
+    for (const double f : fractions) {
+      if (deadline.Passed()) stopped = true;
+      if (stopped || budget) return std::nullopt;
+      const double m = f * lo;
+      if (f > 0.0 && !(m > better_than)) continue;
+      const std::optional<MatrixXd> Pf = solve(m);
+      if (!Pf) continue;
+      const double sigma = 1.0 / std::sqrt(1.0 - m);
+      const std::optional<VectorXd> at = try_candidate(*Pf, sigma);
+      if (stopped || budget) return std::nullopt;
+      if (!at) {
+        const double got = margin_of(*Pf, sigma);
+        if (got > better_than) return std::make_pair(*Pf, got);
+        continue;
+      }
+      fail = at;
+    }
+    return std::nullopt;
+  };
+
+  if (!fail) {
+    // The Stein P is proved. A faster decay replaces it where the covering proves one (the
+    // budget a failed attempt spent is not an answer: the Stein P's count stands).
+    const double first = margin_of(Pb, 1.0), first_c = c_min;
+    const int first_cells = out.cells, spent = out.evaluations;
+    if (auto faster = ladder({0.75, 0.5, 0.25}, first))
+      return certified(faster->first, faster->second);
+    out.cells = first_cells;
+    out.evaluations = std::max(out.evaluations, spent);
+    stopped = budget = false;
+    c_min = first_c;
+    return certified(Pb, first);
+  }
+  // The Stein P fails at a point: the SDP's candidates, each failing point added to the
+  // samples (cutting planes), a few rounds.
+  for (int round = 0; round < kCuttingPlaneRounds && fail; ++round) {
     points.push_back(*fail);
     samples.push_back(balanced(CellMatrix(P, Cell{*fail, *fail})));
     mids.push_back(samples.back().mid);
-    const std::optional<MatrixXd> Ps = solve(0.0);
-    if (!Ps) break;
-    fail = try_candidate(*Ps, 1.0);
-    if (!fail && !stopped && !budget) found = Ps;
-  }
-  if (!found) {
+    const VectorXd before = *fail;
+    if (auto got = ladder({0.5, 0.25, 0.1, 0.0}, 0.0)) return certified(got->first, got->second);
     if (stopped || budget) return unfinished();
-    out.fail_s = P.S(*fail);
-    out.fail_T = P.T(*fail);
-    out.uncovered_share = 1.0;
-    return finish(Verdict::kUndecided, Termination::kComplete, "not_common",
-                  "no P found decreases at every point of the box (the centre's Stein P and the "
-                  "largest-margin P over the samples): it fails at failing_point");
+    if (fail && *fail == before) break;  // no candidate at all: nothing new to add
   }
-
-  // A faster decay: m bisected up to the samples' 1 − ρ² (the SDP on the samples only), then
-  // the SDP's P at 0.8, 0.5 and 0.25 of the largest feasible m tried by the covering; the
-  // first margin proved above the first P's is reported (else the first P's).
-  MatrixXd best_P = *found;
-  double best = margin_of(*found, 1.0);
-  const double first_c = c_min;
-  const int first_cells = out.cells;
-  double rho_max = 0.0;
-  for (const MatrixXd& A : mids) rho_max = std::max(rho_max, Eigenvalues(A).cwiseAbs().maxCoeff());
-  double lo = 0.0, hi = 1.0 - rho_max * rho_max;
-  std::optional<MatrixXd> fast;
-  for (int step = 0; step < kDecayBisections && hi > lo && !deadline.Passed(); ++step) {
-    const double m = 0.5 * (lo + hi);
-    if (std::optional<MatrixXd> Ps = solve(m)) {
-      lo = m;
-      fast = std::move(Ps);
-    } else {
-      hi = m;
-    }
-  }
-  int best_cells = first_cells;
-  double best_c = first_c;
-  for (const double f : {0.8, 0.5, 0.25}) {
-    if (!fast || !(f * lo > best)) break;
-    // The SDP's P at the lower decay, with the margin t it leaves for the cells.
-    const std::optional<MatrixXd> Pf = solve(f * lo);
-    if (!Pf) continue;
-    const double sigma = 1.0 / std::sqrt(1.0 - f * lo);
-    const int spent = out.evaluations;
-    if (!try_candidate(*Pf, sigma) && !stopped && !budget) {
-      const double m = margin_of(*Pf, sigma);
-      if (m > best) {
-        best = m;
-        best_P = *Pf;
-        best_cells = out.cells;
-        best_c = c_min;
-        break;
-      }
-    }
-    if (stopped || budget) {  // the first P stands; the budget it left is not an answer
-      out.evaluations = spent;
-      stopped = budget = false;
-      break;
-    }
-  }
-  out.cells = best_cells;
-  c_min = best_c;
-  return certified(best_P, best);
+  out.fail_s = P.S(*fail);
+  out.fail_T = P.T(*fail);
+  out.uncovered_share = 1.0;
+  return finish(Verdict::kUndecided, Termination::kComplete, "not_common",
+                "no P found decreases at every point of the box (the centre's Stein P and the "
+                "SDP's over the samples): the last fails at failing_point");
 }
 
 IntervalSet SampledRobustExactOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
