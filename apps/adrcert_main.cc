@@ -55,6 +55,7 @@ constexpr FieldFlag kFieldFlags[] = {
     {"omega", "--omega"},
     {"threads", "--threads"},
     {"kappa_search", "--kappa-search"},
+    {"sampled_robust", "--sampled-robust"},
 };
 
 // Rewrites the leading library field of a validation message as its CLI flag.
@@ -362,6 +363,7 @@ struct RegionFlags {
   std::string omega = "0.01:1000:64", kappa = "0.001:10:64", csv, svg, kappa_search = "0.001:10";
   int threads = 2;
   bool no_margins = false;
+  bool sampled_robust = false;
 };
 
 int RunRegion(const std::string& path, const RegionFlags& f, const RunFlags& run, bool as_json) {
@@ -371,6 +373,7 @@ int RunRegion(const std::string& path, const RegionFlags& f, const RunFlags& run
   opt.kappa = ParseGrid(f.kappa, "--kappa");
   opt.threads = f.threads;
   opt.margins = !f.no_margins;
+  opt.sampled_robust = f.sampled_robust;
   std::tie(opt.kappa_search_lo, opt.kappa_search_hi) = ParseRange(f.kappa_search, "--kappa-search");
   ThrowIfInvalid(opt.Validate());
   OutputFile csv(f.csv, "--csv", path);
@@ -384,7 +387,14 @@ int RunRegion(const std::string& path, const RegionFlags& f, const RunFlags& run
   {
     ProgressLine progress("region", "kappa rows", run.quiet);
     opt.control = progress.Control(run);
-    report = adrcert::Region(s, opt);
+    try {
+      report = adrcert::Region(s, opt);
+    } catch (const std::invalid_argument& e) {
+      // The one scenario-dependent option: its message names the flag.
+      const std::string m = e.what();
+      if (m.rfind("sampled_robust ", 0) == 0) throw std::invalid_argument(AsFlagMessage(m));
+      throw;
+    }
   }
   if (csv.enabled()) csv.Write(adrcert::RegionCsv(report.map));
   if (svg.enabled()) svg.Write(adrcert::RegionSvg(s, report));
@@ -503,6 +513,9 @@ int main(int argc, char** argv) {
   region->add_option("--svg", region_flags.svg,
                      "also draw the map as an SVG picture into this file (docs/cli.md)");
   region->add_option("--threads", region_flags.threads, "worker threads")->capture_default_str();
+  region->add_flag("--sampled-robust", region_flags.sampled_robust,
+                   "also prove the sampled loop at every plant of the uncertainty box, per point "
+                   "(sampled mode with an uncertainty box)");
   region->add_flag("--no-margins", region_flags.no_margins,
                    "skip the per-point optimized margins (the certified map stays; ~25x faster)");
   AddRunFlags(region, region_args.run);

@@ -678,6 +678,51 @@ TEST(Cli, SampledRobustBandwidth) {
   EXPECT_TRUE(j["exact"]["omega_intervals"].is_null());
 }
 
+// region --sampled-robust (docs/cli.md): per point the sampled loop's verdict for the whole
+// box; a point where the nominal sampled loop is unstable is never proved, a proved point is
+// proved by certify too, and the CSV column agrees with the JSON grid. Without a box: exit 2
+// naming the flag.
+TEST(Cli, RegionSampledRobust) {
+  const std::string path = WriteFile("region_box.json",
+                                     R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 4, "kappa": 0.1},
+      "simulation": {"mode": "sampled", "sample_rate": 100},
+      "uncertainty": {"B_scale": [0.9, 1.1], "T": [0.08, 0.12]}})");
+  const std::string csv = Dir() + "_region_box.csv";
+  Result r = RunCli("region --json --no-margins --sampled-robust --omega 1:60:6 --kappa 0.1:0.1:1 "
+                    "--csv " + csv + " " + path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const nlohmann::json& robust = j["sampled"]["robust_exact"][0];
+  const nlohmann::json& rho = j["sampled"]["spectral_radius"][0];
+  ASSERT_EQ(robust.size(), 6u);
+  int proved = 0, refuted = 0;
+  for (std::size_t i = 0; i < robust.size(); ++i) {
+    if (rho[i].get<double>() >= 1.0) {
+      EXPECT_NE(robust[i], "proved") << i;
+    }
+    proved += robust[i] == "proved";
+    refuted += robust[i] == "refuted";
+  }
+  EXPECT_GE(proved, 3);   // ω = 1 … 11.7: inside bandwidth's sampled.robust.exact (24.8)
+  EXPECT_GE(refuted, 1);  // ω = 60: the nominal sampled loop is unstable
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_NE(line.find(",sampled_robust_exact"), std::string::npos) << line;
+  for (std::size_t i = 0; i < robust.size() && std::getline(in, line); ++i)
+    EXPECT_EQ(line.substr(line.rfind(',') + 1), robust[i].get<std::string>()) << line;
+  nlohmann::json sc = nlohmann::json::parse(Slurp(path));
+  sc["gains"]["omega"] = j["omega"][0];
+  r = RunCli("certify --json " + WriteFile("region_box_point.json", sc.dump()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["sampled"]["robust"]["exact"]["stable"], true);
+  r = RunCli("region --sampled-robust --omega 1:2:2 --kappa 0.1:0.1:1 " +
+             WriteFile("region_nobox.json",
+                       R"({"plant": {"B": 1, "T": 0.1}, "gains": {"omega": 4, "kappa": 0.1}})"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--sampled-robust"), std::string::npos) << r.err;
+}
+
 TEST(Cli, SampledLoopKeysInSampledModeOnly) {
   // docs/json.md: certify --json sampled.{stable, spectral_radius} and bandwidth --json
   // sampled.omega_intervals are present when simulation.mode is "sampled", absent otherwise.

@@ -294,9 +294,10 @@ adrcert::LogGrid ToGrid(const std::tuple<double, double, int>& t) {
 py::object Region(const py::object& scenario, const std::tuple<double, double, int>& omega,
                   const std::tuple<double, double, int>& kappa,
                   const std::tuple<double, double>& kappa_search, int threads, bool margins,
-                  std::optional<double> max_seconds) {
+                  std::optional<double> max_seconds, bool sampled_robust) {
   const adrcert::Scenario s = ToScenario(scenario);
   adrcert::RegionOptions opt;
+  opt.sampled_robust = sampled_robust;
   opt.omega = ToGrid(omega);
   opt.kappa = ToGrid(kappa);
   opt.threads = threads;
@@ -552,7 +553,8 @@ RuntimeWarning. The solves and simulations release the GIL, so threads run in pa
     simulate(scenario, record=False, output_rate=None, max_seconds=None)
     crosscheck(scenario, worst_case=False, max_seconds=None)
     region(scenario, omega=(0.01, 1000, 64), kappa=(0.001, 10, 64),
-           kappa_search=(0.001, 10), threads=2, margins=True, max_seconds=None)
+           kappa_search=(0.001, 10), threads=2, margins=True, max_seconds=None,
+           sampled_robust=False)
     tune(scenario, bound="tight", max_seconds=None)
     sweep(scenarios, command="bandwidth", client=None, chunk_size=None, progress=None,
           **options)                 many scenarios, serially or on a dask.distributed Client
@@ -601,13 +603,15 @@ axis, as in the CLI's CSV). `max_seconds` stops cleanly with status "time_limit"
         arg("omega") = std::make_tuple(0.01, 1000.0, 64),
         arg("kappa") = std::make_tuple(0.001, 10.0, 64),
         arg("kappa_search") = std::make_tuple(0.001, 10.0), arg("threads") = 2,
-        arg("margins") = true, arg("max_seconds") = py::none(),
+        arg("margins") = true, arg("max_seconds") = py::none(), arg("sampled_robust") = false,
         R"doc(Maps exact stability and both certificates over a log grid omega = (lo, hi, n) x
 kappa = (lo, hi, n): the dict of `adrcert region --json`, its axes `omega`, `kappa` as 1-D
 and its grids (exact.spectral_abscissa, paper_certificate.lambda_min,
 optimized_certificate.margin, ...) as 2-D numpy arrays indexed [kappa, omega], NaN where a
 value does not apply. margins=False skips the per-point optimized margins (the certified
-map, optimized_certificate.certified, stays: one SDP per kappa row).)doc");
+map, optimized_certificate.certified, stays: one SDP per kappa row). sampled_robust=True (sampled
+mode with an uncertainty box) adds sampled.robust_exact, per point "proved", "refuted" or
+"undecided" for the sampled loop at every plant of the box.)doc");
   m.def("tune", &Tune, arg("scenario") = py::none(), arg("bound") = "tight",
         arg("max_seconds") = py::none(),
         R"doc(The certified (omega, kappa) minimizing a bound ("tight" or "lyapunov") on the

@@ -269,6 +269,12 @@ SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const Physica
     out.outcome.message = out.note;
     return out;
   }
+  if (out.parameters == 0) {  // the box is its centre, proved Schur on its enclosed A_d
+    out.uncovered_share = 0.0;
+    out.outcome = {Verdict::kProved, Termination::kComplete, std::string(kSampledCoveringMethod),
+                   ""};
+    return out;
+  }
   std::deque<Cell> todo{whole};
   double covered = 0.0;
   const auto share = [&](const Cell& c) { return Share(c, width); };
@@ -282,7 +288,11 @@ SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const Physica
     const Cell c = todo.front();
     todo.pop_front();
     ++out.evaluations;
-    if (CellExcludesUnitCircle(P, c)) {
+    // The guardian on the cell's model, else the discrete inertia theorem on the cell's box
+    // (one P with P − ÃᵀPÃ ≻ 0 for every matrix of it: each is Schur), which still decides
+    // where ωh is small and the eigenvalues crowd 1.
+    if (CellExcludesUnitCircle(P, c) ||
+        VerifySchur(CellMatrix(P, c)).decision == HurwitzVerdict::Decision::kStable) {
       ++out.cells;
       covered += share(c);
       continue;

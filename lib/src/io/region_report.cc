@@ -23,7 +23,8 @@ std::string CsvNum(const std::optional<double>& x) {
 std::string RegionCsv(const RegionMap& map) {
   std::string out =
       "omega,kappa,spectral_abscissa,exact_stable,paper_lambda_min,paper_certified,"
-      "optimized_margin,optimized_certified,sampled_spectral_radius,sampled_stable\n";
+      "optimized_margin,optimized_certified,sampled_spectral_radius,sampled_stable,"
+      "sampled_robust_exact\n";
   // Whole κ rows only, the rows `rows_done` counts: a row a time limit stopped part way is
   // left out, its computed points too.
   const std::size_t nw = std::max<std::size_t>(map.omega.size(), 1);
@@ -37,7 +38,8 @@ std::string RegionCsv(const RegionMap& map) {
            (p.exact_stable ? "1" : "0") + "," + CsvNum(p.paper_lambda_min) + "," +
            (p.paper_certified ? "1" : "0") + "," + CsvNum(p.optimized_margin) + "," +
            (p.optimized_certified ? "1" : "0") + "," + CsvNum(p.sampled_spectral_radius) + "," +
-           (p.sampled_spectral_radius ? (p.sampled_stable ? "1" : "0") : "") + "\n";
+           (p.sampled_spectral_radius ? (p.sampled_stable ? "1" : "0") : "") + "," +
+           (p.sampled_robust ? std::string(ToString(*p.sampled_robust)) : "") + "\n";
   }
   return out;
 }
@@ -53,11 +55,11 @@ nlohmann::json RegionValue(const Scenario& s, const RegionSummary& r) {
   for (double k : r.map.kappa) j["kappa"].push_back(JsonNumber(k));
   // Per-field 2-D arrays, rows over κ, columns over ω.
   json alpha = json::array(), lam = json::array(), mu = json::array(), rho = json::array(),
-       cert = json::array();
+       cert = json::array(), robust = json::array();
   const std::size_t nw = r.map.omega.size();
   for (std::size_t ik = 0; ik < r.map.kappa.size(); ++ik) {
     json a = json::array(), l = json::array(), m = json::array(), ro = json::array(),
-         c = json::array();
+         c = json::array(), sr = json::array();
     for (std::size_t iw = 0; iw < nw; ++iw) {
       const RegionPoint& p = r.map.points[ik * nw + iw];
       if (!p.computed) {  // not computed before the time limit
@@ -66,8 +68,11 @@ nlohmann::json RegionValue(const Scenario& s, const RegionSummary& r) {
         m.push_back(nullptr);
         ro.push_back(nullptr);
         c.push_back(nullptr);
+        sr.push_back(nullptr);
         continue;
       }
+      sr.push_back(p.sampled_robust ? json(std::string(ToString(*p.sampled_robust)))
+                                    : json(nullptr));
       c.push_back(p.optimized_certified);
       ro.push_back(Optional(p.sampled_spectral_radius));
       a.push_back(JsonNumber(p.spectral_abscissa));
@@ -79,6 +84,7 @@ nlohmann::json RegionValue(const Scenario& s, const RegionSummary& r) {
     lam.push_back(l);
     mu.push_back(m);
     cert.push_back(c);
+    robust.push_back(sr);
   }
   j["exact"]["spectral_abscissa"] = alpha;
   j["paper_certificate"]["lambda_min"] = lam;
@@ -86,6 +92,10 @@ nlohmann::json RegionValue(const Scenario& s, const RegionSummary& r) {
   j["optimized_certificate"]["certified"] = cert;  // one SDP per κ row (margins or not)
   if (!r.map.points.empty() && r.map.points.front().sampled_spectral_radius)
     j["sampled"]["spectral_radius"] = rho;  // docs/theory.md §10, in sampled mode
+  const bool any_robust =
+      std::any_of(r.map.points.begin(), r.map.points.end(),
+                  [](const RegionPoint& p) { return p.sampled_robust.has_value(); });
+  if (any_robust) j["sampled"]["robust_exact"] = robust;  // --sampled-robust
   json bk;
   bk["found"] = r.best_kappa.found;
   bk["kappa"] = r.best_kappa.found ? JsonNumber(r.best_kappa.kappa) : json(nullptr);
@@ -110,8 +120,10 @@ nlohmann::json RegionValue(const Scenario& s, const RegionSummary& r) {
 std::string RegionText(const Scenario& s, const RegionSummary& r) {
   std::ostringstream o;
   o << "adrcert region: " << s.source << "\n" << PlantLine(s, s.gains);
-  int stable = 0, paper = 0, opt = 0, computed = 0, sampled = 0;
+  int stable = 0, paper = 0, opt = 0, computed = 0, sampled = 0, robust = 0, robust_asked = 0;
   for (const RegionPoint& p : r.map.points) {
+    robust += p.sampled_robust == Verdict::kProved;
+    robust_asked += p.sampled_robust.has_value();
     computed += p.computed;
     stable += p.exact_stable;
     paper += p.paper_certified;
@@ -130,6 +142,8 @@ std::string RegionText(const Scenario& s, const RegionSummary& r) {
   if (!r.map.points.empty() && r.map.points.front().sampled_spectral_radius)
     o << "; sampled loop stable " << sampled << " (rho(A_d) < 1 at "
       << Fmt(s.simulation.sample_rate) << " Hz)";
+  if (robust_asked > 0)
+    o << "; sampled loop proved at every plant of the box " << robust << " of " << robust_asked;
   o << "; exactly stable " << stable << "; optimized certificate " << opt << "; paper certificate "
     << paper << "\n\n";
   if (r.best_kappa.found) {

@@ -11,6 +11,7 @@
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/analysis/sampled_loop.h"
+#include "adrcert/analysis/sampled_robust.h"
 #include "adrcert/model/valid_ranges.h"
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/workflows/scenario_models.h"
@@ -72,6 +73,11 @@ std::string RegionOptions::Validate() const {
   return control.Validate();
 }
 
+namespace {
+// The cells of one point's covering in the robust sampled map (as bandwidth's scan).
+constexpr int kRegionSampledRobustCells = 256;
+}  // namespace
+
 RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
   CheckAxisBudget(s, kMaxAxesCertificate, "region");
   ValidateScenario(s);
@@ -84,6 +90,15 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
   const bool applicable =
       s.plant.model_matches() && s.compensation.w_c == DisturbanceCompensation::kObserver;
   const std::optional<SampledLoop> sampled = SampledLoopOf(s);
+  const RobustBox box = RobustBoxOf(s);
+  if (options.sampled_robust && (!sampled || !s.uncertainty))
+    throw std::invalid_argument(
+        "sampled_robust = true: expected a scenario in sampled mode (simulation.mode "
+        "\"sampled\") with an uncertainty box");
+  if (options.sampled_robust && SampledRobustHasSlopes(box))
+    throw std::invalid_argument(
+        "sampled_robust = true: expected a box without friction or compensation slopes (the "
+        "sampled loop does not model them)");
   std::mutex mutex;
   Deadline deadline(options.control);
   auto row = [&](int ik) {
@@ -134,6 +149,19 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
                 .cwiseAbs()
                 .maxCoeff();
         p.sampled_stable = *p.sampled_spectral_radius < 1.0;
+        if (options.sampled_robust) {
+          SampledRobustOptions o;
+          o.max_cells = kRegionSampledRobustCells;
+          o.control.cancel = [&deadline] { return deadline.Passed(); };
+          const SampledRobustExact r = AnalyzeSampledRobustExact(box, ToPhysical(g), *sampled, o);
+          if (r.outcome.termination == Termination::kTimeLimit) {  // unset, as the rest
+            p.computed = false;
+            std::lock_guard<std::mutex> lock(mutex);
+            map.termination = Termination::kTimeLimit;
+            return;
+          }
+          p.sampled_robust = r.outcome.verdict;
+        }
       }
       if (!applicable) continue;
       const Eigen::MatrixXd Q = family->Evaluate(p.omega);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "adrcert/common/outcome.h"
 #include "adrcert/model/scenario.h"
 #include "adrcert/numerics/run_control.h"
 
@@ -45,6 +46,11 @@ struct RegionOptions {
   /// maximization: ~99 % of a map's time). The certified map itself comes from one SDP per
   /// κ row either way (OptimizedCertificateOmegaIntervals); false leaves the margins empty.
   bool margins = true;
+  /// In sampled mode with an `uncertainty` box (no friction or compensation slopes): at every
+  /// point, the verdict of the sampled loop at every fixed plant of the box
+  /// (AnalyzeSampledRobustExact with 256 cells a point, docs/theory.md §10) —
+  /// RegionPoint::sampled_robust. About 0.01–0.5 s a point. Off by default.
+  bool sampled_robust = false;
   /// Factors of T for the ω_max-vs-T table (OmegaMaxVersusT), each > 0.
   std::vector<double> T_factors{0.01, 0.1, 1.0, 10.0, 100.0};
   /// Empty when valid, else "<field> = <value>: expected …" with the field names above
@@ -74,6 +80,9 @@ struct RegionPoint {
   /// a double-precision estimate like spectral_abscissa) and whether it is < 1.
   std::optional<double> sampled_spectral_radius;
   bool sampled_stable = false;
+  /// With RegionOptions::sampled_robust: proved (Schur at every fixed plant of the box),
+  /// refuted (a plant proved not Schur) or undecided, at this point.
+  std::optional<Verdict> sampled_robust;
 };
 
 struct RegionMap {
