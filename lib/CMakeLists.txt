@@ -71,7 +71,8 @@ add_library(adrcert
   src/analysis/robust_loop.cc
   src/analysis/exact_stability.cc
   src/analysis/sampled_loop.cc
-  src/analysis/sampled_robust.cc
+  src/analysis/sampled_robust.cc src/analysis/sampled_robust_certificate.cc
+  src/analysis/sampled_box.cc
   src/analysis/sampled_cover.cc
   src/analysis/numerical_warnings.cc
   src/analysis/certificate.cc

@@ -1,0 +1,74 @@
+#pragma once
+// Internal: the uncertain plant's box as the sampled robust analyses cover it
+// (sampled_robust.h, sampled_robust_certificate.h; docs/theory.md §10, "The uncertain sampled
+// loop"): its parameters θ = [s (1 or n); T (n)], cells of them, A_d enclosed over a cell and
+// its first-order model there (SampledLoopBoxModel), and the rule that splits a cell.
+// Not installed.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include "adrcert/analysis/robust_loop.h"
+#include "adrcert/analysis/sampled_loop.h"
+#include "adrcert/model/gains.h"
+#include "adrcert/numerics/enclosure.h"
+#include "numerics/multi_taylor.h"
+
+namespace adrcert::internal {
+
+/// A cell of the box's parameters θ = [s (1 or n); T (n)]: lo ≤ θ ≤ hi.
+struct ParameterCell {
+  Eigen::VectorXd lo, hi;
+};
+
+/// The box, the law's gains and the sampling.
+struct SampledBoxProblem {
+  const RobustBox& box;
+  const PhysicalGains& gains;
+  const SampledLoop& loop;
+  int n;
+  [[nodiscard]] int scale_count() const { return box.s_common ? 1 : n; }
+  /// The per-axis scales of θ.
+  [[nodiscard]] Eigen::VectorXd S(const Eigen::VectorXd& theta) const {
+    return scale_count() == 1 ? Eigen::VectorXd::Constant(n, theta[0])
+                              : Eigen::VectorXd(theta.head(n));
+  }
+  /// The lags of θ.
+  [[nodiscard]] Eigen::VectorXd T(const Eigen::VectorXd& theta) const { return theta.tail(n); }
+};
+
+/// Why a box with slopes is not applicable.
+inline constexpr std::string_view kNoSlopesNote =
+    "the sampled loop does not model friction or compensation slopes";
+
+/// Empty when max_cells ≥ 1, else "max_cells = <v>: expected >= 1" (the options' check).
+std::string CellBudgetError(int max_cells);
+
+/// The whole box as one cell, its sizes and ranges checked.
+/// @throws std::invalid_argument on a box of the wrong sizes or a range not 0 ≤ lo ≤ hi < ∞.
+ParameterCell WholeCell(const SampledBoxProblem& P);
+
+/// The cell's share of the box (its parameters' unit cube; `width` the box's hi − lo).
+double Share(const ParameterCell& c, const Eigen::VectorXd& width);
+
+/// The cell split in two where its model moves most: a scale by its relative width, a lag by
+/// the width of h/T over the cell (the exponent of its map), a lag range from 0 by 16·T_hi/h
+/// (its closed form is linear in T only below h/16). A lag range away from 0 is split at its
+/// geometric mean: the models are in 1/T. Empty when the cell is a point the enclosure cannot
+/// resolve.
+std::optional<std::pair<ParameterCell, ParameterCell>> Split(const SampledBoxProblem& P,
+                                                             const ParameterCell& c,
+                                                             const Eigen::VectorXd& width);
+
+/// A_d over the cell: B = diag(s)·B_ref for every s of the cell (midpoint and radius, with
+/// the product's rounding), every lag of the cell (sampled_loop.h's range). A point cell
+/// (lo = hi) is that plant's A_d, enclosed; a lag of 0 its limit.
+EnclosedMatrix CellMatrix(const SampledBoxProblem& P, const ParameterCell& c);
+
+/// A_d's first-order model over the cell (SampledLoopBoxModel).
+MultiTaylor CellModel(const SampledBoxProblem& P, const ParameterCell& c);
+
+}  // namespace adrcert::internal
