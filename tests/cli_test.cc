@@ -640,6 +640,11 @@ TEST(Cli, SampledRobustBox) {
   EXPECT_EQ(j["robust"]["exact"]["stable"], j["stable"]);
   EXPECT_EQ(j["robust"]["exact"]["parameters"], 0);
   EXPECT_EQ(j["robust"]["certified"]["certified"], j["stein_certificate"]["certified"]);
+  // The same question, the same answer: the nominal certificate is the one-plant search's.
+  EXPECT_EQ(j["stein_certificate"]["method"], "decay_sdp");
+  EXPECT_NEAR(j["stein_certificate"]["margin"].get<double>(),
+              j["robust"]["certified"]["margin"].get<double>(),
+              1e-9 * j["robust"]["certified"]["margin"].get<double>());
   j = run("none.json", "");
   EXPECT_EQ(j["robust"]["exact"]["verdict"], "not_applicable");
   EXPECT_TRUE(j["robust"]["exact"]["stable"].is_null());

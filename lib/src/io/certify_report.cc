@@ -389,6 +389,8 @@ nlohmann::json CertifyValue(const Scenario& s, const CertifySummary& r) {
         sc.stein.certified ? JsonNumber(sc.stein.decay_per_sample) : json(nullptr);
     st["margin"] = sc.stein.certified ? JsonNumber(sc.stein.margin) : json(nullptr);
     st["relative_residual"] = JsonNumber(sc.stein.relative_residual);
+    st["method"] = sc.stein.method == SteinCertificate::Method::kDecaySdp ? "decay_sdp"
+                                                                          : "stein_equation";
     st["P"] = sc.stein.certified ? JsonMatrix(sc.stein.P) : json(nullptr);
     sm["stein_certificate"] = st;
     sm["robust"] = SampledRobustJson(sc.robust_exact, r.verdicts.sampled_robust_exact,

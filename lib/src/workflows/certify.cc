@@ -83,6 +83,32 @@ Outcome NotComputed() {
   return o;
 }
 
+// The nominal Stein certificate's V with the faster decay the robust search proves on the
+// box of the one plant (CertifySampledRobust: the decay-scaled SDP candidates, checked on the
+// enclosed A_d), where it proves a larger margin; the Stein solution stands otherwise. The
+// same question as `sampled.robust.certified` of a zero-width box, the same answer.
+void ImproveSteinDecay(const Scenario& s, const PhysicalGains& physical, const SampledLoop& loop,
+                       SteinCertificate& stein) {
+  const int n = s.plant.n();
+  RobustBox one;
+  one.B_ref = s.plant.B;
+  one.B_model = s.plant.B_model;
+  one.s_lo = one.s_hi = Eigen::VectorXd::Ones(n);
+  one.T_lo = one.T_hi = s.plant.T;
+  one.friction_lo = one.friction_hi = one.compensation_lo = one.compensation_hi =
+      Eigen::VectorXd::Zero(n);
+  one.w_c = s.compensation.w_c;
+  SampledRobustCertificateOptions o;
+  o.max_cells = 16;  // one cell: the point
+  const SampledRobustCertificate c = CertifySampledRobust(one, physical, loop, o);
+  if (!c.certified() || !(c.margin > stein.margin)) return;
+  stein.certified = true;
+  stein.P = c.P;
+  stein.margin = c.margin;
+  stein.decay_per_sample = c.decay_per_sample;
+  stein.method = SteinCertificate::Method::kDecaySdp;
+}
+
 constexpr std::string_view kNoUncertaintyNote =
     "the scenario has no uncertainty box (the default box is the continuous loop's)";
 
@@ -151,6 +177,7 @@ CertifySummary Certify(const Scenario& s, const CertifyOptions& options) {
         MaxStableSamplePeriod(s.plant, physical, s.compensation.w_c, loop->observer, loop->delay);
     sc.stein = SolveSteinCertificate(
         EnclosedSampledLoopMatrix(s.plant, physical, s.compensation.w_c, *loop));
+    ImproveSteinDecay(s, physical, *loop, sc.stein);
     r.sampled = sc;
   }
   r.robust.box = RobustBoxOf(s);

@@ -162,6 +162,11 @@ SamplePeriodLimit MaxStableSamplePeriod(const Plant& plant, const PhysicalGains&
 /// ρ_V² = 1 − c / λ_max(P) (λ_max bounded from above).
 struct SteinCertificate {
   bool certified = false;
+  /// Where P comes from: the Stein equation above, or (certify's sampled.stein_certificate,
+  /// where it proves a larger margin) the decay-scaled SDP of the robust search on the one
+  /// plant (sampled_robust_certificate.h); relative_residual is the Stein solve's either way.
+  enum class Method { kSteinEquation, kDecaySdp };
+  Method method = Method::kSteinEquation;
   Eigen::MatrixXd P;
   double decay_per_sample = 1.0;  ///< ρ_V < 1 when certified (1 otherwise).
   /// c / λ_max(P): V(ξ_{k+1}) ≤ (1 − margin) V(ξ_k), accurate where ρ_V rounds to 1.
