@@ -106,7 +106,11 @@ set(ADRCERT_SLOW_TESTS
   ValueBound.EllipsoidIsNeverBelowTheL1BoundForOneVertex
   Kyp.SupremumEqualsADenseSweep
   Bounds.TuneImprovesOnTheStart
-  VerifyHurwitz.IntervalEndsBracketTheTruth)
+  VerifyHurwitz.IntervalEndsBracketTheTruth
+  # the sampled box's campaigns (its zero-width, switched-loop and CLI tests run there)
+  SampledRobust.CampaignAgreesWithHundredDigitTruth
+  SampledRobust.OmegaMaxApproachesTheContinuousOneAsTheRateGrows
+  SampledRobustCertificate.DecreaseHoldsAtHundredDigits)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/slow_labels.cmake
   "set_tests_properties(${ADRCERT_SLOW_TESTS} PROPERTIES LABELS slow)\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
