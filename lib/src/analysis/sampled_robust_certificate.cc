@@ -290,10 +290,9 @@ SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const Physic
   // a lower decay leaves the cells more of the margin t), each tried by the covering.
   // Returns the first proved (P, its margin) above better_than, else the point where the last
   // one failed (in `fail`).
-  double rho_max = 0.0;
   const auto ladder = [&](std::initializer_list<double> fractions,
                           double better_than) -> std::optional<std::pair<MatrixXd, double>> {
-    rho_max = 0.0;
+    double rho_max = 0.0;
     for (const MatrixXd& A : mids)
       rho_max = std::max(rho_max, Eigenvalues(A).cwiseAbs().maxCoeff());
     const double lo = std::max(0.0, 1.0 - rho_max * rho_max);
@@ -318,14 +317,13 @@ SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const Physic
   };
 
   if (!fail) {
-    // The Stein P is proved. A faster decay replaces it where the covering proves one (the
-    // budget a failed attempt spent is not an answer: the Stein P's count stands).
+    // The Stein P is proved. A faster decay replaces it where the covering proves one (a failed
+    // attempt's cells are not the answer's: the Stein P's cell count and margin stand).
     const double first = margin_of(Pb, 1.0), first_c = c_min;
-    const int first_cells = out.cells, spent = out.evaluations;
+    const int first_cells = out.cells;
     if (auto faster = ladder({0.75, 0.5, 0.25}, first))
       return certified(faster->first, faster->second);
     out.cells = first_cells;
-    out.evaluations = std::max(out.evaluations, spent);
     stopped = budget = false;
     c_min = first_c;
     return certified(Pb, first);
