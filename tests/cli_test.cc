@@ -676,11 +676,28 @@ TEST(Cli, SampledRobustBandwidth) {
   r = RunCli("certify --json " + WriteFile("bw_top.json", sc.dump()));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["sampled"]["robust"]["exact"]["stable"], true);
+  // The certified set: inside the exact one, its ends certified points (not bracketed by a
+  // refutation: ends_verified false), and certify at its ω_max certifies too.
+  const nlohmann::json& cs = sr["certified"];
+  EXPECT_EQ(cs["decided_by"], "common_stein_covering");
+  ASSERT_TRUE(cs["omega_max"].is_number()) << cs.dump();
+  const double certified = cs["omega_max"].get<double>();
+  EXPECT_LE(certified, exact);
+  EXPECT_GT(certified, 0.5 * exact);  // 18.4 of 24.8 rad/s here
+  EXPECT_EQ(cs["ends_verified"][0], false);
+  EXPECT_EQ(cs["interior_proved"][0], false);
+  EXPECT_NEAR(cs["ratio_to_sampled_robust_exact_omega_max"].get<double>(), certified / exact,
+              1e-12);
+  sc["gains"]["omega"] = certified;
+  r = RunCli("certify --json " + WriteFile("bw_cert.json", sc.dump()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["sampled"]["robust"]["certified"]["certified"], true);
   r = RunCli("bandwidth --json " + WriteFile("bw_nobox.json", base + "}"));
   ASSERT_EQ(r.code, 0) << r.err;
   j = nlohmann::json::parse(r.out)["sampled"]["robust"];
   EXPECT_EQ(j["applicable"], false);
   EXPECT_TRUE(j["exact"]["omega_intervals"].is_null());
+  EXPECT_TRUE(j["certified"]["omega_intervals"].is_null());
 }
 
 // region --sampled-robust (docs/cli.md): per point the sampled loop's verdict for the whole

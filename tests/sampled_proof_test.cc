@@ -18,6 +18,7 @@
 #include "adrcert/numerics/spectral.h"
 #include "adrcert/numerics/taylor_box.h"
 #include "adrcert/numerics/verified.h"
+#include "adrcert/simulation/simulation.h"
 #include "analysis/sampled_cover.h"
 #include "numerics/multi_taylor.h"
 #include "sampled_reference.h"
@@ -750,6 +751,157 @@ TEST(SampledRobustCertificate, SwitchedLoopDecays) {
   }
   EXPECT_EQ(cases, 20);
   EXPECT_EQ(steps, 20 * 200);
+}
+
+// The nonlinear simulator's sampled mode (simulation.h) with the plant redrawn inside the box
+// at every sample (plant_at_sample): on 20 certified one-axis boxes, V = ξᵀPξ of the
+// simulated state at the samples (x1, x2, u, ẑ1, ẑ2, ẑ3; xd = 0, no disturbance) falls by
+// the certified (1 − margin) at every one of 200 samples. The plant is integrated by RK4
+// between samples (50 substeps, lags ≥ h: its error is far below the margin, 1e-6 allowed).
+TEST(SampledRobustCertificate, SimulatorWithSwitchingPlantDecays) {
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<double> lwh(-2.5, 0.5), g(-1.0, 1.0);
+  int cases = 0, steps = 0;
+  for (int trial = 0; cases < 20 && trial < 600; ++trial) {
+    const BoxCase b = RandomBox(rng, trial, std::pow(10.0, lwh(rng)));
+    const double h = b.k.loop.period;
+    if (b.k.plant.n() != 1 || b.k.loop.delay || b.box.T_lo[0] < h) continue;
+    SimulationRequest q;
+    q.plant = b.k.plant;
+    q.gains = b.k.scaled;
+    q.w_c = b.k.wc;
+    AxisTrajectory still;
+    still.type = AxisTrajectory::Type::kConstant;
+    still.amplitude = 0.0;
+    q.trajectory = Trajectory({still});
+    SimulationSettings& st = q.settings;
+    st.mode = SimulationSettings::Mode::kSampled;
+    st.sample_rate = 1.0 / h;
+    st.t_final = 200.0 * h;
+    st.output_rate = st.sample_rate;
+    st.substeps = 50;
+    st.observer = b.k.loop.observer;
+    st.delay = false;
+    for (VectorXd* v : {&st.x1, &st.x2, &st.u, &st.z1, &st.z2, &st.z3})
+      *v = VectorXd::Constant(1, g(rng));
+    std::mt19937 draw(static_cast<unsigned>(trial));
+    q.plant_at_sample = [&](long long k, MatrixXd& B, VectorXd& T) {
+      const auto [s, Tk] = BoxPoint(draw, b.box, 2 + static_cast<int>(k % 1000));
+      B = s * b.box.B_ref;
+      T = Tk;
+    };
+    q.record = true;
+    // Rates and lengths the simulator accepts (simulation.h's ranges and work limits).
+    if (!ValidateSimulationSettings(st, 1).empty() || !SimulationWorkError(q).empty()) continue;
+    SampledRobustCertificateOptions opt;
+    opt.max_cells = 128;
+    const SampledRobustCertificate r = CertifySampledRobust(b.box, b.k.gains, b.k.loop, opt);
+    if (!r.certified()) continue;
+    const SimulationResult sim = Simulate(q);
+    ASSERT_EQ(sim.status, SimulationResult::Status::kOk) << "trial " << trial << ": " << sim.message;
+    ASSERT_GE(sim.rows.size(), 200u);
+    // The schedule is applied: without it (the nominal plant throughout) the states differ.
+    SimulationRequest fixed = q;
+    fixed.plant_at_sample = nullptr;
+    EXPECT_NE(Simulate(fixed).rows[199][1], sim.rows[199][1]) << "trial " << trial;
+    if (cases == 0) {
+      SimulationRequest bad = q;
+      bad.plant_at_sample = [](long long, MatrixXd&, VectorXd& T) { T[0] = 0.0; };
+      EXPECT_THROW(Simulate(bad), std::invalid_argument);
+      bad = q;
+      bad.settings.mode = SimulationSettings::Mode::kContinuous;
+      EXPECT_THROW(Simulate(bad), std::invalid_argument);
+    }
+    ++cases;
+    double V0 = 0.0, V = 0.0;
+    for (std::size_t k = 0; k < 200; ++k) {
+      const std::vector<double>& row = sim.rows[k];  // xd, x1, x2, u, v, z1, z2, z3, e1, e2
+      VectorXd xi(6);
+      xi << row[1], row[2], row[3], row[5], row[6], row[7];
+      const double next = xi.dot(r.P * xi);
+      if (k == 0) {
+        V0 = V = next;
+        continue;
+      }
+      ASSERT_LE(next, (1.0 - r.margin + 1e-6) * V + 1e-12 * V0)
+          << "trial " << trial << ", sample " << k;
+      V = next;
+      ++steps;
+    }
+  }
+  std::printf("[sampled robust certificate] simulator, plant switching at every sample: %d "
+              "certified boxes, %d samples, V fell at the certified rate at each\n",
+              cases, steps);
+  EXPECT_EQ(cases, 20);
+  EXPECT_EQ(steps, 20 * 199);
+}
+
+// Two decoupled axes (the telescope's gains at 10 kHz, B diagonal, one s, a lag range per
+// axis): the loop is the direct sum of the axes' maps, so the certificate is the axes' own,
+// block by block, at the slower axis's margin, and it decreases at the 100-digit A_d of
+// random points where the axes' lags move independently. The verdict likewise: proved where
+// each axis is, refuted (a point proved not Schur at 100 digits) where one axis is not.
+TEST(SampledRobustCertificate, DecoupledAxesAreCertifiedOneByOne) {
+  BoxCase b;
+  b.k.plant.B = Eigen::Vector2d(0.2, 1.0 / 30.0).asDiagonal();
+  b.k.plant.B_model = b.k.plant.B;
+  b.k.plant.T = Eigen::Vector2d(5e-4, 5e-4);
+  b.k.gains.Kp = Eigen::Vector2d(225, 225);
+  b.k.gains.Kd = Eigen::Vector2d(24, 24);
+  b.k.gains.K1 = Eigen::Vector2d(1200, 240);
+  b.k.gains.K2 = Eigen::Vector2d(570000, 22800);
+  b.k.gains.K3 = Eigen::Vector2d(1e8, 800000);
+  b.k.wc = DisturbanceCompensation::kObserver;
+  b.k.loop = SampledLoop{1e-4, ObserverDiscretization::kZeroOrderHold, false};
+  b.box.B_ref = b.box.B_model = b.k.plant.B;
+  b.box.s_lo = Eigen::Vector2d(0.8, 0.8);
+  b.box.s_hi = Eigen::Vector2d(1.25, 1.25);
+  b.box.T_lo = Eigen::Vector2d(3e-4, 3e-4);
+  b.box.T_hi = Eigen::Vector2d(7e-4, 7e-4);
+  b.box.w_c = b.k.wc;
+  const SampledRobustCertificate r = CertifySampledRobust(b.box, b.k.gains, b.k.loop);
+  ASSERT_TRUE(r.certified()) << r.status << ": " << r.note;
+  ASSERT_EQ(r.P.rows(), 12);
+  double slowest = 1.0;
+  for (int i = 0; i < 2; ++i) {
+    const SampledRobustCertificate a =
+        CertifySampledRobust(b.box.Axis(i), AxisGains(b.k.gains, i), b.k.loop);
+    ASSERT_TRUE(a.certified());
+    slowest = std::min(slowest, a.margin);
+    for (int r1 = 0; r1 < 6; ++r1)
+      for (int q = 0; q < 6; ++q) {
+        EXPECT_EQ(r.P(r1 * 2 + i, q * 2 + i), a.P(r1, q));
+        EXPECT_EQ(r.P(r1 * 2 + i, q * 2 + 1 - i), 0.0);
+      }
+  }
+  EXPECT_EQ(r.margin, slowest);
+  std::mt19937 rng(47);
+  int points = 0, wrong = 0;
+  for (int p = 0; p < 12; ++p, ++points) {
+    const auto [s, T] = BoxPoint(rng, b.box, p);
+    if (!DecreaseHolds100(r.P, testing::SampledMatrix100(ReferenceAt(b, s, T)), 0.999 * r.margin))
+      ++wrong;
+  }
+  std::printf("[sampled robust certificate] decoupled telescope box: margin %.6g, %d cells; %d "
+              "points checked at 100 digits, %d wrong\n",
+              r.margin, r.cells, points, wrong);
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GE(points, 12);
+
+  const SampledRobustExact e = AnalyzeSampledRobustExact(b.box, b.k.gains, b.k.loop);
+  EXPECT_TRUE(e.outcome.proved()) << e.note;
+  EXPECT_EQ(e.uncovered_share, 0.0);
+  // Axis 1's lag up to 1 s: its loop is not Schur there, nor is the whole one.
+  b.box.T_hi[1] = 1.0;
+  const SampledRobustExact f = AnalyzeSampledRobustExact(b.box, b.k.gains, b.k.loop);
+  ASSERT_TRUE(f.outcome.refuted()) << f.note;
+  ASSERT_EQ(f.worst_T.size(), 2);
+  EXPECT_EQ(f.worst_s[0], f.worst_s[1]);  // one s for both axes
+  EXPECT_EQ(testing::DecideSampled100(ReferenceAt(b, f.worst_s[0], f.worst_T)),
+            Schur100::kUnstable);
+  const SampledRobustCertificate g = CertifySampledRobust(b.box, b.k.gains, b.k.loop);
+  EXPECT_FALSE(g.certified());
+  EXPECT_NE(g.note.find("axis 1"), std::string::npos) << g.note;
 }
 
 // A zero-width box is the nominal loop: certified exactly where the nominal Stein

@@ -414,6 +414,8 @@ def _render(source: str, text: str, digest: str, r: dict[str, Any], caught: list
          b.get("sampled")),
         ("sampled robust exact",
          (((b.get("sampled") or {}).get("robust") or {}).get("exact"))),
+        ("sampled robust certified",
+         (((b.get("sampled") or {}).get("robust") or {}).get("certified"))),
     ]
     sets = [(k, v) for k, v in sets if v is not None and (k != "parameter-dependent V"
                                                          or v.get("applicable"))

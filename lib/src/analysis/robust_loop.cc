@@ -50,7 +50,10 @@ RobustBox RobustBox::Axis(int i) const {
   RobustBox a;
   a.B_ref = MatrixXd::Constant(1, 1, B_ref(i, i));
   a.B_model = MatrixXd::Constant(1, 1, B_model(i, i));
-  auto one = [i](const VectorXd& v) { return VectorXd::Constant(1, v[i]); };
+  // An empty range (no slopes) stays empty.
+  auto one = [i](const VectorXd& v) {
+    return v.size() == 0 ? VectorXd() : VectorXd::Constant(1, v[i]);
+  };
   a.s_lo = one(s_lo);
   a.s_hi = one(s_hi);
   a.s_common = true;

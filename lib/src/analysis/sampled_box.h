@@ -6,6 +6,7 @@
 // Not installed.
 
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -15,6 +16,8 @@
 #include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/model/gains.h"
 #include "adrcert/numerics/enclosure.h"
+#include "adrcert/numerics/interval_search.h"
+#include "analysis/sampled_cover.h"
 #include "numerics/multi_taylor.h"
 
 namespace adrcert::internal {
@@ -30,6 +33,8 @@ struct SampledBoxProblem {
   const PhysicalGains& gains;
   const SampledLoop& loop;
   int n;
+  /// The cells' common pieces (CellModel encloses them at its first call).
+  mutable std::optional<SampledBoxLaw> law;
   [[nodiscard]] int scale_count() const { return box.s_common ? 1 : n; }
   /// The per-axis scales of θ.
   [[nodiscard]] Eigen::VectorXd S(const Eigen::VectorXd& theta) const {
@@ -54,14 +59,16 @@ ParameterCell WholeCell(const SampledBoxProblem& P);
 /// The cell's share of the box (its parameters' unit cube; `width` the box's hi − lo).
 double Share(const ParameterCell& c, const Eigen::VectorXd& width);
 
-/// The cell split in two where its model moves most: a scale by its relative width, a lag by
-/// the width of h/T over the cell (the exponent of its map), a lag range from 0 by 16·T_hi/h
-/// (its closed form is linear in T only below h/16). A lag range away from 0 is split at its
-/// geometric mean: the models are in 1/T. Empty when the cell is a point the enclosure cannot
-/// resolve.
+/// The cell split in two where its model moves most: with `model` (the cell's, in any fixed
+/// coordinates) and no lag range from 0, along the parameter of the largest first-order term
+/// ‖c1_j‖; else a scale by its relative width, a lag by the width of h/T over the cell (the
+/// exponent of its map), a lag range from 0 by 16·T_hi/h (its closed form is linear in T
+/// only below h/16). A lag range away from 0 is split at its geometric mean: the models are
+/// in 1/T. Empty when the cell is a point the enclosure cannot resolve.
 std::optional<std::pair<ParameterCell, ParameterCell>> Split(const SampledBoxProblem& P,
                                                              const ParameterCell& c,
-                                                             const Eigen::VectorXd& width);
+                                                             const Eigen::VectorXd& width,
+                                                             const MultiTaylor* model = nullptr);
 
 /// A_d over the cell: B = diag(s)·B_ref for every s of the cell (midpoint and radius, with
 /// the product's rounding), every lag of the cell (sampled_loop.h's range). A point cell
@@ -70,5 +77,13 @@ EnclosedMatrix CellMatrix(const SampledBoxProblem& P, const ParameterCell& c);
 
 /// A_d's first-order model over the cell (SampledLoopBoxModel).
 MultiTaylor CellModel(const SampledBoxProblem& P, const ParameterCell& c);
+
+/// The ω where `verdict` is proved, searched inside `within`'s intervals over within's own
+/// range (FindIntervalsWithin: a log scan, each change bisected; each verdict computed once),
+/// an interval from the start of one of within's that starts at its range start flagged so.
+/// With `bracket`, every end is then bracketed between a proved and a refuted point
+/// (VerifyIntervals); without, the ends are the scan's bisected proved points.
+IntervalSet OmegaSetWithin(const IntervalSet& within, const LogScanOptions& scan, bool bracket,
+                           const std::function<Verdict(double)>& verdict);
 
 }  // namespace adrcert::internal

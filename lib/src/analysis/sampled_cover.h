@@ -6,6 +6,8 @@
 // proved Schur, every point of it is. Not installed.
 
 #include <functional>
+#include <map>
+#include <tuple>
 #include <vector>
 
 #include "adrcert/analysis/sampled_loop.h"
@@ -48,6 +50,23 @@ struct SampledBoxCell {
 /// c0 + Σ t_j c1_j + R.
 MultiTaylor SampledLoopBoxModel(const SampledBoxCell& cell, const PhysicalGains& gains,
                                 DisturbanceCompensation wc, const SampledLoop& loop);
+
+/// The pieces of the box model that no cell changes: each axis's observer map, h·1 and the
+/// law's K, enclosed once for a box (the observer's exponential is the costly part of a cell).
+struct SampledBoxLaw {
+  std::vector<EnclosedMatrix> observer;
+  EnclosedMatrix h, K;
+  /// The lag axes' models met so far, by (T_lo, T_hi, parameter): cells split in another
+  /// coordinate share them.
+  mutable std::map<std::tuple<double, double, int>, MultiTaylor> lags;
+};
+SampledBoxLaw SampledLoopBoxLaw(const PhysicalGains& gains, DisturbanceCompensation wc,
+                                const SampledLoop& loop);
+
+/// SampledLoopBoxModel with the law's pieces given (the gains and compensation they were
+/// enclosed for).
+MultiTaylor SampledLoopBoxModel(const SampledBoxCell& cell, const SampledBoxLaw& law,
+                                const SampledLoop& loop);
 
 /// Whether every A_d of the cell [lo, hi] is proved free of eigenvalues on the unit circle.
 bool CellExcludesUnitCircle(const SampledCellModel& model, double lo, double hi,

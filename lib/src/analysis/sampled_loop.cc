@@ -188,6 +188,42 @@ void CheckLagRange(double lo, double hi, const std::string& owner) {
                    internal::Num(lo) + ", " + internal::Num(hi), "0 <= T_lo <= T_hi, finite");
 }
 
+// The pieces that do not depend on the plant: h·1, each axis's observer map (the gains'
+// radii `rad` and the period's h_rad enclosed) and the law's K, into p.
+template <class Exp>
+void LawPieces(const PhysicalGains& g, const PhysicalGains& rad, DisturbanceCompensation wc,
+               const SampledLoop& loop, double h_rad, const Exp& exp_box,
+               LoopPieces<EnclosedMatrix>& p) {
+  const int n = static_cast<int>(g.Kp.size());
+  const double h = loop.period;
+  // h·1: exact, but for the range of periods.
+  p.h = EnclosedMatrix{h * MatrixXd::Identity(n, n), h_rad * MatrixXd::Identity(n, n)};
+  for (int i = 0; i < n; ++i) {
+    EnclosedMatrix E;
+    const Eigen::Matrix<double, 5, 5> X = ObserverVanLoan(g.K1[i], g.K2[i], g.K3[i], h);
+    // The gains' radii in the places of ObserverVanLoan's gains (before the factor h).
+    Eigen::Matrix<double, 5, 5> Xg = Eigen::Matrix<double, 5, 5>::Zero();
+    Xg.col(0).head<3>() << rad.K1[i], rad.K2[i], rad.K3[i];
+    Xg.col(3).head<3>() = Xg.col(0).head<3>();
+    const MatrixXd X_rad = VanLoanRadius(X, Xg, h, h_rad);
+    if (loop.observer == ObserverDiscretization::kForwardEuler) {
+      // Φ = I + h A_o, Γy = h L, Γw = h e2: two roundings an entry at most.
+      E.mid = X;
+      E.mid.topLeftCorner<3, 3>() += Eigen::Matrix3d::Identity();
+      E.rad = RoundingGamma(2.0) * (E.mid.cwiseAbs() + MatrixXd::Identity(5, 5)) + X_rad;
+    } else {
+      E = exp_box(X, X_rad);
+    }
+    p.observer.push_back(E);
+  }
+  const double c = wc == DisturbanceCompensation::kObserver ? 1.0 : 0.0;
+  MatrixXd Kmat(n, 3 * n);
+  Kmat << -MatrixXd(g.Kp.asDiagonal()), -MatrixXd(g.Kd.asDiagonal()), -c * MatrixXd::Identity(n, n);
+  p.K = EnclosedMatrix::Exact(Kmat);
+  p.K.rad.leftCols(n).diagonal() = rad.Kp;
+  p.K.rad.middleCols(n, n).diagonal() = rad.Kd;
+}
+
 // The per-axis discretizations and the assembly of A_d, for a box of exponentials
 // (EnclosedExp, given each Van Loan matrix and its input radius) or midpoints only
 // (BalancedExp, radius zero). `range` widens the gains and the period to a box.
@@ -243,32 +279,7 @@ LoopPieces<EnclosedMatrix> EnclosedPieces(const Plant& plant, const PhysicalGain
     internal::CheckSizeOf(range.B_rad, n, "range.B_rad", "plant.B");
     p.B = {plant.B, range.B_rad.cwiseAbs()};
   }
-  // h·1: exact, but for the range of periods.
-  p.h = EnclosedMatrix{h * MatrixXd::Identity(n, n), h_rad * MatrixXd::Identity(n, n)};
-  for (int i = 0; i < n; ++i) {
-    EnclosedMatrix E;
-    const Eigen::Matrix<double, 5, 5> X = ObserverVanLoan(g.K1[i], g.K2[i], g.K3[i], h);
-    // The gains' radii in the places of ObserverVanLoan's gains (before the factor h).
-    Eigen::Matrix<double, 5, 5> Xg = Eigen::Matrix<double, 5, 5>::Zero();
-    Xg.col(0).head<3>() << rad.K1[i], rad.K2[i], rad.K3[i];
-    Xg.col(3).head<3>() = Xg.col(0).head<3>();
-    const MatrixXd X_rad = VanLoanRadius(X, Xg, h, h_rad);
-    if (loop.observer == ObserverDiscretization::kForwardEuler) {
-      // Φ = I + h A_o, Γy = h L, Γw = h e2: two roundings an entry at most.
-      E.mid = X;
-      E.mid.topLeftCorner<3, 3>() += Eigen::Matrix3d::Identity();
-      E.rad = RoundingGamma(2.0) * (E.mid.cwiseAbs() + MatrixXd::Identity(5, 5)) + X_rad;
-    } else {
-      E = exp_box(X, X_rad);
-    }
-    p.observer.push_back(E);
-  }
-  const double c = wc == DisturbanceCompensation::kObserver ? 1.0 : 0.0;
-  MatrixXd Kmat(n, 3 * n);
-  Kmat << -MatrixXd(g.Kp.asDiagonal()), -MatrixXd(g.Kd.asDiagonal()), -c * MatrixXd::Identity(n, n);
-  p.K = EnclosedMatrix::Exact(Kmat);
-  p.K.rad.leftCols(n).diagonal() = rad.Kp;
-  p.K.rad.middleCols(n, n).diagonal() = rad.Kd;
+  LawPieces(g, rad, wc, loop, h_rad, exp_box, p);
   return p;
 }
 
@@ -309,7 +320,8 @@ MultiTaylor LagAxisModel(double T_lo, double T_hi, double h, int param) {
   M1.block<4, 4>(0, 4) = Y;
   M1_rad.block<4, 4>(0, 0) = M1_rad.block<4, 4>(4, 4) = X0_rad;
   M1_rad.block<4, 4>(0, 4) = Y_rad;
-  const EnclosedMatrix E1 = EnclosedExp(M1, M1_rad);
+  // The derivative and the remainder in double (a few hundred ulps wider, enclosed_exp.h).
+  const EnclosedMatrix E1 = EnclosedExp(M1, M1_rad, ExpPrecision::kDouble);
   m.c1.assign(static_cast<std::size_t>(param) + 1, EnclosedMatrix::Exact(MatrixXd::Zero(4, 4)));
   m.c1[static_cast<std::size_t>(param)] = Block(E1, 0, 4, 4, 4);
   MatrixXd M2 = MatrixXd::Zero(12, 12), M2_rad = MatrixXd::Zero(12, 12);
@@ -321,7 +333,7 @@ MultiTaylor LagAxisModel(double T_lo, double T_hi, double h, int param) {
     M2.block<4, 4>(4 * b, 4 * b + 4) = Y;
     M2_rad.block<4, 4>(4 * b, 4 * b + 4) = Y_rad;
   }
-  const EnclosedMatrix E2 = EnclosedExp(M2, M2_rad);
+  const EnclosedMatrix E2 = EnclosedExp(M2, M2_rad, ExpPrecision::kDouble);
   const EnclosedMatrix F2 = Block(E2, 0, 8, 4, 4);
   m.R = {MatrixXd::Zero(4, 4), (F2.mid.cwiseAbs() + F2.rad) * kRadiusInflation};
   return m;
@@ -610,27 +622,52 @@ MultiTaylor LagAxisNearZeroModel(double T_hi, double h, int param) {
 
 namespace internal {
 
+// The lag models a box's law keeps (SampledBoxLaw::lags).
+constexpr std::size_t kKeptLagModels = 4096;
+
+SampledBoxLaw SampledLoopBoxLaw(const PhysicalGains& g, DisturbanceCompensation wc,
+                                const SampledLoop& loop) {
+  const int n = g.n();
+  for (const Eigen::VectorXd* v : {&g.Kp, &g.Kd, &g.K1, &g.K2, &g.K3})
+    CheckVectorSize(*v, n, "gains");
+  if (!(loop.period > 0.0) || !std::isfinite(loop.period))
+    Fail("period", Num(loop.period), "a positive sample period [s]");
+  LoopPieces<EnclosedMatrix> e;
+  LawPieces(g, GainsRadius(g), wc, loop, 0.0,
+            [](const Eigen::Ref<const MatrixXd>& X, const MatrixXd& X_rad) {
+              return EnclosedExp(X, X_rad);
+            },
+            e);
+  return {std::move(e.observer), std::move(e.h), std::move(e.K), {}};
+}
+
 MultiTaylor SampledLoopBoxModel(const SampledBoxCell& cell, const PhysicalGains& g,
                                 DisturbanceCompensation wc, const SampledLoop& loop) {
+  return SampledLoopBoxModel(cell, SampledLoopBoxLaw(g, wc, loop), loop);
+}
+
+MultiTaylor SampledLoopBoxModel(const SampledBoxCell& cell, const SampledBoxLaw& law,
+                                const SampledLoop& loop) {
   const int n = static_cast<int>(cell.B_ref.rows());
   const double h = loop.period;
   const int k = cell.s_common ? 1 : n;
+  CheckSizeOf(cell.B_model, n, "cell.B_model", "cell.B_ref");
   CheckVectorSize(cell.s_lo, n, "cell.s_lo");
   CheckVectorSize(cell.s_hi, n, "cell.s_hi");
   CheckVectorSize(cell.T_lo, n, "cell.T_lo");
   CheckVectorSize(cell.T_hi, n, "cell.T_hi");
+  if (static_cast<int>(law.observer.size()) != n)
+    Fail("law.observer", std::to_string(law.observer.size()) + " axes",
+         std::to_string(n) + " axes (the cell's)");
   Plant plant;
   plant.B = cell.B_ref;
   plant.B_model = cell.B_model;
   plant.T = cell.T_hi;
   // The law and the observer: constant over the cell (the gains' own rounding enclosed).
-  LoopPieces<EnclosedMatrix> e = EnclosedPieces(
-      plant, g, wc, loop, SampledLoopRange{},
-      [](const Eigen::Ref<const MatrixXd>& X, const MatrixXd& X_rad) { return EnclosedExp(X, X_rad); });
   LoopPieces<MultiTaylor> p;
-  for (const EnclosedMatrix& o : e.observer) p.observer.push_back(MultiTaylor::Constant(o));
-  p.h = MultiTaylor::Constant(e.h);
-  p.K = MultiTaylor::Constant(e.K);
+  for (const EnclosedMatrix& o : law.observer) p.observer.push_back(MultiTaylor::Constant(o));
+  p.h = MultiTaylor::Constant(law.h);
+  p.K = MultiTaylor::Constant(law.K);
   for (int i = 0; i < n; ++i) {
     const double lo = cell.T_lo[i], hi = cell.T_hi[i];
     CheckLagRange(lo, hi, "cell");
@@ -642,7 +679,13 @@ MultiTaylor SampledLoopBoxModel(const SampledBoxCell& cell, const PhysicalGains&
       const Eigen::Matrix4d X = LagAxisVanLoan(lo, h);
       p.lag.push_back(MultiTaylor::Constant(EnclosedExp(X, RoundingGamma(2.0) * X.cwiseAbs())));
     } else {
-      p.lag.push_back(LagAxisModel(lo, hi, h, k + i));
+      const std::tuple<double, double, int> key{lo, hi, k + i};
+      auto it = law.lags.find(key);
+      if (it == law.lags.end()) {
+        if (law.lags.size() >= kKeptLagModels) law.lags.clear();
+        it = law.lags.emplace(key, LagAxisModel(lo, hi, h, k + i)).first;
+      }
+      p.lag.push_back(it->second);
     }
   }
   // B = diag(s)·B_ref, s = sc + t·r (one t, or one per axis): affine, exact in t.

@@ -35,32 +35,6 @@ using internal::Share;
 using internal::Split;
 using internal::WholeCell;
 
-// The set {ω : verdict(ω) proved} inside `within`, each verdict computed once (memoized),
-// the ends bracketed by VerifyIntervals.
-IntervalSet OmegaSet(const IntervalSet& within, const LogScanOptions& scan,
-                     const std::function<Verdict(double)>& verdict) {
-  std::map<double, Verdict> seen;
-  const auto at = [&](double w) {
-    const auto it = seen.find(w);
-    if (it != seen.end()) return it->second;
-    return seen.emplace(w, verdict(w)).first->second;
-  };
-  // Searched over within's own range (the nominal sampled set starts where ωh ≈ 1e-6): an
-  // interval from the start of one of within's that starts at its range start does too.
-  LogScanOptions sub = scan;
-  sub.lo = std::max(scan.lo, within.range_lo);
-  sub.hi = within.range_hi > sub.lo ? std::min(scan.hi, within.range_hi) : scan.hi;
-  IntervalSet set = FindIntervalsWithin(within, sub, at, [](const Interval& ev, Interval& iv) {
-    if (ev.lo_at_range_start && iv.lo == ev.lo) iv.lo_at_range_start = true;
-  });
-  set.range_lo = sub.lo;
-  set.range_hi = sub.hi;
-  const int undecided = set.undecided;
-  VerifyIntervals(set, at, scan.relative_tolerance);
-  set.undecided = undecided;
-  set.evaluations = static_cast<int>(seen.size());
-  return set;
-}
 
 // Whether every A_d of the cell is proved free of eigenvalues on the unit circle: the cell's
 // model (SampledLoopBoxModel) in the eigenvector coordinates of its midpoint, one box, and
@@ -85,12 +59,13 @@ bool SampledRobustHasSlopes(const RobustBox& box) {
          nonzero(box.compensation_lo, box.compensation_hi);
 }
 
-SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const PhysicalGains& gains,
-                                             const SampledLoop& loop,
-                                             const SampledRobustOptions& options) {
-  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+namespace {
+
+// The verdict for one box, its axes taken together.
+SampledRobustExact AnalyzeOne(const RobustBox& box, const PhysicalGains& gains,
+                              const SampledLoop& loop, const SampledRobustOptions& options) {
   const int n = box.n();
-  const Problem P{box, gains, loop, n};
+  const Problem P{box, gains, loop, n, {}};
   const int k = P.scale_count();
   const Cell whole = WholeCell(P);
   SampledRobustExact out;
@@ -203,6 +178,75 @@ SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const Physica
   return out;
 }
 
+}  // namespace
+
+SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const PhysicalGains& gains,
+                                             const SampledLoop& loop,
+                                             const SampledRobustOptions& options) {
+  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  const int n = box.n();
+  if (n == 1 || !box.decoupled() || SampledRobustHasSlopes(box))
+    return AnalyzeOne(box, gains, loop, options);
+  // Independent axes (B_ref and B_model diagonal): A_d(θ) is the direct sum of the axes' maps,
+  // axis i's depending on its s_i (or the common s) and T_i only, so every plant of the box is
+  // Schur exactly when every axis's box is proved so, and one axis's point proved not Schur
+  // makes the whole loop not Schur there. The worst point: the axis of the largest ρ, the
+  // others at their own worst lag (and scale, when the scales are independent).
+  const Problem P{box, gains, loop, n, {}};
+  (void)WholeCell(P);  // the box's sizes and ranges
+  const Deadline deadline(options.control);
+  SampledRobustExact out;
+  out.outcome = {Verdict::kProved, Termination::kComplete, std::string(kSampledCoveringMethod),
+                 ""};
+  out.uncovered_share = 0.0;
+  out.worst_s = 0.5 * (box.s_lo + box.s_hi);
+  out.worst_T = 0.5 * (box.T_lo + box.T_hi);
+  double covered = 1.0;  // the product of the axes' covered shares
+  int worst_axis = -1;
+  for (int i = 0; i < n; ++i) {
+    SampledRobustOptions o = options;
+    o.control.max_seconds = deadline.Remaining();
+    if (deadline.Passed()) {
+      out.outcome = {Verdict::kUndecided, Termination::kTimeLimit, "",
+                     "the time limit stopped the covering"};
+      out.note = out.outcome.message;
+      covered = 0.0;
+      break;
+    }
+    const SampledRobustExact a = AnalyzeOne(box.Axis(i), AxisGains(gains, i), loop, o);
+    out.cells += a.cells;
+    out.evaluations += a.evaluations;
+    out.parameters += a.parameters;
+    covered *= 1.0 - a.uncovered_share;
+    if (a.worst_T.size() == 1) {
+      if (!box.s_common) out.worst_s[i] = a.worst_s[0];
+      out.worst_T[i] = a.worst_T[0];
+      if (worst_axis < 0 || a.worst_spectral_radius > out.worst_spectral_radius ||
+          a.worst_verdict == HurwitzVerdict::Decision::kUnstable) {
+        worst_axis = i;
+        out.worst_spectral_radius = a.worst_spectral_radius;
+        out.worst_verdict = a.worst_verdict;
+        if (box.s_common) out.worst_s.setConstant(a.worst_s[0]);
+      }
+    }
+    if (a.outcome.refuted()) {  // that axis's point is not Schur: nor is the loop there
+      out.outcome = a.outcome;
+      out.note = "axis " + std::to_string(i) + ": " + a.outcome.message;
+      out.outcome.message = out.note;
+      out.uncovered_share = 0.0;
+      return out;
+    }
+    if (!a.outcome.proved() && out.outcome.proved()) {
+      out.outcome = a.outcome;
+      out.note = "axis " + std::to_string(i) + ": " + a.note;
+      out.outcome.message = out.note;
+    }
+    if (a.outcome.termination == Termination::kTimeLimit) break;
+  }
+  if (!out.outcome.proved()) out.uncovered_share = std::max(0.0, 1.0 - covered);
+  return out;
+}
+
 IntervalSet SampledRobustExactOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
                                              const SampledLoop& loop, const IntervalSet& within,
                                              const LogScanOptions& scan,
@@ -214,7 +258,7 @@ IntervalSet SampledRobustExactOmegaIntervals(const RobustBox& box, const ScaledG
     return none;
   }
   ScaledGains g = gains;
-  return OmegaSet(within, scan, [&](double w) {
+  return internal::OmegaSetWithin(within, scan, true, [&](double w) {
     g.omega = w;
     return AnalyzeSampledRobustExact(box, ToPhysical(g), loop, options).outcome.verdict;
   });

@@ -6,6 +6,7 @@
 #include <deque>
 #include <initializer_list>
 #include <limits>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -59,8 +60,18 @@ MultiTaylor Scaled(const MultiTaylor& F, double sigma) {
 }
 // The SDP candidates of the certificate, each with the last failing point added.
 constexpr int kCuttingPlaneRounds = 3;
-// A candidate's covering that has proved no cell after this many checks is given up.
+// A candidate's covering that has proved no cell after this many checks (at least; a quarter
+// of the cell budget when that is more) is given up.
 constexpr int kBarrenCells = 256;
+// Cell models kept between the candidates' coverings.
+constexpr std::size_t kKeptModels = 1 << 14;
+
+// A cell as a map key.
+using CellKey = std::pair<std::vector<double>, std::vector<double>>;
+CellKey Key(const Cell& c) {
+  return {std::vector<double>(c.lo.begin(), c.lo.end()),
+          std::vector<double>(c.hi.begin(), c.hi.end())};
+}
 
 // A proved lower bound on λ_min(Pb − ÃᵀPbÃ) over every Ã of the balanced model F (F(t) for
 // t in the cell's cube): first on F's one box; where that fails, on the box around the
@@ -96,12 +107,14 @@ std::optional<double> CellSteinDecrease(const MatrixXd& Pb, const MultiTaylor& F
 
 }  // namespace
 
-SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const PhysicalGains& gains,
-                                              const SampledLoop& loop,
-                                              const SampledRobustCertificateOptions& options) {
-  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+namespace {
+
+// The certificate of one box, its axes taken together.
+SampledRobustCertificate CertifyOne(const RobustBox& box, const PhysicalGains& gains,
+                                    const SampledLoop& loop,
+                                    const SampledRobustCertificateOptions& options) {
   const int n = box.n();
-  const Problem P{box, gains, loop, n};
+  const Problem P{box, gains, loop, n, {}};
   const Cell whole = WholeCell(P);
   SampledRobustCertificate out;
   const auto finish = [&](Verdict v, Termination t, std::string status, std::string note) {
@@ -153,6 +166,17 @@ SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const Physic
   // σ = 1/√(1 − m), P − σ²ÃᵀPÃ ⪰ cI is proved, i.e. ÃᵀPÃ ⪯ (P − cI)/σ². A cell that fails
   // is split, unless P already fails at its midpoint (then no split helps: P is not common
   // to the box). Returns the point where P fails (empty when none: covered, or stopped).
+  // The cells' balanced models, kept for the next candidate (the split rule does not depend
+  // on P, so every covering meets the same cells).
+  std::map<CellKey, MultiTaylor> models;
+  const auto balanced_model = [&](const Cell& c) -> const MultiTaylor& {
+    CellKey key = Key(c);
+    if (auto it = models.find(key); it != models.end()) return it->second;
+    MultiTaylor F = Transform(Dinv, CellModel(P, c), Dm);
+    if (models.size() >= kKeptModels) models.clear();
+    return models.emplace(std::move(key), std::move(F)).first->second;
+  };
+  const int barren = std::max(kBarrenCells, options.max_cells / 4);
   double c_min = std::numeric_limits<double>::infinity(), covered = 0.0;
   bool stopped = false, budget = false;
   const auto try_candidate = [&](const MatrixXd& Pb, double sigma) -> std::optional<VectorXd> {
@@ -171,16 +195,18 @@ SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const Physic
       // The budget, and a covering that has proved no cell in its first kBarrenCells checks
       // (its cells are then far narrower than the box, and P's margin does not cover them).
       if (out.evaluations >= options.max_cells ||
-          (out.cells == 0 && out.evaluations - start >= kBarrenCells)) {
+          (out.cells == 0 && out.evaluations - start >= barren)) {
         budget = true;
         return std::nullopt;
       }
       const Cell c = todo.front();
       todo.pop_front();
-      ++out.evaluations;
       std::optional<double> dec;
+      std::optional<MultiTaylor> F;
+      ++out.evaluations;
       try {
-        dec = CellSteinDecrease(Pb, Scaled(Transform(Dinv, CellModel(P, c), Dm), sigma));
+        F = Scaled(balanced_model(c), sigma);
+        dec = CellSteinDecrease(Pb, *F);
       } catch (const std::overflow_error&) {
         dec.reset();  // a cell too wide for the exponential's bound
       }
@@ -190,12 +216,18 @@ SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const Physic
         c_min = std::min(c_min, *dec);
         continue;
       }
+      // Split along the largest first-order term of the balanced model. Then P at a point of
+      // the cell: the model's centre (A_d there lies in c0 + R), else the midpoint's own
+      // enclosure (the costlier one); where P fails there, no split helps.
       const VectorXd m = 0.5 * (c.lo + c.hi);
-      ++out.evaluations;
-      const std::optional<std::pair<Cell, Cell>> halves = Split(P, c, width);
-      if (!halves || !VerifiedSteinDecreaseLambdaMin(
-                         Pb, Scaled(balanced(CellMatrix(P, Cell{m, m})), sigma)))
-        return m;
+      const std::optional<std::pair<Cell, Cell>> halves =
+          Split(P, c, width, F ? &*F : nullptr);
+      if (!halves) return m;
+      if (!F || !VerifiedSteinDecreaseLambdaMin(Pb, Add(F->c0, F->R))) {
+        ++out.evaluations;
+        if (!VerifiedSteinDecreaseLambdaMin(Pb, Scaled(balanced(CellMatrix(P, Cell{m, m})), sigma)))
+          return m;
+      }
       todo.push_back(halves->first);
       todo.push_back(halves->second);
     }
@@ -224,7 +256,7 @@ SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const Physic
     return finish(Verdict::kUndecided, Termination::kIterationLimit, "cell_budget",
                   out.cells == 0 && out.evaluations < options.max_cells
                       ? "the covering proved no cell in its first " +
-                            std::to_string(kBarrenCells) + " checks"
+                            std::to_string(barren) + " checks"
                       : "the covering reached its cell budget (" +
                             std::to_string(options.max_cells) + " cells)");
   };
@@ -316,6 +348,7 @@ SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const Physic
     return std::nullopt;
   };
 
+  if (!fail && !options.maximize_decay) return certified(Pb, margin_of(Pb, 1.0));
   if (!fail) {
     // The Stein P is proved. A faster decay replaces it where the covering proves one (a failed
     // attempt's cells are not the answer's: the Stein P's cell count and margin stand).
@@ -345,6 +378,104 @@ SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const Physic
   return finish(Verdict::kUndecided, Termination::kComplete, "not_common",
                 "no P found decreases at every point of the box (the centre's Stein P and the "
                 "SDP's over the samples): the last fails at failing_point");
+}
+
+}  // namespace
+
+SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const PhysicalGains& gains,
+                                              const SampledLoop& loop,
+                                              const SampledRobustCertificateOptions& options) {
+  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  const int n = box.n();
+  if (n == 1 || !box.decoupled() || SampledRobustHasSlopes(box))
+    return CertifyOne(box, gains, loop, options);
+  // Independent axes (B_ref and B_model diagonal): A_d(θ) is, in the interleaved coordinates
+  // r·n + i, the direct sum of the axes' maps, axis i's depending on its own s_i (or the common
+  // s) and T_i only. So V = Σ ξ_iᵀP_iξ_i decreases at the slowest axis's margin for every
+  // sequence θ_k of the box exactly when each axis's does: each axis is certified alone
+  // (docs/theory.md §10), its budget and deadline its share of the run's.
+  (void)WholeCell(Problem{box, gains, loop, n, {}});  // the box's sizes and ranges
+  const Deadline deadline(options.control);
+  SampledRobustCertificate out;
+  out.outcome = {Verdict::kProved, Termination::kComplete, std::string(kSampledCommonSteinMethod),
+                 ""};
+  out.status = "certified";
+  out.margin = 1.0;
+  double covered = 1.0;  // the product of the axes' covered shares
+  const int m = loop.delay ? 7 : 6;
+  MatrixXd Pfull = MatrixXd::Zero(m * n, m * n);
+  bool failed = false;
+  for (int i = 0; i < n; ++i) {
+    SampledRobustCertificateOptions o = options;
+    o.control.max_seconds = deadline.Remaining();
+    if (deadline.Passed()) {
+      out.outcome = {Verdict::kUndecided, Termination::kTimeLimit, "",
+                     "the time limit stopped the covering"};
+      out.status = "time_limit";
+      out.note = out.outcome.message;
+      covered = 0.0;
+      failed = true;
+      break;
+    }
+    const SampledRobustCertificate a = CertifyOne(box.Axis(i), AxisGains(gains, i), loop, o);
+    out.cells += a.cells;
+    out.evaluations += a.evaluations;
+    covered *= 1.0 - a.uncovered_share;
+    if (!a.certified()) {
+      if (!failed) {  // the first axis that fails decides the status
+        out.outcome = a.outcome;
+        out.status = a.status;
+        out.note = "axis " + std::to_string(i) + ": " + a.note;
+        out.outcome.message = out.note;
+        if (a.fail_s.size() == 1) {
+          out.fail_s = 0.5 * (box.s_lo + box.s_hi);
+          out.fail_T = 0.5 * (box.T_lo + box.T_hi);
+          if (box.s_common) out.fail_s.setConstant(a.fail_s[0]);
+          else out.fail_s[i] = a.fail_s[0];
+          out.fail_T[i] = a.fail_T[0];
+        }
+      }
+      failed = true;
+      if (a.outcome.termination == Termination::kTimeLimit) break;
+      continue;
+    }
+    out.margin = std::min(out.margin, a.margin);
+    for (int r = 0; r < m; ++r)
+      for (int q = 0; q < m; ++q) Pfull(r * n + i, q * n + i) = a.P(r, q);
+  }
+  out.uncovered_share = failed ? std::max(0.0, 1.0 - covered) : 0.0;
+  if (failed) {
+    out.margin = 0.0;
+    return out;
+  }
+  out.P = std::move(Pfull);
+  out.decay_per_sample = std::sqrt(1.0 - out.margin);
+  out.note = "per axis (decoupled B): V is the sum of the axes' certificates";
+  out.outcome.message = out.note;
+  return out;
+}
+
+IntervalSet SampledRobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
+                                                 const SampledLoop& loop,
+                                                 const IntervalSet& within,
+                                                 const LogScanOptions& scan,
+                                                 const SampledRobustCertificateOptions& options) {
+  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (SampledRobustHasSlopes(box)) {
+    IntervalSet none;
+    none.range_lo = std::max(scan.lo, within.range_lo);
+    none.range_hi = scan.hi;
+    return none;
+  }
+  SampledRobustCertificateOptions o = options;
+  o.maximize_decay = false;
+  ScaledGains g = gains;
+  // A point without a V is undecided, never refuted: the ends are not bracketed.
+  return internal::OmegaSetWithin(within, scan, false, [&](double w) {
+    g.omega = w;
+    return CertifySampledRobust(box, ToPhysical(g), loop, o).certified() ? Verdict::kProved
+                                                                         : Verdict::kUndecided;
+  });
 }
 
 }  // namespace adrcert

@@ -104,6 +104,21 @@ nlohmann::json BandwidthValue(const Scenario& s, const BandwidthSummary& r) {
     sr["applicable"] = r.sampled_robust_note.empty();
     sr["note"] = r.sampled_robust_note;
     sr["exact"] = sre;
+    // The certified set's ω_max: the end of its first interval, inside the robust exact set's
+    // interval from small ω (at the smallest ωh the covering cannot certify: the set may start
+    // above the range).
+    json src = robust_set(r.sampled_robust_certified, "common_stein_covering", sre_max,
+                          "ratio_to_sampled_robust_exact_omega_max")
+                   .first;
+    std::optional<double> src_max;
+    if (r.sampled_robust_certified && !r.sampled_robust_certified->empty() && sre_max) {
+      const std::optional<double>& hi = r.sampled_robust_certified->intervals.front().hi;
+      if (hi && *hi <= *sre_max) src_max = hi;
+    }
+    src["omega_max"] = src_max ? JsonNumber(*src_max) : json(nullptr);
+    src["ratio_to_sampled_robust_exact_omega_max"] =
+        src_max ? JsonNumber(*src_max / *sre_max) : json(nullptr);
+    sr["certified"] = src;
     sm["robust"] = sr;
     j["sampled"] = sm;
   }
@@ -188,6 +203,8 @@ std::string BandwidthText(const Scenario& s, const BandwidthSummary& r) {
     };
     line("  sampled robust exact set (§10, every fixed plant of the box): ",
          "sampled.robust.exact", r.sampled_robust_exact);
+    line("  sampled robust certified set (§10, one V for the plant switching inside the box): ",
+         "sampled.robust.certified", r.sampled_robust_certified);
   } else if (!done.computed("sampled")) {
     o << "  sampled stable set (§10): " << kNotComputedText << "\n";
   }

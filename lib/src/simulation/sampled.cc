@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -138,7 +140,12 @@ void RunSampledWith(const RunContext& c, SimulationResult& res) {
   odeint::runge_kutta4<S> rk;
   const double hs = h / set.substeps;
   StagePositions positions(L, hs, set.substeps);
-  PlantSystem<S> plant{&L, v.data(), &positions};
+  // With a plant schedule the plant's B and lags follow it (a copy of the loop; the observer,
+  // the law and the metrics keep the request's).
+  Loop switched = L;
+  Eigen::MatrixXd Bk;
+  Eigen::VectorXd Tk;
+  PlantSystem<S> plant{req.plant_at_sample ? &switched : &L, v.data(), &positions};
   double next_out = 0.0;
   for (long long k = 0; k <= samples; ++k) {
     const double t = k * h;
@@ -181,6 +188,23 @@ void RunSampledWith(const RunContext& c, SimulationResult& res) {
       z1[i] = zn[0];
       z2[i] = zn[1];
       z3[i] = zn[2];
+    }
+    if (req.plant_at_sample) {
+      Bk = req.plant.B;
+      Tk = req.plant.T;
+      req.plant_at_sample(k, Bk, Tk);
+      if (Bk.rows() != n || Bk.cols() != n || !Bk.allFinite())
+        throw std::invalid_argument("plant_at_sample: B at sample " + std::to_string(k) +
+                                    ": expected a finite " + std::to_string(n) + "x" +
+                                    std::to_string(n) + " matrix");
+      if (Tk.size() != n || !Tk.allFinite() || !(Tk.array() > 0.0).all())
+        throw std::invalid_argument("plant_at_sample: T at sample " + std::to_string(k) +
+                                    ": expected " + std::to_string(n) +
+                                    " finite lags > 0 [s]");
+      for (int r = 0; r < n; ++r) {
+        switched.Tinv[static_cast<std::size_t>(r)] = 1.0 / Tk[r];
+        for (int q = 0; q < n; ++q) switched.B[static_cast<std::size_t>(r * n + q)] = Bk(r, q);
+      }
     }
     // Plant between samples with the held v.
     double tt = t;

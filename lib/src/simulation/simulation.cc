@@ -90,6 +90,10 @@ SimulationResult Simulate(const SimulationRequest& req) {
     throw std::invalid_argument(e);
   if (const std::string e = SimulationWorkError(req); !e.empty()) throw std::invalid_argument(e);
   if (const std::string e = req.control.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (req.plant_at_sample && req.settings.mode != SimulationSettings::Mode::kSampled)
+    throw std::invalid_argument(
+        "plant_at_sample: set in continuous mode: expected simulation.mode \"sampled\" (the "
+        "plant switches at the samples)");
   const SimulationSettings& set = req.settings;
   const internal::Loop L = internal::MakeLoop(req);
   SimulationResult res;

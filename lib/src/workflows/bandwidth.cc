@@ -11,6 +11,7 @@
 #include "adrcert/analysis/robust_certificate.h"
 #include "adrcert/analysis/robust_exact.h"
 #include "adrcert/analysis/sampled_robust.h"
+#include "adrcert/analysis/sampled_robust_certificate.h"
 #include "adrcert/model/valid_ranges.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/work_budget.h"
@@ -43,6 +44,8 @@ namespace {
 // The cells of one ω point's covering in the sampled robust scans: the scan needs a verdict per
 // point, and one near the set's edge that needs more stays undecided (counted).
 constexpr int kSampledRobustScanCells = 256;
+// The cells of a point of the sampled robust certified ω scan (certify's default).
+constexpr int kSampledRobustCertificateCells = 1024;
 }  // namespace
 
 BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
@@ -53,7 +56,7 @@ BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
   if (options.kappa) g.kappa = *options.kappa;
   BandwidthSummary r;
   r.sampled_loop = SampledLoopOf(s);
-  StageRunner stages(options.control, r.sampled_loop ? 7 : 5, r.completion);
+  StageRunner stages(options.control, r.sampled_loop ? 8 : 5, r.completion);
   r.warnings = NumericalWarnings(s.plant, g);
   r.kappa = g.kappa;
   r.T = s.plant.T;
@@ -126,6 +129,15 @@ BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
       r.sampled_robust_exact =
           SampledRobustExactOmegaIntervals(box, g, *r.sampled_loop, *r.sampled, sc, o);
       if (cut) stages.CutShort("sampled.robust.exact");
+    }
+    if (r.sampled_robust_exact && stages.Begin({"sampled.robust.certified"})) {
+      cut = false;
+      SampledRobustCertificateOptions o;
+      o.max_cells = kSampledRobustCertificateCells;
+      o.control = poll;
+      r.sampled_robust_certified = SampledRobustCertifiedOmegaIntervals(
+          box, g, *r.sampled_loop, *r.sampled_robust_exact, sc, o);
+      if (cut) stages.CutShort("sampled.robust.certified");
     }
   }
   stages.Finish();

@@ -20,12 +20,16 @@
 #include "adrcert/analysis/sampled_loop.h"
 #include "adrcert/common/outcome.h"
 #include "adrcert/model/gains.h"
+#include "adrcert/numerics/interval_search.h"
 #include "adrcert/numerics/run_control.h"
 
 namespace adrcert {
 
 struct SampledRobustCertificateOptions {
-  int max_cells = 1024;  ///< cells the covering may check, ≥ 1.
+  int max_cells = 1024;  ///< cells the covering may check, ≥ 1 (per axis for independent axes).
+  /// Once a P is proved, look for one of faster decay (false: the first proved P, as the ω
+  /// scan needs only existence).
+  bool maximize_decay = true;
   RunControl control;    ///< polled between cells (max_seconds, cancel).
   /// Empty when valid, else "<field> = <value>: expected …".
   [[nodiscard]] std::string Validate() const;
@@ -59,5 +63,17 @@ struct SampledRobustCertificate {
 SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const PhysicalGains& gains,
                                               const SampledLoop& loop,
                                               const SampledRobustCertificateOptions& options = {});
+
+/// The ω (for the gains' K̄ and κ; gains.omega ignored) where CertifySampledRobust finds a V
+/// (maximize_decay off: existence is asked) inside `within` (the box's sampled robust exact
+/// set, a superset): a log scan at scan.points_per_decade inside within's intervals, each
+/// change bisected to scan.relative_tolerance (FindIntervalsWithin). The reported ends are
+/// certified points; a point outside them is one where no V was found, which proves nothing,
+/// so no end is `verified`, and the points between are scanned (Interval::interior empty).
+/// An undecided point counts as not certified. Not applicable (an empty set) with slopes.
+IntervalSet SampledRobustCertifiedOmegaIntervals(
+    const RobustBox& box, const ScaledGains& gains, const SampledLoop& loop,
+    const IntervalSet& within, const LogScanOptions& scan,
+    const SampledRobustCertificateOptions& options = {});
 
 }  // namespace adrcert

@@ -73,6 +73,13 @@ struct SimulationRequest {
   /// computed instead of into times/rows, so that long series need no memory (the CLI
   /// streams its CSV this way). Called on the simulating thread.
   std::function<void(double t, const std::vector<double>& row)> row_sink;
+  /// Sampled mode only: when set, called at every sample k = 0, 1, … with the plant's B and
+  /// T (preset to plant.B, plant.T) to set the plant that holds over [kh, (k+1)h] — a plant
+  /// drifting inside an uncertainty box, the switched loop of docs/theory.md §10 ("One V for
+  /// the switched sampled loop"). The observer and the law keep B_model; the state is
+  /// continuous across a switch. A B of another size, or a T not finite and > 0 on every
+  /// axis, stops the run with std::invalid_argument naming `plant_at_sample`.
+  std::function<void(long long k, Eigen::MatrixXd& B, Eigen::VectorXd& T)> plant_at_sample;
   /// Wall-clock budget and progress (progress in simulated seconds of t_final). Past the
   /// budget the run stops at the next sample or evaluation point with status kTimeLimit.
   RunControl control;

@@ -59,6 +59,10 @@ struct BandwidthSummary {
   /// (inside `sampled`). Ends proved, to sampled_robust_tolerance; the points between them
   /// scanned at optimized_points_per_decade. Empty otherwise, with the reason.
   std::optional<IntervalSet> sampled_robust_exact;
+  /// The same mode and box: the ω (inside sampled_robust_exact) where one V is certified for
+  /// the plant switching inside the box at every sample (SampledRobustCertifiedOmegaIntervals:
+  /// ends certified, bisected to sampled_robust_tolerance; the points between scanned).
+  std::optional<IntervalSet> sampled_robust_certified;
   std::string sampled_robust_note;  ///< why the sampled robust set was not searched.
 
   bool robust_from_uncertainty = false;
