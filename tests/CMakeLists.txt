@@ -109,6 +109,7 @@ set(ADRCERT_SLOW_TESTS
   VerifyHurwitz.IntervalEndsBracketTheTruth
   # the sampled box's campaigns (its zero-width, switched-loop and CLI tests run there)
   SampledRobust.CampaignAgreesWithHundredDigitTruth
+  SampledRobust.FrictionBoxesAgreeWithHundredDigitTruth
   SampledRobust.OmegaMaxApproachesTheContinuousOneAsTheRateGrows
   SampledRobustCertificate.DecreaseHoldsAtHundredDigits)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/slow_labels.cmake

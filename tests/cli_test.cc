@@ -629,6 +629,15 @@ TEST(Cli, SampledRobustBox) {
   EXPECT_LT(j["robust"]["certified"]["decay_per_sample"].get<double>(), 1.0);
   EXPECT_GT(j["robust"]["certified"]["margin"].get<double>(), 0.0);
   EXPECT_EQ(j["robust"]["certified"]["P"].size(), 6u);
+  // A plant friction slope (fc·ft = 0.5 1/s) is a parameter of the box: proved, its worst
+  // point carries its slope; the certificate does not cover slopes (not_applicable).
+  j = run("friction.json", R"(, "uncertainty": {"B_scale": [0.9, 1.1], "T": [0.08, 0.12]},
+      "disturbance": {"friction": {"fc": 0.05, "ft": 10}})");
+  EXPECT_EQ(j["robust"]["exact"]["stable"], true) << j["robust"]["exact"].dump();
+  EXPECT_EQ(j["robust"]["exact"]["parameters"], 3);
+  EXPECT_EQ(j["robust"]["exact"]["worst_point"]["friction_slope"].size(), 1u);
+  EXPECT_LE(j["robust"]["exact"]["worst_point"]["friction_slope"][0].get<double>(), 0.5);
+  EXPECT_EQ(j["robust"]["certified"]["status"], "not_applicable");
   j = run("wide.json", R"(, "uncertainty": {"B_scale": [0.9, 1.1], "T": [0.08, 10]})");
   EXPECT_EQ(j["robust"]["exact"]["stable"], false);
   EXPECT_EQ(j["robust"]["exact"]["decided_by"], "point_unstable");

@@ -19,6 +19,7 @@
 #include "adrcert/numerics/taylor_box.h"
 #include "adrcert/numerics/verified.h"
 #include "adrcert/simulation/simulation.h"
+#include "analysis/sampled_box.h"
 #include "analysis/sampled_cover.h"
 #include "numerics/multi_taylor.h"
 #include "sampled_reference.h"
@@ -117,7 +118,7 @@ TEST(SampledProof, ZohReproducerIsProvedUnstable) {
   EXPECT_EQ(st.verdict, D::kUnstable);
   EXPECT_NEAR(st.spectral_radius, 1.3188, 5e-4);
   testing::Sampled100Case c{p.B, p.B_model, p.T, g.Kp, g.Kd, g.K1, g.K2, g.K3, true,
-                            loop.period, true, true, {}, {}, {}, {}, {}, F100(0)};
+                            loop.period, true, true, {}, {}, {}, {}, {}, F100(0), {}};
   EXPECT_EQ(testing::DecideSampled100(c), Schur100::kUnstable);
   EXPECT_FALSE(SolveSteinCertificate(EnclosedSampledLoopMatrix(
                                          p, g, DisturbanceCompensation::kObserver, loop))
@@ -139,7 +140,7 @@ testing::Sampled100Case Reference(const CampaignCase& k) {
           k.loop.period, k.loop.observer == ObserverDiscretization::kZeroOrderHold,
           k.loop.delay,  {},              {},
           {},            {},              {},
-          F100(0)};
+          F100(0),       {}};
 }
 
 // A random case: 1 or 2 axes (coupled), B_model ≠ B on a share, lags and ωh over decades.
@@ -445,34 +446,58 @@ testing::Sampled100Case ReferenceAt(const BoxCase& b, double s, const VectorXd& 
   return Reference(at);
 }
 
-// The enclosure over a box of lags and B contains the 100-digit A_d at every point of it,
-// lag ranges from 0 included.
-TEST(SampledRobust, BoxEnclosureContainsEveryLoopOfTheBox) {
-  std::mt19937 rng(37);
+void AddFriction(std::mt19937& rng, int trial, BoxCase& b);
+testing::Sampled100Case ReferenceWithFriction(const BoxCase& b, double s, const VectorXd& T,
+                                              const VectorXd& friction);
+
+// The enclosure over a box of lags and B (and, with `friction`, of plant friction slopes)
+// contains the 100-digit A_d at points of it, corners included; lag ranges from 0 included
+// without friction.
+void ExpectBoxEnclosureContainsTheLoops(unsigned seed, bool friction) {
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> lwh(-3.0, 1.0);
   int checked = 0;
   for (int trial = 0; trial < 24; ++trial) {
-    const BoxCase b = RandomBox(rng, trial, std::pow(10.0, lwh(rng)));
+    BoxCase b = RandomBox(rng, trial, std::pow(10.0, lwh(rng)));
+    if (friction) AddFriction(rng, trial, b);
     const int n = b.k.plant.n();
     SampledLoopRange range;
     range.T_lo = b.box.T_lo;
     range.T_hi = b.box.T_hi;
+    if (friction) {
+      range.friction_lo = b.box.friction_lo;
+      range.friction_hi = b.box.friction_hi;
+    }
     const double eps = b.box.s_hi[0] - 1.0;
     range.B_rad = (eps * (1.0 + 1e-15)) * b.box.B_ref.cwiseAbs();
     Plant mid = b.k.plant;
     mid.T = 0.5 * (range.T_lo + range.T_hi);
     const EnclosedMatrix box = EnclosedSampledLoopMatrix(mid, b.k.gains, b.k.wc, b.k.loop, range);
     for (const double t : {-1.0, -0.37, 0.0, 0.81, 1.0}) {
-      VectorXd T(n);
-      for (int i = 0; i < n; ++i)
+      VectorXd T(n), f = VectorXd::Zero(n);
+      for (int i = 0; i < n; ++i) {
         T[i] = mid.T[i] + t * 0.5 * (range.T_hi[i] - range.T_lo[i]) * (1.0 - 1e-12);
-      const Mat100 exact = testing::SampledMatrix100(ReferenceAt(b, 1.0 + t * eps, T));
+        if (friction)
+          f[i] = range.friction_lo[i] +
+                 0.5 * (1.0 - t) * (range.friction_hi[i] - range.friction_lo[i]);
+      }
+      const Mat100 exact =
+          testing::SampledMatrix100(friction ? ReferenceWithFriction(b, 1.0 + t * eps, T, f)
+                                             : ReferenceAt(b, 1.0 + t * eps, T));
       ASSERT_TRUE(Contains(box, exact, 1e-90 * box.mid.cwiseAbs().maxCoeff()))
           << "trial " << trial << ", t = " << t;
       ++checked;
     }
   }
   EXPECT_EQ(checked, 24 * 5);
+}
+
+TEST(SampledRobust, BoxEnclosureContainsEveryLoopOfTheBox) {
+  ExpectBoxEnclosureContainsTheLoops(37, false);
+}
+
+TEST(SampledRobust, FrictionEnclosureContainsEveryLoopOfTheBox) {
+  ExpectBoxEnclosureContainsTheLoops(53, true);
 }
 
 // The cell's model in its parameters (SampledLoopBoxModel: B's scale and each lag) contains
@@ -634,6 +659,133 @@ TEST(SampledRobust, CampaignAgreesWithHundredDigitTruth) {
   EXPECT_GE(proved + refuted, boxes / 2);
   EXPECT_GE(proved, 40);
   EXPECT_GE(refuted, 20);
+}
+
+// ---- A plant friction slope in the box: x2' = B u − δ x2 between samples.
+
+// A random friction range: [0, d/h] (adrcert's sign) or, on a third, [−d/h, 0] (the paper's
+// printed sign), d = δh from 1e-4 to 0.1; the lags kept away from 0.
+void AddFriction(std::mt19937& rng, int trial, BoxCase& b) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n = b.k.plant.n();
+  const double d = std::pow(10.0, -4.0 + 3.0 * u(rng)) / b.k.loop.period;
+  b.box.friction_lo = trial % 3 == 2 ? VectorXd::Constant(n, -d) : VectorXd::Zero(n);
+  b.box.friction_hi = trial % 3 == 2 ? VectorXd::Zero(n) : VectorXd::Constant(n, d);
+  b.box.compensation_lo = b.box.compensation_hi = VectorXd::Zero(n);
+  if ((b.box.T_lo.array() == 0.0).any()) b.box.T_lo = 0.5 * b.k.plant.T;
+}
+
+testing::Sampled100Case ReferenceWithFriction(const BoxCase& b, double s, const VectorXd& T,
+                                              const VectorXd& friction) {
+  testing::Sampled100Case c = ReferenceAt(b, s, T);
+  c.friction = friction;
+  return c;
+}
+
+// The cell's model with a friction range (the whole plant's Van Loan model in s, τ = 1/T and
+// δ) contains the 100-digit A_d at points of the cell, corners included: c0 + Σ t_j c1_j + R
+// at the point's own t.
+TEST(SampledRobust, FrictionModelContainsEveryLoopOfTheCell) {
+  std::mt19937 rng(61);
+  std::uniform_real_distribution<double> u(0.0, 1.0), lwh(-3.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    BoxCase b = RandomBox(rng, trial, std::pow(10.0, lwh(rng)));
+    AddFriction(rng, trial, b);
+    const int n = b.k.plant.n();
+    const internal::SampledBoxProblem P{b.box, b.k.gains, b.k.loop, n, {}};
+    const internal::ParameterCell cell = internal::WholeCell(P);
+    const MultiTaylor F = internal::CellModel(P, cell);
+    const double g = RoundingGamma(1.0);
+    for (int p = 0; p < 5; ++p) {
+      std::vector<double> t(static_cast<std::size_t>(1 + 2 * n));
+      for (double& x : t) x = (p == 0 ? -1.0 : p == 1 ? 1.0 : 2 * u(rng) - 1) * (1 - 1e-9);
+      // The point at t, as the model parametrizes its coordinates (each radius rounded up).
+      const double sc = 0.5 * (b.box.s_lo[0] + b.box.s_hi[0]);
+      const double s = sc + t[0] * (b.box.s_hi[0] - sc) * (1.0 + 4.0 * g);
+      VectorXd T(n), f(n);
+      for (int i = 0; i < n; ++i) {
+        const double tl = (1.0 / b.box.T_hi[i]) * (1.0 - 2.0 * g), th = (1.0 / b.box.T_lo[i]) * (1.0 + 2.0 * g);
+        const double tc = 0.5 * (tl + th), tr = std::max(th - tc, tc - tl) * (1.0 + 4.0 * g);
+        T[i] = 1.0 / (tc + t[1 + i] * tr * (1 - 1e-9));
+        const double fm = 0.5 * (b.box.friction_lo[i] + b.box.friction_hi[i]);
+        const double fr = std::max(b.box.friction_hi[i] - fm, fm - b.box.friction_lo[i]) * (1.0 + 4.0 * g);
+        f[i] = fm + t[1 + n + i] * fr;
+      }
+      const Mat100 exact = testing::SampledMatrix100(ReferenceWithFriction(b, s, T, f));
+      EnclosedMatrix at = F.c0;
+      for (std::size_t j = 0; j < F.c1.size(); ++j) {
+        at.mid += t[j] * F.c1[j].mid;
+        at.rad += std::abs(t[j]) * F.c1[j].rad + 1e-12 * F.c1[j].mid.cwiseAbs();
+      }
+      at.rad += F.R.rad;
+      ASSERT_TRUE(Contains(at, exact, 1e-90)) << "trial " << trial << ", point " << p;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 24 * 5);
+}
+
+// The verdict with a friction range against the 100-digit Schur–Cohn test: every point
+// checked of a proved box is Schur, every refuting point is not. A box whose lag range
+// starts at 0 is not applicable with friction; the certificate is not applicable with it.
+TEST(SampledRobust, FrictionBoxesAgreeWithHundredDigitTruth) {
+  std::mt19937 rng(59);
+  std::uniform_real_distribution<double> u(0.0, 1.0), lwh(-3.0, 1.0);
+  int boxes = 0, proved = 0, refuted = 0, wrong = 0, points = 0;
+  SampledRobustOptions opt;
+  opt.max_cells = 96;
+  for (int trial = 0; boxes < 120; ++trial) {
+    BoxCase b = RandomBox(rng, trial, std::pow(10.0, lwh(rng)));
+    AddFriction(rng, trial, b);
+    const int n = b.k.plant.n();
+    if (trial % 4 == 1) b.box.T_hi = b.k.plant.T * (1.0 + 2.0 * u(rng));
+    const SampledRobustExact r = AnalyzeSampledRobustExact(b.box, b.k.gains, b.k.loop, opt);
+    ++boxes;
+    ASSERT_NE(r.outcome.verdict, Verdict::kNotApplicable) << r.note;
+    if (r.outcome.proved()) {
+      ++proved;
+      for (int p = 0; p < 6; ++p) {
+        VectorXd T(n), f(n);
+        for (int i = 0; i < n; ++i) {
+          const double t = p < 2 ? p : u(rng), tf = p < 2 ? 1 - p : u(rng);
+          T[i] = b.box.T_lo[i] + t * (b.box.T_hi[i] - b.box.T_lo[i]);
+          f[i] = b.box.friction_lo[i] + tf * (b.box.friction_hi[i] - b.box.friction_lo[i]);
+        }
+        const double s = b.box.s_lo[0] + (p % 2 ? 1.0 : u(rng)) * (b.box.s_hi[0] - b.box.s_lo[0]);
+        ++points;
+        if (testing::DecideSampled100(ReferenceWithFriction(b, s, T, f)) == Schur100::kUnstable) {
+          ++wrong;
+          ADD_FAILURE() << "trial " << trial << ": proved box has an unstable point";
+        }
+      }
+    } else if (r.outcome.refuted()) {
+      ++refuted;
+      ASSERT_EQ(r.worst_friction.size(), n);
+      ++points;
+      if (testing::DecideSampled100(ReferenceWithFriction(b, r.worst_s[0], r.worst_T,
+                                                          r.worst_friction)) == Schur100::kStable) {
+        ++wrong;
+        ADD_FAILURE() << "trial " << trial << ": refuting point is stable at 100 digits";
+      }
+    }
+  }
+  std::printf("[sampled robust, friction] %d boxes: %d proved, %d refuted, %d undecided "
+              "(decided share %.2f); %d points checked at 100 digits, %d wrong\n",
+              boxes, proved, refuted, boxes - proved - refuted,
+              double(proved + refuted) / boxes, points, wrong);
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GE(boxes, 120);
+  EXPECT_GE(proved + refuted, boxes / 2);
+  EXPECT_GE(proved, 20);
+  EXPECT_GE(refuted, 10);
+
+  BoxCase b = RandomBox(rng, 0, 0.1);  // trial 0: a lag range from 0
+  AddFriction(rng, 0, b);
+  b.box.T_lo.setZero();
+  EXPECT_EQ(AnalyzeSampledRobustExact(b.box, b.k.gains, b.k.loop).outcome.verdict,
+            Verdict::kNotApplicable);
+  EXPECT_EQ(CertifySampledRobust(b.box, b.k.gains, b.k.loop).status, "not_applicable");
 }
 
 // ---- One V for the switched sampled loop (sampled_robust_certificate.h).

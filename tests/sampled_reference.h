@@ -104,6 +104,8 @@ struct Sampled100Case {
   /// a real point of an ω or period cell, which no double represents.
   std::vector<F100> Kp_exact, Kd_exact, K1_exact, K2_exact, K3_exact;
   F100 h_exact = 0;
+  /// The plant's friction slope per axis, x2' = B u − diag(δ) x2 (empty: none).
+  Eigen::VectorXd friction;
 };
 
 /// The gain of axis i: the exact value when given, else the double.
@@ -115,10 +117,12 @@ inline F100 Gain100(const std::vector<F100>& exact, const Eigen::VectorXd& v, in
 inline Mat100 SampledMatrix100(const Sampled100Case& c) {
   const int n = static_cast<int>(c.B.rows());
   const F100 h = c.h_exact > 0 ? c.h_exact : F100(c.h);
-  // Plant with the held input a: d/dt [x1 x2 u a] = [0 I 0 0; 0 0 B 0; 0 0 −T⁻¹ T⁻¹; 0 0 0 0].
+  // Plant with the held input a: d/dt [x1 x2 u a] = [0 I 0 0; 0 −diag(δ) B 0; 0 0 −T⁻¹ T⁻¹;
+  // 0 0 0 0] (δ the friction slope, 0 without).
   Mat100 Mp = Zeros100(4 * n, 4 * n);
   for (int i = 0; i < n; ++i) {
     Mp[i][n + i] = h;
+    if (c.friction.size() != 0) Mp[n + i][n + i] = -F100(c.friction[i]) * h;
     for (int j = 0; j < n; ++j) Mp[n + i][2 * n + j] = F100(c.B(i, j)) * h;
     Mp[2 * n + i][2 * n + i] = -h / F100(c.T[i]);
     Mp[2 * n + i][3 * n + i] = h / F100(c.T[i]);

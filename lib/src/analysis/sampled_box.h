@@ -22,10 +22,14 @@
 
 namespace adrcert::internal {
 
-/// A cell of the box's parameters θ = [s (1 or n); T (n)]: lo ≤ θ ≤ hi.
+/// A cell of the box's parameters θ = [s (1 or n); T (n); δ (n, with a friction range)]:
+/// lo ≤ θ ≤ hi.
 struct ParameterCell {
   Eigen::VectorXd lo, hi;
 };
+
+/// Whether the box has a plant friction slope range (friction_lo, friction_hi not all 0).
+bool HasFrictionRange(const RobustBox& box);
 
 /// The box, the law's gains and the sampling.
 struct SampledBoxProblem {
@@ -42,12 +46,25 @@ struct SampledBoxProblem {
                               : Eigen::VectorXd(theta.head(n));
   }
   /// The lags of θ.
-  [[nodiscard]] Eigen::VectorXd T(const Eigen::VectorXd& theta) const { return theta.tail(n); }
+  [[nodiscard]] Eigen::VectorXd T(const Eigen::VectorXd& theta) const {
+    return theta.segment(scale_count(), n);
+  }
+  /// n when the box has a friction slope range (θ then ends with the slopes δ), else 0.
+  [[nodiscard]] int friction_count() const { return HasFrictionRange(box) ? n : 0; }
+  /// The friction slopes of θ (zeros without a range).
+  [[nodiscard]] Eigen::VectorXd Friction(const Eigen::VectorXd& theta) const {
+    return friction_count() ? Eigen::VectorXd(theta.tail(n)) : Eigen::VectorXd::Zero(n);
+  }
 };
 
-/// Why a box with slopes is not applicable.
-inline constexpr std::string_view kNoSlopesNote =
-    "the sampled loop does not model friction or compensation slopes";
+/// Why a box with compensation slopes is not applicable to the verdict.
+inline constexpr std::string_view kNoCompensationSlopesNote =
+    "the sampled loop does not model the compensation's slopes (h_u \"estimate\")";
+/// Why a friction range with a lag range from 0 is not applicable to the verdict.
+inline constexpr std::string_view kNoFrictionFromZeroLagNote =
+    "a friction slope with a lag range from 0 is not modelled in the sampled loop (its plant "
+    "map needs lags > 0)";
+
 
 /// Empty when max_cells ≥ 1, else "max_cells = <v>: expected >= 1" (the options' check).
 std::string CellBudgetError(int max_cells);
@@ -71,11 +88,13 @@ std::optional<std::pair<ParameterCell, ParameterCell>> Split(const SampledBoxPro
                                                              const MultiTaylor* model = nullptr);
 
 /// A_d over the cell: B = diag(s)·B_ref for every s of the cell (midpoint and radius, with
-/// the product's rounding), every lag of the cell (sampled_loop.h's range). A point cell
+/// the product's rounding), every lag of the cell and every friction slope of it
+/// (sampled_loop.h's range). A point cell
 /// (lo = hi) is that plant's A_d, enclosed; a lag of 0 its limit.
 EnclosedMatrix CellMatrix(const SampledBoxProblem& P, const ParameterCell& c);
 
-/// A_d's first-order model over the cell (SampledLoopBoxModel).
+/// A_d's first-order model over the cell: SampledLoopBoxModel, or with a friction range the
+/// whole plant's Van Loan model (lags > 0; the cell's coordinates s, τ = 1/T and δ).
 MultiTaylor CellModel(const SampledBoxProblem& P, const ParameterCell& c);
 
 /// The ω where `verdict` is proved, searched inside `within`'s intervals over within's own

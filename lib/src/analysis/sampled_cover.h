@@ -68,6 +68,12 @@ SampledBoxLaw SampledLoopBoxLaw(const PhysicalGains& gains, DisturbanceCompensat
 MultiTaylor SampledLoopBoxModel(const SampledBoxCell& cell, const SampledBoxLaw& law,
                                 const SampledLoop& loop);
 
+/// The law's map from the estimate to the held input, F = B0⁻¹[−Kp −Kd −c·1] (c = 1 with
+/// w_c = ẑ3), enclosed with the gains' radius (GainsRadius) and the inverse's.
+/// @throws std::domain_error when B_model cannot be inverted in double precision.
+EnclosedMatrix SampledLawMatrix(const Eigen::MatrixXd& B_model, const PhysicalGains& gains,
+                                DisturbanceCompensation wc);
+
 /// Whether every A_d of the cell [lo, hi] is proved free of eigenvalues on the unit circle.
 bool CellExcludesUnitCircle(const SampledCellModel& model, double lo, double hi,
                             ExpPrecision precision = ExpPrecision::kQuad);

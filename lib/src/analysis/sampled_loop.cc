@@ -481,16 +481,106 @@ MatrixXd SampledLoopMatrix(const Plant& plant, const PhysicalGains& g, Disturban
   return AssembleSampledLoop(plant, g, wc, loop, SampledLoopRange{}, MidpointOnly).mid;
 }
 
+namespace {
+
+bool HasFriction(const SampledLoopRange& r) {
+  return (r.friction_lo.size() != 0 && (r.friction_lo.array() != 0.0).any()) ||
+         (r.friction_hi.size() != 0 && (r.friction_hi.array() != 0.0).any());
+}
+
+// The plant's rows of A_d with a friction slope range: d/dt [x1 x2 u a] = [0 I 0 0;
+// 0 −diag(δ) B 0; 0 0 −T⁻¹ T⁻¹; 0 0 0 0] over one period, one exponential of the whole plant
+// (the axes no longer factor through B), its input radius the ranges of B, 1/T and δ and
+// the rounding of the products with h. Overwrites rows 0 … 3n of Ad.
+void FrictionPlantRows(const Plant& plant, const PhysicalGains& g, DisturbanceCompensation wc,
+                       const SampledLoop& loop, const SampledLoopRange& range, EnclosedMatrix& Ad) {
+  const int n = plant.n();
+  const double h = loop.period;
+  internal::CheckVectorSize(range.friction_lo, n, "range.friction_lo");
+  internal::CheckVectorSize(range.friction_hi, n, "range.friction_hi");
+  if (range.period_rad != 0.0)
+    internal::Fail("range.period_rad", internal::Num(range.period_rad), "0 with a friction range");
+  const bool lag_range = range.T_lo.size() != 0;
+  const double u = RoundingGamma(1.0);
+  MatrixXd X = MatrixXd::Zero(4 * n, 4 * n), R = MatrixXd::Zero(4 * n, 4 * n);
+  for (int i = 0; i < n; ++i) {
+    const double lo = range.friction_lo[i], hi = range.friction_hi[i];
+    if (!(lo <= hi) || !std::isfinite(lo) || !std::isfinite(hi))
+      internal::Fail("range.friction_lo, range.friction_hi", internal::Num(lo) + ", " + internal::Num(hi),
+           "finite slopes, lo <= hi");
+    X(i, n + i) = h;
+    const double dm = 0.5 * (lo + hi);
+    X(n + i, n + i) = -h * dm;
+    R(n + i, n + i) = h * std::max(hi - dm, dm - lo) * (1.0 + 4.0 * u) + 2.0 * u * std::abs(X(n + i, n + i));
+    for (int j = 0; j < n; ++j) {
+      X(n + i, 2 * n + j) = h * plant.B(i, j);
+      R(n + i, 2 * n + j) = (range.B_rad.size() != 0 ? h * range.B_rad(i, j) * (1.0 + 4.0 * u) : 0.0) +
+                            2.0 * u * std::abs(X(n + i, 2 * n + j));
+    }
+    // τ = 1/T over the lag range (each quotient rounded outward).
+    const double T_lo = lag_range ? range.T_lo[i] : plant.T[i];
+    const double T_hi = lag_range ? range.T_hi[i] : plant.T[i];
+    if (!(T_lo > 0.0)) internal::Fail("range.T_lo", internal::Num(T_lo), "a lag > 0 with a friction range");
+    const double t_lo = (1.0 / T_hi) * (1.0 - 2.0 * u), t_hi = (1.0 / T_lo) * (1.0 + 2.0 * u);
+    const double tm = 0.5 * (t_lo + t_hi);
+    const double tr = std::max(t_hi - tm, tm - t_lo) * (1.0 + 4.0 * u);
+    X(2 * n + i, 2 * n + i) = -h * tm;
+    X(2 * n + i, 3 * n + i) = h * tm;
+    R(2 * n + i, 2 * n + i) = R(2 * n + i, 3 * n + i) = h * tr * (1.0 + 4.0 * u) + 2.0 * u * h * tm;
+  }
+  const EnclosedMatrix E = EnclosedExp(X, R * kRadiusInflation);
+  const EnclosedMatrix Phi = Block(E, 0, 0, 3 * n, 3 * n), Gam = Block(E, 0, 3 * n, 3 * n, n);
+  // a = F ẑ with F = B0⁻¹K (no delay), else the held v_prev.
+  const Eigen::Index N = Ad.mid.cols();
+  for (Eigen::Index r = 0; r < 3 * n; ++r) {
+    Ad.mid.row(r).setZero();
+    Ad.rad.row(r).setZero();
+  }
+  SetBlock(Ad, 0, 0, Phi);
+  if (loop.delay) SetBlock(Ad, 0, N - n, Gam);
+  else SetBlock(Ad, 0, 3 * n, Multiply(Gam, internal::SampledLawMatrix(plant.B_model, g, wc)));
+}
+
+}  // namespace
+
+namespace internal {
+
+EnclosedMatrix SampledLawMatrix(const Eigen::MatrixXd& B_model, const PhysicalGains& g,
+                                DisturbanceCompensation wc) {
+  const int n = static_cast<int>(B_model.rows());
+  const PhysicalGains rad = GainsRadius(g);
+  const double c = wc == DisturbanceCompensation::kObserver ? 1.0 : 0.0;
+  MatrixXd Kmat(n, 3 * n);
+  Kmat << -MatrixXd(g.Kp.asDiagonal()), -MatrixXd(g.Kd.asDiagonal()), -c * MatrixXd::Identity(n, n);
+  EnclosedMatrix K = EnclosedMatrix::Exact(Kmat);
+  K.rad.leftCols(n).diagonal() = rad.Kp;
+  K.rad.middleCols(n, n).diagonal() = rad.Kd;
+  const EnclosedMatrix B0inv = EnclosedInverse(B_model);
+  if (B0inv.mid.size() == 0)
+    throw std::domain_error("the sampled loop: B_model cannot be inverted in double precision");
+  return Multiply(B0inv, K);
+}
+
+}  // namespace internal
+
 EnclosedMatrix EnclosedSampledLoopMatrix(const Plant& plant, const PhysicalGains& g,
                                          DisturbanceCompensation wc, const SampledLoop& loop,
                                          const SampledLoopRange& range) {
   // The Van Loan matrices are formed in double (K·h, −h/T: at most two roundings an entry):
   // their exact values (and those of the range) lie within VanLoanRadius, which the box
   // covers.
-  return AssembleSampledLoop(plant, g, wc, loop, range,
-                             [](const Eigen::Ref<const MatrixXd>& X, const MatrixXd& X_rad) {
-                               return EnclosedExp(X, X_rad);
-                             });
+  const auto exp = [](const Eigen::Ref<const MatrixXd>& X, const MatrixXd& X_rad) {
+    return EnclosedExp(X, X_rad);
+  };
+  if (!HasFriction(range)) return AssembleSampledLoop(plant, g, wc, loop, range, exp);
+  // The observer's rows as without friction (the lag range's closed form from 0 is not
+  // needed: FrictionPlantRows asks for lags > 0 and rewrites the plant's rows).
+  SampledLoopRange rest = range;
+  rest.friction_lo.resize(0);
+  rest.friction_hi.resize(0);
+  EnclosedMatrix Ad = AssembleSampledLoop(plant, g, wc, loop, rest, exp);
+  FrictionPlantRows(plant, g, wc, loop, range, Ad);
+  return Ad;
 }
 
 TaylorBox SampledLoopOmegaModel(const Plant& plant, const ScaledGains& g,

@@ -30,7 +30,6 @@ using Problem = internal::SampledBoxProblem;
 using Cell = internal::ParameterCell;
 using internal::CellMatrix;
 using internal::CellModel;
-using internal::kNoSlopesNote;
 using internal::Share;
 using internal::Split;
 using internal::WholeCell;
@@ -51,6 +50,17 @@ bool CellExcludesUnitCircle(const Problem& P, const Cell& c) {
 
 }  // namespace
 
+std::string SampledRobustExactNotApplicable(const RobustBox& box) {
+  const auto nonzero = [](const VectorXd& lo, const VectorXd& hi) {
+    return lo.size() != 0 && ((lo.array() != 0.0).any() || (hi.array() != 0.0).any());
+  };
+  if (nonzero(box.compensation_lo, box.compensation_hi))
+    return std::string(internal::kNoCompensationSlopesNote);
+  if (internal::HasFrictionRange(box) && box.T_lo.size() != 0 && (box.T_lo.array() == 0.0).any())
+    return std::string(internal::kNoFrictionFromZeroLagNote);
+  return {};
+}
+
 bool SampledRobustHasSlopes(const RobustBox& box) {
   const auto nonzero = [](const VectorXd& lo, const VectorXd& hi) {
     return lo.size() != 0 && ((lo.array() != 0.0).any() || (hi.array() != 0.0).any());
@@ -66,12 +76,11 @@ SampledRobustExact AnalyzeOne(const RobustBox& box, const PhysicalGains& gains,
                               const SampledLoop& loop, const SampledRobustOptions& options) {
   const int n = box.n();
   const Problem P{box, gains, loop, n, {}};
-  const int k = P.scale_count();
   const Cell whole = WholeCell(P);
   SampledRobustExact out;
-  if (SampledRobustHasSlopes(box)) {
+  if (std::string why = SampledRobustExactNotApplicable(box); !why.empty()) {
     out.outcome.verdict = Verdict::kNotApplicable;
-    out.note = std::string(kNoSlopesNote);
+    out.note = std::move(why);
     out.outcome.message = out.note;
     return out;
   }
@@ -85,7 +94,7 @@ SampledRobustExact AnalyzeOne(const RobustBox& box, const PhysicalGains& gains,
   const int free = out.parameters;
   if (free <= 6) {
     std::vector<int> idx;
-    for (int j = 0; j < k + n; ++j)
+    for (int j = 0; j < static_cast<int>(width.size()); ++j)
       if (width[j] > 0.0) idx.push_back(j);
     for (int mask = 0; mask < (1 << free); ++mask) {
       VectorXd p = whole.lo;
@@ -108,6 +117,7 @@ SampledRobustExact AnalyzeOne(const RobustBox& box, const PhysicalGains& gains,
       out.worst_spectral_radius = rho;
       out.worst_s = P.S(p);
       out.worst_T = P.T(p);
+      out.worst_friction = P.Friction(p);
       out.worst_verdict = d;
     }
     if (d == HurwitzVerdict::Decision::kUnstable) {
@@ -185,7 +195,7 @@ SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const Physica
                                              const SampledRobustOptions& options) {
   if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
   const int n = box.n();
-  if (n == 1 || !box.decoupled() || SampledRobustHasSlopes(box))
+  if (n == 1 || !box.decoupled() || !SampledRobustExactNotApplicable(box).empty())
     return AnalyzeOne(box, gains, loop, options);
   // Independent axes (B_ref and B_model diagonal): A_d(θ) is the direct sum of the axes' maps,
   // axis i's depending on its s_i (or the common s) and T_i only, so every plant of the box is
@@ -193,7 +203,6 @@ SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const Physica
   // makes the whole loop not Schur there. The worst point: the axis of the largest ρ, the
   // others at their own worst lag (and scale, when the scales are independent).
   const Problem P{box, gains, loop, n, {}};
-  (void)WholeCell(P);  // the box's sizes and ranges
   const Deadline deadline(options.control);
   SampledRobustExact out;
   out.outcome = {Verdict::kProved, Termination::kComplete, std::string(kSampledCoveringMethod),
@@ -201,6 +210,10 @@ SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const Physica
   out.uncovered_share = 0.0;
   out.worst_s = 0.5 * (box.s_lo + box.s_hi);
   out.worst_T = 0.5 * (box.T_lo + box.T_hi);
+  (void)WholeCell(P);  // the box's sizes and ranges
+  out.worst_friction = P.friction_count() != 0
+                           ? VectorXd(0.5 * (box.friction_lo + box.friction_hi))
+                           : VectorXd::Zero(n);
   double covered = 1.0;  // the product of the axes' covered shares
   int worst_axis = -1;
   for (int i = 0; i < n; ++i) {
@@ -221,6 +234,7 @@ SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const Physica
     if (a.worst_T.size() == 1) {
       if (!box.s_common) out.worst_s[i] = a.worst_s[0];
       out.worst_T[i] = a.worst_T[0];
+      out.worst_friction[i] = a.worst_friction[0];
       if (worst_axis < 0 || a.worst_spectral_radius > out.worst_spectral_radius ||
           a.worst_verdict == HurwitzVerdict::Decision::kUnstable) {
         worst_axis = i;
@@ -251,7 +265,7 @@ IntervalSet SampledRobustExactOmegaIntervals(const RobustBox& box, const ScaledG
                                              const SampledLoop& loop, const IntervalSet& within,
                                              const LogScanOptions& scan,
                                              const SampledRobustOptions& options) {
-  if (SampledRobustHasSlopes(box)) {
+  if (!SampledRobustExactNotApplicable(box).empty()) {
     IntervalSet none;
     none.range_lo = scan.lo;
     none.range_hi = scan.hi;

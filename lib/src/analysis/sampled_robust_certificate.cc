@@ -35,7 +35,6 @@ using Problem = internal::SampledBoxProblem;
 using Cell = internal::ParameterCell;
 using internal::CellMatrix;
 using internal::CellModel;
-using internal::kNoSlopesNote;
 using internal::Share;
 using internal::Split;
 using internal::WholeCell;
@@ -126,7 +125,7 @@ SampledRobustCertificate CertifyOne(const RobustBox& box, const PhysicalGains& g
   };
   if (SampledRobustHasSlopes(box))
     return finish(Verdict::kNotApplicable, Termination::kComplete, "not_applicable",
-                  std::string(kNoSlopesNote));
+                  std::string(kSampledRobustSlopesCertificateNote));
   const VectorXd width = whole.hi - whole.lo;
   const Deadline deadline(options.control);
 

@@ -118,6 +118,7 @@ nlohmann::json BandwidthValue(const Scenario& s, const BandwidthSummary& r) {
     src["omega_max"] = src_max ? JsonNumber(*src_max) : json(nullptr);
     src["ratio_to_sampled_robust_exact_omega_max"] =
         src_max ? JsonNumber(*src_max / *sre_max) : json(nullptr);
+    src["note"] = r.sampled_robust_certified_note;
     sr["certified"] = src;
     sm["robust"] = sr;
     j["sampled"] = sm;
@@ -203,8 +204,12 @@ std::string BandwidthText(const Scenario& s, const BandwidthSummary& r) {
     };
     line("  sampled robust exact set (§10, every fixed plant of the box): ",
          "sampled.robust.exact", r.sampled_robust_exact);
-    line("  sampled robust certified set (§10, one V for the plant switching inside the box): ",
-         "sampled.robust.certified", r.sampled_robust_certified);
+    if (r.sampled_robust_note.empty() && !r.sampled_robust_certified_note.empty())
+      o << "  sampled robust certified set (§10, one V for the plant switching inside the box): "
+           "not applicable (" << r.sampled_robust_certified_note << ")\n";
+    else
+      line("  sampled robust certified set (§10, one V for the plant switching inside the box): ",
+           "sampled.robust.certified", r.sampled_robust_certified);
   } else if (!done.computed("sampled")) {
     o << "  sampled stable set (§10): " << kNotComputedText << "\n";
   }

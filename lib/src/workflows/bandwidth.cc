@@ -113,8 +113,8 @@ BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
     if (!r.robust_from_uncertainty)
       r.sampled_robust_note =
           "the scenario has no uncertainty box (the default box is the continuous loop's)";
-    else if (SampledRobustHasSlopes(box))
-      r.sampled_robust_note = "the sampled loop does not model friction or compensation slopes";
+    else
+      r.sampled_robust_note = SampledRobustExactNotApplicable(box);
     LogScanOptions sc = coarse;
     sc.relative_tolerance = options.sampled_robust_tolerance;
     // The coverings poll the workflow's budget: once it is spent every further point is
@@ -130,7 +130,10 @@ BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
           SampledRobustExactOmegaIntervals(box, g, *r.sampled_loop, *r.sampled, sc, o);
       if (cut) stages.CutShort("sampled.robust.exact");
     }
-    if (r.sampled_robust_exact && stages.Begin({"sampled.robust.certified"})) {
+    if (r.sampled_robust_exact && SampledRobustHasSlopes(box))
+      r.sampled_robust_certified_note = std::string(kSampledRobustSlopesCertificateNote);
+    if (r.sampled_robust_exact && r.sampled_robust_certified_note.empty() &&
+        stages.Begin({"sampled.robust.certified"})) {
       cut = false;
       SampledRobustCertificateOptions o;
       o.max_cells = kSampledRobustCertificateCells;

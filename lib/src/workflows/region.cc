@@ -95,10 +95,9 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
     throw std::invalid_argument(
         "sampled_robust = true: expected a scenario in sampled mode (simulation.mode "
         "\"sampled\") with an uncertainty box");
-  if (options.sampled_robust && SampledRobustHasSlopes(box))
-    throw std::invalid_argument(
-        "sampled_robust = true: expected a box without friction or compensation slopes (the "
-        "sampled loop does not model them)");
+  if (options.sampled_robust && !SampledRobustExactNotApplicable(box).empty())
+    throw std::invalid_argument("sampled_robust = true: expected a box the sampled verdict "
+                                "models (" + SampledRobustExactNotApplicable(box) + ")");
   std::mutex mutex;
   Deadline deadline(options.control);
   auto row = [&](int ik) {

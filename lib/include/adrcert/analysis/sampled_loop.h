@@ -62,6 +62,11 @@ struct SampledLoopRange {
   /// Every B̃ with |B̃ − plant.B| ≤ B_rad entrywise (empty: plant.B exactly; B_model stays
   /// the law's).
   Eigen::MatrixXd B_rad;
+  /// A plant friction slope δ_i in [friction_lo_i, friction_hi_i] per axis, x2' = B u −
+  /// diag(δ) x2 between samples (docs/theory.md §10, "The uncertain sampled loop"; empty or
+  /// zero: none). The plant's rows then come from one Van Loan exponential of the whole plant
+  /// (x1, x2, u and the held input) with the radii of B, 1/T and δ; needs lags > 0.
+  Eigen::VectorXd friction_lo, friction_hi;
 };
 
 /// A_d in a box that contains the exact one-step map of the given plant and gains, of every

@@ -36,10 +36,12 @@ inline constexpr std::string_view kSampledPointMethod = "point_unstable";
 struct SampledRobustExact {
   /// kProved: every point of the box gives a Schur A_d (the covering left nothing);
   /// kRefuted: a point is proved not Schur (worst_*); kUndecided: uncovered_share of the
-  /// box is left; kNotApplicable: the box has friction or compensation slopes, which the
-  /// sampled loop does not model (note).
+  /// box is left; kNotApplicable: the box has compensation slopes, which the sampled loop does
+  /// not model, or a friction slope range with a lag range from 0 (note). A friction slope δ
+  /// per axis (x2' = B u − δ x2 between samples) is a parameter of the box like s and T.
   Outcome outcome;
   Eigen::VectorXd worst_s, worst_T;  ///< the point of largest ρ(A_d) among those evaluated.
+  Eigen::VectorXd worst_friction;    ///< its friction slopes (zeros without a friction range).
   double worst_spectral_radius = 0.0;  ///< ρ there (double-precision estimate).
   HurwitzVerdict::Decision worst_verdict = HurwitzVerdict::Decision::kUndecided;
   int cells = 0;                 ///< cells proved Schur.
@@ -68,7 +70,12 @@ IntervalSet SampledRobustExactOmegaIntervals(const RobustBox& box, const ScaledG
                                              const LogScanOptions& scan,
                                              const SampledRobustOptions& options = {});
 
-/// Whether the box has friction or compensation slopes, which the sampled loop does not model.
+/// Whether the box has friction or compensation slopes (the certificate's switched model does
+/// not cover them: sampled_robust_certificate.h).
 bool SampledRobustHasSlopes(const RobustBox& box);
+
+/// Why the verdict does not apply to the box (empty: it does): compensation slopes, which the
+/// sampled loop does not model, or a friction slope range with a lag range from 0.
+std::string SampledRobustExactNotApplicable(const RobustBox& box);
 
 }  // namespace adrcert

@@ -35,6 +35,11 @@ struct SampledRobustCertificateOptions {
   [[nodiscard]] std::string Validate() const;
 };
 
+/// Why a box with friction or compensation slopes has no certificate (not_applicable).
+inline constexpr std::string_view kSampledRobustSlopesCertificateNote =
+    "the switched sampled model holds one plant over a sample; a friction or compensation "
+    "slope follows the state within a sample, which it does not cover";
+
 /// The argument behind a certified box, reported as `decided_by`.
 inline constexpr std::string_view kSampledCommonSteinMethod = "common_stein_covering";
 
