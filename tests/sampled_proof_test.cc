@@ -1043,6 +1043,7 @@ TEST(SampledRobustCertificate, DecoupledAxesAreCertifiedOneByOne) {
   const SampledRobustExact e = AnalyzeSampledRobustExact(b.box, b.k.gains, b.k.loop);
   EXPECT_TRUE(e.outcome.proved()) << e.note;
   EXPECT_EQ(e.uncovered_share, 0.0);
+  EXPECT_EQ(e.parameters, 3);  // one s, two lags: the box's, not the axes' sum
   // Axis 1's lag up to 1 s: its loop is not Schur there, nor is the whole one.
   b.box.T_hi[1] = 1.0;
   const SampledRobustExact f = AnalyzeSampledRobustExact(b.box, b.k.gains, b.k.loop);

@@ -203,14 +203,15 @@ SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const Physica
   // makes the whole loop not Schur there. The worst point: the axis of the largest ρ, the
   // others at their own worst lag (and scale, when the scales are independent).
   const Problem P{box, gains, loop, n, {}};
+  const Cell whole = WholeCell(P);  // the box's sizes and ranges
   const Deadline deadline(options.control);
   SampledRobustExact out;
   out.outcome = {Verdict::kProved, Termination::kComplete, std::string(kSampledCoveringMethod),
                  ""};
   out.uncovered_share = 0.0;
+  out.parameters = static_cast<int>(((whole.hi - whole.lo).array() > 0.0).count());
   out.worst_s = 0.5 * (box.s_lo + box.s_hi);
   out.worst_T = 0.5 * (box.T_lo + box.T_hi);
-  (void)WholeCell(P);  // the box's sizes and ranges
   out.worst_friction = P.friction_count() != 0
                            ? VectorXd(0.5 * (box.friction_lo + box.friction_hi))
                            : VectorXd::Zero(n);
@@ -229,7 +230,6 @@ SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const Physica
     const SampledRobustExact a = AnalyzeOne(box.Axis(i), AxisGains(gains, i), loop, o);
     out.cells += a.cells;
     out.evaluations += a.evaluations;
-    out.parameters += a.parameters;
     covered *= 1.0 - a.uncovered_share;
     if (a.worst_T.size() == 1) {
       if (!box.s_common) out.worst_s[i] = a.worst_s[0];
