@@ -117,8 +117,9 @@ TEST(SampledProof, ZohReproducerIsProvedUnstable) {
       AnalyzeSampledStability(p, g, DisturbanceCompensation::kObserver, loop);
   EXPECT_EQ(st.verdict, D::kUnstable);
   EXPECT_NEAR(st.spectral_radius, 1.3188, 5e-4);
-  testing::Sampled100Case c{p.B, p.B_model, p.T, g.Kp, g.Kd, g.K1, g.K2, g.K3, true,
-                            loop.period, true, true, {}, {}, {}, {}, {}, F100(0), {}};
+  testing::Sampled100Case c{p.B,  p.B_model, p.T,         g.Kp,    g.Kd, g.K1, g.K2,
+                            g.K3, true,      loop.period, true,    true, {},   {},
+                            {},   {},        {},          F100(0), {}};
   EXPECT_EQ(testing::DecideSampled100(c), Schur100::kUnstable);
   EXPECT_FALSE(SolveSteinCertificate(EnclosedSampledLoopMatrix(
                                          p, g, DisturbanceCompensation::kObserver, loop))
@@ -134,13 +135,25 @@ struct CampaignCase {
 };
 
 testing::Sampled100Case Reference(const CampaignCase& k) {
-  return {k.plant.B,     k.plant.B_model, k.plant.T,
-          k.gains.Kp,    k.gains.Kd,      k.gains.K1,
-          k.gains.K2,    k.gains.K3,      k.wc == DisturbanceCompensation::kObserver,
-          k.loop.period, k.loop.observer == ObserverDiscretization::kZeroOrderHold,
-          k.loop.delay,  {},              {},
-          {},            {},              {},
-          F100(0),       {}};
+  return {k.plant.B,
+          k.plant.B_model,
+          k.plant.T,
+          k.gains.Kp,
+          k.gains.Kd,
+          k.gains.K1,
+          k.gains.K2,
+          k.gains.K3,
+          k.wc == DisturbanceCompensation::kObserver,
+          k.loop.period,
+          k.loop.observer == ObserverDiscretization::kZeroOrderHold,
+          k.loop.delay,
+          {},
+          {},
+          {},
+          {},
+          {},
+          F100(0),
+          {}};
 }
 
 // A random case: 1 or 2 axes (coupled), B_model ≠ B on a share, lags and ωh over decades.
@@ -705,11 +718,13 @@ TEST(SampledRobust, FrictionModelContainsEveryLoopOfTheCell) {
       const double s = sc + t[0] * (b.box.s_hi[0] - sc) * (1.0 + 4.0 * g);
       VectorXd T(n), f(n);
       for (int i = 0; i < n; ++i) {
-        const double tl = (1.0 / b.box.T_hi[i]) * (1.0 - 2.0 * g), th = (1.0 / b.box.T_lo[i]) * (1.0 + 2.0 * g);
+        const double tl = (1.0 / b.box.T_hi[i]) * (1.0 - 2.0 * g),
+                     th = (1.0 / b.box.T_lo[i]) * (1.0 + 2.0 * g);
         const double tc = 0.5 * (tl + th), tr = std::max(th - tc, tc - tl) * (1.0 + 4.0 * g);
         T[i] = 1.0 / (tc + t[1 + i] * tr * (1 - 1e-9));
         const double fm = 0.5 * (b.box.friction_lo[i] + b.box.friction_hi[i]);
-        const double fr = std::max(b.box.friction_hi[i] - fm, fm - b.box.friction_lo[i]) * (1.0 + 4.0 * g);
+        const double fr =
+            std::max(b.box.friction_hi[i] - fm, fm - b.box.friction_lo[i]) * (1.0 + 4.0 * g);
         f[i] = fm + t[1 + n + i] * fr;
       }
       const Mat100 exact = testing::SampledMatrix100(ReferenceWithFriction(b, s, T, f));
@@ -770,10 +785,11 @@ TEST(SampledRobust, FrictionBoxesAgreeWithHundredDigitTruth) {
       }
     }
   }
-  std::printf("[sampled robust, friction] %d boxes: %d proved, %d refuted, %d undecided "
-              "(decided share %.2f); %d points checked at 100 digits, %d wrong\n",
-              boxes, proved, refuted, boxes - proved - refuted,
-              double(proved + refuted) / boxes, points, wrong);
+  std::printf(
+      "[sampled robust, friction] %d boxes: %d proved, %d refuted, %d undecided "
+      "(decided share %.2f); %d points checked at 100 digits, %d wrong\n",
+      boxes, proved, refuted, boxes - proved - refuted, double(proved + refuted) / boxes, points,
+      wrong);
   EXPECT_EQ(wrong, 0);
   EXPECT_GE(boxes, 120);
   EXPECT_GE(proved + refuted, boxes / 2);
@@ -950,7 +966,8 @@ TEST(SampledRobustCertificate, SimulatorWithSwitchingPlantDecays) {
     const SampledRobustCertificate r = CertifySampledRobust(b.box, b.k.gains, b.k.loop, opt);
     if (!r.certified()) continue;
     const SimulationResult sim = Simulate(q);
-    ASSERT_EQ(sim.status, SimulationResult::Status::kOk) << "trial " << trial << ": " << sim.message;
+    ASSERT_EQ(sim.status, SimulationResult::Status::kOk)
+        << "trial " << trial << ": " << sim.message;
     ASSERT_GE(sim.rows.size(), 200u);
     // The schedule is applied: without it (the nominal plant throughout) the states differ.
     SimulationRequest fixed = q;
@@ -981,9 +998,10 @@ TEST(SampledRobustCertificate, SimulatorWithSwitchingPlantDecays) {
       ++steps;
     }
   }
-  std::printf("[sampled robust certificate] simulator, plant switching at every sample: %d "
-              "certified boxes, %d samples, V fell at the certified rate at each\n",
-              cases, steps);
+  std::printf(
+      "[sampled robust certificate] simulator, plant switching at every sample: %d "
+      "certified boxes, %d samples, V fell at the certified rate at each\n",
+      cases, steps);
   EXPECT_EQ(cases, 20);
   EXPECT_EQ(steps, 20 * 199);
 }
@@ -1034,9 +1052,10 @@ TEST(SampledRobustCertificate, DecoupledAxesAreCertifiedOneByOne) {
     if (!DecreaseHolds100(r.P, testing::SampledMatrix100(ReferenceAt(b, s, T)), 0.999 * r.margin))
       ++wrong;
   }
-  std::printf("[sampled robust certificate] decoupled telescope box: margin %.6g, %d cells; %d "
-              "points checked at 100 digits, %d wrong\n",
-              r.margin, r.cells, points, wrong);
+  std::printf(
+      "[sampled robust certificate] decoupled telescope box: margin %.6g, %d cells; %d "
+      "points checked at 100 digits, %d wrong\n",
+      r.margin, r.cells, points, wrong);
   EXPECT_EQ(wrong, 0);
   EXPECT_GE(points, 12);
 

@@ -83,10 +83,10 @@ std::optional<std::pair<ParameterCell, ParameterCell>> Split(const SampledBoxPro
       const auto J = static_cast<std::size_t>(j);
       m = J < model->c1.size() && model->c1[J].mid.size() != 0 ? model->c1[J].mid.norm() : 0.0;
     } else {
-      m = j < k             ? (c.hi[j] - c.lo[j]) / (c.hi[j] + c.lo[j])
-          : j >= k + P.n    ? 0.5 * h * (c.hi[j] - c.lo[j])  // a friction slope: h·δ
-          : c.lo[j] > 0.0   ? 0.5 * h * (1.0 / c.lo[j] - 1.0 / c.hi[j])
-                            : 16.0 * c.hi[j] / h;
+      m = j < k           ? (c.hi[j] - c.lo[j]) / (c.hi[j] + c.lo[j])
+          : j >= k + P.n  ? 0.5 * h * (c.hi[j] - c.lo[j])  // a friction slope: h·δ
+          : c.lo[j] > 0.0 ? 0.5 * h * (1.0 / c.lo[j] - 1.0 / c.hi[j])
+                          : 16.0 * c.hi[j] / h;
     }
     if (m > best) {
       best = m;
@@ -166,8 +166,7 @@ MultiTaylor FrictionCellModel(const SampledBoxProblem& P, const ParameterCell& c
   for (int i = 0; i < n; ++i) {
     X0(i, n + i) = h;
     for (int j = 0; j < n; ++j) X0(n + i, 2 * n + j) = h * sc[i] * P.box.B_ref(i, j);
-    if (!(T_lo[i] > 0.0))
-      Fail("box.T_lo", Num(T_lo[i]), "a lag > 0 with a friction range");
+    if (!(T_lo[i] > 0.0)) Fail("box.T_lo", Num(T_lo[i]), "a lag > 0 with a friction range");
     const double t_lo = (1.0 / T_hi[i]) * (1.0 - 2.0 * u), t_hi = (1.0 / T_lo[i]) * (1.0 + 2.0 * u);
     const double tm = 0.5 * (t_lo + t_hi), tr = std::max(t_hi - tm, tm - t_lo) * (1.0 + 4.0 * u);
     X0(2 * n + i, 2 * n + i) = -h * tm;
@@ -227,8 +226,9 @@ MultiTaylor FrictionCellModel(const SampledBoxProblem& P, const ParameterCell& c
   if (P.loop.delay) {
     SetBlock(Ad, 0, N - n, Gam);
   } else {
-    SetBlock(Ad, 0, 3 * n, Multiply(Gam, MultiTaylor::Constant(SampledLawMatrix(
-                                                P.box.B_model, P.gains, P.box.w_c))));
+    SetBlock(
+        Ad, 0, 3 * n,
+        Multiply(Gam, MultiTaylor::Constant(SampledLawMatrix(P.box.B_model, P.gains, P.box.w_c))));
   }
   return Ad;
 }

@@ -1,8 +1,9 @@
 #pragma once
 // Internal: the uncertain plant's box as the sampled robust analyses cover it
 // (sampled_robust.h, sampled_robust_certificate.h; docs/theory.md §10, "The uncertain sampled
-// loop"): its parameters θ = [s (1 or n); T (n)], cells of them, A_d enclosed over a cell and
-// its first-order model there (SampledLoopBoxModel), and the rule that splits a cell.
+// loop"): its parameters θ = [s (1 or n); T (n); δ (n, with a friction range)], cells of them,
+// A_d enclosed over a cell and its first-order model there (SampledLoopBoxModel, or the whole
+// plant's model with friction), the rule that splits a cell, and the ω scan inside a set.
 // Not installed.
 
 #include <Eigen/Core>
@@ -64,7 +65,6 @@ inline constexpr std::string_view kNoCompensationSlopesNote =
 inline constexpr std::string_view kNoFrictionFromZeroLagNote =
     "a friction slope with a lag range from 0 is not modelled in the sampled loop (its plant "
     "map needs lags > 0)";
-
 
 /// Empty when max_cells ≥ 1, else "max_cells = <v>: expected >= 1" (the options' check).
 std::string CellBudgetError(int max_cells);

@@ -506,21 +506,24 @@ void FrictionPlantRows(const Plant& plant, const PhysicalGains& g, DisturbanceCo
   for (int i = 0; i < n; ++i) {
     const double lo = range.friction_lo[i], hi = range.friction_hi[i];
     if (!(lo <= hi) || !std::isfinite(lo) || !std::isfinite(hi))
-      internal::Fail("range.friction_lo, range.friction_hi", internal::Num(lo) + ", " + internal::Num(hi),
-           "finite slopes, lo <= hi");
+      internal::Fail("range.friction_lo, range.friction_hi",
+                     internal::Num(lo) + ", " + internal::Num(hi), "finite slopes, lo <= hi");
     X(i, n + i) = h;
     const double dm = 0.5 * (lo + hi);
     X(n + i, n + i) = -h * dm;
-    R(n + i, n + i) = h * std::max(hi - dm, dm - lo) * (1.0 + 4.0 * u) + 2.0 * u * std::abs(X(n + i, n + i));
+    R(n + i, n + i) =
+        h * std::max(hi - dm, dm - lo) * (1.0 + 4.0 * u) + 2.0 * u * std::abs(X(n + i, n + i));
     for (int j = 0; j < n; ++j) {
       X(n + i, 2 * n + j) = h * plant.B(i, j);
-      R(n + i, 2 * n + j) = (range.B_rad.size() != 0 ? h * range.B_rad(i, j) * (1.0 + 4.0 * u) : 0.0) +
-                            2.0 * u * std::abs(X(n + i, 2 * n + j));
+      R(n + i, 2 * n + j) =
+          (range.B_rad.size() != 0 ? h * range.B_rad(i, j) * (1.0 + 4.0 * u) : 0.0) +
+          2.0 * u * std::abs(X(n + i, 2 * n + j));
     }
     // τ = 1/T over the lag range (each quotient rounded outward).
     const double T_lo = lag_range ? range.T_lo[i] : plant.T[i];
     const double T_hi = lag_range ? range.T_hi[i] : plant.T[i];
-    if (!(T_lo > 0.0)) internal::Fail("range.T_lo", internal::Num(T_lo), "a lag > 0 with a friction range");
+    if (!(T_lo > 0.0))
+      internal::Fail("range.T_lo", internal::Num(T_lo), "a lag > 0 with a friction range");
     const double t_lo = (1.0 / T_hi) * (1.0 - 2.0 * u), t_hi = (1.0 / T_lo) * (1.0 + 2.0 * u);
     const double tm = 0.5 * (t_lo + t_hi);
     const double tr = std::max(t_hi - tm, tm - t_lo) * (1.0 + 4.0 * u);
@@ -537,8 +540,10 @@ void FrictionPlantRows(const Plant& plant, const PhysicalGains& g, DisturbanceCo
     Ad.rad.row(r).setZero();
   }
   SetBlock(Ad, 0, 0, Phi);
-  if (loop.delay) SetBlock(Ad, 0, N - n, Gam);
-  else SetBlock(Ad, 0, 3 * n, Multiply(Gam, internal::SampledLawMatrix(plant.B_model, g, wc)));
+  if (loop.delay)
+    SetBlock(Ad, 0, N - n, Gam);
+  else
+    SetBlock(Ad, 0, 3 * n, Multiply(Gam, internal::SampledLawMatrix(plant.B_model, g, wc)));
 }
 
 }  // namespace
@@ -723,11 +728,12 @@ SampledBoxLaw SampledLoopBoxLaw(const PhysicalGains& g, DisturbanceCompensation 
   if (!(loop.period > 0.0) || !std::isfinite(loop.period))
     Fail("period", Num(loop.period), "a positive sample period [s]");
   LoopPieces<EnclosedMatrix> e;
-  LawPieces(g, GainsRadius(g), wc, loop, 0.0,
-            [](const Eigen::Ref<const MatrixXd>& X, const MatrixXd& X_rad) {
-              return EnclosedExp(X, X_rad);
-            },
-            e);
+  LawPieces(
+      g, GainsRadius(g), wc, loop, 0.0,
+      [](const Eigen::Ref<const MatrixXd>& X, const MatrixXd& X_rad) {
+        return EnclosedExp(X, X_rad);
+      },
+      e);
   return {std::move(e.observer), std::move(e.h), std::move(e.K), {}};
 }
 

@@ -34,7 +34,6 @@ using internal::Share;
 using internal::Split;
 using internal::WholeCell;
 
-
 // Whether every A_d of the cell is proved free of eigenvalues on the unit circle: the cell's
 // model (SampledLoopBoxModel) in the eigenvector coordinates of its midpoint, one box, and
 // the guardian's exclusion (unit_circle_guardian.h).
@@ -206,15 +205,13 @@ SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const Physica
   const Cell whole = WholeCell(P);  // the box's sizes and ranges
   const Deadline deadline(options.control);
   SampledRobustExact out;
-  out.outcome = {Verdict::kProved, Termination::kComplete, std::string(kSampledCoveringMethod),
-                 ""};
+  out.outcome = {Verdict::kProved, Termination::kComplete, std::string(kSampledCoveringMethod), ""};
   out.uncovered_share = 0.0;
   out.parameters = static_cast<int>(((whole.hi - whole.lo).array() > 0.0).count());
   out.worst_s = 0.5 * (box.s_lo + box.s_hi);
   out.worst_T = 0.5 * (box.T_lo + box.T_hi);
-  out.worst_friction = P.friction_count() != 0
-                           ? VectorXd(0.5 * (box.friction_lo + box.friction_hi))
-                           : VectorXd::Zero(n);
+  out.worst_friction = P.friction_count() != 0 ? VectorXd(0.5 * (box.friction_lo + box.friction_hi))
+                                               : VectorXd::Zero(n);
   double covered = 1.0;  // the product of the axes' covered shares
   int worst_axis = -1;
   for (int i = 0; i < n; ++i) {

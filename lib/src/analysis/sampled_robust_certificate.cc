@@ -219,8 +219,7 @@ SampledRobustCertificate CertifyOne(const RobustBox& box, const PhysicalGains& g
       // the cell: the model's centre (A_d there lies in c0 + R), else the midpoint's own
       // enclosure (the costlier one); where P fails there, no split helps.
       const VectorXd m = 0.5 * (c.lo + c.hi);
-      const std::optional<std::pair<Cell, Cell>> halves =
-          Split(P, c, width, F ? &*F : nullptr);
+      const std::optional<std::pair<Cell, Cell>> halves = Split(P, c, width, F ? &*F : nullptr);
       if (!halves) return m;
       if (!F || !VerifiedSteinDecreaseLambdaMin(Pb, Add(F->c0, F->R))) {
         ++out.evaluations;
@@ -252,12 +251,12 @@ SampledRobustCertificate CertifyOne(const RobustBox& box, const PhysicalGains& g
     if (stopped)
       return finish(Verdict::kUndecided, Termination::kTimeLimit, "time_limit",
                     "the time limit stopped the covering");
-    return finish(Verdict::kUndecided, Termination::kIterationLimit, "cell_budget",
-                  out.cells == 0 && out.evaluations < options.max_cells
-                      ? "the covering proved no cell in its first " +
-                            std::to_string(barren) + " checks"
-                      : "the covering reached its cell budget (" +
-                            std::to_string(options.max_cells) + " cells)");
+    return finish(
+        Verdict::kUndecided, Termination::kIterationLimit, "cell_budget",
+        out.cells == 0 && out.evaluations < options.max_cells
+            ? "the covering proved no cell in its first " + std::to_string(barren) + " checks"
+            : "the covering reached its cell budget (" + std::to_string(options.max_cells) +
+                  " cells)");
   };
 
   // The SDP of the largest margin t over the samples at decay m, (1 − m)P − A_iᵀPA_i ⪰ tI
@@ -429,8 +428,10 @@ SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const Physic
         if (a.fail_s.size() == 1) {
           out.fail_s = 0.5 * (box.s_lo + box.s_hi);
           out.fail_T = 0.5 * (box.T_lo + box.T_hi);
-          if (box.s_common) out.fail_s.setConstant(a.fail_s[0]);
-          else out.fail_s[i] = a.fail_s[0];
+          if (box.s_common)
+            out.fail_s.setConstant(a.fail_s[0]);
+          else
+            out.fail_s[i] = a.fail_s[0];
           out.fail_T[i] = a.fail_T[0];
         }
       }
@@ -455,8 +456,7 @@ SampledRobustCertificate CertifySampledRobust(const RobustBox& box, const Physic
 }
 
 IntervalSet SampledRobustCertifiedOmegaIntervals(const RobustBox& box, const ScaledGains& gains,
-                                                 const SampledLoop& loop,
-                                                 const IntervalSet& within,
+                                                 const SampledLoop& loop, const IntervalSet& within,
                                                  const LogScanOptions& scan,
                                                  const SampledRobustCertificateOptions& options) {
   if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);

@@ -206,7 +206,8 @@ std::string BandwidthText(const Scenario& s, const BandwidthSummary& r) {
          "sampled.robust.exact", r.sampled_robust_exact);
     if (r.sampled_robust_note.empty() && !r.sampled_robust_certified_note.empty())
       o << "  sampled robust certified set (§10, one V for the plant switching inside the box): "
-           "not applicable (" << r.sampled_robust_certified_note << ")\n";
+           "not applicable ("
+        << r.sampled_robust_certified_note << ")\n";
     else
       line("  sampled robust certified set (§10, one V for the plant switching inside the box): ",
            "sampled.robust.certified", r.sampled_robust_certified);

@@ -268,8 +268,9 @@ json SampledRobustJson(const SampledRobustExact& e, const Outcome& v,
     json w;
     w["B_scale"] = JsonVector(e.worst_s);
     w["T"] = JsonVector(e.worst_T);
-    w["friction_slope"] = e.worst_friction.size() != 0 ? JsonVector(e.worst_friction)
-                                                       : JsonVector(Eigen::VectorXd::Zero(e.worst_T.size()));
+    w["friction_slope"] = e.worst_friction.size() != 0
+                              ? JsonVector(e.worst_friction)
+                              : JsonVector(Eigen::VectorXd::Zero(e.worst_T.size()));
     w["spectral_radius"] = JsonNumber(e.worst_spectral_radius);
     w["verdict"] = ToString(e.worst_verdict);
     x["worst_point"] = w;

@@ -199,8 +199,7 @@ void RunSampledWith(const RunContext& c, SimulationResult& res) {
                                     std::to_string(n) + " matrix");
       if (Tk.size() != n || !Tk.allFinite() || !(Tk.array() > 0.0).all())
         throw std::invalid_argument("plant_at_sample: T at sample " + std::to_string(k) +
-                                    ": expected " + std::to_string(n) +
-                                    " finite lags > 0 [s]");
+                                    ": expected " + std::to_string(n) + " finite lags > 0 [s]");
       for (int r = 0; r < n; ++r) {
         switched.Tinv[static_cast<std::size_t>(r)] = 1.0 / Tk[r];
         for (int q = 0; q < n; ++q) switched.B[static_cast<std::size_t>(r * n + q)] = Bk(r, q);

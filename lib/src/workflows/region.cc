@@ -96,8 +96,10 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
         "sampled_robust = true: expected a scenario in sampled mode (simulation.mode "
         "\"sampled\") with an uncertainty box");
   if (options.sampled_robust && !SampledRobustExactNotApplicable(box).empty())
-    throw std::invalid_argument("sampled_robust = true: expected a box the sampled verdict "
-                                "models (" + SampledRobustExactNotApplicable(box) + ")");
+    throw std::invalid_argument(
+        "sampled_robust = true: expected a box the sampled verdict "
+        "models (" +
+        SampledRobustExactNotApplicable(box) + ")");
   std::mutex mutex;
   Deadline deadline(options.control);
   auto row = [&](int ik) {

@@ -63,7 +63,7 @@ struct BandwidthSummary {
   /// the plant switching inside the box at every sample (SampledRobustCertifiedOmegaIntervals:
   /// ends certified, bisected to sampled_robust_tolerance; the points between scanned).
   std::optional<IntervalSet> sampled_robust_certified;
-  std::string sampled_robust_note;  ///< why the sampled robust sets were not searched.
+  std::string sampled_robust_note;            ///< why the sampled robust sets were not searched.
   std::string sampled_robust_certified_note;  ///< why the certified one was not (slopes).
 
   bool robust_from_uncertainty = false;
