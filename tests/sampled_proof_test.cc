@@ -1067,6 +1067,7 @@ TEST(SampledRobustCertificate, DecoupledAxesAreCertifiedOneByOne) {
   b.box.T_hi[1] = 1.0;
   const SampledRobustExact f = AnalyzeSampledRobustExact(b.box, b.k.gains, b.k.loop);
   ASSERT_TRUE(f.outcome.refuted()) << f.note;
+  EXPECT_EQ(f.uncovered_share, 1.0);  // as for one box: the covering does not run
   ASSERT_EQ(f.worst_T.size(), 2);
   EXPECT_EQ(f.worst_s[0], f.worst_s[1]);  // one s for both axes
   EXPECT_EQ(testing::DecideSampled100(ReferenceAt(b, f.worst_s[0], f.worst_T)),

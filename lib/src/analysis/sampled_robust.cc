@@ -244,7 +244,7 @@ SampledRobustExact AnalyzeSampledRobustExact(const RobustBox& box, const Physica
       out.outcome = a.outcome;
       out.note = "axis " + std::to_string(i) + ": " + a.outcome.message;
       out.outcome.message = out.note;
-      out.uncovered_share = 0.0;
+      out.uncovered_share = 1.0;  // as for one box: a refuted box is not covered
       return out;
     }
     if (!a.outcome.proved() && out.outcome.proved()) {
