@@ -215,12 +215,16 @@ MultiTaylor FrictionCellModel(const SampledBoxProblem& P, const ParameterCell& c
   plant.R = {MatrixXd::Zero(N4, N4),
              (E2.mid.topRightCorner(N4, N4).cwiseAbs() + E2.rad.topRightCorner(N4, N4)) *
                  kRadiusInflation};
-  // The loop at the cell's midpoint for the observer's rows; the plant's rows from the model.
-  EnclosedMatrix base = CellMatrix(P, ParameterCell{mid, mid});
-  const Eigen::Index N = base.mid.cols();
-  base.mid.topRows(3 * n).setZero();
-  base.rad.topRows(3 * n).setZero();
-  MultiTaylor Ad = MultiTaylor::Constant(base);
+  // The observer's rows from the loop at a point of the box (once per box); the plant's rows
+  // from the model.
+  if (!P.law->observer_rows) {
+    EnclosedMatrix base = CellMatrix(P, ParameterCell{mid, mid});
+    base.mid.topRows(3 * n).setZero();
+    base.rad.topRows(3 * n).setZero();
+    P.law->observer_rows = std::move(base);
+  }
+  const Eigen::Index N = P.law->observer_rows->mid.cols();
+  MultiTaylor Ad = MultiTaylor::Constant(*P.law->observer_rows);
   SetBlock(Ad, 0, 0, BlockOf(plant, 0, 0, 3 * n, 3 * n));
   const MultiTaylor Gam = BlockOf(plant, 0, 3 * n, 3 * n, n);
   if (P.loop.delay) {
@@ -236,10 +240,10 @@ MultiTaylor FrictionCellModel(const SampledBoxProblem& P, const ParameterCell& c
 }  // namespace
 
 MultiTaylor CellModel(const SampledBoxProblem& P, const ParameterCell& c) {
+  if (!P.law) P.law = SampledLoopBoxLaw(P.gains, P.box.w_c, P.loop);
   if (P.friction_count() != 0) return FrictionCellModel(P, c);
   const SampledBoxCell cell{P.box.B_ref,    P.box.B_model, P.S(c.lo), P.S(c.hi),
                             P.box.s_common, P.T(c.lo),     P.T(c.hi)};
-  if (!P.law) P.law = SampledLoopBoxLaw(P.gains, P.box.w_c, P.loop);
   return SampledLoopBoxModel(cell, *P.law, P.loop);
 }
 

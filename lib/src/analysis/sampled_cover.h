@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <map>
+#include <optional>
 #include <tuple>
 #include <vector>
 
@@ -59,6 +60,9 @@ struct SampledBoxLaw {
   /// The lag axes' models met so far, by (T_lo, T_hi, parameter): cells split in another
   /// coordinate share them.
   mutable std::map<std::tuple<double, double, int>, MultiTaylor> lags;
+  /// With a friction range: A_d's observer rows (the rows below the plant's), which no
+  /// parameter of the box moves, enclosed at the first cell.
+  mutable std::optional<EnclosedMatrix> observer_rows;
 };
 SampledBoxLaw SampledLoopBoxLaw(const PhysicalGains& gains, DisturbanceCompensation wc,
                                 const SampledLoop& loop);

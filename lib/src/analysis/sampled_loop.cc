@@ -188,6 +188,19 @@ void CheckLagRange(double lo, double hi, const std::string& owner) {
                    internal::Num(lo) + ", " + internal::Num(hi), "0 <= T_lo <= T_hi, finite");
 }
 
+// The law's [−Kp −Kd −c·1] (c = 1 with w_c = ẑ3), the gains' radii `rad` on Kp and Kd.
+EnclosedMatrix LawGainMatrix(const PhysicalGains& g, const PhysicalGains& rad,
+                             DisturbanceCompensation wc) {
+  const int n = static_cast<int>(g.Kp.size());
+  const double c = wc == DisturbanceCompensation::kObserver ? 1.0 : 0.0;
+  MatrixXd Kmat(n, 3 * n);
+  Kmat << -MatrixXd(g.Kp.asDiagonal()), -MatrixXd(g.Kd.asDiagonal()), -c * MatrixXd::Identity(n, n);
+  EnclosedMatrix K = EnclosedMatrix::Exact(Kmat);
+  K.rad.leftCols(n).diagonal() = rad.Kp;
+  K.rad.middleCols(n, n).diagonal() = rad.Kd;
+  return K;
+}
+
 // The pieces that do not depend on the plant: h·1, each axis's observer map (the gains'
 // radii `rad` and the period's h_rad enclosed) and the law's K, into p.
 template <class Exp>
@@ -216,12 +229,7 @@ void LawPieces(const PhysicalGains& g, const PhysicalGains& rad, DisturbanceComp
     }
     p.observer.push_back(E);
   }
-  const double c = wc == DisturbanceCompensation::kObserver ? 1.0 : 0.0;
-  MatrixXd Kmat(n, 3 * n);
-  Kmat << -MatrixXd(g.Kp.asDiagonal()), -MatrixXd(g.Kd.asDiagonal()), -c * MatrixXd::Identity(n, n);
-  p.K = EnclosedMatrix::Exact(Kmat);
-  p.K.rad.leftCols(n).diagonal() = rad.Kp;
-  p.K.rad.middleCols(n, n).diagonal() = rad.Kd;
+  p.K = LawGainMatrix(g, rad, wc);
 }
 
 // The per-axis discretizations and the assembly of A_d, for a box of exponentials
@@ -552,14 +560,7 @@ namespace internal {
 
 EnclosedMatrix SampledLawMatrix(const Eigen::MatrixXd& B_model, const PhysicalGains& g,
                                 DisturbanceCompensation wc) {
-  const int n = static_cast<int>(B_model.rows());
-  const PhysicalGains rad = GainsRadius(g);
-  const double c = wc == DisturbanceCompensation::kObserver ? 1.0 : 0.0;
-  MatrixXd Kmat(n, 3 * n);
-  Kmat << -MatrixXd(g.Kp.asDiagonal()), -MatrixXd(g.Kd.asDiagonal()), -c * MatrixXd::Identity(n, n);
-  EnclosedMatrix K = EnclosedMatrix::Exact(Kmat);
-  K.rad.leftCols(n).diagonal() = rad.Kp;
-  K.rad.middleCols(n, n).diagonal() = rad.Kd;
+  const EnclosedMatrix K = LawGainMatrix(g, GainsRadius(g), wc);
   const EnclosedMatrix B0inv = EnclosedInverse(B_model);
   if (B0inv.mid.size() == 0)
     throw std::domain_error("the sampled loop: B_model cannot be inverted in double precision");
@@ -734,7 +735,7 @@ SampledBoxLaw SampledLoopBoxLaw(const PhysicalGains& g, DisturbanceCompensation 
         return EnclosedExp(X, X_rad);
       },
       e);
-  return {std::move(e.observer), std::move(e.h), std::move(e.K), {}};
+  return {std::move(e.observer), std::move(e.h), std::move(e.K), {}, {}};
 }
 
 MultiTaylor SampledLoopBoxModel(const SampledBoxCell& cell, const PhysicalGains& g,

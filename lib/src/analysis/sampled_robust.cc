@@ -49,11 +49,15 @@ bool CellExcludesUnitCircle(const Problem& P, const Cell& c) {
 
 }  // namespace
 
+namespace {
+// A slope range that is not all zeros.
+bool NonzeroRange(const VectorXd& lo, const VectorXd& hi) {
+  return lo.size() != 0 && ((lo.array() != 0.0).any() || (hi.array() != 0.0).any());
+}
+}  // namespace
+
 std::string SampledRobustExactNotApplicable(const RobustBox& box) {
-  const auto nonzero = [](const VectorXd& lo, const VectorXd& hi) {
-    return lo.size() != 0 && ((lo.array() != 0.0).any() || (hi.array() != 0.0).any());
-  };
-  if (nonzero(box.compensation_lo, box.compensation_hi))
+  if (NonzeroRange(box.compensation_lo, box.compensation_hi))
     return std::string(internal::kNoCompensationSlopesNote);
   if (internal::HasFrictionRange(box) && box.T_lo.size() != 0 && (box.T_lo.array() == 0.0).any())
     return std::string(internal::kNoFrictionFromZeroLagNote);
@@ -61,11 +65,8 @@ std::string SampledRobustExactNotApplicable(const RobustBox& box) {
 }
 
 bool SampledRobustHasSlopes(const RobustBox& box) {
-  const auto nonzero = [](const VectorXd& lo, const VectorXd& hi) {
-    return lo.size() != 0 && ((lo.array() != 0.0).any() || (hi.array() != 0.0).any());
-  };
-  return nonzero(box.friction_lo, box.friction_hi) ||
-         nonzero(box.compensation_lo, box.compensation_hi);
+  return NonzeroRange(box.friction_lo, box.friction_hi) ||
+         NonzeroRange(box.compensation_lo, box.compensation_hi);
 }
 
 namespace {
