@@ -109,7 +109,7 @@ TEST(LmiBarrier, TheExactLineSearchReachesTheSameOptimumInFewerSteps) {
     o.relative_gap = 1e-9;
     o.objective_floor = 1.0;
     const internal::SdpSummary damped = internal::BarrierSdpSolver().Solve(p, y0, o);
-    o.exact_line_search = true;
+    o.line_search = internal::SdpLineSearch::kExact;
     const internal::SdpSummary exact = internal::BarrierSdpSolver().Solve(p, y0, o);
     ASSERT_TRUE(damped.converged() && exact.converged()) << trial;
     EXPECT_NEAR(exact.objective, reference, 1e-7 * (1.0 + std::abs(reference))) << trial;
@@ -183,7 +183,7 @@ internal::SdpSummary SolveExact(internal::BarrierSdpSolver& solver, const intern
   o.relative_gap = 1e-9;
   o.objective_floor = 1.0;
   o.stop = stop;
-  o.exact_line_search = true;
+  o.line_search = internal::SdpLineSearch::kExact;
   return solver.Solve(p, y0, o);
 }
 

@@ -6,13 +6,17 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "adrcert/analysis/robust_loop.h"
 #include "adrcert/io/report.h"
 #include "adrcert/io/scenario_json.h"
 #include "adrcert/simulation/simulation.h"
@@ -221,6 +225,123 @@ TEST(RunControl, BandwidthCutsTheRobustProofShortAndSaysSo) {
   EXPECT_EQ(BandwidthValue(s, full)["cut_short"], nlohmann::json::array());
   EXPECT_NE(BandwidthText(s, part).find("cut short (its unproved parts undecided): robust.exact"),
             std::string::npos);
+}
+
+// The coupled friction box of docs/benchmarks.md: two coupled axes, a common gain s in
+// [0.8, 1.25] and a friction slope in [0, 0.5] per axis (8 vertices).
+Scenario CoupledFrictionBox() {
+  return ParseScenario(R"({"plant": {"B": [[1.0, 0.3], [0.3, 0.8]], "T": [0.1, 0.1]},
+      "gains": {"omega": 1.0, "kappa": 0.05},
+      "disturbance": {"friction": {"fc": [0.05, 0.05], "ft": 10.0}},
+      "uncertainty": {"B_scale": [0.8, 1.25]}})");
+}
+
+bool CutShort(const Completion& c, const char* section) {
+  return std::find(c.cut_short.begin(), c.cut_short.end(), section) != c.cut_short.end();
+}
+
+// The smallest eigenvalue of −(AᵀP + PA) − 2αP over the certificate's vertices (the decrease
+// V' ≤ −2αV holds at every vertex when it is ≥ 0), in double precision.
+double WorstDecrease(const RobustCertify& r, const PhysicalGains& g) {
+  double worst = std::numeric_limits<double>::infinity();
+  const RobustCertificate& c = r.certified;
+  for (const RobustVertex& v : c.vertices) {
+    const Eigen::MatrixXd A = RobustLoopMatrix(r.box, g, v.point);
+    const Eigen::MatrixXd M = -(A.transpose() * c.P + c.P * A) - 2.0 * c.decay_rate * c.P;
+    worst =
+        std::min(worst, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (M + M.transpose()))
+                            .eigenvalues()
+                            .minCoeff());
+  }
+  return worst;
+}
+
+// certify's robust stages poll the budget inside (the covering before each sub-box, the
+// certificate search before each SDP). Cut at every poll of a full run in turn, a cut robust
+// exact verdict is never "stable", and a cut certificate search either keeps a V whose rate
+// holds at every vertex or is undecided.
+TEST(RunControl, CertifyRobustStagesCutAtEveryPollKeepOnlyWhatTheyVerified) {
+  const Scenario s = CoupledFrictionBox();
+  const PhysicalGains g = s.physical();
+  CertifyOptions counting;
+  int total = 0;
+  counting.control.cancel = [&] { return ++total < 0; };
+  const CertifySummary full = Certify(s, counting);
+  ASSERT_TRUE(full.robust.exact.stable);
+  ASSERT_TRUE(full.robust.certified.certified());
+  int exact_cut = 0, certificate_kept = 0, certificate_undecided = 0;
+  for (int k = 0; k <= total; ++k) {
+    CertifyOptions o;
+    int polls = 0;
+    o.control.cancel = [&] { return ++polls > k; };
+    const CertifySummary part = Certify(s, o);
+    if (CutShort(part.completion, "robust.exact")) {
+      ++exact_cut;
+      EXPECT_FALSE(part.robust.exact.stable) << k;
+      EXPECT_NE(part.verdicts.robust_exact.verdict, Verdict::kProved) << k;
+    } else if (part.completion.computed("robust.exact")) {
+      EXPECT_EQ(part.robust.exact.stable, full.robust.exact.stable) << k;
+    }
+    if (CutShort(part.completion, "robust.certified")) {
+      const RobustCertificate& c = part.robust.certified;
+      if (c.certified()) {
+        ++certificate_kept;
+        EXPECT_GT(c.decay_rate, 0.0) << k;
+        EXPECT_LE(c.decay_rate, full.robust.certified.decay_upper_bound) << k;
+        EXPECT_GE(WorstDecrease(part.robust, g), 0.0) << k;
+      } else {
+        ++certificate_undecided;
+        EXPECT_EQ(c.status, RobustCertificate::Status::kUndecided) << k;
+      }
+    }
+  }
+  std::printf(
+      "[run control] certify cut at each of %d polls: robust.exact cut %d times, the "
+      "certificate search %d times with a V kept, %d undecided\n",
+      total, exact_cut, certificate_kept, certificate_undecided);
+  EXPECT_GE(exact_cut, 1);
+  EXPECT_GE(certificate_kept, 1);
+  EXPECT_GE(certificate_undecided, 1);
+}
+
+// bandwidth's certified ω set polls the budget before each SDP: cut at every poll of its
+// stage in turn, the set lies inside the full run's, its untested points count as undecided,
+// and the text does not blame the stability boundary for them.
+TEST(RunControl, BandwidthCertifiedSetCutAtEveryPollLiesInsideTheFullSet) {
+  const Scenario s = ParseScenario(R"({"plant": {"B": 1, "T": 0.1},
+      "gains": {"omega": 4, "kappa": 0.1}, "disturbance": {"friction": {"fc": 0.05, "ft": 10}},
+      "uncertainty": {"B_scale": [0.9, 1.1], "T": [0, 0.1]}})");
+  BandwidthOptions counting;
+  int total = 0;
+  counting.control.cancel = [&] { return ++total < 0; };
+  const BandwidthSummary full = Bandwidth(s, counting);
+  ASSERT_FALSE(full.robust_certified.empty());
+  int cut = 0;
+  for (int k = 0; k <= total; k += 7) {
+    BandwidthOptions o;
+    int polls = 0;
+    o.control.cancel = [&] { return ++polls > k; };
+    const BandwidthSummary part = Bandwidth(s, o);
+    if (!CutShort(part.completion, "robust.certified")) continue;
+    ++cut;
+    EXPECT_GT(part.robust_certified.undecided, 0) << k;
+    for (const Interval& iv : part.robust_certified.intervals) {
+      bool inside = false;
+      for (const Interval& f : full.robust_certified.intervals)
+        inside = inside || (iv.lo >= f.lo && iv.hi && f.hi && *iv.hi <= *f.hi);
+      EXPECT_TRUE(inside) << k << ": [" << iv.lo << ", " << iv.hi.value_or(-1.0) << "]";
+    }
+    const std::string text = BandwidthText(s, part);
+    EXPECT_NE(text.find("cut short (its unproved parts undecided): robust.certified"),
+              std::string::npos)
+        << k;
+    if (part.robust_certified.empty()) {
+      EXPECT_NE(text.find("the time budget ran out first"), std::string::npos) << k;
+    }
+  }
+  std::printf("[run control] bandwidth: %d of %d budget points cut the certified set\n", cut,
+              total / 7 + 1);
+  EXPECT_GE(cut, 5);
 }
 
 }  // namespace

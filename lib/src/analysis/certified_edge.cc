@@ -153,7 +153,7 @@ CertifiedEdge FullEdge(const Plant& plant, const ScaledGains& gains, double omeg
   so.objective_floor = rho_min;
   so.max_iterations = 300;
   so.centering_decrement = 1e-3;
-  so.exact_line_search = true;
+  so.line_search = internal::SdpLineSearch::kExact;
   const internal::SdpSummary sol =
       internal::BarrierSdpSolver().Solve(lmi.Build(sigma), lmi.ToY(Ph, rho, sigma), so);
   out.newton_steps = sol.iterations;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <string_view>
 #include <utility>
 
 #include "../numerics/sdp/barrier.h"
@@ -47,6 +48,9 @@ double DecayOf(const std::vector<MatrixXd>& A, const MatrixXd& P0, const MatrixX
   }
   return d;
 }
+
+constexpr std::string_view kBudgetSpent =
+    "not attempted: the time budget was spent before this SDP (undecided)";
 
 struct Solved {
   RobustCertificate::Status status = RobustCertificate::Status::kUndecided;
@@ -98,8 +102,10 @@ bool Verify(const RobustBox& box, const PhysicalGains& gains,
 }
 
 // `pd`: P(τ) = P0 + τP1 for a time-invariant lag (n = 1, T_lo > 0; multi-convex in τ).
-Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCertificateOptions& o,
-                std::vector<RobustPoint>* vertices, bool pd = false) {
+// `line`: the barrier's step length (SolveOne).
+Solved SolveWith(const RobustBox& box, const PhysicalGains& gains,
+                 const RobustCertificateOptions& o, std::vector<RobustPoint>* vertices, bool pd,
+                 internal::SdpLineSearch line) {
   Solved out;
   const internal::RobustCoordinates coords(box, internal::RobustCoordinates::Mode::kVertices);
   if (coords.size() > 30 || (1L << coords.size()) > o.max_vertices) {
@@ -242,11 +248,17 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
     so.max_iterations = o.max_iterations;
     so.stop = [K](const VectorXd& y) { return y[K] > 0.0; };
     so.centering_decrement = 1e-4;
+    so.line_search = line;
     const internal::SdpSummary r = barrier.Solve(minp, y0, so);
     if (r.y.size() == K + 1 && r.y[K] > 0.0) warm = r.y.head(K);
     reason = r.stopped() ? "feasible" : r.converged() ? "converged" : "iteration limit";
     return take(r);
   };
+  const auto stopped = [&o] { return o.stop && o.stop(); };
+  if (stopped()) {
+    out.note = std::string(kBudgetSpent);
+    return out;
+  }
   // Existence: the largest margin at α = 0.
   const Attempt a0 = sdp(0.0);
   if (!(a0.t > 0.0)) {
@@ -263,7 +275,7 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
   MatrixXd Pt = a0.P, P1t = a0.P1;
   double lo = std::max(0.0, DecayOf(At, Pt, P1t, tau_t)), hi = -worst_vertex;
   if (o.maximize_decay) {
-    for (int it = 0; it < 30 && hi - lo > o.decay_tolerance * hi; ++it) {
+    for (int it = 0; it < 30 && hi - lo > o.decay_tolerance * hi && !stopped(); ++it) {
       const double mid = lo + 0.5 * (hi - lo);
       const Attempt a = sdp(mid);
       if (a.t > 0.0) {
@@ -330,6 +342,27 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
              std::to_string(A.size()) + (A.size() == 1 ? " vertex" : " vertices") +
              (u_dec ? " (u-decoupled: every T <= T_hi)" : "");
   return out;
+}
+
+// The existence test (maximize_decay false: the ω scans' and the coverings' question) takes the
+// full Newton step first. Its path starts far from the central path (t just below the start's
+// smallest vertex eigenvalue), where the damped length 1/(1 + λ) spent the first centerings'
+// whole step budget: on the coupled friction box of docs/benchmarks.md a point not certified
+// took 170 steps, now 50. Near the edge of the certifiable set the longer steps can end at a P
+// without the verification's slack, or run out of steps: an undecided answer is asked again on
+// the damped path, so every point the damped path certifies stays certified. A decided answer
+// stands: certified is verified, and not_found is the SDP's own gap bound, whichever path
+// reached it. The decay maximization (certify's P and rate) keeps the damped path.
+Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCertificateOptions& o,
+                std::vector<RobustPoint>* vertices, bool pd = false) {
+  using internal::SdpLineSearch;
+  if (o.maximize_decay) return SolveWith(box, gains, o, vertices, pd, SdpLineSearch::kDamped);
+  Solved s = SolveWith(box, gains, o, vertices, pd, SdpLineSearch::kBacktracking);
+  if (s.status != RobustCertificate::Status::kUndecided || (o.stop && o.stop())) return s;
+  const int steps = s.steps;
+  s = SolveWith(box, gains, o, vertices, pd, SdpLineSearch::kDamped);
+  s.steps += steps;
+  return s;
 }
 
 }  // namespace
@@ -571,8 +604,11 @@ RobustCertificate internal::SearchRobustCertificateUnchecked(
   RobustCertificate r = SearchCapped(box, gains, options);
   // One answer per question: where the decay maximization stopped without a certificate,
   // the existence test (what the ω sets use) is asked too.
+  // The budget is polled only where another SDP would follow (a poll that fires marks the
+  // stage cut short).
+  const auto budget_left = [&options] { return !(options.stop && options.stop()); };
   if (!r.certified() && r.status != RobustCertificate::Status::kNotApplicable &&
-      options.maximize_decay) {
+      options.maximize_decay && budget_left()) {
     RobustCertificateOptions exists = options;
     exists.maximize_decay = false;
     RobustCertificate e = SearchCapped(box, gains, exists);
@@ -581,7 +617,8 @@ RobustCertificate internal::SearchRobustCertificateUnchecked(
   if (!r.certified() && r.status != RobustCertificate::Status::kNotApplicable &&
       !options.parameter_dependent &&
       internal::RobustOneSdpAppliesUnchecked(
-          box, ToScaled(gains, DefaultScaling(gains).omega, DefaultScaling(gains).kappa)))
+          box, ToScaled(gains, DefaultScaling(gains).omega, DefaultScaling(gains).kappa)) &&
+      budget_left())
     SecondLook(box, gains, options, r);
   // decay_upper_bound is −max_i α(A(θ_i)) from double-precision eigenvalues. A verified rate
   // above it shows that they are not accurate (a stiff loop: T = 1e-6 s with κω = 1e-8 rad/s
@@ -606,6 +643,10 @@ struct CappedExistence {
   IntervalSet& out;
   bool operator()(double w) const {
     ++out.evaluations;
+    if (options.stop && options.stop()) {
+      ++out.undecided;
+      return false;
+    }
     RobustCertificateOptions o = options;
     o.maximize_decay = false;
     ScaledGains g = gains;
@@ -742,6 +783,7 @@ IntervalSet RobustCertifiedOmegaIntervalsByScan(const RobustBox& box, const Scal
     if (certified_already)
       for (const Interval& iv : certified_already->intervals)
         if (w >= iv.lo && w <= iv.hi.value_or(certified_already->range_hi)) return Verdict::kProved;
+    if (o.stop && o.stop()) return Verdict::kUndecided;
     g.omega = w;
     const RobustCertificate c = SearchCapped(box, ToPhysical(g), o);
     return c.certified()                                       ? Verdict::kProved

@@ -289,7 +289,7 @@ AxisEdge SolveAxis(const std::vector<MatrixXd>& Ahat, double tau, double omega0,
   so.stop = stop;
   so.centering_decrement = 1e-3;
   so.initial_gap = warm ? kyp->rho_start - kyp->rho_c : 0.0;
-  so.exact_line_search = true;
+  so.line_search = internal::SdpLineSearch::kExact;
   const internal::SdpSummary sol =
       internal::BarrierSdpSolver().Solve(lmi.Build(c), lmi.ToY(P5, rho), so);
   out.steps = sol.iterations;

@@ -180,7 +180,7 @@ RobustExactResult AnalyzeOne(const RobustBox& box, const PhysicalGains& gains,
   r.stable = false;
   if (best.value < 0.0 && v.stable()) {
     // The search found nothing unstable: the box is stable only where the covering proves it.
-    const internal::RobustCover cover = internal::CoverRobustBox(box, gains, o.max_cells);
+    const internal::RobustCover cover = internal::CoverRobustBox(box, gains, o.max_cells, o.stop);
     r.cells = cover.cells;
     r.uncovered_share = cover.uncovered_share;
     r.stable = cover.covered;

@@ -254,11 +254,13 @@ std::string MatText(const Eigen::MatrixXd& M, const char* fmt) {
   return s + "]";
 }
 
-std::string IntervalsText(const IntervalSet& set) {
+std::string IntervalsText(const IntervalSet& set, bool cut_short) {
   if (set.empty() && set.undecided > 0)
     return "none proved in [" + Fmt(set.range_lo) + ", " + Fmt(set.range_hi) + "] (" +
            std::to_string(set.undecided) + (set.undecided == 1 ? " interval" : " intervals") +
-           " of the scan undecided: too close to the stability boundary for the proof)";
+           (cut_short ? " of the scan undecided: the time budget ran out first)"
+                      : " of the scan undecided: too close to the stability boundary for the "
+                        "proof)");
   if (set.empty()) return "none in [" + Fmt(set.range_lo) + ", " + Fmt(set.range_hi) + "]";
   std::string s;
   for (const Interval& iv : set.intervals) {

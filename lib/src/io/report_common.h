@@ -31,7 +31,9 @@ std::string MatText(const Eigen::MatrixXd& M, const char* fmt = "%.6g");
 /// A report object as printed: indented by 2; bytes that are not UTF-8 (a file name in
 /// another encoding) replaced by U+FFFD, so that the output is always valid JSON.
 std::string Dump(const json& j);
-std::string IntervalsText(const IntervalSet& set);
+/// `cut_short`: the set's stage stopped at the budget (its undecided points are the ones not
+/// reached).
+std::string IntervalsText(const IntervalSet& set, bool cut_short = false);
 /// Whether an exact set's finite upper end is located: a point proved unstable lies within
 /// end_brackets outside it (VerifyIntervals' hi_outside). Where the proofs stop deciding
 /// short of the boundary, the end is only a point proved stable somewhere below it.

@@ -214,7 +214,7 @@ NewtonDirection SolveNewtonSystemFromRoot(const Eigen::VectorXd& g, const Eigen:
 
 NewtonStep DampedStepAlong(Eigen::VectorXd& x, double phi_x, const NewtonDirection& d,
                            const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi,
-                           double scale) {
+                           double scale, bool full_step_first) {
   NewtonStep out;
   out.decrement = d.decrement;
   if (!d.solved) {
@@ -226,7 +226,8 @@ NewtonStep DampedStepAlong(Eigen::VectorXd& x, double phi_x, const NewtonDirecti
     out.status = NewtonStep::Status::kStationary;
     return out;
   }
-  double t = out.decrement > 0.25 ? 1.0 / (1.0 + std::sqrt(out.decrement)) : 1.0;  // damped
+  double t =
+      out.decrement > 0.25 && !full_step_first ? 1.0 / (1.0 + std::sqrt(out.decrement)) : 1.0;
   for (int ls = 0; ls < 60; ++ls, t *= 0.5) {
     Eigen::VectorXd x1 = x + t * d.step;
     const auto phi1 = phi(x1);

@@ -124,10 +124,11 @@ NewtonDirection SolveNewtonSystemFromRoot(const Eigen::VectorXd& g, const Eigen:
                                           double scale = 1.0,
                                           NewtonRootWorkspace* workspace = nullptr);
 /// DampedNewtonStep's step along a solved direction: kSingularHessian when not solved,
-/// kStationary at λ² ≤ 1e-14, else the damped length with Armijo backtracking.
+/// kStationary at λ² ≤ 1e-14, else the damped length 1/(1 + λ) (or, with full_step_first, the
+/// full step) with Armijo backtracking.
 NewtonStep DampedStepAlong(Eigen::VectorXd& x, double phi_x, const NewtonDirection& d,
                            const std::function<std::optional<double>(const Eigen::VectorXd&)>& phi,
-                           double scale = 1.0);
+                           double scale = 1.0, bool full_step_first = false);
 
 /// The same step with H = JᵀJ given by a square root J (rows × K): Δ and λ² from a
 /// column-pivoted QR of J with unit columns, so that λ² = ‖R⁻ᵀPᵀDg‖² is never negative and

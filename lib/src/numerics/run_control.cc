@@ -1,6 +1,7 @@
 #include "adrcert/numerics/run_control.h"
 
 #include <cmath>
+#include <memory>
 
 #include "adrcert/common/fields.h"
 #include "common/check.h"
@@ -64,6 +65,17 @@ void StageRunner::Finish() { deadline_.Report(total_, total_); }
 void StageRunner::CutShort(const char* section) {
   completion_->termination = Termination::kTimeLimit;
   completion_->cut_short.emplace_back(section);
+}
+
+std::function<bool()> StageRunner::Poll(const char* section) {
+  auto cut = std::make_shared<bool>(false);
+  return [this, section, cut] {
+    if (!*cut && Passed()) {
+      *cut = true;
+      CutShort(section);
+    }
+    return *cut;
+  };
 }
 
 }  // namespace adrcert

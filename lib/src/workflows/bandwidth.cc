@@ -91,21 +91,25 @@ BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
     } else {
       // The proof polls the budget between its coverings: a cut leaves the unproved
       // intervals the search's, labelled (cut_short).
-      bool cut = false;
       RobustExactOptions o;
-      o.stop = [&] { return cut = cut || stages.Passed(); };
+      o.stop = stages.Poll("robust.exact");
       r.robust_exact = RobustExactOmegaIntervals(box, g, options.scan, o);
-      if (cut) stages.CutShort("robust.exact");
     }
   }
   LogScanOptions coarse = options.scan;
   coarse.points_per_decade = options.optimized_points_per_decade;
-  if (stages.Begin({"robust.certified"}))
-    r.robust_certified = RobustCertifiedOmegaIntervals(box, g, r.robust_exact, coarse);
+  // The certified sets poll the budget before each SDP: a cut leaves the points not yet
+  // tested undecided (not certified), labelled (cut_short).
+  if (stages.Begin({"robust.certified"})) {
+    RobustCertificateOptions o;
+    o.stop = stages.Poll("robust.certified");
+    r.robust_certified = RobustCertifiedOmegaIntervals(box, g, r.robust_exact, coarse, o);
+  }
   r.robust_parameter_dependent_applicable = ParameterDependentApplies(box);
   if (stages.Begin({"robust.parameter_dependent"}) && r.robust_parameter_dependent_applicable) {
     RobustCertificateOptions o;
     o.parameter_dependent = true;
+    o.stop = stages.Poll("robust.parameter_dependent");
     r.robust_parameter_dependent =
         RobustCertifiedOmegaIntervals(box, g, r.robust_exact, coarse, o, &r.robust_certified);
   }
@@ -119,28 +123,22 @@ BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
     sc.relative_tolerance = options.sampled_robust_tolerance;
     // The coverings poll the workflow's budget: once it is spent every further point is
     // undecided (not stable), and the stage is labelled cut short.
-    bool cut = false;
-    RunControl poll;
-    poll.cancel = [&] { return cut = cut || stages.Passed(); };
     if (r.sampled_robust_note.empty() && stages.Begin({"sampled.robust.exact"})) {
       SampledRobustOptions o;
       o.max_cells = kSampledRobustScanCells;
-      o.control = poll;
+      o.control.cancel = stages.Poll("sampled.robust.exact");
       r.sampled_robust_exact =
           SampledRobustExactOmegaIntervals(box, g, *r.sampled_loop, *r.sampled, sc, o);
-      if (cut) stages.CutShort("sampled.robust.exact");
     }
     if (r.sampled_robust_exact && SampledRobustHasSlopes(box))
       r.sampled_robust_certified_note = std::string(kSampledRobustSlopesCertificateNote);
     if (r.sampled_robust_exact && r.sampled_robust_certified_note.empty() &&
         stages.Begin({"sampled.robust.certified"})) {
-      cut = false;
       SampledRobustCertificateOptions o;
       o.max_cells = kSampledRobustCertificateCells;
-      o.control = poll;
+      o.control.cancel = stages.Poll("sampled.robust.certified");
       r.sampled_robust_certified = SampledRobustCertifiedOmegaIntervals(
           box, g, *r.sampled_loop, *r.sampled_robust_exact, sc, o);
-      if (cut) stages.CutShort("sampled.robust.certified");
     }
   }
   stages.Finish();

@@ -182,22 +182,31 @@ CertifySummary Certify(const Scenario& s, const CertifyOptions& options) {
   }
   r.robust.box = RobustBoxOf(s);
   r.robust.from_uncertainty = s.uncertainty.has_value();
+  // The robust stages poll the budget inside: the covering before each sub-box (a cut box is
+  // not proved stable), the certificate searches before each SDP (a cut search keeps the V it
+  // has verified, else is undecided); a cut stage is labelled (cut_short).
   if (stages.Begin({"robust.exact"})) {
-    r.robust.exact = AnalyzeRobustExact(r.robust.box, physical);
+    RobustExactOptions o;
+    o.stop = stages.Poll("robust.exact");
+    r.robust.exact = AnalyzeRobustExact(r.robust.box, physical, o);
     ProveRobustExactByScaling(s, r);
   }
-  if (stages.Begin({"robust.certified"}))
-    r.robust.certified = SearchRobustCertificate(r.robust.box, physical);
+  if (stages.Begin({"robust.certified"})) {
+    RobustCertificateOptions o;
+    o.stop = stages.Poll("robust.certified");
+    r.robust.certified = SearchRobustCertificate(r.robust.box, physical, o);
+  }
   if (stages.Begin({"robust.parameter_dependent"})) {
     RobustCertificateOptions pd;
     pd.parameter_dependent = true;
+    pd.stop = stages.Poll("robust.parameter_dependent");
     r.robust.parameter_dependent = SearchRobustCertificate(r.robust.box, physical, pd);
   }
   if (r.sampled && stages.Begin({"sampled.robust.exact"})) {
     SampledRobustExact& sre = r.sampled->robust_exact;
     if (r.robust.from_uncertainty) {
       SampledRobustOptions so;
-      so.control = options.control;
+      so.control.cancel = stages.Poll("sampled.robust.exact");
       sre = AnalyzeSampledRobustExact(r.robust.box, physical, *loop, so);
     } else {
       sre.outcome.verdict = Verdict::kNotApplicable;
@@ -209,7 +218,7 @@ CertifySummary Certify(const Scenario& s, const CertifyOptions& options) {
     SampledRobustCertificate& src = r.sampled->robust_certified;
     if (r.robust.from_uncertainty) {
       SampledRobustCertificateOptions so;
-      so.control = options.control;
+      so.control.cancel = stages.Poll("sampled.robust.certified");
       src = CertifySampledRobust(r.robust.box, physical, *loop, so);
     } else {
       src.outcome.verdict = Verdict::kNotApplicable;

@@ -21,6 +21,7 @@
 /// −(A_iᵀP + PA_i) − 2αP pass CheckPositiveDefinite with the stated margin.
 
 #include <Eigen/Core>
+#include <functional>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -49,6 +50,12 @@ struct RobustCertificateOptions {
   int max_iterations = 300;  ///< Newton steps (barrier) or DSDP iterations per SDP solve.
   int max_vertices = 1024;   ///< larger boxes are reported undecided.
   double margin = kDefaultPositiveDefiniteMargin;  ///< CheckPositiveDefinite's δ.
+  /// Polled before each SDP solve (may be empty): once it returns true no further SDP is
+  /// solved. A search that has verified a V keeps it (with maximize_decay, the best rate
+  /// verified so far, a lower bound on the best); one that has not is undecided, with a note
+  /// saying so. The ω sets count every point not yet tested as undecided (the workflow's
+  /// budget, StageRunner).
+  std::function<bool()> stop;
   /// Empty when valid, else a message naming the field.
   [[nodiscard]] std::string Validate() const;
 };

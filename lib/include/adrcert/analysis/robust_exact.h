@@ -45,7 +45,9 @@ struct RobustExactOptions {
   bool prove_sets = true;
   /// Polled before each covering of the ω sets' proof (may be empty): once it returns true
   /// the proof stops there, and the intervals not yet proved keep the search's ends,
-  /// unproved (the workflow's budget, StageRunner).
+  /// unproved (the workflow's budget, StageRunner). AnalyzeRobustExact polls it before each
+  /// sub-box of its covering: the sub-boxes left count as uncovered, and the box is not
+  /// proved stable.
   std::function<bool()> stop;
   /// Empty when valid, else a message naming the field.
   [[nodiscard]] std::string Validate() const;

@@ -84,6 +84,10 @@ class StageRunner {
   [[nodiscard]] bool Passed() const { return deadline_.Passed(); }
   /// Records `section` as cut short by the budget (sets kTimeLimit).
   void CutShort(const char* section);
+  /// The poll of a stage that checks the budget inside (its options' `stop`): true once the
+  /// budget is spent or the run cancelled, and the first such answer records `section` as cut
+  /// short. Valid while the runner lives.
+  [[nodiscard]] std::function<bool()> Poll(const char* section);
 
  private:
   Deadline deadline_;

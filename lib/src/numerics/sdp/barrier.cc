@@ -485,7 +485,8 @@ constexpr int kMaxRegularizedSteps = 8;
 template <class Gap, class Stop>
 double PathFollow(PathBuffers* workspace, const SdpProblem& p, VectorXd& y, double t,
                   Gap gap_target, int max_steps, int& steps, bool& converged, Stop stop,
-                  double centering_decrement = 1e-9, bool exact_line_search = false) {
+                  double centering_decrement = 1e-9,
+                  SdpLineSearch line_search = SdpLineSearch::kDamped) {
   const double total = TotalSize(p);
   const PathBufferLease lease(workspace);
   PathBuffers& buffers = *lease;
@@ -568,12 +569,13 @@ double PathFollow(PathBuffers* workspace, const SdpProblem& p, VectorXd& y, doub
         }
       }
       NewtonStep s;
-      if (exact_line_search && dir.solved && dir.decrement > 1e-14 &&
+      if (line_search == SdpLineSearch::kExact && dir.solved && dir.decrement > 1e-14 &&
           ExactLineStep(q, factors, t, phi_y, dir.step, phi, y)) {
         s.status = NewtonStep::Status::kMoved;
         s.decrement = dir.decrement;
       } else {
-        s = DampedStepAlong(y, phi_y, dir, phi);
+        s = DampedStepAlong(y, phi_y, dir, phi, 1.0,
+                            /*full_step_first=*/line_search == SdpLineSearch::kBacktracking);
       }
       if (stop(y)) return t;
       // H does not depend on t: a Hessian that cannot be solved (by either route) stays so
@@ -724,7 +726,7 @@ SdpSummary BarrierSdpSolver::Solve(const SdpProblem& p, const VectorXd& y0,
         stopped = options.stop && options.stop(x);
         return stopped;
       },
-      options.centering_decrement, options.exact_line_search);
+      options.centering_decrement, options.line_search);
   out.termination = stopped     ? SdpTermination::kStopped
                     : converged ? SdpTermination::kConverged
                                 : SdpTermination::kIterationLimit;

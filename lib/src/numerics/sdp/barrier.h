@@ -42,7 +42,7 @@ void SetLyapunovTerms(const Eigen::MatrixXd& A, const std::vector<std::pair<int,
 /// ≥ kBlockedCholeskyMinSize variables whose Hessian no longer factors take, far from the
 /// centre, the regularized direction (damped_newton.h, SolveRegularizedNewtonSystem), else the
 /// square-root solve, preconditioned conjugate gradients from the last QR when they converge.
-/// With SdpOptions::exact_line_search the robust margin problems reach the analytic centre
+/// With SdpLineSearch::kExact the robust margin problems reach the analytic centre
 /// too quickly: their stop at the first positive margin, which the slower damped path meets
 /// on its way, then comes later (off by default).
 class BarrierSdpSolver final : public SdpSolver {

@@ -54,6 +54,19 @@ enum class SdpTermination {
 /// "solver_failure", "not_available".
 std::string_view ToString(SdpTermination t);
 
+/// The barrier's step length along a Newton direction Δ of the centering.
+enum class SdpLineSearch {
+  /// 1/(1 + λ), then halved until the Armijo test holds: inside the domain by
+  /// self-concordance, but short far from the centre.
+  kDamped,
+  /// The full step first, then halved until the Armijo test holds (Boyd & Vandenberghe,
+  /// Convex Optimization, 2004, §9.5.2 backtracking with β = 1/2): fewer steps where the
+  /// start is far from the central path (the robust margin problem's first centerings).
+  kBacktracking,
+  /// The minimizer along Δ (barrier.cc, ExactLineStep).
+  kExact,
+};
+
 struct SdpOptions {
   /// Stop when the duality gap is below relative_gap·max(|cᵀy|, objective_floor).
   double relative_gap = 1e-7;
@@ -68,9 +81,8 @@ struct SdpOptions {
   /// Barrier only (> 0): y0 lies within about this of the optimum in cᵀy; the path starts at
   /// t = m/initial_gap instead of m/|cᵀy0| (a warm start is not thrown back).
   double initial_gap = 0.0;
-  /// Barrier only: the path's Newton steps take the exact minimizer along the direction
-  /// (barrier.cc, ExactLineStep) instead of the damped length.
-  bool exact_line_search = false;
+  /// Barrier only: how a centering's Newton step chooses its length (SdpLineSearch).
+  SdpLineSearch line_search = SdpLineSearch::kDamped;
 };
 
 struct SdpSummary {
