@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "adrcert/analysis/certificate.h"
 #include "adrcert/analysis/robust_loop.h"
 #include "adrcert/io/report.h"
 #include "adrcert/io/scenario_json.h"
@@ -144,15 +145,20 @@ TEST(RunControl, CertifyReportsTheStagesItDidNotBegin) {
   EXPECT_TRUE(full.completion.not_computed.empty());
   CertifyOptions o;
   int polls = 0;
-  o.control.cancel = [&] { return ++polls > 2; };  // nominal, optimized: begun; robust: not
+  // Nominal and optimized begun (the optimized search cut at its first poll inside); the
+  // robust stages not.
+  o.control.cancel = [&] { return ++polls > 2; };
   const CertifySummary part = Certify(s, o);
   EXPECT_EQ(part.completion.termination, Termination::kTimeLimit);
   EXPECT_EQ(
       part.completion.not_computed,
       (std::vector<std::string>{"robust.exact", "robust.certified", "robust.parameter_dependent"}));
+  EXPECT_EQ(part.completion.cut_short,
+            (std::vector<std::string>{"optimized_certificate", "bounds"}));
   EXPECT_EQ(part.exact.verdict, full.exact.verdict);
-  EXPECT_EQ(part.optimized.margin, full.optimized.margin);
-  EXPECT_EQ(part.verdicts.optimized.verdict, full.verdicts.optimized.verdict);
+  EXPECT_LE(part.optimized.margin, full.optimized.margin);
+  EXPECT_EQ(part.optimized.solver_note, "stopped at the time limit");
+  EXPECT_EQ(part.verdicts.optimized.termination, Termination::kTimeLimit);
   EXPECT_EQ(full.verdicts.robust_exact.verdict, Verdict::kProved);
   for (const Outcome* v : {&part.verdicts.robust_exact, &part.verdicts.robust_certified,
                            &part.verdicts.robust_parameter_dependent}) {
@@ -164,7 +170,7 @@ TEST(RunControl, CertifyReportsTheStagesItDidNotBegin) {
   EXPECT_TRUE(j["robust"]["exact"].is_null());
   EXPECT_TRUE(j["robust"]["certified"].is_null());
   EXPECT_FALSE(j["optimized_certificate"].is_null());
-  EXPECT_EQ(j["optimized_certificate"], CertifyValue(s, full)["optimized_certificate"]);
+  EXPECT_EQ(j["cut_short"], nlohmann::json::array({"optimized_certificate", "bounds"}));
   EXPECT_NE(CertifyText(s, part).find("not computed: robust.exact"), std::string::npos);
   EXPECT_EQ(CertifyValue(s, full)["termination"], "complete");
 }
@@ -269,8 +275,10 @@ TEST(RunControl, CertifyRobustStagesCutAtEveryPollKeepOnlyWhatTheyVerified) {
   const CertifySummary full = Certify(s, counting);
   ASSERT_TRUE(full.robust.exact.stable);
   ASSERT_TRUE(full.robust.certified.certified());
+  // The robust stages come last: the last 40 polls hold theirs (the optimized certificate's
+  // and the bound tuning's, over a thousand, come before).
   int exact_cut = 0, certificate_kept = 0, certificate_undecided = 0;
-  for (int k = 0; k <= total; ++k) {
+  for (int k = std::max(0, total - 40); k <= total; ++k) {
     CertifyOptions o;
     int polls = 0;
     o.control.cancel = [&] { return ++polls > k; };
@@ -283,6 +291,7 @@ TEST(RunControl, CertifyRobustStagesCutAtEveryPollKeepOnlyWhatTheyVerified) {
       EXPECT_EQ(part.robust.exact.stable, full.robust.exact.stable) << k;
     }
     if (CutShort(part.completion, "robust.certified")) {
+      EXPECT_EQ(part.verdicts.robust_certified.termination, Termination::kTimeLimit) << k;
       const RobustCertificate& c = part.robust.certified;
       if (c.certified()) {
         ++certificate_kept;
@@ -296,7 +305,7 @@ TEST(RunControl, CertifyRobustStagesCutAtEveryPollKeepOnlyWhatTheyVerified) {
     }
   }
   std::printf(
-      "[run control] certify cut at each of %d polls: robust.exact cut %d times, the "
+      "[run control] certify cut at each of its last 40 of %d polls: robust.exact cut %d times, the "
       "certificate search %d times with a V kept, %d undecided\n",
       total, exact_cut, certificate_kept, certificate_undecided);
   EXPECT_GE(exact_cut, 1);
@@ -342,6 +351,43 @@ TEST(RunControl, BandwidthCertifiedSetCutAtEveryPollLiesInsideTheFullSet) {
   std::printf("[run control] bandwidth: %d of %d budget points cut the certified set\n", cut,
               total / 7 + 1);
   EXPECT_GE(cut, 5);
+}
+
+// certify's optimized certificate and bound tuning poll the budget at each step of their
+// searches: cut at every poll of the first stages in turn, the certificate reported is
+// verified with a margin no better than the full search's, and the bounds stay those of a
+// verified certificate.
+TEST(RunControl, CertifyCertificateSearchCutAtEveryPollReportsAVerifiedCertificate) {
+  const Scenario s = ParseScenario(R"({"plant": {"B": [[1.0, 0.3], [0.3, 0.8]], "T": [0.05, 0.1]},
+      "gains": {"omega": 1.0, "kappa": 0.05, "observer": [[3, 3.1], 3, 1]}})");
+  const CertifySummary full = Certify(s);
+  ASSERT_TRUE(full.optimized.certified());
+  int cut = 0, kept = 0;
+  for (int k = 1; k <= 40; ++k) {
+    CertifyOptions o;
+    int polls = 0;
+    o.control.cancel = [&] { return ++polls > k; };
+    const CertifySummary part = Certify(s, o);
+    if (!CutShort(part.completion, "optimized_certificate")) continue;
+    ++cut;
+    EXPECT_EQ(part.verdicts.optimized.termination, Termination::kTimeLimit) << k;
+    EXPECT_EQ(part.optimized.solver_note, "stopped at the time limit") << k;
+    if (!part.optimized.certified()) continue;
+    ++kept;
+    EXPECT_TRUE(VerifyCertificate(s.plant, s.gains, part.optimized.Pc, part.optimized.Po)
+                    .certified())
+        << k;
+    EXPECT_GT(part.optimized.margin, 0.0) << k;
+    EXPECT_LE(part.optimized.margin, full.optimized.margin * (1.0 + 1e-9)) << k;
+    if (part.bounds.tuned.found) {
+      EXPECT_TRUE(part.bounds.tuned.bounds.valid) << k;
+    }
+  }
+  std::printf("[run control] certify: the certificate search cut at %d budget points, %d with a "
+              "verified certificate\n",
+              cut, kept);
+  EXPECT_GE(cut, 10);
+  EXPECT_GE(kept, 5);
 }
 
 }  // namespace

@@ -213,6 +213,10 @@ struct CertificateSearcher::Impl {
     double c = out.mu - std::max(1e-3 * std::abs(out.mu), 1e-12);
     out.note = "iteration limit";
     for (int it = 0; it < options.max_center_iterations; ++it) {
+      if (options.stop && options.stop()) {
+        out.note = "stopped at the time limit";
+        break;
+      }
       if (!Center(y, c, out.evaluations, kNewtonStepsPerCenter)) {
         out.note = "lost feasibility";
         break;

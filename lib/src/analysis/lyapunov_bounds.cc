@@ -128,7 +128,8 @@ LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& g, c
 
 BoundTunedCertificate TuneCertificateForBound(const Plant& plant, const ScaledGains& g,
                                               const MatrixXd& Pc0, const MatrixXd& Po0,
-                                              const BoundInputs& in) {
+                                              const BoundInputs& in,
+                                              const std::function<bool()>& stop) {
   const int n = plant.n();
   BoundTunedCertificate out;
   const int nc = 2 * n, no = 3 * n;
@@ -168,6 +169,7 @@ BoundTunedCertificate TuneCertificateForBound(const Plant& plant, const ScaledGa
   internal::SubplexOptions o;
   o.max_evaluations = 400 * std::min(mc + mo, kMaxTunedUnknowns);
   o.xtol_rel = 1e-6;
+  o.stop = stop;
   o.initial_step.resize(x.size());
   for (std::size_t i = 0; i < x.size(); ++i)
     o.initial_step[i] = 0.1 * std::max(std::abs(x[i]), 1e-3 * std::abs(x[0]) + 1e-300);

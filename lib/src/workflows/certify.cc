@@ -1,6 +1,8 @@
 #include "adrcert/workflows/certify.h"
 
+#include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/exact_stability.h"
@@ -139,6 +141,17 @@ CertifyVerdicts Decide(const CertifySummary& r) {
   if (r.sampled && !c.computed("sampled.robust.exact")) v.sampled_robust_exact = NotComputed();
   if (r.sampled && !c.computed("sampled.robust.certified"))
     v.sampled_robust_certified = NotComputed();
+  // A stage cut inside keeps what it proved, at the time limit.
+  const std::pair<const char*, Outcome*> sections[] = {
+      {"optimized_certificate", &v.optimized},
+      {"robust.exact", &v.robust_exact},
+      {"robust.certified", &v.robust_certified},
+      {"robust.parameter_dependent", &v.robust_parameter_dependent},
+      {"sampled.robust.exact", &v.sampled_robust_exact},
+      {"sampled.robust.certified", &v.sampled_robust_certified}};
+  for (const auto& [section, outcome] : sections)
+    if (std::find(c.cut_short.begin(), c.cut_short.end(), section) != c.cut_short.end())
+      outcome->termination = Termination::kTimeLimit;
   return v;
 }
 }  // namespace
@@ -166,8 +179,11 @@ CertifySummary Certify(const Scenario& s, const CertifyOptions& options) {
     r.paper.Qo = s.weights.Qo;  // status stays kNotApplicable: the theory assumes w_c = ẑ3
   }
   if (stages.Begin({"optimized_certificate", "bounds"}) && observer) {
-    r.optimized = SearchCertificate(s.plant, s.gains);
-    r.bounds = ComputeCertifiedBounds(s, r.optimized);
+    // Both searches poll the budget: a cut search reports its best point, verified as ever.
+    CertificateSearchOptions co;
+    co.stop = stages.Poll("optimized_certificate");
+    r.optimized = SearchCertificate(s.plant, s.gains, co);
+    r.bounds = ComputeCertifiedBounds(s, r.optimized, true, stages.Poll("bounds"));
   }
   if (loop && stages.Begin({"sampled"})) {
     SampledCertify sc;

@@ -99,7 +99,7 @@ CertifiedBounds ComputeCertifiedBounds(const Scenario& s, bool tune_for_bound) {
 }
 
 CertifiedBounds ComputeCertifiedBounds(const Scenario& s, const OptimizedCertificate& certificate,
-                                       bool tune_for_bound) {
+                                       bool tune_for_bound, const std::function<bool()>& stop) {
   CertifiedBounds out;
   out.inputs = DeriveBoundInputs(s);
   if (!TheoryApplies(s)) return out;
@@ -109,7 +109,7 @@ CertifiedBounds ComputeCertifiedBounds(const Scenario& s, const OptimizedCertifi
                                             out.certificate.Po, 1.0, out.inputs);
   if (tune_for_bound)
     out.tuned = TuneCertificateForBound(s.plant, s.gains, out.certificate.Pc, out.certificate.Po,
-                                        out.inputs);
+                                        out.inputs, stop);
   for (const LyapunovBounds* b : {&out.margin_bounds, &out.tuned.bounds}) {
     if (!b->valid || (b == &out.tuned.bounds && !out.tuned.found)) continue;
     out.ultimate_zeta = std::min(out.ultimate_zeta.value_or(1e300), b->ultimate_zeta);

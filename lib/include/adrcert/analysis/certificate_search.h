@@ -45,6 +45,11 @@ struct CertificateSearchOptions {
   /// OptimizedCertificateOmegaIntervals: solve alike or decoupled axes as one-axis SDPs
   /// (OptimizedCertifiedEdge's reduce_axes); false keeps the full SDP (a test oracle).
   bool reduce_axes = true;
+  /// Polled before each iteration of Optimize's method of centers (may be empty): once it
+  /// returns true the search stops there and reports the best point it has, verified as
+  /// ever (a certificate's margin stays a proved lower bound), with solver_note "stopped at
+  /// the time limit" (the workflow's budget, StageRunner).
+  std::function<bool()> stop;
   /// Empty when valid, else a message naming the field, its value and the constraint.
   [[nodiscard]] std::string Validate() const;
 };

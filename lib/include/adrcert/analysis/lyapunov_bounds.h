@@ -6,6 +6,7 @@
 /// P = diag(P̄c, P̄o, γI).
 
 #include <Eigen/Core>
+#include <functional>
 #include <array>
 #include <optional>
 #include <string>
@@ -56,7 +57,8 @@ LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& gain
 /// A certificate chosen to minimize the sound e1 bound (max over axes) instead of
 /// maximizing the margin: NLopt Subplex over Cholesky factors of P̄c, P̄o (γ = 1; the
 /// bound is invariant to scaling P) from a starting certificate, at most 400 evaluations per
-/// unknown and 45 600 in all (those of 4 axes).
+/// unknown and 45 600 in all (those of 4 axes). `stop` (may be empty) is polled before each
+/// evaluation: once true the search keeps the best point found, verified as ever.
 struct BoundTunedCertificate {
   bool found = false;  ///< a P with Λ_V > 0 and a verified Q_Y1 ≻ 0.
   Eigen::MatrixXd Pc, Po;
@@ -67,6 +69,7 @@ struct BoundTunedCertificate {
 BoundTunedCertificate TuneCertificateForBound(const Plant& plant, const ScaledGains& gains,
                                               const Eigen::MatrixXd& Pc0,
                                               const Eigen::MatrixXd& Po0,
-                                              const BoundInputs& inputs);
+                                              const BoundInputs& inputs,
+                                              const std::function<bool()>& stop = {});
 
 }  // namespace adrcert

@@ -24,10 +24,12 @@ namespace adrcert {
 /// Searches the margin-optimal certificate (SearchCertificate), then as below.
 CertifiedBounds ComputeCertifiedBounds(const Scenario& scenario, bool tune_for_bound = true);
 /// The bounds for a certificate already found at the scenario's (ω, κ) (Certify passes its
-/// own on; it is not searched again). `tune_for_bound` adds the bound-tuned certificate.
+/// own on; it is not searched again). `tune_for_bound` adds the bound-tuned certificate;
+/// `stop` is its search's poll of a budget (TuneCertificateForBound).
 CertifiedBounds ComputeCertifiedBounds(const Scenario& scenario,
                                        const OptimizedCertificate& certificate,
-                                       bool tune_for_bound = true);
+                                       bool tune_for_bound = true,
+                                       const std::function<bool()>& stop = {});
 
 /// The tight bound of a scenario (what `crosscheck` reports as predicted.peak_e1): for a
 /// continuous loop per axis the smallest of the derivative route (docs/theory.md §8, from `inputs`),
