@@ -6,10 +6,12 @@ The scenarios: B = M^-1 with M = A A^T / n + I (A standard normal, numpy seed 7:
 distinct lags T_i from 0.05 to 0.1 s, the default gains with kappa = 0.05 (alike on every axis,
 so the robust sets split in modal coordinates, docs/theory.md section 11), the default box.
 And the 2-axis coupled box with friction (B_scale [0.8, 1.25], fc 0.05, ft 10), and n = 3
-with cond(B) = 3e7.
+with cond(B) = 3e7. With --unlike-gains, also the same plants with K1-bar alternating 3, 3.1
+on the axes (n = 2 ... 6, one run each): those loops do not split and keep the coupled
+searches.
 
 Run from the repository root after the build:
-    /usr/bin/python3 scripts/axes_table.py [--max-certify-axes 8] [--repeat 3]
+    /usr/bin/python3 scripts/axes_table.py [--max-certify-axes 8] [--repeat 3] [--unlike-gains]
 """
 import argparse
 import json
@@ -32,6 +34,12 @@ def coupled(n):
     T = list(np.linspace(0.05, 0.1, n)) if n > 1 else [0.1]
     return {"plant": {"B": np.linalg.inv(m).tolist(), "T": T},
             "gains": {"omega": 1.0, "kappa": 0.05}}
+
+
+def unlike(n):
+    sc = coupled(n)
+    sc["gains"]["observer"] = [[3.0 + 0.1 * (i % 2) for i in range(n)], 3, 1]
+    return sc
 
 
 def friction_box():
@@ -64,6 +72,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--max-certify-axes", type=int, default=8)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--unlike-gains", action="store_true")
     o = ap.parse_args()
     with tempfile.TemporaryDirectory() as d:
         def write(name, sc):
@@ -91,6 +100,14 @@ def main():
         icb = median_seconds(["bandwidth", ic], 1)
         icc = median_seconds(["certify", ic], 1)
         print(f"n = 3, cond(B) = 3e7: bandwidth {icb:.3g} s, certify {icc:.3g} s")
+        if o.unlike_gains:
+            print("\n| n (K1-bar 3, 3.1, ...) | bandwidth [s] | × one axis | certify [s] | × one axis |")
+            print("|---|---|---|---|---|")
+            for n in range(2, 7):
+                path = write(f"u{n}.json", unlike(n))
+                bw = median_seconds(["bandwidth", path], 1)
+                c = median_seconds(["certify", path], 1)
+                print(f"| {n} | {bw:.3g} | {bw / base_bw:.0f}× | {c:.3g} | {c / base_c:.0f}× |")
 
 
 if __name__ == "__main__":

@@ -305,7 +305,8 @@ TEST(RunControl, CertifyRobustStagesCutAtEveryPollKeepOnlyWhatTheyVerified) {
     }
   }
   std::printf(
-      "[run control] certify cut at each of its last 40 of %d polls: robust.exact cut %d times, the "
+      "[run control] certify cut at each of its last 40 of %d polls: robust.exact cut %d times, "
+      "the "
       "certificate search %d times with a V kept, %d undecided\n",
       total, exact_cut, certificate_kept, certificate_undecided);
   EXPECT_GE(exact_cut, 1);
@@ -374,8 +375,8 @@ TEST(RunControl, CertifyCertificateSearchCutAtEveryPollReportsAVerifiedCertifica
     EXPECT_EQ(part.optimized.solver_note, "stopped at the time limit") << k;
     if (!part.optimized.certified()) continue;
     ++kept;
-    EXPECT_TRUE(VerifyCertificate(s.plant, s.gains, part.optimized.Pc, part.optimized.Po)
-                    .certified())
+    EXPECT_TRUE(
+        VerifyCertificate(s.plant, s.gains, part.optimized.Pc, part.optimized.Po).certified())
         << k;
     EXPECT_GT(part.optimized.margin, 0.0) << k;
     EXPECT_LE(part.optimized.margin, full.optimized.margin * (1.0 + 1e-9)) << k;
@@ -383,9 +384,10 @@ TEST(RunControl, CertifyCertificateSearchCutAtEveryPollReportsAVerifiedCertifica
       EXPECT_TRUE(part.bounds.tuned.bounds.valid) << k;
     }
   }
-  std::printf("[run control] certify: the certificate search cut at %d budget points, %d with a "
-              "verified certificate\n",
-              cut, kept);
+  std::printf(
+      "[run control] certify: the certificate search cut at %d budget points, %d with a "
+      "verified certificate\n",
+      cut, kept);
   EXPECT_GE(cut, 10);
   EXPECT_GE(kept, 5);
 }

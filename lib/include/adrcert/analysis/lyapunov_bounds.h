@@ -6,8 +6,8 @@
 /// P = diag(P̄c, P̄o, γI).
 
 #include <Eigen/Core>
-#include <functional>
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -68,8 +68,7 @@ struct BoundTunedCertificate {
 };
 BoundTunedCertificate TuneCertificateForBound(const Plant& plant, const ScaledGains& gains,
                                               const Eigen::MatrixXd& Pc0,
-                                              const Eigen::MatrixXd& Po0,
-                                              const BoundInputs& inputs,
+                                              const Eigen::MatrixXd& Po0, const BoundInputs& inputs,
                                               const std::function<bool()>& stop = {});
 
 }  // namespace adrcert
