@@ -242,10 +242,6 @@ Scenario CoupledFrictionBox() {
       "uncertainty": {"B_scale": [0.8, 1.25]}})");
 }
 
-bool CutShort(const Completion& c, const char* section) {
-  return std::find(c.cut_short.begin(), c.cut_short.end(), section) != c.cut_short.end();
-}
-
 // The smallest eigenvalue of −(AᵀP + PA) − 2αP over the certificate's vertices (the decrease
 // V' ≤ −2αV holds at every vertex when it is ≥ 0), in double precision.
 double WorstDecrease(const RobustCertify& r, const PhysicalGains& g) {
@@ -283,14 +279,14 @@ TEST(RunControl, CertifyRobustStagesCutAtEveryPollKeepOnlyWhatTheyVerified) {
     int polls = 0;
     o.control.cancel = [&] { return ++polls > k; };
     const CertifySummary part = Certify(s, o);
-    if (CutShort(part.completion, "robust.exact")) {
+    if (part.completion.cut("robust.exact")) {
       ++exact_cut;
       EXPECT_FALSE(part.robust.exact.stable) << k;
       EXPECT_NE(part.verdicts.robust_exact.verdict, Verdict::kProved) << k;
     } else if (part.completion.computed("robust.exact")) {
       EXPECT_EQ(part.robust.exact.stable, full.robust.exact.stable) << k;
     }
-    if (CutShort(part.completion, "robust.certified")) {
+    if (part.completion.cut("robust.certified")) {
       EXPECT_EQ(part.verdicts.robust_certified.termination, Termination::kTimeLimit) << k;
       const RobustCertificate& c = part.robust.certified;
       if (c.certified()) {
@@ -332,7 +328,7 @@ TEST(RunControl, BandwidthCertifiedSetCutAtEveryPollLiesInsideTheFullSet) {
     int polls = 0;
     o.control.cancel = [&] { return ++polls > k; };
     const BandwidthSummary part = Bandwidth(s, o);
-    if (!CutShort(part.completion, "robust.certified")) continue;
+    if (!part.completion.cut("robust.certified")) continue;
     ++cut;
     EXPECT_GT(part.robust_certified.undecided, 0) << k;
     for (const Interval& iv : part.robust_certified.intervals) {
@@ -369,7 +365,7 @@ TEST(RunControl, CertifyCertificateSearchCutAtEveryPollReportsAVerifiedCertifica
     int polls = 0;
     o.control.cancel = [&] { return ++polls > k; };
     const CertifySummary part = Certify(s, o);
-    if (!CutShort(part.completion, "optimized_certificate")) continue;
+    if (!part.completion.cut("optimized_certificate")) continue;
     ++cut;
     EXPECT_EQ(part.verdicts.optimized.termination, Termination::kTimeLimit) << k;
     EXPECT_EQ(part.optimized.solver_note, "stopped at the time limit") << k;

@@ -254,8 +254,7 @@ Solved SolveWith(const RobustBox& box, const PhysicalGains& gains,
     reason = r.stopped() ? "feasible" : r.converged() ? "converged" : "iteration limit";
     return take(r);
   };
-  const auto stopped = [&o] { return o.stop && o.stop(); };
-  if (stopped()) {
+  if (o.Stopped()) {
     out.note = std::string(kBudgetSpent);
     return out;
   }
@@ -275,7 +274,7 @@ Solved SolveWith(const RobustBox& box, const PhysicalGains& gains,
   MatrixXd Pt = a0.P, P1t = a0.P1;
   double lo = std::max(0.0, DecayOf(At, Pt, P1t, tau_t)), hi = -worst_vertex;
   if (o.maximize_decay) {
-    for (int it = 0; it < 30 && hi - lo > o.decay_tolerance * hi && !stopped(); ++it) {
+    for (int it = 0; it < 30 && hi - lo > o.decay_tolerance * hi && !o.Stopped(); ++it) {
       const double mid = lo + 0.5 * (hi - lo);
       const Attempt a = sdp(mid);
       if (a.t > 0.0) {
@@ -358,7 +357,7 @@ Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCe
   using internal::SdpLineSearch;
   if (o.maximize_decay) return SolveWith(box, gains, o, vertices, pd, SdpLineSearch::kDamped);
   Solved s = SolveWith(box, gains, o, vertices, pd, SdpLineSearch::kBacktracking);
-  if (s.status != RobustCertificate::Status::kUndecided || (o.stop && o.stop())) return s;
+  if (s.status != RobustCertificate::Status::kUndecided || o.Stopped()) return s;
   const int steps = s.steps;
   s = SolveWith(box, gains, o, vertices, pd, SdpLineSearch::kDamped);
   s.steps += steps;
@@ -606,9 +605,8 @@ RobustCertificate internal::SearchRobustCertificateUnchecked(
   // the existence test (what the ω sets use) is asked too.
   // The budget is polled only where another SDP would follow (a poll that fires marks the
   // stage cut short).
-  const auto budget_left = [&options] { return !(options.stop && options.stop()); };
   if (!r.certified() && r.status != RobustCertificate::Status::kNotApplicable &&
-      options.maximize_decay && budget_left()) {
+      options.maximize_decay && !options.Stopped()) {
     RobustCertificateOptions exists = options;
     exists.maximize_decay = false;
     RobustCertificate e = SearchCapped(box, gains, exists);
@@ -618,7 +616,7 @@ RobustCertificate internal::SearchRobustCertificateUnchecked(
       !options.parameter_dependent &&
       internal::RobustOneSdpAppliesUnchecked(
           box, ToScaled(gains, DefaultScaling(gains).omega, DefaultScaling(gains).kappa)) &&
-      budget_left())
+      !options.Stopped())
     SecondLook(box, gains, options, r);
   // decay_upper_bound is −max_i α(A(θ_i)) from double-precision eigenvalues. A verified rate
   // above it shows that they are not accurate (a stiff loop: T = 1e-6 s with κω = 1e-8 rad/s
@@ -643,7 +641,7 @@ struct CappedExistence {
   IntervalSet& out;
   bool operator()(double w) const {
     ++out.evaluations;
-    if (options.stop && options.stop()) {
+    if (options.Stopped()) {
       ++out.undecided;
       return false;
     }
@@ -783,7 +781,7 @@ IntervalSet RobustCertifiedOmegaIntervalsByScan(const RobustBox& box, const Scal
     if (certified_already)
       for (const Interval& iv : certified_already->intervals)
         if (w >= iv.lo && w <= iv.hi.value_or(certified_already->range_hi)) return Verdict::kProved;
-    if (o.stop && o.stop()) return Verdict::kUndecided;
+    if (o.Stopped()) return Verdict::kUndecided;
     g.omega = w;
     const RobustCertificate c = SearchCapped(box, ToPhysical(g), o);
     return c.certified()                                       ? Verdict::kProved

@@ -199,8 +199,7 @@ std::string BandwidthText(const Scenario& s, const BandwidthSummary& r) {
       else if (!done.computed(key) || !set)
         o << kNotComputedText;
       else
-        o << IntervalsText(*set, std::find(done.cut_short.begin(), done.cut_short.end(),
-                                           std::string_view(key)) != done.cut_short.end());
+        o << IntervalsText(*set, done.cut(key));
       o << "\n";
     };
     line("  sampled robust exact set (§10, every fixed plant of the box): ",
@@ -239,15 +238,12 @@ std::string BandwidthText(const Scenario& s, const BandwidthSummary& r) {
       o << "      certified omega_max = " << Fmt(*osup, "%.10g")
         << " rad/s (proved stable: a certified omega is; the exact end is not located)\n";
   }
-  const auto cut = [&done](std::string_view section) {
-    return std::find(done.cut_short.begin(), done.cut_short.end(), section) != done.cut_short.end();
-  };
   o << "  robust exact set (§11, every fixed point of the box): "
-    << UnlessComputed(done, "robust.exact", IntervalsText(r.robust_exact, cut("robust.exact")))
+    << UnlessComputed(done, "robust.exact", IntervalsText(r.robust_exact, done.cut("robust.exact")))
     << "\n";
   o << "  robust certified set (§11, one V for the whole box):  "
     << UnlessComputed(done, "robust.certified",
-                      IntervalsText(r.robust_certified, cut("robust.certified")))
+                      IntervalsText(r.robust_certified, done.cut("robust.certified")))
     << "\n";
   if (const auto csup = r.robust_certified.sup(); csup && !r.robust_certified.empty()) {
     o << "      robust certified omega_max = " << Fmt(*csup, "%.10g") << " rad/s";
@@ -259,7 +255,7 @@ std::string BandwidthText(const Scenario& s, const BandwidthSummary& r) {
     o << "  robust, constant T (V affine in 1/T):               "
       << UnlessComputed(
              done, "robust.parameter_dependent",
-             IntervalsText(r.robust_parameter_dependent, cut("robust.parameter_dependent")))
+             IntervalsText(r.robust_parameter_dependent, done.cut("robust.parameter_dependent")))
       << "\n";
   o << "      (box: "
     << (r.robust_from_uncertainty ? "the scenario's uncertainty" : "B as given, every lag up to T")

@@ -1,5 +1,6 @@
 #include "adrcert/numerics/run_control.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -46,6 +47,10 @@ bool Completion::computed(std::string_view section) const {
   for (const std::string& s : not_computed)
     if (s == section) return false;
   return true;
+}
+
+bool Completion::cut(std::string_view section) const {
+  return std::find(cut_short.begin(), cut_short.end(), section) != cut_short.end();
 }
 
 StageRunner::StageRunner(const RunControl& control, int total, Completion& completion)

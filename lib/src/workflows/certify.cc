@@ -1,6 +1,5 @@
 #include "adrcert/workflows/certify.h"
 
-#include <algorithm>
 #include <stdexcept>
 #include <utility>
 
@@ -150,8 +149,7 @@ CertifyVerdicts Decide(const CertifySummary& r) {
       {"sampled.robust.exact", &v.sampled_robust_exact},
       {"sampled.robust.certified", &v.sampled_robust_certified}};
   for (const auto& [section, outcome] : sections)
-    if (std::find(c.cut_short.begin(), c.cut_short.end(), section) != c.cut_short.end())
-      outcome->termination = Termination::kTimeLimit;
+    if (c.cut(section)) outcome->termination = Termination::kTimeLimit;
   return v;
 }
 }  // namespace

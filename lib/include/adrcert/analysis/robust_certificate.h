@@ -56,6 +56,8 @@ struct RobustCertificateOptions {
   /// saying so. The ω sets count every point not yet tested as undecided (the workflow's
   /// budget, StageRunner).
   std::function<bool()> stop;
+  /// Whether `stop` is set and returns true.
+  [[nodiscard]] bool Stopped() const { return stop && stop(); }
   /// Empty when valid, else a message naming the field.
   [[nodiscard]] std::string Validate() const;
 };

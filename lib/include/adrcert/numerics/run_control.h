@@ -67,6 +67,8 @@ struct Completion {
   /// proved undecided.
   std::vector<std::string> cut_short;
   [[nodiscard]] bool computed(std::string_view section) const;
+  /// Whether `section` is listed in cut_short.
+  [[nodiscard]] bool cut(std::string_view section) const;
 };
 
 /// The stages of one workflow under one Deadline.
