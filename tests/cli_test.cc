@@ -563,21 +563,49 @@ TEST(Cli, WriteFailuresAreReported) {
   EXPECT_FALSE(std::filesystem::exists(csv + ".partial"));
 }
 
-// Work budgets: the certificate commands refuse n > 8 axes at once (docs/cli.md).
-TEST(Cli, AxisBudget) {
+// Work budgets (docs/cli.md "Size limits"): beyond 8 axes certify and bandwidth run under a
+// time budget (120 s unless --max-seconds gives one) and say so; the other certificate
+// commands refuse n > 8 at once, certify and bandwidth n > 16.
+std::string IdentityAxes(int n) {
   std::string B = "[", T = "[";
-  for (int i = 0; i < 9; ++i) {
+  for (int i = 0; i < n; ++i) {
     B += std::string(i ? ", " : "") + "[";
-    for (int j = 0; j < 9; ++j) B += std::string(j ? ", " : "") + (i == j ? "1" : "0");
+    for (int j = 0; j < n; ++j) B += std::string(j ? ", " : "") + (i == j ? "1" : "0");
     B += "]";
     T += std::string(i ? ", " : "") + "0.1";
   }
-  const std::string path =
-      WriteFile("nine.json", R"({"plant": {"B": )" + B + "], \"T\": " + T +
-                                 R"(]}, "gains": {"omega": 1, "kappa": 0.1}})");
-  for (const char* cmd : {"certify", "bandwidth", "crosscheck", "tune", "region"})
+  return R"({"plant": {"B": )" + B + "], \"T\": " + T +
+         R"(]}, "gains": {"omega": 1, "kappa": 0.1}})";
+}
+
+TEST(Cli, AxisBudget) {
+  const std::string path = WriteFile("nine.json", IdentityAxes(9));
+  for (const char* cmd : {"crosscheck", "tune", "region"})
     ExpectBadInput(std::string(cmd) + " " + path,
                    std::string("plant.B = a 9x9 matrix: expected at most 8 axes for ") + cmd);
+  // Nine identical decoupled axes: one-axis problems, answered whole inside the budget.
+  const nlohmann::json c = RunJson("certify " + path);
+  EXPECT_EQ(c["budget_seconds"], 120.0);
+  EXPECT_EQ(c["budget_default"], true);
+  EXPECT_EQ(c["termination"], "complete");
+  EXPECT_EQ(c["optimized_certificate"]["status"], "certified");
+  const nlohmann::json b = RunJson("bandwidth " + path);
+  EXPECT_EQ(b["budget_seconds"], 120.0);
+  EXPECT_EQ(b["budget_default"], true);
+  EXPECT_EQ(b["termination"], "complete");
+  EXPECT_FALSE(b["optimized_certificate"]["intervals"].empty());
+  const nlohmann::json given = RunJson("bandwidth " + path + " --max-seconds 50");
+  EXPECT_EQ(given["budget_seconds"], 50.0);
+  EXPECT_EQ(given["budget_default"], false);
+  const Result t = RunCli("bandwidth " + path);
+  EXPECT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("time budget: 120 s (the default beyond 8 axes; --max-seconds sets it)"),
+            std::string::npos)
+      << t.out;
+  const std::string path17 = WriteFile("seventeen.json", IdentityAxes(17));
+  for (const char* cmd : {"certify", "bandwidth"})
+    ExpectBadInput(std::string(cmd) + " " + path17,
+                   std::string("plant.B = a 17x17 matrix: expected at most 16 axes for ") + cmd);
   const Result r = RunCli("simulate " + path + " --json");
   EXPECT_EQ(r.code, 0) << r.err;
 }

@@ -12,11 +12,12 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <string>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "adrcert/analysis/certificate_search.h"
+#include "adrcert/analysis/certified_edge.h"
 #include "adrcert/analysis/error_dynamics.h"
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/robust_certificate.h"
@@ -306,6 +307,47 @@ TEST(ModalAxes, TheBlockDiagonalCertificateIsTheWorstAxisLifted) {
     ++checked;
   }
   EXPECT_GE(checked, 3);
+}
+
+// The optimized certificate's edge beyond 8 coupled modal axes: one SDP per distinct lag with
+// B = 1, the smallest edge lifted by S (certified_edge.cc, kModalAxes). The lifted certificate
+// is checked again on the coupled loop's own matrix (symmetric eigenvalues); the whole 9-axis
+// SDP (reduce_axes = false, 1062 unknowns) ends at or below it, and the whole 9-axis existence
+// test (phase one of the block-diagonal search) finds no certificate 1e-4 above it — an
+// independent upper bracket.
+TEST(ModalAxes, TheEdgeBeyondEightAxesIsTheSmallestLagsEdge) {
+  std::mt19937 rng(3609);
+  const int n = 9;
+  const Plant p = CoupledPlant(rng, n);
+  ScaledGains g = BandwidthGains(n, 1.0, 0.05);
+  const CertifiedEdge e = OptimizedCertifiedEdge(p, g, 1e6);
+  ASSERT_EQ(e.status, CertifiedEdge::Status::kFound);
+  EXPECT_EQ(e.reduction, CertifiedEdge::Reduction::kModalAxes);
+  EXPECT_TRUE(e.converged);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    const CertifiedEdge one =
+        OptimizedCertifiedEdge(MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, p.T[i])),
+                               BandwidthGains(1, 1.0, 0.05), 1e6);
+    ASSERT_EQ(one.status, CertifiedEdge::Status::kFound);
+    smallest = std::min(smallest, one.omega);
+  }
+  EXPECT_NEAR(e.omega, smallest, 1e-6 * smallest);
+  g.omega = e.omega;
+  const MatrixXd P = testing::BlockP(e.Pc, e.Po, 1.0);
+  const MatrixXd A = ScaledErrorDynamicsMatrix(p, g);
+  const MatrixXd Q = -(P * A + A.transpose() * P) / g.omega;
+  EXPECT_GT(
+      Eigen::SelfAdjointEigenSolver<MatrixXd>(0.5 * (Q + Q.transpose())).eigenvalues().minCoeff(),
+      0.0);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatrixXd>(P).eigenvalues().minCoeff(), 0.0);
+  const CertifiedEdge whole = OptimizedCertifiedEdge(p, g, 1e6, 0.0, /*reduce_axes=*/false);
+  ASSERT_EQ(whole.status, CertifiedEdge::Status::kFound);
+  EXPECT_LE(whole.omega, e.omega * (1.0 + 1e-6));
+  CertificateSearcher searcher(p, g);
+  EXPECT_NE(searcher.Exists(e.omega * (1.0 + 1e-4)), Verdict::kProved);
+  std::printf("[modal edge] n = 9: %.10g rad/s (the whole SDP's end %.10g, converged %d)\n",
+              e.omega, whole.omega, whole.converged ? 1 : 0);
 }
 
 }  // namespace

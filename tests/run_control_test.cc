@@ -198,6 +198,20 @@ TEST(RunControl, BandwidthReportsTheStagesItDidNotBegin) {
   EXPECT_EQ(j["exact"]["omega_intervals"], BandwidthValue(s, full)["exact"]["omega_intervals"]);
 }
 
+// The smallest k in [lo, hi] with done(k), for done monotone in k (false, then true): the
+// number of polls a cancel lets pass before a stage of interest begins.
+template <class Done>
+int FirstPollCount(int lo, int hi, Done done) {
+  while (lo < hi) {
+    const int mid = lo + (hi - lo) / 2;
+    if (done(mid))
+      hi = mid;
+    else
+      lo = mid + 1;
+  }
+  return lo;
+}
+
 // bandwidth's robust exact proof polls the budget between its coverings: cut there, the set
 // keeps the search's interval, unproved, and the stage is listed in cut_short (docs/json.md).
 TEST(RunControl, BandwidthCutsTheRobustProofShortAndSaysSo) {
@@ -214,10 +228,17 @@ TEST(RunControl, BandwidthCutsTheRobustProofShortAndSaysSo) {
   ASSERT_FALSE(full.robust_exact.empty());
   ASSERT_EQ(full.robust_exact.intervals.front().interior, kInteriorByCovering);
   EXPECT_TRUE(full.completion.cut_short.empty());
-  int polls = 0;
-  // Begin ×3 (nominal, certificates, robust.exact), one covering, then the budget is spent.
-  o.control.cancel = [&] { return ++polls > 4; };
-  const BandwidthSummary part = Bandwidth(s, o);
+  // The certificates' stage polls at each Newton step of its SDPs: find the first poll count
+  // at which robust.exact begins; one covering more, then the budget is spent.
+  const auto run = [&](int k) {
+    BandwidthOptions ok = o;
+    int polls = 0;
+    ok.control.cancel = [&] { return ++polls > k; };
+    return Bandwidth(s, ok);
+  };
+  const int k0 =
+      FirstPollCount(0, 100000, [&](int k) { return run(k).completion.computed("robust.exact"); });
+  const BandwidthSummary part = run(k0 + 1);
   EXPECT_EQ(part.completion.termination, Termination::kTimeLimit);
   EXPECT_EQ(part.completion.cut_short, (std::vector<std::string>{"robust.exact"}));
   EXPECT_EQ(part.completion.not_computed,
@@ -259,8 +280,8 @@ double WorstDecrease(const RobustCertify& r, const PhysicalGains& g) {
 }
 
 // certify's robust stages poll the budget inside (the covering before each sub-box, the
-// certificate search before each SDP). Cut at every poll of a full run in turn, a cut robust
-// exact verdict is never "stable", and a cut certificate search either keeps a V whose rate
+// certificate search before each SDP and each Newton step). Cut at 50 polls of a full run, a cut
+// robust exact verdict is never "stable", and a cut certificate search either keeps a V whose rate
 // holds at every vertex or is undecided.
 TEST(RunControl, CertifyRobustStagesCutAtEveryPollKeepOnlyWhatTheyVerified) {
   const Scenario s = CoupledFrictionBox();
@@ -271,14 +292,26 @@ TEST(RunControl, CertifyRobustStagesCutAtEveryPollKeepOnlyWhatTheyVerified) {
   const CertifySummary full = Certify(s, counting);
   ASSERT_TRUE(full.robust.exact.stable);
   ASSERT_TRUE(full.robust.certified.certified());
-  // The robust stages come last: the last 40 polls hold theirs (the optimized certificate's
-  // and the bound tuning's, over a thousand, come before).
-  int exact_cut = 0, certificate_kept = 0, certificate_undecided = 0;
-  for (int k = std::max(0, total - 40); k <= total; ++k) {
+  // The robust stages come last (the optimized certificate's and the bound tuning's polls,
+  // over a thousand, come before); their certificate searches poll at every Newton step. The
+  // first 10 polls of robust.exact and of robust.certified, and 30 spread over the rest.
+  const auto run = [&](int k) {
     CertifyOptions o;
     int polls = 0;
     o.control.cancel = [&] { return ++polls > k; };
-    const CertifySummary part = Certify(s, o);
+    return Certify(s, o);
+  };
+  const int k_exact =
+      FirstPollCount(0, total, [&](int k) { return run(k).completion.computed("robust.exact"); });
+  const int k_certified = FirstPollCount(
+      k_exact, total, [&](int k) { return run(k).completion.computed("robust.certified"); });
+  std::vector<int> ks;
+  for (int j = 0; j < 10; ++j) ks.insert(ks.end(), {k_exact + j, k_certified + j});
+  for (int j = 1; j <= 30; ++j)
+    ks.push_back(k_certified + 10 + (total - k_certified - 10) * j / 30);
+  int exact_cut = 0, certificate_kept = 0, certificate_undecided = 0;
+  for (const int k : ks) {
+    const CertifySummary part = run(k);
     if (part.completion.cut("robust.exact")) {
       ++exact_cut;
       EXPECT_FALSE(part.robust.exact.stable) << k;
@@ -301,10 +334,9 @@ TEST(RunControl, CertifyRobustStagesCutAtEveryPollKeepOnlyWhatTheyVerified) {
     }
   }
   std::printf(
-      "[run control] certify cut at each of its last 40 of %d polls: robust.exact cut %d times, "
-      "the "
+      "[run control] certify cut at %zu of its %d polls: robust.exact cut %d times, the "
       "certificate search %d times with a V kept, %d undecided\n",
-      total, exact_cut, certificate_kept, certificate_undecided);
+      ks.size(), total, exact_cut, certificate_kept, certificate_undecided);
   EXPECT_GE(exact_cut, 1);
   EXPECT_GE(certificate_kept, 1);
   EXPECT_GE(certificate_undecided, 1);
@@ -323,7 +355,8 @@ TEST(RunControl, BandwidthCertifiedSetCutAtEveryPollLiesInsideTheFullSet) {
   const BandwidthSummary full = Bandwidth(s, counting);
   ASSERT_FALSE(full.robust_certified.empty());
   int cut = 0;
-  for (int k = 0; k <= total; k += 7) {
+  const int step = std::max(7, total / 40);  // ~40 cuts (the SDPs poll at each Newton step)
+  for (int k = 0; k <= total; k += step) {
     BandwidthOptions o;
     int polls = 0;
     o.control.cancel = [&] { return ++polls > k; };
@@ -346,7 +379,7 @@ TEST(RunControl, BandwidthCertifiedSetCutAtEveryPollLiesInsideTheFullSet) {
     }
   }
   std::printf("[run control] bandwidth: %d of %d budget points cut the certified set\n", cut,
-              total / 7 + 1);
+              total / step + 1);
   EXPECT_GE(cut, 5);
 }
 

@@ -120,6 +120,7 @@ struct CertificateSearcher::Impl {
     MatrixXd H(m, m);
     const auto psi = [&](const VectorXd& yy) { return Psi(yy, c); };
     for (int it = 0; it < max_steps; ++it) {
+      if (options.stop && options.stop()) return true;  // y stays strictly feasible
       const MatrixXd Ph = lmi.PHat(y);
       MatrixXd W, V;
       const auto a = LogDetPositiveDefinite(lmi.QHat(y) - c * Ph, &W);
@@ -162,6 +163,7 @@ struct CertificateSearcher::Impl {
     };
     internal::SdpOptions o;
     o.stop = certified_at;
+    o.cancel = options.stop;
     o.relative_gap = 0.5;
     o.objective_floor = 1e-9 * scale;
     int steps = 0;
@@ -173,7 +175,7 @@ struct CertificateSearcher::Impl {
       if (r.y.size() == m + 1) x = r.y;
       y = x.head(m);
       if (r.stopped()) return Verdict::kProved;
-      if (!r.converged()) return Verdict::kUndecided;
+      if (!r.converged()) return Verdict::kUndecided;  // the step budget, or cancelled
       const double s_end = x[m];
       if (s_end + r.gap_bound < 0.0) return Verdict::kRefuted;
       if (r.gap_bound <= 1e-9 * scale)
@@ -219,6 +221,10 @@ struct CertificateSearcher::Impl {
       }
       if (!Center(y, c, out.evaluations, kNewtonStepsPerCenter)) {
         out.note = "lost feasibility";
+        break;
+      }
+      if (options.stop && options.stop()) {  // cut inside the centering: its point not used
+        out.note = "stopped at the time limit";
         break;
       }
       const MatrixXd P1 = lmi.ToP(y);
@@ -360,6 +366,7 @@ Verdict CertificateSearcher::Exists(double omega) {
   internal::CheckPositive(omega, "omega");
   Impl& s = *impl_;
   if (!s.plant.model_matches()) return Verdict::kRefuted;
+  if (s.options.stop && s.options.stop()) return Verdict::kUndecided;
   s.Setup(omega);
   const MatrixXd P0 = s.StartPoint();
   MatrixXd Pc, Po;
@@ -432,9 +439,13 @@ IntervalSet OptimizedCertificateOmegaIntervals(const Plant& plant, const ScaledG
   out.range_hi = scan.hi;
   if (!plant.model_matches()) return out;
   const std::optional<double> top = exact.sup();
-  const CertifiedEdge e =
-      OptimizedCertifiedEdge(plant, gains, scan.hi, top.value_or(0.0), options.reduce_axes);
+  const CertifiedEdge e = OptimizedCertifiedEdge(plant, gains, scan.hi, top.value_or(0.0),
+                                                 options.reduce_axes, options.stop);
   out.evaluations = 1;
+  if (e.cancelled) {  // the budget ran out inside the SDP: nothing proved
+    out.undecided = 1;
+    return out;
+  }
   // A converged end is the edge: the barrier's last centering was near-central (λ² < 1e-3
   // from a factorization consistent with H ⪰ 0 — a Cholesky factor (≥ 64 unknowns) or an LDLᵀ
   // with positive pivots, or the QR of the Hessian's square root late on the path,

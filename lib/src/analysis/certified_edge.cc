@@ -44,6 +44,7 @@
 #include "adrcert/numerics/positive_definite.h"
 #include "adrcert/numerics/spectral.h"
 #include "analysis/lmi/optimized_edge.h"
+#include "analysis/modal_axes.h"
 #include "axis_gains.h"
 #include "common/check.h"
 #include "numerics/sdp/barrier.h"
@@ -96,7 +97,7 @@ bool VerifyEnd(const Plant& plant, const ScaledGains& gains, const MatrixXd& Ph_
 }
 
 CertifiedEdge FullEdge(const Plant& plant, const ScaledGains& gains, double omega_hi,
-                       double omega_ref) {
+                       double omega_ref, const std::function<bool()>& cancel) {
   CertifiedEdge out;
   const int n = plant.n(), N = 6 * n;
   const double omega0 = omega_ref > 0.0 && std::isfinite(omega_ref)
@@ -154,9 +155,15 @@ CertifiedEdge FullEdge(const Plant& plant, const ScaledGains& gains, double omeg
   so.max_iterations = 300;
   so.centering_decrement = 1e-3;
   so.line_search = internal::SdpLineSearch::kExact;
+  so.cancel = cancel;
   const internal::SdpSummary sol =
       internal::BarrierSdpSolver().Solve(lmi.Build(sigma), lmi.ToY(Ph, rho, sigma), so);
   out.newton_steps = sol.iterations;
+  if (sol.cancelled()) {
+    out.status = CertifiedEdge::Status::kUndecided;
+    out.cancelled = true;
+    return out;
+  }
   if (!sol.feasible) {
     // Phase one found no point: no block-diagonal certificate at any ω ≤ omega_hi.
     out.status =
@@ -204,27 +211,41 @@ bool SameAxes(const Plant& plant, const ScaledGains& g, int i, int j) {
 
 // Axis i alone with B = 1 (the one-axis problem of the comment above).
 CertifiedEdge AxisEdge(const Plant& plant, const ScaledGains& gains, int i, double omega_hi,
-                       double omega_ref) {
+                       double omega_ref, const std::function<bool()>& cancel) {
   const Plant p = MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, plant.T[i]));
-  return FullEdge(p, internal::OneAxisGains(gains, i), omega_hi, omega_ref);
+  return FullEdge(p, internal::OneAxisGains(gains, i), omega_hi, omega_ref, cancel);
 }
 
-// kFound/kEmpty from the one-axis SDPs, std::nullopt where the full SDP must answer.
+// Up to this many axes, coupled axes that split only in modal coordinates keep the full SDP
+// (the answers computed before stay).
+constexpr int kMaxAxesEdgeWhole = 8;
+
+// kFound/kEmpty from the one-axis SDPs, std::nullopt where the full SDP must answer (or the
+// caller cancelled: `cancelled` set in *cut).
 std::optional<CertifiedEdge> ReducedEdge(const Plant& plant, const ScaledGains& gains,
-                                         double omega_hi, double omega_ref) {
+                                         double omega_hi, double omega_ref,
+                                         const std::function<bool()>& cancel, bool* cut) {
   const int n = plant.n();
   bool identical = true;
   for (int i = 1; i < n && identical; ++i) identical = SameAxes(plant, gains, 0, i);
   const bool diagonal =
       (plant.B - MatrixXd(plant.B.diagonal().asDiagonal())).cwiseAbs().maxCoeff() == 0.0;
-  if (!identical && !diagonal) return std::nullopt;
+  // Modal: B_model = B with alike K̄ splits the loop into one-axis loops with B = 1 in
+  // ẽ = B⁻¹e, z̃̃ = B⁻¹z̃ (ũ, and so the ω-free scaling D, unchanged; docs/theory.md §11
+  // "modal axes"). The compression ⇒ and the block-diagonal assembly ⇐ of the decoupled case
+  // hold there with v = the modal axis, so ω_c is the smallest edge over the distinct lags.
+  const bool modal =
+      !identical && !diagonal && n > kMaxAxesEdgeWhole && internal::ModalPlant(plant, gains);
+  if (!identical && !diagonal && !modal) return std::nullopt;
   CertifiedEdge out;
   out.reduction = identical ? CertifiedEdge::Reduction::kIdenticalAxes
+                  : modal   ? CertifiedEdge::Reduction::kModalAxes
                             : CertifiedEdge::Reduction::kDecoupledAxes;
   MatrixXd Ph_c = MatrixXd::Zero(2 * n, 2 * n), Ph_o = MatrixXd::Zero(3 * n, 3 * n);
   // An axis edge (or the empty answer, which holds for n axes by ⇒); false: no reduction.
   auto Accept = [&](const CertifiedEdge& e) {
     out.newton_steps += e.newton_steps;
+    if (e.cancelled) *cut = true;
     if (e.status == CertifiedEdge::Status::kEmpty) {
       out.status = e.status;
       out.converged = e.converged;
@@ -239,7 +260,7 @@ std::optional<CertifiedEdge> ReducedEdge(const Plant& plant, const ScaledGains& 
     const MatrixXd X = plant.B.fullPivLu().solve(MatrixXd::Identity(n, n));
     MatrixXd M = X.transpose() * X;
     M = (0.5 * (M + M.transpose())).eval();
-    const CertifiedEdge e = AxisEdge(plant, gains, 0, omega_hi, omega_ref);
+    const CertifiedEdge e = AxisEdge(plant, gains, 0, omega_hi, omega_ref, cancel);
     if (!Accept(e)) return std::nullopt;
     if (e.status == CertifiedEdge::Status::kEmpty) return out;
     const double w4 = std::pow(e.omega, 4);
@@ -252,7 +273,8 @@ std::optional<CertifiedEdge> ReducedEdge(const Plant& plant, const ScaledGains& 
     out.reaches_range_end = e.reaches_range_end;
     return out;
   }
-  // Decoupled: one SDP per distinct axis, the certificates assembled at the smallest edge.
+  // Decoupled (or modal): one SDP per distinct axis, the certificates assembled at the
+  // smallest edge.
   std::vector<CertifiedEdge> axis;
   std::vector<int> solved_as(static_cast<std::size_t>(n));
   int binding = 0;
@@ -262,7 +284,7 @@ std::optional<CertifiedEdge> ReducedEdge(const Plant& plant, const ScaledGains& 
     solved_as[static_cast<std::size_t>(i)] =
         j == i ? static_cast<int>(axis.size()) : solved_as[static_cast<std::size_t>(j)];
     if (j == i) {
-      axis.push_back(AxisEdge(plant, gains, i, omega_hi, omega_ref));
+      axis.push_back(AxisEdge(plant, gains, i, omega_hi, omega_ref, cancel));
       if (!Accept(axis.back())) return std::nullopt;
       if (axis.back().status == CertifiedEdge::Status::kEmpty) return out;
       if (axis.back().omega < axis[static_cast<std::size_t>(binding)].omega)
@@ -272,11 +294,15 @@ std::optional<CertifiedEdge> ReducedEdge(const Plant& plant, const ScaledGains& 
   const CertifiedEdge& top = axis[static_cast<std::size_t>(binding)];
   for (int i = 0; i < n; ++i) {
     const CertifiedEdge& e = axis[static_cast<std::size_t>(solved_as[static_cast<std::size_t>(i)])];
-    const double b = plant.B(i, i), s = 1.0 / (std::pow(e.omega, 4) * b * b);
+    const double b = modal ? 1.0 : plant.B(i, i), s = 1.0 / (std::pow(e.omega, 4) * b * b);
     for (int a = 0; a < 2; ++a)
       for (int c = 0; c < 2; ++c) Ph_c(a * n + i, c * n + i) = e.Pc(a, c) * s;
     for (int a = 0; a < 3; ++a)
       for (int c = 0; c < 3; ++c) Ph_o(a * n + i, c * n + i) = e.Po(a, c) * s;
+  }
+  if (modal) {  // the modal axes' P̂ carried back: SᵀP̂S, S = B⁻¹ on ẽ and z̃̃
+    Ph_c = internal::FromModal(plant.B, Ph_c, 2);
+    Ph_o = internal::FromModal(plant.B, Ph_o, 3);
   }
   if (!VerifyEnd(plant, gains, Ph_c, Ph_o, top.omega, 1.0, &out)) return std::nullopt;
   out.converged = top.converged;
@@ -287,13 +313,24 @@ std::optional<CertifiedEdge> ReducedEdge(const Plant& plant, const ScaledGains& 
 }  // namespace
 
 CertifiedEdge OptimizedCertifiedEdge(const Plant& plant, const ScaledGains& gains, double omega_hi,
-                                     double omega_ref, bool reduce_axes) {
+                                     double omega_ref, bool reduce_axes,
+                                     const std::function<bool()>& cancel) {
   internal::CheckGainsMatchPlant(gains.n(), plant.n());
   internal::CheckPositive(omega_hi, "omega_hi");
   if (!plant.model_matches()) return {};  // kNotApplicable
-  if (reduce_axes && plant.n() > 1)
-    if (std::optional<CertifiedEdge> r = ReducedEdge(plant, gains, omega_hi, omega_ref)) return *r;
-  return FullEdge(plant, gains, omega_hi, omega_ref);
+  if (reduce_axes && plant.n() > 1) {
+    bool cut = false;
+    if (std::optional<CertifiedEdge> r =
+            ReducedEdge(plant, gains, omega_hi, omega_ref, cancel, &cut))
+      return *r;
+    if (cut) {
+      CertifiedEdge out;
+      out.status = CertifiedEdge::Status::kUndecided;
+      out.cancelled = true;
+      return out;
+    }
+  }
+  return FullEdge(plant, gains, omega_hi, omega_ref, cancel);
 }
 
 }  // namespace adrcert

@@ -165,9 +165,13 @@ BoundTunedCertificate TuneCertificateForBound(const Plant& plant, const ScaledGa
   // 400 evaluations per unknown, at most those of 4 axes (mc + mo = 114): beyond, the unknowns
   // grow like n² and each evaluation's eigenvalue problems like n³, and the search is a local
   // improvement of a certificate already verified (8 axes would take ~175k evaluations).
+  // Beyond 8 axes (a time budget's runs, workflows/work_budget.h) the evaluations shrink like
+  // (48/6n)³, so that the tuning's work stays that of 8 axes (~45k evaluations of 48×48
+  // eigenvalue problems).
   constexpr int kMaxTunedUnknowns = 114;
   internal::SubplexOptions o;
   o.max_evaluations = 400 * std::min(mc + mo, kMaxTunedUnknowns);
+  if (n > 8) o.max_evaluations = static_cast<int>(o.max_evaluations * std::pow(8.0 / n, 3));
   o.xtol_rel = 1e-6;
   o.stop = stop;
   o.initial_step.resize(x.size());

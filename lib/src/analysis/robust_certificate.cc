@@ -51,6 +51,8 @@ double DecayOf(const std::vector<MatrixXd>& A, const MatrixXd& P0, const MatrixX
 
 constexpr std::string_view kBudgetSpent =
     "not attempted: the time budget was spent before this SDP (undecided)";
+constexpr std::string_view kBudgetSpentInside =
+    "the time budget ran out inside this SDP (undecided)";
 
 struct Solved {
   RobustCertificate::Status status = RobustCertificate::Status::kUndecided;
@@ -175,6 +177,7 @@ Solved SolveWith(const RobustBox& box, const PhysicalGains& gains,
   for (MatrixXd& Ai : At) Ai = (L.transpose() * Ai * Linv_t).eval();
   struct Attempt {
     bool converged = false;  // the solver's optimum is known (t + gap bounds t*)
+    bool cancelled = false;  // the budget ended the solve: t proves nothing
     double t = -std::numeric_limits<double>::infinity();
     double t_upper = std::numeric_limits<double>::infinity();  // t* ≤ t_upper
     MatrixXd P, P1;
@@ -192,6 +195,7 @@ Solved SolveWith(const RobustBox& box, const PhysicalGains& gains,
     Attempt a;
     out.steps += r.iterations;
     a.converged = r.converged();
+    a.cancelled = r.cancelled();
     if (r.y.size() == K + 1) {
       a.t = r.y[K];
       split(r.y, a);
@@ -249,6 +253,7 @@ Solved SolveWith(const RobustBox& box, const PhysicalGains& gains,
     so.stop = [K](const VectorXd& y) { return y[K] > 0.0; };
     so.centering_decrement = 1e-4;
     so.line_search = line;
+    so.cancel = o.stop;
     const internal::SdpSummary r = barrier.Solve(minp, y0, so);
     if (r.y.size() == K + 1 && r.y[K] > 0.0) warm = r.y.head(K);
     reason = r.stopped() ? "feasible" : r.converged() ? "converged" : "iteration limit";
@@ -260,6 +265,10 @@ Solved SolveWith(const RobustBox& box, const PhysicalGains& gains,
   }
   // Existence: the largest margin at α = 0.
   const Attempt a0 = sdp(0.0);
+  if (a0.cancelled && !(a0.t > 0.0)) {
+    out.note = std::string(kBudgetSpentInside);
+    return out;
+  }
   if (!(a0.t > 0.0)) {
     const bool none = a0.converged && a0.t_upper < 0.0;
     out.status =
@@ -277,6 +286,7 @@ Solved SolveWith(const RobustBox& box, const PhysicalGains& gains,
     for (int it = 0; it < 30 && hi - lo > o.decay_tolerance * hi && !o.Stopped(); ++it) {
       const double mid = lo + 0.5 * (hi - lo);
       const Attempt a = sdp(mid);
+      if (a.cancelled && !(a.t > 0.0)) break;  // mid not decided: the bracket stays
       if (a.t > 0.0) {
         const double got = DecayOf(At, a.P, a.P1, tau_t);
         if (got > lo) {

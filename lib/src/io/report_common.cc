@@ -296,6 +296,8 @@ std::string PlantLine(const Scenario& s, const ScaledGains& g) {
 }
 void CompletionJson(const Completion& c, json& j) {
   j["termination"] = ToString(c.termination);
+  j["budget_seconds"] = std::isfinite(c.budget_seconds) ? json(c.budget_seconds) : json(nullptr);
+  j["budget_default"] = c.budget_default;
   j["not_computed"] = c.not_computed;
   j["cut_short"] = c.cut_short;
   for (const std::string& section : c.not_computed) {
@@ -309,8 +311,11 @@ void CompletionJson(const Completion& c, json& j) {
 
 std::string CompletionText(const Completion& c) {
   std::string s;
+  if (std::isfinite(c.budget_seconds))
+    s = "time budget: " + Fmt(c.budget_seconds) + " s" +
+        (c.budget_default ? " (the default beyond 8 axes; --max-seconds sets it)" : "") + "\n";
   if (!c.cut_short.empty()) {
-    s = "time limit reached inside a stage; cut short (its unproved parts undecided):";
+    s += "time limit reached inside a stage; cut short (its unproved parts undecided):";
     for (std::size_t i = 0; i < c.cut_short.size(); ++i)
       s += (i == 0 ? " " : ", ") + c.cut_short[i];
     s += "\n";

@@ -54,7 +54,9 @@ bool Completion::cut(std::string_view section) const {
 }
 
 StageRunner::StageRunner(const RunControl& control, int total, Completion& completion)
-    : deadline_(control), total_(total), completion_(&completion) {}
+    : deadline_(control), total_(total), completion_(&completion) {
+  completion.budget_seconds = control.max_seconds;
+}
 
 bool StageRunner::Begin(std::initializer_list<const char*> sections) {
   deadline_.Report(done_, total_);

@@ -49,14 +49,19 @@ constexpr int kSampledRobustCertificateCells = 1024;
 }  // namespace
 
 BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
-  CheckAxisBudget(s, kMaxAxesCertificate, "bandwidth");
+  CheckAxisBudget(s, kMaxAxesBudgeted, "bandwidth");
   ValidateScenario(s);
   if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
+  // Beyond 8 axes under a budget (the caller's, else the default): what is computed in it
+  // is returned, labelled.
+  bool budget_default = false;
+  const RunControl control = StagedRunControl(s, options.control, "bandwidth", &budget_default);
   ScaledGains g = s.gains;
   if (options.kappa) g.kappa = *options.kappa;
   BandwidthSummary r;
   r.sampled_loop = SampledLoopOf(s);
-  StageRunner stages(options.control, r.sampled_loop ? 8 : 5, r.completion);
+  StageRunner stages(control, r.sampled_loop ? 8 : 5, r.completion);
+  r.completion.budget_default = budget_default;
   r.warnings = NumericalWarnings(s.plant, g);
   r.kappa = g.kappa;
   r.T = s.plant.T;
@@ -74,7 +79,11 @@ BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
     LogScanOptions coarse = options.scan;
     coarse.points_per_decade = options.optimized_points_per_decade;
     coarse.relative_tolerance = std::max(options.scan.relative_tolerance, 1e-8);
-    r.optimized = OptimizedCertificateOmegaIntervals(s.plant, g, r.exact, coarse, options.search);
+    // The edge's SDP and the existence tests poll the budget: a cut set keeps only what was
+    // verified before, labelled (cut_short).
+    CertificateSearchOptions search = options.search;
+    search.stop = stages.Poll("optimized_certificate");
+    r.optimized = OptimizedCertificateOmegaIntervals(s.plant, g, r.exact, coarse, search);
     CloseTailByCertificate(r.exact, r.optimized);
   }
   const RobustBox box = RobustBoxOf(s);

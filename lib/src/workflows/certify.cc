@@ -1,5 +1,6 @@
 #include "adrcert/workflows/certify.h"
 
+#include <functional>
 #include <stdexcept>
 #include <utility>
 
@@ -17,14 +18,19 @@ namespace {
 // in [0, T]), the box at ω is stable iff the nominal loop is stable at every ω' ≤ ω
 // (RobustExactFromNominal): proved when the nominal set's first interval (0, ω_max] contains
 // ω with its interior proved from 0 (crossings, the tail closed by the optimized edge).
-void ProveRobustExactByScaling(const Scenario& s, CertifySummary& r) {
+// `stop`: the stage's budget poll (a cut edge leaves the tail open: not proved).
+void ProveRobustExactByScaling(const Scenario& s, CertifySummary& r,
+                               const std::function<bool()>& stop) {
   RobustExactResult& e = r.robust.exact;
   if (e.stable || !e.note.empty() || e.worst_verdict == HurwitzVerdict::Decision::kUnstable) return;
   const LogScanOptions scan;
   IntervalSet nominal = StableOmegaIntervals(s.plant, s.gains, s.compensation.w_c, scan);
-  if (s.plant.model_matches() && s.compensation.w_c == DisturbanceCompensation::kObserver)
+  if (s.plant.model_matches() && s.compensation.w_c == DisturbanceCompensation::kObserver) {
+    CertificateSearchOptions co;
+    co.stop = stop;
     CloseTailByCertificate(nominal,
-                           OptimizedCertificateOmegaIntervals(s.plant, s.gains, nominal, scan));
+                           OptimizedCertificateOmegaIntervals(s.plant, s.gains, nominal, scan, co));
+  }
   const std::optional<IntervalSet> by =
       RobustExactFromNominal(r.robust.box, s.plant, s.compensation.w_c, nominal, scan, &s.gains);
   if (!by || nominal.empty()) return;
@@ -157,12 +163,17 @@ CertifyVerdicts Decide(const CertifySummary& r) {
 std::string CertifyOptions::Validate() const { return control.Validate(); }
 
 CertifySummary Certify(const Scenario& s, const CertifyOptions& options) {
-  CheckAxisBudget(s, kMaxAxesCertificate, "certify");
+  CheckAxisBudget(s, kMaxAxesBudgeted, "certify");
   ValidateScenario(s);
   if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
+  // Beyond 8 axes under a budget (the caller's, else the default): what is computed in it
+  // is returned, labelled.
+  bool budget_default = false;
+  const RunControl control = StagedRunControl(s, options.control, "certify", &budget_default);
   CertifySummary r;
   const std::optional<SampledLoop> loop = SampledLoopOf(s);
-  StageRunner stages(options.control, loop ? 8 : 5, r.completion);
+  StageRunner stages(control, loop ? 8 : 5, r.completion);
+  r.completion.budget_default = budget_default;
   r.warnings = NumericalWarnings(s.plant, s.gains);
   const PhysicalGains physical = s.physical();
   // The nominal loop, its lag limit and the paper's certificate: always (milliseconds).
@@ -203,7 +214,7 @@ CertifySummary Certify(const Scenario& s, const CertifyOptions& options) {
     RobustExactOptions o;
     o.stop = stages.Poll("robust.exact");
     r.robust.exact = AnalyzeRobustExact(r.robust.box, physical, o);
-    ProveRobustExactByScaling(s, r);
+    ProveRobustExactByScaling(s, r, o.stop);
   }
   if (stages.Begin({"robust.certified"})) {
     RobustCertificateOptions o;

@@ -45,10 +45,12 @@ struct CertificateSearchOptions {
   /// OptimizedCertificateOmegaIntervals: solve alike or decoupled axes as one-axis SDPs
   /// (OptimizedCertifiedEdge's reduce_axes); false keeps the full SDP (a test oracle).
   bool reduce_axes = true;
-  /// Polled before each iteration of Optimize's method of centers (may be empty): once it
-  /// returns true the search stops there and reports the best point it has, verified as
-  /// ever (a certificate's margin stays a proved lower bound), with solver_note "stopped at
-  /// the time limit" (the workflow's budget, StageRunner).
+  /// The workflow's budget (StageRunner; may be empty), polled before each Newton step of
+  /// every search. Once it returns true: Optimize's method of centers stops and reports the
+  /// best point it has, verified as ever (a certificate's margin stays a proved lower bound),
+  /// with solver_note "stopped at the time limit"; Exists answers kUndecided; the optimized
+  /// ω set (OptimizedCertificateOmegaIntervals) keeps only what it verified before (empty,
+  /// `undecided` = 1, when the edge's SDP was cut).
   std::function<bool()> stop;
   /// Empty when valid, else a message naming the field, its value and the constraint.
   [[nodiscard]] std::string Validate() const;

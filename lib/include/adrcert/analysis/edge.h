@@ -30,6 +30,8 @@ struct Edge {
   /// false the end is still a verified certificate, but not shown to lie at the edge.
   bool converged = false;
   int newton_steps = 0;  ///< summed over the SDPs solved (one, or one per axis).
+  /// The caller's cancel (its time budget) ended a solve: kUndecided, nothing proved.
+  bool cancelled = false;
 };
 
 }  // namespace adrcert

@@ -50,11 +50,11 @@ struct RobustCertificateOptions {
   int max_iterations = 300;  ///< Newton steps (barrier) or DSDP iterations per SDP solve.
   int max_vertices = 1024;   ///< larger boxes are reported undecided.
   double margin = kDefaultPositiveDefiniteMargin;  ///< CheckPositiveDefinite's δ.
-  /// Polled before each SDP solve (may be empty): once it returns true no further SDP is
-  /// solved. A search that has verified a V keeps it (with maximize_decay, the best rate
-  /// verified so far, a lower bound on the best); one that has not is undecided, with a note
-  /// saying so. The ω sets count every point not yet tested as undecided (the workflow's
-  /// budget, StageRunner).
+  /// Polled before each SDP solve and, with the barrier, before each of its Newton steps
+  /// (may be empty): once it returns true no further SDP is solved. A search that has verified a V
+  /// keeps it (with maximize_decay, the best rate verified so far, a lower bound on the best); one
+  /// that has not is undecided, with a note saying so. The ω sets count every point not yet tested
+  /// as undecided (the workflow's budget, StageRunner).
   std::function<bool()> stop;
   /// Whether `stop` is set and returns true.
   [[nodiscard]] bool Stopped() const { return stop && stop(); }

@@ -61,6 +61,10 @@ class Deadline {
 /// computed (JSON: null).
 struct Completion {
   Termination termination = Termination::kComplete;
+  /// The budget the run had [s] (infinity: none), and whether the workflow chose it (beyond
+  /// 8 axes, workflows/work_budget.h) rather than the caller.
+  double budget_seconds = std::numeric_limits<double>::infinity();
+  bool budget_default = false;
   std::vector<std::string> not_computed;
   /// Sections whose stage began but stopped inside at the budget (the robust exact set's
   /// proof, polled between its coverings): their answers stand, labelled, with the parts not

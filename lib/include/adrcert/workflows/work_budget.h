@@ -1,6 +1,7 @@
 #pragma once
 /// @file work_budget.h
-/// The largest problems each workflow accepts, with the reason: the work and memory of the
+/// The largest problems each workflow accepts (and beyond which certify and bandwidth run
+/// under a time budget), with the reason: the work and memory of the
 /// certificate search grow like n⁶ and n⁴ in the number of axes n (its Newton Hessian is
 /// dense over the m = 13n² + n entries of P̄c, P̄o, each a 6n×6n matrix), those of the exact
 /// analysis and the simulator like n³.
@@ -8,6 +9,7 @@
 #include <string_view>
 
 #include "adrcert/model/scenario.h"
+#include "adrcert/numerics/run_control.h"
 
 namespace adrcert {
 
@@ -18,9 +20,23 @@ namespace adrcert {
 inline constexpr int kMaxAxesCertificate = 8;
 /// simulate (and the exact analysis alone): n ≤ 32 (the closed loop is 6n×6n).
 inline constexpr int kMaxAxesSimulation = 32;
+/// certify and bandwidth beyond kMaxAxesCertificate axes: up to 16 they run under a time
+/// budget and return what they computed, labelled (the whole certificate search's Newton
+/// Hessian and its 13n² + n products of 6n×6n matrices take ~0.7 GB at n = 16).
+inline constexpr int kMaxAxesBudgeted = 16;
+/// The budget [s] of certify and bandwidth beyond kMaxAxesCertificate axes when the caller
+/// gives none (a smaller one given is kept).
+inline constexpr double kDefaultSecondsBeyondAxes = 120.0;
 
 /// @throws std::invalid_argument naming plant.B, the axis count and the command's limit
 ///         when scenario.n() exceeds `max_axes`.
 void CheckAxisBudget(const Scenario& scenario, int max_axes, std::string_view command);
+
+/// The run control of certify or bandwidth on `scenario`: `control` itself up to
+/// kMaxAxesCertificate axes; beyond, up to kMaxAxesBudgeted, with max_seconds =
+/// kDefaultSecondsBeyondAxes where `control` has no budget (*defaulted set true then).
+/// @throws std::invalid_argument as CheckAxisBudget beyond kMaxAxesBudgeted axes.
+RunControl StagedRunControl(const Scenario& scenario, const RunControl& control,
+                            std::string_view command, bool* defaulted);
 
 }  // namespace adrcert

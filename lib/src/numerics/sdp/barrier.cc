@@ -481,10 +481,12 @@ int TotalSize(const SdpProblem& p) {
 constexpr double kPureNewtonDecrement = 0.0225;
 constexpr int kMaxRegularizedSteps = 8;
 
-// Path following from a strictly feasible y. `stop` ends it early (phase one: s < 0).
+// Path following from a strictly feasible y. `stop` ends it early (phase one: s < 0);
+// `cancel` (may be empty), polled before each Newton step, ends it and sets `cancelled`.
 template <class Gap, class Stop>
 double PathFollow(PathBuffers* workspace, const SdpProblem& p, VectorXd& y, double t,
                   Gap gap_target, int max_steps, int& steps, bool& converged, Stop stop,
+                  const std::function<bool()>& cancel, bool& cancelled,
                   double centering_decrement = 1e-9,
                   SdpLineSearch line_search = SdpLineSearch::kDamped) {
   const double total = TotalSize(p);
@@ -492,6 +494,7 @@ double PathFollow(PathBuffers* workspace, const SdpProblem& p, VectorXd& y, doub
   PathBuffers& buffers = *lease;
   const Prepared q(p, buffers);
   converged = false;
+  cancelled = false;
   VectorXd& g = buffers.g;
   MatrixXd& H = buffers.H;
   std::vector<MatrixXd>& factors = buffers.factors;
@@ -514,6 +517,10 @@ double PathFollow(PathBuffers* workspace, const SdpProblem& p, VectorXd& y, doub
     bool centered = false;
     int regularized = 0;
     for (int it = 0; it < 60 && steps < max_steps; ++it) {
+      if (cancel && cancel()) {
+        cancelled = true;
+        return t;
+      }
       if (!Derivatives(q, y, g, H, factors)) return t;
       g += t * p.c;  // the gradient of −φ
       // φ(y) from the factors just computed (the same Cholesky factorizations as Barrier's).
@@ -694,10 +701,16 @@ SdpSummary BarrierSdpSolver::Solve(const SdpProblem& p, const VectorXd& y0,
     p1.c[K] = 1.0;
     VectorXd ys(K + 1);
     ys << y, s0;
-    bool conv = false;
+    bool conv = false, cancelled = false;
     PathFollow(
         workspace_.get(), p1, ys, TotalSize(p1) / s0, [](const VectorXd&) { return 1e-9; },
-        max_newton_steps, steps, conv, [&](const VectorXd& x) { return x[K] < 0.0; });
+        max_newton_steps, steps, conv, [&](const VectorXd& x) { return x[K] < 0.0; },
+        options.cancel, cancelled);
+    if (cancelled) {
+      out.termination = SdpTermination::kCancelled;
+      out.message = "cancelled in phase one";
+      return out;
+    }
     out.termination = SdpTermination::kInfeasible;
     out.message = "phase one found no strictly feasible point";
     if (!(ys[K] < 0.0)) return out;  // no strictly feasible point found
@@ -715,7 +728,7 @@ SdpSummary BarrierSdpSolver::Solve(const SdpProblem& p, const VectorXd& y0,
   const double t0 = options.initial_gap > 0.0
                         ? TotalSize(p) / options.initial_gap
                         : TotalSize(p) / std::max({std::abs(p.c.dot(y)), floor, 1e-300});
-  bool stopped = false, converged = false;
+  bool stopped = false, converged = false, cancelled = false;
   const double t_end = PathFollow(
       workspace_.get(), p, y, t0,
       [&](const VectorXd& x) {
@@ -726,11 +739,15 @@ SdpSummary BarrierSdpSolver::Solve(const SdpProblem& p, const VectorXd& y0,
         stopped = options.stop && options.stop(x);
         return stopped;
       },
-      options.centering_decrement, options.line_search);
+      options.cancel, cancelled, options.centering_decrement, options.line_search);
   out.termination = stopped     ? SdpTermination::kStopped
                     : converged ? SdpTermination::kConverged
+                    : cancelled ? SdpTermination::kCancelled
                                 : SdpTermination::kIterationLimit;
-  out.message = stopped ? "stopped" : converged ? "converged" : "iteration limit";
+  out.message = stopped     ? "stopped"
+                : converged ? "converged"
+                : cancelled ? "cancelled"
+                            : "iteration limit";
   if (converged) out.gap_bound = 2.0 * TotalSize(p) / t_end;
   out.y = y;
   out.objective = p.c.dot(y);

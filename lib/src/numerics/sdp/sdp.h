@@ -49,9 +49,10 @@ enum class SdpTermination {
   kInfeasible,      ///< no strictly feasible point was found.
   kSolverFailure,   ///< the solver failed numerically (see message).
   kNotAvailable,    ///< the solver is not built in.
+  kCancelled,       ///< SdpOptions::cancel returned true (the caller's time budget).
 };
 /// "converged", "stopped", "feasible_point", "iteration_limit", "infeasible",
-/// "solver_failure", "not_available".
+/// "solver_failure", "not_available", "cancelled".
 std::string_view ToString(SdpTermination t);
 
 /// The barrier's step length along a Newton direction Δ of the centering.
@@ -74,6 +75,10 @@ struct SdpOptions {
   int max_iterations = 400;  ///< Newton steps (barrier) or iterations (DSDP).
   /// Barrier only: ends the path following at the first iterate it accepts (kStopped).
   std::function<bool(const Eigen::VectorXd&)> stop;
+  /// Barrier only: polled before each Newton step (phase one's included); once it returns
+  /// true the solve ends there (kCancelled, the last iterate in y, nothing proved). May be
+  /// empty.
+  std::function<bool()> cancel;
   /// Barrier only: each centering ends at Newton decrement λ² below it (a point counts as
   /// central, for the gap bounds, at λ² < 1e-3; a looser value saves Newton steps when only a
   /// sign is wanted).
@@ -97,6 +102,7 @@ struct SdpSummary {
   std::string message;  ///< how it ended, for notes.
   [[nodiscard]] bool converged() const { return termination == SdpTermination::kConverged; }
   [[nodiscard]] bool stopped() const { return termination == SdpTermination::kStopped; }
+  [[nodiscard]] bool cancelled() const { return termination == SdpTermination::kCancelled; }
 };
 
 /// An SDP solver. Solve starts at y0 where the solver can use a start (the barrier: when
