@@ -8,10 +8,13 @@ so the robust sets split in modal coordinates, docs/theory.md section 11), the d
 And the 2-axis coupled box with friction (B_scale [0.8, 1.25], fc 0.05, ft 10), and n = 3
 with cond(B) = 3e7. With --unlike-gains, also the same plants with K1-bar alternating 3, 3.1
 on the axes (n = 2 ... 6, one run each): those loops do not split and keep the coupled
-searches.
+searches. With --beyond, n = 9, 10, 12, 16 (one run each, under the default budget of 120 s
+beyond 8 axes), and the unlike-gains plants of 10 and 16 axes under --max-seconds 30, with
+each run's termination and the sections cut short.
 
 Run from the repository root after the build:
     /usr/bin/python3 scripts/axes_table.py [--max-certify-axes 8] [--repeat 3] [--unlike-gains]
+                                           [--beyond]
 """
 import argparse
 import json
@@ -68,11 +71,23 @@ def median_seconds(args, repeat):
     return statistics.median(times)
 
 
+def timed_json(args):
+    t0 = time.perf_counter()
+    r = subprocess.run([BIN] + args + ["--json", "--quiet"], capture_output=True, text=True)
+    seconds = time.perf_counter() - t0
+    if r.returncode != 0:
+        sys.exit(f"{' '.join(args)}: exit {r.returncode}: {r.stderr.strip()}")
+    j = json.loads(r.stdout)
+    cut = ", ".join(j["cut_short"]) or "-"
+    return f"{seconds:.3g} | {j['termination']} | {cut}"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--max-certify-axes", type=int, default=8)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--unlike-gains", action="store_true")
+    ap.add_argument("--beyond", action="store_true")
     o = ap.parse_args()
     with tempfile.TemporaryDirectory() as d:
         def write(name, sc):
@@ -108,6 +123,17 @@ def main():
                 bw = median_seconds(["bandwidth", path], 1)
                 c = median_seconds(["certify", path], 1)
                 print(f"| {n} | {bw:.3g} | {bw / base_bw:.0f}× | {c:.3g} | {c / base_c:.0f}× |")
+        if o.beyond:
+            print("\n| n | gains | budget | bandwidth [s] | termination | cut short "
+                  "| certify [s] | termination | cut short |")
+            print("|---|---|---|---|---|---|---|---|---|")
+            rows = [(n, "alike", coupled(n), []) for n in (9, 10, 12, 16)]
+            rows += [(n, "unlike", unlike(n), ["--max-seconds", "30"]) for n in (10, 16)]
+            for n, kind, sc, budget in rows:
+                path = write(f"b{kind}{n}.json", sc)
+                bw = timed_json(["bandwidth", path] + budget)
+                c = timed_json(["certify", path] + budget)
+                print(f"| {n} | {kind} | {'30 s' if budget else '120 s (default)'} | {bw} | {c} |")
 
 
 if __name__ == "__main__":

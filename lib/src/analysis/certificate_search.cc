@@ -132,10 +132,13 @@ struct CertificateSearcher::Impl {
         VP[k].noalias() = V * Pk[k];
         g[k] = WL[k].trace() + VP[k].trace();
       }
-      for (int k = 0; k < m; ++k)
+      for (int k = 0; k < m; ++k) {
+        // One Hessian takes seconds beyond 10 axes: the budget is polled inside it too.
+        if (k % 64 == 63 && options.stop && options.stop()) return true;
         for (int l = k; l < m; ++l)
           H(k, l) = H(l, k) = (WL[k].cwiseProduct(WL[l].transpose())).sum() +
                               (VP[k].cwiseProduct(VP[l].transpose())).sum();  // −∇²ψ
+      }
       const NewtonStep step = DampedNewtonStep(y, *a + *b, g, H, psi);
       if (step.status != NewtonStep::Status::kMoved || step.decrement < 1e-12) return true;
     }
@@ -320,6 +323,14 @@ std::optional<OptimizedCertificate> SearchModalAxes(const Plant& plant, const Sc
       OptimizedCertificate c = SearchCertificate(
           MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, T)), one, options);
       evaluations += c.evaluations;
+      if (!c.certified() && options.stop && options.stop()) {
+        // Cut by the budget: nothing found, and nothing shown absent.
+        c.evaluations = evaluations;
+        c.solver_note = "stopped at the time limit";
+        c.T_scale.reset();
+        c.T_cert.resize(0);
+        return c;
+      }
       if (c.status == OptimizedCertificate::Status::kNotFound) {
         // No certificate on one axis: none for the loop (the compression above).
         c.evaluations = evaluations;
