@@ -267,5 +267,44 @@ TEST(LmiBarrier, TheSolversWorkBuffersCarryNothingBetweenSdps) {
   EXPECT_TRUE(inner.y == other.y);
 }
 
+// SdpOptions::cancel ends a solve before a Newton step. Cut before each step of a full solve
+// in turn, the summary is kCancelled after exactly that many steps, with no gap bound, its
+// iterate strictly feasible and its objective (a minimum's) no better than the optimum; a
+// phase one (an infeasible start) is cancelled alike, with no iterate.
+TEST(LmiBarrier, TheCancelEndsTheSolveBeforeANewtonStep) {
+  std::mt19937 rng(11);
+  const LyapunovSdp a = MakeLyapunovSdp(SparseHurwitz(4, rng), 0.0);
+  internal::BarrierSdpSolver solver;
+  const internal::SdpSummary full = SolveExact(solver, a.low, a.y0);
+  ASSERT_TRUE(full.converged());
+  internal::SdpOptions o;
+  o.relative_gap = 1e-9;
+  o.objective_floor = 1.0;
+  o.line_search = internal::SdpLineSearch::kExact;
+  int checked = 0;
+  for (int k = 0; k < full.iterations; ++k) {
+    int polls = 0;
+    o.cancel = [&] { return polls++ >= k; };
+    const internal::SdpSummary r = solver.Solve(a.low, a.y0, o);
+    EXPECT_TRUE(r.cancelled()) << k;
+    EXPECT_EQ(r.iterations, k);
+    EXPECT_FALSE(std::isfinite(r.gap_bound)) << k;
+    EXPECT_TRUE(internal::LmiStrictlyFeasible(a.low, r.y)) << k;
+    EXPECT_GE(r.objective, full.objective - full.gap_bound) << k;
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+  VectorXd infeasible = a.y0;
+  infeasible[infeasible.size() - 1] = -1.0;  // λ < 0: λI − P is not ≻ 0
+  ASSERT_FALSE(internal::LmiStrictlyFeasible(a.low, infeasible));
+  int polls = 0;
+  o.cancel = [&] { return polls++ >= 2; };
+  const internal::SdpSummary r = solver.Solve(a.low, infeasible, o);
+  EXPECT_TRUE(r.cancelled());
+  EXPECT_EQ(r.iterations, 2);
+  EXPECT_EQ(r.y.size(), 0);
+  EXPECT_EQ(internal::ToString(r.termination), "cancelled");
+}
+
 }  // namespace
 }  // namespace adrcert

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "adrcert/analysis/certificate.h"
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/certified_edge.h"
 #include "adrcert/analysis/error_dynamics.h"
@@ -348,6 +349,46 @@ TEST(ModalAxes, TheEdgeBeyondEightAxesIsTheSmallestLagsEdge) {
   EXPECT_NE(searcher.Exists(e.omega * (1.0 + 1e-4)), Verdict::kProved);
   std::printf("[modal edge] n = 9: %.10g rad/s (the whole SDP's end %.10g, converged %d)\n",
               e.omega, whole.omega, whole.converged ? 1 : 0);
+}
+
+// The per-axis search under a budget (CertificateSearchOptions::stop): cut at polls spread over
+// a full search, a certificate reported verifies on the coupled loop, and a search cut before
+// it found one says the time limit stopped it — never that an axis has none.
+TEST(ModalAxes, ACutPerAxisSearchClaimsNoAbsence) {
+  std::mt19937 rng(3611);
+  const int n = 5;
+  const Plant p = CoupledPlant(rng, n);
+  ScaledGains g = BandwidthGains(n, 1.0, 0.05);
+  // Near the certified edge, where the search's start does not certify.
+  g.omega = 0.97 * OptimizedCertifiedEdge(
+                       MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, p.T.maxCoeff())),
+                       BandwidthGains(1, 1.0, 0.05), 1e6)
+                       .omega;
+  int total = 0;
+  CertificateSearchOptions counting;
+  counting.stop = [&] { return ++total < 0; };
+  const OptimizedCertificate full = SearchCertificate(p, g, counting);
+  ASSERT_TRUE(full.certified()) << full.solver_note;
+  ASSERT_NE(full.solver_note.find("modal"), std::string::npos);
+  int cut = 0, kept = 0;
+  for (int j = 0; j < 40; ++j) {
+    const int k = total * j / 40;
+    int polls = 0;
+    CertificateSearchOptions o;
+    o.stop = [&] { return polls++ >= k; };
+    const OptimizedCertificate c = SearchCertificate(p, g, o);
+    if (c.certified()) {
+      ++kept;
+      EXPECT_TRUE(VerifyCertificate(p, g, c.Pc, c.Po).certified()) << k;
+      EXPECT_LE(c.margin, full.margin * (1.0 + 1e-9)) << k;
+    } else {
+      ++cut;
+      EXPECT_EQ(c.solver_note, "stopped at the time limit") << k;
+    }
+  }
+  std::printf("[modal search cut] %d of 40 cuts without a certificate, %d with one (%d polls)\n",
+              cut, kept, total);
+  EXPECT_GE(cut, 1);
 }
 
 }  // namespace
