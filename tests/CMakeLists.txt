@@ -111,7 +111,13 @@ set(ADRCERT_SLOW_TESTS
   SampledRobust.CampaignAgreesWithHundredDigitTruth
   SampledRobust.FrictionBoxesAgreeWithHundredDigitTruth
   SampledRobust.OmegaMaxApproachesTheContinuousOneAsTheRateGrows
-  SampledRobustCertificate.DecreaseHoldsAtHundredDigits)
+  SampledRobustCertificate.DecreaseHoldsAtHundredDigits
+  # 160–200 s each under the sanitizers: the budget cuts that run a workflow at ~40 polls
+  # (the lighter cut tests run there), and the whole 9-axis SDP and existence test
+  RunControl.BandwidthCutsTheRobustProofShortAndSaysSo
+  RunControl.CertifyRobustStagesCutAtEveryPollKeepOnlyWhatTheyVerified
+  RunControl.BandwidthCertifiedSetCutAtEveryPollLiesInsideTheFullSet
+  ModalAxes.TheEdgeBeyondEightAxesIsTheSmallestLagsEdge)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/slow_labels.cmake
   "set_tests_properties(${ADRCERT_SLOW_TESTS} PROPERTIES LABELS slow)\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES

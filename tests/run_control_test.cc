@@ -26,6 +26,7 @@
 #include "adrcert/workflows/region.h"
 #include "adrcert/workflows/scenario_models.h"
 #include "adrcert/workflows/tune.h"
+#include "adrcert/workflows/work_budget.h"
 
 namespace adrcert {
 namespace {
@@ -138,6 +139,35 @@ TEST(RunControl, TuneKeepsTheBestPointFoundInTime) {
 // A staged workflow cut by its budget (here a cancel hook that turns true at its third poll,
 // which is deterministic where a clock is not): the stages begun are the full run's, the
 // others are named, their claims undecided by the time limit, their JSON sections null.
+// certify and bandwidth beyond 8 axes (workflows/work_budget.h): up to 8 the caller's control
+// as given; from 9 to 16 a budget, 120 s unless the caller gives one; beyond 16 refused.
+TEST(RunControl, BeyondEightAxesTheBudgetDefaultsTo120Seconds) {
+  const auto axes = [](int n) {
+    Scenario s = DefaultScenario();
+    s.plant = MakePlant(Eigen::MatrixXd::Identity(n, n), Eigen::VectorXd::Constant(n, 0.1));
+    return s;
+  };
+  RunControl none, given;
+  given.max_seconds = 5.0;
+  bool defaulted = true;
+  EXPECT_FALSE(std::isfinite(StagedRunControl(axes(8), none, "certify", &defaulted).max_seconds));
+  EXPECT_FALSE(defaulted);
+  EXPECT_EQ(StagedRunControl(axes(9), none, "certify", &defaulted).max_seconds,
+            kDefaultSecondsBeyondAxes);
+  EXPECT_TRUE(defaulted);
+  EXPECT_EQ(kDefaultSecondsBeyondAxes, 120.0);
+  EXPECT_EQ(StagedRunControl(axes(16), given, "bandwidth", &defaulted).max_seconds, 5.0);
+  EXPECT_FALSE(defaulted);
+  try {
+    (void)StagedRunControl(axes(17), none, "bandwidth", &defaulted);
+    ADD_FAILURE() << "17 axes accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("17x17 matrix: expected at most 16 axes for bandwidth"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(RunControl, CertifyReportsTheStagesItDidNotBegin) {
   const Scenario s = DefaultScenario();
   const CertifySummary full = Certify(s);

@@ -580,15 +580,18 @@ Section numbers are those of docs/theory.md.)doc";
   m.def("certify", &Certify, arg("scenario") = py::none(), arg("max_seconds") = py::none(),
         R"doc(Exact stability, the paper's and the optimized certificates, the error bounds and
 the robust analyses at the scenario's (omega, kappa): the dict of `adrcert certify --json`.
-`max_seconds` is checked between stages: the stages not begun are None, listed in
-`not_computed`, with `termination` "time_limit".)doc");
+`max_seconds` is checked between stages and inside them (docs/cli.md, "Long runs"): the
+stages not begun are None, listed in `not_computed`, those cut inside listed in `cut_short`,
+with `termination` "time_limit". Beyond 8 axes (up to 16) the budget is 120 s unless
+`max_seconds` gives one (`budget_seconds`, `budget_default`).)doc");
   m.def("bandwidth", &Bandwidth, arg("scenario") = py::none(), arg("kappa") = py::none(),
         arg("omega_min") = 1e-4, arg("omega_max") = 1e6, arg("points_per_decade") = 40,
         arg("max_seconds") = py::none(),
         R"doc(The stable and certified observer bandwidths omega for the scenario's kappa (or
 `kappa`), searched in [omega_min, omega_max]: the dict of `adrcert bandwidth --json`
 (`exact.omega_intervals`, `optimized_certificate.omega_intervals`, ... as [lo, hi] lists).
-`max_seconds` is checked between stages, as for `certify`.)doc");
+`max_seconds` is checked between and inside stages, and defaults beyond 8 axes, as for
+`certify`.)doc");
   m.def("simulate", &Simulate, arg("scenario") = py::none(), arg("record") = false,
         arg("output_rate") = py::none(), arg("max_seconds") = py::none(),
         R"doc(Simulates the full nonlinear loop: the dict of `adrcert simulate --json`. With
