@@ -49,13 +49,12 @@ constexpr int kSampledRobustCertificateCells = 1024;
 }  // namespace
 
 BandwidthSummary Bandwidth(const Scenario& s, const BandwidthOptions& options) {
-  CheckAxisBudget(s, kMaxAxesBudgeted, "bandwidth");
-  ValidateScenario(s);
-  if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
   // Beyond 8 axes under a budget (the caller's, else the default): what is computed in it
-  // is returned, labelled.
+  // is returned, labelled. Beyond 16 axes refused, before anything else is read.
   bool budget_default = false;
   const RunControl control = StagedRunControl(s, options.control, "bandwidth", &budget_default);
+  ValidateScenario(s);
+  if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
   ScaledGains g = s.gains;
   if (options.kappa) g.kappa = *options.kappa;
   BandwidthSummary r;

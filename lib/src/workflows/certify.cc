@@ -163,13 +163,12 @@ CertifyVerdicts Decide(const CertifySummary& r) {
 std::string CertifyOptions::Validate() const { return control.Validate(); }
 
 CertifySummary Certify(const Scenario& s, const CertifyOptions& options) {
-  CheckAxisBudget(s, kMaxAxesBudgeted, "certify");
-  ValidateScenario(s);
-  if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
   // Beyond 8 axes under a budget (the caller's, else the default): what is computed in it
-  // is returned, labelled.
+  // is returned, labelled. Beyond 16 axes refused, before anything else is read.
   bool budget_default = false;
   const RunControl control = StagedRunControl(s, options.control, "certify", &budget_default);
+  ValidateScenario(s);
+  if (const std::string err = options.Validate(); !err.empty()) throw std::invalid_argument(err);
   CertifySummary r;
   const std::optional<SampledLoop> loop = SampledLoopOf(s);
   StageRunner stages(control, loop ? 8 : 5, r.completion);
