@@ -2,9 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <limits>
-
 #include <Eigen/Dense>
+#include <limits>
 #include <random>
 
 #include "adrcert/analysis/certificate.h"
@@ -12,6 +11,7 @@
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/numerics/spectral.h"
+#include "analysis/lmi/block_diagonal.h"
 #include "test_util.h"
 
 namespace adrcert {
@@ -203,6 +203,63 @@ TEST(CertificateSearch, NotApplicableWithModelMismatch) {
   const OptimizedCertificate oc = SearchCertificate(plant, BandwidthGains(1, 1.0, 0.01));
   EXPECT_EQ(oc.status, OptimizedCertificate::Status::kNotApplicable);
   EXPECT_FALSE(oc.certified());
+}
+
+// The method of centers' gradient and Hessian from the structure of the basis
+// (BlockLmi::CenterDerivatives, O(N³ + m²)) against the dense products over the basis
+// matrices Q_k, P_k themselves: g_k = tr(W L_k) + tr(V P_k),
+// H_kl = tr(W L_k W L_l) + tr(V P_k V P_l), L_k = Q_k − cP_k (Boyd et al. 1994 §2.4).
+TEST(CertificateSearch, StructuredCenterDerivativesEqualTheDenseProducts) {
+  std::mt19937 rng(20261225);
+  int checked = 0;
+  for (int n = 1; n <= 3; ++n) {
+    for (int trial = 0; trial < 4; ++trial) {
+      const Case k = RandomCase(rng, n);
+      internal::BlockLmi lmi(n);
+      lmi.SetDynamics(ScaledErrorDynamicsMatrix(k.plant, k.gains), k.gains.omega);
+      // A reference P ≻ 0 in the block class, and W, V ≻ 0 as the search has them.
+      const int N = 6 * n;
+      std::normal_distribution<double> z;
+      const auto spd = [&](int d) {
+        MatrixXd X(d, d);
+        for (int i = 0; i < d; ++i)
+          for (int j = 0; j < d; ++j) X(i, j) = z(rng);
+        return MatrixXd(X * X.transpose() + MatrixXd::Identity(d, d));
+      };
+      MatrixXd P = MatrixXd::Zero(N, N);
+      P.block(0, 0, 2 * n, 2 * n) = spd(2 * n);
+      P.block(2 * n, 2 * n, 3 * n, 3 * n) = spd(3 * n);
+      P.block(5 * n, 5 * n, n, n) = MatrixXd::Identity(n, n);
+      lmi.Recenter(P);
+      const MatrixXd W = spd(N), V = spd(N);
+      const double c = z(rng);
+      VectorXd g;
+      MatrixXd H;
+      lmi.CenterDerivatives(W, V, c, g, H);
+      const int m = lmi.variables();
+      ASSERT_EQ(g.size(), m);
+      ASSERT_EQ(H.rows(), m);
+      std::vector<MatrixXd> WL(m), VP(m);
+      double scale = 0.0;
+      for (int a = 0; a < m; ++a) {
+        WL[a] = W * (lmi.Qk()[a] - c * lmi.Pk()[a]);
+        VP[a] = V * lmi.Pk()[a];
+      }
+      for (int a = 0; a < m; ++a) {
+        EXPECT_NEAR(g[a], WL[a].trace() + VP[a].trace(), 1e-11 * (WL[a].norm() + VP[a].norm()))
+            << "n " << n << " k " << a;
+        for (int b = 0; b < m; ++b) {
+          const double dense = (WL[a] * WL[b]).trace() + (VP[a] * VP[b]).trace();
+          const double bound = 1e-11 * (WL[a].norm() * WL[b].norm() + VP[a].norm() * VP[b].norm());
+          scale = std::max(scale, std::abs(dense));
+          EXPECT_NEAR(H(a, b), dense, bound) << "n " << n << " k " << a << " l " << b;
+        }
+      }
+      EXPECT_GT(scale, 0.0);
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 12);
 }
 
 TEST(CertificateSearch, OptionsValidation) {

@@ -56,6 +56,15 @@ std::string CertificateSearchOptions::Validate() const {
 // search keeps Q − cP ≻ 0, so μ(P) > c holds at every iterate).
 constexpr int kNewtonStepsPerCenter = 50;
 
+// Up to this many axes the centering's gradient and Hessian are the dense products
+// tr(W L_k W L_l) over the basis matrices (O(m N³ + m² N²): at most 31 unknowns, 12×12
+// matrices); beyond it they come from the basis's rank-four structure
+// (BlockLmi::CenterDerivatives, O(N³ + m²); 10× faster at 3 axes, the Hessian's cost gone at
+// 8). Both are the same sums in another order. The optima of the margin are flat in some
+// directions, so that round-off decides where in them the centers end: the 1- and 2-axis
+// certificates (and the bounds tuned from them) stay bit for bit those computed before.
+constexpr int kMaxAxesDenseCenterDerivatives = 2;
+
 struct CertificateSearcher::Impl {
   Plant plant;
   ScaledGains gains;
@@ -115,7 +124,7 @@ struct CertificateSearcher::Impl {
   bool Center(VectorXd& y, double c, int& evaluations, int max_steps) {
     const auto& Qk = lmi.Qk();
     const auto& Pk = lmi.Pk();
-    std::vector<MatrixXd> WL(m), VP(m);
+    std::vector<MatrixXd> WL, VP;
     VectorXd g(m);
     MatrixXd H(m, m);
     const auto psi = [&](const VectorXd& yy) { return Psi(yy, c); };
@@ -127,17 +136,22 @@ struct CertificateSearcher::Impl {
       const auto b = LogDetPositiveDefinite(Ph, &V);
       if (!a || !b) return false;
       ++evaluations;
-      for (int k = 0; k < m; ++k) {
-        WL[k].noalias() = W * (Qk[k] - c * Pk[k]);
-        VP[k].noalias() = V * Pk[k];
-        g[k] = WL[k].trace() + VP[k].trace();
-      }
-      for (int k = 0; k < m; ++k) {
-        // One Hessian takes seconds beyond 10 axes: the budget is polled inside it too.
-        if (k % 64 == 63 && options.stop && options.stop()) return true;
-        for (int l = k; l < m; ++l)
-          H(k, l) = H(l, k) = (WL[k].cwiseProduct(WL[l].transpose())).sum() +
-                              (VP[k].cwiseProduct(VP[l].transpose())).sum();  // −∇²ψ
+      if (n > kMaxAxesDenseCenterDerivatives) {
+        lmi.CenterDerivatives(W, V, c, g, H);  // g = ∇ψ, H = −∇²ψ
+      } else {
+        // The same g and H from the dense products over the basis (see
+        // kMaxAxesDenseCenterDerivatives).
+        WL.resize(m);
+        VP.resize(m);
+        for (int k = 0; k < m; ++k) {
+          WL[k].noalias() = W * (Qk[k] - c * Pk[k]);
+          VP[k].noalias() = V * Pk[k];
+          g[k] = WL[k].trace() + VP[k].trace();
+        }
+        for (int k = 0; k < m; ++k)
+          for (int l = k; l < m; ++l)
+            H(k, l) = H(l, k) = (WL[k].cwiseProduct(WL[l].transpose())).sum() +
+                                (VP[k].cwiseProduct(VP[l].transpose())).sum();
       }
       const NewtonStep step = DampedNewtonStep(y, *a + *b, g, H, psi);
       if (step.status != NewtonStep::Status::kMoved || step.decrement < 1e-12) return true;

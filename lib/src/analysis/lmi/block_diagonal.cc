@@ -1,6 +1,7 @@
 #include "analysis/lmi/block_diagonal.h"
 
 #include <Eigen/Cholesky>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -49,7 +50,8 @@ void BlockLmi::Recenter(const MatrixXd& P_ref) {
     f_[i] = q > 0.0 && std::isfinite(q) ? 1.0 / std::sqrt(q) : 1.0 / std::sqrt(p);
   }
   f_.tail(n).setConstant(std::exp(f_.tail(n).array().log().mean()));
-  const MatrixXd Ah = f_.cwiseInverse().asDiagonal() * A_ * f_.asDiagonal();
+  Ah_ = f_.cwiseInverse().asDiagonal() * A_ * f_.asDiagonal();
+  const MatrixXd& Ah = Ah_;
   // Normalization Σ_i w_i P̂_ii = N with w_i = 1/P̂_ref,ii, so every term is 1 at the
   // reference and eliminating γ̂ = (N − Σ_{i∉ũ} w_i P̂_ii)/(n w_u) involves no cancellation
   // (a plain trace would: P̂_uu can be 1e-8 of the rest when ωT is small).
@@ -61,14 +63,19 @@ void BlockLmi::Recenter(const MatrixXd& P_ref) {
   const MatrixXd Eg = Eu * (static_cast<double>(N) / (n * wu));
   p0_ = Eg;
   q0_ = LyapunovDecreaseMatrix(Eg, Ah, omega_);
+  U0_ = LyapunovDecreaseMatrix(Eu, Ah, omega_);
   Qk_.resize(m_);
   Pk_.resize(m_);
+  alpha_.assign(m_, 0.0);
   for (int k = 0; k < m_; ++k) {
     const auto [i, j] = vars_[k];
     MatrixXd E = MatrixXd::Zero(N, N);
     E(i, j) = 1.0;
     E(j, i) = 1.0;
-    if (i == j) E -= Eu * (w_[i] / (n * wu));  // e_i e_iᵀ − (w_i/(n w_u)) E_ũ
+    if (i == j) {
+      alpha_[k] = w_[i] / (n * wu);
+      E -= Eu * alpha_[k];  // e_i e_iᵀ − (w_i/(n w_u)) E_ũ
+    }
     Pk_[k] = E;
     Qk_[k] = LyapunovDecreaseMatrix(E, Ah, omega_);
   }
@@ -101,6 +108,73 @@ MatrixXd BlockLmi::ToP(const VectorXd& y) const {
 double BlockLmi::MarginOf(const MatrixXd& P) const {
   return GeneralizedLambdaMin(LyapunovDecreaseMatrix(P, A_, omega_), 0.5 * (P + P.transpose()))
       .value_or(-std::numeric_limits<double>::infinity());
+}
+
+void BlockLmi::CenterDerivatives(const MatrixXd& W, const MatrixXd& V, double c, VectorXd& g,
+                                 MatrixXd& H) const {
+  const int N = N_, n = n_, u = 5 * n_;
+  // D's columns d_q: the image of e_p e_qᵀ + e_q e_pᵀ is Σ over (p, q), (q, p) of
+  // e_p d_qᵀ + d_q e_pᵀ (one term when p = q).
+  const MatrixXd D = -Ah_.transpose() / omega_ - (0.5 * c) * MatrixXd::Identity(N, N);
+  const MatrixXd WD = W * D;
+  const MatrixXd M = D.transpose() * WD;
+  const MatrixXd U = U0_ - c * [&] {
+    MatrixXd Eu = MatrixXd::Zero(N, N);
+    Eu.block(u, u, n, n).setIdentity();
+    return Eu;
+  }();
+  const MatrixXd G = W * U * W;           // tr(W Λ(S) W U) = ⟨Λ(S), G⟩
+  const MatrixXd DG = D.transpose() * G;  // ⟨e_p d_qᵀ + d_q e_pᵀ, G⟩ = 2 (DᵀG)(q, p)
+  const MatrixXd K = V.middleCols(u, n) * V.middleRows(u, n);  // V E_ũ V
+  const double trWU = (W.cwiseProduct(U)).sum();
+  const double gammaW = (G.cwiseProduct(U)).sum();  // tr(W U W U)
+  const double trVu = V.block(u, u, n, n).trace();
+  const double gammaV = K.block(u, u, n, n).trace();  // tr(V E_ũ V E_ũ)
+  // The unit entries of S_k: (i, j) and (j, i), or (i, i) once.
+  const auto pairs = [&](int k, std::array<std::pair<int, int>, 2>& out) {
+    const auto [i, j] = vars_[k];
+    out[0] = {i, j};
+    out[1] = {j, i};
+    return i == j ? 1 : 2;
+  };
+  std::vector<double> betaW(m_), betaV(m_);
+  g.resize(m_);
+  for (int k = 0; k < m_; ++k) {
+    std::array<std::pair<int, int>, 2> pk;
+    const int nk = pairs(k, pk);
+    double gw = 0.0, gv = 0.0, bw = 0.0, bv = 0.0;
+    for (int a = 0; a < nk; ++a) {
+      const auto [p, q] = pk[a];
+      gw += 2.0 * WD(p, q);
+      gv += V(q, p);
+      bw += 2.0 * DG(q, p);
+      bv += K(q, p);
+    }
+    betaW[k] = bw;
+    betaV[k] = bv;
+    g[k] = gw - alpha_[k] * trWU + gv - alpha_[k] * trVu;
+  }
+  H.resize(m_, m_);
+  for (int k = 0; k < m_; ++k) {
+    std::array<std::pair<int, int>, 2> pk;
+    const int nk = pairs(k, pk);
+    for (int l = k; l < m_; ++l) {
+      std::array<std::pair<int, int>, 2> pl;
+      const int nl = pairs(l, pl);
+      double hw = 0.0, hv = 0.0;
+      for (int a = 0; a < nk; ++a) {
+        const auto [p, q] = pk[a];
+        for (int b = 0; b < nl; ++b) {
+          const auto [s, t] = pl[b];
+          hw += 2.0 * (WD(s, q) * WD(p, t) + W(p, s) * M(q, t));
+          hv += V(t, p) * V(q, s);
+        }
+      }
+      hw += -alpha_[l] * betaW[k] - alpha_[k] * betaW[l] + alpha_[k] * alpha_[l] * gammaW;
+      hv += -alpha_[l] * betaV[k] - alpha_[k] * betaV[l] + alpha_[k] * alpha_[l] * gammaV;
+      H(k, l) = H(l, k) = hw + hv;
+    }
+  }
 }
 
 SdpProblem BlockLmi::PhaseOneProblem(const MatrixXd& R) const {

@@ -36,6 +36,16 @@ class BlockLmi {
   [[nodiscard]] Eigen::MatrixXd ToP(const Eigen::VectorXd& y) const;
   /// μ(P) = λ_min(Q(P), P) for P ≻ 0 (scale- and coordinate-free).
   [[nodiscard]] double MarginOf(const Eigen::MatrixXd& P) const;
+  /// The gradient g and the Hessian H = −∇²ψ of the analytic-center barrier
+  /// ψ(y) = log det(Q̂ − cP̂) + log det P̂ at a point where W = (Q̂ − cP̂)⁻¹ and V = P̂⁻¹:
+  /// g_k = tr(W(Q_k − cP_k)) + tr(V P_k), H_kl = tr(W L_k W L_l) + tr(V P_k V P_l) with
+  /// L_k = Q_k − cP_k. Each L_k is the image of one or two unit entries of P̂ (plus, for a
+  /// diagonal entry, the multiple α_k of the ũ block that the normalization ties to it), and
+  /// the image of e_p e_qᵀ + e_q e_pᵀ is e_p d_qᵀ + d_q e_pᵀ + (p ↔ q) with
+  /// D = −Âᵀ/ω − (c/2)I, so every trace is a sum of products of entries of W, WD, DᵀWD (and
+  /// V): O(N³ + m²) work instead of the O(m N³ + m² N²) of the dense products.
+  void CenterDerivatives(const Eigen::MatrixXd& W, const Eigen::MatrixXd& V, double c,
+                         Eigen::VectorXd& g, Eigen::MatrixXd& H) const;
   /// Phase one's SDP in x = [y; s]: maximize s (minimize −s) subject to Q̂(y) − sR ≻ 0 and
   /// P̂(y) ≻ 0, for a fixed R ≻ 0.
   [[nodiscard]] SdpProblem PhaseOneProblem(const Eigen::MatrixXd& R) const;
@@ -50,6 +60,9 @@ class BlockLmi {
   std::vector<std::pair<int, int>> vars_;  // (i, j), i ≤ j: entries of P̂c and P̂o
   double omega_ = 0.0;
   Eigen::MatrixXd A_;  // A_s(ω)
+  Eigen::MatrixXd Ah_;         // F⁻¹A_sF, the dynamics in the current coordinates
+  Eigen::MatrixXd U0_;         // the image −(E_ũ Â + Âᵀ E_ũ)/ω of the ũ block E_ũ
+  std::vector<double> alpha_;  // P_k = S_k − α_k E_ũ (α_k = 0 off the diagonal)
   Eigen::VectorXd f_;  // current congruence diagonal
   Eigen::VectorXd w_;  // normalization weights
   Eigen::MatrixXd q0_, p0_;
