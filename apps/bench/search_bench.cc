@@ -4,6 +4,9 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
+#include <cmath>
+#include <cstdlib>
 
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/robust_certificate.h"
@@ -47,6 +50,22 @@ void BM_SearchCold_n2(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(adrcert::SearchCertificate(p, g).margin);
 }
 BENCHMARK(BM_SearchCold_n2)->Unit(benchmark::kMillisecond);
+
+// n coupled axes that do not split per modal axis: B = M⁻¹ with M_ij = 0.3^|i−j|, lags
+// 0.05 … 0.1 s, K̄1 alternating 3 and 3.1 (docs/benchmarks.md's "unlike gains"), ω = 1,
+// κ = 0.05: the whole margin search, its centers' Hessian from the basis's structure.
+void BM_SearchCold_Coupled(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  Eigen::MatrixXd M(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) M(i, j) = std::pow(0.3, std::abs(i - j));
+  const adrcert::Plant p =
+      adrcert::MakePlant(M.inverse(), Eigen::VectorXd::LinSpaced(n, 0.05, 0.1));
+  adrcert::ScaledGains g = adrcert::BandwidthGains(n, 1.0, 0.05);
+  for (int i = 0; i < n; ++i) g.k1[i] = 3.0 + 0.1 * (i % 2);
+  for (auto _ : state) benchmark::DoNotOptimize(adrcert::SearchCertificate(p, g).margin);
+}
+BENCHMARK(BM_SearchCold_Coupled)->Arg(3)->Arg(6)->Unit(benchmark::kMillisecond);
 
 // Existence decision per point along a scan (warm-started from the previous point).
 void BM_ExistsWarm_n1(benchmark::State& state) {
