@@ -44,21 +44,49 @@ SignalDerivativeMaps DerivativeMaps(const Plant& plant, const PhysicalGains& p) 
   return L;
 }
 
-// docs/theory.md §8.
-LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& g, const MatrixXd& Pc,
-                                     const MatrixXd& Po, double gamma, const BoundInputs& in,
-                                     BoundRigor rigor) {
-  const int n = plant.n(), N = 6 * n;
-  internal::CheckGainsMatchPlant(g.n(), n);
+namespace {
+
+// The parts of ComputeLyapunovBounds that do not depend on P (docs/theory.md §8): the
+// derivative maps' scaled norms, ‖B⁻¹‖, A_s. Built once where many P are evaluated at one
+// (plant, gains) (the bound tuning below); the same operations in the same order as one call.
+class BoundsEvaluator {
+ public:
+  BoundsEvaluator(const Plant& plant, const ScaledGains& g, const BoundInputs& in)
+      : plant_(plant), g_(g), in_(in), n_(plant.n()) {
+    internal::CheckGainsMatchPlant(g.n(), n_);
+    const PhysicalGains p = ToPhysical(g);
+    const SignalDerivativeMaps L = DerivativeMaps(plant, p);
+    const VectorXd Sinv = ErrorScalingDiagonal(n_, g.omega, g.kappa).cwiseInverse();
+    auto scaled = [&](const MatrixXd& L) { return Norm2(L * Sinv.asDiagonal()); };
+    nx1_ = scaled(L.x1);
+    nx2_ = scaled(L.x2);
+    nz1_ = scaled(L.z1);
+    nz2_ = scaled(L.z2);
+    nu_ = scaled(L.u);
+    binv_ = Norm2(plant.B.inverse());
+    As_ = ScaledErrorDynamicsMatrix(plant, g);
+  }
+
+  LyapunovBounds operator()(const MatrixXd& Pc, const MatrixXd& Po, double gamma,
+                            BoundRigor rigor) const;
+
+ private:
+  const Plant& plant_;
+  const ScaledGains& g_;
+  const BoundInputs& in_;
+  int n_;
+  double nx1_ = 0.0, nx2_ = 0.0, nz1_ = 0.0, nz2_ = 0.0, nu_ = 0.0, binv_ = 0.0;
+  MatrixXd As_;
+};
+
+LyapunovBounds BoundsEvaluator::operator()(const MatrixXd& Pc, const MatrixXd& Po, double gamma,
+                                           BoundRigor rigor) const {
+  const int n = n_, N = 6 * n;
   internal::CheckMatrixSize(Pc, 2 * n, 2 * n, "Pc");
   internal::CheckMatrixSize(Po, 3 * n, 3 * n, "Po");
-  const double w = g.omega;
-  const PhysicalGains p = ToPhysical(g);
-  const SignalDerivativeMaps L = DerivativeMaps(plant, p);
-  const VectorXd Sinv = ErrorScalingDiagonal(n, w, g.kappa).cwiseInverse();
-  auto scaled = [&](const MatrixXd& L) { return Norm2(L * Sinv.asDiagonal()); };
-  const double nx1 = scaled(L.x1), nx2 = scaled(L.x2), nz1 = scaled(L.z1), nz2 = scaled(L.z2),
-               nu = scaled(L.u);
+  const double w = g_.omega;
+  const BoundInputs& in = in_;
+  const double nx1 = nx1_, nx2 = nx2_, nz1 = nz1_, nz2 = nz2_, nu = nu_;
   const DerivativeBounds& d = in.d;
   const double ha = d.h1a + d.h2a, hb = d.h1b + d.h2b;
   const double lin_hu = d.h1a * nz1 + d.h1b * nz2, const_hu = ha * in.xb1 + hb * in.xb2;
@@ -66,13 +94,13 @@ LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& g, c
   const double lin_q = d.qz1 * nx1 + d.qz2 * nx2 + d.qu * nu;
   const double const_q = d.qz1 * in.xb1 + d.qz2 * in.xb2 + d.qt;
   const double poc1 = Norm2(Po * C1(n));
-  const double binv = Norm2(plant.B.inverse());
+  const double binv = binv_;
   LyapunovBounds out;
   out.a = poc1 / (w * w) * (lin_q + lin_h + lin_hu) + gamma * binv * lin_hu;
   out.b = poc1 / (w * w) * (const_q + const_h + const_hu) + gamma * binv * (in.xb3 + const_hu);
   const MatrixXd P = CompositeP(Pc, Po, gamma);
   // Q_Y1 for this P (docs/theory.md §6).
-  const MatrixXd As = ScaledErrorDynamicsMatrix(plant, g);
+  const MatrixXd& As = As_;
   MatrixXd Q = LyapunovDecreaseMatrix(P, As, w);
   Q = (0.5 * (Q + Q.transpose())).eval();
   out.lambda_min_QY1_estimate = SymmetricLambdaMin(Q);
@@ -126,6 +154,15 @@ LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& g, c
   return out;
 }
 
+}  // namespace
+
+// docs/theory.md §8.
+LyapunovBounds ComputeLyapunovBounds(const Plant& plant, const ScaledGains& g, const MatrixXd& Pc,
+                                     const MatrixXd& Po, double gamma, const BoundInputs& in,
+                                     BoundRigor rigor) {
+  return BoundsEvaluator(plant, g, in)(Pc, Po, gamma, rigor);
+}
+
 BoundTunedCertificate TuneCertificateForBound(const Plant& plant, const ScaledGains& g,
                                               const MatrixXd& Pc0, const MatrixXd& Po0,
                                               const BoundInputs& in,
@@ -154,12 +191,12 @@ BoundTunedCertificate TuneCertificateForBound(const Plant& plant, const ScaledGa
       for (int j = 0; j <= i; ++j) x.push_back(Lo(i, j));
   }
   int evaluations = 0;
+  const BoundsEvaluator bounds_at(plant, g, in);
   const auto ultimate = [&](std::span<const double> z) {
     ++evaluations;
     MatrixXd Pc, Po;
     unpack(z.data(), Pc, Po);
-    const LyapunovBounds b =
-        ComputeLyapunovBounds(plant, g, Pc, Po, 1.0, in, BoundRigor::kEstimate);
+    const LyapunovBounds b = bounds_at(Pc, Po, 1.0, BoundRigor::kEstimate);
     return b.valid ? b.ultimate_e1.maxCoeff() : 1e300;
   };
   // 400 evaluations per unknown, at most those of 4 axes (mc + mo = 114): beyond, the unknowns
