@@ -99,12 +99,12 @@ CellVerdict VerifyCell(const RobustBox& box, const PhysicalGains& gains,
 
 namespace {
 RobustCover CoverBox(const RobustBox& box, const PhysicalGains& gains, int max_cells,
-                     const std::function<bool()>& stop);
+                     const std::function<bool()>& stop, bool decide_only);
 }  // namespace
 
 RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int max_cells,
-                           const std::function<bool()>& stop) {
-  if (!box.lag_reaches_zero()) return CoverBox(box, gains, max_cells, stop);
+                           const std::function<bool()>& stop, bool decide_only) {
+  if (!box.lag_reaches_zero()) return CoverBox(box, gains, max_cells, stop, decide_only);
   {  // the whole box by one ũ-decoupled V first: one SDP where it holds
     RobustCertificateOptions o;
     o.maximize_decay = false;
@@ -123,8 +123,9 @@ RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int
   for (Eigen::Index i = 0; i < box.T_lo.size(); ++i)
     if (box.T_lo[i] == 0.0) ray.T_hi[i] = rest.T_lo[i] = kRaySplit * box.T_hi[i];
   // The two parts' shares are of their own unit cubes: the larger one is reported.
-  const RobustCover a = CoverBox(rest, gains, max_cells, stop);
-  RobustCover b = CoverBox(ray, gains, std::max(1, max_cells - a.cells), stop);
+  const RobustCover a = CoverBox(rest, gains, max_cells, stop, decide_only);
+  if (decide_only && !a.covered) return a;  // the box is not covered, whatever the ray gives
+  RobustCover b = CoverBox(ray, gains, std::max(1, max_cells - a.cells), stop, decide_only);
   b.cells += a.cells + 1;
   b.covered = a.covered && b.covered;
   b.uncovered_share = std::max(a.uncovered_share, b.uncovered_share);
@@ -134,7 +135,7 @@ RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int
 
 namespace {
 RobustCover CoverBox(const RobustBox& box, const PhysicalGains& gains, int max_cells,
-                     const std::function<bool()>& stop) {
+                     const std::function<bool()>& stop, bool decide_only) {
   RobustCover out;
   const RobustCoordinates coords(box, RobustCoordinates::Mode::kVertices);
   const int p = coords.size();
@@ -144,6 +145,13 @@ RobustCover CoverBox(const RobustBox& box, const PhysicalGains& gains, int max_c
   std::deque<Cell> queue{{VectorXd::Zero(p), VectorXd::Ones(p), 1.0}};  // breadth first
   double uncovered = 0.0;
   while (!queue.empty()) {
+    // Each queued sub-box needs a verification at least: beyond the budget left, the
+    // covering cannot succeed.
+    if (decide_only &&
+        (static_cast<long>(queue.size()) > max_cells - out.cells || uncovered > 0.0)) {
+      for (const Cell& c : queue) uncovered += c.volume;
+      break;
+    }
     Cell c = queue.front();
     queue.pop_front();
     if (out.cells >= max_cells) {

@@ -37,7 +37,13 @@ struct RobustCover {
 /// is covered in two parts: T ≤ T_hi/10 by the ũ-decoupled V, the rest by the centre's P.
 /// `stop` (may be empty) is polled before each sub-box: once true, the sub-boxes left count
 /// as uncovered ("stopped at the time limit").
+///
+/// With `decide_only` the covering ends as soon as it cannot succeed: a sub-box left
+/// uncovered (proved unstable, or at the resolution limit), more sub-boxes queued than the
+/// budget has verifications left, or the first part of a lag range reaching 0 uncovered (the
+/// second is then not tried). `covered` is the same as without it; `uncovered_share` and
+/// `cells` then count only what was tried.
 RobustCover CoverRobustBox(const RobustBox& box, const PhysicalGains& gains, int max_cells,
-                           const std::function<bool()>& stop = {});
+                           const std::function<bool()>& stop = {}, bool decide_only = false);
 
 }  // namespace adrcert::internal

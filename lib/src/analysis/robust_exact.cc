@@ -281,10 +281,11 @@ constexpr int kSetCoverCalls = 48;
 // robust_cover.h, per axis for independent axes.
 bool CoveredAt(const RobustBox& box, const PhysicalGains& p, int max_cells,
                const std::function<bool()>& stop) {
+  // Only whether it is covered matters here: each covering ends once it cannot succeed.
   if (!box.decoupled() || box.n() == 1)
-    return internal::CoverRobustBox(box, p, max_cells, stop).covered;
+    return internal::CoverRobustBox(box, p, max_cells, stop, true).covered;
   for (int i = 0; i < box.n(); ++i)
-    if (!internal::CoverRobustBox(box.Axis(i), AxisGains(p, i), max_cells, stop).covered)
+    if (!internal::CoverRobustBox(box.Axis(i), AxisGains(p, i), max_cells, stop, true).covered)
       return false;
   return true;
 }
@@ -343,6 +344,12 @@ void ProveRobustSet(IntervalSet& set, const RobustBox& box, const ScaledGains& g
   const auto stopped = [&] { return o.stop && o.stop(); };
   const double backoff[] = {1e-3, 1e-2, 1e-1};
   constexpr double kEndCell = 0.95;  // the end cells' width ratio
+  // Every lag's range from 0 (the default box): the box at y holds the loop at every
+  // ω' ≤ y (CellCovered with x → 0), so a covered top cell proves all of (0, y]. There the
+  // widest back-off is tried first: where it fails the interval stays unproved without the
+  // two nearer tries (each failing covering costs kSetCoverCells sub-boxes, and a 5-axis
+  // box's cost minutes); where it holds, the nearer ones are tried as before.
+  const bool from_zero_lag = box.T_lo.isZero(0.0);
   for (Interval& found : set.intervals) {
     Interval iv = found;  // the proved interval, kept only where the proof completes
     const bool lo_end = !iv.lo_at_range_start && iv.lo > scan.lo;
@@ -351,11 +358,19 @@ void ProveRobustSet(IntervalSet& set, const RobustBox& box, const ScaledGains& g
     bool ends = true;
     if (iv.hi) {  // the top end backed off; an open end must hold where it is
       ends = false;
+      bool widest_covered = false;
+      if (from_zero_lag) {
+        const double f = backoff[2], y = b0 * (1.0 - f), x = std::max(a0, kEndCell * y);
+        if (y > a0) {
+          if (stopped()) return;
+          if (!(widest_covered = CellCovered(box, gains, x, y, o.stop))) continue;
+        }
+      }
       for (const double f : backoff) {
         const double y = b0 * (1.0 - f), x = std::max(a0, kEndCell * y);
         if (y <= a0) break;
         if (stopped()) return;
-        if ((ends = CellCovered(box, gains, x, y, o.stop))) {
+        if ((ends = (widest_covered && f == backoff[2]) || CellCovered(box, gains, x, y, o.stop))) {
           b = x;  // proved down to x; the interval's end is y
           iv.hi = y;
           break;
@@ -376,8 +391,10 @@ void ProveRobustSet(IntervalSet& set, const RobustBox& box, const ScaledGains& g
       }
     }
     if (!ends) continue;
-    // The cells between, from the top: ratios 0.9, 0.8, 0.6, then the rest.
+    // The cells between, from the top: ratios 0.9, 0.8, 0.6, then the rest (none where the
+    // lags range from 0: the top cell proved them).
     std::vector<std::pair<double, double>> todo;  // cells left to prove, in log ω
+    if (from_zero_lag && iv.hi) b = a;
     for (double r : {0.9, 0.8, 0.6}) {
       if (b <= a) break;
       const double x = std::max(a, r * b);
