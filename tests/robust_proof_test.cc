@@ -17,6 +17,7 @@
 #include "adrcert/numerics/interval_search.h"
 #include "adrcert/model/gains.h"
 #include "adrcert/model/plant.h"
+#include "analysis/robust_cover.h"
 #include "routh50.h"
 #include "test_util.h"
 
@@ -98,6 +99,36 @@ TEST(RobustProof, StableBoxesAreStableAtEveryGridPointAtFiftyDigits) {
   EXPECT_EQ(wrong, 0);
   EXPECT_GE(stable, 20);
   EXPECT_GE(unstable, 20);
+}
+
+// A covering that only decides (decide_only, used by the ω-set proofs) ends once it cannot
+// succeed, and so must reach the same `covered` as the full covering: ≥ 100 random boxes
+// (one or two coupled axes, lag ranges from 0 or not, s ranges) at a random ω of the
+// scenario's own scale, both outcomes among them.
+TEST(RobustProof, ADecidingCoveringReachesTheFullCoveringsVerdict) {
+  std::mt19937 rng(3306);
+  int boxes = 0, covered = 0, not_covered = 0, fewer_cells = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    const int n = trial % 3 == 0 ? 2 : 1;
+    const Plant p = testing::RandomPlant(rng, n);
+    const ScaledGains sg = testing::RandomScaledGains(rng, n);
+    const double s_lo = Uniform(rng, 0.5, 1.0), s_hi = s_lo * Uniform(rng, 1.0, 2.0);
+    const VectorXd T_lo = trial % 2 ? VectorXd(p.T / LogUniform(rng, 1.01, 30.0))
+                                    : VectorXd(VectorXd::Zero(n));
+    const RobustBox b = BoxOf(p, s_lo, s_hi, T_lo, p.T);
+    const PhysicalGains g = ToPhysical(sg);
+    const internal::RobustCover full = internal::CoverRobustBox(b, g, 256);
+    const internal::RobustCover decided = internal::CoverRobustBox(b, g, 256, {}, true);
+    EXPECT_EQ(decided.covered, full.covered) << "trial " << trial << ": " << full.note;
+    ++boxes;
+    (full.covered ? covered : not_covered) += 1;
+    fewer_cells += decided.cells < full.cells;
+  }
+  std::printf("[deciding covering] %d boxes: %d covered, %d not; %d decided in fewer cells\n",
+              boxes, covered, not_covered, fewer_cells);
+  EXPECT_GE(boxes, 100);
+  EXPECT_GE(covered, 10);
+  EXPECT_GE(not_covered, 10);
 }
 
 // A lag box that reaches a factor 1 + ε past the proved lag limit T_max (ε from 1e-2 to
