@@ -14,9 +14,9 @@
 #include "adrcert/analysis/exact_stability.h"
 #include "adrcert/analysis/robust_exact.h"
 #include "adrcert/analysis/robust_loop.h"
-#include "adrcert/numerics/interval_search.h"
 #include "adrcert/model/gains.h"
 #include "adrcert/model/plant.h"
+#include "adrcert/numerics/interval_search.h"
 #include "analysis/robust_cover.h"
 #include "routh50.h"
 #include "test_util.h"
@@ -113,8 +113,8 @@ TEST(RobustProof, ADecidingCoveringReachesTheFullCoveringsVerdict) {
     const Plant p = testing::RandomPlant(rng, n);
     const ScaledGains sg = testing::RandomScaledGains(rng, n);
     const double s_lo = Uniform(rng, 0.5, 1.0), s_hi = s_lo * Uniform(rng, 1.0, 2.0);
-    const VectorXd T_lo = trial % 2 ? VectorXd(p.T / LogUniform(rng, 1.01, 30.0))
-                                    : VectorXd(VectorXd::Zero(n));
+    const VectorXd T_lo =
+        trial % 2 ? VectorXd(p.T / LogUniform(rng, 1.01, 30.0)) : VectorXd(VectorXd::Zero(n));
     const RobustBox b = BoxOf(p, s_lo, s_hi, T_lo, p.T);
     const PhysicalGains g = ToPhysical(sg);
     const internal::RobustCover full = internal::CoverRobustBox(b, g, 256);
