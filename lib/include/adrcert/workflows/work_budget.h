@@ -14,15 +14,17 @@
 namespace adrcert {
 
 /// certify, bandwidth, region, crosscheck and tune (they search certificates): n ≤ 8 (the
-/// whole block-diagonal certificate search took ~30 s at n = 6; coupled axes that split in
-/// modal coordinates, docs/theory.md §7 and §11, take `bandwidth` under a second and
-/// `certify` ~13 s at n = 8).
+/// whole block-diagonal certificate search takes ~0.7 s at n = 6 with different gains per
+/// axis, the robust certified set's bisection ~17 s; coupled axes that split in modal
+/// coordinates, docs/theory.md §7 and §11, take `bandwidth` under a second and `certify`
+/// ~12 s at n = 8).
 inline constexpr int kMaxAxesCertificate = 8;
 /// simulate (and the exact analysis alone): n ≤ 32 (the closed loop is 6n×6n).
 inline constexpr int kMaxAxesSimulation = 32;
 /// certify and bandwidth beyond kMaxAxesCertificate axes: up to 16 they run under a time
-/// budget and return what they computed, labelled (the whole certificate search's Newton
-/// Hessian and its 13n² + n products of 6n×6n matrices take ~0.7 GB at n = 16).
+/// budget and return what they computed, labelled (at n = 16 the whole certificate search's
+/// Newton Hessian is 3344 × 3344, its factorization seconds per step, and its basis holds
+/// 2 × 3344 matrices of 96 × 96: ~0.3 GB).
 inline constexpr int kMaxAxesBudgeted = 16;
 /// The budget [s] of certify and bandwidth beyond kMaxAxesCertificate axes when the caller
 /// gives none (a smaller one given is kept).
