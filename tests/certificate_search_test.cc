@@ -262,6 +262,37 @@ TEST(CertificateSearch, StructuredCenterDerivativesEqualTheDenseProducts) {
   EXPECT_EQ(checked, 12);
 }
 
+// Phase one's SDP beyond 2 axes carries its blocks in low-rank form as well (the SDP layer's
+// Newton derivatives then come from the Gram matrix of L⁻¹Z): each variable's terms
+// Σ coef·(z_x z_yᵀ + z_y z_xᵀ) must be its dense matrix F_k, the reference R's column too.
+TEST(CertificateSearch, PhaseOneLowRankTermsAreItsMatrices) {
+  std::mt19937 rng(20261226);
+  int checked = 0;
+  for (int n = 3; n <= 4; ++n) {
+    const Case k = RandomCase(rng, n);
+    internal::BlockLmi lmi(n);
+    lmi.SetDynamics(ScaledErrorDynamicsMatrix(k.plant, k.gains), k.gains.omega);
+    const ScaledLyapunovPair lp = SolveScaledLyapunov(k.gains, IdentityWeights(n));
+    const MatrixXd P = CompositeP(lp.Pc, lp.Po, 1.0);
+    lmi.Recenter(P);
+    const internal::SdpProblem p = lmi.PhaseOneProblem(lmi.PHat(lmi.ToY(P)));
+    ASSERT_EQ(p.blocks.size(), 2u);
+    for (const internal::AffineLmiBlock& b : p.blocks) {
+      ASSERT_EQ(b.terms.size(), b.Fk.size());
+      for (std::size_t v = 0; v < b.Fk.size(); ++v) {
+        MatrixXd F = MatrixXd::Zero(b.F0.rows(), b.F0.cols());
+        for (const internal::LowRankTerm& t : b.terms[v])
+          F += t.coef *
+               (b.Z.col(t.x) * b.Z.col(t.y).transpose() + b.Z.col(t.y) * b.Z.col(t.x).transpose());
+        EXPECT_LE((F - b.Fk[v]).norm(), 1e-12 * std::max(1.0, b.Fk[v].norm()))
+            << "n " << n << " variable " << v;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 2 * (66 + 1) + 2 * (114 + 1));  // m = (13n² + 5n)/2, and s
+}
+
 TEST(CertificateSearch, OptionsValidation) {
   CertificateSearchOptions o;
   EXPECT_TRUE(o.Validate().empty());

@@ -56,14 +56,13 @@ std::string CertificateSearchOptions::Validate() const {
 // search keeps Q − cP ≻ 0, so μ(P) > c holds at every iterate).
 constexpr int kNewtonStepsPerCenter = 50;
 
-// Up to this many axes the centering's gradient and Hessian are the dense products
-// tr(W L_k W L_l) over the basis matrices (O(m N³ + m² N²): at most 31 unknowns, 12×12
-// matrices); beyond it they come from the basis's rank-four structure
-// (BlockLmi::CenterDerivatives, O(N³ + m²); 10× faster at 3 axes, the Hessian's cost gone at
-// 8). Both are the same sums in another order. The optima of the margin are flat in some
-// directions, so that round-off decides where in them the centers end: the 1- and 2-axis
-// certificates (and the bounds tuned from them) stay bit for bit those computed before.
-constexpr int kMaxAxesDenseCenterDerivatives = 2;
+// Up to internal::kMaxAxesDenseDerivatives axes the centering's gradient and Hessian are the
+// dense products tr(W L_k W L_l) over the basis matrices (O(m N³ + m² N²): at most 31
+// unknowns, 12×12 matrices); beyond they come from the basis's rank-four structure
+// (BlockLmi::CenterDerivatives, O(N³ + m²); 10× faster at 3 axes). Both are the same sums in
+// another order. The optima of the margin are flat in some directions, so round-off decides
+// where in them the centers end: the 1- and 2-axis certificates (and the bounds tuned from
+// them) stay bit for bit those computed before.
 
 struct CertificateSearcher::Impl {
   Plant plant;
@@ -136,11 +135,11 @@ struct CertificateSearcher::Impl {
       const auto b = LogDetPositiveDefinite(Ph, &V);
       if (!a || !b) return false;
       ++evaluations;
-      if (n > kMaxAxesDenseCenterDerivatives) {
+      if (n > internal::kMaxAxesDenseDerivatives) {
         lmi.CenterDerivatives(W, V, c, g, H);  // g = ∇ψ, H = −∇²ψ
       } else {
         // The same g and H from the dense products over the basis (see
-        // kMaxAxesDenseCenterDerivatives).
+        // internal::kMaxAxesDenseDerivatives).
         WL.resize(m);
         VP.resize(m);
         for (int k = 0; k < m; ++k) {

@@ -3,7 +3,7 @@
 /// The largest problems each workflow accepts (and beyond which certify and bandwidth run
 /// under a time budget), with the reason: the work and memory of the
 /// certificate search grow like n⁶ and n⁴ in the number of axes n (its Newton Hessian is
-/// dense over the m = 13n² + n entries of P̄c, P̄o, each a 6n×6n matrix), those of the exact
+/// dense over the m = (13n² + 5n)/2 entries of P̄c, P̄o, each a 6n×6n matrix), those of the exact
 /// analysis and the simulator like n³.
 
 #include <string_view>
@@ -23,8 +23,8 @@ inline constexpr int kMaxAxesCertificate = 8;
 inline constexpr int kMaxAxesSimulation = 32;
 /// certify and bandwidth beyond kMaxAxesCertificate axes: up to 16 they run under a time
 /// budget and return what they computed, labelled (at n = 16 the whole certificate search's
-/// Newton Hessian is 3344 × 3344, its factorization seconds per step, and its basis holds
-/// 2 × 3344 matrices of 96 × 96: ~0.3 GB).
+/// Newton Hessian is 1704 × 1704, its factorization seconds per step, and its basis holds
+/// 2 × 1704 matrices of 96 × 96: ~0.3 GB).
 inline constexpr int kMaxAxesBudgeted = 16;
 /// The budget [s] of certify and bandwidth beyond kMaxAxesCertificate axes when the caller
 /// gives none (a smaller one given is kept).

@@ -189,6 +189,38 @@ SdpProblem BlockLmi::PhaseOneProblem(const MatrixXd& R) const {
   positive.Fk.push_back(MatrixXd::Zero(N_, N_));
   p.c = VectorXd::Zero(m_ + 1);
   p.c[m_] = -1.0;
+  if (n_ <= kMaxAxesDenseDerivatives) return p;
+  // The low-rank form of both blocks (numerics/sdp/sdp.h), with the images of
+  // CenterDerivatives at c = 0: decrease Z = [I, D], D = −Âᵀ/ω, entry (i, j) of P̂ giving
+  // e_i d_jᵀ + d_j e_iᵀ + (i ↔ j) (once for i = j, less α_k times the ũ block's image
+  // Σ_u e_u d_uᵀ + d_u e_uᵀ), −R by its entries; positive Z = I, entry (i, j) giving
+  // e_ie_jᵀ + e_je_iᵀ (½ of it twice on the diagonal, less α_k/2 on each ũ entry).
+  const int N = N_, u0 = 5 * n_;
+  decrease.Z.resize(N, 2 * N);
+  decrease.Z << MatrixXd::Identity(N, N), -Ah_.transpose() / omega_;
+  positive.Z = MatrixXd::Identity(N, N);
+  decrease.terms.resize(static_cast<std::size_t>(m_) + 1);
+  positive.terms.resize(static_cast<std::size_t>(m_) + 1);
+  for (int k = 0; k < m_; ++k) {
+    const auto [i, j] = vars_[static_cast<std::size_t>(k)];
+    auto& dt = decrease.terms[static_cast<std::size_t>(k)];
+    auto& pt = positive.terms[static_cast<std::size_t>(k)];
+    dt.push_back({i, N + j, 1.0});
+    if (i != j) {
+      dt.push_back({j, N + i, 1.0});
+      pt.push_back({i, j, 1.0});
+      continue;
+    }
+    pt.push_back({i, i, 0.5});
+    for (int v = u0; v < N; ++v) {
+      dt.push_back({v, N + v, -alpha_[static_cast<std::size_t>(k)]});
+      pt.push_back({v, v, -0.5 * alpha_[static_cast<std::size_t>(k)]});
+    }
+  }
+  auto& rt = decrease.terms[static_cast<std::size_t>(m_)];
+  for (int i = 0; i < N; ++i)
+    for (int j = i; j < N; ++j)
+      if (R(i, j) != 0.0) rt.push_back({i, j, i == j ? -0.5 * R(i, i) : -R(i, j)});
   return p;
 }
 

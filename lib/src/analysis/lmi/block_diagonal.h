@@ -20,6 +20,12 @@ namespace adrcert::internal {
 /// when the factorization fails.
 std::optional<double> LogDetPositiveDefinite(const Eigen::MatrixXd& M, Eigen::MatrixXd* inverse);
 
+/// Up to this many axes the method of centers' derivatives are the dense products over the
+/// basis and phase one's SDP has dense blocks; beyond it both use the basis's rank-four
+/// structure (CenterDerivatives, PhaseOneProblem's low-rank terms). The same sums in another
+/// order: the 1- and 2-axis answers stay those computed with the dense products.
+inline constexpr int kMaxAxesDenseDerivatives = 2;
+
 class BlockLmi {
  public:
   explicit BlockLmi(int n);
@@ -47,7 +53,8 @@ class BlockLmi {
   void CenterDerivatives(const Eigen::MatrixXd& W, const Eigen::MatrixXd& V, double c,
                          Eigen::VectorXd& g, Eigen::MatrixXd& H) const;
   /// Phase one's SDP in x = [y; s]: maximize s (minimize −s) subject to Q̂(y) − sR ≻ 0 and
-  /// P̂(y) ≻ 0, for a fixed R ≻ 0.
+  /// P̂(y) ≻ 0, for a fixed R ≻ 0 (beyond kMaxAxesDenseDerivatives axes with the blocks'
+  /// low-rank form as well).
   [[nodiscard]] SdpProblem PhaseOneProblem(const Eigen::MatrixXd& R) const;
 
   [[nodiscard]] int variables() const { return m_; }
