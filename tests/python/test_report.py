@@ -43,15 +43,26 @@ class _Page(html.parser.HTMLParser):
 
 
 def render(path, png, size=(1100, 2400)):
-    """Headless Chromium's screenshot of `path`; returns the console lines it logged."""
-    with tempfile.TemporaryDirectory() as profile:
-        p = subprocess.run(
-            [CHROMIUM, "--headless=new", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
-             "--enable-logging=stderr", "--v=0", "--user-data-dir=" + profile,
-             "--window-size=%d,%d" % size, "--screenshot=" + png, "file://" + path],
-            capture_output=True, text=True, timeout=120, check=False)
-    assert os.path.exists(png), p.stderr[-2000:]
-    return [line for line in p.stderr.splitlines() if ":CONSOLE" in line]
+    """Headless Chromium's screenshot of `path`; returns the console lines it logged. A
+    browser that exits without a screenshot (or hangs) on a loaded machine is asked once
+    more; the page is the same file, so what is asserted about it does not change."""
+    stderr = ""
+    for _ in range(2):
+        with tempfile.TemporaryDirectory() as profile:
+            try:
+                p = subprocess.run(
+                    [CHROMIUM, "--headless=new", "--no-sandbox", "--disable-gpu",
+                     "--hide-scrollbars", "--enable-logging=stderr", "--v=0",
+                     "--user-data-dir=" + profile, "--window-size=%d,%d" % size,
+                     "--screenshot=" + png, "file://" + path],
+                    capture_output=True, text=True, timeout=120, check=False)
+            except subprocess.TimeoutExpired as e:
+                stderr = str(e)
+                continue
+        stderr = p.stderr
+        if os.path.exists(png):
+            return [line for line in p.stderr.splitlines() if ":CONSOLE" in line]
+    raise AssertionError("no screenshot of %s: %s" % (path, stderr[-2000:]))
 
 
 def not_blank(png):
