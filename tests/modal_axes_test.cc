@@ -345,10 +345,49 @@ TEST(ModalAxes, TheEdgeBeyondEightAxesIsTheSmallestLagsEdge) {
   const CertifiedEdge whole = OptimizedCertifiedEdge(p, g, 1e6, 0.0, /*reduce_axes=*/false);
   ASSERT_EQ(whole.status, CertifiedEdge::Status::kFound);
   EXPECT_LE(whole.omega, e.omega * (1.0 + 1e-6));
-  CertificateSearcher searcher(p, g);
+  CertificateSearchOptions whole_only;
+  whole_only.reduce_axes = false;  // the whole phase one, not the per-axis test
+  CertificateSearcher searcher(p, g, whole_only);
   EXPECT_NE(searcher.Exists(e.omega * (1.0 + 1e-4)), Verdict::kProved);
   std::printf("[modal edge] n = 9: %.10g rad/s (the whole SDP's end %.10g, converged %d)\n",
               e.omega, whole.omega, whole.converged ? 1 : 0);
+}
+
+// The existence test of coupled modal axes beyond 4 (per distinct lag, the lift verified on
+// the loop) against the whole phase one (reduce_axes = false) and the optimized set's edge
+// (the full SDP up to 8 axes): at 12 points from 0.3·ω_c to 1.5·ω_c the two tests agree
+// wherever both decide, the per-axis test proves every point ≤ ω_c(1 − 1e-3) and refutes
+// every point ≥ ω_c(1 + 1e-3).
+TEST(ModalAxes, TheExistenceTestPerAxisAgreesWithTheWholeOne) {
+  std::mt19937 rng(3611);
+  int compared = 0, per_axis_decided = 0;
+  for (int n : {5, 6, 7}) {
+    const Plant p = CoupledPlant(rng, n);
+    const ScaledGains g = AlikeGains(rng, n);
+    const CertifiedEdge e = OptimizedCertifiedEdge(p, g, 1e6);
+    ASSERT_EQ(e.status, CertifiedEdge::Status::kFound) << "n " << n;
+    CertificateSearchOptions whole_only;
+    whole_only.reduce_axes = false;
+    CertificateSearcher per_axis(p, g), whole(p, g, whole_only);
+    for (int k = 0; k < 12; ++k) {
+      const double w = e.omega * 0.3 * std::pow(5.0, k / 11.0);
+      const Verdict a = per_axis.Exists(w), b = whole.Exists(w);
+      if (a != Verdict::kUndecided && b != Verdict::kUndecided) {
+        EXPECT_EQ(a, b) << "n " << n << ", omega " << w << " (edge " << e.omega << ")";
+        ++compared;
+      }
+      if (w <= e.omega * (1.0 - 1e-3)) {
+        EXPECT_EQ(a, Verdict::kProved) << "n " << n << ", " << w;
+      }
+      if (w >= e.omega * (1.0 + 1e-3)) {
+        EXPECT_EQ(a, Verdict::kRefuted) << "n " << n << ", " << w;
+      }
+      per_axis_decided += a != Verdict::kUndecided;
+    }
+  }
+  std::printf("[modal existence] %d points compared with the whole phase one\n", compared);
+  EXPECT_GE(compared, 30);
+  EXPECT_EQ(per_axis_decided, 36);
 }
 
 // The per-axis search under a budget (CertificateSearchOptions::stop): cut at polls spread over

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <utility>
@@ -15,8 +16,8 @@
 #include "adrcert/analysis/paper_certificate.h"
 #include "adrcert/common/fields.h"
 #include "adrcert/numerics/verified.h"
-#include "analysis/modal_axes.h"
 #include "analysis/lmi/block_diagonal.h"
+#include "analysis/modal_axes.h"
 #include "common/check.h"
 #include "numerics/damped_newton.h"
 #include "numerics/sdp/barrier.h"
@@ -74,6 +75,9 @@ struct CertificateSearcher::Impl {
   std::optional<MatrixXd> warm;       // last certified P (γ = 1), original coordinates
   MatrixXd paper_P;                   // the paper's P (Q̄ = I, γ = 1), the cold start
   double omega = 0.0;
+  // Exists of coupled modal axes (ExistsModalAxes): one searcher per distinct lag, each
+  // warm-started along a scan like this one.
+  std::vector<std::pair<double, std::unique_ptr<Impl>>> modal;
 
   Impl(const Plant& p, const ScaledGains& g, const CertificateSearchOptions& o)
       : plant(p), gains(g), options(o), n(p.n()), N(6 * p.n()), lmi(p.n()) {
@@ -295,6 +299,9 @@ struct CertificateSearcher::Impl {
   }
 
   MatrixXd StartPoint() const { return warm ? *warm : ColdStart(); }
+
+  Verdict ExistsWhole(double w);
+  std::optional<Verdict> ExistsModalAxes(double w);
 };
 
 CertificateSearcher::CertificateSearcher(const Plant& plant, const ScaledGains& gains,
@@ -386,24 +393,72 @@ std::optional<OptimizedCertificate> SearchModalAxes(const Plant& plant, const Sc
 
 }  // namespace
 
+Verdict CertificateSearcher::Impl::ExistsWhole(double w) {
+  Setup(w);
+  const MatrixXd P0 = StartPoint();
+  MatrixXd Pc, Po;
+  if (!Verify(P0, &Pc, &Po, nullptr)) {
+    lmi.Recenter(P0);
+    VectorXd y = lmi.ToY(P0);
+    int evaluations = 0;
+    const Verdict f = PhaseOne(y, lmi.MarginOf(P0), evaluations);
+    if (f != Verdict::kProved) return f;
+    if (!Verify(lmi.ToP(y), &Pc, &Po, nullptr)) return Verdict::kUndecided;
+  }
+  warm = CompositeP(Pc, Po, 1.0);
+  return Verdict::kProved;
+}
+
+// Coupled modal axes beyond kMaxAxesSearchedWhole (as SearchModalAxes): by the compression
+// argument a block-diagonal certificate exists iff one exists on the one-axis loop (B = 1)
+// of every distinct lag. So one axis refuted refutes the loop; all proved, their
+// certificates are placed on the interleaved modal coordinates, carried back by S and
+// verified on the loop (VerifyCertificate), which proves it. std::nullopt where the split
+// does not apply, an axis is undecided, or the lift fails the verification: the whole phase
+// one answers then.
+std::optional<Verdict> CertificateSearcher::Impl::ExistsModalAxes(double w) {
+  if (!options.reduce_axes || n <= kMaxAxesSearchedWhole || !internal::ModalPlant(plant, gains))
+    return std::nullopt;
+  if (modal.empty())
+    for (int i = 0; i < n; ++i) {
+      const double T = plant.T[i];
+      if (std::none_of(modal.begin(), modal.end(), [&](const auto& e) { return e.first == T; }))
+        modal.emplace_back(
+            T, std::make_unique<Impl>(MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, T)),
+                                      internal::OneAxisGains(gains, 0), options));
+    }
+  for (auto& [T, axis] : modal) {
+    const Verdict v = axis->ExistsWhole(w);
+    if (v == Verdict::kRefuted) return Verdict::kRefuted;
+    if (v != Verdict::kProved) return std::nullopt;
+  }
+  MatrixXd Pc_m = MatrixXd::Zero(2 * n, 2 * n), Po_m = MatrixXd::Zero(3 * n, 3 * n);
+  for (int i = 0; i < n; ++i) {
+    const double T = plant.T[i];
+    const auto it =
+        std::find_if(modal.begin(), modal.end(), [&](const auto& e) { return e.first == T; });
+    const MatrixXd& P1 = *it->second->warm;  // diag(P̄c, P̄o, 1) of the one-axis loop
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) Pc_m(a * n + i, b * n + i) = P1(a, b);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) Po_m(a * n + i, b * n + i) = P1(2 + a, 2 + b);
+  }
+  const MatrixXd Pc = internal::FromModal(plant.B, Pc_m, 2);
+  const MatrixXd Po = internal::FromModal(plant.B, Po_m, 3);
+  ScaledGains g = gains;
+  g.omega = w;
+  if (!VerifyCertificate(plant, g, Pc, Po).certified()) return std::nullopt;
+  warm = CompositeP(Pc, Po, 1.0);
+  return Verdict::kProved;
+}
+
 Verdict CertificateSearcher::Exists(double omega) {
   internal::CheckPositive(omega, "omega");
   Impl& s = *impl_;
   if (!s.plant.model_matches()) return Verdict::kRefuted;
   if (s.options.stop && s.options.stop()) return Verdict::kUndecided;
-  s.Setup(omega);
-  const MatrixXd P0 = s.StartPoint();
-  MatrixXd Pc, Po;
-  if (!s.Verify(P0, &Pc, &Po, nullptr)) {
-    s.lmi.Recenter(P0);
-    VectorXd y = s.lmi.ToY(P0);
-    int evaluations = 0;
-    const Verdict f = s.PhaseOne(y, s.lmi.MarginOf(P0), evaluations);
-    if (f != Verdict::kProved) return f;
-    if (!s.Verify(s.lmi.ToP(y), &Pc, &Po, nullptr)) return Verdict::kUndecided;
-  }
-  s.warm = CompositeP(Pc, Po, 1.0);
-  return Verdict::kProved;
+  if (const std::optional<Verdict> modal = s.ExistsModalAxes(omega)) return *modal;
+  return s.ExistsWhole(omega);
 }
 
 OptimizedCertificate CertificateSearcher::Optimize(double omega) {

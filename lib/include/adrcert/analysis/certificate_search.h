@@ -43,7 +43,9 @@ struct CertificateSearchOptions {
   /// The method of centers stops when μ(P_center) − c ≤ tol·|μ|.
   double margin_tolerance = 1e-5;
   /// OptimizedCertificateOmegaIntervals: solve alike or decoupled axes as one-axis SDPs
-  /// (OptimizedCertifiedEdge's reduce_axes); false keeps the full SDP (a test oracle).
+  /// (OptimizedCertifiedEdge's reduce_axes), and CertificateSearcher::Exists: test coupled
+  /// modal axes beyond 4 per distinct lag; false keeps the full SDP and the whole phase one (a
+  /// test oracle).
   bool reduce_axes = true;
   /// The workflow's budget (StageRunner; may be empty), polled before each Newton step of
   /// every search. Once it returns true: Optimize's method of centers stops and reports the
@@ -95,7 +97,10 @@ class CertificateSearcher {
   CertificateSearcher& operator=(const CertificateSearcher&) = delete;
 
   /// Whether a block-diagonal certificate exists at ω (phase one only: stops at the first
-  /// verified certificate). Warm-starts from the last point found.
+  /// verified certificate). Warm-starts from the last point found. Beyond 4 coupled axes that
+  /// split in modal coordinates (B_model = B, one K̄): phase one per distinct lag on its
+  /// one-axis loop (one refuted refutes the loop; all proved, their certificates lifted to
+  /// the loop and verified; otherwise the whole phase one answers).
   /// - kProved: a P̄c, P̄o was found and passed VerifyCertificate (certificate.h);
   /// - kRefuted: phase one proved max μ < 0 up to its accuracy (at a central point of the
   ///   path the duality-gap bound s + gap < 0, or the gap at 1e-9 of its scale without a
