@@ -458,6 +458,7 @@ Verdict CertificateSearcher::Exists(double omega) {
   if (!s.plant.model_matches()) return Verdict::kRefuted;
   if (s.options.stop && s.options.stop()) return Verdict::kUndecided;
   if (const std::optional<Verdict> modal = s.ExistsModalAxes(omega)) return *modal;
+  if (s.options.stop && s.options.stop()) return Verdict::kUndecided;  // cut inside an axis's
   return s.ExistsWhole(omega);
 }
 
