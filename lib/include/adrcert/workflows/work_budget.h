@@ -23,8 +23,8 @@ inline constexpr int kMaxAxesCertificate = 8;
 inline constexpr int kMaxAxesSimulation = 32;
 /// certify and bandwidth beyond kMaxAxesCertificate axes: up to 16 they run under a time
 /// budget and return what they computed, labelled (at n = 16 the whole certificate search's
-/// Newton Hessian is 1704 × 1704, its factorization seconds per step, and its basis holds
-/// 2 × 1704 matrices of 96 × 96: ~0.3 GB).
+/// Newton Hessian is 1704 × 1704, factored at each step, and its basis holds 2 × 1704
+/// matrices of 96 × 96: ~0.3 GB).
 inline constexpr int kMaxAxesBudgeted = 16;
 /// The budget [s] of certify and bandwidth beyond kMaxAxesCertificate axes when the caller
 /// gives none (a smaller one given is kept).
