@@ -52,7 +52,7 @@ namespace {
 class BoundsEvaluator {
  public:
   BoundsEvaluator(const Plant& plant, const ScaledGains& g, const BoundInputs& in)
-      : plant_(plant), g_(g), in_(in), n_(plant.n()) {
+      : g_(g), in_(in), n_(plant.n()) {
     internal::CheckGainsMatchPlant(g.n(), n_);
     const PhysicalGains p = ToPhysical(g);
     const SignalDerivativeMaps L = DerivativeMaps(plant, p);
@@ -71,7 +71,6 @@ class BoundsEvaluator {
                             BoundRigor rigor) const;
 
  private:
-  const Plant& plant_;
   const ScaledGains& g_;
   const BoundInputs& in_;
   int n_;

@@ -51,6 +51,7 @@ void BlockLmi::Recenter(const MatrixXd& P_ref) {
   }
   f_.tail(n).setConstant(std::exp(f_.tail(n).array().log().mean()));
   Ah_ = f_.cwiseInverse().asDiagonal() * A_ * f_.asDiagonal();
+  omega_basis_ = omega_;
   const MatrixXd& Ah = Ah_;
   // Normalization Σ_i w_i P̂_ii = N with w_i = 1/P̂_ref,ii, so every term is 1 at the
   // reference and eliminating γ̂ = (N − Σ_{i∉ũ} w_i P̂_ii)/(n w_u) involves no cancellation
@@ -115,7 +116,7 @@ void BlockLmi::CenterDerivatives(const MatrixXd& W, const MatrixXd& V, double c,
   const int N = N_, n = n_, u = 5 * n_;
   // D's columns d_q: the image of e_p e_qᵀ + e_q e_pᵀ is Σ over (p, q), (q, p) of
   // e_p d_qᵀ + d_q e_pᵀ (one term when p = q).
-  const MatrixXd D = -Ah_.transpose() / omega_ - (0.5 * c) * MatrixXd::Identity(N, N);
+  const MatrixXd D = -Ah_.transpose() / omega_basis_ - (0.5 * c) * MatrixXd::Identity(N, N);
   const MatrixXd WD = W * D;
   const MatrixXd M = D.transpose() * WD;
   const MatrixXd U = U0_ - c * [&] {
@@ -197,7 +198,7 @@ SdpProblem BlockLmi::PhaseOneProblem(const MatrixXd& R) const {
   // e_ie_jᵀ + e_je_iᵀ (½ of it twice on the diagonal, less α_k/2 on each ũ entry).
   const int N = N_, u0 = 5 * n_;
   decrease.Z.resize(N, 2 * N);
-  decrease.Z << MatrixXd::Identity(N, N), -Ah_.transpose() / omega_;
+  decrease.Z << MatrixXd::Identity(N, N), -Ah_.transpose() / omega_basis_;
   positive.Z = MatrixXd::Identity(N, N);
   decrease.terms.resize(static_cast<std::size_t>(m_) + 1);
   positive.terms.resize(static_cast<std::size_t>(m_) + 1);

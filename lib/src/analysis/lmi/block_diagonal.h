@@ -30,7 +30,8 @@ class BlockLmi {
  public:
   explicit BlockLmi(int n);
 
-  /// A_s(ω) and ω of the point searched.
+  /// A_s(ω) and ω of the point searched. The basis (Qk, Pk, q0, p0) and what is built on it
+  /// (CenterDerivatives, PhaseOneProblem) take them at the next Recenter.
   void SetDynamics(Eigen::MatrixXd As, double omega);
   /// New coordinates F and normalization weights around P_ref ≻ 0.
   void Recenter(const Eigen::MatrixXd& P_ref);
@@ -68,6 +69,7 @@ class BlockLmi {
   double omega_ = 0.0;
   Eigen::MatrixXd A_;  // A_s(ω)
   Eigen::MatrixXd Ah_;         // F⁻¹A_sF, the dynamics in the current coordinates
+  double omega_basis_ = 0.0;   // ω at the last Recenter (the basis's)
   Eigen::MatrixXd U0_;         // the image −(E_ũ Â + Âᵀ E_ũ)/ω of the ũ block E_ũ
   std::vector<double> alpha_;  // P_k = S_k − α_k E_ũ (α_k = 0 off the diagonal)
   Eigen::VectorXd f_;  // current congruence diagonal
