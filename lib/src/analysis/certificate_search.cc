@@ -8,7 +8,9 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
+#include <vector>
 
 #include "adrcert/analysis/certificate.h"
 #include "adrcert/analysis/certified_edge.h"
@@ -317,6 +319,24 @@ namespace {
 // More coupled axes than this are searched per modal axis where they split (below).
 constexpr int kMaxAxesSearchedWhole = 4;
 
+// The one-axis certificates of coupled modal axes on the loop: axis i's diag(P̄c, P̄o, 1)
+// (`axis[i]`, of its one-axis loop with B = 1) placed on the interleaved modal coordinates
+// c·n + i and carried back by S = blkdiag(B⁻¹ ×5, I) (ẽ and z̃̃ are x-type blocks
+// throughout). Double precision: the caller verifies the (P̄c, P̄o) returned.
+std::pair<MatrixXd, MatrixXd> LiftModalAxes(const MatrixXd& B,
+                                            const std::vector<const MatrixXd*>& axis) {
+  const int n = static_cast<int>(B.rows());
+  MatrixXd Pc_m = MatrixXd::Zero(2 * n, 2 * n), Po_m = MatrixXd::Zero(3 * n, 3 * n);
+  for (int i = 0; i < n; ++i) {
+    const MatrixXd& P1 = *axis[static_cast<std::size_t>(i)];
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) Pc_m(a * n + i, b * n + i) = P1(a, b);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) Po_m(a * n + i, b * n + i) = P1(2 + a, 2 + b);
+  }
+  return {internal::FromModal(B, Pc_m, 2), internal::FromModal(B, Po_m, 3)};
+}
+
 // Coupled axes whose law cancels B exactly, with the same gains on every axis, are one-axis
 // loops with B = 1 in ẽ = B⁻¹e, z̃̃ = B⁻¹z̃ (ũ unchanged): A_s = S⁻¹Ã_sS with
 // S = blkdiag(B⁻¹ ×5, I) and Ã_s block-diagonal per axis (docs/theory.md §11 "modal axes"; the
@@ -333,12 +353,14 @@ std::optional<OptimizedCertificate> SearchModalAxes(const Plant& plant, const Sc
   const int n = plant.n();
   if (n <= kMaxAxesSearchedWhole || !internal::ModalPlant(plant, gains)) return std::nullopt;
   const ScaledGains one = internal::OneAxisGains(gains, 0);
-  MatrixXd Pc_m = MatrixXd::Zero(2 * n, 2 * n), Po_m = MatrixXd::Zero(3 * n, 3 * n);
-  std::vector<std::pair<double, OptimizedCertificate>> solved;  // by distinct lag
+  // By distinct lag: the certificate and its diag(P̄c, P̄o, 1).
+  std::vector<std::tuple<double, OptimizedCertificate, MatrixXd>> solved;
+  std::vector<std::size_t> lag_of(static_cast<std::size_t>(n));  // axis → entry of `solved`
   int evaluations = 0;
   for (int i = 0; i < n; ++i) {
     const double T = plant.T[i];
-    auto it = std::find_if(solved.begin(), solved.end(), [&](const auto& e) { return e.first == T; });
+    auto it = std::find_if(solved.begin(), solved.end(),
+                           [&](const auto& e) { return std::get<0>(e) == T; });
     if (it == solved.end()) {
       OptimizedCertificate c = SearchCertificate(
           MakePlant(MatrixXd::Ones(1, 1), VectorXd::Constant(1, T)), one, options);
@@ -361,18 +383,15 @@ std::optional<OptimizedCertificate> SearchModalAxes(const Plant& plant, const Sc
         return c;
       }
       if (!c.certified()) return std::nullopt;
-      solved.emplace_back(T, std::move(c));
+      MatrixXd P1 = CompositeP(c.Pc, c.Po, 1.0);
+      solved.emplace_back(T, std::move(c), std::move(P1));
       it = solved.end() - 1;
     }
-    const OptimizedCertificate& c = it->second;
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b) Pc_m(a * n + i, b * n + i) = c.Pc(a, b);
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) Po_m(a * n + i, b * n + i) = c.Po(a, b);
+    lag_of[static_cast<std::size_t>(i)] = static_cast<std::size_t>(it - solved.begin());
   }
-  // ẽ and z̃̃ are x-type blocks throughout: S = B⁻¹ on each.
-  const MatrixXd Pc = internal::FromModal(plant.B, Pc_m, 2);
-  const MatrixXd Po = internal::FromModal(plant.B, Po_m, 3);
+  std::vector<const MatrixXd*> axis;  // once `solved` no longer grows
+  for (const std::size_t k : lag_of) axis.push_back(&std::get<2>(solved[k]));
+  const auto [Pc, Po] = LiftModalAxes(plant.B, axis);
   const CertificateVerification v = VerifyCertificate(plant, gains, Pc, Po);
   if (!v.certified()) return std::nullopt;
   OptimizedCertificate out;
@@ -432,19 +451,14 @@ std::optional<Verdict> CertificateSearcher::Impl::ExistsModalAxes(double w) {
     if (v == Verdict::kRefuted) return Verdict::kRefuted;
     if (v != Verdict::kProved) return std::nullopt;
   }
-  MatrixXd Pc_m = MatrixXd::Zero(2 * n, 2 * n), Po_m = MatrixXd::Zero(3 * n, 3 * n);
+  std::vector<const MatrixXd*> axis(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     const double T = plant.T[i];
     const auto it =
         std::find_if(modal.begin(), modal.end(), [&](const auto& e) { return e.first == T; });
-    const MatrixXd& P1 = *it->second->warm;  // diag(P̄c, P̄o, 1) of the one-axis loop
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b) Pc_m(a * n + i, b * n + i) = P1(a, b);
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) Po_m(a * n + i, b * n + i) = P1(2 + a, 2 + b);
+    axis[static_cast<std::size_t>(i)] = &*it->second->warm;  // diag(P̄c, P̄o, 1)
   }
-  const MatrixXd Pc = internal::FromModal(plant.B, Pc_m, 2);
-  const MatrixXd Po = internal::FromModal(plant.B, Po_m, 3);
+  const auto [Pc, Po] = LiftModalAxes(plant.B, axis);
   ScaledGains g = gains;
   g.omega = w;
   if (!VerifyCertificate(plant, g, Pc, Po).certified()) return std::nullopt;
