@@ -58,6 +58,7 @@ add_library(adrcert
   src/numerics/kyp.cc
   src/numerics/logdet_derivatives.cc
   src/numerics/hurwitz_crossings.cc
+  src/numerics/common_lyapunov_refutation.cc
   # analysis: exact stability, certificates, bounds
   src/analysis/edge.cc
   src/analysis/error_dynamics.cc

@@ -40,6 +40,7 @@ add_executable(adrcert_tests
   robust_test.cc
   robust_proof_test.cc
   modal_axes_test.cc
+  common_lyapunov_test.cc
 )
 target_link_libraries(adrcert_tests PRIVATE adrcert::adrcert GTest::gtest_main
   nlohmann_json::nlohmann_json adrcert_warnings ${CSDP_LIBRARY} LAPACK::LAPACK)

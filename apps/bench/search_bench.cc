@@ -10,6 +10,7 @@
 
 #include "adrcert/analysis/certificate_search.h"
 #include "adrcert/analysis/robust_certificate.h"
+#include "adrcert/io/scenario_json.h"
 #include "adrcert/workflows/bandwidth.h"
 #include "adrcert/workflows/certify.h"
 #include "adrcert/workflows/region.h"
@@ -180,6 +181,21 @@ void BM_BandwidthRobustBox(benchmark::State& state) {
         adrcert::Bandwidth(s, adrcert::BandwidthOptions{}).robust_certified.sup());
 }
 BENCHMARK(BM_BandwidthRobustBox)->Unit(benchmark::kMillisecond);
+
+// The 2-axis coupled box with friction of docs/benchmarks.md ("Coupled axes"): its robust
+// certified set is a scan of existence tests, most refuted by the pencil condition (theory
+// §11). Target (in the scale issue's terms): within 100× `BM_BandwidthDefault`.
+void BM_BandwidthCoupledFrictionBox(benchmark::State& state) {
+  const adrcert::Scenario s = adrcert::ParseScenario(
+      R"({"plant": {"B": [[1.0, 0.3], [0.3, 0.8]], "T": [0.1, 0.1]},
+          "gains": {"omega": 1.0, "kappa": 0.05},
+          "disturbance": {"friction": {"fc": [0.05, 0.05], "ft": 10.0}},
+          "uncertainty": {"B_scale": [0.8, 1.25]}})");
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        adrcert::Bandwidth(s, adrcert::BandwidthOptions{}).robust_certified.sup());
+}
+BENCHMARK(BM_BandwidthCoupledFrictionBox)->Unit(benchmark::kMillisecond);
 
 void BM_RegionMap64(benchmark::State& state) {
   const adrcert::Scenario s = adrcert::DefaultScenario();

@@ -17,6 +17,7 @@
 #include "adrcert/numerics/verified.h"
 #include "analysis/lmi/robust_margin.h"
 #include "common/check.h"
+#include "numerics/common_lyapunov_refutation.h"
 #include "robust_coordinates.h"
 #include "robust_unchecked.h"
 
@@ -148,6 +149,18 @@ Solved SolveWith(const RobustBox& box, const PhysicalGains& gains,
     out.note = "a vertex of the box is not Hurwitz";
     return out;
   }
+  // Before the SDP, the pencil condition (common_lyapunov_refutation.h): one product of two
+  // vertex matrices with a negative real eigenvalue rules out every common quadratic V. Not
+  // for P(τ) = P0 + τP1, which is a different P at each vertex.
+  if (!pd)
+    if (const std::optional<internal::CommonLyapunovRefutation> r =
+            internal::RefuteCommonQuadraticLyapunov(At)) {
+      out.status = RobustCertificate::Status::kNotFound;
+      out.note = "no common quadratic V: the product of vertices " + std::to_string(r->i) +
+                 " and " + std::to_string(r->j) + " has the negative real eigenvalue " +
+                 internal::Num(r->eigenvalue * sigma * sigma) + " 1/s^2 (the pencil condition)";
+      return out;
+    }
   const bool u_dec = box.lag_reaches_zero();
   const Basis basis(N, u_dec, n);
   // P1 of the parameter-dependent V: the 5n block and the ũ diagonal (ũ coupling zero, so
@@ -361,7 +374,8 @@ Solved SolveWith(const RobustBox& box, const PhysicalGains& gains,
 // without the verification's slack, or run out of steps: an undecided answer is asked again on
 // the damped path, so every point the damped path certifies stays certified. A decided answer
 // stands: certified is verified, and not_found is the SDP's own gap bound, whichever path
-// reached it. The decay maximization (certify's P and rate) keeps the damped path.
+// reached it (or the pencil condition, before the SDP). The decay maximization (certify's P
+// and rate) keeps the damped path.
 Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCertificateOptions& o,
                 std::vector<RobustPoint>* vertices, bool pd = false) {
   using internal::SdpLineSearch;
