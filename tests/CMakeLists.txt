@@ -108,6 +108,8 @@ set(ADRCERT_SLOW_TESTS
   Kyp.SupremumEqualsADenseSweep
   Bounds.TuneImprovesOnTheStart
   VerifyHurwitz.IntervalEndsBracketTheTruth
+  RobustProof.ADecidingCoveringReachesTheFullCoveringsVerdict
+  ModalAxes.TheExistenceTestPerAxisAgreesWithTheWholeOne
   # the sampled box's campaigns (its zero-width, switched-loop and CLI tests run there)
   SampledRobust.CampaignAgreesWithHundredDigitTruth
   SampledRobust.FrictionBoxesAgreeWithHundredDigitTruth

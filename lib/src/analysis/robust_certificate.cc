@@ -104,11 +104,20 @@ bool Verify(const RobustBox& box, const PhysicalGains& gains,
   return true;
 }
 
+// The first P̂ of the decay maximization, and of the existence test's later attempts.
+constexpr double kNearStart = 2.0;
+
+// How one attempt of SolveOne runs the barrier: its step length and the first P̂ = start·I.
+struct PathChoice {
+  internal::SdpLineSearch line = internal::SdpLineSearch::kDamped;
+  double start = kNearStart;
+};
+
 // `pd`: P(τ) = P0 + τP1 for a time-invariant lag (n = 1, T_lo > 0; multi-convex in τ).
-// `line`: the barrier's step length (SolveOne).
 Solved SolveWith(const RobustBox& box, const PhysicalGains& gains,
                  const RobustCertificateOptions& o, std::vector<RobustPoint>* vertices, bool pd,
-                 internal::SdpLineSearch line) {
+                 const PathChoice& path) {
+  const auto [line, start] = path;
   Solved out;
   const internal::RobustCoordinates coords(box, internal::RobustCoordinates::Mode::kVertices);
   if (coords.size() > 30 || (1L << coords.size()) > o.max_vertices) {
@@ -230,10 +239,10 @@ Solved SolveWith(const RobustBox& box, const PhysicalGains& gains,
       reason = r.message;
       return take(r);
     }
-    // Barrier: from a strictly feasible start (P̂ = 2I or the last P found inside
+    // Barrier: from a strictly feasible start (P̂ = start·I or the last P found inside
     // I ≺ P̂ ≺ cI, t below every vertex block).
     VectorXd y0(K + 1);
-    y0.head(K0) = basis.Y(2.0 * MatrixXd::Identity(N, N));
+    y0.head(K0) = basis.Y(start * MatrixXd::Identity(N, N));
     if (pd) {  // P1 = −(0.5/τ_max)e_ũe_ũᵀ: strictly inside P1(ũ,ũ) < 0 and I ≺ P(τ) ≺ cI
       MatrixXd P1 = MatrixXd::Zero(N, N);
       P1(N - 1, N - 1) = -0.5 / *std::max_element(tau_t.begin(), tau_t.end());
@@ -366,25 +375,45 @@ Solved SolveWith(const RobustBox& box, const PhysicalGains& gains,
   return out;
 }
 
+// The first P̂ of the existence test of a common V: the analytic centre (1 + c)/2·I of the
+// normalization I ⪯ P̂ ⪯ cI. The margin t is homogeneous in P̂, so the optimum sits at
+// λ_max(P̂) = c when t* > 0 and at λ_min(P̂) = 1 when t* < 0. From P̂ = 2I a certification
+// first doubles P̂'s scale for ~20 Newton steps, and near the edge of the certifiable set the
+// coupled friction box's (docs/benchmarks.md) took 300 to 500 steps, from the centre 35 to
+// 45; a refutation pays the way down instead, but most refutations of a common V are the
+// pencil condition's. Not for P(τ) = P0 + τP1, whose refutations (the pencil does not apply)
+// dominate its scans: from the centre they took 40 % more steps.
+constexpr double kCentreStart = 0.5 * (1.0 + internal::kRobustMaxCondition);
+
 // The existence test (maximize_decay false: the ω scans' and the coverings' question) takes the
-// full Newton step first. Its path starts far from the central path (t just below the start's
-// smallest vertex eigenvalue), where the damped length 1/(1 + λ) spent the first centerings'
-// whole step budget: on the coupled friction box of docs/benchmarks.md a point not certified
-// took 170 steps, now 50. Near the edge of the certifiable set the longer steps can end at a P
-// without the verification's slack, or run out of steps: an undecided answer is asked again on
-// the damped path, so every point the damped path certifies stays certified. A decided answer
-// stands: certified is verified, and not_found is the SDP's own gap bound, whichever path
-// reached it (or the pencil condition, before the SDP). The decay maximization (certify's P
-// and rate) keeps the damped path.
+// full Newton step first, from the centre of the normalization (common V). Its path starts far from
+// the central path (t just below the start's smallest vertex eigenvalue), where the damped length
+// 1/(1 + λ) spent the first centerings' whole step budget: on the coupled friction box of
+// docs/benchmarks.md a point not certified took 170 steps, then 50. Near the edge of the
+// certifiable set the longer steps can end at a P without the verification's slack, or run out
+// of steps: an undecided answer is asked again from P̂ = 2I, first with the full step, then on
+// the damped path, so every point those paths certify stays certified. A decided answer stands:
+// certified is verified, and not_found is the SDP's own gap bound (or the pencil condition),
+// whichever path reached it. The decay maximization (certify's P and rate) keeps the damped
+// path from P̂ = 2I.
 Solved SolveOne(const RobustBox& box, const PhysicalGains& gains, const RobustCertificateOptions& o,
                 std::vector<RobustPoint>* vertices, bool pd = false) {
   using internal::SdpLineSearch;
-  if (o.maximize_decay) return SolveWith(box, gains, o, vertices, pd, SdpLineSearch::kDamped);
-  Solved s = SolveWith(box, gains, o, vertices, pd, SdpLineSearch::kBacktracking);
-  if (s.status != RobustCertificate::Status::kUndecided || o.Stopped()) return s;
-  const int steps = s.steps;
-  s = SolveWith(box, gains, o, vertices, pd, SdpLineSearch::kDamped);
-  s.steps += steps;
+  if (o.maximize_decay)
+    return SolveWith(box, gains, o, vertices, pd, {SdpLineSearch::kDamped, kNearStart});
+  int steps = 0;
+  bool first = true;
+  Solved s;
+  for (const PathChoice& path : {PathChoice{SdpLineSearch::kBacktracking, kCentreStart},
+                                 PathChoice{SdpLineSearch::kBacktracking, kNearStart},
+                                 PathChoice{SdpLineSearch::kDamped, kNearStart}}) {
+    if (pd && path.start == kCentreStart) continue;  // P(τ): the earlier paths alone
+    if (!first && (s.status != RobustCertificate::Status::kUndecided || o.Stopped())) break;
+    first = false;
+    s = SolveWith(box, gains, o, vertices, pd, path);
+    steps += s.steps;
+    s.steps = steps;
+  }
   return s;
 }
 
