@@ -563,9 +563,9 @@ TEST(Cli, WriteFailuresAreReported) {
   EXPECT_FALSE(std::filesystem::exists(csv + ".partial"));
 }
 
-// Work budgets (docs/cli.md "Size limits"): beyond 8 axes certify and bandwidth run under a
-// time budget (120 s unless --max-seconds gives one) and say so; the other certificate
-// commands refuse n > 8 at once, certify and bandwidth n > 16.
+// Work budgets (docs/cli.md "Size limits"): beyond 8 axes certify, bandwidth, region and tune
+// run under a time budget (120 s unless --max-seconds gives one) and say so; crosscheck
+// refuses n > 8 at once, the others n > 16.
 std::string IdentityAxes(int n) {
   std::string B = "[", T = "[";
   for (int i = 0; i < n; ++i) {
@@ -580,9 +580,8 @@ std::string IdentityAxes(int n) {
 
 TEST(Cli, AxisBudget) {
   const std::string path = WriteFile("nine.json", IdentityAxes(9));
-  for (const char* cmd : {"crosscheck", "tune", "region"})
-    ExpectBadInput(std::string(cmd) + " " + path,
-                   std::string("plant.B = a 9x9 matrix: expected at most 8 axes for ") + cmd);
+  ExpectBadInput("crosscheck " + path,
+                 "plant.B = a 9x9 matrix: expected at most 8 axes for crosscheck");
   // Nine identical decoupled axes: one-axis problems. The default budget (bandwidth), and a
   // given one (certify); whether a run completes within its budget depends on the machine, so
   // a run that does not lists what it cut or did not begin.
@@ -608,8 +607,35 @@ TEST(Cli, AxisBudget) {
   EXPECT_NE(t.out.find("time budget: 120 s (the default beyond 8 axes; --max-seconds sets it)"),
             std::string::npos)
       << t.out;
+  // region beyond 8 axes: the same default budget, and its grid of nine identical decoupled
+  // axes is the one-axis grid (same ω and κ points, same verdicts).
+  const nlohmann::json g9 = RunJson("region " + path + " --omega 1:100:4 --kappa 0.01:1:3");
+  EXPECT_EQ(g9["budget_seconds"], 120.0);
+  EXPECT_EQ(g9["budget_default"], true);
+  const std::string path1 = WriteFile("one.json", IdentityAxes(1));
+  const nlohmann::json g1 = RunJson("region " + path1 + " --omega 1:100:4 --kappa 0.01:1:3");
+  EXPECT_EQ(g1["budget_default"], false);
+  EXPECT_TRUE(g1["budget_seconds"].is_null());
+  if (g9["status"] == "complete") {
+    EXPECT_EQ(g9["optimized_certificate"]["certified"], g1["optimized_certificate"]["certified"]);
+    const nlohmann::json &a9 = g9["exact"]["spectral_abscissa"],
+                         &a1 = g1["exact"]["spectral_abscissa"];
+    ASSERT_EQ(a9.size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k)
+      for (std::size_t w = 0; w < 4; ++w)
+        // A 9-fold eigenvalue of the 54×54 loop, computed in double precision: 1e-6 relative.
+        EXPECT_NEAR(a9[k][w].get<double>(), a1[k][w].get<double>(),
+                    1e-6 * std::abs(a1[k][w].get<double>()));
+  } else {
+    EXPECT_EQ(g9["status"], "time_limit");
+  }
+  // tune beyond 8 axes: a given budget, the best point found within it.
+  const nlohmann::json t9 = RunJson("tune " + path + " --max-seconds 3");
+  EXPECT_EQ(t9["budget_seconds"], 3.0);
+  EXPECT_EQ(t9["budget_default"], false);
+  EXPECT_TRUE(t9["status"] == "complete" || t9["status"] == "time_limit") << t9["status"];
   const std::string path17 = WriteFile("seventeen.json", IdentityAxes(17));
-  for (const char* cmd : {"certify", "bandwidth"})
+  for (const char* cmd : {"certify", "bandwidth", "region", "tune"})
     ExpectBadInput(std::string(cmd) + " " + path17,
                    std::string("plant.B = a 17x17 matrix: expected at most 16 axes for ") + cmd);
   const Result r = RunCli("simulate " + path + " --json");

@@ -2,12 +2,72 @@
 
 #include <algorithm>
 
+#include "adrcert/analysis/interconnection.h"
 #include "adrcert/io/report.h"
 #include "adrcert/io/scenario_json.h"
+#include "adrcert/numerics/spectral.h"
 #include "adrcert/workflows/region.h"
 
 namespace adrcert {
 namespace {
+
+// Beyond 8 axes region runs under a budget (docs/cli.md "Size limits"): 9 coupled axes
+// (B_model = B, alike gains: the modal split, theory §7 and §11) on a 6×4 grid with a 1 s
+// budget (the whole map takes ~4 s on the development machine). Whatever it computed holds:
+// each κ row's computed points are a prefix of the row, every computed point's exact verdict
+// is the sign of the loop's spectral abscissa computed here, a certified point is exactly
+// stable, and the summary carries the budget it had.
+TEST(RegionMap, BeyondEightAxesRunsUnderABudgetAndKeepsWhatItComputed) {
+  const int n = 9;
+  std::string B = "[", T = "[";
+  for (int i = 0; i < n; ++i) {
+    B += std::string(i ? ", " : "") + "[";
+    for (int j = 0; j < n; ++j)  // diagonally dominant, coupled
+      B += std::string(j ? ", " : "") + (i == j ? "1.0" : (std::abs(i - j) == 1 ? "0.2" : "0"));
+    B += "]";
+    T += std::string(i ? ", " : "") + std::to_string(0.05 + 0.005 * i);
+  }
+  const Scenario s = ParseScenario(R"({"plant": {"B": )" + B + "], \"T\": " + T +
+                                   R"(]}, "gains": {"omega": 1, "kappa": 0.05}})");
+  RegionOptions o;
+  o.omega = {1.0, 30.0, 6};
+  o.kappa = {0.01, 1.0, 4};
+  o.control.max_seconds = 1.0;
+  const RegionSummary r = Region(s, o);
+  EXPECT_EQ(r.budget_seconds, 1.0);
+  EXPECT_FALSE(r.budget_default);
+  const std::size_t nw = r.map.omega.size();
+  int computed = 0, rows_whole = 0;
+  for (std::size_t ik = 0; ik < r.map.kappa.size(); ++ik) {
+    bool prefix = true, whole = true;
+    for (std::size_t iw = 0; iw < nw; ++iw) {
+      const RegionPoint& p = r.map.points[ik * nw + iw];
+      whole = whole && p.computed;
+      if (!p.computed) {
+        prefix = false;
+        continue;
+      }
+      EXPECT_TRUE(prefix) << "row " << ik << " point " << iw << " after an unset point";
+      ++computed;
+      ScaledGains g = s.gains;
+      g.omega = p.omega;
+      g.kappa = p.kappa;
+      const double alpha =
+          SpectralAbscissa(InterconnectionMatrix(s.plant, ToPhysical(g), s.compensation.w_c));
+      EXPECT_EQ(p.exact_stable, alpha < 0.0) << p.omega << ", " << p.kappa;
+      if (p.optimized_certified) {
+        EXPECT_TRUE(p.exact_stable);
+      }
+    }
+    rows_whole += whole;
+  }
+  EXPECT_EQ(r.map.rows_done, rows_whole);
+  if (r.termination == Termination::kComplete) {
+    EXPECT_EQ(computed, 24);
+  }
+  std::printf("[region beyond 8 axes] %s: %d of 24 points, %d of 4 rows\n",
+              std::string(ToString(r.termination)).c_str(), computed, rows_whole);
+}
 
 TEST(RegionMap, HierarchyHoldsAtEveryPointAndThreadsAgree) {
   // {paper} ⊆ {optimized} ⊆ {exact} pointwise (docs/theory.md §7); 1 and 2 threads give the same

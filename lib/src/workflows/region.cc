@@ -79,7 +79,8 @@ constexpr int kRegionSampledRobustCells = 256;
 }  // namespace
 
 RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
-  CheckAxisBudget(s, kMaxAxesCertificate, "region");
+  bool defaulted = false;  // beyond 8 axes: the default budget where none is given
+  const RunControl control = StagedRunControl(s, options.control, "region", &defaulted);
   ValidateScenario(s);
   if (const std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
   RegionMap map;
@@ -101,7 +102,12 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
         "models (" +
         SampledRobustExactNotApplicable(box) + ")");
   std::mutex mutex;
-  Deadline deadline(options.control);
+  Deadline deadline(control);
+  // The certificate searches poll the budget before each Newton step: a κ row's set and a
+  // point's margin cut by it keep only what they verified, and the row stops at its next
+  // point (its points stay unset).
+  CertificateSearchOptions search;
+  search.stop = [&deadline] { return deadline.Passed(); };
   auto row = [&](int ik) {
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -118,13 +124,13 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
     if (applicable) {
       const ScaledLyapunovPair lp = SolveScaledLyapunov(g, s.weights);
       family.emplace(s.plant, g, lp.Pc, lp.Po);
-      if (options.margins) searcher.emplace(s.plant, g);
+      if (options.margins) searcher.emplace(s.plant, g, search);
       LogScanOptions scan;
       scan.lo = map.omega.front() / 1.01;
       scan.hi = map.omega.back() * 1.01;
       scan.relative_tolerance = 1e-8;
       const IntervalSet exact = StableOmegaIntervals(s.plant, g, s.compensation.w_c, scan);
-      certified = OptimizedCertificateOmegaIntervals(s.plant, g, exact, scan);
+      certified = OptimizedCertificateOmegaIntervals(s.plant, g, exact, scan, search);
     }
     auto in_certified = [&](double w) {
       for (const Interval& iv : certified.intervals)
@@ -195,9 +201,10 @@ RegionMap ComputeRegionMap(const Scenario& s, const RegionOptions& options) {
 
 namespace {
 // Exact and certified ω_max for a scenario at κ (default scan, 8 points per decade and
-// 1e-6 relative bisection for the certificate set).
-std::pair<std::optional<double>, std::optional<double>> OmegaMaxPair(const Scenario& s,
-                                                                     double kappa) {
+// 1e-6 relative bisection for the certificate set). `stop` (may be empty) cuts the
+// certificate search, which then keeps what it verified.
+std::pair<std::optional<double>, std::optional<double>> OmegaMaxPair(
+    const Scenario& s, double kappa, const std::function<bool()>& stop = {}) {
   ScaledGains g = s.gains;
   g.kappa = kappa;
   const LogScanOptions scan;
@@ -208,7 +215,9 @@ std::pair<std::optional<double>, std::optional<double>> OmegaMaxPair(const Scena
   LogScanOptions coarse = scan;
   coarse.points_per_decade = 8;
   coarse.relative_tolerance = 1e-6;
-  const IntervalSet opt = OptimizedCertificateOmegaIntervals(s.plant, g, exact, coarse);
+  CertificateSearchOptions search;
+  search.stop = stop;
+  const IntervalSet opt = OptimizedCertificateOmegaIntervals(s.plant, g, exact, coarse, search);
   std::optional<double> cert;
   if (!opt.empty()) cert = opt.sup() ? opt.sup() : std::optional<double>(scan.hi);
   return {ex, cert};
@@ -228,9 +237,10 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi, const RunControl&
   if (const std::string e = budget.Validate(); !e.empty()) throw std::invalid_argument(e);
   const Deadline deadline(budget);
   KappaSearch out;
+  const auto stop = [&deadline] { return deadline.Passed(); };
   auto value = [&](double log_kappa) {
     ++out.evaluations;
-    return CertifiedOmegaMax(s, std::exp(log_kappa)).value_or(0.0);
+    return OmegaMaxPair(s, std::exp(log_kappa), stop).second.value_or(0.0);
   };
   // Coarse scan: the certified ω_max need not be unimodal in κ.
   double best_z = std::log(lo), best_v = -1.0;
@@ -276,16 +286,20 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi, const RunControl&
   out.kappa = std::exp(best_z);
   if (out.found && (out.kappa <= lo * (1 + 1e-3) || out.kappa >= hi * (1 - 1e-3)))
     out.note += "; the best kappa is at an end of the searched range";
-  const auto pair = OmegaMaxPair(s, out.kappa);
+  const auto pair = OmegaMaxPair(s, out.kappa, stop);
+  out.time_limited = deadline.Passed();  // the last evaluation too
   out.certified_omega_max = pair.second.value_or(0.0);
   out.exact_omega_max = pair.first.value_or(0.0);
   return out;
 }
 
-RegionSummary Region(const Scenario& s, const RegionOptions& options) {
-  // ComputeRegionMap validates the options and the axis budget first.
-  const Deadline deadline(options.control);
+RegionSummary Region(const Scenario& s, const RegionOptions& given) {
   RegionSummary report;
+  RegionOptions options = given;  // beyond 8 axes: the default budget where none is given
+  options.control = StagedRunControl(s, given.control, "region", &report.budget_default);
+  report.budget_seconds = options.control.max_seconds;
+  // ComputeRegionMap validates the options and the scenario first.
+  const Deadline deadline(options.control);
   report.map = ComputeRegionMap(s, options);
   report.termination = report.map.termination;
   if (deadline.Passed()) {
@@ -301,17 +315,25 @@ RegionSummary Region(const Scenario& s, const RegionOptions& options) {
     report.termination = Termination::kTimeLimit;
     return report;  // the T table is not computed
   }
-  report.omega_max_vs_T = OmegaMaxVersusT(s, options.T_factors);
+  rest.max_seconds = std::max(1e-3, deadline.Remaining());
+  report.omega_max_vs_T = OmegaMaxVersusT(s, options.T_factors, rest);
+  if (deadline.Passed()) report.termination = Termination::kTimeLimit;
   return report;
 }
 
-std::vector<TScalingRow> OmegaMaxVersusT(const Scenario& s, const std::vector<double>& factors) {
+std::vector<TScalingRow> OmegaMaxVersusT(const Scenario& s, const std::vector<double>& factors,
+                                         const RunControl& control) {
+  if (const std::string e = control.Validate(); !e.empty()) throw std::invalid_argument(e);
+  const Deadline deadline(control);
+  const auto stop = [&deadline] { return deadline.Passed(); };
   std::vector<TScalingRow> rows;
   for (double f : factors) {
     internal::CheckPositive(f, "T factor");
+    if (deadline.Passed()) break;  // the rows not begun are left out
     Scenario t = s;
     t.plant.T = f * s.plant.T;
-    const auto pair = OmegaMaxPair(t, s.gains.kappa);
+    const auto pair = OmegaMaxPair(t, s.gains.kappa, stop);
+    if (deadline.Passed()) break;  // cut inside: its certified ω_max is not the row's
     rows.push_back({f, t.plant.T, pair.first, pair.second});
   }
   return rows;

@@ -19,11 +19,15 @@ std::string_view ToString(TuneObjective objective) {
 }
 
 namespace {
-double BoundAt(const Scenario& base, double omega, double kappa, TuneObjective obj) {
+// `stop` (may be empty): the budget's poll, passed to the certificate searches.
+double BoundAt(const Scenario& base, double omega, double kappa, TuneObjective obj,
+               const std::function<bool()>& stop) {
   Scenario s = base;
   s.gains.omega = omega;
   s.gains.kappa = kappa;
-  CertificateSearcher searcher(s.plant, s.gains);
+  CertificateSearchOptions search;
+  search.stop = stop;
+  CertificateSearcher searcher(s.plant, s.gains, search);
   if (searcher.Exists(omega) != Verdict::kProved) return std::numeric_limits<double>::infinity();
   const BoundInputs in = DeriveBoundInputs(s);
   if (obj == TuneObjective::kTight) {
@@ -32,27 +36,31 @@ double BoundAt(const Scenario& base, double omega, double kappa, TuneObjective o
     return pb.status == PeakBound::Status::kNotApplicable ? std::numeric_limits<double>::infinity()
                                                           : pb.peak_e1.maxCoeff();
   }
-  const CertifiedBounds cb = ComputeCertifiedBounds(s, /*tune_for_bound=*/false);
+  // Exists proved a certificate, so the theory applies (B_model = B, w_c = z3).
+  const CertifiedBounds cb = ComputeCertifiedBounds(s, SearchCertificate(s.plant, s.gains, search),
+                                                    /*tune_for_bound=*/false);
   return cb.ultimate_e1 ? cb.ultimate_e1->maxCoeff() : std::numeric_limits<double>::infinity();
 }
 }  // namespace
 
 TuneSummary Tune(const Scenario& s, const TuneOptions& options) {
   const TuneObjective obj = options.objective;
-  const RunControl& control = options.control;
-  CheckAxisBudget(s, kMaxAxesCertificate, "tune");
+  TuneSummary out;
+  // Beyond 8 axes: the default budget where none is given.
+  const RunControl control = StagedRunControl(s, options.control, "tune", &out.budget_default);
+  out.budget_seconds = control.max_seconds;
   ValidateScenario(s);
   if (const std::string e = control.Validate(); !e.empty()) throw std::invalid_argument(e);
   Deadline deadline(control);
+  const auto stop = [&deadline] { return deadline.Passed(); };
   const int max_eval = obj == TuneObjective::kTight ? 60 : 40;
   const double total = 1 + 28 + max_eval;  // start, grid, polish
-  TuneSummary out;
   if (s.compensation.w_c != DisturbanceCompensation::kObserver || !s.plant.model_matches()) {
     out.note = "the certificate theory needs w_c = z3 and B_model = B";
     return out;
   }
   const double w0 = s.gains.omega;
-  const double start = BoundAt(s, w0, s.gains.kappa, obj);
+  const double start = BoundAt(s, w0, s.gains.kappa, obj, stop);
   out.start_bound = std::isfinite(start) ? start : 0.0;
   // The searched box in (log ω, log κ): ω ∈ [w0/30, 30 w0], κ ∈ [1e-2, 3]; a 7×4 grid first.
   const std::vector<double> lb{std::log(w0 / 30.0), std::log(1e-2)};
@@ -68,7 +76,7 @@ TuneSummary Tune(const Scenario& s, const TuneOptions& options) {
       }
       const double zw = lb[0] + (ub[0] - lb[0]) * i / 6.0;
       const double zk = lb[1] + (ub[1] - lb[1]) * k / 3.0;
-      const double v = BoundAt(s, std::exp(zw), std::exp(zk), obj);
+      const double v = BoundAt(s, std::exp(zw), std::exp(zk), obj, stop);
       ++out.evaluations;
       if (v < best) {
         best = v;
@@ -85,7 +93,7 @@ TuneSummary Tune(const Scenario& s, const TuneOptions& options) {
   const auto bound = [&](std::span<const double> z) {
     ++out.evaluations;
     deadline.Report(1 + out.evaluations, total);
-    const double v = BoundAt(s, std::exp(z[0]), std::exp(z[1]), obj);
+    const double v = BoundAt(s, std::exp(z[0]), std::exp(z[1]), obj, stop);
     return std::isfinite(v) ? v : 1e300;
   };
   internal::SubplexOptions o;

@@ -38,7 +38,9 @@ struct RegionOptions {
   /// worker thread under a lock (the library never prints; the CLI draws the line). Past
   /// max_seconds no κ row starts and rows under way stop before their next point (those
   /// points stay unset: RegionPoint::computed), the best-κ search and
-  /// the T table are skipped or cut short, and the status says "time_limit".
+  /// the T table are skipped or cut short, and the status says "time_limit". The certificate
+  /// searches poll it before each Newton step. Beyond 8 axes (up to 16) a run without a
+  /// budget gets kDefaultSecondsBeyondAxes (workflows/work_budget.h).
   RunControl control;
   /// κ range of the best-κ search (BestKappa), 0 < lo < hi.
   double kappa_search_lo = 1e-3, kappa_search_hi = 10.0;
@@ -92,7 +94,8 @@ struct RegionMap {
   int rows_done = 0;                        ///< κ rows computed.
 };
 
-/// @throws std::invalid_argument when the options are invalid.
+/// Beyond 8 axes (up to 16) under a time budget, as Region.
+/// @throws std::invalid_argument when the options are invalid, or beyond 16 axes.
 RegionMap ComputeRegionMap(const Scenario& scenario, const RegionOptions& options);
 
 /// The certified ω_max (sup of the optimized-certificate ω set, docs/theory.md §7) for the
@@ -123,20 +126,29 @@ struct TScalingRow {
   Eigen::VectorXd T;
   std::optional<double> exact_omega_max, certified_omega_max;
 };
+/// Within control.max_seconds and until control.cancel (polled inside the certificate
+/// searches): a row cut short and the rows not begun are left out.
 std::vector<TScalingRow> OmegaMaxVersusT(const Scenario& scenario,
-                                         const std::vector<double>& factors);
+                                         const std::vector<double>& factors,
+                                         const RunControl& control = {});
 
 /// What `adrcert region` reports: the map, the best-κ search and the ω_max-vs-T table.
 struct RegionSummary {
   Termination termination = Termination::kComplete;  ///< kTimeLimit when any part was cut short.
+  /// The budget the run had [s] (infinity: none), and whether the workflow chose it (beyond
+  /// 8 axes, workflows/work_budget.h) rather than the caller.
+  double budget_seconds = std::numeric_limits<double>::infinity();
+  bool budget_default = false;
   RegionMap map;
   KappaSearch best_kappa;
   std::vector<TScalingRow> omega_max_vs_T;
 };
 
 /// The whole `region` workflow: ComputeRegionMap over the grids, BestKappa over
-/// [kappa_search_lo, kappa_search_hi], OmegaMaxVersusT at T_factors.
-/// @throws std::invalid_argument when the options are invalid.
+/// [kappa_search_lo, kappa_search_hi], OmegaMaxVersusT at T_factors. Up to 8 axes whole;
+/// from 9 to 16 under a time budget (the caller's, else kDefaultSecondsBeyondAxes), what it
+/// computed reported with termination kTimeLimit where cut.
+/// @throws std::invalid_argument when the options are invalid, or beyond 16 axes.
 RegionSummary Region(const Scenario& scenario, const RegionOptions& options);
 
 using RegionReport [[deprecated("renamed RegionSummary")]] = RegionSummary;

@@ -3,6 +3,7 @@
 /// `adrcert tune`: the certified (ω, κ) that minimizes a bound on the tracking error
 /// (docs/theory.md §8).
 
+#include <limits>
 #include <string>
 #include <string_view>
 
@@ -28,11 +29,22 @@ struct TuneSummary {
   int evaluations = 0;
   std::string note;
   Termination termination = Termination::kComplete;  ///< kTimeLimit: the best point found in time.
+  /// The budget the run had [s] (infinity: none), and whether the workflow chose it (beyond
+  /// 8 axes, workflows/work_budget.h) rather than the caller.
+  double budget_seconds = std::numeric_limits<double>::infinity();
+  bool budget_default = false;
 };
 struct TuneOptions {
   TuneObjective objective = TuneObjective::kTight;
-  RunControl control;  ///< budget and progress (progress in evaluations of about 90).
+  /// Budget and progress (progress in evaluations of about 90). The certificate searches of
+  /// each evaluation poll it before each Newton step (a cut evaluation counts as not
+  /// certified); the bounds of an evaluation run to their end.
+  RunControl control;
 };
+/// Up to 8 axes whole; from 9 to 16 under a time budget (the caller's, else
+/// kDefaultSecondsBeyondAxes of workflows/work_budget.h), the best point found within it.
+/// @throws std::invalid_argument when the scenario or the control is invalid, or beyond 16
+///         axes.
 TuneSummary Tune(const Scenario& scenario, const TuneOptions& options = {});
 
 using TuneResult [[deprecated("renamed TuneSummary")]] = TuneSummary;
