@@ -563,9 +563,8 @@ TEST(Cli, WriteFailuresAreReported) {
   EXPECT_FALSE(std::filesystem::exists(csv + ".partial"));
 }
 
-// Work budgets (docs/cli.md "Size limits"): beyond 8 axes certify, bandwidth, region and tune
-// run under a time budget (120 s unless --max-seconds gives one) and say so; crosscheck
-// refuses n > 8 at once, the others n > 16.
+// Work budgets (docs/cli.md "Size limits"): beyond 8 axes the certificate commands run under
+// a time budget (120 s unless --max-seconds gives one) and say so; they refuse n > 16.
 std::string IdentityAxes(int n) {
   std::string B = "[", T = "[";
   for (int i = 0; i < n; ++i) {
@@ -580,8 +579,6 @@ std::string IdentityAxes(int n) {
 
 TEST(Cli, AxisBudget) {
   const std::string path = WriteFile("nine.json", IdentityAxes(9));
-  ExpectBadInput("crosscheck " + path,
-                 "plant.B = a 9x9 matrix: expected at most 8 axes for crosscheck");
   // Nine identical decoupled axes: one-axis problems. The default budget (bandwidth), and a
   // given one (certify); whether a run completes within its budget depends on the machine, so
   // a run that does not lists what it cut or did not begin.
@@ -629,13 +626,22 @@ TEST(Cli, AxisBudget) {
   } else {
     EXPECT_EQ(g9["status"], "time_limit");
   }
-  // tune beyond 8 axes: a given budget, the best point found within it.
+  // tune and crosscheck beyond 8 axes: a given budget, what was computed within it.
   const nlohmann::json t9 = RunJson("tune " + path + " --max-seconds 3");
   EXPECT_EQ(t9["budget_seconds"], 3.0);
   EXPECT_EQ(t9["budget_default"], false);
   EXPECT_TRUE(t9["status"] == "complete" || t9["status"] == "time_limit") << t9["status"];
+  const nlohmann::json x9 = RunJson("crosscheck " + path + " --max-seconds 20");
+  EXPECT_EQ(x9["budget_seconds"], 20.0);
+  EXPECT_EQ(x9["budget_default"], false);
+  if (x9["termination"] == "complete") {
+    EXPECT_EQ(x9["simulated"]["status"], "ok");
+    EXPECT_NE(x9["soundness"], "bound_failed");
+  } else {
+    EXPECT_EQ(x9["termination"], "time_limit");
+  }
   const std::string path17 = WriteFile("seventeen.json", IdentityAxes(17));
-  for (const char* cmd : {"certify", "bandwidth", "region", "tune"})
+  for (const char* cmd : {"certify", "bandwidth", "region", "tune", "crosscheck"})
     ExpectBadInput(std::string(cmd) + " " + path17,
                    std::string("plant.B = a 17x17 matrix: expected at most 16 axes for ") + cmd);
   const Result r = RunCli("simulate " + path + " --json");

@@ -247,8 +247,8 @@ std::vector<Row> Rows() {
       {"seed_negative", "simulate {file}", With(R"("simulation": {"seed": -1})"), 2,
        "simulation.seed = -1"},
       // Work budgets: refused with the reason, or stopped cleanly at --max-seconds.
-      {"axes_9_crosscheck", "crosscheck {file}", Axes(9), 2,
-       "9x9 matrix: expected at most 8 axes for crosscheck"},
+      {"axes_17_crosscheck", "crosscheck {file}", Axes(17), 2,
+       "17x17 matrix: expected at most 16 axes for crosscheck"},
       {"axes_17_region", "region {file}", Axes(17), 2,
        "17x17 matrix: expected at most 16 axes for region"},
       {"axes_17_tune", "tune {file}", Axes(17), 2,

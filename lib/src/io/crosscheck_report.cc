@@ -66,6 +66,9 @@ nlohmann::json CrosscheckValue(const Scenario& s, const CrosscheckSummary& r) {
   j["sound"] =
       r.soundness == CrosscheckSummary::Soundness::kNotChecked ? json(nullptr) : json(r.sound);
   j["soundness"] = ToString(r.soundness);
+  j["termination"] = ToString(r.termination);
+  j["budget_seconds"] = std::isfinite(r.budget_seconds) ? json(r.budget_seconds) : json(nullptr);
+  j["budget_default"] = r.budget_default;
   j["soundness_note"] = r.soundness_note;
   j["warnings"] = r.warnings;
   if (r.worst_case_e1) {
@@ -83,7 +86,14 @@ std::string CrosscheckText(const Scenario& s, const CrosscheckSummary& r) {
   std::ostringstream o;
   o << "adrcert crosscheck: " << s.source << "\n" << PlantLine(s, s.gains);
   o << "point:  omega = " << Fmt(s.gains.omega) << ", kappa = " << Fmt(s.gains.kappa)
-    << "; derivative bounds from the " << r.lyapunov.inputs.source << "\n\n";
+    << "; derivative bounds from the " << r.lyapunov.inputs.source << "\n";
+  if (std::isfinite(r.budget_seconds))
+    o << "time budget: " << Fmt(r.budget_seconds) << " s"
+      << (r.budget_default ? " (the default beyond 8 axes; --max-seconds sets it)" : "") << "\n";
+  if (r.termination == Termination::kTimeLimit)
+    o << "STOPPED at the time limit: what was cut reports what it computed (a certificate "
+         "search its best point, verified; the simulation is not compared)\n";
+  o << "\n";
   const bool ok = r.simulated.status == SimulationResult::Status::kOk;
   const char* state = ok ? "ok"
                       : r.simulated.status == SimulationResult::Status::kTimeLimit

@@ -93,9 +93,13 @@ PeakBound SampledPeak(const Scenario& s) {
 }
 }  // namespace
 
-CertifiedBounds ComputeCertifiedBounds(const Scenario& s, bool tune_for_bound) {
+CertifiedBounds ComputeCertifiedBounds(const Scenario& s, bool tune_for_bound,
+                                       const std::function<bool()>& stop) {
   if (!TheoryApplies(s)) return ComputeCertifiedBounds(s, OptimizedCertificate{}, tune_for_bound);
-  return ComputeCertifiedBounds(s, SearchCertificate(s.plant, s.gains), tune_for_bound);
+  CertificateSearchOptions search;
+  search.stop = stop;
+  return ComputeCertifiedBounds(s, SearchCertificate(s.plant, s.gains, search), tune_for_bound,
+                                stop);
 }
 
 CertifiedBounds ComputeCertifiedBounds(const Scenario& s, const OptimizedCertificate& certificate,
@@ -154,13 +158,21 @@ std::string_view ToString(CrosscheckSummary::Soundness s) {
 
 CrosscheckSummary Crosscheck(const Scenario& s, const CrosscheckOptions& options) {
   const bool worst_case = options.worst_case;
-  const RunControl& control = options.control;
-  CheckAxisBudget(s, kMaxAxesCertificate, "crosscheck");
-  ValidateScenario(s);
   CrosscheckSummary out;
+  // Beyond 8 axes the budget covers the whole run (the default where none is given).
+  const bool whole_run = s.n() > kMaxAxesCertificate;
+  const RunControl control =
+      StagedRunControl(s, options.control, "crosscheck", &out.budget_default);
+  out.budget_seconds = control.max_seconds;
+  ValidateScenario(s);
+  if (const std::string e = control.Validate(); !e.empty()) throw std::invalid_argument(e);
+  const Deadline deadline(control);
+  std::function<bool()> stop;
+  if (whole_run) stop = [&deadline] { return deadline.Passed(); };
   const int n = s.n();
   out.warnings = NumericalWarnings(s.plant, s.gains);
-  out.lyapunov = ComputeCertifiedBounds(s);
+  out.lyapunov = ComputeCertifiedBounds(s, /*tune_for_bound=*/true, stop);
+  if (whole_run && deadline.Passed()) out.termination = Termination::kTimeLimit;
   {
     TightPeakBound t = ComputeTightPeakBound(s, out.lyapunov.inputs);
     out.peak = std::move(t.peak);
@@ -170,13 +182,19 @@ CrosscheckSummary Crosscheck(const Scenario& s, const CrosscheckOptions& options
 
   SimulationRequest request = MakeSimulationRequest(s);
   request.control = control;
+  if (whole_run && std::isfinite(control.max_seconds))  // what is left of the run's budget
+    request.control.max_seconds = std::max(1e-3, deadline.Remaining());
   out.simulated = Simulate(request);
+  if (out.simulated.status == SimulationResult::Status::kTimeLimit)
+    out.termination = Termination::kTimeLimit;
   {
     const double alpha =
         AnalyzeExactStability(s.plant, s.physical(), s.compensation.w_c).spectral_abscissa;
     out.transient_factor = std::exp(std::min(alpha * 0.75 * s.simulation.t_final, 700.0));
   }
-  if (worst_case && out.derivative_peak.l1.stable && out.derivative_peak.l1.converged) {
+  if (worst_case && whole_run && deadline.Passed()) {
+    out.termination = Termination::kTimeLimit;  // the worst case is not run
+  } else if (worst_case && out.derivative_peak.l1.stable && out.derivative_peak.l1.converged) {
     VectorXd wbar(2 * n);
     wbar << out.lyapunov.inputs.xd3, out.lyapunov.inputs.z3rate;
     VectorXd wc(n);

@@ -4,6 +4,8 @@
 /// scenario, and their comparison with a simulation of the full loop.
 
 #include <Eigen/Core>
+#include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -21,8 +23,11 @@
 
 namespace adrcert {
 
-/// Searches the margin-optimal certificate (SearchCertificate), then as below.
-CertifiedBounds ComputeCertifiedBounds(const Scenario& scenario, bool tune_for_bound = true);
+/// Searches the margin-optimal certificate (SearchCertificate), then as below. `stop` (may be
+/// empty) is polled before each Newton step of the search and by the bound tuning: a cut
+/// search reports its best point, verified as ever (certificate_search.h).
+CertifiedBounds ComputeCertifiedBounds(const Scenario& scenario, bool tune_for_bound = true,
+                                       const std::function<bool()>& stop = {});
 /// The bounds for a certificate already found at the scenario's (ω, κ) (Certify passes its
 /// own on; it is not searched again). `tune_for_bound` adds the bound-tuned certificate;
 /// `stop` is its search's poll of a budget (TuneCertificateForBound).
@@ -68,6 +73,14 @@ struct CrosscheckSummary {
   };
   Soundness soundness = Soundness::kNotChecked;
   bool sound = false;  ///< soundness == kSound.
+  /// kTimeLimit when the budget (CrosscheckOptions::control) cut the simulation, and beyond 8
+  /// axes also when it cut the certificate search or its bound tuning (their best point
+  /// reported, verified) or left the worst case not run.
+  Termination termination = Termination::kComplete;
+  /// The budget the run had [s] (infinity: none), and whether the workflow chose it (beyond
+  /// 8 axes, workflows/work_budget.h) rather than the caller.
+  double budget_seconds = std::numeric_limits<double>::infinity();
+  bool budget_default = false;
   std::string soundness_note;  ///< why the comparison was not made (kNotChecked).
   std::vector<std::string> warnings;  ///< NumericalWarnings of the plant and gains.
 };
@@ -79,9 +92,13 @@ struct CrosscheckOptions {
   /// Also drive the linear loop with the bang-bang input that attains the L1 bound.
   bool worst_case = false;
   /// The simulation's budget and progress (SimulationRequest::control); a run stopped at its
-  /// time limit is not compared (not checked, status "time_limit").
+  /// time limit is not compared (not checked, status "time_limit"). From 9 to 16 axes the
+  /// budget covers the whole run (kDefaultSecondsBeyondAxes where none is given): the
+  /// certificate search and its bound tuning poll it, the simulation gets what is left.
   RunControl control;
 };
+/// @throws std::invalid_argument when the scenario or the control is invalid, or beyond 16
+///         axes.
 CrosscheckSummary Crosscheck(const Scenario& scenario, const CrosscheckOptions& options = {});
 
 using CrosscheckResult [[deprecated("renamed CrosscheckSummary")]] = CrosscheckSummary;

@@ -14,28 +14,27 @@
 namespace adrcert {
 
 /// certify, bandwidth, region, crosscheck and tune (they search certificates) answer n ≤ 8
-/// whole; crosscheck and tune refuse more, the others run under a budget beyond (the
-/// whole block-diagonal certificate search takes ~0.7 s at n = 6 with different gains per
-/// axis, the robust certified set's bisection ~17 s; coupled axes that split in modal
-/// coordinates, docs/theory.md §7 and §11, take `bandwidth` under a second and `certify`
-/// ~12 s at n = 8).
+/// whole and run under a budget beyond (the whole block-diagonal certificate search takes
+/// ~0.7 s at n = 6 with different gains per axis, the robust certified set's bisection ~17 s;
+/// coupled axes that split in modal coordinates, docs/theory.md §7 and §11, take `bandwidth`
+/// under a second and `certify` ~12 s at n = 8).
 inline constexpr int kMaxAxesCertificate = 8;
 /// simulate (and the exact analysis alone): n ≤ 32 (the closed loop is 6n×6n).
 inline constexpr int kMaxAxesSimulation = 32;
-/// certify, bandwidth and region beyond kMaxAxesCertificate axes: up to 16 they run under a
-/// time budget and return what they computed, labelled (at n = 16 the whole certificate search's
+/// the certificate commands beyond kMaxAxesCertificate axes: up to 16 they run under a time
+/// budget and return what they computed, labelled (at n = 16 the whole certificate search's
 /// Newton Hessian is 1704 × 1704, factored at each step, and its basis holds 2 × 1704
 /// matrices of 96 × 96: ~0.3 GB).
 inline constexpr int kMaxAxesBudgeted = 16;
-/// The budget [s] of certify, bandwidth and region beyond kMaxAxesCertificate axes when the
-/// caller gives none (a smaller one given is kept).
+/// The budget [s] of the certificate commands beyond kMaxAxesCertificate axes when the caller
+/// gives none (a smaller one given is kept).
 inline constexpr double kDefaultSecondsBeyondAxes = 120.0;
 
 /// @throws std::invalid_argument naming plant.B, the axis count and the command's limit
 ///         when scenario.n() exceeds `max_axes`.
 void CheckAxisBudget(const Scenario& scenario, int max_axes, std::string_view command);
 
-/// The run control of certify, bandwidth or region on `scenario`: `control` itself up to
+/// The run control of a certificate command on `scenario`: `control` itself up to
 /// kMaxAxesCertificate axes; beyond, up to kMaxAxesBudgeted, with max_seconds =
 /// kDefaultSecondsBeyondAxes where `control` has no budget (*defaulted set true then).
 /// @throws std::invalid_argument as CheckAxisBudget beyond kMaxAxesBudgeted axes.
