@@ -67,8 +67,7 @@ nlohmann::json CrosscheckValue(const Scenario& s, const CrosscheckSummary& r) {
       r.soundness == CrosscheckSummary::Soundness::kNotChecked ? json(nullptr) : json(r.sound);
   j["soundness"] = ToString(r.soundness);
   j["termination"] = ToString(r.termination);
-  j["budget_seconds"] = std::isfinite(r.budget_seconds) ? json(r.budget_seconds) : json(nullptr);
-  j["budget_default"] = r.budget_default;
+  BudgetJson(r.budget_seconds, r.budget_default, j);
   j["soundness_note"] = r.soundness_note;
   j["warnings"] = r.warnings;
   if (r.worst_case_e1) {
@@ -87,9 +86,7 @@ std::string CrosscheckText(const Scenario& s, const CrosscheckSummary& r) {
   o << "adrcert crosscheck: " << s.source << "\n" << PlantLine(s, s.gains);
   o << "point:  omega = " << Fmt(s.gains.omega) << ", kappa = " << Fmt(s.gains.kappa)
     << "; derivative bounds from the " << r.lyapunov.inputs.source << "\n";
-  if (std::isfinite(r.budget_seconds))
-    o << "time budget: " << Fmt(r.budget_seconds) << " s"
-      << (r.budget_default ? " (the default beyond 8 axes; --max-seconds sets it)" : "") << "\n";
+  o << BudgetText(r.budget_seconds, r.budget_default);
   if (r.termination == Termination::kTimeLimit)
     o << "STOPPED at the time limit: what was cut reports what it computed (a certificate "
          "search its best point, verified; the simulation is not compared)\n";

@@ -47,8 +47,7 @@ std::string RegionCsv(const RegionMap& map) {
 nlohmann::json RegionValue(const Scenario& s, const RegionSummary& r) {
   json j;
   j["status"] = ToString(r.termination);
-  j["budget_seconds"] = std::isfinite(r.budget_seconds) ? json(r.budget_seconds) : json(nullptr);
-  j["budget_default"] = r.budget_default;
+  BudgetJson(r.budget_seconds, r.budget_default, j);
   j["rows_done"] = r.map.rows_done;
   j["scenario"] = ScenarioJson(s, s.gains);
   j["omega"] = json::array();
@@ -132,9 +131,7 @@ std::string RegionText(const Scenario& s, const RegionSummary& r) {
     opt += p.optimized_certified;
     sampled += p.sampled_stable;
   }
-  if (std::isfinite(r.budget_seconds))
-    o << "time budget: " << Fmt(r.budget_seconds) << " s"
-      << (r.budget_default ? " (the default beyond 8 axes; --max-seconds sets it)" : "") << "\n";
+  o << BudgetText(r.budget_seconds, r.budget_default);
   o << "grid: " << r.map.omega.size() << " omega in [" << Fmt(r.map.omega.front()) << ", "
     << Fmt(r.map.omega.back()) << "] x " << r.map.kappa.size() << " kappa in ["
     << Fmt(r.map.kappa.front()) << ", " << Fmt(r.map.kappa.back()) << "] (log-spaced)\n";
@@ -163,7 +160,7 @@ std::string RegionText(const Scenario& s, const RegionSummary& r) {
   }
   o << "omega_max versus T (kappa = " << Fmt(s.gains.kappa) << ")";
   if (r.omega_max_vs_T.empty() && r.termination == Termination::kTimeLimit) {
-    o << ": not computed (time limit)\n";
+    o << ": " << kNotComputedText << "\n";
     return o.str();
   }
   o << "\n  T factor   T [s]            exact omega_max   certified omega_max   ratio\n";

@@ -294,10 +294,20 @@ std::string PlantLine(const Scenario& s, const ScaledGains& g) {
     << " (scaled), kappa = " << Fmt(g.kappa) << "\n";
   return o.str();
 }
+void BudgetJson(double budget_seconds, bool budget_default, json& j) {
+  j["budget_seconds"] = std::isfinite(budget_seconds) ? json(budget_seconds) : json(nullptr);
+  j["budget_default"] = budget_default;
+}
+
+std::string BudgetText(double budget_seconds, bool budget_default) {
+  if (!std::isfinite(budget_seconds)) return {};
+  return "time budget: " + Fmt(budget_seconds) + " s" +
+         (budget_default ? " (the default beyond 8 axes; --max-seconds sets it)" : "") + "\n";
+}
+
 void CompletionJson(const Completion& c, json& j) {
   j["termination"] = ToString(c.termination);
-  j["budget_seconds"] = std::isfinite(c.budget_seconds) ? json(c.budget_seconds) : json(nullptr);
-  j["budget_default"] = c.budget_default;
+  BudgetJson(c.budget_seconds, c.budget_default, j);
   j["not_computed"] = c.not_computed;
   j["cut_short"] = c.cut_short;
   for (const std::string& section : c.not_computed) {
@@ -310,10 +320,7 @@ void CompletionJson(const Completion& c, json& j) {
 }
 
 std::string CompletionText(const Completion& c) {
-  std::string s;
-  if (std::isfinite(c.budget_seconds))
-    s = "time budget: " + Fmt(c.budget_seconds) + " s" +
-        (c.budget_default ? " (the default beyond 8 axes; --max-seconds sets it)" : "") + "\n";
+  std::string s = BudgetText(c.budget_seconds, c.budget_default);
   if (!c.cut_short.empty()) {
     s += "time limit reached inside a stage; cut short (its unproved parts undecided):";
     for (std::size_t i = 0; i < c.cut_short.size(); ++i)

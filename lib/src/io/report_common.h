@@ -39,8 +39,13 @@ std::string IntervalsText(const IntervalSet& set, bool cut_short = false);
 /// short of the boundary, the end is only a point proved stable somewhere below it.
 inline bool UpperEndLocated(const Interval& iv) { return iv.hi && iv.hi_outside; }
 std::string PlantLine(const Scenario& s, const ScaledGains& g);
-/// A staged workflow's completion into its report: "termination" and "not_computed", and
-/// null at every section left out ("robust.exact" is j["robust"]["exact"]).
+/// The run's budget: `budget_seconds` (null: none) and `budget_default` into j.
+void BudgetJson(double budget_seconds, bool budget_default, json& j);
+/// "time budget: S s (the default beyond 8 axes; --max-seconds sets it)\n", empty without one.
+std::string BudgetText(double budget_seconds, bool budget_default);
+/// A staged workflow's completion into its report: "termination", the budget and
+/// "not_computed", and null at every section left out ("robust.exact" is
+/// j["robust"]["exact"]).
 void CompletionJson(const Completion& c, json& j);
 /// Empty when complete; else one line naming the sections left out.
 std::string CompletionText(const Completion& c);

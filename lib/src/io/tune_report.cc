@@ -12,8 +12,7 @@ nlohmann::json TuneValue(const Scenario& s, const TuneSummary& r, TuneObjective 
   json j;
   j["objective"] = obj == TuneObjective::kTight ? "tight" : "lyapunov";
   j["status"] = ToString(r.termination);
-  j["budget_seconds"] = std::isfinite(r.budget_seconds) ? json(r.budget_seconds) : json(nullptr);
-  j["budget_default"] = r.budget_default;
+  BudgetJson(r.budget_seconds, r.budget_default, j);
   j["found"] = r.found;
   j["omega"] = r.found ? JsonNumber(r.omega) : json(nullptr);
   j["kappa"] = r.found ? JsonNumber(r.kappa) : json(nullptr);
@@ -34,9 +33,7 @@ std::string TuneText(const Scenario& s, const TuneSummary& r, TuneObjective obj)
   o << "start:     omega = " << Fmt(s.gains.omega) << ", kappa = " << Fmt(s.gains.kappa)
     << ": bound " << (r.start_bound > 0 ? Fmt(r.start_bound) : std::string("none (not certified)"))
     << "\n";
-  if (std::isfinite(r.budget_seconds))
-    o << "time budget: " << Fmt(r.budget_seconds) << " s"
-      << (r.budget_default ? " (the default beyond 8 axes; --max-seconds sets it)" : "") << "\n";
+  o << BudgetText(r.budget_seconds, r.budget_default);
   if (r.termination == Termination::kTimeLimit)
     o << "STOPPED at the time limit: the best point found so far\n";
   if (!r.found) {

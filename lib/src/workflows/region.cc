@@ -281,13 +281,12 @@ KappaSearch BestKappa(const Scenario& s, double lo, double hi, const RunControl&
     out.note = cut ? "no kappa certified before the time limit"
                    : "no kappa in the range certifies any omega";
   }
-  out.time_limited = deadline.Passed();  // never true without a budget
   out.found = best_v > 0.0;
   out.kappa = std::exp(best_z);
   if (out.found && (out.kappa <= lo * (1 + 1e-3) || out.kappa >= hi * (1 - 1e-3)))
     out.note += "; the best kappa is at an end of the searched range";
   const auto pair = OmegaMaxPair(s, out.kappa, stop);
-  out.time_limited = deadline.Passed();  // the last evaluation too
+  out.time_limited = deadline.Passed();  // never true without a budget; the last evaluation too
   out.certified_omega_max = pair.second.value_or(0.0);
   out.exact_omega_max = pair.first.value_or(0.0);
   return out;
